@@ -103,7 +103,7 @@ class MovingBehaviour(PicoBehaviour):
     def command(self, cmd: Command) -> None:
         self.bb.set(keys.COMMAND, cmd)
 
-    def stop(self) -> None:
+    def halt(self) -> None:
         self.bb.set(keys.COMMAND, Command())
 
     # No terminate() override is needed to stop motion: the IO layer resets ``/command`` to

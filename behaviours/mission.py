@@ -1,0 +1,152 @@
+"""Mission-level behaviours: phases, speech, stopping, and the mission guard.
+
+``MissionGuard`` is the challenge referee inside the tree: the run fails, with a reason on
+the blackboard, after the time limit or after too long without sensible movement (the
+escape room's 30 s rule). Both read the IO clock (``/time``), never the wall clock.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any, ClassVar
+
+import py_trees
+from py_trees.common import Access, Status
+from pydantic import Field
+
+from behaviours.base import BehaviourParams, MovingBehaviour, PicoBehaviour
+from pico_bt import keys
+from pico_bt.io import OdometryData
+
+STOPPED_SPEED = 1e-3  # m/s or rad/s: a sent command below this counts as standing still
+
+
+class SetPhase(PicoBehaviour):
+    """Name the mission phase (shown in progress lines and logs).
+
+    Blackboard: ``/phase`` (str, w).
+    """
+
+    class Params(BehaviourParams):
+        phase: str = Field(min_length=1)
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        self.bb.register_key(keys.PHASE, access=Access.WRITE)
+
+    def update(self) -> Status:
+        self.bb.set(keys.PHASE, self.params.phase)
+        self.feedback_message = f"phase: {self.params.phase}"
+        return Status.SUCCESS
+
+
+class Say(PicoBehaviour):
+    """Say a sentence (the IO layer speaks it after the tick).
+
+    Blackboard: ``/speech`` (list[str], w: appended).
+    """
+
+    class Params(BehaviourParams):
+        text: str = Field(min_length=1)
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        self.bb.register_key(keys.SPEECH, access=Access.WRITE)
+
+    def update(self) -> Status:
+        queued = list(self._read(keys.SPEECH) or [])
+        queued.append(self.params.text)
+        self.bb.set(keys.SPEECH, queued)
+        self.feedback_message = f'said "{self.params.text}"'
+        return Status.SUCCESS
+
+
+class Stop(MovingBehaviour):
+    """Stop the base and succeed once the command actually sent is a stop."""
+
+    def update(self) -> Status:
+        self.halt()
+        sent = self.last_command
+        if max(abs(sent.vx), abs(sent.vy), abs(sent.va)) < STOPPED_SPEED:
+            self.feedback_message = "stopped"
+            return Status.SUCCESS
+        self.feedback_message = "stopping"
+        return Status.RUNNING
+
+
+class MissionGuard(py_trees.decorators.Decorator):
+    """Fail the mission after its time limit or after too long without progress.
+
+    Progress is translation: the guard keeps a reference position and moves it whenever
+    the robot is more than ``min_progress_m`` away from it; ``no_progress_s`` after the
+    last such move, the mission fails with ``FailureReason.NO_PROGRESS``.
+
+    Blackboard: ``/time`` (float, s, r), ``/odometry`` (OdometryData, r),
+    ``/failure`` (FailureReason, w).
+    """
+
+    KIND: ClassVar[str] = "decorator"
+
+    class Params(BehaviourParams):
+        time_limit_s: float = Field(default=300.0, gt=0)
+        no_progress_s: float = Field(default=30.0, gt=0)
+        min_progress_m: float = Field(default=0.1, gt=0)
+
+    def __init__(self, name: str, child: py_trees.behaviour.Behaviour, params: Any = None) -> None:
+        super().__init__(name=name, child=child)
+        self.params = params if params is not None else self.Params()
+        self.bb = self.attach_blackboard_client(name=name)
+        self.bb.register_key(keys.TIME, access=Access.READ)
+        self.bb.register_key(keys.ODOMETRY, access=Access.READ)
+        self.bb.register_key(keys.FAILURE, access=Access.WRITE)
+        self.start_time: float | None = None
+        self.ref_time = 0.0
+        self.ref_xy: tuple[float, float] | None = None
+
+    def initialise(self) -> None:
+        self.start_time = None
+        self.ref_xy = None
+
+    def _observe(self, now: float, odom: OdometryData | None) -> None:
+        if self.start_time is None:
+            self.start_time = now
+            self.ref_time = now
+        if odom is None:
+            return
+        if self.ref_xy is None or math.hypot(odom.x - self.ref_xy[0], odom.y - self.ref_xy[1]) > self.params.min_progress_m:
+            self.ref_xy = (odom.x, odom.y)
+            self.ref_time = now
+
+    def tick(self):  # type: ignore[no-untyped-def]
+        if self.status != Status.RUNNING:
+            self.initialise()
+        now = float(self.bb.get(keys.TIME))
+        try:
+            odom = self.bb.get(keys.ODOMETRY)
+        except KeyError:
+            odom = None
+        self._observe(now, odom)
+        assert self.start_time is not None
+        elapsed = now - self.start_time
+        if elapsed >= self.params.time_limit_s:
+            yield from self._give_up(keys.FailureReason.TIME_LIMIT, f"time limit {self.params.time_limit_s:.0f} s reached")
+            return
+        idle = now - self.ref_time
+        if idle >= self.params.no_progress_s:
+            yield from self._give_up(
+                keys.FailureReason.NO_PROGRESS,
+                f"no progress for {idle:.0f} s (moved less than {self.params.min_progress_m} m)",
+            )
+            return
+        yield from super().tick()
+
+    def _give_up(self, reason: keys.FailureReason, message: str):  # type: ignore[no-untyped-def]
+        self.bb.set(keys.FAILURE, reason)
+        self.feedback_message = message
+        self.stop(Status.FAILURE)
+        yield self
+
+    def update(self) -> Status:
+        status = self.decorated.status
+        self.feedback_message = self.decorated.feedback_message
+        return status

@@ -1,0 +1,198 @@
+"""The wall-repulsion safety decorator the tree loader puts over every subtree."""
+
+from __future__ import annotations
+
+import math
+import typing
+from dataclasses import dataclass
+from typing import Any, ClassVar
+
+import numpy as np
+import py_trees
+from py_trees.common import Access, Status
+from pydantic import BaseModel, Field
+
+from behaviours.base import BehaviourParams
+from pico_bt import keys
+from pico_bt.io import MAX_ROTATION, MAX_TRANSLATION, ROBOT_RADIUS, Command, FloatArray
+from pico_bt.scan import ScanPoints, supported_mask
+
+# The band in front of the robot that a forward move would sweep is a little wider than the
+# disc, as in the velocity filter: laser noise is +-0.01 m.
+SWEPT_MARGIN = 0.02  # m
+# A wall this close to dead ahead (lateral offset of its closest point, m) gives no side to
+# turn away from; the freer half of the scan decides instead.
+DEAD_AHEAD = 0.01  # m
+# Off-centre in a narrow corridor the side-drive is proportional to the offset: the robot
+# would reach the centre in about this time, so it slows down there instead of overshooting.
+CENTRING_TIME = 0.5  # s
+
+
+class WallRepulsionParams(BehaviourParams):
+    distance_m: float = Field(
+        0.15, gt=0.0, description="clearance beyond the footprint (m) below which it repulses"
+    )
+    release_margin_m: float = Field(
+        0.05, ge=0.0, description="hysteresis (m): released above distance_m + this"
+    )
+    repulse_speed: float = Field(
+        0.1, gt=0.0, le=MAX_TRANSLATION, description="side-drive speed away from the wall (m/s)"
+    )
+    turn_speed: float = Field(
+        0.5, gt=0.0, le=MAX_ROTATION, description="turn rate away from a wall in front (rad/s)"
+    )
+    balance_tolerance_m: float = Field(
+        0.03,
+        ge=0.0,
+        description="centred (m): opposite clearance within this of the near one, do nothing",
+    )
+
+
+@dataclass(frozen=True)
+class Repulsion:
+    """What the decorator decided this tick: repulse with ``command``, or let the child run."""
+
+    active: bool
+    message: str
+    command: Command | None = None
+
+
+def _side(y: float) -> str:
+    return "left" if y > 0.0 else "right"
+
+
+def assess_walls(points: ScanPoints, params: WallRepulsionParams, was_active: bool) -> Repulsion:
+    """Decide whether to repulse from the closest supported scan point, and how.
+
+    Pure: the scan in the robot frame, the parameters and the hysteresis state in.
+    """
+    if len(points) == 0:
+        return Repulsion(False, "no laser points: passing through")
+    xy: FloatArray = points.xy[supported_mask(points)]
+    if len(xy) == 0:
+        return Repulsion(False, "no supported laser points: passing through")
+    ranges = np.hypot(xy[:, 0], xy[:, 1])
+    i = int(np.argmin(ranges))
+    closest = xy[i]
+    clearance = float(ranges[i]) - ROBOT_RADIUS
+    where = f"{clearance:.2f} m at {math.degrees(math.atan2(closest[1], closest[0])):+.0f} deg"
+
+    threshold = params.distance_m + (params.release_margin_m if was_active else 0.0)
+    too_close = clearance <= threshold if was_active else clearance < threshold
+    if not too_close:
+        return Repulsion(False, f"clear: closest wall {where}")
+
+    # The opposite side: what side-driving away from the wall would drive into.
+    n_hat = closest / ranges[i]
+    towards = xy @ n_hat
+    lateral = np.abs(xy[:, 0] * n_hat[1] - xy[:, 1] * n_hat[0])
+    behind = (towards < 0.0) & (lateral < ROBOT_RADIUS + SWEPT_MARGIN)
+    opposite = float(ranges[behind].min()) - ROBOT_RADIUS if behind.any() else None
+    if opposite is not None and opposite - clearance <= params.balance_tolerance_m:
+        return Repulsion(
+            False, f"centred between walls ({where}, {opposite:.2f} m opposite): passing through"
+        )
+
+    lateral_offset = float(closest[1])
+    if closest[0] > 0.0 and abs(lateral_offset) < ROBOT_RADIUS + SWEPT_MARGIN:
+        # Wall in front: turn away without driving; turning right puts a wall that is
+        # front-left further left, out of the swept band.
+        if abs(lateral_offset) > DEAD_AHEAD:
+            turn_left = lateral_offset < 0.0
+        else:
+            left = ranges[xy[:, 1] > 0.0]
+            right = ranges[xy[:, 1] < 0.0]
+            turn_left = (left.mean() if len(left) else 0.0) >= (right.mean() if len(right) else 0.0)
+        va = params.turn_speed if turn_left else -params.turn_speed
+        return Repulsion(
+            True,
+            f"repulsing: wall {where} in front, turning {'left' if turn_left else 'right'}",
+            Command(0.0, 0.0, va),
+        )
+
+    away = -1.0 if lateral_offset > 0.0 else 1.0
+    direction = _side(away)
+    narrow = opposite is not None and opposite < params.distance_m + params.release_margin_m
+    if narrow:
+        assert opposite is not None
+        speed = min(params.repulse_speed, 0.5 * (opposite - clearance) / CENTRING_TIME)
+        message = f"centring: wall {where}, {opposite:.2f} m opposite, side-driving {direction}"
+    else:
+        speed = params.repulse_speed
+        message = f"repulsing: wall {where}, side-driving {direction}"
+    return Repulsion(True, message, Command(0.0, away * speed, 0.0))
+
+
+class WallRepulsion(py_trees.decorators.Decorator):
+    """Overrule the subtree while a wall is too close; then let it resume where it was.
+
+    While the closest supported point of ``/points`` is within ``distance_m`` of the
+    footprint, it writes a repulsion command (side-drive away from the wall; with the wall in
+    front, turn away without driving) and returns RUNNING *without ticking its child*, which
+    keeps its RUNNING status and is not initialised again when it resumes. It releases above
+    ``distance_m + release_margin_m`` (hysteresis). Between two walls about equally close (a
+    narrow corridor, clearances within ``balance_tolerance_m``) it does nothing, as repulsing
+    from one into the other is useless; off-centre there it side-drives toward the centre.
+
+    Blackboard:
+
+    | key | type | unit | r/w |
+    |---|---|---|---|
+    | ``/points`` | ScanPoints | robot frame, m | r |
+    | ``/command`` | Command | m/s, rad/s | w (only while repulsing) |
+    | ``/safety_active`` | bool | | w (every tick) |
+
+    ``activations`` counts how often it took over.
+    """
+
+    KIND: ClassVar[str] = "decorator"
+    Params: ClassVar[type[BaseModel]] = WallRepulsionParams
+
+    def __init__(
+        self, name: str, child: py_trees.behaviour.Behaviour, params: BaseModel | None = None
+    ) -> None:
+        super().__init__(name=name, child=child)
+        self.params: Any = params if params is not None else self.Params()
+        self.bb = self.attach_blackboard_client(name=name)
+        self.bb.register_key(keys.POINTS, access=Access.READ)
+        self.bb.register_key(keys.COMMAND, access=Access.WRITE)
+        self.bb.register_key(keys.SAFETY_ACTIVE, access=Access.WRITE)
+        self.active = False
+        self.activations = 0
+        self._passing = ""
+
+    def _points(self) -> ScanPoints:
+        try:
+            points: ScanPoints | None = self.bb.get(keys.POINTS)
+        except KeyError:
+            points = None
+        return points if points is not None else ScanPoints.empty()
+
+    def tick(self) -> typing.Iterator[py_trees.behaviour.Behaviour]:
+        decision = assess_walls(self._points(), self.params, self.active)
+        if decision.active and not self.active:
+            self.activations += 1
+        self.active = decision.active
+        self.bb.set(keys.SAFETY_ACTIVE, decision.active)
+        if not decision.active:
+            self._passing = decision.message
+            yield from super().tick()
+            return
+        # Overrule: the child is not ticked, so it keeps its status and resumes later.
+        if self.status != Status.RUNNING:
+            self.initialise()
+        assert decision.command is not None
+        self.bb.set(keys.COMMAND, decision.command)
+        self.feedback_message = decision.message
+        self.status = Status.RUNNING
+        yield self
+
+    def update(self) -> Status:
+        """Pass the child's status through (called only when the child was ticked)."""
+        self.feedback_message = f"{self._passing}; child {self.decorated.status.value}"
+        return self.decorated.status
+
+    def terminate(self, new_status: Status) -> None:
+        if new_status == Status.INVALID:
+            # Interrupted by a higher priority: start the hysteresis afresh when re-entered.
+            self.active = False

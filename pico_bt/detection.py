@@ -1,0 +1,680 @@
+"""Detection on one laser scan: wall lines, exits (doors), the furthest and closest points.
+
+Pure numpy functions of a ``ScanPoints`` (``pico_bt.scan``) and a frozen parameters object.
+
+Wall lines: **split-and-merge** (Pavlidis & Horowitz, "Segmentation of plane curves", IEEE
+Trans. Computers 23(8), 1974), in the form compared by Nguyen, Martinelli, Tomatis &
+Siegwart, "A comparison of line extraction algorithms using 2D laser rangefinder for indoor
+mobile robotics" (IROS 2005), which found it the fastest of the accurate methods:
+
+1. ``reject_isolated_returns``: drop beams that form a cluster of their own of fewer than
+   ``min_cluster_points`` (dust, reflections: a single beam much closer than its
+   neighbours), so a spurious return does not cut a wall in two.
+2. ``split_into_clusters``: cut the beam sequence where consecutive points are farther apart
+   than the *adaptive breakpoint* distance of Borges & Aldon ("Line extraction in 2D range
+   images for mobile robotics", J. Intelligent & Robotic Systems 40, 2004):
+   ``r sin(dphi) / sin(lambda - dphi) + noise``, capped at ``max_jump``, or where beams are
+   missing over more than ``max_missing_angle``.
+3. ``split_cluster``: fit a line to a run of points by total least squares; if a point lies
+   farther than ``split_distance`` from it, split the run at the point farthest from the
+   chord (the iterative end-point rule, which finds the corner of an L where the fitted line
+   would not) and recurse.
+4. ``merge_collinear``: join neighbouring runs of a cluster whose common fit has no point
+   farther than ``split_distance``.
+5. ``refine_breakpoints``: move the boundary between two neighbouring runs to the point that
+   minimises the squared residuals of both lines (the split point is only the chord's
+   farthest point, which noise can move by a beam or two).
+6. ``fit_segment``: refit every run by total least squares (orthogonal regression: the
+   line through the centroid along the principal axis of the scatter matrix, closed form as
+   in Arras & Siegwart, "Feature extraction and scene interpretation for map-based navigation
+   and map building", SPIE 1997) and keep it if it has ``min_points`` and ``min_length``.
+
+Exits, after the team's design: a door is where the points leave a wall line and come back
+*farther*: the beams through the gap see farther walls or nothing (invalid) until they
+rejoin the extrapolated wall line. ``detect_exits`` pairs each wall line with the next line
+in the search direction that lies on its extrapolation, and accepts the gap between their
+ends (the jambs) when it is 0.5-1.5 m wide, nothing lies in front of the wall line inside it
+(an occluding corner) and the wall line does not visibly continue inside it. Each jamb is
+placed half a beam beyond the last wall point, where the next beam crosses the wall line
+(the true edge lies uniformly between the two, so this removes the half-spacing bias).
+
+The furthest point is the farthest of at least ``min_beams`` consecutive valid beams whose
+ranges agree (the team's rule: at least 5 consecutive consistent beams). The closest point
+(collision avoidance) is ``pico_bt.scan.closest_point``, re-exported here.
+
+Frames: the robot frame (x forward, y left), metres and radians, beam order = increasing
+angle (right to left).
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import numpy.typing as npt
+
+from pico_bt.io import FloatArray
+from pico_bt.scan import (
+    ClosestPoint,
+    ClosestPointParams,
+    IntArray,
+    ScanPoints,
+    closest_point,
+)
+
+BoolArray = npt.NDArray[np.bool_]
+
+__all__ = [
+    "ClosestPoint",
+    "ClosestPointParams",
+    "Exit",
+    "ExitParams",
+    "FurthestPoint",
+    "FurthestPointParams",
+    "LineParams",
+    "LineSegment",
+    "ScanDirection",
+    "closest_point",
+    "detect_exits",
+    "fit_lines",
+    "fit_segment",
+    "furthest_point",
+    "reject_isolated_returns",
+    "split_into_clusters",
+]
+
+# Below this squared chord length (m^2) a chord has no direction; distances are measured to its start.
+_DEGENERATE_CHORD2 = 1e-12
+# A ray whose cosine with the wall normal is below this is parallel to the wall: no crossing.
+_PARALLEL_COS = 1e-6
+
+
+# --- parameters ---------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class LineParams:
+    """Split-and-merge line extraction."""
+
+    # A run of fewer beams than this, cut off on both sides, is a spurious return, not an object.
+    min_cluster_points: int = 3
+    # rad, worst beam-to-wall angle still one surface (Borges & Aldon's lambda): walls seen at up
+    # to 80 degrees off their normal stay in one piece.
+    breakpoint_angle: float = math.radians(10.0)
+    # m, range noise allowance between two neighbours: twice PICO's +-0.01 m plus margin.
+    breakpoint_noise: float = 0.03
+    # m, a jump this long always separates objects: a doorway is at least 0.5 m wide.
+    max_jump: float = 0.3
+    # rad, beams missing over more than this (12 beams of PICO) leave the gap unknown: cut.
+    max_missing_angle: float = 0.05
+    # m, a point farther than this from the fitted line splits it: four times PICO's noise
+    # half-width, so noise never splits a straight wall but a 90 degree corner always does.
+    split_distance: float = 0.04
+    # points either side of a split that may move to the neighbouring line when refining.
+    refine_window: int = 5
+    # a wall line has at least this many points: fewer is a glimpse, not a wall.
+    min_points: int = 6
+    # m, and is at least this long.
+    min_length: float = 0.1
+
+
+@dataclass(frozen=True)
+class ExitParams:
+    """Exits (doors): gaps between collinear wall lines."""
+
+    lines: LineParams = field(default_factory=LineParams)
+    # m, doors and exits are 0.5-1.5 m wide (mission spec) ...
+    min_width: float = 0.5
+    max_width: float = 1.5
+    # m, ... measured with this much error at the jambs (beam spacing + noise at 3 m, 60 deg).
+    width_tolerance: float = 0.05
+    # rad, the wall on the far side of the gap may turn this much (slightly crooked walls).
+    max_angle: float = math.radians(10.0)
+    # m, the far jamb must lie this close to the extrapolated wall line to "rejoin" it.
+    rejoin_distance: float = 0.1
+    # m, a point inside the gap this far in front of the wall line is an occluder, not a gap ...
+    front_margin: float = 0.05
+    # ... when at least this many are (fewer are stray returns next to a jamb).
+    min_evidence_points: int = 3
+    # m, points inside the gap within this band of the wall line continue the wall ...
+    band: float = 0.05
+    # m, ... unless it is this close to a jamb (a corridor wall meeting the jamb).
+    jamb_clearance: float = 0.1
+    # rad, gaps seen more obliquely than this are refused: beyond it the beams on the wall
+    # are over 4 times sparser than face-on and the jamb positions degrade.
+    max_incidence: float = math.radians(75.0)
+    # m, the next beam's crossing of the wall line may refine a jamb by at most this much.
+    max_jamb_extension: float = 0.1
+
+
+@dataclass(frozen=True)
+class FurthestPointParams:
+    # the team's rule: at least 5 consecutive valid beams ...
+    min_beams: int = 5
+    # m, ... whose ranges lie within this of each other (one surface, not a stray beam).
+    range_tolerance: float = 0.1
+
+
+# --- results ------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True, eq=False)
+class LineSegment:
+    """A wall line fitted to a run of scan points, robot frame."""
+
+    start: FloatArray  # (2,), m: first point projected on the line
+    end: FloatArray  # (2,), m: last point projected on the line
+    first: int  # index into ScanPoints of the first point
+    last: int  # index into ScanPoints of the last point (inclusive)
+    n: int  # points used in the fit (isolated returns inside the run excluded)
+    rms: float  # m, RMS orthogonal distance of the points to the line
+    direction: FloatArray  # (2,), unit, from start to end (beam order)
+    normal: FloatArray  # (2,), unit, pointing away from the robot
+    offset: float  # m, distance from the robot to the infinite line (normal . p = offset)
+    length: float  # m, |end - start|
+
+    def signed_distance(self, xy: FloatArray) -> FloatArray:
+        """Distance of points (N, 2) to the line, positive behind it (away from the robot), m."""
+        return np.asarray(xy @ self.normal - self.offset)
+
+    def along(self, xy: FloatArray) -> FloatArray:
+        """Position of points (N, 2) along the line from ``start``, m."""
+        return np.asarray((xy - self.start) @ self.direction)
+
+
+class ScanDirection(enum.Enum):
+    """The order in which a search follows the beams."""
+
+    RIGHT_TO_LEFT = "right_to_left"  # increasing beam index (beam 0 is on the right)
+    LEFT_TO_RIGHT = "left_to_right"
+
+
+@dataclass(frozen=True, eq=False)
+class Exit:
+    """A gap 0.5-1.5 m wide between two collinear wall lines, robot frame.
+
+    ``first`` is the jamb where the points leave the reference wall line (in the search
+    direction) and ``second`` the jamb where they rejoin its extrapolation.
+    """
+
+    first: FloatArray  # (2,), m
+    second: FloatArray  # (2,), m
+    centre: FloatArray  # (2,), m
+    width: float  # m, |second - first|
+    normal: FloatArray  # (2,), unit, away from the robot, out through the gap
+    incidence: float  # rad, angle between the normal and the line of sight to the centre
+    direction: ScanDirection
+    lines: tuple[int, int]  # indices into fit_lines' result: (reference line, rejoining line)
+    rejoin_residual: float  # m, distance of the second jamb from the extrapolated reference line
+    angle_difference: float  # rad, between the two wall lines
+    gap_beams: int  # beams between the two jambs
+    far_beams: int  # of them, valid and behind the wall line
+    invalid_beams: int  # of them, invalid or isolated returns (no usable point)
+
+
+@dataclass(frozen=True)
+class FurthestPoint:
+    xy: FloatArray  # (2,), robot frame, m
+    distance: float  # m, range of the window's centre beam
+    bearing: float  # rad, robot frame
+    index: int  # position in ScanPoints of the window's centre beam
+    window_min: float  # m, the shortest range of the consistent window
+
+
+# --- line extraction ----------------------------------------------------------------------
+
+
+def _break_between(
+    xy_a: FloatArray,
+    xy_b: FloatArray,
+    r_a: FloatArray,
+    r_b: FloatArray,
+    dbeam: IntArray,
+    increment: float,
+    params: LineParams,
+) -> BoolArray:
+    """Whether point pairs (a, b), ``dbeam`` beams apart, lie on different surfaces."""
+    step = np.hypot(*(xy_b - xy_a).T)
+    dphi = dbeam * abs(increment)
+    near = np.minimum(r_a, r_b)
+    lam = params.breakpoint_angle
+    with np.errstate(divide="ignore", invalid="ignore"):
+        abd = near * np.sin(dphi) / np.sin(lam - dphi) + params.breakpoint_noise
+    limit = np.where(dphi < lam, np.minimum(abd, params.max_jump), params.max_jump)
+    return np.asarray((step > limit) | (dphi > params.max_missing_angle))
+
+
+def _breaks(
+    xy: FloatArray, ranges: FloatArray, beam: IntArray, increment: float, params: LineParams
+) -> BoolArray:
+    """``out[i]`` is True when points ``i`` and ``i + 1`` belong to different clusters."""
+    if len(xy) < 2:
+        return np.zeros(0, dtype=bool)
+    return _break_between(
+        xy[:-1], xy[1:], ranges[:-1], ranges[1:], np.diff(beam), increment, params
+    )
+
+
+def _runs_from_breaks(breaks: BoolArray, n: int) -> tuple[IntArray, IntArray]:
+    """Inclusive (start, end) positions of the runs between breaks."""
+    cut = np.flatnonzero(breaks)
+    starts = np.concatenate([[0], cut + 1]).astype(np.int64)
+    ends = np.concatenate([cut, [n - 1]]).astype(np.int64)
+    return starts, ends
+
+
+def _neighbours_join(points: ScanPoints, keep: BoolArray, s: int, e: int, params: LineParams) -> bool:
+    """Whether the kept points just before ``s`` and just after ``e`` lie on one surface."""
+    before = np.flatnonzero(keep[:s])
+    after = np.flatnonzero(keep[e + 1 :])
+    if len(before) == 0 or len(after) == 0:
+        return True  # at an end of the scan: nothing to separate
+    a, b = int(before[-1]), int(after[0]) + e + 1
+    return not bool(
+        _break_between(
+            points.xy[a : a + 1],
+            points.xy[b : b + 1],
+            points.ranges[a : a + 1],
+            points.ranges[b : b + 1],
+            points.index[b : b + 1] - points.index[a : a + 1],
+            points.angle_increment,
+            params,
+        )[0]
+    )
+
+
+def _small_runs(points: ScanPoints, keep: BoolArray, params: LineParams) -> list[tuple[int, int]]:
+    """Runs of kept points shorter than ``min_cluster_points``, as ScanPoints (first, last)."""
+    kept = np.flatnonzero(keep)
+    if len(kept) == 0:
+        return []
+    brk = _breaks(
+        points.xy[kept], points.ranges[kept], points.index[kept], points.angle_increment, params
+    )
+    starts, ends = _runs_from_breaks(brk, len(kept))
+    small = (ends - starts + 1) < params.min_cluster_points
+    return [(int(kept[s]), int(kept[e])) for s, e in zip(starts[small], ends[small], strict=True)]
+
+
+def reject_isolated_returns(points: ScanPoints, params: LineParams = LineParams()) -> BoolArray:
+    """Mask of the points that are not isolated returns (module docstring, step 1).
+
+    An isolated return is a run of fewer than ``min_cluster_points`` points cut off on both
+    sides whose neighbours before and after lie on one surface (they would join were it not
+    there). Tested run by run, then for stretches of such runs next to each other (two stray
+    beams in a row), so a stray beam next to a jamb does not take the jamb with it.
+    """
+    n = len(points)
+    keep = np.ones(n, dtype=bool)
+    if n == 0:
+        return keep
+    for s, e in _small_runs(points, keep, params):
+        if _neighbours_join(points, keep, s, e, params):
+            keep[s : e + 1] = False
+    runs = _small_runs(points, keep, params)
+    i = 0
+    while i < len(runs):
+        # a stretch of consecutive small runs (no kept point between them)
+        j = i
+        while j + 1 < len(runs) and not keep[runs[j][1] + 1 : runs[j + 1][0]].any():
+            j += 1
+        s, e = runs[i][0], runs[j][1]
+        if j > i and np.count_nonzero(keep[s : e + 1]) < params.min_cluster_points and _neighbours_join(points, keep, s, e, params):
+            keep[s : e + 1] = False
+        i = j + 1
+    return keep
+
+
+def split_into_clusters(
+    points: ScanPoints, keep: BoolArray, params: LineParams = LineParams()
+) -> list[IntArray]:
+    """The kept points cut into clusters at breakpoints: a list of ScanPoints index arrays."""
+    kept = np.flatnonzero(keep)
+    if len(kept) == 0:
+        return []
+    brk = _breaks(
+        points.xy[kept], points.ranges[kept], points.index[kept], points.angle_increment, params
+    )
+    starts, ends = _runs_from_breaks(brk, len(kept))
+    return [kept[s : e + 1] for s, e in zip(starts.tolist(), ends.tolist(), strict=True)]
+
+
+class _Moments:
+    """Prefix sums of x, y, x^2, y^2, xy: the TLS fit of any run in O(1)."""
+
+    def __init__(self, xy: FloatArray) -> None:
+        x, y = xy[:, 0], xy[:, 1]
+        cols = np.column_stack([x, y, x * x, y * y, x * y])
+        self.c = np.vstack([np.zeros((1, 5)), np.cumsum(cols, axis=0)])
+
+    def fit(self, s: int, e: int) -> tuple[FloatArray, FloatArray, float]:
+        """Centroid, unit normal and mean squared residual of the TLS line of points s..e."""
+        n = e - s + 1
+        sx, sy, sxx, syy, sxy = (self.c[e + 1] - self.c[s]) / n
+        cxx = sxx - sx * sx
+        cyy = syy - sy * sy
+        cxy = sxy - sx * sy
+        theta = 0.5 * math.atan2(2.0 * cxy, cxx - cyy)  # direction of the principal axis
+        half = 0.5 * (cxx + cyy)
+        lam_min = half - math.hypot(0.5 * (cxx - cyy), cxy)
+        normal = np.array([-math.sin(theta), math.cos(theta)])
+        return np.array([sx, sy]), normal, max(lam_min, 0.0)
+
+
+def _distances_to(xy: FloatArray, centroid: FloatArray, normal: FloatArray) -> FloatArray:
+    return np.asarray(np.abs((xy - centroid) @ normal))
+
+
+def split_cluster(
+    xy: FloatArray, mom: _Moments, s: int, e: int, params: LineParams
+) -> list[tuple[int, int]]:
+    """Runs (inclusive positions into ``xy``) from recursively splitting ``s..e`` (step 3)."""
+    out: list[tuple[int, int]] = []
+    stack = [(s, e)]
+    while stack:
+        a, b = stack.pop()
+        if b - a + 1 < 3:
+            out.append((a, b))
+            continue
+        c, nrm, _ = mom.fit(a, b)
+        seg = xy[a : b + 1]
+        off_line = _distances_to(seg, c, nrm) > params.split_distance
+        if not off_line.any():
+            out.append((a, b))
+            continue
+        # split at the point off the fitted line that is farthest from the chord: the corner of
+        # an L (where the fitted line is ambiguous), or the last point of a short tail of
+        # another surface at a run's end (where the chord, anchored on the tail, is misleading)
+        chord = seg[-1] - seg[0]
+        rel = seg - seg[0]
+        len2 = float(chord @ chord)
+        if len2 > _DEGENERATE_CHORD2:
+            dev = np.abs(rel[:, 0] * chord[1] - rel[:, 1] * chord[0])
+        else:
+            dev = np.hypot(rel[:, 0], rel[:, 1])
+        k = a + int(np.argmax(np.where(off_line, dev, -1.0)))
+        if k >= b:  # only the last point is off the line: peel it off
+            k = b - 1
+        # the right half first on the stack so runs pop out in beam order
+        stack.append((k + 1, b))
+        stack.append((a, k))
+    return out
+
+
+def merge_collinear(
+    xy: FloatArray, mom: _Moments, runs: list[tuple[int, int]], params: LineParams
+) -> list[tuple[int, int]]:
+    """Join neighbouring runs whose common TLS line fits all their points (step 4)."""
+    runs = list(runs)
+    merged = True
+    while merged and len(runs) > 1:
+        merged = False
+        best_i, best_ms = -1, math.inf
+        for i in range(len(runs) - 1):
+            a, b = runs[i][0], runs[i + 1][1]
+            c, nrm, ms = mom.fit(a, b)
+            if ms < best_ms and _distances_to(xy[a : b + 1], c, nrm).max() <= params.split_distance:
+                best_i, best_ms = i, ms
+        if best_i >= 0:
+            runs[best_i : best_i + 2] = [(runs[best_i][0], runs[best_i + 1][1])]
+            merged = True
+    return runs
+
+
+def refine_breakpoints(
+    xy: FloatArray, mom: _Moments, runs: list[tuple[int, int]], params: LineParams
+) -> list[tuple[int, int]]:
+    """Move each boundary between neighbouring runs to where both lines fit best (step 5)."""
+    runs = list(runs)
+    w = params.refine_window
+    for i in range(len(runs) - 1):
+        (s1, e1), (s2, e2) = runs[i], runs[i + 1]
+        if e1 - s1 + 1 < 3 or e2 - s2 + 1 < 3:
+            continue
+        c1, n1, _ = mom.fit(s1, e1)
+        c2, n2, _ = mom.fit(s2, e2)
+        lo = max(s1 + 2, e1 - w + 1)  # keep at least two points on each side
+        hi = min(e2 - 2, s2 + w - 1)
+        if hi < lo:
+            continue
+        pts = xy[lo : hi + 1]
+        d1 = ((pts - c1) @ n1) ** 2
+        d2 = ((pts - c2) @ n2) ** 2
+        # boundary j: points lo..lo+j-1 to line 1, the rest to line 2, j = 0..len
+        cost = np.concatenate([[0.0], np.cumsum(d1)]) + np.concatenate(
+            [np.cumsum(d2[::-1])[::-1], [0.0]]
+        )
+        k = lo + int(np.argmin(cost))  # first point of run 2
+        runs[i] = (s1, k - 1)
+        runs[i + 1] = (k, e2)
+    return runs
+
+
+def fit_segment(
+    xy: FloatArray, mom: _Moments | None = None, s: int = 0, e: int = -1
+) -> tuple[FloatArray, FloatArray, FloatArray, float]:
+    """TLS line of ``xy[s..e]``: (start, end) projected on it, its normal away from the robot, RMS."""
+    if e < 0:
+        e = len(xy) - 1
+    m = mom if mom is not None else _Moments(xy)
+    c, nrm, ms = m.fit(s, e)
+    if float(c @ nrm) < 0.0:
+        nrm = -nrm
+    d = np.array([nrm[1], -nrm[0]])
+    p0, p1 = xy[s], xy[e]
+    start = c + ((p0 - c) @ d) * d
+    end = c + ((p1 - c) @ d) * d
+    return start, end, nrm, math.sqrt(ms)
+
+
+def fit_lines(points: ScanPoints, params: LineParams = LineParams()) -> tuple[LineSegment, ...]:
+    """Wall lines of one scan by split-and-merge, in beam order (module docstring, steps 1-6)."""
+    keep = reject_isolated_returns(points, params)
+    lines: list[LineSegment] = []
+    for cluster in split_into_clusters(points, keep, params):
+        if len(cluster) < params.min_points:
+            continue
+        xy = points.xy[cluster]
+        mom = _Moments(xy)
+        runs = split_cluster(xy, mom, 0, len(xy) - 1, params)
+        runs = merge_collinear(xy, mom, runs, params)
+        runs = refine_breakpoints(xy, mom, runs, params)
+        for s, e in runs:
+            n = e - s + 1
+            if n < params.min_points:
+                continue
+            start, end, nrm, rms = fit_segment(xy, mom, s, e)
+            vec = end - start
+            length = float(np.hypot(*vec))
+            if length < params.min_length:
+                continue
+            lines.append(
+                LineSegment(
+                    start=start,
+                    end=end,
+                    first=int(cluster[s]),
+                    last=int(cluster[e]),
+                    n=n,
+                    rms=rms,
+                    direction=vec / length,
+                    normal=nrm,
+                    offset=float(start @ nrm),
+                    length=length,
+                )
+            )
+    return tuple(lines)
+
+
+# --- exits --------------------------------------------------------------------------------
+
+
+def _beam_direction(points: ScanPoints, beam: int) -> FloatArray:
+    a = points.angle_min + points.angle_increment * beam
+    return np.array([math.cos(a), math.sin(a)])
+
+
+def _jamb(points: ScanPoints, line: LineSegment, at_end: bool, max_extension: float) -> FloatArray:
+    """The edge of ``line`` toward the gap, half-way to where the next beam crosses the line."""
+    if at_end:
+        edge, outward, beam = line.end, line.direction, int(points.index[line.last]) + 1
+    else:
+        edge, outward, beam = line.start, -line.direction, int(points.index[line.first]) - 1
+    u = _beam_direction(points, beam)
+    cos = float(u @ line.normal)
+    if cos < _PARALLEL_COS:
+        return edge
+    crossing = u * (line.offset / cos)
+    ext = float((crossing - edge) @ outward)
+    if 0.0 < ext <= max_extension:
+        return np.asarray(edge + 0.5 * ext * outward)
+    return edge
+
+
+def _collinear(
+    ref: LineSegment, other: LineSegment, params: ExitParams
+) -> tuple[bool, float, float]:
+    """Whether ``other`` lies on the extrapolation of ``ref``: (ok, residual m, angle rad)."""
+    angle = math.acos(min(1.0, abs(float(ref.direction @ other.direction))))
+    near = other.start if ref.last < other.first else other.end
+    residual = abs(float(ref.signed_distance(near[None, :])[0]))
+    return (angle <= params.max_angle and residual <= params.rejoin_distance), residual, angle
+
+
+def _exit_between(
+    points: ScanPoints,
+    keep: BoolArray,
+    lines: tuple[LineSegment, ...],
+    i_right: int,
+    i_left: int,
+    direction: ScanDirection,
+    residual: float,
+    angle: float,
+    params: ExitParams,
+) -> Exit | None:
+    """The exit between a line and the next collinear one in beam order, if the gap is one."""
+    right, left = lines[i_right], lines[i_left]
+    if direction is ScanDirection.RIGHT_TO_LEFT:
+        ref, ref_i, other_i = right, i_right, i_left
+    else:
+        ref, ref_i, other_i = left, i_left, i_right
+    j_right = _jamb(points, right, True, params.max_jamb_extension)
+    j_left = _jamb(points, left, False, params.max_jamb_extension)
+    # the left jamb must lie beyond the right one along the wall
+    if float((j_left - j_right) @ ref.direction) <= 0.0:
+        return None
+    width = float(np.hypot(*(j_left - j_right)))
+    tol = params.width_tolerance
+    if not params.min_width - tol <= width <= params.max_width + tol:
+        return None
+    centre = 0.5 * (j_right + j_left)
+    dist = float(np.hypot(*centre))
+    if dist <= 0.0:
+        return None
+    incidence = math.acos(min(1.0, float(centre @ ref.normal) / dist))
+    if incidence > params.max_incidence:
+        return None
+    # the evidence: the usable points between the jambs
+    between = np.arange(right.last + 1, left.first)
+    usable = between[keep[between]]
+    gap_beams = int(points.index[left.first] - points.index[right.last] - 1)
+    far = 0
+    if len(usable):
+        pts = points.xy[usable]
+        sd = ref.signed_distance(pts)
+        if np.count_nonzero(sd < -params.front_margin) >= params.min_evidence_points:
+            return None  # something in front of the wall inside the gap: an occluder
+        on_wall = np.abs(sd) <= params.band
+        if on_wall.any():
+            # position along the wall, measured from the right jamb toward the left one
+            t = (pts[on_wall] - j_right) @ ((j_left - j_right) / width)
+            inside = (t > params.jamb_clearance) & (t < width - params.jamb_clearance)
+            if np.count_nonzero(inside) >= params.min_evidence_points:
+                return None  # the wall continues inside the gap: not an opening
+        far = int(np.count_nonzero(sd > params.band))
+    first, second = (
+        (j_right, j_left) if direction is ScanDirection.RIGHT_TO_LEFT else (j_left, j_right)
+    )
+    return Exit(
+        first=first,
+        second=second,
+        centre=centre,
+        width=width,
+        normal=ref.normal.copy(),
+        incidence=incidence,
+        direction=direction,
+        lines=(ref_i, other_i),
+        rejoin_residual=residual,
+        angle_difference=angle,
+        gap_beams=gap_beams,
+        far_beams=far,
+        invalid_beams=gap_beams - len(usable),
+    )
+
+
+def detect_exits(
+    points: ScanPoints,
+    params: ExitParams = ExitParams(),
+    lines: tuple[LineSegment, ...] | None = None,
+    direction: ScanDirection = ScanDirection.RIGHT_TO_LEFT,
+) -> tuple[Exit, ...]:
+    """Exits of one scan, searched in ``direction`` (module docstring).
+
+    ``lines`` are ``fit_lines(points, params.lines)``; pass them if already computed.
+    """
+    if lines is None:
+        lines = fit_lines(points, params.lines)
+    if len(lines) < 2:
+        return ()
+    keep = reject_isolated_returns(points, params.lines)
+    found: list[Exit] = []
+    order = range(len(lines))
+    if direction is ScanDirection.LEFT_TO_RIGHT:
+        order = range(len(lines) - 1, -1, -1)
+    for i in order:
+        ref = lines[i]
+        others = (
+            range(i + 1, len(lines))
+            if direction is ScanDirection.RIGHT_TO_LEFT
+            else range(i - 1, -1, -1)
+        )
+        for j in others:
+            ok, residual, angle = _collinear(ref, lines[j], params)
+            if not ok:
+                continue
+            a, b = (i, j) if i < j else (j, i)
+            ex = _exit_between(points, keep, lines, a, b, direction, residual, angle, params)
+            if ex is not None:
+                found.append(ex)
+            break  # the first line on the extrapolation ends the search from this line
+    return tuple(found)
+
+
+# --- furthest point -----------------------------------------------------------------------
+
+
+def furthest_point(
+    points: ScanPoints, params: FurthestPointParams = FurthestPointParams()
+) -> FurthestPoint | None:
+    """The centre of the farthest window of ``min_beams`` consecutive consistent beams."""
+    k = params.min_beams
+    n = len(points)
+    if n < k:
+        return None
+    idx = points.index
+    consecutive = (idx[k - 1 :] - idx[: n - k + 1]) == k - 1  # no invalid beam inside
+    win = np.lib.stride_tricks.sliding_window_view(points.ranges, k)
+    lo = win.min(axis=1)
+    ok = consecutive & ((win.max(axis=1) - lo) <= params.range_tolerance)
+    if not ok.any():
+        return None
+    w = int(np.argmax(np.where(ok, lo, -np.inf)))
+    c = w + k // 2
+    return FurthestPoint(
+        xy=points.xy[c].copy(),
+        distance=float(points.ranges[c]),
+        bearing=float(points.angles[c]),
+        index=c,
+        window_min=float(lo[w]),
+    )

@@ -1,0 +1,146 @@
+"""PICO's sensors as the simulator models them: laser, odometry, control effort.
+
+Each takes the true state from the world and the profile's error model, and draws its
+randomness from the run's single ``numpy.random.Generator`` in a fixed order (the same
+number of draws every scan, whatever the scene), so a seed repeats a run bit for bit.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from pico_bt.io import (
+    PICO_ANGLE_MAX,
+    PICO_ANGLE_MIN,
+    PICO_BEAMS,
+    PICO_RANGE_MAX,
+    PICO_RANGE_MIN,
+    ControlEffort,
+    FloatArray,
+    LaserData,
+    OdometryData,
+)
+from sim.laser import RayCaster
+from sim.profiles import SimProfile
+from sim.world import DriveLoad
+
+PICO_ANGLE_INCREMENT = (PICO_ANGLE_MAX - PICO_ANGLE_MIN) / (PICO_BEAMS - 1)  # rad
+NO_HIT_READING = 0.0  # m: the EMC simulator reports 0 for "no hit"
+
+# Control effort: the drive's force fraction, low-passed like a filtered motor current.
+EFFORT_TIME_CONSTANT_S = 0.25  # an acceleration burst (0.04 s) stays below 0.2
+EFFORT_ROLLING_FRAC = 0.1  # baseline effort at full speed (rolling resistance)
+
+
+def _draw_sign_and_size(rng: np.random.Generator, size: float) -> float:
+    """A per-run error of magnitude uniform in [size/2, size] and random sign."""
+    magnitude = size * rng.uniform(0.5, 1.0)
+    return magnitude if rng.random() < 0.5 else -magnitude
+
+
+class LaserSensor:
+    """PICO's 1000-beam laser at the robot centre, with the profile's noise model."""
+
+    def __init__(self, segments: FloatArray, circles: FloatArray, profile: SimProfile) -> None:
+        self.profile = profile
+        self.angles = PICO_ANGLE_MIN + PICO_ANGLE_INCREMENT * np.arange(PICO_BEAMS)
+        self.caster = RayCaster(segments, self.angles, circles, max_range=PICO_RANGE_MAX)
+
+    def set_geometry(self, segments: FloatArray, circles: FloatArray) -> None:
+        self.caster.set_geometry(segments, circles)
+
+    def true_ranges(self, x: float, y: float, yaw: float) -> FloatArray:
+        """Noise-free ranges, ``inf`` where nothing is hit within range_max."""
+        return self.caster.scan(x, y, yaw)
+
+    def measure(
+        self, x: float, y: float, yaw: float, t: float, rng: np.random.Generator
+    ) -> LaserData:
+        p = self.profile
+        true = self.true_ranges(x, y, yaw)
+        hit = np.isfinite(true)
+        n = len(true)
+        if p.laser_noise_kind == "uniform":
+            noise = rng.uniform(-p.laser_noise_m, p.laser_noise_m, n)
+        elif p.laser_noise_kind == "gaussian":
+            noise = rng.normal(0.0, p.laser_noise_m, n)
+        else:
+            noise = np.zeros(n)
+        ranges = np.where(hit, true + noise, NO_HIT_READING)
+        if p.laser_spurious_prob > 0.0:
+            spurious = rng.random(n) < p.laser_spurious_prob
+            short = rng.uniform(p.laser_spurious_min_m, p.laser_spurious_max_m, n)
+            spurious &= short < np.where(hit, true, np.inf)
+            ranges = np.where(spurious, short, ranges)
+        if p.laser_dropout_prob > 0.0:
+            ranges[rng.random(n) < p.laser_dropout_prob] = NO_HIT_READING
+        return LaserData(
+            range_min=PICO_RANGE_MIN,
+            range_max=PICO_RANGE_MAX,
+            angle_min=PICO_ANGLE_MIN,
+            angle_max=PICO_ANGLE_MAX,
+            angle_increment=PICO_ANGLE_INCREMENT,
+            ranges=ranges,
+            timestamp=t,
+        )
+
+
+class OdometrySensor:
+    """Wheel odometry: the true motion per physics step, with per-run gain and drift errors,
+    composed in SE(2) from (0, 0, 0) at the start pose (exact when the errors are 0)."""
+
+    def __init__(self, start: tuple[float, float, float], profile: SimProfile, rng: np.random.Generator) -> None:
+        self.translation_gain = 1.0 + _draw_sign_and_size(rng, profile.odom_translation_gain_error_frac)
+        self.rotation_gain = 1.0 + _draw_sign_and_size(rng, profile.odom_rotation_gain_error_frac)
+        self.drift_rad_per_m = _draw_sign_and_size(rng, profile.odom_heading_drift_rad_per_m)
+        self._last = start
+        self.x = 0.0
+        self.y = 0.0
+        self.a = 0.0
+
+    def update(self, x: float, y: float, yaw: float) -> None:
+        """Integrate the motion from the previous true pose to (x, y, yaw)."""
+        x0, y0, yaw0 = self._last
+        self._last = (x, y, yaw)
+        c0, s0 = math.cos(yaw0), math.sin(yaw0)
+        dxw, dyw = x - x0, y - y0
+        # the step in the previous robot frame
+        dx = c0 * dxw + s0 * dyw
+        dy = -s0 * dxw + c0 * dyw
+        da = yaw - yaw0
+        if self.translation_gain != 1.0:
+            dx *= self.translation_gain
+            dy *= self.translation_gain
+        if self.rotation_gain != 1.0 or self.drift_rad_per_m != 0.0:
+            da = da * self.rotation_gain + self.drift_rad_per_m * math.hypot(dx, dy)
+        c, s = math.cos(self.a), math.sin(self.a)
+        self.x += c * dx - s * dy
+        self.y += s * dx + c * dy
+        self.a += da
+
+    def message(self, t: float) -> OdometryData:
+        a = math.remainder(self.a, 2.0 * math.pi)  # (-pi, pi]
+        return OdometryData(x=self.x, y=self.y, a=a, timestamp=t)
+
+
+class EffortSensor:
+    """Motor-current proxy per axis: the drive's force fraction (|.| <= 1, 1 at the force
+    limit) plus a rolling baseline, low-passed with ``EFFORT_TIME_CONSTANT_S``."""
+
+    def __init__(self, physics_step_s: float) -> None:
+        self._alpha = 1.0 - math.exp(-physics_step_s / EFFORT_TIME_CONSTANT_S)
+        self.x = 0.0
+        self.y = 0.0
+        self.th = 0.0
+
+    def update(self, load: DriveLoad, vx: float, vy: float, va: float, vmax: float, wmax: float) -> None:
+        """``vx, vy, va``: the true velocity in the robot frame."""
+        k = self._alpha
+        self.x += k * (load.x + EFFORT_ROLLING_FRAC * vx / vmax - self.x)
+        self.y += k * (load.y + EFFORT_ROLLING_FRAC * vy / vmax - self.y)
+        self.th += k * (load.th + EFFORT_ROLLING_FRAC * va / wmax - self.th)
+
+    def message(self, t: float) -> ControlEffort:
+        return ControlEffort(x=self.x, y=self.y, th=self.th, timestamp=t)

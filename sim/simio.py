@@ -1,0 +1,180 @@
+"""``SimIO``: the simulated PICO behind the ``pico_bt.io.RobotIO`` contract.
+
+Time is simulated: ``sleep(dt)`` advances the physics by ``dt`` in fixed steps and produces
+laser, odometry and control-effort messages at the profile's rates (message times are
+whole physics steps, so a 10 Hz laser stays in step with a 10 Hz control tick). A message
+is returned by its ``read_*`` once; later reads return ``None`` until the next one.
+All randomness comes from one ``numpy.random.Generator(seed)``, drawn in a fixed order.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from pico_bt.io import (
+    MAX_ROTATION,
+    MAX_TRANSLATION,
+    ControlEffort,
+    LaserData,
+    OdometryData,
+    SpeechLog,
+)
+from pico_bt.maps import WorldMap
+from sim.profiles import DEFAULT_PROFILE, SimProfile, get_profile
+from sim.sensors import EffortSensor, LaserSensor, OdometrySensor
+from sim.truth import GroundTruth
+from sim.world import SimWorld
+
+PARKED_PHRASE = "I am parked!"  # saying it makes the tutors place the hidden object
+_TIME_EPS = 1e-9  # s: slack when turning a sleep into whole physics steps
+
+
+def _clamp(v: float, limit: float) -> float:
+    return max(-limit, min(limit, v))
+
+
+class SimIO:
+    """A simulated PICO in ``world_map`` (implements ``pico_bt.io.RobotIO``).
+
+    ``profile``: a ``SimProfile`` or its name in ``sim.profiles.PROFILES``. ``start``
+    overrides the map's start pose (x, y, yaw). ``echo`` prints speech as the EMC
+    simulator did. Ground truth is in ``truth``; the physics in ``world``.
+    """
+
+    def __init__(
+        self,
+        world_map: WorldMap,
+        profile: str | SimProfile = DEFAULT_PROFILE,
+        seed: int = 0,
+        *,
+        start: tuple[float, float, float] | None = None,
+        echo: bool = False,
+    ) -> None:
+        self.profile = get_profile(profile) if isinstance(profile, str) else profile
+        self.seed = seed
+        self.rng = np.random.default_rng(seed)
+        self.echo = echo
+        p = self.profile
+        self.world = SimWorld(world_map, p.physics_step_s, start=start)
+        self.speech = SpeechLog()
+        self._laser = LaserSensor(self.world.obstacles.laser_segments(), self.world.obstacles.circles, p)
+        self._odom = OdometrySensor(self.world.pose, p, self.rng)
+        self._effort = EffortSensor(p.physics_step_s)
+        self._laser_every = p.steps_per(p.laser_rate_hz)
+        self._odom_every = p.steps_per(p.odometry_rate_hz)
+        self._effort_every = p.steps_per(p.effort_rate_hz)
+        self._watchdog_steps = round(p.watchdog_timeout_s / p.physics_step_s)
+        self._cmd = (0.0, 0.0, 0.0)
+        self._cmd_step = 0
+        self._requested_time = 0.0
+        self._ok = True
+        self._new_laser: LaserData | None = None
+        self._new_odom: OdometryData | None = None
+        self._new_effort: ControlEffort | None = None
+        self._publish(laser=True, odom=True, effort=True)
+
+    # -- RobotIO ----------------------------------------------------------------------------
+    def read_laser_data(self) -> LaserData | None:
+        msg, self._new_laser = self._new_laser, None
+        return msg
+
+    def read_odometry_data(self) -> OdometryData | None:
+        msg, self._new_odom = self._new_odom, None
+        return msg
+
+    def read_control_effort(self) -> ControlEffort | None:
+        msg, self._new_effort = self._new_effort, None
+        return msg
+
+    def send_base_reference(self, vx: float, vy: float, va: float) -> None:
+        """Velocity reference in the robot frame (m/s, m/s, rad/s), clamped per component to
+        PICO's limits; with the watchdog on it lapses after ``watchdog_timeout_s``."""
+        if not all(math.isfinite(v) for v in (vx, vy, va)):
+            raise ValueError(f"non-finite base reference ({vx}, {vy}, {va})")
+        self._cmd = (
+            _clamp(float(vx), MAX_TRANSLATION),
+            _clamp(float(vy), MAX_TRANSLATION),
+            _clamp(float(va), MAX_ROTATION),
+        )
+        self._cmd_step = self.world.steps
+
+    def speak(self, text: str) -> None:
+        self.speech.say(self.now(), text)
+        if self.echo:
+            print(f"[PICO {self.now():7.2f} s] {text}")
+        if text == PARKED_PHRASE and self.world.reveal_hidden_objects():
+            obs = self.world.obstacles
+            self._laser.set_geometry(obs.laser_segments(), obs.circles)
+
+    def ok(self) -> bool:
+        return self._ok
+
+    def now(self) -> float:
+        return self.world.time
+
+    def sleep(self, seconds: float) -> None:
+        """Advance the world by ``seconds`` (whole physics steps; a remainder carries over)."""
+        if seconds < 0 or not math.isfinite(seconds):
+            raise ValueError(f"cannot sleep {seconds} s")
+        self._requested_time = max(self._requested_time, self.now()) + seconds
+        dt = self.profile.physics_step_s
+        n = math.floor((self._requested_time - self.now()) / dt + _TIME_EPS)
+        for _ in range(n):
+            self._step()
+
+    # -- extras -------------------------------------------------------------------------------
+    def shutdown(self) -> None:
+        """Stop the base and make ``ok()`` False."""
+        self._cmd = (0.0, 0.0, 0.0)
+        self._ok = False
+
+    @property
+    def truth(self) -> GroundTruth:
+        return self.world.truth
+
+    @property
+    def command(self) -> tuple[float, float, float]:
+        """The velocity reference the base executes now (after clamping and watchdog)."""
+        if self.profile.watchdog and self.world.steps - self._cmd_step >= self._watchdog_steps:
+            return (0.0, 0.0, 0.0)
+        return self._cmd
+
+    def true_ranges(self) -> np.ndarray:
+        """Noise-free laser ranges from the true pose now (``inf`` for no hit), for tests."""
+        return self._laser.true_ranges(*self.world.pose)
+
+    # -- internals ------------------------------------------------------------------------------
+    def _step(self) -> None:
+        w = self.world
+        vx, vy, va = self.command
+        w.step(vx, vy, va)
+        x, y, yaw = w.pose
+        self._odom.update(x, y, yaw)
+        v = w.robot.velocity
+        c, s = math.cos(yaw), math.sin(yaw)
+        self._effort.update(
+            w.load,
+            c * v.x + s * v.y,
+            c * v.y - s * v.x,
+            w.robot.angular_velocity,
+            MAX_TRANSLATION,
+            MAX_ROTATION,
+        )
+        k = w.steps
+        self._publish(
+            laser=k % self._laser_every == 0,
+            odom=k % self._odom_every == 0,
+            effort=k % self._effort_every == 0,
+        )
+
+    def _publish(self, *, laser: bool, odom: bool, effort: bool) -> None:
+        t = self.now()
+        if laser:
+            x, y, yaw = self.world.pose
+            self._new_laser = self._laser.measure(x, y, yaw, t, self.rng)
+        if odom:
+            self._new_odom = self._odom.message(t)
+        if effort:
+            self._new_effort = self._effort.message(t)

@@ -1,0 +1,183 @@
+"""The physical world: a pymunk space built from a ``WorldMap``, and PICO's base in it.
+
+Walls and polygon edges are static segments of radius 0, circle objects static circles;
+objects that appear ``after_parking`` are added by ``reveal_hidden_objects()``. PICO is a
+dynamic disc (``ROBOT_RADIUS``) dragged by a kinematic control body through a PivotJoint and
+a GearJoint with zero ``max_bias`` and finite ``max_force`` (pymunk's top-down friction /
+"tank" pattern): the joints make the base track the commanded velocity with bounded force,
+so against a wall it stalls on the contact instead of tunnelling or sinking in. The
+command is in the robot frame and is turned into the world frame every physics step.
+
+Contacts are pymunk *begin* events; every physics step the true pose is recorded in
+``GroundTruth``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import pymunk
+
+from pico_bt.io import ROBOT_RADIUS
+from pico_bt.maps import WorldMap
+from sim.obstacles import Obstacles, Piece
+from sim.truth import Contact, GroundTruth
+
+ROBOT_MASS_KG = 5.0
+# The joints' force limits: 60 N accelerates the 5 kg base at 12 m/s^2 (0 -> 0.5 m/s in
+# 0.04 s), so an acceleration barely shows in the filtered effort while a stall saturates.
+DRIVE_MAX_FORCE_N = 60.0
+DRIVE_MAX_TORQUE_NM = 6.0
+ROBOT_FRICTION = 0.3  # bumper on wall (pymunk multiplies both shapes' friction)
+OBSTACLE_FRICTION = 1.0
+COLLISION_SLOP_M = 0.0005  # allowed overlap; pymunk's default 0.1 is in "pixels"
+SOLVER_ITERATIONS = 10
+
+ROBOT_COLLISION_TYPE = 1
+OBSTACLE_COLLISION_TYPE = 2
+
+
+@dataclass(frozen=True)
+class DriveLoad:
+    """Force the drive applied in the last step, as fractions of its limits, robot frame."""
+
+    x: float
+    y: float
+    th: float
+
+
+class SimWorld:
+    """pymunk world + robot; ``step(vx, vy, va)`` advances one fixed physics step."""
+
+    def __init__(
+        self,
+        world_map: WorldMap,
+        physics_step_s: float = 0.01,
+        start: tuple[float, float, float] | None = None,
+        radius: float = ROBOT_RADIUS,
+    ) -> None:
+        self.map = world_map
+        self.dt = float(physics_step_s)
+        self.radius = radius
+        self.steps = 0
+        self.space = pymunk.Space()
+        self.space.gravity = (0.0, 0.0)
+        self.space.collision_slop = COLLISION_SLOP_M
+        self.space.iterations = SOLVER_ITERATIONS
+        self.obstacles = Obstacles(world_map)
+        self._shape_piece: dict[pymunk.Shape, Piece] = {}
+        self._add_pieces(self.obstacles.pieces)
+
+        x0, y0, yaw0 = start if start is not None else (world_map.start.x, world_map.start.y, world_map.start.yaw)
+        moment = pymunk.moment_for_circle(ROBOT_MASS_KG, 0.0, radius)
+        self.robot = pymunk.Body(ROBOT_MASS_KG, moment)
+        self.robot.position = (x0, y0)
+        self.robot.angle = yaw0
+        disc = pymunk.Circle(self.robot, radius)
+        disc.friction = ROBOT_FRICTION
+        disc.elasticity = 0.0
+        disc.collision_type = ROBOT_COLLISION_TYPE
+        self.control = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+        self.control.position = (x0, y0)
+        self.control.angle = yaw0
+        self.pivot = pymunk.PivotJoint(self.control, self.robot, (0.0, 0.0), (0.0, 0.0))
+        self.pivot.max_bias = 0.0
+        self.pivot.max_force = DRIVE_MAX_FORCE_N
+        self.gear = pymunk.GearJoint(self.control, self.robot, 0.0, 1.0)
+        self.gear.max_bias = 0.0
+        self.gear.max_force = DRIVE_MAX_TORQUE_NM
+        self.space.add(self.robot, disc, self.control, self.pivot, self.gear)
+        self.space.on_collision(ROBOT_COLLISION_TYPE, OBSTACLE_COLLISION_TYPE, begin=self._on_begin)
+
+        self.truth = GroundTruth(self.obstacles, radius)
+        self.truth.record_pose(0.0, x0, y0, yaw0)
+        self.load = DriveLoad(0.0, 0.0, 0.0)
+
+    # -- geometry ------------------------------------------------------------------------
+    def _add_pieces(self, pieces: list[Piece]) -> None:
+        body = self.space.static_body
+        shapes: list[pymunk.Shape] = []
+        for piece in pieces:
+            shape: pymunk.Shape
+            if piece.segment is not None:
+                x1, y1, x2, y2 = piece.segment
+                shape = pymunk.Segment(body, (x1, y1), (x2, y2), 0.0)
+            else:
+                assert piece.circle is not None
+                cx, cy, r = piece.circle
+                shape = pymunk.Circle(body, r, offset=(cx, cy))
+            shape.friction = OBSTACLE_FRICTION
+            shape.elasticity = 0.0
+            shape.collision_type = OBSTACLE_COLLISION_TYPE
+            self._shape_piece[shape] = piece
+            shapes.append(shape)
+        if shapes:
+            self.space.add(*shapes)
+
+    def reveal_hidden_objects(self) -> bool:
+        """Place the ``after_parking`` objects; False if there were none left to place."""
+        if not self.obstacles.has_hidden:
+            return False
+        self.truth.geometry_changed()
+        self._add_pieces(self.obstacles.reveal_hidden())
+        return True
+
+    def _on_begin(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: object) -> None:
+        a, b = arbiter.shapes
+        other = b if a.collision_type == ROBOT_COLLISION_TYPE else a
+        piece = self._shape_piece[other]
+        points = arbiter.contact_point_set.points
+        if points:
+            px = sum(p.point_b.x for p in points) / len(points)
+            py = sum(p.point_b.y for p in points) / len(points)
+        else:  # pragma: no cover - a begin event always has a contact point
+            px, py = self.robot.position
+        self.truth.record_contact(
+            Contact(
+                time=(self.steps + 1) * self.dt,
+                x=float(px),
+                y=float(py),
+                label=piece.label,
+                segment=piece.segment,
+                parking=piece.parking,
+            )
+        )
+
+    # -- state -----------------------------------------------------------------------------
+    @property
+    def pose(self) -> tuple[float, float, float]:
+        """True pose: x, y (m), yaw (rad, unwrapped)."""
+        p = self.robot.position
+        return p.x, p.y, self.robot.angle
+
+    @property
+    def time(self) -> float:
+        return self.steps * self.dt
+
+    def step(self, vx: float, vy: float, va: float) -> None:
+        """One physics step with the velocity reference (vx, vy, va) in the robot frame."""
+        yaw = self.robot.angle
+        c, s = math.cos(yaw), math.sin(yaw)
+        wvx = c * vx - s * vy
+        wvy = s * vx + c * vy
+        v = self.robot.velocity
+        w = self.robot.angular_velocity
+        self.control.velocity = (wvx, wvy)
+        self.control.angular_velocity = va
+        self.space.step(self.dt)
+        self.steps += 1
+        # Drive load: the joints' impulse, in the direction of the velocity error they
+        # corrected (robot frame), as a fraction of their force limits.
+        ex, ey = wvx - v.x, wvy - v.y
+        en = math.hypot(ex, ey)
+        frac = self.pivot.impulse / (DRIVE_MAX_FORCE_N * self.dt)
+        if en > 0.0:
+            fx = frac * (c * ex + s * ey) / en
+            fy = frac * (c * ey - s * ex) / en
+        else:
+            fx = fy = 0.0
+        torque = self.gear.impulse / (DRIVE_MAX_TORQUE_NM * self.dt)
+        self.load = DriveLoad(fx, fy, math.copysign(torque, va - w) if va != w else 0.0)
+        p = self.robot.position
+        self.truth.record_pose(self.steps * self.dt, p.x, p.y, self.robot.angle)
