@@ -21,7 +21,14 @@ from pydantic import Field
 from behaviours.base import BehaviourParams, PicoBehaviour
 from behaviours.motion import TimedMove
 from pico_bt import keys
-from pico_bt.detection import Exit, ExitParams, LineSegment, ScanDirection, detect_exits, fit_lines
+from pico_bt.detection import (
+    Exit,
+    ExitParams,
+    LineSegment,
+    ScanDirection,
+    detect_exits,
+    fit_lines,
+)
 from pico_bt.drive import Setpoint, drive_to_setpoint
 from pico_bt.geometry import Pose2, to_child, to_parent, wrap_angle
 from pico_bt.io import FloatArray, OdometryData
@@ -56,10 +63,9 @@ def exit_in_odom(ex: Exit, odom: OdometryData, now: float) -> ExitEstimate:
 
 def visible_exits(points: ScanPoints, params: ExitParams) -> list[Exit]:
     """Exits found searching both ways, nearest first (coincident ones kept once)."""
-    lines = fit_lines(points, params.lines)
     found: list[Exit] = []
     for direction in (ScanDirection.RIGHT_TO_LEFT, ScanDirection.LEFT_TO_RIGHT):
-        for ex in detect_exits(points, params, lines=lines, direction=direction):
+        for ex in detect_exits(points, params, direction=direction):
             if all(np.linalg.norm(ex.centre - f.centre) > 0.2 for f in found):
                 found.append(ex)
     found.sort(key=lambda e: float(np.linalg.norm(e.centre)))

@@ -86,6 +86,7 @@ class MissionGuard(py_trees.decorators.Decorator):
     """
 
     KIND: ClassVar[str] = "decorator"
+    ABOVE_SAFETY: ClassVar[bool] = True  # the loader puts the safety layer under the guard
 
     class Params(BehaviourParams):
         time_limit_s: float = Field(default=300.0, gt=0)

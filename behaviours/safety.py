@@ -82,19 +82,21 @@ def assess_walls(points: ScanPoints, params: WallRepulsionParams, was_active: bo
     if not too_close:
         return Repulsion(False, f"clear: closest wall {where}")
 
-    # The opposite side: what side-driving away from the wall would drive into.
-    n_hat = closest / ranges[i]
-    towards = xy @ n_hat
-    lateral = np.abs(xy[:, 0] * n_hat[1] - xy[:, 1] * n_hat[0])
-    behind = (towards < 0.0) & (lateral < ROBOT_RADIUS + SWEPT_MARGIN)
-    opposite = float(ranges[behind].min()) - ROBOT_RADIUS if behind.any() else None
-    if opposite is not None and opposite - clearance <= params.balance_tolerance_m:
+    # The opposite side: the nearest point on the other side of the robot (left vs right).
+    # Side-driving away from one wall only helps when the other side has more room: at the
+    # mouth of a corridor as narrow as the robot both jambs are about equally close.
+    near_left = closest[1] > 0.0
+    other = (xy[:, 1] < 0.0) if near_left else (xy[:, 1] > 0.0)
+    other &= xy[:, 0] > -ROBOT_RADIUS  # beside or ahead: where a side-drive would go
+    opposite = float(ranges[other].min()) - ROBOT_RADIUS if other.any() else None
+    in_front = closest[0] > 0.0 and abs(float(closest[1])) < ROBOT_RADIUS + SWEPT_MARGIN
+    if not in_front and opposite is not None and opposite - clearance <= params.balance_tolerance_m:
         return Repulsion(
             False, f"centred between walls ({where}, {opposite:.2f} m opposite): passing through"
         )
 
     lateral_offset = float(closest[1])
-    if closest[0] > 0.0 and abs(lateral_offset) < ROBOT_RADIUS + SWEPT_MARGIN:
+    if in_front:
         # Wall in front: turn away without driving; turning right puts a wall that is
         # front-left further left, out of the swept band.
         if abs(lateral_offset) > DEAD_AHEAD:
@@ -189,7 +191,7 @@ class WallRepulsion(py_trees.decorators.Decorator):
 
     def update(self) -> Status:
         """Pass the child's status through (called only when the child was ticked)."""
-        self.feedback_message = f"{self._passing}; child {self.decorated.status.value}"
+        self.feedback_message = f"{self._passing}; child {self.decorated.status.value.lower()}"
         return self.decorated.status
 
     def terminate(self, new_status: Status) -> None:

@@ -76,17 +76,21 @@ __all__ = [
     "LineParams",
     "LineSegment",
     "ScanDirection",
+    "ScanLines",
     "closest_point",
     "detect_exits",
     "fit_lines",
     "fit_segment",
     "furthest_point",
     "reject_isolated_returns",
+    "segment_scan",
     "split_into_clusters",
 ]
 
 # Below this squared chord length (m^2) a chord has no direction; distances are measured to its start.
 _DEGENERATE_CHORD2 = 1e-12
+# Two passes of the run-by-run test: dropping one stray beam can expose its neighbour.
+_ISOLATION_PASSES = 2
 # A ray whose cosine with the wall normal is below this is parallel to the wall: no crossing.
 _PARALLEL_COS = 1e-6
 
@@ -107,7 +111,8 @@ class LineParams:
     breakpoint_noise: float = 0.03
     # m, a jump this long always separates objects: a doorway is at least 0.5 m wide.
     max_jump: float = 0.3
-    # rad, beams missing over more than this (12 beams of PICO) leave the gap unknown: cut.
+    # rad, beams missing over more than this (12 invalid PICO beams in a row) leave the gap
+    # unknown: cut there.
     max_missing_angle: float = 0.05
     # m, a point farther than this from the fitted line splits it: four times PICO's noise
     # half-width, so noise never splits a straight wall but a 90 degree corner always does.
@@ -206,7 +211,7 @@ class Exit:
     normal: FloatArray  # (2,), unit, away from the robot, out through the gap
     incidence: float  # rad, angle between the normal and the line of sight to the centre
     direction: ScanDirection
-    lines: tuple[int, int]  # indices into fit_lines' result: (reference line, rejoining line)
+    lines: tuple[int, int]  # indices into ScanLines.lines: (reference line, rejoining line)
     rejoin_residual: float  # m, distance of the second jamb from the extrapolated reference line
     angle_difference: float  # rad, between the two wall lines
     gap_beams: int  # beams between the two jambs
@@ -236,14 +241,20 @@ def _break_between(
     params: LineParams,
 ) -> BoolArray:
     """Whether point pairs (a, b), ``dbeam`` beams apart, lie on different surfaces."""
-    step = np.hypot(*(xy_b - xy_a).T)
-    dphi = dbeam * abs(increment)
-    near = np.minimum(r_a, r_b)
+    step2 = ((xy_b - xy_a) ** 2).sum(axis=1)
+    inc = abs(increment)
     lam = params.breakpoint_angle
-    with np.errstate(divide="ignore", invalid="ignore"):
-        abd = near * np.sin(dphi) / np.sin(lam - dphi) + params.breakpoint_noise
-    limit = np.where(dphi < lam, np.minimum(abd, params.max_jump), params.max_jump)
-    return np.asarray((step > limit) | (dphi > params.max_missing_angle))
+    # Borges & Aldon's factor sin(dphi) / sin(lambda - dphi) for every whole number of beams
+    # below lambda; from lambda on only max_jump applies
+    k_max = max(int(math.ceil(lam / inc)), 1) if inc > 0 else 1
+    k = np.arange(k_max + 1)
+    dphi_k = k * inc
+    factor = np.full(k_max + 2, np.inf)
+    below = dphi_k < lam
+    factor[: k_max + 1][below] = np.sin(dphi_k[below]) / np.sin(lam - dphi_k[below])
+    abd = np.minimum(r_a, r_b) * factor[np.minimum(dbeam, k_max + 1)] + params.breakpoint_noise
+    limit = np.minimum(abd, params.max_jump)
+    return np.asarray((step2 > limit * limit) | (dbeam * inc > params.max_missing_angle))
 
 
 def _breaks(
@@ -265,65 +276,57 @@ def _runs_from_breaks(breaks: BoolArray, n: int) -> tuple[IntArray, IntArray]:
     return starts, ends
 
 
-def _neighbours_join(points: ScanPoints, keep: BoolArray, s: int, e: int, params: LineParams) -> bool:
-    """Whether the kept points just before ``s`` and just after ``e`` lie on one surface."""
-    before = np.flatnonzero(keep[:s])
-    after = np.flatnonzero(keep[e + 1 :])
-    if len(before) == 0 or len(after) == 0:
-        return True  # at an end of the scan: nothing to separate
-    a, b = int(before[-1]), int(after[0]) + e + 1
-    return not bool(
-        _break_between(
-            points.xy[a : a + 1],
-            points.xy[b : b + 1],
-            points.ranges[a : a + 1],
-            points.ranges[b : b + 1],
-            points.index[b : b + 1] - points.index[a : a + 1],
-            points.angle_increment,
-            params,
-        )[0]
-    )
+def _isolated_runs(points: ScanPoints, keep: BoolArray, params: LineParams) -> BoolArray:
+    """Mask of the kept points in short runs that are stray returns (one vectorised pass).
 
-
-def _small_runs(points: ScanPoints, keep: BoolArray, params: LineParams) -> list[tuple[int, int]]:
-    """Runs of kept points shorter than ``min_cluster_points``, as ScanPoints (first, last)."""
+    A run of fewer than ``min_cluster_points`` points, cut off on both sides, is a stray
+    return when it is closer than the points on both sides of it (a spurious short return:
+    dust, a reflection) or when those points lie on one surface (they would join without it).
+    A short run at either end of the scan is too short to be anything.
+    """
+    out = np.zeros(len(keep), dtype=bool)
     kept = np.flatnonzero(keep)
     if len(kept) == 0:
-        return []
-    brk = _breaks(
-        points.xy[kept], points.ranges[kept], points.index[kept], points.angle_increment, params
-    )
+        return out
+    xy, r, beam = points.xy[kept], points.ranges[kept], points.index[kept]
+    brk = _breaks(xy, r, beam, points.angle_increment, params)
     starts, ends = _runs_from_breaks(brk, len(kept))
-    small = (ends - starts + 1) < params.min_cluster_points
-    return [(int(kept[s]), int(kept[e])) for s, e in zip(starts[small], ends[small], strict=True)]
+    sizes = ends - starts + 1
+    small = sizes < params.min_cluster_points
+    if not small.any():
+        return out
+    inner = small.copy()
+    inner[0] = inner[-1] = False  # the end runs have no neighbour on one side
+    before, after = starts[inner] - 1, ends[inner] + 1
+    run_far = np.maximum.reduceat(r, starts)[inner]  # farthest point of each inner small run
+    closer = run_far < np.minimum(r[before], r[after])
+    joins = ~_break_between(
+        xy[before],
+        xy[after],
+        r[before],
+        r[after],
+        beam[after] - beam[before],
+        points.angle_increment,
+        params,
+    )
+    stray = small.copy()  # end runs: stray
+    stray[inner] = closer | joins
+    out[kept[np.repeat(stray, sizes)]] = True
+    return out
 
 
 def reject_isolated_returns(points: ScanPoints, params: LineParams = LineParams()) -> BoolArray:
     """Mask of the points that are not isolated returns (module docstring, step 1).
 
-    An isolated return is a run of fewer than ``min_cluster_points`` points cut off on both
-    sides whose neighbours before and after lie on one surface (they would join were it not
-    there). Tested run by run, then for stretches of such runs next to each other (two stray
-    beams in a row), so a stray beam next to a jamb does not take the jamb with it.
+    Two passes: the second of two stray beams in a row is only isolated once the first is
+    gone (and a stray beam next to a jamb is removed without taking the jamb with it).
     """
-    n = len(points)
-    keep = np.ones(n, dtype=bool)
-    if n == 0:
-        return keep
-    for s, e in _small_runs(points, keep, params):
-        if _neighbours_join(points, keep, s, e, params):
-            keep[s : e + 1] = False
-    runs = _small_runs(points, keep, params)
-    i = 0
-    while i < len(runs):
-        # a stretch of consecutive small runs (no kept point between them)
-        j = i
-        while j + 1 < len(runs) and not keep[runs[j][1] + 1 : runs[j + 1][0]].any():
-            j += 1
-        s, e = runs[i][0], runs[j][1]
-        if j > i and np.count_nonzero(keep[s : e + 1]) < params.min_cluster_points and _neighbours_join(points, keep, s, e, params):
-            keep[s : e + 1] = False
-        i = j + 1
+    keep = np.ones(len(points), dtype=bool)
+    for _ in range(_ISOLATION_PASSES):
+        stray = _isolated_runs(points, keep, params)
+        if not stray.any():
+            break
+        keep &= ~stray
     return keep
 
 
@@ -352,7 +355,7 @@ class _Moments:
     def fit(self, s: int, e: int) -> tuple[FloatArray, FloatArray, float]:
         """Centroid, unit normal and mean squared residual of the TLS line of points s..e."""
         n = e - s + 1
-        sx, sy, sxx, syy, sxy = (self.c[e + 1] - self.c[s]) / n
+        sx, sy, sxx, syy, sxy = ((self.c[e + 1] - self.c[s]) / n).tolist()
         cxx = sxx - sx * sx
         cyy = syy - sy * sy
         cxy = sxy - sx * sy
@@ -469,8 +472,16 @@ def fit_segment(
     return start, end, nrm, math.sqrt(ms)
 
 
-def fit_lines(points: ScanPoints, params: LineParams = LineParams()) -> tuple[LineSegment, ...]:
-    """Wall lines of one scan by split-and-merge, in beam order (module docstring, steps 1-6)."""
+@dataclass(frozen=True, eq=False)
+class ScanLines:
+    """The wall lines of a scan and the points used to find them (isolated returns dropped)."""
+
+    lines: tuple[LineSegment, ...]
+    inliers: BoolArray  # (N,) over ScanPoints: False for isolated returns
+
+
+def segment_scan(points: ScanPoints, params: LineParams = LineParams()) -> ScanLines:
+    """Wall lines of one scan by split-and-merge, with the inlier mask (module docstring)."""
     keep = reject_isolated_returns(points, params)
     lines: list[LineSegment] = []
     for cluster in split_into_clusters(points, keep, params):
@@ -504,7 +515,12 @@ def fit_lines(points: ScanPoints, params: LineParams = LineParams()) -> tuple[Li
                     length=length,
                 )
             )
-    return tuple(lines)
+    return ScanLines(tuple(lines), keep)
+
+
+def fit_lines(points: ScanPoints, params: LineParams = LineParams()) -> tuple[LineSegment, ...]:
+    """Wall lines of one scan by split-and-merge, in beam order (module docstring, steps 1-6)."""
+    return segment_scan(points, params).lines
 
 
 # --- exits --------------------------------------------------------------------------------
@@ -616,38 +632,39 @@ def _exit_between(
 def detect_exits(
     points: ScanPoints,
     params: ExitParams = ExitParams(),
-    lines: tuple[LineSegment, ...] | None = None,
+    lines: tuple[LineSegment, ...] | ScanLines | None = None,
     direction: ScanDirection = ScanDirection.RIGHT_TO_LEFT,
 ) -> tuple[Exit, ...]:
-    """Exits of one scan, searched in ``direction`` (module docstring).
+    """Exits of one scan, following the wall lines in ``direction`` (module docstring).
 
-    ``lines`` are ``fit_lines(points, params.lines)``; pass them if already computed.
+    ``lines`` is ``segment_scan(points, params.lines)`` (or its ``.lines``, or
+    ``fit_lines(points, params.lines)``); pass it if already computed. Each line is paired
+    with the next line in ``direction`` that lies on its extrapolation (the first such line
+    ends the search from that line), and the gap between them is tested.
+    ``Exit.lines`` index into these lines.
     """
     if lines is None:
-        lines = fit_lines(points, params.lines)
-    if len(lines) < 2:
-        return ()
-    keep = reject_isolated_returns(points, params.lines)
+        sl = segment_scan(points, params.lines)
+    elif isinstance(lines, ScanLines):
+        sl = lines
+    else:
+        sl = ScanLines(tuple(lines), reject_isolated_returns(points, params.lines))
+    lines = sl.lines
+    n = len(lines)
+    forward = direction is ScanDirection.RIGHT_TO_LEFT
     found: list[Exit] = []
-    order = range(len(lines))
-    if direction is ScanDirection.LEFT_TO_RIGHT:
-        order = range(len(lines) - 1, -1, -1)
-    for i in order:
-        ref = lines[i]
-        others = (
-            range(i + 1, len(lines))
-            if direction is ScanDirection.RIGHT_TO_LEFT
-            else range(i - 1, -1, -1)
-        )
-        for j in others:
-            ok, residual, angle = _collinear(ref, lines[j], params)
+    for i in range(n) if forward else range(n - 1, -1, -1):
+        for j in range(i + 1, n) if forward else range(i - 1, -1, -1):
+            ok, residual, angle = _collinear(lines[i], lines[j], params)
             if not ok:
                 continue
-            a, b = (i, j) if i < j else (j, i)
-            ex = _exit_between(points, keep, lines, a, b, direction, residual, angle, params)
+            right, left = (i, j) if forward else (j, i)
+            ex = _exit_between(
+                points, sl.inliers, lines, right, left, direction, residual, angle, params
+            )
             if ex is not None:
                 found.append(ex)
-            break  # the first line on the extrapolation ends the search from this line
+            break
     return tuple(found)
 
 

@@ -112,7 +112,9 @@ def braking_speed(distance: float, acceleration: float, dt: float) -> float:
     """Highest speed that braking at ``acceleration`` each period ``dt`` stops within ``distance``.
 
     Solves ``v^2 / (2 a) + v dt / 2 = d`` for ``v`` (the travel while braking in steps of
-    ``a dt``, one period at the current speed included).
+    ``a dt``, one period at the current speed included). When ``v / (a dt)`` is not a whole
+    number of periods the last partial period may add up to ``a dt^2 / 8``; the controller's
+    ``d / dt`` cap removes it.
     """
     if distance <= 0.0:
         return 0.0

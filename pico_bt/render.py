@@ -22,6 +22,7 @@ import html
 from collections.abc import Collection, Iterator, Mapping
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 from uuid import UUID
 
 import graphviz
@@ -32,7 +33,7 @@ from py_trees.common import Status
 from pico_bt.registry import NODE_KINDS
 from pico_bt.tree_loader import SAFETY_PREFIX, LoadedTree, NodeSource
 
-NodeRef = Behaviour | UUID | str
+NodeRef = Behaviour | UUID | str  # what ``statuses`` keys and ``ticked`` items may be
 
 STATUS_COLOURS: dict[Status, str] = {
     Status.SUCCESS: "#8fd694",
@@ -158,8 +159,8 @@ def _status(value: Status | str) -> Status:
 def tree_to_dot(
     root: Behaviour | LoadedTree,
     *,
-    statuses: Mapping[NodeRef, Status | str] | None = None,
-    ticked: Collection[NodeRef] | None = None,
+    statuses: Mapping[Any, Status | str] | None = None,
+    ticked: Collection[Any] | None = None,
     title: str | None = None,
     sources: Mapping[UUID, NodeSource] | None = None,
 ) -> graphviz.Digraph:
@@ -254,8 +255,8 @@ def _legend(graph: graphviz.Digraph, *, with_status: bool, with_ticked: bool) ->
 def tree_to_dot_source(
     root: Behaviour | LoadedTree,
     *,
-    statuses: Mapping[NodeRef, Status | str] | None = None,
-    ticked: Collection[NodeRef] | None = None,
+    statuses: Mapping[Any, Status | str] | None = None,
+    ticked: Collection[Any] | None = None,
     title: str | None = None,
     sources: Mapping[UUID, NodeSource] | None = None,
 ) -> str:
@@ -268,8 +269,8 @@ def render_tree(
     root: Behaviour | LoadedTree,
     out_path: str | Path,
     *,
-    statuses: Mapping[NodeRef, Status | str] | None = None,
-    ticked: Collection[NodeRef] | None = None,
+    statuses: Mapping[Any, Status | str] | None = None,
+    ticked: Collection[Any] | None = None,
     title: str | None = None,
     sources: Mapping[UUID, NodeSource] | None = None,
 ) -> Path:

@@ -31,6 +31,10 @@ do not affect the including tree, so each subtree file can also be run on its ow
 The safety layer
 ----------------
 
+(A file whose root is a decorator declaring ``ABOVE_SAFETY = True``, the mission guard,
+gets the safety decorator under its root, over the root's child: the referee keeps
+counting time while the safety layer overrules the mission.)
+
 When the registry names a ``safety_decorator``, the loader puts it over the root of every
 file, the top file and each inclusion: ``Safety: <stem>`` over the top root,
 ``Safety: <include name or stem>`` over each included one, all built with the parameters
@@ -61,6 +65,7 @@ from typing import Annotated, Any, Literal, get_args, get_origin
 from uuid import UUID
 
 from py_trees.behaviour import Behaviour
+from py_trees.decorators import Decorator
 from pydantic import AfterValidator, BaseModel, ConfigDict, Field, ValidationError
 
 from pico_bt.maps import Mission
@@ -206,8 +211,19 @@ def _kind_phrase(kind: str) -> str:
     return f"an {kind}" if kind[0] in "aeiou" else f"a {kind}"
 
 
+_TYPE_WORDS = {
+    bool: "true/false",
+    int: "a number",
+    float: "a number",
+    str: "a string",
+    list: "a list",
+}
+
+
 def _type_word(value: Any) -> str:
-    return "nothing" if value is None else f"a {type(value).__name__}"
+    if value is None:
+        return "nothing"
+    return _TYPE_WORDS.get(type(value), f"a {type(value).__name__}")
 
 
 def _choices(annotation: Any) -> list[str]:
@@ -230,6 +246,7 @@ class _Loader:
         self.problems: list[Problem] = []
         self.files: dict[Path, _FileSpec | None] = {}  # by resolved path, in reading order
         self.stack: list[tuple[Path, Path]] = []  # (resolved, shown) of the files being read
+        self.shown: list[str] = []  # the files as named in problems, in reading order
         self.sources: dict[UUID, NodeSource] = {}
         self.nodes: dict[str, Behaviour] = {}
         self.safety_params: BaseModel | None = None
@@ -241,6 +258,7 @@ class _Loader:
         if resolved in self.files:
             return self.files[resolved]
         self.files[resolved] = None  # placeholder keeps the reading order
+        self.shown.append(str(shown))
         self.stack.append((resolved, shown))
         try:
             spec = self._read_file(shown, top=top)
@@ -583,6 +601,17 @@ class _Loader:
         source = NodeSource(
             spec.info.path, spec.root_line, path, safety.name, "decorator", is_safety=True
         )
+        if getattr(root, "ABOVE_SAFETY", False) and isinstance(root, Decorator):
+            # A referee (the mission guard) must keep counting while the safety layer
+            # overrules the mission, so the layer goes under it, over its child.
+            inner = self._make(
+                safety, f"{SAFETY_PREFIX}{subtree}", self.safety_params, [root.decorated], source
+            )
+            if inner is not None:
+                root.decorated = inner
+                root.children = [inner]
+                inner.parent = root
+            return root
         return self._make(safety, f"{SAFETY_PREFIX}{subtree}", self.safety_params, [root], source)
 
     def build(self, spec: _Spec, parent: str, rename: str | None = None) -> Behaviour | None:
@@ -631,11 +660,11 @@ def _preorder(node: Behaviour) -> list[Behaviour]:
     return out
 
 
-def _in_order(problems: list[Problem]) -> list[Problem]:
+def _in_order(problems: list[Problem], files: list[str]) -> list[Problem]:
     """Each problem once, grouped by file (in reading order), by line within a file."""
     unique = list(dict.fromkeys(problems))
-    files = list(dict.fromkeys(p.file for p in unique))
-    return sorted(unique, key=lambda p: (files.index(p.file), p.line or 0))
+    order = list(dict.fromkeys([*files, *(p.file for p in unique)]))
+    return sorted(unique, key=lambda p: (order.index(p.file), p.line or 0))
 
 
 def load_tree(path: str | Path, registry: Registry) -> LoadedTree:
@@ -647,10 +676,10 @@ def load_tree(path: str | Path, registry: Registry) -> LoadedTree:
     loader = _Loader(registry)
     spec = loader.read_file(top, top=True)
     if spec is None or loader.problems:
-        raise InputError(_in_order(loader.problems))
+        raise InputError(_in_order(loader.problems, loader.shown))
     root = loader.build_file(spec, "", top.stem, None)
     if root is None or loader.problems:
-        raise InputError(_in_order(loader.problems))
+        raise InputError(_in_order(loader.problems, loader.shown))
     info = spec.info
     order = [n.id for n in _preorder(root)]
     return LoadedTree(

@@ -17,6 +17,7 @@ segments and, per scan, culls those out of range or wholly in the laser's blind 
 from __future__ import annotations
 
 import math
+import threading
 
 import numpy as np
 import numpy.typing as npt
@@ -27,12 +28,8 @@ from pico_bt.io import FloatArray
 # vertex of two wall segments cannot slip between them on float32 round-off.
 VERTEX_OVERLAP = 1e-5  # m
 
-# The (beams x segments) work goes in blocks of this many elements (64 kB of float32): the
-# temporaries stay in cache and below glibc's mmap threshold (128 kB), whose per-call
-# mmap/munmap and page faults otherwise cost a third of the scan time.
-CHUNK_ELEMENTS = 16384
-
 Float32Array = npt.NDArray[np.float32]
+BoolArray = npt.NDArray[np.bool_]
 
 
 def _prepare_segments(segments: FloatArray) -> tuple[FloatArray, FloatArray]:
@@ -42,20 +39,72 @@ def _prepare_segments(segments: FloatArray) -> tuple[FloatArray, FloatArray]:
     e = segs[:, 2:4] - a
     length = np.hypot(e[:, 0], e[:, 1])
     ok = length > 0.0
-    a, e, length = a[ok], e[:, :][ok], length[ok]
+    a, e, length = a[ok], e[ok], length[ok]
     stretch = VERTEX_OVERLAP / length
     a -= e * stretch[:, None]
     e *= (1.0 + 2.0 * stretch)[:, None]
     return a, e
 
 
+class _Workspace:
+    """Reusable buffers for the (beams x segments) arrays: no allocation per scan.
+
+    Freshly allocated, each 1000 x 60 float32 temporary (240 kB) would exceed glibc's mmap
+    threshold (128 kB) and pay an mmap/munmap and page faults: a third of the scan time.
+    """
+
+    def __init__(self) -> None:
+        self._size = 0
+        self._grow(1)
+
+    def _grow(self, size: int) -> None:
+        self._size = size
+        self.f1 = np.empty(size, dtype=np.float32)
+        self.f2 = np.empty(size, dtype=np.float32)
+        self.f3 = np.empty(size, dtype=np.float32)
+        self.b1 = np.empty(size, dtype=np.bool_)
+        self.b2 = np.empty(size, dtype=np.bool_)
+
+    def views(
+        self, rows: int, cols: int
+    ) -> tuple[Float32Array, Float32Array, Float32Array, BoolArray, BoolArray]:
+        size = rows * cols
+        if size > self._size:
+            self._grow(size)
+        shape = (rows, cols)
+        return (
+            self.f1[:size].reshape(shape),
+            self.f2[:size].reshape(shape),
+            self.f3[:size].reshape(shape),
+            self.b1[:size].reshape(shape),
+            self.b2[:size].reshape(shape),
+        )
+
+
+_local = threading.local()
+
+
+def _thread_workspace() -> _Workspace:
+    work: _Workspace | None = getattr(_local, "work", None)
+    if work is None:
+        work = _local.work = _Workspace()
+    return work
+
+
 def _nearest_segment_hits(
-    dx: Float32Array, dy: Float32Array, ax: FloatArray, ay: FloatArray, ex: FloatArray, ey: FloatArray
+    dx: Float32Array,
+    dy: Float32Array,
+    ax: FloatArray,
+    ay: FloatArray,
+    ex: FloatArray,
+    ey: FloatArray,
+    work: _Workspace | None = None,
 ) -> Float32Array:
     """1 / (distance to the nearest hit) per beam (0 for none), float32, shape (N,).
 
     ``dx, dy``: beam unit vectors (N,); ``ax, ay``: segment starts relative to the origin;
-    ``ex, ey``: segment vectors; all in the same frame.
+    ``ex, ey``: segment vectors; all in the same frame. ``work``: reusable buffers (default:
+    this thread's).
     """
     n = len(dx)
     out = np.zeros(n, dtype=np.float32)
@@ -65,25 +114,32 @@ def _nearest_segment_hits(
     sign = np.sign(num)
     keep = sign != 0.0  # origin on a segment's line: only edge-on hits, ignore
     sign = sign[keep]
+    m = int(keep.sum())
+    if m == 0:
+        return out
     f32 = np.float32
     ex_ = (ex[keep] * sign).astype(f32)
     ey_ = (ey[keep] * sign).astype(f32)
     ax_ = (ax[keep] * sign).astype(f32)
     ay_ = (ay[keep] * sign).astype(f32)
     inv_num = (1.0 / np.abs(num[keep])).astype(f32)
-    rows = max(1, CHUNK_ELEMENTS // max(len(ex_), 1))
-    for i in range(0, n, rows):
-        dxc = dx[i : i + rows, None]
-        dyc = dy[i : i + rows, None]
-        cross_de = dxc * ey_  # d x e (flipped): > 0 when the hit is in front
-        cross_de -= dyc * ex_
-        cross_ad = dxc * ay_  # (a - o) x d (flipped) = t * (d x e)
-        np.subtract(dyc * ax_, cross_ad, out=cross_ad)
-        inside = cross_ad >= 0.0
-        inside &= cross_ad <= cross_de
-        cross_de *= inv_num  # = 1 / s
-        cross_de *= inside
-        cross_de.max(axis=1, out=out[i : i + rows])
+    if work is None:
+        work = _thread_workspace()
+    dxc = dx[:, None]
+    dyc = dy[:, None]
+    cross_de, cross_ad, tmp, inside, below = work.views(n, m)
+    np.multiply(dxc, ey_, out=cross_de)  # d x e (flipped): > 0 when the hit is in front
+    np.multiply(dyc, ex_, out=tmp)
+    cross_de -= tmp
+    np.multiply(dyc, ax_, out=cross_ad)  # (a - o) x d (flipped) = t (d x e)
+    np.multiply(dxc, ay_, out=tmp)
+    cross_ad -= tmp
+    np.greater_equal(cross_ad, 0.0, out=inside)
+    np.less_equal(cross_ad, cross_de, out=below)
+    inside &= below
+    cross_de *= inv_num  # = 1 / s
+    cross_de *= inside
+    cross_de.max(axis=1, out=out)
     return out
 
 
@@ -106,8 +162,9 @@ def _nearest_circle_hits(
 
 
 def _to_range(inv_s: Float32Array) -> FloatArray:
+    """1 / s back to ranges; a beam with no hit (0, possibly -0.0) becomes +inf."""
     with np.errstate(divide="ignore"):
-        return np.asarray(1.0 / inv_s.astype(np.float64))
+        return np.asarray(1.0 / np.abs(inv_s.astype(np.float64)))
 
 
 def cast_rays(
@@ -174,6 +231,7 @@ class RayCaster:
         self._sin = np.sin(rel)
         self._cos32 = self._cos.astype(np.float32)
         self._sin32 = self._sin.astype(np.float32)
+        self._work = _Workspace()
         self.set_geometry(segments, circles)
 
     @property
@@ -203,7 +261,9 @@ class RayCaster:
         keep = self._visible(ax, ay, ex, ey)
         if keep is not None:
             ax, ay, ex, ey = ax[keep], ay[keep], ex[keep], ey[keep]
-        best = _to_range(_nearest_segment_hits(self._cos32, self._sin32, ax, ay, ex, ey))
+        best = _to_range(
+            _nearest_segment_hits(self._cos32, self._sin32, ax, ay, ex, ey, self._work)
+        )
         if len(self._circles):
             cc = self._circles
             rx = cc[:, 0] - x

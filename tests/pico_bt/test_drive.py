@@ -40,7 +40,9 @@ def integrate(pose: Pose2D, cmd: Command, dt: float) -> Pose2D:
     if abs(cmd.va) < 1e-12:
         c, s = math.cos(pose.yaw), math.sin(pose.yaw)
         return Pose2D(
-            pose.x + (c * cmd.vx - s * cmd.vy) * dt, pose.y + (s * cmd.vx + c * cmd.vy) * dt, pose.yaw
+            pose.x + (c * cmd.vx - s * cmd.vy) * dt,
+            pose.y + (s * cmd.vx + c * cmd.vy) * dt,
+            pose.yaw,
         )
     th0, th1 = pose.yaw, pose.yaw + cmd.va * dt
     # integral of R(th) (vx, vy) dt with th linear in t
@@ -51,7 +53,9 @@ def integrate(pose: Pose2D, cmd: Command, dt: float) -> Pose2D:
     return Pose2D(pose.x + dx, pose.y + dy, wrap_angle(th1))
 
 
-def drive(goal: Setpoint, dt: float = 0.1, ticks: int = 300, start_odom: OdometryData | None = None) -> Run:
+def drive(
+    goal: Setpoint, dt: float = 0.1, ticks: int = 300, start_odom: OdometryData | None = None
+) -> Run:
     """Track ``goal`` (in the frame where the move began) through odometry deltas."""
     start = start_odom or OdometryData(3.0, -1.0, 2.5, 0.0)
     pose = Pose2D(0.0, 0.0, 0.0)  # truth, in the move frame
@@ -61,7 +65,10 @@ def drive(goal: Setpoint, dt: float = 0.1, ticks: int = 300, start_odom: Odometr
         # the odometry the robot would report at ``pose``
         c, s = math.cos(start.a), math.sin(start.a)
         odom = OdometryData(
-            start.x + c * pose.x - s * pose.y, start.y + s * pose.x + c * pose.y, start.a + pose.yaw, i * dt
+            start.x + c * pose.x - s * pose.y,
+            start.y + s * pose.x + c * pose.y,
+            start.a + pose.yaw,
+            i * dt,
         )
         out = drive_to_setpoint(to_local(goal, pose_delta(start, odom)), previous, dt)
         if out.reached:
@@ -218,15 +225,19 @@ def test_acceleration_is_limited_relative_to_the_previous_command() -> None:
     assert out.command.va == pytest.approx(0.4)  # + 3.0 rad/s^2 * 0.1 s
 
 
-def test_braking_speed_stops_within_the_distance() -> None:
+def test_braking_speed_is_the_discrete_braking_curve() -> None:
     for d in (0.01, 0.1, 0.5, 2.0):
         for dt in (0.05, 0.1, 0.2):
             v = braking_speed(d, 1.0, dt)
-            travelled = 0.0
-            while v > 0.0:
-                travelled += v * dt
-                v -= 1.0 * dt
-            assert travelled <= d + EPS
+            assert v**2 / 2.0 + v * dt / 2.0 == pytest.approx(d)
+            assert v < math.sqrt(2.0 * d)
+            # braking a dt per period from v travels at most d (plus the last partial
+            # period, a dt^2 / 8 at most, which the d / dt cap of the controller removes)
+            travelled, u = 0.0, v
+            while u > 0.0:
+                travelled += u * dt
+                u -= 1.0 * dt
+            assert travelled <= d + dt**2 / 8.0 + EPS
     assert braking_speed(0.0, 1.0, 0.1) == 0.0
     assert braking_speed(1.0, 1.0, 1e-9) == pytest.approx(math.sqrt(2.0), rel=1e-6)
 

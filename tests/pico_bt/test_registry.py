@@ -81,7 +81,9 @@ def test_builtin_composites_take_their_parameters() -> None:
     assert isinstance(sel, py_trees.composites.Selector) and sel.memory is False
     par_type = reg.get("Parallel")
     all_ = par_type.build("P", par_type.params.model_validate({}), [_leaf()])
-    one = par_type.build("P", par_type.params.model_validate({"policy": "success_on_one"}), [_leaf()])
+    one = par_type.build(
+        "P", par_type.params.model_validate({"policy": "success_on_one"}), [_leaf()]
+    )
     assert isinstance(all_, py_trees.composites.Parallel)
     assert isinstance(all_.policy, ParallelPolicy.SuccessOnAll) and all_.policy.synchronise
     assert isinstance(one, py_trees.composites.Parallel)

@@ -1,0 +1,307 @@
+"""WallRepulsion: overrules its child near walls, with hysteresis, and lets it resume."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import py_trees
+import pytest
+from py_trees.blackboard import Blackboard
+from py_trees.common import Status
+from pydantic import ValidationError
+
+from behaviours.safety import WallRepulsion, WallRepulsionParams, assess_walls
+from pico_bt import keys
+from pico_bt.io import PICO_BEAMS, ROBOT_RADIUS, Command, LaserData
+from pico_bt.scan import ScanPoints, scan_to_points
+
+Segment = tuple[tuple[float, float], tuple[float, float]]
+FAR = 5.0  # m, half length of the synthetic walls
+
+
+# --- synthetic scans ---------------------------------------------------------------------
+
+
+def scan_of_walls(*walls: Segment) -> ScanPoints:
+    """PICO's 1000 beams ray-cast against line segments (no hit = 0, invalid)."""
+    angles = -2.0 + 4.0 / 999.0 * np.arange(PICO_BEAMS)
+    d = np.column_stack([np.cos(angles), np.sin(angles)])
+    ranges = np.full(PICO_BEAMS, np.inf)
+    for p, q in walls:
+        p_ = np.array(p, dtype=float)
+        e = np.array(q, dtype=float) - p_
+        denom = d[:, 0] * e[1] - d[:, 1] * e[0]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            s = (p_[0] * e[1] - p_[1] * e[0]) / denom
+            t = (p_[0] * d[:, 1] - p_[1] * d[:, 0]) / denom
+        hit = (np.abs(denom) > 1e-12) & (s > 0.0) & (t >= 0.0) & (t <= 1.0)
+        ranges = np.where(hit & (s < ranges), s, ranges)
+    ranges = np.where(np.isfinite(ranges), ranges, 0.0)
+    return scan_to_points(LaserData(0.01, 10.0, -2.0, 2.0, 4.0 / 999.0, ranges, 0.0))
+
+
+def wall_left(clearance: float) -> Segment:
+    y = ROBOT_RADIUS + clearance
+    return ((-FAR, y), (FAR, y))
+
+
+def wall_right(clearance: float) -> Segment:
+    y = -(ROBOT_RADIUS + clearance)
+    return ((-FAR, y), (FAR, y))
+
+
+def wall_ahead(clearance: float) -> Segment:
+    x = ROBOT_RADIUS + clearance
+    return ((x, -FAR), (x, FAR))
+
+
+# --- a scripted child and the blackboard -------------------------------------------------
+
+
+class CountingChild(py_trees.behaviour.Behaviour):
+    """Returns a scripted status and counts its lifecycle calls."""
+
+    def __init__(self, status: Status = Status.RUNNING) -> None:
+        super().__init__(name="child")
+        self.scripted = status
+        self.initialised = 0
+        self.updated = 0
+        self.terminated: list[Status] = []
+
+    def initialise(self) -> None:
+        self.initialised += 1
+
+    def update(self) -> Status:
+        self.updated += 1
+        self.feedback_message = "child working"
+        return self.scripted
+
+    def terminate(self, new_status: Status) -> None:
+        self.terminated.append(new_status)
+
+
+def seed(points: ScanPoints) -> None:
+    Blackboard.set(keys.POINTS, points)
+    Blackboard.set(keys.COMMAND, Command())  # the IO layer resets it before every tick
+
+
+def command() -> Command:
+    cmd: Command = Blackboard.get(keys.COMMAND)
+    return cmd
+
+
+def safety_active() -> bool:
+    return bool(Blackboard.get(keys.SAFETY_ACTIVE))
+
+
+def make(**params: float) -> tuple[WallRepulsion, CountingChild]:
+    child = CountingChild()
+    deco = WallRepulsion(name="Safety", child=child, params=WallRepulsionParams(**params))
+    return deco, child
+
+
+def tick(deco: WallRepulsion, points: ScanPoints) -> Status:
+    seed(points)
+    deco.tick_once()
+    return deco.status
+
+
+# --- tests -------------------------------------------------------------------------------
+
+
+def test_far_wall_ticks_the_child() -> None:
+    deco, child = make()
+    assert tick(deco, scan_of_walls(wall_left(0.5))) == Status.RUNNING
+    assert (child.initialised, child.updated) == (1, 1)
+    assert not safety_active()
+    assert command().is_stop  # the child wrote nothing; the decorator did not either
+    assert deco.feedback_message.startswith("clear: closest wall 0.50 m at +90 deg")
+    assert deco.activations == 0
+
+
+def test_wall_close_on_the_left_side_drives_right_without_ticking_the_child() -> None:
+    deco, child = make()
+    tick(deco, scan_of_walls(wall_left(0.5)))
+    assert tick(deco, scan_of_walls(wall_left(0.10))) == Status.RUNNING
+    assert child.updated == 1  # not ticked
+    assert child.status == Status.RUNNING
+    cmd = command()
+    assert cmd.vy < 0.0 and cmd.vx == 0.0 and cmd.va == 0.0
+    assert cmd.vy == pytest.approx(-0.1)
+    assert safety_active()
+    assert deco.activations == 1
+    assert deco.feedback_message == "repulsing: wall 0.10 m at +90 deg, side-driving right"
+
+
+def test_wall_close_on_the_right_side_drives_left() -> None:
+    deco, _ = make()
+    tick(deco, scan_of_walls(wall_right(0.08)))
+    assert command().vy == pytest.approx(0.1)
+    assert "side-driving left" in deco.feedback_message
+
+
+def test_wall_in_front_turns_without_driving() -> None:
+    deco, child = make()
+    assert tick(deco, scan_of_walls(wall_ahead(0.10))) == Status.RUNNING
+    cmd = command()
+    assert (cmd.vx, cmd.vy) == (0.0, 0.0)
+    assert abs(cmd.va) == pytest.approx(0.5)
+    assert child.updated == 0
+    assert "in front, turning" in deco.feedback_message
+
+
+def test_wall_front_left_turns_right() -> None:
+    deco, _ = make()
+    # a wall across the front, slanted so its closest point is 0.1 m left of the centre line
+    tilt = math.radians(20)
+    foot = (ROBOT_RADIUS + 0.1) * np.array([math.cos(tilt), math.sin(tilt)])
+    along = np.array([-math.sin(tilt), math.cos(tilt)])
+    p, q = foot - FAR * along, foot + FAR * along
+    tick(deco, scan_of_walls(((p[0], p[1]), (q[0], q[1]))))
+    cmd = command()
+    assert (cmd.vx, cmd.vy) == (0.0, 0.0) and cmd.va < 0.0
+    assert "turning right" in deco.feedback_message
+
+
+def test_activation_threshold_both_sides() -> None:
+    deco, child = make()
+    tick(deco, scan_of_walls(wall_left(0.16)))
+    assert not safety_active() and child.updated == 1
+    tick(deco, scan_of_walls(wall_left(0.14)))
+    assert safety_active() and child.updated == 1
+
+
+def test_hysteresis_then_resume_without_reinitialising() -> None:
+    deco, child = make()
+    tick(deco, scan_of_walls(wall_left(0.5)))  # child starts
+    assert (child.initialised, child.updated) == (1, 1)
+
+    tick(deco, scan_of_walls(wall_left(0.10)))
+    assert safety_active() and child.updated == 1
+
+    # backed off to 0.17 m: above distance_m but not above distance_m + release_margin_m
+    assert tick(deco, scan_of_walls(wall_left(0.17))) == Status.RUNNING
+    assert safety_active() and child.updated == 1
+    assert command().vy < 0.0
+
+    # 0.21 m: released, the child resumes where it was
+    assert tick(deco, scan_of_walls(wall_left(0.21))) == Status.RUNNING
+    assert not safety_active()
+    assert child.updated == 2
+    assert child.initialised == 1  # resumed, not restarted
+    assert child.terminated == []
+    assert deco.activations == 1
+    assert deco.feedback_message == "clear: closest wall 0.21 m at +90 deg; child running"
+
+    # a fresh approach to 0.17 m does not activate (only below 0.15 m does)
+    tick(deco, scan_of_walls(wall_left(0.17)))
+    assert not safety_active() and child.updated == 3
+
+
+def test_reactivation_counts_activations() -> None:
+    deco, _ = make()
+    for clearance in (0.10, 0.30, 0.12, 0.30):
+        tick(deco, scan_of_walls(wall_left(clearance)))
+    assert deco.activations == 2
+
+
+def test_centred_in_a_half_metre_corridor_is_not_active() -> None:
+    deco, child = make()
+    corridor = scan_of_walls(wall_left(0.05), wall_right(0.05))
+    assert tick(deco, corridor) == Status.RUNNING
+    assert not safety_active()
+    assert child.updated == 1
+    assert command().is_stop
+    assert deco.feedback_message.startswith("centred between walls")
+
+
+def test_becoming_centred_releases() -> None:
+    deco, child = make()
+    tick(deco, scan_of_walls(wall_left(0.02), wall_right(0.08)))
+    assert safety_active() and child.updated == 0
+    tick(deco, scan_of_walls(wall_left(0.045), wall_right(0.055)))
+    assert not safety_active() and child.updated == 1
+
+
+def test_off_centre_in_a_narrow_corridor_side_drives_toward_the_centre_slowly() -> None:
+    deco, child = make()
+    tick(deco, scan_of_walls(wall_left(0.02), wall_right(0.08)))
+    cmd = command()
+    assert cmd.vy < 0.0 and cmd.vx == 0.0 and cmd.va == 0.0
+    # half the offset (0.03 m) in CENTRING_TIME (0.5 s): 0.06 m/s, not the full 0.1 m/s
+    assert cmd.vy == pytest.approx(-0.06, abs=1e-3)
+    assert deco.feedback_message.startswith("centring: wall 0.02 m at +90 deg")
+    assert child.updated == 0
+
+
+def test_balance_within_tolerance_both_sides() -> None:
+    params = WallRepulsionParams()
+    inside = scan_of_walls(wall_left(0.05), wall_right(0.05 + 0.029))
+    outside = scan_of_walls(wall_left(0.05), wall_right(0.05 + 0.031))
+    assert not assess_walls(inside, params, was_active=False).active
+    assert assess_walls(outside, params, was_active=False).active
+
+
+def test_child_result_passes_through_when_clear() -> None:
+    child = CountingChild(Status.SUCCESS)
+    deco = WallRepulsion(name="Safety", child=child)
+    assert tick(deco, scan_of_walls(wall_left(0.5))) == Status.SUCCESS
+    assert deco.feedback_message.endswith("child success")
+
+
+def test_no_points_passes_through() -> None:
+    deco, child = make()
+    assert tick(deco, ScanPoints.empty(PICO_BEAMS)) == Status.RUNNING
+    assert child.updated == 1 and not safety_active()
+    assert deco.feedback_message.startswith("no laser points")
+
+
+def test_missing_points_key_passes_through() -> None:
+    deco, child = make()
+    deco.tick_once()
+    assert child.updated == 1 and not safety_active()
+
+
+def test_spurious_single_beam_does_not_trigger() -> None:
+    ranges = np.zeros(PICO_BEAMS)
+    ranges[700] = 0.25
+    points = scan_to_points(LaserData(0.01, 10.0, -2.0, 2.0, 4.0 / 999.0, ranges, 0.0))
+    deco, child = make()
+    tick(deco, points)
+    assert not safety_active() and child.updated == 1
+    assert deco.feedback_message.startswith("no supported laser points")
+
+
+def test_interrupted_while_active_resets_the_hysteresis() -> None:
+    deco, child = make()
+    tick(deco, scan_of_walls(wall_left(0.5)))
+    tick(deco, scan_of_walls(wall_left(0.10)))
+    deco.stop(Status.INVALID)
+    assert child.terminated == [Status.INVALID]
+    assert not deco.active
+    tick(deco, scan_of_walls(wall_left(0.17)))
+    assert not safety_active() and child.initialised == 2
+
+
+def test_params_are_validated_and_have_defaults() -> None:
+    p = WallRepulsionParams()
+    assert (p.distance_m, p.release_margin_m) == (0.15, 0.05)
+    assert WallRepulsion.KIND == "decorator"
+    assert WallRepulsion.Params is WallRepulsionParams
+    with pytest.raises(ValidationError):
+        WallRepulsionParams(distance_m=-0.1)
+    with pytest.raises(ValidationError):
+        WallRepulsionParams(repulse_speed=0.8)  # above the base's 0.5 m/s
+    with pytest.raises(ValidationError):
+        WallRepulsionParams.model_validate({"distance": 0.1})  # unknown key
+
+
+def test_custom_distances() -> None:
+    deco, _ = make(distance_m=0.3, release_margin_m=0.1, repulse_speed=0.2)
+    tick(deco, scan_of_walls(wall_left(0.25)))
+    assert command().vy == pytest.approx(-0.2)
+    tick(deco, scan_of_walls(wall_left(0.39)))
+    assert safety_active()
+    tick(deco, scan_of_walls(wall_left(0.41)))
+    assert not safety_active()
