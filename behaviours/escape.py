@@ -29,7 +29,7 @@ from pico_bt.detection import (
     detect_exits,
     fit_lines,
 )
-from pico_bt.drive import Setpoint, drive_to_setpoint
+from pico_bt.drive import DriveParams, Setpoint, drive_to_setpoint
 from pico_bt.geometry import Pose2, to_child, to_parent, wrap_angle
 from pico_bt.io import FloatArray, OdometryData
 from pico_bt.scan import ScanPoints
@@ -129,6 +129,10 @@ class DriveToExit(TimedMove):
         redetect_beyond_m: float = Field(
             default=0.5, ge=0, description="re-detect only while the exit is farther than this, m"
         )
+        # The mouth point only hands over to FollowCorridor, which centres the robot itself;
+        # in a 0.5 m corridor the jambs stop the last centimetres of a diagonal approach.
+        reach_m: float = Field(default=0.06, gt=0, description="position tolerance, m")
+        reach_yaw_rad: float = Field(default=0.06, gt=0, description="heading tolerance, rad")
 
     def __init__(self, name: str, params: Any = None) -> None:
         super().__init__(name, params)
@@ -167,7 +171,12 @@ class DriveToExit(TimedMove):
         goal = current.centre - self.params.offset_m * current.normal
         local = to_child(odom_pose(odom), goal)
         yaw = wrap_angle(math.atan2(current.normal[1], current.normal[0]) - odom.a)
-        out = drive_to_setpoint(Setpoint(float(local[0]), float(local[1]), yaw), self.last_command, self.period())
+        out = drive_to_setpoint(
+            Setpoint(float(local[0]), float(local[1]), yaw),
+            self.last_command,
+            self.period(),
+            DriveParams(position_tolerance=self.params.reach_m, yaw_tolerance=self.params.reach_yaw_rad),
+        )
         if out.reached:
             self.halt()
             self.feedback_message = f"in front of the exit ({current.sightings} sightings)"

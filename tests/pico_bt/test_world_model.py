@@ -410,7 +410,7 @@ def test_every_room_is_reachable_by_the_robot(path: Path) -> None:
     wm = load_map(path)
     ann = wm.annotations
     narrowest = min(math.dist(*d) for r in ann.rooms for d in r.doors)
-    clearance = min(WALL_CLEARANCE, (narrowest - 2 * ROBOT_RADIUS) / 2 - 0.01)
+    clearance = min(WALL_CLEARANCE, (narrowest - 2 * ROBOT_RADIUS) / 2 - 2 * GRID)
     if path.name == "hospital.yaml":
         assert clearance == WALL_CLEARANCE  # the default hospital allows the full margin
     x0, y0, x1, y1 = wm.bounds
