@@ -33,8 +33,12 @@ def clutter_world() -> tuple[np.ndarray, tuple[float, float, float]]:
     centres = [c for c in centres if np.hypot(c[0] - sx, c[1] - sy) > 0.5][:13]
     boxes = [
         polygon_segments(
-            [(cx - BOX_HALF_M, cy - BOX_HALF_M), (cx + BOX_HALF_M, cy - BOX_HALF_M),
-             (cx + BOX_HALF_M, cy + BOX_HALF_M), (cx - BOX_HALF_M, cy + BOX_HALF_M)]
+            [
+                (cx - BOX_HALF_M, cy - BOX_HALF_M),
+                (cx + BOX_HALF_M, cy - BOX_HALF_M),
+                (cx + BOX_HALF_M, cy + BOX_HALF_M),
+                (cx - BOX_HALF_M, cy + BOX_HALF_M),
+            ]
         )
         for cx, cy in centres
     ]
@@ -76,11 +80,13 @@ def main() -> None:
     r_cast = cast_rays(origin, world_angles, segs, max_range=PICO_RANGE_MAX)
     r_pymunk = pymunk_scan()
     finite = np.isfinite(r_pymunk)
-    agree = bool((finite == np.isfinite(r_caster)).all())
-    worst = float(np.abs(r_caster[finite] - r_pymunk[finite]).max())
+    agree = all(bool((finite == np.isfinite(r)).all()) for r in (r_caster, r_cast))
+    worst = max(float(np.abs(r[finite] - r_pymunk[finite]).max()) for r in (r_caster, r_cast))
 
     t_caster = best_ms(lambda: caster.scan(x, y, yaw), REPEATS)
-    t_cast = best_ms(lambda: cast_rays(origin, world_angles, segs, max_range=PICO_RANGE_MAX), REPEATS)
+    t_cast = best_ms(
+        lambda: cast_rays(origin, world_angles, segs, max_range=PICO_RANGE_MAX), REPEATS
+    )
     t_pymunk = best_ms(pymunk_scan, max(REPEATS // 100, 5))
 
     print(f"world: {len(segs)} segments, {PICO_BEAMS} beams, best of {ROUNDS} rounds")

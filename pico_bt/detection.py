@@ -531,6 +531,11 @@ def _beam_direction(points: ScanPoints, beam: int) -> FloatArray:
     return np.array([math.cos(a), math.sin(a)])
 
 
+def _beam_of(points: ScanPoints, xy: FloatArray) -> float:
+    """The (fractional) beam index whose ray passes through ``xy``."""
+    return (math.atan2(float(xy[1]), float(xy[0])) - points.angle_min) / points.angle_increment
+
+
 def _jamb(points: ScanPoints, line: LineSegment, at_end: bool, max_extension: float) -> FloatArray:
     """The edge of ``line`` toward the gap, half-way to where the next beam crosses the line."""
     if at_end:
@@ -548,70 +553,125 @@ def _jamb(points: ScanPoints, line: LineSegment, at_end: bool, max_extension: fl
     return edge
 
 
-def _collinear(
-    ref: LineSegment, other: LineSegment, params: ExitParams
-) -> tuple[bool, float, float]:
-    """Whether ``other`` lies on the extrapolation of ``ref``: (ok, residual m, angle rad)."""
-    angle = math.acos(min(1.0, abs(float(ref.direction @ other.direction))))
-    near = other.start if ref.last < other.first else other.end
-    residual = abs(float(ref.signed_distance(near[None, :])[0]))
-    return (angle <= params.max_angle and residual <= params.rejoin_distance), residual, angle
+@dataclass(frozen=True)
+class _Rejoin:
+    """Where the points after a gap come back to the extrapolated reference line."""
+
+    point: FloatArray  # (2,), the second jamb, m
+    beam: float  # beam index of the second jamb (the gap's beams lie before it)
+    residual: float  # m, distance of the rejoining line's end from the reference line
+    angle: float  # rad, between the reference and the rejoining line
 
 
-def _exit_between(
+def _distance_to_segment(p: FloatArray, line: LineSegment) -> float:
+    t = min(max(float((p - line.start) @ line.direction), 0.0), line.length)
+    return float(np.hypot(*(p - (line.start + t * line.direction))))
+
+
+def _rejoin(
     points: ScanPoints,
-    keep: BoolArray,
-    lines: tuple[LineSegment, ...],
-    i_right: int,
-    i_left: int,
+    ref: LineSegment,
+    other: LineSegment,
+    forward: bool,
+    crossing: bool,
+    params: ExitParams,
+) -> _Rejoin | None:
+    """Whether and where ``other`` rejoins the extrapolation of ``ref``.
+
+    Without ``crossing``: a line at most ``max_angle`` off ``ref`` rejoins at its near end
+    (its jamb) if that lies within ``rejoin_distance`` of the extrapolated line (a gap in a
+    straight wall). With ``crossing``: a line across ``ref`` rejoins where it crosses the
+    extrapolated line, if the crossing lies on what was seen of it (a corridor flush with a
+    side wall, which runs on past the gap).
+    """
+    angle = math.acos(min(1.0, abs(float(ref.direction @ other.direction))))
+    if not crossing:
+        if angle > params.max_angle:
+            return None
+        near = other.start if forward else other.end
+        residual = abs(float(ref.signed_distance(near[None, :])[0]))
+        if residual > params.rejoin_distance:
+            return None
+        point = _jamb(points, other, not forward, params.max_jamb_extension)
+        beam = float(points.index[other.first if forward else other.last])
+        return _Rejoin(point, beam, residual, angle)
+    if angle <= params.max_angle:
+        return None
+    # intersection of normal . x = offset for both lines
+    m = np.vstack([ref.normal, other.normal])
+    point = np.linalg.solve(m, np.array([ref.offset, other.offset]))
+    if _distance_to_segment(point, other) > params.rejoin_distance:
+        return None
+    return _Rejoin(point, _beam_of(points, point), 0.0, angle)
+
+
+def _gap_evidence(
+    points: ScanPoints,
+    inliers: BoolArray,
+    ref: LineSegment,
+    first: FloatArray,
+    second: FloatArray,
+    beams: tuple[float, float],
+    params: ExitParams,
+) -> tuple[int, int, int] | None:
+    """(gap beams, far beams, invalid beams) of the gap, or None if it is not an opening.
+
+    The usable points seen between the jambs must not lie in front of the wall line (an
+    occluder) nor on it away from the jambs (the wall goes on: not an opening).
+    """
+    lo, hi = min(beams), max(beams)
+    i0 = int(np.searchsorted(points.index, lo, side="right"))
+    i1 = int(np.searchsorted(points.index, hi, side="left"))
+    idx = np.arange(i0, i1)
+    usable = idx[inliers[idx]]
+    gap_beams = max(int(math.ceil(hi)) - int(math.floor(lo)) - 1, 0)
+    if len(usable) == 0:
+        return gap_beams, 0, gap_beams
+    pts = points.xy[usable]
+    sd = ref.signed_distance(pts)
+    if np.count_nonzero(sd < -params.front_margin) >= params.min_evidence_points:
+        return None  # something in front of the wall inside the gap: an occluder
+    on_wall = np.abs(sd) <= params.band
+    if on_wall.any():
+        width = float(np.hypot(*(second - first)))
+        t = (pts[on_wall] - first) @ ((second - first) / width)
+        inside = (t > params.jamb_clearance) & (t < width - params.jamb_clearance)
+        if np.count_nonzero(inside) >= params.min_evidence_points:
+            return None  # the wall continues inside the gap: not an opening
+    far = int(np.count_nonzero(sd > params.band))
+    return gap_beams, far, gap_beams - len(usable)
+
+
+def _exit_from(
+    points: ScanPoints,
+    sl: ScanLines,
+    i: int,
+    j: int,
+    first: FloatArray,
+    rejoin: _Rejoin,
     direction: ScanDirection,
-    residual: float,
-    angle: float,
     params: ExitParams,
 ) -> Exit | None:
-    """The exit between a line and the next collinear one in beam order, if the gap is one."""
-    right, left = lines[i_right], lines[i_left]
-    if direction is ScanDirection.RIGHT_TO_LEFT:
-        ref, ref_i, other_i = right, i_right, i_left
-    else:
-        ref, ref_i, other_i = left, i_left, i_right
-    j_right = _jamb(points, right, True, params.max_jamb_extension)
-    j_left = _jamb(points, left, False, params.max_jamb_extension)
-    # the left jamb must lie beyond the right one along the wall
-    if float((j_left - j_right) @ ref.direction) <= 0.0:
-        return None
-    width = float(np.hypot(*(j_left - j_right)))
+    """The exit from line ``i``'s jamb ``first`` to the rejoin point on line ``j``, if any."""
+    ref = sl.lines[i]
+    second = rejoin.point
+    width = float(np.hypot(*(second - first)))
     tol = params.width_tolerance
     if not params.min_width - tol <= width <= params.max_width + tol:
         return None
-    centre = 0.5 * (j_right + j_left)
+    centre = 0.5 * (first + second)
     dist = float(np.hypot(*centre))
     if dist <= 0.0:
         return None
     incidence = math.acos(min(1.0, float(centre @ ref.normal) / dist))
     if incidence > params.max_incidence:
         return None
-    # the evidence: the usable points between the jambs
-    between = np.arange(right.last + 1, left.first)
-    usable = between[keep[between]]
-    gap_beams = int(points.index[left.first] - points.index[right.last] - 1)
-    far = 0
-    if len(usable):
-        pts = points.xy[usable]
-        sd = ref.signed_distance(pts)
-        if np.count_nonzero(sd < -params.front_margin) >= params.min_evidence_points:
-            return None  # something in front of the wall inside the gap: an occluder
-        on_wall = np.abs(sd) <= params.band
-        if on_wall.any():
-            # position along the wall, measured from the right jamb toward the left one
-            t = (pts[on_wall] - j_right) @ ((j_left - j_right) / width)
-            inside = (t > params.jamb_clearance) & (t < width - params.jamb_clearance)
-            if np.count_nonzero(inside) >= params.min_evidence_points:
-                return None  # the wall continues inside the gap: not an opening
-        far = int(np.count_nonzero(sd > params.band))
-    first, second = (
-        (j_right, j_left) if direction is ScanDirection.RIGHT_TO_LEFT else (j_left, j_right)
-    )
+    edge = ref.last if direction is ScanDirection.RIGHT_TO_LEFT else ref.first
+    beams = (float(points.index[edge]), rejoin.beam)
+    evidence = _gap_evidence(points, sl.inliers, ref, first, second, beams, params)
+    if evidence is None:
+        return None
+    gap_beams, far, invalid = evidence
     return Exit(
         first=first,
         second=second,
@@ -620,12 +680,12 @@ def _exit_between(
         normal=ref.normal.copy(),
         incidence=incidence,
         direction=direction,
-        lines=(ref_i, other_i),
-        rejoin_residual=residual,
-        angle_difference=angle,
+        lines=(i, j),
+        rejoin_residual=rejoin.residual,
+        angle_difference=rejoin.angle,
         gap_beams=gap_beams,
         far_beams=far,
-        invalid_beams=gap_beams - len(usable),
+        invalid_beams=invalid,
     )
 
 
@@ -638,10 +698,10 @@ def detect_exits(
     """Exits of one scan, following the wall lines in ``direction`` (module docstring).
 
     ``lines`` is ``segment_scan(points, params.lines)`` (or its ``.lines``, or
-    ``fit_lines(points, params.lines)``); pass it if already computed. Each line is paired
-    with the next line in ``direction`` that lies on its extrapolation (the first such line
-    ends the search from that line), and the gap between them is tested.
-    ``Exit.lines`` index into these lines.
+    ``fit_lines(points, params.lines)``); pass it if already computed. From the gap end of
+    each line, the next lines in ``direction`` are tried until one rejoins its extrapolation
+    at least a door's width away (``_rejoin``); the gap up to there is then tested and the
+    search from that line ends. ``Exit.lines`` index into these lines.
     """
     if lines is None:
         sl = segment_scan(points, params.lines)
@@ -649,22 +709,33 @@ def detect_exits(
         sl = lines
     else:
         sl = ScanLines(tuple(lines), reject_isolated_returns(points, params.lines))
-    lines = sl.lines
-    n = len(lines)
+    n = len(sl.lines)
     forward = direction is ScanDirection.RIGHT_TO_LEFT
+    shortest = params.min_width - params.width_tolerance
+    longest = params.max_width + params.width_tolerance
     found: list[Exit] = []
-    for i in range(n) if forward else range(n - 1, -1, -1):
-        for j in range(i + 1, n) if forward else range(i - 1, -1, -1):
-            ok, residual, angle = _collinear(lines[i], lines[j], params)
-            if not ok:
-                continue
-            right, left = (i, j) if forward else (j, i)
-            ex = _exit_between(
-                points, sl.inliers, lines, right, left, direction, residual, angle, params
-            )
+    for i in range(n):
+        ref = sl.lines[i]
+        first = _jamb(points, ref, forward, params.max_jamb_extension)
+        outward = ref.direction if forward else -ref.direction
+        # a collinear wall first (the jamb is seen), else a wall across the extrapolated line
+        for crossing in (False, True):
+            ex = None
+            for j in range(i + 1, n) if forward else range(i - 1, -1, -1):
+                rejoin = _rejoin(points, ref, sl.lines[j], forward, crossing, params)
+                if rejoin is None:
+                    continue
+                along = float((rejoin.point - first) @ outward)
+                if along < shortest:
+                    continue  # a corner at the jamb, or the wall resuming after lost beams
+                if along <= longest:
+                    ex = _exit_from(points, sl, i, j, first, rejoin, direction, params)
+                break
             if ex is not None:
                 found.append(ex)
-            break
+                break
+    if not forward:
+        found.reverse()
     return tuple(found)
 
 

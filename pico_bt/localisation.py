@@ -212,7 +212,7 @@ class MatchParams:
     max_points: int = 500  # the scan is thinned evenly to at most this many points
     min_points: int = 30  # matched points below which a match is rejected
     inlier_distance: float = 0.05  # m, a point this close to its wall counts as an inlier
-    min_inlier_ratio: float = 0.4  # inliers / all scan points; lower = the scan is not the map
+    min_inlier_ratio: float = 0.6  # inliers / all scan points; lower = the scan is not the map
     max_rms: float = 0.03  # m, inlier RMS residual above which a match is rejected
     min_information: float = 10.0  # effective points a pose direction needs to be "seen"
     angle_scale: float = 1.0  # m, length that makes a rotation comparable to a translation

@@ -182,13 +182,43 @@ def run_mission(options: RunOptions, registry: Any, make_io: IOFactory) -> dict[
         true_track.append(tuple(io.truth.pose))  # type: ignore[arg-type]
 
     runner.add_observer(record_tracks)
+    # --- run log (pico_bt.runlog): streamed per tick from an observer and a visitor ---
+    log = None
+    if options.log:
+        from pico_bt.runlog import LOG_NAME, RunLogWriter, run_header
+
+        speech = getattr(io, "speech", None)
+        log = RunLogWriter.attached(
+            out / LOG_NAME,
+            runner,
+            sources=prep.loaded.sources,
+            header=run_header(
+                tree=options.tree,
+                loaded=prep.loaded,
+                world=prep.world,
+                map_path=prep.map_path,
+                seed=options.seed,
+                profile=options.profile,
+                mission=prep.mission,
+                tick_hz=prep.tick_hz,
+                time_limit_s=prep.time_limit_s,
+            ),
+            pose=lambda: io.truth.pose,
+            speech=(lambda: speech.lines) if speech is not None else None,
+            contacts=lambda: getattr(io.truth, "contacts", ()),
+        )
+    # --- end run log ---
     progress = Progress(options.progress, prep.time_limit_s)
     runner.add_observer(progress)
     wall0 = time.perf_counter()
     try:
         outcome = runner.run()
+        if log is not None:
+            log.close({"end": outcome.end.value, "result": outcome.result, "ticks": outcome.ticks})
     finally:
         progress.close()
+        if log is not None:
+            log.close()
     wall = time.perf_counter() - wall0
 
     summary = summarise(options, prep, outcome, io.truth, wall)

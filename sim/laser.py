@@ -189,15 +189,21 @@ def cast_rays(
         ax, ay, e = ax[near], ay[near], e[near]
     cos, sin = np.cos(ang), np.sin(ang)
     best = _to_range(
-        _nearest_segment_hits(cos.astype(np.float32), sin.astype(np.float32), ax, ay, e[:, 0], e[:, 1])
+        _nearest_segment_hits(
+            cos.astype(np.float32), sin.astype(np.float32), ax, ay, e[:, 0], e[:, 1]
+        )
     )
     if circles is not None and len(circles):
-        best = np.minimum(best, _nearest_circle_hits(cos, sin, np.asarray(circles, float), (ox, oy)))
+        best = np.minimum(
+            best, _nearest_circle_hits(cos, sin, np.asarray(circles, float), (ox, oy))
+        )
     best[best > max_range] = np.inf
     return best
 
 
-def _segment_distance_to_origin(ax: FloatArray, ay: FloatArray, ex: FloatArray, ey: FloatArray) -> FloatArray:
+def _segment_distance_to_origin(
+    ax: FloatArray, ay: FloatArray, ex: FloatArray, ey: FloatArray
+) -> FloatArray:
     len2 = ex * ex + ey * ey
     t = np.clip(-(ax * ex + ay * ey) / len2, 0.0, 1.0)
     return np.asarray(np.hypot(ax + t * ex, ay + t * ey))
@@ -242,7 +248,9 @@ class RayCaster:
         """Replace the world geometry (e.g. when a hidden object appears)."""
         self._a, self._e = _prepare_segments(segments)
         self._circles = (
-            np.zeros((0, 3)) if circles is None else np.asarray(circles, dtype=np.float64).reshape(-1, 3)
+            np.zeros((0, 3))
+            if circles is None
+            else np.asarray(circles, dtype=np.float64).reshape(-1, 3)
         )
 
     def scan(self, x: float, y: float, yaw: float) -> FloatArray:

@@ -34,7 +34,11 @@ class Piece:
 
     @property
     def label(self) -> str:
-        return "parking_wall" if self.parking else (self.kind if not self.name else f"{self.kind}:{self.name}")
+        return (
+            "parking_wall"
+            if self.parking
+            else (self.kind if not self.name else f"{self.kind}:{self.name}")
+        )
 
 
 def split_along_parking_wall(
@@ -62,13 +66,16 @@ def split_along_parking_wall(
         parallel = seg_len > 0 and abs(float(e @ nrm)) <= sin_tol * seg_len
         near = max(abs(off_a), abs(off_b)) <= PARKING_TOLERANCE_M
         if not (parallel and near):
-            out.append(tuple(seg.tolist()))  # type: ignore[arg-type]
+            out.append(tuple(seg.tolist()))
             flags.append(False)
             continue
         # Cut at the parameters where the projection leaves [-tol, L + tol].
         sa, sb = float((a - p0) @ u), float((b - p0) @ u)
         lo, hi = -PARKING_TOLERANCE_M, length + PARKING_TOLERANCE_M
-        cuts = sorted({0.0, 1.0} | {(s - sa) / (sb - sa) for s in (lo, hi) if sb != sa and 0 < (s - sa) / (sb - sa) < 1})
+        cuts = sorted(
+            {0.0, 1.0}
+            | {(s - sa) / (sb - sa) for s in (lo, hi) if sb != sa and 0 < (s - sa) / (sb - sa) < 1}
+        )
         for t0, t1 in zip(cuts[:-1], cuts[1:], strict=True):
             q0, q1 = a + t0 * e, a + t1 * e
             if float(np.hypot(*(q1 - q0))) < _MIN_PIECE_M:
@@ -83,9 +90,11 @@ class Obstacles:
     """The labelled pieces present in the world now, with vectorised clearance."""
 
     def __init__(self, world_map: WorldMap) -> None:
-        walls, parking = split_along_parking_wall(world_map.walls, world_map.annotations.parking_wall)
+        walls, parking = split_along_parking_wall(
+            world_map.walls, world_map.annotations.parking_wall
+        )
         self.pieces: list[Piece] = [
-            Piece("wall", "", tuple(s.tolist()), None, bool(p))  # type: ignore[arg-type]
+            Piece("wall", "", tuple(s.tolist()), None, bool(p))
             for s, p in zip(walls, parking, strict=True)
         ]
         self._hidden = [o for o in world_map.objects if o.appears != "always"]
@@ -113,7 +122,9 @@ class Obstacles:
         self._cir_piece = np.asarray(cir_idx, dtype=int)
         segs = np.asarray([self.pieces[i].segment for i in seg_idx], dtype=float).reshape(-1, 4)
         self.segments = segs
-        self.circles = np.asarray([self.pieces[i].circle for i in cir_idx], dtype=float).reshape(-1, 3)
+        self.circles = np.asarray([self.pieces[i].circle for i in cir_idx], dtype=float).reshape(
+            -1, 3
+        )
         self._a = segs[:, 0:2]
         self._d = segs[:, 2:4] - segs[:, 0:2]
         len2 = np.einsum("ij,ij->i", self._d, self._d)
@@ -162,7 +173,7 @@ class Obstacles:
 def object_pieces(obj: MapObject) -> list[Piece]:
     if obj.polygon is not None:
         return [
-            Piece("object", obj.name, tuple(s.tolist()), None)  # type: ignore[arg-type]
+            Piece("object", obj.name, tuple(s.tolist()), None)
             for s in polygon_segments(obj.polygon)
         ]
     assert obj.circle is not None

@@ -45,7 +45,9 @@ class LaserSensor:
 
     def __init__(self, segments: FloatArray, circles: FloatArray, profile: SimProfile) -> None:
         self.profile = profile
-        self.angles = PICO_ANGLE_MIN + PICO_ANGLE_INCREMENT * np.arange(PICO_BEAMS)
+        self.angles: FloatArray = np.asarray(
+            PICO_ANGLE_MIN + PICO_ANGLE_INCREMENT * np.arange(PICO_BEAMS), dtype=np.float64
+        )
         self.caster = RayCaster(segments, self.angles, circles, max_range=PICO_RANGE_MAX)
 
     def set_geometry(self, segments: FloatArray, circles: FloatArray) -> None:
@@ -91,8 +93,12 @@ class OdometrySensor:
     """Wheel odometry: the true motion per physics step, with per-run gain and drift errors,
     composed in SE(2) from (0, 0, 0) at the start pose (exact when the errors are 0)."""
 
-    def __init__(self, start: tuple[float, float, float], profile: SimProfile, rng: np.random.Generator) -> None:
-        self.translation_gain = 1.0 + _draw_sign_and_size(rng, profile.odom_translation_gain_error_frac)
+    def __init__(
+        self, start: tuple[float, float, float], profile: SimProfile, rng: np.random.Generator
+    ) -> None:
+        self.translation_gain = 1.0 + _draw_sign_and_size(
+            rng, profile.odom_translation_gain_error_frac
+        )
         self.rotation_gain = 1.0 + _draw_sign_and_size(rng, profile.odom_rotation_gain_error_frac)
         self.drift_rad_per_m = _draw_sign_and_size(rng, profile.odom_heading_drift_rad_per_m)
         self._last = start
@@ -135,7 +141,9 @@ class EffortSensor:
         self.y = 0.0
         self.th = 0.0
 
-    def update(self, load: DriveLoad, vx: float, vy: float, va: float, vmax: float, wmax: float) -> None:
+    def update(
+        self, load: DriveLoad, vx: float, vy: float, va: float, vmax: float, wmax: float
+    ) -> None:
         """``vx, vy, va``: the true velocity in the robot frame."""
         k = self._alpha
         self.x += k * (load.x + EFFORT_ROLLING_FRAC * vx / vmax - self.x)

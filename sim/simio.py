@@ -59,7 +59,9 @@ class SimIO:
         p = self.profile
         self.world = SimWorld(world_map, p.physics_step_s, start=start)
         self.speech = SpeechLog()
-        self._laser = LaserSensor(self.world.obstacles.laser_segments(), self.world.obstacles.circles, p)
+        self._laser = LaserSensor(
+            self.world.obstacles.laser_segments(), self.world.obstacles.circles, p
+        )
         self._odom = OdometrySensor(self.world.pose, p, self.rng)
         self._effort = EffortSensor(p.physics_step_s)
         self._laser_every = p.steps_per(p.laser_rate_hz)

@@ -69,7 +69,11 @@ class SimWorld:
         self._shape_piece: dict[pymunk.Shape, Piece] = {}
         self._add_pieces(self.obstacles.pieces)
 
-        x0, y0, yaw0 = start if start is not None else (world_map.start.x, world_map.start.y, world_map.start.yaw)
+        x0, y0, yaw0 = (
+            start
+            if start is not None
+            else (world_map.start.x, world_map.start.y, world_map.start.yaw)
+        )
         moment = pymunk.moment_for_circle(ROBOT_MASS_KG, 0.0, radius)
         self.robot = pymunk.Body(ROBOT_MASS_KG, moment)
         self.robot.position = (x0, y0)

@@ -56,7 +56,10 @@ def test_raycaster_and_cast_rays_agree_with_float64_reference_within_1mm(seed):
         x, y = rng.uniform(0.2, 4.8, 2)
         yaw = rng.uniform(-np.pi, np.pi)
         want = reference_cast((x, y), BEAMS + yaw, segs, max_range=10.0)
-        for got in (caster.scan(x, y, yaw), cast_rays(np.array([x, y]), BEAMS + yaw, segs, max_range=10.0)):
+        for got in (
+            caster.scan(x, y, yaw),
+            cast_rays(np.array([x, y]), BEAMS + yaw, segs, max_range=10.0),
+        ):
             assert np.array_equal(np.isfinite(got), np.isfinite(want))
             assert not np.isneginf(got).any()
             finite = np.isfinite(want)

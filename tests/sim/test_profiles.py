@@ -63,5 +63,7 @@ def test_invalid_knobs_are_refused(change, message):
 
 
 def test_a_custom_profile_with_a_finer_step_is_accepted():
-    p = dataclasses.replace(get_profile("emc2018"), name="fine", physics_step_s=0.005, laser_rate_hz=20.0)
+    p = dataclasses.replace(
+        get_profile("emc2018"), name="fine", physics_step_s=0.005, laser_rate_hz=20.0
+    )
     assert p.steps_per(20.0) == 10

@@ -61,7 +61,11 @@ def test_turning_on_the_spot_and_the_robot_frame_rotates_with_it():
 
 
 def test_hidden_object_is_added_only_when_revealed():
-    box = MapObject(name="box", polygon=[(2.5, 1.2), (3.1, 1.2), (3.1, 1.8), (2.5, 1.8)], appears="after_parking")
+    box = MapObject(
+        name="box",
+        polygon=[(2.5, 1.2), (3.1, 1.2), (3.1, 1.8), (2.5, 1.8)],
+        appears="after_parking",
+    )
     w = SimWorld(box_map(start=(1.0, 1.5, 0.0), objects=(box,)), 0.01)
     assert len(w.obstacles.laser_segments()) == 4
     assert w.reveal_hidden_objects() is True

@@ -41,7 +41,9 @@ def open_map(walls: list[tuple[float, float, float, float]], start=(0.0, 0.0, 0.
     )
 
 
-def box_distances(x: float, y: float, world_angles: np.ndarray, width: float = ROOM_W, height: float = ROOM_H) -> np.ndarray:
+def box_distances(
+    x: float, y: float, world_angles: np.ndarray, width: float = ROOM_W, height: float = ROOM_H
+) -> np.ndarray:
     """Exact distance from (x, y) inside the box to its boundary along each world angle."""
     c, s = np.cos(world_angles), np.sin(world_angles)
     with np.errstate(divide="ignore"):

@@ -1,0 +1,984 @@
+"""The run log: one file per run, streamed tick by tick, read back whole.
+
+Written by ``RunLogWriter``, a runner observer (``MissionRunner.add_observer``) plus a
+py_trees visitor (``BehaviourTree.add_visitor``) that sees every node as it is ticked, so a
+child that its parent invalidates later in the same tick is still logged with what it did.
+Nothing is recorded from inside behaviours. Read by ``read_run_log``.
+
+The file
+--------
+
+``MAGIC`` (8 bytes), then records, each ``<u32 length><u32 crc32>`` and ``length`` bytes of
+chunk. The chunks are the successive outputs of ONE zlib stream, flushed with
+``Z_SYNC_FLUSH`` after every frame (so each chunk decompresses, given the ones before it, to
+exactly one frame, and the stream shares its window across ticks: node names, feedback texts
+and keys that repeat cost almost nothing). Every record is written and flushed as its tick
+ends, so a crashed or killed run reads up to its last whole tick: the reader stops at the
+first short or corrupt record and says so (``RunLog.truncated``).
+
+A frame is ``<u8 kind><u32 json length><u32 blob length>``, a UTF-8 JSON object and a
+binary blob. Kinds: ``HEADER`` (first), ``TICK`` (one per tick), ``END`` (on a clean close).
+
+The header (``LogHeader``): format and version, the tree file (as given and resolved, with
+the SHA-256 of every file it includes), the map file, its walls, objects and start pose,
+seed, profile, mission, tick rate, time limit, and the node table: per node its index
+(preorder), name, type, kind, parent index, unique path (``pico_bt.tree_loader``), file
+and line, whether it is a safety decorator, and its status before the first tick.
+
+A tick (``TickRecord``; JSON keys in brackets, absent when empty):
+
+* ``[k]`` tick number, ``[t]`` IO time (s);
+* ``[v]`` the nodes ticked, in the order py_trees visited them;
+* ``[s]``, ``[f]``: status and feedback message of every node as it was *during* the tick
+  (a ticked node: at its visit; any other: at the end of the tick), stored as changes
+  against the previous tick (``[[node, "S"|"F"|"R"|"I"], ...]``, ``[[node, text], ...]``);
+  ``[e]``: ticked nodes whose status at the end of the tick differs from that (invalidated
+  by a parent after their visit);
+* ``[bb]``, ``[bbx]``: blackboard keys changed (JSON-able copies, ``to_jsonable``) and
+  removed since the previous tick; the sensor keys the IO section holds are skipped
+  (``SKIPPED_KEYS``);
+* ``[o]``, ``[ef]``: odometry ``[x, y, a, timestamp]`` and control effort
+  ``[x, y, th, timestamp]``, present only on the ticks a NEW message arrived;
+  ``[sc]``: the new scan's encoding, beam count and ``[range_min, range_max, angle_min,
+  angle_max, angle_increment, timestamp]``, its ranges in the blob (``encode_ranges``);
+* ``[c]`` the command sent ``[vx, vy, va, blind_reverse]``; ``[p]`` the true pose (simulator);
+* ``[ev]`` events: ``speech``, ``contact``, ``safety`` (a safety decorator took over or
+  released: it was ticked without ticking its child), ``phase`` (``/phase`` changed).
+
+Sizes (``bench/bench_runlog.py``): scans quantised to whole millimetres are stored as
+uint16 mm, delta-coded beam to beam, zig-zagged and byte-shuffled (the high bytes of small
+deltas are all zero) before zlib: about 0.7 kB a scan. Floats go as JSON ``repr``, which reads
+back bit for bit, so input replay (``pico_bt.replay``) feeds the tree exactly what it saw.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import enum
+import hashlib
+import json
+import math
+import struct
+import zlib
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import IO, TYPE_CHECKING, Any
+from uuid import UUID
+
+import numpy as np
+import numpy.typing as npt
+import py_trees
+from py_trees.behaviour import Behaviour
+from py_trees.common import Status
+from pydantic import BaseModel, ConfigDict, ValidationError
+
+from pico_bt import keys
+from pico_bt.io import Command, ControlEffort, LaserData, OdometryData
+from pico_bt.problems import InputError, Problem
+
+if TYPE_CHECKING:
+    from pico_bt.maps import WorldMap
+    from pico_bt.runner import MissionRunner, TickInfo
+    from pico_bt.tree_loader import LoadedTree, NodeSource
+
+FORMAT = "pico-bt/run-log"
+VERSION = 1
+MAGIC = b"PBLOG\x00\x01\n"
+LOG_NAME = "run.pblog"  # what ``pico-bt run`` writes in its output folder
+
+HEADER, TICK, END = 1, 2, 3
+_RECORD = struct.Struct("<II")  # chunk length, crc32 of the chunk
+_FRAME = struct.Struct("<BII")  # kind, json length, blob length
+ZLIB_LEVEL = 6  # measured in the benchmark: level 1 is barely faster and 15 % larger
+
+STATUS_CODE: dict[Status, str] = {
+    Status.SUCCESS: "S",
+    Status.FAILURE: "F",
+    Status.RUNNING: "R",
+    Status.INVALID: "I",
+}
+CODE_STATUS: dict[str, Status] = {v: k for k, v in STATUS_CODE.items()}
+
+# The IO section holds these (or they are derived from what it holds): not in the diffs.
+SKIPPED_KEYS = frozenset(
+    {
+        keys.TIME,
+        keys.LASER,
+        keys.LASER_AGE,
+        keys.POINTS,
+        keys.ODOMETRY,
+        keys.EFFORT,
+        keys.COMMAND_SENT,
+    }
+)
+
+# Blackboard values are copied into the log as JSON; bigger things are summarised by a
+# digest (still diffed exactly: a change changes the digest).
+MAX_INLINE_ITEMS = 64  # array elements, list items or dict entries stored as they are
+MAX_DEPTH = 6  # nesting of dataclasses/lists copied; deeper is a repr
+MAX_TEXT = 2000  # characters of a string or repr kept
+
+SCAN_MM = "mm16d"  # uint16 millimetres, delta-coded, zig-zagged, byte-shuffled
+SCAN_F32 = "f32"  # float32, byte-shuffled (exact when the ranges are float32 values)
+SCAN_F64 = "f64"  # float64, byte-shuffled (always exact)
+MM_PER_M = 1000.0
+
+
+# --- JSON copies of blackboard values ---------------------------------------------------
+
+
+def _float(x: float) -> float | str:
+    return x if math.isfinite(x) else ("nan" if math.isnan(x) else ("inf" if x > 0 else "-inf"))
+
+
+def _digest(data: bytes) -> str:
+    return f"{zlib.crc32(data):08x}"
+
+
+def to_jsonable(value: Any, depth: int = 0) -> Any:
+    """A JSON-able copy of a blackboard value (non-finite floats as ``"nan"``/``"inf"``).
+
+    Dataclasses and pydantic models become dicts with their type under ``"__type__"``,
+    enums ``"Type.NAME"``, numpy arrays lists (or, past ``MAX_INLINE_ITEMS``, their shape,
+    dtype and a digest), anything else its ``repr``.
+    """
+    if value is None or isinstance(value, bool | int | str):
+        return value[:MAX_TEXT] if isinstance(value, str) else value
+    if isinstance(value, float):
+        return _float(value)
+    if isinstance(value, enum.Enum):
+        return f"{type(value).__name__}.{value.name}"
+    if isinstance(value, np.generic):
+        return to_jsonable(value.item(), depth)
+    if isinstance(value, np.ndarray):
+        if value.size <= MAX_INLINE_ITEMS:
+            return to_jsonable(value.tolist(), depth)
+        return {
+            "__ndarray__": list(value.shape),
+            "dtype": str(value.dtype),
+            "digest": _digest(np.ascontiguousarray(value).tobytes()),
+        }
+    if depth >= MAX_DEPTH:
+        return {"__repr__": repr(value)[:MAX_TEXT]}
+    if isinstance(value, list | tuple):
+        if len(value) <= MAX_INLINE_ITEMS:
+            return [to_jsonable(v, depth + 1) for v in value]
+        head = [to_jsonable(v, depth + 1) for v in value[:8]]
+        whole = json.dumps([to_jsonable(v, depth + 1) for v in value], separators=(",", ":"))
+        return {"__len__": len(value), "head": head, "digest": _digest(whole.encode())}
+    if isinstance(value, dict):
+        items = list(value.items())
+        out = {str(k): to_jsonable(v, depth + 1) for k, v in items[:MAX_INLINE_ITEMS]}
+        if len(items) > MAX_INLINE_ITEMS:
+            rest = json.dumps([[str(k), to_jsonable(v, depth + 1)] for k, v in items])
+            out["__len__"] = len(items)
+            out["__digest__"] = _digest(rest.encode())
+        return out
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        out = {"__type__": type(value).__name__}
+        for f in dataclasses.fields(value):
+            out[f.name] = to_jsonable(getattr(value, f.name), depth + 1)
+        return out
+    if isinstance(value, BaseModel):
+        out = {"__type__": type(value).__name__}
+        for name in type(value).model_fields:
+            out[name] = to_jsonable(getattr(value, name), depth + 1)
+        return out
+    return {"__repr__": repr(value)[:MAX_TEXT]}
+
+
+def _is_immutable(value: Any) -> bool:
+    """True for values that cannot change without being replaced (skip re-copying them).
+
+    Frozen dataclasses and frozen pydantic models count as immutable: a behaviour that
+    mutates an array inside one in place would be missed (none does).
+    """
+    if value is None or isinstance(value, bool | int | float | str | enum.Enum):
+        return True
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        return bool(type(value).__dataclass_params__.frozen)  # type: ignore[attr-defined]
+    if isinstance(value, BaseModel):
+        return bool(type(value).model_config.get("frozen", False))
+    return False
+
+
+# --- scans ----------------------------------------------------------------------------
+
+
+def _shuffle(raw: bytes, width: int) -> bytes:
+    """Byte-plane shuffle: all first bytes, then all second bytes, ..."""
+    return np.frombuffer(raw, dtype=np.uint8).reshape(-1, width).T.tobytes()
+
+
+def _unshuffle(data: bytes, width: int) -> bytes:
+    return np.frombuffer(data, dtype=np.uint8).reshape(width, -1).T.tobytes()
+
+
+def encode_ranges(ranges: npt.NDArray[np.float64]) -> tuple[str, bytes]:
+    """The ranges as bytes, losslessly: ``(encoding, data)``.
+
+    Whole millimetres (``mm / 1000`` gives back the very same floats, all in
+    ``0..65.535`` m) go as uint16 mm, delta-coded beam to beam; otherwise float32 when that
+    is exact, else float64.
+    """
+    r = np.asarray(ranges, dtype=np.float64)
+    if np.all(np.isfinite(r)):
+        mm = np.round(r * MM_PER_M)
+        in_range = mm.min(initial=0.0) >= 0.0 and mm.max(initial=0.0) <= 65535.0
+        if in_range and np.array_equal(mm / MM_PER_M, r):
+            m16 = mm.astype(np.uint16)
+            delta = np.diff(m16, prepend=np.uint16(0)).view(np.int16)  # wraps mod 2^16
+            zig = ((delta << 1) ^ (delta >> 15)).view(np.uint16)
+            return SCAN_MM, _shuffle(zig.astype("<u2").tobytes(), 2)
+    f32 = r.astype(np.float32)
+    if np.array_equal(f32.astype(np.float64), r, equal_nan=True):
+        return SCAN_F32, _shuffle(f32.astype("<f4").tobytes(), 4)
+    return SCAN_F64, _shuffle(r.astype("<f8").tobytes(), 8)
+
+
+def decode_ranges(encoding: str, data: bytes, n: int) -> npt.NDArray[np.float64]:
+    """Inverse of ``encode_ranges``."""
+    if encoding == SCAN_MM:
+        zig = np.frombuffer(_unshuffle(data, 2), dtype="<u2").astype(np.uint16)
+        delta = (zig >> 1).view(np.int16) ^ -(zig & 1).view(np.int16)
+        mm = np.cumsum(delta.view(np.uint16), dtype=np.uint16)  # mod 2^16, as encoded
+        out = mm.astype(np.float64) / MM_PER_M
+    elif encoding == SCAN_F32:
+        out = np.frombuffer(_unshuffle(data, 4), dtype="<f4").astype(np.float64)
+    elif encoding == SCAN_F64:
+        out = np.frombuffer(_unshuffle(data, 8), dtype="<f8").astype(np.float64)
+    else:
+        raise ValueError(f"unknown scan encoding {encoding!r}")
+    if len(out) != n:
+        raise ValueError(f"scan has {len(out)} beams, header says {n}")
+    return out
+
+
+def scan_bytes_per_beam(encoding: str) -> int:
+    return {SCAN_MM: 2, SCAN_F32: 4, SCAN_F64: 8}[encoding]
+
+
+# --- the node table -------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class NodeInfo:
+    """One node of the logged tree (``index`` is its place in preorder)."""
+
+    index: int
+    name: str
+    type: str
+    kind: str
+    parent: int | None
+    path: str
+    is_safety: bool = False
+    file: str | None = None
+    line: int | None = None
+    memory: bool | None = None  # composites: Sequence/Selector with memory
+
+    def as_json(self) -> dict[str, Any]:
+        return dataclasses.asdict(self)
+
+
+def _preorder(root: Behaviour) -> list[tuple[Behaviour | None, Behaviour]]:
+    out: list[tuple[Behaviour | None, Behaviour]] = []
+    stack: list[tuple[Behaviour | None, Behaviour]] = [(None, root)]
+    while stack:
+        parent, node = stack.pop()
+        out.append((parent, node))
+        stack.extend((node, c) for c in reversed(node.children))
+    return out
+
+
+def _kind_of(node: Behaviour) -> str:
+    kind = getattr(type(node), "KIND", None)
+    if isinstance(kind, str):
+        return kind
+    if isinstance(node, py_trees.composites.Composite):
+        return "composite"
+    if isinstance(node, py_trees.decorators.Decorator):
+        return "decorator"
+    return "action"
+
+
+def node_table(root: Behaviour, sources: Mapping[UUID, NodeSource] | None = None) -> list[NodeInfo]:
+    """The tree's nodes in preorder; paths, types and kinds from the loader when given,
+    else made up from the names (``root/Name/children[i]/Child``)."""
+    sources = sources or {}
+    pairs = _preorder(root)
+    index = {node.id: i for i, (_, node) in enumerate(pairs)}
+    made_up: dict[UUID, str] = {}
+    table: list[NodeInfo] = []
+    for i, (parent, node) in enumerate(pairs):
+        src = sources.get(node.id)
+        if src is not None:
+            path, type_name, kind, safety = src.path, src.type_name, str(src.kind), src.is_safety
+            file, line = str(src.file), src.line
+        else:
+            if parent is None:
+                path = f"root/{node.name}"
+            else:
+                k = parent.children.index(node)
+                path = f"{made_up[parent.id]}/children[{k}]/{node.name}"
+            type_name, kind, file, line = type(node).__name__, _kind_of(node), None, None
+            safety = kind == "decorator" and node.name.startswith("Safety: ")
+        made_up[node.id] = path
+        memory = getattr(node, "memory", None)
+        table.append(
+            NodeInfo(
+                index=i,
+                name=node.name,
+                type=type_name,
+                kind=kind,
+                parent=None if parent is None else index[parent.id],
+                path=path,
+                is_safety=safety,
+                file=file,
+                line=line,
+                memory=memory if isinstance(memory, bool) else None,
+            )
+        )
+    return table
+
+
+# --- records ----------------------------------------------------------------------------
+
+
+@dataclass
+class TickRecord:
+    """One tick as logged, with every node's status and feedback in full."""
+
+    tick: int
+    time: float
+    ticked: tuple[int, ...]  # node indices in visiting order
+    statuses: tuple[Status, ...]  # per node, during the tick
+    feedback: tuple[str, ...]  # per node, during the tick
+    ended: dict[int, Status] = field(default_factory=dict)  # ticked, then changed this tick
+    blackboard: dict[str, Any] = field(default_factory=dict)  # changed keys: JSON-able copies
+    removed: tuple[str, ...] = ()  # blackboard keys gone since the last tick
+    laser: LaserData | None = None  # only when new this tick
+    odometry: OdometryData | None = None  # only when new this tick
+    effort: ControlEffort | None = None  # only when new this tick
+    command: Command = field(default_factory=Command)  # what was sent to the base
+    pose: tuple[float, float, float] | None = None  # true pose (simulator)
+    events: tuple[dict[str, Any], ...] = ()
+
+    def status_of(self, node: int) -> Status:
+        return self.statuses[node]
+
+
+class _HeaderModel(BaseModel):
+    """The header's required fields (others are kept in ``LogHeader.raw``)."""
+
+    model_config = ConfigDict(extra="allow")
+
+    format: str
+    version: int
+    tree: str
+    nodes: list[dict[str, Any]]
+    initial_statuses: str
+    initial_feedback: list[str]
+
+
+@dataclass
+class LogHeader:
+    """The first record: what ran, where, and the node table."""
+
+    raw: dict[str, Any]
+    nodes: tuple[NodeInfo, ...]
+    initial_statuses: tuple[Status, ...]
+    initial_feedback: tuple[str, ...]
+
+    @property
+    def version(self) -> int:
+        return int(self.raw["version"])
+
+    @property
+    def tree(self) -> str:
+        return str(self.raw["tree"])
+
+    @property
+    def tree_resolved(self) -> str | None:
+        v = self.raw.get("tree_resolved")
+        return str(v) if v else None
+
+    @property
+    def seed(self) -> int:
+        return int(self.raw.get("seed", 0))
+
+    @property
+    def tick_hz(self) -> float | None:
+        v = self.raw.get("tick_hz")
+        return float(v) if v is not None else None
+
+    @property
+    def time_limit_s(self) -> float | None:
+        v = self.raw.get("time_limit_s")
+        return float(v) if v is not None else None
+
+    @property
+    def walls(self) -> npt.NDArray[np.float64]:
+        return np.asarray(self.raw.get("walls", []), dtype=float).reshape(-1, 4)
+
+    @property
+    def start(self) -> tuple[float, float, float] | None:
+        s = self.raw.get("start")
+        return (float(s[0]), float(s[1]), float(s[2])) if s else None
+
+    def node_index(self) -> dict[str, int]:
+        return {n.path: n.index for n in self.nodes}
+
+
+@dataclass
+class RunLog:
+    """A run log as read back: header, ticks in order, and how the file ended."""
+
+    path: Path
+    header: LogHeader
+    ticks: list[TickRecord]
+    end: dict[str, Any] | None  # the END record (None: the run did not close the log)
+    truncated: bool  # the file ends in a partial or corrupt record
+
+    @property
+    def nodes(self) -> tuple[NodeInfo, ...]:
+        return self.header.nodes
+
+    def position(self, tick: int) -> int:
+        """The list position of tick number ``tick`` (ticks are numbered from 0 on)."""
+        if self.ticks and 0 <= tick - self.ticks[0].tick < len(self.ticks):
+            pos = tick - self.ticks[0].tick
+            if self.ticks[pos].tick == tick:
+                return pos
+        for i, rec in enumerate(self.ticks):
+            if rec.tick == tick:
+                return i
+        raise KeyError(tick)
+
+    def blackboard_at(self, pos: int) -> dict[str, Any]:
+        """The blackboard (JSON copies, sensor keys skipped) after the tick at ``pos``."""
+        board: dict[str, Any] = dict(self.header.raw.get("initial_blackboard", {}))
+        for rec in self.ticks[: pos + 1]:
+            board.update(rec.blackboard)
+            for k in rec.removed:
+                board.pop(k, None)
+        return board
+
+    def last_laser(self, pos: int) -> LaserData | None:
+        """The newest scan at the tick at ``pos`` (kept from earlier ticks)."""
+        for rec in reversed(self.ticks[: pos + 1]):
+            if rec.laser is not None:
+                return rec.laser
+        return None
+
+    def last_odometry(self, pos: int) -> OdometryData | None:
+        for rec in reversed(self.ticks[: pos + 1]):
+            if rec.odometry is not None:
+                return rec.odometry
+        return None
+
+
+# --- writing ----------------------------------------------------------------------------
+
+
+def _command_json(c: Command) -> list[Any]:
+    return [c.vx, c.vy, c.va, bool(c.blind_reverse)]
+
+
+def _file_digest(path: Path) -> str | None:
+    try:
+        return hashlib.sha256(path.read_bytes()).hexdigest()
+    except OSError:
+        return None
+
+
+def run_header(
+    *,
+    tree: str | Path,
+    loaded: LoadedTree | None = None,
+    world: WorldMap | None = None,
+    map_path: str | Path | None = None,
+    seed: int = 0,
+    profile: str = "",
+    mission: str | None = None,
+    tick_hz: float | None = None,
+    time_limit_s: float | None = None,
+) -> dict[str, Any]:
+    """The header fields of a run (the writer adds the node table and initial state)."""
+    tree_path = Path(tree)
+    out: dict[str, Any] = {
+        "tree": str(tree),
+        "tree_resolved": str(tree_path.resolve()),
+        "map": str(map_path) if map_path is not None else None,
+        "seed": int(seed),
+        "profile": profile,
+        "mission": mission,
+        "tick_hz": tick_hz,
+        "time_limit_s": time_limit_s,
+    }
+    if loaded is not None:
+        out["description"] = loaded.description
+        out["files"] = [
+            {"path": str(f.path), "sha256": _file_digest(Path(f.path))} for f in loaded.files
+        ]
+    if world is not None:
+        out["map_name"] = world.name
+        out["walls"] = np.asarray(world.walls, dtype=float).reshape(-1, 4).tolist()
+        out["object_segments"] = world.object_segments().tolist()
+        out["object_circles"] = world.object_circles().tolist()
+        out["start"] = [world.start.x, world.start.y, world.start.yaw]
+    return out
+
+
+class _Capture(py_trees.visitors.VisitorBase):
+    """Status and feedback of each node at its visit, and the visiting order."""
+
+    def __init__(self, index: Mapping[UUID, int]) -> None:
+        super().__init__(full=False)
+        self.index = index
+        self.order: list[int] = []
+        self.seen: dict[int, tuple[Status, str]] = {}
+
+    def initialise(self) -> None:
+        self.order = []
+        self.seen = {}
+
+    def run(self, behaviour: Behaviour) -> None:
+        i = self.index.get(behaviour.id)
+        if i is None:
+            return
+        if i not in self.seen:
+            self.order.append(i)
+        self.seen[i] = (behaviour.status, behaviour.feedback_message)
+
+
+class TickRecorder:
+    """Builds a ``TickRecord`` after every tick of a tree: its visitor sees each node as it
+    is ticked; ``record`` reads the rest (the tree now, the blackboard, the IO accessors).
+
+    ``pose``: the simulator's true pose now; ``speech``: the IO's spoken lines so far
+    (``(time, text)``); ``contacts``: its contact events so far (objects with ``time``,
+    ``x``, ``y``, ``label``, ``parking``). Each is read after every tick and only what is
+    new is kept.
+    """
+
+    def __init__(
+        self,
+        root: Behaviour,
+        *,
+        sources: Mapping[UUID, NodeSource] | None = None,
+        pose: Callable[[], Sequence[float]] | None = None,
+        speech: Callable[[], Sequence[tuple[float, str]]] | None = None,
+        contacts: Callable[[], Sequence[Any]] | None = None,
+    ) -> None:
+        self.root = root
+        self.table = node_table(root, sources)
+        self.nodes = [node for _, node in _preorder(root)]
+        self.index = {node.id: i for i, node in enumerate(self.nodes)}
+        self.child_of_safety = {
+            n.index: self.index[self.nodes[n.index].children[0].id]
+            for n in self.table
+            if n.is_safety and self.nodes[n.index].children
+        }
+        self.capture = _Capture(self.index)
+        self.pose = pose
+        self.speech = speech
+        self.contacts = contacts
+        self._speech_seen = 0
+        self._contacts_seen = 0
+        self._board: dict[str, Any] = {}  # key -> JSON copy, as last seen
+        self._board_obj: dict[str, Any] = {}  # key -> the object last copied
+        self._safety_on: dict[int, bool] = {i: False for i in self.child_of_safety}
+        self._last_odom: OdometryData | None = None
+        self._last_effort: ControlEffort | None = None
+        self.initial_statuses = tuple(n.status for n in self.nodes)
+        self.initial_feedback = tuple(n.feedback_message for n in self.nodes)
+        self.initial_blackboard = self.board_changes()[0]
+
+    def attach(self, tree: py_trees.trees.BehaviourTree) -> None:
+        tree.add_visitor(self.capture)
+
+    def from_info(self, info: TickInfo) -> TickRecord:
+        """The record of the tick ``info`` describes (call it right after the tick)."""
+        snap = info.snapshot
+        odom = snap.odometry if snap.odometry is not self._last_odom else None
+        effort = snap.effort if snap.effort is not self._last_effort else None
+        self._last_odom, self._last_effort = snap.odometry, snap.effort
+        return self.record(
+            tick=info.tick,
+            time=info.time,
+            laser=snap.laser if snap.new_laser else None,
+            odometry=odom,
+            effort=effort,
+            command=info.command,
+        )
+
+    def record(
+        self,
+        *,
+        tick: int,
+        time: float,
+        laser: LaserData | None,
+        odometry: OdometryData | None,
+        effort: ControlEffort | None,
+        command: Command,
+    ) -> TickRecord:
+        """The record of the tick just ended, from the visitor's capture and the tree now."""
+        seen = self.capture.seen
+        statuses: list[Status] = []
+        feedback: list[str] = []
+        ended: dict[int, Status] = {}
+        for i, node in enumerate(self.nodes):
+            visit = seen.get(i)
+            if visit is None:
+                statuses.append(node.status)
+                feedback.append(node.feedback_message)
+            else:
+                statuses.append(visit[0])
+                feedback.append(visit[1])
+                if node.status != visit[0]:
+                    ended[i] = node.status
+        changed, removed = self.board_changes()
+        events: list[dict[str, Any]] = []
+        if keys.PHASE in changed:
+            events.append({"kind": "phase", "phase": changed[keys.PHASE]})
+        for i, child in self.child_of_safety.items():
+            on = i in seen and child not in seen and seen[i][0] == Status.RUNNING
+            if on != self._safety_on[i]:
+                self._safety_on[i] = on
+                message = seen[i][1] if on else ""
+                events.append({"kind": "safety", "node": i, "active": on, "message": message})
+        if self.speech is not None:
+            lines = self.speech()
+            for t, text in lines[self._speech_seen :]:
+                events.append({"kind": "speech", "time": float(t), "text": str(text)})
+            self._speech_seen = len(lines)
+        if self.contacts is not None:
+            contacts = self.contacts()
+            for c in contacts[self._contacts_seen :]:
+                events.append(
+                    {
+                        "kind": "contact",
+                        "time": float(getattr(c, "time", time)),
+                        "x": float(getattr(c, "x", math.nan)),
+                        "y": float(getattr(c, "y", math.nan)),
+                        "label": str(getattr(c, "label", "")),
+                        "parking": bool(getattr(c, "parking", False)),
+                    }
+                )
+            self._contacts_seen = len(contacts)
+        pose = None
+        if self.pose is not None:
+            p = self.pose()
+            pose = (float(p[0]), float(p[1]), float(p[2]))
+        return TickRecord(
+            tick=tick,
+            time=float(time),
+            ticked=tuple(self.capture.order),
+            statuses=tuple(statuses),
+            feedback=tuple(feedback),
+            ended=ended,
+            blackboard=changed,
+            removed=removed,
+            laser=laser,
+            odometry=odometry,
+            effort=effort,
+            command=command,
+            pose=pose,
+            events=tuple(events),
+        )
+
+    def board_changes(self) -> tuple[dict[str, Any], tuple[str, ...]]:
+        """Blackboard keys changed (JSON copies) and removed since the last call."""
+        storage = py_trees.blackboard.Blackboard.storage
+        changed: dict[str, Any] = {}
+        for key, value in storage.items():
+            if key in SKIPPED_KEYS:
+                continue
+            if key in self._board_obj and self._board_obj[key] is value and _is_immutable(value):
+                continue
+            copy = to_jsonable(value)
+            self._board_obj[key] = value
+            if key not in self._board or self._board[key] != copy:
+                self._board[key] = copy
+                changed[key] = copy
+        removed = tuple(k for k in self._board if k not in storage)
+        for k in removed:
+            del self._board[k]
+            self._board_obj.pop(k, None)
+        return changed, removed
+
+
+class RunLogWriter:
+    """Streams a run log: attach it to a runner, close it when the run ends.
+
+    ``sources``, ``pose``, ``speech``, ``contacts``: as for ``TickRecorder``; ``header``:
+    the run's fields (``run_header``). ``keep=True`` also keeps the records written in
+    ``records`` (tests).
+    """
+
+    def __init__(
+        self,
+        path: str | Path,
+        root: Behaviour,
+        *,
+        sources: Mapping[UUID, NodeSource] | None = None,
+        header: Mapping[str, Any] | None = None,
+        pose: Callable[[], Sequence[float]] | None = None,
+        speech: Callable[[], Sequence[tuple[float, str]]] | None = None,
+        contacts: Callable[[], Sequence[Any]] | None = None,
+        keep: bool = False,
+        level: int = ZLIB_LEVEL,
+    ) -> None:
+        self.path = Path(path)
+        self.recorder = TickRecorder(
+            root, sources=sources, pose=pose, speech=speech, contacts=contacts
+        )
+        self.keep = keep
+        self.records: list[TickRecord] = []
+        rec = self.recorder
+        self._statuses = rec.initial_statuses
+        self._feedback = rec.initial_feedback
+        self._z = zlib.compressobj(level)
+        self._closed = False
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        self._file: IO[bytes] = open(self.path, "wb")  # noqa: SIM115  (closed in close())
+        self._file.write(MAGIC)
+        head = {
+            "format": FORMAT,
+            "version": VERSION,
+            "tree": "",
+            **dict(header or {}),
+            "nodes": [n.as_json() for n in rec.table],
+            "initial_statuses": "".join(STATUS_CODE[s] for s in rec.initial_statuses),
+            "initial_feedback": list(rec.initial_feedback),
+            "initial_blackboard": rec.initial_blackboard,
+        }
+        self._frame(HEADER, head)
+
+    # -- wiring ------------------------------------------------------------------------
+
+    @classmethod
+    def attached(cls, path: str | Path, runner: MissionRunner, **kwargs: Any) -> RunLogWriter:
+        """A writer for ``runner``'s tree, added as its visitor and observer."""
+        writer = cls(path, runner.tree.root, **kwargs)
+        writer.attach(runner)
+        return writer
+
+    def attach(self, runner: MissionRunner) -> None:
+        self.recorder.attach(runner.tree)
+        runner.add_observer(self)
+
+    def __call__(self, info: TickInfo) -> None:
+        """The runner observer: log the tick that just ended."""
+        self.write_tick(self.recorder.from_info(info))
+
+    # -- encoding -----------------------------------------------------------------------
+
+    def write_tick(self, rec: TickRecord) -> None:
+        """Append one tick (diffs against the last one written) and flush it to the file."""
+        doc: dict[str, Any] = {"k": rec.tick, "t": rec.time}
+        if rec.ticked:
+            doc["v"] = list(rec.ticked)
+        s = [[i, STATUS_CODE[st]] for i, st in enumerate(rec.statuses) if st != self._statuses[i]]
+        if s:
+            doc["s"] = s
+        f = [[i, fb] for i, fb in enumerate(rec.feedback) if fb != self._feedback[i]]
+        if f:
+            doc["f"] = f
+        self._statuses, self._feedback = rec.statuses, rec.feedback
+        if rec.ended:
+            doc["e"] = [[i, STATUS_CODE[st]] for i, st in sorted(rec.ended.items())]
+        if rec.blackboard:
+            doc["bb"] = rec.blackboard
+        if rec.removed:
+            doc["bbx"] = list(rec.removed)
+        if rec.odometry is not None:
+            o = rec.odometry
+            doc["o"] = [o.x, o.y, o.a, o.timestamp]
+        if rec.effort is not None:
+            e = rec.effort
+            doc["ef"] = [e.x, e.y, e.th, e.timestamp]
+        blob = b""
+        if rec.laser is not None:
+            las = rec.laser
+            enc, blob = encode_ranges(las.ranges)
+            doc["sc"] = {
+                "enc": enc,
+                "n": len(las.ranges),
+                "m": [
+                    las.range_min,
+                    las.range_max,
+                    las.angle_min,
+                    las.angle_max,
+                    las.angle_increment,
+                    las.timestamp,
+                ],
+            }
+        doc["c"] = _command_json(rec.command)
+        if rec.pose is not None:
+            doc["p"] = list(rec.pose)
+        if rec.events:
+            doc["ev"] = list(rec.events)
+        self._frame(TICK, doc, blob)
+        if self.keep:
+            self.records.append(rec)
+
+    def _frame(self, kind: int, doc: Mapping[str, Any], blob: bytes = b"") -> None:
+        if self._closed:
+            raise ValueError(f"run log {self.path} is closed")
+        text = json.dumps(doc, separators=(",", ":")).encode()
+        frame = _FRAME.pack(kind, len(text), len(blob)) + text + blob
+        chunk = self._z.compress(frame) + self._z.flush(zlib.Z_SYNC_FLUSH)
+        self._file.write(_RECORD.pack(len(chunk), zlib.crc32(chunk)) + chunk)
+        self._file.flush()
+
+    def close(self, end: Mapping[str, Any] | None = None) -> None:
+        """Write the END record (with ``end``, e.g. the result) and close; idempotent."""
+        if self._closed:
+            return
+        try:
+            self._frame(END, dict(end or {}))
+            tail = self._z.flush(zlib.Z_FINISH)
+            if tail:
+                self._file.write(_RECORD.pack(len(tail), zlib.crc32(tail)) + tail)
+        finally:
+            self._closed = True
+            self._file.close()
+
+    def __enter__(self) -> RunLogWriter:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+
+# --- reading ----------------------------------------------------------------------------
+
+
+def _problem(path: Path, message: str) -> InputError:
+    return InputError([Problem(str(path), None, "", message)])
+
+
+def _frames(data: bytes) -> tuple[list[tuple[int, dict[str, Any], bytes]], bool]:
+    """The whole frames in ``data`` (after the magic), and whether the file was cut short."""
+    z = zlib.decompressobj()
+    frames: list[tuple[int, dict[str, Any], bytes]] = []
+    pos = len(MAGIC)
+    pending = b""
+    while pos < len(data):
+        if pos + _RECORD.size > len(data):
+            return frames, True
+        length, crc = _RECORD.unpack_from(data, pos)
+        chunk = data[pos + _RECORD.size : pos + _RECORD.size + length]
+        if len(chunk) < length or zlib.crc32(chunk) != crc:
+            return frames, True
+        pos += _RECORD.size + length
+        try:
+            pending += z.decompress(chunk)
+        except zlib.error:
+            return frames, True
+        while len(pending) >= _FRAME.size:
+            kind, jlen, blen = _FRAME.unpack_from(pending, 0)
+            end = _FRAME.size + jlen + blen
+            if len(pending) < end:
+                break
+            doc = json.loads(pending[_FRAME.size : _FRAME.size + jlen])
+            frames.append((kind, doc, pending[_FRAME.size + jlen : end]))
+            pending = pending[end:]
+    return frames, bool(pending)
+
+
+def _header(path: Path, doc: dict[str, Any]) -> LogHeader:
+    if doc.get("format") != FORMAT:
+        raise _problem(path, f"not a pico-bt run log (format {doc.get('format')!r})")
+    if doc.get("version") != VERSION:
+        raise _problem(
+            path, f"run log version {doc.get('version')} is not supported (this reads {VERSION})"
+        )
+    try:
+        model = _HeaderModel.model_validate(doc)
+    except ValidationError as exc:
+        raise InputError(
+            [
+                Problem(str(path), None, f"header.{'.'.join(map(str, e['loc']))}", e["msg"])
+                for e in exc.errors()
+            ]
+        ) from exc
+    nodes = tuple(NodeInfo(**n) for n in model.nodes)
+    return LogHeader(
+        raw=doc,
+        nodes=nodes,
+        initial_statuses=tuple(CODE_STATUS[c] for c in model.initial_statuses),
+        initial_feedback=tuple(model.initial_feedback),
+    )
+
+
+def _tick(doc: dict[str, Any], blob: bytes, prev_s: list[Status], prev_f: list[str]) -> TickRecord:
+    for i, code in doc.get("s", ()):
+        prev_s[i] = CODE_STATUS[code]
+    for i, text in doc.get("f", ()):
+        prev_f[i] = text
+    laser = None
+    if "sc" in doc:
+        sc = doc["sc"]
+        rmin, rmax, amin, amax, ainc, ts = sc["m"]
+        laser = LaserData(rmin, rmax, amin, amax, ainc, decode_ranges(sc["enc"], blob, sc["n"]), ts)
+    odom = OdometryData(*doc["o"]) if "o" in doc else None
+    effort = ControlEffort(*doc["ef"]) if "ef" in doc else None
+    c = doc.get("c", [0.0, 0.0, 0.0, False])
+    pose = doc.get("p")
+    return TickRecord(
+        tick=int(doc["k"]),
+        time=float(doc["t"]),
+        ticked=tuple(doc.get("v", ())),
+        statuses=tuple(prev_s),
+        feedback=tuple(prev_f),
+        ended={int(i): CODE_STATUS[code] for i, code in doc.get("e", ())},
+        blackboard=dict(doc.get("bb", {})),
+        removed=tuple(doc.get("bbx", ())),
+        laser=laser,
+        odometry=odom,
+        effort=effort,
+        command=Command(float(c[0]), float(c[1]), float(c[2]), bool(c[3])),
+        pose=(float(pose[0]), float(pose[1]), float(pose[2])) if pose else None,
+        events=tuple(doc.get("ev", ())),
+    )
+
+
+def read_run_log(path: str | Path) -> RunLog:
+    """Read a run log; a log cut short reads up to its last whole tick.
+
+    Raises ``InputError`` when the file is missing, is not a run log, or has no header.
+    """
+    p = Path(path)
+    try:
+        data = p.read_bytes()
+    except OSError as exc:
+        raise _problem(p, f"cannot read the run log: {exc.strerror or exc}") from exc
+    if not data.startswith(MAGIC):
+        raise _problem(p, "not a pico-bt run log (bad magic bytes)")
+    frames, truncated = _frames(data)
+    if not frames or frames[0][0] != HEADER:
+        raise _problem(p, "the run log has no header (the run died before its first record)")
+    header = _header(p, frames[0][1])
+    prev_s = list(header.initial_statuses)
+    prev_f = list(header.initial_feedback)
+    ticks: list[TickRecord] = []
+    end: dict[str, Any] | None = None
+    for kind, doc, blob in frames[1:]:
+        if kind == TICK:
+            ticks.append(_tick(doc, blob, prev_s, prev_f))
+        elif kind == END:
+            end = doc
+    return RunLog(path=p, header=header, ticks=ticks, end=end, truncated=truncated)
+
+
+def iter_status_changes(log: RunLog) -> Iterable[tuple[int, int, Status, Status]]:
+    """``(position, node, before, after)`` for every change of a node's during-tick status."""
+    prev = list(log.header.initial_statuses)
+    for pos, rec in enumerate(log.ticks):
+        for i, st in enumerate(rec.statuses):
+            if st != prev[i]:
+                yield pos, i, prev[i], st
+        prev = list(rec.statuses)
