@@ -8,6 +8,7 @@ escape room's 30 s rule). Both read the IO clock (``/time``), never the wall clo
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
 from typing import Any, ClassVar
 
 import py_trees
@@ -118,7 +119,7 @@ class MissionGuard(py_trees.decorators.Decorator):
             self.ref_xy = (odom.x, odom.y)
             self.ref_time = now
 
-    def tick(self):  # type: ignore[no-untyped-def]
+    def tick(self) -> Iterator[py_trees.behaviour.Behaviour]:
         if self.status != Status.RUNNING:
             self.initialise()
         now = float(self.bb.get(keys.TIME))
@@ -141,7 +142,7 @@ class MissionGuard(py_trees.decorators.Decorator):
             return
         yield from super().tick()
 
-    def _give_up(self, reason: keys.FailureReason, message: str):  # type: ignore[no-untyped-def]
+    def _give_up(self, reason: keys.FailureReason, message: str) -> Iterator[py_trees.behaviour.Behaviour]:
         self.bb.set(keys.FAILURE, reason)
         self.feedback_message = message
         self.stop(Status.FAILURE)

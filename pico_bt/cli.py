@@ -189,8 +189,8 @@ def cmd_validate(args: argparse.Namespace) -> int:
         if not found:
             print(f"ok  {f}")
     if problems:
-        for p in problems:
-            print(f"error: {p}", file=sys.stderr)
+        for problem in problems:
+            print(f"error: {problem}", file=sys.stderr)
         print(f"{len(problems)} problem(s) in {len(files)} file(s)", file=sys.stderr)
         return EXIT_BAD_INPUT
     print(f"{len(files)} file(s) valid")

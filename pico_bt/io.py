@@ -55,7 +55,7 @@ class LaserData:
     @property
     def angles(self) -> FloatArray:
         """Beam angles in the robot frame, rad."""
-        return self.angle_min + self.angle_increment * np.arange(len(self.ranges))
+        return np.asarray(self.angle_min + self.angle_increment * np.arange(len(self.ranges)), dtype=np.float64)
 
     @property
     def valid(self) -> npt.NDArray[np.bool_]:

@@ -48,7 +48,7 @@ def scan_to_points(scan: LaserData) -> ScanPoints:
     """Cartesian points of the valid beams of ``scan``."""
     r = np.asarray(scan.ranges, dtype=float)
     idx = np.flatnonzero((r >= scan.range_min) & (r <= scan.range_max))
-    ang = scan.angle_min + scan.angle_increment * idx
+    ang = np.asarray(scan.angle_min + scan.angle_increment * idx, dtype=np.float64)
     rr = r[idx]
     xy = np.column_stack([rr * np.cos(ang), rr * np.sin(ang)])
     return ScanPoints(

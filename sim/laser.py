@@ -2,34 +2,35 @@
 
 Ray-segment intersection by the 2-D cross-product form (Antonio, "Faster line segment
 intersection", Graphics Gems III): for a ray o + s d and a segment a + t e,
-s = ((a - o) x e) / (d x e) and t = ((a - o) x d) / (d x e), hit when s > 0 and 0 <= t <= 1.
+s = ((a - o) x e) / (d x e), and the ray hits the segment exactly when its direction lies
+between the bearings of the segment's two ends seen from o (the segment subtends less
+than pi from any point off its line).
 
-Speed (``bench/bench_laser.py``): the numerator of s is one number per segment, so each
-segment is first flipped to make it positive; then s > 0 is d x e > 0, the hit test
-0 <= t <= 1 is 0 <= (a - o) x d <= d x e without a division, and the nearest hit is the
-largest ``(d x e) / ((a - o) x e)`` = 1 / s over the segments, one reduction per beam.
-The (beams x segments) work runs in float32 on coordinates relative to the ray origin
-(relative error ~1e-7, i.e. micrometres at 10 m; grazing beams lose a factor 1/sin of the
-incidence angle, still well under 1 mm above 1e-3 rad). ``RayCaster`` keeps a world's
-segments and, per scan, culls those out of range or wholly in the laser's blind cone.
+Speed (``bench/bench_laser.py``): rather than testing every beam against every segment,
+each segment's angular interval is turned into the run of beams inside it by a binary
+search in the sorted beam angles (intervals through the +-pi bearing are split in two),
+and s is computed for those (beam, segment) pairs only, then reduced per beam with
+``np.minimum.at``. The work grows with the number of segments each beam's line crosses,
+not with beams x segments, and stays in float64. ``RayCaster`` prepares a world's
+segments once and culls the ones beyond ``max_range`` per scan.
 """
 
 from __future__ import annotations
 
 import math
-import threading
 
 import numpy as np
 import numpy.typing as npt
 
 from pico_bt.io import FloatArray
 
-# Segments are lengthened by this much at both ends so that a beam through the shared
-# vertex of two wall segments cannot slip between them on float32 round-off.
-VERTEX_OVERLAP = 1e-5  # m
+IntArray = npt.NDArray[np.intp]
 
-Float32Array = npt.NDArray[np.float32]
-BoolArray = npt.NDArray[np.bool_]
+# Segments are lengthened by this much at both ends so that a beam through the shared
+# vertex of two wall segments falls inside both angular intervals despite round-off.
+VERTEX_OVERLAP = 1e-5  # m
+# Slack on the bearing intervals (round-off of atan2), far below a beam spacing.
+BEARING_SLACK = 1e-12  # rad
 
 
 def _prepare_segments(segments: FloatArray) -> tuple[FloatArray, FloatArray]:
@@ -46,101 +47,63 @@ def _prepare_segments(segments: FloatArray) -> tuple[FloatArray, FloatArray]:
     return a, e
 
 
-class _Workspace:
-    """Reusable buffers for the (beams x segments) arrays: no allocation per scan.
-
-    Freshly allocated, each 1000 x 60 float32 temporary (240 kB) would exceed glibc's mmap
-    threshold (128 kB) and pay an mmap/munmap and page faults: a third of the scan time.
-    """
-
-    def __init__(self) -> None:
-        self._size = 0
-        self._grow(1)
-
-    def _grow(self, size: int) -> None:
-        self._size = size
-        self.f1 = np.empty(size, dtype=np.float32)
-        self.f2 = np.empty(size, dtype=np.float32)
-        self.f3 = np.empty(size, dtype=np.float32)
-        self.b1 = np.empty(size, dtype=np.bool_)
-        self.b2 = np.empty(size, dtype=np.bool_)
-
-    def views(
-        self, rows: int, cols: int
-    ) -> tuple[Float32Array, Float32Array, Float32Array, BoolArray, BoolArray]:
-        size = rows * cols
-        if size > self._size:
-            self._grow(size)
-        shape = (rows, cols)
-        return (
-            self.f1[:size].reshape(shape),
-            self.f2[:size].reshape(shape),
-            self.f3[:size].reshape(shape),
-            self.b1[:size].reshape(shape),
-            self.b2[:size].reshape(shape),
-        )
-
-
-_local = threading.local()
-
-
-def _thread_workspace() -> _Workspace:
-    work: _Workspace | None = getattr(_local, "work", None)
-    if work is None:
-        work = _local.work = _Workspace()
-    return work
+def _segment_distance_to_origin(
+    ax: FloatArray, ay: FloatArray, ex: FloatArray, ey: FloatArray
+) -> FloatArray:
+    len2 = ex * ex + ey * ey
+    t = np.clip(-(ax * ex + ay * ey) / len2, 0.0, 1.0)
+    return np.asarray(np.hypot(ax + t * ex, ay + t * ey))
 
 
 def _nearest_segment_hits(
-    dx: Float32Array,
-    dy: Float32Array,
+    angles: FloatArray,
+    cos: FloatArray,
+    sin: FloatArray,
     ax: FloatArray,
     ay: FloatArray,
     ex: FloatArray,
     ey: FloatArray,
-    work: _Workspace | None = None,
-) -> Float32Array:
-    """1 / (distance to the nearest hit) per beam (0 for none), float32, shape (N,).
+) -> FloatArray:
+    """Distance to the nearest segment along each beam, ``inf`` for none.
 
-    ``dx, dy``: beam unit vectors (N,); ``ax, ay``: segment starts relative to the origin;
-    ``ex, ey``: segment vectors; all in the same frame. ``work``: reusable buffers (default:
-    this thread's).
+    ``angles``: beam bearings sorted ascending in [-pi, pi] (rad), with their ``cos`` and
+    ``sin``; ``ax, ay``: segment starts relative to the ray origin; ``ex, ey``: segment
+    vectors; all in the same frame.
     """
-    n = len(dx)
-    out = np.zeros(n, dtype=np.float32)
-    if len(ax) == 0:
-        return out
-    num = ax * ey - ay * ex  # (a - o) x e, one per segment; s = num / (d x e)
-    sign = np.sign(num)
-    keep = sign != 0.0  # origin on a segment's line: only edge-on hits, ignore
-    sign = sign[keep]
-    m = int(keep.sum())
-    if m == 0:
-        return out
-    f32 = np.float32
-    ex_ = (ex[keep] * sign).astype(f32)
-    ey_ = (ey[keep] * sign).astype(f32)
-    ax_ = (ax[keep] * sign).astype(f32)
-    ay_ = (ay[keep] * sign).astype(f32)
-    inv_num = (1.0 / np.abs(num[keep])).astype(f32)
-    if work is None:
-        work = _thread_workspace()
-    dxc = dx[:, None]
-    dyc = dy[:, None]
-    cross_de, cross_ad, tmp, inside, below = work.views(n, m)
-    np.multiply(dxc, ey_, out=cross_de)  # d x e (flipped): > 0 when the hit is in front
-    np.multiply(dyc, ex_, out=tmp)
-    cross_de -= tmp
-    np.multiply(dyc, ax_, out=cross_ad)  # (a - o) x d (flipped) = t (d x e)
-    np.multiply(dxc, ay_, out=tmp)
-    cross_ad -= tmp
-    np.greater_equal(cross_ad, 0.0, out=inside)
-    np.less_equal(cross_ad, cross_de, out=below)
-    inside &= below
-    cross_de *= inv_num  # = 1 / s
-    cross_de *= inside
-    cross_de.max(axis=1, out=out)
-    return out
+    best = np.full(len(angles), np.inf)
+    num = ax * ey - ay * ex  # (a - o) x e; s = num / (d x e)
+    seen = np.flatnonzero(num != 0.0)  # origin on a segment's line: only edge-on, ignore
+    if len(seen) == 0:
+        return best
+    ax, ay, ex, ey, num = ax[seen], ay[seen], ex[seen], ey[seen], num[seen]
+    # Bearing interval of each segment, split where it crosses +-pi.
+    bearing_a = np.arctan2(ay, ax)
+    bearing_b = np.arctan2(ay + ey, ax + ex)
+    lo = np.minimum(bearing_a, bearing_b)
+    hi = np.maximum(bearing_a, bearing_b)
+    wrap = hi - lo > math.pi
+    seg = np.arange(len(seen))
+    if wrap.any():
+        w = np.flatnonzero(wrap)
+        straight = ~wrap
+        seg = np.concatenate([seg[straight], w, w])
+        lo, hi = (
+            np.concatenate([lo[straight], hi[w], np.full(len(w), -math.pi)]),
+            np.concatenate([hi[straight], np.full(len(w), math.pi), lo[w]]),
+        )
+    first = np.searchsorted(angles, lo - BEARING_SLACK, side="left")
+    count = np.searchsorted(angles, hi + BEARING_SLACK, side="right") - first
+    some = count > 0
+    seg, first, count = seg[some], first[some], count[some]
+    # One (beam, segment) pair per beam inside a segment's interval.
+    pair_seg = np.repeat(seg, count)
+    starts = np.cumsum(count) - count
+    pair_beam: IntArray = np.arange(int(count.sum())) - np.repeat(starts - first, count)
+    cross = cos[pair_beam] * ey[pair_seg] - sin[pair_beam] * ex[pair_seg]  # d x e
+    dist = num[pair_seg] / cross
+    dist[~(dist > 0.0)] = np.inf  # only round-off at an interval's very edge could do this
+    np.minimum.at(best, pair_beam, dist)
+    return best
 
 
 def _nearest_circle_hits(
@@ -161,10 +124,23 @@ def _nearest_circle_hits(
     return np.asarray(s.min(axis=1))
 
 
-def _to_range(inv_s: Float32Array) -> FloatArray:
-    """1 / s back to ranges; a beam with no hit (0, possibly -0.0) becomes +inf."""
-    with np.errstate(divide="ignore"):
-        return np.asarray(1.0 / np.abs(inv_s.astype(np.float64)))
+class _SortedBeams:
+    """Beam bearings wrapped to [-pi, pi] and sorted, with the way back to beam order."""
+
+    def __init__(self, angles: FloatArray) -> None:
+        wrapped = np.remainder(np.asarray(angles, dtype=np.float64) + math.pi, 2 * math.pi) - math.pi
+        self.order: IntArray = np.argsort(wrapped, kind="stable")
+        self.angles: FloatArray = wrapped[self.order]
+        self.cos: FloatArray = np.cos(self.angles)
+        self.sin: FloatArray = np.sin(self.angles)
+        self.sorted_already = bool((self.order == np.arange(len(self.order))).all())
+
+    def unsort(self, values: FloatArray) -> FloatArray:
+        if self.sorted_already:
+            return values
+        out = np.empty_like(values)
+        out[self.order] = values
+        return out
 
 
 def cast_rays(
@@ -177,36 +153,23 @@ def cast_rays(
     """Distance along each ray (world angles, rad) to the first hit; ``inf`` for no hit.
 
     ``segments`` is ``(M, 4)`` ``[x1, y1, x2, y2]``, ``circles`` is ``(K, 3)`` ``[cx, cy, r]``.
-    For many scans of one world, ``RayCaster`` is faster (it prepares the segments once).
+    For many scans of one world, ``RayCaster`` is faster (it prepares everything once).
     """
     ox, oy = float(origin[0]), float(origin[1])
-    ang = np.asarray(angles, dtype=np.float64)
+    beams = _SortedBeams(angles)
     a, e = _prepare_segments(segments)
     ax = a[:, 0] - ox
     ay = a[:, 1] - oy
+    ex, ey = e[:, 0], e[:, 1]
     if math.isfinite(max_range) and len(ax):
-        near = _segment_distance_to_origin(ax, ay, e[:, 0], e[:, 1]) <= max_range
-        ax, ay, e = ax[near], ay[near], e[near]
-    cos, sin = np.cos(ang), np.sin(ang)
-    best = _to_range(
-        _nearest_segment_hits(
-            cos.astype(np.float32), sin.astype(np.float32), ax, ay, e[:, 0], e[:, 1]
-        )
-    )
+        near = _segment_distance_to_origin(ax, ay, ex, ey) <= max_range
+        ax, ay, ex, ey = ax[near], ay[near], ex[near], ey[near]
+    best = _nearest_segment_hits(beams.angles, beams.cos, beams.sin, ax, ay, ex, ey)
     if circles is not None and len(circles):
-        best = np.minimum(
-            best, _nearest_circle_hits(cos, sin, np.asarray(circles, float), (ox, oy))
-        )
+        circ = np.asarray(circles, dtype=np.float64).reshape(-1, 3)
+        best = np.minimum(best, _nearest_circle_hits(beams.cos, beams.sin, circ, (ox, oy)))
     best[best > max_range] = np.inf
-    return best
-
-
-def _segment_distance_to_origin(
-    ax: FloatArray, ay: FloatArray, ex: FloatArray, ey: FloatArray
-) -> FloatArray:
-    len2 = ex * ex + ey * ey
-    t = np.clip(-(ax * ex + ay * ey) / len2, 0.0, 1.0)
-    return np.asarray(np.hypot(ax + t * ex, ay + t * ey))
+    return beams.unsort(best)
 
 
 class RayCaster:
@@ -214,8 +177,8 @@ class RayCaster:
 
     ``beam_angles`` are in the sensor frame (rad, e.g. PICO's -2..+2); ``scan(x, y, yaw)``
     returns the distance along each beam to the first hit, ``inf`` for none or beyond
-    ``max_range`` (m). The geometry is rotated into the sensor frame per scan (cheap: one
-    row per segment), so the beam directions are fixed float32 arrays.
+    ``max_range`` (m). The geometry is rotated into the sensor frame per scan (one row per
+    segment), so the sorted beam bearings are computed once.
     """
 
     def __init__(
@@ -229,20 +192,12 @@ class RayCaster:
         if ang.ndim != 1 or len(ang) == 0:
             raise ValueError("beam_angles must be a non-empty 1-D array")
         self.max_range = float(max_range)
-        # Beams relative to the middle of their span, so the blind cone is |angle| > half.
-        self._centre = 0.5 * (float(ang.min()) + float(ang.max()))
-        self._half_span = 0.5 * (float(ang.max()) - float(ang.min()))
-        rel = ang - self._centre
-        self._cos = np.cos(rel)
-        self._sin = np.sin(rel)
-        self._cos32 = self._cos.astype(np.float32)
-        self._sin32 = self._sin.astype(np.float32)
-        self._work = _Workspace()
+        self._beams = _SortedBeams(ang)
         self.set_geometry(segments, circles)
 
     @property
     def n_beams(self) -> int:
-        return len(self._cos)
+        return len(self._beams.angles)
 
     def set_geometry(self, segments: FloatArray, circles: FloatArray | None = None) -> None:
         """Replace the world geometry (e.g. when a hidden object appears)."""
@@ -255,45 +210,26 @@ class RayCaster:
 
     def scan(self, x: float, y: float, yaw: float) -> FloatArray:
         """Ranges along the beams from pose (x, y, yaw) in m, m, rad; ``inf`` for no hit."""
-        heading = yaw + self._centre
-        c, s = math.cos(heading), math.sin(heading)
+        c, s = math.cos(yaw), math.sin(yaw)
         px = self._a[:, 0] - x
         py = self._a[:, 1] - y
         ex0 = self._e[:, 0]
         ey0 = self._e[:, 1]
-        # world -> sensor frame (rotate by -heading)
+        # world -> sensor frame (rotate by -yaw)
         ax = c * px + s * py
         ay = c * py - s * px
         ex = c * ex0 + s * ey0
         ey = c * ey0 - s * ex0
-        keep = self._visible(ax, ay, ex, ey)
-        if keep is not None:
-            ax, ay, ex, ey = ax[keep], ay[keep], ex[keep], ey[keep]
-        best = _to_range(
-            _nearest_segment_hits(self._cos32, self._sin32, ax, ay, ex, ey, self._work)
-        )
+        if math.isfinite(self.max_range) and len(ax):
+            near = _segment_distance_to_origin(ax, ay, ex, ey) <= self.max_range
+            ax, ay, ex, ey = ax[near], ay[near], ex[near], ey[near]
+        b = self._beams
+        best = _nearest_segment_hits(b.angles, b.cos, b.sin, ax, ay, ex, ey)
         if len(self._circles):
             cc = self._circles
             rx = cc[:, 0] - x
             ry = cc[:, 1] - y
             local = np.column_stack([c * rx + s * ry, c * ry - s * rx, cc[:, 2]])
-            best = np.minimum(best, _nearest_circle_hits(self._cos, self._sin, local, (0.0, 0.0)))
+            best = np.minimum(best, _nearest_circle_hits(b.cos, b.sin, local, (0.0, 0.0)))
         best[best > self.max_range] = np.inf
-        return best
-
-    def _visible(
-        self, ax: FloatArray, ay: FloatArray, ex: FloatArray, ey: FloatArray
-    ) -> npt.NDArray[np.bool_] | None:
-        """Mask of segments a beam may hit: within range and not wholly in the blind cone."""
-        keep: npt.NDArray[np.bool_] | None = None
-        if math.isfinite(self.max_range):
-            keep = _segment_distance_to_origin(ax, ay, ex, ey) <= self.max_range
-        # The blind cone |angle| > half_span is convex when the beams span at least pi:
-        # a segment with both ends in it lies wholly in it.
-        if self._half_span >= 0.5 * math.pi:
-            h = self._half_span
-            blind_a = np.abs(np.arctan2(ay, ax)) > h
-            blind_b = np.abs(np.arctan2(ay + ey, ax + ex)) > h
-            seen = ~(blind_a & blind_b)
-            keep = seen if keep is None else keep & seen
-        return keep
+        return b.unsort(best)

@@ -214,9 +214,9 @@ def test_noise_free_corner_is_where_the_lines_cross() -> None:
     world = closed_room()
     pose = (3.0, 3.0, math.radians(45))  # facing the north-east corner (6, 6)
     lines = fit_lines(points_of(world, pose, seed=None))
-    assert len(lines) == 2
+    assert len(lines) == 4  # the south, east, north and west walls, in beam order
     assert all(ln.rms < 1e-4 for ln in lines)
-    a, b = lines
+    a, b = lines[1], lines[2]  # east (to the right) and north
     cross = np.linalg.solve(np.vstack([a.normal, b.normal]), [a.offset, b.offset])
     np.testing.assert_allclose(cross, to_robot((6.0, 6.0), pose), atol=1e-3)
     # the ends stop within one beam spacing (4.2 m / cos 45 deg * 0.004 rad) of it
@@ -457,23 +457,30 @@ def test_both_directions_find_the_same_exit() -> None:
 
 
 def test_emc_escape_room_map(shared_data: Path) -> None:
-    """The EMC 2019 escape rooms (heightmaps): the exit from the start, facing it or not."""
+    """The EMC 2019 escape rooms (heightmaps, thick walls) from the start, turning around.
+
+    ER_large's corridor is flush with the room's west wall (which runs on as the corridor's
+    side wall): only the search that follows the bottom wall toward the west wall finds it.
+    """
     from PIL import Image
 
     from pico_bt.maps import EMC_RESOLUTION, FREE_PIXEL, heightmap_segments
 
-    for name in ("ER_small.png", "ER_normal.png", "ER_large.png"):
+    widths = {"ER_small.png": 0.525, "ER_normal.png": 0.625, "ER_large.png": 1.45}
+    for name, width in widths.items():
         with Image.open(shared_data / "emc" / name) as im:
             wall = np.asarray(im.convert("L")) < FREE_PIXEL
         world = heightmap_segments(wall, EMC_RESOLUTION)
         seen = 0
         for seed, yaw in enumerate(np.linspace(-math.pi, math.pi, 12, endpoint=False)):
             pts = points_of(world, (0.0, 0.0, float(yaw)), seed=seed, dropout=0.01)
-            exits = detect_exits(pts)
-            assert len(exits) <= 1, (name, yaw)
+            lines = segment_scan(pts)
+            exits = [e for d in ScanDirection for e in detect_exits(pts, lines=lines, direction=d)]
             if exits:
                 seen += 1
-                assert 0.5 <= exits[0].width <= 1.5
+            for ex in exits:
+                assert ex.width == pytest.approx(width, abs=0.05), (name, yaw)
+                assert float(np.hypot(*(ex.centre - exits[0].centre))) < 0.05, (name, yaw)
         assert seen >= 3, name
 
 
