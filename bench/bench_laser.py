@@ -1,7 +1,7 @@
 """Laser ray-casting benchmark: vectorised numpy casts vs one pymunk query per beam.
 
-World: maps/escape_room.yaml's 8 wall segments plus 13 square boxes (52 segments) on a grid
-inside the room, 60 segments in all; one PICO scan (1000 beams, -2..+2 rad) from the start
+World: maps/escape_room.yaml's 7 wall segments plus 13 square boxes (52 segments) on a grid
+inside the room, 59 segments in all; one PICO scan (1000 beams, -2..+2 rad) from the start
 pose. Prints ms per scan for ``RayCaster.scan`` (prepared once per world), for the
 stand-alone ``cast_rays`` and for pymunk ``segment_query_first`` per beam, their ratios,
 and the largest disagreement in range. Run: ``python bench/bench_laser.py``.

@@ -49,6 +49,7 @@ angle (right to left).
 from __future__ import annotations
 
 import enum
+import functools
 import math
 from dataclasses import dataclass, field
 
@@ -150,8 +151,11 @@ class ExitParams:
     # rad, gaps seen more obliquely than this are refused: beyond it the beams on the wall
     # are over 4 times sparser than face-on and the jamb positions degrade.
     max_incidence: float = math.radians(75.0)
-    # m, the next beam's crossing of the wall line may refine a jamb by at most this much.
+    # m, the next beam's crossing of the wall line, or the corner with the next line, may
+    # move a jamb by at most this much from the wall line's end.
     max_jamb_extension: float = 0.1
+    # rad, two lines of one cluster meeting at this angle or more make a corner.
+    min_corner_angle: float = math.radians(30.0)
 
 
 @dataclass(frozen=True)
@@ -179,6 +183,7 @@ class LineSegment:
     normal: FloatArray  # (2,), unit, pointing away from the robot
     offset: float  # m, distance from the robot to the infinite line (normal . p = offset)
     length: float  # m, |end - start|
+    cluster: int  # breakpoint cluster: lines of one cluster follow each other without a jump
 
     def signed_distance(self, xy: FloatArray) -> FloatArray:
         """Distance of points (N, 2) to the line, positive behind it (away from the robot), m."""
@@ -231,6 +236,22 @@ class FurthestPoint:
 # --- line extraction ----------------------------------------------------------------------
 
 
+@functools.lru_cache(maxsize=8)
+def _breakpoint_factors(increment: float, lam: float) -> FloatArray:
+    """Borges & Aldon's sin(dphi) / sin(lambda - dphi) for dphi = 0, 1, 2... beams.
+
+    The last entry (inf) stands for every gap of lambda or more, where only ``max_jump``
+    applies. Cached: it depends only on the laser's increment and the parameter.
+    """
+    k_max = max(int(math.ceil(lam / increment)), 1)
+    dphi = np.arange(k_max + 1) * increment
+    factor = np.full(k_max + 2, np.inf)
+    below = dphi < lam
+    factor[: k_max + 1][below] = np.sin(dphi[below]) / np.sin(lam - dphi[below])
+    factor.flags.writeable = False
+    return factor
+
+
 def _break_between(
     xy_a: FloatArray,
     xy_b: FloatArray,
@@ -241,18 +262,11 @@ def _break_between(
     params: LineParams,
 ) -> BoolArray:
     """Whether point pairs (a, b), ``dbeam`` beams apart, lie on different surfaces."""
-    step2 = ((xy_b - xy_a) ** 2).sum(axis=1)
     inc = abs(increment)
-    lam = params.breakpoint_angle
-    # Borges & Aldon's factor sin(dphi) / sin(lambda - dphi) for every whole number of beams
-    # below lambda; from lambda on only max_jump applies
-    k_max = max(int(math.ceil(lam / inc)), 1) if inc > 0 else 1
-    k = np.arange(k_max + 1)
-    dphi_k = k * inc
-    factor = np.full(k_max + 2, np.inf)
-    below = dphi_k < lam
-    factor[: k_max + 1][below] = np.sin(dphi_k[below]) / np.sin(lam - dphi_k[below])
-    abd = np.minimum(r_a, r_b) * factor[np.minimum(dbeam, k_max + 1)] + params.breakpoint_noise
+    step2 = ((xy_b - xy_a) ** 2).sum(axis=1)
+    factor = _breakpoint_factors(inc, params.breakpoint_angle)
+    k = np.minimum(dbeam, len(factor) - 1)
+    abd = np.minimum(r_a, r_b) * factor[k] + params.breakpoint_noise
     limit = np.minimum(abd, params.max_jump)
     return np.asarray((step2 > limit * limit) | (dbeam * inc > params.max_missing_angle))
 
@@ -268,51 +282,76 @@ def _breaks(
     )
 
 
-def _runs_from_breaks(breaks: BoolArray, n: int) -> tuple[IntArray, IntArray]:
-    """Inclusive (start, end) positions of the runs between breaks."""
-    cut = np.flatnonzero(breaks)
+@dataclass(frozen=True, eq=False)
+class _Runs:
+    """The kept points cut at breakpoints: ``kept[starts[i]..ends[i]]`` is run ``i``."""
+
+    kept: IntArray  # ScanPoints indices of the kept points
+    starts: IntArray
+    ends: IntArray  # inclusive
+
+    @property
+    def sizes(self) -> IntArray:
+        return np.asarray(self.ends - self.starts + 1)
+
+
+def _runs(points: ScanPoints, keep: BoolArray, params: LineParams) -> _Runs:
+    kept = np.flatnonzero(keep)
+    if len(kept) == 0:
+        z = np.zeros(0, dtype=np.int64)
+        return _Runs(kept, z, z)
+    brk = _breaks(
+        points.xy[kept], points.ranges[kept], points.index[kept], points.angle_increment, params
+    )
+    cut = np.flatnonzero(brk)
     starts = np.concatenate([[0], cut + 1]).astype(np.int64)
-    ends = np.concatenate([cut, [n - 1]]).astype(np.int64)
-    return starts, ends
+    ends = np.concatenate([cut, [len(kept) - 1]]).astype(np.int64)
+    return _Runs(kept, starts, ends)
 
 
-def _isolated_runs(points: ScanPoints, keep: BoolArray, params: LineParams) -> BoolArray:
-    """Mask of the kept points in short runs that are stray returns (one vectorised pass).
+def _stray_runs(points: ScanPoints, runs: _Runs, params: LineParams) -> BoolArray:
+    """Which runs are stray returns (one vectorised pass).
 
     A run of fewer than ``min_cluster_points`` points, cut off on both sides, is a stray
     return when it is closer than the points on both sides of it (a spurious short return:
     dust, a reflection) or when those points lie on one surface (they would join without it).
     A short run at either end of the scan is too short to be anything.
     """
-    out = np.zeros(len(keep), dtype=bool)
-    kept = np.flatnonzero(keep)
-    if len(kept) == 0:
-        return out
-    xy, r, beam = points.xy[kept], points.ranges[kept], points.index[kept]
-    brk = _breaks(xy, r, beam, points.angle_increment, params)
-    starts, ends = _runs_from_breaks(brk, len(kept))
-    sizes = ends - starts + 1
-    small = sizes < params.min_cluster_points
+    small = runs.sizes < params.min_cluster_points
     if not small.any():
-        return out
+        return small
     inner = small.copy()
     inner[0] = inner[-1] = False  # the end runs have no neighbour on one side
-    before, after = starts[inner] - 1, ends[inner] + 1
-    run_far = np.maximum.reduceat(r, starts)[inner]  # farthest point of each inner small run
+    idx = runs.kept
+    before, after = idx[runs.starts[inner] - 1], idx[runs.ends[inner] + 1]
+    r = points.ranges
+    run_far = np.maximum.reduceat(r[idx], runs.starts)[inner]  # farthest point of each run
     closer = run_far < np.minimum(r[before], r[after])
     joins = ~_break_between(
-        xy[before],
-        xy[after],
+        points.xy[before],
+        points.xy[after],
         r[before],
         r[after],
-        beam[after] - beam[before],
+        points.index[after] - points.index[before],
         points.angle_increment,
         params,
     )
-    stray = small.copy()  # end runs: stray
+    stray = small.copy()  # short end runs: stray
     stray[inner] = closer | joins
-    out[kept[np.repeat(stray, sizes)]] = True
-    return out
+    return stray
+
+
+def _clusters(points: ScanPoints, params: LineParams) -> tuple[BoolArray, _Runs]:
+    """The inlier mask and the clusters of the inliers (steps 1 and 2)."""
+    keep = np.ones(len(points), dtype=bool)
+    runs = _runs(points, keep, params)
+    for _ in range(_ISOLATION_PASSES):
+        stray = _stray_runs(points, runs, params)
+        if not stray.any():
+            break
+        keep[runs.kept[np.repeat(stray, runs.sizes)]] = False
+        runs = _runs(points, keep, params)
+    return keep, runs
 
 
 def reject_isolated_returns(points: ScanPoints, params: LineParams = LineParams()) -> BoolArray:
@@ -321,27 +360,18 @@ def reject_isolated_returns(points: ScanPoints, params: LineParams = LineParams(
     Two passes: the second of two stray beams in a row is only isolated once the first is
     gone (and a stray beam next to a jamb is removed without taking the jamb with it).
     """
-    keep = np.ones(len(points), dtype=bool)
-    for _ in range(_ISOLATION_PASSES):
-        stray = _isolated_runs(points, keep, params)
-        if not stray.any():
-            break
-        keep &= ~stray
-    return keep
+    return _clusters(points, params)[0]
 
 
-def split_into_clusters(
-    points: ScanPoints, keep: BoolArray, params: LineParams = LineParams()
-) -> list[IntArray]:
-    """The kept points cut into clusters at breakpoints: a list of ScanPoints index arrays."""
-    kept = np.flatnonzero(keep)
-    if len(kept) == 0:
-        return []
-    brk = _breaks(
-        points.xy[kept], points.ranges[kept], points.index[kept], points.angle_increment, params
-    )
-    starts, ends = _runs_from_breaks(brk, len(kept))
-    return [kept[s : e + 1] for s, e in zip(starts.tolist(), ends.tolist(), strict=True)]
+def split_into_clusters(points: ScanPoints, params: LineParams = LineParams()) -> list[IntArray]:
+    """The inliers cut into clusters at breakpoints: a list of ScanPoints index arrays."""
+    _, runs = _clusters(points, params)
+    return _cluster_list(runs)
+
+
+def _cluster_list(runs: _Runs) -> list[IntArray]:
+    k = runs.kept
+    return [k[s : e + 1] for s, e in zip(runs.starts.tolist(), runs.ends.tolist(), strict=True)]
 
 
 class _Moments:
@@ -482,9 +512,9 @@ class ScanLines:
 
 def segment_scan(points: ScanPoints, params: LineParams = LineParams()) -> ScanLines:
     """Wall lines of one scan by split-and-merge, with the inlier mask (module docstring)."""
-    keep = reject_isolated_returns(points, params)
+    keep, runs = _clusters(points, params)
     lines: list[LineSegment] = []
-    for cluster in split_into_clusters(points, keep, params):
+    for c_id, cluster in enumerate(_cluster_list(runs)):
         if len(cluster) < params.min_points:
             continue
         xy = points.xy[cluster]
@@ -513,6 +543,7 @@ def segment_scan(points: ScanPoints, params: LineParams = LineParams()) -> ScanL
                     normal=nrm,
                     offset=float(start @ nrm),
                     length=length,
+                    cluster=c_id,
                 )
             )
     return ScanLines(tuple(lines), keep)
@@ -536,19 +567,42 @@ def _beam_of(points: ScanPoints, xy: FloatArray) -> float:
     return (math.atan2(float(xy[1]), float(xy[0])) - points.angle_min) / points.angle_increment
 
 
-def _jamb(points: ScanPoints, line: LineSegment, at_end: bool, max_extension: float) -> FloatArray:
-    """The edge of ``line`` toward the gap, half-way to where the next beam crosses the line."""
+def _crossing(a: LineSegment, b: LineSegment) -> FloatArray | None:
+    """Where the infinite lines of ``a`` and ``b`` cross, or None if they are parallel."""
+    m = np.vstack([a.normal, b.normal])
+    if abs(float(np.linalg.det(m))) < _PARALLEL_COS:
+        return None
+    return np.asarray(np.linalg.solve(m, np.array([a.offset, b.offset])))
+
+
+def _jamb(
+    points: ScanPoints, lines: tuple[LineSegment, ...], i: int, at_end: bool, params: ExitParams
+) -> FloatArray:
+    """The edge of line ``i`` toward the gap (its end if ``at_end``, else its start).
+
+    Where the wall turns a corner into the next line of its cluster (a corridor wall meeting
+    the jamb), the edge is the corner: the crossing of the two lines. Otherwise the true edge
+    lies between the last wall point and where the next beam crosses the wall line, and the
+    midpoint of the two removes the half-spacing bias.
+    """
+    line = lines[i]
     if at_end:
         edge, outward, beam = line.end, line.direction, int(points.index[line.last]) + 1
     else:
         edge, outward, beam = line.start, -line.direction, int(points.index[line.first]) - 1
+    k = i + 1 if at_end else i - 1
+    if 0 <= k < len(lines) and lines[k].cluster == line.cluster:
+        turn = math.acos(min(1.0, abs(float(line.direction @ lines[k].direction))))
+        corner = _crossing(line, lines[k]) if turn >= params.min_corner_angle else None
+        if corner is not None and float(np.hypot(*(corner - edge))) <= params.max_jamb_extension:
+            return corner
     u = _beam_direction(points, beam)
     cos = float(u @ line.normal)
     if cos < _PARALLEL_COS:
         return edge
     crossing = u * (line.offset / cos)
     ext = float((crossing - edge) @ outward)
-    if 0.0 < ext <= max_extension:
+    if 0.0 < ext <= params.max_jamb_extension:
         return np.asarray(edge + 0.5 * ext * outward)
     return edge
 
@@ -570,13 +624,14 @@ def _distance_to_segment(p: FloatArray, line: LineSegment) -> float:
 
 def _rejoin(
     points: ScanPoints,
-    ref: LineSegment,
-    other: LineSegment,
+    lines: tuple[LineSegment, ...],
+    i: int,
+    j: int,
     forward: bool,
     crossing: bool,
     params: ExitParams,
 ) -> _Rejoin | None:
-    """Whether and where ``other`` rejoins the extrapolation of ``ref``.
+    """Whether and where line ``j`` (``other``) rejoins the extrapolation of line ``i``.
 
     Without ``crossing``: a line at most ``max_angle`` off ``ref`` rejoins at its near end
     (its jamb) if that lies within ``rejoin_distance`` of the extrapolated line (a gap in a
@@ -584,6 +639,7 @@ def _rejoin(
     extrapolated line, if the crossing lies on what was seen of it (a corridor flush with a
     side wall, which runs on past the gap).
     """
+    ref, other = lines[i], lines[j]
     angle = math.acos(min(1.0, abs(float(ref.direction @ other.direction))))
     if not crossing:
         if angle > params.max_angle:
@@ -592,23 +648,20 @@ def _rejoin(
         residual = abs(float(ref.signed_distance(near[None, :])[0]))
         if residual > params.rejoin_distance:
             return None
-        point = _jamb(points, other, not forward, params.max_jamb_extension)
+        point = _jamb(points, lines, j, not forward, params)
         beam = float(points.index[other.first if forward else other.last])
         return _Rejoin(point, beam, residual, angle)
     if angle <= params.max_angle:
         return None
-    # intersection of normal . x = offset for both lines
-    m = np.vstack([ref.normal, other.normal])
-    point = np.linalg.solve(m, np.array([ref.offset, other.offset]))
-    if _distance_to_segment(point, other) > params.rejoin_distance:
+    cross = _crossing(ref, other)
+    if cross is None or _distance_to_segment(cross, other) > params.rejoin_distance:
         return None
-    return _Rejoin(point, _beam_of(points, point), 0.0, angle)
+    return _Rejoin(cross, _beam_of(points, cross), 0.0, angle)
 
 
 def _gap_evidence(
     points: ScanPoints,
     inliers: BoolArray,
-    ref: LineSegment,
     first: FloatArray,
     second: FloatArray,
     beams: tuple[float, float],
@@ -616,8 +669,10 @@ def _gap_evidence(
 ) -> tuple[int, int, int] | None:
     """(gap beams, far beams, invalid beams) of the gap, or None if it is not an opening.
 
-    The usable points seen between the jambs must not lie in front of the wall line (an
-    occluder) nor on it away from the jambs (the wall goes on: not an opening).
+    The usable points seen between the jambs must not lie in front of the line through the
+    jambs (an occluder) nor on it away from the jambs (the wall goes on: not an opening).
+    The line through the jambs rather than the wall line: in a crooked wall the far jamb may
+    lie a few centimetres off the extrapolated wall, and so may what is seen next to it.
     """
     lo, hi = min(beams), max(beams)
     i0 = int(np.searchsorted(points.index, lo, side="right"))
@@ -628,13 +683,17 @@ def _gap_evidence(
     if len(usable) == 0:
         return gap_beams, 0, gap_beams
     pts = points.xy[usable]
-    sd = ref.signed_distance(pts)
+    width = float(np.hypot(*(second - first)))
+    along = (second - first) / width
+    normal = np.array([along[1], -along[0]])
+    if float(normal @ first) < 0.0:
+        normal = -normal  # away from the robot
+    sd = (pts - first) @ normal
     if np.count_nonzero(sd < -params.front_margin) >= params.min_evidence_points:
         return None  # something in front of the wall inside the gap: an occluder
     on_wall = np.abs(sd) <= params.band
     if on_wall.any():
-        width = float(np.hypot(*(second - first)))
-        t = (pts[on_wall] - first) @ ((second - first) / width)
+        t = (pts[on_wall] - first) @ along
         inside = (t > params.jamb_clearance) & (t < width - params.jamb_clearance)
         if np.count_nonzero(inside) >= params.min_evidence_points:
             return None  # the wall continues inside the gap: not an opening
@@ -668,7 +727,7 @@ def _exit_from(
         return None
     edge = ref.last if direction is ScanDirection.RIGHT_TO_LEFT else ref.first
     beams = (float(points.index[edge]), rejoin.beam)
-    evidence = _gap_evidence(points, sl.inliers, ref, first, second, beams, params)
+    evidence = _gap_evidence(points, sl.inliers, first, second, beams, params)
     if evidence is None:
         return None
     gap_beams, far, invalid = evidence
@@ -716,13 +775,13 @@ def detect_exits(
     found: list[Exit] = []
     for i in range(n):
         ref = sl.lines[i]
-        first = _jamb(points, ref, forward, params.max_jamb_extension)
+        first = _jamb(points, sl.lines, i, forward, params)
         outward = ref.direction if forward else -ref.direction
         # a collinear wall first (the jamb is seen), else a wall across the extrapolated line
         for crossing in (False, True):
             ex = None
             for j in range(i + 1, n) if forward else range(i - 1, -1, -1):
-                rejoin = _rejoin(points, ref, sl.lines[j], forward, crossing, params)
+                rejoin = _rejoin(points, sl.lines, i, j, forward, crossing, params)
                 if rejoin is None:
                     continue
                 along = float((rejoin.point - first) @ outward)

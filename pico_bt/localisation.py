@@ -136,16 +136,22 @@ class Correspondences:
     distance: FloatArray  # (N,), m, inf where none
 
 
-def _closest_on(q: FloatArray, segs: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """Closest points of segments to points, broadcast: q (..., 2), segs (..., 4)."""
-    a = segs[..., 0:2]
-    d = segs[..., 2:4] - a
-    len2 = np.einsum("...i,...i->...", d, d)
-    safe = np.where(len2 > 0, len2, 1.0)
-    t = np.clip(np.einsum("...i,...i->...", q - a, d) / safe, 0.0, 1.0)
-    c = a + d * t[..., None]
-    dist = np.hypot(*np.moveaxis(q - c, -1, 0))
-    return c, dist, t
+def _foot_parameters(
+    qx: FloatArray, qy: FloatArray, w: FloatArray
+) -> tuple[FloatArray, FloatArray]:
+    """Foot-point parameter t in [0, 1] and squared distance of points to segments.
+
+    ``qx, qy`` broadcast against the segment arrays ``w[..., k]`` (e.g. (N, 1) against (M,),
+    or (N, K) against (N, K)); plain element-wise arithmetic, no temporaries of shape (..., 2).
+    """
+    ax, ay = w[..., 0], w[..., 1]
+    dx, dy = w[..., 2] - ax, w[..., 3] - ay
+    len2 = dx * dx + dy * dy
+    t = ((qx - ax) * dx + (qy - ay) * dy) / np.where(len2 > 0.0, len2, 1.0)
+    np.clip(t, 0.0, 1.0, out=t)
+    ex = qx - (ax + t * dx)
+    ey = qy - (ay + t * dy)
+    return t, ex * ex + ey * ey
 
 
 def nearest_walls(index: WallIndex, q: FloatArray, reach: float = np.inf) -> Correspondences:
@@ -155,11 +161,12 @@ def nearest_walls(index: WallIndex, q: FloatArray, reach: float = np.inf) -> Cor
     none = Correspondences(np.full(n, -1), np.zeros((n, 2)), np.zeros((n, 2)), np.full(n, np.inf))
     if n == 0 or len(w) == 0:
         return none
+    rows = np.arange(n)
+    qx, qy = q[:, 0:1], q[:, 1:2]
     if index.tree is None or n * len(w) <= BRUTE_FORCE_PAIRS:
-        c_all, d_all, _ = _closest_on(q[:, None, :], w[None, :, :])
-        k = np.argmin(d_all, axis=1)
-        rows = np.arange(n)
-        seg, dist, closest = k, d_all[rows, k], c_all[rows, k]
+        t_all, d2_all = _foot_parameters(qx, qy, w)  # (N, M)
+        seg = np.argmin(d2_all, axis=1)
+        t, d2 = t_all[rows, seg], d2_all[rows, seg]
     else:
         upper = reach + SAMPLE_SPACING if np.isfinite(reach) else np.inf
         _, idx = index.tree.query(q, k=CANDIDATES, distance_upper_bound=upper)
@@ -167,26 +174,25 @@ def nearest_walls(index: WallIndex, q: FloatArray, reach: float = np.inf) -> Cor
         cand = np.where(
             valid, index.sample_segment[np.minimum(idx, len(index.sample_segment) - 1)], 0
         )
-        c_all, d_all, _ = _closest_on(q[:, None, :], w[cand])
-        d_all = np.where(valid, d_all, np.inf)
-        k = np.argmin(d_all, axis=1)
-        rows = np.arange(n)
-        seg, dist, closest = cand[rows, k], d_all[rows, k], c_all[rows, k]
+        t_all, d2_all = _foot_parameters(qx, qy, w[cand])  # (N, K)
+        d2_all = np.where(valid, d2_all, np.inf)
+        k = np.argmin(d2_all, axis=1)
+        seg, t, d2 = cand[rows, k], t_all[rows, k], d2_all[rows, k]
+    dist = np.sqrt(d2)
     seg = np.where(np.isfinite(dist) & (dist <= reach), seg, -1)
     dist = np.where(seg >= 0, dist, np.inf)
+    ws = w[np.maximum(seg, 0)]
+    d = ws[:, 2:4] - ws[:, 0:2]
+    closest = ws[:, 0:2] + t[:, None] * d
     # Residual direction: the wall's normal where the foot point is inside the segment,
     # the direction to the end point beyond it (point-to-point there).
-    d = w[np.maximum(seg, 0), 2:4] - w[np.maximum(seg, 0), 0:2]
     line_n = (
         np.column_stack([-d[:, 1], d[:, 0]])
         / np.maximum(np.hypot(d[:, 0], d[:, 1]), 1e-12)[:, None]
     )
     to_q = q - closest
     lq = np.hypot(to_q[:, 0], to_q[:, 1])
-    a = w[np.maximum(seg, 0), 0:2]
-    b = w[np.maximum(seg, 0), 2:4]
-    at_end = (np.hypot(*(closest - a).T) < 1e-9) | (np.hypot(*(closest - b).T) < 1e-9)
-    use_dir = at_end & (lq > 1e-6)
+    use_dir = ((t <= 0.0) | (t >= 1.0)) & (lq > 1e-6)
     normal = np.where(use_dir[:, None], to_q / np.maximum(lq, 1e-12)[:, None], line_n)
     return Correspondences(seg, closest, normal, dist)
 

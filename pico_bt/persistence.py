@@ -157,9 +157,9 @@ def check_world_model(model: WorldModel, file: str = "") -> list[Problem]:
         )
     for i, r in enumerate(model.rooms):
         where = f"world_model.rooms.{i}"
-        for d in r.doors:
-            if d not in doors:
-                problems.append(Problem(file, None, f"{where}.doors", f"no door {d}"))
+        for door_id in r.doors:
+            if door_id not in doors:
+                problems.append(Problem(file, None, f"{where}.doors", f"no door {door_id}"))
         if r.parent is not None and r.parent not in rooms:
             problems.append(Problem(file, None, f"{where}.parent", f"no room {r.parent}"))
         if r.entrance is not None and r.entrance not in doors:

@@ -436,6 +436,20 @@ def current_room(model: WorldModel) -> Room:
     return model.room(model.current_room)
 
 
+def door_graph(model: WorldModel) -> dict[int, dict[int, int]]:
+    """The room tree as adjacency: room id -> {neighbouring room id: door id}.
+
+    Only passed doors (both sides known) are edges; the hallway is the root.
+    """
+    graph: dict[int, dict[int, int]] = {r.id: {} for r in model.rooms}
+    for d in model.doors:
+        if len(d.rooms) == 2:
+            a, b = d.rooms
+            graph[a][b] = d.id
+            graph[b][a] = d.id
+    return graph
+
+
 def _tree_paths(model: WorldModel, start: int) -> dict[int, list[int]]:
     """Door-id paths from room ``start`` to every reachable room (breadth first on the tree)."""
     paths: dict[int, list[int]] = {start: []}

@@ -128,7 +128,9 @@ class _SortedBeams:
     """Beam bearings wrapped to [-pi, pi] and sorted, with the way back to beam order."""
 
     def __init__(self, angles: FloatArray) -> None:
-        wrapped = np.remainder(np.asarray(angles, dtype=np.float64) + math.pi, 2 * math.pi) - math.pi
+        wrapped = (
+            np.remainder(np.asarray(angles, dtype=np.float64) + math.pi, 2 * math.pi) - math.pi
+        )
         self.order: IntArray = np.argsort(wrapped, kind="stable")
         self.angles: FloatArray = wrapped[self.order]
         self.cos: FloatArray = np.cos(self.angles)

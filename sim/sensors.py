@@ -34,6 +34,10 @@ EFFORT_TIME_CONSTANT_S = 0.25  # an acceleration burst (0.04 s) stays below 0.2
 EFFORT_ROLLING_FRAC = 0.1  # baseline effort at full speed (rolling resistance)
 
 
+RANGE_RESOLUTION_M = 0.001  # m, the laser's range quantum
+MM_PER_M = 1000.0  # ranges are whole millimetres divided by this, so q / 1000 decodes them exactly
+
+
 def _draw_sign_and_size(rng: np.random.Generator, size: float) -> float:
     """A per-run error of magnitude uniform in [size/2, size] and random sign."""
     magnitude = size * rng.uniform(0.5, 1.0)
@@ -78,6 +82,9 @@ class LaserSensor:
             ranges = np.where(spurious, short, ranges)
         if p.laser_dropout_prob > 0.0:
             ranges[rng.random(n) < p.laser_dropout_prob] = NO_HIT_READING
+        # A laser reports whole millimetres (as PICO's Hokuyo does); this also lets a run log
+        # store scans exactly as integers, so an input replay sees bit-identical ranges.
+        ranges = np.round(ranges / RANGE_RESOLUTION_M) / MM_PER_M
         return LaserData(
             range_min=PICO_RANGE_MIN,
             range_max=PICO_RANGE_MAX,

@@ -27,6 +27,7 @@ from pico_bt.localisation import (
     LocaliserParams,
     MatchParams,
     MatchStatus,
+    build_wall_index,
     compose,
     correct,
     initial_state,
@@ -133,19 +134,25 @@ def track_log(scans: list[CarmenScan], params: LocaliserParams = CARMEN_PARAMS) 
     start = scans[0].truth
     st = predict(initial_state(start, params), scans[0].odometry, params)
     keys: list[FloatArray] = []
+    local_map = build_wall_index(np.zeros((0, 4)))
     key_pose: FloatArray | None = None
     corrected, rejected = [], 0
     for k, s in enumerate(scans):
         pts = scan_points(s.ranges)
         if k > 0:
             st = predict(st, s.odometry, params)
-            st = correct(st, pts, np.vstack(keys[-KEYFRAMES:]), params)
+            st = correct(st, pts, local_map, params)
             rejected += st.last_match is not None and st.last_match.status is MatchStatus.REJECTED
         corrected.append(st.pose.copy())
         moved = None if key_pose is None else relative(key_pose, st.pose)
-        if moved is None or np.hypot(*moved[:2]) > KEYFRAME_DISTANCE or abs(moved[2]) > KEYFRAME_TURN:
+        if (
+            moved is None
+            or np.hypot(*moved[:2]) > KEYFRAME_DISTANCE
+            or abs(moved[2]) > KEYFRAME_TURN
+        ):
             keys.append(scan_segments(pts, POLYLINE_GAP, POLYLINE_RANGE, pose=st.pose))
             key_pose = st.pose.copy()
+            local_map = build_wall_index(np.vstack(keys[-KEYFRAMES:]))
     o0 = scans[0].odometry
     raw = np.array([compose(start, relative(o0, s.odometry)) for s in scans])
     return TrackResult(np.array(corrected), raw, np.array([s.truth for s in scans]), rejected)

@@ -72,7 +72,11 @@ def test_compose_and_relative_are_inverse() -> None:
     b = np.array([0.3, 0.4, -1.0])
     np.testing.assert_allclose(relative(a, compose(a, b)), b, atol=1e-12)
     assert wrap_angle(3 * math.pi) == pytest.approx(-math.pi)
-    np.testing.assert_allclose(transform_points(np.array([1.0, 0.0, math.pi / 2]), np.array([[1.0, 0.0]])), [[1.0, 1.0]], atol=1e-12)
+    np.testing.assert_allclose(
+        transform_points(np.array([1.0, 0.0, math.pi / 2]), np.array([[1.0, 0.0]])),
+        [[1.0, 1.0]],
+        atol=1e-12,
+    )
 
 
 def test_nearest_walls_brute_force_and_kd_tree_agree(hospital: WorldMap) -> None:
@@ -99,7 +103,9 @@ TRUE_POSES = [
 
 
 @pytest.mark.parametrize("true", TRUE_POSES)
-def test_a_perturbed_guess_is_corrected_to_2_cm_and_1_degree(hospital: WorldMap, true: tuple[float, float, float]) -> None:
+def test_a_perturbed_guess_is_corrected_to_2_cm_and_1_degree(
+    hospital: WorldMap, true: tuple[float, float, float]
+) -> None:
     rng = np.random.default_rng(7)
     t = np.array(true)
     pts = synthetic_scan(hospital.walls, t, rng)
@@ -155,7 +161,9 @@ def test_an_implausible_jump_for_the_odometry_uncertainty_is_rejected(hospital: 
     pts = synthetic_scan(hospital.walls, t, rng)
     guess = t + np.array([0.25, 0.0, 0.0])
     tight = np.diag([0.005, 0.005, 0.002]) ** 2  # odometry claims to know better
-    m = match_scan(pts, hospital.walls, guess, tight, MatchParams(covariance_floor=(0.001, 0.001, 0.001)))
+    m = match_scan(
+        pts, hospital.walls, guess, tight, MatchParams(covariance_floor=(0.001, 0.001, 0.001))
+    )
     assert m.status is MatchStatus.REJECTED and "implausible" in m.reason
 
 
@@ -226,7 +234,12 @@ def test_localiser_follows_a_drifting_odometry_and_flags_the_fallback(hospital: 
 def test_a_rejected_match_falls_back_to_odometry_flagged(hospital: WorldMap) -> None:
     rng = np.random.default_rng(12)
     st = initial_state((3.0, 2.2, 1.2))
-    st = localise_step(st, np.zeros(3), synthetic_scan(hospital.walls, np.array([3.0, 2.2, 1.2]), rng), hospital.walls)
+    st = localise_step(
+        st,
+        np.zeros(3),
+        synthetic_scan(hospital.walls, np.array([3.0, 2.2, 1.2]), rng),
+        hospital.walls,
+    )
     assert st.corrections == 1 and not st.fallback
     cov = st.covariance.copy()
     # odometry says 0.3 m forward; the scan is of room E (a kidnapping): rejected
@@ -234,7 +247,9 @@ def test_a_rejected_match_falls_back_to_odometry_flagged(hospital: WorldMap) -> 
     st = localise_step(st, np.array([0.3, 0.0, 0.0]), pts, hospital.walls)
     assert st.fallback and st.rejections == 1
     assert st.last_match is not None and st.last_match.status is MatchStatus.REJECTED
-    np.testing.assert_allclose(st.pose, compose(np.array([3.0, 2.2, 1.2]), np.array([0.3, 0.0, 0.0])), atol=0.02)
+    np.testing.assert_allclose(
+        st.pose, compose(np.array([3.0, 2.2, 1.2]), np.array([0.3, 0.0, 0.0])), atol=0.02
+    )
     assert np.trace(st.covariance) > np.trace(cov)  # uncertainty keeps growing
     assert correction_due(st)  # retried at the next scan
 
@@ -282,6 +297,7 @@ def test_lines_to_global_and_scan_segments() -> None:
 
 HAS_SIM = importlib.util.find_spec("sim.simio") is not None
 # Waypoints through the doors of maps/hospital.yaml: every room, E through D, back to start.
+# fmt: off
 TOUR = [
     (2.9, 0.0), (2.9, 1.3), (3.0, 2.2), (2.9, 1.3), (2.9, 0.0),  # A
     (5.0, 0.0), (5.0, -1.3), (4.0, -2.2), (5.0, -1.3), (5.0, 0.0),  # C
@@ -289,6 +305,7 @@ TOUR = [
     (9.0, 0.0), (9.0, -1.3), (7.4, -2.9), (7.4, -4.4), (8.0, -5.0),  # D, then E
     (7.4, -4.4), (7.4, -2.9), (9.0, -1.3), (9.0, 0.0), (0.8, 0.0),  # back to the start
 ]
+# fmt: on
 DRIVE_SPEED = 0.4  # m/s
 CONTROL_PERIOD = 0.1  # s
 SIM_POS_TOL = 0.05  # m, target throughout the drive
@@ -348,7 +365,9 @@ def drive_tour(world: WorldMap, seed: int, build_map: bool) -> dict[str, float]:
         v = d / dist * min(DRIVE_SPEED, dist + 0.05)
         c, sn = math.cos(p[2]), math.sin(p[2])
         turn = wrap_angle(math.atan2(d[1], d[0]) - p[2]) if dist > 0.3 else 0.0
-        io.send_base_reference(c * v[0] + sn * v[1], -sn * v[0] + c * v[1], max(-1.0, min(1.0, 1.5 * turn)))
+        io.send_base_reference(
+            c * v[0] + sn * v[1], -sn * v[0] + c * v[1], max(-1.0, min(1.0, 1.5 * turn))
+        )
         io.sleep(CONTROL_PERIOD)
         t += CONTROL_PERIOD
     assert io.truth.collisions == 0

@@ -105,7 +105,10 @@ def good_document() -> dict[str, object]:
         ("", "not valid JSON"),
         ("[1, 2]", "must be a JSON object"),
         (json.dumps({**good_document(), "version": 2}), "unsupported version 2"),
-        (json.dumps({**good_document(), "schema": "emc/semantic-map"}), "foreign schema 'emc/semantic-map'"),
+        (
+            json.dumps({**good_document(), "schema": "emc/semantic-map"}),
+            "foreign schema 'emc/semantic-map'",
+        ),
         (json.dumps({"schema": SCHEMA, "version": VERSION}), "required key is missing"),
         (json.dumps({**good_document(), "extra": 1}), "unknown key"),
     ],

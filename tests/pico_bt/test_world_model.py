@@ -23,6 +23,7 @@ from pico_bt.world_model import (
     approach_point,
     current_room,
     deepest_rooms,
+    door_graph,
     is_door_unexplored,
     mark_explored,
     match_door,
@@ -45,7 +46,9 @@ def local(pose: Pose2D, xy: tuple[float, float]) -> tuple[float, float]:
     return (c * dx + s * dy, -s * dx + c * dy)
 
 
-def door_sighting(pose: Pose2D, p1: tuple[float, float], p2: tuple[float, float], spread: float = 0.0) -> DoorSighting:
+def door_sighting(
+    pose: Pose2D, p1: tuple[float, float], p2: tuple[float, float], spread: float = 0.0
+) -> DoorSighting:
     return DoorSighting(local(pose, p1), local(pose, p2), spread)
 
 
@@ -88,7 +91,9 @@ def test_a_new_door_joins_the_room_pico_is_in_with_global_end_points() -> None:
 def test_door_matching_on_both_sides_of_the_margin(shift: float, spread: float, same: bool) -> None:
     m = hallway_with_door()
     pose = m.pose
-    seen = add_door_sightings(m, [door_sighting(pose, (2.6 + shift, 0.7), (3.4 + shift, 0.7), spread)])
+    seen = add_door_sightings(
+        m, [door_sighting(pose, (2.6 + shift, 0.7), (3.4 + shift, 0.7), spread)]
+    )
     assert len(seen.doors) == (1 if same else 2)
     found = match_door(m, (2.6 + shift, 0.7), (3.4 + shift, 0.7), spread)
     assert (found is not None) == same
@@ -141,7 +146,10 @@ def nested_model() -> WorldModel:
     m = new_world_model(Pose2D(x=1.0, y=0.0))
     m = add_door_sightings(
         m,
-        [door_sighting(m.pose, (2.6, 0.7), (3.4, 0.7)), door_sighting(m.pose, (6.0, -0.7), (6.8, -0.7))],
+        [
+            door_sighting(m.pose, (2.6, 0.7), (3.4, 0.7)),
+            door_sighting(m.pose, (6.0, -0.7), (6.8, -0.7)),
+        ],
     )
     m = move_to(m, Pose2D(x=3.0, y=0.0))
     m = move_to(m, Pose2D(x=3.0, y=2.0))  # into A
@@ -159,6 +167,11 @@ def test_nested_room_has_depth_two_and_the_route_passes_its_parent() -> None:
     assert [d.id for d in route(m, HALLWAY_ID, b.id)] == [a.entrance, b.entrance]
     assert [d.id for d in route(m, b.id, HALLWAY_ID)] == [b.entrance, a.entrance]
     assert route(m, b.id, b.id) == []
+    assert door_graph(m) == {
+        HALLWAY_ID: {a.id: a.entrance},
+        a.id: {HALLWAY_ID: a.entrance, b.id: b.entrance},
+        b.id: {a.id: b.entrance},
+    }
     with pytest.raises(KeyError):
         route(m, HALLWAY_ID, 99)
 
@@ -167,7 +180,9 @@ def test_route_to_a_room_behind_an_unpassed_door_is_unknown() -> None:
     m = hallway_with_door()
     m = move_to(m, Pose2D(x=3.0, y=1.5))
     m = move_to(m, Pose2D(x=3.0, y=0.0))
-    lone = m.model_copy(update={"rooms": (*m.rooms, m.room(1).model_copy(update={"id": 7, "doors": ()}))})
+    lone = m.model_copy(
+        update={"rooms": (*m.rooms, m.room(1).model_copy(update={"id": 7, "doors": ()}))}
+    )
     with pytest.raises(ValueError, match="no known route"):
         route(lone, HALLWAY_ID, 7)
 
@@ -233,7 +248,9 @@ def test_nearest_unexplored_door_is_depth_first_then_none() -> None:
     assert nxt is not None and nxt.rooms == (HALLWAY_ID,)  # C's door, two doors away
     assert not is_door_unexplored(m, m.door(current_room(m).entrance or 0))
     assert not all_explored(m)
-    m = move_to(move_to(move_to(m, Pose2D(x=3.0, y=2.0)), Pose2D(x=3.0, y=0.0)), Pose2D(x=6.4, y=0.0))
+    m = move_to(
+        move_to(move_to(m, Pose2D(x=3.0, y=2.0)), Pose2D(x=3.0, y=0.0)), Pose2D(x=6.4, y=0.0)
+    )
     m = move_to(m, Pose2D(x=6.4, y=-1.5))  # into C
     assert current_room(m).name == "C"
     m = mark_explored(m, m.current_room)
@@ -245,7 +262,10 @@ def test_nearest_unexplored_door_prefers_the_shorter_drive() -> None:
     m = new_world_model(pose)
     m = add_door_sightings(
         m,
-        [door_sighting(pose, (0.6, 0.7), (1.4, 0.7)), door_sighting(pose, (5.0, -0.7), (5.8, -0.7))],
+        [
+            door_sighting(pose, (0.6, 0.7), (1.4, 0.7)),
+            door_sighting(pose, (5.0, -0.7), (5.8, -0.7)),
+        ],
     )
     nxt = nearest_unexplored_door(m)
     assert nxt is not None and nxt.p1 == pytest.approx((5.0, -0.7))
@@ -255,7 +275,9 @@ def test_deepest_rooms_returns_all_tied() -> None:
     m = nested_model()  # B at depth 2
     assert [r.name for r in deepest_rooms(m)] == ["B"]
     # back to the hallway, then into C and through a door of C into D: also depth 2
-    m = move_to(move_to(move_to(m, Pose2D(x=3.0, y=2.0)), Pose2D(x=3.0, y=0.0)), Pose2D(x=6.4, y=0.0))
+    m = move_to(
+        move_to(move_to(m, Pose2D(x=3.0, y=2.0)), Pose2D(x=3.0, y=0.0)), Pose2D(x=6.4, y=0.0)
+    )
     m = move_to(m, Pose2D(x=6.4, y=-1.5))
     m = add_door_sightings(m, [door_sighting(m.pose, (7.5, -2.0), (7.5, -2.8))])
     m = move_to(m, Pose2D(x=8.0, y=-2.4))
@@ -313,11 +335,8 @@ def explore_annotations(wm: WorldMap) -> WorldModel:
         return m
 
     m = mark_explored(visit(m), HALLWAY_ID)
-    for r in m.rooms:  # names from the map, for the assertions
-        m = m.model_copy(
-            update={"rooms": tuple(x.model_copy(update={"name": names[x.id]}) if x.id == r.id else x for x in m.rooms)}
-        )
-    return m
+    named = tuple(x.model_copy(update={"name": names[x.id]}) for x in m.rooms)
+    return m.model_copy(update={"rooms": named})  # names from the map, for the assertions
 
 
 def test_there_are_a_default_and_at_least_three_more_hospitals() -> None:
@@ -357,9 +376,11 @@ def test_hospital_start_parking_object_and_doors(path: Path) -> None:
     assert point_segment_distance(start, pw)[0] <= 1.0
     assert point_in_polygon(start, ann.corridor)
     # the parking wall is a wall of the map
-    assert np.min(np.abs(wm.walls - pw).sum(axis=1)) < 1e-9 or np.min(
-        np.abs(wm.walls - pw[:, [2, 3, 0, 1]]).sum(axis=1)
-    ) < 1e-9 or _collinear_with_a_wall(wm, pw[0])
+    assert (
+        np.min(np.abs(wm.walls - pw).sum(axis=1)) < 1e-9
+        or np.min(np.abs(wm.walls - pw[:, [2, 3, 0, 1]]).sum(axis=1)) < 1e-9
+        or _collinear_with_a_wall(wm, pw[0])
+    )
     # the object: hidden until parking, in the object room, clear of its doors
     (obj,) = [o for o in wm.objects if o.appears == "after_parking"]
     room = next(r for r in ann.rooms if r.name == ann.object_room)

@@ -120,7 +120,8 @@ def test_laser_ranges_match_the_room_within_the_emc_noise(pose):
     assert (scan.range_min, scan.range_max) == (0.01, 10.0)
     want = box_distances(pose[0], pose[1], scan.angles + pose[2])
     err = scan.ranges - want
-    assert np.abs(err).max() <= 0.01 + 1e-6
+    # +-1 cm of noise, then rounded to the laser's whole millimetres
+    assert np.abs(err).max() <= 0.01 + 0.0005 + 1e-9
     assert err.std() == pytest.approx(0.01 / math.sqrt(3), rel=0.1)  # uniform on +-1 cm
     np.testing.assert_allclose(sio.true_ranges(), want, atol=1e-5)
 
@@ -361,11 +362,19 @@ def test_ground_truth_accessors():
     assert tr.collisions == 0 and tr.contacts == [] and tr.parking_contacts == []
 
 
+def test_ranges_are_whole_millimetres_decoded_exactly():
+    """A run log stores ranges as integer millimetres: decoding must give the same floats."""
+    scan = SimIO(box_map(), "realistic", seed=5).read_laser_data()
+    assert scan is not None
+    mm = np.round(scan.ranges * 1000.0).astype(np.uint16)
+    assert np.array_equal(mm / 1000.0, scan.ranges)
+
+
 def test_profile_object_and_name_are_both_accepted():
     custom = dataclasses.replace(get_profile("emc2018"), name="quiet", laser_noise_kind="none")
     sio = SimIO(box_map(), custom)
     scan = sio.read_laser_data()
     assert scan is not None
-    np.testing.assert_allclose(scan.ranges, sio.true_ranges())
+    np.testing.assert_allclose(scan.ranges, sio.true_ranges(), atol=0.0005 + 1e-9)  # whole mm
     with pytest.raises(KeyError, match="valid profiles"):
         SimIO(box_map(), "nope")
