@@ -197,6 +197,108 @@ def cmd_validate(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+# --- map: generate, show (pico_bt.mapgen, pico_bt.pictures) ------------------------------
+
+
+def _output_problems(out: Path, flag: str, suffix: str | None = None) -> list[Problem]:
+    """Why ``out`` cannot be written (checked before any work), or []."""
+    import os
+
+    if suffix is not None and out.suffix.lower() != suffix:
+        return [Problem(flag, None, "", f"'{out}' must end in {suffix}")]
+    if out.is_dir():
+        return [Problem(str(out), None, "", "is a folder; give a file name")]
+    folder = out.parent
+    if not folder.is_dir():
+        return [Problem(str(out), None, "", f"cannot write: folder '{folder}' does not exist")]
+    if not os.access(folder, os.W_OK) or (out.exists() and not os.access(out, os.W_OK)):
+        return [Problem(str(out), None, "", "cannot write: permission denied")]
+    return []
+
+
+def cmd_map_generate(args: argparse.Namespace) -> int:
+    from pico_bt.mapgen import MISSIONS, generate_map, summarize, write_map
+    from pico_bt.problems import closest_name
+
+    out = Path(args.output)
+    problems: list[Problem] = []
+    if args.mission not in MISSIONS:
+        problems.append(
+            Problem(
+                "--mission",
+                None,
+                "",
+                f"unknown mission '{args.mission}'; valid: {' | '.join(MISSIONS)}",
+                closest_name(args.mission, MISSIONS),
+            )
+        )
+    if args.seed < 0:
+        problems.append(Problem("--seed", None, "", f"must be >= 0, not {args.seed}"))
+    problems += _output_problems(out, "-o")
+    if problems:
+        _print_problems(InputError(problems))
+        return EXIT_BAD_INPUT
+    doc = generate_map(args.mission, args.seed)
+    try:
+        write_map(doc, out)
+    except InputError as exc:
+        _print_problems(exc)
+        return EXIT_BAD_INPUT
+    except OSError as exc:
+        _print_problems(InputError([Problem(str(out), None, "", f"cannot write: {exc}")]))
+        return EXIT_BAD_INPUT
+    print(f"wrote {out}: {summarize(doc)}")
+    return EXIT_OK
+
+
+def cmd_map_show(args: argparse.Namespace) -> int:
+    import os
+    import tempfile
+
+    from pico_bt.maps import load_map
+    from pico_bt.pictures import draw_map
+
+    src = Path(args.map)
+    out = Path(args.output) if args.output else Path(src.with_suffix(".png").name)
+    problems: list[Problem] = []
+    try:
+        world = load_map(src)
+    except InputError as exc:
+        problems += exc.problems
+    problems += _output_problems(out, "-o", ".png")
+    if problems:
+        _print_problems(InputError(problems))
+        return EXIT_BAD_INPUT
+    fd, tmp = tempfile.mkstemp(prefix=f".{out.stem}.", suffix=".png", dir=out.parent)
+    os.close(fd)
+    try:
+        draw_map(world, tmp, title=f"{src.name}: {world.name} ({world.mission})")
+        os.replace(tmp, out)
+    except OSError as exc:
+        Path(tmp).unlink(missing_ok=True)
+        _print_problems(InputError([Problem(str(out), None, "", f"cannot write: {exc}")]))
+        return EXIT_BAD_INPUT
+    print(f"wrote {out}")
+    return EXIT_OK
+
+
+def _add_map_parser(sub: Any) -> None:
+    maps = sub.add_parser("map", help="generate and draw maps")
+    map_sub = maps.add_subparsers(dest="map_command", required=True)
+    gen = map_sub.add_parser("generate", help="write a random map that follows the challenge rules")
+    gen.add_argument("--mission", required=True, help="hospital | escape_room")
+    gen.add_argument("--seed", type=int, default=0, help="random seed; a seed repeats a map")
+    gen.add_argument("-o", "--output", required=True, help="map file to write (YAML)")
+    gen.set_defaults(func=cmd_map_generate)
+    show = map_sub.add_parser("show", help="draw a map as PNG")
+    show.add_argument("map", help="map file")
+    show.add_argument("-o", "--output", help="PNG file to write (default: MAP.png here)")
+    show.set_defaults(func=cmd_map_show)
+
+
+# --- end of map ---------------------------------------------------------------------------
+
+
 # --- main --------------------------------------------------------------------------------
 
 
@@ -238,6 +340,7 @@ def build_parser() -> argparse.ArgumentParser:
     validate = sub.add_parser("validate", help="check trees and maps; all errors at once")
     validate.add_argument("paths", nargs="+", help="files or folders")
     validate.set_defaults(func=cmd_validate)
+    _add_map_parser(sub)  # pico-bt map generate | show
     return parser
 
 

@@ -512,9 +512,9 @@ class ScanLines:
 
 def segment_scan(points: ScanPoints, params: LineParams = LineParams()) -> ScanLines:
     """Wall lines of one scan by split-and-merge, with the inlier mask (module docstring)."""
-    keep, runs = _clusters(points, params)
+    keep, clusters = _clusters(points, params)
     lines: list[LineSegment] = []
-    for c_id, cluster in enumerate(_cluster_list(runs)):
+    for c_id, cluster in enumerate(_cluster_list(clusters)):
         if len(cluster) < params.min_points:
             continue
         xy = points.xy[cluster]
@@ -569,10 +569,11 @@ def _beam_of(points: ScanPoints, xy: FloatArray) -> float:
 
 def _crossing(a: LineSegment, b: LineSegment) -> FloatArray | None:
     """Where the infinite lines of ``a`` and ``b`` cross, or None if they are parallel."""
-    m = np.vstack([a.normal, b.normal])
-    if abs(float(np.linalg.det(m))) < _PARALLEL_COS:
+    (a0, a1), (b0, b1) = a.normal.tolist(), b.normal.tolist()
+    det = a0 * b1 - a1 * b0
+    if abs(det) < _PARALLEL_COS:
         return None
-    return np.asarray(np.linalg.solve(m, np.array([a.offset, b.offset])))
+    return np.array([(a.offset * b1 - a1 * b.offset) / det, (a0 * b.offset - a.offset * b0) / det])
 
 
 def _jamb(

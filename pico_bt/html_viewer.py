@@ -22,6 +22,7 @@ import base64
 import html
 import json
 import math
+import re
 import zlib
 from dataclasses import dataclass
 from importlib import resources
@@ -292,9 +293,9 @@ def build_html(log: RunLog, *, title: str | None = None, compress: bool = True) 
         "__DATA__": data,
         "__BIN__": base64.b64encode(payload).decode("ascii"),
     }
-    for marker, text in parts.items():
-        page = page.replace(marker, text, 1)
-    return page
+    # One pass over the template: text put in is never searched for markers again.
+    pattern = re.compile("|".join(re.escape(k) for k in parts))
+    return pattern.sub(lambda m: parts[m.group(0)], page)
 
 
 def write_html(

@@ -179,7 +179,7 @@ def summarize(doc: dict[str, Any]) -> str:
         nested = [r["name"] for r in rooms if depths.get(r["name"], 0) >= 2]
         deepest = max(depths.values(), default=0)
         return (
-            f"hospital, {len(rooms)} rooms ({len(rooms) - len(nested)} on the hallway, "
+            f"hospital, {len(rooms)} rooms ({len(rooms) - len(nested)} with a hallway door, "
             f"{len(nested)} nested: {', '.join(nested) or 'none'}), {len(doors)} doors, "
             f"deepest {deepest} doors from the start, object in room {ann.get('object_room')}"
         )

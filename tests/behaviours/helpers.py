@@ -135,6 +135,9 @@ class Board:
         self.client.set(keys.COMMAND_SENT, cmd)
 
     def set(self, key: str, value: Any) -> None:
+        """Write any key (registered for writing on first use)."""
+        if not self.client.is_registered(key, access=Access.WRITE):
+            self.client.register_key(key, access=Access.WRITE)
         self.client.set(key, value)
 
     def get(self, key: str, default: Any = None) -> Any:

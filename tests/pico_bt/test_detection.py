@@ -190,8 +190,10 @@ def test_walls_of_a_closed_room_are_fitted_accurately() -> None:
         # both ends on one true wall within 2 cm, and the direction within 0.3 degrees
         best = min(
             range(4),
-            key=lambda k: _distance_to_segment(line.start, walls[k], walls[k + 1])
-            + _distance_to_segment(line.end, walls[k], walls[k + 1]),
+            key=lambda k: (
+                _distance_to_segment(line.start, walls[k], walls[k + 1])
+                + _distance_to_segment(line.end, walls[k], walls[k + 1])
+            ),
         )
         a, b = walls[best], walls[best + 1]
         assert _distance_to_segment(line.start, a, b) < 0.02
@@ -375,7 +377,9 @@ def test_width_limits_are_parameters() -> None:
 )
 def test_exit_in_a_crooked_wall(tilt_right: float, tilt_left: float) -> None:
     width = 0.8
-    world = escape_room(width, tilt_right=math.radians(tilt_right), tilt_left=math.radians(tilt_left))
+    world = escape_room(
+        width, tilt_right=math.radians(tilt_right), tilt_left=math.radians(tilt_left)
+    )
     for seed, incidence in enumerate([0, 40, -40]):
         pose = pose_facing((EXIT_X, EXIT_Y), 2.0, incidence)
         exits = detect_exits(points_of(world, pose, seed=seed, dropout=0.01, spurious=5))
