@@ -140,7 +140,14 @@ class MissionGuard(py_trees.decorators.Decorator):
                 f"no progress for {idle:.0f} s (moved less than {self.params.min_progress_m} m)",
             )
             return
-        yield from super().tick()
+        # Decorator.tick() would call initialise() a second time and lose the start time,
+        # so the guard runs its child itself.
+        yield from self.decorated.tick()
+        new_status = self.update()
+        if new_status != Status.RUNNING:
+            self.stop(new_status)
+        self.status = new_status
+        yield self
 
     def _give_up(self, reason: keys.FailureReason, message: str) -> Iterator[py_trees.behaviour.Behaviour]:
         self.bb.set(keys.FAILURE, reason)

@@ -150,6 +150,81 @@ def cmd_render(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+# --- replay ------------------------------------------------------------------------------
+
+
+def cmd_replay(args: argparse.Namespace) -> int:
+    """Step through a run log, print one tick, write the HTML viewer, or replay the inputs."""
+    from pico_bt.runlog import read_run_log
+
+    try:
+        log = read_run_log(Path(args.log))
+    except InputError as exc:
+        _print_problems(exc)
+        return EXIT_BAD_INPUT
+    if log.truncated:
+        print(
+            f"note: {args.log} is cut short; read up to its last whole tick ({len(log.ticks)} ticks)",
+            file=sys.stderr,
+        )
+    did = False
+    if args.html:
+        from pico_bt.html_viewer import write_html
+
+        stats = write_html(log, Path(args.html))
+        print(f"wrote {args.html} ({stats.html_bytes / 1e6:.1f} MB, {stats.ticks} ticks)")
+        did = True
+    if args.check:
+        from pico_bt.replay import replay_inputs
+
+        try:
+            report = replay_inputs(
+                log,
+                _registry(),
+                tree=Path(args.tree) if args.tree else None,
+                feedback=args.feedback,
+            )
+        except InputError as exc:
+            _print_problems(exc)
+            return EXIT_BAD_INPUT
+        for warning in report.warnings:
+            print(f"warning: {warning}", file=sys.stderr)
+        print(report.summary())
+        if not report.identical:
+            return EXIT_FAILED
+        did = True
+    if args.tick is not None:
+        from pico_bt.replay import record_at
+        from pico_bt.replay_tui import Stepper
+
+        try:
+            pos, _ = record_at(log, args.tick)
+        except InputError as exc:
+            _print_problems(exc)
+            return EXIT_BAD_INPUT
+        Stepper(log, sys.stdout).show(pos)
+        return EXIT_OK
+    if did:
+        return EXIT_OK
+    from pico_bt.replay_tui import PROMPT, Stepper
+
+    stepper = Stepper(log, sys.stdout)
+    if sys.stdin.isatty():
+
+        def lines() -> Any:
+            while True:
+                try:
+                    yield input(PROMPT)
+                except EOFError:
+                    return
+
+        print("h for help, q to quit", file=sys.stderr)
+        stepper.run(lines())
+    else:
+        stepper.run(sys.stdin)
+    return EXIT_OK
+
+
 # --- validate ----------------------------------------------------------------------------
 
 
@@ -336,6 +411,27 @@ def build_parser() -> argparse.ArgumentParser:
     render.add_argument("--log", help="run log: colour the tree by status at --tick")
     render.add_argument("--tick", type=int, default=0)
     render.set_defaults(func=cmd_render)
+
+    replay = sub.add_parser(
+        "replay", help="step through a run log; --tick N prints one tick, --html writes a viewer"
+    )
+    replay.add_argument("log", help="the run log (OUT/run.pblog of `pico-bt run`)")
+    replay.add_argument(
+        "--tick", type=int, default=None, help="print tick N and exit (-1: the last)"
+    )
+    replay.add_argument("--html", help="write the single-file HTML viewer to this file")
+    replay.add_argument(
+        "--check",
+        action="store_true",
+        help="replay the logged inputs through the tree and report the first diverging tick",
+    )
+    replay.add_argument(
+        "--tree", help="with --check: replay this tree file instead of the logged one"
+    )
+    replay.add_argument(
+        "--feedback", action="store_true", help="with --check: compare feedback messages too"
+    )
+    replay.set_defaults(func=cmd_replay)
 
     validate = sub.add_parser("validate", help="check trees and maps; all errors at once")
     validate.add_argument("paths", nargs="+", help="files or folders")

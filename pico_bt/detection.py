@@ -7,18 +7,20 @@ Trans. Computers 23(8), 1974), in the form compared by Nguyen, Martinelli, Tomat
 Siegwart, "A comparison of line extraction algorithms using 2D laser rangefinder for indoor
 mobile robotics" (IROS 2005), which found it the fastest of the accurate methods:
 
-1. ``reject_isolated_returns``: drop beams that form a cluster of their own of fewer than
-   ``min_cluster_points`` (dust, reflections: a single beam much closer than its
-   neighbours), so a spurious return does not cut a wall in two.
+1. ``reject_isolated_returns``: drop stray returns (dust, reflections), so a spurious
+   return does not cut a wall in two: a run of fewer than ``min_cluster_points`` beams cut
+   off on both sides that is closer than the points either side of it, or whose neighbours
+   would join without it (two passes, for two stray beams in a row).
 2. ``split_into_clusters``: cut the beam sequence where consecutive points are farther apart
    than the *adaptive breakpoint* distance of Borges & Aldon ("Line extraction in 2D range
    images for mobile robotics", J. Intelligent & Robotic Systems 40, 2004):
    ``r sin(dphi) / sin(lambda - dphi) + noise``, capped at ``max_jump``, or where beams are
    missing over more than ``max_missing_angle``.
 3. ``split_cluster``: fit a line to a run of points by total least squares; if a point lies
-   farther than ``split_distance`` from it, split the run at the point farthest from the
-   chord (the iterative end-point rule, which finds the corner of an L where the fitted line
-   would not) and recurse.
+   farther than ``split_distance`` from it, split the run at the point off the line that is
+   farthest from the chord (the iterative end-point rule, which finds the corner of an L
+   where the fitted line would not, while the fitted line keeps a short tail of another
+   surface at a run's end from misleading the chord) and recurse.
 4. ``merge_collinear``: join neighbouring runs of a cluster whose common fit has no point
    farther than ``split_distance``.
 5. ``refine_breakpoints``: move the boundary between two neighbouring runs to the point that
@@ -28,15 +30,24 @@ mobile robotics" (IROS 2005), which found it the fastest of the accurate methods
    line through the centroid along the principal axis of the scatter matrix, closed form as
    in Arras & Siegwart, "Feature extraction and scene interpretation for map-based navigation
    and map building", SPIE 1997) and keep it if it has ``min_points`` and ``min_length``.
+   All fits come in O(1) from prefix sums of x, y, x^2, y^2 and xy.
 
 Exits, after the team's design: a door is where the points leave a wall line and come back
 *farther*: the beams through the gap see farther walls or nothing (invalid) until they
-rejoin the extrapolated wall line. ``detect_exits`` pairs each wall line with the next line
-in the search direction that lies on its extrapolation, and accepts the gap between their
-ends (the jambs) when it is 0.5-1.5 m wide, nothing lies in front of the wall line inside it
-(an occluding corner) and the wall line does not visibly continue inside it. Each jamb is
-placed half a beam beyond the last wall point, where the next beam crosses the wall line
-(the true edge lies uniformly between the two, so this removes the half-spacing bias).
+rejoin the extrapolated wall line. ``detect_exits`` follows the lines in one direction
+(right to left = increasing beam index, or back); from the gap end of each wall line it
+looks for the next line that rejoins the extrapolation a door's width away: first a
+collinear line whose near end lies on it (a gap in a straight wall), else a line that
+crosses it (a corridor flush with a side wall, which runs on past the gap). The gap is an
+exit when it is 0.5-1.5 m wide (plus a measuring tolerance), seen at most
+``max_incidence`` off its normal, nothing lies in front of the line through the jambs (an
+occluding corner) and the wall does not visibly go on inside it (lost beams).
+
+The jambs: where a wall turns a corner into the next line of its cluster (a corridor wall
+meeting the jamb), the crossing of the two lines; otherwise half-way between the last wall
+point and where the next beam crosses the wall line (the true edge lies uniformly between
+the two, so this removes the half-spacing bias). The search in both directions and the
+averaging of coincident results is ``pico_bt.features``.
 
 The furthest point is the farthest of at least ``min_beams`` consecutive valid beams whose
 ranges agree (the team's rule: at least 5 consecutive consistent beams). The closest point
@@ -243,6 +254,8 @@ def _breakpoint_factors(increment: float, lam: float) -> FloatArray:
     The last entry (inf) stands for every gap of lambda or more, where only ``max_jump``
     applies. Cached: it depends only on the laser's increment and the parameter.
     """
+    if increment <= 0.0:
+        return np.full(1, np.inf)  # no beam geometry: only max_jump applies
     k_max = max(int(math.ceil(lam / increment)), 1)
     dphi = np.arange(k_max + 1) * increment
     factor = np.full(k_max + 2, np.inf)
@@ -485,21 +498,23 @@ def refine_breakpoints(
     return runs
 
 
-def fit_segment(
-    xy: FloatArray, mom: _Moments | None = None, s: int = 0, e: int = -1
+def _fit_run(
+    xy: FloatArray, mom: _Moments, s: int, e: int
 ) -> tuple[FloatArray, FloatArray, FloatArray, float]:
-    """TLS line of ``xy[s..e]``: (start, end) projected on it, its normal away from the robot, RMS."""
-    if e < 0:
-        e = len(xy) - 1
-    m = mom if mom is not None else _Moments(xy)
-    c, nrm, ms = m.fit(s, e)
+    """TLS line of ``xy[s..e]``: its ends projected on it, its normal away from the robot, RMS."""
+    c, nrm, ms = mom.fit(s, e)
     if float(c @ nrm) < 0.0:
         nrm = -nrm
     d = np.array([nrm[1], -nrm[0]])
-    p0, p1 = xy[s], xy[e]
-    start = c + ((p0 - c) @ d) * d
-    end = c + ((p1 - c) @ d) * d
+    start = c + float((xy[s] - c) @ d) * d
+    end = c + float((xy[e] - c) @ d) * d
     return start, end, nrm, math.sqrt(ms)
+
+
+def fit_segment(xy: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, float]:
+    """TLS line of points (N >= 2, in order): (start, end) projected on it, unit normal
+    pointing away from the robot (the origin), RMS orthogonal residual (m)."""
+    return _fit_run(xy, _Moments(xy), 0, len(xy) - 1)
 
 
 @dataclass(frozen=True, eq=False)
@@ -526,7 +541,7 @@ def segment_scan(points: ScanPoints, params: LineParams = LineParams()) -> ScanL
             n = e - s + 1
             if n < params.min_points:
                 continue
-            start, end, nrm, rms = fit_segment(xy, mom, s, e)
+            start, end, nrm, rms = _fit_run(xy, mom, s, e)
             vec = end - start
             length = float(np.hypot(*vec))
             if length < params.min_length:

@@ -56,7 +56,11 @@ def _round(values: Any, digits: int = 4) -> list[float]:
 
 def _pose_of(value: Any) -> tuple[float, float, float] | None:
     """A pose from a blackboard JSON copy: ``{x, y, yaw|a|theta}`` or ``[x, y, yaw]``."""
-    if isinstance(value, list) and len(value) == 3 and all(isinstance(v, float | int) for v in value):
+    if (
+        isinstance(value, list)
+        and len(value) == 3
+        and all(isinstance(v, float | int) for v in value)
+    ):
         return float(value[0]), float(value[1]), float(value[2])
     if isinstance(value, dict) and "x" in value and "y" in value:
         for k in ("yaw", "a", "theta"):
@@ -77,8 +81,13 @@ class _Blob:
         self.size = 0
 
     def add(self, name: str, array: npt.NDArray[Any]) -> None:
-        dtype = {np.dtype("float32"): "f32", np.dtype("uint16"): "u16", np.dtype("int32"): "i32",
-                 np.dtype("uint8"): "u8", np.dtype("float64"): "f64"}[array.dtype]
+        dtype = {
+            np.dtype("float32"): "f32",
+            np.dtype("uint16"): "u16",
+            np.dtype("int32"): "i32",
+            np.dtype("uint8"): "u8",
+            np.dtype("float64"): "f64",
+        }[array.dtype]
         data = np.ascontiguousarray(array).astype(array.dtype.newbyteorder("<")).tobytes()
         self.index[name] = [dtype, self.size, int(array.size)]
         self.parts.append(data)
@@ -106,11 +115,11 @@ def viewer_data(log: RunLog) -> tuple[dict[str, Any], bytes]:
     for rec in ticks:
         ticked = set(rec.ticked)
         status_rows.append(
-            "".join(
-                STATUS_CODE[s] if i in ticked else lower[s] for i, s in enumerate(rec.statuses)
-            )
+            "".join(STATUS_CODE[s] if i in ticked else lower[s] for i, s in enumerate(rec.statuses))
         )
-    ended = [[pos, i, STATUS_CODE[s]] for pos, rec in enumerate(ticks) for i, s in rec.ended.items()]
+    ended = [
+        [pos, i, STATUS_CODE[s]] for pos, rec in enumerate(ticks) for i, s in rec.ended.items()
+    ]
 
     # -- feedback: per node, [pos, text index, ...] -----------------------------------
     texts: dict[str, int] = {"": 0}
@@ -215,8 +224,15 @@ def viewer_data(log: RunLog) -> tuple[dict[str, Any], bytes]:
             "robotRadius": 0.2,
         },
         "nodes": [
-            {"n": nd.name, "t": nd.type, "k": nd.kind, "p": nd.parent, "path": nd.path,
-             "s": nd.is_safety, "m": nd.memory}
+            {
+                "n": nd.name,
+                "t": nd.type,
+                "k": nd.kind,
+                "p": nd.parent,
+                "path": nd.path,
+                "s": nd.is_safety,
+                "m": nd.memory,
+            }
             for nd in nodes
         ],
         "ticks": [r.tick for r in ticks],
@@ -247,8 +263,12 @@ def _bounds(walls: npt.NDArray[np.float64], *poses: npt.NDArray[np.float32]) -> 
     x, y = x[np.isfinite(x)], y[np.isfinite(y)]
     if not len(x):
         return [-5.0, -5.0, 5.0, 5.0]
-    return [round(float(x.min()), 3), round(float(y.min()), 3),
-            round(float(x.max()), 3), round(float(y.max()), 3)]
+    return [
+        round(float(x.min()), 3),
+        round(float(y.min()), 3),
+        round(float(x.max()), 3),
+        round(float(y.max()), 3),
+    ]
 
 
 def _asset(name: str) -> str:

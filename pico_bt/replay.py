@@ -147,10 +147,7 @@ def _same_command(a: Command, b: Command) -> bool:
         return x == y or (math.isnan(x) and math.isnan(y))
 
     return (
-        eq(a.vx, b.vx)
-        and eq(a.vy, b.vy)
-        and eq(a.va, b.va)
-        and a.blind_reverse == b.blind_reverse
+        eq(a.vx, b.vx) and eq(a.vy, b.vy) and eq(a.va, b.va) and a.blind_reverse == b.blind_reverse
     )
 
 

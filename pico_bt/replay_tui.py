@@ -348,8 +348,10 @@ class Stepper:
         last = log.ticks[-1].tick
         board = log.blackboard_at(pos)
         phase = board.get("/phase") or "-"
-        out = [f"── tick {rec.tick} of {log.ticks[0].tick}..{last} · t = {rec.time:.2f} s · "
-               f"phase: {phase} ──"]
+        out = [
+            f"── tick {rec.tick} of {log.ticks[0].tick}..{last} · t = {rec.time:.2f} s · "
+            f"phase: {phase} ──"
+        ]
         if rec.pose is not None:
             x, y, a = rec.pose
             out.append(f"pose     true x={x:+.3f} y={y:+.3f} yaw={_yaw(a)}")

@@ -435,7 +435,7 @@
   $("btn-next").addEventListener("click", () => setTick(state.want + 1));
   function play(on) {
     state.playing = on;
-    $("btn-play").textContent = on ? "⏸" : "▶";
+    $("btn-play").textContent = on ? "❚❚" : "▶";
     document.body.dataset.playing = on ? "1" : "0";
     if (on) { if (state.want >= N - 1) setTick(0); state.last = performance.now(); state.acc = 0; requestAnimationFrame(loop); }
   }
