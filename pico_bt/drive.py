@@ -36,6 +36,7 @@ import math
 from dataclasses import dataclass
 from typing import NamedTuple
 
+from pico_bt.geometry import wrap_angle
 from pico_bt.io import MAX_ROTATION, MAX_TRANSLATION, Command, OdometryData
 from pico_bt.velocity_filter import MAX_SEEN_BEARING
 
@@ -101,11 +102,6 @@ class DriveOutput:
     reached: bool
     distance: float
     heading_error: float
-
-
-def wrap_angle(angle: float) -> float:
-    """``angle`` wrapped to [-pi, pi), rad."""
-    return (angle + math.pi) % (2.0 * math.pi) - math.pi
 
 
 def braking_speed(distance: float, acceleration: float, dt: float) -> float:

@@ -15,8 +15,8 @@ Pose2 = tuple[float, float, float]
 
 
 def wrap_angle(a: float) -> float:
-    """Angle wrapped to (-pi, pi], rad."""
-    return float(math.atan2(math.sin(a), math.cos(a)))
+    """``a`` wrapped to [-pi, pi), rad."""
+    return float((a + math.pi) % (2.0 * math.pi) - math.pi)
 
 
 def compose(a: Pose2, b: Pose2) -> Pose2:

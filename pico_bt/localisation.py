@@ -47,15 +47,11 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 from scipy.spatial import cKDTree
 
+from pico_bt.geometry import wrap_angle
 from pico_bt.io import FloatArray, OdometryData
 from pico_bt.scan import ScanPoints
 
 # --- poses ------------------------------------------------------------------------------
-
-
-def wrap_angle(a: float) -> float:
-    """``a`` wrapped to [-pi, pi), rad."""
-    return float((a + math.pi) % (2.0 * math.pi) - math.pi)
 
 
 def compose(a: FloatArray, b: FloatArray) -> FloatArray:

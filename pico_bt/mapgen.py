@@ -750,6 +750,11 @@ def _overlap_area(p: npt.ArrayLike, q: npt.ArrayLike) -> float:
     return _area(np.asarray(subject, dtype=float))
 
 
+def _cross(a: FloatArray, b: FloatArray) -> float:
+    """z of the cross product of two 2-vectors."""
+    return float(a[0] * b[1] - a[1] * b[0])
+
+
 def _side_lengths(poly: FloatArray) -> FloatArray:
     return np.asarray(np.linalg.norm(np.roll(poly, -1, axis=0) - poly, axis=1))
 
@@ -836,12 +841,17 @@ def _check_openings(doors: Sequence[npt.ArrayLike], walls: FloatArray, what: str
         if not lo - 1e-6 <= ell <= hi + 1e-6:
             problems.append(f"{tag} is {ell:.3f} m wide, outside {lo}-{hi} m")
             continue
-        if _on(_samples(a, b, trim=0.01), walls).any():
-            problems.append(f"{tag} is blocked by a wall")
         u = (b - a) / ell
-        for end, sign in ((a, -1.0), (b, 1.0)):
-            jamb = _samples(end + sign * u * 0.01, end + sign * u * JAMB_WALL_M)
-            if not _on(jamb, walls).all():
+        opening = _samples(a, b, trim=0.01)
+        jambs = [_samples(e + s * u * 0.01, e + s * u * JAMB_WALL_M) for e, s in ((a, -1), (b, 1))]
+        on = _on(np.vstack([opening, *jambs]), walls)
+        if on[: len(opening)].any():
+            problems.append(f"{tag} is blocked by a wall")
+        for end, jamb_on in (
+            (a, on[len(opening) : len(opening) + len(jambs[0])]),
+            (b, on[-len(jambs[1]) :]),
+        ):
+            if not jamb_on.all():
                 problems.append(
                     f"{tag} has less than {JAMB_WALL_M} m of wall beside its jamb at "
                     f"{np.round(end, 3).tolist()}"
@@ -853,15 +863,12 @@ def _check_enclosed(
     poly: npt.ArrayLike, doors: FloatArray, walls: FloatArray, what: str
 ) -> list[str]:
     """Every edge of ``poly`` is wall or door: nothing leaks."""
-    problems = []
-    segs = _loop_segs(poly)
-    for x1, y1, x2, y2 in segs:
-        pts = _samples((x1, y1), (x2, y2))
-        covered = _on(pts, walls) | _on(pts, doors)
-        if not covered.all():
-            gap = pts[~covered][0]
-            problems.append(f"{what} is open at {np.round(gap, 3).tolist()} (no wall, no door)")
-    return problems
+    pts = np.vstack([_samples(s[0:2], s[2:4]) for s in _loop_segs(poly)])
+    covered = _on(pts, np.vstack([walls, doors.reshape(-1, 4)]))
+    if covered.all():
+        return []
+    gap = pts[~covered][0]
+    return [f"{what} is open at {np.round(gap, 3).tolist()} (no wall, no door)"]
 
 
 def _object_problems(doc: dict[str, Any], room: dict[str, Any], walls: FloatArray) -> list[str]:
@@ -981,7 +988,7 @@ def _check_hospital(doc: dict[str, Any]) -> list[str]:
     axis = corridor[1] - corridor[0] if sides[0] >= sides[1] else corridor[2] - corridor[1]
     mid = corridor.mean(axis=0)
     side_signs = {
-        float(np.sign(np.cross(axis, np.asarray(r["polygon"], dtype=float).mean(axis=0) - mid)))
+        float(np.sign(_cross(axis, np.asarray(r["polygon"], dtype=float).mean(axis=0) - mid)))
         for r in hall_rooms
     }
     if side_signs != {-1.0, 1.0}:
@@ -1036,7 +1043,7 @@ def _finish_depth(doc: dict[str, Any]) -> float:
     g = np.asarray(ann["rooms"][0]["doors"][0], dtype=float)
     f = np.asarray(ann["finish_line"], dtype=float).mean(axis=0)
     u = (g[1] - g[0]) / np.linalg.norm(g[1] - g[0])
-    return float(abs(np.cross(u, f - g[0])))
+    return abs(_cross(u, f - g[0]))
 
 
 def _check_escape_room(doc: dict[str, Any]) -> list[str]:

@@ -261,7 +261,15 @@ def test_runner_ends_at_the_time_limit() -> None:
     assert outcome.failure == keys.FailureReason.TIME_LIMIT
     assert outcome.result == "time limit of 1 s reached"
     assert io.sent == [(0.2, 0.0, 0.0)] * 4 + [(0.0, 0.0, 0.0)]
-    # the tree still running at the limit is stopped: its behaviours terminate
+
+
+@pytest.mark.parametrize("stop", ["time_limit", "io_stopped"])
+def test_runner_stops_the_tree_still_running_at_the_end(stop: str) -> None:
+    """A tree still RUNNING when the run ends is stopped: its behaviours terminate."""
+    io = FakeIO(stop_after=0.6 if stop == "io_stopped" else math.inf)
+    root = Commanding(Status.RUNNING)
+    outcome = MissionRunner(root, io, tick_hz=4.0, time_limit_s=1.0).run()
+    assert outcome.end.value == stop
     assert root.terminated == [Status.INVALID]
     assert root.status == Status.INVALID
 
