@@ -94,6 +94,7 @@ __all__ = [
     "fit_lines",
     "fit_segment",
     "furthest_point",
+    "line_crossing",
     "reject_isolated_returns",
     "segment_scan",
     "split_into_clusters",
@@ -582,7 +583,7 @@ def _beam_of(points: ScanPoints, xy: FloatArray) -> float:
     return (math.atan2(float(xy[1]), float(xy[0])) - points.angle_min) / points.angle_increment
 
 
-def _crossing(a: LineSegment, b: LineSegment) -> FloatArray | None:
+def line_crossing(a: LineSegment, b: LineSegment) -> FloatArray | None:
     """Where the infinite lines of ``a`` and ``b`` cross, or None if they are parallel."""
     (a0, a1), (b0, b1) = a.normal.tolist(), b.normal.tolist()
     det = a0 * b1 - a1 * b0
@@ -609,7 +610,7 @@ def _jamb(
     k = i + 1 if at_end else i - 1
     if 0 <= k < len(lines) and lines[k].cluster == line.cluster:
         turn = math.acos(min(1.0, abs(float(line.direction @ lines[k].direction))))
-        corner = _crossing(line, lines[k]) if turn >= params.min_corner_angle else None
+        corner = line_crossing(line, lines[k]) if turn >= params.min_corner_angle else None
         if corner is not None and float(np.hypot(*(corner - edge))) <= params.max_jamb_extension:
             return corner
     u = _beam_direction(points, beam)
@@ -669,7 +670,7 @@ def _rejoin(
         return _Rejoin(point, beam, residual, angle)
     if angle <= params.max_angle:
         return None
-    cross = _crossing(ref, other)
+    cross = line_crossing(ref, other)
     if cross is None or _distance_to_segment(cross, other) > params.rejoin_distance:
         return None
     return _Rejoin(cross, _beam_of(points, cross), 0.0, angle)

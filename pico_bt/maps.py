@@ -272,6 +272,20 @@ def _emc_json_segments(data: Any, file: str) -> FloatArray:
     return np.hstack([pts[idx[:, 0]], pts[idx[:, 1]]])
 
 
+def _emc_json_start(data: Any) -> Pose:
+    """The robot's start in a bare EMC 2019 JSON map: the centre of the file's own ``start``
+    box when it has one (its origin can be a wall corner, as in the course's finalmap.json),
+    else the origin; facing +x either way."""
+    try:
+        pts = data["points"]
+        box = {i for pair in data["start"][0] for i in pair}
+        xs = [float(pts[i]["x"]) for i in box]
+        ys = [float(pts[i]["y"]) for i in box]
+    except (KeyError, IndexError, TypeError, ValueError):
+        return Pose(x=0.0, y=0.0, yaw=0.0)
+    return Pose(x=sum(xs) / len(xs), y=sum(ys) / len(ys), yaw=0.0)
+
+
 def _check_start(m: WorldMap, index: LineIndex) -> list[Problem]:
     problems = []
     s = np.array([m.start.x, m.start.y])
@@ -333,7 +347,7 @@ def load_map(path: str | Path) -> WorldMap:
             name=p.stem,
             description=f"EMC 2019 JSON map {p.name}",
             mission="hospital",
-            start=Pose(x=0.0, y=0.0, yaw=0.0),
+            start=_emc_json_start(data),
             walls=walls,
             source=file,
         )

@@ -95,13 +95,13 @@ class Divergence:
 
     tick: int
     time: float
-    node: NodeInfo | None  # None: the command differs with every status equal
+    node: NodeInfo | None  # for a command: the replayed tree's tip (None: no tip)
     what: str  # "status", "ticked", "ended", "command", "feedback", "speech"
     recorded: str
     replayed: str
 
     def __str__(self) -> str:
-        where = f"node {self.node.path} ({self.node.type})" if self.node else "the command sent"
+        where = f"node {self.node.path} ({self.node.type})" if self.node else "the tree"
         return (
             f"tick {self.tick} (t={self.time:.2f} s): {where} {self.what}: "
             f"logged {self.recorded}, replayed {self.replayed}"
@@ -137,7 +137,7 @@ def _status_name(s: Status) -> str:
 
 def _command_text(c: Command) -> str:
     rev = ", blind reverse" if c.blind_reverse else ""
-    return f"({c.vx:.4f}, {c.vy:.4f}, {c.va:.4f}{rev})"
+    return f"({c.vx!r}, {c.vy!r}, {c.va!r}{rev})"  # every digit: replays are bit for bit
 
 
 def _same_command(a: Command, b: Command) -> bool:
@@ -157,12 +157,14 @@ def compare_ticks(
     nodes: tuple[NodeInfo, ...],
     *,
     feedback: bool = False,
+    tip: int | None = None,
 ) -> Divergence | None:
     """The first difference in decisions between two records of the same tick.
 
     In the replay's visiting order: a node visited instead of another, or with another
     status; then the statuses of the nodes not ticked, the statuses changed after their
-    visit, the command; with ``feedback`` also the feedback messages.
+    visit, the command (blamed on ``tip``, the replayed tree's tip: the running leaf that
+    commanded it); with ``feedback`` also the feedback messages.
     """
 
     def div(node: int | None, what: str, a: str, b: str) -> Divergence:
@@ -199,7 +201,8 @@ def compare_ticks(
                     eb.name if eb else "unchanged",
                 )
     if not _same_command(logged.command, replayed.command):
-        return div(None, "command", _command_text(logged.command), _command_text(replayed.command))
+        a_text, b_text = _command_text(logged.command), _command_text(replayed.command)
+        return div(tip, "command", a_text, b_text)
     if feedback:
         for i, (fa, fb) in enumerate(zip(logged.feedback, replayed.feedback, strict=True)):
             if fa != fb:
@@ -316,7 +319,9 @@ def replay_inputs(
         replayed += 1
         if on_tick is not None:
             on_tick(rec, got)
-        found = compare_ticks(rec, got, log.nodes, feedback=feedback)
+        tip = runner.tree.tip()
+        tip_index = recorder.index.get(tip.id) if tip is not None else None
+        found = compare_ticks(rec, got, log.nodes, feedback=feedback, tip=tip_index)
         if found is None:
             said = [e["text"] for e in rec.events if e.get("kind") == "speech"]
             now_said = [t for tt, t in io.spoken if tt == rec.time]

@@ -130,7 +130,9 @@ class MissionRunner:
         finally:
             self.io.send_base_reference(0.0, 0.0, 0.0)
         if status == Status.RUNNING:
-            self.tree.interrupt()
+            # stop() (not interrupt(), which only flags tick_tock) so every running
+            # behaviour's terminate() runs and the final statuses are honest
+            self.tree.root.stop(Status.INVALID)
         failure = self.client.get(keys.FAILURE)
         return RunOutcome(
             end=end,

@@ -97,7 +97,25 @@ def load_yaml(path: str | Path) -> tuple[Any, LineIndex]:
         raise InputError([Problem(str(p), None, "", "file not found")]) from None
     except (OSError, UnicodeDecodeError) as exc:
         raise InputError([Problem(str(p), None, "", f"cannot read the file: {exc}")]) from None
+    if p.suffix.lower() == ".json":
+        return parse_json(text, str(p))
     return parse_yaml(text, str(p))
+
+
+def parse_json(text: str, file: str) -> tuple[Any, LineIndex]:
+    """Parse JSON (which may hold tabs that YAML refuses); lines come from the YAML composer
+    when it can read the text, else the problems carry no line."""
+    import json
+
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise InputError([Problem(file, exc.lineno, "", f"not valid JSON: {exc.msg}")]) from None
+    try:
+        _, index = parse_yaml(text, file)
+    except InputError:
+        index = LineIndex(file=file)
+    return data, index
 
 
 def pydantic_problems(exc: Any, index: LineIndex, prefix: KeyPath = ()) -> list[Problem]:

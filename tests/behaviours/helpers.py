@@ -46,9 +46,7 @@ Pose = tuple[float, float, float]
 
 def segments(*polylines: Sequence[tuple[float, float]]) -> FloatArray:
     """Polylines ``[(x, y), ...]`` as an ``(N, 4)`` segment array (world frame, m)."""
-    rows = [
-        (*line[k], *line[k + 1]) for line in polylines for k in range(len(line) - 1)
-    ]
+    rows = [(*line[k], *line[k + 1]) for line in polylines for k in range(len(line) - 1)]
     return np.asarray(rows, dtype=float).reshape(-1, 4)
 
 

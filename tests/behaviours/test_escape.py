@@ -37,7 +37,14 @@ def room_with_exit(width: float = 0.8) -> np.ndarray:
     """The room with a ``width`` m exit in its east wall and a corridor beyond it."""
     high = EXIT_LOW + width
     return segments(
-        [(ROOM_X, EXIT_LOW), (ROOM_X, 0.0), (0.0, 0.0), (0.0, ROOM_Y), (ROOM_X, ROOM_Y), (ROOM_X, high)],
+        [
+            (ROOM_X, EXIT_LOW),
+            (ROOM_X, 0.0),
+            (0.0, 0.0),
+            (0.0, ROOM_Y),
+            (ROOM_X, ROOM_Y),
+            (ROOM_X, high),
+        ],
         [(ROOM_X, EXIT_LOW), (CORRIDOR_END, EXIT_LOW)],
         [(ROOM_X, high), (CORRIDOR_END, high)],
     )

@@ -167,7 +167,7 @@ def test_guard_fails_without_progress() -> None:
     assert board.get(keys.FAILURE) is None
     assert tick_at(node, board, 5.0 + EPS) == Status.FAILURE
     assert board.get(keys.FAILURE) == keys.FailureReason.NO_PROGRESS
-    assert "no progress for 5 s (moved less than 0.1 m)" == node.feedback_message
+    assert node.feedback_message == "no progress for 5 s (moved less than 0.1 m)"
 
 
 def test_guard_progress_slightly_more_than_min_progress_resets_the_window() -> None:
@@ -219,4 +219,3 @@ def test_guard_restarts_its_clocks_when_ticked_again_after_finishing() -> None:
     assert tick_at(node, board, 0.0) == Status.SUCCESS
     # a fresh run of the guard starts its time limit again
     assert tick_at(node, board, 50.0) == Status.SUCCESS
-

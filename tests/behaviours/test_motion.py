@@ -122,7 +122,9 @@ def drive_to_furthest(fraction: float, start=(1.0, 2.0, 0.5), **params: float): 
     return board, ticks
 
 
-@pytest.mark.parametrize(("fraction", "max_step_m", "step"), [(0.25, 2.0, 1.0), (0.5, 2.0, 2.0), (0.5, 0.7, 0.7)])
+@pytest.mark.parametrize(
+    ("fraction", "max_step_m", "step"), [(0.25, 2.0, 1.0), (0.5, 2.0, 2.0), (0.5, 0.7, 0.7)]
+)
 def test_drive_toward_furthest_point_goes_the_fraction(
     fraction: float, max_step_m: float, step: float
 ) -> None:

@@ -160,7 +160,10 @@ def test_start_just_outside_the_robot_radius_loads(tmp_path: Path) -> None:
 
 
 def test_start_within_the_robot_radius_of_an_object(tmp_path: Path) -> None:
-    text = BOX + "objects:\n  - name: crate\n    polygon: [[1.1, 0.5], [1.5, 0.5], [1.5, 1.5], [1.1, 1.5]]\n"
+    text = (
+        BOX
+        + "objects:\n  - name: crate\n    polygon: [[1.1, 0.5], [1.5, 0.5], [1.5, 1.5], [1.1, 1.5]]\n"
+    )
     path = write(tmp_path, text)
     p = only(refusal(path))
     assert_names(p, path, 4, "start")
@@ -198,12 +201,7 @@ def test_object_with_no_shape(tmp_path: Path) -> None:
 
 
 def sidecar(image: str) -> str:
-    return (
-        "name: er\n"
-        "description: An EMC heightmap.\n"
-        "mission: escape_room\n"
-        f"image: {image}\n"
-    )
+    return f"name: er\ndescription: An EMC heightmap.\nmission: escape_room\nimage: {image}\n"
 
 
 def test_missing_image(tmp_path: Path) -> None:
@@ -305,7 +303,9 @@ def test_raster_resolution_scales_the_walls(tmp_path: Path, shared_data: Path) -
 
 def emc_json_segments(doc: dict) -> np.ndarray:
     pts = np.asarray([[p["x"], p["y"]] for p in doc["points"]], dtype=float)
-    pairs = [tuple(w) for w in doc["walls"]] + [tuple(s) for cab in doc.get("cabinets", []) for s in cab]
+    pairs = [tuple(w) for w in doc["walls"]] + [
+        tuple(s) for cab in doc.get("cabinets", []) for s in cab
+    ]
     idx = np.asarray(pairs, dtype=int)
     return np.hstack([pts[idx[:, 0]], pts[idx[:, 1]]])
 
@@ -339,8 +339,16 @@ def test_emc_2019_json_map_through_a_sidecar(tmp_path: Path, shared_data: Path) 
 
 
 SMALL_EMC_JSON = {
-    "points": [{"x": -1.0, "y": -1.0}, {"x": 2.0, "y": -1.0}, {"x": 2.0, "y": 1.0}, {"x": -1.0, "y": 1.0},
-               {"x": 1.0, "y": 0.2}, {"x": 1.4, "y": 0.2}, {"x": 1.4, "y": 0.6}, {"x": 1.0, "y": 0.6}],
+    "points": [
+        {"x": -1.0, "y": -1.0},
+        {"x": 2.0, "y": -1.0},
+        {"x": 2.0, "y": 1.0},
+        {"x": -1.0, "y": 1.0},
+        {"x": 1.0, "y": 0.2},
+        {"x": 1.4, "y": 0.2},
+        {"x": 1.4, "y": 0.6},
+        {"x": 1.0, "y": 0.6},
+    ],
     "walls": [[0, 1], [1, 2], [2, 3], [3, 0]],
     "cabinets": [[[4, 5], [5, 6], [6, 7], [7, 4]]],
 }
