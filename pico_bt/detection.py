@@ -459,10 +459,14 @@ def merge_collinear(
     while merged and len(runs) > 1:
         merged = False
         best_i, best_ms = -1, math.inf
+        limit2 = params.split_distance**2
         for i in range(len(runs) - 1):
             a, b = runs[i][0], runs[i + 1][1]
             c, nrm, ms = mom.fit(a, b)
-            if ms < best_ms and _distances_to(xy[a : b + 1], c, nrm).max() <= params.split_distance:
+            # the largest residual is at least the RMS: a poor fit needs no point check
+            if ms >= best_ms or ms > limit2:
+                continue
+            if _distances_to(xy[a : b + 1], c, nrm).max() <= params.split_distance:
                 best_i, best_ms = i, ms
         if best_i >= 0:
             runs[best_i : best_i + 2] = [(runs[best_i][0], runs[best_i + 1][1])]
@@ -634,21 +638,43 @@ class _Rejoin:
     angle: float  # rad, between the reference and the rejoining line
 
 
-def _distance_to_segment(p: FloatArray, line: LineSegment) -> float:
-    t = min(max(float((p - line.start) @ line.direction), 0.0), line.length)
-    return float(np.hypot(*(p - (line.start + t * line.direction))))
+@dataclass(frozen=True, slots=True)
+class _Geom:
+    """A line as plain floats, for the pairwise search (numpy is slow on 2-vectors)."""
+
+    dx: float
+    dy: float
+    nx: float
+    ny: float
+    offset: float
+    sx: float
+    sy: float
+    ex: float
+    ey: float
+    length: float
+
+    @staticmethod
+    def of(line: LineSegment) -> _Geom:
+        (dx, dy), (nx, ny) = line.direction.tolist(), line.normal.tolist()
+        (sx, sy), (ex, ey) = line.start.tolist(), line.end.tolist()
+        return _Geom(dx, dy, nx, ny, line.offset, sx, sy, ex, ey, line.length)
+
+    def distance_to_segment(self, x: float, y: float) -> float:
+        t = min(max((x - self.sx) * self.dx + (y - self.sy) * self.dy, 0.0), self.length)
+        return math.hypot(x - self.sx - t * self.dx, y - self.sy - t * self.dy)
 
 
 def _rejoin(
     points: ScanPoints,
     lines: tuple[LineSegment, ...],
+    geoms: list[_Geom],
     i: int,
     j: int,
     forward: bool,
     crossing: bool,
     params: ExitParams,
 ) -> _Rejoin | None:
-    """Whether and where line ``j`` (``other``) rejoins the extrapolation of line ``i``.
+    """Whether and where line ``j`` rejoins the extrapolation of line ``i`` (``ref``).
 
     Without ``crossing``: a line at most ``max_angle`` off ``ref`` rejoins at its near end
     (its jamb) if that lies within ``rejoin_distance`` of the extrapolated line (a gap in a
@@ -656,24 +682,30 @@ def _rejoin(
     extrapolated line, if the crossing lies on what was seen of it (a corridor flush with a
     side wall, which runs on past the gap).
     """
-    ref, other = lines[i], lines[j]
-    angle = math.acos(min(1.0, abs(float(ref.direction @ other.direction))))
+    g, h = geoms[i], geoms[j]
+    cos = min(1.0, abs(g.dx * h.dx + g.dy * h.dy))
+    collinear = cos >= math.cos(params.max_angle)
     if not crossing:
-        if angle > params.max_angle:
+        if not collinear:
             return None
-        near = other.start if forward else other.end
-        residual = abs(float(ref.signed_distance(near[None, :])[0]))
+        nx, ny = (h.sx, h.sy) if forward else (h.ex, h.ey)
+        residual = abs(g.nx * nx + g.ny * ny - g.offset)
         if residual > params.rejoin_distance:
             return None
         point = _jamb(points, lines, j, not forward, params)
-        beam = float(points.index[other.first if forward else other.last])
-        return _Rejoin(point, beam, residual, angle)
-    if angle <= params.max_angle:
+        beam = float(points.index[lines[j].first if forward else lines[j].last])
+        return _Rejoin(point, beam, residual, math.acos(cos))
+    if collinear:
         return None
-    cross = line_crossing(ref, other)
-    if cross is None or _distance_to_segment(cross, other) > params.rejoin_distance:
+    det = g.nx * h.ny - g.ny * h.nx
+    if abs(det) < _PARALLEL_COS:
         return None
-    return _Rejoin(cross, _beam_of(points, cross), 0.0, angle)
+    x = (g.offset * h.ny - g.ny * h.offset) / det
+    y = (g.nx * h.offset - g.offset * h.nx) / det
+    if h.distance_to_segment(x, y) > params.rejoin_distance:
+        return None
+    point = np.array([x, y])
+    return _Rejoin(point, _beam_of(points, point), 0.0, math.acos(cos))
 
 
 def _gap_evidence(
@@ -789,19 +821,23 @@ def detect_exits(
     forward = direction is ScanDirection.RIGHT_TO_LEFT
     shortest = params.min_width - params.width_tolerance
     longest = params.max_width + params.width_tolerance
+    geoms = [_Geom.of(line) for line in sl.lines]
     found: list[Exit] = []
     for i in range(n):
-        ref = sl.lines[i]
-        first = _jamb(points, sl.lines, i, forward, params)
-        outward = ref.direction if forward else -ref.direction
+        g = geoms[i]
+        ox, oy = (g.dx, g.dy) if forward else (-g.dx, -g.dy)  # outward, toward the gap
+        first: FloatArray | None = None  # the jamb, found when a candidate needs it
         # a collinear wall first (the jamb is seen), else a wall across the extrapolated line
         for crossing in (False, True):
             ex = None
             for j in range(i + 1, n) if forward else range(i - 1, -1, -1):
-                rejoin = _rejoin(points, sl.lines, i, j, forward, crossing, params)
+                rejoin = _rejoin(points, sl.lines, geoms, i, j, forward, crossing, params)
                 if rejoin is None:
                     continue
-                along = float((rejoin.point - first) @ outward)
+                if first is None:
+                    first = _jamb(points, sl.lines, i, forward, params)
+                px, py = rejoin.point.tolist()
+                along = (px - float(first[0])) * ox + (py - float(first[1])) * oy
                 if along < shortest:
                     continue  # a corner at the jamb, or the wall resuming after lost beams
                 if along <= longest:

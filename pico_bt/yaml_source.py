@@ -16,6 +16,9 @@ from pico_bt.problems import InputError, Problem
 
 KeyPath = tuple[str | int, ...]
 
+# libyaml's C parser when PyYAML was built with it (about 10x faster), else the pure one
+_LOADER: type[yaml.SafeLoader] = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
 
 @dataclass(frozen=True)
 class LineIndex:
@@ -72,8 +75,8 @@ def _index(node: yaml.Node, path: KeyPath, lines: dict[KeyPath, int]) -> None:
 def parse_yaml(text: str, file: str) -> tuple[Any, LineIndex]:
     """Parse YAML text; a syntax error becomes an ``InputError`` with its line."""
     try:
-        node = yaml.compose(text, Loader=yaml.SafeLoader)
-        data = yaml.safe_load(text)
+        node = yaml.compose(text, Loader=_LOADER)
+        data = yaml.load(text, Loader=_LOADER)  # noqa: S506 (a safe loader)
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         line = mark.line + 1 if mark is not None else None

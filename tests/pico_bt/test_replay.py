@@ -176,7 +176,9 @@ def test_render_with_a_log_writes_the_tick_svg(
 ) -> None:
     out = tmp_path / "tick.svg"
     tick = first_tick(log, STOP, Status.RUNNING)
-    code = main(["render", str(ESCAPE_TREE), "--log", str(escape_log), "--tick", str(tick), "-o", str(out)])
+    code = main(
+        ["render", str(ESCAPE_TREE), "--log", str(escape_log), "--tick", str(tick), "-o", str(out)]
+    )
     assert code == 0
     svg = out.read_text()
     assert svg.lstrip().startswith("<?xml") and "<svg" in svg
@@ -220,18 +222,18 @@ def test_stepping_driven_by_a_script(log: RunLog) -> None:
     for key, value in rec.blackboard.items():
         assert f"  {key} = {format_value(value)}" in view
 
-    # the next status change of a named node
-    drive = node_index(log, DRIVE)
-    view = run(f"s {DRIVE}")
-    expected = next(
-        r.tick for r in log.ticks[41:] if r.statuses[drive] != log.ticks[40].statuses[drive]
-    )
-    assert seen[-1] == expected and f"{DRIVE}: RUNNING -> SUCCESS" in view
-
     # the next change of a blackboard key
     run("k phase")
-    assert seen[-1] == next(r.tick for r in log.ticks[expected + 1 :] if "/phase" in r.blackboard)
-    assert "/phase = 'follow corridor'" in out.getvalue()
+    changed = next(r.tick for r in log.ticks[41:] if "/phase" in r.blackboard)
+    assert seen[-1] == changed and "/phase = 'follow corridor'" in out.getvalue()
+
+    # the next status change of a named node
+    run("p 5")
+    drive = node_index(log, DRIVE)
+    view = run(f"s {DRIVE}")
+    before = log.ticks[log.position(changed - 5)].statuses[drive]
+    expected = next(r.tick for r in log.ticks[changed - 4 :] if r.statuses[drive] != before)
+    assert seen[-1] == expected and f"{DRIVE}: RUNNING -> SUCCESS" in view
 
     # search feedback messages
     view = run("f stopping")
@@ -261,7 +263,9 @@ def test_replay_tick_prints_one_tick(escape_log: Path, capsys: pytest.CaptureFix
     assert "{-} Escape [*]" in text
 
 
-def test_replay_check_and_bad_logs(escape_log: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+def test_replay_check_and_bad_logs(
+    escape_log: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     assert main(["replay", str(escape_log), "--check"]) == 0
     assert "IDENTICAL" in capsys.readouterr().out
     bad = tmp_path / "bad.pblog"

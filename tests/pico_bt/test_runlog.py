@@ -208,7 +208,9 @@ def test_another_version_is_refused(tmp_path: Path) -> None:
 # --- statuses during the tick --------------------------------------------------------------
 
 
-def tick_and_record(tree: py_trees.trees.BehaviourTree, recorder: TickRecorder, k: int) -> TickRecord:
+def tick_and_record(
+    tree: py_trees.trees.BehaviourTree, recorder: TickRecorder, k: int
+) -> TickRecord:
     tree.tick()
     return recorder.record(
         tick=k, time=0.1 * k, laser=None, odometry=None, effort=None, command=Command()
@@ -394,7 +396,11 @@ def test_only_new_messages_and_events_are_logged(tmp_path: Path) -> None:
 
     def bump(info: typing.Any) -> None:
         if info.tick == 4:
-            contacts.append(type("C", (), {"time": 0.4, "x": 1.0, "y": 2.0, "label": "wall", "parking": False})())
+            contacts.append(
+                type(
+                    "C", (), {"time": 0.4, "x": 1.0, "y": 2.0, "label": "wall", "parking": False}
+                )()
+            )
 
     runner.observers.insert(0, bump)
     runner.run()

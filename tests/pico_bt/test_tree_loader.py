@@ -666,7 +666,8 @@ def test_yaml_syntax_error_with_its_line_and_the_other_files_still_checked(
         "Sequence",
     )
     assert found[1][:3] == ("sub.yaml", 5, "")
-    assert found[1][3].startswith("not valid YAML: expected ',' or ']'")
+    msg = found[1][3]  # libyaml says "did not find expected", the pure parser "expected"
+    assert msg.startswith("not valid YAML:") and "expected ',' or ']'" in msg
     assert len(found) == 2
 
 
