@@ -28,6 +28,7 @@ from pico_bt.detection import (
     ScanDirection,
     detect_exits,
     fit_lines,
+    segment_scan,
 )
 from pico_bt.drive import DriveParams, Setpoint, drive_to_setpoint
 from pico_bt.geometry import Pose2, to_child, to_parent, wrap_angle
@@ -63,9 +64,10 @@ def exit_in_odom(ex: Exit, odom: OdometryData, now: float) -> ExitEstimate:
 
 def visible_exits(points: ScanPoints, params: ExitParams) -> list[Exit]:
     """Exits found searching both ways, nearest first (coincident ones kept once)."""
+    scan_lines = segment_scan(points, params.lines)
     found: list[Exit] = []
     for direction in (ScanDirection.RIGHT_TO_LEFT, ScanDirection.LEFT_TO_RIGHT):
-        for ex in detect_exits(points, params, direction=direction):
+        for ex in detect_exits(points, params, scan_lines, direction=direction):
             if all(np.linalg.norm(ex.centre - f.centre) > 0.2 for f in found):
                 found.append(ex)
     found.sort(key=lambda e: float(np.linalg.norm(e.centre)))

@@ -168,6 +168,10 @@ class ExitParams:
     max_jamb_extension: float = 0.1
     # rad, two lines of one cluster meeting at this angle or more make a corner.
     min_corner_angle: float = math.radians(30.0)
+    # m, the wall line extrapolated across the gap must be known this well at its far side
+    # (its standard error there, from its RMS, points and length): a short glimpse of a wall
+    # cannot be extrapolated a door's width. The jamb accuracy target.
+    max_extrapolation_error: float = 0.03
 
 
 @dataclass(frozen=True)
@@ -664,6 +668,16 @@ class _Geom:
         return math.hypot(x - self.sx - t * self.dx, y - self.sy - t * self.dy)
 
 
+def _slope_error(line: LineSegment) -> float:
+    """Standard error of a TLS line's direction, rad: RMS / (length sqrt(n / 12)).
+
+    For n points spread evenly over the length, the slope's variance is sigma^2 / sum(t_i^2)
+    with sum(t_i^2) = n length^2 / 12 about the centroid; the lateral error of the line
+    extrapolated a distance d beyond its end is about d times this.
+    """
+    return line.rms / (line.length * math.sqrt(line.n / 12.0))
+
+
 def _rejoin(
     points: ScanPoints,
     lines: tuple[LineSegment, ...],
@@ -822,6 +836,7 @@ def detect_exits(
     shortest = params.min_width - params.width_tolerance
     longest = params.max_width + params.width_tolerance
     geoms = [_Geom.of(line) for line in sl.lines]
+    slope_error = [_slope_error(line) for line in sl.lines]
     found: list[Exit] = []
     for i in range(n):
         g = geoms[i]
@@ -840,7 +855,7 @@ def detect_exits(
                 along = (px - float(first[0])) * ox + (py - float(first[1])) * oy
                 if along < shortest:
                     continue  # a corner at the jamb, or the wall resuming after lost beams
-                if along <= longest:
+                if along <= longest and along * slope_error[i] <= params.max_extrapolation_error:
                     ex = _exit_from(points, sl, i, j, first, rejoin, direction, params)
                 break
             if ex is not None:

@@ -8,16 +8,18 @@ Nothing is recorded from inside behaviours. Read by ``read_run_log``.
 The file
 --------
 
-``MAGIC`` (8 bytes), then records, each ``<u32 length><u32 crc32>`` and ``length`` bytes of
-chunk. The chunks are the successive outputs of ONE zlib stream, flushed with
-``Z_SYNC_FLUSH`` after every frame (so each chunk decompresses, given the ones before it, to
-exactly one frame, and the stream shares its window across ticks: node names, feedback texts
-and keys that repeat cost almost nothing). Every record is written and flushed as its tick
-ends, so a crashed or killed run reads up to its last whole tick: the reader stops at the
-first short or corrupt record and says so (``RunLog.truncated``).
+``MAGIC`` (8 bytes), then one record per frame: ``<u32 text length><u32 blob length>
+<u32 crc32 of both>``, the text chunk and the blob chunk. The text chunks are the successive
+outputs of ONE zlib stream, the blob chunks of another (run-length strategy: it suits the
+scans best and costs least), each flushed with ``Z_SYNC_FLUSH`` after every frame: a chunk
+decompresses, given the ones before it, to exactly its frame's part, and the text stream
+shares its window across ticks (node names, feedback texts and keys that repeat cost almost
+nothing). Every record goes to the file in one unbuffered write as its tick ends, so a
+crashed or killed run reads up to its last whole tick: the reader stops at the first short
+or corrupt record and says so (``RunLog.truncated``).
 
-A frame is ``<u8 kind><u32 json length><u32 blob length>``, a UTF-8 JSON object and a
-binary blob. Kinds: ``HEADER`` (first), ``TICK`` (one per tick), ``END`` (on a clean close).
+A frame's text is ``<u8 kind>`` and a UTF-8 JSON object; its blob is binary (maybe empty).
+Kinds: ``HEADER`` (first), ``TICK`` (one per tick), ``END`` (on a clean close).
 
 The header (``LogHeader``): format and version, the tree file (as given and resolved, with
 the SHA-256 of every file it includes), the map file, its walls, objects and start pose,
@@ -88,9 +90,8 @@ MAGIC = b"PBLOG\x00\x01\n"
 LOG_NAME = "run.pblog"  # what ``pico-bt run`` writes in its output folder
 
 HEADER, TICK, END = 1, 2, 3
-_RECORD = struct.Struct("<II")  # chunk length, crc32 of the chunk
-_FRAME = struct.Struct("<BII")  # kind, json length, blob length
-ZLIB_LEVEL = 6  # measured in the benchmark: level 1 is barely faster and 15 % larger
+_RECORD = struct.Struct("<III")  # text chunk length, blob chunk length, crc32 of both
+ZLIB_LEVEL = 6  # of the text stream (JSON): small chunks, level 1 saves little time
 
 STATUS_CODE: dict[Status, str] = {
     Status.SUCCESS: "S",
@@ -223,14 +224,18 @@ def encode_ranges(ranges: npt.NDArray[np.float64]) -> tuple[str, bytes]:
     is exact, else float64.
     """
     r = np.asarray(ranges, dtype=np.float64)
-    if np.all(np.isfinite(r)):
-        mm = np.round(r * MM_PER_M)
-        in_range = mm.min(initial=0.0) >= 0.0 and mm.max(initial=0.0) <= 65535.0
-        if in_range and np.array_equal(mm / MM_PER_M, r):
-            m16 = mm.astype(np.uint16)
-            delta = np.diff(m16, prepend=np.uint16(0)).view(np.int16)  # wraps mod 2^16
-            zig = ((delta << 1) ^ (delta >> 15)).view(np.uint16)
-            return SCAN_MM, _shuffle(zig.astype("<u2").tobytes(), 2)
+    mm = r * MM_PER_M
+    np.rint(mm, out=mm)
+    # (NaN and inf fail the range test: min/max of them compare false)
+    if len(r) == 0 or (
+        mm.min() >= 0.0 and mm.max() <= 65535.0 and np.array_equal(mm / MM_PER_M, r)
+    ):
+        m16 = mm.astype("<u2")
+        delta = m16.copy()
+        delta[1:] -= m16[:-1]  # wraps mod 2^16
+        d = delta.view("<i2")
+        zig = (d << 1) ^ (d >> 15)  # zig-zag: small magnitudes, small numbers
+        return SCAN_MM, zig.view(np.uint8).reshape(-1, 2).T.tobytes()
     f32 = r.astype(np.float32)
     if np.array_equal(f32.astype(np.float64), r, equal_nan=True):
         return SCAN_F32, _shuffle(f32.astype("<f4").tobytes(), 4)
@@ -739,10 +744,12 @@ class RunLogWriter:
         rec = self.recorder
         self._statuses = rec.initial_statuses
         self._feedback = rec.initial_feedback
-        self._z = zlib.compressobj(level)
+        self._zt = zlib.compressobj(level)
+        self._zb = zlib.compressobj(level, zlib.DEFLATED, 15, 9, zlib.Z_RLE)
         self._closed = False
         self.path.parent.mkdir(parents=True, exist_ok=True)
-        self._file: IO[bytes] = open(self.path, "wb")  # noqa: SIM115  (closed in close())
+        # unbuffered: each record is one write(2), in the file when the tick ends
+        self._file: IO[bytes] = open(self.path, "wb", buffering=0)  # noqa: SIM115
         self._file.write(MAGIC)
         head = {
             "format": FORMAT,
@@ -827,21 +834,21 @@ class RunLogWriter:
     def _frame(self, kind: int, doc: Mapping[str, Any], blob: bytes = b"") -> None:
         if self._closed:
             raise ValueError(f"run log {self.path} is closed")
-        text = json.dumps(doc, separators=(",", ":")).encode()
-        frame = _FRAME.pack(kind, len(text), len(blob)) + text + blob
-        chunk = self._z.compress(frame) + self._z.flush(zlib.Z_SYNC_FLUSH)
-        self._file.write(_RECORD.pack(len(chunk), zlib.crc32(chunk)) + chunk)
-        self._file.flush()
+        text = bytes((kind,)) + json.dumps(doc, separators=(",", ":")).encode()
+        tchunk = self._zt.compress(text) + self._zt.flush(zlib.Z_SYNC_FLUSH)
+        bchunk = self._zb.compress(blob) + self._zb.flush(zlib.Z_SYNC_FLUSH) if blob else b""
+        crc = zlib.crc32(bchunk, zlib.crc32(tchunk))
+        self._file.write(_RECORD.pack(len(tchunk), len(bchunk), crc) + tchunk + bchunk)
 
     def close(self, end: Mapping[str, Any] | None = None) -> None:
-        """Write the END record (with ``end``, e.g. the result) and close; idempotent."""
+        """Close the log; with ``end`` (e.g. the result) after an END record saying the run
+        ended cleanly. Without it the log reads as a run that stopped (``RunLog.end`` None).
+        Idempotent."""
         if self._closed:
             return
         try:
-            self._frame(END, dict(end or {}))
-            tail = self._z.flush(zlib.Z_FINISH)
-            if tail:
-                self._file.write(_RECORD.pack(len(tail), zlib.crc32(tail)) + tail)
+            if end is not None:
+                self._frame(END, dict(end))
         finally:
             self._closed = True
             self._file.close()
@@ -862,31 +869,31 @@ def _problem(path: Path, message: str) -> InputError:
 
 def _frames(data: bytes) -> tuple[list[tuple[int, dict[str, Any], bytes]], bool]:
     """The whole frames in ``data`` (after the magic), and whether the file was cut short."""
-    z = zlib.decompressobj()
+    zt, zb = zlib.decompressobj(), zlib.decompressobj()
     frames: list[tuple[int, dict[str, Any], bytes]] = []
     pos = len(MAGIC)
-    pending = b""
     while pos < len(data):
         if pos + _RECORD.size > len(data):
             return frames, True
-        length, crc = _RECORD.unpack_from(data, pos)
-        chunk = data[pos + _RECORD.size : pos + _RECORD.size + length]
-        if len(chunk) < length or zlib.crc32(chunk) != crc:
+        tlen, blen, crc = _RECORD.unpack_from(data, pos)
+        start = pos + _RECORD.size
+        tchunk = data[start : start + tlen]
+        bchunk = data[start + tlen : start + tlen + blen]
+        if (
+            len(tchunk) < tlen
+            or len(bchunk) < blen
+            or zlib.crc32(bchunk, zlib.crc32(tchunk)) != crc
+        ):
             return frames, True
-        pos += _RECORD.size + length
+        pos = start + tlen + blen
         try:
-            pending += z.decompress(chunk)
-        except zlib.error:
+            text = zt.decompress(tchunk)
+            blob = zb.decompress(bchunk) if bchunk else b""
+            doc = json.loads(text[1:])
+        except (zlib.error, ValueError):
             return frames, True
-        while len(pending) >= _FRAME.size:
-            kind, jlen, blen = _FRAME.unpack_from(pending, 0)
-            end = _FRAME.size + jlen + blen
-            if len(pending) < end:
-                break
-            doc = json.loads(pending[_FRAME.size : _FRAME.size + jlen])
-            frames.append((kind, doc, pending[_FRAME.size + jlen : end]))
-            pending = pending[end:]
-    return frames, bool(pending)
+        frames.append((text[0], doc, blob))
+    return frames, False
 
 
 def _header(path: Path, doc: dict[str, Any]) -> LogHeader:

@@ -120,13 +120,21 @@ class Room(_Model):
     explored: bool = False
 
 
+Wall = tuple[float, float, float, float]
+
+
 class WorldModel(_Model):
-    """The whole semantic map plus PICO's global pose and the room it is in."""
+    """The whole semantic map plus PICO's global pose and the room it is in.
+
+    ``walls`` are the wall segments mapped in phase 1 (x1, y1, x2, y2, m), kept so that phase 2
+    can localise against the known map.
+    """
 
     rooms: tuple[Room, ...]
     doors: tuple[Door, ...] = ()
     pose: Pose2D = Pose2D()
     current_room: int = HALLWAY_ID
+    walls: tuple[Wall, ...] = ()
 
     def room(self, room_id: int) -> Room:
         for r in self.rooms:

@@ -13,6 +13,7 @@
   const $ = (id) => document.getElementById(id);
   const SVGNS = "http://www.w3.org/2000/svg";
   const state = { pos: -1, want: 0, playing: false, frame: 0, acc: 0, last: 0 };
+  const timings = {};  // ms spent per panel over all frames drawn (pbViewer.timings)
 
   // --- helpers ---------------------------------------------------------------------------
   function esc(s) {
@@ -43,6 +44,7 @@
   }
   function boardAt(key, p) {
     const ch = D.board[key];
+    if (!ch) return null;
     let lo = 0, hi = ch.length - 1, best = -1;
     while (lo <= hi) { const mid = (lo + hi) >> 1; if (ch[mid][0] <= p) { best = mid; lo = mid + 1; } else hi = mid - 1; }
     return best < 0 ? null : ch[best];
@@ -50,7 +52,7 @@
 
   // --- header ------------------------------------------------------------------------------
   const m = D.meta;
-  const endText = m.end ? `${m.end.end}: ${m.end.result}` : "the run did not close its log";
+  const endText = m.end ? [m.end.end, m.end.result].filter(Boolean).join(": ") : "the run did not close its log";
   $("meta").innerHTML =
     `tree <b>${esc(m.tree)}</b> · map ${esc(m.mapName || m.map || "?")} · mission ${esc(m.mission || "?")}` +
     ` · seed ${esc(m.seed)} · profile ${esc(m.profile || "?")} · ${N} ticks at ${esc(m.tickHz || "?")} Hz · ` +
@@ -281,13 +283,15 @@
   }
 
   // --- windowed tables (transitions, events) -------------------------------------------------
-  const WINDOW_BEFORE = 40, WINDOW_ROWS = 200;
+  const WINDOW_BEFORE = 40, WINDOW_ROWS = 160;
   function windowedTable(tbody, countEl, noun, rowHtml, posOf) {
     const t = { items: [], start: -1, cur: -1 };
     t.set = (items) => { t.items = items; t.start = -1; t.cur = -1; countEl.textContent = `${items.length} ${noun}`; };
     t.render = (p) => {
       const at = firstAtOrAfter(t.items, p, posOf);
-      const start = Math.max(0, at - WINDOW_BEFORE);
+      // keep the rows drawn while this tick stays well inside them (cheap playback)
+      const inside = t.start >= 0 && at >= t.start + (t.start ? 10 : 0) && at <= t.start + WINDOW_ROWS - 60;
+      const start = inside ? t.start : Math.max(0, at - WINDOW_BEFORE);
       if (start !== t.start) {
         const end = Math.min(t.items.length, start + WINDOW_ROWS);
         let h = "";
@@ -413,12 +417,14 @@
     if (p === state.pos) return;
     state.pos = p;
     $("slider").value = String(p);
-    renderTree(p);
-    renderMap(p);
-    renderBoard(p);
-    renderStatus(p);
-    trTable.render(p);
-    evTable.render(p);
+    const parts = [["tree", renderTree], ["map", renderMap], ["blackboard", renderBoard],
+      ["status", renderStatus], ["transitions", trTable.render], ["events", evTable.render]];
+    for (const [name, draw] of parts) {
+      const t0 = performance.now();
+      draw(p);
+      timings[name] = (timings[name] || 0) + performance.now() - t0;
+    }
+    timings.frames = (timings.frames || 0) + 1;
     document.body.dataset.tick = String(p);
   }
   function setTick(p) {
@@ -461,8 +467,16 @@
     e.preventDefault();
   });
 
+  if (!N) {
+    $("status-line").textContent = "This log holds no tick: the run stopped before its first tick ended.";
+    window.pbViewer = { setTick, play, timings, tick: -1, data: D, arrays: A };
+    document.body.dataset.ready = "1";
+    return;
+  }
   filterTransitions();
-  window.pbViewer = { setTick, play, get tick() { return state.pos; }, data: D, arrays: A, statusAt: (p, i) => STATUS[D.status[p][i].toUpperCase()] };
+  // For scripts (tests, the benchmark): renderNow draws a tick synchronously.
+  function renderNow(p) { state.want = Math.max(0, Math.min(N - 1, Math.round(p))); if (state.frame) { cancelAnimationFrame(state.frame); } render(); }
+  window.pbViewer = { setTick, renderNow, play, timings, get tick() { return state.pos; }, data: D, arrays: A };
   setTick(0);
   render();
   document.body.dataset.ready = "1";

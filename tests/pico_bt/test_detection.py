@@ -11,11 +11,13 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
 
 from pico_bt.detection import (
+    Exit,
     ExitParams,
     FurthestPointParams,
     LineParams,
@@ -41,7 +43,7 @@ from pico_bt.scan import closest_point as scan_closest_point
 from sim.laser import cast_rays
 
 INCREMENT = (PICO_ANGLE_MAX - PICO_ANGLE_MIN) / (PICO_BEAMS - 1)
-BEAM_ANGLES = PICO_ANGLE_MIN + INCREMENT * np.arange(PICO_BEAMS)
+BEAM_ANGLES: FloatArray = PICO_ANGLE_MIN + INCREMENT * np.arange(PICO_BEAMS, dtype=float)
 NOISE = 0.01  # m, PICO's simulator: uniform +-0.01 m
 Pose = tuple[float, float, float]
 
@@ -120,8 +122,8 @@ def laser_scan(
     )
 
 
-def points_of(segments: FloatArray, pose: Pose, **kw: object) -> ScanPoints:
-    return scan_to_points(laser_scan(segments, pose, **kw))  # type: ignore[arg-type]
+def points_of(segments: FloatArray, pose: Pose, **kw: Any) -> ScanPoints:
+    return scan_to_points(laser_scan(segments, pose, **kw))
 
 
 def to_robot(p: tuple[float, float] | FloatArray, pose: Pose) -> FloatArray:
@@ -158,10 +160,10 @@ def jambs(width: float) -> tuple[tuple[float, float], tuple[float, float]]:
     return (EXIT_X, EXIT_Y - width / 2), (EXIT_X, EXIT_Y + width / 2)
 
 
-def exit_error(ex: object, width: float, pose: Pose) -> float:
+def exit_error(ex: Exit, width: float, pose: Pose) -> float:
     """Largest endpoint error of a right-to-left exit against the true jambs, m."""
     j1, j2 = jambs(width)
-    first, second = ex.first, ex.second  # type: ignore[attr-defined]
+    first, second = ex.first, ex.second
     return max(
         float(np.hypot(*(first - to_robot(j1, pose)))),
         float(np.hypot(*(second - to_robot(j2, pose)))),

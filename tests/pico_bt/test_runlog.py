@@ -78,8 +78,8 @@ def record_offsets(path: Path) -> list[int]:
     data = path.read_bytes()
     pos, ends = len(MAGIC), []
     while pos < len(data):
-        (length,) = struct.unpack_from("<I", data, pos)
-        pos += 8 + length
+        text, blob, _ = struct.unpack_from("<III", data, pos)  # lengths, crc
+        pos += 12 + text + blob
         ends.append(pos)
     return ends
 
@@ -175,6 +175,23 @@ def test_a_cut_log_reads_up_to_its_last_whole_tick(escape_log: Path, tmp_path: P
     assert not log.truncated and log.end is None and len(log.ticks) == 20
 
 
+def test_a_run_that_crashes_leaves_a_log_up_to_its_last_tick(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from pico_bt.mission_run import Progress
+
+    def crash(self: Progress, info: typing.Any) -> None:
+        if info.tick == 40:
+            raise RuntimeError("boom")
+
+    monkeypatch.setattr(Progress, "__call__", crash)
+    with pytest.raises(RuntimeError, match="boom"):
+        record_escape_run(tmp_path)
+    log = read_run_log(tmp_path / LOG_NAME)
+    assert [r.tick for r in log.ticks] == list(range(41))
+    assert log.end is None and not log.truncated
+
+
 def test_a_corrupt_record_ends_the_log_there(escape_log: Path, tmp_path: Path) -> None:
     data = bytearray(escape_log.read_bytes())
     ends = record_offsets(escape_log)
@@ -200,7 +217,7 @@ def test_not_a_log_is_an_input_error(tmp_path: Path) -> None:
 def test_another_version_is_refused(tmp_path: Path) -> None:
     root = py_trees.behaviours.Success(name="A")
     writer = RunLogWriter(tmp_path / "v.pblog", root, header={"version": 99})
-    writer.close()
+    writer.close({})
     with pytest.raises(InputError, match="version 99 is not supported"):
         read_run_log(tmp_path / "v.pblog")
 

@@ -1,0 +1,311 @@
+"""Benchmark of the run log and its viewer: recording overhead, log size, HTML size and open time.
+
+    python bench/bench_runlog.py [--rounds N] [--ticks N] [--no-browser]
+
+1. Recording overhead: the same escape-room run (trees/escape_room.yaml, seed 0, realistic
+   profile) with and without the log, alternated in the same benchmark run; the wall time of
+   the mission loop (``summary.json``'s ``wall_time_s``, which includes closing the log) and
+   of the whole ``run_mission`` call, median over the rounds. Target: <= 30 % added.
+2. Log size of a synthetic hospital-sized run: 6000 ticks (10 min at 10 Hz) of the simulator's
+   1000-beam scans, odometry, effort and true pose on maps/hospital.yaml (a scripted drive),
+   with a 129-node tree whose running leaf changes its feedback every tick and a blackboard
+   with a command, an exit estimate and a pose estimate changing every tick, a world model
+   every 100 ticks, 8 phases and a safety take-over every 30 s. Target: <= 20 MB.
+3. The HTML viewer of that log: its size (target <= 30 MB), the time from navigation to the
+   page being ready in headless Chromium (target < 3 s), and the time to draw one tick
+   (slider responsiveness).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import statistics
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import py_trees
+from py_trees.common import Status
+
+from pico_bt.io import Command
+from pico_bt.maps import load_map
+from pico_bt.mission_run import RunOptions, run_mission
+from pico_bt.runlog import RunLogWriter, TickRecord, read_run_log, to_jsonable
+
+PROJECT = Path(__file__).resolve().parents[1]
+MB = 1e6
+TARGET_OVERHEAD = 0.30
+TARGET_LOG_MB = 20.0
+TARGET_HTML_MB = 30.0
+TARGET_OPEN_S = 3.0
+
+
+# --- 1. recording overhead -------------------------------------------------------------------
+
+
+def escape_run(out: Path, log: bool) -> tuple[float, float]:
+    from behaviours import default_registry
+    from sim.simio import SimIO
+
+    py_trees.blackboard.Blackboard.clear()
+    t0 = time.perf_counter()
+    summary = run_mission(
+        RunOptions(tree=PROJECT / "trees" / "escape_room.yaml", out=out, log=log, progress=False),
+        default_registry(),
+        lambda world, profile, seed: SimIO(world, profile=profile, seed=seed),
+    )
+    whole = time.perf_counter() - t0
+    assert summary["success"], summary["result"]
+    return float(summary["wall_time_s"]), whole
+
+
+def bench_overhead(rounds: int, tmp: Path) -> float:
+    escape_run(tmp / "warm", True)  # imports, caches
+    loop = {True: [], False: []}  # type: dict[bool, list[float]]
+    whole = {True: [], False: []}  # type: dict[bool, list[float]]
+    for k in range(rounds):
+        for log in (k % 2 == 0, k % 2 != 0):  # alternate which goes first
+            a, b = escape_run(tmp / f"r{k}{int(log)}", log)
+            loop[log].append(a)
+            whole[log].append(b)
+    ratio = statistics.median(loop[True]) / statistics.median(loop[False]) - 1.0
+    ratio_whole = statistics.median(whole[True]) / statistics.median(whole[False]) - 1.0
+    ticks = len(read_run_log(tmp / "r01" / "run.pblog").ticks)
+    size = (tmp / "r01" / "run.pblog").stat().st_size
+    print(f"1. escape run ({ticks} ticks), median of {rounds} rounds each, alternated:")
+    print(
+        f"   mission loop  without log {statistics.median(loop[False]) * 1e3:7.1f} ms   "
+        f"with log {statistics.median(loop[True]) * 1e3:7.1f} ms   added {ratio:+.1%}"
+    )
+    print(
+        f"   run_mission   without log {statistics.median(whole[False]) * 1e3:7.1f} ms   "
+        f"with log {statistics.median(whole[True]) * 1e3:7.1f} ms   added {ratio_whole:+.1%}"
+    )
+    print(f"   log {size / 1e3:.0f} kB = {size / ticks:.0f} B/tick")
+    verdict = "PASS" if ratio <= TARGET_OVERHEAD else "FAIL"
+    print(f"   target <= {TARGET_OVERHEAD:.0%} added: {verdict}")
+    return ratio
+
+
+# --- 2. a synthetic hospital-sized log ---------------------------------------------------------
+
+PHASES = 8
+BRANCHES = 3
+LEAVES = 4
+
+
+def synthetic_tree() -> py_trees.behaviour.Behaviour:
+    """129 nodes: a sequence of 8 phases, each a selector of 3 sequences of 4 leaves."""
+    phases = []
+    for p in range(PHASES):
+        branches = [
+            py_trees.composites.Sequence(
+                f"Branch {p}.{b}",
+                memory=True,
+                children=[
+                    py_trees.behaviours.Running(name=f"Leaf {p}.{b}.{k}") for k in range(LEAVES)
+                ],
+            )
+            for b in range(BRANCHES)
+        ]
+        phases.append(py_trees.composites.Selector(f"Phase {p}", memory=False, children=branches))
+    return py_trees.composites.Sequence("Mission", memory=True, children=phases)
+
+
+def synthetic_statuses(k: int, n_ticks: int) -> tuple[tuple[int, ...], list[Status], int]:
+    """Ticked nodes (visiting order), every node's status, and the running leaf, at tick k."""
+    per_phase = 1 + BRANCHES * (1 + LEAVES)
+    phase = min(PHASES - 1, k * PHASES // n_ticks)
+    branch = (k // 60) % BRANCHES
+    leaf = (k // 15) % LEAVES
+    n = 1 + PHASES * per_phase
+    st = [Status.INVALID] * n
+    st[0] = Status.RUNNING
+    ticked: list[int] = []
+    for p in range(phase):
+        st[1 + p * per_phase] = Status.SUCCESS
+    base = 1 + phase * per_phase
+    st[base] = Status.RUNNING
+    for b in range(branch + 1):
+        seq = base + 1 + b * (1 + LEAVES)
+        if b < branch:
+            st[seq] = Status.FAILURE
+            st[seq + 1] = Status.FAILURE
+            ticked += [seq + 1, seq]
+        else:
+            st[seq] = Status.RUNNING
+            for j in range(leaf):
+                st[seq + 1 + j] = Status.SUCCESS
+            st[seq + 1 + leaf] = Status.RUNNING
+            ticked += [seq + 1 + leaf, seq]
+            running = seq + 1 + leaf
+    ticked += [base, 0]
+    return tuple(ticked), st, running
+
+
+def bench_log_size(n_ticks: int, tmp: Path) -> Path:
+    from sim.simio import SimIO
+
+    world = load_map(PROJECT / "maps" / "hospital.yaml")
+    io = SimIO(world, profile="realistic", seed=0)
+    root = synthetic_tree()
+    path = tmp / "hospital.pblog"
+    writer = RunLogWriter(
+        path,
+        root,
+        header={"tree": "synthetic hospital", "mission": "hospital", "tick_hz": 10.0,
+                "walls": world.walls.tolist(), "start": [world.start.x, world.start.y, world.start.yaw]},
+    )  # fmt: skip
+    n_nodes = len(writer.recorder.table)
+    feedback = [""] * n_nodes
+    rooms: dict[str, Any] = {}
+    rng = np.random.default_rng(0)
+    write_s = 0.0
+    prev_odom = prev_effort = None
+    for k in range(n_ticks):
+        t = io.now()
+        laser, odom, effort = (
+            io.read_laser_data(),
+            io.read_odometry_data(),
+            io.read_control_effort(),
+        )
+        ticked, statuses, running = synthetic_statuses(k, n_ticks)
+        feedback[running] = (
+            f"to the door: {5 - 0.01 * (k % 500):.2f} m, {rng.integers(-90, 90):+d} deg"
+        )
+        for i in ticked:
+            if i != running and statuses[i] == Status.RUNNING:
+                feedback[i] = "running"
+        cmd = Command(0.3, 0.05 * math.sin(k / 17), 0.5 * math.sin(k / 30))
+        board: dict[str, Any] = {
+            "/command": to_jsonable(cmd),
+            "/exit": to_jsonable({"centre": rng.normal(size=2), "normal": rng.normal(size=2), "width": 0.8}),
+            "/pose_estimate": to_jsonable({"x": io.truth.pose[0] + 0.01, "y": io.truth.pose[1], "yaw": io.truth.pose[2]}),
+        }  # fmt: skip
+        if k % 100 == 0:
+            rooms[f"room {len(rooms)}"] = {"door": rng.normal(size=4), "visited": True}
+            board["/world_model"] = to_jsonable(rooms)
+        events: list[dict[str, Any]] = []
+        if k % (n_ticks // PHASES) == 0:
+            board["/phase"] = f"phase {k * PHASES // n_ticks}"
+            events.append({"kind": "phase", "phase": board["/phase"]})
+        if k % 300 in (150, 158):  # a safety take-over of 0.8 s every 30 s
+            on = k % 300 == 150
+            board["/safety_active"] = on
+            events.append(
+                {"kind": "safety", "node": 0, "active": on, "message": "repulsing" if on else ""}
+            )
+        rec = TickRecord(
+            tick=k,
+            time=t,
+            ticked=ticked,
+            statuses=tuple(statuses),
+            feedback=tuple(feedback),
+            blackboard=board,
+            laser=laser,
+            odometry=odom if odom is not prev_odom else None,
+            effort=effort if effort is not prev_effort else None,
+            command=cmd,
+            pose=io.truth.pose,
+            events=tuple(events),
+        )
+        prev_odom, prev_effort = odom, effort
+        t0 = time.perf_counter()
+        writer.write_tick(rec)
+        write_s += time.perf_counter() - t0
+        io.send_base_reference(cmd.vx, cmd.vy, cmd.va)
+        io.sleep(0.1)
+    writer.close({"end": "synthetic"})
+    size = path.stat().st_size
+    t0 = time.perf_counter()
+    log = read_run_log(path)
+    read_s = time.perf_counter() - t0
+    mm = sum(1 for r in log.ticks if r.laser is not None)
+    print(
+        f"2. synthetic hospital-sized log: {n_ticks} ticks, {n_nodes} nodes, {mm} scans of 1000 beams"
+    )
+    print(
+        f"   size {size / MB:.2f} MB = {size / n_ticks:.0f} B/tick; "
+        f"writing {write_s / n_ticks * 1e3:.3f} ms/tick; reading all {read_s:.2f} s"
+    )
+    scale = 6000 / n_ticks
+    verdict = "PASS" if size * scale / MB <= TARGET_LOG_MB else "FAIL"
+    print(
+        f"   target <= {TARGET_LOG_MB:.0f} MB for 6000 ticks ({size * scale / MB:.2f} MB): {verdict}"
+    )
+    return path
+
+
+# --- 3. the viewer -------------------------------------------------------------------------------
+
+
+def bench_html(log_path: Path, tmp: Path, browser: bool) -> None:
+    from pico_bt.html_viewer import browser_missing, headless_chromium, write_html
+
+    t0 = time.perf_counter()
+    html = tmp / "hospital.html"
+    stats = write_html(log_path, html)
+    build_s = time.perf_counter() - t0
+    print(f"3. HTML viewer: {stats.html_bytes / MB:.2f} MB (built in {build_s:.2f} s)")
+    verdict = "PASS" if stats.html_bytes / MB <= TARGET_HTML_MB else "FAIL"
+    print(f"   target <= {TARGET_HTML_MB:.0f} MB: {verdict}")
+    missing = browser_missing() if browser else "--no-browser"
+    if missing:
+        print(f"   open time not measured: {missing}")
+        return
+    from selenium.webdriver.support.ui import WebDriverWait
+
+    opens: list[float] = []
+    draws: list[float] = []
+    for k in range(3):
+        driver = headless_chromium(tmp / f"profile{k}")
+        try:
+            t0 = time.perf_counter()
+            driver.get(html.as_uri())
+            WebDriverWait(driver, 30).until(
+                lambda d: d.execute_script(
+                    "return document.body.dataset.ready || document.body.dataset.error"
+                )
+            )
+            opens.append(time.perf_counter() - t0)
+            err = driver.execute_script("return document.body.dataset.error || ''")
+            assert not err, err
+            ms = driver.execute_script(
+                "const v = window.pbViewer, n = v.data.status.length, out = [];"
+                "for (let k = 0; k < 60; k++) { const p = (k * 7919) % n;"
+                "  const t0 = performance.now(); v.renderNow(p); out.push(performance.now() - t0); }"
+                "return out;"
+            )
+            draws.extend(float(x) for x in ms)
+        finally:
+            driver.quit()
+    print(
+        f"   open in headless Chromium (navigation to ready): best {min(opens):.2f} s, "
+        f"worst {max(opens):.2f} s of {len(opens)}"
+    )
+    print(
+        f"   one tick drawn (60 random jumps x 3): median {statistics.median(draws):.1f} ms, "
+        f"max {max(draws):.1f} ms"
+    )
+    verdict = "PASS" if max(opens) < TARGET_OPEN_S else "FAIL"
+    print(f"   target open < {TARGET_OPEN_S:.0f} s: {verdict}")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--rounds", type=int, default=7, help="escape runs with and without the log")
+    ap.add_argument("--ticks", type=int, default=6000, help="ticks of the synthetic hospital log")
+    ap.add_argument("--no-browser", action="store_true", help="do not open the viewer")
+    args = ap.parse_args()
+    with tempfile.TemporaryDirectory(prefix="bench-runlog-") as name:
+        tmp = Path(name)
+        bench_overhead(args.rounds, tmp)
+        log = bench_log_size(args.ticks, tmp)
+        bench_html(log, tmp, not args.no_browser)
+
+
+if __name__ == "__main__":
+    main()
