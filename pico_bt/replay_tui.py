@@ -95,7 +95,9 @@ def _format(v: Any) -> str:
 
 
 def _yaw(a: float) -> str:
-    return f"{math.degrees(a):+.1f}°"
+    """Degrees in (-180, 180]."""
+    d = math.degrees(math.atan2(math.sin(a), math.cos(a)))
+    return f"{d:+.1f}°"
 
 
 def odometry_in_world(

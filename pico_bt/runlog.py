@@ -967,7 +967,10 @@ def read_run_log(path: str | Path) -> RunLog:
         raise _problem(p, "not a pico-bt run log (bad magic bytes)")
     frames, truncated = _frames(data)
     if not frames or frames[0][0] != HEADER:
-        raise _problem(p, "the run log has no header (the run died before its first record)")
+        raise _problem(
+            p,
+            "the run log has no readable header (the run died before writing it, or the file is damaged)",
+        )
     header = _header(p, frames[0][1])
     prev_s = list(header.initial_statuses)
     prev_f = list(header.initial_feedback)

@@ -7,6 +7,7 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
+import py_trees
 import pytest
 from py_trees.common import Status
 
@@ -82,24 +83,33 @@ def test_replay_html_writes_the_viewer(
 # --- in a real browser ----------------------------------------------------------------------
 
 
+def open_page(driver: Any, html: Path) -> None:
+    from selenium.webdriver.support.ui import WebDriverWait
+
+    driver.get(html.as_uri())
+    WebDriverWait(driver, WAIT_S).until(
+        lambda d: d.execute_script(
+            "return document.body.dataset.ready || document.body.dataset.error"
+        )
+    )
+
+
 @pytest.fixture(scope="module")
-def page(escape_log: Path, tmp_path_factory: pytest.TempPathFactory) -> Iterator[Any]:
+def viewer_html(escape_log: Path, tmp_path_factory: pytest.TempPathFactory) -> Path:
+    html = tmp_path_factory.mktemp("viewer") / "view.html"
+    assert main(["replay", str(escape_log), "--html", str(html)]) == 0
+    return html
+
+
+@pytest.fixture(scope="module")
+def page(viewer_html: Path, tmp_path_factory: pytest.TempPathFactory) -> Iterator[Any]:
+    """The escape run's viewer, open in headless Chromium (fresh profile)."""
     missing = browser_missing()
     if missing:
         pytest.skip(f"no headless browser for the viewer test: {missing} (.ci/run installs it)")
-    from selenium.webdriver.support.ui import WebDriverWait
-
-    where = tmp_path_factory.mktemp("viewer")
-    html = where / "view.html"
-    assert main(["replay", str(escape_log), "--html", str(html)]) == 0
-    driver = headless_chromium(where / "profile")
+    driver = headless_chromium(tmp_path_factory.mktemp("profile"))
     try:
-        driver.get(html.as_uri())
-        WebDriverWait(driver, WAIT_S).until(
-            lambda d: d.execute_script(
-                "return document.body.dataset.ready || document.body.dataset.error"
-            )
-        )
+        open_page(driver, viewer_html)
         yield driver
     finally:
         driver.quit()
@@ -247,3 +257,21 @@ def test_play_and_pause(page: Any) -> None:
     )
     page.find_element("id", "btn-play").click()
     assert page.execute_script("return document.body.dataset.playing") == "0"
+
+
+def test_a_log_without_ticks_opens_and_says_so(
+    page: Any, viewer_html: Path, tmp_path: Path
+) -> None:
+    from pico_bt.runlog import RunLogWriter
+
+    root = py_trees.behaviours.Running(name="Only")
+    RunLogWriter(tmp_path / "empty.pblog", root, header={"tree": "x.yaml"}).close()
+    html = tmp_path / "empty.html"
+    assert main(["replay", str(tmp_path / "empty.pblog"), "--html", str(html)]) == 0
+    try:
+        open_page(page, html)
+        assert page.execute_script("return document.body.dataset.error || ''") == ""
+        assert "no tick" in page.find_element("id", "status-line").text
+        assert "did not close its log" in page.find_element("id", "meta").text
+    finally:
+        open_page(page, viewer_html)

@@ -14,6 +14,7 @@ import behaviours.mission
 from behaviours import default_registry
 from behaviours.escape import DriveToExit
 from pico_bt.cli import main
+from pico_bt.io import RobotIO
 from pico_bt.problems import InputError
 from pico_bt.render import STATUS_COLOURS, TICKED_PENWIDTH, tree_to_dot_source
 from pico_bt.replay import ReplayIO, record_at, replay_inputs, statuses_at_tick
@@ -134,6 +135,7 @@ def test_another_tree_is_refused(log: RunLog, tmp_path: Path) -> None:
 def test_replay_io_gives_each_message_once() -> None:
     rec = read_like_record()
     rio = ReplayIO()
+    assert isinstance(rio, RobotIO)
     rio.load(rec)
     assert rio.now() == 1.5
     assert rio.read_odometry_data() is rec.odometry

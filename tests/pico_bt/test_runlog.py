@@ -208,7 +208,7 @@ def test_not_a_log_is_an_input_error(tmp_path: Path) -> None:
     with pytest.raises(InputError, match="not a pico-bt run log"):
         read_run_log(path)
     path.write_bytes(MAGIC)
-    with pytest.raises(InputError, match="no header"):
+    with pytest.raises(InputError, match="no readable header"):
         read_run_log(path)
     with pytest.raises(InputError, match="cannot read"):
         read_run_log(tmp_path / "missing.pblog")

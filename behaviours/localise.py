@@ -1,0 +1,406 @@
+"""Localisation behaviours: the global pose every tick, the room PICO is in, re-localising.
+
+* ``Localise`` runs beside the mission for the whole run (RUNNING forever): it predicts the
+  global pose (start = origin) from odometry every tick and corrects it from the laser
+  (``pico_bt.localisation``: point-to-line ICP) at least every ``correct_every_m`` driven or
+  ``correct_every_rad`` turned, against the walls mapped so far (phase 1: each accepted
+  scan's wall lines are merged into ``/map_walls``) or the saved walls (phase 2, mapping off).
+  It also publishes the wall lines of each new scan (``/scan_lines``) so that the other
+  leaves do not fit them again.
+* ``TrackRoom`` moves PICO in the world model to the localised pose: crossing a door's span
+  changes the room (and creates the room behind it on the first passage).
+* ``IsPoseGood`` asks whether the pose rests on the laser; ``Relocalise`` stands still and
+  asks ``Localise`` to match the scan from a spread of candidate poses around the current one.
+
+The localiser keeps its state in the behaviour, so a pause (the safety layer overruling the
+branch) loses nothing: the next prediction applies the whole odometry delta since the last.
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+from dataclasses import dataclass, replace
+from typing import Any
+
+import numpy as np
+from py_trees.common import Access, Status
+from pydantic import Field
+
+from behaviours.base import BehaviourParams, MovingBehaviour, PicoBehaviour
+from pico_bt import keys
+from pico_bt.detection import ScanLines, segment_scan
+from pico_bt.drive import Pose2D
+from pico_bt.localisation import (
+    LocaliserParams,
+    LocaliserState,
+    MatchParams,
+    WallIndex,
+    build_wall_index,
+    correct,
+    correction_due,
+    initial_state,
+    lines_to_global,
+    match_scan,
+    merge_walls,
+    nearest_walls,
+    predict,
+)
+from pico_bt.scan import ScanPoints
+from pico_bt.world_model import Pose2D as ModelPose
+from pico_bt.world_model import WorldModel, move_to
+
+# A mapped line must be supported by this many points and fit them this well (m): the wall
+# map is built only from clean, well-seen walls.
+MAP_MIN_POINTS = 10
+MAP_MAX_RMS = 0.02
+MAP_MIN_LENGTH = 0.3  # m
+# A new line whose end points and middle all lie this close (m) to mapped walls adds nothing.
+COVERED_DISTANCE = 0.04
+# Candidate poses a re-localisation tries around the current one (m, rad).
+RELOCALISE_OFFSETS = (0.0, -0.25, 0.25)
+RELOCALISE_TURNS = (0.0, -0.15, 0.15)
+# The prior a candidate pose is matched with (std, m, m, rad): wide, it is only a guess.
+RESET_PRIOR_STD = (0.3, 0.3, 0.2)
+
+
+class PoseStatus(enum.Enum):
+    OK = "ok"  # the last laser correction was accepted in every direction
+    PARTIAL = "partial"  # accepted only where the scan constrains the pose (a corridor)
+    ODOMETRY = "odometry"  # no walls yet, or the last matches were rejected: odometry only
+    LOST = "lost"  # odometry only for too long or too uncertain: re-localise
+
+
+@dataclass(frozen=True)
+class PoseQuality:
+    """How good ``/pose`` is: status, standard deviations (m, rad), metres driven since the
+    last accepted correction, accepted and rejected corrections so far."""
+
+    status: PoseStatus
+    std_xy: float
+    std_yaw: float
+    since_fix_m: float
+    corrections: int
+    rejections: int
+    resets: int = 0
+
+
+@dataclass(frozen=True, eq=False)
+class TimedLines:
+    """The wall lines of the scan taken at ``timestamp`` (robot frame)."""
+
+    timestamp: float
+    n_points: int
+    lines: ScanLines
+
+
+def scan_lines_for(points: ScanPoints, published: TimedLines | None) -> ScanLines:
+    """The lines ``Localise`` published for this scan, or freshly fitted ones."""
+    if (
+        published is not None
+        and published.timestamp == points.timestamp
+        and published.n_points == len(points)
+    ):
+        return published.lines
+    return segment_scan(points)
+
+
+def _segments(lines: ScanLines, points: ScanPoints, max_range: float) -> np.ndarray:
+    """Robot-frame segments ``(K, 4)`` of the clean, near lines of a scan (for mapping)."""
+    rows = [
+        (*ln.start, *ln.end)
+        for ln in lines.lines
+        if ln.n >= MAP_MIN_POINTS
+        and ln.rms <= MAP_MAX_RMS
+        and ln.length >= MAP_MIN_LENGTH
+        and max(float(np.hypot(*ln.start)), float(np.hypot(*ln.end))) <= max_range
+    ]
+    return np.asarray(rows, dtype=float).reshape(-1, 4)
+
+
+class Localise(PicoBehaviour):
+    """Keep the global pose (start = origin) from odometry and laser corrections; RUNNING forever.
+
+    Blackboard:
+
+    | key | type | unit | r/w |
+    |---|---|---|---|
+    | ``/odometry`` | OdometryData | m, rad | r |
+    | ``/points`` | ScanPoints | robot frame, m | r |
+    | ``/mapping`` | bool | | r (absent: ``mapping`` parameter) |
+    | ``/pose_reset`` | list of (x, y, yaw) or None | global | r/w (cleared when done) |
+    | ``/map_walls`` | (N, 4) array | global, m | r/w (w while mapping) |
+    | ``/pose`` | drive.Pose2D | global, m, rad | w |
+    | ``/pose_quality`` | PoseQuality | | w |
+    | ``/scan_lines`` | TimedLines | robot frame | w (each new scan) |
+    """
+
+    class Params(BehaviourParams):
+        correct_every_m: float = Field(default=0.1, gt=0, le=0.2, description="laser fix at least every, m")
+        correct_every_rad: float = Field(default=0.15, gt=0, description="and every turn of, rad")
+        map_every_m: float = Field(default=0.25, gt=0, description="merge the walls seen every, m")
+        map_every_rad: float = Field(default=0.3, gt=0, description="and every turn of, rad")
+        mapping: bool = Field(default=True, description="build the wall map (phase 1) unless /mapping says")
+        max_points: int = Field(default=250, ge=30, description="scan points matched (thinned evenly)")
+        map_range_m: float = Field(default=4.0, gt=0, description="walls farther than this are not mapped, m")
+        lost_after_m: float = Field(default=1.5, gt=0, description="odometry only for this far: lost, m")
+        lost_std_m: float = Field(default=0.3, gt=0, description="position std beyond which the pose is lost, m")
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        for key in (keys.ODOMETRY, keys.POINTS, keys.MAPPING):
+            self.bb.register_key(key, access=Access.READ)
+        for key in (keys.POSE_RESET, keys.MAP_WALLS, keys.POSE, keys.POSE_QUALITY, keys.SCAN_LINES):
+            self.bb.register_key(key, access=Access.WRITE)
+        p = self.params
+        self.loc_params = LocaliserParams(
+            match=MatchParams(max_points=p.max_points),
+            correct_every=p.correct_every_m,
+            correct_every_turn=p.correct_every_rad,
+        )
+        self.state: LocaliserState = initial_state((0.0, 0.0, 0.0), self.loc_params)
+        self._index: WallIndex | None = None
+        self._index_of: np.ndarray | None = None
+        self._last_scan: float | None = None
+        self._since_map_m = math.inf
+        self._since_map_rad = 0.0
+        self._resets = 0
+
+    def initialise(self) -> None:
+        self.state = initial_state((0.0, 0.0, 0.0), self.loc_params)
+        self._last_scan = None
+        self._since_map_m = math.inf
+        self._since_map_rad = 0.0
+
+    # --- helpers --------------------------------------------------------------------
+
+    def _walls(self) -> tuple[np.ndarray, WallIndex]:
+        walls = self._read(keys.MAP_WALLS)
+        if walls is None:
+            walls = np.zeros((0, 4))
+        if self._index is None or self._index_of is not walls:
+            self._index = build_wall_index(walls)
+            self._index_of = walls
+        return walls, self._index
+
+    def _mapping(self) -> bool:
+        m = self._read(keys.MAPPING)
+        return bool(self.params.mapping if m is None else m)
+
+    def _reset(self, candidates: list[Any], points: ScanPoints, index: WallIndex) -> str:
+        """Match the scan from every candidate pose; the best accepted match becomes the pose."""
+        prior = np.diag(np.square(RESET_PRIOR_STD))
+        best = None
+        for c in candidates:
+            m = match_scan(points, index, np.asarray(c, dtype=float), prior, self.loc_params.match)
+            if m.accepted and (best is None or (m.inlier_ratio, -m.rms) > (best.inlier_ratio, -best.rms)):
+                best = m
+        self._resets += 1
+        odom = self.state.odom
+        if best is None:
+            self.state = replace(
+                initial_state(np.asarray(candidates[0], dtype=float), self.loc_params, prior),
+                odom=odom,
+                fallback=True,
+            )
+            return "re-localisation found no match: first candidate kept"
+        self.state = replace(
+            initial_state(best.pose, self.loc_params, best.covariance),
+            odom=odom,
+            last_match=best,
+            corrections=self.state.corrections + 1,
+        )
+        return f"re-localised from {len(candidates)} candidates (inliers {best.inlier_ratio:.2f})"
+
+    def _map(self, lines: ScanLines, points: ScanPoints, walls: np.ndarray, index: WallIndex) -> int:
+        """Merge the scan's new wall lines into the map; returns how many were new."""
+        local = _segments(lines, points, self.params.map_range_m)
+        if len(local) == 0:
+            return 0
+        segs = lines_to_global(self.state.pose, local)
+        if len(walls):
+            a, b = segs[:, 0:2], segs[:, 2:4]
+            probe = np.vstack([a, b, 0.5 * (a + b)])
+            near = nearest_walls(index, probe, reach=COVERED_DISTANCE).segment >= 0
+            covered = near.reshape(3, -1).all(axis=0)
+            segs = segs[~covered]
+        if len(segs) == 0:
+            return 0
+        merged = merge_walls(walls, segs)
+        self.bb.set(keys.MAP_WALLS, merged)
+        self._walls()
+        return len(segs)
+
+    # --- the tick -------------------------------------------------------------------
+
+    def update(self) -> Status:
+        odom = self._read(keys.ODOMETRY)
+        points: ScanPoints | None = self._read(keys.POINTS)
+        before = self.state
+        if odom is not None:
+            self.state = predict(self.state, odom, self.loc_params)
+        moved = math.hypot(*(self.state.pose[0:2] - before.pose[0:2]))
+        turned = abs(float(self.state.pose[2] - before.pose[2]))
+        self._since_map_m += moved
+        self._since_map_rad += min(turned, 2 * math.pi - turned)
+        note = ""
+        new_scan = points is not None and len(points) > 0 and points.timestamp != self._last_scan
+        if new_scan:
+            assert points is not None
+            self._last_scan = points.timestamp
+            lines = segment_scan(points)
+            self.bb.set(keys.SCAN_LINES, TimedLines(points.timestamp, len(points), lines))
+            walls, index = self._walls()
+            reset = self._read(keys.POSE_RESET)
+            if reset and len(walls):
+                note = self._reset(list(reset), points, index)
+                self.bb.set(keys.POSE_RESET, None)
+            elif len(walls) and correction_due(self.state, self.loc_params):
+                self.state = correct(self.state, points, index, self.loc_params)
+            mapping = self._mapping()
+            fixed = self.state.last_match is not None and self.state.last_match.accepted
+            if mapping and (len(walls) == 0 or (fixed and not self.state.fallback)):
+                if len(walls) == 0 or self._since_map_m >= self.params.map_every_m or (
+                    self._since_map_rad >= self.params.map_every_rad
+                ):
+                    added = self._map(lines, points, walls, index)
+                    self._since_map_m = 0.0
+                    self._since_map_rad = 0.0
+                    if added:
+                        note = note or f"mapped {added} new wall line(s)"
+        quality = self._quality()
+        x, y, yaw = (float(v) for v in self.state.pose)
+        self.bb.set(keys.POSE, Pose2D(x, y, yaw))
+        self.bb.set(keys.POSE_QUALITY, quality)
+        self.feedback_message = (
+            f"pose ({x:.2f}, {y:.2f}, {math.degrees(yaw):.0f} deg) {quality.status.value}, "
+            f"std {quality.std_xy * 100:.0f} cm" + (f"; {note}" if note else "")
+        )
+        return Status.RUNNING
+
+    def _quality(self) -> PoseQuality:
+        st = self.state
+        std = st.std
+        std_xy = float(math.hypot(std[0], std[1]))
+        walls = self._read(keys.MAP_WALLS)
+        have_walls = walls is not None and len(walls) > 0
+        if st.last_match is None or not have_walls:
+            status = PoseStatus.ODOMETRY
+        elif st.fallback:
+            status = PoseStatus.ODOMETRY
+        else:
+            status = PoseStatus.OK if st.last_match.status.value == "ok" else PoseStatus.PARTIAL
+        if have_walls and (
+            (st.fallback and st.driven >= self.params.lost_after_m) or std_xy >= self.params.lost_std_m
+        ):
+            status = PoseStatus.LOST
+        return PoseQuality(
+            status, std_xy, float(std[2]), float(st.driven), st.corrections, st.rejections, self._resets
+        )
+
+
+class TrackRoom(PicoBehaviour):
+    """Keep PICO's pose and room in the world model; RUNNING forever.
+
+    Crossing a door's span (between two ticks' poses) moves PICO into the room behind it,
+    creating that room on the first passage (``pico_bt.world_model.move_to``).
+
+    Blackboard: ``/pose`` (drive.Pose2D, global, r), ``/world_model`` (WorldModel, r/w).
+    """
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        self.bb.register_key(keys.POSE, access=Access.READ)
+        self.bb.register_key(keys.WORLD_MODEL, access=Access.WRITE)
+
+    def update(self) -> Status:
+        model: WorldModel | None = self._read(keys.WORLD_MODEL)
+        pose: Pose2D | None = self._read(keys.POSE)
+        if model is None or pose is None:
+            self.feedback_message = "no world model or pose yet"
+            return Status.RUNNING
+        model = move_to(model, ModelPose(x=pose.x, y=pose.y, yaw=pose.yaw))
+        self.bb.set(keys.WORLD_MODEL, model)
+        room = model.room(model.current_room)
+        self.feedback_message = f"in {room.kind} {room.name}"
+        return Status.RUNNING
+
+
+class IsPoseGood(PicoBehaviour):
+    """Does the pose rest on the laser (not lost)?
+
+    Blackboard: ``/pose_quality`` (PoseQuality, r).
+    """
+
+    KIND = "condition"
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        self.bb.register_key(keys.POSE_QUALITY, access=Access.READ)
+
+    def update(self) -> Status:
+        q: PoseQuality | None = self._read(keys.POSE_QUALITY)
+        if q is None:
+            self.feedback_message = "no pose yet"
+            return Status.FAILURE
+        if q.status is PoseStatus.LOST:
+            self.feedback_message = f"pose lost ({q.since_fix_m:.1f} m on odometry, std {q.std_xy:.2f} m)"
+            return Status.FAILURE
+        self.feedback_message = f"pose {q.status.value}, std {q.std_xy * 100:.0f} cm"
+        return Status.SUCCESS
+
+
+class Relocalise(MovingBehaviour):
+    """Stand still and have ``Localise`` match the scan from poses spread around the current one.
+
+    Succeeds once the localiser reports a reset with an accepted match; fails with
+    ``POSE_LOST`` after ``timeout_s``.
+
+    Blackboard: ``/pose`` (r), ``/pose_quality`` (r), ``/pose_reset`` (w), ``/command`` (w),
+    ``/failure`` (w).
+    """
+
+    class Params(BehaviourParams):
+        timeout_s: float = Field(default=2.0, gt=0)
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        self.bb.register_key(keys.POSE, access=Access.READ)
+        self.bb.register_key(keys.POSE_QUALITY, access=Access.READ)
+        self.bb.register_key(keys.POSE_RESET, access=Access.WRITE)
+        self.bb.register_key(keys.FAILURE, access=Access.WRITE)
+        self.started = 0.0
+        self.resets_before = 0
+
+    def initialise(self) -> None:
+        self.started = self.now
+        q: PoseQuality | None = self._read(keys.POSE_QUALITY)
+        self.resets_before = q.resets if q is not None else 0
+        pose: Pose2D | None = self._read(keys.POSE)
+        x, y, a = (pose.x, pose.y, pose.yaw) if pose is not None else (0.0, 0.0, 0.0)
+        self.bb.set(
+            keys.POSE_RESET,
+            [
+                (x + dx, y + dy, a + da)
+                for da in RELOCALISE_TURNS
+                for dx in RELOCALISE_OFFSETS
+                for dy in RELOCALISE_OFFSETS
+            ],
+        )
+
+    def update(self) -> Status:
+        self.halt()
+        q: PoseQuality | None = self._read(keys.POSE_QUALITY)
+        if q is not None and q.resets > self.resets_before:
+            if q.status in (PoseStatus.OK, PoseStatus.PARTIAL):
+                self.feedback_message = "re-localised"
+                return Status.SUCCESS
+            self.bb.set(keys.FAILURE, keys.FailureReason.POSE_LOST)
+            self.feedback_message = "re-localisation found no match"
+            return Status.FAILURE
+        if self.now - self.started > self.params.timeout_s:
+            self.bb.set(keys.FAILURE, keys.FailureReason.POSE_LOST)
+            self.feedback_message = "re-localisation timed out"
+            return Status.FAILURE
+        self.feedback_message = "re-localising: waiting for a scan"
+        return Status.RUNNING

@@ -1,0 +1,269 @@
+"""World-model behaviours: start, save and load the semantic map; questions about it; the door stack.
+
+The world model (``pico_bt.world_model.WorldModel``) lives on the blackboard at
+``/world_model``; the mission writes it to JSON (``pico_bt.persistence``, atomic) every time
+PICO is back in the hallway and at the end of each phase, and phase 2 loads it back. The
+door stack (``/door_stack``, door ids, top last) drives the depth-first exploration.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from py_trees.common import Access, Status
+
+from behaviours.base import PicoBehaviour
+from pico_bt import keys
+from pico_bt.drive import Pose2D
+from pico_bt.persistence import load_world_model, save_world_model
+from pico_bt.planning import doors_to_explore, push_order
+from pico_bt.problems import InputError
+from pico_bt.world_model import HALLWAY_ID, WorldModel, new_world_model
+from pico_bt.world_model import Pose2D as ModelPose
+
+WALL_DECIMALS = 4  # saved wall coordinates are rounded to 0.1 mm: far below the laser's noise
+
+
+def door_stack(behaviour: PicoBehaviour) -> list[int]:
+    return list(behaviour._read(keys.DOOR_STACK) or [])
+
+
+class StartWorldModel(PicoBehaviour):
+    """Start an empty world model (only the hallway, PICO at the origin) and an empty map.
+
+    Blackboard: ``/world_model`` (w), ``/door_stack`` (w), ``/unreachable_doors`` (w),
+    ``/map_walls`` (w), ``/mapping`` (w: True).
+    """
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        for key in (keys.WORLD_MODEL, keys.DOOR_STACK, keys.UNREACHABLE_DOORS, keys.MAP_WALLS, keys.MAPPING):
+            self.bb.register_key(key, access=Access.WRITE)
+
+    def update(self) -> Status:
+        self.bb.set(keys.WORLD_MODEL, new_world_model())
+        self.bb.set(keys.DOOR_STACK, [])
+        self.bb.set(keys.UNREACHABLE_DOORS, [])
+        if self._read(keys.MAP_WALLS) is None:
+            self.bb.set(keys.MAP_WALLS, np.zeros((0, 4)))
+        self.bb.set(keys.MAPPING, True)
+        self.feedback_message = "world model started: the hallway, PICO at the origin"
+        return Status.SUCCESS
+
+
+def model_with_walls(model: WorldModel, walls: Any) -> WorldModel:
+    """``model`` carrying the mapped ``walls`` (N, 4) for phase 2."""
+    w = np.round(np.asarray(walls if walls is not None else np.zeros((0, 4)), dtype=float), WALL_DECIMALS)
+    rows = tuple((float(a), float(b), float(c), float(d)) for a, b, c, d in w.reshape(-1, 4))
+    return model.model_copy(update={"walls": rows})
+
+
+class SaveWorldModel(PicoBehaviour):
+    """Write the world model, with the mapped walls, to its JSON file (atomically).
+
+    Without a file to write to (``/world_model_out`` unset) it succeeds and says so.
+    Fails with ``NO_WORLD_MODEL`` when there is no model or the file cannot be written.
+
+    Blackboard: ``/world_model`` (r), ``/map_walls`` (r), ``/world_model_out`` (str, r),
+    ``/failure`` (w).
+    """
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        for key in (keys.WORLD_MODEL, keys.MAP_WALLS, keys.WORLD_MODEL_OUT):
+            self.bb.register_key(key, access=Access.READ)
+        self.bb.register_key(keys.FAILURE, access=Access.WRITE)
+        self.saves = 0
+
+    def update(self) -> Status:
+        model: WorldModel | None = self._read(keys.WORLD_MODEL)
+        if model is None:
+            self.bb.set(keys.FAILURE, keys.FailureReason.NO_WORLD_MODEL)
+            self.feedback_message = "no world model to save"
+            return Status.FAILURE
+        path = self._read(keys.WORLD_MODEL_OUT)
+        if not path:
+            self.feedback_message = "no world-model file to write to: not saved"
+            return Status.SUCCESS
+        try:
+            save_world_model(model_with_walls(model, self._read(keys.MAP_WALLS)), Path(path))
+        except OSError as exc:
+            self.bb.set(keys.FAILURE, keys.FailureReason.NO_WORLD_MODEL)
+            self.feedback_message = f"cannot write {path}: {exc}"
+            return Status.FAILURE
+        self.saves += 1
+        rooms = sum(1 for r in model.rooms if r.kind == "room")
+        self.feedback_message = f"saved {rooms} rooms, {len(model.doors)} doors to {path}"
+        return Status.SUCCESS
+
+
+class LoadWorldModel(PicoBehaviour):
+    """Load the saved world model (phase 2) and localise against its walls from now on.
+
+    Reads ``/world_model_file`` (``--world-model``), else ``/world_model_out`` (what phase 1
+    of this run wrote). Stops the mapping, gives the saved walls to the localiser and asks it
+    to match from the current pose, the saved pose and the origin (the second program starts
+    where the first parked, or where it started).
+
+    Blackboard: ``/world_model_file`` (r), ``/world_model_out`` (r), ``/pose`` (r),
+    ``/world_model`` (w), ``/map_walls`` (w), ``/mapping`` (w), ``/pose_reset`` (w),
+    ``/failure`` (w).
+    """
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        for key in (keys.WORLD_MODEL_FILE, keys.WORLD_MODEL_OUT, keys.POSE):
+            self.bb.register_key(key, access=Access.READ)
+        for key in (keys.WORLD_MODEL, keys.MAP_WALLS, keys.MAPPING, keys.POSE_RESET, keys.FAILURE):
+            self.bb.register_key(key, access=Access.WRITE)
+
+    def update(self) -> Status:
+        path = self._read(keys.WORLD_MODEL_FILE) or self._read(keys.WORLD_MODEL_OUT)
+        if not path:
+            self.bb.set(keys.FAILURE, keys.FailureReason.NO_WORLD_MODEL)
+            self.feedback_message = "no world-model file given"
+            return Status.FAILURE
+        try:
+            model = load_world_model(Path(path))
+        except InputError as exc:
+            self.bb.set(keys.FAILURE, keys.FailureReason.NO_WORLD_MODEL)
+            self.feedback_message = f"cannot load the world model: {exc.problems[0]}"
+            return Status.FAILURE
+        pose: Pose2D | None = self._read(keys.POSE)
+        saved = model.pose
+        candidates = [(saved.x, saved.y, saved.yaw), (0.0, 0.0, 0.0)]
+        if pose is not None:
+            candidates.insert(0, (pose.x, pose.y, pose.yaw))
+            model = model.model_copy(update={"pose": ModelPose(x=pose.x, y=pose.y, yaw=pose.yaw)})
+        walls = np.asarray(model.walls, dtype=float).reshape(-1, 4)
+        self.bb.set(keys.WORLD_MODEL, model)
+        self.bb.set(keys.MAP_WALLS, walls)
+        self.bb.set(keys.MAPPING, False)
+        self.bb.set(keys.POSE_RESET, candidates)
+        rooms = sum(1 for r in model.rooms if r.kind == "room")
+        self.feedback_message = f"loaded {rooms} rooms, {len(model.doors)} doors, {len(walls)} walls from {path}"
+        return Status.SUCCESS
+
+
+class _ModelQuestion(PicoBehaviour):
+    KIND = "condition"
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        self.bb.register_key(keys.WORLD_MODEL, access=Access.READ)
+        self.bb.register_key(keys.DOOR_STACK, access=Access.READ)
+
+    @property
+    def model(self) -> WorldModel | None:
+        model: WorldModel | None = self._read(keys.WORLD_MODEL)
+        return model
+
+
+class IsInHallway(_ModelQuestion):
+    """Is PICO in the hallway (by the world model)?
+
+    Blackboard: ``/world_model`` (r).
+    """
+
+    def update(self) -> Status:
+        m = self.model
+        if m is None:
+            self.feedback_message = "no world model"
+            return Status.FAILURE
+        if m.current_room == HALLWAY_ID:
+            self.feedback_message = "in the hallway"
+            return Status.SUCCESS
+        self.feedback_message = f"in room {m.room(m.current_room).name}"
+        return Status.FAILURE
+
+
+class IsDoorStackEmpty(_ModelQuestion):
+    """Is the door stack empty (no door left to visit or pass)?
+
+    Blackboard: ``/door_stack`` (list[int], r).
+    """
+
+    def update(self) -> Status:
+        stack = door_stack(self)
+        if not stack:
+            self.feedback_message = "door stack empty"
+            return Status.SUCCESS
+        self.feedback_message = f"{len(stack)} door(s) on the stack, next {stack[-1]}"
+        return Status.FAILURE
+
+
+class IsInRoomOfNextDoor(_ModelQuestion):
+    """Is PICO in the room the next door (top of the stack) opens from?
+
+    Blackboard: ``/world_model`` (r), ``/door_stack`` (r).
+    """
+
+    def update(self) -> Status:
+        m, stack = self.model, door_stack(self)
+        if m is None or not stack:
+            self.feedback_message = "no world model or no door on the stack"
+            return Status.FAILURE
+        door = m.door(stack[-1])
+        if m.current_room in door.rooms:
+            self.feedback_message = f"door {door.id} opens from here"
+            return Status.SUCCESS
+        self.feedback_message = f"door {door.id} is in room {m.room(door.rooms[0]).name}, not here"
+        return Status.FAILURE
+
+
+class PushRoomDoors(PicoBehaviour):
+    """Push the doors of the room PICO is in whose far side is unknown (nearest on top).
+
+    Doors already on the stack or found unreachable are not pushed again, so no room is
+    explored twice.
+
+    Blackboard: ``/world_model`` (r), ``/pose`` (r), ``/unreachable_doors`` (r),
+    ``/door_stack`` (r/w).
+    """
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        for key in (keys.WORLD_MODEL, keys.POSE, keys.UNREACHABLE_DOORS):
+            self.bb.register_key(key, access=Access.READ)
+        self.bb.register_key(keys.DOOR_STACK, access=Access.WRITE)
+
+    def update(self) -> Status:
+        model: WorldModel | None = self._read(keys.WORLD_MODEL)
+        if model is None:
+            self.feedback_message = "no world model"
+            return Status.FAILURE
+        stack = door_stack(self)
+        skip = set(stack) | set(self._read(keys.UNREACHABLE_DOORS) or [])
+        pose: Pose2D | None = self._read(keys.POSE)
+        here = np.array([pose.x, pose.y]) if pose is not None else model.pose.xy
+        new = push_order(doors_to_explore(model, model.current_room, skip), here)
+        self.bb.set(keys.DOOR_STACK, stack + new)
+        room = model.room(model.current_room)
+        self.feedback_message = f"pushed {len(new)} door(s) of {room.name}; stack {stack + new}"
+        return Status.SUCCESS
+
+
+class DropNextDoor(PicoBehaviour):
+    """Give up the next door: pop it and remember it as unreachable (a recovery).
+
+    Blackboard: ``/door_stack`` (r/w), ``/unreachable_doors`` (r/w).
+    """
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        self.bb.register_key(keys.DOOR_STACK, access=Access.WRITE)
+        self.bb.register_key(keys.UNREACHABLE_DOORS, access=Access.WRITE)
+
+    def update(self) -> Status:
+        stack = door_stack(self)
+        if not stack:
+            self.feedback_message = "no door to drop"
+            return Status.FAILURE
+        door = stack.pop()
+        dropped = list(self._read(keys.UNREACHABLE_DOORS) or []) + [door]
+        self.bb.set(keys.DOOR_STACK, stack)
+        self.bb.set(keys.UNREACHABLE_DOORS, dropped)
+        self.feedback_message = f"dropped door {door} as unreachable"
+        return Status.SUCCESS
