@@ -10,9 +10,37 @@ SAFETY_DECORATOR = "WallRepulsion"
 def behaviour_classes() -> list[type]:
     """Every behaviour class a tree may name (the YAML ``type:`` is the class name)."""
     from behaviours.escape import DriveToExit, FollowCorridor, IsExitVisible
+    from behaviours.exploration import (
+        AddRoomToWorldModel,
+        AverageFeatures,
+        ExploreCorridor,
+        MeasureHallway,
+        MeasureRoom,
+        RescanDoor,
+    )
+    from behaviours.localise import IsPoseGood, Localise, Relocalise, TrackRoom
     from behaviours.mission import MissionGuard, Say, SetPhase, Stop
     from behaviours.motion import DriveTowardFurthestPoint, TurnBy
+    from behaviours.navigation import FollowRoute, PassThroughDoor, PlanRoute
+    from behaviours.parking import ApproachWall, ReverseUntilContact
+    from behaviours.recovery import HasFailedBecause
     from behaviours.safety import WallRepulsion
+    from behaviours.search import (
+        FindObject,
+        PlanDoorStackToRoom,
+        PlanObjectSearch,
+        StandNextToObject,
+    )
+    from behaviours.world import (
+        DropNextDoor,
+        IsDoorStackEmpty,
+        IsInHallway,
+        IsInRoomOfNextDoor,
+        LoadWorldModel,
+        PushRoomDoors,
+        SaveWorldModel,
+        StartWorldModel,
+    )
 
     return [
         WallRepulsion,
@@ -25,6 +53,36 @@ def behaviour_classes() -> list[type]:
         IsExitVisible,
         DriveToExit,
         FollowCorridor,
+        # the hospital: localisation and the world model
+        Localise,
+        TrackRoom,
+        IsPoseGood,
+        Relocalise,
+        StartWorldModel,
+        SaveWorldModel,
+        LoadWorldModel,
+        IsInHallway,
+        IsDoorStackEmpty,
+        IsInRoomOfNextDoor,
+        PushRoomDoors,
+        DropNextDoor,
+        HasFailedBecause,
+        # exploration, navigation, parking, search
+        AverageFeatures,
+        MeasureHallway,
+        ExploreCorridor,
+        MeasureRoom,
+        AddRoomToWorldModel,
+        RescanDoor,
+        PlanRoute,
+        FollowRoute,
+        PassThroughDoor,
+        ApproachWall,
+        ReverseUntilContact,
+        PlanObjectSearch,
+        PlanDoorStackToRoom,
+        FindObject,
+        StandNextToObject,
     ]
 
 

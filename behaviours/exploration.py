@@ -1,0 +1,509 @@
+"""Exploration behaviours (phase 1): measure the hallway, drive it counting its doors, explore rooms.
+
+After the team's plan (``specs/mission.md``, challenge 2):
+
+* ``AverageFeatures``: stand still and gather the doors and wall lines of ``scans`` scans;
+  a door is kept when seen in at least half of them (``pico_bt.rooms.DoorTracker``);
+* ``MeasureHallway``: the hallway's axis, side walls and parking wall from what was seen;
+* ``ExploreCorridor``: drive along the hallway's centre line to its end, counting the doors
+  in its walls as they go by, then put them (and the hallway's corners) in the world model;
+* ``MeasureRoom``: on entering a room, its rectangle from the scan (``/room_estimate``);
+* ``AddRoomToWorldModel``: after the two averaged scans at the room's centre, its corners
+  and the new doors in its walls go into the world model and the room is explored;
+* ``RescanDoor``: the recovery of a missed door: stand still, average, move the map's door to
+  where it is seen (or fail ``DOOR_MISSED``).
+
+Doors come from ``pico_bt.detection.detect_exits`` searched in both directions (until
+``pico_bt.features`` gives corners and doors of one scan), placed with the localised pose.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+from py_trees.common import Access, Status
+from pydantic import Field
+
+from behaviours.base import BehaviourParams, MovingBehaviour
+from behaviours.localise import TimedLines, scan_lines_for
+from behaviours.navigation import DoorChoice, GlobalMove, pose_tuple, replace_door
+from behaviours.world import door_stack
+from pico_bt import keys
+from pico_bt.detection import ExitParams, ScanDirection, ScanLines, detect_exits
+from pico_bt.drive import DriveParams, Pose2D, Setpoint, drive_to_setpoint
+from pico_bt.geometry import to_child, to_parent, wrap_angle
+from pico_bt.io import FloatArray
+from pico_bt.rooms import (
+    AveragedDoor,
+    AveragedFeatures,
+    DoorTracker,
+    Rectangle,
+    dominant_axis,
+    doors_on_rectangle,
+    fit_rectangle,
+)
+from pico_bt.scan import ScanPoints
+from pico_bt.world_model import (
+    HALLWAY_ID,
+    CornerSighting,
+    DoorSighting,
+    WorldModel,
+    add_corner_sightings,
+    add_door_sightings,
+    mark_explored,
+)
+
+# Two sightings of one scan whose centres lie this close (m) are one door (both directions).
+SAME_SIGHTING = 0.2
+# m: a door whose centre lies this close to a known door's is that door.
+KNOWN_DOOR = 0.35
+# Hallway widths and room sizes outside these (m) mean the walls were not found.
+HALLWAY_WIDTH = (0.8, 3.0)
+ROOM_SIZE = (1.0, 15.0)
+# m: where the hallway's ends are unknown the provisional rectangle reaches this far.
+UNKNOWN_END = 30.0
+# m: the end wall is read from the points this close to the hallway's centre line ...
+END_BAND = 0.3
+# ... needing this many of them.
+END_MIN_POINTS = 5
+# A door is counted in the corridor once seen in this many scans while driving past.
+CORRIDOR_MIN_SIGHTINGS = 3
+# m: stand still means the last command sent was slower than this.
+STILL_SPEED = 1e-3
+# Scans an average may wait for, per scan asked (a late or lost scan is not fatal).
+SCAN_WAIT_FACTOR = 3.0
+SCAN_PERIOD = 0.1  # s, PICO's laser at 10 Hz
+
+
+def line_segments(lines: ScanLines, pose: Pose2D, min_length: float = 0.0) -> FloatArray:
+    """The wall lines of a scan as global segments ``(K, 4)``."""
+    rows = [(*ln.start, *ln.end) for ln in lines.lines if ln.length >= min_length]
+    local = np.asarray(rows, dtype=float).reshape(-1, 4)
+    if len(local) == 0:
+        return local
+    p = pose_tuple(pose)
+    return np.hstack([to_parent(p, local[:, 0:2]), to_parent(p, local[:, 2:4])])
+
+
+def scan_doors(points: ScanPoints, lines: ScanLines, pose: Pose2D) -> list[tuple[FloatArray, FloatArray]]:
+    """Doors (jamb pairs, global) of one scan, searched in both directions."""
+    found: list[tuple[FloatArray, FloatArray]] = []
+    centres: list[FloatArray] = []
+    p = pose_tuple(pose)
+    for direction in (ScanDirection.RIGHT_TO_LEFT, ScanDirection.LEFT_TO_RIGHT):
+        for ex in detect_exits(points, ExitParams(), lines, direction):
+            c = to_parent(p, ex.centre)
+            if any(float(np.hypot(*(c - o))) < SAME_SIGHTING for o in centres):
+                continue
+            centres.append(c)
+            found.append((to_parent(p, ex.first), to_parent(p, ex.second)))
+    return found
+
+
+def add_doors(model: WorldModel, doors: list[AveragedDoor]) -> tuple[WorldModel, int]:
+    """Add the doors not yet known (by centre) to the room PICO is in; (model, how many)."""
+    added = 0
+    pose = (model.pose.x, model.pose.y, model.pose.yaw)
+    for d in doors:
+        if any(float(np.hypot(*(k.center - d.centre))) < KNOWN_DOOR for k in model.doors):
+            continue
+        local = to_child(pose, np.array([d.p1, d.p2]))
+        n_before = len(model.doors)
+        model = add_door_sightings(
+            model, [DoorSighting((float(local[0, 0]), float(local[0, 1])), (float(local[1, 0]), float(local[1, 1])), d.spread)]
+        )
+        added += len(model.doors) - n_before
+    return model, added
+
+
+def add_corners(model: WorldModel, rect: Rectangle) -> WorldModel:
+    pose = (model.pose.x, model.pose.y, model.pose.yaw)
+    local = to_child(pose, rect.corners())
+    return add_corner_sightings(model, [CornerSighting((float(x), float(y))) for x, y in local])
+
+
+class _Reader(GlobalMove):
+    """A move that also reads the published scan lines and the world model."""
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        self.bb.register_key(keys.SCAN_LINES, access=Access.READ)
+
+    def lines(self) -> ScanLines:
+        published: TimedLines | None = self._read(keys.SCAN_LINES)
+        return scan_lines_for(self.points, published)
+
+
+class AverageFeatures(_Reader):
+    """Stand still and average the doors (and gather the wall lines) of ``scans`` scans.
+
+    A door is kept when seen in at least ``min_fraction`` of the scans (the team's rule: 5 of
+    10), at its average position, with its spread. With ``append`` the result adds to the
+    previous ``/features`` (the scan after turning about 180 degrees).
+
+    Blackboard: ``/points`` (r), ``/pose`` (r), ``/scan_lines`` (r), ``/command_sent`` (r),
+    ``/features`` (AveragedFeatures, r/w), ``/command`` (w), ``/failure`` (w).
+    """
+
+    class Params(BehaviourParams):
+        scans: int = Field(default=10, ge=1)
+        min_fraction: float = Field(default=0.5, gt=0, le=1)
+        append: bool = False
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        self.bb.register_key(keys.FEATURES, access=Access.WRITE)
+
+    def initialise(self) -> None:
+        super().initialise()
+        self.tracker = DoorTracker()
+        self.segments: list[FloatArray] = []
+        self.count = 0
+        self.last_scan: float | None = None
+        self.started = self.now
+
+    def update(self) -> Status:
+        self.halt()
+        pose = self.pose
+        sent = self.last_command
+        still = max(abs(sent.vx), abs(sent.vy), abs(sent.va)) < STILL_SPEED
+        points = self.points
+        if pose is not None and still and len(points) and points.timestamp != self.last_scan:
+            self.last_scan = points.timestamp
+            lines = self.lines()
+            for a, b in scan_doors(points, lines, pose):
+                self.tracker.add(a, b, self.count)
+            self.segments.append(line_segments(lines, pose, 0.2))
+            self.count += 1
+        n = self.params.scans
+        if self.count >= n:
+            self._publish(pose)
+            return Status.SUCCESS
+        if self.now - self.started > SCAN_WAIT_FACTOR * n * SCAN_PERIOD + 1.0:
+            if self.count == 0:
+                return self.fail(keys.FailureReason.NO_SENSOR_DATA, "no scan to average")
+            self._publish(pose)
+            return Status.SUCCESS
+        self.feedback_message = f"standing still: scan {self.count}/{n}"
+        return Status.RUNNING
+
+    def _publish(self, pose: Pose2D | None) -> None:
+        need = max(1, math.ceil(self.params.min_fraction * self.count))
+        doors = list(self.tracker.doors(need))
+        lines = np.vstack(self.segments) if self.segments else np.zeros((0, 4))
+        previous: AveragedFeatures | None = self._read(keys.FEATURES) if self.params.append else None
+        if previous is not None:
+            doors = list(previous.doors) + doors
+            lines = np.vstack([previous.lines, lines])
+        view = pose_tuple(pose) if pose is not None else (0.0, 0.0, 0.0)
+        self.bb.set(keys.FEATURES, AveragedFeatures(tuple(doors), lines, self.count, view))
+        self.feedback_message = f"averaged {self.count} scans: {len(doors)} door(s), {len(lines)} lines"
+
+
+class MeasureHallway(_Reader):
+    """Measure the hallway: its axis (nearest PICO's heading), side walls and parking wall.
+
+    From the wall lines of the current scan (ahead) and of ``/features`` (looking back).
+    Fails with ``HALLWAY_NOT_FOUND`` when no two side walls a hallway's width apart are seen.
+
+    Blackboard: ``/points`` (r), ``/pose`` (r), ``/scan_lines`` (r), ``/features`` (r),
+    ``/hallway`` (Rectangle, w), ``/failure`` (w).
+    """
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        self.bb.register_key(keys.FEATURES, access=Access.READ)
+        self.bb.register_key(keys.HALLWAY, access=Access.WRITE)
+
+    def update(self) -> Status:
+        self.halt()
+        pose = self.pose
+        if pose is None or len(self.points) == 0:
+            return self.fail(keys.FailureReason.NO_SENSOR_DATA, "no scan or pose")
+        segs = line_segments(self.lines(), pose, 0.3)
+        features: AveragedFeatures | None = self._read(keys.FEATURES)
+        if features is not None:
+            segs = np.vstack([segs, features.lines])
+        axis = dominant_axis(segs, pose.yaw)
+        fit = fit_rectangle(segs, np.array([pose.x, pose.y]), axis)
+        if fit.v_min is None or fit.v_max is None or not (
+            HALLWAY_WIDTH[0] <= fit.v_max - fit.v_min <= HALLWAY_WIDTH[1]
+        ):
+            return self.fail(keys.FailureReason.HALLWAY_NOT_FOUND, "no hallway walls on both sides")
+        back = fit.u_min if fit.u_min is not None else -1.0
+        end = fit.u_max if fit.u_max is not None else UNKNOWN_END
+        hall = Rectangle.from_limits(np.array([pose.x, pose.y]), axis, back, end, fit.v_min, fit.v_max)
+        self.bb.set(keys.HALLWAY, hall)
+        self.feedback_message = (
+            f"hallway {fit.v_max - fit.v_min:.2f} m wide along {math.degrees(axis):.0f} deg, "
+            f"parking wall {-back:.2f} m behind"
+        )
+        return Status.SUCCESS
+
+
+class ExploreCorridor(_Reader):
+    """Drive along the hallway's centre line to its end, counting the doors in its walls.
+
+    A door counts once seen in ``min_sightings`` scans; at the end the doors (with those of
+    ``/features`` in the hallway's walls) and the hallway's corners go into the world model,
+    and the hallway is explored.
+
+    Blackboard: ``/points``, ``/pose``, ``/pose_quality``, ``/scan_lines``, ``/features``,
+    ``/command_sent`` (r); ``/hallway`` (r/w), ``/world_model`` (r/w); ``/command``,
+    ``/failure`` (w).
+    """
+
+    class Params(BehaviourParams):
+        stop_m: float = Field(default=0.6, gt=0.3, description="stop this far before the end wall, m")
+        lookahead_m: float = Field(default=0.8, gt=0, description="setpoint ahead on the centre line, m")
+        min_sightings: int = Field(default=CORRIDOR_MIN_SIGHTINGS, ge=1)
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        self.bb.register_key(keys.FEATURES, access=Access.READ)
+        self.bb.register_key(keys.HALLWAY, access=Access.WRITE)
+        self.bb.register_key(keys.WORLD_MODEL, access=Access.WRITE)
+
+    def initialise(self) -> None:
+        super().initialise()
+        self.hall: Rectangle | None = self._read(keys.HALLWAY)
+        self.tracker = DoorTracker()
+        self.scan = 0
+        self.last_scan: float | None = None
+        self.end_u: float | None = None
+
+    def _observe(self, pose: Pose2D, hall: Rectangle, robot_u: float) -> None:
+        points = self.points
+        if len(points) == 0 or points.timestamp == self.last_scan:
+            return
+        self.last_scan = points.timestamp
+        xy = to_parent(pose_tuple(pose), points.xy)
+        uv = hall.to_frame(xy)
+        band = min(END_BAND, max(hall.half_v - 0.25, 0.1))
+        ahead = (np.abs(uv[:, 1]) < band) & (uv[:, 0] > robot_u + 0.3)
+        if np.count_nonzero(ahead) >= END_MIN_POINTS:
+            self.end_u = float(np.percentile(uv[ahead, 0], 10))
+        open_hall = Rectangle(hall.cx, hall.cy, hall.angle, hall.half_u + UNKNOWN_END, hall.half_v)
+        for a, b in scan_doors(points, self.lines(), pose):
+            d = AveragedDoor((float(a[0]), float(a[1])), (float(b[0]), float(b[1])), 1, 0.0)
+            on_sides = doors_on_rectangle([d], open_hall)
+            end_rect = self._end_rect(hall)
+            on_end = end_rect is not None and doors_on_rectangle([d], end_rect)
+            if on_sides or on_end:
+                self.tracker.add(a, b, self.scan)
+        self.scan += 1
+
+    def _end_rect(self, hall: Rectangle) -> Rectangle | None:
+        if self.end_u is None:
+            return None
+        return Rectangle.from_limits(hall.centre, hall.angle, -hall.half_u, self.end_u, -hall.half_v, hall.half_v)
+
+    def update(self) -> Status:
+        hall, pose = self.hall, self.pose
+        if hall is None:
+            return self.fail(keys.FailureReason.HALLWAY_NOT_FOUND, "the hallway has not been measured")
+        if pose is None:
+            return self.fail(keys.FailureReason.NO_SENSOR_DATA, "no pose")
+        if self.pose_lost():
+            return self.fail(keys.FailureReason.POSE_LOST, "pose lost in the corridor")
+        here = np.array([pose.x, pose.y])
+        robot_u = float(hall.to_frame(here)[0])
+        self._observe(pose, hall, robot_u)
+        stop_u = (self.end_u - self.params.stop_m) if self.end_u is not None else robot_u + 2.0
+        remaining = stop_u - robot_u
+        carrot_u = min(robot_u + self.params.lookahead_m, stop_u)
+        carrot = hall.from_frame(np.array([carrot_u, 0.0]))
+        local = to_child(pose_tuple(pose), carrot)
+        norm = float(np.hypot(*local))
+        if remaining > self.params.lookahead_m and norm > 1e-9:
+            local = local / norm * remaining
+        yaw = wrap_angle(hall.angle - pose.yaw)
+        out = drive_to_setpoint(
+            Setpoint(float(local[0]), float(local[1]), yaw), self.last_command, self.period(), DriveParams(position_tolerance=0.05, yaw_tolerance=0.05)
+        )
+        found = len(self.tracker.doors(self.params.min_sightings))
+        if self.end_u is not None and (out.reached or remaining < 0.0):
+            self.halt()
+            self._finish(hall)
+            return Status.SUCCESS
+        if self.stalled(max(remaining, 0.0) + 0.1 * abs(out.heading_error)):
+            return self.fail(keys.FailureReason.SETPOINT_BLOCKED, f"blocked {remaining:.2f} m before the end of the corridor")
+        self.command(out.command)
+        end = f"{remaining:.1f} m to the end" if self.end_u is not None else "end not seen yet"
+        self.feedback_message = f"driving the corridor: {found} door(s) counted, {end}"
+        return Status.RUNNING
+
+    def _finish(self, hall: Rectangle) -> None:
+        assert self.end_u is not None
+        hall = Rectangle.from_limits(hall.centre, hall.angle, -hall.half_u, self.end_u, -hall.half_v, hall.half_v)
+        self.bb.set(keys.HALLWAY, hall)
+        doors = self.tracker.doors(self.params.min_sightings)
+        features: AveragedFeatures | None = self._read(keys.FEATURES)
+        if features is not None:
+            doors = doors_on_rectangle(features.doors, hall) + doors
+        model: WorldModel | None = self._read(keys.WORLD_MODEL)
+        if model is None:
+            self.feedback_message = "end of the corridor (no world model to fill)"
+            return
+        model, added = add_doors(model, doors)
+        model = add_corners(model, hall)
+        model = mark_explored(model, HALLWAY_ID)
+        self.bb.set(keys.WORLD_MODEL, model)
+        self.feedback_message = f"end of the corridor: {added} door(s) counted"
+
+
+class MeasureRoom(_Reader):
+    """Measure the room PICO has just entered: its rectangle from the scan (``/room_estimate``).
+
+    The axis is the entrance's direction refined by the walls seen; the entrance wall is the
+    door's line; the others are the nearest walls ahead and on both sides. Fails with
+    ``ROOM_NOT_MEASURED`` when they are not all seen.
+
+    Blackboard: ``/points``, ``/pose``, ``/scan_lines``, ``/world_model`` (r);
+    ``/room_estimate`` (Rectangle, w); ``/command``, ``/failure`` (w).
+    """
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        self.bb.register_key(keys.WORLD_MODEL, access=Access.READ)
+        self.bb.register_key(keys.ROOM_ESTIMATE, access=Access.WRITE)
+
+    def update(self) -> Status:
+        self.halt()
+        pose = self.pose
+        model: WorldModel | None = self._read(keys.WORLD_MODEL)
+        if pose is None or model is None or len(self.points) == 0:
+            return self.fail(keys.FailureReason.NO_SENSOR_DATA, "no scan, pose or world model")
+        room = model.room(model.current_room)
+        if room.entrance is None:
+            return self.fail(keys.FailureReason.ROOM_NOT_MEASURED, f"{room.name} has no entrance")
+        door = model.door(room.entrance)
+        parent = door.other_side(room.id)
+        inward = -np.asarray(door.normal) if parent == door.rooms[0] else np.asarray(door.normal)
+        guess = math.atan2(float(inward[1]), float(inward[0]))
+        segs = line_segments(self.lines(), pose, 0.3)
+        axis = dominant_axis(segs, guess)
+        here = np.array([pose.x, pose.y])
+        fit = fit_rectangle(segs, here, axis)
+        u_door = float((door.center - here) @ np.array([math.cos(axis), math.sin(axis)]))
+        if fit.u_max is None or fit.v_min is None or fit.v_max is None:
+            return self.fail(keys.FailureReason.ROOM_NOT_MEASURED, f"not every wall of {room.name} is in view")
+        rect = Rectangle.from_limits(here, axis, u_door, fit.u_max, fit.v_min, fit.v_max)
+        if not all(ROOM_SIZE[0] <= s <= ROOM_SIZE[1] for s in rect.size):
+            return self.fail(keys.FailureReason.ROOM_NOT_MEASURED, f"implausible room size {rect.size[0]:.1f} x {rect.size[1]:.1f} m")
+        self.bb.set(keys.ROOM_ESTIMATE, rect)
+        self.feedback_message = f"{room.name} measures {rect.size[0]:.2f} x {rect.size[1]:.2f} m"
+        return Status.SUCCESS
+
+
+class AddRoomToWorldModel(MovingBehaviour):
+    """Put the explored room in the world model: its corners, the new doors in its walls.
+
+    The room's rectangle is fitted again from the averaged scans' wall lines (``/features``,
+    seen from its centre); doors lying in its walls that are not known yet are added (they
+    lead to rooms still to explore); the room is marked explored.
+
+    Blackboard: ``/features`` (r), ``/world_model`` (r/w), ``/room_estimate`` (r/w),
+    ``/failure`` (w).
+    """
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        self.bb.register_key(keys.FEATURES, access=Access.READ)
+        self.bb.register_key(keys.WORLD_MODEL, access=Access.WRITE)
+        self.bb.register_key(keys.ROOM_ESTIMATE, access=Access.WRITE)
+        self.bb.register_key(keys.FAILURE, access=Access.WRITE)
+
+    def update(self) -> Status:
+        self.halt()
+        model: WorldModel | None = self._read(keys.WORLD_MODEL)
+        features: AveragedFeatures | None = self._read(keys.FEATURES)
+        rect: Rectangle | None = self._read(keys.ROOM_ESTIMATE)
+        if model is None or features is None or rect is None:
+            self.bb.set(keys.FAILURE, keys.FailureReason.ROOM_NOT_MEASURED)
+            self.feedback_message = "no world model, features or room estimate"
+            return Status.FAILURE
+        view = np.array(features.viewpoint[0:2])
+        axis = dominant_axis(features.lines, rect.angle)
+        fit = fit_rectangle(features.lines, view, axis)
+        if fit.complete:
+            refit = fit.rectangle()
+            if all(ROOM_SIZE[0] <= s <= ROOM_SIZE[1] for s in refit.size):
+                rect = refit
+        room = model.room(model.current_room)
+        model = add_corners(model, rect)
+        model, added = add_doors(model, doors_on_rectangle(features.doors, rect))
+        model = mark_explored(model, room.id)
+        self.bb.set(keys.WORLD_MODEL, model)
+        self.bb.set(keys.ROOM_ESTIMATE, rect)
+        self.feedback_message = (
+            f"{room.name} explored: {rect.size[0]:.2f} x {rect.size[1]:.2f} m, {added} new door(s)"
+        )
+        return Status.SUCCESS
+
+
+class RescanDoor(_Reader):
+    """Re-scan a missed door: stand still, average ``scans`` scans, move the map's door to
+    where it is seen; ``DOOR_MISSED`` when it is not seen at all.
+
+    Blackboard: ``/points``, ``/pose``, ``/scan_lines``, ``/command_sent`` (r);
+    ``/door_stack`` (r); ``/world_model`` (r/w); ``/command``, ``/failure`` (w).
+    """
+
+    class Params(BehaviourParams):
+        door: DoorChoice = DoorChoice.NEXT
+        scans: int = Field(default=10, ge=1)
+        search_m: float = Field(default=0.5, gt=0, description="a door this close is the one missed, m")
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        self.bb.register_key(keys.WORLD_MODEL, access=Access.WRITE)
+        self.bb.register_key(keys.DOOR_STACK, access=Access.READ)
+
+    def initialise(self) -> None:
+        super().initialise()
+        self.tracker = DoorTracker()
+        self.count = 0
+        self.last_scan: float | None = None
+        self.started = self.now
+
+    def _door_id(self, model: WorldModel) -> int | None:
+        if self.params.door is DoorChoice.NEXT:
+            stack = door_stack(self)
+            return stack[-1] if stack else None
+        return model.room(model.current_room).entrance
+
+    def update(self) -> Status:
+        self.halt()
+        model: WorldModel | None = self._read(keys.WORLD_MODEL)
+        pose = self.pose
+        door_id = self._door_id(model) if model is not None else None
+        if model is None or door_id is None:
+            return self.fail(keys.FailureReason.DOOR_MISSED, "no door to re-scan")
+        points = self.points
+        if pose is not None and len(points) and points.timestamp != self.last_scan:
+            self.last_scan = points.timestamp
+            for a, b in scan_doors(points, self.lines(), pose):
+                self.tracker.add(a, b, self.count)
+            self.count += 1
+        n = self.params.scans
+        if self.count < n and self.now - self.started <= SCAN_WAIT_FACTOR * n * SCAN_PERIOD + 1.0:
+            self.feedback_message = f"re-scanning door {door_id}: scan {self.count}/{n}"
+            return Status.RUNNING
+        door = model.door(door_id)
+        near = [
+            d for d in self.tracker.doors(max(1, self.count // 2))
+            if float(np.hypot(*(d.centre - door.center))) <= self.params.search_m
+        ]
+        if not near:
+            return self.fail(keys.FailureReason.DOOR_MISSED, f"door {door_id} not seen where the map has it")
+        seen = near[0]
+        p1, p2 = np.asarray(seen.p1), np.asarray(seen.p2)
+        if float((p2 - p1) @ (np.asarray(door.p2) - np.asarray(door.p1))) < 0:
+            p1, p2 = p2, p1
+        moved = door.model_copy(update={"p1": (float(p1[0]), float(p1[1])), "p2": (float(p2[0]), float(p2[1]))})
+        self.bb.set(keys.WORLD_MODEL, replace_door(model, moved))
+        self.feedback_message = f"door {door_id} re-scanned: moved {float(np.hypot(*(seen.centre - door.center))):.2f} m"
+        return Status.SUCCESS

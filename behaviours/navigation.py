@@ -1,0 +1,452 @@
+"""Navigation on the semantic map: plan a route, follow it, pass through a door.
+
+The team's planning and drive control (``specs/mission.md``) on the localised global pose:
+
+* ``PlanRoute`` writes ``/route``: the waypoints to a final setpoint of the phase (the point
+  in front of the next door or of the room's entrance, the room centre, the parking
+  approach), straight lines inside one convex room (``pico_bt.planning``);
+* ``FollowRoute`` drives it with ``pico_bt.drive.drive_to_setpoint``, re-expressing each
+  waypoint in the robot's frame from ``/pose`` every tick, facing where it goes;
+* ``PassThroughDoor`` drives square through a door, from the point in front of it to the
+  point behind it, centred on the door's jambs as it sees them (live detection of the exit
+  points), and pops the door off the stack when it is the stack's.
+
+Moves fail with a reason (``/failure``): ``SETPOINT_BLOCKED`` when they stop getting closer
+(the recovery re-plans), ``POSE_LOST`` when the localiser has lost the pose (the recovery
+re-localises), ``DOOR_MISSED`` when the door is not where the map has it (the recovery
+re-scans it), ``NO_ROUTE`` when there is nothing to plan to.
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+from typing import Any
+
+import numpy as np
+from py_trees.common import Access, Status
+from pydantic import Field
+
+from behaviours.base import BehaviourParams, PicoBehaviour
+from behaviours.localise import PoseQuality, PoseStatus
+from behaviours.motion import DEFAULT_PERIOD, TimedMove
+from behaviours.world import door_stack
+from pico_bt import keys
+from pico_bt.drive import DriveParams, Pose2D, Setpoint, drive_to_setpoint
+from pico_bt.geometry import to_child, to_parent, wrap_angle
+from pico_bt.io import FloatArray
+from pico_bt.planning import Route, passage_heading, passage_points
+from pico_bt.rooms import Rectangle
+from pico_bt.world_model import HALLWAY_ID, Door, WorldModel
+
+# s: a gap this long between two ticks of a move means its branch was paused (the safety
+# layer overruled it); the stall timer restarts and the control period is not stretched.
+PAUSE_GAP = 0.35
+# m: intermediate waypoints count as passed this close.
+PASS_RADIUS = 0.15
+# m: the final heading is taken up within this distance of the goal; before, PICO faces
+# where it drives (the laser sees ahead, and the velocity filter lets it move there).
+FINAL_HEADING_RANGE = 0.6
+# m: the carrot of a door passage runs this far ahead of PICO along the door's centre line.
+DOOR_LOOKAHEAD = 0.4
+# Live jamb detection (m): points within ``JAMB_BAND`` of the door's line, from
+# ``JAMB_INSIDE`` inside each jamb to ``JAMB_OUTSIDE`` beyond it, are the wall beside the door;
+# the jamb is the end of that wall nearest the opening.
+JAMB_BAND = 0.07
+JAMB_INSIDE = 0.15
+JAMB_OUTSIDE = 0.4
+JAMB_MIN_POINTS = 3
+JAMB_MAX_SHIFT = 0.2  # m: a live centre farther than this from the map's is another door
+JAMB_MAX_WIDTH_CHANGE = 0.15  # m
+# A wall inside the door's span: this many points farther than ``BLOCKED_MARGIN`` from the
+# jambs, on the door's line, and the door is not open where the map has it.
+BLOCKED_POINTS = 5
+BLOCKED_MARGIN = 0.12  # m
+BLOCKED_TIME = 1.0  # s
+
+
+def pose_tuple(pose: Pose2D) -> tuple[float, float, float]:
+    return (pose.x, pose.y, pose.yaw)
+
+
+class GlobalMove(TimedMove):
+    """A move on the localised global pose that resumes cleanly after a pause.
+
+    Blackboard (besides ``TimedMove``'s): ``/pose`` (drive.Pose2D, r), ``/pose_quality`` (r).
+    """
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        self.bb.register_key(keys.POSE, access=Access.READ)
+        self.bb.register_key(keys.POSE_QUALITY, access=Access.READ)
+
+    @property
+    def pose(self) -> Pose2D | None:
+        pose: Pose2D | None = self._read(keys.POSE)
+        return pose
+
+    def pose_lost(self) -> bool:
+        q: PoseQuality | None = self._read(keys.POSE_QUALITY)
+        return q is not None and q.status is PoseStatus.LOST
+
+    def period(self) -> float:
+        dt = super().period()
+        if dt > PAUSE_GAP:  # paused: do not count the pause as a stall
+            self._best_time = self.now
+            return DEFAULT_PERIOD
+        return dt
+
+    def local(self, pose: Pose2D, xy: FloatArray) -> FloatArray:
+        return to_child(pose_tuple(pose), np.asarray(xy, dtype=float))
+
+
+# --- planning -----------------------------------------------------------------------------
+
+
+class RouteGoal(enum.Enum):
+    FRONT_OF_NEXT_DOOR = "front_of_next_door"
+    FRONT_OF_ENTRANCE = "front_of_entrance"
+    ROOM_CENTRE = "room_centre"
+    PARKING_APPROACH = "parking_approach"
+
+
+class PlanRoute(PicoBehaviour):
+    """Plan the route to a final setpoint of the phase (``to``) as waypoints in ``/route``.
+
+    * ``front_of_next_door``: the point in front of the top door of the stack, facing it;
+    * ``front_of_entrance``: the point inside the room in front of its entrance, facing out;
+    * ``room_centre``: the centre of the room measured on entering (``/room_estimate``),
+      facing away from the entrance;
+    * ``parking_approach``: on the hallway's centre line ``parking_approach_m`` before the
+      parking wall (``/hallway``), facing it.
+
+    Fails with ``NO_ROUTE`` when the goal is not known or not reachable in a straight line
+    (not in this room).
+
+    Blackboard: ``/world_model`` (r), ``/door_stack`` (r), ``/room_estimate`` (r),
+    ``/hallway`` (r), ``/pose`` (r), ``/route`` (w), ``/failure`` (w).
+    """
+
+    class Params(BehaviourParams):
+        to: RouteGoal
+        before_m: float = Field(default=0.5, gt=0, description="in front of a door, m")
+        parking_approach_m: float = Field(default=1.0, gt=0, description="from the parking wall, m")
+        max_speed: float = Field(default=0.5, gt=0, le=0.5, description="m/s")
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        for key in (keys.WORLD_MODEL, keys.DOOR_STACK, keys.ROOM_ESTIMATE, keys.HALLWAY, keys.POSE):
+            self.bb.register_key(key, access=Access.READ)
+        self.bb.register_key(keys.ROUTE, access=Access.WRITE)
+        self.bb.register_key(keys.FAILURE, access=Access.WRITE)
+
+    def _fail(self, message: str) -> Status:
+        self.bb.set(keys.FAILURE, keys.FailureReason.NO_ROUTE)
+        self.feedback_message = message
+        return Status.FAILURE
+
+    def update(self) -> Status:
+        model: WorldModel | None = self._read(keys.WORLD_MODEL)
+        if model is None:
+            return self._fail("no world model to plan on")
+        goal = self.params.to
+        here = model.current_room
+        route: Route | None = None
+        if goal is RouteGoal.FRONT_OF_NEXT_DOOR:
+            stack = door_stack(self)
+            if not stack:
+                return self._fail("no door on the stack")
+            door = model.door(stack[-1])
+            if here not in door.rooms:
+                return self._fail(f"door {door.id} does not open from room {model.room(here).name}")
+            front, _ = passage_points(door, here, self.params.before_m)
+            route = Route(((float(front[0]), float(front[1])),), passage_heading(door, here), f"to the front of door {door.id}")
+        elif goal is RouteGoal.FRONT_OF_ENTRANCE:
+            room = model.room(here)
+            if room.entrance is None:
+                return self._fail(f"{room.name} has no entrance to leave by")
+            door = model.door(room.entrance)
+            front, _ = passage_points(door, here, self.params.before_m)
+            route = Route(((float(front[0]), float(front[1])),), passage_heading(door, here), f"to the front of the entrance of {room.name}")
+        elif goal is RouteGoal.ROOM_CENTRE:
+            rect: Rectangle | None = self._read(keys.ROOM_ESTIMATE)
+            room = model.room(here)
+            if rect is None or room.entrance is None:
+                return self._fail("the room has not been measured")
+            door = model.door(room.entrance)
+            parent = door.other_side(here)
+            yaw = passage_heading(door, parent) if parent is not None else None
+            route = Route(((rect.cx, rect.cy),), yaw, f"to the centre of {room.name}")
+        elif goal is RouteGoal.PARKING_APPROACH:
+            hall: Rectangle | None = self._read(keys.HALLWAY)
+            if hall is None:
+                return self._fail("the hallway has not been measured")
+            if here != HALLWAY_ID:
+                return self._fail("not in the hallway")
+            p = hall.from_frame(np.array([-hall.half_u + self.params.parking_approach_m, 0.0]))
+            route = Route(((float(p[0]), float(p[1])),), wrap_angle(hall.angle + math.pi), "to the parking approach")
+        assert route is not None
+        route = Route(route.waypoints, route.final_yaw, route.purpose, self.params.max_speed)
+        self.bb.set(keys.ROUTE, route)
+        self.feedback_message = f"planned {route.purpose}: {len(route.waypoints)} waypoint(s)"
+        return Status.SUCCESS
+
+
+# --- driving ------------------------------------------------------------------------------
+
+
+class FollowRoute(GlobalMove):
+    """Drive through the waypoints of ``/route`` on the localised pose, facing where it goes,
+    taking up the route's final heading at its end.
+
+    Blackboard: ``/route`` (Route, r), ``/pose`` (r), ``/pose_quality`` (r), ``/command_sent``
+    (r), ``/command`` (w), ``/failure`` (w).
+    """
+
+    class Params(BehaviourParams):
+        reach_m: float = Field(default=0.04, gt=0, description="final position tolerance, m")
+        reach_yaw_rad: float = Field(default=0.05, gt=0, description="final heading tolerance, rad")
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        self.bb.register_key(keys.ROUTE, access=Access.READ)
+        self.route: Route | None = None
+        self.index = 0
+
+    def initialise(self) -> None:
+        super().initialise()
+        self.route = self._read(keys.ROUTE)
+        self.index = 0
+
+    def update(self) -> Status:
+        route, pose = self.route, self.pose
+        if route is None:
+            return self.fail(keys.FailureReason.NO_ROUTE, "no route to follow")
+        if pose is None:
+            return self.fail(keys.FailureReason.NO_SENSOR_DATA, "no pose")
+        if self.pose_lost():
+            return self.fail(keys.FailureReason.POSE_LOST, "pose lost on the way")
+        here = np.array([pose.x, pose.y])
+        wps = [np.asarray(w, dtype=float) for w in route.waypoints]
+        last = len(wps) - 1
+        while self.index < last and float(np.hypot(*(wps[self.index] - here))) < PASS_RADIUS:
+            self.index += 1
+        target = wps[self.index]
+        to_target = float(np.hypot(*(target - here)))
+        remaining = to_target + Route(tuple(route.waypoints[self.index :])).length_from(target)
+        local = self.local(pose, target)
+        if self.index < last:
+            # Keep speed through a waypoint in proportion to how straight the route goes on.
+            a, b = target - here, wps[self.index + 1] - target
+        na, nb = (float(np.hypot(*a)), float(np.hypot(*b))) if self.index < last else (0.0, 0.0)
+        if self.index < last and na > 1e-6 and nb > 1e-6:
+            carry = max(0.0, float(a @ b) / (na * nb)) * (remaining - to_target)
+            dist = to_target + carry
+            setpoint_xy = local / max(to_target, 1e-9) * dist
+            yaw = math.atan2(float(local[1]), float(local[0]))
+            params = DriveParams(max_speed=route.max_speed)
+        else:
+            setpoint_xy = local
+            if route.final_yaw is not None and to_target <= FINAL_HEADING_RANGE:
+                yaw = wrap_angle(route.final_yaw - pose.yaw)
+            elif to_target > self.params.reach_m:
+                yaw = math.atan2(float(local[1]), float(local[0]))
+            else:
+                yaw = 0.0
+            params = DriveParams(
+                max_speed=route.max_speed,
+                position_tolerance=self.params.reach_m,
+                yaw_tolerance=self.params.reach_yaw_rad,
+            )
+        out = drive_to_setpoint(Setpoint(float(setpoint_xy[0]), float(setpoint_xy[1]), yaw), self.last_command, self.period(), params)
+        if out.reached and self.index == last:
+            self.halt()
+            self.feedback_message = f"reached the end of the route {route.purpose}"
+            return Status.SUCCESS
+        if self.stalled(remaining + 0.1 * abs(out.heading_error)):
+            return self.fail(keys.FailureReason.SETPOINT_BLOCKED, f"blocked {remaining:.2f} m before the end of the route {route.purpose}")
+        self.command(out.command)
+        self.feedback_message = (
+            f"{route.purpose}: waypoint {self.index + 1}/{last + 1}, {remaining:.2f} m to go"
+        )
+        return Status.RUNNING
+
+
+class DoorChoice(enum.Enum):
+    NEXT = "next"  # the top of the door stack (popped once passed)
+    ENTRANCE = "entrance"  # the entrance of the room PICO is in (backing out)
+
+
+def live_jambs(
+    xy: FloatArray, centre: FloatArray, along: FloatArray, heading: FloatArray, width: float
+) -> tuple[float, float, bool] | None:
+    """The door's jambs as seen now: (centre shift along the door, width, wall inside).
+
+    ``xy`` global scan points; ``centre``, ``along`` (unit, door direction), ``heading``
+    (unit, through the door) and ``width`` are the map's. None when not both jambs are seen.
+    """
+    d = np.asarray(xy, dtype=float) - centre
+    t = d @ along
+    n = d @ heading
+    band = np.abs(n) < JAMB_BAND
+    half = 0.5 * width
+    left = band & (t > half - JAMB_INSIDE) & (t < half + JAMB_OUTSIDE)
+    right = band & (t < -(half - JAMB_INSIDE)) & (t > -(half + JAMB_OUTSIDE))
+    inside = band & (np.abs(t) < half - BLOCKED_MARGIN)
+    blocked = int(np.count_nonzero(inside)) >= BLOCKED_POINTS
+    if np.count_nonzero(left) < JAMB_MIN_POINTS or np.count_nonzero(right) < JAMB_MIN_POINTS:
+        return None
+    tl, tr = float(t[left].min()), float(t[right].max())
+    return 0.5 * (tl + tr), tl - tr, blocked
+
+
+def replace_door(model: WorldModel, door: Door) -> WorldModel:
+    return model.model_copy(update={"doors": tuple(door if d.id == door.id else d for d in model.doors)})
+
+
+class PassThroughDoor(GlobalMove):
+    """Drive square through a door, centred on its jambs as seen, to ``after_m`` behind it.
+
+    ``door: next`` passes the top door of the stack and pops it; ``door: entrance`` backs out
+    of the room PICO is in. The jambs are re-detected from the scan while the door is still
+    ahead, and the passage line follows them (the map's door moves with them when PICO is
+    through). A wall inside the door's span fails with ``DOOR_MISSED``.
+
+    Blackboard: ``/world_model`` (r/w), ``/door_stack`` (r/w), ``/pose`` (r),
+    ``/pose_quality`` (r), ``/points`` (r), ``/command_sent`` (r), ``/command`` (w),
+    ``/failure`` (w).
+    """
+
+    class Params(BehaviourParams):
+        door: DoorChoice = DoorChoice.NEXT
+        after_m: float = Field(default=0.5, gt=0.2, description="stop this far behind the door, m")
+        max_speed: float = Field(default=0.3, gt=0, le=0.5, description="m/s")
+        reach_m: float = Field(default=0.05, gt=0, description="position tolerance behind the door, m")
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        self.bb.register_key(keys.WORLD_MODEL, access=Access.WRITE)
+        self.bb.register_key(keys.DOOR_STACK, access=Access.WRITE)
+        self.door: Door | None = None
+        self.from_room = HALLWAY_ID
+        self.problem = ""
+
+    def initialise(self) -> None:
+        super().initialise()
+        self.door, self.problem = None, ""
+        self.shift_sum, self.width_sum, self.seen = 0.0, 0.0, 0
+        self.blocked_since: float | None = None
+        model: WorldModel | None = self._read(keys.WORLD_MODEL)
+        if model is None:
+            self.problem = "no world model"
+            return
+        here = model.current_room
+        if self.params.door is DoorChoice.NEXT:
+            stack = door_stack(self)
+            if not stack:
+                self.problem = "no door on the stack"
+                return
+            door = model.door(stack[-1])
+        else:
+            entrance = model.room(here).entrance
+            if entrance is None:
+                self.problem = f"{model.room(here).name} has no entrance"
+                return
+            door = model.door(entrance)
+        if here not in door.rooms:
+            self.problem = f"door {door.id} does not open from {model.room(here).name}"
+            return
+        self.door, self.from_room = door, here
+        h = passage_heading(door, here)
+        self.heading = np.array([math.cos(h), math.sin(h)])
+        self.yaw = h
+        p1, p2 = np.asarray(door.p1, dtype=float), np.asarray(door.p2, dtype=float)
+        self.along = (p2 - p1) / max(float(np.hypot(*(p2 - p1))), 1e-9)
+        self.centre = door.center
+        self.width = door.width
+
+    def _look(self, pose: Pose2D, s: float) -> None:
+        """Refine the passage line from the jambs while the door is ahead."""
+        if s > -0.1 or self.door is None:
+            return
+        xy = to_parent(pose_tuple(pose), self.points.xy)
+        seen = live_jambs(xy, self.door.center, self.along, self.heading, self.door.width)
+        if seen is None:
+            return
+        shift, width, blocked = seen
+        if blocked:
+            self.blocked_since = self.now if self.blocked_since is None else self.blocked_since
+        else:
+            self.blocked_since = None
+        if abs(shift) > JAMB_MAX_SHIFT or abs(width - self.door.width) > JAMB_MAX_WIDTH_CHANGE:
+            return
+        self.shift_sum += shift
+        self.width_sum += width
+        self.seen += 1
+        self.centre = self.door.center + (self.shift_sum / self.seen) * self.along
+        self.width = self.width_sum / self.seen
+
+    def _finish(self) -> None:
+        model: WorldModel | None = self._read(keys.WORLD_MODEL)
+        door = self.door
+        assert door is not None
+        if model is not None and self.seen >= JAMB_MIN_POINTS:
+            half = 0.5 * self.width * self.along
+            p1, p2 = self.centre - half, self.centre + half
+            if float((p2 - p1) @ (np.asarray(door.p2) - np.asarray(door.p1))) < 0:
+                p1, p2 = p2, p1
+            seen = door.model_copy(
+                update={"p1": (float(p1[0]), float(p1[1])), "p2": (float(p2[0]), float(p2[1]))}
+            )
+            self.bb.set(keys.WORLD_MODEL, replace_door(model, seen))
+        if self.params.door is DoorChoice.NEXT:
+            stack = door_stack(self)
+            if stack and stack[-1] == door.id:
+                stack.pop()
+                self.bb.set(keys.DOOR_STACK, stack)
+
+    def update(self) -> Status:
+        if self.door is None:
+            return self.fail(keys.FailureReason.NO_ROUTE, self.problem or "no door to pass")
+        pose = self.pose
+        if pose is None:
+            return self.fail(keys.FailureReason.NO_SENSOR_DATA, "no pose")
+        if self.pose_lost():
+            return self.fail(keys.FailureReason.POSE_LOST, "pose lost in the door")
+        here = np.array([pose.x, pose.y])
+        s = float((here - self.centre) @ self.heading)
+        self._look(pose, s)
+        if self.blocked_since is not None and self.now - self.blocked_since >= BLOCKED_TIME:
+            return self.fail(keys.FailureReason.DOOR_MISSED, f"door {self.door.id} is not open where the map has it")
+        s = float((here - self.centre) @ self.heading)
+        after = self.params.after_m
+        remaining = max(after - s, 0.0)
+        carrot = self.centre + min(s + DOOR_LOOKAHEAD, after) * self.heading
+        local = self.local(pose, carrot)
+        goal_local = self.local(pose, self.centre + after * self.heading)
+        dist_goal = float(np.hypot(*goal_local))
+        norm = float(np.hypot(*local))
+        if dist_goal > DOOR_LOOKAHEAD and norm > 1e-9:
+            setpoint = local / norm * dist_goal
+        else:
+            setpoint = goal_local
+        out = drive_to_setpoint(
+            Setpoint(float(setpoint[0]), float(setpoint[1]), wrap_angle(self.yaw - pose.yaw)),
+            self.last_command,
+            self.period(),
+            DriveParams(max_speed=self.params.max_speed, position_tolerance=self.params.reach_m),
+        )
+        if out.reached:
+            self.halt()
+            self._finish()
+            self.feedback_message = f"through door {self.door.id}" + (
+                f" (jambs seen {self.seen} times)" if self.seen else ""
+            )
+            return Status.SUCCESS
+        if self.stalled(dist_goal + 0.1 * abs(out.heading_error)):
+            return self.fail(keys.FailureReason.SETPOINT_BLOCKED, f"stuck {remaining:.2f} m before the end of door {self.door.id}")
+        self.command(out.command)
+        self.feedback_message = f"through door {self.door.id}: {remaining:.2f} m to go" + (
+            f", centred on jambs seen {self.seen} times" if self.seen else ""
+        )
+        return Status.RUNNING

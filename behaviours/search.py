@@ -1,0 +1,255 @@
+"""Search behaviours (phase 2): the room with the most doors from the start, the object in it.
+
+* ``PlanObjectSearch``: the rooms to search are the deepest ones (every tied room);
+* ``PlanDoorStackToRoom``: the route to the next of them, as a stack of doors to pass;
+* ``FindObject``: stand still and look for points unreasonably close for the room's known
+  walls (``pico_bt.object_search``), persistent over several scans;
+* ``StandNextToObject``: drive up to the object until its clearance is the safety distance,
+  facing it, re-detecting it on the way.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+from py_trees.common import Access, Status
+from pydantic import Field
+
+from behaviours.base import BehaviourParams, PicoBehaviour
+from behaviours.navigation import GlobalMove, pose_tuple
+from pico_bt import keys
+from pico_bt.drive import DriveParams, Setpoint, drive_to_setpoint
+from pico_bt.geometry import to_child, to_parent, wrap_angle
+from pico_bt.io import ROBOT_RADIUS
+from pico_bt.localisation import WallIndex, build_wall_index
+from pico_bt.object_search import (
+    ObjectEstimate,
+    ObjectTracker,
+    object_sightings,
+    standing_point,
+)
+from pico_bt.planning import route_to_room
+from pico_bt.rooms import Rectangle
+from pico_bt.world_model import WorldModel, deepest_rooms
+
+SCAN_PERIOD = 0.1  # s
+SCAN_WAIT_FACTOR = 3.0
+# m: while approaching, a sighting this close to the estimate is the object.
+TRACK_DISTANCE = 0.4
+
+
+def room_rectangle(model: WorldModel, room_id: int) -> Rectangle | None:
+    """The rectangle through a room's mapped corners (None with fewer than three)."""
+    room = model.room(room_id)
+    if len(room.corners) < 3:
+        return None
+    return Rectangle.from_corners(np.array([[c.x, c.y] for c in room.corners]))
+
+
+class PlanObjectSearch(PicoBehaviour):
+    """The rooms to search: those with the most doors from the start (all the tied ones),
+    nearest first.
+
+    Blackboard: ``/world_model`` (r), ``/search_rooms`` (list[int], w), ``/failure`` (w).
+    """
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        self.bb.register_key(keys.WORLD_MODEL, access=Access.READ)
+        self.bb.register_key(keys.SEARCH_ROOMS, access=Access.WRITE)
+        self.bb.register_key(keys.FAILURE, access=Access.WRITE)
+
+    def update(self) -> Status:
+        model: WorldModel | None = self._read(keys.WORLD_MODEL)
+        if model is None:
+            self.bb.set(keys.FAILURE, keys.FailureReason.NO_WORLD_MODEL)
+            self.feedback_message = "no world model"
+            return Status.FAILURE
+        rooms = [r for r in deepest_rooms(model) if r.kind == "room"]
+        if not rooms:
+            self.bb.set(keys.FAILURE, keys.FailureReason.NO_ROUTE)
+            self.feedback_message = "the world model has no room"
+            return Status.FAILURE
+        rooms.sort(key=lambda r: (len(route_to_room(model, r.id)), r.id))
+        self.bb.set(keys.SEARCH_ROOMS, [r.id for r in rooms])
+        names = ", ".join(r.name for r in rooms)
+        self.feedback_message = f"search {names} ({rooms[0].depth} doors from the start)"
+        return Status.SUCCESS
+
+
+class PlanDoorStackToRoom(PicoBehaviour):
+    """Take the next room to search and plan the route to it as a stack of doors.
+
+    Fails with ``OBJECT_NOT_FOUND`` when no room is left to search.
+
+    Blackboard: ``/world_model`` (r), ``/search_rooms`` (r/w), ``/door_stack`` (w),
+    ``/failure`` (w).
+    """
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        self.bb.register_key(keys.WORLD_MODEL, access=Access.READ)
+        self.bb.register_key(keys.SEARCH_ROOMS, access=Access.WRITE)
+        self.bb.register_key(keys.DOOR_STACK, access=Access.WRITE)
+        self.bb.register_key(keys.FAILURE, access=Access.WRITE)
+
+    def update(self) -> Status:
+        model: WorldModel | None = self._read(keys.WORLD_MODEL)
+        rooms = list(self._read(keys.SEARCH_ROOMS) or [])
+        if model is None or not rooms:
+            self.bb.set(keys.FAILURE, keys.FailureReason.OBJECT_NOT_FOUND)
+            self.feedback_message = "no room left to search"
+            return Status.FAILURE
+        target = rooms.pop(0)
+        try:
+            doors = route_to_room(model, target)
+        except ValueError:
+            self.bb.set(keys.FAILURE, keys.FailureReason.NO_ROUTE)
+            self.feedback_message = f"no known route to room {model.room(target).name}"
+            self.bb.set(keys.SEARCH_ROOMS, rooms)
+            return Status.FAILURE
+        self.bb.set(keys.SEARCH_ROOMS, rooms)
+        self.bb.set(keys.DOOR_STACK, [d.id for d in reversed(doors)])
+        self.feedback_message = f"to {model.room(target).name} through doors {[d.id for d in doors]}"
+        return Status.SUCCESS
+
+
+class _ObjectLooker(GlobalMove):
+    """Shared: the room's rectangle and walls, and the object's sightings in a scan."""
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        self.bb.register_key(keys.WORLD_MODEL, access=Access.READ)
+        self.bb.register_key(keys.MAP_WALLS, access=Access.READ)
+        self._walls_of: Any = None
+        self._index: WallIndex | None = None
+
+    def walls(self) -> WallIndex | None:
+        walls = self._read(keys.MAP_WALLS)
+        if walls is None:
+            return None
+        if self._walls_of is not walls:
+            self._index = build_wall_index(walls)
+            self._walls_of = walls
+        return self._index
+
+    def sightings(self, rect: Rectangle) -> list[Any]:
+        pose = self.pose
+        if pose is None:
+            return []
+        xy = to_parent(pose_tuple(pose), self.points.xy)
+        return object_sightings(xy, np.array([pose.x, pose.y]), rect, self.walls())
+
+
+class FindObject(_ObjectLooker):
+    """Stand still and look for the object in the room PICO is in, over ``scans`` scans.
+
+    Succeeds with ``/object`` once a compact cluster well inside the room was seen in
+    ``min_scans`` of them; else fails with ``OBJECT_NOT_FOUND``.
+
+    Blackboard: ``/points``, ``/pose``, ``/world_model``, ``/map_walls``, ``/command_sent``
+    (r); ``/object`` (ObjectEstimate, w); ``/command``, ``/failure`` (w).
+    """
+
+    class Params(BehaviourParams):
+        scans: int = Field(default=5, ge=1)
+        min_scans: int = Field(default=3, ge=1)
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        self.bb.register_key(keys.OBJECT, access=Access.WRITE)
+
+    def initialise(self) -> None:
+        super().initialise()
+        self.tracker = ObjectTracker()
+        self.count = 0
+        self.last_scan: float | None = None
+        self.started = self.now
+
+    def update(self) -> Status:
+        self.halt()
+        model: WorldModel | None = self._read(keys.WORLD_MODEL)
+        if model is None:
+            return self.fail(keys.FailureReason.NO_WORLD_MODEL, "no world model")
+        room = model.room(model.current_room)
+        rect = room_rectangle(model, room.id)
+        if rect is None:
+            return self.fail(keys.FailureReason.OBJECT_NOT_FOUND, f"the walls of {room.name} are not known")
+        points = self.points
+        if len(points) and points.timestamp != self.last_scan:
+            self.last_scan = points.timestamp
+            self.tracker.add(self.sightings(rect), self.count)
+            self.count += 1
+        n = self.params.scans
+        found = self.tracker.best(min(self.params.min_scans, n))
+        if found is not None and self.count >= self.params.min_scans:
+            self.bb.set(keys.OBJECT, found)
+            pose = self.pose
+            dist = math.dist(found.nearest, (pose.x, pose.y)) if pose is not None else math.nan
+            self.feedback_message = f"object in {room.name}, {dist:.2f} m away, {found.extent:.2f} m across"
+            return Status.SUCCESS
+        if self.count >= n or self.now - self.started > SCAN_WAIT_FACTOR * n * SCAN_PERIOD + 1.0:
+            return self.fail(keys.FailureReason.OBJECT_NOT_FOUND, f"no object in view in {room.name}")
+        self.feedback_message = f"looking for the object in {room.name}: scan {self.count}/{n}"
+        return Status.RUNNING
+
+
+class StandNextToObject(_ObjectLooker):
+    """Drive up to the object until its clearance is ``clearance_m``, facing it.
+
+    Blackboard: ``/points``, ``/pose``, ``/pose_quality``, ``/world_model``, ``/map_walls``,
+    ``/command_sent`` (r); ``/object`` (r/w); ``/command``, ``/failure`` (w).
+    """
+
+    class Params(BehaviourParams):
+        clearance_m: float = Field(default=0.18, gt=0.15, description="m between footprint and object")
+        max_speed: float = Field(default=0.3, gt=0, le=0.5, description="m/s")
+        reach_m: float = Field(default=0.03, gt=0, description="m")
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        self.bb.register_key(keys.OBJECT, access=Access.WRITE)
+
+    def initialise(self) -> None:
+        super().initialise()
+        self.last_scan: float | None = None
+
+    def update(self) -> Status:
+        obj: ObjectEstimate | None = self._read(keys.OBJECT)
+        model: WorldModel | None = self._read(keys.WORLD_MODEL)
+        pose = self.pose
+        if obj is None or pose is None or model is None:
+            return self.fail(keys.FailureReason.OBJECT_NOT_FOUND, "no object to go to")
+        points = self.points
+        rect = room_rectangle(model, model.current_room)
+        if rect is not None and len(points) and points.timestamp != self.last_scan:
+            self.last_scan = points.timestamp
+            near = [
+                s for s in self.sightings(rect)
+                if math.dist(s.centre, obj.centre) <= TRACK_DISTANCE
+            ]
+            if near:
+                s = near[0]
+                obj = ObjectEstimate(s.centre, s.nearest, max(obj.extent, s.extent), obj.seen + 1)
+                self.bb.set(keys.OBJECT, obj)
+        here = np.array([pose.x, pose.y])
+        goal, face = standing_point(np.asarray(obj.nearest), here, ROBOT_RADIUS + self.params.clearance_m)
+        local = to_child(pose_tuple(pose), goal)
+        out = drive_to_setpoint(
+            Setpoint(float(local[0]), float(local[1]), wrap_angle(face - pose.yaw)),
+            self.last_command,
+            self.period(),
+            DriveParams(max_speed=self.params.max_speed, position_tolerance=self.params.reach_m, yaw_tolerance=0.1),
+        )
+        clearance = math.dist(obj.nearest, (pose.x, pose.y)) - ROBOT_RADIUS
+        if out.reached:
+            self.halt()
+            self.feedback_message = f"next to the object: {clearance:.2f} m clearance"
+            return Status.SUCCESS
+        if self.stalled(out.distance + 0.1 * abs(out.heading_error)):
+            return self.fail(keys.FailureReason.SETPOINT_BLOCKED, f"blocked {out.distance:.2f} m from the object")
+        self.command(out.command)
+        self.feedback_message = f"to the object: {out.distance:.2f} m to go, clearance {clearance:.2f} m"
+        return Status.RUNNING
