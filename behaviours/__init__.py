@@ -21,7 +21,7 @@ def behaviour_classes() -> list[type]:
     from behaviours.localise import IsPoseGood, Localise, Relocalise, TrackRoom
     from behaviours.mission import MissionGuard, Say, SetPhase, Stop
     from behaviours.motion import DriveTowardFurthestPoint, TurnBy
-    from behaviours.navigation import FollowRoute, PassThroughDoor, PlanRoute
+    from behaviours.navigation import FollowRoute, PassThroughDoor, PlanRoute, TurnInPlace
     from behaviours.parking import ApproachWall, ReverseUntilContact
     from behaviours.recovery import HasFailedBecause
     from behaviours.safety import WallRepulsion
@@ -77,6 +77,7 @@ def behaviour_classes() -> list[type]:
         PlanRoute,
         FollowRoute,
         PassThroughDoor,
+        TurnInPlace,
         ApproachWall,
         ReverseUntilContact,
         PlanObjectSearch,

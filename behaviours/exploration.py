@@ -13,12 +13,16 @@ After the team's plan (``specs/mission.md``, challenge 2):
 * ``RescanDoor``: the recovery of a missed door: stand still, average, move the map's door to
   where it is seen (or fail ``DOOR_MISSED``).
 
-Doors come from ``pico_bt.detection.detect_exits`` searched in both directions (until
-``pico_bt.features`` gives corners and doors of one scan), placed with the localised pose.
+Doors come from ``pico_bt.features`` (both search directions), placed with the localised
+pose; standing still they are averaged by ``pico_bt.averaging`` (the team's 5 of 10 scans),
+while driving by ``pico_bt.rooms.DoorTracker`` (sightings from many viewpoints, wider gate).
+Room corners are those of the fitted rectangle: a corner hidden from the scan point (behind
+PICO, or beyond a door) is still known.
 """
 
 from __future__ import annotations
 
+import enum
 import math
 from typing import Any
 
@@ -28,11 +32,13 @@ from pydantic import Field
 
 from behaviours.base import BehaviourParams, MovingBehaviour
 from behaviours.localise import TimedLines, scan_lines_for
-from behaviours.navigation import DoorChoice, GlobalMove, pose_tuple, replace_door
+from behaviours.navigation import DoorChoice, GlobalMove, drive_params, pose_tuple, replace_door
 from behaviours.world import door_stack
 from pico_bt import keys
-from pico_bt.detection import ExitParams, ScanDirection, ScanLines, detect_exits
-from pico_bt.drive import DriveParams, Pose2D, Setpoint, drive_to_setpoint
+from pico_bt.averaging import AveragingParams, average_features
+from pico_bt.detection import ScanLines
+from pico_bt.drive import Pose2D, Setpoint, drive_to_setpoint
+from pico_bt.features import ScanFeatures, detect_doors, extract_features, to_frame
 from pico_bt.geometry import to_child, to_parent, wrap_angle
 from pico_bt.io import FloatArray
 from pico_bt.rooms import (
@@ -44,7 +50,7 @@ from pico_bt.rooms import (
     doors_on_rectangle,
     fit_rectangle,
 )
-from pico_bt.scan import ScanPoints
+from pico_bt.scan import ScanPoints, supported_mask
 from pico_bt.world_model import (
     HALLWAY_ID,
     CornerSighting,
@@ -55,19 +61,19 @@ from pico_bt.world_model import (
     mark_explored,
 )
 
-# Two sightings of one scan whose centres lie this close (m) are one door (both directions).
-SAME_SIGHTING = 0.2
 # m: a door whose centre lies this close to a known door's is that door.
 KNOWN_DOOR = 0.35
 # Hallway widths and room sizes outside these (m) mean the walls were not found.
 HALLWAY_WIDTH = (0.8, 3.0)
 ROOM_SIZE = (1.0, 15.0)
-# m: where the hallway's ends are unknown the provisional rectangle reaches this far.
+# m: where the hallway's far end is unknown the provisional rectangle reaches this far ...
 UNKNOWN_END = 30.0
+# m: ... and the parking wall, behind the start, lies within 1 m (challenge rules).
+UNKNOWN_BACK = 1.0
 # m: the end wall is read from the points this close to the hallway's centre line ...
 END_BAND = 0.3
 # ... needing this many of them.
-END_MIN_POINTS = 5
+END_MIN_POINTS = 8
 # A door is counted in the corridor once seen in this many scans while driving past.
 CORRIDOR_MIN_SIGHTINGS = 3
 # m: stand still means the last command sent was slower than this.
@@ -87,19 +93,32 @@ def line_segments(lines: ScanLines, pose: Pose2D, min_length: float = 0.0) -> Fl
     return np.hstack([to_parent(p, local[:, 0:2]), to_parent(p, local[:, 2:4])])
 
 
-def scan_doors(points: ScanPoints, lines: ScanLines, pose: Pose2D) -> list[tuple[FloatArray, FloatArray]]:
-    """Doors (jamb pairs, global) of one scan, searched in both directions."""
-    found: list[tuple[FloatArray, FloatArray]] = []
-    centres: list[FloatArray] = []
+def scan_doors(
+    points: ScanPoints, lines: ScanLines, pose: Pose2D
+) -> list[tuple[FloatArray, FloatArray]]:
+    """Doors (jamb pairs, global) of one scan, searched in both directions
+    (``pico_bt.features.detect_doors``)."""
     p = pose_tuple(pose)
-    for direction in (ScanDirection.RIGHT_TO_LEFT, ScanDirection.LEFT_TO_RIGHT):
-        for ex in detect_exits(points, ExitParams(), lines, direction):
-            c = to_parent(p, ex.centre)
-            if any(float(np.hypot(*(c - o))) < SAME_SIGHTING for o in centres):
-                continue
-            centres.append(c)
-            found.append((to_parent(p, ex.first), to_parent(p, ex.second)))
-    return found
+    return [(to_parent(p, d.first), to_parent(p, d.second)) for d in detect_doors(points, lines)]
+
+
+def scan_features(points: ScanPoints, lines: ScanLines, pose: Pose2D) -> ScanFeatures:
+    """Corners and doors of one scan in the global frame (``pico_bt.features``)."""
+    return to_frame(extract_features(points, lines=lines), pose_tuple(pose))
+
+
+def averaged_doors(scans: list[ScanFeatures], min_fraction: float) -> list[AveragedDoor]:
+    """The doors seen in at least ``min_fraction`` of ``scans`` (``pico_bt.averaging``)."""
+    avg = average_features(scans, AveragingParams(scans=len(scans), min_fraction=min_fraction))
+    return [
+        AveragedDoor(
+            (float(d.first[0]), float(d.first[1])),
+            (float(d.second[0]), float(d.second[1])),
+            d.seen,
+            d.spread,
+        )
+        for d in avg.doors
+    ]
 
 
 def add_doors(model: WorldModel, doors: list[AveragedDoor]) -> tuple[WorldModel, int]:
@@ -112,7 +131,14 @@ def add_doors(model: WorldModel, doors: list[AveragedDoor]) -> tuple[WorldModel,
         local = to_child(pose, np.array([d.p1, d.p2]))
         n_before = len(model.doors)
         model = add_door_sightings(
-            model, [DoorSighting((float(local[0, 0]), float(local[0, 1])), (float(local[1, 0]), float(local[1, 1])), d.spread)]
+            model,
+            [
+                DoorSighting(
+                    (float(local[0, 0]), float(local[0, 1])),
+                    (float(local[1, 0]), float(local[1, 1])),
+                    d.spread,
+                )
+            ],
         )
         added += len(model.doors) - n_before
     return model, added
@@ -140,7 +166,8 @@ class AverageFeatures(_Reader):
     """Stand still and average the doors (and gather the wall lines) of ``scans`` scans.
 
     A door is kept when seen in at least ``min_fraction`` of the scans (the team's rule: 5 of
-    10), at its average position, with its spread. With ``append`` the result adds to the
+    10), at its average position, with its spread (``pico_bt.averaging``, on the features of
+    each scan placed with the localised pose). With ``append`` the result adds to the
     previous ``/features`` (the scan after turning about 180 degrees).
 
     Blackboard: ``/points`` (r), ``/pose`` (r), ``/scan_lines`` (r), ``/command_sent`` (r),
@@ -158,7 +185,7 @@ class AverageFeatures(_Reader):
 
     def initialise(self) -> None:
         super().initialise()
-        self.tracker = DoorTracker()
+        self.scans: list[ScanFeatures] = []
         self.segments: list[FloatArray] = []
         self.count = 0
         self.last_scan: float | None = None
@@ -173,8 +200,7 @@ class AverageFeatures(_Reader):
         if pose is not None and still and len(points) and points.timestamp != self.last_scan:
             self.last_scan = points.timestamp
             lines = self.lines()
-            for a, b in scan_doors(points, lines, pose):
-                self.tracker.add(a, b, self.count)
+            self.scans.append(scan_features(points, lines, pose))
             self.segments.append(line_segments(lines, pose, 0.2))
             self.count += 1
         n = self.params.scans
@@ -190,20 +216,24 @@ class AverageFeatures(_Reader):
         return Status.RUNNING
 
     def _publish(self, pose: Pose2D | None) -> None:
-        need = max(1, math.ceil(self.params.min_fraction * self.count))
-        doors = list(self.tracker.doors(need))
+        doors = averaged_doors(self.scans, self.params.min_fraction)
         lines = np.vstack(self.segments) if self.segments else np.zeros((0, 4))
-        previous: AveragedFeatures | None = self._read(keys.FEATURES) if self.params.append else None
+        previous: AveragedFeatures | None = (
+            self._read(keys.FEATURES) if self.params.append else None
+        )
         if previous is not None:
             doors = list(previous.doors) + doors
             lines = np.vstack([previous.lines, lines])
         view = pose_tuple(pose) if pose is not None else (0.0, 0.0, 0.0)
         self.bb.set(keys.FEATURES, AveragedFeatures(tuple(doors), lines, self.count, view))
-        self.feedback_message = f"averaged {self.count} scans: {len(doors)} door(s), {len(lines)} lines"
+        self.feedback_message = (
+            f"averaged {self.count} scans: {len(doors)} door(s), {len(lines)} lines"
+        )
 
 
 class MeasureHallway(_Reader):
-    """Measure the hallway: its axis (nearest PICO's heading), side walls and parking wall.
+    """Measure the hallway: its axis (nearest PICO's heading at the start), side walls and
+    parking wall.
 
     From the wall lines of the current scan (ahead) and of ``/features`` (looking back).
     Fails with ``HALLWAY_NOT_FOUND`` when no two side walls a hallway's width apart are seen.
@@ -226,15 +256,19 @@ class MeasureHallway(_Reader):
         features: AveragedFeatures | None = self._read(keys.FEATURES)
         if features is not None:
             segs = np.vstack([segs, features.lines])
-        axis = dominant_axis(segs, pose.yaw)
+        axis = dominant_axis(segs, 0.0)  # PICO starts facing down the hallway: global yaw 0
         fit = fit_rectangle(segs, np.array([pose.x, pose.y]), axis)
-        if fit.v_min is None or fit.v_max is None or not (
-            HALLWAY_WIDTH[0] <= fit.v_max - fit.v_min <= HALLWAY_WIDTH[1]
+        if (
+            fit.v_min is None
+            or fit.v_max is None
+            or not (HALLWAY_WIDTH[0] <= fit.v_max - fit.v_min <= HALLWAY_WIDTH[1])
         ):
             return self.fail(keys.FailureReason.HALLWAY_NOT_FOUND, "no hallway walls on both sides")
-        back = fit.u_min if fit.u_min is not None else -1.0
+        back = fit.u_min if fit.u_min is not None else -UNKNOWN_BACK
         end = fit.u_max if fit.u_max is not None else UNKNOWN_END
-        hall = Rectangle.from_limits(np.array([pose.x, pose.y]), axis, back, end, fit.v_min, fit.v_max)
+        hall = Rectangle.from_limits(
+            np.array([pose.x, pose.y]), axis, back, end, fit.v_min, fit.v_max
+        )
         self.bb.set(keys.HALLWAY, hall)
         self.feedback_message = (
             f"hallway {fit.v_max - fit.v_min:.2f} m wide along {math.degrees(axis):.0f} deg, "
@@ -243,12 +277,20 @@ class MeasureHallway(_Reader):
         return Status.SUCCESS
 
 
-class ExploreCorridor(_Reader):
-    """Drive along the hallway's centre line to its end, counting the doors in its walls.
+class CorridorEnd(enum.Enum):
+    END = "end"  # away from the start, to the hallway's far end
+    START = "start"  # back to the parking wall
 
-    A door counts once seen in ``min_sightings`` scans; at the end the doors (with those of
-    ``/features`` in the hallway's walls) and the hallway's corners go into the world model,
-    and the hallway is explored.
+
+class ExploreCorridor(_Reader):
+    """Drive along the hallway's centre line toward one of its ends (``toward``), counting the
+    doors in its walls, until ``stop_m`` before the wall there.
+
+    A door counts once seen in ``min_sightings`` scans; at the end the doors not known yet
+    (with those of ``/features`` in the hallway's walls), the hallway's corners and the
+    measured end go into the world model and ``/hallway``, and the hallway is explored.
+    Driving back to the start this way PICO faces the parking wall and sees the doors beside
+    and behind the start, which it could not see when it set off.
 
     Blackboard: ``/points``, ``/pose``, ``/pose_quality``, ``/scan_lines``, ``/features``,
     ``/command_sent`` (r); ``/hallway`` (r/w), ``/world_model`` (r/w); ``/command``,
@@ -256,8 +298,13 @@ class ExploreCorridor(_Reader):
     """
 
     class Params(BehaviourParams):
-        stop_m: float = Field(default=0.6, gt=0.3, description="stop this far before the end wall, m")
-        lookahead_m: float = Field(default=0.8, gt=0, description="setpoint ahead on the centre line, m")
+        toward: CorridorEnd = CorridorEnd.END
+        stop_m: float = Field(
+            default=0.6, gt=0.3, description="stop (centre) this far before the end wall, m"
+        )
+        lookahead_m: float = Field(
+            default=0.8, gt=0, description="setpoint ahead on the centre line, m"
+        )
         min_sightings: int = Field(default=CORRIDOR_MIN_SIGHTINGS, ge=1)
 
     def __init__(self, name: str, params: Any = None) -> None:
@@ -274,17 +321,25 @@ class ExploreCorridor(_Reader):
         self.last_scan: float | None = None
         self.end_u: float | None = None
 
+    @property
+    def sign(self) -> float:
+        """+1 driving toward the far end (+u), -1 back toward the start."""
+        return 1.0 if self.params.toward is CorridorEnd.END else -1.0
+
     def _observe(self, pose: Pose2D, hall: Rectangle, robot_u: float) -> None:
+        """``robot_u`` and ``end_u`` are along the direction of travel (``sign`` u)."""
         points = self.points
         if len(points) == 0 or points.timestamp == self.last_scan:
             return
         self.last_scan = points.timestamp
         xy = to_parent(pose_tuple(pose), points.xy)
         uv = hall.to_frame(xy)
+        along = self.sign * uv[:, 0]
         band = min(END_BAND, max(hall.half_v - 0.25, 0.1))
-        ahead = (np.abs(uv[:, 1]) < band) & (uv[:, 0] > robot_u + 0.3)
+        # supported points only: a stray short return is one beam, the end wall many
+        ahead = (np.abs(uv[:, 1]) < band) & (along > robot_u + 0.3) & supported_mask(points)
         if np.count_nonzero(ahead) >= END_MIN_POINTS:
-            self.end_u = float(np.percentile(uv[ahead, 0], 10))
+            self.end_u = float(np.percentile(along[ahead], 10))
         open_hall = Rectangle(hall.cx, hall.cy, hall.angle, hall.half_u + UNKNOWN_END, hall.half_v)
         for a, b in scan_doors(points, self.lines(), pose):
             d = AveragedDoor((float(a[0]), float(a[1])), (float(b[0]), float(b[1])), 1, 0.0)
@@ -295,49 +350,67 @@ class ExploreCorridor(_Reader):
                 self.tracker.add(a, b, self.scan)
         self.scan += 1
 
+    def _limits(self, hall: Rectangle) -> tuple[float, float]:
+        """The hallway's (u_min, u_max) with the end driven to as measured."""
+        assert self.end_u is not None
+        if self.sign > 0:
+            return -hall.half_u, self.end_u
+        return -self.end_u, hall.half_u
+
     def _end_rect(self, hall: Rectangle) -> Rectangle | None:
         if self.end_u is None:
             return None
-        return Rectangle.from_limits(hall.centre, hall.angle, -hall.half_u, self.end_u, -hall.half_v, hall.half_v)
+        u0, u1 = self._limits(hall)
+        return Rectangle.from_limits(hall.centre, hall.angle, u0, u1, -hall.half_v, hall.half_v)
 
     def update(self) -> Status:
         hall, pose = self.hall, self.pose
         if hall is None:
-            return self.fail(keys.FailureReason.HALLWAY_NOT_FOUND, "the hallway has not been measured")
+            return self.fail(
+                keys.FailureReason.HALLWAY_NOT_FOUND, "the hallway has not been measured"
+            )
         if pose is None:
             return self.fail(keys.FailureReason.NO_SENSOR_DATA, "no pose")
         if self.pose_lost():
             return self.fail(keys.FailureReason.POSE_LOST, "pose lost in the corridor")
         here = np.array([pose.x, pose.y])
-        robot_u = float(hall.to_frame(here)[0])
+        robot_u = self.sign * float(hall.to_frame(here)[0])
         self._observe(pose, hall, robot_u)
         stop_u = (self.end_u - self.params.stop_m) if self.end_u is not None else robot_u + 2.0
         remaining = stop_u - robot_u
         carrot_u = min(robot_u + self.params.lookahead_m, stop_u)
-        carrot = hall.from_frame(np.array([carrot_u, 0.0]))
+        carrot = hall.from_frame(np.array([self.sign * carrot_u, 0.0]))
         local = to_child(pose_tuple(pose), carrot)
         norm = float(np.hypot(*local))
         if remaining > self.params.lookahead_m and norm > 1e-9:
             local = local / norm * remaining
-        yaw = wrap_angle(hall.angle - pose.yaw)
+        heading = hall.angle if self.sign > 0 else hall.angle + math.pi
+        yaw = wrap_angle(heading - pose.yaw)
         out = drive_to_setpoint(
-            Setpoint(float(local[0]), float(local[1]), yaw), self.last_command, self.period(), DriveParams(position_tolerance=0.05, yaw_tolerance=0.05)
+            Setpoint(float(local[0]), float(local[1]), yaw),
+            self.last_command,
+            self.period(),
+            drive_params(0.5, 0.05, 0.05),
         )
         found = len(self.tracker.doors(self.params.min_sightings))
         if self.end_u is not None and (out.reached or remaining < 0.0):
             self.halt()
             self._finish(hall)
             return Status.SUCCESS
-        if self.stalled(max(remaining, 0.0) + 0.1 * abs(out.heading_error)):
-            return self.fail(keys.FailureReason.SETPOINT_BLOCKED, f"blocked {remaining:.2f} m before the end of the corridor")
+        # progress is distance driven along the hallway (the end may not be seen yet)
+        if self.stalled(-robot_u + 0.1 * abs(out.heading_error)):
+            return self.fail(
+                keys.FailureReason.SETPOINT_BLOCKED,
+                f"blocked {remaining:.2f} m before the end of the corridor",
+            )
         self.command(out.command)
         end = f"{remaining:.1f} m to the end" if self.end_u is not None else "end not seen yet"
         self.feedback_message = f"driving the corridor: {found} door(s) counted, {end}"
         return Status.RUNNING
 
     def _finish(self, hall: Rectangle) -> None:
-        assert self.end_u is not None
-        hall = Rectangle.from_limits(hall.centre, hall.angle, -hall.half_u, self.end_u, -hall.half_v, hall.half_v)
+        u0, u1 = self._limits(hall)
+        hall = Rectangle.from_limits(hall.centre, hall.angle, u0, u1, -hall.half_v, hall.half_v)
         self.bb.set(keys.HALLWAY, hall)
         doors = self.tracker.doors(self.params.min_sightings)
         features: AveragedFeatures | None = self._read(keys.FEATURES)
@@ -351,7 +424,7 @@ class ExploreCorridor(_Reader):
         model = add_corners(model, hall)
         model = mark_explored(model, HALLWAY_ID)
         self.bb.set(keys.WORLD_MODEL, model)
-        self.feedback_message = f"end of the corridor: {added} door(s) counted"
+        self.feedback_message = f"end of the corridor: {added} new door(s) counted"
 
 
 class MeasureRoom(_Reader):
@@ -371,7 +444,7 @@ class MeasureRoom(_Reader):
         self.bb.register_key(keys.ROOM_ESTIMATE, access=Access.WRITE)
 
     def update(self) -> Status:
-        self.halt()
+        # An instant measurement: it commands nothing, so the move after it carries on.
         pose = self.pose
         model: WorldModel | None = self._read(keys.WORLD_MODEL)
         if pose is None or model is None or len(self.points) == 0:
@@ -389,10 +462,15 @@ class MeasureRoom(_Reader):
         fit = fit_rectangle(segs, here, axis)
         u_door = float((door.center - here) @ np.array([math.cos(axis), math.sin(axis)]))
         if fit.u_max is None or fit.v_min is None or fit.v_max is None:
-            return self.fail(keys.FailureReason.ROOM_NOT_MEASURED, f"not every wall of {room.name} is in view")
+            return self.fail(
+                keys.FailureReason.ROOM_NOT_MEASURED, f"not every wall of {room.name} is in view"
+            )
         rect = Rectangle.from_limits(here, axis, u_door, fit.u_max, fit.v_min, fit.v_max)
         if not all(ROOM_SIZE[0] <= s <= ROOM_SIZE[1] for s in rect.size):
-            return self.fail(keys.FailureReason.ROOM_NOT_MEASURED, f"implausible room size {rect.size[0]:.1f} x {rect.size[1]:.1f} m")
+            return self.fail(
+                keys.FailureReason.ROOM_NOT_MEASURED,
+                f"implausible room size {rect.size[0]:.1f} x {rect.size[1]:.1f} m",
+            )
         self.bb.set(keys.ROOM_ESTIMATE, rect)
         self.feedback_message = f"{room.name} measures {rect.size[0]:.2f} x {rect.size[1]:.2f} m"
         return Status.SUCCESS
@@ -455,7 +533,9 @@ class RescanDoor(_Reader):
     class Params(BehaviourParams):
         door: DoorChoice = DoorChoice.NEXT
         scans: int = Field(default=10, ge=1)
-        search_m: float = Field(default=0.5, gt=0, description="a door this close is the one missed, m")
+        search_m: float = Field(
+            default=0.5, gt=0, description="a door this close is the one missed, m"
+        )
 
     def __init__(self, name: str, params: Any = None) -> None:
         super().__init__(name, params)
@@ -464,7 +544,7 @@ class RescanDoor(_Reader):
 
     def initialise(self) -> None:
         super().initialise()
-        self.tracker = DoorTracker()
+        self.scans: list[ScanFeatures] = []
         self.count = 0
         self.last_scan: float | None = None
         self.started = self.now
@@ -485,8 +565,7 @@ class RescanDoor(_Reader):
         points = self.points
         if pose is not None and len(points) and points.timestamp != self.last_scan:
             self.last_scan = points.timestamp
-            for a, b in scan_doors(points, self.lines(), pose):
-                self.tracker.add(a, b, self.count)
+            self.scans.append(scan_features(points, self.lines(), pose))
             self.count += 1
         n = self.params.scans
         if self.count < n and self.now - self.started <= SCAN_WAIT_FACTOR * n * SCAN_PERIOD + 1.0:
@@ -494,16 +573,21 @@ class RescanDoor(_Reader):
             return Status.RUNNING
         door = model.door(door_id)
         near = [
-            d for d in self.tracker.doors(max(1, self.count // 2))
+            d
+            for d in averaged_doors(self.scans, 0.5)
             if float(np.hypot(*(d.centre - door.center))) <= self.params.search_m
         ]
         if not near:
-            return self.fail(keys.FailureReason.DOOR_MISSED, f"door {door_id} not seen where the map has it")
+            return self.fail(
+                keys.FailureReason.DOOR_MISSED, f"door {door_id} not seen where the map has it"
+            )
         seen = near[0]
         p1, p2 = np.asarray(seen.p1), np.asarray(seen.p2)
         if float((p2 - p1) @ (np.asarray(door.p2) - np.asarray(door.p1))) < 0:
             p1, p2 = p2, p1
-        moved = door.model_copy(update={"p1": (float(p1[0]), float(p1[1])), "p2": (float(p2[0]), float(p2[1]))})
+        moved = door.model_copy(
+            update={"p1": (float(p1[0]), float(p1[1])), "p2": (float(p2[0]), float(p2[1]))}
+        )
         self.bb.set(keys.WORLD_MODEL, replace_door(model, moved))
         self.feedback_message = f"door {door_id} re-scanned: moved {float(np.hypot(*(seen.centre - door.center))):.2f} m"
         return Status.SUCCESS

@@ -45,6 +45,7 @@ from pico_bt.localisation import (
     merge_walls,
     nearest_walls,
     predict,
+    transform_points,
 )
 from pico_bt.scan import ScanPoints
 from pico_bt.world_model import Pose2D as ModelPose
@@ -57,6 +58,12 @@ MAP_MAX_RMS = 0.02
 MAP_MIN_LENGTH = 0.3  # m
 # A new line whose end points and middle all lie this close (m) to mapped walls adds nothing.
 COVERED_DISTANCE = 0.04
+# m: a scan point whose nearest mapped wall ends this far short of it (along the wall) sees a
+# part of that wall not mapped yet; matched point-to-point to the wall's end it would drag the
+# pose along the wall, so it is left out of the match (it is mapped after the fix instead).
+BEYOND_WALL_END = 0.03
+# m: points farther than this from every mapped wall are left to the match's own gate.
+FILTER_REACH = 0.5
 # Candidate poses a re-localisation tries around the current one (m, rad).
 RELOCALISE_OFFSETS = (0.0, -0.25, 0.25)
 RELOCALISE_TURNS = (0.0, -0.15, 0.15)
@@ -85,35 +92,50 @@ class PoseQuality:
     resets: int = 0
 
 
-@dataclass(frozen=True, eq=False)
 class TimedLines:
-    """The wall lines of the scan taken at ``timestamp`` (robot frame)."""
+    """The wall lines of one scan (robot frame), fitted on first use and then kept.
 
-    timestamp: float
-    n_points: int
-    lines: ScanLines
+    ``Localise`` publishes one per new scan; whoever needs the lines first (the mapping, the
+    door detection) pays for the fit, the others reuse it.
+    """
+
+    def __init__(self, points: ScanPoints) -> None:
+        self.points = points
+        self.timestamp = points.timestamp
+        self._lines: ScanLines | None = None
+
+    @property
+    def lines(self) -> ScanLines:
+        if self._lines is None:
+            self._lines = segment_scan(self.points)
+        return self._lines
 
 
 def scan_lines_for(points: ScanPoints, published: TimedLines | None) -> ScanLines:
     """The lines ``Localise`` published for this scan, or freshly fitted ones."""
-    if (
-        published is not None
-        and published.timestamp == points.timestamp
-        and published.n_points == len(points)
-    ):
+    if published is not None and published.points is points:
         return published.lines
     return segment_scan(points)
 
 
+def _closest_distance(start: np.ndarray, end: np.ndarray) -> float:
+    """Distance (m) from the robot (the origin) to the segment start-end."""
+    d = end - start
+    n2 = float(d @ d)
+    t = 0.0 if n2 == 0.0 else min(1.0, max(0.0, -float(start @ d) / n2))
+    return float(np.hypot(*(start + t * d)))
+
+
 def _segments(lines: ScanLines, points: ScanPoints, max_range: float) -> np.ndarray:
-    """Robot-frame segments ``(K, 4)`` of the clean, near lines of a scan (for mapping)."""
+    """Robot-frame segments ``(K, 4)`` of the clean lines of a scan that come within
+    ``max_range`` of the robot (for mapping)."""
     rows = [
         (*ln.start, *ln.end)
         for ln in lines.lines
         if ln.n >= MAP_MIN_POINTS
         and ln.rms <= MAP_MAX_RMS
         and ln.length >= MAP_MIN_LENGTH
-        and max(float(np.hypot(*ln.start)), float(np.hypot(*ln.end))) <= max_range
+        and _closest_distance(ln.start, ln.end) <= max_range
     ]
     return np.asarray(rows, dtype=float).reshape(-1, 4)
 
@@ -136,15 +158,33 @@ class Localise(PicoBehaviour):
     """
 
     class Params(BehaviourParams):
-        correct_every_m: float = Field(default=0.1, gt=0, le=0.2, description="laser fix at least every, m")
-        correct_every_rad: float = Field(default=0.15, gt=0, description="and every turn of, rad")
+        correct_every_m: float = Field(
+            default=0.2, gt=0, le=0.2, description="laser fix at least every, m"
+        )
+        correct_every_rad: float = Field(default=0.2, gt=0, description="and every turn of, rad")
         map_every_m: float = Field(default=0.25, gt=0, description="merge the walls seen every, m")
         map_every_rad: float = Field(default=0.3, gt=0, description="and every turn of, rad")
-        mapping: bool = Field(default=True, description="build the wall map (phase 1) unless /mapping says")
-        max_points: int = Field(default=250, ge=30, description="scan points matched (thinned evenly)")
-        map_range_m: float = Field(default=4.0, gt=0, description="walls farther than this are not mapped, m")
-        lost_after_m: float = Field(default=1.5, gt=0, description="odometry only for this far: lost, m")
-        lost_std_m: float = Field(default=0.3, gt=0, description="position std beyond which the pose is lost, m")
+        mapping: bool = Field(
+            default=True, description="build the wall map (phase 1) unless /mapping says"
+        )
+        max_points: int = Field(
+            default=200, ge=30, description="scan points matched (thinned evenly)"
+        )
+        min_inlier_ratio: float = Field(
+            default=0.25,
+            gt=0,
+            le=1,
+            description="share of the scan on mapped walls for a fix (new ground is unmapped)",
+        )
+        map_range_m: float = Field(
+            default=4.0, gt=0, description="walls farther than this are not mapped, m"
+        )
+        lost_after_m: float = Field(
+            default=1.5, gt=0, description="odometry only for this far: lost, m"
+        )
+        lost_std_m: float = Field(
+            default=0.3, gt=0, description="position std beyond which the pose is lost, m"
+        )
 
     def __init__(self, name: str, params: Any = None) -> None:
         super().__init__(name, params)
@@ -154,7 +194,7 @@ class Localise(PicoBehaviour):
             self.bb.register_key(key, access=Access.WRITE)
         p = self.params
         self.loc_params = LocaliserParams(
-            match=MatchParams(max_points=p.max_points),
+            match=MatchParams(max_points=p.max_points, min_inlier_ratio=p.min_inlier_ratio),
             correct_every=p.correct_every_m,
             correct_every_turn=p.correct_every_rad,
         )
@@ -183,6 +223,27 @@ class Localise(PicoBehaviour):
             self._index_of = walls
         return walls, self._index
 
+    def _on_mapped_walls(self, points: ScanPoints, index: WallIndex) -> np.ndarray:
+        """The scan points (robot frame) that do not lie beyond the end of a mapped wall."""
+        xy = points.xy
+        walls = index.walls
+        n = self.params.max_points
+        if len(xy) > n:  # the match thins evenly to this many anyway
+            xy = xy[np.linspace(0, len(xy) - 1, n).round().astype(np.int64)]
+        if len(xy) == 0 or len(walls) == 0:
+            return np.asarray(xy)
+        q = transform_points(self.state.pose, xy)
+        c = nearest_walls(index, q, reach=FILTER_REACH)
+        ok = c.segment >= 0
+        seg = walls[np.maximum(c.segment, 0)]
+        at_a = np.hypot(*(c.closest - seg[:, 0:2]).T) < 1e-9
+        at_b = np.hypot(*(c.closest - seg[:, 2:4]).T) < 1e-9
+        d = seg[:, 2:4] - seg[:, 0:2]
+        u = d / np.maximum(np.hypot(d[:, 0], d[:, 1]), 1e-12)[:, None]
+        along = np.abs(np.einsum("ij,ij->i", q - c.closest, u))
+        beyond = ok & (at_a | at_b) & (along > BEYOND_WALL_END)
+        return np.asarray(xy[~beyond])
+
     def _mapping(self) -> bool:
         m = self._read(keys.MAPPING)
         return bool(self.params.mapping if m is None else m)
@@ -193,7 +254,9 @@ class Localise(PicoBehaviour):
         best = None
         for c in candidates:
             m = match_scan(points, index, np.asarray(c, dtype=float), prior, self.loc_params.match)
-            if m.accepted and (best is None or (m.inlier_ratio, -m.rms) > (best.inlier_ratio, -best.rms)):
+            if m.accepted and (
+                best is None or (m.inlier_ratio, -m.rms) > (best.inlier_ratio, -best.rms)
+            ):
                 best = m
         self._resets += 1
         odom = self.state.odom
@@ -212,7 +275,9 @@ class Localise(PicoBehaviour):
         )
         return f"re-localised from {len(candidates)} candidates (inliers {best.inlier_ratio:.2f})"
 
-    def _map(self, lines: ScanLines, points: ScanPoints, walls: np.ndarray, index: WallIndex) -> int:
+    def _map(
+        self, lines: ScanLines, points: ScanPoints, walls: np.ndarray, index: WallIndex
+    ) -> int:
         """Merge the scan's new wall lines into the map; returns how many were new."""
         local = _segments(lines, points, self.params.map_range_m)
         if len(local) == 0:
@@ -248,26 +313,30 @@ class Localise(PicoBehaviour):
         if new_scan:
             assert points is not None
             self._last_scan = points.timestamp
-            lines = segment_scan(points)
-            self.bb.set(keys.SCAN_LINES, TimedLines(points.timestamp, len(points), lines))
+            lines = TimedLines(points)
+            self.bb.set(keys.SCAN_LINES, lines)
             walls, index = self._walls()
             reset = self._read(keys.POSE_RESET)
             if reset and len(walls):
                 note = self._reset(list(reset), points, index)
                 self.bb.set(keys.POSE_RESET, None)
             elif len(walls) and correction_due(self.state, self.loc_params):
-                self.state = correct(self.state, points, index, self.loc_params)
+                self.state = correct(
+                    self.state, self._on_mapped_walls(points, index), index, self.loc_params
+                )
             mapping = self._mapping()
             fixed = self.state.last_match is not None and self.state.last_match.accepted
-            if mapping and (len(walls) == 0 or (fixed and not self.state.fallback)):
-                if len(walls) == 0 or self._since_map_m >= self.params.map_every_m or (
-                    self._since_map_rad >= self.params.map_every_rad
-                ):
-                    added = self._map(lines, points, walls, index)
-                    self._since_map_m = 0.0
-                    self._since_map_rad = 0.0
-                    if added:
-                        note = note or f"mapped {added} new wall line(s)"
+            due = (
+                len(walls) == 0
+                or self._since_map_m >= self.params.map_every_m
+                or self._since_map_rad >= self.params.map_every_rad
+            )
+            if mapping and due and (len(walls) == 0 or (fixed and not self.state.fallback)):
+                added = self._map(lines.lines, points, walls, index)
+                self._since_map_m = 0.0
+                self._since_map_rad = 0.0
+                if added:
+                    note = note or f"mapped {added} new wall line(s)"
         quality = self._quality()
         x, y, yaw = (float(v) for v in self.state.pose)
         self.bb.set(keys.POSE, Pose2D(x, y, yaw))
@@ -284,18 +353,23 @@ class Localise(PicoBehaviour):
         std_xy = float(math.hypot(std[0], std[1]))
         walls = self._read(keys.MAP_WALLS)
         have_walls = walls is not None and len(walls) > 0
-        if st.last_match is None or not have_walls:
-            status = PoseStatus.ODOMETRY
-        elif st.fallback:
+        if st.last_match is None or not have_walls or st.fallback:
             status = PoseStatus.ODOMETRY
         else:
             status = PoseStatus.OK if st.last_match.status.value == "ok" else PoseStatus.PARTIAL
         if have_walls and (
-            (st.fallback and st.driven >= self.params.lost_after_m) or std_xy >= self.params.lost_std_m
+            (st.fallback and st.driven >= self.params.lost_after_m)
+            or std_xy >= self.params.lost_std_m
         ):
             status = PoseStatus.LOST
         return PoseQuality(
-            status, std_xy, float(std[2]), float(st.driven), st.corrections, st.rejections, self._resets
+            status,
+            std_xy,
+            float(std[2]),
+            float(st.driven),
+            st.corrections,
+            st.rejections,
+            self._resets,
         )
 
 
@@ -344,7 +418,9 @@ class IsPoseGood(PicoBehaviour):
             self.feedback_message = "no pose yet"
             return Status.FAILURE
         if q.status is PoseStatus.LOST:
-            self.feedback_message = f"pose lost ({q.since_fix_m:.1f} m on odometry, std {q.std_xy:.2f} m)"
+            self.feedback_message = (
+                f"pose lost ({q.since_fix_m:.1f} m on odometry, std {q.std_xy:.2f} m)"
+            )
             return Status.FAILURE
         self.feedback_message = f"pose {q.status.value}, std {q.std_xy * 100:.0f} cm"
         return Status.SUCCESS

@@ -32,11 +32,11 @@ from behaviours.localise import PoseQuality, PoseStatus
 from behaviours.motion import DEFAULT_PERIOD, TimedMove
 from behaviours.world import door_stack
 from pico_bt import keys
-from pico_bt.drive import DriveParams, Pose2D, Setpoint, drive_to_setpoint
+from pico_bt.drive import DriveParams, Pose2D, Setpoint, drive_to_setpoint, turn_command
 from pico_bt.geometry import to_child, to_parent, wrap_angle
 from pico_bt.io import FloatArray
 from pico_bt.planning import Route, passage_heading, passage_points
-from pico_bt.rooms import Rectangle
+from pico_bt.rooms import Rectangle, scan_point
 from pico_bt.world_model import HALLWAY_ID, Door, WorldModel
 
 # s: a gap this long between two ticks of a move means its branch was paused (the safety
@@ -63,6 +63,27 @@ JAMB_MAX_WIDTH_CHANGE = 0.15  # m
 BLOCKED_POINTS = 5
 BLOCKED_MARGIN = 0.12  # m
 BLOCKED_TIME = 1.0  # s
+
+
+# 1/s: stiffer than the drive controller's defaults (1.5 and 2), whose proportional tail
+# takes about 1.5 s for the last 0.3 m or 0.6 rad of every move; k dt stays below 1 at
+# 10 Hz and the braking curve (acceleration limits) still bounds the speed.
+TRANSLATION_GAIN = 4.0
+ROTATION_GAIN = 5.0
+
+
+def drive_params(
+    max_speed: float = 0.5, reach_m: float | None = None, reach_yaw: float | None = None
+) -> DriveParams:
+    """The drive controller's parameters for the hospital's moves."""
+    base = DriveParams()
+    return DriveParams(
+        max_speed=max_speed,
+        translation_gain=TRANSLATION_GAIN,
+        rotation_gain=ROTATION_GAIN,
+        position_tolerance=base.position_tolerance if reach_m is None else reach_m,
+        yaw_tolerance=base.yaw_tolerance if reach_yaw is None else reach_yaw,
+    )
 
 
 def pose_tuple(pose: Pose2D) -> tuple[float, float, float]:
@@ -107,6 +128,7 @@ class RouteGoal(enum.Enum):
     FRONT_OF_NEXT_DOOR = "front_of_next_door"
     FRONT_OF_ENTRANCE = "front_of_entrance"
     ROOM_CENTRE = "room_centre"
+    SCAN_POINT = "scan_point"
     PARKING_APPROACH = "parking_approach"
 
 
@@ -117,6 +139,8 @@ class PlanRoute(PicoBehaviour):
     * ``front_of_entrance``: the point inside the room in front of its entrance, facing out;
     * ``room_centre``: the centre of the room measured on entering (``/room_estimate``),
       facing away from the entrance;
+    * ``scan_point``: the point nearest PICO from which every wall of that room is seen well
+      enough to find its doors (``pico_bt.rooms.scan_point``), facing away from the entrance;
     * ``parking_approach``: on the hallway's centre line ``parking_approach_m`` before the
       parking wall (``/hallway``), facing it.
 
@@ -129,7 +153,7 @@ class PlanRoute(PicoBehaviour):
 
     class Params(BehaviourParams):
         to: RouteGoal
-        before_m: float = Field(default=0.5, gt=0, description="in front of a door, m")
+        before_m: float = Field(default=0.4, gt=0, description="in front of a door, m")
         parking_approach_m: float = Field(default=1.0, gt=0, description="from the parking wall, m")
         max_speed: float = Field(default=0.5, gt=0, le=0.5, description="m/s")
 
@@ -160,23 +184,38 @@ class PlanRoute(PicoBehaviour):
             if here not in door.rooms:
                 return self._fail(f"door {door.id} does not open from room {model.room(here).name}")
             front, _ = passage_points(door, here, self.params.before_m)
-            route = Route(((float(front[0]), float(front[1])),), passage_heading(door, here), f"to the front of door {door.id}")
+            route = Route(
+                ((float(front[0]), float(front[1])),),
+                passage_heading(door, here),
+                f"to the front of door {door.id}",
+            )
         elif goal is RouteGoal.FRONT_OF_ENTRANCE:
             room = model.room(here)
             if room.entrance is None:
                 return self._fail(f"{room.name} has no entrance to leave by")
             door = model.door(room.entrance)
             front, _ = passage_points(door, here, self.params.before_m)
-            route = Route(((float(front[0]), float(front[1])),), passage_heading(door, here), f"to the front of the entrance of {room.name}")
-        elif goal is RouteGoal.ROOM_CENTRE:
+            route = Route(
+                ((float(front[0]), float(front[1])),),
+                passage_heading(door, here),
+                f"to the front of the entrance of {room.name}",
+            )
+        elif goal in (RouteGoal.ROOM_CENTRE, RouteGoal.SCAN_POINT):
             rect: Rectangle | None = self._read(keys.ROOM_ESTIMATE)
             room = model.room(here)
-            if rect is None or room.entrance is None:
+            pose: Pose2D | None = self._read(keys.POSE)
+            if rect is None or room.entrance is None or pose is None:
                 return self._fail("the room has not been measured")
             door = model.door(room.entrance)
             parent = door.other_side(here)
             yaw = passage_heading(door, parent) if parent is not None else None
-            route = Route(((rect.cx, rect.cy),), yaw, f"to the centre of {room.name}")
+            if goal is RouteGoal.ROOM_CENTRE:
+                point, what = rect.centre, "centre"
+            else:
+                point, what = scan_point(rect, np.array([pose.x, pose.y])), "scan point"
+            route = Route(
+                ((float(point[0]), float(point[1])),), yaw, f"to the {what} of {room.name}"
+            )
         elif goal is RouteGoal.PARKING_APPROACH:
             hall: Rectangle | None = self._read(keys.HALLWAY)
             if hall is None:
@@ -184,7 +223,11 @@ class PlanRoute(PicoBehaviour):
             if here != HALLWAY_ID:
                 return self._fail("not in the hallway")
             p = hall.from_frame(np.array([-hall.half_u + self.params.parking_approach_m, 0.0]))
-            route = Route(((float(p[0]), float(p[1])),), wrap_angle(hall.angle + math.pi), "to the parking approach")
+            route = Route(
+                ((float(p[0]), float(p[1])),),
+                wrap_angle(hall.angle + math.pi),
+                "to the parking approach",
+            )
         assert route is not None
         route = Route(route.waypoints, route.final_yaw, route.purpose, self.params.max_speed)
         self.bb.set(keys.ROUTE, route)
@@ -206,6 +249,13 @@ class FollowRoute(GlobalMove):
     class Params(BehaviourParams):
         reach_m: float = Field(default=0.04, gt=0, description="final position tolerance, m")
         reach_yaw_rad: float = Field(default=0.05, gt=0, description="final heading tolerance, rad")
+        stop: bool = Field(
+            default=True,
+            description="stop at the end; false: hand over on the move to the next move "
+            "(within handover_m and handover_yaw_rad)",
+        )
+        handover_m: float = Field(default=0.1, gt=0, description="m")
+        handover_yaw_rad: float = Field(default=0.2, gt=0, description="rad")
 
     def __init__(self, name: str, params: Any = None) -> None:
         super().__init__(name, params)
@@ -235,16 +285,22 @@ class FollowRoute(GlobalMove):
         to_target = float(np.hypot(*(target - here)))
         remaining = to_target + Route(tuple(route.waypoints[self.index :])).length_from(target)
         local = self.local(pose, target)
-        if self.index < last:
+        if not self.params.stop and self.index == last:
+            err = (
+                abs(wrap_angle(route.final_yaw - pose.yaw)) if route.final_yaw is not None else 0.0
+            )
+            if to_target <= self.params.handover_m and err <= self.params.handover_yaw_rad:
+                self.feedback_message = f"handing over at the end of the route {route.purpose}"
+                return Status.SUCCESS
+        ahead = wps[self.index + 1] - target if self.index < last else np.zeros(2)
+        to_go = target - here
+        if self.index < last and to_target > 1e-6 and float(np.hypot(*ahead)) > 1e-6:
             # Keep speed through a waypoint in proportion to how straight the route goes on.
-            a, b = target - here, wps[self.index + 1] - target
-        na, nb = (float(np.hypot(*a)), float(np.hypot(*b))) if self.index < last else (0.0, 0.0)
-        if self.index < last and na > 1e-6 and nb > 1e-6:
-            carry = max(0.0, float(a @ b) / (na * nb)) * (remaining - to_target)
-            dist = to_target + carry
-            setpoint_xy = local / max(to_target, 1e-9) * dist
+            straight = float(to_go @ ahead) / (to_target * float(np.hypot(*ahead)))
+            dist = to_target + max(0.0, straight) * (remaining - to_target)
+            setpoint_xy = local / to_target * dist
             yaw = math.atan2(float(local[1]), float(local[0]))
-            params = DriveParams(max_speed=route.max_speed)
+            params = drive_params(route.max_speed)
         else:
             setpoint_xy = local
             if route.final_yaw is not None and to_target <= FINAL_HEADING_RANGE:
@@ -253,18 +309,22 @@ class FollowRoute(GlobalMove):
                 yaw = math.atan2(float(local[1]), float(local[0]))
             else:
                 yaw = 0.0
-            params = DriveParams(
-                max_speed=route.max_speed,
-                position_tolerance=self.params.reach_m,
-                yaw_tolerance=self.params.reach_yaw_rad,
-            )
-        out = drive_to_setpoint(Setpoint(float(setpoint_xy[0]), float(setpoint_xy[1]), yaw), self.last_command, self.period(), params)
+            params = drive_params(route.max_speed, self.params.reach_m, self.params.reach_yaw_rad)
+        out = drive_to_setpoint(
+            Setpoint(float(setpoint_xy[0]), float(setpoint_xy[1]), yaw),
+            self.last_command,
+            self.period(),
+            params,
+        )
         if out.reached and self.index == last:
             self.halt()
             self.feedback_message = f"reached the end of the route {route.purpose}"
             return Status.SUCCESS
         if self.stalled(remaining + 0.1 * abs(out.heading_error)):
-            return self.fail(keys.FailureReason.SETPOINT_BLOCKED, f"blocked {remaining:.2f} m before the end of the route {route.purpose}")
+            return self.fail(
+                keys.FailureReason.SETPOINT_BLOCKED,
+                f"blocked {remaining:.2f} m before the end of the route {route.purpose}",
+            )
         self.command(out.command)
         self.feedback_message = (
             f"{route.purpose}: waypoint {self.index + 1}/{last + 1}, {remaining:.2f} m to go"
@@ -301,7 +361,9 @@ def live_jambs(
 
 
 def replace_door(model: WorldModel, door: Door) -> WorldModel:
-    return model.model_copy(update={"doors": tuple(door if d.id == door.id else d for d in model.doors)})
+    return model.model_copy(
+        update={"doors": tuple(door if d.id == door.id else d for d in model.doors)}
+    )
 
 
 class PassThroughDoor(GlobalMove):
@@ -319,9 +381,14 @@ class PassThroughDoor(GlobalMove):
 
     class Params(BehaviourParams):
         door: DoorChoice = DoorChoice.NEXT
-        after_m: float = Field(default=0.5, gt=0.2, description="stop this far behind the door, m")
-        max_speed: float = Field(default=0.3, gt=0, le=0.5, description="m/s")
-        reach_m: float = Field(default=0.05, gt=0, description="position tolerance behind the door, m")
+        after_m: float = Field(default=0.4, gt=0.2, description="end this far behind the door, m")
+        max_speed: float = Field(default=0.5, gt=0, le=0.5, description="m/s")
+        reach_m: float = Field(
+            default=0.05, gt=0, description="position tolerance behind the door, m"
+        )
+        stop: bool = Field(
+            default=True, description="stop behind the door; false: hand over on the move"
+        )
 
     def __init__(self, name: str, params: Any = None) -> None:
         super().__init__(name, params)
@@ -388,8 +455,9 @@ class PassThroughDoor(GlobalMove):
 
     def _finish(self) -> None:
         model: WorldModel | None = self._read(keys.WORLD_MODEL)
-        door = self.door
-        assert door is not None
+        assert self.door is not None
+        # the model's door now, not the one at the start: passing it may have added a room
+        door = model.door(self.door.id) if model is not None else self.door
         if model is not None and self.seen >= JAMB_MIN_POINTS:
             half = 0.5 * self.width * self.along
             p1, p2 = self.centre - half, self.centre + half
@@ -417,7 +485,10 @@ class PassThroughDoor(GlobalMove):
         s = float((here - self.centre) @ self.heading)
         self._look(pose, s)
         if self.blocked_since is not None and self.now - self.blocked_since >= BLOCKED_TIME:
-            return self.fail(keys.FailureReason.DOOR_MISSED, f"door {self.door.id} is not open where the map has it")
+            return self.fail(
+                keys.FailureReason.DOOR_MISSED,
+                f"door {self.door.id} is not open where the map has it",
+            )
         s = float((here - self.centre) @ self.heading)
         after = self.params.after_m
         remaining = max(after - s, 0.0)
@@ -434,19 +505,65 @@ class PassThroughDoor(GlobalMove):
             Setpoint(float(setpoint[0]), float(setpoint[1]), wrap_angle(self.yaw - pose.yaw)),
             self.last_command,
             self.period(),
-            DriveParams(max_speed=self.params.max_speed, position_tolerance=self.params.reach_m),
+            drive_params(self.params.max_speed, self.params.reach_m),
         )
-        if out.reached:
-            self.halt()
+        through = not self.params.stop and s >= after - 2 * self.params.reach_m
+        if out.reached or through:
+            if self.params.stop:
+                self.halt()
             self._finish()
             self.feedback_message = f"through door {self.door.id}" + (
                 f" (jambs seen {self.seen} times)" if self.seen else ""
             )
             return Status.SUCCESS
         if self.stalled(dist_goal + 0.1 * abs(out.heading_error)):
-            return self.fail(keys.FailureReason.SETPOINT_BLOCKED, f"stuck {remaining:.2f} m before the end of door {self.door.id}")
+            return self.fail(
+                keys.FailureReason.SETPOINT_BLOCKED,
+                f"stuck {remaining:.2f} m before the end of door {self.door.id}",
+            )
         self.command(out.command)
         self.feedback_message = f"through door {self.door.id}: {remaining:.2f} m to go" + (
             f", centred on jambs seen {self.seen} times" if self.seen else ""
         )
+        return Status.RUNNING
+
+
+class TurnInPlace(GlobalMove):
+    """Turn in place by ``angle_deg`` on the localised heading (laser-corrected, so it does
+    not drift with the odometry as the team's odometry turns did on the real robot).
+
+    Blackboard: ``/pose`` (r), ``/pose_quality`` (r), ``/command_sent`` (r), ``/command`` (w),
+    ``/failure`` (w).
+    """
+
+    class Params(BehaviourParams):
+        angle_deg: float = Field(ge=-720, le=720, description="CCW positive, degrees")
+        tolerance_rad: float = Field(default=0.04, gt=0, description="rad")
+
+    def initialise(self) -> None:
+        super().initialise()
+        pose = self.pose
+        self.turned = 0.0
+        self.prev_yaw: float | None = pose.yaw if pose is not None else None
+
+    def update(self) -> Status:
+        pose = self.pose
+        if pose is None:
+            return self.fail(keys.FailureReason.NO_SENSOR_DATA, "no pose")
+        if self.prev_yaw is None:
+            self.prev_yaw = pose.yaw
+        self.turned += wrap_angle(pose.yaw - self.prev_yaw)
+        self.prev_yaw = pose.yaw
+        remaining = math.radians(self.params.angle_deg) - self.turned
+        step = max(-math.pi + 1e-6, min(math.pi - 1e-6, remaining))
+        params = drive_params(reach_yaw=self.params.tolerance_rad)
+        cmd = turn_command(step, self.last_command, self.period(), params)
+        if abs(remaining) <= self.params.tolerance_rad and abs(self.last_command.va) < 0.3:
+            self.halt()
+            self.feedback_message = f"turned {math.degrees(self.turned):.0f} deg"
+            return Status.SUCCESS
+        if self.stalled(abs(remaining)):
+            return self.fail(keys.FailureReason.SETPOINT_BLOCKED, "turn not progressing")
+        self.command(cmd)
+        self.feedback_message = f"turning: {math.degrees(remaining):.0f} deg to go"
         return Status.RUNNING

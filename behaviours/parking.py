@@ -45,7 +45,9 @@ class ApproachWall(TimedMove):
 
     class Params(BehaviourParams):
         clearance_m: float = Field(default=0.3, gt=0.15, description="clearance to stop at, m")
-        max_distance_m: float = Field(default=2.5, gt=0, description="the wall is nearer than this, m")
+        max_distance_m: float = Field(
+            default=2.5, gt=0, description="the wall is nearer than this, m"
+        )
         max_speed: float = Field(default=0.25, gt=0, le=0.5, description="m/s")
         tolerance_m: float = Field(default=0.02, gt=0, description="m")
 
@@ -56,7 +58,9 @@ class ApproachWall(TimedMove):
             return self.fail(keys.FailureReason.WALL_NOT_FOUND, "no wall straight ahead")
         distance = float(np.median(pts.xy[ahead, 0]))
         if distance > self.params.max_distance_m:
-            return self.fail(keys.FailureReason.WALL_NOT_FOUND, f"the wall ahead is {distance:.2f} m away")
+            return self.fail(
+                keys.FailureReason.WALL_NOT_FOUND, f"the wall ahead is {distance:.2f} m away"
+            )
         gap = distance - ROBOT_RADIUS - self.params.clearance_m
         yaw = 0.0
         for ln in fit_lines(pts):
@@ -73,7 +77,9 @@ class ApproachWall(TimedMove):
             Setpoint(gap, 0.0, yaw),
             self.last_command,
             self.period(),
-            DriveParams(max_speed=self.params.max_speed, position_tolerance=self.params.tolerance_m),
+            DriveParams(
+                max_speed=self.params.max_speed, position_tolerance=self.params.tolerance_m
+            ),
         )
         if self.stalled(gap):
             return self.fail(keys.FailureReason.SETPOINT_BLOCKED, "not getting closer to the wall")
@@ -93,7 +99,13 @@ class ReverseUntilContact(TimedMove):
     """
 
     class Params(BehaviourParams):
-        speed: float = Field(default=0.1, gt=0, le=0.2, description="reversing speed, m/s")
+        speed: float = Field(
+            default=0.1, gt=0, le=0.2, description="reversing speed near the wall, m/s"
+        )
+        fast_speed: float = Field(
+            default=0.2, gt=0, le=0.3, description="reversing speed at first, m/s"
+        )
+        slow_after_m: float = Field(default=0.15, ge=0, description="reverse fast for this far, m")
         effort_threshold: float = Field(default=0.3, gt=0, le=1, description="|effort x| of a push")
         settle_s: float = Field(default=0.3, ge=0, description="s the push must last")
         max_distance_m: float = Field(default=0.8, gt=0, description="m reversed before giving up")
@@ -123,13 +135,18 @@ class ReverseUntilContact(TimedMove):
             self.pushing_since = self.now if self.pushing_since is None else self.pushing_since
             if self.now - self.pushing_since >= self.params.settle_s:
                 self.halt()
-                self.feedback_message = f"touching the wall after {reversed_m:.2f} m (effort {abs(effort.x):.2f})"  # type: ignore[union-attr]
+                self.feedback_message = (
+                    f"touching the wall after {reversed_m:.2f} m (effort {abs(effort.x):.2f})"  # type: ignore[union-attr]
+                )
                 return Status.SUCCESS
         else:
             self.pushing_since = None
         if reversed_m > self.params.max_distance_m:
-            return self.fail(keys.FailureReason.PARKING_FAILED, f"no wall behind after {reversed_m:.2f} m")
-        self.command(Command(-self.params.speed, 0.0, 0.0, blind_reverse=True))
+            return self.fail(
+                keys.FailureReason.PARKING_FAILED, f"no wall behind after {reversed_m:.2f} m"
+            )
+        v = self.params.fast_speed if reversed_m < self.params.slow_after_m else self.params.speed
+        self.command(Command(-v, 0.0, 0.0, blind_reverse=True))
         self.feedback_message = f"reversing blind: {reversed_m:.2f} m" + (
             f", effort {abs(effort.x):.2f}" if effort is not None else ""
         )

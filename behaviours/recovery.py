@@ -37,5 +37,7 @@ class HasFailedBecause(PicoBehaviour):
             self.feedback_message = f"failed because {reason.value}"
             return Status.SUCCESS
         value = reason.value if isinstance(reason, keys.FailureReason) else str(reason)
-        self.feedback_message = f"failed because {value}, not {'/'.join(r.value for r in self.params.reasons)}"
+        self.feedback_message = (
+            f"failed because {value}, not {'/'.join(r.value for r in self.params.reasons)}"
+        )
         return Status.FAILURE

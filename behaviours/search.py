@@ -18,9 +18,9 @@ from py_trees.common import Access, Status
 from pydantic import Field
 
 from behaviours.base import BehaviourParams, PicoBehaviour
-from behaviours.navigation import GlobalMove, pose_tuple
+from behaviours.navigation import GlobalMove, drive_params, pose_tuple
 from pico_bt import keys
-from pico_bt.drive import DriveParams, Setpoint, drive_to_setpoint
+from pico_bt.drive import Setpoint, drive_to_setpoint
 from pico_bt.geometry import to_child, to_parent, wrap_angle
 from pico_bt.io import ROBOT_RADIUS
 from pico_bt.localisation import WallIndex, build_wall_index
@@ -112,7 +112,9 @@ class PlanDoorStackToRoom(PicoBehaviour):
             return Status.FAILURE
         self.bb.set(keys.SEARCH_ROOMS, rooms)
         self.bb.set(keys.DOOR_STACK, [d.id for d in reversed(doors)])
-        self.feedback_message = f"to {model.room(target).name} through doors {[d.id for d in doors]}"
+        self.feedback_message = (
+            f"to {model.room(target).name} through doors {[d.id for d in doors]}"
+        )
         return Status.SUCCESS
 
 
@@ -176,7 +178,9 @@ class FindObject(_ObjectLooker):
         room = model.room(model.current_room)
         rect = room_rectangle(model, room.id)
         if rect is None:
-            return self.fail(keys.FailureReason.OBJECT_NOT_FOUND, f"the walls of {room.name} are not known")
+            return self.fail(
+                keys.FailureReason.OBJECT_NOT_FOUND, f"the walls of {room.name} are not known"
+            )
         points = self.points
         if len(points) and points.timestamp != self.last_scan:
             self.last_scan = points.timestamp
@@ -188,10 +192,14 @@ class FindObject(_ObjectLooker):
             self.bb.set(keys.OBJECT, found)
             pose = self.pose
             dist = math.dist(found.nearest, (pose.x, pose.y)) if pose is not None else math.nan
-            self.feedback_message = f"object in {room.name}, {dist:.2f} m away, {found.extent:.2f} m across"
+            self.feedback_message = (
+                f"object in {room.name}, {dist:.2f} m away, {found.extent:.2f} m across"
+            )
             return Status.SUCCESS
         if self.count >= n or self.now - self.started > SCAN_WAIT_FACTOR * n * SCAN_PERIOD + 1.0:
-            return self.fail(keys.FailureReason.OBJECT_NOT_FOUND, f"no object in view in {room.name}")
+            return self.fail(
+                keys.FailureReason.OBJECT_NOT_FOUND, f"no object in view in {room.name}"
+            )
         self.feedback_message = f"looking for the object in {room.name}: scan {self.count}/{n}"
         return Status.RUNNING
 
@@ -204,7 +212,9 @@ class StandNextToObject(_ObjectLooker):
     """
 
     class Params(BehaviourParams):
-        clearance_m: float = Field(default=0.18, gt=0.15, description="m between footprint and object")
+        clearance_m: float = Field(
+            default=0.18, gt=0.15, description="m between footprint and object"
+        )
         max_speed: float = Field(default=0.3, gt=0, le=0.5, description="m/s")
         reach_m: float = Field(default=0.03, gt=0, description="m")
 
@@ -227,21 +237,22 @@ class StandNextToObject(_ObjectLooker):
         if rect is not None and len(points) and points.timestamp != self.last_scan:
             self.last_scan = points.timestamp
             near = [
-                s for s in self.sightings(rect)
-                if math.dist(s.centre, obj.centre) <= TRACK_DISTANCE
+                s for s in self.sightings(rect) if math.dist(s.centre, obj.centre) <= TRACK_DISTANCE
             ]
             if near:
                 s = near[0]
                 obj = ObjectEstimate(s.centre, s.nearest, max(obj.extent, s.extent), obj.seen + 1)
                 self.bb.set(keys.OBJECT, obj)
         here = np.array([pose.x, pose.y])
-        goal, face = standing_point(np.asarray(obj.nearest), here, ROBOT_RADIUS + self.params.clearance_m)
+        goal, face = standing_point(
+            np.asarray(obj.nearest), here, ROBOT_RADIUS + self.params.clearance_m
+        )
         local = to_child(pose_tuple(pose), goal)
         out = drive_to_setpoint(
             Setpoint(float(local[0]), float(local[1]), wrap_angle(face - pose.yaw)),
             self.last_command,
             self.period(),
-            DriveParams(max_speed=self.params.max_speed, position_tolerance=self.params.reach_m, yaw_tolerance=0.1),
+            drive_params(self.params.max_speed, self.params.reach_m, 0.1),
         )
         clearance = math.dist(obj.nearest, (pose.x, pose.y)) - ROBOT_RADIUS
         if out.reached:
@@ -249,7 +260,11 @@ class StandNextToObject(_ObjectLooker):
             self.feedback_message = f"next to the object: {clearance:.2f} m clearance"
             return Status.SUCCESS
         if self.stalled(out.distance + 0.1 * abs(out.heading_error)):
-            return self.fail(keys.FailureReason.SETPOINT_BLOCKED, f"blocked {out.distance:.2f} m from the object")
+            return self.fail(
+                keys.FailureReason.SETPOINT_BLOCKED, f"blocked {out.distance:.2f} m from the object"
+            )
         self.command(out.command)
-        self.feedback_message = f"to the object: {out.distance:.2f} m to go, clearance {clearance:.2f} m"
+        self.feedback_message = (
+            f"to the object: {out.distance:.2f} m to go, clearance {clearance:.2f} m"
+        )
         return Status.RUNNING

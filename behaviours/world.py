@@ -20,10 +20,9 @@ from pico_bt.drive import Pose2D
 from pico_bt.persistence import load_world_model, save_world_model
 from pico_bt.planning import doors_to_explore, push_order
 from pico_bt.problems import InputError
-from pico_bt.world_model import HALLWAY_ID, WorldModel, new_world_model
+from pico_bt.rooms import Rectangle
+from pico_bt.world_model import HALLWAY_ID, WorldModel, new_world_model, with_walls
 from pico_bt.world_model import Pose2D as ModelPose
-
-WALL_DECIMALS = 4  # saved wall coordinates are rounded to 0.1 mm: far below the laser's noise
 
 
 def door_stack(behaviour: PicoBehaviour) -> list[int]:
@@ -39,7 +38,13 @@ class StartWorldModel(PicoBehaviour):
 
     def __init__(self, name: str, params: Any = None) -> None:
         super().__init__(name, params)
-        for key in (keys.WORLD_MODEL, keys.DOOR_STACK, keys.UNREACHABLE_DOORS, keys.MAP_WALLS, keys.MAPPING):
+        for key in (
+            keys.WORLD_MODEL,
+            keys.DOOR_STACK,
+            keys.UNREACHABLE_DOORS,
+            keys.MAP_WALLS,
+            keys.MAPPING,
+        ):
             self.bb.register_key(key, access=Access.WRITE)
 
     def update(self) -> Status:
@@ -51,13 +56,6 @@ class StartWorldModel(PicoBehaviour):
         self.bb.set(keys.MAPPING, True)
         self.feedback_message = "world model started: the hallway, PICO at the origin"
         return Status.SUCCESS
-
-
-def model_with_walls(model: WorldModel, walls: Any) -> WorldModel:
-    """``model`` carrying the mapped ``walls`` (N, 4) for phase 2."""
-    w = np.round(np.asarray(walls if walls is not None else np.zeros((0, 4)), dtype=float), WALL_DECIMALS)
-    rows = tuple((float(a), float(b), float(c), float(d)) for a, b, c, d in w.reshape(-1, 4))
-    return model.model_copy(update={"walls": rows})
 
 
 class SaveWorldModel(PicoBehaviour):
@@ -88,7 +86,7 @@ class SaveWorldModel(PicoBehaviour):
             self.feedback_message = "no world-model file to write to: not saved"
             return Status.SUCCESS
         try:
-            save_world_model(model_with_walls(model, self._read(keys.MAP_WALLS)), Path(path))
+            save_world_model(with_walls(model, self._read(keys.MAP_WALLS)), Path(path))
         except OSError as exc:
             self.bb.set(keys.FAILURE, keys.FailureReason.NO_WORLD_MODEL)
             self.feedback_message = f"cannot write {path}: {exc}"
@@ -136,15 +134,32 @@ class LoadWorldModel(PicoBehaviour):
         candidates = [(saved.x, saved.y, saved.yaw), (0.0, 0.0, 0.0)]
         if pose is not None:
             candidates.insert(0, (pose.x, pose.y, pose.yaw))
-            model = model.model_copy(update={"pose": ModelPose(x=pose.x, y=pose.y, yaw=pose.yaw)})
+            here = ModelPose(x=pose.x, y=pose.y, yaw=pose.yaw)
+            # PICO is where it is now, not where it was when the file was written
+            model = model.model_copy(update={"pose": here, "current_room": room_at(model, here.xy)})
         walls = np.asarray(model.walls, dtype=float).reshape(-1, 4)
         self.bb.set(keys.WORLD_MODEL, model)
         self.bb.set(keys.MAP_WALLS, walls)
         self.bb.set(keys.MAPPING, False)
         self.bb.set(keys.POSE_RESET, candidates)
         rooms = sum(1 for r in model.rooms if r.kind == "room")
-        self.feedback_message = f"loaded {rooms} rooms, {len(model.doors)} doors, {len(walls)} walls from {path}"
+        self.feedback_message = (
+            f"loaded {rooms} rooms, {len(model.doors)} doors, {len(walls)} walls from {path}"
+        )
         return Status.SUCCESS
+
+
+def room_at(model: WorldModel, xy: np.ndarray) -> int:
+    """The room whose mapped corners enclose ``xy`` (the smallest if nested), else the hallway."""
+    best, best_area = HALLWAY_ID, np.inf
+    for r in model.rooms:
+        if len(r.corners) < 3:
+            continue
+        rect = Rectangle.from_corners(np.array([[c.x, c.y] for c in r.corners]))
+        area = rect.size[0] * rect.size[1]
+        if rect.contains(xy) and area < best_area:
+            best, best_area = r.id, area
+    return best
 
 
 class _ModelQuestion(PicoBehaviour):

@@ -59,6 +59,7 @@ angle (right to left).
 
 from __future__ import annotations
 
+import bisect
 import enum
 import functools
 import math
@@ -281,12 +282,18 @@ def _break_between(
 ) -> BoolArray:
     """Whether point pairs (a, b), ``dbeam`` beams apart, lie on different surfaces."""
     inc = abs(increment)
-    step2 = ((xy_b - xy_a) ** 2).sum(axis=1)
+    d = xy_b - xy_a
+    step2 = d[:, 0] * d[:, 0]
+    step2 += d[:, 1] * d[:, 1]
     factor = _breakpoint_factors(inc, params.breakpoint_angle)
-    k = np.minimum(dbeam, len(factor) - 1)
-    abd = np.minimum(r_a, r_b) * factor[k] + params.breakpoint_noise
-    limit = np.minimum(abd, params.max_jump)
-    return np.asarray((step2 > limit * limit) | (dbeam * inc > params.max_missing_angle))
+    limit = np.minimum(r_a, r_b)
+    limit *= factor[np.minimum(dbeam, len(factor) - 1)]
+    limit += params.breakpoint_noise
+    np.minimum(limit, params.max_jump, out=limit)
+    limit *= limit
+    out = step2 > limit
+    out |= dbeam * inc > params.max_missing_angle
+    return out
 
 
 def _breaks(
@@ -313,18 +320,43 @@ class _Runs:
         return np.asarray(self.ends - self.starts + 1)
 
 
-def _runs(points: ScanPoints, keep: BoolArray, params: LineParams) -> _Runs:
-    kept = np.flatnonzero(keep)
+def _runs(kept: IntArray, brk: BoolArray) -> _Runs:
+    """The kept points (ScanPoints indices) cut where ``brk`` (between neighbours) is set."""
     if len(kept) == 0:
         z = np.zeros(0, dtype=np.int64)
         return _Runs(kept, z, z)
-    brk = _breaks(
-        points.xy[kept], points.ranges[kept], points.index[kept], points.angle_increment, params
-    )
     cut = np.flatnonzero(brk)
-    starts = np.concatenate([[0], cut + 1]).astype(np.int64)
-    ends = np.concatenate([cut, [len(kept) - 1]]).astype(np.int64)
+    starts = np.empty(len(cut) + 1, dtype=np.int64)
+    starts[0] = 0
+    np.add(cut, 1, out=starts[1:])
+    ends = np.empty(len(cut) + 1, dtype=np.int64)
+    ends[:-1] = cut
+    ends[-1] = len(kept) - 1
     return _Runs(kept, starts, ends)
+
+
+def _rebreak(
+    points: ScanPoints, kept: IntArray, survivors: IntArray, brk: BoolArray, params: LineParams
+) -> BoolArray:
+    """``_breaks`` of the kept points after some were dropped, from ``brk`` before: the
+    ``survivors`` (positions in the old kept sequence) that were neighbours keep theirs."""
+    if len(kept) < 2:
+        return np.zeros(0, dtype=bool)
+    adjacent = np.diff(survivors) == 1
+    out = np.empty(len(kept) - 1, dtype=bool)
+    out[adjacent] = brk[survivors[:-1][adjacent]]
+    bridged = np.flatnonzero(~adjacent)  # pairs that had dropped points between them
+    a, b = kept[bridged], kept[bridged + 1]
+    out[bridged] = _break_between(
+        points.xy[a],
+        points.xy[b],
+        points.ranges[a],
+        points.ranges[b],
+        points.index[b] - points.index[a],
+        points.angle_increment,
+        params,
+    )
+    return out
 
 
 def _stray_runs(points: ScanPoints, runs: _Runs, params: LineParams) -> BoolArray:
@@ -362,13 +394,19 @@ def _stray_runs(points: ScanPoints, runs: _Runs, params: LineParams) -> BoolArra
 def _clusters(points: ScanPoints, params: LineParams) -> tuple[BoolArray, _Runs]:
     """The inlier mask and the clusters of the inliers (steps 1 and 2)."""
     keep = np.ones(len(points), dtype=bool)
-    runs = _runs(points, keep, params)
+    kept = np.arange(len(points))
+    brk = _breaks(points.xy, points.ranges, points.index, points.angle_increment, params)
+    runs = _runs(kept, brk)
     for _ in range(_ISOLATION_PASSES):
         stray = _stray_runs(points, runs, params)
         if not stray.any():
             break
-        keep[runs.kept[np.repeat(stray, runs.sizes)]] = False
-        runs = _runs(points, keep, params)
+        drop = np.repeat(stray, runs.sizes)  # over the kept points
+        keep[kept[drop]] = False
+        survivors = np.flatnonzero(~drop)
+        kept = kept[survivors]
+        brk = _rebreak(points, kept, survivors, brk, params)
+        runs = _runs(kept, brk)
     return keep, runs
 
 
@@ -393,29 +431,63 @@ def _cluster_list(runs: _Runs) -> list[IntArray]:
 
 
 class _Moments:
-    """Prefix sums of x, y, x^2, y^2, xy: the TLS fit of any run in O(1)."""
+    """Prefix sums of x, y, x^2, y^2, xy: the TLS fit of any run in O(1).
 
-    def __init__(self, xy: FloatArray) -> None:
-        x, y = xy[:, 0], xy[:, 1]
-        cols = np.column_stack([x, y, x * x, y * y, x * y])
-        self.c = np.vstack([np.zeros((1, 5)), np.cumsum(cols, axis=0)])
+    ``cols`` are the five columns of ``xy`` (``_moment_columns``), if already computed (for
+    a run of a larger array: one pass over the scan's points).
+    """
 
-    def fit(self, s: int, e: int) -> tuple[FloatArray, FloatArray, float]:
-        """Centroid, unit normal and mean squared residual of the TLS line of points s..e."""
+    __slots__ = ("_fits", "c")
+
+    def __init__(self, xy: FloatArray, cols: FloatArray | None = None) -> None:
+        if cols is None:
+            cols = _moment_columns(xy)
+        c = np.empty((len(cols) + 1, 5))
+        c[0] = 0.0
+        np.cumsum(cols, axis=0, out=c[1:])
+        self.c = c
+        # the steps fit the same runs again (a split's leaf is merged, refined and kept)
+        self._fits: dict[tuple[int, int], tuple[float, float, float, float, float]] = {}
+
+    def fit_floats(self, s: int, e: int) -> tuple[float, float, float, float, float]:
+        """``fit`` as floats: centroid x, y, unit normal x, y, mean squared residual."""
+        fit = self._fits.get((s, e))
+        if fit is None:
+            fit = self._fits[s, e] = self._fit(s, e)
+        return fit
+
+    def _fit(self, s: int, e: int) -> tuple[float, float, float, float, float]:
         n = e - s + 1
-        sx, sy, sxx, syy, sxy = ((self.c[e + 1] - self.c[s]) / n).tolist()
-        cxx = sxx - sx * sx
-        cyy = syy - sy * sy
-        cxy = sxy - sx * sy
+        hi, lo = self.c[e + 1].tolist(), self.c[s].tolist()
+        sx, sy = (hi[0] - lo[0]) / n, (hi[1] - lo[1]) / n
+        cxx = (hi[2] - lo[2]) / n - sx * sx
+        cyy = (hi[3] - lo[3]) / n - sy * sy
+        cxy = (hi[4] - lo[4]) / n - sx * sy
         theta = 0.5 * math.atan2(2.0 * cxy, cxx - cyy)  # direction of the principal axis
         half = 0.5 * (cxx + cyy)
         lam_min = half - math.hypot(0.5 * (cxx - cyy), cxy)
-        normal = np.array([-math.sin(theta), math.cos(theta)])
-        return np.array([sx, sy]), normal, max(lam_min, 0.0)
+        return sx, sy, -math.sin(theta), math.cos(theta), max(lam_min, 0.0)
+
+    def fit(self, s: int, e: int) -> tuple[FloatArray, FloatArray, float]:
+        """Centroid, unit normal and mean squared residual of the TLS line of points s..e."""
+        sx, sy, nx, ny, ms = self.fit_floats(s, e)
+        return np.array([sx, sy]), np.array([nx, ny]), ms
+
+
+def _moment_columns(xy: FloatArray) -> FloatArray:
+    """x, y, x^2, y^2, xy of points (N, 2), as (N, 5)."""
+    x, y = xy[:, 0], xy[:, 1]
+    cols = np.empty((len(xy), 5))
+    cols[:, :2] = xy
+    np.multiply(x, x, out=cols[:, 2])
+    np.multiply(y, y, out=cols[:, 3])
+    np.multiply(x, y, out=cols[:, 4])
+    return cols
 
 
 def _distances_to(xy: FloatArray, centroid: FloatArray, normal: FloatArray) -> FloatArray:
-    return np.asarray(np.abs((xy - centroid) @ normal))
+    d = (xy - centroid) @ normal
+    return np.asarray(np.abs(d, out=d))
 
 
 def split_cluster(
@@ -424,28 +496,39 @@ def split_cluster(
     """Runs (inclusive positions into ``xy``) from recursively splitting ``s..e`` (step 3)."""
     out: list[tuple[int, int]] = []
     stack = [(s, e)]
+    limit = params.split_distance
     while stack:
         a, b = stack.pop()
         if b - a + 1 < 3:
             out.append((a, b))
             continue
-        c, nrm, _ = mom.fit(a, b)
+        cx, cy, nx, ny, ms = mom.fit_floats(a, b)
         seg = xy[a : b + 1]
-        off_line = _distances_to(seg, c, nrm) > params.split_distance
-        if not off_line.any():
-            out.append((a, b))
-            continue
+        # the largest residual is at least the RMS: a poor fit splits without a point check
+        if ms <= limit * limit:
+            dist = _distances_to(seg, np.array([cx, cy]), np.array([nx, ny]))
+            if dist.max() <= limit:
+                out.append((a, b))
+                continue
+            off_line = dist > limit
+        else:
+            off_line = _distances_to(seg, np.array([cx, cy]), np.array([nx, ny])) > limit
+            if not off_line.any():  # (only if rounding put the RMS above every residual)
+                out.append((a, b))
+                continue
         # split at the point off the fitted line that is farthest from the chord: the corner of
         # an L (where the fitted line is ambiguous), or the last point of a short tail of
         # another surface at a run's end (where the chord, anchored on the tail, is misleading)
-        chord = seg[-1] - seg[0]
-        rel = seg - seg[0]
+        first = seg[0]
+        chord = seg[-1] - first
+        rel = seg - first
         len2 = float(chord @ chord)
         if len2 > _DEGENERATE_CHORD2:
             dev = np.abs(rel[:, 0] * chord[1] - rel[:, 1] * chord[0])
         else:
             dev = np.hypot(rel[:, 0], rel[:, 1])
-        k = a + int(np.argmax(np.where(off_line, dev, -1.0)))
+        dev[~off_line] = -1.0
+        k = a + int(np.argmax(dev))
         if k >= b:  # only the last point is off the line: peel it off
             k = b - 1
         # the right half first on the stack so runs pop out in beam order
@@ -459,18 +542,24 @@ def merge_collinear(
 ) -> list[tuple[int, int]]:
     """Join neighbouring runs whose common TLS line fits all their points (step 4)."""
     runs = list(runs)
+    limit = params.split_distance
+    limit2 = limit * limit
+    fits: dict[tuple[int, int], bool] = {}  # (a, b): whether the fit of a..b fits all points
     merged = True
     while merged and len(runs) > 1:
         merged = False
         best_i, best_ms = -1, math.inf
-        limit2 = params.split_distance**2
         for i in range(len(runs) - 1):
             a, b = runs[i][0], runs[i + 1][1]
-            c, nrm, ms = mom.fit(a, b)
+            cx, cy, nx, ny, ms = mom.fit_floats(a, b)
             # the largest residual is at least the RMS: a poor fit needs no point check
             if ms >= best_ms or ms > limit2:
                 continue
-            if _distances_to(xy[a : b + 1], c, nrm).max() <= params.split_distance:
+            ok = fits.get((a, b))
+            if ok is None:
+                dist = _distances_to(xy[a : b + 1], np.array([cx, cy]), np.array([nx, ny]))
+                ok = fits[a, b] = bool(dist.max() <= limit)
+            if ok:
                 best_i, best_ms = i, ms
         if best_i >= 0:
             runs[best_i : best_i + 2] = [(runs[best_i][0], runs[best_i + 1][1])]
@@ -488,19 +577,24 @@ def refine_breakpoints(
         (s1, e1), (s2, e2) = runs[i], runs[i + 1]
         if e1 - s1 + 1 < 3 or e2 - s2 + 1 < 3:
             continue
-        c1, n1, _ = mom.fit(s1, e1)
-        c2, n2, _ = mom.fit(s2, e2)
         lo = max(s1 + 2, e1 - w + 1)  # keep at least two points on each side
         hi = min(e2 - 2, s2 + w - 1)
         if hi < lo:
             continue
+        c1, n1, _ = mom.fit(s1, e1)
+        c2, n2, _ = mom.fit(s2, e2)
         pts = xy[lo : hi + 1]
-        d1 = ((pts - c1) @ n1) ** 2
-        d2 = ((pts - c2) @ n2) ** 2
+        d1 = (pts - c1) @ n1
+        d2 = (pts - c2) @ n2
+        d1 *= d1
+        d2 *= d2
         # boundary j: points lo..lo+j-1 to line 1, the rest to line 2, j = 0..len
-        cost = np.concatenate([[0.0], np.cumsum(d1)]) + np.concatenate(
-            [np.cumsum(d2[::-1])[::-1], [0.0]]
-        )
+        m = len(pts)
+        cost = np.zeros(m + 1)
+        np.cumsum(d1, out=cost[1:])
+        tail = np.zeros(m + 1)
+        np.cumsum(d2[::-1], out=tail[m - 1 :: -1])
+        cost += tail
         k = lo + int(np.argmin(cost))  # first point of run 2
         runs[i] = (s1, k - 1)
         runs[i + 1] = (k, e2)
@@ -537,35 +631,53 @@ class ScanLines:
 def segment_scan(points: ScanPoints, params: LineParams = LineParams()) -> ScanLines:
     """Wall lines of one scan by split-and-merge, with the inlier mask (module docstring)."""
     keep, clusters = _clusters(points, params)
+    kept = clusters.kept
+    sizes = clusters.ends - clusters.starts + 1
+    big = np.flatnonzero(sizes >= params.min_points)  # clusters that may hold a line
+    if len(big) == 0:
+        return ScanLines((), keep)
+    # column-major: numpy is faster on (N, 2) arrays whose columns are contiguous
+    xy_kept = np.asfortranarray(points.xy[kept])
+    cols = _moment_columns(xy_kept)  # one pass over the points for every cluster's moments
+    min_points, min_length = params.min_points, params.min_length
     lines: list[LineSegment] = []
-    for c_id, cluster in enumerate(_cluster_list(clusters)):
-        if len(cluster) < params.min_points:
-            continue
-        xy = points.xy[cluster]
-        mom = _Moments(xy)
+    for c_id, c0, c1 in zip(
+        big.tolist(), clusters.starts[big].tolist(), clusters.ends[big].tolist(), strict=True
+    ):
+        xy = xy_kept[c0 : c1 + 1]
+        mom = _Moments(xy, cols[c0 : c1 + 1])
         runs = split_cluster(xy, mom, 0, len(xy) - 1, params)
         runs = merge_collinear(xy, mom, runs, params)
         runs = refine_breakpoints(xy, mom, runs, params)
         for s, e in runs:
             n = e - s + 1
-            if n < params.min_points:
+            if n < min_points:
                 continue
-            start, end, nrm, rms = _fit_run(xy, mom, s, e)
-            vec = end - start
-            length = float(np.hypot(*vec))
-            if length < params.min_length:
+            # step 6 in floats: numpy is slow on 2-vectors
+            cx, cy, nx, ny, ms = mom.fit_floats(s, e)
+            if cx * nx + cy * ny < 0.0:
+                nx, ny = -nx, -ny  # away from the robot
+            dx, dy = ny, -nx
+            (xs, ys), (xe, ye) = xy[s].tolist(), xy[e].tolist()
+            ts = (xs - cx) * dx + (ys - cy) * dy
+            te = (xe - cx) * dx + (ye - cy) * dy
+            sx, sy = cx + ts * dx, cy + ts * dy
+            ex, ey = cx + te * dx, cy + te * dy
+            vx, vy = ex - sx, ey - sy
+            length = math.hypot(vx, vy)
+            if length < min_length:
                 continue
             lines.append(
                 LineSegment(
-                    start=start,
-                    end=end,
-                    first=int(cluster[s]),
-                    last=int(cluster[e]),
+                    start=np.array([sx, sy]),
+                    end=np.array([ex, ey]),
+                    first=int(kept[c0 + s]),
+                    last=int(kept[c0 + e]),
                     n=n,
-                    rms=rms,
-                    direction=vec / length,
-                    normal=nrm,
-                    offset=float(start @ nrm),
+                    rms=math.sqrt(ms),
+                    direction=np.array([vx / length, vy / length]),
+                    normal=np.array([nx, ny]),
+                    offset=sx * nx + sy * ny,
                     length=length,
                     cluster=c_id,
                 )
@@ -621,11 +733,27 @@ def _jamb(
         corner = line_crossing(line, lines[k]) if turn >= params.min_corner_angle else None
         if corner is not None and float(np.hypot(*(corner - edge))) <= params.max_jamb_extension:
             return corner
+    return _half_beam_edge(points, line.normal, line.offset, edge, outward, beam, params)
+
+
+def _half_beam_edge(
+    points: ScanPoints,
+    normal: FloatArray,
+    offset: float,
+    edge: FloatArray,
+    outward: FloatArray,
+    beam: int,
+    params: ExitParams,
+) -> FloatArray:
+    """Half-way from ``edge`` (the last point on the line ``normal . p = offset``, projected
+    on it) to where ``beam``, the next beam toward the gap, crosses the line: the true edge
+    lies uniformly between the two. ``edge`` itself if the crossing is not within
+    ``max_jamb_extension`` beyond it along ``outward``."""
     u = _beam_direction(points, beam)
-    cos = float(u @ line.normal)
+    cos = float(u @ normal)
     if cos < _PARALLEL_COS:
         return edge
-    crossing = u * (line.offset / cos)
+    crossing = u * (offset / cos)
     ext = float((crossing - edge) @ outward)
     if 0.0 < ext <= params.max_jamb_extension:
         return np.asarray(edge + 0.5 * ext * outward)
@@ -720,6 +848,128 @@ def _rejoin(
         return None
     point = np.array([x, y])
     return _Rejoin(point, _beam_of(points, point), 0.0, math.acos(cos))
+
+
+@dataclass(frozen=True)
+class _LineBounds:
+    """The ScanPoints positions the lines span (in beam order) and the number of points."""
+
+    firsts: list[int]
+    lasts: list[int]
+    n: int
+
+    @staticmethod
+    def of(lines: tuple[LineSegment, ...], n: int) -> _LineBounds:
+        return _LineBounds([ln.first for ln in lines], [ln.last for ln in lines], n)
+
+    def locate(self, pos: int, down: bool) -> tuple[int, int]:
+        """(line, edge) of position ``pos``, walking down (or up) the positions: the line
+        that holds it and that line's last position in the walk; or -1 and the first
+        position of the walk on a line or past the points."""
+        k = bisect.bisect_right(self.firsts, pos) - 1  # the last line starting at or before
+        if k >= 0 and self.lasts[k] >= pos:
+            return k, self.firsts[k] if down else self.lasts[k]
+        if down:
+            return -1, self.lasts[k] if k >= 0 else -1
+        return -1, self.firsts[k + 1] if k + 1 < len(self.firsts) else self.n
+
+
+def _distance(g: _Geom, xy: FloatArray, pos: int) -> float:
+    """Signed distance of point ``pos`` from the line ``g``, m."""
+    x, y = xy[pos].tolist()
+    return float(g.nx * x + g.ny * y - g.offset)
+
+
+def _is_break(points: ScanPoints, a: int, b: int, params: LineParams) -> bool:
+    """``_break_between`` for one pair of points (positions ``a``, ``b``), in floats."""
+    inc = abs(points.angle_increment)
+    (xa, ya), (xb, yb) = points.xy[a].tolist(), points.xy[b].tolist()
+    dbeam = abs(int(points.index[b]) - int(points.index[a]))
+    if dbeam * inc > params.max_missing_angle:
+        return True
+    factor = _breakpoint_factors(inc, params.breakpoint_angle)
+    r = min(float(points.ranges[a]), float(points.ranges[b]))
+    limit = min(
+        r * float(factor[min(dbeam, len(factor) - 1)]) + params.breakpoint_noise, params.max_jump
+    )
+    return (xb - xa) ** 2 + (yb - ya) ** 2 > limit * limit
+
+
+def _rejoin_onset(
+    points: ScanPoints,
+    sl: ScanLines,
+    bounds: _LineBounds,
+    i: int,
+    g: _Geom,
+    rejoin: _Rejoin,
+    forward: bool,
+    params: ExitParams,
+) -> _Rejoin:
+    """Where the points come back onto the extrapolated reference line ``g`` (line ``i``):
+    the first point toward the gap of the run of points on it (within ``band``) that ends
+    at the rejoin point, if the run begins at an edge.
+
+    A short piece of wall between the gap and the next fitted line (a wall stub between the
+    jamb and a corner, too short to be a line itself, or absorbed into the end of the next
+    wall's line) lies on the extrapolated line: the second jamb is where it begins, not
+    where the next line meets the extrapolation. The points are walked from the rejoin point
+    toward the gap (isolated returns skipped) to the first point off the line, which must
+    lie across a breakpoint (``LineParams``) from the last point on it: the wall piece ends
+    at an edge. A surface that leaves the line without one (the next wall crossing it, a
+    corridor wall, the face of a jamb) only crosses the band there, and ``rejoin`` stands;
+    so it does if the walk reaches the reference line (the wall goes on). The run's first
+    point, projected on the run's line (parallel to the reference, at the run's mean offset
+    from it) and moved half-way to where the next beam toward the gap crosses that line (as
+    in ``_jamb``), is the jamb; the rejoin residual is the run's mean offset.
+    """
+    index = points.index
+    n = len(index)
+    if forward:  # the gap lies at lower beam indices
+        pos, step = int(index.searchsorted(rejoin.beam, side="left")) - 1, -1
+        ref_edge = bounds.lasts[i]
+    else:
+        pos, step = int(index.searchsorted(rejoin.beam, side="right")), 1
+        ref_edge = bounds.firsts[i]
+    xy, inliers, band = points.xy, sl.inliers, params.band
+    onset, total, count = -1, 0.0, 0
+    off = False  # the walk met a point off the line
+    while not off and 0 <= pos < n and pos != ref_edge:
+        k, edge = bounds.locate(pos, forward)
+        if k >= 0:  # a fitted line: its points lie on a straight line, without breakpoints
+            d, d_edge = _distance(g, xy, pos), _distance(g, xy, edge)
+            if abs(d) > band:
+                break
+            if abs(d_edge) > band or k == i:
+                return rejoin  # it leaves the line smoothly, or is the reference itself
+            onset, total, count = edge, total + d + d_edge, count + 2
+            pos = edge + step
+            continue
+        while pos != edge:  # points on no line, up to the next line or the scan's end
+            if inliers[pos]:
+                d = _distance(g, xy, pos)
+                if abs(d) > band:
+                    off = True
+                    break
+                onset, total, count = pos, total + d, count + 1
+            pos += step
+    if not off and not (0 <= pos < n and pos != ref_edge):
+        return rejoin  # the scan's end, or the reference line: the wall goes on
+    if onset < 0 or not _is_break(points, onset, pos, params.lines):
+        return rejoin
+    # the run's own line: parallel to the reference, at the run's mean offset (a crooked
+    # wall's next piece may lie a few centimetres off the extrapolated line)
+    shift = total / count
+    px, py = xy[onset].tolist()
+    d = g.nx * px + g.ny * py - g.offset - shift
+    edge_xy = np.array([px - d * g.nx, py - d * g.ny])
+    toward_gap = np.array([-g.dx, -g.dy] if forward else [g.dx, g.dy])
+    if float((rejoin.point - edge_xy) @ toward_gap) >= 0.0:
+        return rejoin  # not before the rejoin point: nothing to move
+    beam = int(index[onset])
+    normal = np.array([g.nx, g.ny])
+    offset = g.offset + shift
+    point = _half_beam_edge(points, normal, offset, edge_xy, toward_gap, beam + step, params)
+    return _Rejoin(point, float(beam), abs(shift), rejoin.angle)
 
 
 def _gap_evidence(
@@ -836,6 +1086,7 @@ def detect_exits(
     shortest = params.min_width - params.width_tolerance
     longest = params.max_width + params.width_tolerance
     geoms = [_Geom.of(line) for line in sl.lines]
+    bounds = _LineBounds.of(sl.lines, len(points))
     slope_error = [_slope_error(line) for line in sl.lines]
     found: list[Exit] = []
     for i in range(n):
@@ -851,11 +1102,19 @@ def detect_exits(
                     continue
                 if first is None:
                     first = _jamb(points, sl.lines, i, forward, params)
+                fx, fy = first.tolist()
                 px, py = rejoin.point.tolist()
-                along = (px - float(first[0])) * ox + (py - float(first[1])) * oy
+                along = (px - fx) * ox + (py - fy) * oy
                 if along < shortest:
                     continue  # a corner at the jamb, or the wall resuming after lost beams
-                if along <= longest and along * slope_error[i] <= params.max_extrapolation_error:
+                # the onset only moves the rejoin point toward the gap: if it comes back less
+                # than a door's width from the jamb, the wall goes on, and there is no exit
+                rejoin = _rejoin_onset(points, sl, bounds, i, g, rejoin, forward, params)
+                px, py = rejoin.point.tolist()
+                along = (px - fx) * ox + (py - fy) * oy
+                if shortest <= along <= longest and (
+                    along * slope_error[i] <= params.max_extrapolation_error
+                ):
                     ex = _exit_from(points, sl, i, j, first, rejoin, direction, params)
                 break
             if ex is not None:

@@ -164,7 +164,17 @@ def run_mission(options: RunOptions, registry: Any, make_io: IOFactory) -> dict[
 
     prep = prepare(options, registry)
     out = options.out or Path("runs") / options.tree.stem
-    io = make_io(prep.world, options.profile, options.seed)
+    # --- hospital (pico_bt.hospital_run): world-model files, phase 2 alone ---
+    hospital = prep.mission == "hospital"
+    io_world = prep.world
+    if hospital:
+        from pico_bt import hospital_run
+
+        hospital_run.check_world_model_file(options.world_model)
+        if options.world_model is not None:
+            io_world = hospital_run.phase_two_world(prep.world)
+    # --- end hospital ---
+    io = make_io(io_world, options.profile, options.seed)
     runner = MissionRunner(
         prep.loaded.root,
         io,
@@ -174,12 +184,20 @@ def run_mission(options: RunOptions, registry: Any, make_io: IOFactory) -> dict[
     )
     estimated: list[tuple[float, float, float]] = []
     true_track: list[tuple[float, float, float]] = []
+    localised: list[tuple[float, float, float]] = []
+    if hospital:  # --- hospital: the tree reads and writes the world model files ---
+        out.mkdir(parents=True, exist_ok=True)
+        hospital_run.seed_blackboard(out, options.world_model)
 
     def record_tracks(info: TickInfo) -> None:
         odom = info.snapshot.odometry
         if odom is not None:
             estimated.append(odometry_to_world(prep.world, odom.x, odom.y, odom.a))
         true_track.append(tuple(io.truth.pose))  # type: ignore[arg-type]
+        if hospital:  # --- hospital: the localised pose ---
+            pose = hospital_run.localised_pose(prep.world)
+            if pose is not None:
+                localised.append(pose)
 
     runner.add_observer(record_tracks)
     # --- run log (pico_bt.runlog): streamed per tick from an observer and a visitor ---
@@ -223,14 +241,23 @@ def run_mission(options: RunOptions, registry: Any, make_io: IOFactory) -> dict[
 
     summary = summarise(options, prep, outcome, io.truth, wall)
     out.mkdir(parents=True, exist_ok=True)
+    tracks = [
+        Track(np.asarray(true_track).reshape(-1, 3), (20, 120, 40), "true"),
+        Track(np.asarray(estimated).reshape(-1, 3), (200, 80, 20), "estimated (odometry)"),
+    ]
+    if hospital:  # --- hospital: score, the final world model, the localised track ---
+        fields = hospital_run.hospital_fields(prep.world, io.truth, getattr(io, "speech", None))
+        summary.update(fields)
+        summary["success"] = summary["success"] and hospital_run.succeeded(
+            fields, phase_two_alone=options.world_model is not None
+        )
+        hospital_run.write_world_model(out)
+        tracks.append(Track(np.asarray(localised).reshape(-1, 3), (40, 60, 200), "estimated (localised)"))
     atomic_write_text(out / "summary.json", _json(summary))
     draw_map(
         prep.world,
         out / "trajectory.png",
-        tracks=[
-            Track(np.asarray(true_track).reshape(-1, 3), (20, 120, 40), "true"),
-            Track(np.asarray(estimated).reshape(-1, 3), (200, 80, 20), "estimated (odometry)"),
-        ],
+        tracks=tracks,
         title=f"{prep.world.name}: {summary['result']}",
     )
     return summary

@@ -26,8 +26,8 @@ from pico_bt.world_model import Door, WorldModel, route
 
 # m: the points in front of and behind a door lie this far from its span, on its centre line:
 # the robot (radius 0.2 m) is then clear of the wall and faces the opening square on.
-PASSAGE_BEFORE = 0.5
-PASSAGE_AFTER = 0.5
+PASSAGE_BEFORE = 0.4
+PASSAGE_AFTER = 0.4
 
 Point = tuple[float, float]
 
@@ -112,12 +112,10 @@ def push_order(doors: list[Door], position: FloatArray) -> list[int]:
     return [d.id for d in ranked]
 
 
-def doors_to_explore(model: WorldModel, room_id: int, exclude: set[int] | None = None) -> list[Door]:
+def doors_to_explore(
+    model: WorldModel, room_id: int, exclude: set[int] | None = None
+) -> list[Door]:
     """The doors of a room whose far side is unknown (the rooms still to explore behind them)."""
     skip = exclude or set()
     room = model.room(room_id)
-    return [
-        model.door(i)
-        for i in room.doors
-        if len(model.door(i).rooms) == 1 and i not in skip
-    ]
+    return [model.door(i) for i in room.doors if len(model.door(i).rooms) == 1 and i not in skip]

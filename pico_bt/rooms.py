@@ -99,9 +99,7 @@ class Rectangle:
 
     def from_frame(self, uv: FloatArray) -> FloatArray:
         q = np.asarray(uv, dtype=float)
-        return np.asarray(
-            self.centre + q[..., 0:1] * self.axis + q[..., 1:2] * self.normal
-        )
+        return np.asarray(self.centre + q[..., 0:1] * self.axis + q[..., 1:2] * self.normal)
 
     def corners(self) -> FloatArray:
         """The four corners ``(4, 2)``, counter-clockwise from (-u, -v)."""
@@ -156,7 +154,9 @@ class Rectangle:
         normal = np.array([-axis[1], axis[0]])
         u = (c - centre) @ axis
         v = (c - centre) @ normal
-        return Rectangle.from_limits(centre, angle, float(u.min()), float(u.max()), float(v.min()), float(v.max()))
+        return Rectangle.from_limits(
+            centre, angle, float(u.min()), float(u.max()), float(v.min()), float(v.max())
+        )
 
 
 # --- fitting ------------------------------------------------------------------------------
@@ -404,3 +404,57 @@ def doors_on_rectangle(
         if (on_side and along_u) or (on_end and along_v):
             out.append(d)
     return out
+
+
+# --- where to scan a room from ------------------------------------------------------------
+
+# m: a door's centre lies at least this far from a room's corner (a jamb wall of 0.3 m beside
+# a door at least 0.6 m wide): the wall positions a door could be centred at.
+DOOR_FROM_CORNER = 0.6
+# rad: doors are detected up to 75 degrees off their normal; plan for 65 (a margin for noise).
+SCAN_INCIDENCE = math.radians(65.0)
+SCAN_RANGE = 6.0  # m: beyond this the jambs are too sparse to average well
+SCAN_INSET = 0.45  # m: the scan point keeps the robot (0.2 m) and the safety distance off the walls
+SCAN_GRID = 0.1  # m, candidate spacing
+SCAN_WALL_STEP = 0.1  # m, spacing of the wall positions checked
+
+
+def scan_point(rect: Rectangle, entry: FloatArray) -> FloatArray:
+    """The point nearest ``entry`` from which every place a door could be in the room's walls
+    is seen within ``SCAN_INCIDENCE`` of its normal and ``SCAN_RANGE`` (the room's centre when
+    no point qualifies).
+
+    Turning about 180 degrees there covers all directions with PICO's +-2 rad laser, so every
+    door of the room is detectable from it; nearer the entrance it saves the drive to the
+    centre and back.
+    """
+    hu, hv = rect.half_u - SCAN_INSET, rect.half_v - SCAN_INSET
+    if hu <= 0 or hv <= 0:
+        return rect.centre
+    us = np.arange(-hu, hu + 1e-9, SCAN_GRID)
+    vs = np.arange(-hv, hv + 1e-9, SCAN_GRID)
+    cu, cv = np.meshgrid(us, vs)
+    cand = np.column_stack([cu.ravel(), cv.ravel()])  # room frame
+    ok = np.ones(len(cand), dtype=bool)
+    for axis in (0, 1):
+        half = rect.half_u if axis == 0 else rect.half_v
+        other = rect.half_v if axis == 0 else rect.half_u
+        span = other - DOOR_FROM_CORNER
+        if span < 0:
+            continue
+        pos = np.arange(-span, span + 1e-9, SCAN_WALL_STEP)
+        for sign in (-1.0, 1.0):
+            wall = np.zeros((len(pos), 2))
+            wall[:, axis] = sign * half
+            wall[:, 1 - axis] = pos
+            d = cand[:, None, :] - wall[None, :, :]  # from the wall position to the candidate
+            depth = -sign * d[:, :, axis]  # along the wall's inward normal
+            dist = np.hypot(d[:, :, 0], d[:, :, 1])
+            seen = (depth > 0) & (depth >= dist * math.cos(SCAN_INCIDENCE)) & (dist <= SCAN_RANGE)
+            ok &= seen.all(axis=1)
+    if not ok.any():
+        return rect.centre
+    e = rect.to_frame(np.asarray(entry, dtype=float))
+    good = cand[ok]
+    best = good[int(np.argmin(np.hypot(*(good - e).T)))]
+    return np.asarray(rect.from_frame(best))

@@ -432,6 +432,17 @@ def _new_room_behind(model: WorldModel, door: Door, parent: Room) -> tuple[World
     return model, new_id
 
 
+WALL_DECIMALS = 4  # saved wall coordinates are rounded to 0.1 mm: far below the laser's noise
+
+
+def with_walls(model: WorldModel, walls: FloatArray | None) -> WorldModel:
+    """``model`` carrying the mapped ``walls`` ``(N, 4)`` (m), rounded to 0.1 mm."""
+    w = np.zeros((0, 4)) if walls is None else np.asarray(walls, dtype=float).reshape(-1, 4)
+    w = np.round(w, WALL_DECIMALS)
+    rows = tuple((float(a), float(b), float(c), float(d)) for a, b, c, d in w)
+    return model.model_copy(update={"walls": rows})
+
+
 def mark_explored(model: WorldModel, room_id: int, explored: bool = True) -> WorldModel:
     return _replace_room(model, model.room(room_id).model_copy(update={"explored": explored}))
 

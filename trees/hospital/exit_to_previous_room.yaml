@@ -19,7 +19,7 @@ root:
             memory: true
             children:
               - {type: PlanRoute, name: Plan to the front of the entrance, to: front_of_entrance}
-              - {type: FollowRoute, name: Drive to the front of the entrance}
+              - {type: FollowRoute, name: Drive to the front of the entrance, stop: false}
           - type: SuccessIsFailure
             name: Then plan again
             child:
@@ -42,7 +42,7 @@ root:
         name: Go out or recover
         memory: true
         children:
-          - {type: PassThroughDoor, name: Out through the entrance, door: entrance}
+          - {type: PassThroughDoor, name: Out through the entrance, door: entrance, stop: false}
           - type: SuccessIsFailure
             name: Then try again
             child:

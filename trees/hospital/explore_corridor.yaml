@@ -1,15 +1,13 @@
 description: >-
-  Low state EXPLORE_CORRIDOR: look behind the start (the parking wall and any door beside it),
-  measure the hallway, drive along its centre line to its end counting its doors, and push
-  them on the door stack (nearest on top).
+  Low state EXPLORE_CORRIDOR: measure the hallway from the start, drive along its centre line
+  toward its end counting its doors until 2 m before the end wall (from there every door up
+  to the end is in view, at most 67 degrees off its normal), and push them on the door stack
+  (nearest on top).
 root:
   type: Sequence
   name: Explore the corridor
   memory: true
   children:
-    - {type: TurnBy, name: Turn to the parking wall, angle_deg: 180}
-    - {type: AverageFeatures, name: Look behind the start, scans: 10}
-    - {type: TurnBy, name: Turn back down the hallway, angle_deg: 180}
     - {type: MeasureHallway, name: Measure the hallway}
     - type: Retry
       name: Re-localise when lost
@@ -19,7 +17,7 @@ root:
         name: Drive or recover
         memory: true
         children:
-          - {type: ExploreCorridor, name: Drive to the end counting doors}
+          - {type: ExploreCorridor, name: Drive to the end counting doors, toward: end, stop_m: 2.0}
           - type: SuccessIsFailure
             name: Then drive on
             child:

@@ -1,6 +1,6 @@
 description: >-
-  Low state EXPLORE_ROOM: measure the room on entering, drive to its centre, stand still and
-  average 10 scans, turn about 180 degrees and average 10 more; put its corners and new doors
+  Low state EXPLORE_ROOM: measure the room on entering, drive to the point nearest the door
+  from which all its walls are seen well (the centre at most), stand still and average 10 scans, turn about 180 degrees and average 10 more; put its corners and new doors
   in the world model and push the doors still to explore.
 root:
   type: Sequence
@@ -8,10 +8,10 @@ root:
   memory: true
   children:
     - {type: MeasureRoom, name: Measure the room}
-    - {type: PlanRoute, name: Plan to the room centre, to: room_centre}
-    - {type: FollowRoute, name: Drive to the room centre}
+    - {type: PlanRoute, name: Plan to the scan point, to: scan_point}
+    - {type: FollowRoute, name: Drive to the scan point}
     - {type: AverageFeatures, name: Average 10 scans, scans: 10}
-    - {type: TurnBy, name: Turn about 180 deg, angle_deg: 180}
+    - {type: TurnInPlace, name: Turn about 180 deg, angle_deg: 180}
     - {type: AverageFeatures, name: Average 10 more scans, scans: 10, append: true}
     - {type: AddRoomToWorldModel, name: Put the room in the world model}
     - {type: PushRoomDoors, name: Push the room's new doors}

@@ -11,7 +11,7 @@ root:
     name: Go through or recover
     memory: true
     children:
-      - {type: PassThroughDoor, name: Through the next door, door: next}
+      - {type: PassThroughDoor, name: Through the next door, door: next, stop: false}
       - type: SuccessIsFailure
         name: Then try again
         child:

@@ -1,6 +1,6 @@
 description: >-
   Low state GO_TO_NEXT_ROOM: drive to the point in front of the next door (top of the door
-  stack), facing it; re-plan when blocked, re-localise when the pose is lost.
+  stack), facing it, handing over on the move; re-plan when blocked, re-localise when the pose is lost.
 root:
   type: Retry
   name: Re-plan when blocked
@@ -15,7 +15,7 @@ root:
         memory: true
         children:
           - {type: PlanRoute, name: Plan to the front of the next door, to: front_of_next_door}
-          - {type: FollowRoute, name: Drive to the front of the next door}
+          - {type: FollowRoute, name: Drive to the front of the next door, stop: false}
       - type: SuccessIsFailure
         name: Then plan again
         child:

@@ -1,32 +1,52 @@
 description: >-
-  Low state GO_TO_START: drive along the hallway to 1 m before the parking wall, facing it;
-  re-plan when blocked, re-localise when the pose is lost.
+  Low state GO_TO_START: drive back along the hallway's centre line to 0.5 m before the
+  parking wall, facing it, counting doors on the way (facing the parking wall PICO sees the
+  doors beside and behind the start, which it could not see when it set off); rooms behind
+  new doors are explored before driving back again.
 root:
   type: Retry
-  name: Re-plan when blocked
-  num_failures: 3
+  name: Until no door is left on the way back
+  num_failures: 4
   child:
-    type: Selector
-    name: Drive or recover
+    type: Sequence
+    name: Back to the start
     memory: true
     children:
-      - type: Sequence
-        name: To the start
-        memory: true
-        children:
-          - {type: PlanRoute, name: Plan to the parking approach, to: parking_approach}
-          - {type: FollowRoute, name: Drive to the parking approach}
-      - type: SuccessIsFailure
-        name: Then plan again
+      - type: Retry
+        name: Re-localise when lost
+        num_failures: 3
         child:
           type: Selector
-          name: Recover
+          name: Drive or recover
           memory: true
           children:
-            - type: Sequence
-              name: Re-localise
+            - {type: ExploreCorridor, name: Drive back to the start counting doors, toward: start, stop_m: 0.5}
+            - type: SuccessIsFailure
+              name: Then drive on
+              child:
+                type: Selector
+                name: Recover
+                memory: true
+                children:
+                  - type: Sequence
+                    name: Re-localise
+                    memory: true
+                    children:
+                      - {type: HasFailedBecause, name: "Pose lost?", reasons: [pose_lost]}
+                      - {type: Relocalise, name: Re-localise}
+                  - {type: HasFailedBecause, name: "Blocked?", reasons: [setpoint_blocked]}
+      - {type: PushRoomDoors, name: Push the doors found on the way back}
+      - type: Selector
+        name: No door left, or explore and drive back again
+        memory: true
+        children:
+          - {type: IsDoorStackEmpty, name: "No door found on the way back?"}
+          - type: SuccessIsFailure
+            name: Then drive back again
+            child:
+              type: Sequence
+              name: Explore the rooms found on the way back
               memory: true
               children:
-                - {type: HasFailedBecause, name: "Pose lost?", reasons: [pose_lost]}
-                - {type: Relocalise, name: Re-localise}
-            - {type: HasFailedBecause, name: "Blocked?", reasons: [setpoint_blocked]}
+                - include: visit_doors.yaml
+                - include: back_to_hallway.yaml

@@ -7,7 +7,7 @@ root:
   memory: true
   children:
     - {type: ApproachWall, name: To 0.3 m before the wall, clearance_m: 0.3}
-    - {type: TurnBy, name: Turn around, angle_deg: 180}
+    - {type: TurnInPlace, name: Turn around, angle_deg: 180}
     - {type: ReverseUntilContact, name: Reverse until touching the wall}
     - {type: Stop, name: Stop at the wall}
     - {type: Say, name: Announce parking, text: "I am parked!"}

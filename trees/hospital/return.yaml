@@ -1,26 +1,13 @@
 description: >-
-  High state RETURN_TO_INIT: back out to the hallway if needed, drive to the start, park
-  backwards against the parking wall and save the world model (the end of phase 1).
+  High state RETURN_TO_INIT: back out to the hallway if needed, drive to the start (exploring
+  any door seen on the way back), park backwards against the parking wall and save the world
+  model (the end of phase 1).
 root:
   type: Sequence
   name: Return to the start and park
   memory: true
   children:
-    - type: Retry
-      name: Back out to the hallway
-      num_failures: 6
-      child:
-        type: Selector
-        name: In the hallway
-        memory: true
-        children:
-          - {type: IsInHallway, name: "In the hallway?"}
-          - type: Sequence
-            name: Back out one room
-            memory: true
-            children:
-              - include: exit_to_previous_room.yaml
-              - {type: IsInHallway, name: "Now in the hallway?"}
+    - include: back_to_hallway.yaml
     - include: go_to_start.yaml
     - include: park.yaml
     - {type: SaveWorldModel, name: Save the world model at the end of phase 1}

@@ -16,7 +16,7 @@ root:
           name: Turn and look again
           memory: true
           children:
-            - {type: TurnBy, name: Turn about 180 deg, angle_deg: 180}
+            - {type: TurnInPlace, name: Turn about 180 deg, angle_deg: 180}
             - {type: FindObject, name: Look for the object again}
     - {type: StandNextToObject, name: Drive next to the object}
     - {type: Stop, name: Stop next to the object}
