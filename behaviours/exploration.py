@@ -74,8 +74,10 @@ UNKNOWN_BACK = 1.0
 END_BAND = 0.3
 # ... needing this many of them.
 END_MIN_POINTS = 8
-# A door is counted in the corridor once seen in this many scans while driving past.
+# A door is counted in the corridor once seen in this many scans while driving past ...
 CORRIDOR_MIN_SIGHTINGS = 3
+# ... looking for doors in every this many scans (at 0.5 m/s, one every 0.1 m).
+DOOR_SCAN_EVERY = 2
 # m: stand still means the last command sent was slower than this.
 STILL_SPEED = 1e-3
 # Scans an average may wait for, per scan asked (a late or lost scan is not fatal).
@@ -340,6 +342,9 @@ class ExploreCorridor(_Reader):
         ahead = (np.abs(uv[:, 1]) < band) & (along > robot_u + 0.3) & supported_mask(points)
         if np.count_nonzero(ahead) >= END_MIN_POINTS:
             self.end_u = float(np.percentile(along[ahead], 10))
+        self.scan += 1
+        if self.scan % DOOR_SCAN_EVERY:
+            return  # a door stays in view for metres: every other scan is plenty
         open_hall = Rectangle(hall.cx, hall.cy, hall.angle, hall.half_u + UNKNOWN_END, hall.half_v)
         for a, b in scan_doors(points, self.lines(), pose):
             d = AveragedDoor((float(a[0]), float(a[1])), (float(b[0]), float(b[1])), 1, 0.0)
@@ -348,7 +353,6 @@ class ExploreCorridor(_Reader):
             on_end = end_rect is not None and doors_on_rectangle([d], end_rect)
             if on_sides or on_end:
                 self.tracker.add(a, b, self.scan)
-        self.scan += 1
 
     def _limits(self, hall: Rectangle) -> tuple[float, float]:
         """The hallway's (u_min, u_max) with the end driven to as measured."""

@@ -64,6 +64,12 @@ COVERED_DISTANCE = 0.04
 BEYOND_WALL_END = 0.03
 # m: points farther than this from every mapped wall are left to the match's own gate.
 FILTER_REACH = 0.5
+# The scan match starts from the odometry prediction at most 0.2 m (or 0.3 rad) after the
+# last fix, a few centimetres off: a 0.3 m gate shrinking to 0.1 m in 4 iterations, stopping
+# at 0.1 mm steps, converges as well as the library's wider defaults at about half the cost.
+MATCH_GATE_START = 0.3  # m
+MATCH_GATE_ITERATIONS = 4
+MATCH_STEP_TOLERANCE = 1e-4  # m and rad
 # Candidate poses a re-localisation tries around the current one (m, rad).
 RELOCALISE_OFFSETS = (0.0, -0.25, 0.25)
 RELOCALISE_TURNS = (0.0, -0.15, 0.15)
@@ -161,8 +167,8 @@ class Localise(PicoBehaviour):
         correct_every_m: float = Field(
             default=0.2, gt=0, le=0.2, description="laser fix at least every, m"
         )
-        correct_every_rad: float = Field(default=0.2, gt=0, description="and every turn of, rad")
-        map_every_m: float = Field(default=0.25, gt=0, description="merge the walls seen every, m")
+        correct_every_rad: float = Field(default=0.3, gt=0, description="and every turn of, rad")
+        map_every_m: float = Field(default=0.3, gt=0, description="merge the walls seen every, m")
         map_every_rad: float = Field(default=0.3, gt=0, description="and every turn of, rad")
         mapping: bool = Field(
             default=True, description="build the wall map (phase 1) unless /mapping says"
@@ -194,7 +200,13 @@ class Localise(PicoBehaviour):
             self.bb.register_key(key, access=Access.WRITE)
         p = self.params
         self.loc_params = LocaliserParams(
-            match=MatchParams(max_points=p.max_points, min_inlier_ratio=p.min_inlier_ratio),
+            match=MatchParams(
+                max_points=p.max_points,
+                min_inlier_ratio=p.min_inlier_ratio,
+                gate_start=MATCH_GATE_START,
+                gate_iterations=MATCH_GATE_ITERATIONS,
+                step_tolerance=MATCH_STEP_TOLERANCE,
+            ),
             correct_every=p.correct_every_m,
             correct_every_turn=p.correct_every_rad,
         )
@@ -251,9 +263,10 @@ class Localise(PicoBehaviour):
     def _reset(self, candidates: list[Any], points: ScanPoints, index: WallIndex) -> str:
         """Match the scan from every candidate pose; the best accepted match becomes the pose."""
         prior = np.diag(np.square(RESET_PRIOR_STD))
+        wide = MatchParams(max_points=self.params.max_points, min_inlier_ratio=self.params.min_inlier_ratio)
         best = None
         for c in candidates:
-            m = match_scan(points, index, np.asarray(c, dtype=float), prior, self.loc_params.match)
+            m = match_scan(points, index, np.asarray(c, dtype=float), prior, wide)
             if m.accepted and (
                 best is None or (m.inlier_ratio, -m.rms) > (best.inlier_ratio, -best.rms)
             ):
@@ -393,8 +406,10 @@ class TrackRoom(PicoBehaviour):
         if model is None or pose is None:
             self.feedback_message = "no world model or pose yet"
             return Status.RUNNING
-        model = move_to(model, ModelPose(x=pose.x, y=pose.y, yaw=pose.yaw))
-        self.bb.set(keys.WORLD_MODEL, model)
+        p = model.pose
+        if (p.x, p.y, p.yaw) != (pose.x, pose.y, pose.yaw):
+            model = move_to(model, ModelPose(x=pose.x, y=pose.y, yaw=pose.yaw))
+            self.bb.set(keys.WORLD_MODEL, model)
         room = model.room(model.current_room)
         self.feedback_message = f"in {room.kind} {room.name}"
         return Status.RUNNING

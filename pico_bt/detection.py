@@ -46,7 +46,10 @@ occluding corner) and the wall does not visibly go on inside it (lost beams).
 The jambs: where a wall turns a corner into the next line of its cluster (a corridor wall
 meeting the jamb), the crossing of the two lines; otherwise half-way between the last wall
 point and where the next beam crosses the wall line (the true edge lies uniformly between
-the two, so this removes the half-spacing bias). The search in both directions and the
+the two, so this removes the half-spacing bias). The second jamb is where the points come
+back onto the extrapolated line: where the rejoining line reaches it, unless a run of
+points on it lies before that, beginning at an edge (a wall stub too short to be a line,
+between the jamb and a corner; ``_rejoin_onset``). The search in both directions and the
 averaging of coincident results is ``pico_bt.features``.
 
 The furthest point is the farthest of at least ``min_beams`` consecutive valid beams whose
@@ -153,6 +156,10 @@ class ExitParams:
     max_angle: float = math.radians(10.0)
     # m, the far jamb must lie this close to the extrapolated wall line to "rejoin" it.
     rejoin_distance: float = 0.1
+    # points back on the extrapolated line (within ``band``) next to the far jamb but on no
+    # wall line are a piece of the wall (a stub too short for a line) when at least this many:
+    # one alone may be where a surface crossing the line (a corridor wall) passes it.
+    min_rejoin_points: int = 2
     # m, a point inside the gap this far in front of the wall line is an occluder, not a gap ...
     front_margin: float = 0.05
     # ... when at least this many are (fewer are stray returns next to a jamb).
@@ -627,6 +634,15 @@ class ScanLines:
     lines: tuple[LineSegment, ...]
     inliers: BoolArray  # (N,) over ScanPoints: False for isolated returns
 
+    @functools.cached_property
+    def _search(self) -> _LineSearch:
+        """The lines as the exit search uses them (both directions share them)."""
+        return _LineSearch(
+            [_Geom.of(line) for line in self.lines],
+            [_slope_error(line) for line in self.lines],
+            _LineBounds.of(self.lines, len(self.inliers)),
+        )
+
 
 def segment_scan(points: ScanPoints, params: LineParams = LineParams()) -> ScanLines:
     """Wall lines of one scan by split-and-merge, with the inlier mask (module docstring)."""
@@ -693,11 +709,6 @@ def fit_lines(points: ScanPoints, params: LineParams = LineParams()) -> tuple[Li
 # --- exits --------------------------------------------------------------------------------
 
 
-def _beam_direction(points: ScanPoints, beam: int) -> FloatArray:
-    a = points.angle_min + points.angle_increment * beam
-    return np.array([math.cos(a), math.sin(a)])
-
-
 def _beam_of(points: ScanPoints, xy: FloatArray) -> float:
     """The (fractional) beam index whose ray passes through ``xy``."""
     return (math.atan2(float(xy[1]), float(xy[0])) - points.angle_min) / points.angle_increment
@@ -713,51 +724,70 @@ def line_crossing(a: LineSegment, b: LineSegment) -> FloatArray | None:
 
 
 def _jamb(
-    points: ScanPoints, lines: tuple[LineSegment, ...], i: int, at_end: bool, params: ExitParams
+    points: ScanPoints,
+    lines: tuple[LineSegment, ...],
+    i: int,
+    at_end: bool,
+    params: ExitParams,
+    geoms: list[_Geom] | None = None,
 ) -> FloatArray:
     """The edge of line ``i`` toward the gap (its end if ``at_end``, else its start).
 
     Where the wall turns a corner into the next line of its cluster (a corridor wall meeting
     the jamb), the edge is the corner: the crossing of the two lines. Otherwise the true edge
     lies between the last wall point and where the next beam crosses the wall line, and the
-    midpoint of the two removes the half-spacing bias.
+    midpoint of the two removes the half-spacing bias. ``geoms``: the lines' ``_Geom``.
     """
     line = lines[i]
-    if at_end:
-        edge, outward, beam = line.end, line.direction, int(points.index[line.last]) + 1
-    else:
-        edge, outward, beam = line.start, -line.direction, int(points.index[line.first]) - 1
     k = i + 1 if at_end else i - 1
-    if 0 <= k < len(lines) and lines[k].cluster == line.cluster:
-        turn = math.acos(min(1.0, abs(float(line.direction @ lines[k].direction))))
-        corner = line_crossing(line, lines[k]) if turn >= params.min_corner_angle else None
-        if corner is not None and float(np.hypot(*(corner - edge))) <= params.max_jamb_extension:
-            return corner
-    return _half_beam_edge(points, line.normal, line.offset, edge, outward, beam, params)
+    neighbour = 0 <= k < len(lines) and lines[k].cluster == line.cluster
+    if geoms is None:
+        g = _Geom.of(line)
+        h = _Geom.of(lines[k]) if neighbour else g
+    else:
+        g, h = geoms[i], geoms[k] if neighbour else geoms[i]
+    if at_end:
+        ex, ey, ox, oy, beam = g.ex, g.ey, g.dx, g.dy, int(points.index[line.last]) + 1
+    else:
+        ex, ey, ox, oy, beam = g.sx, g.sy, -g.dx, -g.dy, int(points.index[line.first]) - 1
+    if neighbour:
+        turn = math.acos(min(1.0, abs(g.dx * h.dx + g.dy * h.dy)))
+        det = g.nx * h.ny - g.ny * h.nx  # as in ``line_crossing``
+        if turn >= params.min_corner_angle and abs(det) >= _PARALLEL_COS:
+            cx = (g.offset * h.ny - g.ny * h.offset) / det
+            cy = (g.nx * h.offset - g.offset * h.nx) / det
+            if math.hypot(cx - ex, cy - ey) <= params.max_jamb_extension:
+                return np.array([cx, cy])
+    return np.array(_half_beam_edge(points, g.nx, g.ny, g.offset, ex, ey, ox, oy, beam, params))
 
 
 def _half_beam_edge(
     points: ScanPoints,
-    normal: FloatArray,
+    nx: float,
+    ny: float,
     offset: float,
-    edge: FloatArray,
-    outward: FloatArray,
+    ex: float,
+    ey: float,
+    ox: float,
+    oy: float,
     beam: int,
     params: ExitParams,
-) -> FloatArray:
-    """Half-way from ``edge`` (the last point on the line ``normal . p = offset``, projected
-    on it) to where ``beam``, the next beam toward the gap, crosses the line: the true edge
-    lies uniformly between the two. ``edge`` itself if the crossing is not within
-    ``max_jamb_extension`` beyond it along ``outward``."""
-    u = _beam_direction(points, beam)
-    cos = float(u @ normal)
+) -> tuple[float, float]:
+    """Half-way from the edge ``(ex, ey)`` (the last point on the line ``n . p = offset``,
+    projected on it) to where ``beam``, the next beam toward the gap, crosses the line: the
+    true edge lies uniformly between the two. The edge itself if the crossing is not within
+    ``max_jamb_extension`` beyond it along ``(ox, oy)`` (outward, unit)."""
+    a = points.angle_min + points.angle_increment * beam
+    ux, uy = math.cos(a), math.sin(a)
+    cos = ux * nx + uy * ny
     if cos < _PARALLEL_COS:
-        return edge
-    crossing = u * (offset / cos)
-    ext = float((crossing - edge) @ outward)
+        return ex, ey
+    t = offset / cos
+    ext = (ux * t - ex) * ox + (uy * t - ey) * oy
     if 0.0 < ext <= params.max_jamb_extension:
-        return np.asarray(edge + 0.5 * ext * outward)
-    return edge
+        half = 0.5 * ext
+        return ex + half * ox, ey + half * oy
+    return ex, ey
 
 
 @dataclass(frozen=True)
@@ -794,6 +824,13 @@ class _Geom:
     def distance_to_segment(self, x: float, y: float) -> float:
         t = min(max((x - self.sx) * self.dx + (y - self.sy) * self.dy, 0.0), self.length)
         return math.hypot(x - self.sx - t * self.dx, y - self.sy - t * self.dy)
+
+
+@dataclass(frozen=True)
+class _LineSearch:
+    geoms: list[_Geom]
+    slope_errors: list[float]  # rad, ``_slope_error`` of each line
+    bounds: _LineBounds
 
 
 def _slope_error(line: LineSegment) -> float:
@@ -834,7 +871,7 @@ def _rejoin(
         residual = abs(g.nx * nx + g.ny * ny - g.offset)
         if residual > params.rejoin_distance:
             return None
-        point = _jamb(points, lines, j, not forward, params)
+        point = _jamb(points, lines, j, not forward, params, geoms)
         beam = float(points.index[lines[j].first if forward else lines[j].last])
         return _Rejoin(point, beam, residual, math.acos(cos))
     if collinear:
@@ -892,7 +929,8 @@ def _is_break(points: ScanPoints, a: int, b: int, params: LineParams) -> bool:
     limit = min(
         r * float(factor[min(dbeam, len(factor) - 1)]) + params.breakpoint_noise, params.max_jump
     )
-    return (xb - xa) ** 2 + (yb - ya) ** 2 > limit * limit
+    dx, dy = xb - xa, yb - ya
+    return dx * dx + dy * dy > limit * limit
 
 
 def _rejoin_onset(
@@ -906,21 +944,22 @@ def _rejoin_onset(
     params: ExitParams,
 ) -> _Rejoin:
     """Where the points come back onto the extrapolated reference line ``g`` (line ``i``):
-    the first point toward the gap of the run of points on it (within ``band``) that ends
+    the first point, toward the gap, of the run of points on it (within ``band``) that ends
     at the rejoin point, if the run begins at an edge.
 
     A short piece of wall between the gap and the next fitted line (a wall stub between the
     jamb and a corner, too short to be a line itself, or absorbed into the end of the next
     wall's line) lies on the extrapolated line: the second jamb is where it begins, not
     where the next line meets the extrapolation. The points are walked from the rejoin point
-    toward the gap (isolated returns skipped) to the first point off the line, which must
-    lie across a breakpoint (``LineParams``) from the last point on it: the wall piece ends
-    at an edge. A surface that leaves the line without one (the next wall crossing it, a
-    corridor wall, the face of a jamb) only crosses the band there, and ``rejoin`` stands;
-    so it does if the walk reaches the reference line (the wall goes on). The run's first
-    point, projected on the run's line (parallel to the reference, at the run's mean offset
-    from it) and moved half-way to where the next beam toward the gap crosses that line (as
-    in ``_jamb``), is the jamb; the rejoin residual is the run's mean offset.
+    toward the gap (isolated returns skipped) to the first point off the line. The run must
+    hold ``min_rejoin_points`` and that point must lie across a breakpoint (``LineParams``)
+    from it: the piece of wall ends at an edge. A surface that leaves the line without one
+    (the next wall crossing it, a corridor wall, the face of a jamb) only passes through the
+    band, and ``rejoin`` stands; so it does if the walk reaches the reference line (the wall
+    goes on). The run's first point, projected on the run's line (parallel to the
+    reference, at the run's mean offset from it) and moved half-way to where the next beam
+    toward the gap crosses that line (as in ``_jamb``), is the jamb; the rejoin residual is
+    the run's mean offset.
     """
     index = points.index
     n = len(index)
@@ -954,22 +993,22 @@ def _rejoin_onset(
             pos += step
     if not off and not (0 <= pos < n and pos != ref_edge):
         return rejoin  # the scan's end, or the reference line: the wall goes on
-    if onset < 0 or not _is_break(points, onset, pos, params.lines):
+    if count < params.min_rejoin_points or not _is_break(points, onset, pos, params.lines):
         return rejoin
     # the run's own line: parallel to the reference, at the run's mean offset (a crooked
     # wall's next piece may lie a few centimetres off the extrapolated line)
     shift = total / count
     px, py = xy[onset].tolist()
     d = g.nx * px + g.ny * py - g.offset - shift
-    edge_xy = np.array([px - d * g.nx, py - d * g.ny])
-    toward_gap = np.array([-g.dx, -g.dy] if forward else [g.dx, g.dy])
-    if float((rejoin.point - edge_xy) @ toward_gap) >= 0.0:
+    ex, ey = px - d * g.nx, py - d * g.ny  # the first point, projected on that line
+    ox, oy = (-g.dx, -g.dy) if forward else (g.dx, g.dy)  # toward the gap
+    rx, ry = rejoin.point.tolist()
+    if (rx - ex) * ox + (ry - ey) * oy >= 0.0:
         return rejoin  # not before the rejoin point: nothing to move
     beam = int(index[onset])
-    normal = np.array([g.nx, g.ny])
     offset = g.offset + shift
-    point = _half_beam_edge(points, normal, offset, edge_xy, toward_gap, beam + step, params)
-    return _Rejoin(point, float(beam), abs(shift), rejoin.angle)
+    point = _half_beam_edge(points, g.nx, g.ny, offset, ex, ey, ox, oy, beam + step, params)
+    return _Rejoin(np.array(point), float(beam), abs(shift), rejoin.angle)
 
 
 def _gap_evidence(
@@ -1085,9 +1124,8 @@ def detect_exits(
     forward = direction is ScanDirection.RIGHT_TO_LEFT
     shortest = params.min_width - params.width_tolerance
     longest = params.max_width + params.width_tolerance
-    geoms = [_Geom.of(line) for line in sl.lines]
-    bounds = _LineBounds.of(sl.lines, len(points))
-    slope_error = [_slope_error(line) for line in sl.lines]
+    search = sl._search
+    geoms, slope_error, bounds = search.geoms, search.slope_errors, search.bounds
     found: list[Exit] = []
     for i in range(n):
         g = geoms[i]
@@ -1101,7 +1139,7 @@ def detect_exits(
                 if rejoin is None:
                     continue
                 if first is None:
-                    first = _jamb(points, sl.lines, i, forward, params)
+                    first = _jamb(points, sl.lines, i, forward, params, geoms)
                 fx, fy = first.tolist()
                 px, py = rejoin.point.tolist()
                 along = (px - fx) * ox + (py - fy) * oy

@@ -86,7 +86,9 @@ def corners(x0: float, x1: float, y0: float, y1: float) -> tuple[Corner, ...]:
     return tuple(Corner(x=x, y=y) for x, y in ((x0, y0), (x1, y0), (x1, y1), (x0, y1)))
 
 
-def hospital_model(current_room: int = HALLWAY_ID, pose: tuple[float, float, float] = (1.0, 0.0, 0.0)) -> WorldModel:
+def hospital_model(
+    current_room: int = HALLWAY_ID, pose: tuple[float, float, float] = (1.0, 0.0, 0.0)
+) -> WorldModel:
     """The small hospital fully explored: hallway 0, A 1, B 2, C 3 (behind B)."""
     doors = (
         Door(id=0, p1=A_DOOR[0], p2=A_DOOR[1], rooms=(0, 1), normal=(0.0, -1.0)),
@@ -94,10 +96,47 @@ def hospital_model(current_room: int = HALLWAY_ID, pose: tuple[float, float, flo
         Door(id=2, p1=C_DOOR[0], p2=C_DOOR[1], rooms=(2, 3), normal=(0.0, 1.0)),
     )
     rooms = (
-        Room(id=0, name="hallway", kind="hallway", depth=0, doors=(0, 1), corners=corners(*HALL), explored=True),
-        Room(id=1, name="A", parent=0, entrance=0, depth=1, doors=(0,), corners=corners(1, 4, 0.7, 3.7), explored=True),
-        Room(id=2, name="B", parent=0, entrance=1, depth=1, doors=(1, 2), corners=corners(4, 7, -3.7, -0.7), explored=True),
-        Room(id=3, name="C", parent=2, entrance=2, depth=2, doors=(2,), corners=corners(4, 7, -6.0, -3.7), explored=True),
+        Room(
+            id=0,
+            name="hallway",
+            kind="hallway",
+            depth=0,
+            doors=(0, 1),
+            corners=corners(*HALL),
+            explored=True,
+        ),
+        Room(
+            id=1,
+            name="A",
+            parent=0,
+            entrance=0,
+            depth=1,
+            doors=(0,),
+            corners=corners(1, 4, 0.7, 3.7),
+            explored=True,
+        ),
+        Room(
+            id=2,
+            name="B",
+            parent=0,
+            entrance=1,
+            depth=1,
+            doors=(1, 2),
+            corners=corners(4, 7, -3.7, -0.7),
+            explored=True,
+        ),
+        Room(
+            id=3,
+            name="C",
+            parent=2,
+            entrance=2,
+            depth=2,
+            doors=(2,),
+            corners=corners(4, 7, -6.0, -3.7),
+            explored=True,
+        ),
     )
     x, y, a = pose
-    return WorldModel(rooms=rooms, doors=doors, pose=ModelPose(x=x, y=y, yaw=a), current_room=current_room)
+    return WorldModel(
+        rooms=rooms, doors=doors, pose=ModelPose(x=x, y=y, yaw=a), current_room=current_room
+    )

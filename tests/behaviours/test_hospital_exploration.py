@@ -28,9 +28,16 @@ from tests.behaviours.hospital_helpers import LocalisedBoard, hospital_model, ru
 WALLS = small_hospital()
 
 
-def board_at(pose: tuple[float, float, float], walls: np.ndarray = WALLS, model: WorldModel | None = None) -> LocalisedBoard:
+def board_at(
+    pose: tuple[float, float, float], walls: np.ndarray = WALLS, model: WorldModel | None = None
+) -> LocalisedBoard:
     board = LocalisedBoard(odom_pose=pose, walls=walls)
-    board.set(keys.WORLD_MODEL, model if model is not None else new_world_model(ModelPose(x=pose[0], y=pose[1], yaw=pose[2])))
+    board.set(
+        keys.WORLD_MODEL,
+        model
+        if model is not None
+        else new_world_model(ModelPose(x=pose[0], y=pose[1], yaw=pose[2])),
+    )
     board.set(keys.DOOR_STACK, [])
     return board
 
@@ -45,7 +52,9 @@ def test_average_features_keeps_the_doors_in_view_with_their_lines() -> None:
     f: AveragedFeatures = board.get(keys.FEATURES)
     assert f.scans == 10 and len(f.lines) >= 10
     [door] = [d for d in f.doors if d.count >= 5]
-    assert np.allclose(door.centre, (2.5, 0.7), atol=0.03) and door.width == pytest.approx(0.8, abs=0.04)
+    assert np.allclose(door.centre, (2.5, 0.7), atol=0.03) and door.width == pytest.approx(
+        0.8, abs=0.04
+    )
     assert all(t.command.is_stop for t in ticks)
 
 
@@ -107,7 +116,9 @@ def test_explore_corridor_counts_the_doors_to_the_end_and_fills_the_world_model(
     assert ticks[-1].status == Status.SUCCESS
     assert board.odom_pose[0] == pytest.approx(7.0, abs=0.06)  # type: ignore[index]
     model: WorldModel = board.get(keys.WORLD_MODEL)
-    centres = sorted((round(float(d.center[0]), 1), round(float(d.center[1]), 1)) for d in model.doors)
+    centres = sorted(
+        (round(float(d.center[0]), 1), round(float(d.center[1]), 1)) for d in model.doors
+    )
     assert centres == [(2.5, 0.7), (5.5, -0.7)]  # door C is in room B's wall: not the hallway's
     hall = model.room(HALLWAY_ID)
     assert hall.explored and len(hall.corners) == 4
@@ -117,11 +128,15 @@ def test_explore_corridor_counts_the_doors_to_the_end_and_fills_the_world_model(
 def test_explore_corridor_back_to_the_start_stops_before_the_parking_wall() -> None:
     board = board_at((6.0, 0.0, math.pi))
     board.set(keys.HALLWAY, Rectangle.from_limits(np.zeros(2), 0.0, -0.5, 8.0, -0.7, 0.7))
-    ticks = run(ExploreCorridor("Back", ExploreCorridor.Params(toward="start", stop_m=0.5)), board, 300)
+    ticks = run(
+        ExploreCorridor("Back", ExploreCorridor.Params(toward="start", stop_m=0.5)), board, 300
+    )
     assert ticks[-1].status == Status.SUCCESS
     assert board.odom_pose[0] == pytest.approx(0.5, abs=0.06)  # type: ignore[index]
     hall: Rectangle = board.get(keys.HALLWAY)
-    assert hall.to_frame(np.array([0.0, 0.0]))[0] == pytest.approx(-hall.half_u, abs=0.03)  # the parking wall
+    assert hall.to_frame(np.array([0.0, 0.0]))[0] == pytest.approx(
+        -hall.half_u, abs=0.03
+    )  # the parking wall
 
 
 def test_explore_corridor_needs_the_hallway_measured() -> None:
@@ -156,7 +171,9 @@ def test_measure_room_measures_the_room_just_entered() -> None:
 
 
 def test_measure_room_fails_when_its_walls_are_not_in_view() -> None:
-    board = board_at((5.5, -1.1, -math.pi / 2), walls=segments([(0.0, -0.7), (8.0, -0.7)]), model=entered_b())
+    board = board_at(
+        (5.5, -1.1, -math.pi / 2), walls=segments([(0.0, -0.7), (8.0, -0.7)]), model=entered_b()
+    )
     [tick] = run(MeasureRoom("Measure"), board, 1, move=False)
     assert tick.status == Status.FAILURE
     assert board.get(keys.FAILURE) is keys.FailureReason.ROOM_NOT_MEASURED
@@ -164,7 +181,10 @@ def test_measure_room_fails_when_its_walls_are_not_in_view() -> None:
 
 def test_add_room_puts_its_corners_and_the_door_in_its_wall_in_the_world_model() -> None:
     board = board_at((5.5, -2.0, -math.pi / 2), model=entered_b())
-    board.set(keys.ROOM_ESTIMATE, Rectangle.from_limits(np.array([5.5, -0.7]), -math.pi / 2, 0.0, 3.0, -1.5, 1.5))
+    board.set(
+        keys.ROOM_ESTIMATE,
+        Rectangle.from_limits(np.array([5.5, -0.7]), -math.pi / 2, 0.0, 3.0, -1.5, 1.5),
+    )
     run(AverageFeatures("Average"), board, 30, move=False)
     board.odom_pose = (5.5, -2.0, math.pi / 2)
     run(AverageFeatures("Again", AverageFeatures.Params(append=True)), board, 30, move=False)

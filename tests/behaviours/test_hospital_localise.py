@@ -26,7 +26,13 @@ from pico_bt import keys
 from pico_bt.io import OdometryData
 from pico_bt.world_model import HALLWAY_ID, WorldModel
 from tests.behaviours.helpers import Board, scan_at, tick_n
-from tests.behaviours.hospital_helpers import GOOD, LOST, LocalisedBoard, hospital_model, small_hospital
+from tests.behaviours.hospital_helpers import (
+    GOOD,
+    LOST,
+    LocalisedBoard,
+    hospital_model,
+    small_hospital,
+)
 
 WALLS = small_hospital()
 
@@ -63,7 +69,9 @@ def drive(
     return out
 
 
-def straight(x0: float, x1: float, y: float = 0.0, step: float = 0.05) -> list[tuple[float, float, float]]:
+def straight(
+    x0: float, x1: float, y: float = 0.0, step: float = 0.05
+) -> list[tuple[float, float, float]]:
     n = int(round(abs(x1 - x0) / step))
     return [(x0 + (x1 - x0) * k / n, y, 0.0) for k in range(n + 1)]
 
@@ -173,7 +181,10 @@ def test_track_room_waits_for_a_world_model() -> None:
 # --- IsPoseGood, Relocalise --------------------------------------------------------------------
 
 
-@pytest.mark.parametrize(("quality", "expected"), [(GOOD, Status.SUCCESS), (LOST, Status.FAILURE), (None, Status.FAILURE)])
+@pytest.mark.parametrize(
+    ("quality", "expected"),
+    [(GOOD, Status.SUCCESS), (LOST, Status.FAILURE), (None, Status.FAILURE)],
+)
 def test_is_pose_good(quality: PoseQuality | None, expected: Status) -> None:
     board = Board()
     board.set(keys.POSE_QUALITY, quality)

@@ -4,6 +4,7 @@ safety decorator pausing a low state and resuming it where it was."""
 from __future__ import annotations
 
 import math
+
 import numpy as np
 import pytest
 from py_trees.common import Status
@@ -20,15 +21,23 @@ from behaviours.safety import WallRepulsion
 from pico_bt import keys
 from pico_bt.planning import Route
 from pico_bt.rooms import Rectangle
-from pico_bt.world_model import Door, WorldModel
+from pico_bt.world_model import Door
 from tests.behaviours.helpers import scan_at, segments
-from tests.behaviours.hospital_helpers import LOST, LocalisedBoard, hospital_model, run, small_hospital
+from tests.behaviours.hospital_helpers import (
+    LOST,
+    LocalisedBoard,
+    hospital_model,
+    run,
+    small_hospital,
+)
 
 WALLS = small_hospital()
 BOX = segments([(-5.0, -5.0), (15.0, -5.0), (15.0, 5.0), (-5.0, 5.0), (-5.0, -5.0)])  # open space
 
 
-def board_at(pose: tuple[float, float, float], walls: np.ndarray = WALLS, **kw: object) -> LocalisedBoard:
+def board_at(
+    pose: tuple[float, float, float], walls: np.ndarray = WALLS, **kw: object
+) -> LocalisedBoard:
     board = LocalisedBoard(odom_pose=pose, walls=walls)
     board.set(keys.WORLD_MODEL, kw.pop("model", hospital_model()))
     board.set(keys.DOOR_STACK, kw.pop("stack", []))
@@ -50,7 +59,9 @@ def test_plan_to_the_front_of_the_next_door_faces_it() -> None:
 
 
 def test_plan_to_a_door_of_another_room_fails_with_no_route() -> None:
-    board = board_at((6.0, 0.0, 0.0), stack=[2])  # door 2 opens from B into C, PICO is in the hallway
+    board = board_at(
+        (6.0, 0.0, 0.0), stack=[2]
+    )  # door 2 opens from B into C, PICO is in the hallway
     [tick] = run(PlanRoute("Plan", PlanRoute.Params(to=RouteGoal.FRONT_OF_NEXT_DOOR)), board, 1)
     assert tick.status == Status.FAILURE
     assert board.get(keys.FAILURE) is keys.FailureReason.NO_ROUTE
@@ -61,17 +72,23 @@ def test_plan_to_the_front_of_the_entrance_faces_out() -> None:
     [tick] = run(PlanRoute("Plan", PlanRoute.Params(to=RouteGoal.FRONT_OF_ENTRANCE)), board, 1)
     route: Route = board.get(keys.ROUTE)
     assert tick.status == Status.SUCCESS
-    assert route.waypoints[0] == pytest.approx((5.5, -4.1)) and route.final_yaw == pytest.approx(math.pi / 2)
+    assert route.waypoints[0] == pytest.approx((5.5, -4.1)) and route.final_yaw == pytest.approx(
+        math.pi / 2
+    )
 
 
 def test_plan_to_the_scan_point_and_the_centre_of_the_measured_room() -> None:
     rect = Rectangle.from_limits(np.array([5.5, -0.7]), -math.pi / 2, 0.0, 3.0, -1.5, 1.5)
-    board = board_at((5.5, -1.1, -math.pi / 2), model=hospital_model(current_room=2), **{keys.ROOM_ESTIMATE: rect})
+    board = board_at(
+        (5.5, -1.1, -math.pi / 2),
+        model=hospital_model(current_room=2),
+        **{keys.ROOM_ESTIMATE: rect},
+    )
     run(PlanRoute("Plan", PlanRoute.Params(to=RouteGoal.ROOM_CENTRE)), board, 1)
     assert board.get(keys.ROUTE).waypoints[0] == pytest.approx((5.5, -2.2))
     run(PlanRoute("Plan", PlanRoute.Params(to=RouteGoal.SCAN_POINT)), board, 1)
     route: Route = board.get(keys.ROUTE)
-    (x, y), = route.waypoints
+    ((x, y),) = route.waypoints
     assert -2.2 <= y <= -1.1 and route.final_yaw == pytest.approx(-math.pi / 2)
 
 
@@ -80,10 +97,16 @@ def test_plan_to_the_parking_approach_needs_the_hallway() -> None:
     [tick] = run(PlanRoute("Plan", PlanRoute.Params(to=RouteGoal.PARKING_APPROACH)), board, 1)
     assert tick.status == Status.FAILURE
     board.set(keys.HALLWAY, Rectangle.from_limits(np.zeros(2), 0.0, 0.0, 8.0, -0.7, 0.7))
-    [tick] = run(PlanRoute("Plan", PlanRoute.Params(to=RouteGoal.PARKING_APPROACH, parking_approach_m=0.5)), board, 1)
+    [tick] = run(
+        PlanRoute("Plan", PlanRoute.Params(to=RouteGoal.PARKING_APPROACH, parking_approach_m=0.5)),
+        board,
+        1,
+    )
     route: Route = board.get(keys.ROUTE)
     assert tick.status == Status.SUCCESS
-    assert route.waypoints[0] == pytest.approx((0.5, 0.0)) and abs(route.final_yaw) == pytest.approx(math.pi)
+    assert route.waypoints[0] == pytest.approx((0.5, 0.0)) and abs(
+        route.final_yaw
+    ) == pytest.approx(math.pi)
 
 
 # --- FollowRoute ------------------------------------------------------------------------------
@@ -164,7 +187,9 @@ def test_backing_out_through_the_entrance() -> None:
     board = board_at((5.5, -4.1, math.pi / 2), model=hospital_model(current_room=3))
     node = PassThroughDoor("Out", PassThroughDoor.Params(door="entrance"))
     ticks = run(node, board, 100)
-    assert ticks[-1].status == Status.SUCCESS and board.odom_pose[1] == pytest.approx(-3.3, abs=0.05)  # type: ignore[index]
+    assert ticks[-1].status == Status.SUCCESS and board.odom_pose[1] == pytest.approx(
+        -3.3, abs=0.05
+    )  # type: ignore[index]
 
 
 def test_live_jambs_sees_the_door_and_a_wall_inside_it() -> None:
@@ -199,10 +224,14 @@ def test_safety_pauses_follow_route_and_it_resumes_where_it_was() -> None:
     board.set(keys.ROUTE, Route(((2.0, 0.0), (2.0, 1.5), (0.5, 1.5)), None, "test"))
     follow = FollowRoute("Follow")
     guard = WallRepulsion("Safety", follow)
-    intruder = segments([(2.6, -2.0), (2.6, 2.0)])
 
     # drive past the first waypoint
-    ticks = run(guard, board, 200, until=lambda t: follow.index == 1 and t.pose is not None and t.pose[1] > 0.5)
+    run(
+        guard,
+        board,
+        200,
+        until=lambda t: follow.index == 1 and t.pose is not None and t.pose[1] > 0.5,
+    )
     index = follow.index
     assert index == 1 and follow.status == Status.RUNNING
     # a wall appears 0.3 m to the right of the robot (heading +y): the safety layer takes over

@@ -13,19 +13,25 @@ from pico_bt import keys
 from pico_bt.io import ROBOT_RADIUS, ControlEffort
 from tests.behaviours.helpers import Board, segments, tick_n
 
-PARKING_WALL = segments([(0.0, -0.7), (0.0, 0.7)], [(0.0, 0.7), (6.0, 0.7)], [(0.0, -0.7), (6.0, -0.7)])
+PARKING_WALL = segments(
+    [(0.0, -0.7), (0.0, 0.7)], [(0.0, 0.7), (6.0, 0.7)], [(0.0, -0.7), (6.0, -0.7)]
+)
 
 
 def test_approach_wall_stops_at_the_clearance_square_to_the_wall() -> None:
     board = Board(odom_pose=(1.2, 0.05, math.pi + 0.1), walls=PARKING_WALL)
-    ticks = tick_n(ApproachWall("Approach", ApproachWall.Params(clearance_m=0.3)), board, 100, move=True)
+    ticks = tick_n(
+        ApproachWall("Approach", ApproachWall.Params(clearance_m=0.3)), board, 100, move=True
+    )
     assert ticks[-1].status == Status.SUCCESS
     x, _, a = board.odom_pose  # type: ignore[misc]
     assert x - ROBOT_RADIUS == pytest.approx(0.3, abs=0.03)
     assert abs(abs(a) - math.pi) < 0.05  # squared up to the wall
 
 
-@pytest.mark.parametrize("walls", [segments([(5.0, 3.0), (6.0, 3.0)]), segments([(-4.0, -1.0), (-4.0, 1.0)])])
+@pytest.mark.parametrize(
+    "walls", [segments([(5.0, 3.0), (6.0, 3.0)]), segments([(-4.0, -1.0), (-4.0, 1.0)])]
+)
 def test_approach_wall_fails_without_a_wall_ahead(walls: np.ndarray) -> None:
     board = Board(odom_pose=(1.0, 0.0, math.pi), walls=walls)
     [tick] = tick_n(ApproachWall("Approach"), board, 1)
@@ -41,9 +47,13 @@ def test_reverse_until_the_effort_rises_without_movement() -> None:
     board = Board(odom_pose=(0.5, 0.0, 0.0))
     board.set(keys.EFFORT, effort(-0.02))
     node = ReverseUntilContact("Reverse")
-    ticks = tick_n(node, board, 100, move=True, until=lambda t: t.pose is not None and t.pose[0] <= 0.2)
+    ticks = tick_n(
+        node, board, 100, move=True, until=lambda t: t.pose is not None and t.pose[0] <= 0.2
+    )
     assert all(t.command.vx < 0 and t.command.blind_reverse for t in ticks)  # blind, backwards
-    assert ticks[0].command.vx == pytest.approx(-0.2) and ticks[-1].command.vx == pytest.approx(-0.1)
+    assert ticks[0].command.vx == pytest.approx(-0.2) and ticks[-1].command.vx == pytest.approx(
+        -0.1
+    )
     board.set(keys.EFFORT, effort(-0.6))  # the back touches the wall: pushing, not moving
     touch = tick_n(node, board, 20, move=False)
     assert touch[-1].status == Status.SUCCESS and touch[-1].command.is_stop
@@ -60,7 +70,12 @@ def test_reverse_goes_on_while_the_effort_stays_below_the_threshold() -> None:
 def test_reverse_gives_up_after_its_distance_without_a_wall() -> None:
     board = Board(odom_pose=(3.0, 0.0, 0.0))
     board.set(keys.EFFORT, effort(-0.02))
-    ticks = tick_n(ReverseUntilContact("Reverse", ReverseUntilContact.Params(max_distance_m=0.5)), board, 100, move=True)
+    ticks = tick_n(
+        ReverseUntilContact("Reverse", ReverseUntilContact.Params(max_distance_m=0.5)),
+        board,
+        100,
+        move=True,
+    )
     assert ticks[-1].status == Status.FAILURE
     assert board.get(keys.FAILURE) is keys.FailureReason.PARKING_FAILED
     assert 3.0 - board.odom_pose[0] == pytest.approx(0.5, abs=0.03)  # type: ignore[index]

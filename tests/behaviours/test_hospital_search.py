@@ -15,14 +15,25 @@ from pico_bt.io import ROBOT_RADIUS
 from pico_bt.maps import point_segment_distance, polygon_segments
 from pico_bt.object_search import ObjectEstimate
 from pico_bt.world_model import Door, Room, WorldModel
-from tests.behaviours.hospital_helpers import LocalisedBoard, corners, hospital_model, run, small_hospital
+from tests.behaviours.hospital_helpers import (
+    LocalisedBoard,
+    corners,
+    hospital_model,
+    run,
+    small_hospital,
+)
 
 WALLS = small_hospital()
 BOX = [(5.9, -5.5), (6.2, -5.5), (6.2, -5.2), (5.9, -5.2)]  # the object, in room C
 WITH_OBJECT = np.vstack([WALLS, polygon_segments(BOX)])
 
 
-def board_in(room: int, pose: tuple[float, float, float], walls: np.ndarray = WITH_OBJECT, model: WorldModel | None = None) -> LocalisedBoard:
+def board_in(
+    room: int,
+    pose: tuple[float, float, float],
+    walls: np.ndarray = WITH_OBJECT,
+    model: WorldModel | None = None,
+) -> LocalisedBoard:
     board = LocalisedBoard(odom_pose=pose, walls=walls)
     board.set(keys.WORLD_MODEL, model if model is not None else hospital_model(current_room=room))
     board.set(keys.MAP_WALLS, WALLS)
@@ -34,7 +45,16 @@ def with_second_deep_room() -> WorldModel:
     m = hospital_model()
     d = Door(id=3, p1=(1.0, 1.5), p2=(1.0, 2.3), rooms=(1, 4), normal=(1.0, 0.0))
     a = m.room(1).model_copy(update={"doors": (0, 3)})
-    rd = Room(id=4, name="D", parent=1, entrance=3, depth=2, doors=(3,), corners=corners(-2, 1, 0.7, 3.7), explored=True)
+    rd = Room(
+        id=4,
+        name="D",
+        parent=1,
+        entrance=3,
+        depth=2,
+        doors=(3,),
+        corners=corners(-2, 1, 0.7, 3.7),
+        explored=True,
+    )
     return m.model_copy(update={"doors": (*m.doors, d), "rooms": (m.rooms[0], a, *m.rooms[2:], rd)})
 
 
@@ -63,7 +83,9 @@ def test_the_route_to_the_room_is_a_stack_of_doors_next_on_top() -> None:
 
 
 def test_from_one_tied_room_to_the_other_through_their_parents() -> None:
-    board = board_in(3, (5.5, -5.0, 0.0), model=with_second_deep_room().model_copy(update={"current_room": 3}))
+    board = board_in(
+        3, (5.5, -5.0, 0.0), model=with_second_deep_room().model_copy(update={"current_room": 3})
+    )
     board.set(keys.SEARCH_ROOMS, [4])
     run(PlanDoorStackToRoom("Doors"), board, 1)
     assert board.get(keys.DOOR_STACK) == [3, 0, 1, 2]  # out of C, out of B, into A, into D
@@ -98,7 +120,9 @@ def test_stand_next_to_the_object_at_the_safety_distance() -> None:
     ticks = run(StandNextToObject("Next to it"), board, 100)
     assert ticks[-1].status == Status.SUCCESS
     x, y, a = board.odom_pose  # type: ignore[misc]
-    clearance = float(point_segment_distance(np.array([x, y]), polygon_segments(BOX)).min()) - ROBOT_RADIUS
+    clearance = (
+        float(point_segment_distance(np.array([x, y]), polygon_segments(BOX)).min()) - ROBOT_RADIUS
+    )
     assert clearance == pytest.approx(0.18, abs=0.04)
     to_obj = math.atan2(-5.35 - y, 6.05 - x)
     assert abs((a - to_obj + math.pi) % (2 * math.pi) - math.pi) < 0.5  # facing it

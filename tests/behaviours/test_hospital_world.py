@@ -1,6 +1,6 @@
 """World-model behaviours and the door stack's depth-first order.
 
-The depth-first test runs the real ``trees/hospital/visit_doors.yaml`` with scripted
+The depth-first test runs the real ``trees/hospital/explore.yaml`` with scripted
 stand-ins for the moves (they move PICO in the world model and add the doors a scripted
 hospital has), so it checks the tree's logic: nested rooms before siblings, never a room
 twice, backing out through the entrance.
@@ -96,7 +96,15 @@ def test_load_gives_the_localiser_the_walls_and_stops_the_mapping(tmp_path: Path
         update={"walls": ((0.0, 0.7, 2.1, 0.7),)}
     )
     path = tmp_path / "wm.json"
-    path.write_text(json.dumps({"schema": "pico-bt/world-model", "version": 1, "world_model": model.model_dump(mode="json")}))
+    path.write_text(
+        json.dumps(
+            {
+                "schema": "pico-bt/world-model",
+                "version": 1,
+                "world_model": model.model_dump(mode="json"),
+            }
+        )
+    )
     board = LocalisedBoard(odom_pose=(0.1, 0.0, 0.0))
     board.set(keys.WORLD_MODEL_FILE, str(path))
     [tick] = tick_n(LoadWorldModel("Load"), board, 1)
@@ -120,7 +128,8 @@ def test_load_fails_with_a_reason_without_a_good_file(tmp_path: Path, text: str 
 
 
 @pytest.mark.parametrize(
-    ("xy", "room"), [((0.5, 0.0), 0), ((2.5, 2.0), 1), ((5.5, -2.0), 2), ((5.5, -5.0), 3), ((20.0, 0.0), 0)]
+    ("xy", "room"),
+    [((0.5, 0.0), 0), ((2.5, 2.0), 1), ((5.5, -2.0), 2), ((5.5, -5.0), 3), ((20.0, 0.0), 0)],
 )
 def test_room_at_finds_the_room_by_its_corners(xy: tuple[float, float], room: int) -> None:
     assert room_at(hospital_model(), np.array(xy)) == room
@@ -147,7 +156,13 @@ def test_is_door_stack_empty(stack: list[int], expected: Status) -> None:
 
 @pytest.mark.parametrize(
     ("room", "top", "expected"),
-    [(0, 1, Status.SUCCESS), (2, 1, Status.SUCCESS), (2, 2, Status.SUCCESS), (0, 2, Status.FAILURE), (1, 2, Status.FAILURE)],
+    [
+        (0, 1, Status.SUCCESS),
+        (2, 1, Status.SUCCESS),
+        (2, 2, Status.SUCCESS),
+        (0, 2, Status.FAILURE),
+        (1, 2, Status.FAILURE),
+    ],
 )
 def test_is_in_room_of_next_door(room: int, top: int, expected: Status) -> None:
     board = Board()
@@ -159,7 +174,10 @@ def test_is_in_room_of_next_door(room: int, top: int, expected: Status) -> None:
 
 def test_push_room_doors_pushes_unknown_doors_nearest_on_top_and_no_door_twice() -> None:
     model = new_world_model(ModelPose(x=7.5, y=0.0))
-    doors = [AveragedDoor(a, b, 5, 0.01) for a, b in [((2.1, 0.7), (2.9, 0.7)), ((5.1, -0.7), (5.9, -0.7)), ((6.5, 0.7), (7.3, 0.7))]]
+    doors = [
+        AveragedDoor(a, b, 5, 0.01)
+        for a, b in [((2.1, 0.7), (2.9, 0.7)), ((5.1, -0.7), (5.9, -0.7)), ((6.5, 0.7), (7.3, 0.7))]
+    ]
     model, added = add_doors(model, doors)
     assert added == 3
     board = LocalisedBoard(odom_pose=(7.5, 0.0, 0.0))
@@ -212,7 +230,7 @@ log: list[str] = []
 
 
 def _key(door: Any) -> tuple[tuple[float, float], tuple[float, float]]:
-    for d, name in ENTERED_BY.items():
+    for d in ENTERED_BY:
         if np.allclose(np.mean(d, axis=0), door.center, atol=1e-6):
             return d
     raise KeyError(door)
@@ -267,16 +285,30 @@ def _explore(self: PicoBehaviour) -> None:
     self.bb.set(keys.WORLD_MODEL, mark_explored(model, room.id))
 
 
+def _corridor(self: PicoBehaviour) -> None:
+    """The corridor driven to its end: PICO at x 10.5 has seen the hallway's three doors."""
+    model: WorldModel = self._read(keys.WORLD_MODEL)
+    model = move_to(model, ModelPose(x=10.5, y=0.0))
+    model, _ = add_doors(model, [AveragedDoor(a, b, 10, 0.0) for a, b in (D1, D2, D3)])
+    self.bb.set(keys.WORLD_MODEL, mark_explored(model, HALLWAY_ID))
+
+
 def scripted_registry(**overrides: type) -> Registry:
     """The real registry with the moves replaced by scripted stand-ins (and ``overrides``)."""
     stubs: dict[str, type] = {
-        "PlanRoute": _stub("PlanRoute", fields=("to", "before_m", "parking_approach_m", "max_speed")),
+        "PlanRoute": _stub(
+            "PlanRoute", fields=("to", "before_m", "parking_approach_m", "max_speed")
+        ),
         "FollowRoute": _stub("FollowRoute", fields=("stop", "reach_m", "reach_yaw_rad")),
-        "PassThroughDoor": _stub("PassThroughDoor", _pass_door, ("door", "stop", "after_m", "max_speed")),
+        "PassThroughDoor": _stub(
+            "PassThroughDoor", _pass_door, ("door", "stop", "after_m", "max_speed")
+        ),
         "MeasureRoom": _stub("MeasureRoom"),
         "AverageFeatures": _stub("AverageFeatures", fields=("scans", "append")),
         "TurnInPlace": _stub("TurnInPlace", fields=("angle_deg",)),
         "AddRoomToWorldModel": _stub("AddRoomToWorldModel", _explore),
+        "MeasureHallway": _stub("MeasureHallway"),
+        "ExploreCorridor": _stub("ExploreCorridor", _corridor, ("toward", "stop_m")),
         **overrides,
     }
     reg = Registry.with_builtins()
@@ -287,17 +319,11 @@ def scripted_registry(**overrides: type) -> Registry:
 
 
 def run_visits(registry: Registry) -> tuple[LocalisedBoard, list[Any]]:
-    """PICO at the corridor's end with the hallway's doors pushed; run visit_doors.yaml."""
+    """Run explore.yaml: the corridor (scripted) leaves PICO at its end, then the doors."""
     log.clear()
     board = LocalisedBoard(odom_pose=(10.5, 0.0, 0.0))
-    model = new_world_model(ModelPose(x=10.5, y=0.0))
-    model, _ = add_doors(model, [AveragedDoor(a, b, 10, 0.0) for a, b in (D1, D2, D3)])
-    board.set(keys.WORLD_MODEL, mark_explored(model, HALLWAY_ID))
-    board.set(keys.DOOR_STACK, [])
-    board.set(keys.UNREACHABLE_DOORS, [])
-    tick_n(PushRoomDoors("Push"), board, 1)
-    loaded = load_tree(PROJECT / "trees" / "hospital" / "visit_doors.yaml", registry)
-    return board, tick_n(loaded.root, board, 300, move=False)
+    loaded = load_tree(PROJECT / "trees" / "hospital" / "explore.yaml", registry)
+    return board, tick_n(loaded.root, board, 400, move=False)
 
 
 def test_the_door_stack_explores_depth_first_never_a_room_twice() -> None:
@@ -307,6 +333,7 @@ def test_the_door_stack_explores_depth_first_never_a_room_twice() -> None:
         "into P3", "into P6", "out of P6", "out of P3",  # nearest door first, its nest before backing out
         "into P2", "into P4", "into P5", "out of P5", "out of P4", "out of P2",  # a chain, room by room
         "into P1",
+        "out of P1",  # back to the hallway at the end
     ]  # fmt: skip
     final: WorldModel = board.get(keys.WORLD_MODEL)
     assert all(r.explored for r in final.rooms) and len(final.rooms) == 7
@@ -327,7 +354,7 @@ def test_a_door_that_cannot_be_reached_is_given_up_and_the_rest_explored() -> No
     follow = _stub("FollowRoute", _blocked_at_p3, ("stop", "reach_m", "reach_yaw_rad"))
     board, ticks = run_visits(scripted_registry(FollowRoute=follow))
     assert ticks[-1].status == Status.SUCCESS
-    assert log[0] == "into P2" and log[-1] == "into P1" and "into P3" not in log
+    assert log[0] == "into P2" and log[-2:] == ["into P1", "out of P1"] and "into P3" not in log
     model: WorldModel = board.get(keys.WORLD_MODEL)
     [p3_door] = [d.id for d in model.doors if d.center[0] > 9.0]
     assert board.get(keys.UNREACHABLE_DOORS) == [p3_door]

@@ -462,54 +462,52 @@ def test_both_directions_find_the_same_exit() -> None:
     np.testing.assert_allclose(again.centre, r2l.centre)
 
 
-def stub_room(stub: float, mirror: bool = False) -> FloatArray:
+def stub_room(stub: float, mirror: bool = False) -> tuple[FloatArray, FloatArray]:
     """A 3 x 3 m room with a door in its north wall (y = 3) from x = 2 to ``3 - stub``: a wall
-    stub ``stub`` m long lies between the east jamb and the room's north-east corner (too
-    short for a wall line). A second room lies behind the door. ``mirror``: x -> 3 - x."""
+    stub ``stub`` m long (too short for a wall line) lies between the east jamb and the
+    room's north-east corner. A second room lies behind the door. ``mirror``: x -> 3 - x.
+    Returns the walls and the jambs (west, east before mirroring)."""
     world = np.vstack(
         [
             polyline((2.0, 3.0), (0.0, 3.0), (0.0, 0.0), (3.0, 0.0), (3.0, 3.0), (3.0 - stub, 3.0)),
             polyline((0.0, 3.0), (0.0, 5.0), (3.6, 5.0), (3.6, 3.0), (3.0, 3.0)),
         ]
     )
+    door = np.array([[2.0, 3.0], [3.0 - stub, 3.0]])
     if mirror:
         world[:, [0, 2]] = 3.0 - world[:, [0, 2]]
-    return world
+        door[:, 0] = 3.0 - door[:, 0]
+    return world, door
 
 
 @pytest.mark.parametrize("stub", [0.05, 0.08])
 @pytest.mark.parametrize("mirror", [False, True])
 def test_jamb_beside_a_short_wall_stub(stub: float, mirror: bool) -> None:
-    """The second door point is where the points rejoin the extrapolated wall line: at the
-    start of a stub too short to be a wall line, not where the next wall (the room's east
-    wall, past the stub) crosses the extrapolation."""
-    world = stub_room(stub, mirror)
-    true = [np.array([2.0, 3.0]), np.array([3.0 - stub, 3.0])]
-    if mirror:
-        true = [np.array([3.0 - p[0], p[1]]) for p in true]
-    # right to left meets the stub second in the mirrored room, left to right in the other
+    """The second door point is where the points rejoin the extrapolated wall line: where a
+    stub too short to be a wall line begins, not where the next wall line (the room's east
+    wall, past the stub) crosses the extrapolation (``stub`` m farther)."""
+    world, door = stub_room(stub, mirror)
+    stub_mid = door[1] + (0.5 * stub if not mirror else -0.5 * stub, 0.0)
+    # the search that leaves the north wall's long piece toward the stub
     direction = ScanDirection.RIGHT_TO_LEFT if mirror else ScanDirection.LEFT_TO_RIGHT
-    tested = 0
     for k, (x, y, yaw) in enumerate(
         [(1.0, 1.0, 1.0), (1.5, 1.5, 1.2), (2.0, 1.0, 1.6), (0.8, 1.8, 0.6)]
     ):
         pose = (3.0 - x, y, math.pi - yaw) if mirror else (x, y, yaw)
+        first, second = to_robot(door[0], pose), to_robot(door[1], pose)
+        mid = to_robot(stub_mid, pose)
         for seed in range(3):
             pts = points_of(world, pose, seed=10 * k + seed, dropout=0.01, spurious=5)
             lines = segment_scan(pts)
-            # the stub is no wall line
-            stub_xy = to_robot((true[1] + (true[1] - true[0]) * stub / 2 / 0.9), pose)
+            # the stub is no wall line of its own
             assert all(
-                float(np.hypot(*(ln.start - stub_xy))) > 0.1 or ln.length > 0.5
+                max(float(np.hypot(*(ln.start - mid))), float(np.hypot(*(ln.end - mid)))) > 0.1
                 for ln in lines.lines
             )
             (ex,) = detect_exits(pts, lines=lines, direction=direction)
-            first, second = to_robot(true[0], pose), to_robot(true[1], pose)
             assert float(np.hypot(*(ex.first - first))) < 0.03, (pose, seed)
             assert float(np.hypot(*(ex.second - second))) < 0.03, (pose, seed)
             assert ex.width == pytest.approx(1.0 - stub, abs=0.04)
-            tested += 1
-    assert tested == 12
 
 
 def test_emc_escape_room_map(shared_data: Path) -> None:

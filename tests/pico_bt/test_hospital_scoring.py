@@ -47,7 +47,14 @@ def test_rooms_found_counts_the_true_rooms_holding_an_explored_room_of_the_model
         cs = tuple(Corner(x=x - 0.6, y=y) for x, y in ((x0, y0), (x1, y0), (x1, y1), (x0, y1)))
         return Room(id=i, name=str(i), parent=0, depth=1, corners=cs, explored=explored)
 
-    model = WorldModel(rooms=(hall, room(1, 1.5, 4.5, 0.7, 3.7), room(2, 2.0, 6.0, -3.7, -0.7), room(3, 6.0, 10.0, -6.2, -3.7, False)))
+    model = WorldModel(
+        rooms=(
+            hall,
+            room(1, 1.5, 4.5, 0.7, 3.7),
+            room(2, 2.0, 6.0, -3.7, -0.7),
+            room(3, 6.0, 10.0, -6.2, -3.7, False),
+        )
+    )
     assert rooms_found(HOSPITAL, model) == 2
     assert rooms_found(HOSPITAL, None) == 0
     assert score_hospital(HOSPITAL, model, trajectory((0.0, 0.6, 0.0, 0.0)), []).rooms_total == 5

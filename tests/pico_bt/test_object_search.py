@@ -21,7 +21,12 @@ BOX = polygon_segments([(2.5, 2.0), (2.8, 2.0), (2.8, 2.3), (2.5, 2.3)])
 def global_scan(pose: tuple[float, float, float], walls: np.ndarray) -> np.ndarray:
     pts = scan_at(pose, walls)
     c, s = math.cos(pose[2]), math.sin(pose[2])
-    return np.column_stack([pose[0] + c * pts.xy[:, 0] - s * pts.xy[:, 1], pose[1] + s * pts.xy[:, 0] + c * pts.xy[:, 1]])
+    return np.column_stack(
+        [
+            pose[0] + c * pts.xy[:, 0] - s * pts.xy[:, 1],
+            pose[1] + s * pts.xy[:, 0] + c * pts.xy[:, 1],
+        ]
+    )
 
 
 def test_the_object_is_a_compact_cluster_inside_the_room() -> None:
@@ -32,7 +37,12 @@ def test_the_object_is_a_compact_cluster_inside_the_room() -> None:
 
 
 def test_walls_are_not_objects_even_beyond_a_door() -> None:
-    door_walls = np.vstack([polygon_segments([(0, 0), (4, 0), (4, 3), (0, 3)])[[0, 2, 3]], [[4, 0, 4, 1], [4, 1.8, 4, 3], [6, -2, 6, 5]]])
+    door_walls = np.vstack(
+        [
+            polygon_segments([(0, 0), (4, 0), (4, 3), (0, 3)])[[0, 2, 3]],
+            [[4, 0, 4, 1], [4, 1.8, 4, 3], [6, -2, 6, 5]],
+        ]
+    )
     xy = global_scan((1.0, 1.4, 0.0), door_walls)
     assert object_sightings(xy, np.array([1.0, 1.4]), ROOM) == []
 

@@ -44,7 +44,11 @@ def test_route_and_door_route_through_the_tree() -> None:
     doors = route_to_room(model, 3)  # A -> hallway -> B -> C
     assert [d.id for d in doors] == [0, 1, 2]
     wps = door_route(model, doors, 1)
-    assert len(wps) == 6 and wps[0] == pytest.approx((2.5, 1.1)) and wps[-1] == pytest.approx((5.5, -4.1))
+    assert (
+        len(wps) == 6
+        and wps[0] == pytest.approx((2.5, 1.1))
+        and wps[-1] == pytest.approx((5.5, -4.1))
+    )
 
 
 def test_route_length_and_goal() -> None:

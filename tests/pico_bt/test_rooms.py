@@ -30,10 +30,14 @@ def test_rectangle_frames_corners_and_inside() -> None:
     r = Rectangle.from_limits(np.array([1.0, 1.0]), math.pi / 2, 0.0, 4.0, -1.0, 1.0)
     assert r.centre == pytest.approx((1.0, 3.0)) and r.size == pytest.approx((4.0, 2.0))
     assert r.contains(np.array([1.5, 2.0])) and not r.contains(np.array([2.5, 2.0]))
-    assert r.contains(np.array([1.5, 2.0]), margin=0.4) and not r.contains(np.array([1.5, 2.0]), margin=0.6)
+    assert r.contains(np.array([1.5, 2.0]), margin=0.4) and not r.contains(
+        np.array([1.5, 2.0]), margin=0.6
+    )
     np.testing.assert_allclose(r.from_frame(r.to_frame(np.array([[0.3, 2.2]]))), [[0.3, 2.2]])
     again = Rectangle.from_corners(r.corners())
-    assert again.centre == pytest.approx(r.centre) and sorted(again.size) == pytest.approx([2.0, 4.0])
+    assert again.centre == pytest.approx(r.centre) and sorted(again.size) == pytest.approx(
+        [2.0, 4.0]
+    )
 
 
 @pytest.mark.parametrize("angle", [0.0, 0.3, -0.6, 1.4])
@@ -88,7 +92,10 @@ def test_doors_on_rectangle_keeps_the_doors_in_its_walls() -> None:
     assert doors_on_rectangle([on_wall, on_end, beyond, across], r) == [on_wall, on_end]
 
 
-@pytest.mark.parametrize(("width", "depth", "door_v"), [(3.0, 3.0, 0.0), (4.5, 4.0, 1.5), (3.5, 4.5, -1.0), (2.5, 2.5, 0.5)])
+@pytest.mark.parametrize(
+    ("width", "depth", "door_v"),
+    [(3.0, 3.0, 0.0), (4.5, 4.0, 1.5), (3.5, 4.5, -1.0), (2.5, 2.5, 0.5)],
+)
 def test_the_scan_point_sees_every_door_position_and_is_nearer_than_the_centre(
     width: float, depth: float, door_v: float
 ) -> None:

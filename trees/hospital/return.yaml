@@ -7,7 +7,21 @@ root:
   name: Return to the start and park
   memory: true
   children:
-    - include: back_to_hallway.yaml
+    - type: Retry
+      name: Back out to the hallway
+      num_failures: 6
+      child:
+        type: Selector
+        name: In the hallway
+        memory: true
+        children:
+          - {type: IsInHallway, name: "In the hallway?"}
+          - type: Sequence
+            name: Back out one room
+            memory: true
+            children:
+              - include: exit_to_previous_room.yaml
+              - {type: IsInHallway, name: "Now in the hallway?"}
     - include: go_to_start.yaml
     - include: park.yaml
     - {type: SaveWorldModel, name: Save the world model at the end of phase 1}

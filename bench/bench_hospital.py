@@ -1,0 +1,135 @@
+"""Benchmark: the hospital mission's speed, its exploration time against the tour bound, and
+its success on generated hospitals.
+
+    python bench/bench_hospital.py [--seeds N] [--generated N] [--profile NAME]
+
+Targets (issue 4):
+
+* the whole default mission (``trees/hospital.yaml`` on ``maps/hospital.yaml``) at least 50x
+  faster than real time, the run log off (the runner alone, no observers);
+* exploration time, from the start to "I am parked!", at most 2x the lower bound: the
+  shortest closed tour from the start that enters every room at 0.5 m/s
+  (``pico_bt.paths.hospital_tour_lower_bound``), reported as a ratio;
+* success on 100 % of ``--generated`` generated hospitals (seeds 0..N-1) with 0 collisions;
+  the smallest clearance over them is reported (narrow doors leave less than the 0.15 m the
+  team kept from walls elsewhere: a 0.6 m door leaves 0.1 m beside a 0.4 m robot).
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import tempfile
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import py_trees
+
+from behaviours import default_registry
+from pico_bt import hospital_run
+from pico_bt.mapgen import generate_map, write_map
+from pico_bt.maps import WorldMap, load_map
+from pico_bt.paths import hospital_tour_lower_bound
+from pico_bt.runner import EndReason, MissionRunner
+from pico_bt.scoring import PARKED_PHRASE
+from pico_bt.tree_loader import load_tree
+from sim.simio import SimIO
+
+PROJECT = Path(__file__).resolve().parents[1]
+TREE = PROJECT / "trees" / "hospital.yaml"
+TIME_LIMIT_S = 600.0
+
+
+@dataclass
+class Result:
+    ok: bool
+    sim_s: float
+    wall_s: float
+    cpu_s: float  # this process's CPU time: the speed when other work shares the machine
+    parked_at: float | None
+    collisions: int
+    clearance: float
+    fields: dict[str, object]
+    result: str
+
+
+def run_once(world: WorldMap, profile: str, seed: int) -> Result:
+    py_trees.blackboard.Blackboard.clear()
+    loaded = load_tree(TREE, default_registry())
+    io = SimIO(world, profile=profile, seed=seed)
+    runner = MissionRunner(loaded.root, io, time_limit_s=TIME_LIMIT_S, seed=seed)
+    with tempfile.TemporaryDirectory() as out:
+        hospital_run.seed_blackboard(Path(out), None)
+        t0, c0 = time.perf_counter(), time.process_time()
+        outcome = runner.run()
+        wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+    fields = hospital_run.hospital_fields(world, io.truth, io.speech)
+    parked_at = next((t for t, s in io.speech.lines if s == PARKED_PHRASE), None)
+    ok = (
+        outcome.end == EndReason.SUCCESS
+        and io.truth.collisions == 0
+        and hospital_run.succeeded(fields, phase_two_alone=False)
+    )
+    return Result(
+        ok, outcome.sim_time, wall, cpu, parked_at, io.truth.collisions, io.truth.min_clearance, fields, outcome.result
+    )
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=(__doc__ or "").splitlines()[0])
+    ap.add_argument("--seeds", type=int, default=3, help="simulator seeds on the default map")
+    ap.add_argument("--generated", type=int, default=30, help="generated hospitals (seeds 0..N-1)")
+    ap.add_argument("--profile", default="realistic")
+    args = ap.parse_args()
+
+    world = load_map(PROJECT / "maps" / "hospital.yaml")
+    length, bound_s = hospital_tour_lower_bound(world)
+    print(f"maps/hospital.yaml: tour lower bound {length:.2f} m = {bound_s:.1f} s at 0.5 m/s")
+    factors, cpu_factors, ratios = [], [], []
+    for seed in range(args.seeds):
+        r = run_once(world, args.profile, seed)
+        factor, cpu_factor = r.sim_s / r.wall_s, r.sim_s / r.cpu_s
+        ratio = (r.parked_at / bound_s) if r.parked_at is not None else float("nan")
+        factors.append(factor)
+        cpu_factors.append(cpu_factor)
+        ratios.append(ratio)
+        print(
+            f"  {args.profile} seed {seed}: {'ok  ' if r.ok else 'FAIL'} sim {r.sim_s:6.1f} s "
+            f"wall {r.wall_s:5.2f} s (x{factor:3.0f})  cpu {r.cpu_s:5.2f} s (x{cpu_factor:3.0f})  "
+            f"parked at {r.parked_at} s (x{ratio:.2f} the bound)  min clearance {r.clearance:.3f} m"
+        )
+    print(
+        f"default map: median real-time factor x{statistics.median(factors):.0f} wall, "
+        f"x{statistics.median(cpu_factors):.0f} cpu (target >= 50), "
+        f"median exploration time / lower bound {statistics.median(ratios):.2f} (target <= 2.0)"
+    )
+
+    if args.generated:
+        passed, clearances, gen_ratios = 0, [], []
+        with tempfile.TemporaryDirectory() as tmp:
+            for seed in range(args.generated):
+                path = write_map(generate_map("hospital", seed), Path(tmp) / f"hospital-{seed}.yaml")
+                g = load_map(path)
+                r = run_once(g, args.profile, seed)
+                _, gb = hospital_tour_lower_bound(g, resolution=0.05)
+                ratio = (r.parked_at / gb) if r.parked_at is not None else float("nan")
+                passed += r.ok
+                clearances.append(r.clearance)
+                gen_ratios.append(ratio)
+                f = r.fields
+                print(
+                    f"  generated {seed:2d}: {'ok  ' if r.ok else 'FAIL'} rooms {f['rooms_found']}/{f['rooms_total']} "
+                    f"parked {f['parked']} object {f['object_found']} collisions {r.collisions} "
+                    f"clearance {r.clearance:.3f} m sim {r.sim_s:5.1f} s exploration x{ratio:.2f} the bound"
+                    + ("" if r.ok else f"  | {r.result}")
+                )
+        print(
+            f"generated: {passed}/{args.generated} succeeded (target 100 %), smallest clearance "
+            f"{min(clearances):.3f} m, exploration / lower bound median {statistics.median(gen_ratios):.2f} "
+            f"max {max(gen_ratios):.2f}"
+        )
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,98 @@
+"""End to end: the hospital mission through ``pico-bt run``'s machinery (``run_mission``).
+
+Each run must explore every room, park against the parking wall, find the object, touch
+nothing, and finish within the 10 minutes of the challenge, judged from the simulator's
+ground truth (``pico_bt.scoring.score_hospital``). The default map runs under both profiles
+and phase 2 runs alone from the world model phase 1 saved; the other bundled layouts and 30
+generated hospitals (fixed seeds) are the long sweep (``-m slow``; CI runs it).
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from behaviours import default_registry
+from pico_bt.mapgen import generate_map, write_map
+from pico_bt.mission_run import RunOptions, run_mission
+from sim.simio import SimIO
+
+PROJECT = Path(__file__).resolve().parents[2]
+TREE = PROJECT / "trees" / "hospital.yaml"
+SEARCH_TREE = PROJECT / "trees" / "hospital_search.yaml"
+TIME_LIMIT_S = 600.0
+GENERATED_SEEDS = list(range(30))
+
+
+def make_io(world: Any, profile: str, seed: int) -> SimIO:
+    return SimIO(world, profile=profile, seed=seed)
+
+
+def run(
+    out: Path,
+    *,
+    tree: Path = TREE,
+    map_path: Path | None = None,
+    profile: str = "realistic",
+    seed: int = 0,
+    world_model: Path | None = None,
+) -> dict[str, Any]:
+    options = RunOptions(
+        tree=tree,
+        map=map_path,
+        seed=seed,
+        profile=profile,
+        out=out,
+        world_model=world_model,
+        log=False,
+        progress=False,
+    )
+    summary = run_mission(options, default_registry(), make_io)
+    assert json.loads((out / "summary.json").read_text()) == summary
+    return summary
+
+
+def assert_whole_mission(s: dict[str, Any]) -> None:
+    where = f"{s['map']} ({s['profile']}): {s['result']}"
+    assert s["success"], where
+    assert s["rooms_found"] == s["rooms_total"], where
+    assert s["parked"] and s["object_found"], where
+    assert s["collisions"] == 0, where
+    assert s["sim_time_s"] < TIME_LIMIT_S, where
+    assert 0.15 <= s["object_distance_m"] <= 0.3, where
+
+
+@pytest.mark.parametrize("profile", ["realistic", "emc2018"])
+def test_the_default_hospital_end_to_end(tmp_path: Path, profile: str) -> None:
+    s = run(tmp_path, profile=profile)
+    assert_whole_mission(s)
+    assert s["mission"] == "hospital" and s["rooms_total"] == 5
+    assert s["min_clearance_m"] > 0.15  # the default map's doors are 0.8 m and wider
+    assert (tmp_path / "world_model.json").is_file() and (tmp_path / "trajectory.png").is_file()
+
+
+def test_phase_two_alone_from_the_saved_world_model(tmp_path: Path) -> None:
+    phase1 = run(tmp_path / "phase1")
+    assert phase1["success"]
+    s = run(
+        tmp_path / "phase2", tree=SEARCH_TREE, world_model=tmp_path / "phase1" / "world_model.json"
+    )
+    assert s["success"], s["result"]
+    assert s["object_found"] and not s["parked"] and s["collisions"] == 0
+    assert s["sim_time_s"] < 60.0  # straight to the deepest room
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("layout", ["hospital_small", "hospital_chain", "hospital_large"])
+def test_the_bundled_hospital_layouts(tmp_path: Path, layout: str) -> None:
+    assert_whole_mission(run(tmp_path, map_path=PROJECT / "maps" / f"{layout}.yaml"))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", GENERATED_SEEDS)
+def test_generated_hospitals_under_the_realistic_profile(tmp_path: Path, seed: int) -> None:
+    map_path = write_map(generate_map("hospital", seed), tmp_path / f"hospital-{seed}.yaml")
+    assert_whole_mission(run(tmp_path / "run", map_path=map_path, seed=seed))
