@@ -70,6 +70,10 @@ FILTER_REACH = 0.5
 MATCH_GATE_START = 0.3  # m
 MATCH_GATE_ITERATIONS = 4
 MATCH_STEP_TOLERANCE = 1e-4  # m and rad
+# TrackRoom moves PICO in the world model once it has moved this far (m) or turned this much
+# (rad): door crossings are found on the segment between the stored and the new pose.
+TRACK_STEP = 0.01
+TRACK_TURN = 0.02
 # Candidate poses a re-localisation tries around the current one (m, rad).
 RELOCALISE_OFFSETS = (0.0, -0.25, 0.25)
 RELOCALISE_TURNS = (0.0, -0.15, 0.15)
@@ -407,7 +411,7 @@ class TrackRoom(PicoBehaviour):
             self.feedback_message = "no world model or pose yet"
             return Status.RUNNING
         p = model.pose
-        if (p.x, p.y, p.yaw) != (pose.x, pose.y, pose.yaw):
+        if math.hypot(pose.x - p.x, pose.y - p.y) >= TRACK_STEP or abs(pose.yaw - p.yaw) >= TRACK_TURN:
             model = move_to(model, ModelPose(x=pose.x, y=pose.y, yaw=pose.yaw))
             self.bb.set(keys.WORLD_MODEL, model)
         room = model.room(model.current_room)

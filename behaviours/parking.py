@@ -105,9 +105,11 @@ class ReverseUntilContact(TimedMove):
         fast_speed: float = Field(
             default=0.2, gt=0, le=0.3, description="reversing speed at first, m/s"
         )
-        slow_after_m: float = Field(default=0.15, ge=0, description="reverse fast for this far, m")
+        slow_after_m: float = Field(
+            default=0.2, ge=0, description="reverse fast for this far (turned 0.3 m before the wall), m"
+        )
         effort_threshold: float = Field(default=0.3, gt=0, le=1, description="|effort x| of a push")
-        settle_s: float = Field(default=0.3, ge=0, description="s the push must last")
+        settle_s: float = Field(default=0.2, ge=0, description="s the push must last")
         max_distance_m: float = Field(default=0.8, gt=0, description="m reversed before giving up")
 
     def __init__(self, name: str, params: Any = None) -> None:

@@ -26,7 +26,7 @@ The hospital mission adds (``behaviours/localise.py``, ``world.py``, ``explorati
 | ``/pose`` | drive.Pose2D | global frame (start = origin), m, rad | Localise |
 | ``/pose_quality`` | localise.PoseQuality | | Localise |
 | ``/pose_reset`` | list of (x, y, yaw) or None | global, m, rad | LoadWorldModel, Relocalise |
-| ``/scan_lines`` | detection.ScanLines | robot frame | Localise (once per new scan) |
+| ``/scan_lines`` | localise.TimedLines | robot frame | Localise (each new scan; fitted on first use) |
 | ``/map_walls`` | (N, 4) float array | global, m | Localise (mapping), LoadWorldModel |
 | ``/mapping`` | bool | | StartWorldModel, LoadWorldModel |
 | ``/world_model`` | world_model.WorldModel | global | TrackRoom and the hospital leaves |

@@ -78,8 +78,24 @@ class ClosestPoint:
     index: int  # position in ScanPoints
 
 
+# Every safety layer of a tree and the velocity filter ask for the same scan's mask each tick:
+# the last result is kept, keyed by the (immutable) scan object itself, and returned read-only.
+_last_supported: tuple[ScanPoints, ClosestPointParams, npt.NDArray[np.bool_]] | None = None
+
+
 def supported_mask(points: ScanPoints, params: ClosestPointParams = ClosestPointParams()) -> npt.NDArray[np.bool_]:
-    """Points backed by at least ``min_support`` nearby neighbours in beam order."""
+    """Points backed by at least ``min_support`` nearby neighbours in beam order (read-only)."""
+    global _last_supported
+    last = _last_supported
+    if last is not None and last[0] is points and last[1] == params:
+        return last[2]
+    mask = _supported_mask(points, params)
+    mask.flags.writeable = False
+    _last_supported = (points, params, mask)
+    return mask
+
+
+def _supported_mask(points: ScanPoints, params: ClosestPointParams) -> npt.NDArray[np.bool_]:
     n = len(points)
     if n == 0:
         return np.zeros(0, dtype=bool)

@@ -57,7 +57,7 @@ def test_reverse_until_the_effort_rises_without_movement() -> None:
     board.set(keys.EFFORT, effort(-0.6))  # the back touches the wall: pushing, not moving
     touch = tick_n(node, board, 20, move=False)
     assert touch[-1].status == Status.SUCCESS and touch[-1].command.is_stop
-    assert 0.3 <= touch[-1].time - touch[0].time <= 0.5  # held for settle_s
+    assert 0.2 <= touch[-1].time - touch[0].time <= 0.4  # held for settle_s
 
 
 def test_reverse_goes_on_while_the_effort_stays_below_the_threshold() -> None:

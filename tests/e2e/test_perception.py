@@ -30,8 +30,8 @@ false doors after averaging under either profile. Run with ``-s`` to see the fig
 Known misses (not failures): doors whose far jamb sits at the edge of the field of view, so
 no wall beyond it is seen to rejoin (hospital_small, hallway 3 along and B offset); corners
 at the far end of a hallway seen at grazing incidence; a corner on a 0.1 m wall stub
-(hospital_chain, (4.0, 3.65)). ``test_jamb_beside_a_short_wall_stub`` is an open detection
-bug found here.
+(hospital_chain, (4.0, 3.65)). ``test_jamb_beside_a_short_wall_stub`` guards a detection
+bug found here (the door's jamb beside that stub was placed 10 cm off) and since fixed.
 """
 
 from __future__ import annotations
@@ -533,7 +533,7 @@ def test_no_false_doors_after_averaging(
 
 @pytest.mark.parametrize("profile", PROFILES)
 def test_jamb_beside_a_short_wall_stub(profile: str) -> None:
-    """Detection bug (found here, open): hospital_chain's door A-B (x 3.0..3.9 at y = 3.65)
+    """Regression (a detection bug found here, fixed in detect_exits' rejoin search): hospital_chain's door A-B (x 3.0..3.9 at y = 3.65)
     has a 0.1 m wall stub (x 3.9..4.0) between its east jamb and the corner with room A's
     east wall (x = 4). The stub's points rejoin the extrapolated wall line at x = 3.9, the
     second door point by the issue's rule; the stub is too short for a wall line
