@@ -382,7 +382,8 @@ class ExploreCorridor(_Reader):
         self._observe(pose, hall, robot_u)
         stop_u = (self.end_u - self.params.stop_m) if self.end_u is not None else robot_u + 2.0
         remaining = stop_u - robot_u
-        carrot_u = min(robot_u + self.params.lookahead_m, stop_u)
+        # already at (or past) the stop: no step back, only face along the hallway there
+        carrot_u = min(robot_u + self.params.lookahead_m, max(stop_u, robot_u))
         carrot = hall.from_frame(np.array([self.sign * carrot_u, 0.0]))
         local = to_child(pose_tuple(pose), carrot)
         norm = float(np.hypot(*local))
@@ -397,7 +398,7 @@ class ExploreCorridor(_Reader):
             drive_params(0.5, 0.05, 0.05),
         )
         found = len(self.tracker.doors(self.params.min_sightings))
-        if self.end_u is not None and (out.reached or remaining < 0.0):
+        if self.end_u is not None and out.reached:
             self.halt()
             self._finish(hall)
             return Status.SUCCESS

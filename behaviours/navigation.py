@@ -35,7 +35,7 @@ from pico_bt import keys
 from pico_bt.drive import DriveParams, Pose2D, Setpoint, drive_to_setpoint, turn_command
 from pico_bt.geometry import to_child, to_parent, wrap_angle
 from pico_bt.io import FloatArray
-from pico_bt.planning import Route, passage_heading, passage_points
+from pico_bt.planning import PASSAGE_AFTER, PASSAGE_BEFORE, Route, passage_heading, passage_points
 from pico_bt.rooms import Rectangle, scan_point
 from pico_bt.world_model import HALLWAY_ID, Door, WorldModel
 
@@ -140,7 +140,8 @@ class PlanRoute(PicoBehaviour):
     * ``room_centre``: the centre of the room measured on entering (``/room_estimate``),
       facing away from the entrance;
     * ``scan_point``: the point nearest PICO from which every wall of that room is seen well
-      enough to find its doors (``pico_bt.rooms.scan_point``), facing away from the entrance;
+      enough to find its doors (``pico_bt.rooms.scan_point``), facing along a diagonal of the
+      room so that each wall is well inside the view of one of the two scans;
     * ``parking_approach``: on the hallway's centre line ``parking_approach_m`` before the
       parking wall (``/hallway``), facing it.
 
@@ -153,7 +154,7 @@ class PlanRoute(PicoBehaviour):
 
     class Params(BehaviourParams):
         to: RouteGoal
-        before_m: float = Field(default=0.4, gt=0, description="in front of a door, m")
+        before_m: float = Field(default=PASSAGE_BEFORE, gt=0, description="in front of a door, m")
         parking_approach_m: float = Field(default=1.0, gt=0, description="from the parking wall, m")
         max_speed: float = Field(default=0.5, gt=0, le=0.5, description="m/s")
 
@@ -212,7 +213,8 @@ class PlanRoute(PicoBehaviour):
             if goal is RouteGoal.ROOM_CENTRE:
                 point, what = rect.centre, "centre"
             else:
-                point, what = scan_point(rect, np.array([pose.x, pose.y])), "scan point"
+                point, yaw = scan_point(rect, np.array([pose.x, pose.y]))
+                what = "scan point"
             route = Route(
                 ((float(point[0]), float(point[1])),), yaw, f"to the {what} of {room.name}"
             )
@@ -381,7 +383,9 @@ class PassThroughDoor(GlobalMove):
 
     class Params(BehaviourParams):
         door: DoorChoice = DoorChoice.NEXT
-        after_m: float = Field(default=0.4, gt=0.2, description="end this far behind the door, m")
+        after_m: float = Field(
+            default=PASSAGE_AFTER, gt=0.2, description="end this far behind the door, m"
+        )
         max_speed: float = Field(default=0.5, gt=0, le=0.5, description="m/s")
         reach_m: float = Field(
             default=0.05, gt=0, description="position tolerance behind the door, m"

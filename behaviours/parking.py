@@ -92,7 +92,8 @@ class ReverseUntilContact(TimedMove):
     """Reverse blind and slowly until the effort rises without movement (touching the wall).
 
     Succeeds once ``|effort.x|`` has stayed above ``effort_threshold`` with the odometry still
-    for ``settle_s``; fails with ``PARKING_FAILED`` after reversing ``max_distance_m``.
+    for ``settle_s``; fails with ``PARKING_FAILED`` after reversing ``max_distance_m``, or when
+    it neither moves nor pushes for the stall time (held back by something else).
 
     Blackboard: ``/odometry`` (r), ``/effort`` (ControlEffort, r), ``/command_sent`` (r),
     ``/command`` (w, ``blind_reverse``), ``/failure`` (w).
@@ -146,6 +147,13 @@ class ReverseUntilContact(TimedMove):
         if reversed_m > self.params.max_distance_m:
             return self.fail(
                 keys.FailureReason.PARKING_FAILED, f"no wall behind after {reversed_m:.2f} m"
+            )
+        # neither moving nor pushing: something keeps the base from reversing (the velocity
+        # filter refusing a motion toward a wall it sees at the side), not the parking wall
+        if self.stalled(-reversed_m - (1.0 if push else 0.0)):
+            return self.fail(
+                keys.FailureReason.PARKING_FAILED,
+                f"not reversing after {reversed_m:.2f} m, and not pushing",
             )
         v = self.params.fast_speed if reversed_m < self.params.slow_after_m else self.params.speed
         self.command(Command(-v, 0.0, 0.0, blind_reverse=True))

@@ -1,11 +1,15 @@
 """Benchmark of the run log and its viewer: recording overhead, log size, HTML size and open time.
 
-    python bench/bench_runlog.py [--rounds N] [--ticks N] [--no-browser]
+    python bench/bench_runlog.py [--rounds N] [--hospital-rounds N] [--ticks N] [--no-browser]
+                                 [--only overhead|hospital|size]
 
-1. Recording overhead: the same escape-room run (trees/escape_room.yaml, seed 0, realistic
-   profile) with and without the log, alternated in the same benchmark run; the wall time of
-   the mission loop (``summary.json``'s ``wall_time_s``, which includes closing the log) and
-   of the whole ``run_mission`` call, median over the rounds. Target: <= 30 % added.
+1. Recording overhead, on the escape room (trees/escape_room.yaml) and on the hospital
+   mission (trees/hospital.yaml on maps/hospital.yaml: ~1350 ticks of a ~130-node tree), seed
+   0, realistic profile: the same run with and without the log, as ``pico-bt run`` does it
+   (``run_mission`` with the CLI's simulator factory), alternated in the same benchmark run;
+   the wall time of the mission loop (``summary.json``'s ``wall_time_s``, which includes
+   closing the log) and of the whole ``run_mission`` call, median over the rounds, and the log's
+   size per tick. Target: <= 30 % added.
 2. Log size of a synthetic hospital-sized run: 6000 ticks (10 min at 10 Hz) of the simulator's
    1000-beam scans, odometry, effort and true pose on maps/hospital.yaml (a scripted drive),
    with a 129-node tree whose running leaf changes its feedback every tick and a blackboard
@@ -46,45 +50,78 @@ TARGET_OPEN_S = 3.0
 # --- 1. recording overhead -------------------------------------------------------------------
 
 
-def escape_run(out: Path, log: bool) -> tuple[float, float]:
+ESCAPE = (
+    "escape run",
+    PROJECT / "trees" / "escape_room.yaml",
+    PROJECT / "maps" / "escape_room.yaml",
+)
+HOSPITAL = ("hospital run", PROJECT / "trees" / "hospital.yaml", PROJECT / "maps" / "hospital.yaml")
+
+
+def timed_run(
+    tree: Path, map_path: Path, out: Path, log: bool
+) -> tuple[float, float, dict[str, Any]]:
+    """One run as ``pico-bt run TREE --map MAP --out OUT [--no-log] --quiet`` does it: the
+    mission loop's wall time, the whole call's, and the summary."""
     from behaviours import default_registry
-    from sim.simio import SimIO
+    from pico_bt.cli import _make_sim_io
 
     py_trees.blackboard.Blackboard.clear()
+    options = RunOptions(tree=tree, map=map_path, out=out, log=log, progress=False)
     t0 = time.perf_counter()
-    summary = run_mission(
-        RunOptions(tree=PROJECT / "trees" / "escape_room.yaml", out=out, log=log, progress=False),
-        default_registry(),
-        lambda world, profile, seed: SimIO(world, profile=profile, seed=seed),
-    )
+    summary = run_mission(options, default_registry(), _make_sim_io)
     whole = time.perf_counter() - t0
-    assert summary["success"], summary["result"]
-    return float(summary["wall_time_s"]), whole
+    py_trees.blackboard.Blackboard.clear()
+    return float(summary["wall_time_s"]), whole, summary
 
 
-def bench_overhead(rounds: int, tmp: Path) -> float:
-    escape_run(tmp / "warm", True)  # imports, caches
-    loop = {True: [], False: []}  # type: dict[bool, list[float]]
-    whole = {True: [], False: []}  # type: dict[bool, list[float]]
+def bench_overhead(
+    which: tuple[str, Path, Path], rounds: int, tmp: Path, *, must_succeed: bool = True
+) -> float:
+    """Median wall time with and without the log, alternating which goes first; the ratio."""
+    label, tree, map_path = which
+    base = tmp / tree.stem
+    timed_run(tree, map_path, base / "warm", True)  # imports, caches
+    loop: dict[bool, list[float]] = {True: [], False: []}
+    whole: dict[bool, list[float]] = {True: [], False: []}
+    outcomes: set[str] = set()
     for k in range(rounds):
         for log in (k % 2 == 0, k % 2 != 0):  # alternate which goes first
-            a, b = escape_run(tmp / f"r{k}{int(log)}", log)
+            a, b, summary = timed_run(tree, map_path, base / f"r{k}{int(log)}", log)
+            if must_succeed:
+                assert summary["success"], summary["result"]
+            result = str(summary["result"]).replace(str(base), "OUT")
+            outcomes.add(f"{'success' if summary['success'] else 'FAILED'}: {result}")
             loop[log].append(a)
             whole[log].append(b)
-    ratio = statistics.median(loop[True]) / statistics.median(loop[False]) - 1.0
-    ratio_whole = statistics.median(whole[True]) / statistics.median(whole[False]) - 1.0
-    ticks = len(read_run_log(tmp / "r01" / "run.pblog").ticks)
-    size = (tmp / "r01" / "run.pblog").stat().st_size
-    print(f"1. escape run ({ticks} ticks), median of {rounds} rounds each, alternated:")
+    med = {key: statistics.median(v) for key, v in loop.items()}
+    med_whole = {key: statistics.median(v) for key, v in whole.items()}
+    ratio = med[True] / med[False] - 1.0
+    ratio_whole = med_whole[True] / med_whole[False] - 1.0
+    log_path = base / "r01" / "run.pblog"
+    ticks = len(read_run_log(log_path).ticks)
+    size = log_path.stat().st_size
+    print(f"1. {label} ({ticks} ticks), median of {rounds} rounds each, alternated:")
+    for line in sorted(outcomes):
+        print(f"   {line[:110]}")
     print(
-        f"   mission loop  without log {statistics.median(loop[False]) * 1e3:7.1f} ms   "
-        f"with log {statistics.median(loop[True]) * 1e3:7.1f} ms   added {ratio:+.1%}"
+        f"   mission loop  without log {med[False] * 1e3:7.1f} ms   "
+        f"with log {med[True] * 1e3:7.1f} ms   added {ratio:+.1%} "
+        f"({(med[True] - med[False]) / ticks * 1e6:.0f} us/tick)"
     )
     print(
-        f"   run_mission   without log {statistics.median(whole[False]) * 1e3:7.1f} ms   "
-        f"with log {statistics.median(whole[True]) * 1e3:7.1f} ms   added {ratio_whole:+.1%}"
+        f"   run_mission   without log {med_whole[False] * 1e3:7.1f} ms   "
+        f"with log {med_whole[True] * 1e3:7.1f} ms   added {ratio_whole:+.1%}"
     )
-    print(f"   log {size / 1e3:.0f} kB = {size / ticks:.0f} B/tick")
+    spread = ", ".join(
+        f"{'with' if key else 'without'} {min(v) * 1e3:.0f}..{max(v) * 1e3:.0f} ms"
+        for key, v in sorted(loop.items(), reverse=True)
+    )
+    print(f"   mission loop spread: {spread}")
+    print(
+        f"   log {size / 1e3:.0f} kB = {size / ticks:.0f} B/tick "
+        f"({size / ticks * 6000 / MB:.1f} MB for 6000 ticks, 10 min at 10 Hz)"
+    )
     verdict = "PASS" if ratio <= TARGET_OVERHEAD else "FAIL"
     print(f"   target <= {TARGET_OVERHEAD:.0%} added: {verdict}")
     return ratio
@@ -297,14 +334,27 @@ def bench_html(log_path: Path, tmp: Path, browser: bool) -> None:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--rounds", type=int, default=7, help="escape runs with and without the log")
+    ap.add_argument(
+        "--hospital-rounds", type=int, default=5, help="hospital runs with and without the log"
+    )
     ap.add_argument("--ticks", type=int, default=6000, help="ticks of the synthetic hospital log")
     ap.add_argument("--no-browser", action="store_true", help="do not open the viewer")
+    ap.add_argument(
+        "--only",
+        choices=("overhead", "escape", "hospital", "size"),
+        help="only the recording overhead (both runs, or one), or only the log size and viewer",
+    )
     args = ap.parse_args()
     with tempfile.TemporaryDirectory(prefix="bench-runlog-") as name:
         tmp = Path(name)
-        bench_overhead(args.rounds, tmp)
-        log = bench_log_size(args.ticks, tmp)
-        bench_html(log, tmp, not args.no_browser)
+        if args.only in (None, "overhead", "escape"):
+            bench_overhead(ESCAPE, args.rounds, tmp)
+        if args.only in (None, "overhead", "hospital"):
+            # the hospital behaviours are work in progress: report a failed mission, time it all the same
+            bench_overhead(HOSPITAL, args.hospital_rounds, tmp, must_succeed=False)
+        if args.only in (None, "size"):
+            log = bench_log_size(args.ticks, tmp)
+            bench_html(log, tmp, not args.no_browser)
 
 
 if __name__ == "__main__":

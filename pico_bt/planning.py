@@ -3,10 +3,11 @@
 The team's planning (``specs/mission.md``): per phase a final setpoint (a point in front of a
 door, the room centre, the start) and the way there. Rooms and the hallway are convex
 rectangles, so the straight line between two points inside one room, each at least the
-robot's radius plus the safety distance from its walls, is collision-free. A route is
-therefore a list of waypoints: in each room, straight to the point in front of the next
-door (``PASSAGE_BEFORE`` before its span, on its centre line), through the door to the
-point as far behind it, and on. Everything is global (start = origin), metres, radians.
+robot's radius plus the safety distance from its walls, is collision-free. A way through
+the hospital is therefore: in each room, straight to the point in front of the next door
+(``PASSAGE_BEFORE`` before its span, on its centre line; a ``Route`` of waypoints), then
+square through the door to the point ``PASSAGE_AFTER`` behind it (``passage_points``), and
+on through the next room. Everything is global (start = origin), metres, radians.
 
 The door stack of the depth-first exploration holds door ids, top last: a door is pushed
 when its room is explored (if the room behind it is unknown) and popped when PICO passes it,
@@ -25,7 +26,8 @@ from pico_bt.io import FloatArray
 from pico_bt.world_model import Door, WorldModel, route
 
 # m: the points in front of and behind a door lie this far from its span, on its centre line:
-# the robot (radius 0.2 m) is then clear of the wall and faces the opening square on.
+# the robot (radius 0.2 m) is then clear of the wall (its front 0.2 m from it) and faces the
+# opening square on.
 PASSAGE_BEFORE = 0.4
 PASSAGE_AFTER = 0.4
 
@@ -82,21 +84,6 @@ def passage_heading(door: Door, from_room: int) -> float:
     """The heading (rad) of a passage through ``door`` out of ``from_room``."""
     n = -side_sign(door, from_room) * np.asarray(door.normal, dtype=float)
     return math.atan2(float(n[1]), float(n[0]))
-
-
-def door_route(model: WorldModel, doors: list[Door], from_room: int) -> list[Point]:
-    """Waypoints through ``doors`` in order, starting in ``from_room``: in front of and behind
-    each door."""
-    out: list[Point] = []
-    room = from_room
-    for d in doors:
-        a, b = passage_points(d, room)
-        out += [(float(a[0]), float(a[1])), (float(b[0]), float(b[1]))]
-        nxt = d.other_side(room)
-        if nxt is None:
-            break  # the room behind is not known: the route ends behind this door
-        room = nxt
-    return out
 
 
 def route_to_room(model: WorldModel, to_room: int) -> list[Door]:

@@ -406,7 +406,7 @@ def doors_on_rectangle(
     return out
 
 
-# --- where to scan a room from ------------------------------------------------------------
+# --- where to scan a room from ---------------------------------------------------------
 
 # m: a door's centre lies at least this far from a room's corner (a jamb wall of 0.3 m beside
 # a door at least 0.6 m wide): the wall positions a door could be centred at.
@@ -417,25 +417,59 @@ SCAN_RANGE = 6.0  # m: beyond this the jambs are too sparse to average well
 SCAN_INSET = 0.45  # m: the scan point keeps the robot (0.2 m) and the safety distance off the walls
 SCAN_GRID = 0.1  # m, candidate spacing
 SCAN_WALL_STEP = 0.1  # m, spacing of the wall positions checked
+# rad: PICO's laser sees +-2 rad; a wall must lie this far inside the edge to be in view
+# (a door is found only with both jambs and some wall beyond each).
+FIELD_OF_VIEW = 2.0 - math.radians(6.0)
+# rad: the two scans face the room's diagonals, so that each wall is seen within 45 degrees
+# of the middle of one scan, never at the edge of both (facing along an axis, a door close
+# beside PICO straddles the edge of both scans' views).
+DIAGONAL = math.pi / 4
 
 
-def scan_point(rect: Rectangle, entry: FloatArray) -> FloatArray:
-    """The point nearest ``entry`` from which every place a door could be in the room's walls
-    is seen within ``SCAN_INCIDENCE`` of its normal and ``SCAN_RANGE`` (the room's centre when
-    no point qualifies).
+def scan_headings(rect: Rectangle, sign: float = 1.0) -> tuple[float, float]:
+    """The headings (rad) of the two scans: into the room along a diagonal, then turned
+    about 180 degrees. ``sign`` picks the diagonal (+1: toward +v)."""
+    first = wrap(rect.angle + sign * DIAGONAL)
+    return first, wrap(first + math.pi)
 
-    Turning about 180 degrees there covers all directions with PICO's +-2 rad laser, so every
-    door of the room is detectable from it; nearer the entrance it saves the drive to the
-    centre and back.
+
+def _walls_in_view(cand: FloatArray, rect: Rectangle, headings: tuple[float, float], sign: float) -> np.ndarray:
+    """Mask of candidates (room frame) from which each wall lies, corner to corner, inside
+    the field of view of the scan facing it."""
+    ok = np.ones(len(cand), dtype=bool)
+    # wall (axis, side) -> the scan that faces it: the first faces +u and (sign) v
+    for axis, side in ((0, 1.0), (0, -1.0), (1, 1.0), (1, -1.0)):
+        first = side > 0 if axis == 0 else side == sign
+        heading = (headings[0] if first else headings[1]) - rect.angle  # room frame
+        half = rect.half_u if axis == 0 else rect.half_v
+        other = rect.half_v if axis == 0 else rect.half_u
+        pos = np.arange(-other, other + 1e-9, SCAN_WALL_STEP)
+        wall = np.zeros((len(pos), 2))
+        wall[:, axis] = side * half
+        wall[:, 1 - axis] = pos
+        d = wall[None, :, :] - cand[:, None, :]
+        bearing = (np.arctan2(d[:, :, 1], d[:, :, 0]) - heading + math.pi) % (2 * math.pi) - math.pi
+        ok &= (np.abs(bearing) <= FIELD_OF_VIEW).all(axis=1)
+    return ok
+
+
+def scan_point(rect: Rectangle, entry: FloatArray) -> tuple[FloatArray, float]:
+    """Where to scan the room from, and the heading of the first scan (rad).
+
+    The point nearest ``entry`` from which every place a door could be in the room's walls is
+    seen within ``SCAN_INCIDENCE`` of its normal and ``SCAN_RANGE``, and every wall lies in
+    the field of view of one of the two scans (``scan_headings``, either diagonal); the
+    room's centre when no point qualifies. Turning about 180 degrees there, every door of the
+    room is detectable; nearer the entrance it saves the drive to the centre and back.
     """
     hu, hv = rect.half_u - SCAN_INSET, rect.half_v - SCAN_INSET
     if hu <= 0 or hv <= 0:
-        return rect.centre
+        return rect.centre, scan_headings(rect)[0]
     us = np.arange(-hu, hu + 1e-9, SCAN_GRID)
     vs = np.arange(-hv, hv + 1e-9, SCAN_GRID)
     cu, cv = np.meshgrid(us, vs)
     cand = np.column_stack([cu.ravel(), cv.ravel()])  # room frame
-    ok = np.ones(len(cand), dtype=bool)
+    seen = np.ones(len(cand), dtype=bool)
     for axis in (0, 1):
         half = rect.half_u if axis == 0 else rect.half_v
         other = rect.half_v if axis == 0 else rect.half_u
@@ -443,18 +477,27 @@ def scan_point(rect: Rectangle, entry: FloatArray) -> FloatArray:
         if span < 0:
             continue
         pos = np.arange(-span, span + 1e-9, SCAN_WALL_STEP)
-        for sign in (-1.0, 1.0):
+        for side in (-1.0, 1.0):
             wall = np.zeros((len(pos), 2))
-            wall[:, axis] = sign * half
+            wall[:, axis] = side * half
             wall[:, 1 - axis] = pos
             d = cand[:, None, :] - wall[None, :, :]  # from the wall position to the candidate
-            depth = -sign * d[:, :, axis]  # along the wall's inward normal
+            depth = -side * d[:, :, axis]  # along the wall's inward normal
             dist = np.hypot(d[:, :, 0], d[:, :, 1])
-            seen = (depth > 0) & (depth >= dist * math.cos(SCAN_INCIDENCE)) & (dist <= SCAN_RANGE)
-            ok &= seen.all(axis=1)
-    if not ok.any():
-        return rect.centre
+            ok = (depth > 0) & (depth >= dist * math.cos(SCAN_INCIDENCE)) & (dist <= SCAN_RANGE)
+            seen &= ok.all(axis=1)
     e = rect.to_frame(np.asarray(entry, dtype=float))
-    good = cand[ok]
-    best = good[int(np.argmin(np.hypot(*(good - e).T)))]
-    return np.asarray(rect.from_frame(best))
+    best: tuple[float, FloatArray, float] | None = None
+    for sign in (1.0, -1.0):
+        headings = scan_headings(rect, sign)
+        ok = seen & _walls_in_view(cand, rect, headings, sign)
+        if not ok.any():
+            continue
+        good = cand[ok]
+        k = int(np.argmin(np.hypot(*(good - e).T)))
+        dist = float(np.hypot(*(good[k] - e)))
+        if best is None or dist < best[0]:
+            best = (dist, good[k], headings[0])
+    if best is None:
+        return rect.centre, scan_headings(rect)[0]
+    return np.asarray(rect.from_frame(best[1])), best[2]

@@ -60,10 +60,12 @@ import enum
 import hashlib
 import json
 import math
+import operator
 import struct
 import zlib
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
+from itertools import compress
 from pathlib import Path
 from typing import IO, TYPE_CHECKING, Any
 from uuid import UUID
@@ -85,13 +87,13 @@ if TYPE_CHECKING:
     from pico_bt.tree_loader import LoadedTree, NodeSource
 
 FORMAT = "pico-bt/run-log"
-VERSION = 1
+VERSION = 2  # 2: blackboard patches (``bbp``)
 MAGIC = b"PBLOG\x00\x01\n"
 LOG_NAME = "run.pblog"  # what ``pico-bt run`` writes in its output folder
 
 HEADER, TICK, END = 1, 2, 3
 _RECORD = struct.Struct("<III")  # text chunk length, blob chunk length, crc32 of both
-ZLIB_LEVEL = 6  # of the text stream (JSON): small chunks, level 1 saves little time
+ZLIB_LEVEL = 1  # of the text stream (JSON): half the time of level 6, ~15 % bigger
 
 STATUS_CODE: dict[Status, str] = {
     Status.SUCCESS: "S",
@@ -144,64 +146,203 @@ def to_jsonable(value: Any, depth: int = 0) -> Any:
     enums ``"Type.NAME"``, numpy arrays lists (or, past ``MAX_INLINE_ITEMS``, their shape,
     dtype and a digest), anything else its ``repr``.
     """
-    if value is None or isinstance(value, bool | int | str):
-        return value[:MAX_TEXT] if isinstance(value, str) else value
-    if isinstance(value, float):
-        return _float(value)
-    if isinstance(value, enum.Enum):
-        return f"{type(value).__name__}.{value.name}"
-    if isinstance(value, np.generic):
-        return to_jsonable(value.item(), depth)
-    if isinstance(value, np.ndarray):
-        if value.size <= MAX_INLINE_ITEMS:
-            return to_jsonable(value.tolist(), depth)
-        return {
-            "__ndarray__": list(value.shape),
-            "dtype": str(value.dtype),
-            "digest": _digest(np.ascontiguousarray(value).tobytes()),
-        }
-    if depth >= MAX_DEPTH:
-        return {"__repr__": repr(value)[:MAX_TEXT]}
-    if isinstance(value, list | tuple):
-        if len(value) <= MAX_INLINE_ITEMS:
-            return [to_jsonable(v, depth + 1) for v in value]
-        head = [to_jsonable(v, depth + 1) for v in value[:8]]
-        whole = json.dumps([to_jsonable(v, depth + 1) for v in value], separators=(",", ":"))
-        return {"__len__": len(value), "head": head, "digest": _digest(whole.encode())}
-    if isinstance(value, dict):
-        items = list(value.items())
-        out = {str(k): to_jsonable(v, depth + 1) for k, v in items[:MAX_INLINE_ITEMS]}
-        if len(items) > MAX_INLINE_ITEMS:
-            rest = json.dumps([[str(k), to_jsonable(v, depth + 1)] for k, v in items])
-            out["__len__"] = len(items)
-            out["__digest__"] = _digest(rest.encode())
-        return out
-    if dataclasses.is_dataclass(value) and not isinstance(value, type):
-        out = {"__type__": type(value).__name__}
-        for f in dataclasses.fields(value):
-            out[f.name] = to_jsonable(getattr(value, f.name), depth + 1)
-        return out
-    if isinstance(value, BaseModel):
-        out = {"__type__": type(value).__name__}
-        for name in type(value).model_fields:
-            out[name] = to_jsonable(getattr(value, name), depth + 1)
-        return out
-    return {"__repr__": repr(value)[:MAX_TEXT]}
+    return _Copier().copy(value, depth)[0]
 
 
-def _is_immutable(value: Any) -> bool:
-    """True for values that cannot change without being replaced (skip re-copying them).
+# How ``to_jsonable`` treats a value: decided by its type alone, in the order it tests them.
+_ATOM, _STR, _FLOAT, _ENUM, _NPSCALAR, _ARRAY, _SEQ, _DICT, _OBJ, _REPR = range(10)
+_KINDS: dict[type, int] = {
+    type(None): _ATOM, bool: _ATOM, int: _ATOM, str: _STR, float: _FLOAT,
+    list: _SEQ, tuple: _SEQ, dict: _DICT,
+}  # fmt: skip
 
-    Frozen dataclasses and frozen pydantic models count as immutable: a behaviour that
-    mutates an array inside one in place would be missed (none does).
+
+def _kind(t: type) -> int:
+    kind = _KINDS.get(t)
+    if kind is None:
+        if issubclass(t, bool | int):
+            kind = _ATOM
+        elif issubclass(t, str):
+            kind = _STR
+        elif issubclass(t, float):
+            kind = _FLOAT
+        elif issubclass(t, enum.Enum):
+            kind = _ENUM
+        elif issubclass(t, np.generic):
+            kind = _NPSCALAR
+        elif issubclass(t, np.ndarray):
+            kind = _ARRAY
+        elif issubclass(t, list | tuple):
+            kind = _SEQ
+        elif issubclass(t, dict):
+            kind = _DICT
+        elif dataclasses.is_dataclass(t) or issubclass(t, BaseModel):
+            kind = _OBJ
+        else:
+            kind = _REPR
+        _KINDS[t] = kind
+    return kind
+
+
+_Fields = tuple[bool, tuple[str, ...], Callable[[Any], tuple[Any, ...]]]
+_FIELDS: dict[type, _Fields] = {}  # dataclass or model type -> frozen, field names, getter
+
+
+def _fields_of(t: type) -> _Fields:
+    got = _FIELDS.get(t)
+    if got is None:
+        if dataclasses.is_dataclass(t):
+            params = t.__dataclass_params__  # type: ignore[attr-defined]
+            frozen, names = bool(params.frozen), tuple(f.name for f in dataclasses.fields(t))
+        else:  # a pydantic model
+            model: type[BaseModel] = t
+            frozen, names = bool(model.model_config.get("frozen", False)), tuple(model.model_fields)
+        getter: Callable[[Any], tuple[Any, ...]]
+        if len(names) > 1:
+            getter = operator.attrgetter(*names)
+        else:
+
+            def getter(v: Any, _names: tuple[str, ...] = names) -> tuple[Any, ...]:
+                return tuple(getattr(v, n) for n in _names)
+
+        got = _FIELDS[t] = (frozen, names, getter)
+    return got
+
+
+# A memo entry: the object (held, so that its id stays its own), the depth it was copied at,
+# its copy, and how to tell that the copy still holds: None for a deeply frozen object; for a
+# numpy array ("a", shape, dtype, bytes); for a list, a dict with str keys or a non-frozen
+# dataclass/model of deeply frozen items ("s" items | "d" keys values | "o" getter values),
+# by the identity of the items.
+_Memo = dict[int, tuple[Any, int, Any, Any]]
+
+
+def _still(check: tuple[Any, ...], value: Any) -> bool:
+    """Whether a memo entry's copy still holds for ``value`` (the object it was made of)."""
+    code = check[0]
+    if code == "a":
+        return bool(
+            value.shape == check[1] and value.dtype == check[2] and value.tobytes() == check[3]
+        )
+    if code == "s":
+        return len(value) == len(check[1]) and all(map(operator.is_, value, check[1]))
+    if code == "d":
+        return (
+            len(value) == len(check[1])
+            and all(map(operator.is_, value, check[1]))
+            and all(map(operator.is_, value.values(), check[2]))
+        )
+    return all(map(operator.is_, check[1](value), check[2]))
+
+
+class _Copier:
+    """``to_jsonable`` that reuses the parts of an earlier copy of the same key.
+
+    ``copy`` also says whether the value is *deeply frozen* (atoms, tuples, frozen dataclasses
+    and frozen pydantic models of deeply frozen values): such a value cannot change without
+    being replaced, so an object met again (same identity, same depth) reuses its copy without
+    a look inside. A numpy array met again reuses its copy when its bytes are unchanged; a
+    list, dict or non-frozen object of deeply frozen items, when it holds the same items.
+    (Frozen models are taken at their word: a behaviour that mutated an array inside one in
+    place would not be seen; none does.) ``new`` collects the entries for the next copy of
+    the key; ``old`` holds those of the last.
     """
-    if value is None or isinstance(value, bool | int | float | str | enum.Enum):
-        return True
-    if dataclasses.is_dataclass(value) and not isinstance(value, type):
-        return bool(type(value).__dataclass_params__.frozen)  # type: ignore[attr-defined]
-    if isinstance(value, BaseModel):
-        return bool(type(value).model_config.get("frozen", False))
-    return False
+
+    __slots__ = ("new", "old")
+
+    def __init__(self, old: _Memo | None = None) -> None:
+        self.old: _Memo = old if old is not None else {}
+        self.new: _Memo = {}
+
+    def copy(self, value: Any, depth: int) -> tuple[Any, bool]:
+        t = type(value)
+        kind = _KINDS.get(t)
+        if kind is None:
+            kind = _kind(t)
+        if kind <= _NPSCALAR:  # atoms
+            if kind == _ATOM:
+                return value, True
+            if kind == _FLOAT:
+                return (value if math.isfinite(value) else _float(value)), True
+            if kind == _STR:
+                return (value if t is str and len(value) <= MAX_TEXT else value[:MAX_TEXT]), True
+            if kind == _ENUM:
+                return f"{t.__name__}.{value.name}", True
+            return self.copy(value.item(), depth)[0], True
+        hit = self.old.get(id(value))
+        if hit is not None and hit[0] is value and hit[1] == depth:
+            if hit[3] is None:
+                self.new[id(value)] = hit
+                return hit[2], True
+            if _still(hit[3], value):
+                self.new[id(value)] = hit
+                return hit[2], False
+        out: Any
+        if kind == _ARRAY:
+            if value.size <= MAX_INLINE_ITEMS:
+                out = self.copy(value.tolist(), depth)[0]
+            else:
+                out = {
+                    "__ndarray__": list(value.shape),
+                    "dtype": str(value.dtype),
+                    "digest": _digest(np.ascontiguousarray(value).tobytes()),
+                }
+            if not value.dtype.hasobject:  # (the bytes of an object array are pointers)
+                check: tuple[Any, ...] = ("a", value.shape, value.dtype, value.tobytes())
+                self.new[id(value)] = (value, depth, out, check)
+            return out, False
+        if depth >= MAX_DEPTH:
+            return {"__repr__": repr(value)[:MAX_TEXT]}, False
+        frozen = True
+        if kind == _SEQ:
+            items = []
+            for v in value:
+                c, f = self.copy(v, depth + 1)
+                items.append(c)
+                frozen = frozen and f
+            if len(items) <= MAX_INLINE_ITEMS:
+                out = items
+            else:
+                whole = json.dumps(items, separators=(",", ":"))
+                out = {"__len__": len(items), "head": items[:8], "digest": _digest(whole.encode())}
+            if frozen and not isinstance(value, tuple):
+                self.new[id(value)] = (value, depth, out, ("s", tuple(value)))
+                return out, False
+        elif kind == _DICT:
+            entries = list(value.items())
+            out = {}
+            for k, v in entries[:MAX_INLINE_ITEMS]:
+                c, f = self.copy(v, depth + 1)
+                out[str(k)] = c
+                frozen = frozen and f
+            if len(entries) > MAX_INLINE_ITEMS:
+                rest = []
+                for k, v in entries:
+                    c, f = self.copy(v, depth + 1)
+                    rest.append([str(k), c])
+                    frozen = frozen and f
+                out["__len__"] = len(entries)
+                out["__digest__"] = _digest(json.dumps(rest).encode())
+            if frozen and all(type(k) is str for k in value):
+                check = ("d", tuple(value), tuple(value.values()))
+                self.new[id(value)] = (value, depth, out, check)
+            return out, False
+        elif kind == _OBJ:
+            frozen_type, names, getter = _fields_of(t)
+            out = {"__type__": t.__name__}
+            for name in names:
+                c, f = self.copy(getattr(value, name), depth + 1)
+                out[name] = c
+                frozen = frozen and f
+            if frozen and not frozen_type:
+                self.new[id(value)] = (value, depth, out, ("o", getter, getter(value)))
+                return out, False
+            frozen = frozen and frozen_type
+        else:
+            return {"__repr__": repr(value)[:MAX_TEXT]}, False
+        if frozen:
+            self.new[id(value)] = (value, depth, out, None)
+        return out, frozen
 
 
 # --- scans ----------------------------------------------------------------------------
@@ -486,6 +627,20 @@ class RunLog:
 # --- writing ----------------------------------------------------------------------------
 
 
+def _patch(last: Any, copy: Any) -> dict[str, Any] | None:
+    """The entries of ``copy`` that differ from ``last`` when both are JSON objects with the
+    same keys in the same order and not all of them differ (None: write ``copy`` whole)."""
+    if type(last) is not dict or type(copy) is not dict or len(last) != len(copy):
+        return None
+    patch: dict[str, Any] = {}
+    for (k0, v0), (k1, v1) in zip(last.items(), copy.items(), strict=True):
+        if k0 != k1:
+            return None
+        if v0 is not v1 and v0 != v1:
+            patch[k1] = v1
+    return patch if len(patch) < len(copy) else None
+
+
 def _command_json(c: Command) -> list[Any]:
     return [c.vx, c.vy, c.va, bool(c.blind_reverse)]
 
@@ -536,9 +691,12 @@ def run_header(
 
 
 class _Capture(py_trees.visitors.VisitorBase):
-    """Status and feedback of each node at its visit, and the visiting order."""
+    """Status and feedback of each node at its visit, and the visiting order.
 
-    def __init__(self, index: Mapping[UUID, int]) -> None:
+    ``index`` maps ``id(node)`` to the node's place in preorder (the recorder holds the
+    nodes, so their ids stay theirs)."""
+
+    def __init__(self, index: Mapping[int, int]) -> None:
         super().__init__(full=False)
         self.index = index
         self.order: list[int] = []
@@ -549,12 +707,18 @@ class _Capture(py_trees.visitors.VisitorBase):
         self.seen = {}
 
     def run(self, behaviour: Behaviour) -> None:
-        i = self.index.get(behaviour.id)
+        i = self.index.get(id(behaviour))
         if i is None:
             return
-        if i not in self.seen:
+        seen = self.seen
+        if i not in seen:
             self.order.append(i)
-        self.seen[i] = (behaviour.status, behaviour.feedback_message)
+        seen[i] = (behaviour.status, behaviour.feedback_message)
+
+
+_MISSING = object()
+_STATUS_OF = operator.attrgetter("status")
+_FEEDBACK_OF = operator.attrgetter("feedback_message")
 
 
 class TickRecorder:
@@ -585,7 +749,7 @@ class TickRecorder:
             for n in self.table
             if n.is_safety and self.nodes[n.index].children
         }
-        self.capture = _Capture(self.index)
+        self.capture = _Capture({id(node): i for i, node in enumerate(self.nodes)})
         self.pose = pose
         self.speech = speech
         self.contacts = contacts
@@ -593,7 +757,10 @@ class TickRecorder:
         self._contacts_seen = 0
         self._board: dict[str, Any] = {}  # key -> JSON copy, as last seen
         self._board_obj: dict[str, Any] = {}  # key -> the object last copied
-        self._safety_on: dict[int, bool] = {i: False for i in self.child_of_safety}
+        self._board_frozen: dict[str, bool] = {}  # key -> that object is deeply frozen
+        self._board_memo: dict[str, _Memo] = {}  # key -> the copies within its last copy
+        self._safety_nodes = frozenset(self.child_of_safety)
+        self._safety_active: set[int] = set()  # the safety decorators on at the last tick
         self._last_odom: OdometryData | None = None
         self._last_effort: ControlEffort | None = None
         self.initial_statuses = tuple(n.status for n in self.nodes)
@@ -630,27 +797,31 @@ class TickRecorder:
     ) -> TickRecord:
         """The record of the tick just ended, from the visitor's capture and the tree now."""
         seen = self.capture.seen
-        statuses: list[Status] = []
-        feedback: list[str] = []
+        # every node as it is now, then the ticked ones as they were at their visit
+        statuses: list[Status] = list(map(_STATUS_OF, self.nodes))
+        feedback: list[str] = list(map(_FEEDBACK_OF, self.nodes))
         ended: dict[int, Status] = {}
-        for i, node in enumerate(self.nodes):
-            visit = seen.get(i)
-            if visit is None:
-                statuses.append(node.status)
-                feedback.append(node.feedback_message)
-            else:
-                statuses.append(visit[0])
-                feedback.append(visit[1])
-                if node.status != visit[0]:
-                    ended[i] = node.status
+        for i, (status, message) in seen.items():
+            if statuses[i] is not status:
+                ended[i] = statuses[i]
+                statuses[i] = status
+            feedback[i] = message
         changed, removed = self.board_changes()
         events: list[dict[str, Any]] = []
         if keys.PHASE in changed:
             events.append({"kind": "phase", "phase": changed[keys.PHASE]})
-        for i, child in self.child_of_safety.items():
-            on = i in seen and child not in seen and seen[i][0] == Status.RUNNING
-            if on != self._safety_on[i]:
-                self._safety_on[i] = on
+        # a safety decorator is on when ticked, RUNNING, without ticking its child: only those
+        # ticked or on at the last tick can change
+        candidates = self._safety_nodes & seen.keys()
+        if self._safety_active:
+            candidates |= self._safety_active
+        for i in sorted(candidates):
+            on = i in seen and self.child_of_safety[i] not in seen and seen[i][0] == Status.RUNNING
+            if on != (i in self._safety_active):
+                if on:
+                    self._safety_active.add(i)
+                else:
+                    self._safety_active.discard(i)
                 message = seen[i][1] if on else ""
                 events.append({"kind": "safety", "node": i, "active": on, "message": message})
         if self.speech is not None:
@@ -694,23 +865,37 @@ class TickRecorder:
         )
 
     def board_changes(self) -> tuple[dict[str, Any], tuple[str, ...]]:
-        """Blackboard keys changed (JSON copies) and removed since the last call."""
+        """Blackboard keys changed (JSON copies) and removed since the last call.
+
+        A key still holding the same deeply frozen object is not looked at; any other is
+        copied again, reusing the unchanged parts of its last copy (``_Copier``), and
+        compared with it."""
         storage = py_trees.blackboard.Blackboard.storage
+        board, objs, frozen, memos = (
+            self._board,
+            self._board_obj,
+            self._board_frozen,
+            self._board_memo,
+        )
         changed: dict[str, Any] = {}
         for key, value in storage.items():
             if key in SKIPPED_KEYS:
                 continue
-            if key in self._board_obj and self._board_obj[key] is value and _is_immutable(value):
+            if objs.get(key, _MISSING) is value and frozen[key]:
                 continue
-            copy = to_jsonable(value)
-            self._board_obj[key] = value
-            if key not in self._board or self._board[key] != copy:
-                self._board[key] = copy
+            copier = _Copier(memos.get(key))
+            copy, is_frozen = copier.copy(value, 0)
+            objs[key], frozen[key] = value, is_frozen
+            last = board.get(key, _MISSING)
+            if last is copy:  # the whole copy reused: unchanged, and so is its memo
+                continue
+            memos[key] = copier.new
+            if last is _MISSING or last != copy:
+                board[key] = copy
                 changed[key] = copy
-        removed = tuple(k for k in self._board if k not in storage)
+        removed = tuple(k for k in board if k not in storage)
         for k in removed:
-            del self._board[k]
-            self._board_obj.pop(k, None)
+            del board[k], objs[k], frozen[k], memos[k]
         return changed, removed
 
 
@@ -744,6 +929,7 @@ class RunLogWriter:
         rec = self.recorder
         self._statuses = rec.initial_statuses
         self._feedback = rec.initial_feedback
+        self._written: dict[str, Any] = dict(rec.initial_blackboard)  # the reader's blackboard
         self._zt = zlib.compressobj(level)
         self._zb = zlib.compressobj(level, zlib.DEFLATED, 15, 9, zlib.Z_RLE)
         self._closed = False
@@ -787,19 +973,38 @@ class RunLogWriter:
         doc: dict[str, Any] = {"k": rec.tick, "t": rec.time}
         if rec.ticked:
             doc["v"] = list(rec.ticked)
-        s = [[i, STATUS_CODE[st]] for i, st in enumerate(rec.statuses) if st != self._statuses[i]]
-        if s:
-            doc["s"] = s
-        f = [[i, fb] for i, fb in enumerate(rec.feedback) if fb != self._feedback[i]]
-        if f:
-            doc["f"] = f
-        self._statuses, self._feedback = rec.statuses, rec.feedback
+        statuses, feedback = rec.statuses, rec.feedback
+        n = len(statuses)
+        if len(self._statuses) != n or len(feedback) != n or len(self._feedback) != n:
+            raise ValueError(f"tick {rec.tick}: statuses or feedback of the wrong length")
+        if statuses != self._statuses:  # (the loops run in C: a tree has hundreds of nodes)
+            changed = compress(range(n), map(operator.is_not, statuses, self._statuses))
+            doc["s"] = [[i, STATUS_CODE[statuses[i]]] for i in changed]
+        if feedback != self._feedback:
+            changed = compress(range(n), map(operator.ne, feedback, self._feedback))
+            doc["f"] = [[i, feedback[i]] for i in changed]
+        self._statuses, self._feedback = statuses, feedback
         if rec.ended:
             doc["e"] = [[i, STATUS_CODE[st]] for i, st in sorted(rec.ended.items())]
         if rec.blackboard:
-            doc["bb"] = rec.blackboard
+            written = self._written
+            whole: dict[str, Any] = {}
+            patches: dict[str, dict[str, Any]] = {}
+            for key, copy in rec.blackboard.items():
+                patch = _patch(written.get(key), copy)
+                if patch is None:
+                    whole[key] = copy
+                elif patch:
+                    patches[key] = patch
+                written[key] = copy
+            if whole:
+                doc["bb"] = whole
+            if patches:
+                doc["bbp"] = patches
         if rec.removed:
             doc["bbx"] = list(rec.removed)
+            for key in rec.removed:
+                self._written.pop(key, None)
         if rec.odometry is not None:
             o = rec.odometry
             doc["o"] = [o.x, o.y, o.a, o.timestamp]
@@ -921,11 +1126,33 @@ def _header(path: Path, doc: dict[str, Any]) -> LogHeader:
     )
 
 
-def _tick(doc: dict[str, Any], blob: bytes, prev_s: list[Status], prev_f: list[str]) -> TickRecord:
+class _Damaged(Exception):
+    """A record that does not fit the ones before it."""
+
+
+def _tick(
+    doc: dict[str, Any],
+    blob: bytes,
+    prev_s: list[Status],
+    prev_f: list[str],
+    board: dict[str, Any],
+) -> TickRecord:
+    """A tick from its frame, given the statuses, feedback and blackboard before it (which it
+    updates)."""
     for i, code in doc.get("s", ()):
         prev_s[i] = CODE_STATUS[code]
     for i, text in doc.get("f", ()):
         prev_f[i] = text
+    changed: dict[str, Any] = dict(doc.get("bb", {}))
+    for key, patch in doc.get("bbp", {}).items():
+        last = board.get(key)
+        if not isinstance(last, dict):
+            raise _Damaged(f"a patch of {key!r}, which holds no JSON object")
+        changed[key] = {**last, **patch}
+    removed = tuple(doc.get("bbx", ()))
+    board.update(changed)
+    for key in removed:
+        board.pop(key, None)
     laser = None
     if "sc" in doc:
         sc = doc["sc"]
@@ -942,8 +1169,8 @@ def _tick(doc: dict[str, Any], blob: bytes, prev_s: list[Status], prev_f: list[s
         statuses=tuple(prev_s),
         feedback=tuple(prev_f),
         ended={int(i): CODE_STATUS[code] for i, code in doc.get("e", ())},
-        blackboard=dict(doc.get("bb", {})),
-        removed=tuple(doc.get("bbx", ())),
+        blackboard=changed,
+        removed=removed,
         laser=laser,
         odometry=odom,
         effort=effort,
@@ -974,11 +1201,16 @@ def read_run_log(path: str | Path) -> RunLog:
     header = _header(p, frames[0][1])
     prev_s = list(header.initial_statuses)
     prev_f = list(header.initial_feedback)
+    board = dict(header.raw.get("initial_blackboard", {}))
     ticks: list[TickRecord] = []
     end: dict[str, Any] | None = None
     for kind, doc, blob in frames[1:]:
         if kind == TICK:
-            ticks.append(_tick(doc, blob, prev_s, prev_f))
+            try:
+                ticks.append(_tick(doc, blob, prev_s, prev_f, board))
+            except _Damaged:
+                truncated = True  # a whole record that does not fit the ones before
+                break
         elif kind == END:
             end = doc
     return RunLog(path=p, header=header, ticks=ticks, end=end, truncated=truncated)

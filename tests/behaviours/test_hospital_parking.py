@@ -79,3 +79,11 @@ def test_reverse_gives_up_after_its_distance_without_a_wall() -> None:
     assert ticks[-1].status == Status.FAILURE
     assert board.get(keys.FAILURE) is keys.FailureReason.PARKING_FAILED
     assert 3.0 - board.odom_pose[0] == pytest.approx(0.5, abs=0.03)  # type: ignore[index]
+
+
+def test_reverse_fails_when_held_back_without_a_push() -> None:
+    board = Board(odom_pose=(0.5, 0.0, 0.0))
+    board.set(keys.EFFORT, effort(-0.02))  # commanded back, not moving, not pushing
+    ticks = tick_n(ReverseUntilContact("Reverse"), board, 100, move=False)
+    assert ticks[-1].status == Status.FAILURE and 3.0 < ticks[-1].time <= 3.5
+    assert board.get(keys.FAILURE) is keys.FailureReason.PARKING_FAILED

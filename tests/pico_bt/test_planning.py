@@ -9,7 +9,6 @@ import pytest
 
 from pico_bt.planning import (
     Route,
-    door_route,
     doors_to_explore,
     passage_heading,
     passage_points,
@@ -39,16 +38,10 @@ def test_a_door_whose_far_side_is_unknown_can_still_be_passed() -> None:
     assert behind == pytest.approx((2.5, 1.1))
 
 
-def test_route_and_door_route_through_the_tree() -> None:
+def test_route_to_a_room_through_the_tree() -> None:
     model = hospital_model(current_room=1)
-    doors = route_to_room(model, 3)  # A -> hallway -> B -> C
-    assert [d.id for d in doors] == [0, 1, 2]
-    wps = door_route(model, doors, 1)
-    assert (
-        len(wps) == 6
-        and wps[0] == pytest.approx((2.5, 1.1))
-        and wps[-1] == pytest.approx((5.5, -4.1))
-    )
+    assert [d.id for d in route_to_room(model, 3)] == [0, 1, 2]  # A -> hallway -> B -> C
+    assert route_to_room(model, 1) == []
 
 
 def test_route_length_and_goal() -> None:
