@@ -101,10 +101,10 @@ class ReverseUntilContact(TimedMove):
 
     class Params(BehaviourParams):
         speed: float = Field(
-            default=0.1, gt=0, le=0.2, description="reversing speed near the wall, m/s"
+            default=0.15, gt=0, le=0.2, description="reversing speed near the wall, m/s"
         )
         fast_speed: float = Field(
-            default=0.2, gt=0, le=0.3, description="reversing speed at first, m/s"
+            default=0.25, gt=0, le=0.3, description="reversing speed at first, m/s"
         )
         slow_after_m: float = Field(
             default=0.2, ge=0, description="reverse fast for this far (turned 0.3 m before the wall), m"

@@ -87,10 +87,11 @@ def bench_overhead(
     outcomes: set[str] = set()
     for k in range(rounds):
         for log in (k % 2 == 0, k % 2 != 0):  # alternate which goes first
-            a, b, summary = timed_run(tree, map_path, base / f"r{k}{int(log)}", log)
+            out = base / f"r{k}{int(log)}"
+            a, b, summary = timed_run(tree, map_path, out, log)
             if must_succeed:
                 assert summary["success"], summary["result"]
-            result = str(summary["result"]).replace(str(base), "OUT")
+            result = str(summary["result"]).replace(str(out), "OUT")
             outcomes.add(f"{'success' if summary['success'] else 'FAILED'}: {result}")
             loop[log].append(a)
             whole[log].append(b)

@@ -433,7 +433,9 @@ def scan_headings(rect: Rectangle, sign: float = 1.0) -> tuple[float, float]:
     return first, wrap(first + math.pi)
 
 
-def _walls_in_view(cand: FloatArray, rect: Rectangle, headings: tuple[float, float], sign: float) -> np.ndarray:
+def _walls_in_view(
+    cand: FloatArray, rect: Rectangle, headings: tuple[float, float], sign: float
+) -> np.ndarray:
     """Mask of candidates (room frame) from which each wall lies, corner to corner, inside
     the field of view of the scan facing it."""
     ok = np.ones(len(cand), dtype=bool)
@@ -495,9 +497,9 @@ def scan_point(rect: Rectangle, entry: FloatArray) -> tuple[FloatArray, float]:
             continue
         good = cand[ok]
         k = int(np.argmin(np.hypot(*(good - e).T)))
-        dist = float(np.hypot(*(good[k] - e)))
-        if best is None or dist < best[0]:
-            best = (dist, good[k], headings[0])
+        gap = float(np.hypot(*(good[k] - e)))
+        if best is None or gap < best[0]:
+            best = (gap, np.asarray(good[k]), headings[0])
     if best is None:
         return rect.centre, scan_headings(rect)[0]
     return np.asarray(rect.from_frame(best[1])), best[2]

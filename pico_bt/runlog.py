@@ -131,6 +131,9 @@ MM_PER_M = 1000.0
 # --- JSON copies of blackboard values ---------------------------------------------------
 
 
+_isfinite = math.isfinite
+
+
 def _float(x: float) -> float | str:
     return x if math.isfinite(x) else ("nan" if math.isnan(x) else ("inf" if x > 0 else "-inf"))
 
@@ -263,7 +266,7 @@ class _Copier:
             if kind == _ATOM:
                 return value, True
             if kind == _FLOAT:
-                return (value if math.isfinite(value) else _float(value)), True
+                return (value if _isfinite(value) else _float(value)), True
             if kind == _STR:
                 return (value if t is str and len(value) <= MAX_TEXT else value[:MAX_TEXT]), True
             if kind == _ENUM:
@@ -294,12 +297,19 @@ class _Copier:
         if depth >= MAX_DEPTH:
             return {"__repr__": repr(value)[:MAX_TEXT]}, False
         frozen = True
+        inner = depth + 1
         if kind == _SEQ:
             items = []
             for v in value:
-                c, f = self.copy(v, depth + 1)
-                items.append(c)
-                frozen = frozen and f
+                tv = type(v)  # (the common atoms inline: the same as ``copy`` gives)
+                if tv is float:
+                    items.append(v if _isfinite(v) else _float(v))
+                elif tv is int or (tv is str and len(v) <= MAX_TEXT) or v is None or tv is bool:
+                    items.append(v)
+                else:
+                    c, f = self.copy(v, inner)
+                    items.append(c)
+                    frozen = frozen and f
             if len(items) <= MAX_INLINE_ITEMS:
                 out = items
             else:
@@ -312,13 +322,13 @@ class _Copier:
             entries = list(value.items())
             out = {}
             for k, v in entries[:MAX_INLINE_ITEMS]:
-                c, f = self.copy(v, depth + 1)
+                c, f = self.copy(v, inner)
                 out[str(k)] = c
                 frozen = frozen and f
             if len(entries) > MAX_INLINE_ITEMS:
                 rest = []
                 for k, v in entries:
-                    c, f = self.copy(v, depth + 1)
+                    c, f = self.copy(v, inner)
                     rest.append([str(k), c])
                     frozen = frozen and f
                 out["__len__"] = len(entries)
@@ -330,10 +340,16 @@ class _Copier:
         elif kind == _OBJ:
             frozen_type, names, getter = _fields_of(t)
             out = {"__type__": t.__name__}
-            for name in names:
-                c, f = self.copy(getattr(value, name), depth + 1)
-                out[name] = c
-                frozen = frozen and f
+            for name, v in zip(names, getter(value), strict=True):
+                tv = type(v)
+                if tv is float:
+                    out[name] = v if _isfinite(v) else _float(v)
+                elif tv is int or (tv is str and len(v) <= MAX_TEXT) or v is None or tv is bool:
+                    out[name] = v
+                else:
+                    c, f = self.copy(v, inner)
+                    out[name] = c
+                    frozen = frozen and f
             if frozen and not frozen_type:
                 self.new[id(value)] = (value, depth, out, ("o", getter, getter(value)))
                 return out, False
@@ -627,6 +643,35 @@ class RunLog:
 # --- writing ----------------------------------------------------------------------------
 
 
+def _json_default(o: Any) -> Any:
+    raise TypeError(f"Object of type {type(o).__name__} is not JSON serializable")
+
+
+# ``json.dumps(doc, separators=(",", ":"))`` without making an encoder per call (the C one,
+# made once; no check for cycles: a record is a tree)
+_c_encoder = getattr(json.encoder, "c_make_encoder", None)
+if _c_encoder is not None:
+    _encode = _c_encoder(
+        None,
+        _json_default,
+        json.encoder.encode_basestring_ascii,
+        None,
+        ":",
+        ",",
+        False,
+        False,
+        True,
+    )
+
+    def _json_text(doc: Any) -> str:
+        return "".join(_encode(doc, 0))
+
+else:  # pragma: no cover - CPython has the C encoder
+
+    def _json_text(doc: Any) -> str:
+        return json.dumps(doc, separators=(",", ":"))
+
+
 def _patch(last: Any, copy: Any) -> dict[str, Any] | None:
     """The entries of ``copy`` that differ from ``last`` when both are JSON objects with the
     same keys in the same order and not all of them differ (None: write ``copy`` whole)."""
@@ -716,7 +761,6 @@ class _Capture(py_trees.visitors.VisitorBase):
         seen[i] = (behaviour.status, behaviour.feedback_message)
 
 
-_MISSING = object()
 _STATUS_OF = operator.attrgetter("status")
 _FEEDBACK_OF = operator.attrgetter("feedback_message")
 
@@ -755,10 +799,9 @@ class TickRecorder:
         self.contacts = contacts
         self._speech_seen = 0
         self._contacts_seen = 0
-        self._board: dict[str, Any] = {}  # key -> JSON copy, as last seen
-        self._board_obj: dict[str, Any] = {}  # key -> the object last copied
-        self._board_frozen: dict[str, bool] = {}  # key -> that object is deeply frozen
-        self._board_memo: dict[str, _Memo] = {}  # key -> the copies within its last copy
+        # per blackboard key: [the object last copied, whether it is deeply frozen, its JSON
+        # copy as last seen, the memo of that copy (``_Copier``)]
+        self._board: dict[str, list[Any]] = {}
         self._safety_nodes = frozenset(self.child_of_safety)
         self._safety_active: set[int] = set()  # the safety decorators on at the last tick
         self._last_odom: OdometryData | None = None
@@ -871,31 +914,49 @@ class TickRecorder:
         copied again, reusing the unchanged parts of its last copy (``_Copier``), and
         compared with it."""
         storage = py_trees.blackboard.Blackboard.storage
-        board, objs, frozen, memos = (
-            self._board,
-            self._board_obj,
-            self._board_frozen,
-            self._board_memo,
-        )
+        board = self._board
         changed: dict[str, Any] = {}
+        present = 0
         for key, value in storage.items():
-            if key in SKIPPED_KEYS:
+            state = board.get(key)
+            if state is None:
+                if key in SKIPPED_KEYS:
+                    continue
+                copier = _Copier()
+                copy, is_frozen = copier.copy(value, 0)
+                board[key] = [value, is_frozen, copy, copier.new]
+                changed[key] = copy
+                present += 1
                 continue
-            if objs.get(key, _MISSING) is value and frozen[key]:
-                continue
-            copier = _Copier(memos.get(key))
+            present += 1
+            if state[0] is value:
+                if state[1]:
+                    continue
+                # the same array, list, dict or object: unchanged if its memo entry holds
+                hit = state[3].get(id(value))
+                if (
+                    hit is not None
+                    and hit[0] is value
+                    and hit[1] == 0
+                    and hit[3] is not None
+                    and _still(hit[3], value)
+                ):
+                    continue
+            copier = _Copier(state[3])
             copy, is_frozen = copier.copy(value, 0)
-            objs[key], frozen[key] = value, is_frozen
-            last = board.get(key, _MISSING)
+            state[0], state[1] = value, is_frozen
+            last = state[2]
             if last is copy:  # the whole copy reused: unchanged, and so is its memo
                 continue
-            memos[key] = copier.new
-            if last is _MISSING or last != copy:
-                board[key] = copy
+            state[3] = copier.new
+            if last != copy:
+                state[2] = copy
                 changed[key] = copy
-        removed = tuple(k for k in board if k not in storage)
-        for k in removed:
-            del board[k], objs[k], frozen[k], memos[k]
+        removed: tuple[str, ...] = ()
+        if present != len(board):
+            removed = tuple(k for k in board if k not in storage)
+            for k in removed:
+                del board[k]
         return changed, removed
 
 
@@ -972,7 +1033,7 @@ class RunLogWriter:
         """Append one tick (diffs against the last one written) and flush it to the file."""
         doc: dict[str, Any] = {"k": rec.tick, "t": rec.time}
         if rec.ticked:
-            doc["v"] = list(rec.ticked)
+            doc["v"] = rec.ticked
         statuses, feedback = rec.statuses, rec.feedback
         n = len(statuses)
         if len(self._statuses) != n or len(feedback) != n or len(self._feedback) != n:
@@ -1002,7 +1063,7 @@ class RunLogWriter:
             if patches:
                 doc["bbp"] = patches
         if rec.removed:
-            doc["bbx"] = list(rec.removed)
+            doc["bbx"] = rec.removed
             for key in rec.removed:
                 self._written.pop(key, None)
         if rec.odometry is not None:
@@ -1029,9 +1090,9 @@ class RunLogWriter:
             }
         doc["c"] = _command_json(rec.command)
         if rec.pose is not None:
-            doc["p"] = list(rec.pose)
+            doc["p"] = rec.pose
         if rec.events:
-            doc["ev"] = list(rec.events)
+            doc["ev"] = rec.events
         self._frame(TICK, doc, blob)
         if self.keep:
             self.records.append(rec)
@@ -1039,7 +1100,7 @@ class RunLogWriter:
     def _frame(self, kind: int, doc: Mapping[str, Any], blob: bytes = b"") -> None:
         if self._closed:
             raise ValueError(f"run log {self.path} is closed")
-        text = bytes((kind,)) + json.dumps(doc, separators=(",", ":")).encode()
+        text = bytes((kind,)) + _json_text(doc).encode()
         tchunk = self._zt.compress(text) + self._zt.flush(zlib.Z_SYNC_FLUSH)
         bchunk = self._zb.compress(blob) + self._zb.flush(zlib.Z_SYNC_FLUSH) if blob else b""
         crc = zlib.crc32(bchunk, zlib.crc32(tchunk))

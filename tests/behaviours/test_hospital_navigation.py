@@ -89,7 +89,8 @@ def test_plan_to_the_scan_point_and_the_centre_of_the_measured_room() -> None:
     run(PlanRoute("Plan", PlanRoute.Params(to=RouteGoal.SCAN_POINT)), board, 1)
     route: Route = board.get(keys.ROUTE)
     ((x, y),) = route.waypoints
-    assert -2.2 <= y <= -1.1 and route.final_yaw == pytest.approx(-math.pi / 2)
+    assert -2.2 <= y <= -1.1  # nearer the door than the centre
+    assert abs(abs(route.final_yaw + math.pi / 2) - math.pi / 4) < 1e-9  # a diagonal, into the room
 
 
 def test_plan_to_the_parking_approach_needs_the_hallway() -> None:

@@ -51,9 +51,9 @@ def test_reverse_until_the_effort_rises_without_movement() -> None:
         node, board, 100, move=True, until=lambda t: t.pose is not None and t.pose[0] <= 0.2
     )
     assert all(t.command.vx < 0 and t.command.blind_reverse for t in ticks)  # blind, backwards
-    assert ticks[0].command.vx == pytest.approx(-0.2) and ticks[-1].command.vx == pytest.approx(
-        -0.1
-    )
+    p = ReverseUntilContact.Params()
+    assert ticks[0].command.vx == pytest.approx(-p.fast_speed)  # fast at first ...
+    assert ticks[-1].command.vx == pytest.approx(-p.speed)  # ... slow near the wall
     board.set(keys.EFFORT, effort(-0.6))  # the back touches the wall: pushing, not moving
     touch = tick_n(node, board, 20, move=False)
     assert touch[-1].status == Status.SUCCESS and touch[-1].command.is_stop

@@ -15,6 +15,7 @@ from pico_bt.rooms import (
     dominant_axis,
     doors_on_rectangle,
     fit_rectangle,
+    scan_headings,
     scan_point,
 )
 
@@ -94,18 +95,36 @@ def test_doors_on_rectangle_keeps_the_doors_in_its_walls() -> None:
 
 @pytest.mark.parametrize(
     ("width", "depth", "door_v"),
-    [(3.0, 3.0, 0.0), (4.5, 4.0, 1.5), (3.5, 4.5, -1.0), (2.5, 2.5, 0.5)],
+    [(3.0, 3.0, 0.0), (4.5, 4.0, 1.5), (3.5, 4.5, -1.0), (2.5, 2.5, 0.5), (3.9, 2.6, 1.35)],
 )
 def test_the_scan_point_sees_every_door_position_and_is_nearer_than_the_centre(
     width: float, depth: float, door_v: float
 ) -> None:
     r = Rectangle.from_limits(np.zeros(2), 0.0, 0.0, depth, -width / 2, width / 2)
-    entry = np.array([0.5, door_v])
-    p = scan_point(r, entry)
+    entry = np.array([0.4, door_v])
+    p, first = scan_point(r, entry)
     assert np.hypot(*(p - entry)) <= np.hypot(*(r.centre - entry)) + 1e-9
     assert r.contains(p, margin=0.44)
+    assert abs(abs(first) - math.pi / 4) < 1e-9  # along a diagonal, into the room
     # every wall position a door could be centred at is seen within 65 degrees of its normal
     for u in np.arange(0.6, depth - 0.6 + 1e-9, 0.1):
         for v in (-width / 2, width / 2):
             d = p - np.array([u, v])
             assert abs(d[1]) >= np.hypot(*d) * math.cos(math.radians(65.0)) - 1e-9
+    # and every wall, corner to corner, is in the view of one of the two scans
+    corners = r.corners()
+    for k in range(4):
+        a, b = corners[k], corners[(k + 1) % 4]
+        pts = a + np.linspace(0.0, 1.0, 50)[:, None] * (b - a)
+        bearings = np.arctan2(pts[:, 1] - p[1], pts[:, 0] - p[0])
+        in_view = [
+            bool((np.abs((bearings - h + math.pi) % (2 * math.pi) - math.pi) <= 2.0).all())
+            for h in (first, first + math.pi)
+        ]
+        assert any(in_view), f"wall {k} not in view of either scan"
+
+
+def test_scan_headings_face_a_diagonal_then_turn_about() -> None:
+    r = Rectangle.from_limits(np.zeros(2), 0.3, 0.0, 3.0, -1.5, 1.5)
+    a, b = scan_headings(r)
+    assert a == pytest.approx(0.3 + math.pi / 4) and b == pytest.approx(0.3 + math.pi / 4 - math.pi)

@@ -1,8 +1,8 @@
 description: >-
   Low state EXPLORE_CORRIDOR: measure the hallway from the start, drive along its centre line
-  toward its end counting its doors until 2 m before the end wall (from there every door up
-  to the end is in view, at most 67 degrees off its normal), and push them on the door stack
-  (nearest on top).
+  toward its end counting its doors until 2.2 m before the end wall (by then every door up to
+  the end has been in view, at most 68 degrees off its normal, for several scans), and push
+  them on the door stack (nearest on top).
 root:
   type: Sequence
   name: Explore the corridor
@@ -17,7 +17,7 @@ root:
         name: Drive or recover
         memory: true
         children:
-          - {type: ExploreCorridor, name: Drive to the end counting doors, toward: end, stop_m: 2.0}
+          - {type: ExploreCorridor, name: Drive to the end counting doors, toward: end, stop_m: 2.2}
           - type: SuccessIsFailure
             name: Then drive on
             child:
