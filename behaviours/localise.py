@@ -267,7 +267,9 @@ class Localise(PicoBehaviour):
     def _reset(self, candidates: list[Any], points: ScanPoints, index: WallIndex) -> str:
         """Match the scan from every candidate pose; the best accepted match becomes the pose."""
         prior = np.diag(np.square(RESET_PRIOR_STD))
-        wide = MatchParams(max_points=self.params.max_points, min_inlier_ratio=self.params.min_inlier_ratio)
+        wide = MatchParams(
+            max_points=self.params.max_points, min_inlier_ratio=self.params.min_inlier_ratio
+        )
         best = None
         for c in candidates:
             m = match_scan(points, index, np.asarray(c, dtype=float), prior, wide)
@@ -411,7 +413,10 @@ class TrackRoom(PicoBehaviour):
             self.feedback_message = "no world model or pose yet"
             return Status.RUNNING
         p = model.pose
-        if math.hypot(pose.x - p.x, pose.y - p.y) >= TRACK_STEP or abs(pose.yaw - p.yaw) >= TRACK_TURN:
+        if (
+            math.hypot(pose.x - p.x, pose.y - p.y) >= TRACK_STEP
+            or abs(pose.yaw - p.yaw) >= TRACK_TURN
+        ):
             model = move_to(model, ModelPose(x=pose.x, y=pose.y, yaw=pose.yaw))
             self.bb.set(keys.WORLD_MODEL, model)
         room = model.room(model.current_room)

@@ -107,7 +107,9 @@ class ReverseUntilContact(TimedMove):
             default=0.25, gt=0, le=0.3, description="reversing speed at first, m/s"
         )
         slow_after_m: float = Field(
-            default=0.2, ge=0, description="reverse fast for this far (turned 0.3 m before the wall), m"
+            default=0.2,
+            ge=0,
+            description="reverse fast for this far (turned 0.3 m before the wall), m",
         )
         effort_threshold: float = Field(default=0.3, gt=0, le=1, description="|effort x| of a push")
         settle_s: float = Field(default=0.2, ge=0, description="s the push must last")

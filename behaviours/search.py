@@ -38,6 +38,10 @@ SCAN_PERIOD = 0.1  # s
 SCAN_WAIT_FACTOR = 3.0
 # m: while approaching, a sighting this close to the estimate is the object.
 TRACK_DISTANCE = 0.4
+# m: standing next to the object, the clearance is at least this (the safety distance) ...
+MIN_CLEARANCE = 0.15
+# ... facing it within this (rad).
+FACING_TOLERANCE = 0.15
 
 
 def room_rectangle(model: WorldModel, room_id: int) -> Rectangle | None:
@@ -213,7 +217,9 @@ class StandNextToObject(_ObjectLooker):
 
     class Params(BehaviourParams):
         clearance_m: float = Field(
-            default=0.18, gt=0.15, description="m between footprint and object"
+            default=0.2,
+            gt=0.15,
+            description="m between footprint and object (the velocity filter stops at 0.15)",
         )
         max_speed: float = Field(default=0.3, gt=0, le=0.5, description="m/s")
         reach_m: float = Field(default=0.03, gt=0, description="m")
@@ -255,7 +261,11 @@ class StandNextToObject(_ObjectLooker):
             drive_params(self.params.max_speed, self.params.reach_m, 0.1),
         )
         clearance = math.dist(obj.nearest, (pose.x, pose.y)) - ROBOT_RADIUS
-        if out.reached:
+        # next to it: the clearance in the band (a little nearer is fine, PICO cannot back off
+        # blind when the nearest point seen moves closer at the end), facing the object
+        near_enough = MIN_CLEARANCE <= clearance <= self.params.clearance_m + self.params.reach_m
+        facing = abs(wrap_angle(face - pose.yaw)) <= FACING_TOLERANCE
+        if out.reached or (near_enough and facing):
             self.halt()
             self.feedback_message = f"next to the object: {clearance:.2f} m clearance"
             return Status.SUCCESS

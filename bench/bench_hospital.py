@@ -72,7 +72,15 @@ def run_once(world: WorldMap, profile: str, seed: int) -> Result:
         and hospital_run.succeeded(fields, phase_two_alone=False)
     )
     return Result(
-        ok, outcome.sim_time, wall, cpu, parked_at, io.truth.collisions, io.truth.min_clearance, fields, outcome.result
+        ok,
+        outcome.sim_time,
+        wall,
+        cpu,
+        parked_at,
+        io.truth.collisions,
+        io.truth.min_clearance,
+        fields,
+        outcome.result,
     )
 
 
@@ -109,7 +117,9 @@ def main() -> None:
         passed, clearances, gen_ratios = 0, [], []
         with tempfile.TemporaryDirectory() as tmp:
             for seed in range(args.generated):
-                path = write_map(generate_map("hospital", seed), Path(tmp) / f"hospital-{seed}.yaml")
+                path = write_map(
+                    generate_map("hospital", seed), Path(tmp) / f"hospital-{seed}.yaml"
+                )
                 g = load_map(path)
                 r = run_once(g, args.profile, seed)
                 _, gb = hospital_tour_lower_bound(g, resolution=0.05)

@@ -36,9 +36,12 @@ A tick (``TickRecord``; JSON keys in brackets, absent when empty):
   against the previous tick (``[[node, "S"|"F"|"R"|"I"], ...]``, ``[[node, text], ...]``);
   ``[e]``: ticked nodes whose status at the end of the tick differs from that (invalidated
   by a parent after their visit);
-* ``[bb]``, ``[bbx]``: blackboard keys changed (JSON-able copies, ``to_jsonable``) and
-  removed since the previous tick; the sensor keys the IO section holds are skipped
-  (``SKIPPED_KEYS``);
+* ``[bb]``, ``[bbp]``, ``[bbx]``: blackboard keys changed and removed since the previous
+  tick; the sensor keys the IO section holds are skipped (``SKIPPED_KEYS``). A changed key's
+  JSON-able copy (``to_jsonable``) goes whole in ``bb``, or, when it is a JSON object with
+  the same keys in the same order as the key's last copy, as a patch in ``bbp``: only the
+  entries that differ (``{"/world_model": {"pose": {...}}}``: the copy is the last one
+  updated with them). ``TickRecord.blackboard`` holds whole copies either way;
 * ``[o]``, ``[ef]``: odometry ``[x, y, a, timestamp]`` and control effort
   ``[x, y, th, timestamp]``, present only on the ticks a NEW message arrived;
   ``[sc]``: the new scan's encoding, beam count and ``[range_min, range_max, angle_min,
@@ -49,8 +52,17 @@ A tick (``TickRecord``; JSON keys in brackets, absent when empty):
 
 Sizes (``bench/bench_runlog.py``): scans quantised to whole millimetres are stored as
 uint16 mm, delta-coded beam to beam, zig-zagged and byte-shuffled (the high bytes of small
-deltas are all zero) before zlib: about 0.7 kB a scan. Floats go as JSON ``repr``, which reads
-back bit for bit, so input replay (``pico_bt.replay``) feeds the tree exactly what it saw.
+deltas are all zero) before zlib: about 0.7-0.85 kB a scan; the text stream (zlib level 1)
+adds about 0.25-0.35 kB a tick (about 1.2 kB a tick in all on the hospital, 7 MB for 10 min).
+Floats go as JSON ``repr``, which reads back bit for bit, so input replay
+(``pico_bt.replay``) feeds the tree exactly what it saw.
+
+Cost (``bench/bench_runlog.py`` measures it on the escape room and the hospital): per tick
+the recorder reads every node's status and feedback (a C-level pass over the tree), the
+visitor's capture of the ticked ones, and the blackboard, copying again only what may have
+changed: a key still holding the same deeply frozen object is skipped, and a new copy reuses
+the copies of the parts met again (``_Copier``), so a new world model that differs from the
+last in its pose costs a pose. Version 1 (whole copies only) is no longer read.
 """
 
 from __future__ import annotations
@@ -373,6 +385,9 @@ def _unshuffle(data: bytes, width: int) -> bytes:
     return np.frombuffer(data, dtype=np.uint8).reshape(width, -1).T.tobytes()
 
 
+_U2, _I2 = np.dtype("<u2"), np.dtype("<i2")
+
+
 def encode_ranges(ranges: npt.NDArray[np.float64]) -> tuple[str, bytes]:
     """The ranges as bytes, losslessly: ``(encoding, data)``.
 
@@ -380,19 +395,23 @@ def encode_ranges(ranges: npt.NDArray[np.float64]) -> tuple[str, bytes]:
     ``0..65.535`` m) go as uint16 mm, delta-coded beam to beam; otherwise float32 when that
     is exact, else float64.
     """
-    r = np.asarray(ranges, dtype=np.float64)
+    r = np.ascontiguousarray(ranges, dtype=np.float64)
+    n = len(r)
+    if n == 0:
+        return SCAN_MM, b""
     mm = r * MM_PER_M
     np.rint(mm, out=mm)
     # (NaN and inf fail the range test: min/max of them compare false)
-    if len(r) == 0 or (
-        mm.min() >= 0.0 and mm.max() <= 65535.0 and np.array_equal(mm / MM_PER_M, r)
-    ):
-        m16 = mm.astype("<u2")
-        delta = m16.copy()
-        delta[1:] -= m16[:-1]  # wraps mod 2^16
-        d = delta.view("<i2")
-        zig = (d << 1) ^ (d >> 15)  # zig-zag: small magnitudes, small numbers
-        return SCAN_MM, zig.view(np.uint8).reshape(-1, 2).T.tobytes()
+    if mm.min() >= 0.0 and mm.max() <= 65535.0:
+        m16 = mm.astype(_U2)
+        # bit for bit (so -0.0 is not taken for 0.0)
+        if np.divide(m16, MM_PER_M).tobytes() == r.tobytes():
+            d = m16.view(_I2)
+            delta = np.empty(n, dtype=_I2)
+            delta[0] = d[0]
+            np.subtract(d[1:], d[:-1], out=delta[1:])  # wraps mod 2^16
+            zig = (delta << 1) ^ (delta >> 15)  # zig-zag: small magnitudes, small numbers
+            return SCAN_MM, zig.view(np.uint8).reshape(n, 2).T.tobytes()
     f32 = r.astype(np.float32)
     if np.array_equal(f32.astype(np.float64), r, equal_nan=True):
         return SCAN_F32, _shuffle(f32.astype("<f4").tobytes(), 4)
@@ -912,7 +931,8 @@ class TickRecorder:
 
         A key still holding the same deeply frozen object is not looked at; any other is
         copied again, reusing the unchanged parts of its last copy (``_Copier``), and
-        compared with it."""
+        compared with it (``==``, as before: a value replaced by an equal one of another
+        type, 1 by 1.0 or 0.0 by -0.0, is no change)."""
         storage = py_trees.blackboard.Blackboard.storage
         board = self._board
         changed: dict[str, Any] = {}

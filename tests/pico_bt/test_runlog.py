@@ -3,6 +3,7 @@ statuses as they were during the tick, diffs, new-message flags, events."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import struct
 import typing
@@ -306,6 +307,144 @@ def test_json_copies_of_values() -> None:
     assert to_jsonable(list(range(99)) + [5])["digest"] != long["digest"]
 
 
+@dataclasses.dataclass(frozen=True)
+class _Frozen:
+    name: str
+    items: list[int]  # a mutable field: a _Frozen is not deeply frozen
+
+
+@dataclasses.dataclass
+class _Plain:
+    x: float
+    tag: tuple[int, ...] = ()
+
+
+def test_blackboard_copies_see_every_change_and_reuse_what_did_not() -> None:
+    from pico_bt.world_model import HALLWAY_ID, Pose2D, Room, WorldModel
+
+    root = py_trees.behaviours.Success(name="A")
+    client = py_trees.blackboard.Client(name="test")
+    names = ("/wm", "/arr", "/list", "/frozen", "/plain", "/dict", "/same")
+    for key in names:
+        client.register_key(key, access=Access.WRITE)
+    rooms = tuple(Room(id=i, name=f"room {i}", doors=(i,)) for i in range(HALLWAY_ID, 3))
+    model = WorldModel(rooms=rooms, pose=Pose2D(x=1.0))
+    client.set("/wm", model)
+    client.set("/arr", np.arange(100.0))
+    client.set("/list", [(1, "a"), (2, "b")])
+    client.set("/frozen", _Frozen("f", [1]))
+    client.set("/plain", _Plain(0.5))
+    client.set("/dict", {"a": 1, "b": np.zeros(3)})
+    client.set("/same", (1.5, "x"))
+    recorder = TickRecorder(root)
+    first = recorder.initial_blackboard
+    assert set(first) == set(names)
+    assert recorder.board_changes() == ({}, ())  # nothing changed, nothing new
+    # a new model differing in its pose: the pose is new, the rooms' copy is reused
+    client.set("/wm", model.model_copy(update={"pose": Pose2D(x=2.0)}))
+    changed, _ = recorder.board_changes()
+    assert list(changed) == ["/wm"]
+    assert changed["/wm"]["pose"]["x"] == 2.0
+    assert changed["/wm"]["rooms"] is first["/wm"]["rooms"]
+    assert changed["/wm"] == to_jsonable(client.get("/wm"))
+    # changes in place, each seen
+    client.get("/arr")[99] = -1.0
+    client.get("/list").append((3, "c"))
+    client.get("/frozen").items.append(2)  # inside a frozen dataclass
+    client.get("/plain").x = 0.25
+    client.get("/dict")["b"][1] = 7.0  # an array inside a dict
+    changed, _ = recorder.board_changes()
+    assert sorted(changed) == ["/arr", "/dict", "/frozen", "/list", "/plain"]
+    for key in changed:
+        assert changed[key] == to_jsonable(client.get(key)), key
+    # a field of a non-frozen object replaced (by an equal-looking frozen value)
+    client.get("/plain").tag = (1,)
+    assert list(recorder.board_changes()[0]) == ["/plain"]
+    assert recorder.board_changes() == ({}, ())
+
+
+def test_memo_copies_are_the_fresh_copies() -> None:
+    from pico_bt.runlog import _Copier
+
+    values: list[typing.Any] = [
+        [1, 2.5, "s", None, True, (1, 2)],
+        list(range(100)),  # summarised past MAX_INLINE_ITEMS
+        {str(k): [k] for k in range(70)},
+        np.arange(10.0),
+        np.zeros((100, 2)),
+        _Frozen("x" * 3000, [1]),  # a long text is cut
+        keys.FailureReason.NO_PROGRESS,
+        np.float32(1.5),
+        [float("nan"), float("inf"), -0.0],
+        [[[[[[[["deep"]]]]]]]],
+        object(),
+    ]
+    memo = None
+    for _ in range(3):  # fresh, then twice with the memo of the copy before
+        copier = _Copier(memo)
+        got = [copier.copy(v, 0)[0] for v in values]
+        assert got == [to_jsonable(v) for v in values]
+        memo = copier.new
+
+
+def test_blackboard_patches_read_back_as_whole_copies(tmp_path: Path) -> None:
+    from pico_bt.runlog import _frames
+
+    root = py_trees.behaviours.Success(name="A")
+    writer = RunLogWriter(tmp_path / "p.pblog", root)
+    S = Status.SUCCESS
+    big = {"__type__": "M", "rooms": [[1, 2]] * 50, "pose": {"x": 0.0, "y": 0.0}, "n": 1}
+    boards: list[dict[str, typing.Any]] = [
+        {"/m": big, "/v": 1.0},
+        {"/m": {**big, "pose": {"x": 0.5, "y": 0.0}}},  # one entry differs: a patch
+        {"/m": {**big, "pose": {"x": 0.5, "y": 0.0}, "n": 2}},
+        {"/m": {"__type__": "M", "other": 1}},  # other keys: whole
+        {"/m": {"__type__": "M", "other": 2}, "/v": 2.0},  # all differ... but one: a patch
+    ]
+    records = [
+        TickRecord(k, 0.1 * k, (0,), (S,), ("",), blackboard=b) for k, b in enumerate(boards)
+    ]
+    records.append(TickRecord(5, 0.5, (0,), (S,), ("",), removed=("/m",)))
+    records.append(TickRecord(6, 0.6, (0,), (S,), ("",), blackboard={"/m": {"__type__": "M"}}))
+    for rec in records:
+        writer.write_tick(rec)
+    writer.close({})
+    docs = [doc for _, doc, _ in _frames((tmp_path / "p.pblog").read_bytes())[0][1:-1]]
+    assert [sorted(d.get("bb", {})) for d in docs] == [
+        ["/m", "/v"],
+        [],
+        [],
+        ["/m"],
+        ["/v"],
+        [],
+        ["/m"],
+    ]
+    assert docs[1]["bbp"] == {"/m": {"pose": {"x": 0.5, "y": 0.0}}}
+    assert docs[2]["bbp"] == {"/m": {"n": 2}}
+    assert docs[4]["bbp"] == {"/m": {"other": 2}}
+    log = read_run_log(tmp_path / "p.pblog")
+    for written, read in zip(records, log.ticks, strict=True):
+        assert_same_record(written, read)
+    assert log.blackboard_at(3) == {"/m": {"__type__": "M", "other": 1}, "/v": 1.0}
+    assert log.blackboard_at(5) == {"/v": 2.0}
+
+
+def test_a_real_run_logs_patches_and_reads_them_back(escape_log: Path) -> None:
+    from pico_bt.runlog import _frames
+
+    frames, truncated = _frames(escape_log.read_bytes())
+    assert not truncated
+    assert sum("bbp" in doc for _, doc, _ in frames) > len(frames) // 2
+    log = read_run_log(escape_log)
+    board = dict(log.header.raw["initial_blackboard"])
+    for rec in log.ticks:  # every changed key reads back whole
+        for key, copy in rec.blackboard.items():
+            if key in board and isinstance(copy, dict) and isinstance(board[key], dict):
+                assert copy.keys() == board[key].keys()
+        board.update(rec.blackboard)
+    assert board["/command"]["__type__"] == "Command"
+
+
 # --- scans -------------------------------------------------------------------------------------
 
 
@@ -319,6 +458,8 @@ def test_json_copies_of_values() -> None:
         (np.array([np.inf, 1.0, np.nan]), SCAN_F32),
         (np.random.default_rng(1).uniform(0.0, 10.0, 1000), SCAN_F64),
         (np.array([]), SCAN_MM),
+        (np.array([-0.0, 1.0]), SCAN_F32),  # not 0 mm: -0.0 is kept, bit for bit
+        (np.round(np.random.default_rng(3).uniform(0.0, 10.0, 999), 3)[::2], SCAN_MM),  # strided
     ],
 )
 def test_scans_are_stored_losslessly(ranges: np.ndarray, encoding: str) -> None:
@@ -327,6 +468,7 @@ def test_scans_are_stored_losslessly(ranges: np.ndarray, encoding: str) -> None:
     back = decode_ranges(enc, data, len(ranges))
     assert back.dtype == np.float64
     np.testing.assert_array_equal(back, ranges)
+    assert back.tobytes() == np.asarray(ranges, dtype=np.float64).tobytes()  # bit for bit
 
 
 def test_millimetre_scans_take_two_bytes_a_beam_before_compression() -> None:
