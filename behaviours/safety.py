@@ -125,6 +125,24 @@ def assess_walls(points: ScanPoints, params: WallRepulsionParams, was_active: bo
     return Repulsion(True, message, Command(0.0, away * speed, 0.0))
 
 
+# The loader nests a safety layer per tree file, so each tick several decorators assess the
+# same scan: the last few decisions are kept per (scan, parameters, hysteresis state).
+_decisions: dict[tuple[int, WallRepulsionParams, bool], tuple[ScanPoints, Repulsion]] = {}
+_DECISIONS_KEPT = 8  # distinct (params, state) pairs seen in one tick, with room to spare
+
+
+def _assess_once(points: ScanPoints, params: WallRepulsionParams, was_active: bool) -> Repulsion:
+    key = (id(points), params, was_active)
+    hit = _decisions.get(key)
+    if hit is not None and hit[0] is points:  # identity check: ids are reused after GC
+        return hit[1]
+    decision = assess_walls(points, params, was_active)
+    if len(_decisions) >= _DECISIONS_KEPT:
+        _decisions.clear()
+    _decisions[key] = (points, decision)
+    return decision
+
+
 class WallRepulsion(py_trees.decorators.Decorator):
     """Overrule the subtree while a wall is too close; then let it resume where it was.
 
@@ -171,7 +189,7 @@ class WallRepulsion(py_trees.decorators.Decorator):
         return points if points is not None else ScanPoints.empty()
 
     def tick(self) -> typing.Iterator[py_trees.behaviour.Behaviour]:
-        decision = assess_walls(self._points(), self.params, self.active)
+        decision = _assess_once(self._points(), self.params, self.active)
         if decision.active and not self.active:
             self.activations += 1
         self.active = decision.active

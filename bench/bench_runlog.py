@@ -1,10 +1,10 @@
 """Benchmark of the run log and its viewer: recording overhead, log size, HTML size and open time.
 
     python bench/bench_runlog.py [--rounds N] [--hospital-rounds N] [--ticks N] [--no-browser]
-                                 [--only overhead|hospital|size]
+                                 [--only overhead|escape|hospital|size]
 
 1. Recording overhead, on the escape room (trees/escape_room.yaml) and on the hospital
-   mission (trees/hospital.yaml on maps/hospital.yaml: ~1350 ticks of a ~130-node tree), seed
+   mission (trees/hospital.yaml on maps/hospital.yaml: ~1350 ticks of a ~360-node tree), seed
    0, realistic profile: the same run with and without the log, as ``pico-bt run`` does it
    (``run_mission`` with the CLI's simulator factory), alternated in the same benchmark run;
    the wall time of the mission loop (``summary.json``'s ``wall_time_s``, which includes
@@ -100,9 +100,10 @@ def bench_overhead(
     ratio = med[True] / med[False] - 1.0
     ratio_whole = med_whole[True] / med_whole[False] - 1.0
     log_path = base / "r01" / "run.pblog"
-    ticks = len(read_run_log(log_path).ticks)
+    run_log = read_run_log(log_path)
+    ticks, nodes = len(run_log.ticks), len(run_log.nodes)
     size = log_path.stat().st_size
-    print(f"1. {label} ({ticks} ticks), median of {rounds} rounds each, alternated:")
+    print(f"1. {label} ({ticks} ticks, {nodes} nodes), median of {rounds} rounds each, alternated:")
     for line in sorted(outcomes):
         print(f"   {line[:110]}")
     print(
@@ -334,7 +335,12 @@ def bench_html(log_path: Path, tmp: Path, browser: bool) -> None:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--rounds", type=int, default=7, help="escape runs with and without the log")
+    ap.add_argument(
+        "--rounds",
+        type=int,
+        default=15,
+        help="escape runs with and without the log (short runs: the more the steadier)",
+    )
     ap.add_argument(
         "--hospital-rounds", type=int, default=5, help="hospital runs with and without the log"
     )
