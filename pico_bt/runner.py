@@ -59,6 +59,31 @@ class RunOutcome:
 TickObserver = Callable[[TickInfo], None]
 
 
+def tick_tree(tree: py_trees.trees.BehaviourTree) -> None:
+    """``BehaviourTree.tick()`` without its walk over every node for "full" visitors when the
+    tree has none: py_trees walks the whole tree (nested generators, hundreds of nodes in the
+    hospital tree) after each tick even with no visitor to call, a fifth of a hospital run's
+    time. Handlers, visitors and the tick count behave as in py_trees."""
+    for handler in tree.pre_tick_handlers:
+        handler(tree)
+    for visitor in tree.visitors:
+        visitor.initialise()
+    partial = [v for v in tree.visitors if not v.full]
+    full = [v for v in tree.visitors if v.full]
+    for node in tree.root.tick():
+        for visitor in partial:
+            node.visit(visitor)
+    if full:
+        for node in tree.root.iterate():
+            for visitor in full:
+                node.visit(visitor)
+    for visitor in tree.visitors:
+        visitor.finalise()
+    for handler in tree.post_tick_handlers:
+        handler(tree)
+    tree.count += 1
+
+
 class MissionRunner:
     """Tick a tree against a ``RobotIO`` until it finishes."""
 
@@ -94,7 +119,7 @@ class MissionRunner:
     def step(self) -> TickInfo:
         """One tick: snapshot, tick, command; then the IO waits one period."""
         snapshot = self.bridge.before_tick()
-        self.tree.tick()
+        tick_tree(self.tree)
         command = self.bridge.after_tick()
         info = TickInfo(
             tick=self.ticks,

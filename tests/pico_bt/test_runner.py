@@ -303,3 +303,52 @@ def test_runner_writes_the_snapshot_before_each_tick() -> None:
     MissionRunner(Probe(), io, tick_hz=4.0).run()
     assert [t for t, _ in seen] == [0.0, 0.25, 0.5]
     assert [c.vx for _, c in seen] == pytest.approx([0.0, 0.1, 0.2])
+
+
+def test_tick_tree_matches_py_trees_tick() -> None:
+    """The runner's tick skips py_trees' idle walk over all nodes but must change nothing else."""
+    import py_trees as pt
+
+    from pico_bt.runner import tick_tree
+
+    def build() -> tuple[pt.trees.BehaviourTree, list[str], list[str]]:
+        root = pt.composites.Selector(
+            "root",
+            memory=False,
+            children=[
+                pt.behaviours.StatusQueue(
+                    "flaky",
+                    queue=[pt.common.Status.FAILURE, pt.common.Status.SUCCESS],
+                    eventually=pt.common.Status.FAILURE,
+                ),
+                pt.behaviours.Running("busy"),
+            ],
+        )
+        tree = pt.trees.BehaviourTree(root)
+        seen: list[str] = []
+        full_seen: list[str] = []
+
+        class Partial(pt.visitors.VisitorBase):
+            def run(self, behaviour: pt.behaviour.Behaviour) -> None:
+                seen.append(f"{behaviour.name}:{behaviour.status.value}")
+
+        class Full(pt.visitors.VisitorBase):
+            def __init__(self) -> None:
+                super().__init__(full=True)
+
+            def run(self, behaviour: pt.behaviour.Behaviour) -> None:
+                full_seen.append(f"{behaviour.name}:{behaviour.status.value}")
+
+        tree.add_visitor(Partial())
+        tree.add_visitor(Full())
+        return tree, seen, full_seen
+
+    ours, ours_seen, ours_full = build()
+    theirs, theirs_seen, theirs_full = build()
+    for _ in range(4):
+        tick_tree(ours)
+        theirs.tick()
+        assert [n.status for n in ours.root.iterate()] == [n.status for n in theirs.root.iterate()]
+    assert ours.count == theirs.count == 4
+    assert ours_seen == theirs_seen and ours_seen
+    assert ours_full == theirs_full and ours_full
