@@ -102,10 +102,11 @@ def main() -> None:
         factors.append(factor)
         cpu_factors.append(cpu_factor)
         ratios.append(ratio)
+        parked = f"{r.parked_at:.1f} s" if r.parked_at is not None else "never"
         print(
             f"  {args.profile} seed {seed}: {'ok  ' if r.ok else 'FAIL'} sim {r.sim_s:6.1f} s "
             f"wall {r.wall_s:5.2f} s (x{factor:3.0f})  cpu {r.cpu_s:5.2f} s (x{cpu_factor:3.0f})  "
-            f"parked at {r.parked_at:.1f} s (x{ratio:.2f} the bound)  min clearance {r.clearance:.3f} m"
+            f"parked at {parked} (x{ratio:.2f} the bound)  min clearance {r.clearance:.3f} m"
         )
     print(
         f"default map: median real-time factor x{statistics.median(factors):.0f} wall, "
