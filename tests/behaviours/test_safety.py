@@ -15,30 +15,13 @@ from behaviours.safety import WallRepulsion, WallRepulsionParams, assess_walls
 from pico_bt import keys
 from pico_bt.io import PICO_BEAMS, ROBOT_RADIUS, Command, LaserData
 from pico_bt.scan import ScanPoints, scan_to_points
+from tests.scans import scan_of_walls
 
 Segment = tuple[tuple[float, float], tuple[float, float]]
 FAR = 5.0  # m, half length of the synthetic walls
 
 
 # --- synthetic scans ---------------------------------------------------------------------
-
-
-def scan_of_walls(*walls: Segment) -> ScanPoints:
-    """PICO's 1000 beams ray-cast against line segments (no hit = 0, invalid)."""
-    angles = -2.0 + 4.0 / 999.0 * np.arange(PICO_BEAMS)
-    d = np.column_stack([np.cos(angles), np.sin(angles)])
-    ranges = np.full(PICO_BEAMS, np.inf)
-    for p, q in walls:
-        p_ = np.array(p, dtype=float)
-        e = np.array(q, dtype=float) - p_
-        denom = d[:, 0] * e[1] - d[:, 1] * e[0]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            s = (p_[0] * e[1] - p_[1] * e[0]) / denom
-            t = (p_[0] * d[:, 1] - p_[1] * d[:, 0]) / denom
-        hit = (np.abs(denom) > 1e-12) & (s > 0.0) & (t >= 0.0) & (t <= 1.0)
-        ranges = np.where(hit & (s < ranges), s, ranges)
-    ranges = np.where(np.isfinite(ranges), ranges, 0.0)
-    return scan_to_points(LaserData(0.01, 10.0, -2.0, 2.0, 4.0 / 999.0, ranges, 0.0))
 
 
 def wall_left(clearance: float) -> Segment:

@@ -8,13 +8,14 @@ import math
 import numpy as np
 import pytest
 
-from pico_bt.io import PICO_BEAMS, ROBOT_RADIUS, Command, LaserData
-from pico_bt.scan import ScanPoints, scan_to_points
+from pico_bt.io import PICO_BEAMS, ROBOT_RADIUS, Command
+from pico_bt.scan import ScanPoints
 from pico_bt.velocity_filter import (
     FilterParams,
     filter_command,
     is_blind_direction,
 )
+from tests.scans import points_from_ranges, ranges_of_walls
 
 Segment = tuple[tuple[float, float], tuple[float, float]]
 FAR = 5.0  # m, half length of the synthetic walls
@@ -22,28 +23,6 @@ FAR = 5.0  # m, half length of the synthetic walls
 # direction and removing the component toward it leaves a slide along the wall of
 # speed * sin(few mrad): real, and far below anything the base executes.
 SLIDE = 1e-3  # m/s
-
-
-def ranges_of_walls(walls: list[Segment]) -> np.ndarray:
-    """PICO's 1000 beam ranges against line segments (0 = no hit, as the EMC simulator)."""
-    angles = -2.0 + 4.0 / 999.0 * np.arange(PICO_BEAMS)
-    d = np.column_stack([np.cos(angles), np.sin(angles)])
-    ranges = np.full(PICO_BEAMS, np.inf)
-    for p, q in walls:
-        p_ = np.array(p, dtype=float)
-        e = np.array(q, dtype=float) - p_
-        denom = d[:, 0] * e[1] - d[:, 1] * e[0]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            s = (p_[0] * e[1] - p_[1] * e[0]) / denom
-            t = (p_[0] * d[:, 1] - p_[1] * d[:, 0]) / denom
-        hit = (np.abs(denom) > 1e-12) & (s > 0.0) & (t >= 0.0) & (t <= 1.0)
-        ranges = np.where(hit & (s < ranges), s, ranges)
-    return np.where(np.isfinite(ranges), ranges, 0.0)
-
-
-def points_from_ranges(ranges: np.ndarray) -> ScanPoints:
-    scan = LaserData(0.01, 10.0, -2.0, 2.0, 4.0 / 999.0, ranges, 0.0)
-    return scan_to_points(scan)
 
 
 def scan_of_walls(*walls: Segment) -> ScanPoints:
