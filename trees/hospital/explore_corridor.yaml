@@ -1,7 +1,7 @@
 description: >-
   Low state EXPLORE_CORRIDOR: measure the hallway from the start, drive along its centre line
-  toward its end counting its doors until 2.2 m before the end wall (by then every door up to
-  the end has been in view, at most 68 degrees off its normal, for several scans), and push
+  toward its end counting its doors until 3.0 m before the end wall (by then every door up to
+  the end has been in view, at most about 74 degrees off its normal, for several scans), and push
   them on the door stack (nearest on top).
 root:
   type: Sequence
@@ -17,7 +17,7 @@ root:
         name: Drive or recover
         memory: true
         children:
-          - {type: ExploreCorridor, name: Drive to the end counting doors, toward: end, stop_m: 2.2}
+          - {type: ExploreCorridor, name: Drive to the end counting doors, toward: end, stop_m: 3.0}
           - type: SuccessIsFailure
             name: Then drive on
             child:
