@@ -18,6 +18,7 @@ wall clock (``conventions.md``).
 from __future__ import annotations
 
 import math
+import tempfile
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -28,6 +29,7 @@ import py_trees
 from py_trees.behaviour import Behaviour
 from py_trees.common import Status
 
+from pico_bt import keys
 from pico_bt.io import Command, ControlEffort, LaserData, OdometryData
 from pico_bt.problems import InputError, Problem
 from pico_bt.runlog import NodeInfo, RunLog, TickRecord, TickRecorder, read_run_log
@@ -312,6 +314,44 @@ def replay_inputs(
     recorder.attach(runner.tree)
     divergence: Divergence | None = None
     replayed = 0
+    # Files are inputs too: the run told the tree where to read a saved world model and where
+    # to write its own. Reads go to the same file; writes go to a scratch folder, so a replay
+    # never overwrites what the run left.
+    scratch = tempfile.TemporaryDirectory(prefix="pico-bt-replay-")
+    initial = head.raw.get("initial_blackboard", {})
+    if keys.WORLD_MODEL_OUT in initial or keys.WORLD_MODEL_FILE in initial:
+        from pico_bt.hospital_run import seed_blackboard
+
+        given = initial.get(keys.WORLD_MODEL_FILE)
+        seed_blackboard(Path(scratch.name), Path(given) if given else None)
+    try:
+        divergence, replayed = _replay_ticks(
+            log, io, runner, recorder, feedback, stop_at_divergence, on_tick
+        )
+    finally:
+        scratch.cleanup()
+    return ReplayReport(
+        log=log.path,
+        tree=tree_path,
+        ticks_logged=len(log.ticks),
+        ticks_replayed=replayed,
+        divergence=divergence,
+        truncated=log.truncated,
+        warnings=warnings,
+    )
+
+
+def _replay_ticks(
+    log: RunLog,
+    io: ReplayIO,
+    runner: MissionRunner,
+    recorder: TickRecorder,
+    feedback: bool,
+    stop_at_divergence: bool,
+    on_tick: Callable[[TickRecord, TickRecord], None] | None,
+) -> tuple[Divergence | None, int]:
+    divergence: Divergence | None = None
+    replayed = 0
     for rec in log.ticks:
         io.load(rec)
         info = runner.step()
@@ -332,15 +372,7 @@ def replay_inputs(
             if stop_at_divergence:
                 break
         io.sleep(runner.period)
-    return ReplayReport(
-        log=log.path,
-        tree=tree_path,
-        ticks_logged=len(log.ticks),
-        ticks_replayed=replayed,
-        divergence=divergence,
-        truncated=log.truncated,
-        warnings=warnings,
-    )
+    return divergence, replayed
 
 
 # --- one tick for pictures ------------------------------------------------------------------

@@ -274,3 +274,16 @@ def test_replay_check_and_bad_logs(
     bad.write_bytes(MAGIC[:4])
     assert main(["replay", str(bad), "--tick", "0"]) == 2
     assert "not a pico-bt run log" in capsys.readouterr().err
+
+
+def test_input_replay_of_a_hospital_run_is_exact_and_leaves_its_files(tmp_path: Path) -> None:
+    """The hospital tree writes and reads its world model file: a replay must give it the same
+    file inputs (else phase 2's load diverges) and must not overwrite what the run wrote."""
+    out = tmp_path / "run"
+    code = main(["run", str(PROJECT / "trees" / "hospital.yaml"), "--out", str(out), "--quiet"])
+    assert code == 0
+    saved = (out / "world_model.json").read_bytes()
+    report = replay_inputs(out / "run.pblog", default_registry())
+    assert report.divergence is None, report.divergence
+    assert report.ticks_replayed == report.ticks_logged > 1000
+    assert (out / "world_model.json").read_bytes() == saved
