@@ -20,27 +20,12 @@ from pico_bt.html_viewer import (
     viewer_data,
 )
 from pico_bt.replay_tui import format_value, odometry_in_world
-from pico_bt.runlog import STATUS_CODE, RunLog, iter_status_changes, read_run_log
-from tests.pico_bt.test_runlog import record_escape_run
+from pico_bt.runlog import STATUS_CODE, RunLog, iter_status_changes
+from tests.pico_bt.conftest import node_index
 
 STOP = "Stop outside"
 DRIVE = "Drive to the exit mouth"
 WAIT_S = 10.0  # bound of every browser wait (they return as soon as the page is there)
-
-
-@pytest.fixture(scope="module")
-def escape_log(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    return record_escape_run(tmp_path_factory.mktemp("escape"))
-
-
-@pytest.fixture(scope="module")
-def log(escape_log: Path) -> RunLog:
-    return read_run_log(escape_log)
-
-
-def index_of(log: RunLog, name: str) -> int:
-    (i,) = [n.index for n in log.nodes if n.name == name]
-    return i
 
 
 # --- the data, without a browser -------------------------------------------------------------
@@ -165,7 +150,7 @@ def test_the_slider_moves_tree_robot_and_blackboard_as_logged(page: Any, log: Ru
     )
     assert_tree_is(page, log, 1)
 
-    drive, stop = index_of(log, DRIVE), index_of(log, STOP)
+    drive, stop = node_index(log, DRIVE), node_index(log, STOP)
     pos = next(p for p, r in enumerate(log.ticks) if r.statuses[drive] == Status.RUNNING) + 5
     later = next(p for p, r in enumerate(log.ticks) if r.statuses[stop] == Status.RUNNING)
     for p in (pos, later):
@@ -214,7 +199,7 @@ def test_transitions_filter_by_node_and_status(page: Any, log: RunLog) -> None:
     from selenium.webdriver.support.ui import Select, WebDriverWait
 
     go_to(page, 0)
-    drive = index_of(log, DRIVE)
+    drive = node_index(log, DRIVE)
     changes = [c for c in iter_status_changes(log) if c[1] == drive]
     Select(page.find_element("id", "tr-node")).select_by_value(str(drive))
     rows = page.execute_script(

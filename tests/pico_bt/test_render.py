@@ -5,70 +5,22 @@ from __future__ import annotations
 import re
 import xml.etree.ElementTree as ET
 from pathlib import Path
-from typing import ClassVar
 
 import py_trees
 import pytest
-from py_trees.behaviour import Behaviour
 from py_trees.common import Status
-from pydantic import BaseModel, ConfigDict
 
-from pico_bt.registry import Registry
 from pico_bt.render import STATUS_COLOURS, render_tree, tree_to_dot_source
 from pico_bt.tree_loader import LoadedTree, load_tree
+from tests.pico_bt.test_tree_loader import DriveForward, IsExitVisible, WallGuard, make_registry
 
 TREES = Path(__file__).parent / "data" / "trees"
 SVG = "{http://www.w3.org/2000/svg}"
 
 
-class _Forbid(BaseModel):
-    model_config = ConfigDict(extra="forbid")
-
-
-class DriveForward(Behaviour):
-    KIND: ClassVar[str] = "action"
-
-    class Params(_Forbid):
-        speed_mps: float = 0.2
-
-    def __init__(self, name: str, params: BaseModel | None = None) -> None:
-        super().__init__(name=name)
-
-    def update(self) -> Status:
-        return Status.SUCCESS
-
-
-class IsExitVisible(Behaviour):
-    KIND: ClassVar[str] = "condition"
-    Params: ClassVar[type[BaseModel]] = _Forbid
-
-    def __init__(self, name: str, params: BaseModel | None = None) -> None:
-        super().__init__(name=name)
-
-    def update(self) -> Status:
-        return Status.FAILURE
-
-
-class WallGuard(py_trees.decorators.Decorator):
-    KIND: ClassVar[str] = "decorator"
-
-    class Params(_Forbid):
-        distance_m: float = 0.2
-
-    def __init__(self, name: str, child: Behaviour, params: BaseModel | None = None) -> None:
-        super().__init__(name=name, child=child)
-
-    def update(self) -> Status:
-        return self.decorated.status
-
-
 @pytest.fixture
 def tree() -> LoadedTree:
-    reg = Registry.with_builtins()
-    for cls in (DriveForward, IsExitVisible, WallGuard):
-        reg.register(cls)
-    reg.safety_decorator = "WallGuard"
-    return load_tree(TREES / "escape.yaml", reg)
+    return load_tree(TREES / "escape.yaml", make_registry())
 
 
 def node_line(src: str, name: str) -> str:

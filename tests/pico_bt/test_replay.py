@@ -21,25 +21,11 @@ from pico_bt.replay import ReplayIO, record_at, replay_inputs, statuses_at_tick
 from pico_bt.replay_tui import Stepper, format_value
 from pico_bt.runlog import MAGIC, RunLog, read_run_log
 from pico_bt.tree_loader import load_tree
-from tests.pico_bt.test_runlog import ESCAPE_TREE, PROJECT, record_escape_run, record_offsets
+from tests.pico_bt.conftest import node_index
+from tests.pico_bt.test_runlog import ESCAPE_TREE, PROJECT, record_offsets
 
 DRIVE = "Drive to the exit mouth"
 STOP = "Stop outside"
-
-
-@pytest.fixture(scope="module")
-def escape_log(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    return record_escape_run(tmp_path_factory.mktemp("escape"))
-
-
-@pytest.fixture(scope="module")
-def log(escape_log: Path) -> RunLog:
-    return read_run_log(escape_log)
-
-
-def node_index(log: RunLog, name: str) -> int:
-    (hit,) = [n.index for n in log.nodes if n.name == name]
-    return hit
 
 
 def first_tick(log: RunLog, name: str, status: Status, *, after: int = 0) -> int:

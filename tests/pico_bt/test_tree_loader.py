@@ -63,7 +63,7 @@ class WallGuard(py_trees.decorators.Decorator):
     class Params(_Forbid):
         distance_m: float = Field(default=0.2, gt=0.0)
 
-    def __init__(self, name: str, child: Behaviour, params: BaseModel) -> None:
+    def __init__(self, name: str, child: Behaviour, params: BaseModel | None = None) -> None:
         super().__init__(name=name, child=child)
         self.params = params
 
