@@ -15,7 +15,13 @@ from pydantic import Field
 from behaviours.base import BehaviourParams, MovingBehaviour
 from pico_bt import keys
 from pico_bt.detection import furthest_point
-from pico_bt.drive import Setpoint, drive_to_setpoint, pose_delta, to_local, turn_command
+from pico_bt.drive import (
+    Setpoint,
+    drive_to_setpoint,
+    pose_delta,
+    remaining_turn_command,
+    to_local,
+)
 from pico_bt.geometry import wrap_angle
 from pico_bt.io import OdometryData
 
@@ -82,9 +88,7 @@ class TurnBy(TimedMove):
         self.prev_a = odom.a
         remaining = math.radians(self.params.angle_deg) - self.turned
         dt = self.period()
-        # keep the sign of a half turn: a wrap at +-pi would reverse the direction
-        step = max(-math.pi + 1e-6, min(math.pi - 1e-6, remaining))
-        cmd = turn_command(step, self.last_command, dt)
+        cmd = remaining_turn_command(remaining, self.last_command, dt)
         if cmd.is_stop and abs(remaining) < 0.05:
             self.halt()
             self.feedback_message = f"turned {math.degrees(self.turned):.0f} deg"
@@ -114,7 +118,9 @@ class DriveTowardFurthestPoint(TimedMove):
         fp = furthest_point(self.points)
         if fp is not None and self.start is not None:
             step = min(self.params.fraction * fp.distance, self.params.max_step_m)
-            self.target = Setpoint(step * math.cos(fp.bearing), step * math.sin(fp.bearing), fp.bearing)
+            self.target = Setpoint(
+                step * math.cos(fp.bearing), step * math.sin(fp.bearing), fp.bearing
+            )
 
     def update(self) -> Status:
         if self.start is None or self.odometry is None:
@@ -128,7 +134,9 @@ class DriveTowardFurthestPoint(TimedMove):
             self.feedback_message = "reached the step toward the furthest point"
             return Status.SUCCESS
         if self.stalled(out.distance + abs(out.heading_error) * 0.1):
-            return self.fail(keys.FailureReason.SETPOINT_BLOCKED, "blocked on the way to the furthest point")
+            return self.fail(
+                keys.FailureReason.SETPOINT_BLOCKED, "blocked on the way to the furthest point"
+            )
         self.command(out.command)
         self.feedback_message = f"toward the furthest point: {out.distance:.2f} m to go"
         return Status.RUNNING

@@ -32,7 +32,13 @@ from behaviours.localise import PoseQuality, PoseStatus
 from behaviours.motion import DEFAULT_PERIOD, TimedMove
 from behaviours.world import door_stack
 from pico_bt import keys
-from pico_bt.drive import DriveParams, Pose2D, Setpoint, drive_to_setpoint, turn_command
+from pico_bt.drive import (
+    DriveParams,
+    Pose2D,
+    Setpoint,
+    drive_to_setpoint,
+    remaining_turn_command,
+)
 from pico_bt.geometry import to_child, to_parent, wrap_angle
 from pico_bt.io import FloatArray
 from pico_bt.planning import PASSAGE_AFTER, PASSAGE_BEFORE, Route, passage_heading, passage_points
@@ -559,9 +565,8 @@ class TurnInPlace(GlobalMove):
         self.turned += wrap_angle(pose.yaw - self.prev_yaw)
         self.prev_yaw = pose.yaw
         remaining = math.radians(self.params.angle_deg) - self.turned
-        step = max(-math.pi + 1e-6, min(math.pi - 1e-6, remaining))
         params = drive_params(reach_yaw=self.params.tolerance_rad)
-        cmd = turn_command(step, self.last_command, self.period(), params)
+        cmd = remaining_turn_command(remaining, self.last_command, self.period(), params)
         if abs(remaining) <= self.params.tolerance_rad and abs(self.last_command.va) < 0.3:
             self.halt()
             self.feedback_message = f"turned {math.degrees(self.turned):.0f} deg"

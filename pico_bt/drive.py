@@ -220,6 +220,19 @@ def turn_command(
     return Command(vx, vy, _limit_rotation(previous, _rotation_rate(error, dt, params), dt, params))
 
 
+# A remaining turn is clipped just inside +-pi before turn_command wraps it, so the rest of a
+# turn of more than half a revolution keeps its direction instead of flipping at the wrap.
+_HALF_TURN = math.pi - 1e-6  # rad
+
+
+def remaining_turn_command(
+    remaining: float, previous: Command, dt: float, params: DriveParams = DriveParams()
+) -> Command:
+    """A turn in place with ``remaining`` rad still to go (CCW positive, *not* wrapped: 3.5 rad
+    to go turns CCW, where ``turn_command(3.5)`` would take the short way clockwise)."""
+    return turn_command(max(-_HALF_TURN, min(_HALF_TURN, remaining)), previous, dt, params)
+
+
 def pose_delta(start: OdometryData, now: OdometryData) -> Pose2D:
     """The pose ``now`` expressed in the frame of the pose ``start`` (the move's origin).
 

@@ -305,3 +305,15 @@ def test_odometry_reset_makes_the_move_independent_of_the_global_pose() -> None:
     for ca, cb in zip(a.commands, b.commands, strict=True):
         assert ca.vx == pytest.approx(cb.vx, abs=1e-9)
         assert ca.va == pytest.approx(cb.va, abs=1e-9)
+
+
+def test_remaining_turn_keeps_its_direction_past_half_a_revolution() -> None:
+    from pico_bt.drive import remaining_turn_command
+
+    still = Command()
+    # 3.5 rad still to go CCW: turn_command wraps it to -2.78 and would turn clockwise
+    assert turn_command(3.5, still, 0.1).va < 0.0
+    assert remaining_turn_command(3.5, still, 0.1).va > 0.0
+    assert remaining_turn_command(-3.5, still, 0.1).va < 0.0
+    # within half a turn it is turn_command itself
+    assert remaining_turn_command(1.0, still, 0.1) == turn_command(1.0, still, 0.1)
