@@ -2,15 +2,15 @@
 
 from __future__ import annotations
 
-from pico_bt.registry import Registry
+from pico_bt.trees.registry import Registry
 
 SAFETY_DECORATOR = "WallRepulsion"
 
 
 def behaviour_classes() -> list[type]:
     """Every behaviour class a tree may name (the YAML ``type:`` is the class name)."""
-    from behaviours.escape import DriveToExit, FollowCorridor, IsExitVisible
-    from behaviours.exploration import (
+    from .escape import DriveToExit, FollowCorridor, IsExitVisible
+    from .exploration import (
         AddRoomToWorldModel,
         AverageFeatures,
         ExploreCorridor,
@@ -18,20 +18,20 @@ def behaviour_classes() -> list[type]:
         MeasureRoom,
         RescanDoor,
     )
-    from behaviours.localise import IsPoseGood, Localise, Relocalise, TrackRoom
-    from behaviours.mission import MissionGuard, Say, SetPhase, Stop
-    from behaviours.motion import DriveTowardFurthestPoint, TurnBy
-    from behaviours.navigation import FollowRoute, PassThroughDoor, PlanRoute, TurnInPlace
-    from behaviours.parking import ApproachWall, ReverseUntilContact
-    from behaviours.recovery import HasFailedBecause
-    from behaviours.safety import WallRepulsion
-    from behaviours.search import (
+    from .localise import IsPoseGood, Localise, Relocalise, TrackRoom
+    from .mission import MissionGuard, Say, SetPhase, Stop
+    from .motion import DriveTowardFurthestPoint, TurnBy
+    from .navigation import FollowRoute, PassThroughDoor, PlanRoute, TurnInPlace
+    from .parking import ApproachWall, ReverseUntilContact
+    from .recovery import HasFailedBecause
+    from .safety import WallRepulsion
+    from .search import (
         FindObject,
         PlanDoorStackToRoom,
         PlanObjectSearch,
         StandNextToObject,
     )
-    from behaviours.world import (
+    from .world import (
         DropNextDoor,
         IsDoorStackEmpty,
         IsInHallway,

@@ -22,9 +22,9 @@ import py_trees
 from py_trees.common import Access
 from pydantic import BaseModel, ConfigDict
 
-from pico_bt import keys
-from pico_bt.io import Command, OdometryData
-from pico_bt.scan import ScanPoints
+from pico_bt.core import keys
+from pico_bt.core.io import Command, OdometryData
+from pico_bt.core.scan import ScanPoints
 
 
 class NoParams(BaseModel):

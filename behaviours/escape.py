@@ -18,10 +18,12 @@ import numpy as np
 from py_trees.common import Access, Status
 from pydantic import Field
 
-from behaviours.base import BehaviourParams, PicoBehaviour
-from behaviours.motion import TimedMove
-from pico_bt import keys
-from pico_bt.detection import (
+from pico_bt.control.drive import DriveParams, Setpoint, drive_to_setpoint
+from pico_bt.core import keys
+from pico_bt.core.geometry import Pose2, to_child, to_parent, wrap_angle
+from pico_bt.core.io import FloatArray, OdometryData
+from pico_bt.core.scan import ScanPoints
+from pico_bt.perception.detection import (
     Exit,
     ExitParams,
     LineSegment,
@@ -30,10 +32,9 @@ from pico_bt.detection import (
     fit_lines,
     segment_scan,
 )
-from pico_bt.drive import DriveParams, Setpoint, drive_to_setpoint
-from pico_bt.geometry import Pose2, to_child, to_parent, wrap_angle
-from pico_bt.io import FloatArray, OdometryData
-from pico_bt.scan import ScanPoints
+
+from .base import BehaviourParams, PicoBehaviour
+from .motion import TimedMove
 
 EXIT_KEY = "/exit"
 
@@ -127,7 +128,9 @@ class DriveToExit(TimedMove):
 
     class Params(ExitParamsModel):
         offset_m: float = Field(default=0.2, ge=0, description="stop this far before the centre, m")
-        match_m: float = Field(default=0.4, gt=0, description="a re-detection this close is the same exit, m")
+        match_m: float = Field(
+            default=0.4, gt=0, description="a re-detection this close is the same exit, m"
+        )
         redetect_beyond_m: float = Field(
             default=0.5, ge=0, description="re-detect only while the exit is farther than this, m"
         )
@@ -177,7 +180,9 @@ class DriveToExit(TimedMove):
             Setpoint(float(local[0]), float(local[1]), yaw),
             self.last_command,
             self.period(),
-            DriveParams(position_tolerance=self.params.reach_m, yaw_tolerance=self.params.reach_yaw_rad),
+            DriveParams(
+                position_tolerance=self.params.reach_m, yaw_tolerance=self.params.reach_yaw_rad
+            ),
         )
         if out.reached:
             self.halt()
@@ -186,7 +191,9 @@ class DriveToExit(TimedMove):
         if self.stalled(out.distance + 0.1 * abs(out.heading_error)):
             return self.fail(keys.FailureReason.SETPOINT_BLOCKED, "blocked on the way to the exit")
         self.command(out.command)
-        self.feedback_message = f"to the exit: {out.distance:.2f} m, {math.degrees(out.heading_error):+.0f} deg"
+        self.feedback_message = (
+            f"to the exit: {out.distance:.2f} m, {math.degrees(out.heading_error):+.0f} deg"
+        )
         return Status.RUNNING
 
 
@@ -235,7 +242,10 @@ def side_clearance(points: ScanPoints, beside_m: float = 0.25) -> tuple[float, f
     beside = np.abs(xy[:, 0]) < beside_m
     left = xy[beside & (xy[:, 1] > 0), 1]
     right = -xy[beside & (xy[:, 1] < 0), 1]
-    return (float(left.min()) if len(left) else math.inf, float(right.min()) if len(right) else math.inf)
+    return (
+        float(left.min()) if len(left) else math.inf,
+        float(right.min()) if len(right) else math.inf,
+    )
 
 
 class FollowCorridor(TimedMove):
@@ -250,7 +260,9 @@ class FollowCorridor(TimedMove):
 
     class Params(BehaviourParams):
         lookahead_m: float = Field(default=0.5, gt=0, description="setpoint distance ahead, m")
-        free_m: float = Field(default=1.0, gt=0, description="free space on both sides that ends the corridor, m")
+        free_m: float = Field(
+            default=1.0, gt=0, description="free space on both sides that ends the corridor, m"
+        )
         out_ticks: int = Field(default=3, ge=1)
 
     def initialise(self) -> None:
@@ -269,7 +281,9 @@ class FollowCorridor(TimedMove):
             self.out_count += 1
             if self.out_count >= self.params.out_ticks:
                 self.halt()
-                self.feedback_message = f"out of the corridor: {left_free:.1f} m / {right_free:.1f} m free"
+                self.feedback_message = (
+                    f"out of the corridor: {left_free:.1f} m / {right_free:.1f} m free"
+                )
                 return Status.SUCCESS
         else:
             self.out_count = 0
@@ -291,5 +305,7 @@ class FollowCorridor(TimedMove):
         self.command(out.command)
         sides = f"L {view.left:.2f}" if view.left is not None else "L -"
         sides += f" R {view.right:.2f}" if view.right is not None else " R -"
-        self.feedback_message = f"following the corridor ({sides}, axis {math.degrees(view.axis):+.0f} deg)"
+        self.feedback_message = (
+            f"following the corridor ({sides}, axis {math.degrees(view.axis):+.0f} deg)"
+        )
         return Status.RUNNING

@@ -3,7 +3,7 @@
 After the team's plan (``specs/mission.md``, challenge 2):
 
 * ``AverageFeatures``: stand still and gather the doors and wall lines of ``scans`` scans;
-  a door is kept when seen in at least half of them (``pico_bt.rooms.DoorTracker``);
+  a door is kept when seen in at least half of them (``pico_bt.mapping.rooms.DoorTracker``);
 * ``MeasureHallway``: the hallway's axis, side walls and parking wall from what was seen;
 * ``ExploreCorridor``: drive along the hallway's centre line to its end, counting the doors
   in its walls as they go by, then put them (and the hallway's corners) in the world model;
@@ -13,9 +13,9 @@ After the team's plan (``specs/mission.md``, challenge 2):
 * ``RescanDoor``: the recovery of a missed door: stand still, average, move the map's door to
   where it is seen (or fail ``DOOR_MISSED``).
 
-Doors come from ``pico_bt.features`` (both search directions), placed with the localised
-pose; standing still they are averaged by ``pico_bt.averaging`` (the team's 5 of 10 scans),
-while driving by ``pico_bt.rooms.DoorTracker`` (sightings from many viewpoints, wider gate).
+Doors come from ``pico_bt.perception.features`` (both search directions), placed with the localised
+pose; standing still they are averaged by ``pico_bt.perception.averaging`` (the team's 5 of 10 scans),
+while driving by ``pico_bt.mapping.rooms.DoorTracker`` (sightings from many viewpoints, wider gate).
 Room corners are those of the fitted rectangle: a corner hidden from the scan point (behind
 PICO, or beyond a door) is still known.
 """
@@ -30,18 +30,12 @@ import numpy as np
 from py_trees.common import Access, Status
 from pydantic import Field
 
-from behaviours.base import BehaviourParams, MovingBehaviour
-from behaviours.localise import TimedLines, scan_lines_for
-from behaviours.navigation import DoorChoice, GlobalMove, drive_params, pose_tuple, replace_door
-from behaviours.world import door_stack
-from pico_bt import keys
-from pico_bt.averaging import AveragingParams, average_features
-from pico_bt.detection import ScanLines
-from pico_bt.drive import Pose2D, Setpoint, drive_to_setpoint
-from pico_bt.features import ScanFeatures, detect_doors, extract_features, to_frame
-from pico_bt.geometry import to_child, to_parent, wrap_angle
-from pico_bt.io import FloatArray
-from pico_bt.rooms import (
+from pico_bt.control.drive import Pose2D, Setpoint, drive_to_setpoint
+from pico_bt.core import keys
+from pico_bt.core.geometry import to_child, to_parent, wrap_angle
+from pico_bt.core.io import FloatArray
+from pico_bt.core.scan import ScanPoints, supported_mask
+from pico_bt.mapping.rooms import (
     AveragedDoor,
     AveragedFeatures,
     DoorTracker,
@@ -50,8 +44,7 @@ from pico_bt.rooms import (
     doors_on_rectangle,
     fit_rectangle,
 )
-from pico_bt.scan import ScanPoints, supported_mask
-from pico_bt.world_model import (
+from pico_bt.mapping.world_model import (
     HALLWAY_ID,
     CornerSighting,
     DoorSighting,
@@ -60,6 +53,14 @@ from pico_bt.world_model import (
     add_door_sightings,
     mark_explored,
 )
+from pico_bt.perception.averaging import AveragingParams, average_features
+from pico_bt.perception.detection import ScanLines
+from pico_bt.perception.features import ScanFeatures, detect_doors, extract_features, to_frame
+
+from .base import BehaviourParams, MovingBehaviour
+from .localise import TimedLines, scan_lines_for
+from .navigation import DoorChoice, GlobalMove, drive_params, pose_tuple, replace_door
+from .world import door_stack
 
 # m: a door whose centre lies this close to a known door's is that door.
 KNOWN_DOOR = 0.35
@@ -99,18 +100,18 @@ def scan_doors(
     points: ScanPoints, lines: ScanLines, pose: Pose2D
 ) -> list[tuple[FloatArray, FloatArray]]:
     """Doors (jamb pairs, global) of one scan, searched in both directions
-    (``pico_bt.features.detect_doors``)."""
+    (``pico_bt.perception.features.detect_doors``)."""
     p = pose_tuple(pose)
     return [(to_parent(p, d.first), to_parent(p, d.second)) for d in detect_doors(points, lines)]
 
 
 def scan_features(points: ScanPoints, lines: ScanLines, pose: Pose2D) -> ScanFeatures:
-    """Corners and doors of one scan in the global frame (``pico_bt.features``)."""
+    """Corners and doors of one scan in the global frame (``pico_bt.perception.features``)."""
     return to_frame(extract_features(points, lines=lines), pose_tuple(pose))
 
 
 def averaged_doors(scans: list[ScanFeatures], min_fraction: float) -> list[AveragedDoor]:
-    """The doors seen in at least ``min_fraction`` of ``scans`` (``pico_bt.averaging``)."""
+    """The doors seen in at least ``min_fraction`` of ``scans`` (``pico_bt.perception.averaging``)."""
     avg = average_features(scans, AveragingParams(scans=len(scans), min_fraction=min_fraction))
     return [
         AveragedDoor(
@@ -168,7 +169,7 @@ class AverageFeatures(_Reader):
     """Stand still and average the doors (and gather the wall lines) of ``scans`` scans.
 
     A door is kept when seen in at least ``min_fraction`` of the scans (the team's rule: 5 of
-    10), at its average position, with its spread (``pico_bt.averaging``, on the features of
+    10), at its average position, with its spread (``pico_bt.perception.averaging``, on the features of
     each scan placed with the localised pose). With ``append`` the result adds to the
     previous ``/features`` (the scan after turning about 180 degrees).
 

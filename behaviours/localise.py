@@ -2,7 +2,7 @@
 
 * ``Localise`` runs beside the mission for the whole run (RUNNING forever): it predicts the
   global pose (start = origin) from odometry every tick and corrects it from the laser
-  (``pico_bt.localisation``: point-to-line ICP) at least every ``correct_every_m`` driven or
+  (``pico_bt.mapping.localisation``: point-to-line ICP) at least every ``correct_every_m`` driven or
   ``correct_every_rad`` turned, against the walls mapped so far (phase 1: each accepted
   scan's wall lines are merged into ``/map_walls``) or the saved walls (phase 2, mapping off).
   It also publishes the wall lines of each new scan (``/scan_lines``) so that the other
@@ -27,11 +27,10 @@ import numpy as np
 from py_trees.common import Access, Status
 from pydantic import Field
 
-from behaviours.base import BehaviourParams, MovingBehaviour, PicoBehaviour
-from pico_bt import keys
-from pico_bt.detection import ScanLines, segment_scan
-from pico_bt.drive import Pose2D
-from pico_bt.localisation import (
+from pico_bt.control.drive import Pose2D
+from pico_bt.core import keys
+from pico_bt.core.scan import ScanPoints
+from pico_bt.mapping.localisation import (
     LocaliserParams,
     LocaliserState,
     MatchParams,
@@ -47,9 +46,11 @@ from pico_bt.localisation import (
     predict,
     transform_points,
 )
-from pico_bt.scan import ScanPoints
-from pico_bt.world_model import Pose2D as ModelPose
-from pico_bt.world_model import WorldModel, move_to
+from pico_bt.mapping.world_model import Pose2D as ModelPose
+from pico_bt.mapping.world_model import WorldModel, move_to
+from pico_bt.perception.detection import ScanLines, segment_scan
+
+from .base import BehaviourParams, MovingBehaviour, PicoBehaviour
 
 # A mapped line must be supported by this many points and fit them this well (m): the wall
 # map is built only from clean, well-seen walls.
@@ -396,7 +397,7 @@ class TrackRoom(PicoBehaviour):
     """Keep PICO's pose and room in the world model; RUNNING forever.
 
     Crossing a door's span (between two ticks' poses) moves PICO into the room behind it,
-    creating that room on the first passage (``pico_bt.world_model.move_to``).
+    creating that room on the first passage (``pico_bt.mapping.world_model.move_to``).
 
     Blackboard: ``/pose`` (drive.Pose2D, global, r), ``/world_model`` (WorldModel, r/w).
     """

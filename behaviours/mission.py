@@ -15,9 +15,10 @@ import py_trees
 from py_trees.common import Access, Status
 from pydantic import Field
 
-from behaviours.base import BehaviourParams, MovingBehaviour, PicoBehaviour
-from pico_bt import keys
-from pico_bt.io import OdometryData
+from pico_bt.core import keys
+from pico_bt.core.io import OdometryData
+
+from .base import BehaviourParams, MovingBehaviour, PicoBehaviour
 
 STOPPED_SPEED = 1e-3  # m/s or rad/s: a sent command below this counts as standing still
 
@@ -115,7 +116,11 @@ class MissionGuard(py_trees.decorators.Decorator):
             self.ref_time = now
         if odom is None:
             return
-        if self.ref_xy is None or math.hypot(odom.x - self.ref_xy[0], odom.y - self.ref_xy[1]) > self.params.min_progress_m:
+        if (
+            self.ref_xy is None
+            or math.hypot(odom.x - self.ref_xy[0], odom.y - self.ref_xy[1])
+            > self.params.min_progress_m
+        ):
             self.ref_xy = (odom.x, odom.y)
             self.ref_time = now
 
@@ -131,7 +136,10 @@ class MissionGuard(py_trees.decorators.Decorator):
         assert self.start_time is not None
         elapsed = now - self.start_time
         if elapsed >= self.params.time_limit_s:
-            yield from self._give_up(keys.FailureReason.TIME_LIMIT, f"time limit {self.params.time_limit_s:.0f} s reached")
+            yield from self._give_up(
+                keys.FailureReason.TIME_LIMIT,
+                f"time limit {self.params.time_limit_s:.0f} s reached",
+            )
             return
         idle = now - self.ref_time
         if idle >= self.params.no_progress_s:
@@ -149,7 +157,9 @@ class MissionGuard(py_trees.decorators.Decorator):
         self.status = new_status
         yield self
 
-    def _give_up(self, reason: keys.FailureReason, message: str) -> Iterator[py_trees.behaviour.Behaviour]:
+    def _give_up(
+        self, reason: keys.FailureReason, message: str
+    ) -> Iterator[py_trees.behaviour.Behaviour]:
         self.bb.set(keys.FAILURE, reason)
         self.feedback_message = message
         self.stop(Status.FAILURE)

@@ -1,7 +1,7 @@
 """Generic motions: turn by an angle, drive part of the way toward the furthest point.
 
 Each move tracks its setpoint with odometry reset to zero where the move began
-(``pico_bt.drive.pose_delta``), as the team's drive control did.
+(``pico_bt.control.drive.pose_delta``), as the team's drive control did.
 """
 
 from __future__ import annotations
@@ -12,18 +12,19 @@ from typing import Any
 from py_trees.common import Access, Status
 from pydantic import Field
 
-from behaviours.base import BehaviourParams, MovingBehaviour
-from pico_bt import keys
-from pico_bt.detection import furthest_point
-from pico_bt.drive import (
+from pico_bt.control.drive import (
     Setpoint,
     drive_to_setpoint,
     pose_delta,
     remaining_turn_command,
     to_local,
 )
-from pico_bt.geometry import wrap_angle
-from pico_bt.io import OdometryData
+from pico_bt.core import keys
+from pico_bt.core.geometry import wrap_angle
+from pico_bt.core.io import OdometryData
+from pico_bt.perception.detection import furthest_point
+
+from .base import BehaviourParams, MovingBehaviour
 
 DEFAULT_PERIOD = 0.1  # s, assumed tick period before two ticks have been seen
 STALL_TIME = 3.0  # s without getting closer to the target: the move is blocked

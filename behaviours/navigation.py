@@ -4,8 +4,8 @@ The team's planning and drive control (``specs/mission.md``) on the localised gl
 
 * ``PlanRoute`` writes ``/route``: the waypoints to a final setpoint of the phase (the point
   in front of the next door or of the room's entrance, the room centre, the parking
-  approach), straight lines inside one convex room (``pico_bt.planning``);
-* ``FollowRoute`` drives it with ``pico_bt.drive.drive_to_setpoint``, re-expressing each
+  approach), straight lines inside one convex room (``pico_bt.control.planning``);
+* ``FollowRoute`` drives it with ``pico_bt.control.drive.drive_to_setpoint``, re-expressing each
   waypoint in the robot's frame from ``/pose`` every tick, facing where it goes;
 * ``PassThroughDoor`` drives square through a door, from the point in front of it to the
   point behind it, centred on the door's jambs as it sees them (live detection of the exit
@@ -27,23 +27,30 @@ import numpy as np
 from py_trees.common import Access, Status
 from pydantic import Field
 
-from behaviours.base import BehaviourParams, PicoBehaviour
-from behaviours.localise import PoseQuality, PoseStatus
-from behaviours.motion import DEFAULT_PERIOD, TimedMove
-from behaviours.world import door_stack
-from pico_bt import keys
-from pico_bt.drive import (
+from pico_bt.control.drive import (
     DriveParams,
     Pose2D,
     Setpoint,
     drive_to_setpoint,
     remaining_turn_command,
 )
-from pico_bt.geometry import to_child, to_parent, wrap_angle
-from pico_bt.io import FloatArray
-from pico_bt.planning import PASSAGE_AFTER, PASSAGE_BEFORE, Route, passage_heading, passage_points
-from pico_bt.rooms import Rectangle, scan_point
-from pico_bt.world_model import HALLWAY_ID, Door, WorldModel
+from pico_bt.control.planning import (
+    PASSAGE_AFTER,
+    PASSAGE_BEFORE,
+    Route,
+    passage_heading,
+    passage_points,
+)
+from pico_bt.core import keys
+from pico_bt.core.geometry import to_child, to_parent, wrap_angle
+from pico_bt.core.io import FloatArray
+from pico_bt.mapping.rooms import Rectangle, scan_point
+from pico_bt.mapping.world_model import HALLWAY_ID, Door, WorldModel
+
+from .base import BehaviourParams, PicoBehaviour
+from .localise import PoseQuality, PoseStatus
+from .motion import DEFAULT_PERIOD, TimedMove
+from .world import door_stack
 
 # s: a gap this long between two ticks of a move means its branch was paused (the safety
 # layer overruled it); the stall timer restarts and the control period is not stretched.
@@ -146,7 +153,7 @@ class PlanRoute(PicoBehaviour):
     * ``room_centre``: the centre of the room measured on entering (``/room_estimate``),
       facing away from the entrance;
     * ``scan_point``: the point nearest PICO from which every wall of that room is seen well
-      enough to find its doors (``pico_bt.rooms.scan_point``), facing along a diagonal of the
+      enough to find its doors (``pico_bt.mapping.rooms.scan_point``), facing along a diagonal of the
       room so that each wall is well inside the view of one of the two scans;
     * ``parking_approach``: on the hallway's centre line ``parking_approach_m`` before the
       parking wall (``/hallway``), facing it.

@@ -20,12 +20,13 @@ import numpy as np
 from py_trees.common import Access, Status
 from pydantic import Field
 
-from behaviours.base import BehaviourParams
-from behaviours.motion import TimedMove
-from pico_bt import keys
-from pico_bt.detection import fit_lines
-from pico_bt.drive import DriveParams, Setpoint, drive_to_setpoint
-from pico_bt.io import ROBOT_RADIUS, Command, ControlEffort, OdometryData
+from pico_bt.control.drive import DriveParams, Setpoint, drive_to_setpoint
+from pico_bt.core import keys
+from pico_bt.core.io import ROBOT_RADIUS, Command, ControlEffort, OdometryData
+from pico_bt.perception.detection import fit_lines
+
+from .base import BehaviourParams
+from .motion import TimedMove
 
 AHEAD_HALF_ANGLE = 0.1  # rad: beams this close to straight ahead read the wall's distance
 AHEAD_MIN_BEAMS = 5

@@ -1,6 +1,6 @@
 """Recovery questions: why did the last branch fail? (failure reasons are data).
 
-Recovery branches read ``/failure`` (``pico_bt.keys.FailureReason``), never the feedback
+Recovery branches read ``/failure`` (``pico_bt.core.keys.FailureReason``), never the feedback
 text, as Nav2's error codes do: ``HasFailedBecause`` is the guard of a recovery, e.g.
 ``Sequence[HasFailedBecause(setpoint_blocked), re-plan]``.
 """
@@ -12,8 +12,9 @@ from typing import Any
 from py_trees.common import Access, Status
 from pydantic import Field
 
-from behaviours.base import BehaviourParams, PicoBehaviour
-from pico_bt import keys
+from pico_bt.core import keys
+
+from .base import BehaviourParams, PicoBehaviour
 
 
 class HasFailedBecause(PicoBehaviour):

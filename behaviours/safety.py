@@ -12,10 +12,11 @@ import py_trees
 from py_trees.common import Access, Status
 from pydantic import BaseModel, Field
 
-from behaviours.base import BehaviourParams
-from pico_bt import keys
-from pico_bt.io import MAX_ROTATION, MAX_TRANSLATION, ROBOT_RADIUS, Command, FloatArray
-from pico_bt.scan import ScanPoints, supported_mask
+from pico_bt.core import keys
+from pico_bt.core.io import MAX_ROTATION, MAX_TRANSLATION, ROBOT_RADIUS, Command, FloatArray
+from pico_bt.core.scan import ScanPoints, supported_mask
+
+from .base import BehaviourParams
 
 # The band in front of the robot that a forward move would sweep is a little wider than the
 # disc, as in the velocity filter: laser noise is +-0.01 m.

@@ -3,7 +3,7 @@
 * ``PlanObjectSearch``: the rooms to search are the deepest ones (every tied room);
 * ``PlanDoorStackToRoom``: the route to the next of them, as a stack of doors to pass;
 * ``FindObject``: stand still and look for points unreasonably close for the room's known
-  walls (``pico_bt.object_search``), persistent over several scans;
+  walls (``pico_bt.mapping.object_search``), persistent over several scans;
 * ``StandNextToObject``: drive up to the object until its clearance is the safety distance,
   facing it, re-detecting it on the way.
 """
@@ -17,22 +17,23 @@ import numpy as np
 from py_trees.common import Access, Status
 from pydantic import Field
 
-from behaviours.base import BehaviourParams, PicoBehaviour
-from behaviours.navigation import GlobalMove, drive_params, pose_tuple
-from pico_bt import keys
-from pico_bt.drive import Setpoint, drive_to_setpoint
-from pico_bt.geometry import to_child, to_parent, wrap_angle
-from pico_bt.io import ROBOT_RADIUS
-from pico_bt.localisation import WallIndex, build_wall_index
-from pico_bt.object_search import (
+from pico_bt.control.drive import Setpoint, drive_to_setpoint
+from pico_bt.control.planning import route_to_room
+from pico_bt.core import keys
+from pico_bt.core.geometry import to_child, to_parent, wrap_angle
+from pico_bt.core.io import ROBOT_RADIUS
+from pico_bt.mapping.localisation import WallIndex, build_wall_index
+from pico_bt.mapping.object_search import (
     ObjectEstimate,
     ObjectTracker,
     object_sightings,
     standing_point,
 )
-from pico_bt.planning import route_to_room
-from pico_bt.rooms import Rectangle
-from pico_bt.world_model import WorldModel, deepest_rooms
+from pico_bt.mapping.rooms import Rectangle
+from pico_bt.mapping.world_model import WorldModel, deepest_rooms
+
+from .base import BehaviourParams, PicoBehaviour
+from .navigation import GlobalMove, drive_params, pose_tuple
 
 SCAN_PERIOD = 0.1  # s
 SCAN_WAIT_FACTOR = 3.0

@@ -1,7 +1,7 @@
 """World-model behaviours: start, save and load the semantic map; questions about it; the door stack.
 
-The world model (``pico_bt.world_model.WorldModel``) lives on the blackboard at
-``/world_model``; the mission writes it to JSON (``pico_bt.persistence``, atomic) every time
+The world model (``pico_bt.mapping.world_model.WorldModel``) lives on the blackboard at
+``/world_model``; the mission writes it to JSON (``pico_bt.mapping.persistence``, atomic) every time
 PICO is back in the hallway and at the end of each phase, and phase 2 loads it back. The
 door stack (``/door_stack``, door ids, top last) drives the depth-first exploration.
 """
@@ -14,15 +14,16 @@ from typing import Any
 import numpy as np
 from py_trees.common import Access, Status
 
-from behaviours.base import PicoBehaviour
-from pico_bt import keys
-from pico_bt.drive import Pose2D
-from pico_bt.persistence import load_world_model, save_world_model
-from pico_bt.planning import doors_to_explore, push_order
-from pico_bt.problems import InputError
-from pico_bt.rooms import Rectangle
-from pico_bt.world_model import HALLWAY_ID, WorldModel, new_world_model, with_walls
-from pico_bt.world_model import Pose2D as ModelPose
+from pico_bt.control.drive import Pose2D
+from pico_bt.control.planning import doors_to_explore, push_order
+from pico_bt.core import keys
+from pico_bt.core.problems import InputError
+from pico_bt.mapping.persistence import load_world_model, save_world_model
+from pico_bt.mapping.rooms import Rectangle
+from pico_bt.mapping.world_model import HALLWAY_ID, WorldModel, new_world_model, with_walls
+from pico_bt.mapping.world_model import Pose2D as ModelPose
+
+from .base import PicoBehaviour
 
 
 def door_stack(behaviour: PicoBehaviour) -> list[int]:

@@ -19,9 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from pico_bt.detection import ScanDirection, detect_exits, fit_lines, segment_scan
-from pico_bt.features import extract_features
-from pico_bt.io import (
+from pico_bt.core.io import (
     PICO_ANGLE_MAX,
     PICO_ANGLE_MIN,
     PICO_BEAMS,
@@ -29,9 +27,11 @@ from pico_bt.io import (
     PICO_RANGE_MIN,
     LaserData,
 )
-from pico_bt.maps import load_map
-from pico_bt.scan import scan_to_points
-from sim.laser import cast_rays
+from pico_bt.core.scan import scan_to_points
+from pico_bt.perception.detection import ScanDirection, detect_exits, fit_lines, segment_scan
+from pico_bt.perception.features import extract_features
+from pico_bt.sim.laser import cast_rays
+from pico_bt.worlds.maps import load_map
 
 MAPS = Path(__file__).resolve().parent.parent / "maps"
 ESCAPE_ROOM = MAPS / "escape_room.yaml"

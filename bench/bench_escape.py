@@ -4,7 +4,7 @@
 
 Targets (issue 2): at least 50x faster than real time with the run log off; escape time at
 most 2x the lower bound on the default room (the shortest collision-free path to beyond the
-finish line at 0.5 m/s, from ``pico_bt.paths.escape_lower_bound``).
+finish line at 0.5 m/s, from ``pico_bt.control.paths.escape_lower_bound``).
 """
 
 from __future__ import annotations
@@ -16,12 +16,12 @@ from pathlib import Path
 
 from py_trees.common import Status
 
-from behaviours import default_registry
-from pico_bt.maps import load_map
-from pico_bt.paths import escape_lower_bound
-from pico_bt.runner import MissionRunner
-from pico_bt.tree_loader import load_tree
-from sim.simio import SimIO
+from pico_bt.behaviours import default_registry
+from pico_bt.control.paths import escape_lower_bound
+from pico_bt.runtime.runner import MissionRunner
+from pico_bt.sim.simio import SimIO
+from pico_bt.trees.loader import load_tree
+from pico_bt.worlds.maps import load_map
 
 PROJECT = Path(__file__).resolve().parents[1]
 

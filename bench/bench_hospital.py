@@ -9,7 +9,7 @@ Targets (issue 4):
   faster than real time, the run log off (the runner alone, no observers);
 * exploration time, from the start to "I am parked!", at most 2x the lower bound: the
   shortest closed tour from the start that enters every room at 0.5 m/s
-  (``pico_bt.paths.hospital_tour_lower_bound``), reported as a ratio;
+  (``pico_bt.control.paths.hospital_tour_lower_bound``), reported as a ratio;
 * success on 100 % of ``--generated`` generated hospitals (seeds 0..N-1) with 0 collisions;
   the smallest clearance over them is reported (narrow doors leave less than the 0.15 m the
   team kept from walls elsewhere: a 0.6 m door leaves 0.1 m beside a 0.4 m robot).
@@ -26,15 +26,15 @@ from pathlib import Path
 
 import py_trees
 
-from behaviours import default_registry
-from pico_bt import hospital_run
-from pico_bt.mapgen import generate_map, write_map
-from pico_bt.maps import WorldMap, load_map
-from pico_bt.paths import hospital_tour_lower_bound
-from pico_bt.runner import EndReason, MissionRunner
-from pico_bt.scoring import PARKED_PHRASE
-from pico_bt.tree_loader import load_tree
-from sim.simio import SimIO
+from pico_bt.behaviours import default_registry
+from pico_bt.control.paths import hospital_tour_lower_bound
+from pico_bt.missions import hospital_run
+from pico_bt.missions.scoring import PARKED_PHRASE
+from pico_bt.runtime.runner import EndReason, MissionRunner
+from pico_bt.sim.simio import SimIO
+from pico_bt.trees.loader import load_tree
+from pico_bt.worlds.mapgen import generate_map, write_map
+from pico_bt.worlds.maps import WorldMap, load_map
 
 PROJECT = Path(__file__).resolve().parents[1]
 TREE = PROJECT / "trees" / "hospital.yaml"

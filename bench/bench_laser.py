@@ -16,9 +16,9 @@ from pathlib import Path
 import numpy as np
 import pymunk
 
-from pico_bt.io import PICO_ANGLE_MAX, PICO_ANGLE_MIN, PICO_BEAMS, PICO_RANGE_MAX
-from pico_bt.maps import load_map, polygon_segments
-from sim.laser import RayCaster, cast_rays
+from pico_bt.core.io import PICO_ANGLE_MAX, PICO_ANGLE_MIN, PICO_BEAMS, PICO_RANGE_MAX
+from pico_bt.sim.laser import RayCaster, cast_rays
+from pico_bt.worlds.maps import load_map, polygon_segments
 
 MAP = Path(__file__).resolve().parent.parent / "maps" / "escape_room.yaml"
 BOX_HALF_M = 0.1

@@ -22,18 +22,18 @@ from pathlib import Path
 import numpy as np
 
 PROJECT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(PROJECT))  # for tests.pico_bt.test_carmen (the log reader)
+sys.path.insert(0, str(PROJECT))  # for tests.pico_bt.mapping.test_carmen (the log reader)
 
-from pico_bt.localisation import (  # noqa: E402
+from pico_bt.mapping.localisation import (  # noqa: E402
     build_wall_index,
     initial_state,
     match_scan,
     pose_difference,
     predict,
 )
-from pico_bt.maps import load_map  # noqa: E402
-from sim.laser import cast_rays  # noqa: E402
-from tests.pico_bt.test_carmen import CARMEN, LOGS, read_carmen_log, track_log  # noqa: E402
+from pico_bt.sim.laser import cast_rays  # noqa: E402
+from pico_bt.worlds.maps import load_map  # noqa: E402
+from tests.pico_bt.mapping.test_carmen import CARMEN, LOGS, read_carmen_log, track_log  # noqa: E402
 
 SCAN_PERIOD = 0.1  # s, PICO's laser at 10 Hz
 

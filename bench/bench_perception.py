@@ -25,11 +25,11 @@ from pathlib import Path
 PROJECT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(PROJECT))  # for tests.e2e.test_perception (poses, ground truth)
 
-from pico_bt.features import extract_features  # noqa: E402
-from pico_bt.io import LaserData  # noqa: E402
-from pico_bt.maps import load_map  # noqa: E402
-from pico_bt.scan import scan_to_points  # noqa: E402
-from sim.simio import SimIO  # noqa: E402
+from pico_bt.core.io import LaserData  # noqa: E402
+from pico_bt.core.scan import scan_to_points  # noqa: E402
+from pico_bt.perception.features import extract_features  # noqa: E402
+from pico_bt.sim.simio import SimIO  # noqa: E402
+from pico_bt.worlds.maps import load_map  # noqa: E402
 from tests.e2e.test_perception import (  # noqa: E402
     MAPS,
     MAX_MEDIAN_CORNER_ERROR,

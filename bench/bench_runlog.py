@@ -34,10 +34,10 @@ import numpy as np
 import py_trees
 from py_trees.common import Status
 
-from pico_bt.io import Command
-from pico_bt.maps import load_map
-from pico_bt.mission_run import RunOptions, run_mission
-from pico_bt.runlog import RunLogWriter, TickRecord, read_run_log, to_jsonable
+from pico_bt.core.io import Command
+from pico_bt.review.runlog import RunLogWriter, TickRecord, read_run_log, to_jsonable
+from pico_bt.runtime.run import RunOptions, run_mission
+from pico_bt.worlds.maps import load_map
 
 PROJECT = Path(__file__).resolve().parents[1]
 MB = 1e6
@@ -63,7 +63,7 @@ def timed_run(
 ) -> tuple[float, float, dict[str, Any]]:
     """One run as ``pico-bt run TREE --map MAP --out OUT [--no-log] --quiet`` does it: the
     mission loop's wall time, the whole call's, and the summary."""
-    from behaviours import default_registry
+    from pico_bt.behaviours import default_registry
     from pico_bt.cli import _make_sim_io
 
     py_trees.blackboard.Blackboard.clear()
@@ -186,7 +186,7 @@ def synthetic_statuses(k: int, n_ticks: int) -> tuple[tuple[int, ...], list[Stat
 
 
 def bench_log_size(n_ticks: int, tmp: Path) -> Path:
-    from sim.simio import SimIO
+    from pico_bt.sim.simio import SimIO
 
     world = load_map(PROJECT / "maps" / "hospital.yaml")
     io = SimIO(world, profile="realistic", seed=0)
@@ -282,7 +282,7 @@ def bench_log_size(n_ticks: int, tmp: Path) -> Path:
 
 
 def bench_html(log_path: Path, tmp: Path, browser: bool) -> None:
-    from pico_bt.html_viewer import browser_missing, headless_chromium, write_html
+    from pico_bt.review.html_viewer import browser_missing, headless_chromium, write_html
 
     t0 = time.perf_counter()
     html = tmp / "hospital.html"

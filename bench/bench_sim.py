@@ -15,8 +15,8 @@ import math
 import time
 from pathlib import Path
 
-from pico_bt.maps import load_map
-from sim import SimIO
+from pico_bt.sim import SimIO
+from pico_bt.worlds.maps import load_map
 
 MAP = Path(__file__).resolve().parent.parent / "maps" / "escape_room.yaml"
 WAYPOINTS = [(2.5, 2.0), (4.6, 2.0), (8.8, 2.0)]  # m, world frame: to the exit, down the corridor

@@ -22,7 +22,7 @@ import math
 import numpy as np
 import numpy.typing as npt
 
-from pico_bt.io import FloatArray
+from pico_bt.core.io import FloatArray
 
 IntArray = npt.NDArray[np.intp]
 

@@ -14,8 +14,8 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from pico_bt.io import ROBOT_RADIUS, FloatArray
-from pico_bt.maps import MapObject, WorldMap, polygon_segments
+from pico_bt.core.io import ROBOT_RADIUS, FloatArray
+from pico_bt.worlds.maps import MapObject, WorldMap, polygon_segments
 
 PARKING_TOLERANCE_M = 0.05  # a wall piece within this of the parking wall is the parking wall
 PARKING_PARALLEL_RAD = 0.05  # ... if it is parallel to it within this angle

@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 
-from pico_bt.io import (
+from pico_bt.core.io import (
     PICO_ANGLE_MAX,
     PICO_ANGLE_MIN,
     PICO_BEAMS,
@@ -22,9 +22,10 @@ from pico_bt.io import (
     LaserData,
     OdometryData,
 )
-from sim.laser import RayCaster
-from sim.profiles import SimProfile
-from sim.world import DriveLoad
+
+from .laser import RayCaster
+from .profiles import SimProfile
+from .world import DriveLoad
 
 PICO_ANGLE_INCREMENT = (PICO_ANGLE_MAX - PICO_ANGLE_MIN) / (PICO_BEAMS - 1)  # rad
 NO_HIT_READING = 0.0  # m: the EMC simulator reports 0 for "no hit"

@@ -1,4 +1,4 @@
-"""``SimIO``: the simulated PICO behind the ``pico_bt.io.RobotIO`` contract.
+"""``SimIO``: the simulated PICO behind the ``pico_bt.core.io.RobotIO`` contract.
 
 Time is simulated: ``sleep(dt)`` advances the physics by ``dt`` in fixed steps and produces
 laser, odometry and control-effort messages at the profile's rates (message times are
@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 
-from pico_bt.io import (
+from pico_bt.core.io import (
     MAX_ROTATION,
     MAX_TRANSLATION,
     ControlEffort,
@@ -21,11 +21,12 @@ from pico_bt.io import (
     OdometryData,
     SpeechLog,
 )
-from pico_bt.maps import WorldMap
-from sim.profiles import DEFAULT_PROFILE, SimProfile, get_profile
-from sim.sensors import EffortSensor, LaserSensor, OdometrySensor
-from sim.truth import GroundTruth
-from sim.world import SimWorld
+from pico_bt.worlds.maps import WorldMap
+
+from .profiles import DEFAULT_PROFILE, SimProfile, get_profile
+from .sensors import EffortSensor, LaserSensor, OdometrySensor
+from .truth import GroundTruth
+from .world import SimWorld
 
 PARKED_PHRASE = "I am parked!"  # saying it makes the tutors place the hidden object
 _TIME_EPS = 1e-9  # s: slack when turning a sleep into whole physics steps
@@ -36,7 +37,7 @@ def _clamp(v: float, limit: float) -> float:
 
 
 class SimIO:
-    """A simulated PICO in ``world_map`` (implements ``pico_bt.io.RobotIO``).
+    """A simulated PICO in ``world_map`` (implements ``pico_bt.core.io.RobotIO``).
 
     ``profile``: a ``SimProfile`` or its name in ``sim.profiles.PROFILES``. ``start``
     overrides the map's start pose (x, y, yaw). ``echo`` prints speech as the EMC

@@ -11,8 +11,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pico_bt.io import ROBOT_RADIUS, FloatArray
-from sim.obstacles import Obstacles
+from pico_bt.core.io import ROBOT_RADIUS, FloatArray
+
+from .obstacles import Obstacles
 
 
 @dataclass(frozen=True)

@@ -19,10 +19,11 @@ from dataclasses import dataclass
 
 import pymunk
 
-from pico_bt.io import ROBOT_RADIUS
-from pico_bt.maps import WorldMap
-from sim.obstacles import Obstacles, Piece
-from sim.truth import Contact, GroundTruth
+from pico_bt.core.io import ROBOT_RADIUS
+from pico_bt.worlds.maps import WorldMap
+
+from .obstacles import Obstacles, Piece
+from .truth import Contact, GroundTruth
 
 ROBOT_MASS_KG = 5.0
 # The joints' force limits: 60 N accelerates the 5 kg base at 12 m/s^2 (0 -> 0.5 m/s in

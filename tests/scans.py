@@ -8,9 +8,9 @@ from collections.abc import Iterable, Sequence
 
 import numpy as np
 
-from pico_bt.io import PICO_BEAMS, LaserData
-from pico_bt.scan import ScanPoints, scan_to_points
-from sim.laser import cast_rays
+from pico_bt.core.io import PICO_BEAMS, LaserData
+from pico_bt.core.scan import ScanPoints, scan_to_points
+from pico_bt.sim.laser import cast_rays
 
 Segment = tuple[Sequence[float], Sequence[float]]
 INCREMENT = 4.0 / 999.0  # rad, PICO's beam spacing

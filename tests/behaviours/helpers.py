@@ -1,6 +1,6 @@
 """Shared helpers for behaviour tests: a seeded blackboard, synthetic scans, ``tick_n``.
 
-``Board`` is the test's stand-in for the IO layer (``pico_bt.sensing.SensorBridge``): it
+``Board`` is the test's stand-in for the IO layer (``pico_bt.runtime.sensing.SensorBridge``): it
 writes the sensor snapshot, resets ``/command`` to STOP before each tick and copies the
 command into ``/command_sent`` after it. ``tick_n`` ticks a behaviour (or a tree) on a fake
 clock and, when asked, integrates the command kinematically into the fake odometry and
@@ -18,9 +18,9 @@ import numpy as np
 import py_trees
 from py_trees.common import Access, Status
 
-from pico_bt import keys
-from pico_bt.geometry import wrap_angle
-from pico_bt.io import (
+from pico_bt.core import keys
+from pico_bt.core.geometry import wrap_angle
+from pico_bt.core.io import (
     PICO_ANGLE_MAX,
     PICO_ANGLE_MIN,
     PICO_BEAMS,
@@ -31,8 +31,8 @@ from pico_bt.io import (
     LaserData,
     OdometryData,
 )
-from pico_bt.scan import ScanPoints, scan_to_points
-from sim.laser import cast_rays
+from pico_bt.core.scan import ScanPoints, scan_to_points
+from pico_bt.sim.laser import cast_rays
 
 BEAM_INCREMENT = (PICO_ANGLE_MAX - PICO_ANGLE_MIN) / (PICO_BEAMS - 1)  # rad
 BEAM_ANGLES = PICO_ANGLE_MIN + BEAM_INCREMENT * np.arange(PICO_BEAMS)  # rad, robot frame

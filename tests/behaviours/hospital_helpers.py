@@ -13,17 +13,17 @@ from dataclasses import dataclass
 import numpy as np
 import py_trees
 
-from behaviours.localise import PoseQuality, PoseStatus
-from pico_bt import keys
-from pico_bt.drive import Pose2D
-from pico_bt.world_model import (
+from pico_bt.behaviours.localise import PoseQuality, PoseStatus
+from pico_bt.control.drive import Pose2D
+from pico_bt.core import keys
+from pico_bt.mapping.world_model import (
     HALLWAY_ID,
     Corner,
     Door,
     Room,
     WorldModel,
 )
-from pico_bt.world_model import Pose2D as ModelPose
+from pico_bt.mapping.world_model import Pose2D as ModelPose
 from tests.behaviours.helpers import DT, Board, Tick, segments, tick_n
 
 GOOD = PoseQuality(PoseStatus.OK, 0.01, 0.005, 0.0, 1, 0)

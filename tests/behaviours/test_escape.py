@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from py_trees.common import Status
 
-from behaviours.escape import (
+from pico_bt.behaviours.escape import (
     EXIT_KEY,
     DriveToExit,
     ExitEstimate,
@@ -17,11 +17,11 @@ from behaviours.escape import (
     corridor_view,
     side_clearance,
 )
-from pico_bt import keys
-from pico_bt.detection import ExitParams, fit_lines
-from pico_bt.geometry import wrap_angle
-from pico_bt.io import ROBOT_RADIUS, Command
-from pico_bt.scan import ScanPoints
+from pico_bt.core import keys
+from pico_bt.core.geometry import wrap_angle
+from pico_bt.core.io import ROBOT_RADIUS, Command
+from pico_bt.core.scan import ScanPoints
+from pico_bt.perception.detection import ExitParams, fit_lines
 from tests.behaviours.helpers import Board, scan_at, segments, tick_n
 
 ROOM_X = 4.0  # m, the room is [0, ROOM_X] x [0, ROOM_Y]; the exit is in its east wall

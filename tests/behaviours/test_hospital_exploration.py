@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from py_trees.common import Status
 
-from behaviours.exploration import (
+from pico_bt.behaviours.exploration import (
     AddRoomToWorldModel,
     AverageFeatures,
     ExploreCorridor,
@@ -17,11 +17,11 @@ from behaviours.exploration import (
     MeasureRoom,
     RescanDoor,
 )
-from pico_bt import keys
-from pico_bt.io import Command
-from pico_bt.rooms import AveragedFeatures, Rectangle
-from pico_bt.world_model import HALLWAY_ID, Door, Room, WorldModel, move_to, new_world_model
-from pico_bt.world_model import Pose2D as ModelPose
+from pico_bt.core import keys
+from pico_bt.core.io import Command
+from pico_bt.mapping.rooms import AveragedFeatures, Rectangle
+from pico_bt.mapping.world_model import HALLWAY_ID, Door, Room, WorldModel, move_to, new_world_model
+from pico_bt.mapping.world_model import Pose2D as ModelPose
 from tests.behaviours.helpers import segments
 from tests.behaviours.hospital_helpers import LocalisedBoard, hospital_model, run, small_hospital
 

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 from py_trees.common import Status
 
-from behaviours.localise import (
+from pico_bt.behaviours.localise import (
     IsPoseGood,
     Localise,
     PoseQuality,
@@ -22,9 +22,9 @@ from behaviours.localise import (
     TrackRoom,
     scan_lines_for,
 )
-from pico_bt import keys
-from pico_bt.io import OdometryData
-from pico_bt.world_model import HALLWAY_ID, WorldModel
+from pico_bt.core import keys
+from pico_bt.core.io import OdometryData
+from pico_bt.mapping.world_model import HALLWAY_ID, WorldModel
 from tests.behaviours.helpers import Board, scan_at, tick_n
 from tests.behaviours.hospital_helpers import (
     GOOD,

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from py_trees.common import Status
 
-from behaviours.navigation import (
+from pico_bt.behaviours.navigation import (
     FollowRoute,
     PassThroughDoor,
     PlanRoute,
@@ -17,11 +17,11 @@ from behaviours.navigation import (
     TurnInPlace,
     live_jambs,
 )
-from behaviours.safety import WallRepulsion
-from pico_bt import keys
-from pico_bt.planning import Route
-from pico_bt.rooms import Rectangle
-from pico_bt.world_model import Door
+from pico_bt.behaviours.safety import WallRepulsion
+from pico_bt.control.planning import Route
+from pico_bt.core import keys
+from pico_bt.mapping.rooms import Rectangle
+from pico_bt.mapping.world_model import Door
 from tests.behaviours.helpers import scan_at, segments
 from tests.behaviours.hospital_helpers import (
     LOST,
@@ -195,7 +195,7 @@ def test_backing_out_through_the_entrance() -> None:
 
 def test_live_jambs_sees_the_door_and_a_wall_inside_it() -> None:
     pts = scan_at((2.5, 0.2, math.pi / 2), WALLS)
-    from pico_bt.geometry import to_parent
+    from pico_bt.core.geometry import to_parent
 
     xy = to_parent((2.5, 0.2, math.pi / 2), pts.xy)
     seen = live_jambs(xy, np.array([2.5, 0.7]), np.array([1.0, 0.0]), np.array([0.0, 1.0]), 0.8)

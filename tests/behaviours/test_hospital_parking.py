@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 from py_trees.common import Status
 
-from behaviours.parking import ApproachWall, ReverseUntilContact
-from pico_bt import keys
-from pico_bt.io import ROBOT_RADIUS, ControlEffort
+from pico_bt.behaviours.parking import ApproachWall, ReverseUntilContact
+from pico_bt.core import keys
+from pico_bt.core.io import ROBOT_RADIUS, ControlEffort
 from tests.behaviours.helpers import Board, segments, tick_n
 
 PARKING_WALL = segments(

@@ -11,9 +11,9 @@ from typing import Any
 
 from py_trees.common import Status
 
-from behaviours.base import PicoBehaviour
-from pico_bt import keys
-from pico_bt.tree_loader import load_tree
+from pico_bt.behaviours.base import PicoBehaviour
+from pico_bt.core import keys
+from pico_bt.trees.loader import load_tree
 from tests.behaviours.helpers import tick_n
 from tests.behaviours.hospital_helpers import LocalisedBoard, hospital_model
 from tests.behaviours.test_hospital_world import _stub, scripted_registry

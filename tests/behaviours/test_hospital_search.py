@@ -9,12 +9,17 @@ import numpy as np
 import pytest
 from py_trees.common import Status
 
-from behaviours.search import FindObject, PlanDoorStackToRoom, PlanObjectSearch, StandNextToObject
-from pico_bt import keys
-from pico_bt.io import ROBOT_RADIUS
-from pico_bt.maps import point_segment_distance, polygon_segments
-from pico_bt.object_search import ObjectEstimate
-from pico_bt.world_model import Door, Room, WorldModel
+from pico_bt.behaviours.search import (
+    FindObject,
+    PlanDoorStackToRoom,
+    PlanObjectSearch,
+    StandNextToObject,
+)
+from pico_bt.core import keys
+from pico_bt.core.io import ROBOT_RADIUS
+from pico_bt.mapping.object_search import ObjectEstimate
+from pico_bt.mapping.world_model import Door, Room, WorldModel
+from pico_bt.worlds.maps import point_segment_distance, polygon_segments
 from tests.behaviours.hospital_helpers import (
     LocalisedBoard,
     corners,

@@ -17,10 +17,10 @@ import pytest
 from py_trees.common import Access, Status
 from pydantic import ConfigDict, create_model
 
-from behaviours import behaviour_classes
-from behaviours.base import PicoBehaviour
-from behaviours.exploration import add_doors
-from behaviours.world import (
+from pico_bt.behaviours import behaviour_classes
+from pico_bt.behaviours.base import PicoBehaviour
+from pico_bt.behaviours.exploration import add_doors
+from pico_bt.behaviours.world import (
     DropNextDoor,
     IsDoorStackEmpty,
     IsInHallway,
@@ -31,20 +31,20 @@ from behaviours.world import (
     StartWorldModel,
     room_at,
 )
-from pico_bt import keys
-from pico_bt.persistence import load_world_model
-from pico_bt.planning import passage_points
-from pico_bt.registry import Registry
-from pico_bt.rooms import AveragedDoor
-from pico_bt.tree_loader import load_tree
-from pico_bt.world_model import (
+from pico_bt.control.planning import passage_points
+from pico_bt.core import keys
+from pico_bt.mapping.persistence import load_world_model
+from pico_bt.mapping.rooms import AveragedDoor
+from pico_bt.mapping.world_model import (
     HALLWAY_ID,
     WorldModel,
     mark_explored,
     move_to,
     new_world_model,
 )
-from pico_bt.world_model import Pose2D as ModelPose
+from pico_bt.mapping.world_model import Pose2D as ModelPose
+from pico_bt.trees.loader import load_tree
+from pico_bt.trees.registry import Registry
 from tests.behaviours.helpers import Board, tick_n
 from tests.behaviours.hospital_helpers import LocalisedBoard, hospital_model
 

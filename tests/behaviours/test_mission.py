@@ -5,9 +5,9 @@ from __future__ import annotations
 import pytest
 from py_trees.common import Status
 
-from behaviours.mission import STOPPED_SPEED, MissionGuard, Say, SetPhase, Stop
-from pico_bt import keys
-from pico_bt.io import Command
+from pico_bt.behaviours.mission import STOPPED_SPEED, MissionGuard, Say, SetPhase, Stop
+from pico_bt.core import keys
+from pico_bt.core.io import Command
 from tests.behaviours.helpers import Board, Scripted, tick_n
 
 # --- SetPhase and Say ----------------------------------------------------------------------

@@ -8,12 +8,12 @@ import numpy as np
 import pytest
 from py_trees.common import Status
 
-from behaviours.motion import STALL_TIME, DriveTowardFurthestPoint, TurnBy
-from pico_bt import keys
-from pico_bt.drive import POSITION_TOLERANCE, YAW_TOLERANCE
-from pico_bt.geometry import wrap_angle
-from pico_bt.io import PICO_BEAMS, Command
-from pico_bt.scan import ScanPoints
+from pico_bt.behaviours.motion import STALL_TIME, DriveTowardFurthestPoint, TurnBy
+from pico_bt.control.drive import POSITION_TOLERANCE, YAW_TOLERANCE
+from pico_bt.core import keys
+from pico_bt.core.geometry import wrap_angle
+from pico_bt.core.io import PICO_BEAMS, Command
+from pico_bt.core.scan import ScanPoints
 from tests.behaviours.helpers import BEAM_ANGLES, Board, scan_of_ranges, tick_n
 
 # --- TurnBy ---------------------------------------------------------------------------------

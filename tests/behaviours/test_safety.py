@@ -11,10 +11,10 @@ from py_trees.blackboard import Blackboard
 from py_trees.common import Status
 from pydantic import ValidationError
 
-from behaviours.safety import WallRepulsion, WallRepulsionParams, assess_walls
-from pico_bt import keys
-from pico_bt.io import PICO_BEAMS, ROBOT_RADIUS, Command, LaserData
-from pico_bt.scan import ScanPoints, scan_to_points
+from pico_bt.behaviours.safety import WallRepulsion, WallRepulsionParams, assess_walls
+from pico_bt.core import keys
+from pico_bt.core.io import PICO_BEAMS, ROBOT_RADIUS, Command, LaserData
+from pico_bt.core.scan import ScanPoints, scan_to_points
 from tests.scans import scan_of_walls
 
 Segment = tuple[tuple[float, float], tuple[float, float]]

@@ -13,12 +13,12 @@ import numpy as np
 import pytest
 from py_trees.common import Status
 
-from behaviours import default_registry
-from pico_bt.maps import WorldMap, load_map, point_in_polygon, point_segment_distance
-from pico_bt.runner import MissionRunner
-from pico_bt.scoring import past_finish_line
-from pico_bt.tree_loader import load_tree
-from sim.simio import SimIO
+from pico_bt.behaviours import default_registry
+from pico_bt.missions.scoring import past_finish_line
+from pico_bt.runtime.runner import MissionRunner
+from pico_bt.sim.simio import SimIO
+from pico_bt.trees.loader import load_tree
+from pico_bt.worlds.maps import WorldMap, load_map, point_in_polygon, point_segment_distance
 
 PROJECT = Path(__file__).resolve().parents[2]
 TREE = PROJECT / "trees" / "escape_room.yaml"

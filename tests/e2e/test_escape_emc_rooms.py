@@ -13,12 +13,12 @@ import pytest
 import yaml
 from py_trees.common import Status
 
-from behaviours import default_registry
-from pico_bt.maps import load_map
-from pico_bt.runner import MissionRunner
-from pico_bt.scoring import past_finish_line
-from pico_bt.tree_loader import load_tree
-from sim.simio import SimIO
+from pico_bt.behaviours import default_registry
+from pico_bt.missions.scoring import past_finish_line
+from pico_bt.runtime.runner import MissionRunner
+from pico_bt.sim.simio import SimIO
+from pico_bt.trees.loader import load_tree
+from pico_bt.worlds.maps import load_map
 
 PROJECT = Path(__file__).resolve().parents[2]
 

@@ -44,13 +44,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from pico_bt.averaging import AveragedFeatures, average_features
-from pico_bt.features import ScanFeatures, extract_features, to_frame
-from pico_bt.io import PICO_ANGLE_MAX, PICO_ANGLE_MIN, FloatArray
-from pico_bt.maps import WorldMap, load_map, point_in_polygon, point_segment_distance
-from pico_bt.scan import scan_to_points
-from sim.laser import cast_rays
-from sim.simio import SimIO
+from pico_bt.core.io import PICO_ANGLE_MAX, PICO_ANGLE_MIN, FloatArray
+from pico_bt.core.scan import scan_to_points
+from pico_bt.perception.averaging import AveragedFeatures, average_features
+from pico_bt.perception.features import ScanFeatures, extract_features, to_frame
+from pico_bt.sim.laser import cast_rays
+from pico_bt.sim.simio import SimIO
+from pico_bt.worlds.maps import WorldMap, load_map, point_in_polygon, point_segment_distance
 
 PROJECT = Path(__file__).resolve().parents[2]
 MAPS = ("hospital", "hospital_small", "hospital_large", "hospital_chain")

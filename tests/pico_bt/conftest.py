@@ -6,8 +6,8 @@ from pathlib import Path
 
 import pytest
 
-from pico_bt.runlog import RunLog, read_run_log
-from tests.pico_bt.test_runlog import record_escape_run
+from pico_bt.review.runlog import RunLog, read_run_log
+from tests.pico_bt.review.test_runlog import record_escape_run
 
 
 @pytest.fixture(scope="module")

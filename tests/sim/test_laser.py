@@ -1,12 +1,12 @@
-"""sim.laser: vectorised ray casting against analytic and float64 reference ranges."""
+"""pico_bt.sim.laser: vectorised ray casting against analytic and float64 reference ranges."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from pico_bt.maps import polygon_segments
-from sim.laser import VERTEX_OVERLAP, RayCaster, cast_rays
+from pico_bt.sim.laser import VERTEX_OVERLAP, RayCaster, cast_rays
+from pico_bt.worlds.maps import polygon_segments
 from tests.sim.worlds import box_distances
 
 BEAMS = np.linspace(-2.0, 2.0, 1000)

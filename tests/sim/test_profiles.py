@@ -1,4 +1,4 @@
-"""sim.profiles: the realism knobs and their validation."""
+"""pico_bt.sim.profiles: the realism knobs and their validation."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import dataclasses
 
 import pytest
 
-from sim.profiles import PROFILES, SimProfile, get_profile
+from pico_bt.sim.profiles import PROFILES, SimProfile, get_profile
 
 
 def test_both_profiles_exist_and_get_profile_names_the_valid_ones():

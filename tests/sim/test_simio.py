@@ -1,4 +1,4 @@
-"""sim.simio.SimIO: the RobotIO contract, sensors, watchdog, determinism, ground truth."""
+"""pico_bt.sim.simio.SimIO: the RobotIO contract, sensors, watchdog, determinism, ground truth."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from pico_bt.io import (
+from pico_bt.core.io import (
     MAX_ROTATION,
     MAX_TRANSLATION,
     PICO_BEAMS,
@@ -18,9 +18,9 @@ from pico_bt.io import (
     OdometryData,
     RobotIO,
 )
-from pico_bt.maps import MapObject
-from sim import SimIO, get_profile
-from sim.simio import PARKED_PHRASE
+from pico_bt.sim import SimIO, get_profile
+from pico_bt.sim.simio import PARKED_PHRASE
+from pico_bt.worlds.maps import MapObject
 from tests.sim.worlds import box_distances, box_map, open_map
 
 TICK = 0.1  # s

@@ -1,4 +1,4 @@
-"""sim.world and sim.obstacles: contacts, stalls, clearance, the parking wall."""
+"""pico_bt.sim.world and sim.obstacles: contacts, stalls, clearance, the parking wall."""
 
 from __future__ import annotations
 
@@ -7,10 +7,10 @@ import math
 import numpy as np
 import pytest
 
-from pico_bt.io import ROBOT_RADIUS
-from pico_bt.maps import Annotations, MapObject
-from sim.obstacles import Obstacles, split_along_parking_wall
-from sim.world import SimWorld
+from pico_bt.core.io import ROBOT_RADIUS
+from pico_bt.sim.obstacles import Obstacles, split_along_parking_wall
+from pico_bt.sim.world import SimWorld
+from pico_bt.worlds.maps import Annotations, MapObject
 from tests.sim.worlds import box_map
 
 PENETRATION_LIMIT = 0.005  # m

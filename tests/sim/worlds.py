@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from pico_bt.maps import Annotations, MapObject, Pose, WorldMap, polygon_segments
+from pico_bt.worlds.maps import Annotations, MapObject, Pose, WorldMap, polygon_segments
 
 ROOM_W = 4.0  # m, x extent of the box room
 ROOM_H = 3.0  # m, y extent

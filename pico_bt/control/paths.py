@@ -1,0 +1,222 @@
+"""Shortest collision-free paths on a map, for lower bounds on mission time.
+
+The free space of the robot's centre is the map minus the walls grown by the robot radius
+(configuration space of a disc). It is sampled on a grid of ``resolution`` metres, and the
+shortest path is Dijkstra's algorithm over the 16-connected grid (the eight neighbours plus
+the eight knight moves), whose path length exceeds the true Euclidean shortest path by at
+most 2.7 % (1 - cos(atan(1/2) / 2) over the worst heading) plus one cell: the bound is
+reported as that path length, which is at most a few percent above the true lower bound.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import sparse
+from scipy.sparse.csgraph import dijkstra
+
+from pico_bt.core.io import MAX_TRANSLATION, ROBOT_RADIUS, FloatArray
+from pico_bt.worlds.maps import WorldMap
+
+GRID_RESOLUTION = 0.025  # m: a cell is small against the 0.05 m margins of the mission
+_MOVES = [
+    (dr, dc)
+    for dr in (-2, -1, 0, 1, 2)
+    for dc in (-2, -1, 0, 1, 2)
+    if (dr, dc) != (0, 0) and math.gcd(abs(dr), abs(dc)) == 1
+]  # 16 moves
+
+
+@dataclass(frozen=True, eq=False)
+class FreeGrid:
+    """Cells whose centre a robot disc may occupy without touching a wall."""
+
+    origin: FloatArray  # (2,) world position of cell (0, 0), m
+    resolution: float  # m
+    free: np.ndarray  # (rows, cols) bool; row = y index, col = x index
+
+    def cell(self, x: float, y: float) -> tuple[int, int]:
+        return (
+            int(round((y - self.origin[1]) / self.resolution)),
+            int(round((x - self.origin[0]) / self.resolution)),
+        )
+
+    def centres(self) -> tuple[FloatArray, FloatArray]:
+        rows, cols = self.free.shape
+        xs = self.origin[0] + self.resolution * np.arange(cols)
+        ys = self.origin[1] + self.resolution * np.arange(rows)
+        return np.meshgrid(xs, ys)
+
+
+def free_grid(
+    world: WorldMap,
+    resolution: float = GRID_RESOLUTION,
+    radius: float = ROBOT_RADIUS,
+    margin: float = 1.0,
+) -> FreeGrid:
+    """The robot-centre free space of ``world`` (objects that are always there included)."""
+    xmin, ymin, xmax, ymax = world.bounds
+    xmin, ymin, xmax, ymax = xmin - margin, ymin - margin, xmax + margin, ymax + margin
+    xs = np.arange(xmin, xmax + resolution, resolution)
+    ys = np.arange(ymin, ymax + resolution, resolution)
+    gx, gy = np.meshgrid(xs, ys)
+    pts = np.column_stack([gx.ravel(), gy.ravel()])
+    segs = np.vstack([world.walls, world.object_segments(include_after_parking=False)])
+    dist = np.full(len(pts), np.inf)
+    for seg in segs:  # one segment at a time keeps memory at O(cells)
+        dist = np.minimum(dist, _distance_to_segment(pts, seg))
+    for cx, cy, r in world.object_circles(include_after_parking=False):
+        dist = np.minimum(dist, np.hypot(pts[:, 0] - cx, pts[:, 1] - cy) - r)
+    free = (dist > radius).reshape(gx.shape)
+    return FreeGrid(np.array([xmin, ymin]), resolution, free)
+
+
+def _distance_to_segment(pts: FloatArray, seg: FloatArray) -> FloatArray:
+    a = seg[:2]
+    d = seg[2:] - a
+    len2 = float(d @ d)
+    t = np.clip(((pts - a) @ d) / len2, 0.0, 1.0) if len2 > 0 else np.zeros(len(pts))
+    return np.asarray(np.hypot(*(a + t[:, None] * d - pts).T))
+
+
+def _graph(grid: FreeGrid) -> sparse.csr_matrix:
+    rows, cols = grid.free.shape
+    idx = np.arange(rows * cols).reshape(rows, cols)
+    src, dst, w = [], [], []
+    for dr, dc in _MOVES:
+        r0, r1 = max(0, -dr), min(rows, rows - dr)
+        c0, c1 = max(0, -dc), min(cols, cols - dc)
+        a = grid.free[r0:r1, c0:c1]
+        b = grid.free[r0 + dr : r1 + dr, c0 + dc : c1 + dc]
+        ok = a & b
+        if dr and dc and (abs(dr) == 2 or abs(dc) == 2):
+            # a knight move must not cut a corner: its two straddled cells must be free too
+            mr, mc = (dr // 2 if abs(dr) == 2 else dr), (dc // 2 if abs(dc) == 2 else dc)
+            m1 = grid.free[r0 + mr : r1 + mr, c0 + mc : c1 + mc]
+            ok &= m1
+        elif dr and dc:
+            ok &= grid.free[r0 + dr : r1 + dr, c0:c1] & grid.free[r0:r1, c0 + dc : c1 + dc]
+        src.append(idx[r0:r1, c0:c1][ok])
+        dst.append(idx[r0 + dr : r1 + dr, c0 + dc : c1 + dc][ok])
+        w.append(np.full(int(ok.sum()), grid.resolution * math.hypot(dr, dc)))
+    n = rows * cols
+    return sparse.csr_matrix(
+        (np.concatenate(w), (np.concatenate(src), np.concatenate(dst))), shape=(n, n)
+    )
+
+
+def distances_from(grid: FreeGrid, x: float, y: float) -> FloatArray:
+    """Shortest free-path distance (m) from (x, y) to every cell, ``(rows, cols)``; inf if unreachable."""
+    r, c = grid.cell(x, y)
+    if not grid.free[r, c]:
+        raise ValueError(f"({x:.2f}, {y:.2f}) is not in free space")
+    start = r * grid.free.shape[1] + c
+    d = dijkstra(_graph(grid), indices=start)
+    return np.asarray(d).reshape(grid.free.shape)
+
+
+def escape_lower_bound(world: WorldMap, resolution: float = GRID_RESOLUTION) -> tuple[float, float]:
+    """(path length m, time s at 0.5 m/s) of the shortest collision-free way from the start to
+    beyond the finish line (the whole disc past it)."""
+    from pico_bt.missions.scoring import past_finish_line
+
+    grid = free_grid(world, resolution)
+    dist = distances_from(grid, world.start.x, world.start.y)
+    gx, gy = grid.centres()
+    beyond = np.vectorize(lambda x, y: past_finish_line(world, float(x), float(y)))(gx, gy)
+    reach = np.where(beyond & grid.free, dist, np.inf)
+    length = float(reach.min())
+    return length, length / MAX_TRANSLATION
+
+
+# --- the hospital: the shortest tour that enters every room -----------------------------------
+
+ROOM_ENTRY_DEPTH = ROBOT_RADIUS  # m past a door's line: the whole disc is in the room
+_SAME_DOOR = 0.05  # m: door annotations this close are one door
+
+
+def _door_key(door: tuple[tuple[float, float], tuple[float, float]]) -> tuple[float, float]:
+    (x1, y1), (x2, y2) = door
+    return (round((x1 + x2) / 2 / _SAME_DOOR), round((y1 + y2) / 2 / _SAME_DOOR))
+
+
+def room_entry_points(world: WorldMap) -> dict[str, FloatArray]:
+    """For each annotated room, the point ``ROOM_ENTRY_DEPTH`` inside the door it is entered
+    by from the hallway (the first door on the way in: rooms and doors form a tree)."""
+    from pico_bt.worlds.maps import point_in_polygon, point_segment_distance
+
+    ann = world.annotations
+    rooms = {r.name: r for r in ann.rooms}
+    corridor = ann.corridor
+    # doors by key -> rooms that list them; a door on the corridor's boundary opens from it
+    by_door: dict[tuple[float, float], list[str]] = {}
+    doors: dict[tuple[float, float], tuple[tuple[float, float], tuple[float, float]]] = {}
+    for r in ann.rooms:
+        for d in r.doors:
+            k = _door_key(d)
+            by_door.setdefault(k, []).append(r.name)
+            doors[k] = d
+    hall_edges = (
+        np.hstack([np.asarray(corridor), np.roll(np.asarray(corridor), -1, axis=0)])
+        if corridor
+        else np.zeros((0, 4))
+    )
+    entry: dict[str, FloatArray] = {}
+    frontier: list[str] = []
+    for k, names in by_door.items():
+        c = np.mean(np.asarray(doors[k], dtype=float), axis=0)
+        if len(hall_edges) and float(point_segment_distance(c, hall_edges).min()) < _SAME_DOOR:
+            for name in names:
+                if name not in entry:
+                    entry[name] = _inside(doors[k], rooms[name].polygon)
+                    frontier.append(name)
+    while frontier:
+        here = frontier.pop()
+        for d in rooms[here].doors:
+            for name in by_door[_door_key(d)]:
+                if name not in entry:
+                    entry[name] = _inside(d, rooms[name].polygon)
+                    frontier.append(name)
+    del point_in_polygon
+    return entry
+
+
+def _inside(
+    door: tuple[tuple[float, float], tuple[float, float]], polygon: list[tuple[float, float]]
+) -> FloatArray:
+    from pico_bt.worlds.maps import point_in_polygon
+
+    a, b = np.asarray(door[0], dtype=float), np.asarray(door[1], dtype=float)
+    c = (a + b) / 2.0
+    t = (b - a) / float(np.hypot(*(b - a)))
+    n = np.array([-t[1], t[0]])
+    p = c + ROOM_ENTRY_DEPTH * n
+    return p if point_in_polygon(p, polygon) else c - ROOM_ENTRY_DEPTH * n
+
+
+def hospital_tour_lower_bound(
+    world: WorldMap, resolution: float = GRID_RESOLUTION
+) -> tuple[float, float]:
+    """(length m, time s at 0.5 m/s) of the shortest closed tour from the start that enters
+    every room: shortest collision-free paths between the start and the point just inside
+    each room's door from the hallway side (``room_entry_points``), in the best order
+    (brute force over the orders: the challenge has at most 6 rooms)."""
+    import itertools
+
+    entry = room_entry_points(world)
+    names = sorted(entry)
+    grid = free_grid(world, resolution)
+    points = [np.array([world.start.x, world.start.y])] + [entry[n] for n in names]
+    cells = [grid.cell(float(p[0]), float(p[1])) for p in points]
+    dist = np.zeros((len(points), len(points)))
+    for i, p in enumerate(points):
+        d = distances_from(grid, float(p[0]), float(p[1]))
+        dist[i] = [d[r, c] for r, c in cells]
+    dist = np.minimum(dist, dist.T)  # the grid's paths are symmetric up to rounding
+    best = math.inf
+    for order in itertools.permutations(range(1, len(points))):
+        tour = (0, *order, 0)
+        best = min(best, float(sum(dist[a, b] for a, b in zip(tour[:-1], tour[1:], strict=True))))
+    return best, best / MAX_TRANSLATION

@@ -1,0 +1,102 @@
+"""The blackboard contract: the keys the IO layer and the behaviours share.
+
+All keys are absolute. The IO layer (``pico_bt.runtime.sensing``) writes the sensor snapshot
+before each tick and reads ``COMMAND`` after it; behaviours read the snapshot and write
+``COMMAND`` (one writer per tick: the running leaf, or the safety decorator overruling it).
+
+| key | type | unit | written by |
+|---|---|---|---|
+| ``/time`` | float | s (IO clock) | IO layer |
+| ``/laser`` | LaserData or None | | IO layer (last scan, kept when none is new) |
+| ``/laser_age`` | float | s since the scan's timestamp | IO layer |
+| ``/points`` | ScanPoints | robot frame, m | IO layer (valid beams of ``/laser``) |
+| ``/odometry`` | OdometryData or None | m, rad | IO layer |
+| ``/effort`` | ControlEffort or None | | IO layer |
+| ``/command_sent`` | Command | m/s, rad/s | IO layer (what went to the base last tick) |
+| ``/command`` | Command | m/s, rad/s | behaviours (reset to STOP before each tick) |
+| ``/speech`` | list[str] | | behaviours append; the IO layer speaks and clears |
+| ``/failure`` | FailureReason | | behaviours (why a branch failed) |
+| ``/phase`` | str | | behaviours (mission phase, for progress and the log) |
+
+The hospital mission adds (``behaviours/localise.py``, ``world.py``, ``exploration.py``,
+``navigation.py``, ``parking.py``, ``search.py``):
+
+| key | type | unit | written by |
+|---|---|---|---|
+| ``/pose`` | drive.Pose2D | global frame (start = origin), m, rad | Localise |
+| ``/pose_quality`` | localise.PoseQuality | | Localise |
+| ``/pose_reset`` | list of (x, y, yaw) or None | global, m, rad | LoadWorldModel, Relocalise |
+| ``/scan_lines`` | localise.TimedLines | robot frame | Localise (each new scan; fitted on first use) |
+| ``/map_walls`` | (N, 4) float array | global, m | Localise (mapping), LoadWorldModel |
+| ``/mapping`` | bool | | StartWorldModel, LoadWorldModel |
+| ``/world_model`` | world_model.WorldModel | global | TrackRoom and the hospital leaves |
+| ``/world_model_file`` | str or None | path | the runner (``--world-model``: phase 2 input) |
+| ``/world_model_out`` | str or None | path | the runner (``OUT/world_model.json``) |
+| ``/door_stack`` | list[int] | door ids, top = last | exploration / search leaves |
+| ``/unreachable_doors`` | list[int] | door ids | DropNextDoor |
+| ``/hallway`` | rooms.Rectangle | global | MeasureHallway, ExploreCorridor |
+| ``/room_estimate`` | rooms.Rectangle | global | MeasureRoom, AddRoomToWorldModel |
+| ``/features`` | rooms.AveragedFeatures | global | AverageFeatures |
+| ``/route`` | planning.Route | global | PlanRoute |
+| ``/search_rooms`` | list[int] | room ids still to search | PlanObjectSearch, PlanDoorStackToRoom |
+| ``/object`` | object_search.ObjectEstimate | global | FindObject, StandNextToObject |
+"""
+
+from __future__ import annotations
+
+import enum
+
+TIME = "/time"
+LASER = "/laser"
+LASER_AGE = "/laser_age"
+POINTS = "/points"
+ODOMETRY = "/odometry"
+EFFORT = "/effort"
+COMMAND_SENT = "/command_sent"
+COMMAND = "/command"
+SPEECH = "/speech"
+FAILURE = "/failure"
+PHASE = "/phase"
+SAFETY_ACTIVE = "/safety_active"
+
+# --- the hospital mission ---
+POSE = "/pose"
+POSE_QUALITY = "/pose_quality"
+POSE_RESET = "/pose_reset"
+SCAN_LINES = "/scan_lines"
+MAP_WALLS = "/map_walls"
+MAPPING = "/mapping"
+WORLD_MODEL = "/world_model"
+WORLD_MODEL_FILE = "/world_model_file"
+WORLD_MODEL_OUT = "/world_model_out"
+DOOR_STACK = "/door_stack"
+UNREACHABLE_DOORS = "/unreachable_doors"
+HALLWAY = "/hallway"
+ROOM_ESTIMATE = "/room_estimate"
+FEATURES = "/features"
+ROUTE = "/route"
+SEARCH_ROOMS = "/search_rooms"
+OBJECT = "/object"
+
+
+class FailureReason(enum.Enum):
+    """Why a branch failed; recovery branches read this, never the feedback text."""
+
+    NONE = "none"
+    TIME_LIMIT = "time_limit"
+    NO_PROGRESS = "no_progress"
+    EXIT_NOT_FOUND = "exit_not_found"
+    EXIT_LOST = "exit_lost"
+    CORRIDOR_LOST = "corridor_lost"
+    SETPOINT_BLOCKED = "setpoint_blocked"
+    NO_SENSOR_DATA = "no_sensor_data"
+    DOOR_MISSED = "door_missed"
+    POSE_LOST = "pose_lost"
+    NO_ROUTE = "no_route"
+    OBJECT_NOT_FOUND = "object_not_found"
+    # the hospital mission
+    HALLWAY_NOT_FOUND = "hallway_not_found"
+    ROOM_NOT_MEASURED = "room_not_measured"
+    NO_WORLD_MODEL = "no_world_model"
+    WALL_NOT_FOUND = "wall_not_found"
+    PARKING_FAILED = "parking_failed"

@@ -1,0 +1,129 @@
+"""One laser scan as points, and the robust closest point (collision avoidance).
+
+Pure functions on numpy arrays. ``scan_to_points`` drops invalid beams (outside
+``[range_min, range_max]``; the EMC simulator reports 0 for "no hit") and keeps the beam
+index of every point, so later steps know where the scan had gaps.
+
+``closest_point`` ignores isolated returns: a point only counts when at least
+``min_support`` beams next to it (within ``support_window`` beams) lie within
+``support_distance`` of it. A spurious short return (dust, a reflection) is a single beam;
+a wall is many.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from pico_bt.core.io import FloatArray, LaserData
+
+IntArray = npt.NDArray[np.int64]
+
+
+@dataclass(frozen=True, eq=False)
+class ScanPoints:
+    """The valid beams of one scan in the robot frame (x forward, y left), in beam order."""
+
+    xy: FloatArray  # (N, 2), m
+    ranges: FloatArray  # (N,), m
+    angles: FloatArray  # (N,), rad, robot frame
+    index: IntArray  # (N,), beam index in the scan
+    n_beams: int  # beams in the whole scan
+    angle_min: float = -2.0
+    angle_increment: float = 4.0 / 999.0
+    timestamp: float = 0.0
+
+    def __len__(self) -> int:
+        return len(self.ranges)
+
+    @staticmethod
+    def empty(n_beams: int = 0) -> ScanPoints:
+        z = np.zeros(0)
+        return ScanPoints(np.zeros((0, 2)), z, z, np.zeros(0, dtype=np.int64), n_beams)
+
+
+def scan_to_points(scan: LaserData) -> ScanPoints:
+    """Cartesian points of the valid beams of ``scan``."""
+    r = np.asarray(scan.ranges, dtype=float)
+    idx = np.flatnonzero((r >= scan.range_min) & (r <= scan.range_max))
+    ang = np.asarray(scan.angle_min + scan.angle_increment * idx, dtype=np.float64)
+    rr = r[idx]
+    xy = np.column_stack([rr * np.cos(ang), rr * np.sin(ang)])
+    return ScanPoints(
+        xy=xy,
+        ranges=rr,
+        angles=ang,
+        index=idx.astype(np.int64),
+        n_beams=len(r),
+        angle_min=scan.angle_min,
+        angle_increment=scan.angle_increment,
+        timestamp=scan.timestamp,
+    )
+
+
+@dataclass(frozen=True)
+class ClosestPointParams:
+    min_support: int = 2  # neighbouring beams that must agree; one beam alone is noise
+    support_window: int = 3  # beams either side searched for support
+    support_distance: float = 0.05  # m, how close a neighbour must be to support a point
+
+
+@dataclass(frozen=True)
+class ClosestPoint:
+    xy: FloatArray  # (2,), robot frame, m
+    distance: float  # m from the robot centre
+    bearing: float  # rad, robot frame
+    index: int  # position in ScanPoints
+
+
+# Every safety layer of a tree and the velocity filter ask for the same scan's mask each tick:
+# the last result is kept, keyed by the (immutable) scan object itself, and returned read-only.
+_last_supported: tuple[ScanPoints, ClosestPointParams, npt.NDArray[np.bool_]] | None = None
+
+
+def supported_mask(
+    points: ScanPoints, params: ClosestPointParams = ClosestPointParams()
+) -> npt.NDArray[np.bool_]:
+    """Points backed by at least ``min_support`` nearby neighbours in beam order (read-only)."""
+    global _last_supported
+    last = _last_supported
+    if last is not None and last[0] is points and last[1] == params:
+        return last[2]
+    mask = _supported_mask(points, params)
+    mask.flags.writeable = False
+    _last_supported = (points, params, mask)
+    return mask
+
+
+def _supported_mask(points: ScanPoints, params: ClosestPointParams) -> npt.NDArray[np.bool_]:
+    n = len(points)
+    if n == 0:
+        return np.zeros(0, dtype=bool)
+    xy = points.xy
+    support = np.zeros(n, dtype=np.int64)
+    for k in range(1, params.support_window + 1):
+        if k >= n:
+            break
+        d = np.hypot(*(xy[k:] - xy[:-k]).T) <= params.support_distance
+        support[k:] += d
+        support[:-k] += d
+    return support >= params.min_support
+
+
+def closest_point(
+    points: ScanPoints, params: ClosestPointParams = ClosestPointParams()
+) -> ClosestPoint | None:
+    """The nearest supported point of the scan, or None if the scan has none."""
+    ok = supported_mask(points, params)
+    if not ok.any():
+        return None
+    r = np.where(ok, points.ranges, np.inf)
+    i = int(np.argmin(r))
+    return ClosestPoint(
+        xy=points.xy[i].copy(),
+        distance=float(points.ranges[i]),
+        bearing=float(points.angles[i]),
+        index=i,
+    )

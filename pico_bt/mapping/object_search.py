@@ -1,0 +1,165 @@
+"""Finding the object in a known room: laser points unreasonably close for the room's walls.
+
+Phase 2 of the hospital (``specs/mission.md``): the room's walls are known from phase 1, so
+a laser point that lies well inside the room (``INSET`` or more from its walls) and away from
+every mapped wall cannot be a wall: it is something new. The object is a *compact* cluster of
+such points (consecutive in beam order, neighbours closer than ``CLUSTER_GAP``, at least
+``MIN_POINTS`` of them, no wider than ``MAX_EXTENT``) that persists: ``ObjectTracker`` keeps
+the clusters seen in several scans at about the same place. Points seen through a door lie
+outside the room and never count; stray single returns are too few to make a cluster.
+
+Pure functions and a small tracker; global frame, metres.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from pico_bt.core.io import FloatArray
+from pico_bt.mapping.localisation import WallIndex, nearest_walls
+from pico_bt.mapping.rooms import Rectangle
+
+# m: a point this far inside the room's rectangle is off its walls (wall estimates are good to
+# a few centimetres; the object keeps 0.5 m from every wall).
+INSET = 0.15
+# m: a point this close to a mapped wall is that wall.
+WALL_DISTANCE = 0.1
+# m: consecutive points of one object are closer than this (beam spacing at 5 m is 2 cm).
+CLUSTER_GAP = 0.12
+MIN_POINTS = 4  # a cluster of fewer points is noise
+MAX_EXTENT = 1.0  # m: wider is not a compact object
+# m: sightings this close in two scans are the same object.
+SAME_OBJECT = 0.3
+
+
+@dataclass(frozen=True)
+class ObjectSighting:
+    """One cluster in one scan: centroid, the point nearest the robot, size (m), points."""
+
+    centre: tuple[float, float]
+    nearest: tuple[float, float]
+    extent: float
+    points: int
+
+
+def object_sightings(
+    xy: FloatArray,
+    robot_xy: FloatArray,
+    room: Rectangle,
+    walls: WallIndex | None = None,
+    *,
+    inset: float = INSET,
+    wall_distance: float = WALL_DISTANCE,
+    gap: float = CLUSTER_GAP,
+    min_points: int = MIN_POINTS,
+    max_extent: float = MAX_EXTENT,
+) -> list[ObjectSighting]:
+    """Compact clusters of scan points (global, beam order) well inside ``room``."""
+    pts = np.asarray(xy, dtype=float).reshape(-1, 2)
+    if len(pts) == 0:
+        return []
+    keep = room.inside(pts, inset)
+    if walls is not None and len(walls) and keep.any():
+        near = nearest_walls(walls, pts[keep], reach=wall_distance)
+        sub = np.flatnonzero(keep)
+        keep[sub[near.segment >= 0]] = False
+    idx = np.flatnonzero(keep)
+    if len(idx) < min_points:
+        return []
+    cand = pts[idx]
+    jumps = np.hypot(*(np.diff(cand, axis=0)).T) > gap
+    starts = np.concatenate([[0], np.flatnonzero(jumps) + 1])
+    ends = np.concatenate([np.flatnonzero(jumps) + 1, [len(cand)]])
+    robot = np.asarray(robot_xy, dtype=float)
+    out: list[ObjectSighting] = []
+    for s, e in zip(starts.tolist(), ends.tolist(), strict=True):
+        c = cand[s:e]
+        if len(c) < min_points:
+            continue
+        extent = float(np.hypot(*(c.max(axis=0) - c.min(axis=0))))
+        if extent > max_extent:
+            continue
+        k = int(np.argmin(np.hypot(*(c - robot).T)))
+        m = c.mean(axis=0)
+        out.append(
+            ObjectSighting(
+                (float(m[0]), float(m[1])), (float(c[k, 0]), float(c[k, 1])), extent, len(c)
+            )
+        )
+    return out
+
+
+@dataclass(frozen=True)
+class ObjectEstimate:
+    """The object: centroid of its points (m), the latest nearest point, size, scans seen."""
+
+    centre: tuple[float, float]
+    nearest: tuple[float, float]
+    extent: float
+    seen: int
+
+
+@dataclass
+class _ObjectTrack:
+    centres: list[FloatArray] = field(default_factory=list)
+    nearest: FloatArray = field(default_factory=lambda: np.zeros(2))
+    extent: float = 0.0
+    scans: set[int] = field(default_factory=set)
+
+    @property
+    def centre(self) -> FloatArray:
+        return np.asarray(np.mean(self.centres, axis=0))
+
+
+class ObjectTracker:
+    """Object sightings over scans; an object is confirmed once seen in ``min_scans`` scans."""
+
+    def __init__(self, same: float = SAME_OBJECT) -> None:
+        self.same = same
+        self.tracks: list[_ObjectTrack] = []
+
+    def add(self, sightings: list[ObjectSighting], scan: int) -> None:
+        for s in sightings:
+            c = np.asarray(s.centre)
+            best = min(
+                self.tracks,
+                key=lambda t: float(np.hypot(*(t.centre - c))),
+                default=None,
+            )
+            if best is None or float(np.hypot(*(best.centre - c))) > self.same:
+                best = _ObjectTrack()
+                self.tracks.append(best)
+            best.centres.append(c)
+            best.nearest = np.asarray(s.nearest, dtype=float)
+            best.extent = max(best.extent, s.extent)
+            best.scans.add(scan)
+
+    def best(self, min_scans: int) -> ObjectEstimate | None:
+        """The most often seen object with at least ``min_scans`` sightings, or None."""
+        ok = [t for t in self.tracks if len(t.scans) >= min_scans]
+        if not ok:
+            return None
+        t = max(ok, key=lambda t: len(t.scans))
+        c = t.centre
+        return ObjectEstimate(
+            (float(c[0]), float(c[1])),
+            (float(t.nearest[0]), float(t.nearest[1])),
+            t.extent,
+            len(t.scans),
+        )
+
+
+def standing_point(
+    nearest: FloatArray, robot_xy: FloatArray, distance: float
+) -> tuple[FloatArray, float]:
+    """Where to stand ``distance`` m from the object's nearest point, on the line from the
+    robot to it, and the heading facing the object (rad)."""
+    p = np.asarray(nearest, dtype=float)
+    r = np.asarray(robot_xy, dtype=float)
+    d = p - r
+    n = float(np.hypot(*d))
+    u = d / n if n > 1e-9 else np.array([1.0, 0.0])
+    return p - distance * u, math.atan2(float(u[1]), float(u[0]))

@@ -1,0 +1,177 @@
+"""JSON persistence of the world model: versioned, written atomically, validated on load.
+
+The file is ``{"schema": "pico-bt/world-model", "version": 1, "world_model": {...}}``. The
+mission writes it every time PICO is back in the hallway (phase 1) and phase 2 loads it, so a
+crash mid-write must never leave a half-written or empty file: ``save_world_model`` writes a
+temporary file in the same directory, flushes and ``os.fsync`` s it, ``os.replace`` s it over the
+target (atomic on POSIX and Windows) and fsyncs the directory so the rename itself survives a
+power cut (the usual recipe, e.g. ``atomicwrites``, Python's ``tempfile`` docs). On any failure
+the temporary file is removed and the old file is left as it was.
+
+``load_world_model`` only reads: a file that is not JSON, of another schema or version, or
+whose content is not a valid world model raises ``InputError`` naming the file and what is
+wrong, all problems at once.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import os
+import tempfile
+from pathlib import Path
+from typing import Any
+
+from pydantic import ValidationError
+
+from pico_bt.core.problems import InputError, Problem
+from pico_bt.mapping.world_model import WorldModel
+
+SCHEMA = "pico-bt/world-model"
+VERSION = 1
+_TEMP_PREFIX = ".tmp-"  # temporary files sit next to the target, hidden, and are cleaned up
+_NEW_FILE_MODE = 0o644  # a new world-model file: readable by all, writable by its owner
+
+
+def world_model_document(model: WorldModel) -> dict[str, Any]:
+    """The JSON document of ``model`` (plain data)."""
+    return {"schema": SCHEMA, "version": VERSION, "world_model": model.model_dump(mode="json")}
+
+
+def save_world_model(model: WorldModel, path: str | Path) -> Path:
+    """Write ``model`` to ``path`` atomically; returns the path written."""
+    target = Path(path)
+    text = json.dumps(world_model_document(model), indent=2, allow_nan=False) + "\n"
+    atomic_write_text(target, text)
+    return target
+
+
+def atomic_write_text(target: Path, text: str) -> None:
+    """Replace ``target`` with ``text`` so that readers see the old or the new file, never a mix."""
+    directory = target.parent if str(target.parent) else Path(".")
+    fd, tmp_name = tempfile.mkstemp(prefix=_TEMP_PREFIX + target.name + ".", dir=directory)
+    tmp = Path(tmp_name)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            # mkstemp makes the file private (0600); keep the target's mode, or 0644 for a new one
+            mode = target.stat().st_mode & 0o777 if target.exists() else _NEW_FILE_MODE
+            os.fchmod(f.fileno(), mode)
+            f.write(text)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, target)
+    except BaseException:
+        with contextlib.suppress(FileNotFoundError):
+            tmp.unlink()
+        raise
+    _fsync_directory(directory)
+
+
+def _fsync_directory(directory: Path) -> None:
+    """Make the rename durable; some platforms (Windows) cannot open a directory: skip there."""
+    try:
+        dfd = os.open(directory, os.O_RDONLY)
+    except OSError:
+        return
+    try:
+        os.fsync(dfd)
+    except OSError:
+        pass
+    finally:
+        os.close(dfd)
+
+
+def load_world_model(path: str | Path) -> WorldModel:
+    """Read and validate a world-model file; refusals raise ``InputError`` (nothing is written)."""
+    p = Path(path)
+    file = str(p)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise InputError([Problem(file, None, "", "world-model file not found")]) from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise InputError([Problem(file, None, "", f"cannot read the file: {exc}")]) from None
+    try:
+        doc = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise InputError(
+            [
+                Problem(
+                    file, exc.lineno, "", f"not valid JSON (corrupt or truncated file): {exc.msg}"
+                )
+            ]
+        ) from None
+    if not isinstance(doc, dict):
+        raise InputError([Problem(file, 1, "", "a world-model file must be a JSON object")])
+
+    problems: list[Problem] = []
+    schema = doc.get("schema")
+    if schema != SCHEMA:
+        problems.append(
+            Problem(file, None, "schema", f"foreign schema {schema!r}: expected {SCHEMA!r}")
+        )
+    version = doc.get("version")
+    if schema == SCHEMA and version != VERSION:
+        problems.append(
+            Problem(
+                file,
+                None,
+                "version",
+                f"unsupported version {version!r}: this pico-bt reads {VERSION}",
+            )
+        )
+    extra = sorted(set(doc) - {"schema", "version", "world_model"})
+    problems += [Problem(file, None, k, "unknown key") for k in extra]
+    if problems:
+        raise InputError(problems)
+    if "world_model" not in doc:
+        raise InputError([Problem(file, None, "world_model", "required key is missing")])
+    try:
+        model = WorldModel.model_validate(doc["world_model"])
+    except ValidationError as exc:
+        raise InputError(
+            [
+                Problem(file, None, ".".join(["world_model", *map(str, e["loc"])]), e["msg"])
+                for e in exc.errors()
+            ]
+        ) from None
+    problems = check_world_model(model, file)
+    if problems:
+        raise InputError(problems)
+    return model
+
+
+def check_world_model(model: WorldModel, file: str = "") -> list[Problem]:
+    """Consistency beyond the field types: ids unique, references resolve, a tree of rooms."""
+    problems: list[Problem] = []
+    room_ids = [r.id for r in model.rooms]
+    door_ids = [d.id for d in model.doors]
+    if len(set(room_ids)) != len(room_ids):
+        problems.append(Problem(file, None, "world_model.rooms", "room ids are not unique"))
+    if len(set(door_ids)) != len(door_ids):
+        problems.append(Problem(file, None, "world_model.doors", "door ids are not unique"))
+    rooms, doors = set(room_ids), set(door_ids)
+    if model.current_room not in rooms:
+        problems.append(
+            Problem(file, None, "world_model.current_room", f"no room {model.current_room}")
+        )
+    for i, r in enumerate(model.rooms):
+        where = f"world_model.rooms.{i}"
+        for door_id in r.doors:
+            if door_id not in doors:
+                problems.append(Problem(file, None, f"{where}.doors", f"no door {door_id}"))
+        if r.parent is not None and r.parent not in rooms:
+            problems.append(Problem(file, None, f"{where}.parent", f"no room {r.parent}"))
+        if r.entrance is not None and r.entrance not in doors:
+            problems.append(Problem(file, None, f"{where}.entrance", f"no door {r.entrance}"))
+        if (r.parent is None) != (r.kind == "hallway"):
+            problems.append(
+                Problem(file, None, where, "the hallway, and only it, has no parent room")
+            )
+    for i, d in enumerate(model.doors):
+        for r_id in d.rooms:
+            if r_id not in rooms:
+                problems.append(
+                    Problem(file, None, f"world_model.doors.{i}.rooms", f"no room {r_id}")
+                )
+    return problems

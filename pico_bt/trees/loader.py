@@ -1,0 +1,706 @@
+"""Tree files: YAML behaviour trees, validated as a whole, built into py_trees.
+
+The format
+----------
+
+.. code-block:: yaml
+
+    description: Escape the room through its exit corridor.  # required: one sentence of intent
+    mission: escape_room           # optional: hospital | escape_room
+    map: ../maps/escape_room.yaml  # optional default map, relative to this file
+    time_limit_s: 300              # optional mission time limit, s (> 0)
+    tick_hz: 10                    # optional tick rate, Hz (> 0)
+    safety: {distance_m: 0.15}     # optional parameters of the safety decorator
+    root:                          # required: the top node
+      type: Sequence               # a registered type name (``pico_bt.trees.registry``)
+      name: Escape                 # optional, defaults to the type name
+      memory: true                 # the type's parameters, inline, checked by its Params model
+      children:                    # composites only: a non-empty list of nodes
+        - type: IsExitVisible
+        - include: subtrees/find_exit.yaml   # a whole file as one node, relative to this file
+          name: FindExit                     # optional: renames the included root
+      # child: {type: ...}         # decorators only: exactly one node
+
+A node is either ``{type: ..., name: ..., <parameters>, children|child: ...}`` or
+``{include: FILE, name: ...}``. The keys ``type``, ``name``, ``children``, ``child`` and
+``include`` are reserved; every other key of a typed node is a parameter. An included file
+has the same schema (``description`` and ``root`` required); its ``mission``, ``map``,
+``time_limit_s``, ``tick_hz`` and ``safety`` are checked and kept in ``LoadedTree.files`` but
+do not affect the including tree, so each subtree file can also be run on its own.
+
+The safety layer
+----------------
+
+(A file whose root is a decorator declaring ``ABOVE_SAFETY = True``, the mission guard,
+gets the safety decorator under its root, over the root's child: the referee keeps
+counting time while the safety layer overrules the mission.)
+
+When the registry names a ``safety_decorator``, the loader puts it over the root of every
+file, the top file and each inclusion: ``Safety: <stem>`` over the top root,
+``Safety: <include name or stem>`` over each included one, all built with the parameters
+under the top file's ``safety:``. Trees never wire it by hand, and naming it as a ``type:``
+is refused.
+
+Errors
+------
+
+Nothing is built until everything has been checked: all problems of all files come back
+together in one ``InputError``, each with its file, line and node path
+(``root/Escape/children[1]/FindExit``: the YAML location, then the node's name), and for an
+unknown type or parameter the closest valid name. A file included twice is read and
+checked once; an include cycle is refused and named.
+
+``LoadedTree.sources`` maps every built node (by its ``id``) to where it came from: file,
+line, a node path unique in the whole tree (included nodes are prefixed by the path of
+their include), its type name and kind. Renders and run logs use it.
+"""
+
+from __future__ import annotations
+
+import enum
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Annotated, Any, Literal, get_args, get_origin
+from uuid import UUID
+
+from py_trees.behaviour import Behaviour
+from py_trees.decorators import Decorator
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field, ValidationError
+
+from pico_bt.core.problems import InputError, Problem, closest_name
+from pico_bt.core.yaml_source import KeyPath, LineIndex, format_path, load_yaml
+from pico_bt.trees.registry import NodeKind, NodeType, Registry
+from pico_bt.worlds.maps import Mission
+
+RESERVED_KEYS = ("type", "name", "children", "child", "include")
+SAFETY_PREFIX = "Safety: "  # name prefix of the safety decorators the loader inserts
+SAFETY_PATH = "safety"  # last segment of a safety decorator's node path
+
+
+# --- results --------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class NodeSource:
+    """Where one built node came from."""
+
+    file: Path
+    line: int | None
+    path: str  # unique in the tree, e.g. root/Escape/children[1]/FindExit/root/Search
+    type_name: str
+    kind: NodeKind
+    is_safety: bool = False  # a safety decorator put there by the loader
+
+
+@dataclass(frozen=True)
+class TreeFile:
+    """The header of one file of a tree (the top file or an included one)."""
+
+    path: Path
+    description: str
+    mission: Mission | None = None
+    map_path: Path | None = None  # resolved
+    time_limit_s: float | None = None
+    tick_hz: float | None = None
+    safety: dict[str, Any] = field(default_factory=dict)  # as written
+
+
+@dataclass
+class LoadedTree:
+    """A built tree with its top file's settings and where every node came from."""
+
+    root: Behaviour
+    path: Path
+    description: str
+    mission: Mission | None
+    map_path: Path | None
+    time_limit_s: float | None
+    tick_hz: float | None
+    safety: BaseModel | None  # the safety decorator's parameters; None without one
+    files: tuple[TreeFile, ...]  # the top file first, then each included file once
+    sources: dict[UUID, NodeSource]
+    nodes: dict[str, Behaviour]  # by unique node path
+
+    def source(self, node: Behaviour | UUID) -> NodeSource | None:
+        return self.sources.get(node.id if isinstance(node, Behaviour) else node)
+
+    def node_at(self, path: str) -> Behaviour | None:
+        return self.nodes.get(path)
+
+
+# --- file and node shapes --------------------------------------------------------------
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", strict=True, frozen=True)
+
+
+def _not_blank(text: str) -> str:
+    if not text.strip():
+        raise ValueError("must not be blank")
+    return text
+
+
+Text = Annotated[str, AfterValidator(_not_blank)]
+
+
+class _TreeFileModel(_Strict):
+    description: Text
+    mission: Mission | None = None
+    map: Text | None = None
+    time_limit_s: Annotated[float, Field(gt=0.0, allow_inf_nan=False)] | None = None
+    tick_hz: Annotated[float, Field(gt=0.0, allow_inf_nan=False)] | None = None
+    safety: dict[str, Any] | None = None
+    root: Any  # a node, checked by the node walk
+
+
+class _TypedNodeModel(_Strict):
+    type: str
+    name: Text | None = None
+    children: list[Any] | None = None
+    child: Any = None
+
+
+class _IncludeNodeModel(_Strict):
+    include: Text
+    name: Text | None = None
+
+
+_FILE_MESSAGES = {
+    ("description", "missing"): "required key is missing: every tree file opens with "
+    "'description:', one sentence of intent",
+    ("root", "missing"): "required key is missing: a tree file needs 'root:', its top node",
+}
+
+
+# --- the parsed, not yet built, tree ---------------------------------------------------
+
+
+@dataclass
+class _TypedSpec:
+    type: NodeType
+    name: str
+    params: BaseModel
+    children: list[_Spec]
+    key: str  # location under the parent: "root", "children[2]", "child"
+    file: Path
+    line: int | None
+
+
+@dataclass
+class _IncludeSpec:
+    target: _FileSpec
+    name: str | None
+    key: str
+    file: Path
+    line: int | None
+
+
+_Spec = _TypedSpec | _IncludeSpec
+
+
+@dataclass
+class _FileSpec:
+    info: TreeFile
+    root: _Spec | None
+    root_line: int | None
+
+
+def _kind_phrase(kind: str) -> str:
+    return f"an {kind}" if kind[0] in "aeiou" else f"a {kind}"
+
+
+_TYPE_WORDS = {
+    bool: "true/false",
+    int: "a number",
+    float: "a number",
+    str: "a string",
+    list: "a list",
+}
+
+
+def _type_word(value: Any) -> str:
+    if value is None:
+        return "nothing"
+    return _TYPE_WORDS.get(type(value), f"a {type(value).__name__}")
+
+
+def _choices(annotation: Any) -> list[str]:
+    """The allowed values of a Literal or Enum annotation (through Optional), for hints."""
+    if get_origin(annotation) is Literal:
+        return [str(a) for a in get_args(annotation)]
+    if isinstance(annotation, type) and issubclass(annotation, enum.Enum):
+        return [str(m.value) for m in annotation] + [m.name for m in annotation]
+    out: list[str] = []
+    for arg in get_args(annotation):
+        out.extend(_choices(arg))
+    return out
+
+
+class _Loader:
+    """One load: walks every file, collects every problem, then builds."""
+
+    def __init__(self, registry: Registry) -> None:
+        self.registry = registry
+        self.problems: list[Problem] = []
+        self.files: dict[Path, _FileSpec | None] = {}  # by resolved path, in reading order
+        self.stack: list[tuple[Path, Path]] = []  # (resolved, shown) of the files being read
+        self.shown: list[str] = []  # the files as named in problems, in reading order
+        self.sources: dict[UUID, NodeSource] = {}
+        self.nodes: dict[str, Behaviour] = {}
+        self.safety_params: BaseModel | None = None
+
+    # --- reading -------------------------------------------------------------------
+
+    def read_file(self, shown: Path, *, top: bool = False) -> _FileSpec | None:
+        resolved = shown.resolve()
+        if resolved in self.files:
+            return self.files[resolved]
+        self.files[resolved] = None  # placeholder keeps the reading order
+        self.shown.append(str(shown))
+        self.stack.append((resolved, shown))
+        try:
+            spec = self._read_file(shown, top=top)
+        finally:
+            self.stack.pop()
+        self.files[resolved] = spec
+        return spec
+
+    def _read_file(self, shown: Path, *, top: bool) -> _FileSpec | None:
+        try:
+            data, index = load_yaml(shown)
+        except InputError as exc:
+            self.problems.extend(exc.problems)
+            return None
+        if not isinstance(data, dict):
+            self.problems.append(
+                index.problem(
+                    (),
+                    f"a tree file is a mapping with 'description:' and 'root:', not "
+                    f"{_type_word(data)}",
+                    where="",
+                )
+            )
+            return None
+        header: _TreeFileModel | None = None
+        try:
+            header = _TreeFileModel.model_validate(data)
+        except ValidationError as exc:
+            for err in exc.errors():
+                loc = tuple(err["loc"])
+                if loc and loc[0] in ("safety", "root") and err["type"] != "missing":
+                    continue  # checked below, with better messages
+                msg = _FILE_MESSAGES.get((str(loc[0]) if loc else "", err["type"]))
+                if msg is None:
+                    msg = "unknown key" if err["type"] == "extra_forbidden" else err["msg"]
+                    hint = None
+                    if err["type"] == "extra_forbidden":
+                        hint = closest_name(str(loc[0]), _TreeFileModel.model_fields)
+                    elif loc and loc[0] == "mission":
+                        hint = closest_name(str(err["input"]), get_args(Mission))
+                    self.problems.append(index.problem(loc, msg, suggestion=hint))
+                else:
+                    self.problems.append(index.problem(loc, msg))
+
+        map_path = self._map_path(data.get("map"), shown, index)
+        safety_raw = data.get("safety")
+        if "safety" in data or top:  # the top file's defaults must be valid too
+            self._check_safety(safety_raw if "safety" in data else {}, index, top=top)
+
+        root = None
+        root_line = index.line(("root",))
+        if "root" in data:
+            root = self.node(data["root"], ("root",), "root", "", shown, index)
+        info = TreeFile(
+            path=shown,
+            description=header.description if header else str(data.get("description", "")),
+            mission=header.mission if header else None,
+            map_path=map_path,
+            time_limit_s=header.time_limit_s if header else None,
+            tick_hz=header.tick_hz if header else None,
+            safety=dict(safety_raw) if isinstance(safety_raw, dict) else {},
+        )
+        return _FileSpec(info=info, root=root, root_line=root_line)
+
+    def _map_path(self, value: Any, shown: Path, index: LineIndex) -> Path | None:
+        if not isinstance(value, str) or not value.strip():
+            return None  # absent, or refused by the header model
+        path = (shown.parent / value).resolve()
+        if not path.is_file():
+            self.problems.append(index.problem(("map",), f"map file not found: {value} ({path})"))
+        return path
+
+    def _check_safety(self, raw: Any, index: LineIndex, *, top: bool) -> None:
+        safety = self.registry.safety_type
+        if safety is None:
+            if raw:
+                self.problems.append(
+                    index.problem(
+                        ("safety",), "'safety:' is given but no safety decorator is registered"
+                    )
+                )
+            return
+        if not isinstance(raw, dict):
+            self.problems.append(
+                index.problem(
+                    ("safety",), f"'safety:' must be a mapping of {safety.name} parameters"
+                )
+            )
+            return
+        params = self.params(safety, raw, ("safety",), "safety", index)
+        if top:
+            self.safety_params = params
+
+    def params(
+        self, node_type: NodeType, raw: dict[str, Any], kp: KeyPath, where: str, index: LineIndex
+    ) -> BaseModel | None:
+        """The node's parameters, validated by its type's Params model."""
+        try:
+            return node_type.params.model_validate(raw)
+        except ValidationError as exc:
+            valid = node_type.param_names
+            for err in exc.errors():
+                loc = tuple(err["loc"])
+                pname = format_path(loc) if loc else ""
+                hint = None
+                if err["type"] == "extra_forbidden":
+                    known = f"its parameters: {', '.join(valid)}" if valid else "it has none"
+                    msg = f"unknown parameter '{pname}' for {node_type.name} ({known})"
+                    hint = closest_name(str(loc[0]), valid)
+                elif err["type"] == "missing":
+                    msg = f"{node_type.name} needs parameter '{pname}'"
+                else:
+                    msg = (
+                        f"bad parameter '{pname}' for {node_type.name}: {err['msg']} "
+                        f"(got {err['input']!r})"
+                    )
+                    fld = node_type.params.model_fields.get(str(loc[0])) if loc else None
+                    if fld is not None and isinstance(err["input"], str):
+                        hint = closest_name(err["input"], _choices(fld.annotation))
+                self.problems.append(index.problem((*kp, *loc), msg, where=where, suggestion=hint))
+            return None
+
+    def node(
+        self, raw: Any, kp: KeyPath, key: str, parent: str, shown: Path, index: LineIndex
+    ) -> _Spec | None:
+        """Check one node and everything under it; its spec, or None when it is wrong."""
+        loc = f"{parent}/{key}" if parent else key
+        if not isinstance(raw, dict):
+            self.problems.append(
+                index.problem(
+                    kp,
+                    f"a node is a mapping with 'type:' or 'include:', not {_type_word(raw)}",
+                    where=loc,
+                )
+            )
+            return None
+        if "include" in raw:
+            return self._include(raw, kp, key, loc, shown, index)
+        if "type" not in raw:
+            self.problems.append(
+                index.problem(
+                    kp, "a node needs 'type:' (a registered type) or 'include:' (a file)", where=loc
+                )
+            )
+            self._walk_under(raw, kp, f"{loc}/?", shown, index)
+            return None
+
+        reserved = {k: v for k, v in raw.items() if k in RESERVED_KEYS}
+        params_raw = {str(k): v for k, v in raw.items() if k not in RESERVED_KEYS}
+        type_name = raw["type"]
+        name = raw.get("name") if isinstance(raw.get("name"), str) else None
+        path = f"{loc}/{name or type_name}"
+        ok = True
+        try:
+            _TypedNodeModel.model_validate(reserved)
+        except ValidationError as exc:
+            ok = False
+            for err in exc.errors():
+                what = format_path(tuple(err["loc"]))
+                self.problems.append(
+                    index.problem((*kp, *err["loc"]), f"'{what}': {err['msg']}", where=path)
+                )
+        if not isinstance(type_name, str):
+            self._walk_under(raw, kp, path, shown, index)
+            return None
+
+        node_type = self.registry.lookup(type_name)
+        if node_type is None:
+            self.problems.append(
+                index.problem(
+                    (*kp, "type"),
+                    f"unknown node type '{type_name}'",
+                    where=path,
+                    suggestion=self.registry.suggest(type_name),
+                )
+            )
+            self._walk_under(raw, kp, path, shown, index)
+            return None
+        if type_name == self.registry.safety_decorator:
+            ok = False
+            self.problems.append(
+                index.problem(
+                    (*kp, "type"),
+                    f"{type_name} is the safety decorator: the loader puts it over every file's "
+                    "root, trees do not use it",
+                    where=path,
+                )
+            )
+
+        params = self.params(node_type, params_raw, kp, path, index)
+        children = self._structure(node_type, raw, kp, path, shown, index)
+        if not ok or params is None or children is None:
+            return None
+        return _TypedSpec(
+            type=node_type,
+            name=name or type_name,
+            params=params,
+            children=children,
+            key=key,
+            file=shown,
+            line=index.line(kp),
+        )
+
+    def _structure(
+        self,
+        node_type: NodeType,
+        raw: dict[str, Any],
+        kp: KeyPath,
+        path: str,
+        shown: Path,
+        index: LineIndex,
+    ) -> list[_Spec] | None:
+        """The children, checked against the kind: a list, exactly one, or none."""
+        kind, tname = node_type.kind, node_type.name
+        ok = True
+
+        def refuse(at: KeyPath, message: str) -> None:
+            nonlocal ok
+            ok = False
+            self.problems.append(index.problem(at, message, where=path))
+
+        specs: list[_Spec | None] = []
+        if kind == "composite":
+            if "child" in raw:
+                refuse(
+                    (*kp, "child"), f"{tname} is a composite: it takes 'children:', not 'child:'"
+                )
+                specs.append(self.node(raw["child"], (*kp, "child"), "child", path, shown, index))
+            children = raw.get("children")
+            if children is None and "child" not in raw:
+                refuse(kp, f"composite {tname} needs 'children:', a list of nodes")
+            elif isinstance(children, list):
+                if not children:
+                    refuse((*kp, "children"), f"composite {tname} needs at least one child")
+                for i, c in enumerate(children):
+                    specs.append(
+                        self.node(c, (*kp, "children", i), f"children[{i}]", path, shown, index)
+                    )
+            else:
+                ok = False  # reported by the node shape model
+        elif kind == "decorator":
+            if "children" in raw:
+                refuse(
+                    (*kp, "children"),
+                    f"{tname} is a decorator: it takes one 'child:', not 'children:'",
+                )
+                self._walk_children(raw["children"], kp, path, shown, index)
+            if raw.get("child") is None:
+                if "children" not in raw:
+                    refuse(kp, f"decorator {tname} needs 'child:', one node")
+            else:
+                specs.append(self.node(raw["child"], (*kp, "child"), "child", path, shown, index))
+        else:
+            for key in ("children", "child"):
+                if key in raw:
+                    refuse((*kp, key), f"{tname} is {_kind_phrase(kind)}: a leaf takes no '{key}:'")
+            self._walk_under(raw, kp, path, shown, index)
+        if not ok or any(s is None for s in specs):
+            return None
+        return [s for s in specs if s is not None]
+
+    def _walk_under(
+        self, raw: dict[str, Any], kp: KeyPath, path: str, shown: Path, index: LineIndex
+    ) -> None:
+        """Check what hangs under a node that cannot be built, for its own problems."""
+        if "children" in raw:
+            self._walk_children(raw["children"], kp, path, shown, index)
+        if raw.get("child") is not None:
+            self.node(raw["child"], (*kp, "child"), "child", path, shown, index)
+
+    def _walk_children(
+        self, children: Any, kp: KeyPath, path: str, shown: Path, index: LineIndex
+    ) -> None:
+        if isinstance(children, list):
+            for i, c in enumerate(children):
+                self.node(c, (*kp, "children", i), f"children[{i}]", path, shown, index)
+
+    def _include(
+        self,
+        raw: dict[str, Any],
+        kp: KeyPath,
+        key: str,
+        loc: str,
+        shown: Path,
+        index: LineIndex,
+    ) -> _Spec | None:
+        try:
+            model = _IncludeNodeModel.model_validate(raw)
+        except ValidationError as exc:
+            for err in exc.errors():
+                what = format_path(tuple(err["loc"]))
+                msg = (
+                    f"unknown key '{what}' on an include node (it takes only 'include:' and "
+                    "'name:')"
+                    if err["type"] == "extra_forbidden"
+                    else f"'{what}': {err['msg']}"
+                )
+                self.problems.append(index.problem((*kp, *err["loc"]), msg, where=loc))
+            return None
+        target = Path(os.path.normpath(shown.parent / model.include))
+        path = f"{loc}/{model.name or target.stem}"
+        resolved = target.resolve()
+        cycle_at = next((i for i, (r, _) in enumerate(self.stack) if r == resolved), None)
+        if cycle_at is not None:
+            base = self.stack[0][1].parent
+            chain = [s for _, s in self.stack[cycle_at:]] + [target]
+            names = " -> ".join(os.path.relpath(p, base) for p in chain)
+            self.problems.append(
+                index.problem((*kp, "include"), f"circular include: {names}", where=path)
+            )
+            return None
+        if not target.is_file():
+            self.problems.append(
+                index.problem(
+                    (*kp, "include"),
+                    f"included file not found: {model.include} (looked for {target})",
+                    where=path,
+                )
+            )
+            return None
+        spec = self.read_file(target)
+        if spec is None:
+            return None
+        return _IncludeSpec(
+            target=spec, name=model.name, key=key, file=shown, line=index.line((*kp, "include"))
+        )
+
+    # --- building ------------------------------------------------------------------
+
+    def build_file(
+        self, spec: _FileSpec, at: str, subtree: str, rename: str | None
+    ) -> Behaviour | None:
+        """Build one file's tree (under node path ``at``) and put the safety decorator over it."""
+        assert spec.root is not None  # a file without root is a problem, and nothing is built
+        root = self.build(spec.root, at, rename)
+        safety = self.registry.safety_type
+        if root is None or safety is None:
+            return root
+        path = f"{at}/{SAFETY_PATH}" if at else SAFETY_PATH
+        source = NodeSource(
+            spec.info.path, spec.root_line, path, safety.name, "decorator", is_safety=True
+        )
+        if getattr(root, "ABOVE_SAFETY", False) and isinstance(root, Decorator):
+            # A referee (the mission guard) must keep counting while the safety layer
+            # overrules the mission, so the layer goes under it, over its child.
+            inner = self._make(
+                safety, f"{SAFETY_PREFIX}{subtree}", self.safety_params, [root.decorated], source
+            )
+            if inner is not None:
+                root.decorated = inner
+                root.children = [inner]
+                inner.parent = root
+            return root
+        return self._make(safety, f"{SAFETY_PREFIX}{subtree}", self.safety_params, [root], source)
+
+    def build(self, spec: _Spec, parent: str, rename: str | None = None) -> Behaviour | None:
+        if isinstance(spec, _IncludeSpec):
+            name = spec.name or spec.target.info.path.stem
+            return self.build_file(spec.target, f"{parent}/{spec.key}/{name}", name, spec.name)
+        name = rename or spec.name
+        path = f"{parent}/{spec.key}/{name}" if parent else f"{spec.key}/{name}"
+        children = [self.build(c, path) for c in spec.children]
+        if any(c is None for c in children):
+            return None
+        source = NodeSource(spec.file, spec.line, path, spec.type.name, spec.type.kind)
+        return self._make(
+            spec.type, name, spec.params, [c for c in children if c is not None], source
+        )
+
+    def _make(
+        self,
+        node_type: NodeType,
+        name: str,
+        params: BaseModel | None,
+        children: list[Behaviour],
+        source: NodeSource,
+    ) -> Behaviour | None:
+        try:
+            node = node_type.build(name, params, children)
+        except ValueError as exc:  # a constructor refusing its parameters
+            self.problems.append(
+                Problem(
+                    str(source.file),
+                    source.line,
+                    source.path,
+                    f"cannot build {node_type.name}: {exc}",
+                )
+            )
+            return None
+        self.sources[node.id] = source
+        self.nodes[source.path] = node
+        return node
+
+
+def _preorder(node: Behaviour) -> list[Behaviour]:
+    out = [node]
+    for child in node.children:
+        out.extend(_preorder(child))
+    return out
+
+
+def _in_order(problems: list[Problem], files: list[str]) -> list[Problem]:
+    """Each problem once, grouped by file (in reading order), by line within a file."""
+    unique = list(dict.fromkeys(problems))
+    order = list(dict.fromkeys([*files, *(p.file for p in unique)]))
+    return sorted(unique, key=lambda p: (order.index(p.file), p.line or 0))
+
+
+def load_tree(path: str | Path, registry: Registry) -> LoadedTree:
+    """Read, check and build a tree file and everything it includes.
+
+    Raises ``InputError`` with every problem of every file when anything is wrong.
+    """
+    top = Path(path)
+    loader = _Loader(registry)
+    spec = loader.read_file(top, top=True)
+    if spec is None or loader.problems:
+        raise InputError(_in_order(loader.problems, loader.shown))
+    root = loader.build_file(spec, "", top.stem, None)
+    if root is None or loader.problems:
+        raise InputError(_in_order(loader.problems, loader.shown))
+    info = spec.info
+    order = [n.id for n in _preorder(root)]
+    return LoadedTree(
+        root=root,
+        path=top,
+        description=info.description,
+        mission=info.mission,
+        map_path=info.map_path,
+        time_limit_s=info.time_limit_s,
+        tick_hz=info.tick_hz,
+        safety=loader.safety_params,
+        files=tuple(f.info for f in loader.files.values() if f is not None),
+        sources={i: loader.sources[i] for i in order},
+        nodes={loader.sources[i].path: loader.nodes[loader.sources[i].path] for i in order},
+    )
+
+
+def validate_tree(path: str | Path, registry: Registry) -> list[Problem]:
+    """Every problem of a tree file and its includes (empty when it loads)."""
+    try:
+        load_tree(path, registry)
+    except InputError as exc:
+        return exc.problems
+    return []
