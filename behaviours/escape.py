@@ -23,15 +23,8 @@ from pico_bt.core import keys
 from pico_bt.core.geometry import Pose2, to_child, to_parent, wrap_angle
 from pico_bt.core.io import FloatArray, OdometryData
 from pico_bt.core.scan import ScanPoints
-from pico_bt.perception.detection import (
-    Exit,
-    ExitParams,
-    LineSegment,
-    ScanDirection,
-    detect_exits,
-    fit_lines,
-    segment_scan,
-)
+from pico_bt.perception.exits import Exit, ExitParams, ScanDirection, detect_exits
+from pico_bt.perception.lines import LineSegment, fit_lines, segment_scan
 
 from .base import BehaviourParams, PicoBehaviour
 from .motion import TimedMove

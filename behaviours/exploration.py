@@ -54,8 +54,8 @@ from pico_bt.mapping.world_model import (
     mark_explored,
 )
 from pico_bt.perception.averaging import AveragingParams, average_features
-from pico_bt.perception.detection import ScanLines
 from pico_bt.perception.features import ScanFeatures, detect_doors, extract_features, to_frame
+from pico_bt.perception.lines import ScanLines
 
 from .base import BehaviourParams, MovingBehaviour
 from .localise import TimedLines, scan_lines_for

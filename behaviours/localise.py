@@ -48,7 +48,7 @@ from pico_bt.mapping.localisation import (
 )
 from pico_bt.mapping.world_model import Pose2D as ModelPose
 from pico_bt.mapping.world_model import WorldModel, move_to
-from pico_bt.perception.detection import ScanLines, segment_scan
+from pico_bt.perception.lines import ScanLines, segment_scan
 
 from .base import BehaviourParams, MovingBehaviour, PicoBehaviour
 

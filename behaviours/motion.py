@@ -22,7 +22,7 @@ from pico_bt.control.drive import (
 from pico_bt.core import keys
 from pico_bt.core.geometry import wrap_angle
 from pico_bt.core.io import OdometryData
-from pico_bt.perception.detection import furthest_point
+from pico_bt.perception.furthest import furthest_point
 
 from .base import BehaviourParams, MovingBehaviour
 

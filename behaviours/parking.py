@@ -23,7 +23,7 @@ from pydantic import Field
 from pico_bt.control.drive import DriveParams, Setpoint, drive_to_setpoint
 from pico_bt.core import keys
 from pico_bt.core.io import ROBOT_RADIUS, Command, ControlEffort, OdometryData
-from pico_bt.perception.detection import fit_lines
+from pico_bt.perception.lines import fit_lines
 
 from .base import BehaviourParams
 from .motion import TimedMove

@@ -28,8 +28,9 @@ from pico_bt.core.io import (
     LaserData,
 )
 from pico_bt.core.scan import scan_to_points
-from pico_bt.perception.detection import ScanDirection, detect_exits, fit_lines, segment_scan
+from pico_bt.perception.exits import ScanDirection, detect_exits
 from pico_bt.perception.features import extract_features
+from pico_bt.perception.lines import fit_lines, segment_scan
 from pico_bt.sim.laser import cast_rays
 from pico_bt.worlds.maps import load_map
 

@@ -4,7 +4,7 @@
 
 Targets (issue 2): at least 50x faster than real time with the run log off; escape time at
 most 2x the lower bound on the default room (the shortest collision-free path to beyond the
-finish line at 0.5 m/s, from ``pico_bt.control.paths.escape_lower_bound``).
+finish line at 0.5 m/s, from ``pico_bt.missions.escape_room.bound.escape_lower_bound``).
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ from pathlib import Path
 from py_trees.common import Status
 
 from pico_bt.behaviours import default_registry
-from pico_bt.control.paths import escape_lower_bound
+from pico_bt.missions.escape_room.bound import escape_lower_bound
 from pico_bt.runtime.runner import MissionRunner
 from pico_bt.sim.simio import SimIO
 from pico_bt.trees.loader import load_tree

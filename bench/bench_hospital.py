@@ -9,7 +9,7 @@ Targets (issue 4):
   faster than real time, the run log off (the runner alone, no observers);
 * exploration time, from the start to "I am parked!", at most 2x the lower bound: the
   shortest closed tour from the start that enters every room at 0.5 m/s
-  (``pico_bt.control.paths.hospital_tour_lower_bound``), reported as a ratio;
+  (``pico_bt.missions.hospital.bound.hospital_tour_lower_bound``), reported as a ratio;
 * success on 100 % of ``--generated`` generated hospitals (seeds 0..N-1) with 0 collisions;
   the smallest clearance over them is reported (narrow doors leave less than the 0.15 m the
   team kept from walls elsewhere: a 0.6 m door leaves 0.1 m beside a 0.4 m robot).
@@ -27,13 +27,17 @@ from pathlib import Path
 import py_trees
 
 from pico_bt.behaviours import default_registry
-from pico_bt.control.paths import hospital_tour_lower_bound
-from pico_bt.missions import hospital_run
-from pico_bt.missions.scoring import PARKED_PHRASE
+from pico_bt.missions.base import RunFiles
+from pico_bt.missions.generated import generate_map
+from pico_bt.missions.hospital import MISSION as HOSPITAL
+from pico_bt.missions.hospital.bound import hospital_tour_lower_bound
+from pico_bt.missions.hospital.mission import final_world_model, hospital_fields, succeeded
+from pico_bt.missions.hospital.scoring import PARKED_PHRASE
 from pico_bt.runtime.runner import EndReason, MissionRunner
+from pico_bt.session.run import seed_blackboard
 from pico_bt.sim.simio import SimIO
 from pico_bt.trees.loader import load_tree
-from pico_bt.worlds.mapgen import generate_map, write_map
+from pico_bt.worlds.generation import write_map
 from pico_bt.worlds.maps import WorldMap, load_map
 
 PROJECT = Path(__file__).resolve().parents[1]
@@ -60,16 +64,17 @@ def run_once(world: WorldMap, profile: str, seed: int) -> Result:
     io = SimIO(world, profile=profile, seed=seed)
     runner = MissionRunner(loaded.root, io, time_limit_s=TIME_LIMIT_S, seed=seed)
     with tempfile.TemporaryDirectory() as out:
-        hospital_run.seed_blackboard(Path(out), None)
+        seed_blackboard(HOSPITAL.initial_blackboard(RunFiles(Path(out))))
         t0, c0 = time.perf_counter(), time.process_time()
         outcome = runner.run()
         wall, cpu = time.perf_counter() - t0, time.process_time() - c0
-    fields = hospital_run.hospital_fields(world, io.truth, io.speech)
+    board = py_trees.blackboard.Blackboard.storage
+    fields = hospital_fields(world, final_world_model(board), io.truth.trajectory, io.speech.lines)
     parked_at = next((t for t, s in io.speech.lines if s == PARKED_PHRASE), None)
     ok = (
         outcome.end == EndReason.SUCCESS
         and io.truth.collisions == 0
-        and hospital_run.succeeded(fields, phase_two_alone=False)
+        and succeeded(fields, phase_two_alone=False)
     )
     return Result(
         ok,

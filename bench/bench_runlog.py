@@ -36,7 +36,7 @@ from py_trees.common import Status
 
 from pico_bt.core.io import Command
 from pico_bt.review.runlog import RunLogWriter, TickRecord, read_run_log, to_jsonable
-from pico_bt.runtime.run import RunOptions, run_mission
+from pico_bt.session.run import RunOptions, run_mission
 from pico_bt.worlds.maps import load_map
 
 PROJECT = Path(__file__).resolve().parents[1]
@@ -64,7 +64,7 @@ def timed_run(
     """One run as ``pico-bt run TREE --map MAP --out OUT [--no-log] --quiet`` does it: the
     mission loop's wall time, the whole call's, and the summary."""
     from pico_bt.behaviours import default_registry
-    from pico_bt.cli import _make_sim_io
+    from pico_bt.cli.common import make_sim_io as _make_sim_io
 
     py_trees.blackboard.Blackboard.clear()
     options = RunOptions(tree=tree, map=map_path, out=out, log=log, progress=False)

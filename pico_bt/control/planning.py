@@ -4,7 +4,7 @@ The team's planning (``specs/mission.md``): per phase a final setpoint (a point 
 door, the room centre, the start) and the way there. Rooms and the hallway are convex
 rectangles, so the straight line between two points inside one room, each at least the
 robot's radius plus the safety distance from its walls, is collision-free. A way through
-the hospital is therefore: in each room, straight to the point in front of the next door
+the building is therefore: in each room, straight to the point in front of the next door
 (``PASSAGE_BEFORE`` before its span, on its centre line; a ``Route`` of waypoints), then
 square through the door to the point ``PASSAGE_AFTER`` behind it (``passage_points``), and
 on through the next room. Everything is global (start = origin), metres, radians.

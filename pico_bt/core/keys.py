@@ -18,7 +18,7 @@ before each tick and reads ``COMMAND`` after it; behaviours read the snapshot an
 | ``/failure`` | FailureReason | | behaviours (why a branch failed) |
 | ``/phase`` | str | | behaviours (mission phase, for progress and the log) |
 
-The hospital mission adds (``behaviours/localise.py``, ``world.py``, ``exploration.py``,
+Localisation, the semantic world model and the object search add (``behaviours/localise.py``, ``world.py``, ``exploration.py``,
 ``navigation.py``, ``parking.py``, ``search.py``):
 
 | key | type | unit | written by |
@@ -29,7 +29,7 @@ The hospital mission adds (``behaviours/localise.py``, ``world.py``, ``explorati
 | ``/scan_lines`` | localise.TimedLines | robot frame | Localise (each new scan; fitted on first use) |
 | ``/map_walls`` | (N, 4) float array | global, m | Localise (mapping), LoadWorldModel |
 | ``/mapping`` | bool | | StartWorldModel, LoadWorldModel |
-| ``/world_model`` | world_model.WorldModel | global | TrackRoom and the hospital leaves |
+| ``/world_model`` | world_model.WorldModel | global | TrackRoom and the world-model leaves |
 | ``/world_model_file`` | str or None | path | the runner (``--world-model``: phase 2 input) |
 | ``/world_model_out`` | str or None | path | the runner (``OUT/world_model.json``) |
 | ``/door_stack`` | list[int] | door ids, top = last | exploration / search leaves |
@@ -59,7 +59,7 @@ FAILURE = "/failure"
 PHASE = "/phase"
 SAFETY_ACTIVE = "/safety_active"
 
-# --- the hospital mission ---
+# --- localisation, the semantic world model, exploration and the object search ---
 POSE = "/pose"
 POSE_QUALITY = "/pose_quality"
 POSE_RESET = "/pose_reset"
@@ -94,7 +94,7 @@ class FailureReason(enum.Enum):
     POSE_LOST = "pose_lost"
     NO_ROUTE = "no_route"
     OBJECT_NOT_FOUND = "object_not_found"
-    # the hospital mission
+    # exploring rooms and searching them (the world-model leaves)
     HALLWAY_NOT_FOUND = "hallway_not_found"
     ROOM_NOT_MEASURED = "room_not_measured"
     NO_WORLD_MODEL = "no_world_model"

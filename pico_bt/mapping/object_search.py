@@ -1,6 +1,6 @@
 """Finding the object in a known room: laser points unreasonably close for the room's walls.
 
-Phase 2 of the hospital (``specs/mission.md``): the room's walls are known from phase 1, so
+The search phase (``specs/mission.md``, phase 2): the room's walls are known from phase 1, so
 a laser point that lies well inside the room (``INSET`` or more from its walls) and away from
 every mapped wall cannot be a wall: it is something new. The object is a *compact* cluster of
 such points (consecutive in beam order, neighbours closer than ``CLUSTER_GAP``, at least

@@ -2,11 +2,8 @@
 
 The file is ``{"schema": "pico-bt/world-model", "version": 1, "world_model": {...}}``. The
 mission writes it every time PICO is back in the hallway (phase 1) and phase 2 loads it, so a
-crash mid-write must never leave a half-written or empty file: ``save_world_model`` writes a
-temporary file in the same directory, flushes and ``os.fsync`` s it, ``os.replace`` s it over the
-target (atomic on POSIX and Windows) and fsyncs the directory so the rename itself survives a
-power cut (the usual recipe, e.g. ``atomicwrites``, Python's ``tempfile`` docs). On any failure
-the temporary file is removed and the old file is left as it was.
+crash mid-write must never leave a half-written or empty file: ``save_world_model`` writes it
+atomically (``pico_bt.core.files.atomic_write_text``).
 
 ``load_world_model`` only reads: a file that is not JSON, of another schema or version, or
 whose content is not a valid world model raises ``InputError`` naming the file and what is
@@ -15,22 +12,18 @@ wrong, all problems at once.
 
 from __future__ import annotations
 
-import contextlib
 import json
-import os
-import tempfile
 from pathlib import Path
 from typing import Any
 
 from pydantic import ValidationError
 
+from pico_bt.core.files import atomic_write_text
 from pico_bt.core.problems import InputError, Problem
 from pico_bt.mapping.world_model import WorldModel
 
 SCHEMA = "pico-bt/world-model"
 VERSION = 1
-_TEMP_PREFIX = ".tmp-"  # temporary files sit next to the target, hidden, and are cleaned up
-_NEW_FILE_MODE = 0o644  # a new world-model file: readable by all, writable by its owner
 
 
 def world_model_document(model: WorldModel) -> dict[str, Any]:
@@ -44,41 +37,6 @@ def save_world_model(model: WorldModel, path: str | Path) -> Path:
     text = json.dumps(world_model_document(model), indent=2, allow_nan=False) + "\n"
     atomic_write_text(target, text)
     return target
-
-
-def atomic_write_text(target: Path, text: str) -> None:
-    """Replace ``target`` with ``text`` so that readers see the old or the new file, never a mix."""
-    directory = target.parent if str(target.parent) else Path(".")
-    fd, tmp_name = tempfile.mkstemp(prefix=_TEMP_PREFIX + target.name + ".", dir=directory)
-    tmp = Path(tmp_name)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            # mkstemp makes the file private (0600); keep the target's mode, or 0644 for a new one
-            mode = target.stat().st_mode & 0o777 if target.exists() else _NEW_FILE_MODE
-            os.fchmod(f.fileno(), mode)
-            f.write(text)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, target)
-    except BaseException:
-        with contextlib.suppress(FileNotFoundError):
-            tmp.unlink()
-        raise
-    _fsync_directory(directory)
-
-
-def _fsync_directory(directory: Path) -> None:
-    """Make the rename durable; some platforms (Windows) cannot open a directory: skip there."""
-    try:
-        dfd = os.open(directory, os.O_RDONLY)
-    except OSError:
-        return
-    try:
-        os.fsync(dfd)
-    except OSError:
-        pass
-    finally:
-        os.close(dfd)
 
 
 def load_world_model(path: str | Path) -> WorldModel:

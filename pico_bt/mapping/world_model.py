@@ -1,4 +1,4 @@
-"""Semantic world model of the hospital: hallway, rooms, their corners and doors, PICO's pose.
+"""Semantic world model of a building: hallway, rooms, their corners and doors, PICO's pose.
 
 The team's design (``specs/mission.md``, "World model / mapping"): a list of rooms, each with
 its corners and exits (the entrance among them) in global coordinates; detections made in the

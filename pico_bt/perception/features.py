@@ -1,7 +1,7 @@
 """Features of one scan: corners and doors, with the evidence behind each.
 
 After the team's detection design (``specs/mission.md``, "Their building blocks"), on the
-wall lines of ``pico_bt.perception.detection`` (split-and-merge, Pavlidis & Horowitz 1974; Nguyen et
+wall lines of ``pico_bt.perception.lines`` (split-and-merge, Pavlidis & Horowitz 1974; Nguyen et
 al. 2005):
 
 * **Corners**: where the points leave a fitted wall line and follow another one, two lines
@@ -13,7 +13,7 @@ al. 2005):
   the jamb of an opening seen from the room it leads out of, the outer corner of a pillar).
   The crossing of two fitted lines does not depend on the order in which they are followed,
   so the right-to-left and left-to-right searches give the same corners: they are found once.
-* **Doors**: ``detection.detect_exits`` run right to left and left to right (each follows a
+* **Doors**: ``exits.detect_exits`` run right to left and left to right (each follows a
   wall line until the points leave it and come back *farther*, and takes the first and second
   door points where the deviation starts and where the points rejoin the extrapolated line).
   Results of the two searches that coincide (centres within ``coincide_distance``) are
@@ -38,16 +38,8 @@ import numpy as np
 
 from pico_bt.core.io import FloatArray
 from pico_bt.core.scan import ScanPoints
-from pico_bt.perception.detection import (
-    Exit,
-    ExitParams,
-    LineSegment,
-    ScanDirection,
-    ScanLines,
-    detect_exits,
-    line_crossing,
-    segment_scan,
-)
+from pico_bt.perception.exits import Exit, ExitParams, ScanDirection, detect_exits, line_crossing
+from pico_bt.perception.lines import LineSegment, ScanLines, segment_scan
 
 __all__ = [
     "Corner",

@@ -29,11 +29,11 @@ import py_trees
 from py_trees.behaviour import Behaviour
 from py_trees.common import Status
 
-from pico_bt.core import keys
 from pico_bt.core.io import Command, ControlEffort, LaserData, OdometryData
 from pico_bt.core.problems import InputError, Problem
+from pico_bt.missions.registry import MissionRegistry, default_missions
 from pico_bt.review.runlog import NodeInfo, RunLog, TickRecord, TickRecorder, read_run_log
-from pico_bt.runtime.runner import DEFAULT_TICK_HZ, MissionRunner
+from pico_bt.runtime.runner import DEFAULT_TICK_HZ, MissionRunner, seed_blackboard
 from pico_bt.trees.loader import LoadedTree, load_tree
 
 NodeKey = Behaviour | UUID | str
@@ -281,6 +281,7 @@ def replay_inputs(
     log_path: str | Path | RunLog,
     registry: Any,
     *,
+    missions: MissionRegistry | None = None,
     tree: str | Path | None = None,
     feedback: bool = False,
     stop_at_divergence: bool = True,
@@ -288,12 +289,19 @@ def replay_inputs(
 ) -> ReplayReport:
     """Re-run the logged tree on the logged inputs and compare its decisions tick by tick.
 
-    ``registry``: the behaviours (``behaviours.default_registry()``); ``tree``: another tree
+    ``registry``: the behaviours (``behaviours.default_registry()``); ``missions``: the
+    installed missions, whose plug-in gives the tree the run's files again (reads from the same
+    file, writes to a scratch folder); ``tree``: another tree
     file than the logged one (it must have the same nodes). ``feedback=True`` also compares
     feedback messages. ``on_tick(logged, replayed)`` sees every pair of records.
     """
     log = log_path if isinstance(log_path, RunLog) else read_run_log(log_path)
     tree_path = Path(tree) if tree is not None else tree_file_of(log)
+    name = log.header.raw.get("mission")
+    mission = None
+    if isinstance(name, str):
+        missions = missions if missions is not None else default_missions()
+        mission = missions.get(name, where=f"{log.path}: header 'mission'")
     # The run started on an empty blackboard; so must its replay (it is process-global).
     py_trees.blackboard.Blackboard.clear()
     loaded = load_tree(tree_path, registry)
@@ -318,12 +326,10 @@ def replay_inputs(
     # to write its own. Reads go to the same file; writes go to a scratch folder, so a replay
     # never overwrites what the run left.
     scratch = tempfile.TemporaryDirectory(prefix="pico-bt-replay-")
-    initial = head.raw.get("initial_blackboard", {})
-    if keys.WORLD_MODEL_OUT in initial or keys.WORLD_MODEL_FILE in initial:
-        from pico_bt.missions.hospital_run import seed_blackboard
-
-        given = initial.get(keys.WORLD_MODEL_FILE)
-        seed_blackboard(Path(scratch.name), Path(given) if given else None)
+    if mission is not None:
+        initial = head.raw.get("initial_blackboard", {})
+        files = mission.files_from_blackboard(initial, Path(scratch.name))
+        seed_blackboard(mission.initial_blackboard(files))
     try:
         divergence, replayed = _replay_ticks(
             log, io, runner, recorder, feedback, stop_at_divergence, on_tick

@@ -12,8 +12,9 @@ Observers (the run log, the progress line) get a ``TickInfo`` after every tick t
 from __future__ import annotations
 
 import enum
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import py_trees
@@ -59,10 +60,20 @@ class RunOutcome:
 TickObserver = Callable[[TickInfo], None]
 
 
+def seed_blackboard(values: Mapping[str, Any], name: str = "Mission inputs") -> None:
+    """Put initial values (a mission's file paths) on the blackboard before the first tick."""
+    if not values:
+        return
+    client = py_trees.blackboard.Client(name=name)
+    for key, value in values.items():
+        client.register_key(key, access=Access.WRITE)
+        client.set(key, value)
+
+
 def tick_tree(tree: py_trees.trees.BehaviourTree) -> None:
     """``BehaviourTree.tick()`` without its walk over every node for "full" visitors when the
     tree has none: py_trees walks the whole tree (nested generators, hundreds of nodes in the
-    hospital tree) after each tick even with no visitor to call, a fifth of a hospital run's
+    largest bundled tree) after each tick even with no visitor to call, a fifth of such a run's
     time. Handlers, visitors and the tick count behave as in py_trees."""
     for handler in tree.pre_tick_handlers:
         handler(tree)

@@ -5,9 +5,9 @@ The format
 
 .. code-block:: yaml
 
-    description: Escape the room through its exit corridor.  # required: one sentence of intent
-    mission: escape_room           # optional: hospital | escape_room
-    map: ../maps/escape_room.yaml  # optional default map, relative to this file
+    description: Leave the room through its exit corridor.  # required: one sentence of intent
+    mission: NAME                  # optional: an installed mission (pico_bt.missions)
+    map: ../maps/room.yaml         # optional default map, relative to this file
     time_limit_s: 300              # optional mission time limit, s (> 0)
     tick_hz: 10                    # optional tick rate, Hz (> 0)
     safety: {distance_m: 0.15}     # optional parameters of the safety decorator
@@ -59,6 +59,7 @@ from __future__ import annotations
 
 import enum
 import os
+from collections.abc import Collection
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Annotated, Any, Literal, get_args, get_origin
@@ -241,8 +242,9 @@ def _choices(annotation: Any) -> list[str]:
 class _Loader:
     """One load: walks every file, collects every problem, then builds."""
 
-    def __init__(self, registry: Registry) -> None:
+    def __init__(self, registry: Registry, missions: Collection[str] | None = None) -> None:
         self.registry = registry
+        self.missions = missions  # the installed missions' names; None: any name
         self.problems: list[Problem] = []
         self.files: dict[Path, _FileSpec | None] = {}  # by resolved path, in reading order
         self.stack: list[tuple[Path, Path]] = []  # (resolved, shown) of the files being read
@@ -297,12 +299,20 @@ class _Loader:
                     hint = None
                     if err["type"] == "extra_forbidden":
                         hint = closest_name(str(loc[0]), _TreeFileModel.model_fields)
-                    elif loc and loc[0] == "mission":
-                        hint = closest_name(str(err["input"]), get_args(Mission))
                     self.problems.append(index.problem(loc, msg, suggestion=hint))
                 else:
                     self.problems.append(index.problem(loc, msg))
 
+        name = data.get("mission")  # checked even when other header keys are wrong
+        if isinstance(name, str) and self.missions is not None and name not in self.missions:
+            self.problems.append(
+                index.problem(
+                    ("mission",),
+                    f"unknown mission '{name}'; installed: "
+                    f"{', '.join(sorted(self.missions)) or 'none'}",
+                    suggestion=closest_name(name, list(self.missions)),
+                )
+            )
         map_path = self._map_path(data.get("map"), shown, index)
         safety_raw = data.get("safety")
         if "safety" in data or top:  # the top file's defaults must be valid too
@@ -667,13 +677,16 @@ def _in_order(problems: list[Problem], files: list[str]) -> list[Problem]:
     return sorted(unique, key=lambda p: (order.index(p.file), p.line or 0))
 
 
-def load_tree(path: str | Path, registry: Registry) -> LoadedTree:
+def load_tree(
+    path: str | Path, registry: Registry, *, missions: Collection[str] | None = None
+) -> LoadedTree:
     """Read, check and build a tree file and everything it includes.
 
+    ``missions``: the installed missions' names; when given, a file naming another is refused.
     Raises ``InputError`` with every problem of every file when anything is wrong.
     """
     top = Path(path)
-    loader = _Loader(registry)
+    loader = _Loader(registry, missions)
     spec = loader.read_file(top, top=True)
     if spec is None or loader.problems:
         raise InputError(_in_order(loader.problems, loader.shown))
@@ -697,10 +710,12 @@ def load_tree(path: str | Path, registry: Registry) -> LoadedTree:
     )
 
 
-def validate_tree(path: str | Path, registry: Registry) -> list[Problem]:
+def validate_tree(
+    path: str | Path, registry: Registry, *, missions: Collection[str] | None = None
+) -> list[Problem]:
     """Every problem of a tree file and its includes (empty when it loads)."""
     try:
-        load_tree(path, registry)
+        load_tree(path, registry, missions=missions)
     except InputError as exc:
         return exc.problems
     return []

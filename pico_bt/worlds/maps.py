@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Collection
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Annotated, Any, Literal
@@ -73,7 +74,9 @@ class Annotations(_Strict):
     finish_line: Segment | None = None
 
 
-Mission = Literal["hospital", "escape_room"]
+# A mission's name: missions are plug-ins (``pico_bt.missions``); a loader given the
+# installed names (``missions=``) refuses an unknown one with the closest name.
+Mission = Annotated[str, Field(pattern=r"^[A-Za-z_][A-Za-z0-9_]*$")]
 
 
 class _MapHeader(_Strict):
@@ -117,7 +120,7 @@ class WorldMap:
 
     name: str
     description: str
-    mission: str
+    mission: str | None  # None: a bare EMC JSON map, which names no mission of its own
     start: Pose
     walls: FloatArray  # (N, 4): x1, y1, x2, y2 in m
     objects: tuple[MapObject, ...] = ()
@@ -335,8 +338,25 @@ def _check_annotations(ann: Annotations | None, index: LineIndex) -> list[Proble
     ]
 
 
-def load_map(path: str | Path) -> WorldMap:
-    """Load any supported map file into a ``WorldMap``; refusals raise ``InputError``."""
+def _check_mission(name: str, missions: Collection[str] | None, index: LineIndex) -> list[Problem]:
+    if missions is None or name in missions:
+        return []
+    from pico_bt.core.problems import closest_name
+
+    return [
+        index.problem(
+            ("mission",),
+            f"unknown mission '{name}'; installed: {', '.join(sorted(missions)) or 'none'}",
+            suggestion=closest_name(name, list(missions)),
+        )
+    ]
+
+
+def load_map(path: str | Path, *, missions: Collection[str] | None = None) -> WorldMap:
+    """Load any supported map file into a ``WorldMap``; refusals raise ``InputError``.
+
+    ``missions``: the installed missions' names; when given, a map naming another is refused.
+    """
     p = Path(path)
     data, index = load_yaml(p)
     file = str(p)
@@ -347,7 +367,7 @@ def load_map(path: str | Path) -> WorldMap:
         m = WorldMap(
             name=p.stem,
             description=f"EMC 2019 JSON map {p.name}",
-            mission="hospital",
+            mission=None,
             start=_emc_json_start(data),
             walls=walls,
             source=file,
@@ -368,6 +388,9 @@ def load_map(path: str | Path) -> WorldMap:
         doc = model.model_validate(data)
     except ValidationError as exc:
         raise InputError(pydantic_problems(exc, index)) from None
+    unknown = _check_mission(doc.mission, missions, index)
+    if unknown:
+        raise InputError(unknown)
 
     if isinstance(doc, VectorMapFile):
         walls = (

@@ -21,7 +21,8 @@ from pico_bt.core import keys
 from pico_bt.core.geometry import wrap_angle
 from pico_bt.core.io import ROBOT_RADIUS, Command
 from pico_bt.core.scan import ScanPoints
-from pico_bt.perception.detection import ExitParams, fit_lines
+from pico_bt.perception.exits import ExitParams
+from pico_bt.perception.lines import fit_lines
 from tests.behaviours.helpers import Board, scan_at, segments, tick_n
 
 ROOM_X = 4.0  # m, the room is [0, ROOM_X] x [0, ROOM_Y]; the exit is in its east wall

@@ -14,7 +14,7 @@ import pytest
 from py_trees.common import Status
 
 from pico_bt.behaviours import default_registry
-from pico_bt.missions.scoring import past_finish_line
+from pico_bt.missions.escape_room.scoring import past_finish_line
 from pico_bt.runtime.runner import MissionRunner
 from pico_bt.sim.simio import SimIO
 from pico_bt.trees.loader import load_tree

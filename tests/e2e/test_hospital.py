@@ -2,7 +2,7 @@
 
 Each run must explore every room, park against the parking wall, find the object, touch
 nothing, and finish within the 10 minutes of the challenge, judged from the simulator's
-ground truth (``pico_bt.missions.scoring.score_hospital``). The default map runs under both profiles
+ground truth (``pico_bt.missions.hospital.scoring.score_hospital``). The default map runs under both profiles
 and phase 2 runs alone from the world model phase 1 saved; the other bundled layouts and 30
 generated hospitals (fixed seeds) are the long sweep (``-m slow``; CI runs it).
 """
@@ -16,9 +16,10 @@ from typing import Any
 import pytest
 
 from pico_bt.behaviours import default_registry
-from pico_bt.runtime.run import RunOptions, run_mission
+from pico_bt.missions.generated import generate_map
+from pico_bt.session.run import RunOptions, run_mission
 from pico_bt.sim.simio import SimIO
-from pico_bt.worlds.mapgen import generate_map, write_map
+from pico_bt.worlds.generation import write_map
 
 PROJECT = Path(__file__).resolve().parents[2]
 TREE = PROJECT / "trees" / "hospital.yaml"
@@ -46,7 +47,7 @@ def run(
         seed=seed,
         profile=profile,
         out=out,
-        world_model=world_model,
+        inputs={"world_model": world_model},
         log=False,
         progress=False,
     )

@@ -316,7 +316,7 @@ def drive_tour(world: WorldMap, seed: int, build_map: bool) -> dict[str, float]:
     """Drive the tour with the simulator, steering on the localised pose; returns the worst
     localisation and raw-odometry errors against the simulator's true pose."""
     from pico_bt.core.scan import scan_to_points
-    from pico_bt.perception.detection import fit_lines
+    from pico_bt.perception.lines import fit_lines
     from pico_bt.sim.simio import SimIO
 
     io = SimIO(world, "realistic", seed)
@@ -388,7 +388,7 @@ def test_sim_tour_of_the_hospital_localised_against_the_known_map(hospital: Worl
 @pytest.mark.skipif(not HAS_SIM, reason="pico_bt.sim.simio (the simulator) is not there yet")
 def test_sim_tour_of_the_hospital_with_walls_mapped_as_it_goes(hospital: WorldMap) -> None:
     """Phase 1: no map; walls accumulate from the lines fitted in each corrected scan."""
-    pytest.importorskip("pico_bt.perception.detection")
+    pytest.importorskip("pico_bt.perception.lines")
     w = drive_tour(hospital, seed=1, build_map=True)
     print(
         f"\nmapped as it goes: localised error max {w['pos'] * 100:.1f} cm / "

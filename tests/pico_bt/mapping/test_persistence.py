@@ -8,6 +8,7 @@ from pathlib import Path
 
 import pytest
 
+from pico_bt.core import files
 from pico_bt.core.problems import InputError
 from pico_bt.mapping import persistence
 from pico_bt.mapping.persistence import SCHEMA, VERSION, load_world_model, save_world_model
@@ -74,7 +75,7 @@ def test_a_crash_mid_write_leaves_the_old_file_and_no_temporary(
         def boom(*_: object) -> None:
             raise Crash("power cut before the rename")
 
-        monkeypatch.setattr(persistence.os, "replace", boom)
+        monkeypatch.setattr(files.os, "replace", boom)  # the atomic write (core.files)
     else:
         real_fsync = os.fsync
 
@@ -82,7 +83,7 @@ def test_a_crash_mid_write_leaves_the_old_file_and_no_temporary(
             real_fsync(fd)
             raise Crash("power cut after half the write")
 
-        monkeypatch.setattr(persistence.os, "fsync", half_written)
+        monkeypatch.setattr(files.os, "fsync", half_written)
     with pytest.raises(Crash):
         save_world_model(explored_model(), path)
     assert snapshot(tmp_path) == before

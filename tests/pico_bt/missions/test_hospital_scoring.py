@@ -1,4 +1,4 @@
-"""Hospital scoring from ground truth and the tour lower bound (pico_bt.missions.scoring, pico_bt.control.paths)."""
+"""Hospital scoring from ground truth and the tour lower bound (pico_bt.missions.hospital.scoring, .bound)."""
 
 from __future__ import annotations
 
@@ -7,9 +7,14 @@ import math
 import numpy as np
 import pytest
 
-from pico_bt.control.paths import hospital_tour_lower_bound, room_entry_points
 from pico_bt.mapping.world_model import Corner, Room, WorldModel, new_world_model
-from pico_bt.missions.scoring import FOUND_PHRASE, PARKED_PHRASE, rooms_found, score_hospital
+from pico_bt.missions.hospital.bound import hospital_tour_lower_bound, room_entry_points
+from pico_bt.missions.hospital.scoring import (
+    FOUND_PHRASE,
+    PARKED_PHRASE,
+    rooms_found,
+    score_hospital,
+)
 from pico_bt.worlds.maps import load_map, point_in_polygon
 from tests.paths import PROJECT
 

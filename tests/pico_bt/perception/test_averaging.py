@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from pico_bt.perception.averaging import AveragingParams, average_features
-from pico_bt.perception.detection import ScanDirection
+from pico_bt.perception.exits import ScanDirection
 from pico_bt.perception.features import (
     Corner,
     CornerKind,

@@ -25,21 +25,11 @@ from pico_bt.core.io import (
     FloatArray,
     LaserData,
 )
-from pico_bt.core.scan import ScanPoints, scan_to_points
+from pico_bt.core.scan import ScanPoints, closest_point, scan_to_points
 from pico_bt.core.scan import closest_point as scan_closest_point
-from pico_bt.perception.detection import (
-    Exit,
-    ExitParams,
-    FurthestPointParams,
-    LineParams,
-    ScanDirection,
-    closest_point,
-    detect_exits,
-    fit_lines,
-    furthest_point,
-    reject_isolated_returns,
-    segment_scan,
-)
+from pico_bt.perception.exits import Exit, ExitParams, ScanDirection, detect_exits
+from pico_bt.perception.furthest import FurthestPointParams, furthest_point
+from pico_bt.perception.lines import LineParams, fit_lines, reject_isolated_returns, segment_scan
 from pico_bt.sim.laser import cast_rays
 
 INCREMENT = (PICO_ANGLE_MAX - PICO_ANGLE_MIN) / (PICO_BEAMS - 1)

@@ -11,7 +11,7 @@ import pytest
 from pico_bt.core.io import FloatArray
 from pico_bt.core.scan import ScanPoints
 from pico_bt.perception.averaging import AveragedDoor
-from pico_bt.perception.detection import Exit, ScanDirection, segment_scan
+from pico_bt.perception.exits import Exit, ScanDirection
 from pico_bt.perception.features import (
     CornerKind,
     Door,
@@ -22,6 +22,7 @@ from pico_bt.perception.features import (
     extract_features,
     to_frame,
 )
+from pico_bt.perception.lines import segment_scan
 from tests.pico_bt.perception.test_detection import (
     Pose,
     escape_room,

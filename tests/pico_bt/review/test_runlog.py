@@ -31,8 +31,8 @@ from pico_bt.review.runlog import (
     read_run_log,
     to_jsonable,
 )
-from pico_bt.runtime.run import RunOptions, run_mission
 from pico_bt.runtime.runner import MissionRunner
+from pico_bt.session.run import RunOptions, run_mission
 from pico_bt.trees.loader import load_tree
 from tests.paths import PROJECT
 
@@ -179,7 +179,7 @@ def test_a_cut_log_reads_up_to_its_last_whole_tick(escape_log: Path, tmp_path: P
 def test_a_run_that_crashes_leaves_a_log_up_to_its_last_tick(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    from pico_bt.runtime.run import Progress
+    from pico_bt.session.run import Progress
 
     def crash(self: Progress, info: typing.Any) -> None:
         if info.tick == 40:
@@ -364,7 +364,7 @@ def test_blackboard_copies_see_every_change_and_reuse_what_did_not() -> None:
 
 
 def test_memo_copies_are_the_fresh_copies() -> None:
-    from pico_bt.review.runlog import _Copier
+    from pico_bt.review.runlog.values import Copier as _Copier
 
     values: list[typing.Any] = [
         [1, 2.5, "s", None, True, (1, 2)],
@@ -388,7 +388,7 @@ def test_memo_copies_are_the_fresh_copies() -> None:
 
 
 def test_blackboard_patches_read_back_as_whole_copies(tmp_path: Path) -> None:
-    from pico_bt.review.runlog import _frames
+    from pico_bt.review.runlog.reader import _frames
 
     root = py_trees.behaviours.Success(name="A")
     writer = RunLogWriter(tmp_path / "p.pblog", root)
@@ -430,7 +430,7 @@ def test_blackboard_patches_read_back_as_whole_copies(tmp_path: Path) -> None:
 
 
 def test_a_real_run_logs_patches_and_reads_them_back(escape_log: Path) -> None:
-    from pico_bt.review.runlog import _frames
+    from pico_bt.review.runlog.reader import _frames
 
     frames, truncated = _frames(escape_log.read_bytes())
     assert not truncated

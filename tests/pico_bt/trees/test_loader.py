@@ -96,13 +96,16 @@ def write(folder: Path, name: str, text: str) -> Path:
     return path
 
 
+MISSIONS = ("escape_room", "hospital")  # the installed missions' names, as the CLI passes them
+
+
 def problems_of(
     path: Path, registry: Registry
 ) -> list[tuple[str, int | None, str, str, str | None]]:
     """(file name, line, node path, message, suggestion) of every problem, in order."""
     with pytest.raises(InputError) as info:
-        load_tree(path, registry)
-    assert validate_tree(path, registry) == info.value.problems
+        load_tree(path, registry, missions=MISSIONS)
+    assert validate_tree(path, registry, missions=MISSIONS) == info.value.problems
     return [
         (Path(p.file).name, p.line, p.where, p.message, p.suggestion) for p in info.value.problems
     ]
@@ -454,7 +457,7 @@ def test_missing_root_and_bad_header(tmp_path: Path, registry: Registry) -> None
             "t.yaml",
             2,
             "mission",
-            "Input should be 'hospital' or 'escape_room'",
+            "unknown mission 'escape'; installed: escape_room, hospital",
             "escape_room",
         ),
         ("t.yaml", 3, "tick_rate", "unknown key", "tick_hz"),

@@ -314,7 +314,7 @@ def test_emc_2019_json_map_loads_directly(shared_data: Path) -> None:
     path = shared_data / "emc" / "finalmap.json"
     doc = json.loads(path.read_text(encoding="utf-8"))
     m = load_map(path)
-    assert m.mission == "hospital"
+    assert m.mission is None  # a bare EMC JSON map names no mission: the tree's applies
     assert m.name == "finalmap"
     assert np.allclose(m.walls, emc_json_segments(doc))  # walls and cabinets
     # (where the robot starts is not asserted: the spec's "at the origin" is this map's

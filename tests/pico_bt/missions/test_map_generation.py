@@ -1,4 +1,4 @@
-"""pico_bt.worlds.mapgen and ``pico-bt map``: generated maps follow the challenge rules, load, repeat."""
+"""pico_bt.missions.generated, the missions' generators, pico_bt.worlds.generation and ``pico-bt map``: generated maps follow the challenge rules, load, repeat."""
 
 from __future__ import annotations
 
@@ -14,17 +14,17 @@ from PIL import Image
 
 from pico_bt.cli import main
 from pico_bt.core.problems import InputError
-from pico_bt.worlds.mapgen import (
-    MISSIONS,
+from pico_bt.missions.generated import (
     check_generated,
     generate_map,
-    map_yaml,
+    generating_missions,
     summarize,
-    write_map,
 )
+from pico_bt.worlds.generation import map_yaml, write_map
 from pico_bt.worlds.maps import load_map
 from tests.paths import PROJECT
 
+MISSIONS = generating_missions()
 SWEEP = range(200)  # seeds every rule is checked on
 LOAD_QUICK = range(20)  # seeds loaded through load_map in the quick suite (YAML parsing is slow)
 
@@ -40,9 +40,9 @@ def escape_rooms() -> list[dict[str, Any]]:
 
 
 def _depths(doc: dict[str, Any]) -> dict[str, int]:
-    from pico_bt.worlds.mapgen import _door_depths
+    from pico_bt.missions.hospital.map_rules import door_depths
 
-    return _door_depths(doc)
+    return door_depths(doc)
 
 
 # --- the rules, on many seeds --------------------------------------------------------------

@@ -1,0 +1,71 @@
+"""What every command shares: exit codes, printing problems, the plug-in registries.
+
+This package is the composition root: the one place in ``pico_bt`` that picks the
+behaviours (``pico_bt.behaviours.default_registry``), the missions
+(``pico_bt.missions.default_missions``) and the IO (the simulator).
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from functools import cache
+from pathlib import Path
+from typing import Any
+
+from pico_bt.core.problems import InputError, Problem
+
+EXIT_OK = 0
+EXIT_FAILED = 1
+EXIT_BAD_INPUT = 2
+
+
+@cache
+def behaviour_registry() -> Any:
+    """Every node type a tree file may name."""
+    from pico_bt.behaviours import default_registry
+
+    return default_registry()
+
+
+@cache
+def mission_registry() -> Any:
+    """The built-in missions and every installed plug-in (broken plug-ins are reported)."""
+    from pico_bt.missions import default_missions
+
+    missions = default_missions()
+    for broken in missions.broken:
+        print(f"warning: mission plug-in not loaded: {broken}", file=sys.stderr)
+    return missions
+
+
+def print_problems(exc: InputError) -> None:
+    for p in exc.problems:
+        print(f"error: {p}", file=sys.stderr)
+    n = len(exc.problems)
+    print(f"{n} problem{'s' if n != 1 else ''} found; nothing was written.", file=sys.stderr)
+
+
+def bad_input(exc: InputError) -> int:
+    print_problems(exc)
+    return EXIT_BAD_INPUT
+
+
+def make_sim_io(world: Any, profile: str, seed: int) -> Any:
+    from pico_bt.sim.simio import SimIO
+
+    return SimIO(world, profile=profile, seed=seed)
+
+
+def output_problems(out: Path, flag: str, suffix: str | None = None) -> list[Problem]:
+    """Why ``out`` cannot be written (checked before any work), or []."""
+    if suffix is not None and out.suffix.lower() != suffix:
+        return [Problem(flag, None, "", f"'{out}' must end in {suffix}")]
+    if out.is_dir():
+        return [Problem(str(out), None, "", "is a folder; give a file name")]
+    folder = out.parent
+    if not folder.is_dir():
+        return [Problem(str(out), None, "", f"cannot write: folder '{folder}' does not exist")]
+    if not os.access(folder, os.W_OK) or (out.exists() and not os.access(out, os.W_OK)):
+        return [Problem(str(out), None, "", "cannot write: permission denied")]
+    return []

@@ -1,0 +1,101 @@
+"""``pico-bt map generate | show``: random maps that follow a mission's rules; map pictures."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import Any
+
+from pico_bt.cli.common import EXIT_OK, bad_input, mission_registry, output_problems
+from pico_bt.core.files import atomic_path
+from pico_bt.core.problems import InputError, Problem, closest_name
+
+
+def cmd_map_generate(args: argparse.Namespace) -> int:
+    from pico_bt.missions.generated import generate_map, generating_missions, summarize
+    from pico_bt.worlds.generation import write_map
+
+    missions = mission_registry()
+    names = generating_missions(missions)
+    out = Path(args.output)
+    problems: list[Problem] = []
+    if args.mission not in names:
+        problems.append(
+            Problem(
+                "--mission",
+                None,
+                "",
+                f"unknown mission '{args.mission}'; valid: {' | '.join(names)}",
+                closest_name(args.mission, names),
+            )
+        )
+    else:
+        styles = missions.get(args.mission).map_styles
+        if args.style not in styles:
+            problems.append(
+                Problem(
+                    "--style",
+                    None,
+                    "",
+                    f"mission '{args.mission}' has no map style '{args.style}'; valid: "
+                    + " | ".join(styles),
+                    closest_name(args.style, styles),
+                )
+            )
+    if args.seed < 0:
+        problems.append(Problem("--seed", None, "", f"must be >= 0, not {args.seed}"))
+    problems += output_problems(out, "-o")
+    if problems:
+        return bad_input(InputError(problems))
+    doc = generate_map(args.mission, args.seed, args.style, missions)
+    try:
+        write_map(doc, out)
+    except InputError as exc:
+        return bad_input(exc)
+    except OSError as exc:
+        return bad_input(InputError([Problem(str(out), None, "", f"cannot write: {exc}")]))
+    print(f"wrote {out}: {summarize(doc, missions)}")
+    return EXIT_OK
+
+
+def cmd_map_show(args: argparse.Namespace) -> int:
+    from pico_bt.worlds.maps import load_map
+    from pico_bt.worlds.pictures import draw_map
+
+    src = Path(args.map)
+    out = Path(args.output) if args.output else Path(src.with_suffix(".png").name)
+    problems: list[Problem] = []
+    try:
+        world = load_map(src, missions=mission_registry().names())
+    except InputError as exc:
+        problems += exc.problems
+    problems += output_problems(out, "-o", ".png")
+    if problems:
+        return bad_input(InputError(problems))
+    try:
+        with atomic_path(out, suffix=".png") as tmp:
+            title = f"{src.name}: {world.name} ({world.mission or 'no mission named'})"
+            draw_map(world, tmp, title=title)
+    except OSError as exc:
+        return bad_input(InputError([Problem(str(out), None, "", f"cannot write: {exc}")]))
+    print(f"wrote {out}")
+    return EXIT_OK
+
+
+def add_parser(sub: Any) -> None:
+    maps = sub.add_parser("map", help="generate and draw maps")
+    map_sub = maps.add_subparsers(dest="map_command", required=True)
+    gen = map_sub.add_parser("generate", help="write a random map that follows a mission's rules")
+    gen.add_argument(
+        "--mission",
+        required=True,
+        help="a mission that generates maps (an installed mission's name)",
+    )
+    gen.add_argument("--style", default="default", help="the mission's map style (default)")
+    gen.add_argument("--seed", type=int, default=0, help="random seed; a seed repeats a map")
+    gen.add_argument("-o", "--output", required=True, help="map file to write (YAML)")
+    gen.set_defaults(func=cmd_map_generate)
+    show = map_sub.add_parser("show", help="draw a map as PNG")
+    show.add_argument("map", help="map file")
+    show.add_argument("-o", "--output", help="PNG file to write (default: MAP.png here)")
+    show.set_defaults(func=cmd_map_show)

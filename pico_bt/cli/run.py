@@ -1,0 +1,144 @@
+"""``pico-bt run TREE``: a mission against the simulator (``specs/cli.md``)."""
+
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+from typing import Any
+
+from pico_bt.cli.common import (
+    EXIT_FAILED,
+    EXIT_OK,
+    bad_input,
+    behaviour_registry,
+    make_sim_io,
+    mission_registry,
+)
+from pico_bt.core.problems import InputError, Problem, closest_name
+
+
+def default_out_dir(tree: Path, seed: int) -> Path:
+    stamp = time.strftime("%Y%m%d-%H%M%S")
+    base = Path("runs") / f"{tree.stem}-{stamp}-seed{seed}"
+    out = base
+    k = 1
+    while out.exists():
+        k += 1
+        out = Path(f"{base}-{k}")
+    return out
+
+
+def resolve_tree(name: str, missions: Any) -> Path:
+    """A tree file from what the user typed: a path, a bundled tree's name (its file name
+    under ``trees/`` without ``.yaml``) or a mission's name (its default tree); ``InputError`` with the closest names otherwise."""
+    from pico_bt.core.bundled import bundled_file, bundled_names
+
+    path = Path(name)
+    if path.exists() or path.suffix in (".yaml", ".yml", ".json"):
+        return path  # the loader refuses a missing file with its own message
+    found = bundled_file("trees", name)
+    if found is None and name in missions:
+        default = missions.get(name).default_tree
+        if default:
+            found = Path(default) if Path(default).is_file() else bundled_file("trees", default)
+    if found is not None:
+        return found
+    names = bundled_names("trees")
+    raise InputError(
+        [
+            Problem(
+                name,
+                None,
+                "",
+                "no such tree file, bundled tree or mission; bundled trees: "
+                + ", ".join(n for n in names if "/" not in n),
+                closest_name(name, names + missions.names()),
+            )
+        ]
+    )
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    from pico_bt.session.run import RunOptions, run_mission
+    from pico_bt.sim.profiles import PROFILES
+
+    missions = mission_registry()
+    problems: list[Problem] = []
+    try:
+        tree_path = resolve_tree(args.tree, missions)
+    except InputError as exc:
+        return bad_input(exc)
+    if args.profile not in PROFILES:
+        problems.append(
+            Problem(
+                "--profile",
+                None,
+                "",
+                f"unknown profile '{args.profile}'; valid: {', '.join(sorted(PROFILES))}",
+                closest_name(args.profile, PROFILES),
+            )
+        )
+    out = Path(args.out) if args.out else default_out_dir(tree_path, args.seed)
+    if out.exists() and (out / "summary.json").exists() and not args.force:
+        problems.append(
+            Problem(
+                str(out),
+                None,
+                "",
+                "holds a previous run (summary.json); choose another --out or pass --force",
+            )
+        )
+    if problems:
+        return bad_input(InputError(problems))
+    options = RunOptions(
+        tree=tree_path,
+        map=Path(args.map) if args.map else None,
+        seed=args.seed,
+        profile=args.profile,
+        out=out,
+        inputs={"world_model": Path(args.world_model)} if args.world_model else {},
+        log=not args.no_log,
+        time_limit_s=args.time_limit,
+        tick_hz=args.tick_hz,
+        progress=not args.quiet,
+    )
+    try:
+        summary = run_mission(options, behaviour_registry(), make_sim_io, missions)
+    except InputError as exc:
+        return bad_input(exc)
+    ok = bool(summary["success"])
+    word = "SUCCESS" if ok else "FAILED"
+    print(
+        f"{word}: {summary['result']} (sim {summary['sim_time_s']:.1f} s, wall {summary['wall_time_s']:.2f} s, "
+        f"collisions {summary['collisions']}, min clearance {summary['min_clearance_m']:.3f} m) -> {out}"
+    )
+    return EXIT_OK if ok else EXIT_FAILED
+
+
+def add_parser(sub: Any) -> None:
+    run = sub.add_parser("run", help="run a mission tree against the simulator")
+    run.add_argument(
+        "tree", help="the mission tree: a YAML file, a bundled tree's name or a mission's name"
+    )
+    run.add_argument("--map", help="map file (default: the map the tree names)")
+    run.add_argument(
+        "--seed", type=int, default=0, help="random seed; a seed repeats a run exactly"
+    )
+    run.add_argument("--out", help="output folder (default: a new folder under runs/)")
+    run.add_argument(
+        "--profile", default="realistic", help="simulator profile: emc2018 | realistic"
+    )
+    run.add_argument(
+        "--world-model", help="saved world model JSON, for missions that read one (phase 2)"
+    )
+    run.add_argument("--no-log", action="store_true", help="do not write the per-tick run log")
+    run.add_argument(
+        "--time-limit", type=float, default=None, help="override the tree's time limit, s"
+    )
+    run.add_argument(
+        "--tick-hz", type=float, default=None, help="override the tree's tick rate, Hz"
+    )
+    run.add_argument("--quiet", action="store_true", help="no progress line")
+    run.add_argument("--force", action="store_true", help="overwrite a previous run in --out")
+    run.set_defaults(func=cmd_run)

@@ -1,0 +1,345 @@
+"""The run log's format: one file per run, streamed tick by tick, read back whole.
+
+Written by ``RunLogWriter`` (``writer``), a runner observer (``MissionRunner.add_observer``) plus a
+py_trees visitor (``BehaviourTree.add_visitor``) that sees every node as it is ticked, so a
+child that its parent invalidates later in the same tick is still logged with what it did.
+Nothing is recorded from inside behaviours. Read by ``read_run_log`` (``reader``). This module holds the constants, the scan encoding
+and the records both sides share; ``values`` makes the JSON copies of blackboard values.
+
+The file
+--------
+
+``MAGIC`` (8 bytes), then one record per frame: ``<u32 text length><u32 blob length>
+<u32 crc32 of both>``, the text chunk and the blob chunk. The text chunks are the successive
+outputs of ONE zlib stream, the blob chunks of another (run-length strategy: it suits the
+scans best and costs least), each flushed with ``Z_SYNC_FLUSH`` after every frame: a chunk
+decompresses, given the ones before it, to exactly its frame's part, and the text stream
+shares its window across ticks (node names, feedback texts and keys that repeat cost almost
+nothing). Every record goes to the file in one unbuffered write as its tick ends, so a
+crashed or killed run reads up to its last whole tick: the reader stops at the first short
+or corrupt record and says so (``RunLog.truncated``).
+
+A frame's text is ``<u8 kind>`` and a UTF-8 JSON object; its blob is binary (maybe empty).
+Kinds: ``HEADER`` (first), ``TICK`` (one per tick), ``END`` (on a clean close).
+
+The header (``LogHeader``): format and version, the tree file (as given and resolved, with
+the SHA-256 of every file it includes), the map file, its walls, objects and start pose,
+seed, profile, mission, tick rate, time limit, and the node table: per node its index
+(preorder), name, type, kind, parent index, unique path (``pico_bt.trees.loader``), file
+and line, whether it is a safety decorator, and its status before the first tick.
+
+A tick (``TickRecord``; JSON keys in brackets, absent when empty):
+
+* ``[k]`` tick number, ``[t]`` IO time (s);
+* ``[v]`` the nodes ticked, in the order py_trees visited them;
+* ``[s]``, ``[f]``: status and feedback message of every node as it was *during* the tick
+  (a ticked node: at its visit; any other: at the end of the tick), stored as changes
+  against the previous tick (``[[node, "S"|"F"|"R"|"I"], ...]``, ``[[node, text], ...]``);
+  ``[e]``: ticked nodes whose status at the end of the tick differs from that (invalidated
+  by a parent after their visit);
+* ``[bb]``, ``[bbp]``, ``[bbx]``: blackboard keys changed and removed since the previous
+  tick; the sensor keys the IO section holds are skipped (``SKIPPED_KEYS``). A changed key's
+  JSON-able copy (``to_jsonable``) goes whole in ``bb``, or, when it is a JSON object with
+  the same keys in the same order as the key's last copy, as a patch in ``bbp``: only the
+  entries that differ (``{"/world_model": {"pose": {...}}}``: the copy is the last one
+  updated with them). ``TickRecord.blackboard`` holds whole copies either way;
+* ``[o]``, ``[ef]``: odometry ``[x, y, a, timestamp]`` and control effort
+  ``[x, y, th, timestamp]``, present only on the ticks a NEW message arrived;
+  ``[sc]``: the new scan's encoding, beam count and ``[range_min, range_max, angle_min,
+  angle_max, angle_increment, timestamp]``, its ranges in the blob (``encode_ranges``);
+* ``[c]`` the command sent ``[vx, vy, va, blind_reverse]``; ``[p]`` the true pose (simulator);
+* ``[ev]`` events: ``speech``, ``contact``, ``safety`` (a safety decorator took over or
+  released: it was ticked without ticking its child), ``phase`` (``/phase`` changed).
+
+Sizes (``bench/bench_runlog.py``): scans quantised to whole millimetres are stored as
+uint16 mm, delta-coded beam to beam, zig-zagged and byte-shuffled (the high bytes of small
+deltas are all zero) before zlib: about 0.7-0.85 kB a scan; the text stream (zlib level 1)
+adds about 0.25-0.35 kB a tick (about 1.2 kB a tick in all on the 10-minute mission, 7 MB for 10 min).
+Floats go as JSON ``repr``, which reads back bit for bit, so input replay
+(``pico_bt.review.replay``) feeds the tree exactly what it saw.
+
+Cost (``bench/bench_runlog.py`` measures it on both bundled missions): per tick
+the recorder reads every node's status and feedback (a C-level pass over the tree), the
+visitor's capture of the ticked ones, and the blackboard, copying again only what may have
+changed: a key still holding the same deeply frozen object is skipped, and a new copy reuses
+the copies of the parts met again (``_Copier``), so a new world model that differs from the
+last in its pose costs a pose. Version 1 (whole copies only) is no longer read.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import struct
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import numpy.typing as npt
+from py_trees.common import Status
+from pydantic import BaseModel, ConfigDict
+
+from pico_bt.core.io import Command, ControlEffort, LaserData, OdometryData
+
+if TYPE_CHECKING:
+    pass
+
+
+FORMAT = "pico-bt/run-log"
+
+
+VERSION = 2  # 2: blackboard patches (``bbp``)
+
+
+MAGIC = b"PBLOG\x00\x01\n"
+
+
+LOG_NAME = "run.pblog"  # what ``pico-bt run`` writes in its output folder
+
+
+HEADER, TICK, END = 1, 2, 3
+
+
+RECORD = struct.Struct("<III")  # text chunk length, blob chunk length, crc32 of both
+
+
+ZLIB_LEVEL = 1  # of the text stream (JSON): half the time of level 6, ~15 % bigger
+
+
+STATUS_CODE: dict[Status, str] = {
+    Status.SUCCESS: "S",
+    Status.FAILURE: "F",
+    Status.RUNNING: "R",
+    Status.INVALID: "I",
+}
+
+
+CODE_STATUS: dict[str, Status] = {v: k for k, v in STATUS_CODE.items()}
+
+
+SCAN_MM = "mm16d"  # uint16 millimetres, delta-coded, zig-zagged, byte-shuffled
+
+
+SCAN_F32 = "f32"  # float32, byte-shuffled (exact when the ranges are float32 values)
+
+
+SCAN_F64 = "f64"  # float64, byte-shuffled (always exact)
+
+
+MM_PER_M = 1000.0
+
+
+def shuffle(raw: bytes, width: int) -> bytes:
+    """Byte-plane shuffle: all first bytes, then all second bytes, ..."""
+    return np.frombuffer(raw, dtype=np.uint8).reshape(-1, width).T.tobytes()
+
+
+def unshuffle(data: bytes, width: int) -> bytes:
+    return np.frombuffer(data, dtype=np.uint8).reshape(width, -1).T.tobytes()
+
+
+U2, I2 = np.dtype("<u2"), np.dtype("<i2")
+
+
+def encode_ranges(ranges: npt.NDArray[np.float64]) -> tuple[str, bytes]:
+    """The ranges as bytes, losslessly: ``(encoding, data)``.
+
+    Whole millimetres (``mm / 1000`` gives back the very same floats, all in
+    ``0..65.535`` m) go as uint16 mm, delta-coded beam to beam; otherwise float32 when that
+    is exact, else float64.
+    """
+    r = np.ascontiguousarray(ranges, dtype=np.float64)
+    n = len(r)
+    if n == 0:
+        return SCAN_MM, b""
+    mm = r * MM_PER_M
+    np.rint(mm, out=mm)
+    # (NaN and inf fail the range test: min/max of them compare false)
+    if mm.min() >= 0.0 and mm.max() <= 65535.0:
+        m16 = mm.astype(U2)
+        # bit for bit (so -0.0 is not taken for 0.0)
+        if np.divide(m16, MM_PER_M).tobytes() == r.tobytes():
+            d = m16.view(I2)
+            delta = np.empty(n, dtype=I2)
+            delta[0] = d[0]
+            np.subtract(d[1:], d[:-1], out=delta[1:])  # wraps mod 2^16
+            zig = (delta << 1) ^ (delta >> 15)  # zig-zag: small magnitudes, small numbers
+            return SCAN_MM, zig.view(np.uint8).reshape(n, 2).T.tobytes()
+    f32 = r.astype(np.float32)
+    if np.array_equal(f32.astype(np.float64), r, equal_nan=True):
+        return SCAN_F32, shuffle(f32.astype("<f4").tobytes(), 4)
+    return SCAN_F64, shuffle(r.astype("<f8").tobytes(), 8)
+
+
+def decode_ranges(encoding: str, data: bytes, n: int) -> npt.NDArray[np.float64]:
+    """Inverse of ``encode_ranges``."""
+    if encoding == SCAN_MM:
+        zig = np.frombuffer(unshuffle(data, 2), dtype="<u2").astype(np.uint16)
+        delta = (zig >> 1).view(np.int16) ^ -(zig & 1).view(np.int16)
+        mm = np.cumsum(delta.view(np.uint16), dtype=np.uint16)  # mod 2^16, as encoded
+        out = mm.astype(np.float64) / MM_PER_M
+    elif encoding == SCAN_F32:
+        out = np.frombuffer(unshuffle(data, 4), dtype="<f4").astype(np.float64)
+    elif encoding == SCAN_F64:
+        out = np.frombuffer(unshuffle(data, 8), dtype="<f8").astype(np.float64)
+    else:
+        raise ValueError(f"unknown scan encoding {encoding!r}")
+    if len(out) != n:
+        raise ValueError(f"scan has {len(out)} beams, header says {n}")
+    return out
+
+
+def scan_bytes_per_beam(encoding: str) -> int:
+    return {SCAN_MM: 2, SCAN_F32: 4, SCAN_F64: 8}[encoding]
+
+
+@dataclass(frozen=True)
+class NodeInfo:
+    """One node of the logged tree (``index`` is its place in preorder)."""
+
+    index: int
+    name: str
+    type: str
+    kind: str
+    parent: int | None
+    path: str
+    is_safety: bool = False
+    file: str | None = None
+    line: int | None = None
+    memory: bool | None = None  # composites: Sequence/Selector with memory
+
+    def as_json(self) -> dict[str, Any]:
+        return dataclasses.asdict(self)
+
+
+@dataclass
+class TickRecord:
+    """One tick as logged, with every node's status and feedback in full."""
+
+    tick: int
+    time: float
+    ticked: tuple[int, ...]  # node indices in visiting order
+    statuses: tuple[Status, ...]  # per node, during the tick
+    feedback: tuple[str, ...]  # per node, during the tick
+    ended: dict[int, Status] = field(default_factory=dict)  # ticked, then changed this tick
+    blackboard: dict[str, Any] = field(default_factory=dict)  # changed keys: JSON-able copies
+    removed: tuple[str, ...] = ()  # blackboard keys gone since the last tick
+    laser: LaserData | None = None  # only when new this tick
+    odometry: OdometryData | None = None  # only when new this tick
+    effort: ControlEffort | None = None  # only when new this tick
+    command: Command = field(default_factory=Command)  # what was sent to the base
+    pose: tuple[float, float, float] | None = None  # true pose (simulator)
+    events: tuple[dict[str, Any], ...] = ()
+
+    def status_of(self, node: int) -> Status:
+        return self.statuses[node]
+
+
+class HeaderModel(BaseModel):
+    """The header's required fields (others are kept in ``LogHeader.raw``)."""
+
+    model_config = ConfigDict(extra="allow")
+
+    format: str
+    version: int
+    tree: str
+    nodes: list[dict[str, Any]]
+    initial_statuses: str
+    initial_feedback: list[str]
+
+
+@dataclass
+class LogHeader:
+    """The first record: what ran, where, and the node table."""
+
+    raw: dict[str, Any]
+    nodes: tuple[NodeInfo, ...]
+    initial_statuses: tuple[Status, ...]
+    initial_feedback: tuple[str, ...]
+
+    @property
+    def version(self) -> int:
+        return int(self.raw["version"])
+
+    @property
+    def tree(self) -> str:
+        return str(self.raw["tree"])
+
+    @property
+    def tree_resolved(self) -> str | None:
+        v = self.raw.get("tree_resolved")
+        return str(v) if v else None
+
+    @property
+    def seed(self) -> int:
+        return int(self.raw.get("seed", 0))
+
+    @property
+    def tick_hz(self) -> float | None:
+        v = self.raw.get("tick_hz")
+        return float(v) if v is not None else None
+
+    @property
+    def time_limit_s(self) -> float | None:
+        v = self.raw.get("time_limit_s")
+        return float(v) if v is not None else None
+
+    @property
+    def walls(self) -> npt.NDArray[np.float64]:
+        return np.asarray(self.raw.get("walls", []), dtype=float).reshape(-1, 4)
+
+    @property
+    def start(self) -> tuple[float, float, float] | None:
+        s = self.raw.get("start")
+        return (float(s[0]), float(s[1]), float(s[2])) if s else None
+
+    def node_index(self) -> dict[str, int]:
+        return {n.path: n.index for n in self.nodes}
+
+
+@dataclass
+class RunLog:
+    """A run log as read back: header, ticks in order, and how the file ended."""
+
+    path: Path
+    header: LogHeader
+    ticks: list[TickRecord]
+    end: dict[str, Any] | None  # the END record (None: the run did not close the log)
+    truncated: bool  # the file ends in a partial or corrupt record
+
+    @property
+    def nodes(self) -> tuple[NodeInfo, ...]:
+        return self.header.nodes
+
+    def position(self, tick: int) -> int:
+        """The list position of tick number ``tick`` (ticks are numbered from 0 on)."""
+        if self.ticks and 0 <= tick - self.ticks[0].tick < len(self.ticks):
+            pos = tick - self.ticks[0].tick
+            if self.ticks[pos].tick == tick:
+                return pos
+        for i, rec in enumerate(self.ticks):
+            if rec.tick == tick:
+                return i
+        raise KeyError(tick)
+
+    def blackboard_at(self, pos: int) -> dict[str, Any]:
+        """The blackboard (JSON copies, sensor keys skipped) after the tick at ``pos``."""
+        board: dict[str, Any] = dict(self.header.raw.get("initial_blackboard", {}))
+        for rec in self.ticks[: pos + 1]:
+            board.update(rec.blackboard)
+            for k in rec.removed:
+                board.pop(k, None)
+        return board
+
+    def last_laser(self, pos: int) -> LaserData | None:
+        """The newest scan at the tick at ``pos`` (kept from earlier ticks)."""
+        for rec in reversed(self.ticks[: pos + 1]):
+            if rec.laser is not None:
+                return rec.laser
+        return None
+
+    def last_odometry(self, pos: int) -> OdometryData | None:
+        for rec in reversed(self.ticks[: pos + 1]):
+            if rec.odometry is not None:
+                return rec.odometry
+        return None

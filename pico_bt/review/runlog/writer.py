@@ -1,0 +1,550 @@
+"""Writing the run log: the node table, the per-tick recorder and the streaming writer.
+
+``RunLogWriter`` is a runner observer plus a py_trees visitor (``TickRecorder``) that sees
+every node as it is ticked; each tick goes to the file in one unbuffered write as it ends,
+so a killed run reads up to its last whole tick (``format`` describes the file).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+import operator
+import zlib
+from collections.abc import Callable, Mapping, Sequence
+from itertools import compress
+from pathlib import Path
+from typing import IO, TYPE_CHECKING, Any
+from uuid import UUID
+
+import numpy as np
+import py_trees
+from py_trees.behaviour import Behaviour
+from py_trees.common import Status
+
+from pico_bt.core import keys
+from pico_bt.core.io import Command, ControlEffort, LaserData, OdometryData
+
+if TYPE_CHECKING:
+    from pico_bt.runtime.runner import MissionRunner, TickInfo
+    from pico_bt.trees.loader import LoadedTree, NodeSource
+    from pico_bt.worlds.maps import WorldMap
+from pico_bt.review.runlog.format import (
+    END,
+    FORMAT,
+    HEADER,
+    MAGIC,
+    RECORD,
+    STATUS_CODE,
+    TICK,
+    VERSION,
+    ZLIB_LEVEL,
+    NodeInfo,
+    TickRecord,
+    encode_ranges,
+)
+from pico_bt.review.runlog.values import SKIPPED_KEYS, Copier, _still, changed_entries, json_text
+
+
+def _preorder(root: Behaviour) -> list[tuple[Behaviour | None, Behaviour]]:
+    out: list[tuple[Behaviour | None, Behaviour]] = []
+    stack: list[tuple[Behaviour | None, Behaviour]] = [(None, root)]
+    while stack:
+        parent, node = stack.pop()
+        out.append((parent, node))
+        stack.extend((node, c) for c in reversed(node.children))
+    return out
+
+
+def _kind_of(node: Behaviour) -> str:
+    kind = getattr(type(node), "KIND", None)
+    if isinstance(kind, str):
+        return kind
+    if isinstance(node, py_trees.composites.Composite):
+        return "composite"
+    if isinstance(node, py_trees.decorators.Decorator):
+        return "decorator"
+    return "action"
+
+
+def node_table(root: Behaviour, sources: Mapping[UUID, NodeSource] | None = None) -> list[NodeInfo]:
+    """The tree's nodes in preorder; paths, types and kinds from the loader when given,
+    else made up from the names (``root/Name/children[i]/Child``)."""
+    sources = sources or {}
+    pairs = _preorder(root)
+    index = {node.id: i for i, (_, node) in enumerate(pairs)}
+    made_up: dict[UUID, str] = {}
+    table: list[NodeInfo] = []
+    for i, (parent, node) in enumerate(pairs):
+        src = sources.get(node.id)
+        if src is not None:
+            path, type_name, kind, safety = src.path, src.type_name, str(src.kind), src.is_safety
+            file, line = str(src.file), src.line
+        else:
+            if parent is None:
+                path = f"root/{node.name}"
+            else:
+                k = parent.children.index(node)
+                path = f"{made_up[parent.id]}/children[{k}]/{node.name}"
+            type_name, kind, file, line = type(node).__name__, _kind_of(node), None, None
+            safety = kind == "decorator" and node.name.startswith("Safety: ")
+        made_up[node.id] = path
+        memory = getattr(node, "memory", None)
+        table.append(
+            NodeInfo(
+                index=i,
+                name=node.name,
+                type=type_name,
+                kind=kind,
+                parent=None if parent is None else index[parent.id],
+                path=path,
+                is_safety=safety,
+                file=file,
+                line=line,
+                memory=memory if isinstance(memory, bool) else None,
+            )
+        )
+    return table
+
+
+def _command_json(c: Command) -> list[Any]:
+    return [c.vx, c.vy, c.va, bool(c.blind_reverse)]
+
+
+def _file_digest(path: Path) -> str | None:
+    try:
+        return hashlib.sha256(path.read_bytes()).hexdigest()
+    except OSError:
+        return None
+
+
+def run_header(
+    *,
+    tree: str | Path,
+    loaded: LoadedTree | None = None,
+    world: WorldMap | None = None,
+    map_path: str | Path | None = None,
+    seed: int = 0,
+    profile: str = "",
+    mission: str | None = None,
+    tick_hz: float | None = None,
+    time_limit_s: float | None = None,
+) -> dict[str, Any]:
+    """The header fields of a run (the writer adds the node table and initial state)."""
+    tree_path = Path(tree)
+    out: dict[str, Any] = {
+        "tree": str(tree),
+        "tree_resolved": str(tree_path.resolve()),
+        "map": str(map_path) if map_path is not None else None,
+        "seed": int(seed),
+        "profile": profile,
+        "mission": mission,
+        "tick_hz": tick_hz,
+        "time_limit_s": time_limit_s,
+    }
+    if loaded is not None:
+        out["description"] = loaded.description
+        out["files"] = [
+            {"path": str(f.path), "sha256": _file_digest(Path(f.path))} for f in loaded.files
+        ]
+    if world is not None:
+        out["map_name"] = world.name
+        out["walls"] = np.asarray(world.walls, dtype=float).reshape(-1, 4).tolist()
+        out["object_segments"] = world.object_segments().tolist()
+        out["object_circles"] = world.object_circles().tolist()
+        out["start"] = [world.start.x, world.start.y, world.start.yaw]
+    return out
+
+
+class _Capture(py_trees.visitors.VisitorBase):
+    """Status and feedback of each node at its visit, and the visiting order.
+
+    ``index`` maps ``id(node)`` to the node's place in preorder (the recorder holds the
+    nodes, so their ids stay theirs)."""
+
+    def __init__(self, index: Mapping[int, int]) -> None:
+        super().__init__(full=False)
+        self.index = index
+        self.order: list[int] = []
+        self.seen: dict[int, tuple[Status, str]] = {}
+
+    def initialise(self) -> None:
+        self.order = []
+        self.seen = {}
+
+    def run(self, behaviour: Behaviour) -> None:
+        i = self.index.get(id(behaviour))
+        if i is None:
+            return
+        seen = self.seen
+        if i not in seen:
+            self.order.append(i)
+        seen[i] = (behaviour.status, behaviour.feedback_message)
+
+
+_STATUS_OF = operator.attrgetter("status")
+
+
+_FEEDBACK_OF = operator.attrgetter("feedback_message")
+
+
+class TickRecorder:
+    """Builds a ``TickRecord`` after every tick of a tree: its visitor sees each node as it
+    is ticked; ``record`` reads the rest (the tree now, the blackboard, the IO accessors).
+
+    ``pose``: the simulator's true pose now; ``speech``: the IO's spoken lines so far
+    (``(time, text)``); ``contacts``: its contact events so far (objects with ``time``,
+    ``x``, ``y``, ``label``, ``parking``). Each is read after every tick and only what is
+    new is kept.
+    """
+
+    def __init__(
+        self,
+        root: Behaviour,
+        *,
+        sources: Mapping[UUID, NodeSource] | None = None,
+        pose: Callable[[], Sequence[float]] | None = None,
+        speech: Callable[[], Sequence[tuple[float, str]]] | None = None,
+        contacts: Callable[[], Sequence[Any]] | None = None,
+    ) -> None:
+        self.root = root
+        self.table = node_table(root, sources)
+        self.nodes = [node for _, node in _preorder(root)]
+        self.index = {node.id: i for i, node in enumerate(self.nodes)}
+        self.child_of_safety = {
+            n.index: self.index[self.nodes[n.index].children[0].id]
+            for n in self.table
+            if n.is_safety and self.nodes[n.index].children
+        }
+        self.capture = _Capture({id(node): i for i, node in enumerate(self.nodes)})
+        self.pose = pose
+        self.speech = speech
+        self.contacts = contacts
+        self._speech_seen = 0
+        self._contacts_seen = 0
+        # per blackboard key: [the object last copied, whether it is deeply frozen, its JSON
+        # copy as last seen, the memo of that copy (``Copier``)]
+        self._board: dict[str, list[Any]] = {}
+        self._safety_nodes = frozenset(self.child_of_safety)
+        self._safety_active: set[int] = set()  # the safety decorators on at the last tick
+        self._last_odom: OdometryData | None = None
+        self._last_effort: ControlEffort | None = None
+        self.initial_statuses = tuple(n.status for n in self.nodes)
+        self.initial_feedback = tuple(n.feedback_message for n in self.nodes)
+        self.initial_blackboard = self.board_changes()[0]
+
+    def attach(self, tree: py_trees.trees.BehaviourTree) -> None:
+        tree.add_visitor(self.capture)
+
+    def from_info(self, info: TickInfo) -> TickRecord:
+        """The record of the tick ``info`` describes (call it right after the tick)."""
+        snap = info.snapshot
+        odom = snap.odometry if snap.odometry is not self._last_odom else None
+        effort = snap.effort if snap.effort is not self._last_effort else None
+        self._last_odom, self._last_effort = snap.odometry, snap.effort
+        return self.record(
+            tick=info.tick,
+            time=info.time,
+            laser=snap.laser if snap.new_laser else None,
+            odometry=odom,
+            effort=effort,
+            command=info.command,
+        )
+
+    def record(
+        self,
+        *,
+        tick: int,
+        time: float,
+        laser: LaserData | None,
+        odometry: OdometryData | None,
+        effort: ControlEffort | None,
+        command: Command,
+    ) -> TickRecord:
+        """The record of the tick just ended, from the visitor's capture and the tree now."""
+        seen = self.capture.seen
+        # every node as it is now, then the ticked ones as they were at their visit
+        statuses: list[Status] = list(map(_STATUS_OF, self.nodes))
+        feedback: list[str] = list(map(_FEEDBACK_OF, self.nodes))
+        ended: dict[int, Status] = {}
+        for i, (status, message) in seen.items():
+            if statuses[i] is not status:
+                ended[i] = statuses[i]
+                statuses[i] = status
+            feedback[i] = message
+        changed, removed = self.board_changes()
+        events: list[dict[str, Any]] = []
+        if keys.PHASE in changed:
+            events.append({"kind": "phase", "phase": changed[keys.PHASE]})
+        # a safety decorator is on when ticked, RUNNING, without ticking its child: only those
+        # ticked or on at the last tick can change
+        candidates = self._safety_nodes & seen.keys()
+        if self._safety_active:
+            candidates |= self._safety_active
+        for i in sorted(candidates):
+            on = i in seen and self.child_of_safety[i] not in seen and seen[i][0] == Status.RUNNING
+            if on != (i in self._safety_active):
+                if on:
+                    self._safety_active.add(i)
+                else:
+                    self._safety_active.discard(i)
+                message = seen[i][1] if on else ""
+                events.append({"kind": "safety", "node": i, "active": on, "message": message})
+        if self.speech is not None:
+            lines = self.speech()
+            for t, text in lines[self._speech_seen :]:
+                events.append({"kind": "speech", "time": float(t), "text": str(text)})
+            self._speech_seen = len(lines)
+        if self.contacts is not None:
+            contacts = self.contacts()
+            for c in contacts[self._contacts_seen :]:
+                events.append(
+                    {
+                        "kind": "contact",
+                        "time": float(getattr(c, "time", time)),
+                        "x": float(getattr(c, "x", math.nan)),
+                        "y": float(getattr(c, "y", math.nan)),
+                        "label": str(getattr(c, "label", "")),
+                        "parking": bool(getattr(c, "parking", False)),
+                    }
+                )
+            self._contacts_seen = len(contacts)
+        pose = None
+        if self.pose is not None:
+            p = self.pose()
+            pose = (float(p[0]), float(p[1]), float(p[2]))
+        return TickRecord(
+            tick=tick,
+            time=float(time),
+            ticked=tuple(self.capture.order),
+            statuses=tuple(statuses),
+            feedback=tuple(feedback),
+            ended=ended,
+            blackboard=changed,
+            removed=removed,
+            laser=laser,
+            odometry=odometry,
+            effort=effort,
+            command=command,
+            pose=pose,
+            events=tuple(events),
+        )
+
+    def board_changes(self) -> tuple[dict[str, Any], tuple[str, ...]]:
+        """Blackboard keys changed (JSON copies) and removed since the last call.
+
+        A key still holding the same deeply frozen object is not looked at; any other is
+        copied again, reusing the unchanged parts of its last copy (``Copier``), and
+        compared with it (``==``, as before: a value replaced by an equal one of another
+        type, 1 by 1.0 or 0.0 by -0.0, is no change)."""
+        storage = py_trees.blackboard.Blackboard.storage
+        board = self._board
+        changed: dict[str, Any] = {}
+        present = 0
+        for key, value in storage.items():
+            state = board.get(key)
+            if state is None:
+                if key in SKIPPED_KEYS:
+                    continue
+                copier = Copier()
+                copy, is_frozen = copier.copy(value, 0)
+                board[key] = [value, is_frozen, copy, copier.new]
+                changed[key] = copy
+                present += 1
+                continue
+            present += 1
+            if state[0] is value:
+                if state[1]:
+                    continue
+                # the same array, list, dict or object: unchanged if its memo entry holds
+                hit = state[3].get(id(value))
+                if (
+                    hit is not None
+                    and hit[0] is value
+                    and hit[1] == 0
+                    and hit[3] is not None
+                    and _still(hit[3], value)
+                ):
+                    continue
+            copier = Copier(state[3])
+            copy, is_frozen = copier.copy(value, 0)
+            state[0], state[1] = value, is_frozen
+            last = state[2]
+            if last is copy:  # the whole copy reused: unchanged, and so is its memo
+                continue
+            state[3] = copier.new
+            if last != copy:
+                state[2] = copy
+                changed[key] = copy
+        removed: tuple[str, ...] = ()
+        if present != len(board):
+            removed = tuple(k for k in board if k not in storage)
+            for k in removed:
+                del board[k]
+        return changed, removed
+
+
+class RunLogWriter:
+    """Streams a run log: attach it to a runner, close it when the run ends.
+
+    ``sources``, ``pose``, ``speech``, ``contacts``: as for ``TickRecorder``; ``header``:
+    the run's fields (``run_header``). ``keep=True`` also keeps the records written in
+    ``records`` (tests).
+    """
+
+    def __init__(
+        self,
+        path: str | Path,
+        root: Behaviour,
+        *,
+        sources: Mapping[UUID, NodeSource] | None = None,
+        header: Mapping[str, Any] | None = None,
+        pose: Callable[[], Sequence[float]] | None = None,
+        speech: Callable[[], Sequence[tuple[float, str]]] | None = None,
+        contacts: Callable[[], Sequence[Any]] | None = None,
+        keep: bool = False,
+        level: int = ZLIB_LEVEL,
+    ) -> None:
+        self.path = Path(path)
+        self.recorder = TickRecorder(
+            root, sources=sources, pose=pose, speech=speech, contacts=contacts
+        )
+        self.keep = keep
+        self.records: list[TickRecord] = []
+        rec = self.recorder
+        self._statuses = rec.initial_statuses
+        self._feedback = rec.initial_feedback
+        self._written: dict[str, Any] = dict(rec.initial_blackboard)  # the reader's blackboard
+        self._zt = zlib.compressobj(level)
+        self._zb = zlib.compressobj(level, zlib.DEFLATED, 15, 9, zlib.Z_RLE)
+        self._closed = False
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        # unbuffered: each record is one write(2), in the file when the tick ends
+        self._file: IO[bytes] = open(self.path, "wb", buffering=0)  # noqa: SIM115
+        self._file.write(MAGIC)
+        head = {
+            "format": FORMAT,
+            "version": VERSION,
+            "tree": "",
+            **dict(header or {}),
+            "nodes": [n.as_json() for n in rec.table],
+            "initial_statuses": "".join(STATUS_CODE[s] for s in rec.initial_statuses),
+            "initial_feedback": list(rec.initial_feedback),
+            "initial_blackboard": rec.initial_blackboard,
+        }
+        self._frame(HEADER, head)
+
+    # -- wiring ------------------------------------------------------------------------
+
+    @classmethod
+    def attached(cls, path: str | Path, runner: MissionRunner, **kwargs: Any) -> RunLogWriter:
+        """A writer for ``runner``'s tree, added as its visitor and observer."""
+        writer = cls(path, runner.tree.root, **kwargs)
+        writer.attach(runner)
+        return writer
+
+    def attach(self, runner: MissionRunner) -> None:
+        self.recorder.attach(runner.tree)
+        runner.add_observer(self)
+
+    def __call__(self, info: TickInfo) -> None:
+        """The runner observer: log the tick that just ended."""
+        self.write_tick(self.recorder.from_info(info))
+
+    # -- encoding -----------------------------------------------------------------------
+
+    def write_tick(self, rec: TickRecord) -> None:
+        """Append one tick (diffs against the last one written) and flush it to the file."""
+        doc: dict[str, Any] = {"k": rec.tick, "t": rec.time}
+        if rec.ticked:
+            doc["v"] = rec.ticked
+        statuses, feedback = rec.statuses, rec.feedback
+        n = len(statuses)
+        if len(self._statuses) != n or len(feedback) != n or len(self._feedback) != n:
+            raise ValueError(f"tick {rec.tick}: statuses or feedback of the wrong length")
+        if statuses != self._statuses:  # (the loops run in C: a tree has hundreds of nodes)
+            changed = compress(range(n), map(operator.is_not, statuses, self._statuses))
+            doc["s"] = [[i, STATUS_CODE[statuses[i]]] for i in changed]
+        if feedback != self._feedback:
+            changed = compress(range(n), map(operator.ne, feedback, self._feedback))
+            doc["f"] = [[i, feedback[i]] for i in changed]
+        self._statuses, self._feedback = statuses, feedback
+        if rec.ended:
+            doc["e"] = [[i, STATUS_CODE[st]] for i, st in sorted(rec.ended.items())]
+        if rec.blackboard:
+            written = self._written
+            whole: dict[str, Any] = {}
+            patches: dict[str, dict[str, Any]] = {}
+            for key, copy in rec.blackboard.items():
+                patch = changed_entries(written.get(key), copy)
+                if patch is None:
+                    whole[key] = copy
+                elif patch:
+                    patches[key] = patch
+                written[key] = copy
+            if whole:
+                doc["bb"] = whole
+            if patches:
+                doc["bbp"] = patches
+        if rec.removed:
+            doc["bbx"] = rec.removed
+            for key in rec.removed:
+                self._written.pop(key, None)
+        if rec.odometry is not None:
+            o = rec.odometry
+            doc["o"] = [o.x, o.y, o.a, o.timestamp]
+        if rec.effort is not None:
+            e = rec.effort
+            doc["ef"] = [e.x, e.y, e.th, e.timestamp]
+        blob = b""
+        if rec.laser is not None:
+            las = rec.laser
+            enc, blob = encode_ranges(las.ranges)
+            doc["sc"] = {
+                "enc": enc,
+                "n": len(las.ranges),
+                "m": [
+                    las.range_min,
+                    las.range_max,
+                    las.angle_min,
+                    las.angle_max,
+                    las.angle_increment,
+                    las.timestamp,
+                ],
+            }
+        doc["c"] = _command_json(rec.command)
+        if rec.pose is not None:
+            doc["p"] = rec.pose
+        if rec.events:
+            doc["ev"] = rec.events
+        self._frame(TICK, doc, blob)
+        if self.keep:
+            self.records.append(rec)
+
+    def _frame(self, kind: int, doc: Mapping[str, Any], blob: bytes = b"") -> None:
+        if self._closed:
+            raise ValueError(f"run log {self.path} is closed")
+        text = bytes((kind,)) + json_text(doc).encode()
+        tchunk = self._zt.compress(text) + self._zt.flush(zlib.Z_SYNC_FLUSH)
+        bchunk = self._zb.compress(blob) + self._zb.flush(zlib.Z_SYNC_FLUSH) if blob else b""
+        crc = zlib.crc32(bchunk, zlib.crc32(tchunk))
+        self._file.write(RECORD.pack(len(tchunk), len(bchunk), crc) + tchunk + bchunk)
+
+    def close(self, end: Mapping[str, Any] | None = None) -> None:
+        """Close the log; with ``end`` (e.g. the result) after an END record saying the run
+        ended cleanly. Without it the log reads as a run that stopped (``RunLog.end`` None).
+        Idempotent."""
+        if self._closed:
+            return
+        try:
+            if end is not None:
+                self._frame(END, dict(end))
+        finally:
+            self._closed = True
+            self._file.close()
+
+    def __enter__(self) -> RunLogWriter:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()

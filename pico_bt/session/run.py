@@ -1,0 +1,264 @@
+"""One ``pico-bt run``: load, simulate, score, and write what a run writes (``specs/cli.md``).
+
+The IO is given by the caller (the CLI picks the simulator), so this module does not
+import ``sim``; it needs of the IO only ``RobotIO`` plus a ``GroundTruth`` for scoring.
+What differs between missions (files, blackboard seeding, scoring, success, tracks) comes
+from the run's ``Mission`` plug-in (``pico_bt.missions``), found by name in the registry the
+caller passes; this module names none.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import py_trees
+
+from pico_bt.core.geometry import compose
+from pico_bt.core.problems import InputError, Problem
+from pico_bt.core.truth import GroundTruth, SimulatedIO
+from pico_bt.missions.base import Mission, RunFiles, RunResult
+from pico_bt.missions.registry import MissionRegistry, default_missions
+from pico_bt.runtime.runner import (
+    DEFAULT_TICK_HZ,
+    EndReason,
+    MissionRunner,
+    RunOutcome,
+    TickInfo,
+    seed_blackboard,
+)
+from pico_bt.session.progress import Progress
+from pico_bt.trees.loader import LoadedTree, load_tree
+from pico_bt.worlds.maps import WorldMap, load_map
+
+IOFactory = Callable[[WorldMap, str, int], SimulatedIO]
+
+
+@dataclass(frozen=True)
+class RunOptions:
+    tree: Path
+    map: Path | None = None
+    seed: int = 0
+    profile: str = "realistic"
+    out: Path | None = None
+    inputs: Mapping[str, Path | None] = field(default_factory=dict)  # mission input files
+    log: bool = True
+    time_limit_s: float | None = None
+    tick_hz: float | None = None
+    progress: bool = True
+
+
+@dataclass
+class PreparedRun:
+    loaded: LoadedTree
+    world: WorldMap
+    map_path: Path
+    mission: Mission
+    time_limit_s: float
+    tick_hz: float
+
+
+def prepare(
+    options: RunOptions, registry: Any, missions: MissionRegistry | None = None
+) -> PreparedRun:
+    """Load and check every input before anything runs or is written.
+
+    ``missions``: the installed missions (default: ``pico_bt.missions.default_missions()``)."""
+    missions = missions if missions is not None else default_missions()
+    loaded = load_tree(options.tree, registry, missions=missions.names())
+    map_path = options.map or loaded.map_path
+    if map_path is None:
+        raise InputError(
+            [
+                Problem(
+                    str(options.tree), None, "map", "the tree names no default map; pass --map MAP"
+                )
+            ]
+        )
+    world = load_map(map_path, missions=missions.names())
+    if loaded.mission and world.mission and world.mission != loaded.mission:
+        raise InputError(
+            [
+                Problem(
+                    str(map_path),
+                    None,
+                    "mission",
+                    f"map is for mission '{world.mission}' but tree {options.tree} runs '{loaded.mission}'",
+                )
+            ]
+        )
+    name = loaded.mission or world.mission
+    if name is None:
+        raise InputError(
+            [
+                Problem(
+                    str(options.tree),
+                    None,
+                    "mission",
+                    f"neither the tree nor the map {map_path} names a mission; "
+                    f"add 'mission:' to the tree (installed: {', '.join(missions.names())})",
+                )
+            ]
+        )
+    mission = missions.get(name, where=str(options.tree))
+    time_limit = options.time_limit_s or loaded.time_limit_s or mission.time_limit_s
+    tick_hz = options.tick_hz or loaded.tick_hz or DEFAULT_TICK_HZ
+    return PreparedRun(loaded, world, Path(map_path), mission, float(time_limit), float(tick_hz))
+
+
+def run_mission(
+    options: RunOptions,
+    registry: Any,
+    make_io: IOFactory,
+    missions: MissionRegistry | None = None,
+) -> dict[str, Any]:
+    """Run the mission and write its outputs; returns the summary (also in summary.json)."""
+    from pico_bt.core.files import atomic_write_text
+    from pico_bt.worlds.pictures import Track, draw_map
+
+    prep = prepare(options, registry, missions)
+    mission = prep.mission
+    out = options.out or Path("runs") / options.tree.stem
+    files = RunFiles(out=out, inputs=dict(options.inputs))
+    mission.check_inputs(files)
+    io = make_io(mission.world_for_run(prep.world, files), options.profile, options.seed)
+    runner = MissionRunner(
+        prep.loaded.root,
+        io,
+        tick_hz=prep.tick_hz,
+        time_limit_s=prep.time_limit_s,
+        seed=options.seed,
+    )
+    estimated: list[tuple[float, float, float]] = []
+    true_track: list[tuple[float, float, float]] = []
+    extra: list[list[tuple[float, float, float]]] = [[] for _ in mission.tracks]
+    initial = mission.initial_blackboard(files)
+    if initial:  # the tree reads and writes files in the run folder
+        out.mkdir(parents=True, exist_ok=True)
+        seed_blackboard(initial)
+    storage = py_trees.blackboard.Blackboard.storage
+    start = (prep.world.start.x, prep.world.start.y, prep.world.start.yaw)
+
+    def record_tracks(info: TickInfo) -> None:
+        odom = info.snapshot.odometry
+        if odom is not None:
+            estimated.append(compose(start, (odom.x, odom.y, odom.a)))  # start frame -> map
+        true_track.append(tuple(io.truth.pose))  # type: ignore[arg-type]
+        for track, points in zip(mission.tracks, extra, strict=True):
+            pose = storage.get(track.key)
+            if pose is not None:
+                points.append(compose(start, (pose.x, pose.y, pose.yaw)))
+
+    runner.add_observer(record_tracks)
+    # --- run log (pico_bt.review.runlog): streamed per tick from an observer and a visitor ---
+    log = None
+    if options.log:
+        from pico_bt.review.runlog import LOG_NAME, RunLogWriter, run_header
+
+        speech = getattr(io, "speech", None)
+        log = RunLogWriter.attached(
+            out / LOG_NAME,
+            runner,
+            sources=prep.loaded.sources,
+            header=run_header(
+                tree=options.tree,
+                loaded=prep.loaded,
+                world=prep.world,
+                map_path=prep.map_path,
+                seed=options.seed,
+                profile=options.profile,
+                mission=mission.name,
+                tick_hz=prep.tick_hz,
+                time_limit_s=prep.time_limit_s,
+            ),
+            pose=lambda: io.truth.pose,
+            speech=(lambda: speech.lines) if speech is not None else None,
+            contacts=lambda: getattr(io.truth, "contacts", ()),
+        )
+    # --- end run log ---
+    progress = Progress(options.progress, prep.time_limit_s)
+    runner.add_observer(progress)
+    wall0 = time.perf_counter()
+    try:
+        outcome = runner.run()
+        if log is not None:
+            log.close({"end": outcome.end.value, "result": outcome.result, "ticks": outcome.ticks})
+    finally:
+        progress.close()
+        if log is not None:
+            log.close()
+    wall = time.perf_counter() - wall0
+
+    board = dict(storage)
+    speech_record = getattr(io, "speech", None)
+    summary = summarise(options, prep, outcome, io.truth, wall)
+    score = mission.score(
+        RunResult(
+            world=prep.world,
+            files=files,
+            tree_succeeded=outcome.end == EndReason.SUCCESS,
+            collisions=int(io.truth.collisions),
+            truth=io.truth,
+            speech=list(getattr(speech_record, "lines", []) or []),
+            blackboard=board,
+        )
+    )
+    summary.update(score.fields)
+    summary["success"] = bool(score.success)
+    if score.note:
+        summary["result"] += f" {score.note}"
+    collisions = summary["collisions"]
+    if outcome.end == EndReason.SUCCESS and collisions:
+        summary["result"] += f" (with {collisions} collision{'s' if collisions != 1 else ''})"
+    out.mkdir(parents=True, exist_ok=True)
+    mission.finish(files, board)
+    tracks = [
+        Track(np.asarray(true_track).reshape(-1, 3), (20, 120, 40), "true"),
+        Track(np.asarray(estimated).reshape(-1, 3), (200, 80, 20), "estimated (odometry)"),
+    ]
+    tracks += [
+        Track(np.asarray(points).reshape(-1, 3), track.colour, track.label)
+        for track, points in zip(mission.tracks, extra, strict=True)
+    ]
+    atomic_write_text(out / "summary.json", _json(summary))
+    draw_map(
+        prep.world,
+        out / "trajectory.png",
+        tracks=tracks,
+        title=f"{prep.world.name}: {summary['result']}",
+    )
+    return summary
+
+
+def summarise(
+    options: RunOptions, prep: PreparedRun, outcome: RunOutcome, truth: GroundTruth, wall: float
+) -> dict[str, Any]:
+    """The summary fields every run has (``specs/cli.md``); the mission adds its own."""
+    return {
+        "success": False,
+        "mission": prep.mission.name,
+        "tree": str(options.tree),
+        "map": str(prep.map_path),
+        "seed": options.seed,
+        "profile": options.profile,
+        "result": outcome.result,
+        "end": outcome.end.value,
+        "failure": outcome.failure.value,
+        "sim_time_s": round(outcome.sim_time, 3),
+        "wall_time_s": round(wall, 3),
+        "realtime_factor": round(outcome.sim_time / wall, 1) if wall > 0 else None,
+        "ticks": outcome.ticks,
+        "collisions": int(truth.collisions),
+        "min_clearance_m": round(float(truth.min_clearance), 4),
+        "distance_m": round(float(truth.distance), 3),
+    }
+
+
+def _json(obj: Any) -> str:
+    import json
+
+    return json.dumps(obj, indent=2) + "\n"
