@@ -1,4 +1,13 @@
-"""py-trees leaves and decorators for PICO, and the registry that names them for YAML trees."""
+"""py-trees leaves and decorators for PICO, and the registry that names them for YAML trees.
+
+Installed as ``pico_bt.behaviours``. One behaviour per class, named in the design's words
+(conditions as questions, actions as imperatives), the YAML ``type:`` being the class name;
+the wall-repulsion safety decorator the loader puts over every tree file (``safety``).
+Behaviours read the sensor snapshot the IO layer writes and call the pure functions of the
+engine; they never touch the simulator. May import ``pico_bt.core``, ``perception``,
+``mapping``, ``worlds``, ``control`` and ``trees`` (the registry); the engine imports them
+only at the composition root (the CLI).
+"""
 
 from __future__ import annotations
 

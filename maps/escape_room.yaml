@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=map.schema.json
 name: escape-room-default
 description: >-
   A 5 x 4 m room with a 0.8 m exit corridor in its east wall; the finish line is 3.5 m in.

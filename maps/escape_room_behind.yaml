@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=map.schema.json
 name: escape-room-behind
 description: >-
   A 5 x 4 m room with a 1.0 m exit in the wall behind the start, so PICO must turn around

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=map.schema.json
 name: escape-room-crooked
 description: >-
   A four-sided room with slightly crooked walls and one corner far from square; its 0.7 m

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=map.schema.json
 name: escape-room-narrow
 description: >-
   A 4 x 4.5 m room whose exit is a 0.5 m corridor, the narrowest the rules allow: 5 cm to

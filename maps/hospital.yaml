@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=map.schema.json
 name: hospital-default
 description: >-
   A 2018-style hospital: an 11 m hallway 1.4 m wide with five rooms on both sides; room E is

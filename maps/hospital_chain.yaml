@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=map.schema.json
 name: hospital-chain
 description: >-
   A hospital with a chain of nested rooms: hallway -> A -> B -> E (three doors deep), plus

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=map.schema.json
 name: hospital-large
 description: >-
   A large hospital along +y: a 14 m hallway 1.5 m wide with six rooms, three on each side and

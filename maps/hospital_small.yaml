@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=map.schema.json
 name: hospital-small
 description: >-
   A small hospital: a 7 m hallway 1.2 m wide with three rooms on both sides; room C sits

@@ -1,6 +1,10 @@
 """A fast 2-D simulator of PICO: one ``pico_bt.core.io.RobotIO`` implementation among others.
 
-Imports only the IO contract and the map model from ``pico_bt`` (never trees or behaviours).
+Installed as ``pico_bt.sim``. pymunk bodies and static wall segments, a prepared vectorised
+ray caster for the laser, odometry and control effort with a profile's errors, a command
+watchdog, speech and the ground truth scoring reads. It knows nothing of trees, behaviours
+or missions: it imports only the IO contract (``pico_bt.core``) and the map model
+(``pico_bt.worlds``).
 """
 
 from .laser import RayCaster, cast_rays

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=tree.schema.json
 description: >-
   Escape the room: find the exit, drive to its mouth, follow the corridor out in its centre,
   then stop and say so; give up after 5 minutes or 30 s without progress.

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=tree.schema.json
 description: >-
   The hospital challenge in one run: explore every room depth-first, return to the start and
   park backwards, then find the object that appears in the room with the most doors from the

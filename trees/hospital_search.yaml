@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=tree.schema.json
 description: >-
   Phase 2 of the hospital alone, as the challenge's second program: load the world model
   saved by phase 1 (--world-model FILE), drive to the room with the most doors from the start

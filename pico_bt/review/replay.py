@@ -34,7 +34,8 @@ from pico_bt.core.problems import InputError, Problem
 from pico_bt.missions.registry import MissionRegistry, default_missions
 from pico_bt.review.runlog import NodeInfo, RunLog, TickRecord, TickRecorder, read_run_log
 from pico_bt.runtime.runner import DEFAULT_TICK_HZ, MissionRunner, seed_blackboard
-from pico_bt.trees.loader import LoadedTree, load_tree
+from pico_bt.trees.loader import load_tree
+from pico_bt.trees.shapes import LoadedTree
 
 NodeKey = Behaviour | UUID | str
 

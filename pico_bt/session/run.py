@@ -32,7 +32,8 @@ from pico_bt.runtime.runner import (
     seed_blackboard,
 )
 from pico_bt.session.progress import Progress
-from pico_bt.trees.loader import LoadedTree, load_tree
+from pico_bt.trees.loader import load_tree
+from pico_bt.trees.shapes import LoadedTree
 from pico_bt.worlds.maps import WorldMap, load_map
 
 IOFactory = Callable[[WorldMap, str, int], SimulatedIO]

@@ -57,186 +57,38 @@ their include), its type name and kind. Renders and run logs use it.
 
 from __future__ import annotations
 
-import enum
 import os
 from collections.abc import Collection
-from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Annotated, Any, Literal, get_args, get_origin
+from typing import Any
 from uuid import UUID
 
 from py_trees.behaviour import Behaviour
 from py_trees.decorators import Decorator
-from pydantic import AfterValidator, BaseModel, ConfigDict, Field, ValidationError
+from pydantic import BaseModel, ValidationError
 
 from pico_bt.core.problems import InputError, Problem, closest_name
 from pico_bt.core.yaml_source import KeyPath, LineIndex, format_path, load_yaml
-from pico_bt.trees.registry import NodeKind, NodeType, Registry
-from pico_bt.worlds.maps import Mission
-
-RESERVED_KEYS = ("type", "name", "children", "child", "include")
-SAFETY_PREFIX = "Safety: "  # name prefix of the safety decorators the loader inserts
-SAFETY_PATH = "safety"  # last segment of a safety decorator's node path
-
-
-# --- results --------------------------------------------------------------------------
-
-
-@dataclass(frozen=True)
-class NodeSource:
-    """Where one built node came from."""
-
-    file: Path
-    line: int | None
-    path: str  # unique in the tree, e.g. root/Escape/children[1]/FindExit/root/Search
-    type_name: str
-    kind: NodeKind
-    is_safety: bool = False  # a safety decorator put there by the loader
-
-
-@dataclass(frozen=True)
-class TreeFile:
-    """The header of one file of a tree (the top file or an included one)."""
-
-    path: Path
-    description: str
-    mission: Mission | None = None
-    map_path: Path | None = None  # resolved
-    time_limit_s: float | None = None
-    tick_hz: float | None = None
-    safety: dict[str, Any] = field(default_factory=dict)  # as written
-
-
-@dataclass
-class LoadedTree:
-    """A built tree with its top file's settings and where every node came from."""
-
-    root: Behaviour
-    path: Path
-    description: str
-    mission: Mission | None
-    map_path: Path | None
-    time_limit_s: float | None
-    tick_hz: float | None
-    safety: BaseModel | None  # the safety decorator's parameters; None without one
-    files: tuple[TreeFile, ...]  # the top file first, then each included file once
-    sources: dict[UUID, NodeSource]
-    nodes: dict[str, Behaviour]  # by unique node path
-
-    def source(self, node: Behaviour | UUID) -> NodeSource | None:
-        return self.sources.get(node.id if isinstance(node, Behaviour) else node)
-
-    def node_at(self, path: str) -> Behaviour | None:
-        return self.nodes.get(path)
-
-
-# --- file and node shapes --------------------------------------------------------------
-
-
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", strict=True, frozen=True)
-
-
-def _not_blank(text: str) -> str:
-    if not text.strip():
-        raise ValueError("must not be blank")
-    return text
-
-
-Text = Annotated[str, AfterValidator(_not_blank)]
-
-
-class _TreeFileModel(_Strict):
-    description: Text
-    mission: Mission | None = None
-    map: Text | None = None
-    time_limit_s: Annotated[float, Field(gt=0.0, allow_inf_nan=False)] | None = None
-    tick_hz: Annotated[float, Field(gt=0.0, allow_inf_nan=False)] | None = None
-    safety: dict[str, Any] | None = None
-    root: Any  # a node, checked by the node walk
-
-
-class _TypedNodeModel(_Strict):
-    type: str
-    name: Text | None = None
-    children: list[Any] | None = None
-    child: Any = None
-
-
-class _IncludeNodeModel(_Strict):
-    include: Text
-    name: Text | None = None
-
-
-_FILE_MESSAGES = {
-    ("description", "missing"): "required key is missing: every tree file opens with "
-    "'description:', one sentence of intent",
-    ("root", "missing"): "required key is missing: a tree file needs 'root:', its top node",
-}
-
-
-# --- the parsed, not yet built, tree ---------------------------------------------------
-
-
-@dataclass
-class _TypedSpec:
-    type: NodeType
-    name: str
-    params: BaseModel
-    children: list[_Spec]
-    key: str  # location under the parent: "root", "children[2]", "child"
-    file: Path
-    line: int | None
-
-
-@dataclass
-class _IncludeSpec:
-    target: _FileSpec
-    name: str | None
-    key: str
-    file: Path
-    line: int | None
-
-
-_Spec = _TypedSpec | _IncludeSpec
-
-
-@dataclass
-class _FileSpec:
-    info: TreeFile
-    root: _Spec | None
-    root_line: int | None
-
-
-def _kind_phrase(kind: str) -> str:
-    return f"an {kind}" if kind[0] in "aeiou" else f"a {kind}"
-
-
-_TYPE_WORDS = {
-    bool: "true/false",
-    int: "a number",
-    float: "a number",
-    str: "a string",
-    list: "a list",
-}
-
-
-def _type_word(value: Any) -> str:
-    if value is None:
-        return "nothing"
-    return _TYPE_WORDS.get(type(value), f"a {type(value).__name__}")
-
-
-def _choices(annotation: Any) -> list[str]:
-    """The allowed values of a Literal or Enum annotation (through Optional), for hints."""
-    if get_origin(annotation) is Literal:
-        return [str(a) for a in get_args(annotation)]
-    if isinstance(annotation, type) and issubclass(annotation, enum.Enum):
-        return [str(m.value) for m in annotation] + [m.name for m in annotation]
-    out: list[str] = []
-    for arg in get_args(annotation):
-        out.extend(_choices(arg))
-    return out
+from pico_bt.trees.registry import NodeType, Registry
+from pico_bt.trees.shapes import (
+    FILE_MESSAGES,
+    RESERVED_KEYS,
+    SAFETY_PATH,
+    SAFETY_PREFIX,
+    FileSpec,
+    IncludeNodeModel,
+    IncludeSpec,
+    LoadedTree,
+    NodeSource,
+    Spec,
+    TreeFile,
+    TreeFileModel,
+    TypedNodeModel,
+    TypedSpec,
+    choices,
+    kind_phrase,
+    type_word,
+)
 
 
 class _Loader:
@@ -246,7 +98,7 @@ class _Loader:
         self.registry = registry
         self.missions = missions  # the installed missions' names; None: any name
         self.problems: list[Problem] = []
-        self.files: dict[Path, _FileSpec | None] = {}  # by resolved path, in reading order
+        self.files: dict[Path, FileSpec | None] = {}  # by resolved path, in reading order
         self.stack: list[tuple[Path, Path]] = []  # (resolved, shown) of the files being read
         self.shown: list[str] = []  # the files as named in problems, in reading order
         self.sources: dict[UUID, NodeSource] = {}
@@ -255,7 +107,7 @@ class _Loader:
 
     # --- reading -------------------------------------------------------------------
 
-    def read_file(self, shown: Path, *, top: bool = False) -> _FileSpec | None:
+    def read_file(self, shown: Path, *, top: bool = False) -> FileSpec | None:
         resolved = shown.resolve()
         if resolved in self.files:
             return self.files[resolved]
@@ -269,7 +121,7 @@ class _Loader:
         self.files[resolved] = spec
         return spec
 
-    def _read_file(self, shown: Path, *, top: bool) -> _FileSpec | None:
+    def _read_file(self, shown: Path, *, top: bool) -> FileSpec | None:
         try:
             data, index = load_yaml(shown)
         except InputError as exc:
@@ -280,25 +132,25 @@ class _Loader:
                 index.problem(
                     (),
                     f"a tree file is a mapping with 'description:' and 'root:', not "
-                    f"{_type_word(data)}",
+                    f"{type_word(data)}",
                     where="",
                 )
             )
             return None
-        header: _TreeFileModel | None = None
+        header: TreeFileModel | None = None
         try:
-            header = _TreeFileModel.model_validate(data)
+            header = TreeFileModel.model_validate(data)
         except ValidationError as exc:
             for err in exc.errors():
                 loc = tuple(err["loc"])
                 if loc and loc[0] in ("safety", "root") and err["type"] != "missing":
                     continue  # checked below, with better messages
-                msg = _FILE_MESSAGES.get((str(loc[0]) if loc else "", err["type"]))
+                msg = FILE_MESSAGES.get((str(loc[0]) if loc else "", err["type"]))
                 if msg is None:
                     msg = "unknown key" if err["type"] == "extra_forbidden" else err["msg"]
                     hint = None
                     if err["type"] == "extra_forbidden":
-                        hint = closest_name(str(loc[0]), _TreeFileModel.model_fields)
+                        hint = closest_name(str(loc[0]), TreeFileModel.model_fields)
                     self.problems.append(index.problem(loc, msg, suggestion=hint))
                 else:
                     self.problems.append(index.problem(loc, msg))
@@ -331,7 +183,7 @@ class _Loader:
             tick_hz=header.tick_hz if header else None,
             safety=dict(safety_raw) if isinstance(safety_raw, dict) else {},
         )
-        return _FileSpec(info=info, root=root, root_line=root_line)
+        return FileSpec(info=info, root=root, root_line=root_line)
 
     def _map_path(self, value: Any, shown: Path, index: LineIndex) -> Path | None:
         if not isinstance(value, str) or not value.strip():
@@ -387,20 +239,20 @@ class _Loader:
                     )
                     fld = node_type.params.model_fields.get(str(loc[0])) if loc else None
                     if fld is not None and isinstance(err["input"], str):
-                        hint = closest_name(err["input"], _choices(fld.annotation))
+                        hint = closest_name(err["input"], choices(fld.annotation))
                 self.problems.append(index.problem((*kp, *loc), msg, where=where, suggestion=hint))
             return None
 
     def node(
         self, raw: Any, kp: KeyPath, key: str, parent: str, shown: Path, index: LineIndex
-    ) -> _Spec | None:
+    ) -> Spec | None:
         """Check one node and everything under it; its spec, or None when it is wrong."""
         loc = f"{parent}/{key}" if parent else key
         if not isinstance(raw, dict):
             self.problems.append(
                 index.problem(
                     kp,
-                    f"a node is a mapping with 'type:' or 'include:', not {_type_word(raw)}",
+                    f"a node is a mapping with 'type:' or 'include:', not {type_word(raw)}",
                     where=loc,
                 )
             )
@@ -423,7 +275,7 @@ class _Loader:
         path = f"{loc}/{name or type_name}"
         ok = True
         try:
-            _TypedNodeModel.model_validate(reserved)
+            TypedNodeModel.model_validate(reserved)
         except ValidationError as exc:
             ok = False
             for err in exc.errors():
@@ -462,7 +314,7 @@ class _Loader:
         children = self._structure(node_type, raw, kp, path, shown, index)
         if not ok or params is None or children is None:
             return None
-        return _TypedSpec(
+        return TypedSpec(
             type=node_type,
             name=name or type_name,
             params=params,
@@ -480,7 +332,7 @@ class _Loader:
         path: str,
         shown: Path,
         index: LineIndex,
-    ) -> list[_Spec] | None:
+    ) -> list[Spec] | None:
         """The children, checked against the kind: a list, exactly one, or none."""
         kind, tname = node_type.kind, node_type.name
         ok = True
@@ -490,7 +342,7 @@ class _Loader:
             ok = False
             self.problems.append(index.problem(at, message, where=path))
 
-        specs: list[_Spec | None] = []
+        specs: list[Spec | None] = []
         if kind == "composite":
             if "child" in raw:
                 refuse(
@@ -524,7 +376,7 @@ class _Loader:
         else:
             for key in ("children", "child"):
                 if key in raw:
-                    refuse((*kp, key), f"{tname} is {_kind_phrase(kind)}: a leaf takes no '{key}:'")
+                    refuse((*kp, key), f"{tname} is {kind_phrase(kind)}: a leaf takes no '{key}:'")
             self._walk_under(raw, kp, path, shown, index)
         if not ok or any(s is None for s in specs):
             return None
@@ -554,9 +406,9 @@ class _Loader:
         loc: str,
         shown: Path,
         index: LineIndex,
-    ) -> _Spec | None:
+    ) -> Spec | None:
         try:
-            model = _IncludeNodeModel.model_validate(raw)
+            model = IncludeNodeModel.model_validate(raw)
         except ValidationError as exc:
             for err in exc.errors():
                 what = format_path(tuple(err["loc"]))
@@ -592,14 +444,14 @@ class _Loader:
         spec = self.read_file(target)
         if spec is None:
             return None
-        return _IncludeSpec(
+        return IncludeSpec(
             target=spec, name=model.name, key=key, file=shown, line=index.line((*kp, "include"))
         )
 
     # --- building ------------------------------------------------------------------
 
     def build_file(
-        self, spec: _FileSpec, at: str, subtree: str, rename: str | None
+        self, spec: FileSpec, at: str, subtree: str, rename: str | None
     ) -> Behaviour | None:
         """Build one file's tree (under node path ``at``) and put the safety decorator over it."""
         assert spec.root is not None  # a file without root is a problem, and nothing is built
@@ -624,8 +476,8 @@ class _Loader:
             return root
         return self._make(safety, f"{SAFETY_PREFIX}{subtree}", self.safety_params, [root], source)
 
-    def build(self, spec: _Spec, parent: str, rename: str | None = None) -> Behaviour | None:
-        if isinstance(spec, _IncludeSpec):
+    def build(self, spec: Spec, parent: str, rename: str | None = None) -> Behaviour | None:
+        if isinstance(spec, IncludeSpec):
             name = spec.name or spec.target.info.path.stem
             return self.build_file(spec.target, f"{parent}/{spec.key}/{name}", name, spec.name)
         name = rename or spec.name

@@ -30,8 +30,8 @@ import py_trees
 from py_trees.behaviour import Behaviour
 from py_trees.common import Status
 
-from pico_bt.trees.loader import SAFETY_PREFIX, LoadedTree, NodeSource
 from pico_bt.trees.registry import NODE_KINDS
+from pico_bt.trees.shapes import SAFETY_PREFIX, LoadedTree, NodeSource
 
 NodeRef = Behaviour | UUID | str  # what ``statuses`` keys and ``ticked`` items may be
 

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../tree.schema.json
 description: >-
   Look for the exit; if none is seen, turn 180 degrees and look again; if still none, drive a
   quarter of the way toward the furthest point and repeat.

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../tree.schema.json
 description: >-
   Low state EXIT_TO_PREV_ROOM: drive to the front of the room's entrance and back out through
   it into the room it was entered from; save the world model when that is the hallway.

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../tree.schema.json
 description: >-
   High state EXPLORE_HOSPITAL: start the world model, drive the corridor counting its doors,
   then take the doors off the stack depth-first (back out until in the room of the next

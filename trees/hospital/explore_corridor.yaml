@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../tree.schema.json
 description: >-
   Low state EXPLORE_CORRIDOR: measure the hallway from the start, drive along its centre line
   toward its end counting its doors until 3.0 m before the end wall (by then every door up to

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../tree.schema.json
 description: >-
   Low state EXPLORE_ROOM: measure the room on entering, drive to the point nearest the door
   from which all its walls are seen well (the centre at most), facing a diagonal of the room;

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../tree.schema.json
 description: >-
   Low state GO_INSIDE_ROOM: drive square through the next door, centred on its jambs as they
   are seen, to 0.5 m behind it; re-scan the door when it is missed, re-localise when lost,

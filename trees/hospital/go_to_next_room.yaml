@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../tree.schema.json
 description: >-
   Low state GO_TO_NEXT_ROOM: drive to the point in front of the next door (top of the door
   stack), facing it, handing over on the move; re-plan when blocked, re-localise when the pose is lost.

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../tree.schema.json
 description: >-
   Low state GO_TO_ROOM: pass the doors of the route one by one off the door stack (to the
   front of the next door, through it) until the stack is empty: PICO is in the room.

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../tree.schema.json
 description: >-
   Low state GO_TO_START: drive back along the hallway's centre line to 0.5 m before the
   parking wall, facing it, counting doors on the way (facing the parking wall PICO sees the

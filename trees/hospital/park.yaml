@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../tree.schema.json
 description: >-
   Low state PARKING: drive to 0.3 m before the parking wall, turn around, reverse blind and
   slowly until the control effort rises without movement, stop and say "I am parked!"; when

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../tree.schema.json
 description: >-
   High state RETURN_TO_INIT: back out to the hallway if needed, drive to the start (exploring
   any door seen on the way back), park backwards against the parking wall and save the world

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../tree.schema.json
 description: >-
   High state GO_TO_ROOM (phase 2): load the world model, take the rooms with the most doors
   from the start (every tied one), and for each in turn drive there through its stack of

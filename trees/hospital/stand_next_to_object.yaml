@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../tree.schema.json
 description: >-
   Low state STAND_NEXT_TO_OBJECT: look for the object in the room (turning about 180 degrees
   if it is not in view), drive next to it at the safety distance, stop and say "I found the

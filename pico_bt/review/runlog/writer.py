@@ -27,7 +27,7 @@ from pico_bt.core.io import Command, ControlEffort, LaserData, OdometryData
 
 if TYPE_CHECKING:
     from pico_bt.runtime.runner import MissionRunner, TickInfo
-    from pico_bt.trees.loader import LoadedTree, NodeSource
+    from pico_bt.trees.shapes import LoadedTree, NodeSource
     from pico_bt.worlds.maps import WorldMap
 from pico_bt.review.runlog.format import (
     END,

@@ -13,8 +13,9 @@ from py_trees.common import ParallelPolicy, Status
 from pydantic import BaseModel, ConfigDict, Field
 
 from pico_bt.core.problems import InputError, Problem
-from pico_bt.trees.loader import LoadedTree, load_tree, validate_tree
+from pico_bt.trees.loader import load_tree, validate_tree
 from pico_bt.trees.registry import Registry
+from pico_bt.trees.shapes import LoadedTree
 
 TREES = Path(__file__).parent / "data" / "trees"
 

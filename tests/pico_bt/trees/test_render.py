@@ -10,8 +10,9 @@ import py_trees
 import pytest
 from py_trees.common import Status
 
-from pico_bt.trees.loader import LoadedTree, load_tree
+from pico_bt.trees.loader import load_tree
 from pico_bt.trees.render import STATUS_COLOURS, render_tree, tree_to_dot_source
+from pico_bt.trees.shapes import LoadedTree
 from tests.pico_bt.trees.test_loader import DriveForward, IsExitVisible, WallGuard, make_registry
 
 TREES = Path(__file__).parent / "data" / "trees"
