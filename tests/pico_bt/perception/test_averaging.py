@@ -18,7 +18,7 @@ from pico_bt.perception.features import (
     extract_features,
     to_frame,
 )
-from tests.pico_bt.perception.test_detection import closed_room, points_of
+from tests.pico_bt.perception.scenes import closed_room, points_of
 from tests.pico_bt.perception.test_features import (
     HALLWAY_DOORS,
     ROOM_A_CORNERS,

@@ -23,7 +23,7 @@ from pico_bt.perception.features import (
     to_frame,
 )
 from pico_bt.perception.lines import segment_scan
-from tests.pico_bt.perception.test_detection import (
+from tests.pico_bt.perception.scenes import (
     Pose,
     escape_room,
     points_of,

@@ -9,8 +9,8 @@ from pathlib import Path
 import pytest
 
 from pico_bt.cli import EXIT_BAD_INPUT, EXIT_FAILED, EXIT_OK, main
+from tests.paths import PROJECT
 
-PROJECT = Path(__file__).resolve().parents[2]
 SUMMARY_FIELDS = {
     "success",
     "mission",
