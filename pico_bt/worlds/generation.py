@@ -8,11 +8,15 @@ atomically, loading the written file back before it is renamed into place.
 
 from __future__ import annotations
 
+import os
+import tempfile
 from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import yaml
+from PIL import Image
 
 from pico_bt.core.files import atomic_path
 
@@ -38,19 +42,46 @@ def write_map(doc: dict[str, Any], path: str | Path) -> Path:
     replaced). On any error the old file (or no file) is left, never a half-written or
     invalid one. Raises ``OSError`` when the place cannot be written and ``InputError``
     (naming ``path``) when the loader refuses the map.
+
+    A raster map document (a heightmap sidecar) carries its picture in memory: ``image`` is
+    a ``uint8`` array (``pico_bt.worlds.raster``). It is written as ``<path stem>.png`` beside
+    the YAML, which then names that file; both are checked together before either replaces
+    anything, and the picture is renamed into place before the YAML that names it.
     """
     from pico_bt.core.problems import InputError
     from pico_bt.worlds.maps import load_map
 
     target = Path(path)
+    picture = doc.get("image")
+    if isinstance(picture, np.ndarray):
+        png = target.with_suffix(".png")
+        with atomic_path(png, suffix=".png") as tmp_png:
+            Image.fromarray(np.asarray(picture, dtype=np.uint8), mode="L").save(tmp_png)
+            # check the pair under temporary names before either replaces anything
+            fd, name = tempfile.mkstemp(prefix=".tmp-check-", suffix=".yaml", dir=png.parent)
+            os.close(fd)
+            check = Path(name)
+            try:
+                check.write_text(map_yaml({**doc, "image": tmp_png.name}), encoding="utf-8")
+                _check_loads(check, target, load_map, InputError)
+            finally:
+                check.unlink(missing_ok=True)
+        # the picture is in place; now the YAML that names it
+        with atomic_path(target) as tmp:
+            tmp.write_text(map_yaml({**doc, "image": png.name}), encoding="utf-8")
+        return target
     text = map_yaml(doc)
     with atomic_path(target) as tmp:
         tmp.write_text(text, encoding="utf-8")
-        try:
-            load_map(tmp)
-        except InputError as exc:
-            raise InputError(replace(p, file=str(target)) for p in exc.problems) from None
+        _check_loads(tmp, target, load_map, InputError)
     return target
+
+
+def _check_loads(tmp: Path, target: Path, load_map: Any, error: Any) -> None:
+    try:
+        load_map(tmp)
+    except error as exc:
+        raise error(replace(p, file=str(target)) for p in exc.problems) from None
 
 
 def map_yaml(doc: dict[str, Any]) -> str:
@@ -107,9 +138,15 @@ def check_model(doc: dict[str, Any], what: str) -> None:
     """Validate ``doc`` against the map file model (unknown keys, types, finite numbers)."""
     from pydantic import ValidationError
 
-    from pico_bt.worlds.maps import VectorMapFile
+    from pico_bt.worlds.maps import RasterMapFile, VectorMapFile
 
     try:
-        VectorMapFile.model_validate(doc)
+        if "image" in doc:  # a heightmap sidecar; its picture may still be in memory
+            picture = doc["image"]
+            RasterMapFile.model_validate(
+                {**doc, "image": "picture.png" if isinstance(picture, np.ndarray) else picture}
+            )
+        else:
+            VectorMapFile.model_validate(doc)
     except ValidationError as exc:
         raise MapGenerationError(f"{what}: the map model refuses it: {exc}") from None
