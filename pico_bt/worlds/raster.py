@@ -190,19 +190,73 @@ def roughen(
             if 0 <= rr < img.shape[0] and 0 <= cc < img.shape[1] and not keep[rr, cc]:
                 img[rr, cc] = WALL
     if style.notches:
-        wall = img < FREE
-        # a wall pixel on a free edge whose removal leaves the wall closed: the pixel behind
-        # it (away from the free side) is wall too, so the wall stays at least one pixel thick
-        cand = []
-        for dr, dc in ((0, 1), (0, -1), (1, 0), (-1, 0)):
-            free_side = np.roll(~wall, (dr, dc), axis=(0, 1))
-            behind = np.roll(wall, (-dr, -dc), axis=(0, 1))
-            behind2 = np.roll(wall, (-2 * dr, -2 * dc), axis=(0, 1))
-            cand.append(np.flatnonzero(wall & free_side & behind & behind2))
-        pool = np.unique(np.concatenate(cand)) if cand else np.zeros(0, dtype=int)
-        if pool.size:
-            picks = rng.choice(pool, size=min(style.notches, pool.size), replace=False)
-            img.flat[picks] = FREE
+        cut_notches(img, rng, style.notches)
+
+
+def cut_notches(
+    img: UInt8Image,
+    rng: np.random.Generator,
+    count: int,
+    where: npt.NDArray[np.bool_] | None = None,
+) -> None:
+    """Up to ``count`` one-pixel notches (``notch_candidates``), ``where`` allows, one at a
+    time: two notches side by side can open a wall that each alone keeps shut, so every
+    pick is checked again on the picture as it is by then."""
+    wall = img < FREE
+    pool = notch_candidates(wall)
+    if where is not None:
+        pool = pool[where.flat[pool]]
+    if not pool.size:
+        return
+    h, w = wall.shape
+    done = 0
+    for k in rng.permutation(pool):
+        r, c = divmod(int(k), w)
+        r0, c0 = max(r - 2, 0), max(c - 2, 0)
+        patch = wall[r0 : min(r + 3, h), c0 : min(c + 3, w)]
+        here = (r - r0) * patch.shape[1] + (c - c0)
+        if here not in notch_candidates(patch):
+            continue
+        img[r, c] = FREE
+        wall[r, c] = False
+        done += 1
+        if done >= count:
+            break
+
+
+def _simple(wall: npt.NDArray[np.bool_]) -> npt.NDArray[np.bool_]:
+    """Wall pixels whose removal keeps the walls' topology: Yokoi's 8-connectivity number
+    (Yokoi, Toriwaki & Fukumura, "An analysis of topological properties of digitized binary
+    pictures using local features", CGIP 4, 1975) is 1, so the wall pixels around each stay
+    one 8-connected piece and no free space is joined through it."""
+    p = np.pad(wall, 1)
+    h, w = wall.shape
+
+    def nb(dr: int, dc: int) -> npt.NDArray[np.bool_]:
+        return p[1 + dr : 1 + dr + h, 1 + dc : 1 + dc + w]
+
+    # the eight neighbours counter-clockwise from east: E, NE, N, NW, W, SW, S, SE
+    ring = [~nb(0, 1), ~nb(-1, 1), ~nb(-1, 0), ~nb(-1, -1), ~nb(0, -1), ~nb(1, -1), ~nb(1, 0),
+            ~nb(1, 1)]  # fmt: skip
+    n8 = np.zeros(wall.shape, dtype=np.int64)
+    for k in (0, 2, 4, 6):
+        a, b, c = ring[k], ring[k + 1], ring[(k + 2) % 8]
+        n8 += a.astype(np.int64) - (a & b & c).astype(np.int64)
+    return wall & (n8 == 1)
+
+
+def notch_candidates(wall: npt.NDArray[np.bool_]) -> npt.NDArray[np.intp]:
+    """Flat indices of the wall pixels a one-pixel notch may remove: on a free edge, with
+    two wall pixels behind it (away from the free side: the wall stays at least a pixel
+    thick there), and topologically simple (``_simple``: at the step of a slanted one-pixel
+    wall, the pixel behind can be the next run's, and removing it would open the wall)."""
+    cand = np.zeros(wall.shape, dtype=bool)
+    for dr, dc in ((0, 1), (0, -1), (1, 0), (-1, 0)):
+        free_side = np.roll(~wall, (dr, dc), axis=(0, 1))
+        behind = np.roll(wall, (-dr, -dc), axis=(0, 1))
+        behind2 = np.roll(wall, (-2 * dr, -2 * dc), axis=(0, 1))
+        cand |= wall & free_side & behind & behind2
+    return np.flatnonzero(cand & _simple(wall))
 
 
 def scatter_outside(

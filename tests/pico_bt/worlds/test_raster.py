@@ -139,3 +139,20 @@ def test_centre_on_origin_moves_every_point_of_a_document() -> None:
     assert moved["start"] == {"x": -1.0, "y": -0.5, "yaw": 1.0}
     assert moved["annotations"]["finish_line"] == [[1.0, -1.5], [1.0, 1.5]]
     assert moved["name"] == "n"
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_notches_never_open_a_slanted_one_pixel_wall(seed: int) -> None:
+    """A slanted wall one pixel thick is a staircase: the pixel at a step has the next run's
+    pixel behind it, and removing it (the straight-wall notch rule alone) opens the wall."""
+    a = np.radians(7.0)
+    rot = np.array([[np.cos(a), -np.sin(a)], [np.sin(a), np.cos(a)]])
+    room = ROOM @ rot.T
+    walls = np.hstack([room, np.roll(room, -1, axis=0)])
+    style = RasterStyle(wall_px=(1, 1), notches=2000)
+    img, frame = rasterize(walls, [], np.random.default_rng(seed), style)
+    labels, _ = ndimage.label(img == FREE)
+    r, c = frame.pixel(0.0, 0.0)
+    mine = labels == labels[r, c]
+    assert not (mine[0].any() or mine[-1].any() or mine[:, 0].any() or mine[:, -1].any())
+    assert (img[mask_of_polygon(frame, room, grow=0.05)] < FREE).sum() > 0  # walls were drawn
