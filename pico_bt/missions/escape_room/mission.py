@@ -26,7 +26,7 @@ class EscapeRoom(Mission):
     default_tree: ClassVar[str | None] = "escape_room"
     time_limit_s: ClassVar[float] = 300.0
     summary_fields: ClassVar[tuple[str, ...]] = ("escaped",)
-    map_styles: ClassVar[tuple[str, ...]] = ("default",)
+    map_styles: ClassVar[tuple[str, ...]] = ("default", "course")
 
     def score(self, result: RunResult) -> Score:
         x, y, _ = result.truth.pose
@@ -43,21 +43,31 @@ class EscapeRoom(Mission):
         )
 
     def generate_map(self, seed: int, style: str) -> dict[str, Any]:
+        from pico_bt.missions.escape_room.course import draw_course_room
         from pico_bt.missions.escape_room.generator import draw_escape_room
 
         if style not in self.map_styles:
             raise ValueError(f"unknown style '{style}'; valid: {', '.join(self.map_styles)}")
-        doc = draw_escape_room(np.random.default_rng(seed), seed)
-        return checked_map(doc, self.check_generated(doc), f"escape_room seed {seed}")
+        draw = draw_course_room if style == "course" else draw_escape_room
+        doc = draw(np.random.default_rng(seed), seed)
+        what = f"escape_room seed {seed}" + (f" ({style} style)" if style != "default" else "")
+        return checked_map(doc, self.check_generated(doc), what)
 
     def check_generated(self, doc: dict[str, Any]) -> list[str]:
+        """The default style's rules for a vector room; the course style's for a raster one
+        (a document whose ``image`` is its picture)."""
+        from pico_bt.missions.escape_room.course_rules import check_course_room
         from pico_bt.missions.escape_room.generator import check_escape_room
 
+        if "image" in doc:
+            return check_course_room(doc)
         return check_escape_room(doc)
 
     def summarize_map(self, doc: dict[str, Any]) -> str:
         from pico_bt.missions.escape_room.generator import summarize_escape_room
 
+        if "image" in doc:
+            return str(doc["description"])
         return summarize_escape_room(doc)
 
     def lower_bound_m(self, world: WorldMap) -> float | None:
