@@ -74,6 +74,10 @@ class ExitParams:
     front_margin: float = 0.05
     # ... when at least this many are (fewer are stray returns next to a jamb).
     min_evidence_points: int = 3
+    # m, points in front of the gap that form small free-standing objects (each run of them
+    # no longer than this, beams behind the jamb line on both its sides) are a block standing
+    # before the exit, not an occluding corner: they do not veto the gap. 0: every one does.
+    max_occluder: float = 0.0
     # m, points inside the gap within this band of the wall line continue the wall ...
     band: float = 0.05
     # m, ... unless it is this close to a jamb (a corridor wall meeting the jamb).
@@ -387,7 +391,10 @@ def _gap_evidence(
     if float(normal @ first) < 0.0:
         normal = -normal  # away from the robot
     sd = (pts - first) @ normal
-    if np.count_nonzero(sd < -params.front_margin) >= params.min_evidence_points:
+    front = sd < -params.front_margin
+    if params.max_occluder > 0.0 and front.any():
+        front &= ~_small_objects(pts, front, params.max_occluder)
+    if np.count_nonzero(front) >= params.min_evidence_points:
         return None  # something in front of the wall inside the gap: an occluder
     on_wall = np.abs(sd) <= params.band
     if on_wall.any():
@@ -397,6 +404,29 @@ def _gap_evidence(
             return None  # the wall continues inside the gap: not an opening
     far = int(np.count_nonzero(sd > params.band))
     return gap_beams, far, gap_beams - len(usable)
+
+
+# m: consecutive points of one object in front of a gap lie closer than this to each other
+_OBJECT_STEP = 0.1
+
+
+def _small_objects(pts: FloatArray, front: BoolArray, longest: float) -> BoolArray:
+    """Which of the ``front`` points belong to runs (consecutive in beam order, each step
+    under ``_OBJECT_STEP``) no longer than ``longest`` with a point behind the line on both
+    sides: small objects standing free in front of the gap."""
+    out = np.zeros(len(pts), dtype=bool)
+    k = np.flatnonzero(front)
+    if len(k) == 0:
+        return out
+    cut = (np.diff(k) > 1) | (np.hypot(*np.diff(pts[k], axis=0).T) > _OBJECT_STEP)
+    runs = np.split(k, np.flatnonzero(cut) + 1)
+    for run in runs:
+        lo, hi = int(run[0]), int(run[-1])
+        if lo == 0 or hi == len(pts) - 1 or front[lo - 1] or front[hi + 1]:
+            continue  # runs on into the gap's edge: attached to a jamb, an occluding corner
+        if float(np.hypot(*(pts[hi] - pts[lo]))) <= longest:
+            out[run] = True
+    return out
 
 
 def _exit_from(

@@ -1,8 +1,10 @@
 """The furthest point of one laser scan: where to drive when no exit is in sight.
 
 The furthest point is the farthest of at least ``min_beams`` consecutive valid beams whose
-ranges agree (the team's rule: at least 5 consecutive consistent beams). The closest point
-(collision avoidance) is ``pico_bt.core.scan.closest_point``.
+ranges agree (the team's rule: at least 5 consecutive consistent beams). ``furthest_points``
+gives the furthest of each angular sector of the scan, farthest first: the directions a
+search may choose among when the farthest one leads back where it has been. The closest
+point (collision avoidance) is ``pico_bt.core.scan.closest_point``.
 
 Frames: the robot frame (x forward, y left), metres and radians, beam order = increasing
 angle (right to left).
@@ -37,22 +39,20 @@ class FurthestPoint:
     window_min: float  # m, the shortest range of the consistent window
 
 
-def furthest_point(
-    points: ScanPoints, params: FurthestPointParams = FurthestPointParams()
-) -> FurthestPoint | None:
-    """The centre of the farthest window of ``min_beams`` consecutive consistent beams."""
+def _windows(points: ScanPoints, params: FurthestPointParams) -> tuple[np.ndarray, np.ndarray]:
+    """(ok, lo): per window of ``min_beams`` points, whether it is consistent and its
+    shortest range."""
     k = params.min_beams
     n = len(points)
-    if n < k:
-        return None
     idx = points.index
     consecutive = (idx[k - 1 :] - idx[: n - k + 1]) == k - 1  # no invalid beam inside
     win = np.lib.stride_tricks.sliding_window_view(points.ranges, k)
     lo = win.min(axis=1)
     ok = consecutive & ((win.max(axis=1) - lo) <= params.range_tolerance)
-    if not ok.any():
-        return None
-    w = int(np.argmax(np.where(ok, lo, -np.inf)))
+    return ok, lo
+
+
+def _at(points: ScanPoints, w: int, lo: np.ndarray, k: int) -> FurthestPoint:
     c = w + k // 2
     return FurthestPoint(
         xy=points.xy[c].copy(),
@@ -61,3 +61,40 @@ def furthest_point(
         index=c,
         window_min=float(lo[w]),
     )
+
+
+def furthest_point(
+    points: ScanPoints, params: FurthestPointParams = FurthestPointParams()
+) -> FurthestPoint | None:
+    """The centre of the farthest window of ``min_beams`` consecutive consistent beams."""
+    k = params.min_beams
+    if len(points) < k:
+        return None
+    ok, lo = _windows(points, params)
+    if not ok.any():
+        return None
+    w = int(np.argmax(np.where(ok, lo, -np.inf)))
+    return _at(points, w, lo, k)
+
+
+def furthest_points(
+    points: ScanPoints, params: FurthestPointParams = FurthestPointParams(), sectors: int = 16
+) -> list[FurthestPoint]:
+    """The furthest point of each of ``sectors`` equal angular sectors of the scan that has
+    one, farthest first (the first is ``furthest_point``)."""
+    k = params.min_beams
+    if len(points) < k:
+        return []
+    ok, lo = _windows(points, params)
+    if not ok.any():
+        return []
+    centre = points.index[k // 2 : len(points) - k + 1 + k // 2]
+    sector = np.minimum((centre * sectors) // max(points.n_beams, 1), sectors - 1)
+    score = np.where(ok, lo, -np.inf)
+    out = []
+    for s in np.unique(sector[ok]):
+        mine = np.flatnonzero(sector == s)
+        w = int(mine[np.argmax(score[mine])])
+        out.append(_at(points, w, lo, k))
+    out.sort(key=lambda f: -f.window_min)
+    return out

@@ -278,3 +278,34 @@ def test_emc_escape_room_map(shared_data: Path) -> None:
                 assert ex.width == pytest.approx(width, abs=0.05), (name, yaw)
                 assert float(np.hypot(*(ex.centre - exits[0].centre))) < 0.05, (name, yaw)
         assert seen >= 3, name
+
+
+# --- a small block standing before the exit ---------------------------------------------------
+
+
+def _block(cx: float, cy: float, half: float) -> np.ndarray:
+    return polyline((cx - half, cy - half), (cx + half, cy - half), (cx + half, cy + half),
+                    (cx - half, cy + half), (cx - half, cy - half))  # fmt: skip
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_a_small_block_before_the_exit_vetoes_it_unless_allowed(seed: int) -> None:
+    """A 0.1 m block 0.6 m in front of a 0.8 m exit hides part of it from 3 m away: with
+    ``max_occluder`` it is taken for what it is, a block standing free, and the exit is
+    found; by default (0) any occluder vetoes the gap, as before."""
+    world = np.vstack([escape_room(0.8), _block(EXIT_X - 0.6, EXIT_Y + 0.05, 0.05)])
+    pose = (EXIT_X - 3.0, EXIT_Y, 0.0)
+    pts = points_of(world, pose, seed=seed)
+    assert detect_exits(pts) == ()
+    found = detect_exits(pts, ExitParams(max_occluder=0.25))
+    assert len(found) == 1
+    assert exit_error(found[0], 0.8, pose) < 0.03
+
+
+def test_a_large_occluder_still_vetoes_the_gap() -> None:
+    """A partition 0.6 m long standing before the gap is more than a small block."""
+    world = np.vstack(
+        [escape_room(0.8), polyline((EXIT_X - 0.6, EXIT_Y - 0.3), (EXIT_X - 0.6, EXIT_Y + 0.3))]
+    )
+    pts = points_of(world, (EXIT_X - 3.0, EXIT_Y + 0.2, 0.0), seed=1)
+    assert detect_exits(pts, ExitParams(max_occluder=0.25)) == ()

@@ -18,7 +18,7 @@ from pico_bt.core.io import (
 )
 from pico_bt.core.scan import ScanPoints, closest_point, scan_to_points
 from pico_bt.core.scan import closest_point as scan_closest_point
-from pico_bt.perception.furthest import FurthestPointParams, furthest_point
+from pico_bt.perception.furthest import FurthestPointParams, furthest_point, furthest_points
 from tests.pico_bt.perception.scenes import (
     BEAM_ANGLES,
     INCREMENT,
@@ -87,3 +87,20 @@ def test_closest_point_is_the_scan_modules() -> None:
     cp = closest_point(pts)
     assert cp is not None and cp.distance == pytest.approx(1.0, abs=0.02)
     assert cp.bearing == pytest.approx(0.0, abs=0.05)
+
+
+def test_furthest_points_gives_each_sector_its_furthest_farthest_first() -> None:
+    ranges = np.full(PICO_BEAMS, 2.0)
+    for centre, far in ((60, 4.0), (560, 6.0), (940, 3.0)):  # inside sectors of 125 beams
+        ranges[centre - 3 : centre + 4] = far
+    pts = scan_to_points(
+        LaserData(
+            PICO_RANGE_MIN, PICO_RANGE_MAX, PICO_ANGLE_MIN, PICO_ANGLE_MAX, 4.0 / 999.0, ranges, 0.0
+        )
+    )
+    found = furthest_points(pts, sectors=8)
+    assert [round(f.window_min, 1) for f in found[:3]] == [6.0, 4.0, 3.0]
+    assert len(found) == 8  # every sector has a consistent window (the 2 m wall)
+    best = furthest_point(pts)
+    assert best is not None and found[0].index == best.index
+    assert furthest_points(ScanPoints.empty(PICO_BEAMS)) == []
