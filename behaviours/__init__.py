@@ -18,7 +18,8 @@ SAFETY_DECORATOR = "WallRepulsion"
 
 def behaviour_classes() -> list[type]:
     """Every behaviour class a tree may name (the YAML ``type:`` is the class name)."""
-    from .escape import DriveToExit, FollowCorridor, IsExitVisible
+    from .corridor import FollowCorridor
+    from .escape import DriveToExit, GiveUpExit, IsExitKnown, IsExitVisible
     from .exploration import (
         AddRoomToWorldModel,
         AverageFeatures,
@@ -29,7 +30,7 @@ def behaviour_classes() -> list[type]:
     )
     from .localise import IsPoseGood, Localise, Relocalise, TrackRoom
     from .mission import MissionGuard, Say, SetPhase, Stop
-    from .motion import DriveTowardFurthestPoint, TurnBy
+    from .motion import BackOff, DriveTowardFurthestPoint, TurnBy
     from .navigation import FollowRoute, PassThroughDoor, PlanRoute, TurnInPlace
     from .parking import ApproachWall, ReverseUntilContact
     from .recovery import HasFailedBecause
@@ -59,9 +60,12 @@ def behaviour_classes() -> list[type]:
         Stop,
         TurnBy,
         DriveTowardFurthestPoint,
+        BackOff,
         IsExitVisible,
+        IsExitKnown,
         DriveToExit,
         FollowCorridor,
+        GiveUpExit,
         # the hospital: localisation and the world model
         Localise,
         TrackRoom,

@@ -7,6 +7,10 @@ A behaviour class declares
   the field names or descriptions;
 
 and is built as ``cls(name=..., params=Params(...))`` (decorators also get ``child=``).
+``StallMonitor`` is the one stall rule every move shares: a measure of what is left to do
+that has not shrunk by ``progress`` for ``window_s`` on the IO clock means the move is
+stuck; the move then fails with a ``FailureReason`` for a recovery to act on, instead of
+waiting for the mission's no-progress referee.
 The constructor only stores parameters and registers blackboard keys, so every tree loads
 and renders without a simulator. Time is the IO clock written to ``/time`` by the IO layer
 each tick; randomness, when a behaviour needs it, is a ``numpy.random.Generator`` given to
@@ -15,6 +19,8 @@ each tick; randomness, when a behaviour needs it, is a ``numpy.random.Generator`
 
 from __future__ import annotations
 
+import math
+from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
 import numpy as np
@@ -25,6 +31,38 @@ from pydantic import BaseModel, ConfigDict
 from pico_bt.core import keys
 from pico_bt.core.io import Command, OdometryData
 from pico_bt.core.scan import ScanPoints
+
+STALL_WINDOW_S = 3.0  # s without progress: the move is stuck (a tenth of the 30 s referee)
+STALL_PROGRESS = 0.02  # m or rad of progress that restarts the window
+
+
+@dataclass
+class StallMonitor:
+    """Is a move stuck? ``remaining`` (m, rad or any measure of what is left to do) must
+    shrink by ``progress`` at least once every ``window_s`` seconds of IO time.
+
+    ``reset(now)`` when the move starts; ``stalled(now, remaining)`` every tick.
+    ``idle(now)`` is the time since the last progress (s).
+    """
+
+    window_s: float = STALL_WINDOW_S
+    progress: float = STALL_PROGRESS
+    best: float = field(default=math.inf, init=False)
+    since: float = field(default=0.0, init=False)
+
+    def reset(self, now: float) -> None:
+        self.best = math.inf
+        self.since = now
+
+    def stalled(self, now: float, remaining: float) -> bool:
+        """True when ``remaining`` has not shrunk by ``progress`` for ``window_s``."""
+        if remaining < self.best - self.progress:
+            self.best = remaining
+            self.since = now
+        return now - self.since > self.window_s
+
+    def idle(self, now: float) -> float:
+        return now - self.since
 
 
 class NoParams(BaseModel):

@@ -1,40 +1,68 @@
-"""Escape-room behaviours, after the team's plan (``specs/mission.md``, challenge 1).
+"""Escape-room behaviours, after the team's plan (``specs/mission.md``, challenge 1), made to
+hold on the course's own maps (issue 9): hand-drawn rooms with cabinets, blocks and stubs.
 
-* ``IsExitVisible``: is there an exit (a 0.5-1.5 m gap between wall lines) in the scan?
-  If so its estimate goes to ``/exit`` in the odometry frame.
-* ``DriveToExit``: drive to a point ``offset_m`` before the exit's centre, facing out
-  through it, re-detecting the exit on the way.
-* ``FollowCorridor``: follow the corridor in its centre, aligned with its walls, until more
-  than ``free_m`` is free on both sides (out of the corridor).
+* ``IsExitVisible``: is there an exit (a 0.5-1.5 m gap between wall lines) in the scan that
+  has not been given up? The deep ones first (the beams through them reach far beyond the
+  jambs, ``pico_bt.perception.openings``), then those seen too obliquely to tell; a gap that
+  shows less depth than a corridor would from here (a recess beside a cabinet) is passed
+  over. The chosen one goes to ``/exit`` in the odometry frame.
+* ``IsExitKnown``: is there an exit estimate on ``/exit`` that has not been given up?
+* ``DriveToExit``: drive to a point ``offset_m`` before the exit's centre, facing out,
+  re-detecting the exit on the way and going around what stands in the straight way
+  (``pico_bt.control.detour``). It fails with ``NOT_AN_EXIT`` when the gap, seen from in
+  front, shows no depth, and with ``SETPOINT_BLOCKED`` when it stops getting closer.
+* ``GiveUpExit`` (recovery): count a failure against ``/exit``, and give the exit up (it is
+  kept in ``/exit_memory`` and passed over from then on) when the failure says it is no exit
+  or after ``max_failures``; a given-up exit is removed from ``/exit``.
+
+Following the corridor out is ``corridor.FollowCorridor``.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
 from py_trees.common import Access, Status
 from pydantic import Field
 
+from pico_bt.control.detour import plan_detour
 from pico_bt.control.drive import DriveParams, Setpoint, drive_to_setpoint
 from pico_bt.core import keys
 from pico_bt.core.geometry import Pose2, to_child, to_parent, wrap_angle
 from pico_bt.core.io import FloatArray, OdometryData
 from pico_bt.core.scan import ScanPoints
 from pico_bt.perception.exits import Exit, ExitParams, ScanDirection, detect_exits
-from pico_bt.perception.lines import LineSegment, fit_lines, segment_scan
+from pico_bt.perception.lines import segment_scan
+from pico_bt.perception.openings import (
+    DepthParams,
+    DepthVerdict,
+    depth_verdict,
+    free_along,
+    opening_depth,
+    walls_beside,
+)
 
 from .base import BehaviourParams, PicoBehaviour
-from .motion import TimedMove
+from .motion import RecentPoints, TimedMove, clear_of
 
 EXIT_KEY = "/exit"
+EXIT_MEMORY_KEY = "/exit_memory"
+# m: two sightings of an exit this close (centres, odometry frame) are the same exit; wider
+# than a sighting's error (a few cm) and the odometry drift over a run (~0.1 m), narrower
+# than the 0.5 m an exit is wide.
+SAME_EXIT_M = 0.4
 
 
 @dataclass(frozen=True, eq=False)
 class ExitEstimate:
-    """An exit in the odometry frame (m), with the time it was last seen (s)."""
+    """An exit in the odometry frame (m), with the time it was last seen (s).
+
+    ``depth`` (m) is the most its beams were seen to reach beyond its jambs, ``verdict``
+    what that says (``DepthVerdict``: once DEEP it stays so), ``shallow`` the sightings
+    that found it a recess."""
 
     first: FloatArray
     second: FloatArray
@@ -43,6 +71,46 @@ class ExitEstimate:
     width: float
     seen_at: float
     sightings: int = 1
+    depth: float = 0.0
+    verdict: DepthVerdict = DepthVerdict.UNKNOWN
+    shallow: int = 0
+
+
+@dataclass(frozen=True)
+class ExitRecord:
+    """What befell one exit candidate: its centre (odometry frame, m), how often a move to
+    or through it failed, whether it was given up, and the last failure's reason."""
+
+    centre: tuple[float, float]
+    failures: int
+    given_up: bool
+    reason: keys.FailureReason
+
+
+@dataclass(frozen=True)
+class ExitMemory:
+    """The exit candidates tried so far (``/exit_memory``)."""
+
+    records: tuple[ExitRecord, ...] = ()
+
+    def find(self, centre: FloatArray) -> ExitRecord | None:
+        for rec in self.records:
+            if math.dist(rec.centre, (float(centre[0]), float(centre[1]))) <= SAME_EXIT_M:
+                return rec
+        return None
+
+    def given_up(self, centre: FloatArray) -> bool:
+        rec = self.find(centre)
+        return rec is not None and rec.given_up
+
+    def with_failure(
+        self, centre: FloatArray, reason: keys.FailureReason, give_up: bool
+    ) -> tuple[ExitMemory, ExitRecord]:
+        old = self.find(centre)
+        failures = (old.failures if old is not None else 0) + 1
+        rec = ExitRecord((float(centre[0]), float(centre[1])), failures, give_up, reason)
+        rest = tuple(r for r in self.records if r is not old)
+        return ExitMemory((*rest, rec)), rec
 
 
 def odom_pose(odom: OdometryData) -> Pose2:
@@ -68,20 +136,53 @@ def visible_exits(points: ScanPoints, params: ExitParams) -> list[Exit]:
     return found
 
 
+@dataclass(frozen=True)
+class Sighting:
+    """One exit seen in one scan: the detection (robot frame), its depth and verdict."""
+
+    exit: Exit
+    depth: float
+    verdict: DepthVerdict
+
+
+def sightings(points: ScanPoints, params: ExitParams, depth: DepthParams) -> list[Sighting]:
+    """The exits of the scan with the depth seen through each (robot frame), nearest first."""
+    out = []
+    for ex in visible_exits(points, params):
+        d = opening_depth(points, ex.first, ex.second)
+        out.append(Sighting(ex, d, depth_verdict(d, ex.width, ex.incidence, depth)))
+    return out
+
+
 class ExitParamsModel(BehaviourParams):
     min_width_m: float = Field(default=0.5, gt=0)
     max_width_m: float = Field(default=1.5, gt=0)
+    deep_m: float = Field(
+        default=DepthParams().deep,
+        gt=0,
+        description="beams through a gap reaching this far beyond its jambs: it leads out, m",
+    )
+
+
+# m: a free-standing object up to this long in front of a gap is a block before the exit
+# (the course's small blocks are ~0.1 m, seen end on up to ~0.2 m), not an occluding corner.
+SMALL_OCCLUDER = 0.25
 
 
 def _exit_params(p: ExitParamsModel) -> ExitParams:
-    return ExitParams(min_width=p.min_width_m, max_width=p.max_width_m)
+    return ExitParams(min_width=p.min_width_m, max_width=p.max_width_m, max_occluder=SMALL_OCCLUDER)
+
+
+def _depth_params(p: ExitParamsModel) -> DepthParams:
+    return DepthParams(deep=p.deep_m)
 
 
 class IsExitVisible(PicoBehaviour):
-    """Is an exit 0.5-1.5 m wide in the current scan? On SUCCESS ``/exit`` holds it.
+    """Is an exit 0.5-1.5 m wide, not given up, in the current scan? On SUCCESS ``/exit``
+    holds the best one: the nearest deep one, else the nearest that cannot be told yet.
 
     Blackboard: ``/points`` (ScanPoints, r), ``/odometry`` (OdometryData, r),
-    ``/exit`` (ExitEstimate, odometry frame, w).
+    ``/exit_memory`` (ExitMemory, r), ``/exit`` (ExitEstimate, odometry frame, w).
     """
 
     KIND = "condition"
@@ -91,6 +192,7 @@ class IsExitVisible(PicoBehaviour):
         super().__init__(name, params)
         self.bb.register_key(keys.POINTS, access=Access.READ)
         self.bb.register_key(keys.ODOMETRY, access=Access.READ)
+        self.bb.register_key(EXIT_MEMORY_KEY, access=Access.READ)
         self.bb.register_key(EXIT_KEY, access=Access.WRITE)
 
     def update(self) -> Status:
@@ -99,24 +201,126 @@ class IsExitVisible(PicoBehaviour):
         if points is None or odom is None:
             self.feedback_message = "no scan or odometry yet"
             return Status.FAILURE
-        exits = visible_exits(points, _exit_params(self.params))
-        if not exits:
-            self.feedback_message = "no exit in view"
+        memory: ExitMemory = self._read(EXIT_MEMORY_KEY) or ExitMemory()
+        seen = sightings(points, _exit_params(self.params), _depth_params(self.params))
+        kept, passed = [], []
+        for s in seen:
+            est = exit_in_odom(s.exit, odom, self.now)
+            if memory.given_up(est.centre):
+                passed.append("given up")
+            elif s.verdict is DepthVerdict.SHALLOW:
+                passed.append("a recess")
+            else:
+                kept.append((s, est))
+        if not kept:
+            self.feedback_message = "no exit in view" + (
+                f" (passed over: {', '.join(passed)})" if passed else ""
+            )
             return Status.FAILURE
-        ex = exits[0]
-        self.bb.set(EXIT_KEY, exit_in_odom(ex, odom, self.now))
+        s, est = min(
+            kept,
+            key=lambda k: (
+                k[0].verdict is not DepthVerdict.DEEP,
+                float(np.hypot(*k[0].exit.centre)),
+            ),
+        )
+        self.bb.set(EXIT_KEY, replace(est, depth=s.depth, verdict=s.verdict))
+        ex = s.exit
         self.feedback_message = (
             f"exit {ex.width:.2f} m wide at {np.linalg.norm(ex.centre):.2f} m, "
-            f"{math.degrees(math.atan2(ex.centre[1], ex.centre[0])):+.0f} deg"
+            f"{math.degrees(math.atan2(ex.centre[1], ex.centre[0])):+.0f} deg, "
+            f"{s.verdict.value} ({s.depth:.1f} m beyond)"
         )
         return Status.SUCCESS
+
+
+class IsExitKnown(PicoBehaviour):
+    """Is there an exit estimate on ``/exit`` that has not been given up?
+
+    Blackboard: ``/exit`` (ExitEstimate, r), ``/exit_memory`` (ExitMemory, r).
+    """
+
+    KIND = "condition"
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        self.bb.register_key(EXIT_KEY, access=Access.READ)
+        self.bb.register_key(EXIT_MEMORY_KEY, access=Access.READ)
+
+    def update(self) -> Status:
+        ex: ExitEstimate | None = self._read(EXIT_KEY)
+        memory: ExitMemory = self._read(EXIT_MEMORY_KEY) or ExitMemory()
+        if ex is None:
+            self.feedback_message = "no exit known"
+            return Status.FAILURE
+        if memory.given_up(ex.centre):
+            self.feedback_message = "the known exit was given up"
+            return Status.FAILURE
+        rec = memory.find(ex.centre)
+        self.feedback_message = f"exit known ({ex.verdict.value}, {ex.sightings} sightings" + (
+            f", {rec.failures} failed tries)" if rec is not None else ")"
+        )
+        return Status.SUCCESS
+
+
+# m beyond the footprint: the clearance the safety layer keeps from jambs and corridor walls
+# while the robot passes an exit (``/passage``): a 0.5 m corridor leaves 0.05 m a side.
+PASSAGE_CLEARANCE = 0.03
+PASSAGE_ZONE = 1.0  # m: within this of the mouth point the robot is passing the exit
+# s: how long a declared passage holds without renewal: long enough to carry it from the
+# drive to the mouth over to the corridor drive (a tick or two), short enough to lapse when
+# the robot is doing something else.
+PASSAGE_HOLD = 0.5
+# m: the last stretch to the mouth point merges onto the exit's axis instead of driving
+# straight at the point: the velocity filter refuses steep moves toward a wall closer than
+# its 0.35 m, and the wall of a corridor flush with a side wall runs on into the room, 0.25 m
+# off the axis of a 0.5 m exit; merging toward a point this far ahead keeps the angle shallow
+MERGE_ZONE = 1.0
+MERGE_LOOKAHEAD = 0.5
+DETOUR_MIN = 0.3  # m: closer to the mouth point than this the way is driven straight
+
+
+def declare_passage(bb: Any, now: float) -> None:
+    """Renew ``/passage``: the robot is passing an exit (see ``PASSAGE_CLEARANCE``)."""
+    bb.set(keys.PASSAGE, keys.Passage(PASSAGE_CLEARANCE, now + PASSAGE_HOLD))
+
+
+# m: the exit's centre line is checked free this far either side of it, from the mouth
+# point: a jamb met off-centre lies outside, a recess's back wall across it does not
+CENTRE_BAND = 0.1
+# An exit leads into a corridor 0.5-1.5 m wide: from the mouth point its walls are seen along
+# both sides of the axis behind the gap, CORRIDOR_POINTS or more within CORRIDOR_PROBE (m)
+# and CORRIDOR_SLACK (m) of where the gap's width puts them (a skewed corridor, a stub
+# narrowing its mouth); a gap between a free-standing block and a wall has none.
+CORRIDOR_PROBE = 1.5
+CORRIDOR_SLACK = 0.3
+CORRIDOR_POINTS = 5
+
+
+# A gap seen face on within this incidence that shows no depth is a recess: the verdict of
+# such a sighting counts (more obliquely, the near jamb hides what lies behind it).
+FACE_ON = math.radians(40.0)
+SHALLOW_SIGHTINGS = 2  # face-on sightings finding a recess before the exit is refused
 
 
 class DriveToExit(TimedMove):
     """Drive to ``offset_m`` before the exit's centre, facing out, re-detecting on the way.
 
+    The exit estimate is refined with every re-detection (a running mean); its depth is
+    checked: seen face on and shallow ``SHALLOW_SIGHTINGS`` times, or once in front of it
+    with less than ``deep_m`` free along its centre line beyond it (``free_along``) or no
+    corridor walls behind it (``walls_beside``), it is not an exit (``NOT_AN_EXIT``; with
+    no scan at all nothing is checked). When what is in the scan stands in the straight way
+    to the mouth point, the move goes around it (``plan_detour``); it never moves toward what
+    it saw a moment ago beside or behind itself (``clear_of``). Stuck: ``SETPOINT_BLOCKED``.
+
+    Within ``PASSAGE_ZONE`` of the mouth point it declares ``/passage`` (the safety layer
+    then keeps only ``PASSAGE_CLEARANCE`` from the jambs, and from the side wall that runs on
+    into a corridor flush with it).
+
     Blackboard: ``/points`` (r), ``/odometry`` (r), ``/command_sent`` (r),
-    ``/exit`` (ExitEstimate, odometry frame, r/w), ``/command`` (w), ``/failure`` (w).
+    ``/exit`` (ExitEstimate, odometry frame, r/w), ``/command`` (w), ``/failure`` (w),
+    ``/passage`` (keys.Passage, w).
     """
 
     class Params(ExitParamsModel):
@@ -131,23 +335,37 @@ class DriveToExit(TimedMove):
         # in a 0.5 m corridor the jambs stop the last centimetres of a diagonal approach.
         reach_m: float = Field(default=0.06, gt=0, description="position tolerance, m")
         reach_yaw_rad: float = Field(default=0.06, gt=0, description="heading tolerance, rad")
+        lateral_m: float = Field(
+            default=0.06,
+            gt=0,
+            description="off the exit's axis at the mouth point: the corridor drive merges on, m",
+        )
+        detour: bool = Field(default=True, description="go around what stands in the way")
 
     def __init__(self, name: str, params: Any = None) -> None:
         super().__init__(name, params)
         self.bb.register_key(EXIT_KEY, access=Access.WRITE)
+        self.bb.register_key(keys.PASSAGE, access=Access.WRITE)
+
+    def initialise(self) -> None:
+        super().initialise()
+        self.seen = RecentPoints()
 
     def _redetect(self, current: ExitEstimate, odom: OdometryData) -> ExitEstimate:
         pose = odom_pose(odom)
         if float(np.linalg.norm(to_child(pose, current.centre))) < self.params.redetect_beyond_m:
             return current
-        for ex in visible_exits(self.points, _exit_params(self.params)):
-            seen = exit_in_odom(ex, odom, self.now)
+        depth = _depth_params(self.params)
+        for s in sightings(self.points, _exit_params(self.params), depth):
+            seen = exit_in_odom(s.exit, odom, self.now)
             if float(np.linalg.norm(seen.centre - current.centre)) <= self.params.match_m:
                 # running mean over the sightings: later ones are closer and count the same
                 k = current.sightings
                 w = 1.0 / (k + 1)
                 normal = (1 - w) * current.normal + w * seen.normal
                 normal /= np.linalg.norm(normal)
+                deep = current.verdict is DepthVerdict.DEEP or s.verdict is DepthVerdict.DEEP
+                face_on = s.exit.incidence <= FACE_ON and s.verdict is DepthVerdict.SHALLOW
                 return ExitEstimate(
                     (1 - w) * current.first + w * seen.first,
                     (1 - w) * current.second + w * seen.second,
@@ -156,149 +374,166 @@ class DriveToExit(TimedMove):
                     (1 - w) * current.width + w * seen.width,
                     self.now,
                     k + 1,
+                    max(current.depth, s.depth),
+                    DepthVerdict.DEEP if deep else current.verdict,
+                    current.shallow + int(face_on and not deep),
                 )
         return current
+
+    def _goal_yaw(self, current: ExitEstimate, odom: OdometryData) -> tuple[FloatArray, float]:
+        goal = current.centre - self.params.offset_m * current.normal
+        yaw = wrap_angle(math.atan2(current.normal[1], current.normal[0]) - odom.a)
+        return goal, yaw
+
+    def _no_exit_here(self, local: FloatArray, n: FloatArray, current: ExitEstimate) -> str | None:
+        """Why the gap in front of the robot, face on at last, is no exit (None: it is one):
+        its centre line must run free well beyond it, and a corridor's walls run on along
+        both sides of it. With no scan at all there is nothing to judge by."""
+        points = self.points
+        if len(points) == 0:
+            return None
+        abeam = local - n * float(local @ n)  # on the axis, abeam the robot
+        to_gap = float(local @ n) + self.params.offset_m
+        beyond = free_along(points, abeam, n, CENTRE_BAND) - to_gap
+        if beyond < self.params.deep_m:
+            return f"{beyond:.2f} m free beyond the gap"
+        gap = local + n * self.params.offset_m
+        left, right = walls_beside(
+            points, gap, n, current.width / 2, CORRIDOR_PROBE, CORRIDOR_SLACK
+        )
+        if min(left, right) < CORRIDOR_POINTS:
+            return f"no corridor behind the gap ({left} / {right} wall points)"
+        return None
 
     def update(self) -> Status:
         odom = self.odometry
         current: ExitEstimate | None = self._read(EXIT_KEY)
         if odom is None or current is None:
             return self.fail(keys.FailureReason.EXIT_LOST, "no exit estimate to drive to")
+        self.seen.add(self.points, odom)
         current = self._redetect(current, odom)
         self.bb.set(EXIT_KEY, current)
-        goal = current.centre - self.params.offset_m * current.normal
+        if current.shallow >= SHALLOW_SIGHTINGS:
+            return self.fail(
+                keys.FailureReason.NOT_AN_EXIT,
+                f"not an exit: seen face on, it ends {current.depth:.2f} m behind its jambs",
+            )
+        goal, yaw = self._goal_yaw(current, odom)
         local = to_child(odom_pose(odom), goal)
-        yaw = wrap_angle(math.atan2(current.normal[1], current.normal[0]) - odom.a)
+        remaining = float(np.hypot(*local))
+        remembered = self.seen.around(odom)
+        if remaining < PASSAGE_ZONE:
+            declare_passage(self.bb, self.now)
+        # the robot in the exit's axis frame: ``along`` < 0 before the goal, ``across`` left
+        n = to_parent((0.0, 0.0, -odom.a), current.normal)
+        m = np.array([-n[1], n[0]])
+        along, across = float(-local @ n), float(-local @ m)
+        detour = None
+        merging = remaining < MERGE_ZONE and along < -self.params.reach_m
+        if merging:
+            # merge onto the axis at a shallow angle: the target on the goal's cross line,
+            # on the way to a point MERGE_LOOKAHEAD ahead on the axis
+            lateral = across * min(max(1.0 + along / MERGE_LOOKAHEAD, 0.0), 1.0)
+            point = local + m * lateral
+            target = Setpoint(float(point[0]), float(point[1]), yaw)
+        else:
+            target = Setpoint(float(local[0]), float(local[1]), yaw)
+        if self.params.detour and remaining > DETOUR_MIN:
+            detour = plan_detour(remembered, np.array([target.x, target.y]))
+        if detour is not None:
+            wp = detour.waypoint
+            target = Setpoint(float(wp[0]), float(wp[1]), math.atan2(float(wp[1]), float(wp[0])))
+            remaining = detour.length
         out = drive_to_setpoint(
-            Setpoint(float(local[0]), float(local[1]), yaw),
+            target,
             self.last_command,
             self.period(),
             DriveParams(
                 position_tolerance=self.params.reach_m, yaw_tolerance=self.params.reach_yaw_rad
             ),
         )
-        if out.reached:
+        arrived = (
+            abs(along) <= self.params.reach_m
+            and abs(across) <= self.params.lateral_m
+            and abs(yaw) <= self.params.reach_yaw_rad
+        )
+        if arrived or (out.reached and detour is None and not merging):
+            why = self._no_exit_here(local, n, current)
+            if why is not None:
+                return self.fail(keys.FailureReason.NOT_AN_EXIT, f"not an exit: {why}")
+            self.bb.set(EXIT_KEY, replace(current, verdict=DepthVerdict.DEEP))
             self.halt()
             self.feedback_message = f"in front of the exit ({current.sightings} sightings)"
             return Status.SUCCESS
-        if self.stalled(out.distance + 0.1 * abs(out.heading_error)):
+        if self.stalled(remaining + 0.1 * abs(yaw)):
             return self.fail(keys.FailureReason.SETPOINT_BLOCKED, "blocked on the way to the exit")
-        self.command(out.command)
-        self.feedback_message = (
-            f"to the exit: {out.distance:.2f} m, {math.degrees(out.heading_error):+.0f} deg"
+        self.command(clear_of(out.command, remembered))
+        self.feedback_message = f"to the exit: {remaining:.2f} m, {math.degrees(yaw):+.0f} deg" + (
+            " (around an obstacle)" if detour is not None else ""
         )
         return Status.RUNNING
 
 
-@dataclass(frozen=True)
-class CorridorView:
-    """The corridor's walls seen from the robot (robot frame)."""
+class GiveUpExit(PicoBehaviour):
+    """Count the last failure against the exit on ``/exit``; give the exit up when the
+    failure says it is no exit (``give_up_on``; for a gap whose beams were seen to reach
+    far beyond it, DEEP, not the ``counted_if_deep`` ones: a dead end met there may be a jamb
+    met off-centre) or after ``max_failures`` failures.
 
-    axis: float  # rad, corridor direction relative to the robot's heading
-    left: float | None  # m, distance to the left wall line
-    right: float | None  # m, distance to the right wall line
+    A given-up exit is kept in ``/exit_memory`` (``IsExitVisible`` and ``IsExitKnown`` pass
+    it over from then on) and removed from ``/exit``. Succeeds when it has recorded the
+    failure (the tree then starts over), fails when there is no exit to record it against.
 
-
-MAX_WALL_ANGLE = math.radians(35)  # a wall line more oblique than this is not a corridor wall
-MIN_WALL_LENGTH = 0.3  # m, shorter lines are clutter
-WALL_REACH = 1.0  # m, corridor walls are nearer than this sideways
-
-
-def corridor_view(lines: tuple[LineSegment, ...]) -> CorridorView:
-    """The nearest wall line on each side running roughly along the robot's heading."""
-    best: dict[str, tuple[float, float, float]] = {}
-    for ln in lines:
-        d = ln.direction if ln.direction[0] >= 0 else -ln.direction
-        angle = math.atan2(d[1], d[0])
-        if abs(angle) > MAX_WALL_ANGLE or ln.length < MIN_WALL_LENGTH or ln.offset > WALL_REACH:
-            continue
-        xs = (ln.start[0], ln.end[0])
-        if max(xs) < -0.3 or min(xs) > 1.5:  # not beside or just ahead of the robot
-            continue
-        side = "left" if ln.normal[1] > 0 else "right"
-        if side not in best or ln.offset < best[side][0]:
-            best[side] = (ln.offset, angle, ln.length)
-    if not best:
-        return CorridorView(0.0, None, None)
-    weights = [v[2] for v in best.values()]
-    axis = float(np.average([v[1] for v in best.values()], weights=weights))
-    return CorridorView(
-        axis,
-        best["left"][0] if "left" in best else None,
-        best["right"][0] if "right" in best else None,
-    )
-
-
-def side_clearance(points: ScanPoints, beside_m: float = 0.25) -> tuple[float, float]:
-    """Free distance to the left and right beside the robot (|x| < beside_m), m."""
-    xy = points.xy
-    beside = np.abs(xy[:, 0]) < beside_m
-    left = xy[beside & (xy[:, 1] > 0), 1]
-    right = -xy[beside & (xy[:, 1] < 0), 1]
-    return (
-        float(left.min()) if len(left) else math.inf,
-        float(right.min()) if len(right) else math.inf,
-    )
-
-
-class FollowCorridor(TimedMove):
-    """Follow the corridor centred and aligned with its walls until out of it.
-
-    Out of the corridor means more than ``free_m`` free on both sides for ``out_ticks``
-    ticks, after having been inside it (walls within ``free_m`` on both sides).
-
-    Blackboard: ``/points`` (r), ``/odometry`` (r), ``/command_sent`` (r), ``/command`` (w),
-    ``/failure`` (w).
+    Blackboard: ``/failure`` (FailureReason, r), ``/exit`` (ExitEstimate, r/w),
+    ``/exit_memory`` (ExitMemory, r/w).
     """
 
     class Params(BehaviourParams):
-        lookahead_m: float = Field(default=0.5, gt=0, description="setpoint distance ahead, m")
-        free_m: float = Field(
-            default=1.0, gt=0, description="free space on both sides that ends the corridor, m"
+        give_up_on: list[keys.FailureReason] = Field(
+            default=[keys.FailureReason.NOT_AN_EXIT, keys.FailureReason.DEAD_END],
+            description="failures that show the candidate is no exit: give it up at once",
         )
-        out_ticks: int = Field(default=3, ge=1)
+        counted_if_deep: list[keys.FailureReason] = Field(
+            default=[keys.FailureReason.DEAD_END],
+            description="... except these, for a gap seen to lead far (DEEP): counted only",
+        )
+        max_failures: int = Field(
+            default=3, ge=1, description="other failures before the candidate is given up"
+        )
 
-    def initialise(self) -> None:
-        super().initialise()
-        self.width: float | None = None
-        self.inside = False
-        self.out_count = 0
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        self.bb.register_key(keys.FAILURE, access=Access.READ)
+        self.bb.register_key(EXIT_KEY, access=Access.WRITE)
+        self.bb.register_key(EXIT_MEMORY_KEY, access=Access.WRITE)
 
     def update(self) -> Status:
-        points = self.points
-        left_free, right_free = side_clearance(points)
-        free = self.params.free_m
-        if left_free < free and right_free < free:
-            self.inside = True
-        if self.inside and left_free > free and right_free > free:
-            self.out_count += 1
-            if self.out_count >= self.params.out_ticks:
-                self.halt()
-                self.feedback_message = (
-                    f"out of the corridor: {left_free:.1f} m / {right_free:.1f} m free"
-                )
-                return Status.SUCCESS
-        else:
-            self.out_count = 0
-
-        view = corridor_view(fit_lines(points))
-        if view.left is not None and view.right is not None:
-            self.width = view.left + view.right
-            offset = (view.left - view.right) / 2  # > 0: the centre is to the left
-        elif self.width is not None and view.left is not None:
-            offset = view.left - self.width / 2
-        elif self.width is not None and view.right is not None:
-            offset = self.width / 2 - view.right
-        else:
-            offset = 0.0
-        c, s = math.cos(view.axis), math.sin(view.axis)
-        la = self.params.lookahead_m
-        target = Setpoint(la * c - offset * s, la * s + offset * c, view.axis)
-        out = drive_to_setpoint(target, self.last_command, self.period())
-        self.command(out.command)
-        sides = f"L {view.left:.2f}" if view.left is not None else "L -"
-        sides += f" R {view.right:.2f}" if view.right is not None else " R -"
-        self.feedback_message = (
-            f"following the corridor ({sides}, axis {math.degrees(view.axis):+.0f} deg)"
+        ex: ExitEstimate | None = self._read(EXIT_KEY)
+        if ex is None:
+            self.feedback_message = "no exit to give up"
+            return Status.FAILURE
+        reason = self._read(keys.FAILURE, keys.FailureReason.NONE)
+        if not isinstance(reason, keys.FailureReason):
+            reason = keys.FailureReason.NONE
+        memory: ExitMemory = self._read(EXIT_MEMORY_KEY) or ExitMemory()
+        old = memory.find(ex.centre)
+        failures = (old.failures if old is not None else 0) + 1
+        # a gap seen to lead far is not given up on one dead end: the robot may only have
+        # met its jamb off-centre; it is after max_failures like any other failure
+        deep = ex.verdict is DepthVerdict.DEEP
+        at_once = reason in self.params.give_up_on and not (
+            deep and reason in self.params.counted_if_deep
         )
-        return Status.RUNNING
+        give_up = at_once or failures >= self.params.max_failures
+        memory, rec = memory.with_failure(ex.centre, reason, give_up)
+        self.bb.set(EXIT_MEMORY_KEY, memory)
+        if give_up:
+            self.bb.set(EXIT_KEY, None)
+            self.feedback_message = (
+                f"gave the exit up ({reason.value}, after {rec.failures} failed tries)"
+            )
+        else:
+            self.feedback_message = (
+                f"exit failed {rec.failures} of {self.params.max_failures} times ({reason.value})"
+            )
+        return Status.SUCCESS

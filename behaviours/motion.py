@@ -1,4 +1,5 @@
-"""Generic motions: turn by an angle, drive part of the way toward the furthest point.
+"""Generic motions: turn by an angle, drive part of the way toward the furthest point, and
+back off the way the robot came (a recovery).
 
 Each move tracks its setpoint with odometry reset to zero where the move began
 (``pico_bt.control.drive.pose_delta``), as the team's drive control did.
@@ -7,57 +8,167 @@ Each move tracks its setpoint with odometry reset to zero where the move began
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from typing import Any
 
+import numpy as np
 from py_trees.common import Access, Status
 from pydantic import Field
 
 from pico_bt.control.drive import (
+    MAX_ACCELERATION,
+    POSITION_TOLERANCE,
+    ROTATION_GAIN,
+    TRANSLATION_GAIN,
     Setpoint,
+    approach_speed,
     drive_to_setpoint,
     pose_delta,
     remaining_turn_command,
     to_local,
 )
+from pico_bt.control.velocity_filter import (
+    MAX_PROJECTIONS,
+    FilterParams,
+    blocking_points,
+    filter_command,
+)
 from pico_bt.core import keys
-from pico_bt.core.geometry import wrap_angle
-from pico_bt.core.io import OdometryData
-from pico_bt.perception.furthest import furthest_point
+from pico_bt.core.geometry import to_child, to_parent, wrap_angle
+from pico_bt.core.io import Command, FloatArray, OdometryData
+from pico_bt.core.scan import ScanPoints, supported_mask
+from pico_bt.perception.furthest import furthest_points
+from pico_bt.perception.openings import free_ahead
 
-from .base import BehaviourParams, MovingBehaviour
+from .base import STALL_WINDOW_S, BehaviourParams, MovingBehaviour, StallMonitor
 
 DEFAULT_PERIOD = 0.1  # s, assumed tick period before two ticks have been seen
-STALL_TIME = 3.0  # s without getting closer to the target: the move is blocked
-STALL_PROGRESS = 0.02  # m or rad of progress that resets the stall timer
+STALL_TIME = STALL_WINDOW_S  # s without getting closer to the target: the move is blocked
+# s: a gap this long between two ticks of a move means its branch was paused (the safety
+# layer overruled it): the stall window restarts and the control period is not stretched.
+PAUSE_GAP = 0.35
+
+
+RECENT_SCANS = 30  # scans kept by ``RecentPoints``: 3 s at 10 Hz, odometry drifts < 1 cm
+RECENT_STRIDE = 3  # every third point of each: 4 mm apart at 1 m, enough for obstacles
+
+
+class RecentPoints:
+    """The supported points of the last ``RECENT_SCANS`` scans, kept in the odometry frame
+    and handed back in the robot's current frame: what was seen a moment ago beside or
+    behind the robot (outside the laser's 229 degrees) is still an obstacle."""
+
+    def __init__(self) -> None:
+        self._scans: list[tuple[float, FloatArray]] = []
+
+    def add(self, points: ScanPoints, odom: OdometryData) -> None:
+        if len(points) == 0:
+            return
+        stamp = points.timestamp
+        if self._scans and self._scans[-1][0] == stamp:
+            return  # the same scan again (no new one this tick)
+        xy = points.xy[supported_mask(points)][::RECENT_STRIDE]
+        self._scans.append((stamp, to_parent((odom.x, odom.y, odom.a), xy)))
+        del self._scans[:-RECENT_SCANS]
+
+    def around(self, odom: OdometryData) -> FloatArray:
+        """Every kept point in the robot frame at ``odom``, ``(N, 2)``."""
+        if not self._scans:
+            return np.zeros((0, 2))
+        pts = np.vstack([xy for _, xy in self._scans])
+        return to_child((odom.x, odom.y, odom.a), pts)
+
+
+FILTER = FilterParams()  # the velocity filter's parameters, as the IO layer applies them
+
+
+def clear_of(cmd: Command, obstacles: FloatArray, params: FilterParams = FILTER) -> Command:
+    """``cmd`` without the part of its translation toward ``obstacles`` (robot frame points,
+    ``(N, 2)``) in the disc's swept band within the filter's reach: the velocity filter's
+    rule, applied to points the laser no longer sees (``RecentPoints``: beside and behind
+    the robot, where a sideways move near the edge of the seen cone sweeps)."""
+    if len(obstacles) == 0 or (cmd.vx == 0.0 and cmd.vy == 0.0):
+        return cmd
+    reach = params.robot_radius + params.safety_distance
+    near = obstacles[np.hypot(obstacles[:, 0], obstacles[:, 1]) < reach]
+    v = np.array([cmd.vx, cmd.vy], dtype=float)
+    for _ in range(MAX_PROJECTIONS):
+        ahead = near[blocking_points(near, v, params)]
+        if len(ahead) == 0:
+            break
+        normals = ahead / np.hypot(ahead[:, 0], ahead[:, 1])[:, None]
+        toward = normals @ v
+        k = int(np.argmax(toward))
+        if toward[k] <= 0.0:
+            break
+        v = v - toward[k] * normals[k]
+    else:
+        v = np.zeros(2)
+    if float(np.hypot(*v)) < 1e-6:
+        v = np.zeros(2)
+    return Command(float(v[0]) + 0.0, float(v[1]) + 0.0, cmd.va, cmd.blind_reverse)
+
+
+# The velocity filter passing at least this share of a command's translation lets it through.
+PASSABLE_SHARE = 0.5
+
+
+def passable_command(cmd: Command, points: ScanPoints, fallbacks: Sequence[Command]) -> Command:
+    """``cmd`` when the velocity filter (``pico_bt.control.velocity_filter``, which the IO
+    layer applies after the tick) would pass at least ``PASSABLE_SHARE`` of its translation
+    on this scan; else the first of ``fallbacks`` it would pass so; else ``cmd`` (the filter
+    then stops what it must). Between walls closer than the safety distance the filter
+    refuses any sideways motion, and a straight drive that steers still moves."""
+    for c in (cmd, *fallbacks):
+        want = math.hypot(c.vx, c.vy)
+        if want < 1e-6:
+            return c
+        got = filter_command(c, points)
+        if math.hypot(got.vx, got.vy) >= PASSABLE_SHARE * want:
+            return c
+    return cmd
 
 
 class TimedMove(MovingBehaviour):
-    """A move with a period estimate and stall detection on the IO clock."""
+    """A move with a period estimate and stall detection on the IO clock (``StallMonitor``).
+
+    Blackboard (besides ``MovingBehaviour``'s): ``/failure`` (FailureReason, w).
+    """
 
     def __init__(self, name: str, params: Any = None) -> None:
         super().__init__(name, params)
         self.bb.register_key(keys.FAILURE, access=Access.WRITE)
         self._last_time: float | None = None
-        self._best = math.inf
-        self._best_time = 0.0
+        self.stall = StallMonitor()
 
     def initialise(self) -> None:
         self._last_time = None
-        self._best = math.inf
-        self._best_time = self.now
+        self.stall.reset(self.now)
 
     def period(self) -> float:
+        """Seconds since this move's last tick (``DEFAULT_PERIOD`` on its first). After a
+        pause (the safety layer overruled the branch for more than ``PAUSE_GAP``) the stall
+        window restarts, and the control period is not stretched over the pause."""
         now = self.now
         dt = DEFAULT_PERIOD if self._last_time is None else now - self._last_time
         self._last_time = now
+        if dt > PAUSE_GAP:
+            self.stall.since = now
+            return DEFAULT_PERIOD
         return dt if dt > 1e-6 else DEFAULT_PERIOD
 
+    @property
+    def _best_time(self) -> float:
+        """When the move last made progress (s); moves that resume after a pause set it."""
+        return self.stall.since
+
+    @_best_time.setter
+    def _best_time(self, now: float) -> None:
+        self.stall.since = now
+
     def stalled(self, remaining: float) -> bool:
-        """True when ``remaining`` has not shrunk by STALL_PROGRESS for STALL_TIME s."""
-        if remaining < self._best - STALL_PROGRESS:
-            self._best = remaining
-            self._best_time = self.now
-        return self.now - self._best_time > STALL_TIME
+        """True when ``remaining`` has not shrunk by ``base.STALL_PROGRESS`` for STALL_TIME s."""
+        return self.stall.stalled(self.now, remaining)
 
     def fail(self, reason: keys.FailureReason, message: str) -> Status:
         self.halt()
@@ -101,27 +212,66 @@ class TurnBy(TimedMove):
         return Status.RUNNING
 
 
+SEARCH_TRAIL_KEY = "/search_trail"
+# m: the clearance a search step keeps from what is ahead of it when it ends, the team's 0.15 m
+STEP_CLEARANCE = 0.15
+STEP_BAND = 0.22  # m, half the swept band a step's way is checked in (the disc and noise)
+
+
 class DriveTowardFurthestPoint(TimedMove):
     """Drive a fraction of the way toward the furthest point of the scan, facing it.
 
+    The step ends ``STEP_CLEARANCE`` before what lies in its way (``free_ahead``), and does
+    not go back: among the furthest points of the scan's sectors (farthest first) it takes
+    the first whose step ends at least ``revisit_m`` from every place a search step started
+    (``/search_trail``), else the farthest (nothing new is in reach). Steps shorter than
+    ``min_step_m`` are not taken.
+
     Blackboard: ``/points`` (ScanPoints, r), ``/odometry`` (r), ``/command_sent`` (r),
-    ``/command`` (w), ``/failure`` (w).
+    ``/search_trail`` (tuple of (x, y), odometry frame, r/w), ``/command`` (w),
+    ``/failure`` (w).
     """
 
     class Params(BehaviourParams):
         fraction: float = Field(default=0.25, gt=0, le=1)
         max_step_m: float = Field(default=2.0, gt=0, description="longest step, m")
+        min_step_m: float = Field(default=0.3, ge=0, description="shortest step worth taking, m")
+        revisit_m: float = Field(
+            default=0.8, ge=0, description="a step ending this near an earlier one goes back, m"
+        )
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        self.bb.register_key(SEARCH_TRAIL_KEY, access=Access.WRITE)
+
+    def _choose(self, start: OdometryData) -> tuple[Setpoint | None, bool]:
+        """The step (move frame) and whether it goes somewhere new."""
+        points = self.points
+        trail: tuple[tuple[float, float], ...] = self._read(SEARCH_TRAIL_KEY) or ()
+        fallback: Setpoint | None = None
+        for fp in furthest_points(points):
+            free = free_ahead(points, fp.bearing, STEP_BAND) - STEP_CLEARANCE
+            step = min(self.params.fraction * fp.distance, self.params.max_step_m, free)
+            if step < self.params.min_step_m:
+                continue
+            target = Setpoint(step * math.cos(fp.bearing), step * math.sin(fp.bearing), fp.bearing)
+            heading = start.a + fp.bearing
+            end = (start.x + step * math.cos(heading), start.y + step * math.sin(heading))
+            if all(math.dist(end, t) >= self.params.revisit_m for t in trail):
+                return target, True
+            if fallback is None:
+                fallback = target
+        return fallback, False
 
     def initialise(self) -> None:
         super().initialise()
         self.start: OdometryData | None = self.odometry
         self.target: Setpoint | None = None
-        fp = furthest_point(self.points)
-        if fp is not None and self.start is not None:
-            step = min(self.params.fraction * fp.distance, self.params.max_step_m)
-            self.target = Setpoint(
-                step * math.cos(fp.bearing), step * math.sin(fp.bearing), fp.bearing
-            )
+        self.new = False
+        if self.start is not None:
+            self.target, self.new = self._choose(self.start)
+            trail = self._read(SEARCH_TRAIL_KEY) or ()
+            self.bb.set(SEARCH_TRAIL_KEY, (*trail, (self.start.x, self.start.y)))
 
     def update(self) -> Status:
         if self.start is None or self.odometry is None:
@@ -132,7 +282,9 @@ class DriveTowardFurthestPoint(TimedMove):
         out = drive_to_setpoint(local, self.last_command, self.period())
         if out.reached:
             self.halt()
-            self.feedback_message = "reached the step toward the furthest point"
+            self.feedback_message = "reached the step toward the furthest point" + (
+                "" if self.new else " (back where the search has been)"
+            )
             return Status.SUCCESS
         if self.stalled(out.distance + abs(out.heading_error) * 0.1):
             return self.fail(
@@ -140,4 +292,50 @@ class DriveTowardFurthestPoint(TimedMove):
             )
         self.command(out.command)
         self.feedback_message = f"toward the furthest point: {out.distance:.2f} m to go"
+        return Status.RUNNING
+
+
+class BackOff(TimedMove):
+    """Back straight off by ``distance_m``, the way the robot came: out of a dead end, or
+    away from a corridor's mouth it could not pass, before trying again.
+
+    The laser never sees behind the robot, so this reverses blind (``Command.blind_reverse``):
+    it is for going back over ground the robot has just driven forward over, as every move
+    of the escape tree that it follows does. It keeps its heading (no turn: odometry drifts
+    most in turns) and fails with ``SETPOINT_BLOCKED`` when it stops moving.
+
+    Blackboard: ``/odometry`` (r), ``/points`` (r), ``/command_sent`` (r), ``/command`` (w),
+    ``/failure`` (w).
+    """
+
+    class Params(BehaviourParams):
+        distance_m: float = Field(default=0.4, gt=0, le=1.0, description="how far back, m")
+        speed: float = Field(default=0.2, gt=0, le=0.5, description="reversing speed, m/s")
+
+    def initialise(self) -> None:
+        super().initialise()
+        self.start: OdometryData | None = self.odometry
+
+    def update(self) -> Status:
+        odom = self.odometry
+        if self.start is None or odom is None:
+            return self.fail(keys.FailureReason.NO_SENSOR_DATA, "no odometry")
+        moved = pose_delta(self.start, odom)
+        remaining = self.params.distance_m + moved.x  # moved.x < 0 going back
+        if remaining <= POSITION_TOLERANCE:
+            self.halt()
+            self.feedback_message = f"backed off {-moved.x:.2f} m"
+            return Status.SUCCESS
+        if self.stalled(remaining):
+            return self.fail(keys.FailureReason.SETPOINT_BLOCKED, "cannot back off")
+        dt = self.period()
+        speed = approach_speed(remaining, TRANSLATION_GAIN, MAX_ACCELERATION, dt, self.params.speed)
+        previous = self.last_command.vx
+        vx = max(-speed, previous - MAX_ACCELERATION * dt)  # accelerate backward gently
+        # hold the heading and the line: the drift sideways and in yaw since the start
+        cmd = Command(
+            vx, -moved.y * TRANSLATION_GAIN, -moved.yaw * ROTATION_GAIN, blind_reverse=True
+        )
+        self.command(cmd)
+        self.feedback_message = f"backing off: {remaining:.2f} m to go"
         return Status.RUNNING

@@ -1,4 +1,13 @@
-"""The wall-repulsion safety decorator the tree loader puts over every subtree."""
+"""The wall-repulsion safety decorator the tree loader puts over every subtree.
+
+It keeps the team's 0.15 m from walls (``specs/mission.md``, "Safety") and never stands in
+the way of what it protects: a repulsion the velocity filter would refuse (a side-drive
+toward a wall as close as the one it flees, between the jambs of a 0.5 m corridor) does not
+overrule the subtree; one that gains no clearance for ``stall_s`` yields to the subtree for
+``yield_s`` (whose own stall detection then fails it with a reason for a recovery), and a
+move passing a narrow opening may declare on ``/passage`` the smaller clearance the
+opening leaves (a corridor 0.5 m wide leaves 5 cm beside the disc).
+"""
 
 from __future__ import annotations
 
@@ -12,6 +21,7 @@ import py_trees
 from py_trees.common import Access, Status
 from pydantic import BaseModel, Field
 
+from pico_bt.control.velocity_filter import filter_command
 from pico_bt.core import keys
 from pico_bt.core.io import MAX_ROTATION, MAX_TRANSLATION, ROBOT_RADIUS, Command, FloatArray
 from pico_bt.core.scan import ScanPoints, supported_mask
@@ -47,6 +57,10 @@ class WallRepulsionParams(BehaviourParams):
         ge=0.0,
         description="centred (m): opposite clearance within this of the near one, do nothing",
     )
+    stall_s: float = Field(
+        3.0, gt=0.0, description="repulsing this long without gaining clearance: yield (s)"
+    )
+    yield_s: float = Field(3.0, ge=0.0, description="... to the subtree for this long (s)")
 
 
 @dataclass(frozen=True)
@@ -56,6 +70,7 @@ class Repulsion:
     active: bool
     message: str
     command: Command | None = None
+    clearance: float = math.inf  # m, the closest supported point beyond the footprint
 
 
 def _side(y: float) -> str:
@@ -81,7 +96,7 @@ def assess_walls(points: ScanPoints, params: WallRepulsionParams, was_active: bo
     threshold = params.distance_m + (params.release_margin_m if was_active else 0.0)
     too_close = clearance <= threshold if was_active else clearance < threshold
     if not too_close:
-        return Repulsion(False, f"clear: closest wall {where}")
+        return Repulsion(False, f"clear: closest wall {where}", clearance=clearance)
 
     # The opposite side: the nearest point on the other side of the robot (left vs right).
     # Side-driving away from one wall only helps when the other side has more room: at the
@@ -93,7 +108,9 @@ def assess_walls(points: ScanPoints, params: WallRepulsionParams, was_active: bo
     in_front = closest[0] > 0.0 and abs(float(closest[1])) < ROBOT_RADIUS + SWEPT_MARGIN
     if not in_front and opposite is not None and opposite - clearance <= params.balance_tolerance_m:
         return Repulsion(
-            False, f"centred between walls ({where}, {opposite:.2f} m opposite): passing through"
+            False,
+            f"centred between walls ({where}, {opposite:.2f} m opposite): passing through",
+            clearance=clearance,
         )
 
     lateral_offset = float(closest[1])
@@ -111,6 +128,7 @@ def assess_walls(points: ScanPoints, params: WallRepulsionParams, was_active: bo
             True,
             f"repulsing: wall {where} in front, turning {'left' if turn_left else 'right'}",
             Command(0.0, 0.0, va),
+            clearance,
         )
 
     away = -1.0 if lateral_offset > 0.0 else 1.0
@@ -123,7 +141,12 @@ def assess_walls(points: ScanPoints, params: WallRepulsionParams, was_active: bo
     else:
         speed = params.repulse_speed
         message = f"repulsing: wall {where}, side-driving {direction}"
-    return Repulsion(True, message, Command(0.0, away * speed, 0.0))
+    return Repulsion(True, message, Command(0.0, away * speed, 0.0), clearance)
+
+
+# A repulsion whose translation the velocity filter cuts below this share is refused.
+REFUSED_SHARE = 0.5
+GAIN_M = 0.02  # m of clearance a run of repulsions must gain to count as headway
 
 
 # The loader nests a safety layer per tree file, so each tick several decorators assess the
@@ -160,10 +183,18 @@ class WallRepulsion(py_trees.decorators.Decorator):
     | key | type | unit | r/w |
     |---|---|---|---|
     | ``/points`` | ScanPoints | robot frame, m | r |
+    | ``/time`` | float | s | r |
+    | ``/passage`` | keys.Passage or None | m, s | r (a smaller ``distance_m`` until then) |
+    | ``/safety_yield`` | float | s | r/w (all layers give way until then) |
     | ``/command`` | Command | m/s, rad/s | w (only while repulsing) |
     | ``/safety_active`` | bool | | w (every tick) |
 
-    ``activations`` counts how often it took over.
+    A repulsion the velocity filter would mostly refuse does not overrule (the robot would
+    only stand still); one that has not gained ``GAIN_M`` of clearance for ``stall_s``,
+    over activations less than ``stall_s`` apart, yields to the subtree for ``yield_s``:
+    every layer does (``/safety_yield``), or the nested layers would take turns.
+
+    ``activations`` counts how often it took over, ``yields`` how often it gave way.
     """
 
     KIND: ClassVar[str] = "decorator"
@@ -176,11 +207,19 @@ class WallRepulsion(py_trees.decorators.Decorator):
         self.params: Any = params if params is not None else self.Params()
         self.bb = self.attach_blackboard_client(name=name)
         self.bb.register_key(keys.POINTS, access=Access.READ)
+        self.bb.register_key(keys.TIME, access=Access.READ)
+        self.bb.register_key(keys.PASSAGE, access=Access.READ)
+        self.bb.register_key(keys.SAFETY_YIELD, access=Access.WRITE)
         self.bb.register_key(keys.COMMAND, access=Access.WRITE)
         self.bb.register_key(keys.SAFETY_ACTIVE, access=Access.WRITE)
         self.active = False
         self.activations = 0
+        self.yields = 0
         self._passing = ""
+        self._episode_since = -math.inf  # when the current run of repulsions last gained
+        self._episode_best = -math.inf  # m, the best clearance it reached
+        self._last_active = -math.inf
+        self._narrow: dict[float, WallRepulsionParams] = {}
 
     def _points(self) -> ScanPoints:
         try:
@@ -189,8 +228,68 @@ class WallRepulsion(py_trees.decorators.Decorator):
             points = None
         return points if points is not None else ScanPoints.empty()
 
+    def _read(self, key: str) -> Any:
+        try:
+            return self.bb.get(key)
+        except KeyError:
+            return None
+
+    def _params(self, now: float | None) -> WallRepulsionParams:
+        """The parameters, with ``distance_m`` lowered to ``/passage`` while it holds."""
+        passage = self._read(keys.PASSAGE)
+        if (
+            not isinstance(passage, keys.Passage)
+            or now is None
+            or now > passage.until_s
+            or passage.clearance_m >= self.params.distance_m
+        ):
+            return typing.cast(WallRepulsionParams, self.params)
+        clearance = max(passage.clearance_m, 1e-3)
+        narrow = self._narrow.get(clearance)
+        if narrow is None:
+            narrow = self.params.model_copy(update={"distance_m": clearance})
+            self._narrow = {clearance: narrow}
+        return narrow
+
+    def _gives_way(self, decision: Repulsion, points: ScanPoints, now: float | None) -> Repulsion:
+        """The decision, unless it should give way to the subtree (class docstring)."""
+        if not decision.active:
+            return decision
+        cmd = decision.command
+        assert cmd is not None
+        want = math.hypot(cmd.vx, cmd.vy)
+        if want > 0.0:
+            got = filter_command(cmd, points)
+            if math.hypot(got.vx, got.vy) < REFUSED_SHARE * want:
+                return Repulsion(
+                    False,
+                    f"{decision.message}: refused by the velocity filter, passing through",
+                    clearance=decision.clearance,
+                )
+        if now is None:
+            return decision
+        until = self._read(keys.SAFETY_YIELD)
+        if isinstance(until, int | float) and now < until:
+            self._last_active = -math.inf  # after the yield, a fresh run of repulsions
+            return Repulsion(False, "yielding to the subtree: repulsing made no headway")
+        fresh = now - self._last_active > self.params.stall_s  # a new run of repulsions
+        if fresh or decision.clearance > self._episode_best + GAIN_M:
+            self._episode_since, self._episode_best = now, decision.clearance
+        self._last_active = now
+        if now - self._episode_since > self.params.stall_s:
+            self.bb.set(keys.SAFETY_YIELD, now + self.params.yield_s)
+            self.yields += 1
+            self._last_active = -math.inf
+            return Repulsion(False, "yielding to the subtree: repulsing made no headway")
+        return decision
+
     def tick(self) -> typing.Iterator[py_trees.behaviour.Behaviour]:
-        decision = _assess_once(self._points(), self.params, self.active)
+        points = self._points()
+        time = self._read(keys.TIME)
+        now = float(time) if isinstance(time, int | float) else None
+        decision = self._gives_way(
+            _assess_once(points, self._params(now), self.active), points, now
+        )
         if decision.active and not self.active:
             self.activations += 1
         self.active = decision.active

@@ -14,6 +14,7 @@ import statistics
 import time
 from pathlib import Path
 
+import py_trees
 from py_trees.common import Status
 
 from pico_bt.behaviours import default_registry
@@ -38,6 +39,7 @@ def main() -> None:
     for profile in ("emc2018", "realistic"):
         factors, ratios = [], []
         for seed in range(args.seeds):
+            py_trees.blackboard.Blackboard.clear()  # each run starts from a clean blackboard
             loaded = load_tree(PROJECT / "trees" / "escape_room.yaml", registry)
             io = SimIO(world, profile=profile, seed=seed)
             runner = MissionRunner(loaded.root, io, time_limit_s=300.0, seed=seed)

@@ -15,7 +15,7 @@ root:
   child:
     type: Retry
     name: Start over if the way out is lost
-    num_failures: 5
+    num_failures: 40
     child:
       type: Sequence
       name: Escape

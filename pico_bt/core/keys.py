@@ -17,6 +17,9 @@ before each tick and reads ``COMMAND`` after it; behaviours read the snapshot an
 | ``/speech`` | list[str] | | behaviours append; the IO layer speaks and clears |
 | ``/failure`` | FailureReason | | behaviours (why a branch failed) |
 | ``/phase`` | str | | behaviours (mission phase, for progress and the log) |
+| ``/safety_active`` | bool | | the safety decorator (it overruled the tree this tick) |
+| ``/passage`` | Passage or None | m beyond the footprint, s | moves passing a narrow opening (the clearance the safety decorator keeps until then; None: its own) |
+| ``/safety_yield`` | float | s (IO clock) | the safety decorators: every layer gives way to the tree until then |
 
 Localisation, the semantic world model and the object search add (``behaviours/localise.py``, ``world.py``, ``exploration.py``,
 ``navigation.py``, ``parking.py``, ``search.py``):
@@ -45,6 +48,7 @@ Localisation, the semantic world model and the object search add (``behaviours/l
 from __future__ import annotations
 
 import enum
+from dataclasses import dataclass
 
 TIME = "/time"
 LASER = "/laser"
@@ -58,6 +62,8 @@ SPEECH = "/speech"
 FAILURE = "/failure"
 PHASE = "/phase"
 SAFETY_ACTIVE = "/safety_active"
+PASSAGE = "/passage"
+SAFETY_YIELD = "/safety_yield"
 
 # --- localisation, the semantic world model, exploration and the object search ---
 POSE = "/pose"
@@ -77,6 +83,16 @@ FEATURES = "/features"
 ROUTE = "/route"
 SEARCH_ROOMS = "/search_rooms"
 OBJECT = "/object"
+
+
+@dataclass(frozen=True)
+class Passage:
+    """A move passing a narrow opening (``/passage``): the safety decorator keeps only
+    ``clearance_m`` beyond the footprint until IO time ``until_s``; the move renews it every
+    tick, so it lapses by itself a moment after the move ends, whatever ends it."""
+
+    clearance_m: float
+    until_s: float
 
 
 class FailureReason(enum.Enum):
@@ -100,3 +116,6 @@ class FailureReason(enum.Enum):
     NO_WORLD_MODEL = "no_world_model"
     WALL_NOT_FOUND = "wall_not_found"
     PARKING_FAILED = "parking_failed"
+    # giving up a way that is not one (recovery leaves read these)
+    NOT_AN_EXIT = "not_an_exit"  # the gap leads nowhere: a recess beside a cabinet or a block
+    DEAD_END = "dead_end"  # the way ahead is closed: a wall across it, or it ended too soon

@@ -1,8 +1,10 @@
-"""Escape-room behaviours on ray-cast scans: IsExitVisible, DriveToExit, FollowCorridor."""
+"""Escape-room behaviours on ray-cast scans: IsExitVisible, IsExitKnown, DriveToExit and
+the GiveUpExit recovery."""
 
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 import pytest
@@ -10,20 +12,22 @@ from py_trees.common import Status
 
 from pico_bt.behaviours.escape import (
     EXIT_KEY,
+    EXIT_MEMORY_KEY,
     DriveToExit,
     ExitEstimate,
-    FollowCorridor,
+    ExitMemory,
+    ExitRecord,
+    GiveUpExit,
+    IsExitKnown,
     IsExitVisible,
-    corridor_view,
-    side_clearance,
 )
 from pico_bt.core import keys
 from pico_bt.core.geometry import wrap_angle
 from pico_bt.core.io import ROBOT_RADIUS, Command
 from pico_bt.core.scan import ScanPoints
 from pico_bt.perception.exits import ExitParams
-from pico_bt.perception.lines import fit_lines
-from tests.behaviours.helpers import Board, scan_at, segments, tick_n
+from pico_bt.perception.openings import DepthVerdict
+from tests.behaviours.helpers import Board, segments, tick_n
 
 ROOM_X = 4.0  # m, the room is [0, ROOM_X] x [0, ROOM_Y]; the exit is in its east wall
 ROOM_Y = 3.0  # m
@@ -198,132 +202,251 @@ def test_drive_to_exit_fails_without_an_exit() -> None:
     assert tick.command.is_stop
 
 
-# --- corridor_view and side_clearance -------------------------------------------------------
+# --- candidates: depth, memory, knowing -------------------------------------------------------
 
-HALF = 0.4  # m, half the corridor's width
-
-
-def corridor(
-    y_left: float = HALF, y_right: float = -HALF, x0: float = -3.0, x1: float = 6.0
-) -> np.ndarray:
-    """Two straight walls along x (world frame)."""
-    return segments([(x0, y_left), (x1, y_left)], [(x0, y_right), (x1, y_right)])
+RECESS = (2.6, 3.4, 0.4)  # x from, x to, depth (m): a recess in the north wall, as beside a cabinet
 
 
-def test_corridor_view_of_an_offset_rotated_corridor() -> None:
-    pts = scan_at((0.0, -0.1, 0.2), corridor())
-    view = corridor_view(fit_lines(pts))
-    assert view.axis == pytest.approx(-0.2, abs=0.01)
-    # distances to the wall lines from (0, -0.1): 0.5 to the left, 0.3 to the right
-    assert view.left == pytest.approx(0.5, abs=0.01)
-    assert view.right == pytest.approx(0.3, abs=0.01)
+def room_with_recess(exit_width: float = 0.8) -> np.ndarray:
+    """The room with its exit, and a 0.8 m recess 0.4 m deep in its north wall."""
+    a, b, d = RECESS
+    high = EXIT_LOW + exit_width
+    return segments(
+        [
+            (ROOM_X, EXIT_LOW),
+            (ROOM_X, 0.0),
+            (0.0, 0.0),
+            (0.0, ROOM_Y),
+            (a, ROOM_Y),
+            (a, ROOM_Y + d),
+            (b, ROOM_Y + d),
+            (b, ROOM_Y),
+            (ROOM_X, ROOM_Y),
+            (ROOM_X, high),
+        ],
+        [(ROOM_X, EXIT_LOW), (CORRIDOR_END, EXIT_LOW)],
+        [(ROOM_X, high), (CORRIDOR_END, high)],
+    )
 
 
-def test_corridor_view_without_walls() -> None:
-    view = corridor_view(())
-    assert (view.axis, view.left, view.right) == (0.0, None, None)
+def recess_only() -> np.ndarray:
+    """A closed room with the recess: a gap in the wall lines that leads nowhere."""
+    a, b, d = RECESS
+    return segments(
+        [(0.0, 0.0), (ROOM_X, 0.0), (ROOM_X, ROOM_Y), (b, ROOM_Y), (b, ROOM_Y + d),
+         (a, ROOM_Y + d), (a, ROOM_Y), (0.0, ROOM_Y), (0.0, 0.0)]
+    )  # fmt: skip
 
 
-def test_side_clearance() -> None:
-    left, right = side_clearance(scan_at((0.0, 0.0, 0.0), corridor(0.3, -0.5)))
-    assert left == pytest.approx(0.3, abs=0.005)
-    assert right == pytest.approx(0.5, abs=0.005)
-    assert side_clearance(ScanPoints.empty()) == (math.inf, math.inf)
+FACING_RECESS = (3.0, 1.6, math.pi / 2)  # in front of the recess, square to it
+EXIT_CENTRE = (ROOM_X, EXIT_LOW + 0.4)
 
 
-# --- FollowCorridor ---------------------------------------------------------------------------
+def test_a_deep_exit_comes_before_a_nearer_gap_that_cannot_be_told_yet() -> None:
+    node, board = look(room_with_recess(), (1.2, 2.2, 0.5))
+    assert node.status == Status.SUCCESS
+    ex: ExitEstimate = board.get(EXIT_KEY)
+    assert float(np.hypot(*(ex.centre - EXIT_CENTRE))) < CENTRE_TOLERANCE
+    assert ex.verdict is DepthVerdict.DEEP and ex.depth > 2.0
+    assert node.feedback_message.endswith("m beyond)") and "deep" in node.feedback_message
 
 
-def follow_once(pose: tuple[float, float, float], walls: np.ndarray) -> Command:
-    board = Board(odom_pose=pose, walls=walls)
-    [tick] = tick_n(FollowCorridor("Follow"), board, 1)
-    assert tick.status == Status.RUNNING
-    assert tick.feedback.startswith("following the corridor (L ")
-    return tick.command
+def test_a_recess_seen_face_on_is_passed_over() -> None:
+    node, board = look(recess_only(), FACING_RECESS)
+    assert node.status == Status.FAILURE
+    assert node.feedback_message == "no exit in view (passed over: a recess)"
+    assert board.get(EXIT_KEY) is None
 
 
-def test_follow_centred_corridor_drives_forward() -> None:
-    cmd = follow_once((0.0, 0.0, 0.0), corridor())
-    assert cmd.vx > 0.05
-    assert abs(cmd.vy) < 0.05 * cmd.vx
-    assert abs(cmd.va) < 0.01
-
-
-@pytest.mark.parametrize("offset", [0.15, -0.15])
-def test_follow_off_centre_moves_toward_the_centre(offset: float) -> None:
-    cmd = follow_once((0.0, offset, 0.0), corridor())
-    assert cmd.vx > 0.0
-    assert cmd.vy * offset < 0.0  # toward y = 0
-    assert abs(cmd.vy) > 0.2 * cmd.vx
-    assert abs(cmd.va) < 0.01
-
-
-@pytest.mark.parametrize("yaw", [0.2, -0.2])
-def test_follow_rotated_corridor_turns_into_alignment(yaw: float) -> None:
-    cmd = follow_once((0.0, 0.0, yaw), corridor())
-    assert cmd.va * yaw < 0.0  # back toward yaw 0
-    assert abs(cmd.va) > 0.1
-    assert cmd.vx > 0.0
-
-
-def tick_with(node: FollowCorridor, board: Board, walls: np.ndarray) -> Status:
-    board.set_points(scan_at((0.0, 0.0, 0.0), walls))
+def test_a_given_up_exit_is_passed_over() -> None:
+    board = Board(time=7.0, odom_pose=START, walls=room_with_exit(0.8))
+    memory = ExitMemory((ExitRecord(EXIT_CENTRE, 3, True, keys.FailureReason.SETPOINT_BLOCKED),))
+    board.set(EXIT_MEMORY_KEY, memory)
+    node = IsExitVisible("Exit in view?")
     [tick] = tick_n(node, board, 1)
-    return tick.status
+    assert tick.status == Status.FAILURE
+    assert tick.feedback == "no exit in view (passed over: given up)"
 
 
-def test_follow_does_not_succeed_in_open_space_at_the_start() -> None:
-    board = Board(odom_pose=(0.0, 0.0, 0.0))
-    node = FollowCorridor("Follow", FollowCorridor.Params(free_m=1.0, out_ticks=3))
-    open_space = corridor(3.0, -3.0)
-    statuses = [tick_with(node, board, open_space) for _ in range(10)]
-    assert statuses == [Status.RUNNING] * 10
+def test_an_exit_that_failed_but_was_not_given_up_is_still_seen() -> None:
+    board = Board(time=7.0, odom_pose=START, walls=room_with_exit(0.8))
+    memory = ExitMemory((ExitRecord(EXIT_CENTRE, 2, False, keys.FailureReason.SETPOINT_BLOCKED),))
+    board.set(EXIT_MEMORY_KEY, memory)
+    [tick] = tick_n(IsExitVisible("Exit in view?"), board, 1)
+    assert tick.status == Status.SUCCESS
 
 
-def test_follow_succeeds_after_out_ticks_outside_once_inside() -> None:
-    board = Board(odom_pose=(0.0, 0.0, 0.0))
-    node = FollowCorridor("Follow", FollowCorridor.Params(free_m=1.0, out_ticks=3))
-    inside = corridor()
-    outside = corridor(1.05, -1.05)  # just more than free_m on both sides
-    assert tick_with(node, board, inside) == Status.RUNNING
-    assert tick_with(node, board, outside) == Status.RUNNING
-    assert tick_with(node, board, outside) == Status.RUNNING
-    assert tick_with(node, board, outside) == Status.SUCCESS
-    assert node.feedback_message.startswith("out of the corridor: 1.")
-    assert board.command.is_stop
+def estimate_at(
+    centre: tuple[float, float], verdict: DepthVerdict = DepthVerdict.UNKNOWN
+) -> ExitEstimate:
+    c = np.asarray(centre, dtype=float)
+    return ExitEstimate(
+        c - [0.0, 0.4], c + [0.0, 0.4], c, np.array([1.0, 0.0]), 0.8, 0.0, verdict=verdict
+    )
 
 
-@pytest.mark.parametrize(("left", "right"), [(1.05, -0.95), (0.95, -1.05)])
-def test_follow_needs_more_than_free_m_on_both_sides(left: float, right: float) -> None:
-    board = Board(odom_pose=(0.0, 0.0, 0.0))
-    node = FollowCorridor("Follow", FollowCorridor.Params(free_m=1.0, out_ticks=3))
-    assert tick_with(node, board, corridor()) == Status.RUNNING
-    one_side_open = corridor(left, right)
-    statuses = [tick_with(node, board, one_side_open) for _ in range(6)]
-    assert statuses == [Status.RUNNING] * 6
+def test_is_exit_known() -> None:
+    board = Board()
+    node = IsExitKnown("Exit known?")
+    [tick] = tick_n(node, board, 1)
+    assert (tick.status, tick.feedback) == (Status.FAILURE, "no exit known")
+    board.set(EXIT_KEY, estimate_at(EXIT_CENTRE))
+    [tick] = tick_n(node, board, 1)
+    assert tick.status == Status.SUCCESS
+    assert tick.feedback == "exit known (unknown, 1 sightings)"
+    board.set(
+        EXIT_MEMORY_KEY,
+        ExitMemory((ExitRecord(EXIT_CENTRE, 1, True, keys.FailureReason.DEAD_END),)),
+    )
+    [tick] = tick_n(node, board, 1)
+    assert (tick.status, tick.feedback) == (Status.FAILURE, "the known exit was given up")
 
 
-def test_follow_out_count_restarts_when_the_walls_come_back() -> None:
-    board = Board(odom_pose=(0.0, 0.0, 0.0))
-    node = FollowCorridor("Follow", FollowCorridor.Params(free_m=1.0, out_ticks=3))
-    inside, outside = corridor(), corridor(1.05, -1.05)
-    sequence = [inside, outside, outside, inside, outside, outside]
-    assert [tick_with(node, board, w) for w in sequence] == [Status.RUNNING] * 6
-    assert tick_with(node, board, outside) == Status.SUCCESS
+# --- DriveToExit: a gap that leads nowhere, the way around a block, the passage ---------------
 
 
-def test_follow_drives_out_of_a_corridor() -> None:
-    """Kinematically along a corridor from an offset, crooked start until out of it."""
-    end = 1.0  # m, where the corridor's walls stop
-    board = Board(odom_pose=(-2.0, 0.12, 0.15), walls=corridor(x1=end))
-    node = FollowCorridor("Follow")
-    ticks = tick_n(node, board, 300, move=True)
+def test_drive_to_a_recess_fails_not_an_exit_once_in_front_of_it() -> None:
+    """Seen from in front, the recess's back wall 0.4 m behind its jambs closes its centre
+    line: not an exit, whatever the oblique sightings said."""
+    walls = recess_only()
+    board = Board(odom_pose=(1.2, 1.0, 0.8), walls=walls)
+    a, b, _ = RECESS
+    centre = np.array([(a + b) / 2, ROOM_Y])
+    board.set(
+        EXIT_KEY,
+        ExitEstimate(
+            centre - [0.4, 0.0], centre + [0.4, 0.0], centre, np.array([0.0, 1.0]), 0.8, 0.0
+        ),
+    )
+    ticks = tick_n(DriveToExit("Drive", DriveToExit.Params(offset_m=0.5)), board, 400, move=True)
+    assert ticks[-1].status == Status.FAILURE
+    assert board.get(keys.FAILURE) == keys.FailureReason.NOT_AN_EXIT
+    assert ticks[-1].feedback.startswith("not an exit")
+    assert board.odom_pose is not None and board.odom_pose[1] < ROOM_Y - 0.4  # never went in
+
+
+def test_drive_to_exit_goes_around_a_block_in_the_straight_way() -> None:
+    block_centre = np.array([2.7, 1.45])  # on the line from START to the mouth point
+    h = 0.1
+    block = segments(
+        [tuple(block_centre + [-h, -h]), tuple(block_centre + [h, -h]), tuple(block_centre + [h, h]),
+         tuple(block_centre + [-h, h]), tuple(block_centre + [-h, -h])]
+    )  # fmt: skip
+    board = Board(odom_pose=START, walls=room_with_exit(0.8))
+    tick_n(IsExitVisible("Exit in view?"), board, 1)  # the exit, seen before the block stood
+    board.walls = np.vstack([room_with_exit(0.8), block])
+    ticks = tick_n(DriveToExit("Drive", DriveToExit.Params(offset_m=0.5)), board, 600, move=True)
     assert ticks[-1].status == Status.SUCCESS
-    poses = [t.pose for t in ticks if t.pose is not None]
-    assert all(t.status == Status.RUNNING for t in ticks if t.pose is not None and t.pose[0] < end)
-    assert poses[-1][0] > end  # out of the corridor when it succeeds
-    # centred and aligned once it has settled, and never near a wall
-    settled = [p for p in poses if -1.0 < p[0] < end - 0.5]
-    assert settled
-    assert all(abs(p[1]) < 0.03 and abs(p[2]) < 0.05 for p in settled)
-    assert all(abs(p[1]) < HALF - ROBOT_RADIUS for p in poses)
+    assert any("around an obstacle" in t.feedback for t in ticks)
+
+    def gap(p: tuple[float, float, float]) -> float:  # from the disc's edge to the block
+        d = np.maximum(np.abs(np.array(p[:2]) - block_centre) - h, 0.0)
+        return float(np.hypot(*d)) - ROBOT_RADIUS
+
+    assert min(gap(t.pose) for t in ticks if t.pose) > 0.1
+
+
+def test_drive_to_exit_declares_the_passage_near_the_mouth() -> None:
+    board = Board(time=3.0, odom_pose=START, walls=room_with_exit(0.8))
+    tick_n(IsExitVisible("Exit in view?"), board, 1)
+    ticks = tick_n(DriveToExit("Drive", DriveToExit.Params(offset_m=0.5)), board, 400, move=True)
+    assert ticks[-1].status == Status.SUCCESS
+    passage = board.get(keys.PASSAGE)
+    assert isinstance(passage, keys.Passage)
+    assert passage.until_s > ticks[-1].time  # still held when the corridor drive takes over
+
+
+def test_drive_to_exit_stuck_fails_blocked() -> None:
+    board = Board(odom_pose=START, walls=room_with_exit(0.8))
+    tick_n(IsExitVisible("Exit in view?"), board, 1)
+    ticks = tick_n(DriveToExit("Drive"), board, 100)  # the board does not move
+    assert ticks[-1].status == Status.FAILURE
+    assert ticks[-1].feedback == "blocked on the way to the exit"
+    assert board.get(keys.FAILURE) == keys.FailureReason.SETPOINT_BLOCKED
+
+
+# --- GiveUpExit ------------------------------------------------------------------------------
+
+
+def give_up(board: Board, reason: keys.FailureReason, **params: Any) -> tuple[Status, str]:
+    board.set(keys.FAILURE, reason)
+    [tick] = tick_n(GiveUpExit("Give up", GiveUpExit.Params(**params)), board, 1)
+    return tick.status, tick.feedback
+
+
+def test_give_up_counts_blocks_and_gives_up_after_max_failures() -> None:
+    board = Board()
+    board.set(EXIT_KEY, estimate_at(EXIT_CENTRE))
+    for k in (1, 2):
+        status, feedback = give_up(board, keys.FailureReason.SETPOINT_BLOCKED, max_failures=3)
+        assert status == Status.SUCCESS
+        assert feedback == f"exit failed {k} of 3 times (setpoint_blocked)"
+        assert board.get(EXIT_KEY) is not None
+    status, feedback = give_up(board, keys.FailureReason.SETPOINT_BLOCKED, max_failures=3)
+    assert feedback == "gave the exit up (setpoint_blocked, after 3 failed tries)"
+    assert board.get(EXIT_KEY) is None
+    memory: ExitMemory = board.get(EXIT_MEMORY_KEY)
+    assert len(memory.records) == 1 and memory.given_up(np.asarray(EXIT_CENTRE))
+
+
+def test_give_up_a_gap_that_is_no_exit_at_once() -> None:
+    board = Board()
+    board.set(EXIT_KEY, estimate_at(EXIT_CENTRE))
+    _, feedback = give_up(board, keys.FailureReason.NOT_AN_EXIT)
+    assert feedback == "gave the exit up (not_an_exit, after 1 failed tries)"
+    assert board.get(EXIT_KEY) is None
+
+
+@pytest.mark.parametrize(
+    ("verdict", "given_up"), [(DepthVerdict.DEEP, False), (DepthVerdict.UNKNOWN, True)]
+)
+def test_a_dead_end_gives_up_a_deep_exit_only_after_max_failures(
+    verdict: DepthVerdict, given_up: bool
+) -> None:
+    """Its beams were seen to reach far beyond it: a dead end met there may be a jamb met
+    off-centre, so it is counted; a gap never seen deep is given up at once."""
+    board = Board()
+    board.set(EXIT_KEY, estimate_at(EXIT_CENTRE, verdict))
+    give_up(board, keys.FailureReason.DEAD_END)
+    assert (board.get(EXIT_KEY) is None) == given_up
+
+
+def test_give_up_nearby_sightings_are_the_same_exit() -> None:
+    board = Board()
+    board.set(EXIT_KEY, estimate_at(EXIT_CENTRE))
+    give_up(board, keys.FailureReason.SETPOINT_BLOCKED)
+    board.set(EXIT_KEY, estimate_at((EXIT_CENTRE[0] + 0.2, EXIT_CENTRE[1] + 0.1)))  # drifted a bit
+    _, feedback = give_up(board, keys.FailureReason.SETPOINT_BLOCKED)
+    assert feedback.startswith("exit failed 2 of 3 times")
+    board.set(EXIT_KEY, estimate_at((EXIT_CENTRE[0], EXIT_CENTRE[1] + 1.0)))  # another gap
+    _, feedback = give_up(board, keys.FailureReason.SETPOINT_BLOCKED)
+    assert feedback.startswith("exit failed 1 of 3 times")
+
+
+def test_give_up_without_an_exit_fails() -> None:
+    board = Board()
+    assert give_up(board, keys.FailureReason.SETPOINT_BLOCKED) == (
+        Status.FAILURE,
+        "no exit to give up",
+    )
+
+
+def test_drive_to_a_gap_beside_a_free_standing_wall_fails_no_corridor() -> None:
+    """A 1 m piece of wall standing free in a 4 x 5 m room: the 0.8 m between its end and
+    an imagined jamb leads 3 m on, but into the open room, not into a corridor."""
+    room = segments([(0.0, 0.0), (4.0, 0.0), (4.0, 5.0), (0.0, 5.0), (0.0, 0.0)])
+    piece = segments([(1.0, 2.0), (2.0, 2.0)])
+    board = Board(odom_pose=(2.4, 0.8, math.pi / 2), walls=np.vstack([room, piece]))
+    centre = np.array([2.4, 2.0])
+    board.set(
+        EXIT_KEY,
+        ExitEstimate(
+            centre - [0.4, 0.0], centre + [0.4, 0.0], centre, np.array([0.0, 1.0]), 0.8, 0.0
+        ),
+    )
+    ticks = tick_n(
+        DriveToExit("Drive", DriveToExit.Params(offset_m=0.5, detour=False)), board, 300, move=True
+    )
+    assert ticks[-1].status == Status.FAILURE
+    assert ticks[-1].feedback.startswith("not an exit: no corridor behind the gap")
+    assert board.get(keys.FAILURE) == keys.FailureReason.NOT_AN_EXIT

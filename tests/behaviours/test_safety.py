@@ -201,21 +201,31 @@ def test_centred_in_a_half_metre_corridor_is_not_active() -> None:
 
 def test_becoming_centred_releases() -> None:
     deco, child = make()
-    tick(deco, scan_of_walls(wall_left(0.02), wall_right(0.08)))
+    tick(deco, scan_of_walls(wall_left(0.02), wall_right(0.17)))
     assert safety_active() and child.updated == 0
-    tick(deco, scan_of_walls(wall_left(0.045), wall_right(0.055)))
+    tick(deco, scan_of_walls(wall_left(0.09), wall_right(0.10)))
     assert not safety_active() and child.updated == 1
 
 
 def test_off_centre_in_a_narrow_corridor_side_drives_toward_the_centre_slowly() -> None:
     deco, child = make()
-    tick(deco, scan_of_walls(wall_left(0.02), wall_right(0.08)))
+    tick(deco, scan_of_walls(wall_left(0.07), wall_right(0.16)))
     cmd = command()
     assert cmd.vy < 0.0 and cmd.vx == 0.0 and cmd.va == 0.0
-    # half the offset (0.03 m) in CENTRING_TIME (0.5 s): 0.06 m/s, not the full 0.1 m/s
-    assert cmd.vy == pytest.approx(-0.06, abs=1e-3)
-    assert deco.feedback_message.startswith("centring: wall 0.02 m at +90 deg")
+    # half the offset (0.045 m) in CENTRING_TIME (0.5 s): 0.09 m/s, not the full 0.1 m/s
+    assert cmd.vy == pytest.approx(-0.09, abs=1e-3)
+    assert deco.feedback_message.startswith("centring: wall 0.07 m at +90 deg")
     assert child.updated == 0
+
+
+def test_a_centring_the_velocity_filter_refuses_lets_the_child_run() -> None:
+    """Between walls 0.22 m and 0.28 m from the centre, a side-drive toward the farther one
+    is toward a wall within the filter's 0.35 m: the robot would only stand still."""
+    deco, child = make()
+    tick(deco, scan_of_walls(wall_left(0.02), wall_right(0.08)))
+    assert not safety_active()
+    assert child.updated == 1
+    assert "refused by the velocity filter, passing through" in deco.feedback_message
 
 
 def test_balance_within_tolerance_both_sides() -> None:
@@ -288,3 +298,74 @@ def test_custom_distances() -> None:
     assert safety_active()
     tick(deco, scan_of_walls(wall_left(0.41)))
     assert not safety_active()
+
+
+# --- giving way: no headway, and declared passages -------------------------------------------
+
+
+def seed_at(points: ScanPoints, now: float) -> None:
+    seed(points)
+    Blackboard.set(keys.TIME, now)
+
+
+def test_a_repulsion_that_makes_no_headway_yields_to_the_child() -> None:
+    """A wall in front: turning away gains no clearance. After stall_s the layer gives way
+    for yield_s (the child's own stall detection then acts), then repulses again."""
+    deco, child = make(stall_s=3.0, yield_s=2.0)
+    front = scan_of_walls(wall_ahead(0.10))
+    statuses = []
+    for k in range(80):  # 8 s at 10 Hz
+        seed_at(front, 10.0 + 0.1 * k)
+        deco.tick_once()
+        statuses.append(bool(Blackboard.get(keys.SAFETY_ACTIVE)))
+    first_yield = statuses.index(False)
+    assert 30 <= first_yield <= 32  # repulsed for the stall time
+    assert not any(statuses[first_yield : first_yield + 19])  # gave way for yield_s
+    assert statuses[first_yield + 21]  # and repulses again afterwards
+    assert deco.yields >= 1 and child.updated >= 19
+    assert Blackboard.get(keys.SAFETY_YIELD) == pytest.approx(10.0 + 0.1 * first_yield + 2.0)
+
+
+def test_a_repulsion_that_gains_clearance_keeps_going() -> None:
+    deco, child = make(stall_s=1.0)
+    for k in range(30):
+        clearance = 0.02 + 0.004 * k  # backing away steadily
+        seed_at(scan_of_walls(wall_left(clearance)), 0.1 * k)
+        deco.tick_once()
+        if clearance < 0.15:
+            assert safety_active(), k
+    assert deco.yields == 0
+
+
+def test_every_layer_gives_way_together() -> None:
+    """Nested layers (one per tree file) share the yield: an inner one does not take over
+    while the outer one gives way."""
+    inner_child = CountingChild()
+    inner = WallRepulsion(name="Inner", child=inner_child, params=WallRepulsionParams(stall_s=1.0))
+    outer = WallRepulsion(name="Outer", child=inner, params=WallRepulsionParams(stall_s=1.0))
+    front = scan_of_walls(wall_ahead(0.10))
+    for k in range(25):
+        seed_at(front, 0.1 * k)
+        outer.tick_once()
+    assert outer.yields == 1
+    assert inner.yields == 0  # it never had to find out for itself
+    assert not inner.active and inner_child.updated >= 10
+
+
+@pytest.mark.parametrize(("until", "active"), [(5.5, False), (4.9, True)])
+def test_a_declared_passage_lowers_the_distance_until_it_lapses(until: float, active: bool) -> None:
+    deco, child = make()
+    Blackboard.set(keys.PASSAGE, keys.Passage(0.03, until))
+    seed_at(scan_of_walls(wall_left(0.06)), 5.0)
+    deco.tick_once()
+    assert safety_active() == active
+    assert child.updated == (0 if active else 1)
+
+
+def test_a_passage_does_not_let_the_robot_touch() -> None:
+    deco, _ = make()
+    Blackboard.set(keys.PASSAGE, keys.Passage(0.03, 10.0))
+    seed_at(scan_of_walls(wall_left(0.02)), 5.0)
+    deco.tick_once()
+    assert safety_active()  # closer than the passage's clearance: repulsed
+    assert command().vy < 0.0

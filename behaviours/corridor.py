@@ -1,0 +1,226 @@
+"""Following the exit corridor out, after the team's plan (``specs/mission.md``, challenge 1).
+
+``FollowCorridor`` drives along the corridor in its centre, aligned with its walls, with
+setpoints ``lookahead_m`` ahead, until more than ``free_m`` is free on both sides (out of
+the corridor). On the course's maps it must also notice when this goes wrong:
+
+* a narrow corridor (0.5 m leaves 5 cm beside the disc) lets the velocity filter refuse any
+  sideways motion: when it would refuse most of the holonomic command, the robot drives
+  straight ahead and steers toward the centre instead (``passable_command``);
+* the way ahead closes (a wall across it within ``dead_end_m``, for ``dead_end_s``), or the
+  "corridor" ends before ``min_length_m`` (a recess between cabinets): ``DEAD_END``;
+* it stops moving for ``StallMonitor``'s window: ``SETPOINT_BLOCKED``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from py_trees.common import Access, Status
+from pydantic import Field
+
+from pico_bt.control.drive import Setpoint, drive_to_setpoint
+from pico_bt.core import keys
+from pico_bt.core.io import MAX_ROTATION, ROBOT_RADIUS, Command
+from pico_bt.core.scan import ScanPoints
+from pico_bt.perception.lines import LineSegment, fit_lines
+from pico_bt.perception.openings import free_along
+
+from .base import BehaviourParams
+from .escape import declare_passage
+from .motion import TimedMove, passable_command
+
+
+@dataclass(frozen=True)
+class CorridorView:
+    """The corridor's walls seen from the robot (robot frame)."""
+
+    axis: float  # rad, corridor direction relative to the robot's heading
+    left: float | None  # m, distance to the left wall line
+    right: float | None  # m, distance to the right wall line
+
+
+MAX_WALL_ANGLE = math.radians(35)  # a wall line more oblique than this is not a corridor wall
+MIN_WALL_LENGTH = 0.3  # m, shorter lines are clutter
+WALL_REACH = 1.0  # m, corridor walls are nearer than this sideways
+
+
+def corridor_view(lines: tuple[LineSegment, ...]) -> CorridorView:
+    """The nearest wall line on each side running roughly along the robot's heading."""
+    best: dict[str, tuple[float, float, float]] = {}
+    for ln in lines:
+        d = ln.direction if ln.direction[0] >= 0 else -ln.direction
+        angle = math.atan2(d[1], d[0])
+        if abs(angle) > MAX_WALL_ANGLE or ln.length < MIN_WALL_LENGTH or ln.offset > WALL_REACH:
+            continue
+        xs = (ln.start[0], ln.end[0])
+        if max(xs) < -0.3 or min(xs) > 1.5:  # not beside or just ahead of the robot
+            continue
+        side = "left" if ln.normal[1] > 0 else "right"
+        if side not in best or ln.offset < best[side][0]:
+            best[side] = (ln.offset, angle, ln.length)
+    if not best:
+        return CorridorView(0.0, None, None)
+    weights = [v[2] for v in best.values()]
+    axis = float(np.average([v[1] for v in best.values()], weights=weights))
+    return CorridorView(
+        axis,
+        best["left"][0] if "left" in best else None,
+        best["right"][0] if "right" in best else None,
+    )
+
+
+def side_clearance(points: ScanPoints, beside_m: float = 0.25) -> tuple[float, float]:
+    """Free distance to the left and right beside the robot (|x| < beside_m), m."""
+    xy = points.xy
+    beside = np.abs(xy[:, 0]) < beside_m
+    left = xy[beside & (xy[:, 1] > 0), 1]
+    right = -xy[beside & (xy[:, 1] < 0), 1]
+    return (
+        float(left.min()) if len(left) else math.inf,
+        float(right.min()) if len(right) else math.inf,
+    )
+
+
+STEER_GAIN = 2.0  # 1/s: rad/s of turn per rad of bearing to the setpoint, when steering
+# m: a dead end closes the corridor across its middle: the way-ahead check looks along the
+# corridor's centre line this far either side (a jamb met off-centre lies outside it)
+DEAD_END_BAND = 0.1
+
+
+class FollowCorridor(TimedMove):
+    """Follow the corridor centred and aligned with its walls until out of it.
+
+    Out of the corridor means more than ``free_m`` free on both sides for ``out_ticks``
+    ticks, after having been inside it (walls within ``free_m`` on both sides) for at least
+    ``min_length_m`` of driving; out sooner, the way was a recess: ``DEAD_END``, as when
+    less than ``dead_end_m`` is free straight along the corridor for ``dead_end_s``.
+    Stuck for ``StallMonitor``'s window: ``SETPOINT_BLOCKED``. While it runs it declares
+    ``/passage`` (the safety layer keeps ``escape.PASSAGE_CLEARANCE`` from the corridor's
+    walls; the corridor's own rule is equal distance left and right).
+
+    Blackboard: ``/points`` (r), ``/odometry`` (r), ``/command_sent`` (r), ``/command`` (w),
+    ``/failure`` (w), ``/passage`` (keys.Passage, w).
+    """
+
+    class Params(BehaviourParams):
+        lookahead_m: float = Field(default=0.5, gt=0, description="setpoint distance ahead, m")
+        free_m: float = Field(
+            default=1.0, gt=0, description="free space on both sides that ends the corridor, m"
+        )
+        out_ticks: int = Field(default=3, ge=1)
+        min_length_m: float = Field(
+            default=2.0,
+            ge=0,
+            description="driven inside before leaving counts as out (exit corridors are > 3 m), m",
+        )
+        dead_end_m: float = Field(
+            default=0.25, ge=0, description="free straight ahead below this: a dead end, m"
+        )
+        dead_end_s: float = Field(default=1.0, ge=0, description="... for this long, s")
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        self.bb.register_key(keys.PASSAGE, access=Access.WRITE)
+
+    def initialise(self) -> None:
+        super().initialise()
+        self.width: float | None = None
+        self.inside = False
+        self.out_count = 0
+        self.travelled = 0.0  # m driven since the move began
+        self.entered_at = 0.0  # travelled when the walls first closed in on both sides
+        self.prev: tuple[float, float] | None = None
+        self.closed_since: float | None = None
+
+    def _odometry_step(self) -> None:
+        odom = self.odometry
+        if odom is None:
+            return
+        if self.prev is not None:
+            self.travelled += math.hypot(odom.x - self.prev[0], odom.y - self.prev[1])
+        self.prev = (odom.x, odom.y)
+
+    def _offset(self, view: CorridorView) -> float:
+        """How far (m) the corridor's centre line lies to the robot's left."""
+        if view.left is not None and view.right is not None:
+            self.width = view.left + view.right
+            offset = (view.left - view.right) / 2  # > 0: the centre is to the left
+        elif self.width is not None and view.left is not None:
+            offset = view.left - self.width / 2
+        elif self.width is not None and view.right is not None:
+            offset = self.width / 2 - view.right
+        else:
+            offset = 0.0
+        return offset
+
+    def _target(self, view: CorridorView, offset: float) -> Setpoint:
+        c, s = math.cos(view.axis), math.sin(view.axis)
+        la = self.params.lookahead_m
+        return Setpoint(la * c - offset * s, la * s + offset * c, view.axis)
+
+    @staticmethod
+    def _free_along_centre(points: ScanPoints, view: CorridorView, offset: float) -> float:
+        """How far ahead the corridor's centre line runs free (m, from abeam the robot)."""
+        c, s = math.cos(view.axis), math.sin(view.axis)
+        abeam = np.array([-offset * s, offset * c])
+        return free_along(points, abeam, np.array([c, s]), DEAD_END_BAND) - ROBOT_RADIUS
+
+    def update(self) -> Status:
+        declare_passage(self.bb, self.now)
+        self._odometry_step()
+        points = self.points
+        left_free, right_free = side_clearance(points)
+        free = self.params.free_m
+        if left_free < free and right_free < free and not self.inside:
+            self.inside = True
+            self.entered_at = self.travelled
+        if self.inside and left_free > free and right_free > free:
+            self.out_count += 1
+            if self.out_count >= self.params.out_ticks:
+                inside_for = self.travelled - self.entered_at
+                if inside_for < self.params.min_length_m:
+                    return self.fail(
+                        keys.FailureReason.DEAD_END,
+                        f"the corridor ended after {inside_for:.1f} m: not the way out",
+                    )
+                self.halt()
+                self.feedback_message = (
+                    f"out of the corridor: {left_free:.1f} m / {right_free:.1f} m free"
+                )
+                return Status.SUCCESS
+        else:
+            self.out_count = 0
+
+        view = corridor_view(fit_lines(points))
+        offset = self._offset(view)
+        ahead = self._free_along_centre(points, view, offset)
+        if ahead < self.params.dead_end_m:
+            if self.closed_since is None:
+                self.closed_since = self.now
+            if self.now - self.closed_since >= self.params.dead_end_s:
+                return self.fail(
+                    keys.FailureReason.DEAD_END, f"the way ahead is closed {ahead:.2f} m on"
+                )
+        else:
+            self.closed_since = None
+        target = self._target(view, offset)
+        out = drive_to_setpoint(target, self.last_command, self.period())
+        bearing = math.atan2(target.y, target.x)
+        speed = math.hypot(out.command.vx, out.command.vy)
+        steer = Command(speed, 0.0, max(-MAX_ROTATION, min(MAX_ROTATION, STEER_GAIN * bearing)))
+        cmd = passable_command(out.command, points, (steer,))
+        if self.stalled(-self.travelled):
+            return self.fail(keys.FailureReason.SETPOINT_BLOCKED, "no way forward in the corridor")
+        self.command(cmd)
+        sides = f"L {view.left:.2f}" if view.left is not None else "L -"
+        sides += f" R {view.right:.2f}" if view.right is not None else " R -"
+        self.feedback_message = (
+            f"following the corridor ({sides}, axis {math.degrees(view.axis):+.0f} deg"
+            + (", steering" if cmd is steer else "")
+            + ")"
+        )
+        return Status.RUNNING
