@@ -14,6 +14,7 @@ import pytest
 from PIL import Image
 
 from pico_bt.cli import main
+from pico_bt.missions.escape_room.course import START_CLEARANCE_M
 from pico_bt.missions.escape_room.course_rules import Picture, check_course_room, free_path
 from pico_bt.missions.generated import check_generated, generate_map
 from pico_bt.worlds.generation import write_map
@@ -216,3 +217,14 @@ def test_a_written_course_room_loads_back(tmp_path: Path) -> None:
         path = write_map(generate_map("escape_room", seed, "course"), tmp_path / f"r{seed}.yaml")
         world = load_map(path)
         assert world.start.x == generate_map("escape_room", seed, "course")["start"]["x"]
+
+
+def test_imperfections_keep_clear_of_the_start() -> None:
+    """Seed 1112 drew a jagged bump exactly 0.5 m from the start (the edge of the disc kept
+    free), 0.47 m as the picture measures it, and the map was refused: the kept disc now
+    has room to spare."""
+    doc = generate_map("escape_room", 1112, "course")  # raised MapGenerationError before
+    pic = Picture.of(doc["image"], doc["resolution"])
+    s = doc["start"]
+    r, c = pic.at(np.array([s["x"], s["y"]]))
+    assert pic.clearance[r[0], c[0]] >= START_CLEARANCE_M - doc["resolution"]
