@@ -30,8 +30,7 @@ from pico_bt.perception.lines import LineSegment, fit_lines
 from pico_bt.perception.openings import free_along
 
 from .base import BehaviourParams
-from .escape import declare_passage
-from .motion import TimedMove, passable_command
+from .motion import RememberingMove, declare_passage, passable_command
 
 
 @dataclass(frozen=True)
@@ -91,23 +90,26 @@ STEER_GAIN = 2.0  # 1/s: rad/s of turn per rad of bearing to the setpoint, when 
 DEAD_END_BAND = 0.1
 
 
-class FollowCorridor(TimedMove):
+class FollowCorridor(RememberingMove):
     """Follow the corridor centred and aligned with its walls until out of it.
 
     Out of the corridor means more than ``free_m`` free on both sides for ``out_ticks``
-    ticks, after having been inside it (walls within ``free_m`` on both sides) for at least
-    ``min_length_m`` of driving; out sooner, the way was a recess: ``DEAD_END``, as when
+    ticks, after having been inside it (walls within ``free_m`` on both sides, all along)
+    for at least ``min_length_m`` of driving; out after a shorter stretch, the way was a
+    recess or the space between a wall and the clutter beside it: ``DEAD_END``, as when
     less than ``dead_end_m`` is free straight along the corridor for ``dead_end_s``.
     Stuck for ``StallMonitor``'s window: ``SETPOINT_BLOCKED``. While it runs it declares
-    ``/passage`` (the safety layer keeps ``escape.PASSAGE_CLEARANCE`` from the corridor's
+    ``/passage`` (the safety layer keeps ``motion.PASSAGE_CLEARANCE`` from the corridor's
     walls; the corridor's own rule is equal distance left and right).
 
     Blackboard: ``/points`` (r), ``/odometry`` (r), ``/command_sent`` (r), ``/command`` (w),
-    ``/failure`` (w), ``/passage`` (keys.Passage, w).
+    ``/failure`` (w), ``/passage`` (keys.Passage, w), ``/recent_points`` (r/w).
     """
 
     class Params(BehaviourParams):
-        lookahead_m: float = Field(default=0.5, gt=0, description="setpoint distance ahead, m")
+        # 0.35 m: 6 cm off the axis at the mouth of a 0.5 m corridor is put right within its
+        # first 0.3 m, before the jambs (a longer lookahead merges more slowly)
+        lookahead_m: float = Field(default=0.35, gt=0, description="setpoint distance ahead, m")
         free_m: float = Field(
             default=1.0, gt=0, description="free space on both sides that ends the corridor, m"
         )
@@ -132,7 +134,8 @@ class FollowCorridor(TimedMove):
         self.inside = False
         self.out_count = 0
         self.travelled = 0.0  # m driven since the move began
-        self.entered_at = 0.0  # travelled when the walls first closed in on both sides
+        self.run_from: float | None = None  # travelled when walls closed in on both sides
+        self.longest = 0.0  # m, the longest drive with walls on both sides all along
         self.prev: tuple[float, float] | None = None
         self.closed_since: float | None = None
 
@@ -171,21 +174,25 @@ class FollowCorridor(TimedMove):
 
     def update(self) -> Status:
         declare_passage(self.bb, self.now)
+        self.remember()
         self._odometry_step()
         points = self.points
         left_free, right_free = side_clearance(points)
         free = self.params.free_m
-        if left_free < free and right_free < free and not self.inside:
+        if left_free < free and right_free < free:  # walls on both sides: in a corridor
+            if self.run_from is None:
+                self.run_from = self.travelled
+            self.longest = max(self.longest, self.travelled - self.run_from)
             self.inside = True
-            self.entered_at = self.travelled
+        else:
+            self.run_from = None
         if self.inside and left_free > free and right_free > free:
             self.out_count += 1
             if self.out_count >= self.params.out_ticks:
-                inside_for = self.travelled - self.entered_at
-                if inside_for < self.params.min_length_m:
+                if self.longest < self.params.min_length_m:
                     return self.fail(
                         keys.FailureReason.DEAD_END,
-                        f"the corridor ended after {inside_for:.1f} m: not the way out",
+                        f"the corridor ended after {self.longest:.1f} m: not the way out",
                     )
                 self.halt()
                 self.feedback_message = (

@@ -46,7 +46,7 @@ from pico_bt.perception.openings import (
 )
 
 from .base import BehaviourParams, PicoBehaviour
-from .motion import RecentPoints, TimedMove, clear_of
+from .motion import RememberingMove, clear_of, declare_passage
 
 EXIT_KEY = "/exit"
 EXIT_MEMORY_KEY = "/exit_memory"
@@ -263,14 +263,7 @@ class IsExitKnown(PicoBehaviour):
         return Status.SUCCESS
 
 
-# m beyond the footprint: the clearance the safety layer keeps from jambs and corridor walls
-# while the robot passes an exit (``/passage``): a 0.5 m corridor leaves 0.05 m a side.
-PASSAGE_CLEARANCE = 0.03
 PASSAGE_ZONE = 1.0  # m: within this of the mouth point the robot is passing the exit
-# s: how long a declared passage holds without renewal: long enough to carry it from the
-# drive to the mouth over to the corridor drive (a tick or two), short enough to lapse when
-# the robot is doing something else.
-PASSAGE_HOLD = 0.5
 # m: the last stretch to the mouth point merges onto the exit's axis instead of driving
 # straight at the point: the velocity filter refuses steep moves toward a wall closer than
 # its 0.35 m, and the wall of a corridor flush with a side wall runs on into the room, 0.25 m
@@ -278,11 +271,6 @@ PASSAGE_HOLD = 0.5
 MERGE_ZONE = 1.0
 MERGE_LOOKAHEAD = 0.5
 DETOUR_MIN = 0.3  # m: closer to the mouth point than this the way is driven straight
-
-
-def declare_passage(bb: Any, now: float) -> None:
-    """Renew ``/passage``: the robot is passing an exit (see ``PASSAGE_CLEARANCE``)."""
-    bb.set(keys.PASSAGE, keys.Passage(PASSAGE_CLEARANCE, now + PASSAGE_HOLD))
 
 
 # m: the exit's centre line is checked free this far either side of it, from the mouth
@@ -303,7 +291,7 @@ FACE_ON = math.radians(40.0)
 SHALLOW_SIGHTINGS = 2  # face-on sightings finding a recess before the exit is refused
 
 
-class DriveToExit(TimedMove):
+class DriveToExit(RememberingMove):
     """Drive to ``offset_m`` before the exit's centre, facing out, re-detecting on the way.
 
     The exit estimate is refined with every re-detection (a running mean); its depth is
@@ -315,12 +303,12 @@ class DriveToExit(TimedMove):
     it saw a moment ago beside or behind itself (``clear_of``). Stuck: ``SETPOINT_BLOCKED``.
 
     Within ``PASSAGE_ZONE`` of the mouth point it declares ``/passage`` (the safety layer
-    then keeps only ``PASSAGE_CLEARANCE`` from the jambs, and from the side wall that runs on
+    then keeps only ``motion.PASSAGE_CLEARANCE`` from the jambs, and from the side wall that runs on
     into a corridor flush with it).
 
     Blackboard: ``/points`` (r), ``/odometry`` (r), ``/command_sent`` (r),
     ``/exit`` (ExitEstimate, odometry frame, r/w), ``/command`` (w), ``/failure`` (w),
-    ``/passage`` (keys.Passage, w).
+    ``/passage`` (keys.Passage, w), ``/recent_points`` (RecentPoints, r/w).
     """
 
     class Params(ExitParamsModel):
@@ -346,10 +334,6 @@ class DriveToExit(TimedMove):
         super().__init__(name, params)
         self.bb.register_key(EXIT_KEY, access=Access.WRITE)
         self.bb.register_key(keys.PASSAGE, access=Access.WRITE)
-
-    def initialise(self) -> None:
-        super().initialise()
-        self.seen = RecentPoints()
 
     def _redetect(self, current: ExitEstimate, odom: OdometryData) -> ExitEstimate:
         pose = odom_pose(odom)
@@ -410,7 +394,7 @@ class DriveToExit(TimedMove):
         current: ExitEstimate | None = self._read(EXIT_KEY)
         if odom is None or current is None:
             return self.fail(keys.FailureReason.EXIT_LOST, "no exit estimate to drive to")
-        self.seen.add(self.points, odom)
+        memory = self.remember()
         current = self._redetect(current, odom)
         self.bb.set(EXIT_KEY, current)
         if current.shallow >= SHALLOW_SIGHTINGS:
@@ -421,7 +405,7 @@ class DriveToExit(TimedMove):
         goal, yaw = self._goal_yaw(current, odom)
         local = to_child(odom_pose(odom), goal)
         remaining = float(np.hypot(*local))
-        remembered = self.seen.around(odom)
+        remembered = memory.around(odom)
         if remaining < PASSAGE_ZONE:
             declare_passage(self.bb, self.now)
         # the robot in the exit's axis frame: ``along`` < 0 before the goal, ``across`` left
@@ -452,6 +436,8 @@ class DriveToExit(TimedMove):
                 position_tolerance=self.params.reach_m, yaw_tolerance=self.params.reach_yaw_rad
             ),
         )
+        # off the axis by up to lateral_m the corridor drive merges on: a sideways correction
+        # here, toward a side wall closer than the filter's 0.35 m, would be refused
         arrived = (
             abs(along) <= self.params.reach_m
             and abs(across) <= self.params.lateral_m

@@ -49,7 +49,7 @@ STALL_TIME = STALL_WINDOW_S  # s without getting closer to the target: the move 
 PAUSE_GAP = 0.35
 
 
-RECENT_SCANS = 30  # scans kept by ``RecentPoints``: 3 s at 10 Hz, odometry drifts < 1 cm
+RECENT_SCANS = 50  # scans kept by ``RecentPoints``: 5 s at 10 Hz (odometry drifts ~1 cm)
 RECENT_STRIDE = 3  # every third point of each: 4 mm apart at 1 m, enough for obstacles
 
 
@@ -107,6 +107,19 @@ def clear_of(cmd: Command, obstacles: FloatArray, params: FilterParams = FILTER)
     if float(np.hypot(*v)) < 1e-6:
         v = np.zeros(2)
     return Command(float(v[0]) + 0.0, float(v[1]) + 0.0, cmd.va, cmd.blind_reverse)
+
+
+# m beyond the footprint: the clearance the safety layer keeps while a move passes a narrow
+# opening (``/passage``): a corridor 0.5 m wide leaves 0.05 m beside the disc.
+PASSAGE_CLEARANCE = 0.03
+# s: how long a declared passage holds without renewal: long enough to carry it from one move
+# to the next (a tick or two), short enough to lapse when the robot does something else.
+PASSAGE_HOLD = 0.5
+
+
+def declare_passage(bb: Any, now: float) -> None:
+    """Renew ``/passage`` (``keys.Passage``): the robot is passing a narrow opening."""
+    bb.set(keys.PASSAGE, keys.Passage(PASSAGE_CLEARANCE, now + PASSAGE_HOLD))
 
 
 # The velocity filter passing at least this share of a command's translation lets it through.
@@ -177,7 +190,34 @@ class TimedMove(MovingBehaviour):
         return Status.FAILURE
 
 
-class TurnBy(TimedMove):
+RECENT_POINTS_KEY = "/recent_points"
+
+
+class RememberingMove(TimedMove):
+    """A move that keeps what it sees: each tick it adds the scan to the shared memory
+    ``/recent_points`` (``RecentPoints``, odometry frame), so it and the moves after it know
+    what lies beside and behind the robot, where the laser does not look.
+
+    Blackboard (besides ``TimedMove``'s): ``/recent_points`` (RecentPoints, r/w).
+    """
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        self.bb.register_key(RECENT_POINTS_KEY, access=Access.WRITE)
+
+    def remember(self) -> RecentPoints:
+        """The shared memory, with this tick's scan added (made on first use)."""
+        memory: RecentPoints | None = self._read(RECENT_POINTS_KEY)
+        if memory is None:
+            memory = RecentPoints()
+            self.bb.set(RECENT_POINTS_KEY, memory)
+        odom = self.odometry
+        if odom is not None:
+            memory.add(self.points, odom)
+        return memory
+
+
+class TurnBy(RememberingMove):
     """Turn in place by an angle, tracked with odometry.
 
     Blackboard: ``/odometry`` (r), ``/command_sent`` (r), ``/command`` (w), ``/failure`` (w).
@@ -192,6 +232,7 @@ class TurnBy(TimedMove):
         self.prev_a: float | None = None
 
     def update(self) -> Status:
+        self.remember()
         odom = self.odometry
         if odom is None:
             return self.fail(keys.FailureReason.NO_SENSOR_DATA, "no odometry")
@@ -218,7 +259,7 @@ STEP_CLEARANCE = 0.15
 STEP_BAND = 0.22  # m, half the swept band a step's way is checked in (the disc and noise)
 
 
-class DriveTowardFurthestPoint(TimedMove):
+class DriveTowardFurthestPoint(RememberingMove):
     """Drive a fraction of the way toward the furthest point of the scan, facing it.
 
     The step ends ``STEP_CLEARANCE`` before what lies in its way (``free_ahead``), and does
@@ -274,6 +315,7 @@ class DriveTowardFurthestPoint(TimedMove):
             self.bb.set(SEARCH_TRAIL_KEY, (*trail, (self.start.x, self.start.y)))
 
     def update(self) -> Status:
+        self.remember()
         if self.start is None or self.odometry is None:
             return self.fail(keys.FailureReason.NO_SENSOR_DATA, "no odometry")
         if self.target is None:
@@ -295,31 +337,45 @@ class DriveTowardFurthestPoint(TimedMove):
         return Status.RUNNING
 
 
-class BackOff(TimedMove):
+class BackOff(RememberingMove):
     """Back straight off by ``distance_m``, the way the robot came: out of a dead end, or
     away from a corridor's mouth it could not pass, before trying again.
 
     The laser never sees behind the robot, so this reverses blind (``Command.blind_reverse``):
-    it is for going back over ground the robot has just driven forward over, as every move
-    of the escape tree that it follows does. It keeps its heading (no turn: odometry drifts
-    most in turns) and fails with ``SETPOINT_BLOCKED`` when it stops moving.
+    it is for going back over ground the robot has just come over, and it never moves toward
+    what the moves before it saw there (``/recent_points``, ``clear_of``). It keeps its
+    heading (no turn: odometry drifts most in turns) and fails with ``SETPOINT_BLOCKED``
+    when it stops moving. Backing out of a narrow opening (``passage``), it declares the
+    passage as the moves that went in did.
 
     Blackboard: ``/odometry`` (r), ``/points`` (r), ``/command_sent`` (r), ``/command`` (w),
-    ``/failure`` (w).
+    ``/failure`` (w), ``/passage`` (keys.Passage, w, with ``passage``),
+    ``/recent_points`` (RecentPoints, r/w).
     """
 
     class Params(BehaviourParams):
         distance_m: float = Field(default=0.4, gt=0, le=1.0, description="how far back, m")
         speed: float = Field(default=0.2, gt=0, le=0.5, description="reversing speed, m/s")
+        passage: bool = Field(
+            default=False,
+            description="backing out of a narrow opening: declare the passage (/passage)",
+        )
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        self.bb.register_key(keys.PASSAGE, access=Access.WRITE)
 
     def initialise(self) -> None:
         super().initialise()
         self.start: OdometryData | None = self.odometry
 
     def update(self) -> Status:
+        memory = self.remember()
         odom = self.odometry
         if self.start is None or odom is None:
             return self.fail(keys.FailureReason.NO_SENSOR_DATA, "no odometry")
+        if self.params.passage:
+            declare_passage(self.bb, self.now)
         moved = pose_delta(self.start, odom)
         remaining = self.params.distance_m + moved.x  # moved.x < 0 going back
         if remaining <= POSITION_TOLERANCE:
@@ -336,6 +392,6 @@ class BackOff(TimedMove):
         cmd = Command(
             vx, -moved.y * TRANSLATION_GAIN, -moved.yaw * ROTATION_GAIN, blind_reverse=True
         )
-        self.command(cmd)
+        self.command(clear_of(cmd, memory.around(odom)))
         self.feedback_message = f"backing off: {remaining:.2f} m to go"
         return Status.RUNNING

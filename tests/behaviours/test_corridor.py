@@ -10,8 +10,7 @@ import pytest
 from py_trees.common import Status
 
 from pico_bt.behaviours.corridor import FollowCorridor, corridor_view, side_clearance
-from pico_bt.behaviours.escape import PASSAGE_CLEARANCE, PASSAGE_HOLD
-from pico_bt.behaviours.motion import STALL_TIME
+from pico_bt.behaviours.motion import PASSAGE_CLEARANCE, PASSAGE_HOLD, STALL_TIME
 from pico_bt.core import keys
 from pico_bt.core.io import ROBOT_RADIUS, Command
 from pico_bt.core.scan import ScanPoints

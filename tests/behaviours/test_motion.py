@@ -10,11 +10,13 @@ from py_trees.common import Status
 
 from pico_bt.behaviours.motion import (
     PAUSE_GAP,
+    RECENT_POINTS_KEY,
     SEARCH_TRAIL_KEY,
     STALL_TIME,
     STEP_CLEARANCE,
     BackOff,
     DriveTowardFurthestPoint,
+    RecentPoints,
     TurnBy,
     clear_of,
     passable_command,
@@ -312,3 +314,27 @@ def test_clear_of_removes_motion_toward_remembered_points() -> None:
     toward = np.array([safe.vx, safe.vy]) @ (behind_right[0] / np.hypot(*behind_right[0]))
     assert toward <= 1e-9 and safe.va == cmd.va
     assert clear_of(cmd, np.array([[2.0, 2.0]])) == cmd  # nothing near: unchanged
+
+
+def test_back_off_never_reverses_into_what_was_seen_behind() -> None:
+    """The wall 0.4 m behind was seen while the robot faced it (any remembering move keeps
+    it in /recent_points); backing off toward it is refused, so the move stalls short of it."""
+    wall_behind = segments([(-0.45, -1.0), (-0.45, 1.0)])
+    board = Board(odom_pose=(0.0, 0.0, math.pi), walls=wall_behind)
+    tick_n(TurnBy("Look", TurnBy.Params(angle_deg=0.0)), board, 1)  # facing it: remembered
+    board.odom_pose = (0.0, 0.0, 0.0)  # turned round: the wall is now behind, unseen
+    ticks = tick_n(BackOff("Back", BackOff.Params(distance_m=0.4)), board, 100, move=True)
+    assert ticks[-1].status == Status.FAILURE and ticks[-1].feedback == "cannot back off"
+    assert board.odom_pose is not None
+    assert board.odom_pose[0] > -0.45 + ROBOT_RADIUS  # never touched it
+    assert isinstance(board.get(RECENT_POINTS_KEY), RecentPoints)
+
+
+def test_back_off_declares_the_passage_when_asked() -> None:
+    board = Board(time=2.0, odom_pose=(0.0, 0.0, 0.0))
+    tick_n(BackOff("Back", BackOff.Params(passage=True)), board, 1)
+    assert isinstance(board.get(keys.PASSAGE), keys.Passage)
+    board2 = Board(time=2.0, odom_pose=(0.0, 0.0, 0.0))
+    board2.set(keys.PASSAGE, None)
+    tick_n(BackOff("Back"), board2, 1)
+    assert board2.get(keys.PASSAGE) is None

@@ -23,4 +23,4 @@ root:
             memory: true
             children:
               - {type: HasFailedBecause, name: "No exit?", reasons: [not_an_exit]}
-              - {type: BackOff, name: Back off the way we came, distance_m: 0.3}
+              - {type: BackOff, name: Back off the way we came, distance_m: 0.3, passage: true}

@@ -17,4 +17,4 @@ root:
         memory: true
         children:
           - {type: GiveUpExit, name: Count the failure against the exit}
-          - {type: BackOff, name: Back off the way we came, distance_m: 0.3}
+          - {type: BackOff, name: Back off the way we came, distance_m: 0.3, passage: true}
