@@ -175,6 +175,28 @@ def test_follow_out_of_a_corridor_too_soon_is_a_dead_end() -> None:
     assert board.get(keys.FAILURE) == keys.FailureReason.DEAD_END
 
 
+def test_follow_a_way_with_walls_on_both_sides_only_in_stretches_is_a_dead_end() -> None:
+    """Walls on both sides for 0.5 m, one side open for 2 m (the space between a wall and
+    a cabinet beside it, then past it), walls on both sides again for 0.5 m, then open: the
+    longest stretch walled in on both sides all along is 0.5 m, short of ``min_length_m``,
+    however far it drove since the walls first closed in."""
+    board = Board(odom_pose=(0.0, 0.0, 0.0))
+    node = FollowCorridor("Follow", FollowCorridor.Params(out_ticks=3, min_length_m=2.0))
+    inside, one_side, outside = corridor(), corridor(1.5, -HALF), corridor(1.05, -1.05)
+    x = 0.0
+    stretches = [(inside, 5), (one_side, 20), (inside, 5)]
+    for walls, ticks in stretches:
+        for _ in range(ticks + 1):
+            board.odom_pose = (x, 0.0, 0.0)
+            assert tick_with(node, board, walls) == Status.RUNNING
+            x += 0.1
+        x -= 0.1  # the stretches meet: the last tick of one is the first of the next
+    statuses = [tick_with(node, board, outside) for _ in range(3)]
+    assert statuses == [Status.RUNNING, Status.RUNNING, Status.FAILURE]
+    assert node.feedback_message == "the corridor ended after 0.5 m: not the way out"
+    assert board.get(keys.FAILURE) == keys.FailureReason.DEAD_END
+
+
 def test_follow_a_wall_across_the_corridor_is_a_dead_end() -> None:
     end = segments([(0.5, -HALF), (0.5, HALF)])  # 0.5 m ahead, across the whole corridor
     walls = np.vstack([corridor(), end])
