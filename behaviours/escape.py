@@ -32,7 +32,7 @@ from pico_bt.control.detour import plan_detour
 from pico_bt.control.drive import DriveParams, Setpoint, drive_to_setpoint
 from pico_bt.core import keys
 from pico_bt.core.geometry import Pose2, to_child, to_parent, wrap_angle
-from pico_bt.core.io import FloatArray, OdometryData
+from pico_bt.core.io import ROBOT_RADIUS, FloatArray, OdometryData
 from pico_bt.core.scan import ScanPoints
 from pico_bt.perception.exits import Exit, ExitParams, ScanDirection, detect_exits
 from pico_bt.perception.lines import segment_scan
@@ -285,6 +285,35 @@ CORRIDOR_SLACK = 0.3
 CORRIDOR_POINTS = 5
 
 
+# The mouth point slides along the exit's axis toward the mouth, in MOUTH_STEP steps down to
+# MOUTH_MIN_OFFSET before it (the disc's front still short of the mouth), until the disc
+# there keeps MOUTH_CLEARANCE beyond its radius from what was seen (a cabinet standing near
+# the mouth) or, for a narrow exit, all the gap leaves (its half width less MOUTH_SLACK).
+MOUTH_MIN_OFFSET = 0.25  # m
+MOUTH_STEP = 0.05  # m
+MOUTH_CLEARANCE = 0.08  # m beyond the footprint
+MOUTH_SLACK = 0.02  # m
+
+
+def mouth_offset(
+    obstacles: FloatArray, centre: FloatArray, normal: FloatArray, width: float, offset: float
+) -> float:
+    """How far before the exit's ``centre`` (robot frame, m; ``normal`` out through it) the
+    mouth point lies: ``offset``, or nearer the mouth where the disc at ``offset`` comes
+    closer than the clearance above to ``obstacles`` (robot frame points), down to
+    ``MOUTH_MIN_OFFSET``; ``offset`` when nowhere on the way fits."""
+    need = min(ROBOT_RADIUS + MOUTH_CLEARANCE, width / 2 - MOUTH_SLACK)
+    if len(obstacles) == 0:
+        return offset
+    o = offset
+    while o >= MOUTH_MIN_OFFSET - 1e-9:
+        p = centre - o * normal
+        if float(np.min(np.hypot(*(obstacles - p).T))) >= need:
+            return o
+        o -= MOUTH_STEP
+    return offset
+
+
 # A gap seen face on within this incidence that shows no depth is a recess: the verdict of
 # such a sighting counts (more obliquely, the near jamb hides what lies behind it).
 FACE_ON = math.radians(40.0)
@@ -292,7 +321,9 @@ SHALLOW_SIGHTINGS = 2  # face-on sightings finding a recess before the exit is r
 
 
 class DriveToExit(RememberingMove):
-    """Drive to ``offset_m`` before the exit's centre, facing out, re-detecting on the way.
+    """Drive to ``offset_m`` before the exit's centre, facing out, re-detecting on the way;
+    nearer the mouth when a cabinet or block seen near it leaves the disc no room there
+    (``mouth_offset``).
 
     The exit estimate is refined with every re-detection (a running mean); its depth is
     checked: seen face on and shallow ``SHALLOW_SIGHTINGS`` times, or once in front of it
@@ -364,8 +395,23 @@ class DriveToExit(RememberingMove):
                 )
         return current
 
+    def initialise(self) -> None:
+        super().initialise()
+        self.offset = self.params.offset_m  # m, the mouth point's offset: only ever shrinks
+
+    def _slide_mouth(self, current: ExitEstimate, odom: OdometryData, seen: FloatArray) -> None:
+        """Bring the mouth point nearer the mouth when what was seen crowds it (``mouth_offset``)."""
+        if self.offset <= MOUTH_MIN_OFFSET:
+            return
+        pose = odom_pose(odom)
+        centre = to_child(pose, current.centre)
+        normal = to_parent((0.0, 0.0, -odom.a), current.normal)
+        self.offset = min(
+            self.offset, mouth_offset(seen, centre, normal, current.width, self.params.offset_m)
+        )
+
     def _goal_yaw(self, current: ExitEstimate, odom: OdometryData) -> tuple[FloatArray, float]:
-        goal = current.centre - self.params.offset_m * current.normal
+        goal = current.centre - self.offset * current.normal
         yaw = wrap_angle(math.atan2(current.normal[1], current.normal[0]) - odom.a)
         return goal, yaw
 
@@ -377,11 +423,11 @@ class DriveToExit(RememberingMove):
         if len(points) == 0:
             return None
         abeam = local - n * float(local @ n)  # on the axis, abeam the robot
-        to_gap = float(local @ n) + self.params.offset_m
+        to_gap = float(local @ n) + self.offset
         beyond = free_along(points, abeam, n, CENTRE_BAND) - to_gap
         if beyond < self.params.deep_m:
             return f"{beyond:.2f} m free beyond the gap"
-        gap = local + n * self.params.offset_m
+        gap = local + n * self.offset
         left, right = walls_beside(
             points, gap, n, current.width / 2, CORRIDOR_PROBE, CORRIDOR_SLACK
         )
@@ -402,10 +448,11 @@ class DriveToExit(RememberingMove):
                 keys.FailureReason.NOT_AN_EXIT,
                 f"not an exit: seen face on, it ends {current.depth:.2f} m behind its jambs",
             )
+        remembered = memory.around(odom)
+        self._slide_mouth(current, odom, remembered)
         goal, yaw = self._goal_yaw(current, odom)
         local = to_child(odom_pose(odom), goal)
         remaining = float(np.hypot(*local))
-        remembered = memory.around(odom)
         if remaining < PASSAGE_ZONE:
             declare_passage(self.bb, self.now)
         # the robot in the exit's axis frame: ``along`` < 0 before the goal, ``across`` left

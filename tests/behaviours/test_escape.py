@@ -13,6 +13,8 @@ from py_trees.common import Status
 from pico_bt.behaviours.escape import (
     EXIT_KEY,
     EXIT_MEMORY_KEY,
+    MOUTH_CLEARANCE,
+    MOUTH_MIN_OFFSET,
     DriveToExit,
     ExitEstimate,
     ExitMemory,
@@ -20,6 +22,7 @@ from pico_bt.behaviours.escape import (
     GiveUpExit,
     IsExitKnown,
     IsExitVisible,
+    mouth_offset,
 )
 from pico_bt.core import keys
 from pico_bt.core.geometry import wrap_angle
@@ -450,3 +453,58 @@ def test_drive_to_a_gap_beside_a_free_standing_wall_fails_no_corridor() -> None:
     assert ticks[-1].status == Status.FAILURE
     assert ticks[-1].feedback.startswith("not an exit: no corridor behind the gap")
     assert board.get(keys.FAILURE) == keys.FailureReason.NOT_AN_EXIT
+
+
+# --- DriveToExit: the mouth point slides toward the mouth when clutter crowds it -------------
+
+FLUSH_WIDTH = 0.86  # m: an exit flush with the south wall, its corridor going on east
+
+
+def room_with_a_cabinet_before_a_flush_exit() -> tuple[np.ndarray, tuple[float, float]]:
+    """The exit in the east wall from y 0 to FLUSH_WIDTH, flush with the south wall, and a
+    0.5 x 0.56 m cabinet on the south wall 0.68 m before the mouth (as course seed 1003
+    drew it): 0.5 m before the exit's centre the disc would overlap the cabinet."""
+    w = FLUSH_WIDTH
+    cab_x = (ROOM_X - 0.68 - 0.5, ROOM_X - 0.68)
+    walls = segments(
+        [(CORRIDOR_END, 0.0), (0.0, 0.0), (0.0, ROOM_Y), (ROOM_X, ROOM_Y), (ROOM_X, w)],
+        [(ROOM_X, w), (CORRIDOR_END, w)],
+        [(cab_x[0], 0.0), (cab_x[0], 0.56), (cab_x[1], 0.56), (cab_x[1], 0.0)],
+    )
+    return walls, cab_x
+
+
+def test_mouth_offset_slides_toward_the_mouth_until_the_disc_fits() -> None:
+    centre, normal = np.array([1.0, 0.0]), np.array([1.0, 0.0])
+    cabinet_face = np.array([[0.35, y] for y in np.linspace(-0.2, 0.2, 9)])  # 0.65 m before
+    offset = mouth_offset(cabinet_face, centre, normal, 0.86, 0.5)
+    assert offset == pytest.approx(0.35)  # 0.30 m from the face: the disc keeps 0.1 m
+    clearance = 0.65 - offset - ROBOT_RADIUS
+    assert clearance >= MOUTH_CLEARANCE
+    assert mouth_offset(cabinet_face + [-0.5, 0.0], centre, normal, 0.86, 0.5) == 0.5  # room
+    assert mouth_offset(np.zeros((0, 2)), centre, normal, 0.86, 0.5) == 0.5
+    # the side walls of a 0.5 m exit flush with a wall are 0.25 m off the axis: they fit
+    side = np.array([[x, y] for x in np.linspace(0.0, 1.5, 31) for y in (-0.25, 0.25)])
+    assert mouth_offset(side, centre, normal, 0.5, 0.5) == 0.5
+    # nowhere on the way fits: unchanged
+    blocked = np.array([[x, 0.0] for x in np.linspace(0.0, 0.8, 17)])
+    assert mouth_offset(blocked, centre, normal, 0.86, 0.5) == 0.5
+    assert MOUTH_MIN_OFFSET < 0.5
+
+
+def test_drive_to_exit_stops_short_of_a_cabinet_crowding_the_mouth_point() -> None:
+    walls, (cab_lo, cab_hi) = room_with_a_cabinet_before_a_flush_exit()
+    board = Board(odom_pose=(2.6, 1.6, -0.5), walls=walls)
+    [seen] = tick_n(IsExitVisible("Exit in view?"), board, 1)
+    assert seen.status == Status.SUCCESS
+    ticks = tick_n(DriveToExit("Drive", DriveToExit.Params(offset_m=0.5)), board, 600, move=True)
+    assert ticks[-1].status == Status.SUCCESS, ticks[-1].feedback
+
+    def gap(p: tuple[float, float, float]) -> float:  # from the disc's edge to the cabinet
+        dx = max(cab_lo - p[0], 0.0, p[0] - cab_hi)
+        dy = max(p[1] - 0.56, 0.0)
+        return float(np.hypot(dx, dy)) - ROBOT_RADIUS
+
+    assert min(gap(t.pose) for t in ticks if t.pose) > 0.05
+    end = ticks[-1].pose
+    assert end is not None and ROOM_X - 0.5 < end[0] < ROOM_X - MOUTH_MIN_OFFSET + 0.07
