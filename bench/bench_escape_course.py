@@ -1,6 +1,7 @@
 """Benchmark: the escape tree on course-style escape rooms (``map generate --style course``).
 
     python bench/bench_escape_course.py [--seeds A-B] [--profile realistic|emc2018] [--tree T]
+        [--style course|default]
 
 Each seed's room is generated, written as PNG + sidecar and loaded back through the
 heightmap path (as a user's map would be), then run once under the profile with the same
@@ -10,6 +11,7 @@ their seeds and why they ended.
 
 Targets (issue 9): realistic >= 99 % on 200 rooms, emc2018 >= 99 % on 50, 0 collisions.
 Developed on seeds 0-99; report on seeds the behaviours were not tuned on (1000-1199).
+``--style default`` runs today's generated family the same way (it must stay at 100 %).
 """
 
 from __future__ import annotations
@@ -62,6 +64,7 @@ def main() -> int:
     ap.add_argument("--seeds", default="1000-1199", help="A-B, inclusive (default 1000-1199)")
     ap.add_argument("--profile", default="realistic")
     ap.add_argument("--tree", default=str(PROJECT / "trees" / "escape_room.yaml"))
+    ap.add_argument("--style", default="course", choices=("course", "default"))
     ap.add_argument("--bound", action="store_true", help="also the ratio to the lower bound")
     ap.add_argument("--keep", help="write the maps and failed runs' maps to this folder")
     args = ap.parse_args()
@@ -72,8 +75,8 @@ def main() -> int:
         folder = Path(args.keep) if args.keep else Path(tmp)
         folder.mkdir(parents=True, exist_ok=True)
         for seed in seeds:
-            doc = generate_map("escape_room", seed, "course")
-            path = write_map(doc, folder / f"course-{seed}.yaml")
+            doc = generate_map("escape_room", seed, args.style)
+            path = write_map(doc, folder / f"{args.style}-{seed}.yaml")
             world = load_map(path)
             py_trees.blackboard.Blackboard.clear()  # each run starts from a clean blackboard
             loaded = load_tree(Path(args.tree), registry)
@@ -88,7 +91,7 @@ def main() -> int:
             escaped = past_finish_line(world, x, y)
             ok = outcome.status == Status.SUCCESS and escaped and io.truth.collisions == 0
             ratio = None
-            if args.bound:
+            if args.bound and args.style == "course":
                 s = doc["start"]
                 bound = course_lower_bound(
                     doc["image"],
@@ -110,7 +113,7 @@ def main() -> int:
     good = [r for r in rows if r[1]]
     times = [r[3] for r in good]
     print(
-        f"\n{args.profile}, seeds {seeds.start}-{seeds.stop - 1}: {len(good)}/{n} escaped "
+        f"\n{args.style} style, {args.profile}, seeds {seeds.start}-{seeds.stop - 1}: {len(good)}/{n} escaped "
         f"({100.0 * len(good) / n:.1f} %), collisions {sum(r[2] for r in rows)} "
         f"(in {sum(1 for r in rows if r[2])} runs)"
     )
