@@ -15,8 +15,6 @@ from pico_bt.core.io import (
     PICO_ANGLE_MAX,
     PICO_ANGLE_MIN,
     PICO_BEAMS,
-    PICO_RANGE_MAX,
-    PICO_RANGE_MIN,
     ControlEffort,
     FloatArray,
     LaserData,
@@ -24,11 +22,15 @@ from pico_bt.core.io import (
 )
 
 from .laser import RayCaster
+from .laser_effects import apply_effects
 from .profiles import SimProfile
 from .world import DriveLoad
 
 PICO_ANGLE_INCREMENT = (PICO_ANGLE_MAX - PICO_ANGLE_MIN) / (PICO_BEAMS - 1)  # rad
-NO_HIT_READING = 0.0  # m: the EMC simulator reports 0 for "no hit"
+NO_HIT_READING = 0.0  # m: the EMC simulator reports 0 for "no hit" (``laser_no_return_m``)
+# m: a dropout (no usable echo) reads 0, below every range_min: invalid, as a Hokuyo's
+# error codes (below 20 mm) are
+DROPOUT_READING = 0.0
 
 # Control effort: the drive's force fraction, low-passed like a filtered motor current.
 EFFORT_TIME_CONSTANT_S = 0.25  # an acceleration burst (0.04 s) stays below 0.2
@@ -46,14 +48,16 @@ def _draw_sign_and_size(rng: np.random.Generator, size: float) -> float:
 
 
 class LaserSensor:
-    """PICO's 1000-beam laser at the robot centre, with the profile's noise model."""
+    """PICO's laser at the robot centre: the profile's geometry, effects and noise model
+    (by default the EMC framework's 1000 beams over +-2 rad)."""
 
     def __init__(self, segments: FloatArray, circles: FloatArray, profile: SimProfile) -> None:
-        self.profile = profile
+        self.profile = p = profile
+        self.increment = p.laser_angle_increment_rad
         self.angles: FloatArray = np.asarray(
-            PICO_ANGLE_MIN + PICO_ANGLE_INCREMENT * np.arange(PICO_BEAMS), dtype=np.float64
+            p.laser_angle_min_rad + self.increment * np.arange(p.laser_beams), dtype=np.float64
         )
-        self.caster = RayCaster(segments, self.angles, circles, max_range=PICO_RANGE_MAX)
+        self.caster = RayCaster(segments, self.angles, circles, max_range=p.laser_range_max_m)
 
     def set_geometry(self, segments: FloatArray, circles: FloatArray) -> None:
         self.caster.set_geometry(segments, circles)
@@ -67,6 +71,8 @@ class LaserSensor:
     ) -> LaserData:
         p = self.profile
         true = self.true_ranges(x, y, yaw)
+        if p.has_laser_effects:
+            true = apply_effects(true, self.angles, p, rng)
         hit = np.isfinite(true)
         n = len(true)
         if p.laser_noise_kind == "uniform":
@@ -75,23 +81,23 @@ class LaserSensor:
             noise = rng.normal(0.0, p.laser_noise_m, n)
         else:
             noise = np.zeros(n)
-        ranges = np.where(hit, true + noise, NO_HIT_READING)
+        ranges = np.where(hit, true + noise, p.laser_no_return_m)
         if p.laser_spurious_prob > 0.0:
             spurious = rng.random(n) < p.laser_spurious_prob
             short = rng.uniform(p.laser_spurious_min_m, p.laser_spurious_max_m, n)
             spurious &= short < np.where(hit, true, np.inf)
             ranges = np.where(spurious, short, ranges)
         if p.laser_dropout_prob > 0.0:
-            ranges[rng.random(n) < p.laser_dropout_prob] = NO_HIT_READING
+            ranges[rng.random(n) < p.laser_dropout_prob] = DROPOUT_READING
         # A laser reports whole millimetres (as PICO's Hokuyo does); this also lets a run log
         # store scans exactly as integers, so an input replay sees bit-identical ranges.
         ranges = np.round(ranges / RANGE_RESOLUTION_M) / MM_PER_M
         return LaserData(
-            range_min=PICO_RANGE_MIN,
-            range_max=PICO_RANGE_MAX,
-            angle_min=PICO_ANGLE_MIN,
-            angle_max=PICO_ANGLE_MAX,
-            angle_increment=PICO_ANGLE_INCREMENT,
+            range_min=p.laser_range_min_m,
+            range_max=p.laser_range_max_m,
+            angle_min=p.laser_angle_min_rad,
+            angle_max=p.laser_angle_max_rad,
+            angle_increment=self.increment,
             ranges=ranges,
             timestamp=t,
         )

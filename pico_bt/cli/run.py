@@ -127,7 +127,9 @@ def add_parser(sub: Any) -> None:
     )
     run.add_argument("--out", help="output folder (default: a new folder under runs/)")
     run.add_argument(
-        "--profile", default="realistic", help="simulator profile: emc2018 | realistic"
+        "--profile",
+        default="realistic",
+        help="simulator profile: emc2018 | realistic | hokuyo (the real PICO laser)",
     )
     run.add_argument(
         "--world-model", help="saved world model JSON, for missions that read one (phase 2)"

@@ -5,7 +5,9 @@ The messages carry the fields of the EMC framework (``emc/data.h``):
 * ``LaserData``: ``range_min``, ``range_max``, ``angle_min``, ``angle_max``,
   ``angle_increment``, ``ranges`` and ``timestamp``. Beam 0 is on the right
   (``angle_min``), angles increase counter-clockwise. A reading outside
-  ``[range_min, range_max]`` is invalid; the EMC simulator reports 0 for "no hit".
+  ``[range_min, range_max)`` is invalid: the EMC simulator reports 0 for "no hit", a Hokuyo
+  (the real PICO's laser) reports range_max for "no return". The beam count and spacing are
+  the message's: 1000 over +-2 rad in the EMC framework, 1081 over +-2.356 on the Hokuyo.
 * ``OdometryData``: absolute pose ``x``, ``y``, ``a`` in the odometry frame and ``timestamp``.
 * ``ControlEffort``: motor-current proxy per axis ``x``, ``y``, ``th`` and ``timestamp``.
 
@@ -27,7 +29,8 @@ import numpy.typing as npt
 
 FloatArray = npt.NDArray[np.float64]
 
-# PICO's laser as the EMC framework exposes it.
+# PICO's laser as the EMC framework exposes it (the simulator's default; real messages carry
+# their own geometry, which every consumer reads from the message).
 PICO_BEAMS = 1000
 PICO_ANGLE_MIN = -2.0  # rad, beam 0 (right)
 PICO_ANGLE_MAX = 2.0  # rad, last beam (left)
@@ -61,9 +64,10 @@ class LaserData:
 
     @property
     def valid(self) -> npt.NDArray[np.bool_]:
-        """Mask of beams whose range lies within ``[range_min, range_max]``."""
+        """Mask of beams whose range lies within ``[range_min, range_max)`` (a reading at
+        range_max is a Hokuyo's "no return")."""
         r = self.ranges
-        return (r >= self.range_min) & (r <= self.range_max)
+        return (r >= self.range_min) & (r < self.range_max)
 
 
 @dataclass(frozen=True)

@@ -1,8 +1,10 @@
 """One laser scan as points, and the robust closest point (collision avoidance).
 
-Pure functions on numpy arrays. ``scan_to_points`` drops invalid beams (outside
-``[range_min, range_max]``; the EMC simulator reports 0 for "no hit") and keeps the beam
-index of every point, so later steps know where the scan had gaps.
+Pure functions on numpy arrays. ``scan_to_points`` drops invalid beams (``LaserData.valid``:
+below range_min, as the EMC simulator's 0 for "no hit" and a Hokuyo's error codes, or at
+range_max and beyond, as a Hokuyo's "no return") and returns off the robot's own body
+(closer than ``SELF_RETURN_RANGE``), and keeps the beam index of every point, so later steps
+know where the scan had gaps.
 
 ``closest_point`` ignores isolated returns: a point only counts when at least
 ``min_support`` beams next to it (within ``support_window`` beams) lie within
@@ -20,6 +22,13 @@ import numpy.typing as npt
 from pico_bt.core.io import FloatArray, LaserData
 
 IntArray = npt.NDArray[np.int64]
+
+# m: a return closer than this lies on the robot itself (the laser sits inside a 0.2 m
+# footprint, so no wall can be nearer); a real laser sees its own body at the edges of its
+# field of view, over several neighbouring beams. A single short return among longer ones
+# is a spurious return instead, left to the steps that reject isolated returns (so the EMC
+# profiles' scans give the very same points as before the body was modelled).
+SELF_RETURN_RANGE = 0.15
 
 
 @dataclass(frozen=True, eq=False)
@@ -44,10 +53,21 @@ class ScanPoints:
         return ScanPoints(np.zeros((0, 2)), z, z, np.zeros(0, dtype=np.int64), n_beams)
 
 
+def self_returns(ranges: FloatArray, valid: npt.NDArray[np.bool_]) -> npt.NDArray[np.bool_]:
+    """Beams that see the robot's own body: valid, closer than ``SELF_RETURN_RANGE``, with a
+    neighbouring beam that is too."""
+    short = valid & (np.asarray(ranges) < SELF_RETURN_RANGE)
+    body = np.zeros_like(short)
+    body[1:] |= short[1:] & short[:-1]
+    body[:-1] |= short[:-1] & short[1:]
+    return body
+
+
 def scan_to_points(scan: LaserData) -> ScanPoints:
     """Cartesian points of the valid beams of ``scan``."""
     r = np.asarray(scan.ranges, dtype=float)
-    idx = np.flatnonzero((r >= scan.range_min) & (r <= scan.range_max))
+    valid = (r >= scan.range_min) & (r < scan.range_max)
+    idx = np.flatnonzero(valid & ~self_returns(r, valid))
     ang = np.asarray(scan.angle_min + scan.angle_increment * idx, dtype=np.float64)
     rr = r[idx]
     xy = np.column_stack([rr * np.cos(ang), rr * np.sin(ang)])
