@@ -34,6 +34,8 @@ ALLOWED: dict[str, set[str]] = {
         "review",
     },
     "sim": {"core", "worlds"},
+    # recordings read what a robot recorded and run perception and localisation on it
+    "recordings": {"core", "perception", "mapping"},
 }  # fmt: skip
 ROOTS = {
     "pico_bt": PROJECT / "pico_bt",
