@@ -61,7 +61,7 @@ def perceive_scans(recording: Recording, localise: bool = True) -> Iterator[Perc
         feats = extract_features(pts)
         pose, match = None, None
         if tracker is not None:
-            pose, status = tracker.step(s)
+            pose, status = tracker.step(s, pts)
             match = status.value if status is not None else None
         yield Perceived(i, s, feats, furthest_point(pts), len(pts), pose, match)
 

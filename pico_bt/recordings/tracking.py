@@ -14,6 +14,12 @@ their fitted wall lines (``estimate_range_noise``). A point's distance to the re
 polyline has ``sigma = hypot(sigma_r, d / 2)`` (noise plus half a chord); Huber, inlier and
 gate distances are multiples of it; the polyline joins neighbours up to the spacing on a wall
 seen at ``MAX_JOIN_INCIDENCE`` and stops where that spacing passes ``MAX_JOIN_GAP``.
+
+Speed: a laser with more than ``MAX_MATCH_POINTS`` beams is used every ``stride``-th beam,
+for the matched points and the keyframe polylines alike (``d`` is then the spacing of the
+beams used), and a scan is matched once the robot moved ``CORRECT_EVERY`` or turned
+``CORRECT_EVERY_TURN`` since the last match (every scan of a log taken a metre apart; about
+one in seven of a 36 Hz Hokuyo at 0.5 m/s); the scans between keep the odometry prediction.
 """
 
 from __future__ import annotations
@@ -24,7 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from pico_bt.core.io import FloatArray, LaserData
-from pico_bt.core.scan import scan_to_points
+from pico_bt.core.scan import ScanPoints, scan_to_points
 from pico_bt.mapping.localisation import (
     LocaliserParams,
     LocaliserState,
@@ -34,6 +40,7 @@ from pico_bt.mapping.localisation import (
     build_wall_index,
     compose,
     correct,
+    correction_due,
     initial_state,
     predict,
     relative,
@@ -45,7 +52,7 @@ from pico_bt.recordings.frames import RecordedScan, Recording
 KEYFRAMES = 10  # scans kept in the local map: a few metres of building around the robot
 KEYFRAME_DISTANCE = 0.5  # m moved before a scan becomes a keyframe
 KEYFRAME_TURN = 0.3  # rad turned, likewise
-NOISE_SAMPLE_SCANS = 50  # scans whose wall lines estimate the range noise
+NOISE_SAMPLE_SCANS = 20  # scans whose wall lines estimate the range noise
 MIN_NOISE = 0.005  # m: below this a laser's "noise" is its range quantisation and wall texture
 MAX_JOIN_INCIDENCE = math.radians(75.0)  # rad: the polyline follows walls seen up to this
 MAX_JOIN_GAP = 0.5  # m: neighbours farther apart are separate surfaces however far
@@ -58,6 +65,9 @@ ROT_PER_M = 0.05  # rad/m
 MAX_STEP_ERROR = 0.5  # m: the widest correspondence gate, the odometry error between scans
 MIN_INLIER_RATIO = 0.3  # the local map covers only part of a new scan
 MAX_MAHALANOBIS = 50.0  # chi-square, 3 dof: a loose bound, the motion model is generic
+MAX_MATCH_POINTS = 400  # beams used at most: a SICK's 180-361 all, a Hokuyo's 1081 every third
+CORRECT_EVERY = 0.1  # m driven between matches (the team asked for at least every 0.2 m)
+CORRECT_EVERY_TURN = 0.1  # rad turned between matches
 
 
 @dataclass(frozen=True)
@@ -70,9 +80,14 @@ class LaserProfile:
     range_noise: float  # m, std
 
     @property
+    def stride(self) -> int:
+        """Every ``stride``-th beam is used (module docstring, speed)."""
+        return max(1, math.ceil(self.beams / MAX_MATCH_POINTS))
+
+    @property
     def spacing(self) -> float:
-        """m between neighbouring beams' points at the typical range, facing the wall."""
-        return self.typical_range * self.increment
+        """m between the used beams' points at the typical range, facing the wall."""
+        return self.typical_range * self.increment * self.stride
 
     @property
     def sigma(self) -> float:
@@ -91,7 +106,7 @@ def laser_profile(recording: Recording) -> LaserProfile:
     first = recording.scans[0].laser
     step = max(1, len(recording) // NOISE_SAMPLE_SCANS)
     sample = [s.laser for s in recording.scans[::step]]
-    ranges = np.concatenate([s.ranges[s.valid] for s in sample])
+    ranges = np.concatenate([s.laser.ranges[s.laser.valid] for s in recording.scans])
     typical = float(np.median(ranges)) if len(ranges) else 1.0
     return LaserProfile(
         len(first.ranges), first.angle_increment, typical, estimate_range_noise(sample)
@@ -109,7 +124,7 @@ def derive_params(laser: LaserProfile) -> tuple[LocaliserParams, float, float]:
         inlier_distance=3.0 * sigma,
         min_inlier_ratio=MIN_INLIER_RATIO,
         max_rms=3.0 * sigma,
-        max_points=laser.beams,
+        max_points=math.ceil(laser.beams / laser.stride),
         max_mahalanobis=MAX_MAHALANOBIS,
     )
     params = LocaliserParams(
@@ -118,11 +133,11 @@ def derive_params(laser: LaserProfile) -> tuple[LocaliserParams, float, float]:
         trans_per_rad=TRANS_PER_RAD,
         rot_per_rad=ROT_PER_RAD,
         rot_per_m=ROT_PER_M,
-        correct_every=0.0,  # every scan
-        correct_every_turn=0.0,
+        correct_every=CORRECT_EVERY,
+        correct_every_turn=CORRECT_EVERY_TURN,
     )
     # neighbours on a wall at MAX_JOIN_INCIDENCE are r * inc / cos(incidence) apart
-    per_m = laser.increment / math.cos(MAX_JOIN_INCIDENCE)
+    per_m = laser.increment * laser.stride / math.cos(MAX_JOIN_INCIDENCE)
     gap = min(MAX_JOIN_GAP, laser.typical_range * per_m)
     join_range = MAX_JOIN_GAP / per_m
     return params, gap, join_range
@@ -163,13 +178,17 @@ class Tracker:
         self.local_map: WallIndex = build_wall_index(np.zeros((0, 4)))
         self.key_pose: FloatArray | None = None
 
-    def step(self, scan: RecordedScan) -> tuple[FloatArray, MatchStatus | None]:
+    def step(
+        self, scan: RecordedScan, points: ScanPoints | None = None
+    ) -> tuple[FloatArray, MatchStatus | None]:
+        """The pose at ``scan`` and the status of its match (None: not matched)."""
         assert scan.odometry is not None
-        pts = scan_to_points(scan.laser).xy
+        points = scan_to_points(scan.laser) if points is None else points
+        pts = points.xy[points.index % self.laser.stride == 0]
         first = self.state.odom is None
         self.state = predict(self.state, scan.odometry, self.params)
         status = None
-        if not first and self.keys:
+        if not first and self.keys and correction_due(self.state, self.params):
             self.state = correct(self.state, pts, self.local_map, self.params)
             m = self.state.last_match
             status = m.status if m is not None else None
