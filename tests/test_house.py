@@ -36,6 +36,8 @@ ALLOWED: dict[str, set[str]] = {
     "sim": {"core", "worlds"},
     # recordings read what a robot recorded and run perception and localisation on it
     "recordings": {"core", "perception", "mapping"},
+    # export reads the run log (review) and writes it for Foxglove and ROS tools
+    "export": {"core", "review"},
 }  # fmt: skip
 ROOTS = {
     "pico_bt": PROJECT / "pico_bt",
