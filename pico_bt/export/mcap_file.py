@@ -236,151 +236,56 @@ def write_mcap(
 
 def _write_series(out: _Out, series: RunSeries) -> None:
     scan_frame = "base_link" if series.localised else "base_link_odom"
-    # every message in time order: one list of (time, order, writer) merged
+    # every message in time order: (time, order, (topic, schema, body)); the transforms of
+    # one time go in one FrameTransforms message
     items: list[tuple[float, int, Any]] = []
+    tf: dict[float, list[dict[str, Any]]] = {}
+
+    def pose_msg(topic: str, t: float, frame: str, child: str, p: Pose, order: int) -> None:
+        body = {"timestamp": stamp(t), "frame_id": frame, "pose": pose_json(p)}
+        items.append((t, order, (topic, fs.POSE_IN_FRAME, body)))
+        tf.setdefault(t, []).append(transform(t, frame, child, p))
+
     for s in series.scans:
         items.append((s.timestamp, 0, ("/scan", fs.LASER_SCAN, scan_json(s, scan_frame))))
     for o in series.odometry:
-        p = (o.x, o.y, o.a)
-        items.append(
-            (
-                o.timestamp,
-                1,
-                (
-                    "/pose/odometry",
-                    fs.POSE_IN_FRAME,
-                    {"timestamp": stamp(o.timestamp), "frame_id": "odom", "pose": pose_json(p)},
-                ),
-            )
-        )
-        items.append(
-            (
-                o.timestamp,
-                1,
-                (
-                    "/tf",
-                    fs.FRAME_TRANSFORMS,
-                    {"transforms": [transform(o.timestamp, "odom", "base_link_odom", p)]},
-                ),
-            )
-        )
+        pose_msg("/pose/odometry", o.timestamp, "odom", "base_link_odom", (o.x, o.y, o.a), 1)
     for t, p in series.truth:
-        items.append(
-            (
-                t,
-                2,
-                (
-                    "/pose/true",
-                    fs.POSE_IN_FRAME,
-                    {"timestamp": stamp(t), "frame_id": "map", "pose": pose_json(p)},
-                ),
-            )
-        )
-        items.append(
-            (
-                t,
-                2,
-                (
-                    "/tf",
-                    fs.FRAME_TRANSFORMS,
-                    {"transforms": [transform(t, "map", "base_link_true", p)]},
-                ),
-            )
-        )
+        pose_msg("/pose/true", t, "map", "base_link_true", p, 2)
     for t, p in series.localised:
-        items.append(
-            (
-                t,
-                3,
-                (
-                    "/pose/localised",
-                    fs.POSE_IN_FRAME,
-                    {"timestamp": stamp(t), "frame_id": "start", "pose": pose_json(p)},
-                ),
-            )
-        )
-        items.append(
-            (
-                t,
-                3,
-                (
-                    "/tf",
-                    fs.FRAME_TRANSFORMS,
-                    {"transforms": [transform(t, "start", "base_link", p)]},
-                ),
-            )
-        )
+        pose_msg("/pose/localised", t, "start", "base_link", p, 3)
+    for t, transforms in tf.items():
+        items.append((t, 4, ("/tf", fs.FRAME_TRANSFORMS, {"transforms": transforms})))
     for t, c in series.commands:
-        items.append(
-            (
-                t,
-                4,
-                (
-                    "/command",
-                    fs.COMMAND,
-                    {
-                        "timestamp": stamp(t),
-                        "vx": c.vx,
-                        "vy": c.vy,
-                        "va": c.va,
-                        "blind_reverse": c.blind_reverse,
-                    },
-                ),
-            )
-        )
+        body = {
+            "timestamp": stamp(t),
+            "vx": c.vx,
+            "vy": c.vy,
+            "va": c.va,
+            "blind_reverse": c.blind_reverse,
+        }
+        items.append((t, 5, ("/command", fs.COMMAND, body)))
     for t, tick, codes, ticked in series.statuses:
-        items.append(
-            (
-                t,
-                5,
-                (
-                    "/tree/status",
-                    fs.TREE_STATUS,
-                    {"timestamp": stamp(t), "tick": tick, "statuses": codes, "ticked": ticked},
-                ),
-            )
-        )
+        body = {"timestamp": stamp(t), "tick": tick, "statuses": codes, "ticked": ticked}
+        items.append((t, 6, ("/tree/status", fs.TREE_STATUS, body)))
     for t, text in series.speech:
-        items.append(
-            (
-                t,
-                6,
-                (
-                    "/speech",
-                    fs.LOG,
-                    {
-                        "timestamp": stamp(t),
-                        "level": fs.LOG_LEVELS["INFO"],
-                        "message": text,
-                        "name": "speech",
-                        "file": "",
-                        "line": 0,
-                    },
-                ),
-            )
-        )
+        items.append((t, 7, ("/speech", fs.LOG, _log(t, "INFO", text, "speech"))))
     for t, ev in series.events:
         kind = str(ev.get("kind", "event"))
         level = "WARNING" if kind == "contact" and not ev.get("parking") else "INFO"
         msg = json.dumps({k: v for k, v in ev.items() if k != "kind"}, separators=(",", ":"))
-        items.append(
-            (
-                t,
-                7,
-                (
-                    "/events",
-                    fs.LOG,
-                    {
-                        "timestamp": stamp(t),
-                        "level": fs.LOG_LEVELS[level],
-                        "message": msg,
-                        "name": kind,
-                        "file": "",
-                        "line": 0,
-                    },
-                ),
-            )
-        )
+        items.append((t, 8, ("/events", fs.LOG, _log(t, level, msg, kind))))
     items.sort(key=lambda it: (it[1] != 0, it[0], it[1]))  # scans first (module docstring)
     for t, _, (topic, schema, body) in items:
         out.write(topic, schema, t, body)
+
+
+def _log(t: float, level: str, message: str, name: str) -> dict[str, Any]:
+    return {
+        "timestamp": stamp(t),
+        "level": fs.LOG_LEVELS[level],
+        "message": message,
+        "name": name,
+        "file": "",
+        "line": 0,
+    }

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from pico_bt.core.io import Command, LaserData, OdometryData
-from pico_bt.review.runlog import RunLog
+from pico_bt.review.runlog import STATUS_CODE, RunLog
 
 Pose = tuple[float, float, float]  # x, y (m), yaw (rad)
 LOCALISED_KEY = "/pose"  # the blackboard key of the localised pose (``pico_bt.core.keys``)
@@ -69,7 +69,7 @@ def run_series(log: RunLog) -> RunSeries:
             if last_pose is not None:
                 series.localised.append((t, last_pose))
         series.commands.append((t, rec.command))
-        codes = "".join(s.name[0] for s in rec.statuses)
+        codes = "".join(map(STATUS_CODE.__getitem__, rec.statuses))
         series.statuses.append((t, rec.tick, codes, list(rec.ticked)))
         for ev in rec.events:
             if ev.get("kind") == "speech":
