@@ -73,15 +73,26 @@ def assess_walls(points: ScanPoints, params: WallRepulsionParams, was_active: bo
     if len(xy) == 0:
         return Repulsion(False, "no supported laser points: passing through")
     ranges = np.hypot(xy[:, 0], xy[:, 1])
-    i = int(np.argmin(ranges))
+    nearest = int(np.argmin(ranges))
+    # Walls behind the footprint (seen by a laser wider than the EMC framework's +-2 rad, as
+    # the real PICO's Hokuyo) are not repulsed from: side-driving cannot get away from them
+    # and reversing into one is the velocity filter's blind-reverse rule. Within +-2 rad a
+    # point that far back is at least 0.28 m clear, beyond any threshold: nothing changes there.
+    ahead = np.flatnonzero(xy[:, 0] >= -ROBOT_RADIUS)
+    i = int(ahead[np.argmin(ranges[ahead])]) if len(ahead) else nearest
     closest = xy[i]
-    clearance = float(ranges[i]) - ROBOT_RADIUS
+    clearance = float(ranges[i]) - ROBOT_RADIUS if len(ahead) else math.inf
     where = f"{clearance:.2f} m at {math.degrees(math.atan2(closest[1], closest[0])):+.0f} deg"
 
     threshold = params.distance_m + (params.release_margin_m if was_active else 0.0)
     too_close = clearance <= threshold if was_active else clearance < threshold
     if not too_close:
-        return Repulsion(False, f"clear: closest wall {where}")
+        c = xy[nearest]
+        gap = float(ranges[nearest]) - ROBOT_RADIUS
+        return Repulsion(
+            False,
+            f"clear: closest wall {gap:.2f} m at {math.degrees(math.atan2(c[1], c[0])):+.0f} deg",
+        )
 
     # The opposite side: the nearest point on the other side of the robot (left vs right).
     # Side-driving away from one wall only helps when the other side has more room: at the
