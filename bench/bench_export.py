@@ -65,7 +65,9 @@ def report(name: str, log: Path, rounds: int, tmp: Path, ticks: int) -> None:
 
 def real_run(profile: str, tmp: Path) -> tuple[Path, int]:
     out = tmp / f"hospital-{profile}"
-    code = cli(["run", "trees/hospital.yaml", "--seed", "0", "--profile", profile, "--out", str(out)])
+    code = cli(
+        ["run", "trees/hospital.yaml", "--seed", "0", "--profile", profile, "--out", str(out)]
+    )
     assert code in (0, 1)
     from pico_bt.review.runlog import read_run_log
 

@@ -19,6 +19,9 @@ The method, in order:
    ``fov_half_angle - blind_margin`` is refused unless ``cmd.blind_reverse`` is set (parking
    backwards against a wall): its backward part is dropped, so a backward-sideways request
    keeps its sideways part and straight back becomes a stop (``project_into_seen_cone``).
+   With ``blind_reverse`` the points in that rear sector do not block either (step 3): a
+   laser that sees farther back (the real PICO's Hokuyo, +-135 degrees) sees the parking
+   wall it is asked to touch.
 
 Steps 3 and 4 are projections onto half-planes through the origin; they are repeated until
 the translation satisfies both (or it is zeroed after ``MAX_PROJECTIONS``); a point that
@@ -211,6 +214,12 @@ def filter_command(
     vx, vy, va, clamped = clamp_components(cmd, params)
 
     near = near_supported_points(points, params)
+    if cmd.blind_reverse and len(near):
+        # The request is to back into the rear (parking against a wall): what lies there does
+        # not block it, whether the laser sees it or not (the Hokuyo's 270 degrees see the
+        # parking wall's ends at contact; the EMC laser's +-2 rad never did).
+        rear = np.abs(np.arctan2(near[:, 1], near[:, 0])) > params.max_seen_bearing
+        near = near[~rear]
     v = np.array([vx, vy], dtype=float)
     blocked = blocked_reverse = False
     bearing: float | None = None

@@ -288,3 +288,17 @@ def test_custom_distances() -> None:
     assert safety_active()
     tick(deco, scan_of_walls(wall_left(0.41)))
     assert not safety_active()
+
+
+def test_a_wall_behind_the_footprint_seen_by_the_hokuyo_is_not_repulsed_from() -> None:
+    """The real PICO's laser sees +-135 degrees: standing before the parking wall
+    with its back to it 0.23 m away, the wall seen at +-135 deg is 0.13 m clear. Side-driving
+    cannot get away from them (the hokuyo hospital, seed 3, side-drove left and right in
+    front of the parking wall until no progress); a wall beside is still repulsed from."""
+    from tests.pico_bt.control.test_velocity_filter import hokuyo_points
+
+    behind = hokuyo_points(((-0.23, -2.0), (-0.23, 2.0)))
+    d = assess_walls(behind, WallRepulsionParams(), was_active=False)
+    assert not d.active and d.message.startswith("clear: closest wall")
+    beside = hokuyo_points(((-2.0, -0.3), (2.0, -0.3)))
+    assert assess_walls(beside, WallRepulsionParams(), was_active=False).active

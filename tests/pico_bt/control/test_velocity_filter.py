@@ -235,3 +235,33 @@ def test_a_small_real_object_of_several_beams_blocks() -> None:
     out = filter_command(Command(0.3, 0.0, 0.0), points_from_ranges(ranges))
     assert out.vx == pytest.approx(0.0, abs=SLIDE)
     assert out.blocked
+
+
+def hokuyo_points(*walls) -> ScanPoints:
+    """A noise-free scan of the real PICO's Hokuyo (1081 beams over +-135 degrees)."""
+    from pico_bt.core.io import LaserData
+    from pico_bt.core.scan import scan_to_points
+    from pico_bt.sim.laser import cast_rays
+
+    inc = math.radians(270.0) / 1080
+    angles = -math.radians(135.0) + inc * np.arange(1081)
+    segs = np.asarray([[p[0], p[1], q[0], q[1]] for p, q in walls], dtype=float)
+    r = cast_rays(np.zeros(2), angles, segs)
+    r = np.where(np.isfinite(r), r, 60.0)
+    return scan_to_points(LaserData(0.023, 60.0, angles[0], angles[-1], inc, r, 0.0))
+
+
+def test_parking_reverses_onto_a_wall_the_hokuyo_sees_behind_its_sides() -> None:
+    """The Hokuyo sees the ends of the parking wall at +-133..135 deg, inside the swept band;
+    a blind reverse is the request to touch that wall (the hokuyo hospital on
+    hospital_small, seed 4, stalled 1 cm short of it and failed to park)."""
+    pts = hokuyo_points(((-0.21, -2.0), (-0.21, 2.0)))  # 1 cm behind the footprint
+    behind = pts.xy[(pts.xy[:, 0] < 0) & (np.abs(pts.xy[:, 1]) < ROBOT_RADIUS + 0.02)]
+    assert len(behind) >= 4  # seen, in the band
+    out = filter_command(Command(-0.15, 0.0, 0.0, blind_reverse=True), pts)
+    assert (out.vx, out.vy) == (-0.15, 0.0) and not out.blocked
+    refused = filter_command(Command(-0.15, 0.0, 0.0), pts)
+    assert refused.vx == 0.0  # without the request the rear stays refused
+    side = hokuyo_points(((-1.0, -0.25), (1.0, -0.25)))  # a wall 5 cm beside on the right
+    slid = filter_command(Command(-0.1, -0.1, 0.0, blind_reverse=True), side)
+    assert slid.vy > -0.1 and slid.blocked  # what is beside still blocks a blind reverse
