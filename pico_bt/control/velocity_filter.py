@@ -32,6 +32,7 @@ in place sweeps no new area.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -205,6 +206,22 @@ def project_into_seen_cone(v: FloatArray, params: FilterParams = FilterParams())
     return along * b_hat if along > 0.0 else np.zeros(2)
 
 
+# rad: a scan's own half field of view narrower than the parameters' by more than this counts
+FOV_EPS = 1e-9
+
+
+def _within_the_scans_field(points: ScanPoints, params: FilterParams) -> FilterParams:
+    """``params`` with the field of view no wider than the scan's own (a laser narrower than
+    the EMC framework's +-2 rad sees less; a wider one, the Hokuyo, is not trusted wider)."""
+    if points.n_beams < 2:
+        return params
+    last = points.angle_min + points.angle_increment * (points.n_beams - 1)
+    half = min(-points.angle_min, last)
+    if half < params.fov_half_angle - FOV_EPS:
+        return dataclasses.replace(params, fov_half_angle=half)
+    return params
+
+
 def filter_command(
     cmd: Command, points: ScanPoints, params: FilterParams = FilterParams()
 ) -> FilteredCommand:
@@ -212,6 +229,7 @@ def filter_command(
     if not all(math.isfinite(c) for c in (cmd.vx, cmd.vy, cmd.va)):
         return FilteredCommand(0.0, 0.0, 0.0, non_finite=True)
     vx, vy, va, clamped = clamp_components(cmd, params)
+    params = _within_the_scans_field(points, params)
 
     near = near_supported_points(points, params)
     if cmd.blind_reverse and len(near):

@@ -265,3 +265,19 @@ def test_parking_reverses_onto_a_wall_the_hokuyo_sees_behind_its_sides() -> None
     side = hokuyo_points(((-1.0, -0.25), (1.0, -0.25)))  # a wall 5 cm beside on the right
     slid = filter_command(Command(-0.1, -0.1, 0.0, blind_reverse=True), side)
     assert slid.vy > -0.1 and slid.blocked  # what is beside still blocks a blind reverse
+
+
+def test_the_seen_cone_is_the_scans_own_when_narrower() -> None:
+    """A laser over +-1.5 rad does not see a pure side-drive's direction (pi/2 is beyond
+    1.5 - 0.25 rad): the filter takes the field of view from the message, not +-2 rad."""
+    from pico_bt.core.io import LaserData
+    from pico_bt.core.scan import scan_to_points
+
+    n = 700
+    inc = 3.0 / (n - 1)
+    narrow = scan_to_points(LaserData(0.01, 10.0, -1.5, 1.5, inc, np.full(n, 3.0), 0.0))
+    out = filter_command(Command(0.0, 0.2, 0.0), narrow)
+    assert out.blocked_reverse  # projected onto the seen cone's edge, 1.25 rad
+    assert math.atan2(out.vy, out.vx) == pytest.approx(1.25, abs=1e-5) and out.vy < 0.2
+    wide = scan_to_points(LaserData(0.01, 10.0, -2.0, 2.0, 4.0 / 999, np.full(1000, 3.0), 0.0))
+    assert filter_command(Command(0.0, 0.2, 0.0), wide).vy == 0.2
