@@ -13,7 +13,14 @@ from py_trees.common import Access, Status
 from pydantic import BaseModel, Field
 
 from pico_bt.core import keys
-from pico_bt.core.io import MAX_ROTATION, MAX_TRANSLATION, ROBOT_RADIUS, Command, FloatArray
+from pico_bt.core.io import (
+    MAX_ROTATION,
+    MAX_TRANSLATION,
+    PICO_ANGLE_MAX,
+    ROBOT_RADIUS,
+    Command,
+    FloatArray,
+)
 from pico_bt.core.scan import ScanPoints, supported_mask
 
 from .base import BehaviourParams
@@ -24,6 +31,8 @@ SWEPT_MARGIN = 0.02  # m
 # A wall this close to dead ahead (lateral offset of its closest point, m) gives no side to
 # turn away from; the freer half of the scan decides instead.
 DEAD_AHEAD = 0.01  # m
+# rad: the sector the repulsion guards, the EMC laser's (a scan's rounding allowed for).
+GUARDED_HALF_ANGLE = PICO_ANGLE_MAX + 1e-6
 # Off-centre in a narrow corridor the side-drive is proportional to the offset: the robot
 # would reach the centre in about this time, so it slows down there instead of overshooting.
 CENTRING_TIME = 0.5  # s
@@ -74,11 +83,12 @@ def assess_walls(points: ScanPoints, params: WallRepulsionParams, was_active: bo
         return Repulsion(False, "no supported laser points: passing through")
     ranges = np.hypot(xy[:, 0], xy[:, 1])
     nearest = int(np.argmin(ranges))
-    # Walls behind the footprint (seen by a laser wider than the EMC framework's +-2 rad, as
-    # the real PICO's Hokuyo) are not repulsed from: side-driving cannot get away from them
-    # and reversing into one is the velocity filter's blind-reverse rule. Within +-2 rad a
-    # point that far back is at least 0.28 m clear, beyond any threshold: nothing changes there.
-    ahead = np.flatnonzero(xy[:, 0] >= -ROBOT_RADIUS)
+    # The repulsion guards the sector the design's laser saw (the EMC framework's +-2 rad).
+    # What a wider laser (the real PICO's Hokuyo, +-135 deg) sees behind that is not repulsed
+    # from: side-driving is no escape from a wall behind, parking backs into one on purpose,
+    # and the velocity filter still refuses any motion into what is too close.
+    bearing = np.abs(np.arctan2(xy[:, 1], xy[:, 0]))
+    ahead = np.flatnonzero(bearing <= GUARDED_HALF_ANGLE)
     i = int(ahead[np.argmin(ranges[ahead])]) if len(ahead) else nearest
     closest = xy[i]
     clearance = float(ranges[i]) - ROBOT_RADIUS if len(ahead) else math.inf
