@@ -8,8 +8,9 @@ The format
     description: Leave the room through its exit corridor.  # required: one sentence of intent
     mission: NAME                  # optional: an installed mission (pico_bt.missions)
     map: ../maps/room.yaml         # optional default map, relative to this file
-    time_limit_s: 300              # optional mission time limit, s (> 0)
-    tick_hz: 10                    # optional tick rate, Hz (> 0)
+    time_limit_s: 300              # optional mission time limit, s (0 < t <= 3600)
+    tick_hz: 10                    # optional tick rate, Hz (1..100)
+    inputs: [world_model]          # optional: mission inputs the tree needs (--world-model)
     safety: {distance_m: 0.15}     # optional parameters of the safety decorator
     root:                          # required: the top node
       type: Sequence               # a registered type name (``pico_bt.trees.registry``)
@@ -67,6 +68,7 @@ from py_trees.behaviour import Behaviour
 from py_trees.decorators import Decorator
 from pydantic import BaseModel, ValidationError
 
+from pico_bt.core.confine import allowed_roots, confinement_message, is_confined
 from pico_bt.core.problems import InputError, Problem, closest_name
 from pico_bt.core.yaml_source import KeyPath, LineIndex, format_path, load_yaml
 from pico_bt.trees.registry import NodeType, Registry
@@ -90,6 +92,15 @@ from pico_bt.trees.shapes import (
     type_word,
 )
 
+# behaviour nodes from the root to the deepest leaf, safety layers and includes counted:
+# 2.5x the deepest bundled tree (26); py_trees ticks, renders and the loader recurse per level.
+MAX_TREE_DEPTH = 64
+# behaviour nodes in the built tree (each inclusion of a file counts its nodes again): 10x
+# the largest bundled tree (373).
+MAX_TREE_NODES = 5000
+# files read for one tree (the top file and every distinct include).
+MAX_TREE_FILES = 200
+
 
 class _Loader:
     """One load: walks every file, collects every problem, then builds."""
@@ -104,13 +115,23 @@ class _Loader:
         self.sources: dict[UUID, NodeSource] = {}
         self.nodes: dict[str, Behaviour] = {}
         self.safety_params: BaseModel | None = None
+        self.roots: tuple[Path, ...] = ()  # where paths in the files may point (core.confine)
+        self.depth = 0  # node nesting while reading, includes followed
+        self.stats: dict[int, tuple[int, int]] = {}  # id(FileSpec) -> (depth, nodes) built
 
     # --- reading -------------------------------------------------------------------
 
     def read_file(self, shown: Path, *, top: bool = False) -> FileSpec | None:
         resolved = shown.resolve()
+        if top:
+            self.roots = allowed_roots(shown)
         if resolved in self.files:
             return self.files[resolved]
+        if len(self.files) >= MAX_TREE_FILES:
+            self.problems.append(
+                Problem(str(shown), None, "", f"more than {MAX_TREE_FILES} files in one tree")
+            )
+            return None
         self.files[resolved] = None  # placeholder keeps the reading order
         self.shown.append(str(shown))
         self.stack.append((resolved, shown))
@@ -119,7 +140,50 @@ class _Loader:
         finally:
             self.stack.pop()
         self.files[resolved] = spec
+        if spec is not None:
+            self._check_size(spec)
         return spec
+
+    def _spec_stats(self, spec: Spec) -> tuple[int, int]:
+        """(depth, nodes) of what ``spec`` builds; included files from ``self.stats``."""
+        if isinstance(spec, IncludeSpec):
+            depth, nodes = self.stats.get(id(spec.target), (0, 0))
+            return depth, nodes
+        below = [self._spec_stats(c) for c in spec.children]
+        return 1 + max((d for d, _ in below), default=0), 1 + sum(n for _, n in below)
+
+    def _check_size(self, spec: FileSpec) -> None:
+        """Record the depth and size this file builds (a safety layer over its root) and
+        refuse it when over the limits and none of its includes already was."""
+        if spec.root is None:
+            self.stats[id(spec)] = (0, 0)
+            return
+        depth, nodes = self._spec_stats(spec.root)
+        depth, nodes = depth + 1, nodes + 1
+        self.stats[id(spec)] = (depth, nodes)
+        if any(p.message.startswith("the tree under this file") for p in self.problems):
+            return  # an included file is over the limit: said there
+        where = str(spec.info.path)
+        if depth > MAX_TREE_DEPTH:
+            self.problems.append(
+                Problem(
+                    where,
+                    spec.root_line,
+                    "root",
+                    f"the tree under this file is {depth} nodes deep (includes followed), more "
+                    f"than the limit of {MAX_TREE_DEPTH}",
+                )
+            )
+        elif nodes > MAX_TREE_NODES:
+            self.problems.append(
+                Problem(
+                    where,
+                    spec.root_line,
+                    "root",
+                    f"the tree under this file has {nodes:,} nodes (each include counted), more "
+                    f"than the limit of {MAX_TREE_NODES:,}",
+                )
+            )
 
     def _read_file(self, shown: Path, *, top: bool) -> FileSpec | None:
         try:
@@ -182,6 +246,8 @@ class _Loader:
             time_limit_s=header.time_limit_s if header else None,
             tick_hz=header.tick_hz if header else None,
             safety=dict(safety_raw) if isinstance(safety_raw, dict) else {},
+            inputs=tuple(header.inputs or ()) if header else (),
+            inputs_line=index.line(("inputs",)) if "inputs" in data else None,
         )
         return FileSpec(info=info, root=root, root_line=root_line)
 
@@ -189,6 +255,11 @@ class _Loader:
         if not isinstance(value, str) or not value.strip():
             return None  # absent, or refused by the header model
         path = (shown.parent / value).resolve()
+        if not is_confined(path, self.roots):
+            self.problems.append(
+                index.problem(("map",), confinement_message(value, path, self.roots))
+            )
+            return None
         if not path.is_file():
             self.problems.append(index.problem(("map",), f"map file not found: {value} ({path})"))
         return path
@@ -248,6 +319,24 @@ class _Loader:
     ) -> Spec | None:
         """Check one node and everything under it; its spec, or None when it is wrong."""
         loc = f"{parent}/{key}" if parent else key
+        if self.depth >= MAX_TREE_DEPTH:
+            self.problems.append(
+                index.problem(
+                    kp,
+                    f"nodes nested more than {MAX_TREE_DEPTH} deep (includes followed), the limit",
+                    where=loc,
+                )
+            )
+            return None
+        self.depth += 1
+        try:
+            return self._node(raw, kp, key, loc, shown, index)
+        finally:
+            self.depth -= 1
+
+    def _node(
+        self, raw: Any, kp: KeyPath, key: str, loc: str, shown: Path, index: LineIndex
+    ) -> Spec | None:
         if not isinstance(raw, dict):
             self.problems.append(
                 index.problem(
@@ -432,6 +521,15 @@ class _Loader:
                 index.problem((*kp, "include"), f"circular include: {names}", where=path)
             )
             return None
+        if not is_confined(target, self.roots):
+            self.problems.append(
+                index.problem(
+                    (*kp, "include"),
+                    confinement_message(model.include, target, self.roots),
+                    where=path,
+                )
+            )
+            return None
         if not target.is_file():
             self.problems.append(
                 index.problem(
@@ -559,6 +657,8 @@ def load_tree(
         files=tuple(f.info for f in loader.files.values() if f is not None),
         sources={i: loader.sources[i] for i in order},
         nodes={loader.sources[i].path: loader.nodes[loader.sources[i].path] for i in order},
+        inputs=info.inputs,
+        inputs_line=info.inputs_line,
     )
 
 

@@ -17,6 +17,7 @@ from uuid import UUID
 from py_trees.behaviour import Behaviour
 from pydantic import AfterValidator, BaseModel, ConfigDict, Field
 
+from pico_bt.core.limits import MAX_TICK_HZ, MAX_TIME_LIMIT_S, MIN_TICK_HZ
 from pico_bt.trees.registry import NodeKind, NodeType
 from pico_bt.worlds.maps import Mission
 
@@ -52,6 +53,8 @@ class TreeFile:
     time_limit_s: float | None = None
     tick_hz: float | None = None
     safety: dict[str, Any] = field(default_factory=dict)  # as written
+    inputs: tuple[str, ...] = ()  # the mission inputs the file needs (run option names)
+    inputs_line: int | None = None
 
 
 @dataclass
@@ -69,6 +72,8 @@ class LoadedTree:
     files: tuple[TreeFile, ...]  # the top file first, then each included file once
     sources: dict[UUID, NodeSource]
     nodes: dict[str, Behaviour]  # by unique node path
+    inputs: tuple[str, ...] = ()  # the mission inputs the top file needs (``inputs:``)
+    inputs_line: int | None = None  # the line of ``inputs:`` in the top file
 
     def source(self, node: Behaviour | UUID) -> NodeSource | None:
         return self.sources.get(node.id if isinstance(node, Behaviour) else node)
@@ -94,9 +99,42 @@ class TreeFileModel(_Strict):
     description: Text
     mission: Mission | None = None
     map: Text | None = None
-    time_limit_s: Annotated[float, Field(gt=0.0, allow_inf_nan=False)] | None = None
-    tick_hz: Annotated[float, Field(gt=0.0, allow_inf_nan=False)] | None = None
+    time_limit_s: (
+        Annotated[
+            float,
+            Field(
+                gt=0.0,
+                le=MAX_TIME_LIMIT_S,
+                allow_inf_nan=False,
+                description="the mission's time limit, s (default: the mission's own); the "
+                "mission guard and the runner both use it, write it once here",
+            ),
+        ]
+        | None
+    ) = None
+    tick_hz: (
+        Annotated[
+            float,
+            Field(
+                ge=MIN_TICK_HZ,
+                le=MAX_TICK_HZ,
+                allow_inf_nan=False,
+                description="tick rate, Hz (default 10)",
+            ),
+        ]
+        | None
+    ) = None
     safety: dict[str, Any] | None = None
+    inputs: (
+        Annotated[
+            list[Annotated[str, Field(pattern=r"^[a-z][a-z0-9_]*$")]],
+            Field(
+                description="the mission inputs this tree needs, by run option (world_model "
+                "for --world-model FILE); a run without one is refused"
+            ),
+        ]
+        | None
+    ) = None
     root: Any  # a node, checked by the node walk
 
 

@@ -712,7 +712,7 @@ def test_several_problems_in_several_files_are_reported_together(
         load_tree(path, registry)
     sub = tmp_path / "subtrees" / "find.yaml"
     assert info.value.problems == [
-        Problem(str(path), 2, "tick_hz", "Input should be greater than 0"),
+        Problem(str(path), 2, "tick_hz", "Input should be greater than or equal to 1"),
         Problem(
             str(path),
             10,
@@ -763,7 +763,7 @@ def test_missing_map_and_safety_without_a_safety_decorator(tmp_path: Path) -> No
         "t.yaml",
         """
         description: A map that is not there.
-        map: ../maps/none.yaml
+        map: maps/none.yaml
         safety: {distance_m: 0.1}
         root: {type: IsExitVisible}
         """,
@@ -773,7 +773,7 @@ def test_missing_map_and_safety_without_a_safety_decorator(tmp_path: Path) -> No
             "t.yaml",
             2,
             "map",
-            f"map file not found: ../maps/none.yaml ({(tmp_path.parent / 'maps' / 'none.yaml').resolve()})",
+            f"map file not found: maps/none.yaml ({(tmp_path / 'maps' / 'none.yaml').resolve()})",
             None,
         ),
         (
