@@ -11,7 +11,6 @@ merging collinear runs of pixel edges, so a straight wall of n pixels is one seg
 
 from __future__ import annotations
 
-import json
 import math
 from collections.abc import Collection
 from dataclasses import dataclass, field
@@ -21,14 +20,28 @@ from typing import Annotated, Any, Literal
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
+from pico_bt.core.confine import allowed_roots, confinement_message, is_confined
 from pico_bt.core.io import ROBOT_RADIUS, FloatArray
+from pico_bt.core.limits import MAX_COORD_M, MAX_JSON_BYTES, load_json, read_text_bounded
 from pico_bt.core.problems import InputError, Problem
 from pico_bt.core.yaml_source import LineIndex, load_yaml, pydantic_problems
+from pico_bt.worlds.images import boundary_edges, read_image
+from pico_bt.worlds.map_checks import polyline_problems, start_problems, wall_problems
+from pico_bt.worlds.ros_maps import is_ros_map, read_ros_map
 
 EMC_RESOLUTION = 0.025  # m per pixel of an EMC heightmap
 FREE_PIXEL = 255  # EMC heightmaps: 255 is free space, anything darker is wall
+ROS_FREE_PIXEL = 254  # what ROS map_saver writes for free cells
 
-Point = tuple[float, float]
+# m: a coordinate of a map (walls, objects, annotations, the start), finite and bounded
+# (``pico_bt.core.limits.MAX_COORD_M``: 1e300 would overflow the pictures and the ray casts)
+Coordinate = Annotated[float, Field(ge=-MAX_COORD_M, le=MAX_COORD_M)]
+# rad: a heading; any finite angle means the same as its remainder, but 1e300 is a typo
+Heading = Annotated[float, Field(ge=-100.0, le=100.0)]
+# m/px: the coarsest raster resolution (a pixel wider than the robot hides doorways)
+MAX_RESOLUTION_M = 1.0
+
+Point = tuple[Coordinate, Coordinate]
 Segment = tuple[Point, Point]
 
 
@@ -37,14 +50,14 @@ class _Strict(BaseModel):
 
 
 class Pose(_Strict):
-    x: float
-    y: float
-    yaw: float = 0.0
+    x: Coordinate
+    y: Coordinate
+    yaw: Heading = 0.0
 
 
 class Circle(_Strict):
     center: Point
-    radius: Annotated[float, Field(gt=0.0)]
+    radius: Annotated[float, Field(gt=0.0, le=MAX_COORD_M)]
 
 
 class MapObject(_Strict):
@@ -94,7 +107,7 @@ class VectorMapFile(_MapHeader):
 
 class RasterMapFile(_MapHeader):
     image: str
-    resolution: Annotated[float, Field(gt=0.0)] = EMC_RESOLUTION
+    resolution: Annotated[float, Field(gt=0.0, le=MAX_RESOLUTION_M)] = EMC_RESOLUTION
     origin: Literal["emc"] = "emc"
     start: Pose = Pose(x=0.0, y=0.0, yaw=0.0)
 
@@ -104,12 +117,26 @@ class EmcJsonMapFile(_MapHeader):
     start: Pose = Pose(x=0.0, y=0.0, yaw=0.0)
 
 
+class RosSidecarFile(_MapHeader):
+    ros_map: str
+    start: Pose = Pose(x=0.0, y=0.0, yaw=0.0)
+
+
+class EmcPoint(BaseModel):
+    """One point of an EMC 2019 JSON map (other keys are kept by the format, ignored here)."""
+
+    model_config = ConfigDict(extra="allow", allow_inf_nan=False)
+
+    x: Coordinate
+    y: Coordinate
+
+
 class EmcJson(BaseModel):
     """The EMC 2019 framework's JSON map: points, walls as index pairs, cabinets as boxes."""
 
     model_config = ConfigDict(extra="allow", allow_inf_nan=False)
 
-    points: list[dict[str, float]]
+    points: list[EmcPoint]
     walls: list[tuple[int, int]] = []
     cabinets: list[list[tuple[int, int]]] = []
 
@@ -204,64 +231,50 @@ def heightmap_segments(wall: np.ndarray, resolution: float) -> FloatArray:
     (image centre = origin, image-up = +x, image-left = +y).
     """
     h, w = wall.shape
-    segs: list[tuple[float, float, float, float]] = []
-
-    def x_of_row_edge(r: int) -> float:  # edge above row r
-        return (h / 2 - r) * resolution
-
-    def y_of_col_edge(c: int) -> float:  # edge left of column c
-        return (w / 2 - c) * resolution
-
-    # horizontal edges (between rows r-1 and r), runs along columns
-    diff_rows = wall[1:, :] != wall[:-1, :]  # (h-1, w): edge above row r = i+1
-    for i in np.flatnonzero(diff_rows.any(axis=1)):
-        for c0, c1 in _runs(diff_rows[i]):
-            x = x_of_row_edge(int(i) + 1)
-            segs.append((x, y_of_col_edge(c0), x, y_of_col_edge(c1)))
-    # vertical edges (between cols c-1 and c), runs along rows
-    diff_cols = wall[:, 1:] != wall[:, :-1]  # (h, w-1): edge left of col j+1
-    for j in np.flatnonzero(diff_cols.any(axis=0)):
-        for r0, r1 in _runs(diff_cols[:, j]):
-            y = y_of_col_edge(int(j) + 1)
-            segs.append((x_of_row_edge(r0), y, x_of_row_edge(r1), y))
-    return np.asarray(segs, dtype=float).reshape(-1, 4)
+    e = boundary_edges(wall)  # c1, r1, c2, r2 in pixel-edge units
+    return np.column_stack(
+        [
+            (h / 2 - e[:, 1]) * resolution,
+            (w / 2 - e[:, 0]) * resolution,
+            (h / 2 - e[:, 3]) * resolution,
+            (w / 2 - e[:, 2]) * resolution,
+        ]
+    ).reshape(-1, 4)
 
 
-def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
-    """Half-open index runs [start, stop) where ``mask`` is True."""
-    m = np.concatenate([[False], mask.astype(bool), [False]])
-    d = np.diff(m.astype(np.int8))
-    starts = np.flatnonzero(d == 1)
-    stops = np.flatnonzero(d == -1)
-    return list(zip(starts.tolist(), stops.tolist(), strict=True))
+def _read_heightmap(
+    path: Path, value: str, index: LineIndex, roots: tuple[Path, ...]
+) -> np.ndarray:
+    """The grey levels of an EMC heightmap named by ``image:`` (255 free, darker wall)."""
+    if not is_confined(path, roots):
+        raise InputError([index.problem(("image",), confinement_message(value, path, roots))])
+    gray, _ = read_image(path, index, "image")
+    return gray
 
 
-def _read_heightmap(path: Path, file: str, index: LineIndex) -> np.ndarray:
-    from PIL import Image, UnidentifiedImageError
-
-    try:
-        with Image.open(path) as im:
-            gray = np.asarray(im.convert("L"))
-    except FileNotFoundError:
-        raise InputError([index.problem(("image",), f"image not found: {path}")]) from None
-    except (UnidentifiedImageError, OSError, ValueError) as exc:
-        raise InputError(
-            [index.problem(("image",), f"image is not a readable grayscale picture: {exc}")]
-        ) from None
-    return gray < FREE_PIXEL
+def _no_free_space(wall: np.ndarray, index: LineIndex, key: str) -> list[Problem]:
+    if bool(wall.all()):
+        return [
+            index.problem(
+                (key,), "the image has no free pixel: every cell is wall (or unknown), no room"
+            )
+        ]
+    return []
 
 
 # --- loading ----------------------------------------------------------------------------
 
 
-def _emc_json_segments(data: Any, file: str) -> FloatArray:
+def _emc_json_segments(data: Any, file: str, index: LineIndex | None = None) -> FloatArray:
     try:
         doc = EmcJson.model_validate(data)
     except ValidationError as exc:
+        if index is not None:
+            raise InputError(pydantic_problems(exc, index)) from None
         raise InputError(
             [Problem(file, None, ".".join(map(str, e["loc"])), e["msg"]) for e in exc.errors()]
         ) from None
-    pts = np.asarray([[p["x"], p["y"]] for p in doc.points], dtype=float)
+    pts = np.asarray([[p.x, p.y] for p in doc.points], dtype=float).reshape(-1, 2)
     pairs = list(doc.walls) + [pair for cab in doc.cabinets for pair in cab]
     problems = []
     for k, (i, j) in enumerate(pairs):
@@ -290,7 +303,7 @@ def _emc_json_start(data: Any) -> Pose:
 
 
 def _check_start(m: WorldMap, index: LineIndex) -> list[Problem]:
-    problems = []
+    problems: list[Problem] = []
     s = np.array([m.start.x, m.start.y])
     segs = np.vstack([m.walls, m.object_segments(include_after_parking=False)])
     if len(segs):
@@ -318,6 +331,8 @@ def _check_start(m: WorldMap, index: LineIndex) -> list[Problem]:
             problems.append(
                 index.problem(("objects", i), f"start pose is inside object '{o.name}'")
             )
+    if not problems and len(m.walls):  # clear of walls: is it inside them?
+        problems += start_problems(m.start.x, m.start.y, segs, index)
     return problems
 
 
@@ -352,18 +367,27 @@ def _check_mission(name: str, missions: Collection[str] | None, index: LineIndex
     ]
 
 
-def load_map(path: str | Path, *, missions: Collection[str] | None = None) -> WorldMap:
-    """Load any supported map file into a ``WorldMap``; refusals raise ``InputError``.
+def load_map(
+    path: str | Path,
+    *,
+    missions: Collection[str] | None = None,
+    roots: tuple[Path, ...] | None = None,
+) -> WorldMap:
+    """Load any supported map file into a ``WorldMap``, checked as a whole (walls, start,
+    annotations); refusals raise ``InputError``.
 
     ``missions``: the installed missions' names; when given, a map naming another is refused.
+    ``roots``: the folders the files the map names may lie in (``pico_bt.core.confine``;
+    default: the ones of ``path`` itself, as when the user names the map).
     """
     p = Path(path)
+    roots = roots if roots is not None else allowed_roots(p)
     data, index = load_yaml(p)
     file = str(p)
     if not isinstance(data, dict):
         raise InputError([Problem(file, 1, "", "a map file must be a mapping of keys")])
     if "points" in data and "name" not in data:  # a bare EMC 2019 JSON map
-        walls = _emc_json_segments(data, file)
+        walls = _emc_json_segments(data, file, index)
         m = WorldMap(
             name=p.stem,
             description=f"EMC 2019 JSON map {p.name}",
@@ -372,9 +396,20 @@ def load_map(path: str | Path, *, missions: Collection[str] | None = None) -> Wo
             walls=walls,
             source=file,
         )
-        problems = _check_start(m, index)
-        if problems:
-            raise InputError(problems)
+        _refuse_any(wall_problems(walls, index, "walls") or _check_start(m, index))
+        return m
+    if is_ros_map(data):  # a bare ROS map_server map: no mission, start at the origin
+        walls, wall_px, _ = read_ros_map(p, data, index, roots, "image")
+        _refuse_any(_no_free_space(wall_px, index, "image"))
+        m = WorldMap(
+            name=p.stem,
+            description=f"ROS map_server map {p.name}",
+            mission=None,
+            start=Pose(x=0.0, y=0.0, yaw=0.0),
+            walls=walls,
+            source=file,
+        )
+        _refuse_any(wall_problems(walls, index, "image") or _check_start(m, index))
         return m
 
     model: type[_MapHeader]
@@ -382,35 +417,45 @@ def load_map(path: str | Path, *, missions: Collection[str] | None = None) -> Wo
         model = RasterMapFile
     elif "emc_json" in data:
         model = EmcJsonMapFile
+    elif "ros_map" in data:
+        model = RosSidecarFile
     else:
         model = VectorMapFile
     try:
         doc = model.model_validate(data)
     except ValidationError as exc:
         raise InputError(pydantic_problems(exc, index)) from None
-    unknown = _check_mission(doc.mission, missions, index)
-    if unknown:
-        raise InputError(unknown)
+    _refuse_any(_check_mission(doc.mission, missions, index))
 
+    key = "walls"
     if isinstance(doc, VectorMapFile):
+        _refuse_any(polyline_problems(doc.walls, index))
         walls = (
             np.vstack([polyline_segments(w) for w in doc.walls]) if doc.walls else np.zeros((0, 4))
         )
     elif isinstance(doc, RasterMapFile):
-        wall_px = _read_heightmap(p.parent / doc.image, file, index)
+        key = "image"
+        gray = _read_heightmap((p.parent / doc.image).resolve(), doc.image, index, roots)
+        wall_px = gray < FREE_PIXEL
+        problems = _no_free_space(wall_px, index, key)
+        if problems and bool((gray == ROS_FREE_PIXEL).any()):
+            problems = [
+                index.problem(
+                    (key,),
+                    f"{problems[0].message}. Its free cells look like a ROS map_server image's "
+                    f"({ROS_FREE_PIXEL}, where an EMC heightmap has {FREE_PIXEL}): name its "
+                    "map_server YAML with 'ros_map:' instead of 'image:'",
+                )
+            ]
+        _refuse_any(problems)
         walls = heightmap_segments(wall_px, doc.resolution)
+    elif isinstance(doc, RosSidecarFile):
+        key = "ros_map"
+        walls = _sidecar_ros_map(p, doc.ros_map, index, roots)
     else:
         assert isinstance(doc, EmcJsonMapFile)
-        jpath = p.parent / doc.emc_json
-        try:
-            jdata = json.loads(jpath.read_text(encoding="utf-8"))
-        except FileNotFoundError:
-            raise InputError([index.problem(("emc_json",), f"file not found: {jpath}")]) from None
-        except (OSError, ValueError) as exc:
-            raise InputError(
-                [index.problem(("emc_json",), f"not a readable JSON map: {exc}")]
-            ) from None
-        walls = _emc_json_segments(jdata, str(jpath))
+        key = "emc_json"
+        walls = _sidecar_emc_json(p, doc.emc_json, index, roots)
 
     m = WorldMap(
         name=doc.name,
@@ -422,7 +467,50 @@ def load_map(path: str | Path, *, missions: Collection[str] | None = None) -> Wo
         annotations=doc.annotations or Annotations(),
         source=file,
     )
-    problems = _check_start(m, index) + _check_annotations(doc.annotations, index)
+    _refuse_any(wall_problems(walls, index, key))
+    _refuse_any(_check_start(m, index) + _check_annotations(doc.annotations, index))
+    return m
+
+
+def _refuse_any(problems: list[Problem]) -> None:
     if problems:
         raise InputError(problems)
-    return m
+
+
+def _named_file(p: Path, value: str, index: LineIndex, key: str, roots: tuple[Path, ...]) -> Path:
+    target = (p.parent / value).resolve()
+    if not is_confined(target, roots):
+        raise InputError([index.problem((key,), confinement_message(value, target, roots))])
+    if not target.is_file():
+        raise InputError([index.problem((key,), f"file not found: {target}")])
+    return target
+
+
+def _sidecar_emc_json(p: Path, value: str, index: LineIndex, roots: tuple[Path, ...]) -> FloatArray:
+    jpath = _named_file(p, value, index, "emc_json", roots)
+    try:
+        jdata = load_json(read_text_bounded(jpath, MAX_JSON_BYTES, "JSON map"), str(jpath))
+    except InputError as exc:
+        raise InputError(
+            [index.problem(("emc_json",), f"not a readable JSON map: {exc}")]
+        ) from None
+    if not isinstance(jdata, dict):
+        raise InputError([index.problem(("emc_json",), "a JSON map is an object with 'points'")])
+    return _emc_json_segments(jdata, str(jpath))
+
+
+def _sidecar_ros_map(p: Path, value: str, index: LineIndex, roots: tuple[Path, ...]) -> FloatArray:
+    rpath = _named_file(p, value, index, "ros_map", roots)
+    rdata, rindex = load_yaml(rpath)
+    if not isinstance(rdata, dict) or not is_ros_map(rdata):
+        raise InputError(
+            [
+                index.problem(
+                    ("ros_map",),
+                    f"{value} is not a map_server YAML (image, resolution, origin: [x, y, yaw])",
+                )
+            ]
+        )
+    walls, wall_px, _ = read_ros_map(rpath, rdata, rindex, roots, "image")
+    _refuse_any(_no_free_space(wall_px, rindex, "image"))
+    return walls

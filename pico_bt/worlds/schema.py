@@ -1,8 +1,9 @@
 """A JSON Schema of map files, generated from the map file models (``pico-bt schema maps``).
 
 One schema covers every form of ``specs/map-format.md`` a YAML (or JSON) map file can take:
-a vector map, a heightmap sidecar (``image:``), an EMC JSON sidecar (``emc_json:``) and a
-bare EMC 2019 JSON map (``points:`` and no ``name:``), told apart by their keys as the loader
+a vector map, a heightmap sidecar (``image:``), an EMC JSON sidecar (``emc_json:``), a ROS
+map_server sidecar (``ros_map:``), a bare EMC 2019 JSON map (``points:`` and no ``name:``)
+and a bare map_server YAML (``image:`` with ``origin: [x, y, yaw]`` and no ``name:``), told apart by their keys as the loader
 tells them apart. The shapes, required keys, unknown keys and number types come from the
 pydantic models the loader validates with; what needs the geometry (a start pose in free
 space, annotations naming real rooms) the loader still checks.
@@ -16,7 +17,14 @@ from typing import Any
 from pydantic import BaseModel
 from pydantic.json_schema import models_json_schema
 
-from pico_bt.worlds.maps import EmcJson, EmcJsonMapFile, RasterMapFile, VectorMapFile
+from pico_bt.worlds.maps import (
+    EmcJson,
+    EmcJsonMapFile,
+    RasterMapFile,
+    RosSidecarFile,
+    VectorMapFile,
+)
+from pico_bt.worlds.ros_maps import RosMapFile
 
 SCHEMA_DIALECT = "https://json-schema.org/draft/2020-12/schema"
 MAP_SCHEMA_ID = "https://pico-bt.invalid/schemas/map.schema.json"  # a name, not fetched
@@ -24,13 +32,14 @@ MAP_SCHEMA_ID = "https://pico-bt.invalid/schemas/map.schema.json"  # a name, not
 FORMS: tuple[tuple[str, type[BaseModel], list[str]], ...] = (  # (title, model, its keys)
     ("raster", RasterMapFile, ["image"]),
     ("emc_json_sidecar", EmcJsonMapFile, ["emc_json"]),
+    ("ros_map_sidecar", RosSidecarFile, ["ros_map"]),
     ("vector", VectorMapFile, []),
 )
 
 
 def map_schema(missions: Collection[str] = ()) -> dict[str, Any]:
     """The JSON Schema of a map file; ``missions``: the installed missions' names."""
-    models = [m for _, m, _ in FORMS] + [EmcJson]
+    models = [m for _, m, _ in FORMS] + [EmcJson, RosMapFile]
     keyed, top = models_json_schema(
         [(m, "validation") for m in models], ref_template="#/$defs/{model}"
     )
@@ -44,10 +53,19 @@ def map_schema(missions: Collection[str] = ()) -> dict[str, Any]:
             }
     # the forms in the loader's order: the first whose keys are present wins
     bare_keys = {"required": ["points"], "not": {"required": ["name"]}}
+    bare_ros = {
+        "required": ["image", "origin"],
+        "properties": {"origin": {"type": "array"}},
+        "not": {"required": ["name"]},
+    }
     chooser: list[dict[str, Any]] = [
-        {"if": bare_keys, "then": {"$ref": f"#/$defs/{names[EmcJson]}"}}
+        {"if": bare_keys, "then": {"$ref": f"#/$defs/{names[EmcJson]}"}},
+        {
+            "if": {"allOf": [bare_ros, {"not": bare_keys}]},
+            "then": {"$ref": f"#/$defs/{names[RosMapFile]}"},
+        },
     ]
-    earlier: list[dict[str, Any]] = [bare_keys]
+    earlier: list[dict[str, Any]] = [bare_keys, bare_ros]
     for _, model, keys in FORMS:
         ref = {"$ref": f"#/$defs/{names[model]}"}
         mine = [{"required": keys}] if keys else []

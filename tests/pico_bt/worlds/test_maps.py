@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 from pathlib import Path
 
 import numpy as np
@@ -11,7 +12,7 @@ import pytest
 
 from pico_bt.core.io import ROBOT_RADIUS
 from pico_bt.core.problems import InputError, Problem
-from pico_bt.worlds.maps import EMC_RESOLUTION, WorldMap, load_map
+from pico_bt.worlds.maps import EMC_RESOLUTION, WorldMap, heightmap_segments, load_map
 from tests.paths import PROJECT
 
 MAP_FILES = sorted((PROJECT / "maps").glob("*.yaml"))
@@ -225,10 +226,16 @@ def test_a_tiny_heightmap_becomes_wall_segments(tmp_path: Path) -> None:
 
     img = np.full((40, 40), 255, dtype=np.uint8)
     img[:, :2] = 0  # a wall along the image's left edge: +y side of the world
+    # the wall/free boundary is the edge left of column 2: y = (20 - 2) * 0.025 = 0.45 m
+    assert heightmap_segments(img < 255, 0.025).tolist() == [[0.5, 0.45, -0.5, 0.45]]
+    img[:, -2:] = 0  # and the right edge: a corridor along x, open at both ends
+    img[:2, :] = img[-2:, :] = 0  # closed at both ends: a box the robot starts in
     Image.fromarray(img).save(tmp_path / "tiny.png")
     m = load_map(write(tmp_path, sidecar("tiny.png")))
-    # the wall/free boundary is the edge left of column 2: y = (20 - 2) * 0.025 = 0.45 m
-    assert m.walls.tolist() == [[0.5, 0.45, -0.5, 0.45]]
+    assert sorted(m.walls.tolist()) == sorted(
+        [[0.45, 0.45, 0.45, -0.45], [-0.45, 0.45, -0.45, -0.45]]
+        + [[0.45, 0.45, -0.45, 0.45], [0.45, -0.45, -0.45, -0.45]]
+    )
 
 
 ANNOTATED = BOX + (
@@ -275,7 +282,21 @@ def test_missing_file(tmp_path: Path) -> None:
 
 
 def relative(target: Path, start: Path) -> str:
-    return os.path.relpath(target, start)
+    """The data file as a sidecar in ``start`` may name it: copied beside it (a map may name
+    only files under its own folder, ``pico_bt.core.confine``)."""
+    shutil.copy(target, start / target.name)
+    return target.name
+
+
+def test_a_sidecar_may_not_name_a_file_outside_its_folders(
+    tmp_path: Path, shared_data: Path
+) -> None:
+    image = shared_data / "emc" / "ER_small.png"
+    path = write(tmp_path, sidecar(os.path.relpath(image, tmp_path)))
+    p = only(refusal(path))
+    assert_names(p, path, 4, "image")
+    assert "outside the folders this file may name" in p.message
+    assert str(image.resolve()) in p.message
 
 
 def test_raster_sidecar_of_the_emc_small_escape_room(tmp_path: Path, shared_data: Path) -> None:
