@@ -76,6 +76,9 @@ class Stop(MovingBehaviour):
         return Status.RUNNING
 
 
+DEFAULT_TIME_LIMIT_S = 300.0  # s: without a run around it (a unit test), the escape room's
+
+
 class MissionGuard(py_trees.decorators.Decorator):
     """Fail the mission after its time limit or after too long without progress.
 
@@ -83,15 +86,23 @@ class MissionGuard(py_trees.decorators.Decorator):
     the robot is more than ``min_progress_m`` away from it; ``no_progress_s`` after the
     last such move, the mission fails with ``FailureReason.NO_PROGRESS``.
 
-    Blackboard: ``/time`` (float, s, r), ``/odometry`` (OdometryData, r),
-    ``/failure`` (FailureReason, w).
+    ``time_limit_s`` defaults to the run's time limit (the tree header's ``time_limit_s``,
+    the mission's, or ``--time-limit``), which the runner puts on ``/time_limit``: a tree
+    writes its limit once, in its header.
+
+    Blackboard: ``/time`` (float, s, r), ``/time_limit`` (float, s, r), ``/odometry``
+    (OdometryData, r), ``/failure`` (FailureReason, w).
     """
 
     KIND: ClassVar[str] = "decorator"
     ABOVE_SAFETY: ClassVar[bool] = True  # the loader puts the safety layer under the guard
 
     class Params(BehaviourParams):
-        time_limit_s: float = Field(default=300.0, gt=0)
+        time_limit_s: float | None = Field(
+            default=None,
+            gt=0,
+            description="s; default: the run's time limit (the tree header's time_limit_s)",
+        )
         no_progress_s: float = Field(default=30.0, gt=0)
         min_progress_m: float = Field(default=0.1, gt=0)
 
@@ -100,6 +111,7 @@ class MissionGuard(py_trees.decorators.Decorator):
         self.params = params if params is not None else self.Params()
         self.bb = self.attach_blackboard_client(name=name)
         self.bb.register_key(keys.TIME, access=Access.READ)
+        self.bb.register_key(keys.TIME_LIMIT, access=Access.READ)
         self.bb.register_key(keys.ODOMETRY, access=Access.READ)
         self.bb.register_key(keys.FAILURE, access=Access.WRITE)
         self.start_time: float | None = None
@@ -135,10 +147,11 @@ class MissionGuard(py_trees.decorators.Decorator):
         self._observe(now, odom)
         assert self.start_time is not None
         elapsed = now - self.start_time
-        if elapsed >= self.params.time_limit_s:
+        limit = self.time_limit_s()
+        if elapsed >= limit:
             yield from self._give_up(
                 keys.FailureReason.TIME_LIMIT,
-                f"time limit {self.params.time_limit_s:.0f} s reached",
+                f"time limit {limit:.0f} s reached",
             )
             return
         idle = now - self.ref_time
@@ -156,6 +169,15 @@ class MissionGuard(py_trees.decorators.Decorator):
             self.stop(new_status)
         self.status = new_status
         yield self
+
+    def time_limit_s(self) -> float:
+        """Its own ``time_limit_s``, else the run's (``/time_limit``), else 300 s."""
+        if self.params.time_limit_s is not None:
+            return float(self.params.time_limit_s)
+        try:
+            return float(self.bb.get(keys.TIME_LIMIT))
+        except KeyError:
+            return DEFAULT_TIME_LIMIT_S
 
     def _give_up(
         self, reason: keys.FailureReason, message: str

@@ -10,7 +10,6 @@ safety: {distance_m: 0.15}
 root:
   type: MissionGuard
   name: Escape within the rules
-  time_limit_s: 300
   no_progress_s: 30
   child:
     type: Retry

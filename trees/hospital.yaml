@@ -12,7 +12,6 @@ safety: {distance_m: 0.15}
 root:
   type: MissionGuard
   name: Hospital within the rules
-  time_limit_s: 600
   no_progress_s: 30
   child:
     type: Parallel

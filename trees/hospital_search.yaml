@@ -6,12 +6,12 @@ description: >-
 mission: hospital
 map: ../maps/hospital.yaml
 time_limit_s: 600
+inputs: [world_model]     # the saved world model of phase 1: run with --world-model FILE
 tick_hz: 10
 safety: {distance_m: 0.15}
 root:
   type: MissionGuard
   name: Find the object within the rules
-  time_limit_s: 600
   no_progress_s: 30
   child:
     type: Parallel

@@ -69,3 +69,58 @@ def output_problems(out: Path, flag: str, suffix: str | None = None) -> list[Pro
     if not os.access(folder, os.W_OK) or (out.exists() and not os.access(out, os.W_OK)):
         return [Problem(str(out), None, "", "cannot write: permission denied")]
     return []
+
+
+# --- option types: every run option range-checked by argparse (bad input: exit 2) ----------
+
+
+def number_in(low: float, high: float, unit: str, *, low_open: bool = False) -> Any:
+    """An argparse ``type=``: a finite number in ``[low, high]`` (``(low, high]`` when
+    ``low_open``); NaN, infinities and out-of-range values are refused with the range."""
+    import argparse
+    import math
+
+    shown = f"{'(' if low_open else '['}{low:g}, {high:g}] {unit}".rstrip()
+
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"'{text}' is not a number") from None
+        below = value <= low if low_open else value < low
+        if not math.isfinite(value) or below or value > high:
+            raise argparse.ArgumentTypeError(f"{text} is not in {shown}")
+        return value
+
+    parse.__name__ = f"number in {shown}"  # argparse names the type in its messages
+    return parse
+
+
+def seed(text: str) -> int:
+    """An argparse ``type=``: a seed, a whole number in ``[0, MAX_SEED]``."""
+    import argparse
+
+    from pico_bt.core.limits import MAX_SEED
+
+    try:
+        value = int(text, 10)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not a whole number") from None
+    if not 0 <= value <= MAX_SEED:
+        raise argparse.ArgumentTypeError(f"{text} is not in [0, {MAX_SEED}]")
+    return value
+
+
+def out_folder(text: str) -> Path:
+    """An argparse ``type=``: an output folder: absent (it is made) or a folder, never a file."""
+    import argparse
+
+    path = Path(text)
+    if not text.strip():
+        raise argparse.ArgumentTypeError("is empty; give a folder")
+    if path.exists() and not path.is_dir():
+        raise argparse.ArgumentTypeError(f"'{text}' is a file, not a folder; give a folder")
+    for parent in path.parents:
+        if parent.exists() and not parent.is_dir():
+            raise argparse.ArgumentTypeError(f"'{parent}' (in '{text}') is a file, not a folder")
+    return path

@@ -14,7 +14,11 @@ from pico_bt.cli.common import (
     behaviour_registry,
     make_sim_io,
     mission_registry,
+    number_in,
+    out_folder,
+    seed,
 )
+from pico_bt.core.limits import MAX_TICK_HZ, MAX_TIME_LIMIT_S, MIN_TICK_HZ
 from pico_bt.core.problems import InputError, Problem, closest_name
 
 
@@ -79,7 +83,7 @@ def cmd_run(args: argparse.Namespace) -> int:
                 closest_name(args.profile, PROFILES),
             )
         )
-    out = Path(args.out) if args.out else default_out_dir(tree_path, args.seed)
+    out = args.out if args.out else default_out_dir(tree_path, args.seed)
     if out.exists() and (out / "summary.json").exists() and not args.force:
         problems.append(
             Problem(
@@ -102,6 +106,7 @@ def cmd_run(args: argparse.Namespace) -> int:
         time_limit_s=args.time_limit,
         tick_hz=args.tick_hz,
         progress=not args.quiet,
+        unscored=args.unscored,
     )
     try:
         summary = run_mission(options, behaviour_registry(), make_sim_io, missions)
@@ -123,9 +128,11 @@ def add_parser(sub: Any) -> None:
     )
     run.add_argument("--map", help="map file (default: the map the tree names)")
     run.add_argument(
-        "--seed", type=int, default=0, help="random seed; a seed repeats a run exactly"
+        "--seed", type=seed, default=0, help="random seed (>= 0); a seed repeats a run exactly"
     )
-    run.add_argument("--out", help="output folder (default: a new folder under runs/)")
+    run.add_argument(
+        "--out", type=out_folder, help="output folder (default: a new folder under runs/)"
+    )
     run.add_argument(
         "--profile", default="realistic", help="simulator profile: emc2018 | realistic"
     )
@@ -134,10 +141,21 @@ def add_parser(sub: Any) -> None:
     )
     run.add_argument("--no-log", action="store_true", help="do not write the per-tick run log")
     run.add_argument(
-        "--time-limit", type=float, default=None, help="override the tree's time limit, s"
+        "--time-limit",
+        type=number_in(0.0, MAX_TIME_LIMIT_S, "s", low_open=True),
+        default=None,
+        help=f"override the tree's time limit, s (0 < s <= {MAX_TIME_LIMIT_S:g})",
     )
     run.add_argument(
-        "--tick-hz", type=float, default=None, help="override the tree's tick rate, Hz"
+        "--tick-hz",
+        type=number_in(MIN_TICK_HZ, MAX_TICK_HZ, "Hz"),
+        default=None,
+        help=f"override the tree's tick rate, Hz ({MIN_TICK_HZ:g}..{MAX_TICK_HZ:g})",
+    )
+    run.add_argument(
+        "--unscored",
+        action="store_true",
+        help="run on a map its mission cannot score (no finish line, no annotations)",
     )
     run.add_argument("--quiet", action="store_true", help="no progress line")
     run.add_argument("--force", action="store_true", help="overwrite a previous run in --out")

@@ -13,8 +13,14 @@ from pico_bt.core.problems import InputError, Problem
 SCHEMA_SUFFIX = ".schema.json"  # the editors' schemas beside the bundled files (pico-bt schema)
 
 
-def validate_file(path: Path, registry: Any, missions: list[str]) -> list[Problem]:
-    """Every problem of one tree or map file (a file with ``root:`` is a tree)."""
+def validate_file(
+    path: Path, registry: Any, missions: list[str], *, unscored: bool = False
+) -> list[Problem]:
+    """Every problem of one tree or map file (a file with ``root:`` is a tree).
+
+    A map is also checked the way ``run`` checks it: its mission must be able to score it
+    (``Mission.check_map``), unless ``unscored``; so ``validate`` never says ok to a map that
+    ``run`` would refuse."""
     from pico_bt.core.yaml_source import load_yaml
     from pico_bt.trees.loader import validate_tree
     from pico_bt.worlds.maps import load_map
@@ -26,10 +32,22 @@ def validate_file(path: Path, registry: Any, missions: list[str]) -> list[Proble
     if isinstance(data, dict) and "root" in data:
         return list(validate_tree(path, registry, missions=missions))
     try:
-        load_map(path, missions=missions)
+        world = load_map(path, missions=missions)
     except InputError as exc:
         return exc.problems
-    return []
+    if unscored or world.mission is None:
+        return []
+    mission = mission_registry().get(world.mission)
+    return [
+        Problem(
+            str(path),
+            None,
+            "annotations",
+            f"mission '{mission.name}' cannot score this map: {why} (pico-bt run refuses it "
+            "without --unscored)",
+        )
+        for why in mission.check_map(world)
+    ]
 
 
 def cmd_validate(args: argparse.Namespace) -> int:
@@ -52,7 +70,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
         else:
             problems.append(Problem(str(p), None, "", "no such file or directory"))
     for f in files:
-        found = validate_file(f, registry, missions)
+        found = validate_file(f, registry, missions, unscored=args.unscored)
         problems.extend(found)
         if not found:
             print(f"ok  {f}")
@@ -68,4 +86,9 @@ def cmd_validate(args: argparse.Namespace) -> int:
 def add_parser(sub: Any) -> None:
     validate = sub.add_parser("validate", help="check trees and maps; all errors at once")
     validate.add_argument("paths", nargs="+", help="files or folders")
+    validate.add_argument(
+        "--unscored",
+        action="store_true",
+        help="accept maps their mission cannot score (as run --unscored does)",
+    )
     validate.set_defaults(func=cmd_validate)

@@ -17,6 +17,7 @@ before each tick and reads ``COMMAND`` after it; behaviours read the snapshot an
 | ``/speech`` | list[str] | | behaviours append; the IO layer speaks and clears |
 | ``/failure`` | FailureReason | | behaviours (why a branch failed) |
 | ``/phase`` | str | | behaviours (mission phase, for progress and the log) |
+| ``/time_limit`` | float | s, the run's time limit | runner (read by the mission guard) |
 
 Localisation, the semantic world model and the object search add (``behaviours/localise.py``, ``world.py``, ``exploration.py``,
 ``navigation.py``, ``parking.py``, ``search.py``):
@@ -57,6 +58,7 @@ COMMAND = "/command"
 SPEECH = "/speech"
 FAILURE = "/failure"
 PHASE = "/phase"
+TIME_LIMIT = "/time_limit"
 SAFETY_ACTIVE = "/safety_active"
 
 # --- localisation, the semantic world model, exploration and the object search ---

@@ -19,6 +19,7 @@ from typing import Any
 from pydantic import ValidationError
 
 from pico_bt.core.files import atomic_write_text
+from pico_bt.core.limits import MAX_JSON_BYTES, coordinate_problem, load_json, read_text_bounded
 from pico_bt.core.problems import InputError, Problem
 from pico_bt.mapping.world_model import WorldModel
 
@@ -43,20 +44,14 @@ def load_world_model(path: str | Path) -> WorldModel:
     """Read and validate a world-model file; refusals raise ``InputError`` (nothing is written)."""
     p = Path(path)
     file = str(p)
+    text = read_text_bounded(p, MAX_JSON_BYTES, "world-model file")
     try:
-        text = p.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise InputError([Problem(file, None, "", "world-model file not found")]) from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError([Problem(file, None, "", f"cannot read the file: {exc}")]) from None
-    try:
-        doc = json.loads(text)
-    except json.JSONDecodeError as exc:
+        doc = load_json(text, file)
+    except InputError as exc:
         raise InputError(
             [
-                Problem(
-                    file, exc.lineno, "", f"not valid JSON (corrupt or truncated file): {exc.msg}"
-                )
+                Problem(q.file, q.line, q.where, q.message.replace("not valid JSON", _CORRUPT))
+                for q in exc.problems
             ]
         ) from None
     if not isinstance(doc, dict):
@@ -69,7 +64,7 @@ def load_world_model(path: str | Path) -> WorldModel:
             Problem(file, None, "schema", f"foreign schema {schema!r}: expected {SCHEMA!r}")
         )
     version = doc.get("version")
-    if schema == SCHEMA and version != VERSION:
+    if schema == SCHEMA and (type(version) is not int or version != VERSION):
         problems.append(
             Problem(
                 file,
@@ -84,6 +79,9 @@ def load_world_model(path: str | Path) -> WorldModel:
         raise InputError(problems)
     if "world_model" not in doc:
         raise InputError([Problem(file, None, "world_model", "required key is missing")])
+    far = _far_numbers(doc["world_model"], "world_model")
+    if far:
+        raise InputError([Problem(file, None, where, why) for where, why in far[:5]])
     try:
         model = WorldModel.model_validate(doc["world_model"])
     except ValidationError as exc:
@@ -97,6 +95,27 @@ def load_world_model(path: str | Path) -> WorldModel:
     if problems:
         raise InputError(problems)
     return model
+
+
+_CORRUPT = "not valid JSON (corrupt or truncated file)"
+
+
+def _far_numbers(value: Any, where: str) -> list[tuple[str, str]]:
+    """Numbers beyond the coordinate limit (``MAX_COORD_M``; ids and counts too: none of a
+    real world model comes near it), by place."""
+    out: list[tuple[str, str]] = []
+    stack = [(value, where)]
+    while stack:
+        v, at = stack.pop()
+        if isinstance(v, dict):
+            stack += [(x, f"{at}.{k}") for k, x in v.items()]
+        elif isinstance(v, list):
+            stack += [(x, f"{at}.{i}") for i, x in enumerate(v)]
+        elif isinstance(v, int | float) and not isinstance(v, bool):
+            why = coordinate_problem(float(v))
+            if why is not None:
+                out.append((at, why))
+    return sorted(out)
 
 
 def check_world_model(model: WorldModel, file: str = "") -> list[Problem]:
@@ -126,6 +145,23 @@ def check_world_model(model: WorldModel, file: str = "") -> list[Problem]:
             problems.append(
                 Problem(file, None, where, "the hallway, and only it, has no parent room")
             )
+    parents = {r.id: r.parent for r in model.rooms}
+    for i, r in enumerate(model.rooms):  # the rooms form a tree: every chain ends in the hallway
+        seen, at = {r.id}, r.parent
+        while at is not None and at in parents:
+            if at in seen:
+                problems.append(
+                    Problem(
+                        file,
+                        None,
+                        f"world_model.rooms.{i}.parent",
+                        f"room {r.id}'s parents form a cycle (through room {at}): rooms form a "
+                        "tree under the hallway",
+                    )
+                )
+                break
+            seen.add(at)
+            at = parents[at]
     for i, d in enumerate(model.doors):
         for r_id in d.rooms:
             if r_id not in rooms:

@@ -115,10 +115,11 @@ class MissionRunner:
         self.tree = py_trees.trees.BehaviourTree(root)
         self.bridge = bridge if bridge is not None else SensorBridge(io)
         self.client = py_trees.blackboard.Client(name="Runner")
-        for key in (keys.FAILURE, keys.PHASE):
+        for key in (keys.FAILURE, keys.PHASE, keys.TIME_LIMIT):
             self.client.register_key(key, access=Access.WRITE)
         self.client.set(keys.FAILURE, keys.FailureReason.NONE)
         self.client.set(keys.PHASE, "")
+        self.client.set(keys.TIME_LIMIT, float(time_limit_s))  # the mission guard's default
         self.observers: list[TickObserver] = []
         self.ticks = 0
         self.start_time = io.now()

@@ -9,6 +9,7 @@ caller passes; this module names none.
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
@@ -51,6 +52,7 @@ class RunOptions:
     time_limit_s: float | None = None
     tick_hz: float | None = None
     progress: bool = True
+    unscored: bool = False  # run on a map the mission cannot score (``Mission.check_map``)
 
 
 @dataclass
@@ -61,6 +63,7 @@ class PreparedRun:
     mission: Mission
     time_limit_s: float
     tick_hz: float
+    scored: bool = True  # the mission can score the map (``Mission.check_map`` found nothing)
 
 
 def prepare(
@@ -106,9 +109,60 @@ def prepare(
             ]
         )
     mission = missions.get(name, where=str(options.tree))
+    _check_tree_inputs(options, loaded, mission)
+    scored = True
+    if world.mission is None:
+        scored = False  # a bare map (EMC JSON, map_server) carries no annotations to score
+    else:
+        unscorable = mission.check_map(world)
+        if unscorable and not options.unscored:
+            raise InputError(
+                [
+                    Problem(
+                        str(map_path),
+                        None,
+                        "annotations",
+                        f"mission '{mission.name}' cannot score this map: {why}; add it, or "
+                        "pass --unscored to run without a score",
+                    )
+                    for why in unscorable
+                ]
+            )
+        scored = not unscorable
     time_limit = options.time_limit_s or loaded.time_limit_s or mission.time_limit_s
     tick_hz = options.tick_hz or loaded.tick_hz or DEFAULT_TICK_HZ
-    return PreparedRun(loaded, world, Path(map_path), mission, float(time_limit), float(tick_hz))
+    return PreparedRun(
+        loaded, world, Path(map_path), mission, float(time_limit), float(tick_hz), scored
+    )
+
+
+def _check_tree_inputs(options: RunOptions, loaded: LoadedTree, mission: Mission) -> None:
+    """The mission inputs the tree says it needs (``inputs:``) must be given."""
+    known = {i.option: i for i in mission.inputs}
+    problems = []
+    for option in loaded.inputs:
+        flag = f"--{option.replace('_', '-')}"
+        if option not in known:
+            problems.append(
+                Problem(
+                    str(options.tree),
+                    loaded.inputs_line,
+                    "inputs",
+                    f"mission '{mission.name}' reads no input '{option}'"
+                    + (f"; it reads: {', '.join(sorted(known))}" if known else ""),
+                )
+            )
+        elif options.inputs.get(option) is None:
+            problems.append(
+                Problem(
+                    str(options.tree),
+                    loaded.inputs_line,
+                    "inputs",
+                    f"this tree needs {flag} FILE ({known[option].help or option}); pass it",
+                )
+            )
+    if problems:
+        raise InputError(problems)
 
 
 def run_mission(
@@ -138,8 +192,11 @@ def run_mission(
     true_track: list[tuple[float, float, float]] = []
     extra: list[list[tuple[float, float, float]]] = [[] for _ in mission.tracks]
     initial = mission.initial_blackboard(files)
+    # every input is checked: from here on the run starts and writes its folder; what an
+    # earlier run left there (--force) goes first, so no file of it stays beside the new ones
+    out.mkdir(parents=True, exist_ok=True)
+    _remove_previous_run(out, mission)
     if initial:  # the tree reads and writes files in the run folder
-        out.mkdir(parents=True, exist_ok=True)
         seed_blackboard(initial)
     storage = py_trees.blackboard.Blackboard.storage
     start = (prep.world.start.x, prep.world.start.y, prep.world.start.yaw)
@@ -209,13 +266,23 @@ def run_mission(
         )
     )
     summary.update(score.fields)
-    summary["success"] = bool(score.success)
-    if score.note:
-        summary["result"] += f" {score.note}"
     collisions = summary["collisions"]
-    if outcome.end == EndReason.SUCCESS and collisions:
-        summary["result"] += f" (with {collisions} collision{'s' if collisions != 1 else ''})"
-    out.mkdir(parents=True, exist_ok=True)
+    success = bool(score.success) if prep.scored else outcome.end == EndReason.SUCCESS
+    summary["success"] = success and (prep.scored or collisions == 0)
+    summary["scored"] = prep.scored
+    if outcome.end == EndReason.SUCCESS and not summary["success"]:
+        # the tree finished, the mission did not: say so, never "end: success ... succeeded"
+        why = [score.note] if score.note else []
+        if collisions:
+            why.append(f"{collisions} collision{'s' if collisions != 1 else ''}")
+        summary["end"] = MISSION_FAILED
+        summary["result"] = f"{prep.loaded.root.name} finished, but the mission failed: " + (
+            "; ".join(why) or "its rules were not met"
+        )
+    elif score.note:
+        summary["result"] += f" {score.note}"
+    if not prep.scored:
+        summary["result"] += " (unscored: the mission cannot score this map)"
     mission.finish(files, board)
     tracks = [
         Track(np.asarray(true_track).reshape(-1, 3), (20, 120, 40), "true"),
@@ -225,7 +292,7 @@ def run_mission(
         Track(np.asarray(points).reshape(-1, 3), track.colour, track.label)
         for track, points in zip(mission.tracks, extra, strict=True)
     ]
-    atomic_write_text(out / "summary.json", _json(summary))
+    atomic_write_text(out / "summary.json", summary_json(summary))
     draw_map(
         prep.world,
         out / "trajectory.png",
@@ -259,7 +326,32 @@ def summarise(
     }
 
 
-def _json(obj: Any) -> str:
+MISSION_FAILED = "mission_failed"  # summary ``end``: the tree succeeded, the mission's rules not
+
+
+def finite(value: Any) -> Any:
+    """``value`` with every non-finite float made ``None`` (JSON has no Infinity or NaN)."""
+    if isinstance(value, float):
+        return value if math.isfinite(value) else None
+    if isinstance(value, dict):
+        return {k: finite(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [finite(v) for v in value]
+    return value
+
+
+def summary_json(summary: dict[str, Any]) -> str:
+    """``summary.json``'s text: valid JSON (``null`` where a number is not finite)."""
     import json
 
-    return json.dumps(obj, indent=2) + "\n"
+    return json.dumps(finite(summary), indent=2, allow_nan=False) + "\n"
+
+
+PREVIOUS_RUN_FILES = ("summary.json", "trajectory.png")  # besides the run log and the mission's
+
+
+def _remove_previous_run(out: Path, mission: Mission) -> None:
+    from pico_bt.review.runlog import LOG_NAME
+
+    for name in (*PREVIOUS_RUN_FILES, LOG_NAME, *(o.name for o in mission.outputs)):
+        (out / name).unlink(missing_ok=True)

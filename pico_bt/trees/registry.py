@@ -194,14 +194,17 @@ class NoParams(_Params):
 
 class SequenceParams(_Params):
     memory: bool = Field(
-        default=True, description="resume at the running child (true) or restart each tick"
+        default=True,
+        description="default true (unlike Selector): resume at the running child each tick "
+        "(true) or restart from the first child (false)",
     )
 
 
 class SelectorParams(_Params):
     memory: bool = Field(
         default=False,
-        description="resume at the running child (true) or re-check higher priorities each tick",
+        description="default false (unlike Sequence): re-check higher-priority children each "
+        "tick (false) or resume at the running child (true)",
     )
 
 

@@ -4,7 +4,7 @@ Editors that speak the YAML language server (VS Code's YAML extension, Neovim, J
 read it from the first line of a tree file, ``# yaml-language-server: $schema=...``, and then
 complete type names and parameters and underline mistakes as you type. The schema says what
 the loader says (``pico_bt.trees.loader``), as far as JSON Schema can: the file header
-(``description`` required and not blank, ``mission``, ``map``, ``time_limit_s``, ``tick_hz``,
+(``description`` required and not blank, ``mission``, ``map``, ``time_limit_s``, ``tick_hz``, ``inputs``,
 the safety decorator's ``safety:``), the node forms (``{type: ...}`` with the type's own
 parameters, ``{include: FILE}``), children for composites and one child for decorators, and
 every registered type's parameters with their descriptions, units (in the descriptions),
@@ -20,6 +20,7 @@ from typing import Any
 from pydantic import BaseModel
 from pydantic.json_schema import models_json_schema
 
+from pico_bt.core.limits import MAX_TICK_HZ, MAX_TIME_LIMIT_S, MIN_TICK_HZ
 from pico_bt.trees.registry import NodeType, Registry
 
 SCHEMA_DIALECT = "https://json-schema.org/draft/2020-12/schema"
@@ -147,9 +148,22 @@ def tree_schema(registry: Registry, missions: Collection[str] = ()) -> dict[str,
         "time_limit_s": {
             "type": "number",
             "exclusiveMinimum": 0,
-            "description": "mission time limit, s",
+            "maximum": MAX_TIME_LIMIT_S,
+            "description": "mission time limit, s (default: the mission's); the mission guard "
+            "uses it too: write it once, here",
         },
-        "tick_hz": {"type": "number", "exclusiveMinimum": 0, "description": "tick rate, Hz"},
+        "tick_hz": {
+            "type": "number",
+            "minimum": MIN_TICK_HZ,
+            "maximum": MAX_TICK_HZ,
+            "description": "tick rate, Hz (default 10)",
+        },
+        "inputs": {
+            "type": "array",
+            "items": {"type": "string", "pattern": "^[a-z][a-z0-9_]*$"},
+            "description": "the mission inputs this tree needs, by run option (world_model: "
+            "--world-model FILE); a run without one is refused",
+        },
         "root": {"$ref": "#/$defs/node", "description": "required: the top node"},
     }
     if safety is not None:

@@ -42,6 +42,12 @@ class EscapeRoom(Mission):
             note,
         )
 
+    def check_map(self, world: WorldMap) -> list[str]:
+        """An escape room is scored at its finish line."""
+        if world.annotations.finish_line is None:
+            return ["it has no 'annotations: finish_line:' (the line the robot must pass)"]
+        return []
+
     def generate_map(self, seed: int, style: str) -> dict[str, Any]:
         from pico_bt.missions.escape_room.generator import draw_escape_room
 

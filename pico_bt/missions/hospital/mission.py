@@ -31,7 +31,7 @@ from pico_bt.missions.base import (
     RunResult,
     Score,
 )
-from pico_bt.missions.hospital.scoring import HospitalScore, score_hospital
+from pico_bt.missions.hospital.scoring import HospitalScore, room_names, score_hospital
 from pico_bt.worlds.generation import checked_map
 from pico_bt.worlds.maps import WorldMap
 
@@ -61,6 +61,7 @@ def hospital_fields(
     score: HospitalScore = score_hospital(world, model, traj, list(speech or []))
     return {
         "rooms_found": score.rooms_found,
+        "room_names": room_names(world, model),
         "rooms_total": score.rooms_total,
         "parked": score.parked,
         "object_found": score.object_found,
@@ -79,6 +80,19 @@ def succeeded(fields: Mapping[str, Any], *, phase_two_alone: bool) -> bool:
     return phase_one and bool(fields["object_found"])
 
 
+def shortfall(fields: Mapping[str, Any], *, phase_two_alone: bool) -> str | None:
+    """What the run missed of the hospital's success rule, in words (None: nothing)."""
+    missed = []
+    if not phase_two_alone:
+        if fields["rooms_found"] != fields["rooms_total"]:
+            missed.append(f"{fields['rooms_found']} of {fields['rooms_total']} rooms found")
+        if not fields["parked"]:
+            missed.append("not parked against the parking wall")
+    if not fields["object_found"]:
+        missed.append("the object not found")
+    return "; ".join(missed) or None
+
+
 class Hospital(Mission):
     """Explore the hallway and its rooms, park backwards, then find the object."""
 
@@ -90,6 +104,7 @@ class Hospital(Mission):
     time_limit_s: ClassVar[float] = 600.0
     summary_fields: ClassVar[tuple[str, ...]] = (
         "rooms_found",
+        "room_names",
         "rooms_total",
         "parked",
         "object_found",
@@ -124,14 +139,25 @@ class Hospital(Mission):
             getattr(result.truth, "trajectory", None),
             result.speech,
         )
+        alone = result.files.given(WORLD_MODEL_OPTION) is not None
         ok = (
             result.tree_succeeded
             and result.collisions == 0
-            and succeeded(
-                fields, phase_two_alone=result.files.given(WORLD_MODEL_OPTION) is not None
-            )
+            and succeeded(fields, phase_two_alone=alone)
         )
-        return Score(fields, ok)
+        return Score(fields, ok, None if ok else shortfall(fields, phase_two_alone=alone))
+
+    def check_map(self, world: WorldMap) -> list[str]:
+        """A hospital is scored by its annotated rooms, its parking wall and its object."""
+        ann = world.annotations
+        missing = []
+        if not ann.rooms:
+            missing.append("it has no 'annotations: rooms:' (the rooms to find)")
+        if ann.parking_wall is None:
+            missing.append("it has no 'annotations: parking_wall:' (the wall to park against)")
+        if not any(o.appears == "after_parking" for o in world.objects):
+            missing.append("it has no object with 'appears: after_parking' (the object to find)")
+        return missing
 
     def finish(self, files: RunFiles, board: Mapping[str, Any]) -> None:
         """Write the final world model (with the mapped walls) to ``OUT/world_model.json``."""

@@ -56,6 +56,22 @@ def rooms_found(world: WorldMap, model: WorldModel | None) -> int:
     )
 
 
+def room_names(world: WorldMap, model: WorldModel | None) -> dict[str, str | None]:
+    """The robot's name of each explored room (in the order it found them) -> the name of the
+    annotated room its centre lies in (None: in none), so a summary speaks the map's names."""
+    if model is None:
+        return {}
+    out: dict[str, str | None] = {}
+    for r in model.rooms:
+        if r.kind != "room" or not r.explored or not r.corners:
+            continue
+        centre = model_to_world(world, np.array([[c.x, c.y] for c in r.corners]).mean(axis=0))[0]
+        out[r.name] = next(
+            (a.name for a in world.annotations.rooms if point_in_polygon(centre, a.polygon)), None
+        )
+    return out
+
+
 def _pose_at(trajectory: FloatArray, t: float) -> FloatArray:
     """The true (x, y, yaw) at time ``t`` from a ``(T, 4)`` t, x, y, yaw trajectory."""
     k = int(np.clip(np.searchsorted(trajectory[:, 0], t), 0, len(trajectory) - 1))
