@@ -12,7 +12,9 @@ as Nav2 loads its behaviour-tree nodes and planners as plug-ins by name:
 * the world the IO simulates (phase 2 of the hospital starts with the hidden object placed);
 * its summary fields, success rule and scoring against the map's annotations, from ground
   truth only (``RunResult``);
-* extra pose tracks for the run picture (a blackboard key holding a pose in the start frame);
+* extra pose tracks for the run picture and the viewer (a blackboard key holding a pose in
+  the start frame; the run log's header records them);
+* how far a run is, for the progress display (``progress``);
 * optionally a map generator (``pico-bt map generate --mission NAME``) and a lower bound on
   the mission's path length (benchmarks report the ratio to it).
 
@@ -150,6 +152,13 @@ class Mission:
         outputs redirected to ``out``."""
         inputs = {i.option: Path(board[i.key]) if board.get(i.key) else None for i in self.inputs}
         return RunFiles(out=out, inputs=inputs)
+
+    # --- during the run -------------------------------------------------------------------
+
+    def progress(self, blackboard: Mapping[str, Any]) -> tuple[float | None, str]:
+        """How far the mission is, for the progress display: a fraction in [0, 1] (None: not
+        known) and a few words; the blackboard is read, never written (default: unknown)."""
+        return None, ""
 
     # --- after the run --------------------------------------------------------------------
 

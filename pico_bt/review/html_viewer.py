@@ -12,8 +12,10 @@ only looks values up when the slider moves, and renders only what changed:
   times, true and estimated poses, commands (float32), and the scans as uint16 mm,
   delta-coded beam to beam and split into low and high byte planes, as in the run log.
 
-The estimated pose is odometry composed with the map's start pose, or, when the log's
-blackboard holds one (``ESTIMATE_KEYS``), the tree's own estimate.
+The estimated pose is the mission's first pose track (``Mission.tracks``, recorded in the log
+header's ``tracks``: a blackboard key holding a pose in the start frame), composed with the
+map's start pose so it lies in the map frame as the truth does; without one, odometry composed
+with the start pose. The map's annotated rooms are drawn with their names (header ``rooms``).
 """
 
 from __future__ import annotations
@@ -37,7 +39,6 @@ from pico_bt.review.stepper import format_value, odometry_in_world
 
 VIEWER_PACKAGE = "pico_bt.review.viewer"
 BLACKBOARD_WIDTH = 400  # characters of a blackboard value kept for the page
-ESTIMATE_KEYS = ("/pose_estimate", "/estimated_pose", "/pose")  # a tree's own pose estimate
 _ALIGN = 8  # bytes: every array in the binary blob starts at a multiple of this
 
 
@@ -138,9 +139,9 @@ def viewer_data(log: RunLog) -> tuple[dict[str, Any], bytes]:
     board: dict[str, list[list[Any]]] = {}
     for key, value in head.raw.get("initial_blackboard", {}).items():
         board.setdefault(key, []).append([-1, format_value(value, BLACKBOARD_WIDTH)])
-    estimate_key = next(
-        (k for k in ESTIMATE_KEYS if any(k in rec.blackboard for rec in ticks)), None
-    )
+    tracks = [t for t in head.raw.get("tracks", ()) if isinstance(t, dict)]
+    track = tracks[0] if tracks else None
+    estimate_key = str(track["key"]) if track is not None else None
     for pos, rec in enumerate(ticks):
         for key, value in rec.blackboard.items():
             board.setdefault(key, []).append([pos, format_value(value, BLACKBOARD_WIDTH)])
@@ -173,8 +174,8 @@ def viewer_data(log: RunLog) -> tuple[dict[str, Any], bytes]:
             odom = rec.odometry
         if estimate_key is not None and estimate_key in rec.blackboard:
             estimate = _pose_of(rec.blackboard[estimate_key])
-        if estimate is not None:
-            est_pose[pos] = estimate
+        if estimate is not None:  # a track's pose is in the start frame: compose with the start
+            est_pose[pos] = odometry_in_world(head.start, *estimate)
         elif odom is not None:
             est_pose[pos] = odometry_in_world(head.start, odom.x, odom.y, odom.a)
         c = rec.command
@@ -220,7 +221,7 @@ def viewer_data(log: RunLog) -> tuple[dict[str, Any], bytes]:
             "tickHz": head.tick_hz,
             "end": log.end,
             "truncated": log.truncated,
-            "estimate": estimate_key or "odometry",
+            "estimate": f"{track['label']}: {estimate_key}" if track is not None else "odometry",
             "robotRadius": 0.2,
         },
         "nodes": [
@@ -240,6 +241,10 @@ def viewer_data(log: RunLog) -> tuple[dict[str, Any], bytes]:
         "objSegs": _round(head.raw.get("object_segments", [])),
         "objCircles": _round(head.raw.get("object_circles", [])),
         "start": head.start,
+        "rooms": [
+            {"name": str(r["name"]), "polygon": _round(r["polygon"])}
+            for r in head.raw.get("rooms", ())
+        ],
         "bounds": bounds,
         "status": status_rows,
         "ended": ended,

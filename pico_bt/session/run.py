@@ -232,21 +232,23 @@ def run_mission(
                 mission=mission.name,
                 tick_hz=prep.tick_hz,
                 time_limit_s=prep.time_limit_s,
+                tracks=mission.tracks,
             ),
             pose=lambda: io.truth.pose,
             speech=(lambda: speech.lines) if speech is not None else None,
             contacts=lambda: getattr(io.truth, "contacts", ()),
         )
     # --- end run log ---
-    progress = Progress(options.progress, prep.time_limit_s)
+    progress = Progress(options.progress, prep.time_limit_s, mission.progress)
     runner.add_observer(progress)
     wall0 = time.perf_counter()
+    outcome: RunOutcome | None = None
     try:
         outcome = runner.run()
         if log is not None:
             log.close({"end": outcome.end.value, "result": outcome.result, "ticks": outcome.ticks})
     finally:
-        progress.close()
+        progress.close(success=outcome is not None and outcome.end == EndReason.SUCCESS)
         if log is not None:
             log.close()
     wall = time.perf_counter() - wall0

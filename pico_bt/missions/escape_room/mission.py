@@ -6,14 +6,18 @@ Success is the tree's success with the robot escaped and no collision.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import Any, ClassVar
 
 import numpy as np
 
+from pico_bt.core import keys
 from pico_bt.missions.base import Mission, RunResult, Score
 from pico_bt.missions.escape_room.scoring import past_finish_line
 from pico_bt.worlds.generation import checked_map
 from pico_bt.worlds.maps import WorldMap
+
+PHASES = ("find exit", "drive to exit", "follow corridor")  # as the bundled tree names them
 
 
 class EscapeRoom(Mission):
@@ -41,6 +45,14 @@ class EscapeRoom(Mission):
             result.tree_succeeded and escaped and result.collisions == 0,
             note,
         )
+
+    def progress(self, blackboard: Mapping[str, Any]) -> tuple[float | None, str]:
+        """The tree's phases in order: find the exit, drive to it, follow the corridor."""
+        phase = blackboard.get(keys.PHASE) or ""
+        if phase not in PHASES:
+            return None, ""
+        i = PHASES.index(phase)
+        return i / len(PHASES), f"phase {i + 1}/{len(PHASES)}"
 
     def check_map(self, world: WorldMap) -> list[str]:
         """An escape room is scored at its finish line."""

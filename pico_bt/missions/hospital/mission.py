@@ -37,6 +37,8 @@ from pico_bt.worlds.maps import WorldMap
 
 WORLD_MODEL_NAME = "world_model.json"
 WORLD_MODEL_OPTION = "world_model"
+# progress shares: exploring takes about 60 % of a run, returning and parking 20 %
+PROGRESS_EXPLORED, PROGRESS_PARKED = 0.6, 0.8
 
 
 def phase_two_world(world: WorldMap) -> WorldMap:
@@ -146,6 +148,22 @@ class Hospital(Mission):
             and succeeded(fields, phase_two_alone=alone)
         )
         return Score(fields, ok, None if ok else shortfall(fields, phase_two_alone=alone))
+
+    def progress(self, blackboard: Mapping[str, Any]) -> tuple[float | None, str]:
+        """Exploration by rooms explored of the rooms known (the robot does not know how many
+        there are), then the return and parking, then the search."""
+        phase = blackboard.get(keys.PHASE) or ""
+        model = final_world_model(blackboard)
+        rooms = [r for r in model.rooms if r.kind == "room"] if model is not None else []
+        explored = sum(r.explored for r in rooms)
+        if phase == "explore hospital":
+            share = explored / len(rooms) if rooms else 0.0
+            return PROGRESS_EXPLORED * share, f"{explored}/{len(rooms)} known rooms explored"
+        if phase == "return to init":
+            return PROGRESS_EXPLORED, f"{explored} rooms explored; returning to park"
+        if phase == "go to room":
+            return PROGRESS_PARKED, "searching for the object"
+        return None, ""
 
     def check_map(self, world: WorldMap) -> list[str]:
         """A hospital is scored by its annotated rooms, its parking wall and its object."""

@@ -72,12 +72,12 @@ import dataclasses
 import struct
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Annotated, Any
 
 import numpy as np
 import numpy.typing as npt
 from py_trees.common import Status
-from pydantic import BaseModel, ConfigDict
+from pydantic import BaseModel, ConfigDict, Field
 
 from pico_bt.core.io import Command, ControlEffort, LaserData, OdometryData
 
@@ -235,17 +235,69 @@ class TickRecord:
         return self.statuses[node]
 
 
+class NodeModel(BaseModel):
+    """One row of the header's node table, as ``NodeInfo`` takes it."""
+
+    model_config = ConfigDict(extra="forbid", strict=True)
+
+    index: int
+    name: str
+    type: str
+    kind: str
+    parent: int | None
+    path: str
+    is_safety: bool = False
+    file: str | None = None
+    line: int | None = None
+    memory: bool | None = None
+
+
+Finite = Annotated[float, Field(allow_inf_nan=False)]
+
+
+class PoseTrackModel(BaseModel):
+    """A mission's pose track (``Mission.tracks``): a blackboard key holding a pose in the
+    start frame, drawn composed with the start pose (the map frame)."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    key: str
+    label: str
+    colour: tuple[int, int, int]
+
+
+class RoomLabel(BaseModel):
+    """An annotated room of the map: its name and floor polygon (for the viewer)."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    name: str
+    polygon: list[tuple[Finite, Finite]]
+
+
 class HeaderModel(BaseModel):
-    """The header's required fields (others are kept in ``LogHeader.raw``)."""
+    """The header's fields that readers use, typed (others are kept in ``LogHeader.raw``)."""
 
     model_config = ConfigDict(extra="allow")
 
     format: str
     version: int
     tree: str
-    nodes: list[dict[str, Any]]
+    nodes: list[NodeModel]
     initial_statuses: str
     initial_feedback: list[str]
+    initial_blackboard: dict[str, Any] = {}
+    files: list[dict[str, Any]] = []
+    mission: str | None = None
+    seed: int = 0
+    tick_hz: Finite | None = None
+    time_limit_s: Finite | None = None
+    walls: list[tuple[Finite, Finite, Finite, Finite]] = []
+    object_segments: list[tuple[Finite, Finite, Finite, Finite]] = []
+    object_circles: list[tuple[Finite, Finite, Finite]] = []
+    start: tuple[Finite, Finite, Finite] | None = None
+    tracks: list[PoseTrackModel] = []
+    rooms: list[RoomLabel] = []
 
 
 @dataclass

@@ -16,6 +16,7 @@ from py_trees.common import Status
 from pydantic import ValidationError
 
 from pico_bt.core.io import Command, ControlEffort, LaserData, OdometryData
+from pico_bt.core.limits import MAX_FRAME_BYTES, MAX_RUN_LOG_BYTES, read_bytes_bounded
 from pico_bt.core.problems import InputError, Problem
 
 if TYPE_CHECKING:
@@ -42,7 +43,19 @@ def _problem(path: Path, message: str) -> InputError:
     return InputError([Problem(str(path), None, "", message)])
 
 
-def _frames(data: bytes) -> tuple[list[tuple[int, dict[str, Any], bytes]], bool]:
+def _inflate(z: Any, chunk: bytes, path: Path) -> bytes:
+    """``chunk`` decompressed, refusing more than ``MAX_FRAME_BYTES`` (a zlib bomb)."""
+    out = z.decompress(chunk, MAX_FRAME_BYTES)
+    if z.unconsumed_tail:
+        raise _problem(
+            path, f"a record decompresses to more than {MAX_FRAME_BYTES:,} bytes: not a run log"
+        )
+    return bytes(out)
+
+
+def _frames(
+    data: bytes, path: Path = Path("run.pblog")
+) -> tuple[list[tuple[int, dict[str, Any], bytes]], bool]:
     """The whole frames in ``data`` (after the magic), and whether the file was cut short."""
     zt, zb = zlib.decompressobj(), zlib.decompressobj()
     frames: list[tuple[int, dict[str, Any], bytes]] = []
@@ -62,11 +75,15 @@ def _frames(data: bytes) -> tuple[list[tuple[int, dict[str, Any], bytes]], bool]
             return frames, True
         pos = start + tlen + blen
         try:
-            text = zt.decompress(tchunk)
-            blob = zb.decompress(bchunk) if bchunk else b""
+            text = _inflate(zt, tchunk, path)
+            blob = _inflate(zb, bchunk, path) if bchunk else b""
             doc = json.loads(text[1:])
-        except (zlib.error, ValueError):
+        except (zlib.error, ValueError, RecursionError):
             return frames, True
+        if not text or not isinstance(doc, dict):
+            if not frames:  # the header frame: it must be a JSON object
+                raise _problem(path, "the run log's header is not a JSON object")
+            return frames, True  # a record that is not a tick: the log is damaged from here
         frames.append((text[0], doc, blob))
     return frames, False
 
@@ -84,10 +101,24 @@ def _header(path: Path, doc: dict[str, Any]) -> LogHeader:
         raise InputError(
             [
                 Problem(str(path), None, f"header.{'.'.join(map(str, e['loc']))}", e["msg"])
-                for e in exc.errors()
+                for e in exc.errors()[:10]
             ]
-        ) from exc
-    nodes = tuple(NodeInfo(**n) for n in model.nodes)
+        ) from None
+    nodes = tuple(NodeInfo(**n.model_dump()) for n in model.nodes)
+    problems = []
+    n = len(nodes)
+    if any(node.index != i for i, node in enumerate(nodes)):
+        problems.append("header.nodes: the node indices are not 0, 1, 2, ... in order")
+    if any(node.parent is not None and not 0 <= node.parent < node.index for node in nodes):
+        problems.append("header.nodes: a node's parent is not an earlier node")
+    if len(model.initial_statuses) != n or any(
+        c not in CODE_STATUS for c in model.initial_statuses
+    ):
+        problems.append(f"header.initial_statuses: not {n} status codes (S, F, R, I)")
+    if len(model.initial_feedback) != n:
+        problems.append(f"header.initial_feedback: not {n} messages")
+    if problems:
+        raise InputError([Problem(str(path), None, *p.split(": ", 1)) for p in problems])
     return LogHeader(
         raw=doc,
         nodes=nodes,
@@ -109,9 +140,14 @@ def _tick(
 ) -> TickRecord:
     """A tick from its frame, given the statuses, feedback and blackboard before it (which it
     updates)."""
+    n = len(prev_s)
     for i, code in doc.get("s", ()):
+        if not 0 <= i < n:
+            raise _Damaged(f"a status of node {i}, which does not exist")
         prev_s[i] = CODE_STATUS[code]
     for i, text in doc.get("f", ()):
+        if not 0 <= i < n or not isinstance(text, str):
+            raise _Damaged(f"a feedback message of node {i}")
         prev_f[i] = text
     changed: dict[str, Any] = dict(doc.get("bb", {}))
     for key, patch in doc.get("bbp", {}).items():
@@ -156,13 +192,10 @@ def read_run_log(path: str | Path) -> RunLog:
     Raises ``InputError`` when the file is missing, is not a run log, or has no header.
     """
     p = Path(path)
-    try:
-        data = p.read_bytes()
-    except OSError as exc:
-        raise _problem(p, f"cannot read the run log: {exc.strerror or exc}") from exc
+    data = read_bytes_bounded(p, MAX_RUN_LOG_BYTES, "run log")
     if not data.startswith(MAGIC):
         raise _problem(p, "not a pico-bt run log (bad magic bytes)")
-    frames, truncated = _frames(data)
+    frames, truncated = _frames(data, p)
     if not frames or frames[0][0] != HEADER:
         raise _problem(
             p,
@@ -178,7 +211,7 @@ def read_run_log(path: str | Path) -> RunLog:
         if kind == TICK:
             try:
                 ticks.append(_tick(doc, blob, prev_s, prev_f, board))
-            except _Damaged:
+            except (_Damaged, KeyError, IndexError, TypeError, ValueError, AttributeError):
                 truncated = True  # a whole record that does not fit the ones before
                 break
         elif kind == END:

@@ -129,8 +129,13 @@ def run_header(
     mission: str | None = None,
     tick_hz: float | None = None,
     time_limit_s: float | None = None,
+    tracks: Sequence[Any] = (),
 ) -> dict[str, Any]:
-    """The header fields of a run (the writer adds the node table and initial state)."""
+    """The header fields of a run (the writer adds the node table and initial state).
+
+    ``tracks``: the mission's pose tracks (``PoseTrack``: key, label, colour), so a viewer
+    draws them in the map frame without knowing the mission; the map's annotated rooms go
+    in ``rooms`` (names and polygons)."""
     tree_path = Path(tree)
     out: dict[str, Any] = {
         "tree": str(tree),
@@ -153,6 +158,11 @@ def run_header(
         out["object_segments"] = world.object_segments().tolist()
         out["object_circles"] = world.object_circles().tolist()
         out["start"] = [world.start.x, world.start.y, world.start.yaw]
+        out["rooms"] = [
+            {"name": r.name, "polygon": [list(p) for p in r.polygon]}
+            for r in world.annotations.rooms
+        ]
+    out["tracks"] = [{"key": t.key, "label": t.label, "colour": list(t.colour)} for t in tracks]
     return out
 
 

@@ -155,6 +155,17 @@
     for (let k = 0; k + 3 < flat.length; k += 4) d += `M${flat[k]} ${flat[k + 1]}L${flat[k + 2]} ${flat[k + 3]}`;
     return d;
   }
+  for (const room of D.rooms || []) {  // the map's annotated rooms, with their names
+    const pts = room.polygon;
+    let d = "";
+    for (let k = 0; k + 1 < pts.length; k += 2) d += `${k ? "L" : "M"}${pts[k]} ${pts[k + 1]}`;
+    el("path", { d: d + "Z", fill: "#eef0fa", stroke: "#c5c9e0", "vector-effect": "non-scaling-stroke", class: "room" }, world);
+    let cx = 0, cy = 0;
+    for (let k = 0; k + 1 < pts.length; k += 2) { cx += pts[k]; cy += pts[k + 1]; }
+    cx /= pts.length / 2; cy /= pts.length / 2;
+    const label = el("text", { x: cx, y: -cy, transform: "scale(1,-1)", "font-size": 0.4, "text-anchor": "middle", fill: "#5a5f8c", class: "room-name" }, world);
+    label.textContent = room.name;
+  }
   el("path", { d: segPath(D.walls), stroke: "#222", "stroke-width": 2, fill: "none", "vector-effect": "non-scaling-stroke", id: "walls" }, world);
   el("path", { d: segPath(D.objSegs), stroke: "#7a4", "stroke-width": 2, fill: "none", "vector-effect": "non-scaling-stroke" }, world);
   for (let k = 0; k + 2 < D.objCircles.length; k += 3) {

@@ -211,7 +211,7 @@ def test_not_a_log_is_an_input_error(tmp_path: Path) -> None:
     path.write_bytes(MAGIC)
     with pytest.raises(InputError, match="no readable header"):
         read_run_log(path)
-    with pytest.raises(InputError, match="cannot read"):
+    with pytest.raises(InputError, match="run log not found"):
         read_run_log(tmp_path / "missing.pblog")
 
 
