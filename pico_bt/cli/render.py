@@ -6,8 +6,31 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from pico_bt.cli.common import EXIT_OK, bad_input, behaviour_registry, mission_registry
-from pico_bt.core.problems import InputError
+from pico_bt.cli.common import (
+    EXIT_OK,
+    bad_input,
+    behaviour_registry,
+    mission_registry,
+    output_problems,
+)
+from pico_bt.core.problems import InputError, Problem
+
+DOT = "dot"  # Graphviz's layout program, which the graphviz package runs
+
+
+def dot_missing() -> Problem | None:
+    """Why ``render`` cannot draw here: Graphviz's ``dot`` is not on the PATH (or None)."""
+    import shutil
+
+    if shutil.which(DOT) is not None:
+        return None
+    return Problem(
+        DOT,
+        None,
+        "",
+        "Graphviz's 'dot' program is not installed (or not on PATH): render needs it; install "
+        "the OS package 'graphviz' (apt-get install graphviz, brew install graphviz)",
+    )
 
 
 def cmd_render(args: argparse.Namespace) -> int:
@@ -23,6 +46,12 @@ def cmd_render(args: argparse.Namespace) -> int:
     except InputError as exc:
         return bad_input(exc)
     out = Path(args.output) if args.output else Path(tree_path.with_suffix(".svg").name)
+    problems = output_problems(out, "-o")
+    missing = dot_missing()
+    if missing is not None:
+        problems.append(missing)
+    if problems:
+        return bad_input(InputError(problems))
     statuses = ticked = None
     title = f"{tree_path}: {loaded.description}"
     if args.log is not None:
@@ -31,7 +60,12 @@ def cmd_render(args: argparse.Namespace) -> int:
         except InputError as exc:
             return bad_input(exc)
         title += f" (tick {args.tick} of {args.log})"
-    render_tree(loaded.root, out, statuses=statuses, ticked=ticked, title=title)
+    import graphviz
+
+    try:
+        render_tree(loaded.root, out, statuses=statuses, ticked=ticked, title=title)
+    except graphviz.ExecutableNotFound:
+        return bad_input(InputError([dot_missing() or Problem(DOT, None, "", "not found")]))
     print(f"wrote {out}")
     return EXIT_OK
 

@@ -1,7 +1,9 @@
 """Stepping through a run log in the terminal (``pico-bt replay LOG``).
 
-``Stepper`` shows one tick — the tree with every node's status (drawn like
-``py_trees.display.unicode_tree``, from the log), the blackboard changes, inputs, events,
+``Stepper`` shows one tick — the tree with its nodes' statuses (drawn like
+``py_trees.display.unicode_tree``, from the log; compact by default: only the nodes ticked
+this tick or changed since the previous one, with their ancestors, so a 370-node tree takes
+a few dozen lines; ``tree`` toggles the whole tree), the blackboard changes, inputs, events,
 the true and odometry poses and the command sent — and moves through the run on commands
 read from any line stream, so a test scripts it with a list of strings. The commands are
 in ``HELP``.
@@ -41,6 +43,7 @@ HELP = """\
   k KEY          run to the next change of blackboard key KEY
   f TEXT         run to the next tick with TEXT in a feedback message
   bb             the whole blackboard at this tick
+  tree           toggle the whole tree / only the nodes ticked or changed (the default)
   nodes          the node table
   h, ?           this help
   q              quit (also the end of the input)"""
@@ -114,10 +117,13 @@ def odometry_in_world(
 class Stepper:
     """Steps through a ``RunLog`` on commands; writes every view to ``out``."""
 
-    def __init__(self, log: RunLog, out: TextIO, *, width: int = VALUE_WIDTH) -> None:
+    def __init__(
+        self, log: RunLog, out: TextIO, *, width: int = VALUE_WIDTH, full_tree: bool = False
+    ) -> None:
         self.log = log
         self.out = out
         self.width = width
+        self.full_tree = full_tree
         self.pos = 0
         self.children: dict[int | None, list[int]] = {}
         for n in log.nodes:
@@ -136,6 +142,7 @@ class Stepper:
             "f": self._find,
             "find": self._find,
             "bb": self._board,
+            "tree": self._toggle_tree,
             "nodes": self._nodes,
             "h": self._help,
             "help": self._help,
@@ -308,6 +315,11 @@ class Stepper:
         for key in sorted(board):
             self.say(f"  {key} = {format_value(board[key], self.width)}")
 
+    def _toggle_tree(self, _: str) -> None:
+        self.full_tree = not self.full_tree
+        self.say("tree: " + ("every node" if self.full_tree else "ticked or changed nodes only"))
+        self.show()
+
     def _nodes(self, _: str) -> None:
         for n in self.log.nodes:
             self.say(f"  #{n.index:<3} {n.kind:<10} {n.type:<24} {n.path}")
@@ -317,12 +329,36 @@ class Stepper:
 
     # --- the view ----------------------------------------------------------------------
 
-    def tree_lines(self, rec: TickRecord) -> list[str]:
-        """The tree, one node a line: ``[ticked status]`` or ``(status kept)``."""
+    def shown_nodes(self, rec: TickRecord, before: TickRecord | None) -> set[int] | None:
+        """The nodes the compact tree shows: ticked this tick, or whose status or feedback
+        changed since ``before``, and their ancestors (None: all of them)."""
+        if self.full_tree:
+            return None
+        keep = set(rec.ticked) | set(rec.ended)
+        if before is None:
+            keep |= {i for i, st in enumerate(rec.statuses) if st != Status.INVALID}
+        else:
+            keep |= {
+                i
+                for i in range(len(rec.statuses))
+                if rec.statuses[i] != before.statuses[i] or rec.feedback[i] != before.feedback[i]
+            }
+        for i in list(keep):
+            parent = self.log.nodes[i].parent
+            while parent is not None and parent not in keep:
+                keep.add(parent)
+                parent = self.log.nodes[parent].parent
+        return keep
+
+    def tree_lines(self, rec: TickRecord, shown: set[int] | None = None) -> list[str]:
+        """The tree, one node a line: ``[ticked status]`` or ``(status kept)``; only the
+        nodes in ``shown`` when given, with a count of the ones left out."""
         ticked = set(rec.ticked)
         lines: list[str] = []
 
         def walk(i: int, depth: int) -> None:
+            if shown is not None and i not in shown:
+                return
             node = self.log.nodes[i]
             mark = STATUS_MARK[rec.statuses[i]]
             state = f"[{mark}]" if i in ticked else f"({mark})"
@@ -339,6 +375,9 @@ class Stepper:
 
         for r in self.children.get(None, []):
             walk(r, 0)
+        hidden = len(self.log.nodes) - (len(shown) if shown is not None else len(self.log.nodes))
+        if hidden:
+            lines.append(f"({hidden} nodes not ticked and unchanged are not shown; 'tree': all)")
         return lines
 
     def view(self, pos: int) -> str:
@@ -377,7 +416,8 @@ class Stepper:
         for ev in rec.events:
             out.append(f"event    {self._event(ev)}")
         out.append("tree     [x] ticked this tick, (x) not ticked; ✓ success ✕ failure * running")
-        out.extend("  " + line for line in self.tree_lines(rec))
+        before = log.ticks[pos - 1] if pos > 0 else None
+        out.extend("  " + line for line in self.tree_lines(rec, self.shown_nodes(rec, before)))
         if rec.blackboard or rec.removed:
             out.append("blackboard changes")
             for key in sorted(rec.blackboard):

@@ -15,6 +15,7 @@ import enum
 import json
 import math
 import operator
+import re
 import zlib
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
@@ -58,6 +59,15 @@ _isfinite = math.isfinite
 
 def json_float(x: float) -> float | str:
     return x if math.isfinite(x) else ("nan" if math.isnan(x) else ("inf" if x > 0 else "-inf"))
+
+
+_ADDRESS = re.compile(r" at 0x[0-9a-fA-F]+")  # CPython's default repr names the object's address
+
+
+def stable_repr(value: Any) -> str:
+    """``repr(value)`` without memory addresses (``<X object at 0x7f...>`` -> ``<X object>``),
+    cut to ``MAX_TEXT``: two runs of one seed log the same bytes."""
+    return _ADDRESS.sub("", repr(value))[:MAX_TEXT]
 
 
 def _digest(data: bytes) -> str:
@@ -221,7 +231,7 @@ class Copier:
                 self.new[id(value)] = (value, depth, out, check)
             return out, False
         if depth >= MAX_DEPTH:
-            return {"__repr__": repr(value)[:MAX_TEXT]}, False
+            return {"__repr__": stable_repr(value)}, False
         frozen = True
         inner = depth + 1
         if kind == _SEQ:
@@ -281,7 +291,7 @@ class Copier:
                 return out, False
             frozen = frozen and frozen_type
         else:
-            return {"__repr__": repr(value)[:MAX_TEXT]}, False
+            return {"__repr__": stable_repr(value)}, False
         if frozen:
             self.new[id(value)] = (value, depth, out, None)
         return out, frozen
