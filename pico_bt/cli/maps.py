@@ -1,4 +1,5 @@
-"""``pico-bt map generate | show``: random maps that follow a mission's rules; map pictures."""
+"""``pico-bt map generate | show | export``: random maps that follow a mission's rules; map
+pictures; any map as a ROS map_server map (``--ros DIR``)."""
 
 from __future__ import annotations
 
@@ -6,9 +7,17 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from pico_bt.cli.common import EXIT_OK, bad_input, mission_registry, output_problems
+from pico_bt.cli.common import (
+    EXIT_OK,
+    bad_input,
+    mission_registry,
+    number_in,
+    output_problems,
+    seed,
+)
 from pico_bt.core.files import atomic_path
 from pico_bt.core.problems import InputError, Problem, closest_name
+from pico_bt.worlds.ros_maps import EXPORT_RESOLUTION, MAX_RESOLUTION
 
 
 def cmd_map_generate(args: argparse.Namespace) -> int:
@@ -82,6 +91,30 @@ def cmd_map_show(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def cmd_map_export(args: argparse.Namespace) -> int:
+    """Write a map in ROS map_server format (YAML + PGM), plus a pico-bt sidecar."""
+    from pico_bt.worlds.maps import load_map
+    from pico_bt.worlds.ros_maps import write_ros_map
+
+    src = Path(args.map)
+    folder = Path(args.ros)
+    problems: list[Problem] = []
+    try:
+        world = load_map(src, missions=mission_registry().names())
+    except InputError as exc:
+        problems += exc.problems
+    if folder.exists() and not folder.is_dir():
+        problems.append(Problem(str(folder), None, "", "is a file; --ros names a folder"))
+    if problems:
+        return bad_input(InputError(problems))
+    try:
+        written = write_ros_map(world, folder, args.resolution)
+    except OSError as exc:
+        return bad_input(InputError([Problem(str(folder), None, "", f"cannot write: {exc}")]))
+    print("wrote " + ", ".join(str(p) for p in written))
+    return EXIT_OK
+
+
 def add_parser(sub: Any) -> None:
     maps = sub.add_parser("map", help="generate and draw maps")
     map_sub = maps.add_subparsers(dest="map_command", required=True)
@@ -92,10 +125,22 @@ def add_parser(sub: Any) -> None:
         help="a mission that generates maps (an installed mission's name)",
     )
     gen.add_argument("--style", default="default", help="the mission's map style (default)")
-    gen.add_argument("--seed", type=int, default=0, help="random seed; a seed repeats a map")
+    gen.add_argument("--seed", type=seed, default=0, help="random seed; a seed repeats a map")
     gen.add_argument("-o", "--output", required=True, help="map file to write (YAML)")
     gen.set_defaults(func=cmd_map_generate)
     show = map_sub.add_parser("show", help="draw a map as PNG")
     show.add_argument("map", help="map file")
     show.add_argument("-o", "--output", help="PNG file to write (default: MAP.png here)")
     show.set_defaults(func=cmd_map_show)
+    export = map_sub.add_parser(
+        "export", help="write a map as a ROS map_server map (YAML + PGM) for Stage, Gazebo, Nav2"
+    )
+    export.add_argument("map", help="map file (any format pico-bt reads)")
+    export.add_argument("--ros", required=True, help="folder to write NAME.yaml and NAME.pgm to")
+    export.add_argument(
+        "--resolution",
+        type=number_in(0.005, MAX_RESOLUTION, "m/px"),
+        default=EXPORT_RESOLUTION,
+        help=f"metres per pixel (default {EXPORT_RESOLUTION})",
+    )
+    export.set_defaults(func=cmd_map_export)

@@ -17,6 +17,7 @@ from pico_bt.worlds.maps import WorldMap
 
 PIXELS_PER_M = 80  # picture scale: 1 cm = 0.8 px, enough to see a 0.15 m clearance
 MARGIN_M = 0.6  # free border around the map, m
+MAX_PICTURE_PX = 4000  # px: the longer side of a picture at most (beyond, the scale shrinks)
 
 WALL = (30, 30, 30)
 GRID = (232, 232, 232)
@@ -54,13 +55,15 @@ def draw_map(
             xmax, ymax = max(xmax, float(t.xy[:, 0].max())), max(ymax, float(t.xy[:, 1].max()))
     xmin, ymin, xmax, ymax = xmin - MARGIN_M, ymin - MARGIN_M, xmax + MARGIN_M, ymax + MARGIN_M
     header = 24 if title or tracks else 0
-    w = int((xmax - xmin) * PIXELS_PER_M) + 1
-    h = int((ymax - ymin) * PIXELS_PER_M) + 1 + header
+    # a robot that drove far off (or a map hundreds of metres wide) scales the picture down
+    scale = min(PIXELS_PER_M, MAX_PICTURE_PX / max(xmax - xmin, ymax - ymin, 1e-9))
+    w = int((xmax - xmin) * scale) + 1
+    h = int((ymax - ymin) * scale) + 1 + header
     img = Image.new("RGB", (w, h), "white")
     d = ImageDraw.Draw(img)
 
     def px(x: float, y: float) -> tuple[float, float]:
-        return (x - xmin) * PIXELS_PER_M, header + (ymax - y) * PIXELS_PER_M
+        return (x - xmin) * scale, header + (ymax - y) * scale
 
     for gx in np.arange(np.ceil(xmin), xmax):
         d.line([px(gx, ymin), px(gx, ymax)], fill=GRID)
@@ -97,7 +100,7 @@ def draw_map(
 
     s = world.start
     sx, sy = px(s.x, s.y)
-    rr = ROBOT_RADIUS * PIXELS_PER_M
+    rr = ROBOT_RADIUS * scale
     d.ellipse([sx - rr, sy - rr, sx + rr, sy + rr], outline=START, width=2)
     hx, hy = px(s.x + ROBOT_RADIUS * np.cos(s.yaw), s.y + ROBOT_RADIUS * np.sin(s.yaw))
     d.line([sx, sy, hx, hy], fill=START, width=2)

@@ -41,13 +41,14 @@ DEFAULT_OCCUPIED_THRESH = 0.65
 DEFAULT_FREE_THRESH = 0.196
 # the grey values map_saver writes: occupied, free (254, not 255), unknown
 OCCUPIED_VALUE, FREE_VALUE, UNKNOWN_VALUE = 0, 254, 205
-# m/px: the resolution an exported map has unless asked (Nav2's and the course's default)
-EXPORT_RESOLUTION = 0.05
+# m/px: the resolution an exported map has unless asked: the EMC simulator's, fine enough that
+# a wall moves at most 12.5 mm (half a pixel), within the parking contact tolerance
+EXPORT_RESOLUTION = 0.025
 # m: free margin around the walls in an exported image
 EXPORT_MARGIN_M = 1.0
-# m: the drawn thickness of a wall in an exported image: two pixels at 0.05 m/px keep a
-# diagonal wall closed for the 4-connected boundary trace that reads it back
-EXPORT_WALL_M = 0.1
+# px: the drawn thickness of a wall in an exported image: one pixel keeps the wall within half
+# a pixel of where it was (a diagonal line of pixels still blocks rays and the robot)
+EXPORT_WALL_PX = 1
 # m/px: the coarsest resolution accepted (a pixel wider than the robot hides doorways)
 MAX_RESOLUTION = 1.0
 
@@ -152,14 +153,16 @@ def write_ros_map(world: Any, folder: Path, resolution: float = EXPORT_RESOLUTIO
 
     segs = np.vstack([world.walls, world.object_segments(include_after_parking=False)])
     xmin, ymin, xmax, ymax = world.bounds
-    xmin, ymin = xmin - EXPORT_MARGIN_M, ymin - EXPORT_MARGIN_M
+    # half a pixel off the margin: walls on round coordinates run through pixel centres, so
+    # the traced boundaries lie half a pixel either side of them
+    xmin, ymin = xmin - EXPORT_MARGIN_M - resolution / 2, ymin - EXPORT_MARGIN_M - resolution / 2
     xmax, ymax = xmax + EXPORT_MARGIN_M, ymax + EXPORT_MARGIN_M
     w = int(math.ceil((xmax - xmin) / resolution))
     h = int(math.ceil((ymax - ymin) / resolution))
     ymax = ymin + h * resolution  # the image's top edge, so the origin is its lower-left
     img = Image.new("L", (w, h), FREE_VALUE)
     draw = ImageDraw.Draw(img)
-    width = max(1, round(EXPORT_WALL_M / resolution))
+    width = EXPORT_WALL_PX
     for x1, y1, x2, y2 in segs:
         a, b = world_to_pixels(np.array([[x1, y1], [x2, y2]]), xmin, ymax, resolution)
         draw.line([tuple(a), tuple(b)], fill=OCCUPIED_VALUE, width=width)
