@@ -112,7 +112,7 @@ def _check_events(text: str, file: str) -> None:
                     f"a value of {len(event.value):,} characters, more than the limit "
                     f"of {MAX_SCALAR_CHARS:,}",
                 )
-            if event.style is None and _NUMBER.fullmatch(event.value):
+            if not event.style and _NUMBER.fullmatch(event.value):
                 digits = sum(ch.isdigit() for ch in event.value)
                 if digits > MAX_NUMBER_DIGITS:
                     fail(
