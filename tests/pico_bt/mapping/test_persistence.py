@@ -156,3 +156,77 @@ def test_a_missing_file_is_an_input_error(tmp_path: Path) -> None:
     with pytest.raises(InputError, match="not found"):
         load_world_model(tmp_path / "absent.json")
     assert list(tmp_path.iterdir()) == []
+
+
+# --- hostile world models (issue 10): refused with the file and the place, fast ------------
+
+
+def hostile(tmp_path: Path, text: str) -> list[str]:
+    import time
+
+    path = tmp_path / "wm.json"
+    path.write_text(text)
+    t0 = time.perf_counter()
+    with pytest.raises(InputError) as info:
+        load_world_model(path)
+    assert time.perf_counter() - t0 < 1.0
+    assert all(p.file == str(path) for p in info.value.problems)
+    return [str(p) for p in info.value.problems]
+
+
+def document(tmp_path: Path) -> dict:
+    save_world_model(explored_model(), tmp_path / "ok.json")
+    return json.loads((tmp_path / "ok.json").read_text())
+
+
+def test_a_world_model_nested_100000_deep(tmp_path: Path) -> None:
+    (msg,) = hostile(tmp_path, '{"world_model": ' + "[" * 100_000 + "]" * 100_000 + "}")
+    assert "nested" in msg and "limit of 64" in msg and "wm.json:1:" in msg
+
+
+def test_a_world_model_with_a_5000_digit_integer(tmp_path: Path) -> None:
+    doc = json.dumps(document(tmp_path), indent=1).replace('"version": 1', '"version": ' + "1" * 5000)
+    (msg,) = hostile(tmp_path, doc)
+    assert "5000 digits" in msg
+
+
+def test_a_world_model_with_walls_at_1e308(tmp_path: Path) -> None:
+    doc = document(tmp_path)
+    doc["world_model"]["walls"] = [[-1e308, 0.0, 1e308, 0.0]]
+    msgs = hostile(tmp_path, json.dumps(doc))
+    assert any("world_model.walls.0.0" in m and "coordinate limit" in m for m in msgs)
+
+
+def test_a_world_model_with_nan(tmp_path: Path) -> None:
+    import re
+
+    doc = re.sub(r'"x": [-0-9.e]+', '"x": NaN', json.dumps(document(tmp_path)), count=1)
+    assert "NaN" in doc
+    assert "NaN is not a JSON number" in hostile(tmp_path, doc)[0]
+
+
+def test_a_world_model_whose_version_is_true(tmp_path: Path) -> None:
+    doc = document(tmp_path)
+    doc["version"] = True  # True == 1 in Python: it was accepted
+    (msg,) = hostile(tmp_path, json.dumps(doc))
+    assert "unsupported version True" in msg
+
+
+def test_a_world_model_whose_rooms_form_a_cycle(tmp_path: Path) -> None:
+    doc = document(tmp_path)
+    rooms = doc["world_model"]["rooms"]
+    (a,) = (r for r in rooms if r["kind"] == "room")
+    b = {**a, "id": a["id"] + 1, "name": "copy"}  # a second room: each the other's parent
+    rooms.append(b)
+    a["parent"], b["parent"] = b["id"], a["id"]
+    msgs = hostile(tmp_path, json.dumps(doc))
+    assert any("form a cycle" in m for m in msgs)
+
+
+def test_a_world_model_that_is_a_folder_or_huge(tmp_path: Path) -> None:
+    with pytest.raises(InputError, match="not a regular file"):
+        load_world_model(tmp_path)
+    big = tmp_path / "big.json"
+    big.write_text(" " * (8 * 1024 * 1024 + 1))
+    with pytest.raises(InputError, match="more than the limit"):
+        load_world_model(big)

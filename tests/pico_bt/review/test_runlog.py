@@ -616,3 +616,109 @@ def test_written_records_read_back_exactly(tmp_path: Path) -> None:
     assert log.blackboard_at(1)["/k"] == {"__type__": "X", "v": [1, "nan"]}
     assert "/k" not in log.blackboard_at(2)
     assert log.last_laser(2) is log.ticks[0].laser
+
+
+# --- hostile run logs (issue 10): an InputError naming the file, never a traceback ---------
+
+
+def frame_log(path: Path, *texts: bytes, blob: bytes = b"") -> Path:
+    """A run log whose frames hold exactly ``texts`` (kind byte + JSON), CRC-valid."""
+    import zlib
+
+    from pico_bt.review.runlog.format import RECORD
+
+    zt = zlib.compressobj(1)
+    out = bytearray(MAGIC)
+    for text in texts:
+        chunk = zt.compress(text) + zt.flush(zlib.Z_SYNC_FLUSH)
+        crc = zlib.crc32(blob, zlib.crc32(chunk))
+        out += RECORD.pack(len(chunk), len(blob), crc) + chunk + blob
+    path.write_bytes(bytes(out))
+    return path
+
+
+def test_a_header_frame_holding_a_json_list(tmp_path: Path) -> None:
+    path = frame_log(tmp_path / "list.pblog", b"\x01[1, 2, 3]")
+    with pytest.raises(InputError) as info:
+        read_run_log(path)
+    (p,) = info.value.problems
+    assert p.file == str(path) and "header is not a JSON object" in p.message
+
+
+def test_a_header_with_a_broken_node_table(tmp_path: Path, escape_log: Path) -> None:
+    import json as _json
+
+    from pico_bt.review.runlog.reader import _frames
+
+    header = _frames(escape_log.read_bytes())[0][0][1]
+    for change, words in [
+        ({"nodes": [{"index": 0}]}, "header.nodes.0"),
+        ({"initial_statuses": "X" * len(header["nodes"])}, "initial_statuses"),
+        ({"initial_feedback": []}, "initial_feedback"),
+        ({"walls": [[0, 0, 1]]}, "header.walls"),
+        ({"start": "here"}, "header.start"),
+    ]:
+        bad = {**header, **change}
+        path = frame_log(tmp_path / "h.pblog", b"\x01" + _json.dumps(bad).encode())
+        with pytest.raises(InputError) as info:
+            read_run_log(path)
+        assert any(words in str(p) for p in info.value.problems), (change, info.value)
+
+
+def test_a_zlib_bomb_frame_is_refused(tmp_path: Path) -> None:
+    import zlib
+
+    from pico_bt.core.limits import MAX_FRAME_BYTES
+    from pico_bt.review.runlog.format import RECORD
+
+    zt = zlib.compressobj(9)
+    chunk = zt.compress(b"\x01" + b" " * (MAX_FRAME_BYTES + 10)) + zt.flush(zlib.Z_SYNC_FLUSH)
+    assert len(chunk) < 200_000
+    path = tmp_path / "bomb.pblog"
+    path.write_bytes(MAGIC + RECORD.pack(len(chunk), 0, zlib.crc32(chunk)) + chunk)
+    with pytest.raises(InputError, match="decompresses to more than"):
+        read_run_log(path)
+
+
+def test_a_tick_that_does_not_fit_its_header_ends_the_reading(
+    tmp_path: Path, escape_log: Path
+) -> None:
+    import json as _json
+
+    from pico_bt.review.runlog.reader import _frames
+
+    header = _frames(escape_log.read_bytes())[0][0][1]
+    head = b"\x01" + _json.dumps(header).encode()
+    for tick in [b'\x02{"k": 0, "t": 0.0, "s": [[99999, "S"]]}', b'\x02{"t": 0}', b"\x02[1]"]:
+        log = read_run_log(frame_log(tmp_path / "t.pblog", head, tick))
+        assert log.truncated and log.ticks == []
+
+
+def test_blackboard_reprs_hold_no_memory_address() -> None:
+    from pico_bt.review.runlog.values import stable_repr, to_jsonable
+
+    class Opaque:
+        pass
+
+    value = to_jsonable(Opaque())
+    assert " at 0x" in repr(Opaque()) and " at 0x" not in value["__repr__"]
+    assert stable_repr(Opaque()) == stable_repr(Opaque())
+
+
+def test_the_stepper_shows_only_what_was_ticked_or_changed(log: RunLog) -> None:
+    import io
+
+    from pico_bt.review.stepper import Stepper
+
+    full, compact = io.StringIO(), io.StringIO()
+    pos = len(log.ticks) // 2
+    Stepper(log, full, full_tree=True).show(pos)
+    Stepper(log, compact).show(pos)
+    rec = log.ticks[pos]
+    assert len(compact.getvalue().splitlines()) < len(full.getvalue().splitlines())
+    for i in rec.ticked:  # every node ticked this tick is shown
+        assert f" {log.nodes[i].name} [" in compact.getvalue()
+    assert "not shown; 'tree': all" in compact.getvalue()
+    out = io.StringIO()
+    Stepper(log, out).run(["tree", "q"])
+    assert "tree: every node" in out.getvalue()
