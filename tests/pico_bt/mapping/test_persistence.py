@@ -185,7 +185,9 @@ def test_a_world_model_nested_100000_deep(tmp_path: Path) -> None:
 
 
 def test_a_world_model_with_a_5000_digit_integer(tmp_path: Path) -> None:
-    doc = json.dumps(document(tmp_path), indent=1).replace('"version": 1', '"version": ' + "1" * 5000)
+    doc = json.dumps(document(tmp_path), indent=1).replace(
+        '"version": 1', '"version": ' + "1" * 5000
+    )
     (msg,) = hostile(tmp_path, doc)
     assert "5000 digits" in msg
 

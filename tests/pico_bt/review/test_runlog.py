@@ -23,6 +23,7 @@ from pico_bt.review.runlog import (
     SCAN_F32,
     SCAN_F64,
     SCAN_MM,
+    RunLog,
     RunLogWriter,
     TickRecord,
     TickRecorder,
