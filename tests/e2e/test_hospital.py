@@ -97,3 +97,41 @@ def test_the_bundled_hospital_layouts(tmp_path: Path, layout: str) -> None:
 def test_generated_hospitals_under_the_realistic_profile(tmp_path: Path, seed: int) -> None:
     map_path = write_map(generate_map("hospital", seed), tmp_path / f"hospital-{seed}.yaml")
     assert_whole_mission(run(tmp_path / "run", map_path=map_path, seed=seed))
+
+
+def test_the_viewer_draws_the_localised_estimate_on_the_truth(tmp_path: Path) -> None:
+    """Issue 10: the viewer drew ``/pose`` in the start frame (0.6 m behind the truth on this
+    map). The mission's pose track, recorded in the run log's header, is now composed with
+    the start pose; the run log of a seed is the same bytes every time."""
+    import numpy as np
+    import py_trees
+
+    from pico_bt.review.html_viewer import viewer_data
+    from pico_bt.review.runlog import LOG_NAME, read_run_log
+
+    logs = []
+    for k in range(2):
+        py_trees.blackboard.Blackboard.clear()  # as a new process starts (the CLI runs one)
+        options = RunOptions(tree=TREE, seed=0, out=tmp_path / "run", progress=False)
+        summary = run_mission(options, default_registry(), make_io)
+        logs.append((tmp_path / "run" / LOG_NAME).read_bytes())
+        assert summary["success"], summary["result"]
+        if k == 0:
+            names = summary["room_names"]
+    assert logs[0] == logs[1]  # no memory addresses, nothing of the wall clock
+    # the robot names rooms in the order it finds them; the summary gives the map's names
+    assert sorted(names.values()) == ["A", "B", "C", "D", "E"]
+    assert list(names) == ["A", "B", "C", "D", "E"] and names != {n: n for n in names}
+
+    doc, blob = viewer_data(read_run_log(tmp_path / "run" / LOG_NAME))
+    dtypes = {"f32": "<f4", "f64": "<f8"}
+
+    def array(name: str) -> np.ndarray:
+        kind, offset, count = doc["bin"][name]
+        return np.frombuffer(blob, dtype=dtypes[kind], count=count, offset=offset).reshape(-1, 3)
+
+    est, true = array("est"), array("pose")
+    gap = np.hypot(*(est[:, :2] - true[:, :2]).T)
+    assert doc["meta"]["estimate"].endswith("/pose")
+    assert float(np.nanmedian(gap)) < 0.05 and float(np.nanmax(gap)) < 0.1
+    assert [r["name"] for r in doc["rooms"]] == ["A", "B", "C", "D", "E"]
