@@ -13,7 +13,6 @@ from pico_bt.cli.common import (
     mission_registry,
     number_in,
     output_problems,
-    seed,
 )
 from pico_bt.core.files import atomic_path
 from pico_bt.core.problems import InputError, Problem, closest_name
@@ -125,7 +124,7 @@ def add_parser(sub: Any) -> None:
         help="a mission that generates maps (an installed mission's name)",
     )
     gen.add_argument("--style", default="default", help="the mission's map style (default)")
-    gen.add_argument("--seed", type=seed, default=0, help="random seed; a seed repeats a map")
+    gen.add_argument("--seed", type=int, default=0, help="random seed; a seed repeats a map")
     gen.add_argument("-o", "--output", required=True, help="map file to write (YAML)")
     gen.set_defaults(func=cmd_map_generate)
     show = map_sub.add_parser("show", help="draw a map as PNG")

@@ -278,6 +278,8 @@ def run_mission(
         if collisions:
             why.append(f"{collisions} collision{'s' if collisions != 1 else ''}")
         summary["end"] = MISSION_FAILED
+        if summary["failure"] == "none":  # no branch failed: the mission's rules did
+            summary["failure"] = MISSION_FAILED
         summary["result"] = f"{prep.loaded.root.name} finished, but the mission failed: " + (
             "; ".join(why) or "its rules were not met"
         )

@@ -6,7 +6,7 @@ finite and within ``MAX_COORD_M``, and the start inside the building.
 spaced directions: it is inside when more than half of them hit a wall or an object. Seen
 from any point outside the convex hull of the walls, the walls lie within an angle of less
 than 180 degrees, so at most half of the rays can hit them; a start in a room, a hallway or
-an escape room (open only down its exit corridor) sees walls almost all round. The test
+a room with one exit corridor (open only down the corridor) sees walls almost all round. The test
 needs no closed outline, so it suits rasters, EMC JSON maps and hand-drawn maps alike.
 """
 

@@ -1,12 +1,14 @@
 """End to end on the EMC 2019 escape rooms (real course heightmaps from ../shared/data/emc).
 
-The images are not copied into the project: each test writes a raster sidecar (the map
-format's ``image:`` form) in a temporary folder pointing at the shared file, with the finish
-line at the open end of the room's corridor (read off the heightmap walls).
+The images are not copied into the project: each test copies the shared image into a
+temporary folder and writes a raster sidecar (the map format's ``image:`` form) beside it
+(a map names only files under its own folder), with the finish line at the open end of the
+room's corridor (read off the heightmap walls).
 """
 
 from __future__ import annotations
 
+import shutil
 from pathlib import Path
 
 import pytest
@@ -31,11 +33,14 @@ EMC_ROOMS = {
 
 
 def write_sidecar(tmp: Path, image: Path, finish: list[list[float]]) -> Path:
+    # a map may name only files under its own folder (pico_bt.core.confine): the image is
+    # copied beside the sidecar in the temporary folder
+    shutil.copy(image, tmp / image.name)
     doc = {
         "name": f"emc-{image.stem}",
         "description": f"The EMC 2019 escape room {image.name}, started at its origin.",
         "mission": "escape_room",
-        "image": str(image),
+        "image": image.name,
         "annotations": {"finish_line": finish},
     }
     path = tmp / f"{image.stem}.yaml"

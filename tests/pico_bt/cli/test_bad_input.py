@@ -395,6 +395,7 @@ def test_a_tree_success_that_fails_the_mission_never_says_success(
     summary = json.loads((files / "out" / "summary.json").read_text())
     assert code == EXIT_FAILED and summary["success"] is False
     assert summary["end"] == "mission_failed" and "succeeded" not in summary["result"]
+    assert summary["failure"] == "mission_failed"
     assert "the mission failed" in summary["result"] and "past the finish line" in summary["result"]
     assert printed.startswith("FAILED:") and "succeeded" not in printed
     assert (files / "out" / "trajectory.png").is_file()
