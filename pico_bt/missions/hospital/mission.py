@@ -31,12 +31,14 @@ from pico_bt.missions.base import (
     RunResult,
     Score,
 )
-from pico_bt.missions.hospital.scoring import HospitalScore, score_hospital
+from pico_bt.missions.hospital.scoring import HospitalScore, room_names, score_hospital
 from pico_bt.worlds.generation import checked_map
 from pico_bt.worlds.maps import WorldMap
 
 WORLD_MODEL_NAME = "world_model.json"
 WORLD_MODEL_OPTION = "world_model"
+# progress shares: exploring takes about 60 % of a run, returning and parking 20 %
+PROGRESS_EXPLORED, PROGRESS_PARKED = 0.6, 0.8
 
 
 def phase_two_world(world: WorldMap) -> WorldMap:
@@ -61,6 +63,7 @@ def hospital_fields(
     score: HospitalScore = score_hospital(world, model, traj, list(speech or []))
     return {
         "rooms_found": score.rooms_found,
+        "room_names": room_names(world, model),
         "rooms_total": score.rooms_total,
         "parked": score.parked,
         "object_found": score.object_found,
@@ -79,6 +82,19 @@ def succeeded(fields: Mapping[str, Any], *, phase_two_alone: bool) -> bool:
     return phase_one and bool(fields["object_found"])
 
 
+def shortfall(fields: Mapping[str, Any], *, phase_two_alone: bool) -> str | None:
+    """What the run missed of the hospital's success rule, in words (None: nothing)."""
+    missed = []
+    if not phase_two_alone:
+        if fields["rooms_found"] != fields["rooms_total"]:
+            missed.append(f"{fields['rooms_found']} of {fields['rooms_total']} rooms found")
+        if not fields["parked"]:
+            missed.append("not parked against the parking wall")
+    if not fields["object_found"]:
+        missed.append("the object not found")
+    return "; ".join(missed) or None
+
+
 class Hospital(Mission):
     """Explore the hallway and its rooms, park backwards, then find the object."""
 
@@ -90,6 +106,7 @@ class Hospital(Mission):
     time_limit_s: ClassVar[float] = 600.0
     summary_fields: ClassVar[tuple[str, ...]] = (
         "rooms_found",
+        "room_names",
         "rooms_total",
         "parked",
         "object_found",
@@ -124,14 +141,41 @@ class Hospital(Mission):
             getattr(result.truth, "trajectory", None),
             result.speech,
         )
+        alone = result.files.given(WORLD_MODEL_OPTION) is not None
         ok = (
             result.tree_succeeded
             and result.collisions == 0
-            and succeeded(
-                fields, phase_two_alone=result.files.given(WORLD_MODEL_OPTION) is not None
-            )
+            and succeeded(fields, phase_two_alone=alone)
         )
-        return Score(fields, ok)
+        return Score(fields, ok, None if ok else shortfall(fields, phase_two_alone=alone))
+
+    def progress(self, blackboard: Mapping[str, Any]) -> tuple[float | None, str]:
+        """Exploration by rooms explored of the rooms known (the robot does not know how many
+        there are), then the return and parking, then the search."""
+        phase = blackboard.get(keys.PHASE) or ""
+        model = final_world_model(blackboard)
+        rooms = [r for r in model.rooms if r.kind == "room"] if model is not None else []
+        explored = sum(r.explored for r in rooms)
+        if phase == "explore hospital":
+            share = explored / len(rooms) if rooms else 0.0
+            return PROGRESS_EXPLORED * share, f"{explored}/{len(rooms)} known rooms explored"
+        if phase == "return to init":
+            return PROGRESS_EXPLORED, f"{explored} rooms explored; returning to park"
+        if phase == "go to room":
+            return PROGRESS_PARKED, "searching for the object"
+        return None, ""
+
+    def check_map(self, world: WorldMap) -> list[str]:
+        """A hospital is scored by its annotated rooms, its parking wall and its object."""
+        ann = world.annotations
+        missing = []
+        if not ann.rooms:
+            missing.append("it has no 'annotations: rooms:' (the rooms to find)")
+        if ann.parking_wall is None:
+            missing.append("it has no 'annotations: parking_wall:' (the wall to park against)")
+        if not any(o.appears == "after_parking" for o in world.objects):
+            missing.append("it has no object with 'appears: after_parking' (the object to find)")
+        return missing
 
     def finish(self, files: RunFiles, board: Mapping[str, Any]) -> None:
         """Write the final world model (with the mapped walls) to ``OUT/world_model.json``."""
