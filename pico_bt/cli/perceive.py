@@ -5,6 +5,7 @@ line a scan, a picture and a summary in ``--out``."""
 from __future__ import annotations
 
 import argparse
+import os
 import time
 from pathlib import Path
 from typing import Any
@@ -18,13 +19,28 @@ def _default_out(recording: Path) -> Path:
     return Path("runs") / f"perceive-{name}"
 
 
+def _out_problem(out: Path) -> str | None:
+    """Why ``out`` cannot be the output folder (checked before any work), or None."""
+    if out.exists() and not out.is_dir():
+        return "is a file; give a folder"
+    folder = out if out.is_dir() else out.parent
+    while not folder.exists() and folder != folder.parent:
+        folder = folder.parent  # the nearest existing folder: the rest is created
+    if not folder.is_dir():
+        return f"cannot write: '{folder}' is not a folder"
+    if not os.access(folder, os.W_OK | os.X_OK):
+        return f"cannot write: permission denied in '{folder}'"
+    return None
+
+
 def cmd_perceive(args: argparse.Namespace) -> int:
     from pico_bt.recordings import open_recording
     from pico_bt.recordings.perceive import perceive_recording
 
     out = Path(args.out) if args.out else _default_out(Path(args.recording))
-    if out.exists() and not out.is_dir():
-        return bad_input(InputError([Problem(str(out), None, "--out", "is a file; give a folder")]))
+    problem = _out_problem(out)
+    if problem is not None:
+        return bad_input(InputError([Problem(str(out), None, "--out", problem)]))
     try:
         rec = open_recording(args.recording, args.topic, args.odom_topic)
     except InputError as exc:

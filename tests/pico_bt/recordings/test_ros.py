@@ -129,3 +129,15 @@ def test_odometry_is_interpolated_at_the_scan_times() -> None:
     assert abs(out[0].a) == pytest.approx(math.pi, abs=1e-9)  # the short way round
     assert out[1] is not None and out[1].x == 1.0  # 0.4 s past the last: nearest
     assert out[2] is None  # too far from any odometry
+
+
+def test_an_output_folder_that_cannot_be_made_is_refused_first(tmp_path, capsys) -> None:
+    d = simulated_drive("emc2018", seconds=1.0)
+    path = write_bag(d, tmp_path / "d.bag", "ros1")
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    assert main(["perceive", str(path), "--out", str(blocker)]) == 2
+    assert main(["perceive", str(path), "--out", str(blocker / "sub")]) == 2
+    err = capsys.readouterr().err
+    assert "is a file" in err and "is not a folder" in err
+    assert blocker.read_text() == "x"
