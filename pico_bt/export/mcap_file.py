@@ -93,6 +93,43 @@ def transform(t: float, parent: str, child: str, p: Pose) -> dict[str, Any]:
     }
 
 
+# The frequent small messages as text templates (``%r`` of a float is its JSON form, as
+# ``json.dumps`` writes it): five times faster than building and encoding a dict each.
+_STAMP = '{"sec":%d,"nsec":%d}'
+_POSE = '{"position":{"x":%r,"y":%r,"z":0.0},"orientation":{"x":0.0,"y":0.0,"z":%r,"w":%r}}'
+_POSE_IN_FRAME = '{"timestamp":%s,"frame_id":"%s","pose":%s}'
+_TRANSFORM = (
+    '{"timestamp":%s,"parent_frame_id":"%s","child_frame_id":"%s",'
+    '"translation":{"x":%r,"y":%r,"z":0.0},"rotation":{"x":0.0,"y":0.0,"z":%r,"w":%r}}'
+)
+_COMMAND = '{"timestamp":%s,"vx":%r,"vy":%r,"va":%r,"blind_reverse":%s}'
+_STATUS = '{"timestamp":%s,"tick":%d,"statuses":"%s","ticked":[%s]}'
+
+
+def stamp_text(t: float) -> str:
+    return _STAMP % divmod(ns(t), NS_PER_S)
+
+
+def pose_in_frame_text(t: float, frame: str, p: Pose) -> str:
+    """A foxglove.PoseInFrame (``frame`` a plain name: no JSON escaping needed)."""
+    h = float(p[2]) / 2.0
+    pose = _POSE % (float(p[0]), float(p[1]), math.sin(h), math.cos(h))
+    return _POSE_IN_FRAME % (stamp_text(t), frame, pose)
+
+
+def transform_text(t: float, parent: str, child: str, p: Pose) -> str:
+    h = float(p[2]) / 2.0
+    return _TRANSFORM % (
+        stamp_text(t),
+        parent,
+        child,
+        float(p[0]),
+        float(p[1]),
+        math.sin(h),
+        math.cos(h),
+    )
+
+
 def ranges_json(ranges: np.ndarray) -> str:
     """The JSON array of a scan's ranges (module docstring)."""
     r = np.asarray(ranges, dtype=np.float64)
@@ -239,12 +276,13 @@ def _write_series(out: _Out, series: RunSeries) -> None:
     # every message in time order: (time, order, (topic, schema, body)); the transforms of
     # one time go in one FrameTransforms message
     items: list[tuple[float, int, Any]] = []
-    tf: dict[float, list[dict[str, Any]]] = {}
+    tf: dict[float, list[str]] = {}
 
     def pose_msg(topic: str, t: float, frame: str, child: str, p: Pose, order: int) -> None:
-        body = {"timestamp": stamp(t), "frame_id": frame, "pose": pose_json(p)}
-        items.append((t, order, (topic, fs.POSE_IN_FRAME, body)))
-        tf.setdefault(t, []).append(transform(t, frame, child, p))
+        items.append(
+            (t, order, (topic, fs.POSE_IN_FRAME, pose_in_frame_text(t, frame, p).encode()))
+        )
+        tf.setdefault(t, []).append(transform_text(t, frame, child, p))
 
     for s in series.scans:
         items.append((s.timestamp, 0, ("/scan", fs.LASER_SCAN, scan_json(s, scan_frame))))
@@ -255,19 +293,20 @@ def _write_series(out: _Out, series: RunSeries) -> None:
     for t, p in series.localised:
         pose_msg("/pose/localised", t, "start", "base_link", p, 3)
     for t, transforms in tf.items():
-        items.append((t, 4, ("/tf", fs.FRAME_TRANSFORMS, {"transforms": transforms})))
+        body = ('{"transforms":[' + ",".join(transforms) + "]}").encode()
+        items.append((t, 4, ("/tf", fs.FRAME_TRANSFORMS, body)))
     for t, c in series.commands:
-        body = {
-            "timestamp": stamp(t),
-            "vx": c.vx,
-            "vy": c.vy,
-            "va": c.va,
-            "blind_reverse": c.blind_reverse,
-        }
-        items.append((t, 5, ("/command", fs.COMMAND, body)))
+        text = _COMMAND % (
+            stamp_text(t),
+            float(c.vx),
+            float(c.vy),
+            float(c.va),
+            "true" if c.blind_reverse else "false",
+        )
+        items.append((t, 5, ("/command", fs.COMMAND, text.encode())))
     for t, tick, codes, ticked in series.statuses:
-        body = {"timestamp": stamp(t), "tick": tick, "statuses": codes, "ticked": ticked}
-        items.append((t, 6, ("/tree/status", fs.TREE_STATUS, body)))
+        text = _STATUS % (stamp_text(t), tick, codes, ",".join(map(str, ticked)))
+        items.append((t, 6, ("/tree/status", fs.TREE_STATUS, text.encode())))
     for t, text in series.speech:
         items.append((t, 7, ("/speech", fs.LOG, _log(t, "INFO", text, "speech"))))
     for t, ev in series.events:
@@ -275,8 +314,11 @@ def _write_series(out: _Out, series: RunSeries) -> None:
         level = "WARNING" if kind == "contact" and not ev.get("parking") else "INFO"
         msg = json.dumps({k: v for k, v in ev.items() if k != "kind"}, separators=(",", ":"))
         items.append((t, 8, ("/events", fs.LOG, _log(t, level, msg, kind))))
-    items.sort(key=lambda it: (it[1] != 0, it[0], it[1]))  # scans first (module docstring)
-    for t, _, (topic, schema, body) in items:
+    # scans first (module docstring), then by time; the position breaks ties
+    keyed = [(order != 0, t, order, k) for k, (t, order, _) in enumerate(items)]
+    keyed.sort()
+    for _, t, _, k in keyed:
+        topic, schema, body = items[k][2]
         out.write(topic, schema, t, body)
 
 
