@@ -27,6 +27,7 @@ ALLOWED: dict[str, set[str]] = {
     "trees": {"core", "worlds"},
     "missions": {"core", "perception", "mapping", "worlds", "control"},
     "runtime": {"core", "control"},
+    "robots": {"core"},
     "behaviours": {"core", "perception", "mapping", "worlds", "control", "trees"},
     "review": {"core", "worlds", "trees", "runtime", "missions"},
     "session": {

@@ -5,7 +5,7 @@ failed; 2 bad input (tree, map, world model, options), with a message naming the
 and the place, and nothing overwritten.
 
 This package is the composition root, the top of the house: the one place that picks the
-behaviours, the missions and the IO (the simulator). It may import everything; nothing
+behaviours, the missions and the IO (the simulator or a robot). It may import everything; nothing
 imports it. A new command is a module with ``add_parser(subparsers)`` listed in ``COMMANDS``.
 """
 
@@ -21,7 +21,7 @@ from pico_bt.cli.common import EXIT_BAD_INPUT, EXIT_FAILED, EXIT_OK
 __all__ = ["EXIT_BAD_INPUT", "EXIT_FAILED", "EXIT_OK", "build_parser", "main"]
 
 # one module per command, in the order ``pico-bt --help`` lists them
-COMMANDS = ("run", "render", "replay", "validate", "maps", "schema")
+COMMANDS = ("run", "render", "replay", "validate", "maps", "schema", "sim")
 
 
 def _version() -> str:

@@ -1,4 +1,5 @@
-"""``pico-bt run TREE``: a mission against the simulator (``specs/cli.md``)."""
+"""``pico-bt run TREE``: a mission against the simulator, or a robot over rosbridge with
+``--robot NAME|FILE --bridge ws://HOST:PORT`` (``specs/cli.md``)."""
 
 from __future__ import annotations
 
@@ -67,9 +68,10 @@ def cmd_run(args: argparse.Namespace) -> int:
     problems: list[Problem] = []
     try:
         tree_path = resolve_tree(args.tree, missions)
+        robot = robot_profile(args)
     except InputError as exc:
         return bad_input(exc)
-    if args.profile not in PROFILES:
+    if robot is None and args.profile not in PROFILES:
         problems.append(
             Problem(
                 "--profile",
@@ -95,7 +97,7 @@ def cmd_run(args: argparse.Namespace) -> int:
         tree=tree_path,
         map=Path(args.map) if args.map else None,
         seed=args.seed,
-        profile=args.profile,
+        profile=args.profile if robot is None else f"robot:{robot.name}",
         out=out,
         inputs={"world_model": Path(args.world_model)} if args.world_model else {},
         log=not args.no_log,
@@ -103,21 +105,60 @@ def cmd_run(args: argparse.Namespace) -> int:
         tick_hz=args.tick_hz,
         progress=not args.quiet,
     )
+    opened: list[Any] = []
+    make_io = make_sim_io if robot is None else robot_io_factory(args, robot, opened)
     try:
-        summary = run_mission(options, behaviour_registry(), make_sim_io, missions)
+        summary = run_mission(options, behaviour_registry(), make_io, missions)
     except InputError as exc:
         return bad_input(exc)
+    finally:
+        for io in opened:  # zero velocity, then close: at the end, on an error and on Ctrl-C
+            io.close()
     ok = bool(summary["success"])
     word = "SUCCESS" if ok else "FAILED"
+    clearance = summary["min_clearance_m"]
     print(
         f"{word}: {summary['result']} (sim {summary['sim_time_s']:.1f} s, wall {summary['wall_time_s']:.2f} s, "
-        f"collisions {summary['collisions']}, min clearance {summary['min_clearance_m']:.3f} m) -> {out}"
+        f"collisions {summary['collisions']}, min clearance "
+        f"{'-' if clearance is None else f'{clearance:.3f}'} m) -> {out}"
     )
     return EXIT_OK if ok else EXIT_FAILED
 
 
+def robot_profile(args: argparse.Namespace) -> Any:
+    """The robot profile of ``--robot`` (None: the simulator); both or neither of
+    ``--robot`` and ``--bridge``."""
+    if args.robot is None and args.bridge is None:
+        return None
+    if args.robot is None or args.bridge is None:
+        given, missing = (
+            ("--robot", "--bridge ws://HOST:9090")
+            if args.bridge is None
+            else ("--bridge", "--robot NAME|FILE")
+        )
+        raise InputError([Problem(given, None, "", f"a robot run needs {missing} too")])
+    from pico_bt.robots.bridge import parse_bridge_url
+    from pico_bt.robots.profiles import load_profile
+
+    parse_bridge_url(args.bridge)  # refused before anything else happens
+    return load_profile(args.robot)
+
+
+def robot_io_factory(args: argparse.Namespace, robot: Any, opened: list[Any]) -> Any:
+    """An IO factory that connects to the robot (the map, profile and seed are the
+    simulator's business); what it opens goes into ``opened`` for the caller to close."""
+    from pico_bt.robots.bridge import BridgeIO
+
+    def make_io(world: Any, profile: str, seed: int) -> Any:
+        io = BridgeIO.open(args.bridge, robot, ready_timeout_s=args.ready_timeout)
+        opened.append(io)
+        return io
+
+    return make_io
+
+
 def add_parser(sub: Any) -> None:
-    run = sub.add_parser("run", help="run a mission tree against the simulator")
+    run = sub.add_parser("run", help="run a mission tree against the simulator or a robot")
     run.add_argument(
         "tree", help="the mission tree: a YAML file, a bundled tree's name or a mission's name"
     )
@@ -138,6 +179,17 @@ def add_parser(sub: Any) -> None:
     )
     run.add_argument(
         "--tick-hz", type=float, default=None, help="override the tree's tick rate, Hz"
+    )
+    run.add_argument(
+        "--robot",
+        help="run on a robot: a bundled robot profile (pico, hero, rosbot) or a profile file",
+    )
+    run.add_argument("--bridge", help="with --robot: the robot's rosbridge, ws://HOST:9090")
+    run.add_argument(
+        "--ready-timeout",
+        type=float,
+        default=None,
+        help="with --robot: wait this long for a fresh scan and odometry, s (default: the profile's)",
     )
     run.add_argument("--quiet", action="store_true", help="no progress line")
     run.add_argument("--force", action="store_true", help="overwrite a previous run in --out")

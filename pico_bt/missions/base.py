@@ -11,7 +11,8 @@ as Nav2 loads its behaviour-tree nodes and planners as plug-ins by name:
 * what it puts on the blackboard before the first tick (by default: those paths);
 * the world the IO simulates (phase 2 of the hospital starts with the hidden object placed);
 * its summary fields, success rule and scoring against the map's annotations, from ground
-  truth only (``RunResult``);
+  truth only (``RunResult``); a run on a robot has none (``truth`` is None): its fields are
+  then None, never guessed, and success is the tree's own verdict;
 * extra pose tracks for the run picture (a blackboard key holding a pose in the start frame);
 * optionally a map generator (``pico-bt map generate --mission NAME``) and a lower bound on
   the mission's path length (benchmarks report the ratio to it).
@@ -82,8 +83,8 @@ class RunResult:
     world: WorldMap  # the map as loaded (annotations included)
     files: RunFiles
     tree_succeeded: bool  # the root ended with SUCCESS
-    collisions: int
-    truth: GroundTruth
+    collisions: int | None  # None without ground truth
+    truth: GroundTruth | None  # None: a robot, no ground truth (score fields are then None)
     speech: Sequence[tuple[float, str]]  # (IO time, text)
     blackboard: Mapping[str, Any]  # the final blackboard (key -> value)
 
@@ -155,8 +156,8 @@ class Mission:
 
     def score(self, result: RunResult) -> Score:
         """Summary fields and success from ground truth (default: the tree succeeded without
-        a collision)."""
-        return Score({}, result.tree_succeeded and result.collisions == 0)
+        a collision; without truth, the tree succeeded)."""
+        return Score({}, result.tree_succeeded and not result.collisions)
 
     def finish(self, files: RunFiles, board: Mapping[str, Any]) -> None:
         """Write the mission's final files into the run folder (default: nothing)."""

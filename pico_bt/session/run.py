@@ -1,7 +1,9 @@
 """One ``pico-bt run``: load, simulate, score, and write what a run writes (``specs/cli.md``).
 
-The IO is given by the caller (the CLI picks the simulator), so this module does not
-import ``sim``; it needs of the IO only ``RobotIO`` plus a ``GroundTruth`` for scoring.
+The IO is given by the caller (the CLI picks the simulator or a robot), so this module
+does not import ``sim``; it needs of the IO only ``RobotIO``, and its ``truth`` (a
+``GroundTruth``) for scoring when it has one: a robot has none (``truth`` absent or None),
+and its ground-truth summary fields are ``null``, never invented.
 What differs between missions (files, blackboard seeding, scoring, success, tracks) comes
 from the run's ``Mission`` plug-in (``pico_bt.missions``), found by name in the registry the
 caller passes; this module names none.
@@ -19,8 +21,9 @@ import numpy as np
 import py_trees
 
 from pico_bt.core.geometry import compose
+from pico_bt.core.io import RobotIO
 from pico_bt.core.problems import InputError, Problem
-from pico_bt.core.truth import GroundTruth, SimulatedIO
+from pico_bt.core.truth import GroundTruth
 from pico_bt.missions.base import Mission, RunFiles, RunResult
 from pico_bt.missions.registry import MissionRegistry, default_missions
 from pico_bt.runtime.runner import (
@@ -36,7 +39,13 @@ from pico_bt.trees.loader import load_tree
 from pico_bt.trees.shapes import LoadedTree
 from pico_bt.worlds.maps import WorldMap, load_map
 
-IOFactory = Callable[[WorldMap, str, int], SimulatedIO]
+IOFactory = Callable[[WorldMap, str, int], RobotIO]  # its ``truth``, if any, is for scoring
+NO_TRUTH_NOTE = "(no ground truth: the tree's own verdict)"
+
+
+def truth_of(io: RobotIO) -> GroundTruth | None:
+    """The IO's ground truth (a simulator's), or None (a robot)."""
+    return getattr(io, "truth", None)
 
 
 @dataclass(frozen=True)
@@ -148,7 +157,9 @@ def run_mission(
         odom = info.snapshot.odometry
         if odom is not None:
             estimated.append(compose(start, (odom.x, odom.y, odom.a)))  # start frame -> map
-        true_track.append(tuple(io.truth.pose))  # type: ignore[arg-type]
+        truth = truth_of(io)
+        if truth is not None:
+            true_track.append(tuple(truth.pose))  # type: ignore[arg-type]
         for track, points in zip(mission.tracks, extra, strict=True):
             pose = storage.get(track.key)
             if pose is not None:
@@ -176,9 +187,9 @@ def run_mission(
                 tick_hz=prep.tick_hz,
                 time_limit_s=prep.time_limit_s,
             ),
-            pose=lambda: io.truth.pose,
+            pose=lambda: truth.pose if (truth := truth_of(io)) is not None else None,
             speech=(lambda: speech.lines) if speech is not None else None,
-            contacts=lambda: getattr(io.truth, "contacts", ()),
+            contacts=lambda: getattr(truth_of(io), "contacts", ()),
         )
     # --- end run log ---
     progress = Progress(options.progress, prep.time_limit_s)
@@ -196,14 +207,15 @@ def run_mission(
 
     board = dict(storage)
     speech_record = getattr(io, "speech", None)
-    summary = summarise(options, prep, outcome, io.truth, wall)
+    truth = truth_of(io)
+    summary = summarise(options, prep, outcome, truth, wall)
     score = mission.score(
         RunResult(
             world=prep.world,
             files=files,
             tree_succeeded=outcome.end == EndReason.SUCCESS,
-            collisions=int(io.truth.collisions),
-            truth=io.truth,
+            collisions=summary["collisions"],
+            truth=truth,
             speech=list(getattr(speech_record, "lines", []) or []),
             blackboard=board,
         )
@@ -212,6 +224,8 @@ def run_mission(
     summary["success"] = bool(score.success)
     if score.note:
         summary["result"] += f" {score.note}"
+    if truth is None:
+        summary["result"] += f" {NO_TRUTH_NOTE}"
     collisions = summary["collisions"]
     if outcome.end == EndReason.SUCCESS and collisions:
         summary["result"] += f" (with {collisions} collision{'s' if collisions != 1 else ''})"
@@ -236,9 +250,14 @@ def run_mission(
 
 
 def summarise(
-    options: RunOptions, prep: PreparedRun, outcome: RunOutcome, truth: GroundTruth, wall: float
+    options: RunOptions,
+    prep: PreparedRun,
+    outcome: RunOutcome,
+    truth: GroundTruth | None,
+    wall: float,
 ) -> dict[str, Any]:
-    """The summary fields every run has (``specs/cli.md``); the mission adds its own."""
+    """The summary fields every run has (``specs/cli.md``); the mission adds its own. Without
+    ground truth (a robot) its fields are None."""
     return {
         "success": False,
         "mission": prep.mission.name,
@@ -253,9 +272,9 @@ def summarise(
         "wall_time_s": round(wall, 3),
         "realtime_factor": round(outcome.sim_time / wall, 1) if wall > 0 else None,
         "ticks": outcome.ticks,
-        "collisions": int(truth.collisions),
-        "min_clearance_m": round(float(truth.min_clearance), 4),
-        "distance_m": round(float(truth.distance), 3),
+        "collisions": int(truth.collisions) if truth is not None else None,
+        "min_clearance_m": round(float(truth.min_clearance), 4) if truth is not None else None,
+        "distance_m": round(float(truth.distance), 3) if truth is not None else None,
     }
 
 

@@ -29,6 +29,8 @@ class EscapeRoom(Mission):
     map_styles: ClassVar[tuple[str, ...]] = ("default",)
 
     def score(self, result: RunResult) -> Score:
+        if result.truth is None:  # a robot: nobody knows where it is
+            return Score({"escaped": None}, result.tree_succeeded)
         x, y, _ = result.truth.pose
         escaped = past_finish_line(result.world, x, y)
         note = (

@@ -118,6 +118,8 @@ class Hospital(Mission):
         return phase_two_world(world) if files.given(WORLD_MODEL_OPTION) else world
 
     def score(self, result: RunResult) -> Score:
+        if result.truth is None:  # a robot: its rooms, parking and object are not known
+            return Score(dict.fromkeys(self.summary_fields), result.tree_succeeded)
         fields = hospital_fields(
             result.world,
             final_world_model(result.blackboard),

@@ -192,7 +192,7 @@ class TickRecorder:
     """Builds a ``TickRecord`` after every tick of a tree: its visitor sees each node as it
     is ticked; ``record`` reads the rest (the tree now, the blackboard, the IO accessors).
 
-    ``pose``: the simulator's true pose now; ``speech``: the IO's spoken lines so far
+    ``pose``: the simulator's true pose now (None: a robot, no truth); ``speech``: the IO's spoken lines so far
     (``(time, text)``); ``contacts``: its contact events so far (objects with ``time``,
     ``x``, ``y``, ``label``, ``parking``). Each is read after every tick and only what is
     new is kept.
@@ -203,7 +203,7 @@ class TickRecorder:
         root: Behaviour,
         *,
         sources: Mapping[UUID, NodeSource] | None = None,
-        pose: Callable[[], Sequence[float]] | None = None,
+        pose: Callable[[], Sequence[float] | None] | None = None,
         speech: Callable[[], Sequence[tuple[float, str]]] | None = None,
         contacts: Callable[[], Sequence[Any]] | None = None,
     ) -> None:
@@ -310,8 +310,8 @@ class TickRecorder:
                 )
             self._contacts_seen = len(contacts)
         pose = None
-        if self.pose is not None:
-            p = self.pose()
+        p = self.pose() if self.pose is not None else None
+        if p is not None:
             pose = (float(p[0]), float(p[1]), float(p[2]))
         return TickRecord(
             tick=tick,
@@ -399,7 +399,7 @@ class RunLogWriter:
         *,
         sources: Mapping[UUID, NodeSource] | None = None,
         header: Mapping[str, Any] | None = None,
-        pose: Callable[[], Sequence[float]] | None = None,
+        pose: Callable[[], Sequence[float] | None] | None = None,
         speech: Callable[[], Sequence[tuple[float, str]]] | None = None,
         contacts: Callable[[], Sequence[Any]] | None = None,
         keep: bool = False,
