@@ -8,7 +8,7 @@ scoring, the ground
 truth (``std_msgs/String``, JSON, on ``pico_bt.core.rosmsg.GROUND_TRUTH_TOPIC``), and takes
 the base reference (``geometry_msgs/Twist``) and speech (``std_msgs/String``) on the topics
 a robot profile names (``ServedTopics``). A client cannot tell it from a robot, but for the
-truth topic.
+truth topic (``publish_truth=False`` leaves it out: exactly a robot).
 
 Two clocks:
 
@@ -135,6 +135,7 @@ class SimServer:
         port: int = DEFAULT_PORT,
         lockstep: bool = False,
         step_s: float = DEFAULT_STEP_S,
+        publish_truth: bool = True,
         log: Callable[[str], None] | None = None,
     ) -> None:
         if not (step_s > 0.0 and math.isfinite(step_s)):
@@ -145,6 +146,7 @@ class SimServer:
         self.port = port
         self.lockstep = lockstep
         self.step_s = step_s
+        self.publish_truth = publish_truth
         self.stats = ServerStats()
         self._log = log or (lambda _text: None)
         self._clients: set[_Client] = set()
@@ -348,7 +350,8 @@ class SimServer:
                     odom, t.odometry_frame, t.base_frame, t.ros, self._next(t.odometry.name)
                 ),
             )
-            self._send(rosmsg.GROUND_TRUTH_TOPIC, rosmsg.string(json.dumps(self._truth())))
+            if self.publish_truth:
+                self._send(rosmsg.GROUND_TRUTH_TOPIC, rosmsg.string(json.dumps(self._truth())))
         effort = self.sim.read_control_effort()
         if effort is not None:
             self._send(

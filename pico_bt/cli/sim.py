@@ -122,6 +122,7 @@ def cmd_serve(args: argparse.Namespace) -> int:
         port=args.port,
         lockstep=args.lockstep,
         step_s=args.step,
+        publish_truth=not args.no_truth,
         log=(lambda text: print(text, file=sys.stderr)) if args.verbose else None,
     )
     clock = f"lock-step, {args.step:g} s per base reference" if args.lockstep else "real time"
@@ -170,6 +171,11 @@ def add_parser(sub: Any) -> None:
     )
     serve.add_argument(
         "--step", type=float, default=DEFAULT_STEP_S, help="with --lockstep: seconds per step"
+    )
+    serve.add_argument(
+        "--no-truth",
+        action="store_true",
+        help="do not publish the ground truth (clients see exactly what a robot gives)",
     )
     serve.add_argument("--verbose", action="store_true", help="log connections and errors")
     serve.set_defaults(func=cmd_serve)

@@ -130,6 +130,7 @@ class BridgeIO:
         self.speech = SpeechLog()
         self.stale_stops = 0  # commands replaced by zero because the scan was stale
         self.commands_sent = 0
+        self.last_sent: tuple[float, float, float] | None = None  # the last base reference
         self.bad_messages = 0
         self.bumper_presses = 0
         self._warn = warn or (lambda text: print(f"warning: {text}", file=sys.stderr))
@@ -446,6 +447,7 @@ class BridgeIO:
         if self._ros.is_connected:
             self._cmd.publish(roslibpy.Message(rosmsg.twist(vx, vy, va)))
             self.commands_sent += 1
+            self.last_sent = (vx, vy, va)
 
     def speak(self, text: str) -> None:
         import roslibpy
@@ -510,8 +512,9 @@ class BridgeIO:
 
     def close(self) -> None:
         """Send zero velocity, then close the connection (idempotent). The stop goes out
-        before the closing handshake on the same connection, so it reached the bridge when
-        the connection is closed."""
+        before the closing handshake on the same connection, so it has reached the bridge
+        when the connection is closed; on a simulated clock (a lock-step simulator) this
+        also waits until the clock has moved past it, i.e. until it was applied."""
         if self._closed.is_set():
             return
         self._closed.set()
@@ -520,7 +523,11 @@ class BridgeIO:
         factory = self._ros.factory
         try:
             if self._ros.is_connected:
+                before = self._sim.now()
                 self._publish_twist(0.0, 0.0, 0.0)
+                if self._clock is self._sim:
+                    with self._cond:
+                        self._cond.wait_for(lambda: self._sim.now() > before, CLOSE_TIMEOUT_S)
                 self._ros.close(timeout=CLOSE_TIMEOUT_S)
                 self._disconnected.wait(CLOSE_TIMEOUT_S)
         finally:
