@@ -33,7 +33,7 @@ import math
 import sys
 import threading
 import time
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 from urllib.parse import urlparse
@@ -538,10 +538,3 @@ class BridgeIO:
 
     def __exit__(self, *exc: object) -> None:
         self.close()
-
-
-def topics_of(profile: RobotProfile) -> Sequence[str]:
-    """Every topic a profile names (for messages and docs)."""
-    t = profile.topics
-    specs = [t.laser, t.odometry, t.base_reference, t.speech, t.door, t.clock, *t.bumpers]
-    return [s.topic for s in specs if s is not None]
