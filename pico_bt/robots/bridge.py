@@ -498,6 +498,11 @@ class BridgeIO:
         return self._truth
 
     @property
+    def uses_sim_time(self) -> bool:
+        """The run follows the robot's ``/clock`` (else the laptop's clock)."""
+        return self._clock is self._sim
+
+    @property
     def stop_reason(self) -> str | None:
         if self._disconnected.is_set() and not self._closed.is_set():
             return f"the connection to {self.url} was lost"

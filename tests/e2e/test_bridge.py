@@ -153,3 +153,26 @@ def test_sim_serve_refuses_bad_options(
 ) -> None:
     assert main(["sim", "serve", *args]) == EXIT_BAD_INPUT
     assert words in capsys.readouterr().err
+
+
+def test_ctrl_c_during_a_robot_run_stops_the_base(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from pico_bt.runtime.runner import MissionRunner
+
+    step = MissionRunner.step
+    with served(ESCAPE_MAP) as server:
+        moving: list[tuple[float, float, float]] = []
+
+        def interrupted_at_tick_20(self: MissionRunner) -> Any:
+            if self.ticks == 20:
+                moving.append(server.sim.command)  # what the base does when Ctrl-C comes
+                raise KeyboardInterrupt
+            return step(self)
+
+        monkeypatch.setattr(MissionRunner, "step", interrupted_at_tick_20)
+        code = main(["run", "escape_room", "--robot", "pico", "--bridge", server.url,
+                     "--out", str(tmp_path), "--quiet"])  # fmt: skip
+        assert code == 130  # interrupted
+        assert moving and moving[0] != (0.0, 0.0, 0.0)
+        assert server.sim.command == (0.0, 0.0, 0.0)

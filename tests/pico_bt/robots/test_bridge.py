@@ -170,3 +170,18 @@ def test_a_lost_connection_stops_the_run() -> None:
             assert not io.ok() and "lost" in (io.stop_reason or "")
         finally:
             io.close()
+
+
+def test_against_a_real_time_robot_the_laptops_clock_is_followed() -> None:
+    with served(lockstep=False) as server, BridgeIO.open(server.url, PICO) as io:
+        assert not io.uses_sim_time  # no /clock: a robot
+        stamps = []
+        for _ in range(3):
+            io.send_base_reference(0.0, 0.0, 0.2)
+            io.sleep(0.1)  # a real 0.1 s: the robot's world moves on its own
+            scan = io.read_laser_data()
+            if scan is not None:
+                stamps.append(scan.timestamp)
+            assert io.scan_age() < PICO.stale_scan_s
+        assert len(stamps) >= 2 and stamps == sorted(stamps)
+        assert abs(io.now() - stamps[-1]) < PICO.stale_scan_s  # stamps carried to our clock
