@@ -1,28 +1,32 @@
-"""What the rosbridge costs per tick: the same runs direct on the simulator and over the bridge.
+"""What the rosbridge costs per tick: the simulator direct and served over rosbridge, side by side.
 
-Each bundled mission's default run (seed 0, the realistic profile) two ways:
+1. The cost per tick (the target: <= 2 ms added). A control loop without a tree (read the
+   scan, odometry and effort; send a command; wait one 0.1 s period, as ``MissionRunner``
+   does) runs against ``SimIO`` in the process and against ``pico-bt sim serve --lockstep``
+   in its own process through ``BridgeIO`` on loopback, in ``BLOCKS`` alternating blocks of
+   ``TICKS`` ticks, so both see the same load on a shared machine. It prints the median
+   wall time and CPU time (both processes) per tick of each, what the bridge adds and the
+   ratio. Wall time is what the target is about; CPU time is what the bridge costs whatever
+   else runs on the machine (each tick hands over between processes and threads four
+   times, and a loaded machine makes each handover wait for a core).
+2. The missions end to end: each bundled mission's default run (seed 0) direct and over the
+   bridge, as ``pico-bt run TREE --robot pico --bridge ws://127.0.0.1:PORT`` does: ticks,
+   sim time, wall time per tick, the ratio, and whether it succeeded (scored on the ground
+   truth the server publishes).
 
-* direct: ``pico-bt run TREE`` (``SimIO`` in the process);
-* over the bridge: ``pico-bt sim serve --lockstep`` in its own process (as a user runs it)
-  and the tree through ``BridgeIO`` on loopback, as ``pico-bt run TREE --robot pico
-  --bridge ws://127.0.0.1:PORT`` does.
-
-It prints, side by side, wall time per tick (the run loop, from the summary) and CPU time
-per tick (both processes, setup included), what the bridge adds to each (target: <= 2 ms of
-wall time per tick) and the ratio to the direct run, and whether each run succeeded. Each
-figure is the best of ``REPEATS`` runs: the machine may be shared, and noise only adds.
 Run: ``python bench/bench_bridge.py`` (a few minutes; Linux, for the server's CPU time).
 """
 
 from __future__ import annotations
 
 import os
+import statistics
 import subprocess
 import sys
 import tempfile
 import time
-from collections.abc import Callable
-from dataclasses import dataclass
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -30,15 +34,81 @@ import py_trees
 
 from pico_bt.cli.common import behaviour_registry, make_sim_io, mission_registry
 from pico_bt.cli.sim import resolve_map
+from pico_bt.core.io import RobotIO
 from pico_bt.robots.bridge import BridgeIO
 from pico_bt.robots.profiles import load_profile
 from pico_bt.session.run import RunOptions, run_mission
+from pico_bt.sim.simio import SimIO
+from pico_bt.worlds.maps import load_map
 
 ROOT = Path(__file__).resolve().parent.parent
 TREES = ("escape_room", "hospital")
 ROBOT = "pico"
 TARGET_MS = 2.0
-REPEATS = 3
+TICKS = 300  # per block
+BLOCKS = 5  # per side, alternating
+PERIOD_S = 0.1
+
+
+def cpu_s(pid: int) -> float:
+    """User + system CPU time of a process so far (Linux ``/proc``), s."""
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+@contextmanager
+def server_process(map_path: Path) -> Iterator[tuple[str, int]]:
+    cmd = [sys.executable, "-m", "pico_bt", "sim", "serve", "--lockstep", "--port", "0"]
+    cmd += ["--robot", ROBOT, "--map", str(map_path), "--seed", "0"]
+    server = subprocess.Popen(cmd, stdout=subprocess.PIPE, text=True)
+    try:
+        assert server.stdout is not None
+        line = server.stdout.readline()  # "serving ... on ws://127.0.0.1:PORT (...)"
+        yield next(w for w in line.split() if w.startswith("ws://")), server.pid
+    finally:
+        server.terminate()
+        server.wait(10)
+
+
+def block(io: RobotIO, server_pid: int | None) -> tuple[float, float]:
+    """Wall and CPU seconds per tick of ``TICKS`` ticks of a tree-less control loop."""
+    c0, w0 = time.process_time(), time.perf_counter()
+    s0 = cpu_s(server_pid) if server_pid else 0.0
+    for k in range(TICKS):
+        io.read_laser_data()
+        io.read_odometry_data()
+        io.read_control_effort()
+        io.send_base_reference(0.0, 0.0, 0.3 if k % 40 < 20 else -0.3)  # turn in place
+        io.sleep(PERIOD_S)
+    wall = time.perf_counter() - w0
+    cpu = time.process_time() - c0 + ((cpu_s(server_pid) - s0) if server_pid else 0.0)
+    return wall / TICKS, cpu / TICKS
+
+
+def per_tick() -> None:
+    map_path = resolve_map("escape_room")
+    direct_io = SimIO(load_map(map_path), "realistic", 0)
+    direct: list[tuple[float, float]] = []
+    bridged: list[tuple[float, float]] = []
+    with server_process(map_path) as (url, pid), BridgeIO.open(url, load_profile(ROBOT)) as io:
+        block(direct_io, None), block(io, pid)  # warm-up
+        for _ in range(BLOCKS):
+            direct.append(block(direct_io, None))
+            bridged.append(block(io, pid))
+    print(f"1. per tick, {BLOCKS} alternating blocks of {TICKS} ticks (medians), ms:")
+    print(f"   {'':28} {'wall':>7} {'+wall':>7} {'x':>5} {'cpu':>7} {'+cpu':>7} {'x':>5}")
+    base_w = statistics.median(w for w, _ in direct)
+    base_c = statistics.median(c for _, c in direct)
+    for name, rows in (("direct (SimIO)", direct), ("over the bridge (loopback)", bridged)):
+        w = statistics.median(r[0] for r in rows)
+        c = statistics.median(r[1] for r in rows)
+        print(
+            f"   {name:28} {1e3 * w:7.2f} {1e3 * (w - base_w):7.2f} {w / base_w:5.2f} "
+            f"{1e3 * c:7.2f} {1e3 * (c - base_c):7.2f} {c / base_c:5.2f}"
+        )
+    added = 1e3 * (statistics.median(r[0] for r in bridged) - base_w)
+    verdict = "meets" if added <= TARGET_MS else "misses"
+    print(f"   added wall time per tick: {added:.2f} ms; {verdict} the {TARGET_MS:g} ms target")
 
 
 def run(tree: str, make_io: Callable[..., Any]) -> dict[str, Any]:
@@ -48,103 +118,41 @@ def run(tree: str, make_io: Callable[..., Any]) -> dict[str, Any]:
         return run_mission(options, behaviour_registry(), make_io, mission_registry())
 
 
-def bridge_factory(url: str, opened: list[BridgeIO]) -> Callable[..., Any]:
-    def make_io(world: Any, profile: str, seed: int) -> BridgeIO:
-        io = BridgeIO.open(url, load_profile(ROBOT))
-        opened.append(io)
-        return io
-
-    return make_io
-
-
-def over_bridge(url: str, tree: str) -> dict[str, Any]:
+def over_bridge(tree: str) -> dict[str, Any]:
     opened: list[BridgeIO] = []
-    try:
-        return run(tree, bridge_factory(url, opened))
-    finally:
-        for io in opened:
-            io.close()
+
+    def make_io(world: Any, profile: str, seed: int) -> BridgeIO:
+        opened.append(BridgeIO.open(url, load_profile(ROBOT)))
+        return opened[-1]
+
+    with server_process(resolve_map(tree)) as (url, _):
+        try:
+            return run(tree, make_io)
+        finally:
+            for io in opened:
+                io.close()
 
 
-def cpu_s(pid: int) -> float:
-    """User + system CPU time of a process so far (Linux ``/proc``), s."""
-    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
-    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
-
-
-def direct(tree: str) -> Measured:
-    c0 = time.process_time()
-    summary = run(tree, make_sim_io)
-    return Measured(summary, time.process_time() - c0)
-
-
-def with_server_process(tree: str) -> Measured:
-    map_path = resolve_map(tree)
-    cmd = [sys.executable, "-m", "pico_bt", "sim", "serve", "--lockstep", "--port", "0"]
-    cmd += ["--robot", ROBOT, "--map", str(map_path), "--seed", "0"]
-    server = subprocess.Popen(cmd, stdout=subprocess.PIPE, text=True)
-    try:
-        assert server.stdout is not None
-        line = server.stdout.readline()  # "serving ... on ws://127.0.0.1:PORT (...)"
-        url = next(w for w in line.split() if w.startswith("ws://"))
-        c0, s0 = time.process_time(), cpu_s(server.pid)
-        summary = over_bridge(url, tree)
-        return Measured(summary, time.process_time() - c0, cpu_s(server.pid) - s0)
-    finally:
-        server.terminate()
-        server.wait(10)
-
-
-@dataclass(frozen=True)
-class Measured:
-    summary: dict[str, Any]
-    client_cpu_s: float  # the whole run_mission call, setup included
-    server_cpu_s: float = 0.0
-
-    @property
-    def ticks(self) -> int:
-        return max(1, int(self.summary["ticks"]))
-
-    @property
-    def wall_ms(self) -> float:
-        return 1e3 * self.summary["wall_time_s"] / self.ticks
-
-    @property
-    def cpu_ms(self) -> float:
-        return 1e3 * (self.client_cpu_s + self.server_cpu_s) / self.ticks
-
-
-def best(runs: list[Measured]) -> Measured:
-    """The run with the least wall time per tick: the machine is shared, noise only adds."""
-    return min(runs, key=lambda m: m.wall_ms)
+def missions() -> None:
+    print("\n2. the missions' default runs (seed 0):")
+    print(f"   {'run':28} {'ticks':>6} {'sim s':>6} {'wall s':>7} {'ms/tick':>8} {'x':>5}  result")
+    for tree in TREES:
+        base = run(tree, make_sim_io)
+        for name, s in ((f"{tree} direct", base), (f"{tree} over the bridge", over_bridge(tree))):
+            ms = 1e3 * s["wall_time_s"] / s["ticks"]
+            ratio = s["wall_time_s"] / base["wall_time_s"]
+            print(
+                f"   {name:28} {s['ticks']:6d} {s['sim_time_s']:6.1f} {s['wall_time_s']:7.2f} "
+                f"{ms:8.2f} {ratio:5.2f}  {'SUCCESS' if s['success'] else 'FAILED'}: "
+                f"{s['result'][:50]}"
+            )
 
 
 def main() -> None:
-    print(
-        f"load average before: {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores; best of {REPEATS}"
-    )
-    print(
-        f"{'run':30} {'ticks':>6} {'sim s':>6} {'wall ms/tick':>13} {'+wall':>6} {'x':>5} "
-        f"{'cpu ms/tick':>12} {'+cpu':>6} {'x':>5}  result"
-    )
-    worst = 0.0
-    for tree in TREES:
-        base = best([direct(tree) for _ in range(REPEATS)])
-        bridged = best([with_server_process(tree) for _ in range(REPEATS)])
-        for name, m in ((f"{tree} direct", base), (f"{tree} over the bridge", bridged)):
-            s = m.summary
-            print(
-                f"{name:30} {m.ticks:6d} {s['sim_time_s']:6.1f} {m.wall_ms:13.2f} "
-                f"{m.wall_ms - base.wall_ms:6.2f} {m.wall_ms / base.wall_ms:5.2f} "
-                f"{m.cpu_ms:12.2f} {m.cpu_ms - base.cpu_ms:6.2f} {m.cpu_ms / base.cpu_ms:5.2f}  "
-                f"{'SUCCESS' if s['success'] else 'FAILED'}: {s['result'][:50]}"
-            )
-        worst = max(worst, bridged.wall_ms - base.wall_ms)
-    verdict = "meets" if worst <= TARGET_MS else "misses"
-    print(
-        f"\nadded wall time per tick over loopback (worst tree, best of {REPEATS}): {worst:.2f} ms; "
-        f"{verdict} the {TARGET_MS:g} ms target (load average now {os.getloadavg()[0]:.1f})"
-    )
+    print(f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
+    per_tick()
+    missions()
+    print(f"\nload average {os.getloadavg()[0]:.1f} at the end")
 
 
 if __name__ == "__main__":

@@ -5,7 +5,8 @@ on a websocket, as ``rosbridge_server`` does on a robot: it publishes the simula
 (``sensor_msgs/LaserScan``), odometry (``nav_msgs/Odometry``), the motor effort
 (``geometry_msgs/WrenchStamped``, ``pico_bt.core.rosmsg.EFFORT_TOPIC`` by default) and, for
 scoring, the ground
-truth (``std_msgs/String``, JSON, on ``pico_bt.core.rosmsg.GROUND_TRUTH_TOPIC``), and takes
+truth (``std_msgs/String``, JSON, on ``pico_bt.core.rosmsg.GROUND_TRUTH_TOPIC``: the true
+pose each step, the totals when asked on ``GROUND_TRUTH_REQUEST_TOPIC``), and takes
 the base reference (``geometry_msgs/Twist``) and speech (``std_msgs/String``) on the topics
 a robot profile names (``ServedTopics``). A client cannot tell it from a robot, but for the
 truth topic (``publish_truth=False`` leaves it out: exactly a robot).
@@ -166,6 +167,7 @@ class SimServer:
             topics.clock.name: topics.clock.type,
             topics.effort.name: topics.effort.type,
             rosmsg.GROUND_TRUTH_TOPIC: rosmsg.GROUND_TRUTH_TYPE,
+            rosmsg.GROUND_TRUTH_REQUEST_TOPIC: rosmsg.GROUND_TRUTH_TYPE,
             topics.base_reference.name: topics.base_reference.type,
         }
         if topics.speech is not None:
@@ -176,6 +178,7 @@ class SimServer:
         self._ready = threading.Event()
         self._error: BaseException | None = None
         self._publish_new()
+        self._publish_truth()
 
     # -- running -----------------------------------------------------------------------------
 
@@ -196,7 +199,11 @@ class SimServer:
             for sig in (signal.SIGINT, signal.SIGTERM):
                 self._loop.add_signal_handler(sig, self._stop.set)
         async with serve(
-            self._handle, self.host, self.port, max_size=HARD_MAX_FRAME_BYTES
+            self._handle,
+            self.host,
+            self.port,
+            max_size=HARD_MAX_FRAME_BYTES,
+            compression=None,  # as rosbridge_server (no permessage-deflate): CBOR is the packing
         ) as server:
             self.port = server.sockets[0].getsockname()[
                 1
@@ -302,6 +309,13 @@ class SimServer:
         if self.topics.speech is not None and r.topic == self.topics.speech.name:
             self.sim.speak(rosmsg.string_data(r.msg))
             return []
+        if r.topic == rosmsg.GROUND_TRUTH_REQUEST_TOPIC:
+            if self.publish_truth:
+                request = rosmsg.string_data(r.msg)
+                self._send(
+                    rosmsg.GROUND_TRUTH_TOPIC, rosmsg.string(json.dumps(self._totals(request)))
+                )
+            return []
         if r.topic in self._published:
             raise ProtocolError(f"publish {r.topic}: the simulator publishes this topic", r.id)
         return []  # nothing here listens to it (a door, a bumper): accepted, as ROS would
@@ -315,7 +329,9 @@ class SimServer:
             self.sim.sleep(self.step_s)
             self.stats.steps += 1
             with _corked(self._clients):
-                self._publish_new()
+                due = self._publish_new()
+            if due:
+                self._publish_truth()
         return []
 
     # -- publishing ------------------------------------------------------------------------------
@@ -329,10 +345,12 @@ class SimServer:
             await asyncio.sleep(max(0.0, t0 + k * REALTIME_STEP_S - loop.time()))
             self.sim.sleep(REALTIME_STEP_S)
             self.stats.steps += 1
-            self._publish_new()
+            if self._publish_new():
+                self._publish_truth()
 
-    def _publish_new(self) -> None:
-        """Send what the sensors measured since the last call; the clock last (lock-step)."""
+    def _publish_new(self) -> bool:
+        """Send what the sensors measured since the last call, the clock last (lock-step);
+        True when the ground truth is due (with each odometry message)."""
         t = self.topics
         scan = self.sim.read_laser_data()
         if scan is not None:
@@ -350,8 +368,6 @@ class SimServer:
                     odom, t.odometry_frame, t.base_frame, t.ros, self._next(t.odometry.name)
                 ),
             )
-            if self.publish_truth:
-                self._send(rosmsg.GROUND_TRUTH_TOPIC, rosmsg.string(json.dumps(self._truth())))
         effort = self.sim.read_control_effort()
         if effort is not None:
             self._send(
@@ -360,16 +376,25 @@ class SimServer:
             )
         if self.lockstep:
             self._send(t.clock.name, rosmsg.clock(self.sim.now(), t.ros))
+        return odom is not None
 
-    def _truth(self) -> dict[str, Any]:
+    def _publish_truth(self) -> None:
+        """The true pose and contacts, after the clock (off the client's path while it ticks
+        its tree; ``BridgeIO.truth`` waits for the one of its time). The totals (clearance,
+        distance: a pass over every pose) only when asked (``_totals``)."""
+        if self.publish_truth:
+            truth = self.sim.truth
+            x, y, yaw = truth.pose
+            doc = {"t": self.sim.now(), "x": x, "y": y, "yaw": yaw, "collisions": truth.collisions}
+            self._send(rosmsg.GROUND_TRUTH_TOPIC, rosmsg.string(json.dumps(doc)))
+
+    def _totals(self, request: str) -> dict[str, Any]:
+        """The answer to a request on ``GROUND_TRUTH_REQUEST_TOPIC``: the run's totals now."""
         truth = self.sim.truth
-        x, y, yaw = truth.pose
         clearance = truth.min_clearance
         return {
+            "request": request,
             "t": self.sim.now(),
-            "x": x,
-            "y": y,
-            "yaw": yaw,
             "collisions": truth.collisions,
             "min_clearance": clearance if math.isfinite(clearance) else None,
             "distance": truth.distance,

@@ -36,6 +36,9 @@ NSEC_PER_S = 1_000_000_000
 # none); ``std_msgs/String`` holding one JSON object, so any rosbridge can carry it
 GROUND_TRUTH_TOPIC = "/pico_bt/ground_truth"
 GROUND_TRUTH_TYPE = "std_msgs/String"
+# asking for the run's totals so far (clearance, distance: a pass over every pose, done when
+# asked, as the simulator's own truth does); the answer comes on GROUND_TRUTH_TOPIC
+GROUND_TRUTH_REQUEST_TOPIC = "/pico_bt/ground_truth/request"
 # PICO's motor-effort proxy (``ControlEffort``: x, y, th) as a wrench: the course's ROS
 # robots publish none that is known; the simulator's server publishes it here unless the
 # robot profile names another topic (parking pushes until the effort rises)

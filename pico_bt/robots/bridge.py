@@ -88,19 +88,41 @@ class _Inbox:
 
 @dataclass
 class RemoteTruth:
-    """Ground truth as pico-bt's simulator server publishes it (``GroundTruth`` contract)."""
+    """Ground truth as pico-bt's simulator server publishes it (``GroundTruth`` contract):
+    the true pose and contact count each step; the totals (clearance, distance) are asked
+    for when read (``ask`` publishes a request and waits for its answer)."""
 
+    ask: Callable[[], None]
     rows: list[tuple[float, float, float, float]] = field(default_factory=list)
     collisions: int = 0
-    min_clearance: float = math.inf
-    distance: float = 0.0
+    totals: tuple[str, float, float, float] | None = None  # request, t, clearance, distance
 
     def update(self, doc: Mapping[str, Any]) -> None:
-        self.rows.append((float(doc["t"]), float(doc["x"]), float(doc["y"]), float(doc["yaw"])))
         self.collisions = int(doc["collisions"])
-        clearance = doc["min_clearance"]
-        self.min_clearance = math.inf if clearance is None else float(clearance)
-        self.distance = float(doc["distance"])
+        if "request" in doc:
+            clearance = doc["min_clearance"]
+            self.totals = (
+                str(doc["request"]),
+                float(doc["t"]),
+                math.inf if clearance is None else float(clearance),
+                float(doc["distance"]),
+            )
+        else:
+            self.rows.append((float(doc["t"]), float(doc["x"]), float(doc["y"]), float(doc["yaw"])))
+
+    def _current(self) -> tuple[str, float, float, float]:
+        if self.totals is None or (self.rows and self.totals[1] < self.rows[-1][0]):
+            self.ask()
+        assert self.totals is not None
+        return self.totals
+
+    @property
+    def min_clearance(self) -> float:
+        return self._current()[2]
+
+    @property
+    def distance(self) -> float:
+        return self._current()[3]
 
     @property
     def pose(self) -> tuple[float, float, float]:
@@ -156,6 +178,10 @@ class BridgeIO:
         self._effort = _Inbox(t.effort)
         self._cmd = CborTopic(self._ros, t.base_reference.topic, t.base_reference.type)
         self._say = CborTopic(self._ros, t.speech.topic, t.speech.type) if t.speech else None
+        self._truth_request = CborTopic(
+            self._ros, rosmsg.GROUND_TRUTH_REQUEST_TOPIC, rosmsg.GROUND_TRUTH_TYPE
+        )
+        self._requests = 0
         packed = profile.compression
         self._subscriptions = [
             self._subscribe(t.clock, self._on_clock),
@@ -354,12 +380,32 @@ class BridgeIO:
     def _on_truth(self, msg: Mapping[str, Any]) -> None:
         try:
             doc = json.loads(rosmsg.string_data(msg))
-            truth = self._truth or RemoteTruth()
-            truth.update(doc)
+            with self._cond:
+                truth = self._truth or RemoteTruth(self._ask_totals)
+                truth.update(doc)
+                self._truth = truth
+                self._cond.notify_all()
         except (rosmsg.MessageError, ValueError, KeyError, TypeError) as exc:
             self._bad("ground truth", exc)
-            return
-        self._truth = truth
+
+    def _ask_totals(self) -> None:
+        """Ask the simulator for the run's totals and wait for the answer."""
+        import roslibpy
+
+        self._requests += 1
+        request = str(self._requests)
+        self._truth_request.publish(roslibpy.Message(rosmsg.string(request)))
+        with self._cond:
+            answered = self._cond.wait_for(
+                lambda: (
+                    self._truth is not None
+                    and self._truth.totals is not None
+                    and self._truth.totals[0] == request
+                ),
+                CLOCK_TIMEOUT_S,
+            )
+        if not answered:
+            raise RuntimeError(f"the simulator at {self.url} did not answer a ground-truth request")
 
     def _bumper_callback(self, topic: str) -> Callable[[Mapping[str, Any]], None]:
         return lambda msg: self._on_bumper(topic, msg)
@@ -494,8 +540,18 @@ class BridgeIO:
 
     @property
     def truth(self) -> RemoteTruth | None:
-        """The simulator's truth when the robot is pico-bt's simulator server, else None."""
-        return self._truth
+        """The simulator's truth when the robot is pico-bt's simulator server, else None.
+
+        The server sends it after the clock (its computation overlaps the tree's tick); on
+        the simulated clock this waits, briefly, for the truth of the current time."""
+        truth = self._truth
+        if truth is not None and self._clock is self._sim:
+            with self._cond:
+                self._cond.wait_for(
+                    lambda: truth.rows[-1][0] >= self._sim.now() - _CLOCK_EPS_S or not self.ok(),
+                    CLOCK_TIMEOUT_S,
+                )
+        return truth
 
     @property
     def uses_sim_time(self) -> bool:

@@ -156,7 +156,7 @@ def test_a_frame_past_the_hard_limit_closes_only_its_connection() -> None:
             assert json.loads(ws.recv(timeout=WAIT_S))["op"] == "publish"
 
 
-def test_speech_reaches_the_simulator_and_truth_is_published() -> None:
+def test_speech_reaches_the_simulator_and_truth_is_published_and_answered() -> None:
     with served() as server, ros_client(server) as ros:
         truth = subscribe(ros, rosmsg.GROUND_TRUTH_TOPIC, rosmsg.GROUND_TRUTH_TYPE)
         clock = subscribe(ros, "/clock", "rosgraph_msgs/Clock")
@@ -172,7 +172,15 @@ def test_speech_reaches_the_simulator_and_truth_is_published() -> None:
         x, y, yaw = server.sim.truth.pose
         assert start["t"] == 0.0 and after["t"] == pytest.approx(0.1)
         assert (after["x"], after["y"], after["yaw"]) == (x, y, yaw)
-        assert after["collisions"] == 0 and after["min_clearance"] > 0.0
+        assert after["collisions"] == 0
+        # the totals (a pass over every pose) come when asked
+        roslibpy.Topic(ros, rosmsg.GROUND_TRUTH_REQUEST_TOPIC, "std_msgs/String").publish(
+            roslibpy.Message({"data": "r1"})
+        )
+        totals = json.loads(rosmsg.string_data(truth.get(timeout=WAIT_S)))
+        assert totals["request"] == "r1" and totals["t"] == pytest.approx(0.1)
+        assert totals["min_clearance"] == pytest.approx(server.sim.truth.min_clearance)
+        assert totals["distance"] == server.sim.truth.distance
 
 
 def test_without_truth_nothing_is_published_on_the_truth_topic() -> None:
