@@ -44,14 +44,17 @@ FLOAT64_TAG = 86
 
 
 def typed_arrays(value: Any) -> Any:
-    """``value`` with every RFC 8746 typed array (a ``cbor2.CBORTag``) as a numpy array."""
+    """``value`` with every RFC 8746 typed array (a ``cbor2.CBORTag``) as a numpy array.
+
+    A list of numbers (a covariance) is left as it is, unread: ROS arrays are homogeneous,
+    so only a list whose first item is an object or an array holds more to convert."""
     import cbor2
 
     if isinstance(value, cbor2.CBORTag) and value.tag in TYPED_ARRAY_TAGS:
         return np.frombuffer(value.value, dtype=TYPED_ARRAY_TAGS[value.tag])
     if isinstance(value, dict):
         return {k: typed_arrays(v) for k, v in value.items()}
-    if isinstance(value, list):
+    if isinstance(value, list) and value and isinstance(value[0], dict | list | cbor2.CBORTag):
         return [typed_arrays(v) for v in value]
     return value
 

@@ -185,3 +185,19 @@ def test_against_a_real_time_robot_the_laptops_clock_is_followed() -> None:
             assert io.scan_age() < PICO.stale_scan_s
         assert len(stamps) >= 2 and stamps == sorted(stamps)
         assert abs(io.now() - stamps[-1]) < PICO.stale_scan_s  # stamps carried to our clock
+
+
+def test_cbor_typed_arrays_become_numpy_arrays_wherever_they_are() -> None:
+    import cbor2
+
+    from pico_bt.robots.transport import typed_arrays
+
+    f32 = cbor2.CBORTag(85, np.array([1.5, 2.5], dtype="<f4").tobytes())
+    u16 = cbor2.CBORTag(69, np.array([7], dtype="<u2").tobytes())
+    doc = cbor2.loads(cbor2.dumps({"msg": {"ranges": f32, "covariance": [0.0] * 36,
+                                           "nested": [{"ids": u16}], "other": cbor2.CBORTag(999, 5)}}))  # fmt: skip
+    out = typed_arrays(doc)["msg"]
+    assert out["ranges"].tolist() == [1.5, 2.5] and out["ranges"].dtype == np.float32
+    assert out["nested"][0]["ids"].tolist() == [7]
+    assert out["covariance"] == [0.0] * 36
+    assert isinstance(out["other"], cbor2.CBORTag)  # not a typed array: left alone
