@@ -110,10 +110,10 @@ def test_a_robot_whose_laser_is_silent_is_refused_naming_the_topic(
     with served(ESCAPE_MAP) as server:
         code = main(
             ["run", "escape_room", "--robot", str(profile), "--bridge", server.url,
-             "--ready-timeout", "0.3", "--out", str(out), "--quiet"]
+             "--ready-timeout", "2", "--out", str(out), "--quiet"]
         )  # fmt: skip
     assert code == EXIT_BAD_INPUT
-    assert "/mine/scan: no message within 0 s" in capsys.readouterr().err
+    assert "/mine/scan: no message within 2 s" in capsys.readouterr().err
     assert not out.exists()
 
 

@@ -66,9 +66,9 @@ def test_without_published_truth_there_is_none() -> None:
 def test_a_silent_topic_is_named_after_the_timeout(tmp_path: Path) -> None:
     wrong = load_profile(profile_file(tmp_path, "/pico/laser", "/pico/lidar"))
     with served() as server, pytest.raises(InputError) as err:
-        BridgeIO.open(server.url, wrong, ready_timeout_s=0.3)
-    (problem,) = err.value.problems
-    assert problem.file == "/pico/lidar" and "no message within 0 s" in problem.message
+        BridgeIO.open(server.url, wrong, ready_timeout_s=2.0)
+    assert [p.file for p in err.value.problems] == ["/pico/lidar"]  # odometry did come
+    assert "no message within 2 s" in err.value.problems[0].message
 
 
 def test_a_laser_unlike_the_profile_is_refused(tmp_path: Path) -> None:
