@@ -183,16 +183,19 @@ class BridgeIO:
         )
         self._requests = 0
         packed = profile.compression
+        # the laser and odometry last: a simulator answers each subscription at once with its
+        # newest message, in order, so once they are in (``open``) so is everything else
+        # and a lock-step run starts the same whatever the timing
         self._subscriptions = [
             self._subscribe(t.clock, self._on_clock),
-            self._subscribe(t.laser, lambda m: self._on_sensor(self._laser, m), packed),
-            self._subscribe(t.odometry, lambda m: self._on_sensor(self._odom, m), packed),
-            self._subscribe(t.effort, lambda m: self._on_sensor(self._effort, m), packed),
             self._subscribe(
                 TopicSpec(topic=rosmsg.GROUND_TRUTH_TOPIC, type=rosmsg.GROUND_TRUTH_TYPE),
                 self._on_truth,
             ),
+            self._subscribe(t.effort, lambda m: self._on_sensor(self._effort, m), packed),
             *(self._subscribe(b, self._bumper_callback(b.topic)) for b in t.bumpers),
+            self._subscribe(t.laser, lambda m: self._on_sensor(self._laser, m), packed),
+            self._subscribe(t.odometry, lambda m: self._on_sensor(self._odom, m), packed),
         ]
         self._ros.on("close", lambda *_: self._disconnected.set())
 
