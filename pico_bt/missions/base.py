@@ -13,7 +13,9 @@ as Nav2 loads its behaviour-tree nodes and planners as plug-ins by name:
 * its summary fields, success rule and scoring against the map's annotations, from ground
   truth only (``RunResult``); a run on a robot has none (``truth`` is None): its fields are
   then None, never guessed, and success is the tree's own verdict;
-* extra pose tracks for the run picture (a blackboard key holding a pose in the start frame);
+* extra pose tracks for the run picture and the viewer (a blackboard key holding a pose in
+  the start frame; the run log's header records them);
+* how far a run is, for the progress display (``progress``);
 * optionally a map generator (``pico-bt map generate --mission NAME``) and a lower bound on
   the mission's path length (benchmarks report the ratio to it).
 
@@ -151,6 +153,13 @@ class Mission:
         outputs redirected to ``out``."""
         inputs = {i.option: Path(board[i.key]) if board.get(i.key) else None for i in self.inputs}
         return RunFiles(out=out, inputs=inputs)
+
+    # --- during the run -------------------------------------------------------------------
+
+    def progress(self, blackboard: Mapping[str, Any]) -> tuple[float | None, str]:
+        """How far the mission is, for the progress display: a fraction in [0, 1] (None: not
+        known) and a few words; the blackboard is read, never written (default: unknown)."""
+        return None, ""
 
     # --- after the run --------------------------------------------------------------------
 
