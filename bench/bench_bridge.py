@@ -8,7 +8,8 @@
    wall time and CPU time (both processes) per tick of each, what the bridge adds and the
    ratio. Wall time is what the target is about; CPU time is what the bridge costs whatever
    else runs on the machine (each tick hands over between processes and threads four
-   times, and a loaded machine makes each handover wait for a core).
+   times, and a loaded machine makes each handover wait for a core). The 10th percentile
+   of single ticks shows the least disturbed ones.
 2. The missions end to end: each bundled mission's default run (seed 0) direct and over the
    bridge, as ``pico-bt run TREE --robot pico --bridge ws://127.0.0.1:PORT`` does: ticks,
    sim time, wall time per tick, the ratio, and whether it succeeded (scored on the ground
@@ -70,16 +71,22 @@ def server_process(map_path: Path) -> Iterator[tuple[str, int]]:
         server.wait(10)
 
 
-def block(io: RobotIO, server_pid: int | None) -> tuple[float, float]:
-    """Wall and CPU seconds per tick of ``TICKS`` ticks of a tree-less control loop."""
+def block(
+    io: RobotIO, server_pid: int | None, ticks: list[float] | None = None
+) -> tuple[float, float]:
+    """Wall and CPU seconds per tick of ``TICKS`` ticks of a tree-less control loop; each
+    tick's wall time is appended to ``ticks``."""
     c0, w0 = time.process_time(), time.perf_counter()
     s0 = cpu_s(server_pid) if server_pid else 0.0
     for k in range(TICKS):
+        t0 = time.perf_counter()
         io.read_laser_data()
         io.read_odometry_data()
         io.read_control_effort()
         io.send_base_reference(0.0, 0.0, 0.3 if k % 40 < 20 else -0.3)  # turn in place
         io.sleep(PERIOD_S)
+        if ticks is not None:
+            ticks.append(time.perf_counter() - t0)
     wall = time.perf_counter() - w0
     cpu = time.process_time() - c0 + ((cpu_s(server_pid) - s0) if server_pid else 0.0)
     return wall / TICKS, cpu / TICKS
@@ -90,11 +97,13 @@ def per_tick() -> None:
     direct_io = SimIO(load_map(map_path), "realistic", 0)
     direct: list[tuple[float, float]] = []
     bridged: list[tuple[float, float]] = []
+    direct_ticks: list[float] = []
+    bridged_ticks: list[float] = []
     with server_process(map_path) as (url, pid), BridgeIO.open(url, load_profile(ROBOT)) as io:
         block(direct_io, None), block(io, pid)  # warm-up
         for _ in range(BLOCKS):
-            direct.append(block(direct_io, None))
-            bridged.append(block(io, pid))
+            direct.append(block(direct_io, None, direct_ticks))
+            bridged.append(block(io, pid, bridged_ticks))
     print(f"1. per tick, {BLOCKS} alternating blocks of {TICKS} ticks (medians), ms:")
     print(f"   {'':28} {'wall':>7} {'+wall':>7} {'x':>5} {'cpu':>7} {'+cpu':>7} {'x':>5}")
     base_w = statistics.median(w for w, _ in direct)
@@ -109,6 +118,12 @@ def per_tick() -> None:
     added = 1e3 * (statistics.median(r[0] for r in bridged) - base_w)
     verdict = "meets" if added <= TARGET_MS else "misses"
     print(f"   added wall time per tick: {added:.2f} ms; {verdict} the {TARGET_MS:g} ms target")
+    # the least disturbed ticks: what a machine nobody else uses would see, roughly
+    q = [statistics.quantiles(t, n=10)[0] for t in (direct_ticks, bridged_ticks)]
+    print(
+        f"   10th percentile of single ticks: direct {1e3 * q[0]:.2f}, bridge {1e3 * q[1]:.2f}, "
+        f"added {1e3 * (q[1] - q[0]):.2f} ms"
+    )
 
 
 def run(tree: str, make_io: Callable[..., Any]) -> dict[str, Any]:

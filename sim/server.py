@@ -178,7 +178,6 @@ class SimServer:
         self._ready = threading.Event()
         self._error: BaseException | None = None
         self._publish_new()
-        self._publish_truth()
 
     # -- running -----------------------------------------------------------------------------
 
@@ -329,9 +328,7 @@ class SimServer:
             self.sim.sleep(self.step_s)
             self.stats.steps += 1
             with _corked(self._clients):
-                due = self._publish_new()
-            if due:
-                self._publish_truth()
+                self._publish_new()
         return []
 
     # -- publishing ------------------------------------------------------------------------------
@@ -345,12 +342,12 @@ class SimServer:
             await asyncio.sleep(max(0.0, t0 + k * REALTIME_STEP_S - loop.time()))
             self.sim.sleep(REALTIME_STEP_S)
             self.stats.steps += 1
-            if self._publish_new():
-                self._publish_truth()
+            self._publish_new()
 
-    def _publish_new(self) -> bool:
-        """Send what the sensors measured since the last call, the clock last (lock-step);
-        True when the ground truth is due (with each odometry message)."""
+    def _publish_new(self) -> None:
+        """Send what the sensors measured since the last call and the true pose (with each
+        odometry message), the clock last (lock-step): a client woken by the clock has all
+        of the step."""
         t = self.topics
         scan = self.sim.read_laser_data()
         if scan is not None:
@@ -374,14 +371,15 @@ class SimServer:
                 t.effort.name,
                 rosmsg.wrench_stamped(effort, t.base_frame, t.ros, self._next(t.effort.name)),
             )
+        if odom is not None:
+            self._publish_truth()
         if self.lockstep:
             self._send(t.clock.name, rosmsg.clock(self.sim.now(), t.ros))
-        return odom is not None
 
     def _publish_truth(self) -> None:
-        """The true pose and contacts, after the clock (off the client's path while it ticks
-        its tree; ``BridgeIO.truth`` waits for the one of its time). The totals (clearance,
-        distance: a pass over every pose) only when asked (``_totals``)."""
+        """The true pose and contacts (cheap: no pass over the poses); the totals
+        (clearance, distance: a pass over every pose since the last) only when asked
+        (``_totals``), so they cost nothing per step."""
         if self.publish_truth:
             truth = self.sim.truth
             x, y, yaw = truth.pose

@@ -545,8 +545,7 @@ class BridgeIO:
     def truth(self) -> RemoteTruth | None:
         """The simulator's truth when the robot is pico-bt's simulator server, else None.
 
-        The server sends it after the clock (its computation overlaps the tree's tick); on
-        the simulated clock this waits, briefly, for the truth of the current time."""
+        On the simulated clock this waits (if need be) for the truth of the current time."""
         truth = self._truth
         if truth is not None and self._clock is self._sim:
             with self._cond:
