@@ -13,7 +13,14 @@ from py_trees.common import Access, Status
 from pydantic import BaseModel, Field
 
 from pico_bt.core import keys
-from pico_bt.core.io import MAX_ROTATION, MAX_TRANSLATION, ROBOT_RADIUS, Command, FloatArray
+from pico_bt.core.io import (
+    MAX_ROTATION,
+    MAX_TRANSLATION,
+    PICO_ANGLE_MAX,
+    ROBOT_RADIUS,
+    Command,
+    FloatArray,
+)
 from pico_bt.core.scan import ScanPoints, supported_mask
 
 from .base import BehaviourParams
@@ -24,6 +31,8 @@ SWEPT_MARGIN = 0.02  # m
 # A wall this close to dead ahead (lateral offset of its closest point, m) gives no side to
 # turn away from; the freer half of the scan decides instead.
 DEAD_AHEAD = 0.01  # m
+# rad: the sector the repulsion guards, the EMC laser's (a scan's rounding allowed for).
+GUARDED_HALF_ANGLE = PICO_ANGLE_MAX + 1e-6
 # Off-centre in a narrow corridor the side-drive is proportional to the offset: the robot
 # would reach the centre in about this time, so it slows down there instead of overshooting.
 CENTRING_TIME = 0.5  # s
@@ -73,15 +82,27 @@ def assess_walls(points: ScanPoints, params: WallRepulsionParams, was_active: bo
     if len(xy) == 0:
         return Repulsion(False, "no supported laser points: passing through")
     ranges = np.hypot(xy[:, 0], xy[:, 1])
-    i = int(np.argmin(ranges))
+    nearest = int(np.argmin(ranges))
+    # The repulsion guards the sector the design's laser saw (the EMC framework's +-2 rad).
+    # What a wider laser (the real PICO's Hokuyo, +-135 deg) sees behind that is not repulsed
+    # from: side-driving is no escape from a wall behind, parking backs into one on purpose,
+    # and the velocity filter still refuses any motion into what is too close.
+    bearing = np.abs(np.arctan2(xy[:, 1], xy[:, 0]))
+    ahead = np.flatnonzero(bearing <= GUARDED_HALF_ANGLE)
+    i = int(ahead[np.argmin(ranges[ahead])]) if len(ahead) else nearest
     closest = xy[i]
-    clearance = float(ranges[i]) - ROBOT_RADIUS
+    clearance = float(ranges[i]) - ROBOT_RADIUS if len(ahead) else math.inf
     where = f"{clearance:.2f} m at {math.degrees(math.atan2(closest[1], closest[0])):+.0f} deg"
 
     threshold = params.distance_m + (params.release_margin_m if was_active else 0.0)
     too_close = clearance <= threshold if was_active else clearance < threshold
     if not too_close:
-        return Repulsion(False, f"clear: closest wall {where}")
+        c = xy[nearest]
+        gap = float(ranges[nearest]) - ROBOT_RADIUS
+        return Repulsion(
+            False,
+            f"clear: closest wall {gap:.2f} m at {math.degrees(math.atan2(c[1], c[0])):+.0f} deg",
+        )
 
     # The opposite side: the nearest point on the other side of the robot (left vs right).
     # Side-driving away from one wall only helps when the other side has more room: at the
