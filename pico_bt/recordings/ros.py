@@ -116,7 +116,7 @@ def read_ros_recording(
         odom_p: list[tuple[float, float, float]] = []
         conns = [c for c in reader.connections if c.topic in (laser_topic, odom_topic)]
         for conn, ns, raw in reader.messages(connections=conns):
-            msg = reader.deserialize(raw, conn.msgtype)
+            msg: Any = reader.deserialize(raw, conn.msgtype)
             t = _stamp(msg, ns)
             if conn.topic == laser_topic:
                 lasers.append(laser_from_msg(msg, t))
