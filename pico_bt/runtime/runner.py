@@ -33,6 +33,7 @@ class EndReason(enum.Enum):
     TIME_LIMIT = "time_limit"
     IO_STOPPED = "io_stopped"
     INTERRUPTED = "interrupted"
+    ERROR = "error"  # an exception ended the run (a bug); the base was stopped
 
 
 @dataclass(frozen=True)

@@ -182,8 +182,11 @@ def run_mission(
 ) -> dict[str, Any]:
     """Run the mission and write its outputs; returns the summary (also in summary.json)."""
     from pico_bt.core.files import atomic_write_text
-    from pico_bt.worlds.pictures import Track, draw_map
+    from pico_bt.worlds.pictures import draw_map
 
+    # py_trees' blackboard is process-global: a run starts on an empty one, as its replay does
+    # (two runs in one process, a test suite or a notebook, must not see each other's keys)
+    py_trees.blackboard.Blackboard.clear()
     prep = prepare(options, registry, missions)
     mission = prep.mission
     out = options.out or Path("runs") / options.tree.stem
@@ -258,6 +261,21 @@ def run_mission(
         outcome = runner.run()
         if log is not None:
             log.close({"end": outcome.end.value, "result": outcome.result, "ticks": outcome.ticks})
+    except BaseException as exc:  # a bug in a behaviour, Ctrl-C: the run folder stays whole
+        try:
+            aborted = _aborted_outcome(runner, exc)
+            summary = summarise(options, prep, aborted, truth_of(io), time.perf_counter() - wall0)
+            summary["scored"] = prep.scored
+            atomic_write_text(out / "summary.json", summary_json(summary))
+            draw_map(
+                prep.world,
+                out / "trajectory.png",
+                tracks=_tracks(mission, true_track, estimated, extra),
+                title=f"{prep.world.name}: {summary['result']}",
+            )
+        except Exception as failed:  # the original error is the one to see
+            exc.add_note(f"(and the run's summary could not be written: {failed!r})")
+        raise
     finally:
         progress.close(success=outcome is not None and outcome.end == EndReason.SUCCESS)
         if log is not None:
@@ -302,14 +320,7 @@ def run_mission(
     if truth is None:
         summary["result"] += f" {NO_TRUTH_NOTE}"
     mission.finish(files, board)
-    tracks = [
-        Track(np.asarray(true_track).reshape(-1, 3), (20, 120, 40), "true"),
-        Track(np.asarray(estimated).reshape(-1, 3), (200, 80, 20), "estimated (odometry)"),
-    ]
-    tracks += [
-        Track(np.asarray(points).reshape(-1, 3), track.colour, track.label)
-        for track, points in zip(mission.tracks, extra, strict=True)
-    ]
+    tracks = _tracks(mission, true_track, estimated, extra)
     atomic_write_text(out / "summary.json", summary_json(summary))
     draw_map(
         prep.world,
@@ -318,6 +329,52 @@ def run_mission(
         title=f"{prep.world.name}: {summary['result']}",
     )
     return summary
+
+
+Pose = tuple[float, float, float]
+
+
+def _tracks(
+    mission: Mission, true_track: list[Pose], estimated: list[Pose], extra: list[list[Pose]]
+) -> list[Any]:
+    """The picture's tracks: the truth, the odometry's estimate and the mission's own."""
+    from pico_bt.worlds.pictures import Track
+
+    tracks = [
+        Track(np.asarray(true_track).reshape(-1, 3), (20, 120, 40), "true"),
+        Track(np.asarray(estimated).reshape(-1, 3), (200, 80, 20), "estimated (odometry)"),
+    ]
+    tracks += [
+        Track(np.asarray(points).reshape(-1, 3), track.colour, track.label)
+        for track, points in zip(mission.tracks, extra, strict=True)
+    ]
+    return tracks
+
+
+def _aborted_outcome(runner: MissionRunner, exc: BaseException) -> RunOutcome:
+    """How a run that raised ended, for its summary: ``interrupted`` (Ctrl-C) or ``error``."""
+    from pico_bt.core.keys import FailureReason
+
+    try:
+        sim_time = runner.io.now() - runner.start_time
+    except Exception:  # the IO itself may be what broke
+        sim_time = float("nan")
+    if isinstance(exc, KeyboardInterrupt):
+        end, result = EndReason.INTERRUPTED, "interrupted (Ctrl-C): the base was stopped"
+    else:
+        first = (str(exc).strip().splitlines() or [""])[0]
+        end = EndReason.ERROR
+        result = (
+            f"error: {type(exc).__name__}: {first}".rstrip(": ") + " (a bug: the base was stopped)"
+        )
+    return RunOutcome(
+        end=end,
+        status=py_trees.common.Status.INVALID,
+        ticks=runner.ticks,
+        sim_time=sim_time,
+        failure=FailureReason.NONE,
+        result=result,
+    )
 
 
 def summarise(
