@@ -27,6 +27,7 @@ ALLOWED: dict[str, set[str]] = {
     "trees": {"core", "worlds"},
     "missions": {"core", "perception", "mapping", "worlds", "control"},
     "runtime": {"core", "control"},
+    "robots": {"core"},
     "behaviours": {"core", "perception", "mapping", "worlds", "control", "trees"},
     "review": {"core", "worlds", "trees", "runtime", "missions"},
     "session": {
@@ -34,6 +35,10 @@ ALLOWED: dict[str, set[str]] = {
         "review",
     },
     "sim": {"core", "worlds"},
+    # recordings read what a robot recorded and run perception and localisation on it
+    "recordings": {"core", "perception", "mapping"},
+    # export reads the run log (review) and writes it for Foxglove and ROS tools
+    "export": {"core", "review"},
 }  # fmt: skip
 ROOTS = {
     "pico_bt": PROJECT / "pico_bt",

@@ -17,6 +17,7 @@ before each tick and reads ``COMMAND`` after it; behaviours read the snapshot an
 | ``/speech`` | list[str] | | behaviours append; the IO layer speaks and clears |
 | ``/failure`` | FailureReason | | behaviours (why a branch failed) |
 | ``/phase`` | str | | behaviours (mission phase, for progress and the log) |
+| ``/time_limit`` | float | s, the run's time limit | runner (read by the mission guard) |
 | ``/safety_active`` | bool | | the safety decorator (it overruled the tree this tick) |
 | ``/passage`` | Passage or None | m beyond the footprint, s | moves passing a narrow opening (the clearance the safety decorator keeps until then; None: its own) |
 | ``/safety_yield`` | float | s (IO clock) | the safety decorators: every layer gives way to the tree until then |
@@ -61,6 +62,7 @@ COMMAND = "/command"
 SPEECH = "/speech"
 FAILURE = "/failure"
 PHASE = "/phase"
+TIME_LIMIT = "/time_limit"
 SAFETY_ACTIVE = "/safety_active"
 PASSAGE = "/passage"
 SAFETY_YIELD = "/safety_yield"

@@ -1,7 +1,9 @@
 """One ``pico-bt run``: load, simulate, score, and write what a run writes (``specs/cli.md``).
 
-The IO is given by the caller (the CLI picks the simulator), so this module does not
-import ``sim``; it needs of the IO only ``RobotIO`` plus a ``GroundTruth`` for scoring.
+The IO is given by the caller (the CLI picks the simulator or a robot), so this module
+does not import ``sim``; it needs of the IO only ``RobotIO``, and its ``truth`` (a
+``GroundTruth``) for scoring when it has one: a robot has none (``truth`` absent or None),
+and its ground-truth summary fields are ``null``, never invented.
 What differs between missions (files, blackboard seeding, scoring, success, tracks) comes
 from the run's ``Mission`` plug-in (``pico_bt.missions``), found by name in the registry the
 caller passes; this module names none.
@@ -9,6 +11,7 @@ caller passes; this module names none.
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
@@ -19,8 +22,9 @@ import numpy as np
 import py_trees
 
 from pico_bt.core.geometry import compose
+from pico_bt.core.io import RobotIO
 from pico_bt.core.problems import InputError, Problem
-from pico_bt.core.truth import GroundTruth, SimulatedIO
+from pico_bt.core.truth import GroundTruth
 from pico_bt.missions.base import Mission, RunFiles, RunResult
 from pico_bt.missions.registry import MissionRegistry, default_missions
 from pico_bt.runtime.runner import (
@@ -36,7 +40,13 @@ from pico_bt.trees.loader import load_tree
 from pico_bt.trees.shapes import LoadedTree
 from pico_bt.worlds.maps import WorldMap, load_map
 
-IOFactory = Callable[[WorldMap, str, int], SimulatedIO]
+IOFactory = Callable[[WorldMap, str, int], RobotIO]  # its ``truth``, if any, is for scoring
+NO_TRUTH_NOTE = "(no ground truth: the tree's own verdict)"
+
+
+def truth_of(io: RobotIO) -> GroundTruth | None:
+    """The IO's ground truth (a simulator's), or None (a robot)."""
+    return getattr(io, "truth", None)
 
 
 @dataclass(frozen=True)
@@ -51,6 +61,7 @@ class RunOptions:
     time_limit_s: float | None = None
     tick_hz: float | None = None
     progress: bool = True
+    unscored: bool = False  # run on a map the mission cannot score (``Mission.check_map``)
 
 
 @dataclass
@@ -61,6 +72,7 @@ class PreparedRun:
     mission: Mission
     time_limit_s: float
     tick_hz: float
+    scored: bool = True  # the mission can score the map (``Mission.check_map`` found nothing)
 
 
 def prepare(
@@ -106,9 +118,60 @@ def prepare(
             ]
         )
     mission = missions.get(name, where=str(options.tree))
+    _check_tree_inputs(options, loaded, mission)
+    scored = True
+    if world.mission is None:
+        scored = False  # a bare map (EMC JSON, map_server) carries no annotations to score
+    else:
+        unscorable = mission.check_map(world)
+        if unscorable and not options.unscored:
+            raise InputError(
+                [
+                    Problem(
+                        str(map_path),
+                        None,
+                        "annotations",
+                        f"mission '{mission.name}' cannot score this map: {why}; add it, or "
+                        "pass --unscored to run without a score",
+                    )
+                    for why in unscorable
+                ]
+            )
+        scored = not unscorable
     time_limit = options.time_limit_s or loaded.time_limit_s or mission.time_limit_s
     tick_hz = options.tick_hz or loaded.tick_hz or DEFAULT_TICK_HZ
-    return PreparedRun(loaded, world, Path(map_path), mission, float(time_limit), float(tick_hz))
+    return PreparedRun(
+        loaded, world, Path(map_path), mission, float(time_limit), float(tick_hz), scored
+    )
+
+
+def _check_tree_inputs(options: RunOptions, loaded: LoadedTree, mission: Mission) -> None:
+    """The mission inputs the tree says it needs (``inputs:``) must be given."""
+    known = {i.option: i for i in mission.inputs}
+    problems = []
+    for option in loaded.inputs:
+        flag = f"--{option.replace('_', '-')}"
+        if option not in known:
+            problems.append(
+                Problem(
+                    str(options.tree),
+                    loaded.inputs_line,
+                    "inputs",
+                    f"mission '{mission.name}' reads no input '{option}'"
+                    + (f"; it reads: {', '.join(sorted(known))}" if known else ""),
+                )
+            )
+        elif options.inputs.get(option) is None:
+            problems.append(
+                Problem(
+                    str(options.tree),
+                    loaded.inputs_line,
+                    "inputs",
+                    f"this tree needs {flag} FILE ({known[option].help or option}); pass it",
+                )
+            )
+    if problems:
+        raise InputError(problems)
 
 
 def run_mission(
@@ -119,8 +182,11 @@ def run_mission(
 ) -> dict[str, Any]:
     """Run the mission and write its outputs; returns the summary (also in summary.json)."""
     from pico_bt.core.files import atomic_write_text
-    from pico_bt.worlds.pictures import Track, draw_map
+    from pico_bt.worlds.pictures import draw_map
 
+    # py_trees' blackboard is process-global: a run starts on an empty one, as its replay does
+    # (two runs in one process, a test suite or a notebook, must not see each other's keys)
+    py_trees.blackboard.Blackboard.clear()
     prep = prepare(options, registry, missions)
     mission = prep.mission
     out = options.out or Path("runs") / options.tree.stem
@@ -138,8 +204,11 @@ def run_mission(
     true_track: list[tuple[float, float, float]] = []
     extra: list[list[tuple[float, float, float]]] = [[] for _ in mission.tracks]
     initial = mission.initial_blackboard(files)
+    # every input is checked: from here on the run starts and writes its folder; what an
+    # earlier run left there (--force) goes first, so no file of it stays beside the new ones
+    out.mkdir(parents=True, exist_ok=True)
+    _remove_previous_run(out, mission)
     if initial:  # the tree reads and writes files in the run folder
-        out.mkdir(parents=True, exist_ok=True)
         seed_blackboard(initial)
     storage = py_trees.blackboard.Blackboard.storage
     start = (prep.world.start.x, prep.world.start.y, prep.world.start.yaw)
@@ -148,7 +217,9 @@ def run_mission(
         odom = info.snapshot.odometry
         if odom is not None:
             estimated.append(compose(start, (odom.x, odom.y, odom.a)))  # start frame -> map
-        true_track.append(tuple(io.truth.pose))  # type: ignore[arg-type]
+        truth = truth_of(io)
+        if truth is not None:
+            true_track.append(tuple(truth.pose))  # type: ignore[arg-type]
         for track, points in zip(mission.tracks, extra, strict=True):
             pose = storage.get(track.key)
             if pose is not None:
@@ -175,57 +246,82 @@ def run_mission(
                 mission=mission.name,
                 tick_hz=prep.tick_hz,
                 time_limit_s=prep.time_limit_s,
+                tracks=mission.tracks,
             ),
-            pose=lambda: io.truth.pose,
+            pose=lambda: truth.pose if (truth := truth_of(io)) is not None else None,
             speech=(lambda: speech.lines) if speech is not None else None,
-            contacts=lambda: getattr(io.truth, "contacts", ()),
+            contacts=lambda: getattr(truth_of(io), "contacts", ()),
         )
     # --- end run log ---
-    progress = Progress(options.progress, prep.time_limit_s)
+    progress = Progress(options.progress, prep.time_limit_s, mission.progress)
     runner.add_observer(progress)
     wall0 = time.perf_counter()
+    outcome: RunOutcome | None = None
     try:
         outcome = runner.run()
         if log is not None:
             log.close({"end": outcome.end.value, "result": outcome.result, "ticks": outcome.ticks})
+    except BaseException as exc:  # a bug in a behaviour, Ctrl-C: the run folder stays whole
+        try:
+            aborted = _aborted_outcome(runner, exc)
+            summary = summarise(options, prep, aborted, truth_of(io), time.perf_counter() - wall0)
+            summary["scored"] = prep.scored
+            atomic_write_text(out / "summary.json", summary_json(summary))
+            draw_map(
+                prep.world,
+                out / "trajectory.png",
+                tracks=_tracks(mission, true_track, estimated, extra),
+                title=f"{prep.world.name}: {summary['result']}",
+            )
+        except Exception as failed:  # the original error is the one to see
+            exc.add_note(f"(and the run's summary could not be written: {failed!r})")
+        raise
     finally:
-        progress.close()
+        progress.close(success=outcome is not None and outcome.end == EndReason.SUCCESS)
         if log is not None:
             log.close()
     wall = time.perf_counter() - wall0
 
     board = dict(storage)
     speech_record = getattr(io, "speech", None)
-    summary = summarise(options, prep, outcome, io.truth, wall)
+    truth = truth_of(io)
+    summary = summarise(options, prep, outcome, truth, wall)
     score = mission.score(
         RunResult(
             world=prep.world,
             files=files,
             tree_succeeded=outcome.end == EndReason.SUCCESS,
-            collisions=int(io.truth.collisions),
-            truth=io.truth,
+            collisions=summary["collisions"],
+            truth=truth,
             speech=list(getattr(speech_record, "lines", []) or []),
             blackboard=board,
         )
     )
     summary.update(score.fields)
-    summary["success"] = bool(score.success)
-    if score.note:
-        summary["result"] += f" {score.note}"
     collisions = summary["collisions"]
-    if outcome.end == EndReason.SUCCESS and collisions:
-        summary["result"] += f" (with {collisions} collision{'s' if collisions != 1 else ''})"
-    out.mkdir(parents=True, exist_ok=True)
+    success = bool(score.success) if prep.scored else outcome.end == EndReason.SUCCESS
+    summary["success"] = success and (prep.scored or not collisions)  # None: no truth
+    summary["scored"] = prep.scored
+    if outcome.end == EndReason.SUCCESS and not summary["success"]:
+        # the tree finished, the mission did not: say so, never "end: success ... succeeded"
+        why = [score.note] if score.note else []
+        if collisions:
+            why.append(f"{collisions} collision{'s' if collisions != 1 else ''}")
+        summary["end"] = MISSION_FAILED
+        if summary["failure"] == "none":  # no branch failed: the mission's rules did
+            summary["failure"] = MISSION_FAILED
+        summary["result"] = f"{prep.loaded.root.name} finished, but the mission failed: " + (
+            "; ".join(why) or "its rules were not met"
+        )
+    elif score.note:
+        summary["result"] += f" {score.note}"
+    if not prep.scored:
+        summary["result"] += " (unscored: the mission cannot score this map)"
+    if truth is None:
+        summary["result"] += f" {NO_TRUTH_NOTE}"
     mission.finish(files, board)
-    tracks = [
-        Track(np.asarray(true_track).reshape(-1, 3), (20, 120, 40), "true"),
-        Track(np.asarray(estimated).reshape(-1, 3), (200, 80, 20), "estimated (odometry)"),
-    ]
-    tracks += [
-        Track(np.asarray(points).reshape(-1, 3), track.colour, track.label)
-        for track, points in zip(mission.tracks, extra, strict=True)
-    ]
-    atomic_write_text(out / "summary.json", _json(summary))
+    tracks = _tracks(mission, true_track, estimated, extra)
+    atomic_write_text(out / "summary.json", summary_json(summary))
     draw_map(
         prep.world,
         out / "trajectory.png",
@@ -235,10 +331,61 @@ def run_mission(
     return summary
 
 
+Pose = tuple[float, float, float]
+
+
+def _tracks(
+    mission: Mission, true_track: list[Pose], estimated: list[Pose], extra: list[list[Pose]]
+) -> list[Any]:
+    """The picture's tracks: the truth, the odometry's estimate and the mission's own."""
+    from pico_bt.worlds.pictures import Track
+
+    tracks = [
+        Track(np.asarray(true_track).reshape(-1, 3), (20, 120, 40), "true"),
+        Track(np.asarray(estimated).reshape(-1, 3), (200, 80, 20), "estimated (odometry)"),
+    ]
+    tracks += [
+        Track(np.asarray(points).reshape(-1, 3), track.colour, track.label)
+        for track, points in zip(mission.tracks, extra, strict=True)
+    ]
+    return tracks
+
+
+def _aborted_outcome(runner: MissionRunner, exc: BaseException) -> RunOutcome:
+    """How a run that raised ended, for its summary: ``interrupted`` (Ctrl-C) or ``error``."""
+    from pico_bt.core.keys import FailureReason
+
+    try:
+        sim_time = runner.io.now() - runner.start_time
+    except Exception:  # the IO itself may be what broke
+        sim_time = float("nan")
+    if isinstance(exc, KeyboardInterrupt):
+        end, result = EndReason.INTERRUPTED, "interrupted (Ctrl-C): the base was stopped"
+    else:
+        first = (str(exc).strip().splitlines() or [""])[0]
+        end = EndReason.ERROR
+        result = (
+            f"error: {type(exc).__name__}: {first}".rstrip(": ") + " (a bug: the base was stopped)"
+        )
+    return RunOutcome(
+        end=end,
+        status=py_trees.common.Status.INVALID,
+        ticks=runner.ticks,
+        sim_time=sim_time,
+        failure=FailureReason.NONE,
+        result=result,
+    )
+
+
 def summarise(
-    options: RunOptions, prep: PreparedRun, outcome: RunOutcome, truth: GroundTruth, wall: float
+    options: RunOptions,
+    prep: PreparedRun,
+    outcome: RunOutcome,
+    truth: GroundTruth | None,
+    wall: float,
 ) -> dict[str, Any]:
-    """The summary fields every run has (``specs/cli.md``); the mission adds its own."""
+    """The summary fields every run has (``specs/cli.md``); the mission adds its own. Without
+    ground truth (a robot) its fields are None."""
     return {
         "success": False,
         "mission": prep.mission.name,
@@ -253,13 +400,38 @@ def summarise(
         "wall_time_s": round(wall, 3),
         "realtime_factor": round(outcome.sim_time / wall, 1) if wall > 0 else None,
         "ticks": outcome.ticks,
-        "collisions": int(truth.collisions),
-        "min_clearance_m": round(float(truth.min_clearance), 4),
-        "distance_m": round(float(truth.distance), 3),
+        "collisions": int(truth.collisions) if truth is not None else None,
+        "min_clearance_m": round(float(truth.min_clearance), 4) if truth is not None else None,
+        "distance_m": round(float(truth.distance), 3) if truth is not None else None,
     }
 
 
-def _json(obj: Any) -> str:
+MISSION_FAILED = "mission_failed"  # summary ``end``: the tree succeeded, the mission's rules not
+
+
+def finite(value: Any) -> Any:
+    """``value`` with every non-finite float made ``None`` (JSON has no Infinity or NaN)."""
+    if isinstance(value, float):
+        return value if math.isfinite(value) else None
+    if isinstance(value, dict):
+        return {k: finite(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [finite(v) for v in value]
+    return value
+
+
+def summary_json(summary: dict[str, Any]) -> str:
+    """``summary.json``'s text: valid JSON (``null`` where a number is not finite)."""
     import json
 
-    return json.dumps(obj, indent=2) + "\n"
+    return json.dumps(finite(summary), indent=2, allow_nan=False) + "\n"
+
+
+PREVIOUS_RUN_FILES = ("summary.json", "trajectory.png")  # besides the run log and the mission's
+
+
+def _remove_previous_run(out: Path, mission: Mission) -> None:
+    from pico_bt.review.runlog import LOG_NAME
+
+    for name in (*PREVIOUS_RUN_FILES, LOG_NAME, *(o.name for o in mission.outputs)):
+        (out / name).unlink(missing_ok=True)

@@ -129,8 +129,13 @@ def run_header(
     mission: str | None = None,
     tick_hz: float | None = None,
     time_limit_s: float | None = None,
+    tracks: Sequence[Any] = (),
 ) -> dict[str, Any]:
-    """The header fields of a run (the writer adds the node table and initial state)."""
+    """The header fields of a run (the writer adds the node table and initial state).
+
+    ``tracks``: the mission's pose tracks (``PoseTrack``: key, label, colour), so a viewer
+    draws them in the map frame without knowing the mission; the map's annotated rooms go
+    in ``rooms`` (names and polygons)."""
     tree_path = Path(tree)
     out: dict[str, Any] = {
         "tree": str(tree),
@@ -153,6 +158,11 @@ def run_header(
         out["object_segments"] = world.object_segments().tolist()
         out["object_circles"] = world.object_circles().tolist()
         out["start"] = [world.start.x, world.start.y, world.start.yaw]
+        out["rooms"] = [
+            {"name": r.name, "polygon": [list(p) for p in r.polygon]}
+            for r in world.annotations.rooms
+        ]
+    out["tracks"] = [{"key": t.key, "label": t.label, "colour": list(t.colour)} for t in tracks]
     return out
 
 
@@ -192,7 +202,7 @@ class TickRecorder:
     """Builds a ``TickRecord`` after every tick of a tree: its visitor sees each node as it
     is ticked; ``record`` reads the rest (the tree now, the blackboard, the IO accessors).
 
-    ``pose``: the simulator's true pose now; ``speech``: the IO's spoken lines so far
+    ``pose``: the simulator's true pose now (None: a robot, no truth); ``speech``: the IO's spoken lines so far
     (``(time, text)``); ``contacts``: its contact events so far (objects with ``time``,
     ``x``, ``y``, ``label``, ``parking``). Each is read after every tick and only what is
     new is kept.
@@ -203,7 +213,7 @@ class TickRecorder:
         root: Behaviour,
         *,
         sources: Mapping[UUID, NodeSource] | None = None,
-        pose: Callable[[], Sequence[float]] | None = None,
+        pose: Callable[[], Sequence[float] | None] | None = None,
         speech: Callable[[], Sequence[tuple[float, str]]] | None = None,
         contacts: Callable[[], Sequence[Any]] | None = None,
     ) -> None:
@@ -310,8 +320,8 @@ class TickRecorder:
                 )
             self._contacts_seen = len(contacts)
         pose = None
-        if self.pose is not None:
-            p = self.pose()
+        p = self.pose() if self.pose is not None else None
+        if p is not None:
             pose = (float(p[0]), float(p[1]), float(p[2]))
         return TickRecord(
             tick=tick,
@@ -399,7 +409,7 @@ class RunLogWriter:
         *,
         sources: Mapping[UUID, NodeSource] | None = None,
         header: Mapping[str, Any] | None = None,
-        pose: Callable[[], Sequence[float]] | None = None,
+        pose: Callable[[], Sequence[float] | None] | None = None,
         speech: Callable[[], Sequence[tuple[float, str]]] | None = None,
         contacts: Callable[[], Sequence[Any]] | None = None,
         keep: bool = False,
