@@ -283,6 +283,10 @@ CENTRE_BAND = 0.1
 CORRIDOR_PROBE = 1.5
 CORRIDOR_SLACK = 0.3
 CORRIDOR_POINTS = 5
+# m: the corridor's walls are looked for from this far behind the gap's line on: beyond the
+# far side of a small block standing at a jamb (the course's are up to 0.16 m, seen
+# diagonally 0.23 m), which otherwise passes for the start of a corridor wall.
+CORRIDOR_FROM = 0.3
 
 
 # The mouth point slides along the exit's axis toward the mouth, in MOUTH_STEP steps down to
@@ -429,7 +433,7 @@ class DriveToExit(RememberingMove):
             return f"{beyond:.2f} m free beyond the gap"
         gap = local + n * self.offset
         left, right = walls_beside(
-            points, gap, n, current.width / 2, CORRIDOR_PROBE, CORRIDOR_SLACK
+            points, gap, n, current.width / 2, CORRIDOR_PROBE, CORRIDOR_SLACK, CORRIDOR_FROM
         )
         if min(left, right) < CORRIDOR_POINTS:
             return f"no corridor behind the gap ({left} / {right} wall points)"

@@ -153,11 +153,13 @@ def walls_beside(
     half_width: float,
     depth: float,
     slack: float,
+    start: float = BEHIND_LINE,
 ) -> tuple[int, int]:
     """(left, right): supported points along the line from ``origin`` along ``direction``
-    (robot frame), from ``BEHIND_LINE`` to ``depth`` along it, between ``half_width - slack`` and
+    (robot frame), from ``start`` to ``depth`` along it, between ``half_width - slack`` and
     ``half_width + slack`` to its left and to its right: the walls of a passage
-    ``2 half_width`` wide that runs on behind ``origin``."""
+    ``2 half_width`` wide that runs on behind ``origin``. A ``start`` beyond the depth of
+    what may stand at a jamb (a small block) leaves that out."""
     if len(points) == 0:
         return 0, 0
     xy = points.xy[supported_mask(points)] - np.asarray(origin, dtype=float)
@@ -165,5 +167,5 @@ def walls_beside(
     u = u / float(np.hypot(*u))
     along = xy @ u
     across = xy @ np.array([-u[1], u[0]])
-    band = (along > BEHIND_LINE) & (along < depth) & (np.abs(np.abs(across) - half_width) < slack)
+    band = (along > start) & (along < depth) & (np.abs(np.abs(across) - half_width) < slack)
     return int(np.count_nonzero(band & (across > 0))), int(np.count_nonzero(band & (across < 0)))

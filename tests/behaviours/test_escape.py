@@ -455,6 +455,28 @@ def test_drive_to_a_gap_beside_a_free_standing_wall_fails_no_corridor() -> None:
     assert board.get(keys.FAILURE) == keys.FailureReason.NOT_AN_EXIT
 
 
+def test_drive_to_a_gap_between_a_small_block_and_a_wall_fails_no_corridor() -> None:
+    """A 0.14 m block 1 m from the east wall of a 4 x 5 m room (course seed 1115 drew one so):
+    the gap between them leads 3 m on along the wall, the wall runs on beside it, and the
+    block's side passes for the start of a wall on the other; no corridor is there."""
+    room = segments([(0.0, 0.0), (4.0, 0.0), (4.0, 5.0), (0.0, 5.0), (0.0, 0.0)])
+    block = segments([(2.86, 2.0), (3.0, 2.0), (3.0, 2.14), (2.86, 2.14), (2.86, 2.0)])
+    board = Board(odom_pose=(3.5, 0.8, math.pi / 2), walls=np.vstack([room, block]))
+    centre = np.array([3.5, 2.0])
+    board.set(
+        EXIT_KEY,
+        ExitEstimate(
+            centre - [0.5, 0.0], centre + [0.5, 0.0], centre, np.array([0.0, 1.0]), 1.0, 0.0
+        ),
+    )
+    ticks = tick_n(
+        DriveToExit("Drive", DriveToExit.Params(offset_m=0.5, detour=False)), board, 300, move=True
+    )
+    assert ticks[-1].status == Status.FAILURE
+    assert ticks[-1].feedback.startswith("not an exit: no corridor behind the gap (0 / ")
+    assert board.get(keys.FAILURE) == keys.FailureReason.NOT_AN_EXIT
+
+
 # --- DriveToExit: the mouth point slides toward the mouth when clutter crowds it -------------
 
 FLUSH_WIDTH = 0.86  # m: an exit flush with the south wall, its corridor going on east

@@ -96,3 +96,17 @@ def test_walls_beside_a_corridor_and_none_in_the_open() -> None:
         0,
         0,
     )
+
+
+def test_walls_beside_leave_out_a_block_at_a_jamb_when_asked() -> None:
+    """A gap between a 0.16 m block (its near face on the gap's line) and a wall that runs
+    on: the block's far side lies 0.16 m behind the line, so looking from 0.3 m on finds no
+    wall on its side."""
+    h = 0.08
+    block = [(0.5 + h + dx, 0.4 + dy) for dx, dy in ((-h, -h), (h, -h), (h, h), (-h, h), (-h, -h))]
+    scene = scan_of_walls(*zip(block[:-1], block[1:], strict=True), ((0.5, -0.4), (4.5, -0.4)))
+    origin, u = np.array([0.5, 0.0]), np.array([1.0, 0.0])
+    left, right = walls_beside(scene, origin, u, 0.4, 1.5, 0.3)
+    assert left >= 5 and right > 20  # from BEHIND_LINE on, the block counts as a wall
+    left, right = walls_beside(scene, origin, u, 0.4, 1.5, 0.3, start=0.3)
+    assert left == 0 and right > 20
