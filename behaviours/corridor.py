@@ -25,7 +25,7 @@ from pydantic import Field
 from pico_bt.control.drive import Setpoint, drive_to_setpoint
 from pico_bt.core import keys
 from pico_bt.core.io import MAX_ROTATION, ROBOT_RADIUS, Command
-from pico_bt.core.scan import ScanPoints
+from pico_bt.core.scan import ScanPoints, supported_mask
 from pico_bt.perception.lines import LineSegment, fit_lines
 from pico_bt.perception.openings import free_along
 
@@ -73,8 +73,9 @@ def corridor_view(lines: tuple[LineSegment, ...]) -> CorridorView:
 
 
 def side_clearance(points: ScanPoints, beside_m: float = 0.25) -> tuple[float, float]:
-    """Free distance to the left and right beside the robot (|x| < beside_m), m."""
-    xy = points.xy
+    """Free distance to the left and right beside the robot (|x| < beside_m), m, to the
+    supported points (``core.scan.supported_mask``): a stray return is no wall."""
+    xy = points.xy[supported_mask(points)]
     beside = np.abs(xy[:, 0]) < beside_m
     left = xy[beside & (xy[:, 1] > 0), 1]
     right = -xy[beside & (xy[:, 1] < 0), 1]

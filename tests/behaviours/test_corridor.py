@@ -15,7 +15,7 @@ from pico_bt.core import keys
 from pico_bt.core.io import ROBOT_RADIUS, Command
 from pico_bt.core.scan import ScanPoints
 from pico_bt.perception.lines import fit_lines
-from tests.behaviours.helpers import Board, scan_at, segments, tick_n
+from tests.behaviours.helpers import BEAM_ANGLES, Board, scan_at, scan_of_ranges, segments, tick_n
 
 # --- corridor_view and side_clearance -------------------------------------------------------
 
@@ -48,6 +48,19 @@ def test_side_clearance() -> None:
     assert left == pytest.approx(0.3, abs=0.005)
     assert right == pytest.approx(0.5, abs=0.005)
     assert side_clearance(ScanPoints.empty()) == (math.inf, math.inf)
+
+
+def stray_returns_beside(far: float = 3.0, near: float = 0.45) -> ScanPoints:
+    """Everything ``far`` away but one stray beam on each side ``near`` (a spurious return)."""
+    ranges = np.full(len(BEAM_ANGLES), far)
+    for side in (1.0, -1.0):
+        ranges[int(np.argmin(np.abs(BEAM_ANGLES - side * math.pi / 2)))] = near
+    return scan_of_ranges(ranges)
+
+
+def test_side_clearance_ignores_a_stray_return() -> None:
+    left, right = side_clearance(stray_returns_beside())
+    assert left == pytest.approx(3.0, abs=0.02) and right == pytest.approx(3.0, abs=0.02)
 
 
 # --- FollowCorridor ---------------------------------------------------------------------------
@@ -195,6 +208,17 @@ def test_follow_a_way_with_walls_on_both_sides_only_in_stretches_is_a_dead_end()
     assert statuses == [Status.RUNNING, Status.RUNNING, Status.FAILURE]
     assert node.feedback_message == "the corridor ended after 0.5 m: not the way out"
     assert board.get(keys.FAILURE) == keys.FailureReason.DEAD_END
+
+
+def test_follow_stray_returns_at_the_start_are_no_corridor() -> None:
+    """At the mouth point, still in the room, one scan with a stray return on each side
+    (course seed 1115 under the realistic profile): no corridor was entered, so open space
+    after it is no dead end."""
+    board = Board(odom_pose=(0.0, 0.0, 0.0))
+    node = FollowCorridor("Follow", FollowCorridor.Params(out_ticks=3, min_length_m=2.0))
+    board.set_points(stray_returns_beside())
+    assert tick_n(node, board, 1)[-1].status == Status.RUNNING
+    assert [tick_with(node, board, corridor(3.0, -3.0)) for _ in range(5)] == [Status.RUNNING] * 5
 
 
 def test_follow_a_wall_across_the_corridor_is_a_dead_end() -> None:
