@@ -18,6 +18,7 @@ from pico_bt.worlds.generation import checked_map
 from pico_bt.worlds.maps import WorldMap
 
 PHASES = ("find exit", "drive to exit", "follow corridor")  # as the bundled tree names them
+COURSE_DRAWS = 5  # draws of a course room before its seed counts as a generator bug
 
 
 class EscapeRoom(Mission):
@@ -68,9 +69,19 @@ class EscapeRoom(Mission):
 
         if style not in self.map_styles:
             raise ValueError(f"unknown style '{style}'; valid: {', '.join(self.map_styles)}")
-        draw = draw_course_room if style == "course" else draw_escape_room
-        doc = draw(np.random.default_rng(seed), seed)
         what = f"escape_room seed {seed}" + (f" ({style} style)" if style != "default" else "")
+        rng = np.random.default_rng(seed)
+        if style != "course":
+            doc = draw_escape_room(rng, seed)
+            return checked_map(doc, self.check_generated(doc), what)
+        # A course room's clutter may close the way (a cabinet before a flush exit's mouth):
+        # the checker refuses such a draw and the seed's generator draws again, up to
+        # COURSE_DRAWS times; a seed whose first draw passes keeps its map.
+        for _ in range(COURSE_DRAWS - 1):
+            doc = draw_course_room(rng, seed)
+            if not self.check_generated(doc):
+                return checked_map(doc, [], what)
+        doc = draw_course_room(rng, seed)
         return checked_map(doc, self.check_generated(doc), what)
 
     def check_generated(self, doc: dict[str, Any]) -> list[str]:

@@ -228,3 +228,18 @@ def test_imperfections_keep_clear_of_the_start() -> None:
     s = doc["start"]
     r, c = pic.at(np.array([s["x"], s["y"]]))
     assert pic.clearance[r[0], c[0]] >= START_CLEARANCE_M - doc["resolution"]
+
+
+def test_a_refused_draw_is_drawn_again() -> None:
+    """Seed 3037's first draw put a cabinet before the mouth of a 0.54 m exit flush with a
+    side wall and closed the way; the checker refuses it and the seed's generator draws
+    again (``map generate`` raised MapGenerationError before). A seed whose first draw
+    passes keeps it."""
+    from pico_bt.missions.escape_room.course import draw_course_room
+
+    first = draw_course_room(np.random.default_rng(3037), 3037)
+    assert any("no free path" in p for p in check_course_room(first))
+    doc = generate_map("escape_room", 3037, "course")
+    assert check_course_room(doc) == [] and doc["description"] != first["description"]
+    again = draw_course_room(np.random.default_rng(3), 3)
+    assert np.array_equal(generate_map("escape_room", 3, "course")["image"], again["image"])
