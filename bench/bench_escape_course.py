@@ -35,7 +35,7 @@ from pico_bt.missions.generated import generate_map
 from pico_bt.runtime.runner import MissionRunner, TickInfo
 from pico_bt.sim.simio import SimIO
 from pico_bt.trees.loader import load_tree
-from pico_bt.worlds.generation import write_map
+from pico_bt.worlds.generation import MapGenerationError, write_map
 from pico_bt.worlds.maps import load_map
 
 PROJECT = Path(__file__).resolve().parents[1]
@@ -75,7 +75,12 @@ def main() -> int:
         folder = Path(args.keep) if args.keep else Path(tmp)
         folder.mkdir(parents=True, exist_ok=True)
         for seed in seeds:
-            doc = generate_map("escape_room", seed, args.style)
+            try:
+                doc = generate_map("escape_room", seed, args.style)
+            except MapGenerationError as err:  # counted as a miss, the sweep goes on
+                rows.append((seed, False, 0, 0.0, None, f"no map: {err}"))
+                print(f"seed {seed:5d}: FAIL no map: {err}", flush=True)
+                continue
             path = write_map(doc, folder / f"{args.style}-{seed}.yaml")
             world = load_map(path)
             py_trees.blackboard.Blackboard.clear()  # each run starts from a clean blackboard
