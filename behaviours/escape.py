@@ -54,6 +54,11 @@ EXIT_MEMORY_KEY = "/exit_memory"
 # than a sighting's error (a few cm) and the odometry drift over a run (~0.1 m), narrower
 # than the 0.5 m an exit is wide.
 SAME_EXIT_M = 0.4
+# m: a re-detection whose width differs more than this from the estimate's is another gap
+# beside it (the exit and the wall stub to a corner, seen as one wider gap where the far jamb
+# hides), not the exit seen again: it neither moves the estimate nor votes on its depth.
+# A sighting's width is good to a few cm face on, ~0.1 m obliquely.
+SAME_WIDTH_M = 0.2
 
 
 @dataclass(frozen=True, eq=False)
@@ -61,8 +66,8 @@ class ExitEstimate:
     """An exit in the odometry frame (m), with the time it was last seen (s).
 
     ``depth`` (m) is the most its beams were seen to reach beyond its jambs, ``verdict``
-    what that says (``DepthVerdict``: once DEEP it stays so), ``shallow`` the sightings
-    that found it a recess."""
+    what that says (``DepthVerdict``: once DEEP it stays so), ``shallow`` the face-on
+    sightings that found it a recess and ``open`` those that did not."""
 
     first: FloatArray
     second: FloatArray
@@ -74,6 +79,7 @@ class ExitEstimate:
     depth: float = 0.0
     verdict: DepthVerdict = DepthVerdict.UNKNOWN
     shallow: int = 0
+    open: int = 0
 
 
 @dataclass(frozen=True)
@@ -321,7 +327,10 @@ def mouth_offset(
 # A gap seen face on within this incidence that shows no depth is a recess: the verdict of
 # such a sighting counts (more obliquely, the near jamb hides what lies behind it).
 FACE_ON = math.radians(40.0)
-SHALLOW_SIGHTINGS = 2  # face-on sightings finding a recess before the exit is refused
+# face-on sightings finding a recess before the exit is refused, and more of them than
+# face-on sightings that did not: one view through a gap can be cut short (a stub on the
+# corridor's wall, a beam's noise) where the others saw the corridor (course seed 3049)
+SHALLOW_SIGHTINGS = 2
 
 
 class DriveToExit(RememberingMove):
@@ -330,7 +339,8 @@ class DriveToExit(RememberingMove):
     (``mouth_offset``).
 
     The exit estimate is refined with every re-detection (a running mean); its depth is
-    checked: seen face on and shallow ``SHALLOW_SIGHTINGS`` times, or once in front of it
+    checked: seen face on and shallow ``SHALLOW_SIGHTINGS`` times (and more often than not,
+    face on), or once in front of it
     with less than ``deep_m`` free along its centre line beyond it (``free_along``) or no
     corridor walls behind it (``walls_beside``), it is not an exit (``NOT_AN_EXIT``; with
     no scan at all nothing is checked). When what is in the scan stands in the straight way
@@ -349,7 +359,9 @@ class DriveToExit(RememberingMove):
     class Params(ExitParamsModel):
         offset_m: float = Field(default=0.2, ge=0, description="stop this far before the centre, m")
         match_m: float = Field(
-            default=0.4, gt=0, description="a re-detection this close is the same exit, m"
+            default=0.4,
+            gt=0,
+            description="a re-detection this close (and as wide, SAME_WIDTH_M) is the same exit, m",
         )
         redetect_beyond_m: float = Field(
             default=0.5, ge=0, description="re-detect only while the exit is farther than this, m"
@@ -377,14 +389,16 @@ class DriveToExit(RememberingMove):
         depth = _depth_params(self.params)
         for s in sightings(self.points, _exit_params(self.params), depth):
             seen = exit_in_odom(s.exit, odom, self.now)
-            if float(np.linalg.norm(seen.centre - current.centre)) <= self.params.match_m:
+            near = float(np.linalg.norm(seen.centre - current.centre)) <= self.params.match_m
+            if near and abs(seen.width - current.width) <= SAME_WIDTH_M:
                 # running mean over the sightings: later ones are closer and count the same
                 k = current.sightings
                 w = 1.0 / (k + 1)
                 normal = (1 - w) * current.normal + w * seen.normal
                 normal /= np.linalg.norm(normal)
                 deep = current.verdict is DepthVerdict.DEEP or s.verdict is DepthVerdict.DEEP
-                face_on = s.exit.incidence <= FACE_ON and s.verdict is DepthVerdict.SHALLOW
+                face_on = s.exit.incidence <= FACE_ON
+                shallow = face_on and s.verdict is DepthVerdict.SHALLOW and not deep
                 return ExitEstimate(
                     (1 - w) * current.first + w * seen.first,
                     (1 - w) * current.second + w * seen.second,
@@ -395,7 +409,8 @@ class DriveToExit(RememberingMove):
                     k + 1,
                     max(current.depth, s.depth),
                     DepthVerdict.DEEP if deep else current.verdict,
-                    current.shallow + int(face_on and not deep),
+                    current.shallow + int(shallow),
+                    current.open + int(face_on and not shallow),
                 )
         return current
 
@@ -447,7 +462,7 @@ class DriveToExit(RememberingMove):
         memory = self.remember()
         current = self._redetect(current, odom)
         self.bb.set(EXIT_KEY, current)
-        if current.shallow >= SHALLOW_SIGHTINGS:
+        if current.shallow >= SHALLOW_SIGHTINGS and current.shallow > current.open:
             return self.fail(
                 keys.FailureReason.NOT_AN_EXIT,
                 f"not an exit: seen face on, it ends {current.depth:.2f} m behind its jambs",

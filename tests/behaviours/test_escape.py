@@ -530,3 +530,46 @@ def test_drive_to_exit_stops_short_of_a_cabinet_crowding_the_mouth_point() -> No
     assert min(gap(t.pose) for t in ticks if t.pose) > 0.05
     end = ticks[-1].pose
     assert end is not None and ROOM_X - 0.5 < end[0] < ROOM_X - MOUTH_MIN_OFFSET + 0.07
+
+
+def test_a_gap_of_another_width_beside_the_exit_does_not_vote_on_it() -> None:
+    """An exit 0.5 m wide is known where the scan shows a 0.8 m gap (the recess) face on and
+    shallow: a gap that much wider is another one beside the exit (course seed 3049: the exit
+    and the stub to the room's corner seen as one), so it does not make the exit a recess;
+    the same gap as wide as the estimate does."""
+    a, b, _ = RECESS
+    centre = np.array([(a + b) / 2, ROOM_Y])
+
+    def drive(width: float) -> list[Any]:
+        board = Board(odom_pose=FACING_RECESS, walls=recess_only())
+        half = np.array([width / 2, 0.0])
+        est = ExitEstimate(centre - half, centre + half, centre, np.array([0.0, 1.0]), width, 0.0)
+        board.set(EXIT_KEY, est)
+        return tick_n(DriveToExit("Drive", DriveToExit.Params(offset_m=0.5)), board, 4)
+
+    assert all(t.status == Status.RUNNING for t in drive(0.5))
+    ticks = drive(0.8)
+    assert ticks[-1].status == Status.FAILURE
+    assert ticks[-1].feedback.startswith("not an exit: seen face on")
+
+
+def test_a_gap_seen_open_face_on_more_often_than_shallow_is_not_refused_yet() -> None:
+    """Three face-on sightings saw the corridor behind the gap (``open``); shallow views as
+    many as those (a stub on the corridor's wall cutting the view short, course seed 3049)
+    do not refuse it; one more than those does."""
+    a, b, _ = RECESS
+    centre = np.array([(a + b) / 2, ROOM_Y])
+    board = Board(odom_pose=FACING_RECESS, walls=recess_only())
+    half = np.array([0.4, 0.0])
+    board.set(
+        EXIT_KEY,
+        ExitEstimate(
+            centre - half, centre + half, centre, np.array([0.0, 1.0]), 0.8, 0.0, 4, open=3
+        ),
+    )
+    node = DriveToExit("Drive", DriveToExit.Params(offset_m=0.5))
+    ticks = tick_n(node, board, 4)
+    assert [t.status for t in ticks] == [Status.RUNNING] * 3 + [Status.FAILURE]
+    assert ticks[-1].feedback.startswith("not an exit: seen face on")
+    est: ExitEstimate = board.get(EXIT_KEY)
+    assert (est.shallow, est.open) == (4, 3)
