@@ -115,6 +115,22 @@ class Obstacles:
         self._rebuild()
         return new
 
+    def add_pieces(self, pieces: list[Piece]) -> None:
+        """Add pieces (a closed door, an object stepping in)."""
+        self.pieces.extend(pieces)
+        self._rebuild()
+
+    def remove_object(self, name: str) -> None:
+        """Take the pieces of object ``name`` out of the world (an object that left)."""
+        self.pieces = [p for p in self.pieces if not (p.kind == "object" and p.name == name)]
+        self._rebuild()
+
+    def translate_object(self, name: str, pieces: list[Piece], dx: float, dy: float) -> None:
+        """Put object ``name`` at its ``pieces`` moved by (dx, dy) m (a moving object)."""
+        kept = [p for p in self.pieces if not (p.kind == "object" and p.name == name)]
+        self.pieces = kept + [translated(p, dx, dy) for p in pieces]
+        self._rebuild()
+
     def _rebuild(self) -> None:
         seg_idx = [i for i, p in enumerate(self.pieces) if p.segment is not None]
         cir_idx = [i for i, p in enumerate(self.pieces) if p.circle is not None]
@@ -179,3 +195,13 @@ def object_pieces(obj: MapObject) -> list[Piece]:
     assert obj.circle is not None
     cx, cy = obj.circle.center
     return [Piece("object", obj.name, None, (float(cx), float(cy), float(obj.circle.radius)))]
+
+
+def translated(piece: Piece, dx: float, dy: float) -> Piece:
+    """``piece`` moved by (dx, dy) m."""
+    if piece.segment is not None:
+        x1, y1, x2, y2 = piece.segment
+        return Piece(piece.kind, piece.name, (x1 + dx, y1 + dy, x2 + dx, y2 + dy), None)
+    assert piece.circle is not None
+    cx, cy, r = piece.circle
+    return Piece(piece.kind, piece.name, None, (cx + dx, cy + dy, r))

@@ -134,6 +134,10 @@ class OdometrySensor:
         self.y += s * dx + c * dy
         self.a += da
 
+    def skip(self, x: float, y: float, yaw: float) -> None:
+        """The base moved to (x, y, yaw) without the wheels seeing it (a push)."""
+        self._last = (x, y, yaw)
+
     def message(self, t: float) -> OdometryData:
         a = math.remainder(self.a, 2.0 * math.pi)  # (-pi, pi]
         return OdometryData(x=self.x, y=self.y, a=a, timestamp=t)

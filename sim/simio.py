@@ -13,6 +13,7 @@ import math
 
 import numpy as np
 
+from pico_bt.core.faults import FaultSet
 from pico_bt.core.io import (
     MAX_ROTATION,
     MAX_TRANSLATION,
@@ -23,6 +24,7 @@ from pico_bt.core.io import (
 )
 from pico_bt.worlds.maps import WorldMap
 
+from .faults import SimFaults
 from .profiles import DEFAULT_PROFILE, SimProfile, get_profile
 from .sensors import EffortSensor, LaserSensor, OdometrySensor
 from .truth import GroundTruth
@@ -41,7 +43,9 @@ class SimIO:
 
     ``profile``: a ``SimProfile`` or its name in ``sim.profiles.PROFILES``. ``start``
     overrides the map's start pose (x, y, yaw). ``echo`` prints speech as the EMC
-    simulator did. Ground truth is in ``truth``; the physics in ``world``.
+    simulator did. ``faults``: the run's faults (``pico_bt.core.faults``; the ``sim`` ones
+    are applied here by ``sim.faults.SimFaults``, drawn from ``seed``). Ground truth is in
+    ``truth``; the physics in ``world``.
     """
 
     def __init__(
@@ -52,6 +56,7 @@ class SimIO:
         *,
         start: tuple[float, float, float] | None = None,
         echo: bool = False,
+        faults: FaultSet | None = None,
     ) -> None:
         self.profile = get_profile(profile) if isinstance(profile, str) else profile
         self.seed = seed
@@ -76,6 +81,8 @@ class SimIO:
         self._new_laser: LaserData | None = None
         self._new_odom: OdometryData | None = None
         self._new_effort: ControlEffort | None = None
+        self._geometry_version = self.world.geometry_version
+        self.faults = SimFaults(faults, seed, self) if faults else None
         self._publish(laser=True, odom=True, effort=True)
 
     # -- RobotIO ----------------------------------------------------------------------------
@@ -96,11 +103,15 @@ class SimIO:
         PICO's limits; with the watchdog on it lapses after ``watchdog_timeout_s``."""
         if not all(math.isfinite(v) for v in (vx, vy, va)):
             raise ValueError(f"non-finite base reference ({vx}, {vy}, {va})")
-        self._cmd = (
+        cmd = (
             _clamp(float(vx), MAX_TRANSLATION),
             _clamp(float(vy), MAX_TRANSLATION),
             _clamp(float(va), MAX_ROTATION),
         )
+        if self.faults is not None and self.faults.delays_commands:
+            self.faults.queue_command(self.now(), cmd)
+            return
+        self._cmd = cmd
         self._cmd_step = self.world.steps
 
     def speak(self, text: str) -> None:
@@ -144,6 +155,15 @@ class SimIO:
             return (0.0, 0.0, 0.0)
         return self._cmd
 
+    @property
+    def odometry_sensor(self) -> OdometrySensor:
+        return self._odom
+
+    @property
+    def fault_events(self) -> list[tuple[float, str]]:
+        """What the faults did, with sim time (empty without faults)."""
+        return self.faults.events if self.faults is not None else []
+
     def true_ranges(self) -> np.ndarray:
         """Noise-free laser ranges from the true pose now (``inf`` for no hit), for tests."""
         return self._laser.true_ranges(*self.world.pose)
@@ -151,10 +171,28 @@ class SimIO:
     # -- internals ------------------------------------------------------------------------------
     def _step(self) -> None:
         w = self.world
-        vx, vy, va = self.command
-        w.step(vx, vy, va)
-        x, y, yaw = w.pose
-        self._odom.update(x, y, yaw)
+        f = self.faults
+        if f is None:
+            vx, vy, va = self.command
+            w.step(vx, vy, va)
+            x, y, yaw = w.pose
+            self._odom.update(x, y, yaw)
+        else:
+            arrived = f.due_command(self.now()) if f.delays_commands else None
+            if arrived is not None:
+                self._cmd, self._cmd_step = arrived, w.steps
+            vx, vy, va = self.command
+            f.before_step(self.now())
+            w.step(vx, vy, va, f.push)
+            x, y, yaw = w.pose
+            if f.odometry_blind:
+                self._odom.skip(x, y, yaw)
+            else:
+                self._odom.update(x, y, yaw)
+            f.after_step(self.now(), (vx, vy, va))
+        if w.geometry_version != self._geometry_version:
+            self._geometry_version = w.geometry_version
+            self._laser.set_geometry(w.obstacles.laser_segments(), w.obstacles.circles)
         v = w.robot.velocity
         c, s = math.cos(yaw), math.sin(yaw)
         self._effort.update(
@@ -174,9 +212,14 @@ class SimIO:
 
     def _publish(self, *, laser: bool, odom: bool, effort: bool) -> None:
         t = self.now()
+        scan = None
         if laser:
             x, y, yaw = self.world.pose
-            self._new_laser = self._laser.measure(x, y, yaw, t, self.rng)
+            scan = self._laser.measure(x, y, yaw, t, self.rng)
+        if self.faults is not None:
+            scan = self.faults.laser(scan, t)
+        if scan is not None:
+            self._new_laser = scan
         if odom:
             self._new_odom = self._odom.message(t)
         if effort:

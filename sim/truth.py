@@ -40,6 +40,7 @@ class GroundTruth:
         self._min_parking_clearance = np.inf
         self._distance = 0.0
         self.contacts: list[Contact] = []
+        self.sealed_rooms: list[str] = []  # rooms a fault closed before PICO entered them
 
     # -- recording (by the world) -------------------------------------------------------
     def record_pose(self, t: float, x: float, y: float, yaw: float) -> None:

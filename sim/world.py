@@ -22,6 +22,7 @@ import pymunk
 from pico_bt.core.io import ROBOT_RADIUS
 from pico_bt.worlds.maps import WorldMap
 
+from .moving import Mover, declared_movers
 from .obstacles import Obstacles, Piece
 from .truth import Contact, GroundTruth
 
@@ -68,7 +69,15 @@ class SimWorld:
         self.space.iterations = SOLVER_ITERATIONS
         self.obstacles = Obstacles(world_map)
         self._shape_piece: dict[pymunk.Shape, Piece] = {}
-        self._add_pieces(self.obstacles.pieces)
+        self.movers: list[Mover] = declared_movers(world_map.objects)
+        self._mover_shapes: dict[str, tuple[pymunk.Body, list[pymunk.Shape]]] = {}
+        self.geometry_version = 0  # counts changes of the obstacles (the laser follows)
+        moving = {m.name for m in self.movers}
+        self._add_pieces(
+            [p for p in self.obstacles.pieces if not (p.kind == "object" and p.name in moving)]
+        )
+        for mover in self.movers:
+            self._attach_mover(mover)
 
         x0, y0, yaw0 = (
             start
@@ -100,8 +109,10 @@ class SimWorld:
         self.load = DriveLoad(0.0, 0.0, 0.0)
 
     # -- geometry ------------------------------------------------------------------------
-    def _add_pieces(self, pieces: list[Piece]) -> None:
-        body = self.space.static_body
+    def _add_pieces(
+        self, pieces: list[Piece], body: pymunk.Body | None = None
+    ) -> list[pymunk.Shape]:
+        body = body if body is not None else self.space.static_body
         shapes: list[pymunk.Shape] = []
         for piece in pieces:
             shape: pymunk.Shape
@@ -119,6 +130,50 @@ class SimWorld:
             shapes.append(shape)
         if shapes:
             self.space.add(*shapes)
+        return shapes
+
+    def _attach_mover(self, mover: Mover) -> None:
+        """Put a moving object's shapes on a kinematic body of its own (at the origin, so
+        their local coordinates are the world's at the start)."""
+        body = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+        self.space.add(body)
+        self._mover_shapes[mover.name] = (body, self._add_pieces(mover.pieces, body))
+
+    def add_mover(self, mover: Mover) -> None:
+        """A moving object steps into the world (the ``moving_object`` fault)."""
+        self.truth.geometry_changed()
+        self.obstacles.add_pieces(mover.pieces)
+        self.movers.append(mover)
+        self._attach_mover(mover)
+        self.geometry_version += 1
+
+    def add_wall(self, piece: Piece) -> None:
+        """A wall segment appears (a door is closed)."""
+        self.truth.geometry_changed()
+        self.obstacles.add_pieces([piece])
+        self._add_pieces([piece])
+        self.geometry_version += 1
+
+    def _move_objects(self, velocities: list[tuple[float, float]]) -> None:
+        """After a physics step: move the moving objects' pieces with their bodies."""
+        changed = False
+        for mover, (vx, vy) in zip(list(self.movers), velocities, strict=True):
+            if not mover.advance(vx, vy, self.dt):
+                continue
+            if not changed:
+                self.truth.geometry_changed()  # fold the poses so far against the old places
+                changed = True
+            body, shapes = self._mover_shapes[mover.name]
+            if mover.state == "gone":
+                self.space.remove(body, *shapes)
+                self.obstacles.remove_object(mover.name)
+                self.movers.remove(mover)
+            else:
+                body.position = mover.offset
+                body.velocity = (0.0, 0.0)
+                self.obstacles.translate_object(mover.name, mover.pieces, *mover.offset)
+        if changed:
+            self.geometry_version += 1
 
     def reveal_hidden_objects(self) -> bool:
         """Place the ``after_parking`` objects; False if there were none left to place."""
@@ -160,18 +215,27 @@ class SimWorld:
     def time(self) -> float:
         return self.steps * self.dt
 
-    def step(self, vx: float, vy: float, va: float) -> None:
-        """One physics step with the velocity reference (vx, vy, va) in the robot frame."""
+    def step(self, vx: float, vy: float, va: float, push: tuple[float, float] = (0.0, 0.0)) -> None:
+        """One physics step with the velocity reference (vx, vy, va) in the robot frame;
+        ``push`` (m/s, world frame) is added to the drive's target (a bump)."""
         yaw = self.robot.angle
         c, s = math.cos(yaw), math.sin(yaw)
         wvx = c * vx - s * vy
         wvy = s * vx + c * vy
         v = self.robot.velocity
         w = self.robot.angular_velocity
-        self.control.velocity = (wvx, wvy)
+        self.control.velocity = (wvx + push[0], wvy + push[1])
         self.control.angular_velocity = va
+        velocities: list[tuple[float, float]] = []
+        if self.movers:
+            here = (float(self.robot.position.x), float(self.robot.position.y))
+            velocities = [m.velocity(here) for m in self.movers]
+            for m, vel in zip(self.movers, velocities, strict=True):
+                self._mover_shapes[m.name][0].velocity = vel
         self.space.step(self.dt)
         self.steps += 1
+        if self.movers:
+            self._move_objects(velocities)
         # Drive load: the joints' impulse, in the direction of the velocity error they
         # corrected (robot frame), as a fraction of their force limits.
         ex, ey = wvx - v.x, wvy - v.y

@@ -51,10 +51,10 @@ def bad_input(exc: InputError) -> int:
     return EXIT_BAD_INPUT
 
 
-def make_sim_io(world: Any, profile: str, seed: int) -> Any:
+def make_sim_io(world: Any, profile: str, seed: int, faults: Any = None) -> Any:
     from pico_bt.sim.simio import SimIO
 
-    return SimIO(world, profile=profile, seed=seed)
+    return SimIO(world, profile=profile, seed=seed, faults=faults)
 
 
 def output_problems(out: Path, flag: str, suffix: str | None = None) -> list[Problem]:

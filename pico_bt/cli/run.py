@@ -79,6 +79,13 @@ def cmd_run(args: argparse.Namespace) -> int:
                 closest_name(args.profile, PROFILES),
             )
         )
+    from pico_bt.core.faults import FaultSet
+
+    try:
+        faults = FaultSet.parse(args.faults)
+    except InputError as exc:
+        problems.extend(exc.problems)
+        faults = FaultSet()
     out = Path(args.out) if args.out else default_out_dir(tree_path, args.seed)
     if out.exists() and (out / "summary.json").exists() and not args.force:
         problems.append(
@@ -102,6 +109,7 @@ def cmd_run(args: argparse.Namespace) -> int:
         time_limit_s=args.time_limit,
         tick_hz=args.tick_hz,
         progress=not args.quiet,
+        faults=faults,
     )
     try:
         summary = run_mission(options, behaviour_registry(), make_sim_io, missions)
@@ -131,6 +139,11 @@ def add_parser(sub: Any) -> None:
     )
     run.add_argument(
         "--world-model", help="saved world model JSON, for missions that read one (phase 2)"
+    )
+    run.add_argument(
+        "--faults",
+        help="faults to put the run through, composed with commas, e.g. "
+        "laser_outage:2s,wheel_slip (pico-bt sweep --help lists them)",
     )
     run.add_argument("--no-log", action="store_true", help="do not write the per-tick run log")
     run.add_argument(

@@ -22,6 +22,7 @@ from py_trees.common import Access, Status
 
 from pico_bt.core import keys
 from pico_bt.core.io import Command, RobotIO
+from pico_bt.runtime.compute import ComputeModel
 from pico_bt.runtime.sensing import SensorBridge, Snapshot
 
 DEFAULT_TICK_HZ = 10.0
@@ -70,18 +71,21 @@ def seed_blackboard(values: Mapping[str, Any], name: str = "Mission inputs") -> 
         client.set(key, value)
 
 
-def tick_tree(tree: py_trees.trees.BehaviourTree) -> None:
+def tick_tree(tree: py_trees.trees.BehaviourTree) -> int:
     """``BehaviourTree.tick()`` without its walk over every node for "full" visitors when the
     tree has none: py_trees walks the whole tree (nested generators, hundreds of nodes in the
     largest bundled tree) after each tick even with no visitor to call, a fifth of such a run's
-    time. Handlers, visitors and the tick count behave as in py_trees."""
+    time. Handlers, visitors and the tick count behave as in py_trees. Returns how many
+    nodes were ticked (what the compute model charges for)."""
     for handler in tree.pre_tick_handlers:
         handler(tree)
     for visitor in tree.visitors:
         visitor.initialise()
     partial = [v for v in tree.visitors if not v.full]
     full = [v for v in tree.visitors if v.full]
+    ticked = 0
     for node in tree.root.tick():
+        ticked += 1
         for visitor in partial:
             node.visit(visitor)
     if full:
@@ -93,6 +97,7 @@ def tick_tree(tree: py_trees.trees.BehaviourTree) -> None:
     for handler in tree.post_tick_handlers:
         handler(tree)
     tree.count += 1
+    return ticked
 
 
 class MissionRunner:
@@ -107,6 +112,7 @@ class MissionRunner:
         time_limit_s: float = 300.0,
         seed: int = 0,
         bridge: SensorBridge | None = None,
+        compute: ComputeModel | None = None,
     ) -> None:
         self.io = io
         self.tick_hz = tick_hz
@@ -121,6 +127,8 @@ class MissionRunner:
         self.client.set(keys.PHASE, "")
         self.observers: list[TickObserver] = []
         self.ticks = 0
+        self.compute = compute  # None: the tree's compute is free (sim time moves in sleep)
+        self.charged_s = 0.0  # sim time the last tick's compute took
         self.start_time = io.now()
         self.tree.setup(rng=np.random.default_rng(seed))
 
@@ -130,7 +138,10 @@ class MissionRunner:
     def step(self) -> TickInfo:
         """One tick: snapshot, tick, command; then the IO waits one period."""
         snapshot = self.bridge.before_tick()
-        tick_tree(self.tree)
+        ticked = tick_tree(self.tree)
+        if self.compute is not None:
+            self.charged_s = self.compute.cost_s(ticked, int(snapshot.new_laser))
+            self.io.sleep(self.charged_s)  # the command leaves when the tick is done
         command = self.bridge.after_tick()
         info = TickInfo(
             tick=self.ticks,
@@ -162,7 +173,7 @@ class MissionRunner:
                 if status in (Status.SUCCESS, Status.FAILURE):
                     end = EndReason.SUCCESS if status == Status.SUCCESS else EndReason.FAILURE
                     break
-                self.io.sleep(self.period)
+                self.io.sleep(max(0.0, self.period - self.charged_s))
         finally:
             self.io.send_base_reference(0.0, 0.0, 0.0)
         if status == Status.RUNNING:

@@ -8,11 +8,18 @@ effort. It also resets ``/command`` to STOP, so a tree that commands nothing sto
 After the tick ``after_tick`` takes the tree's ``/command``, passes it through the final
 velocity filter (which no tree bug can bypass), sends it once, speaks what the tree queued
 in ``/speech`` and records what was sent in ``/command_sent``.
+
+The filter judges the last scan, so it allows for its age when the command leaves: the
+robot may have moved ``age x speed`` since (late scans, a slow tick), which is added to the
+clearance it keeps; when the tick began with a scan older than ``BLIND_AFTER_S`` (the laser has
+gone silent) the base stops until a new one comes. Before the first scan nothing is judged
+(there are no points to judge). A fresh scan (age 0, every tick of a 10 Hz tree on a 10 Hz laser)
+leaves the filter as it was.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import py_trees
 from py_trees.common import Access
@@ -21,6 +28,10 @@ from pico_bt.control.velocity_filter import FilteredCommand, FilterParams, filte
 from pico_bt.core import keys
 from pico_bt.core.io import Command, ControlEffort, LaserData, OdometryData, RobotIO
 from pico_bt.core.scan import ScanPoints, scan_to_points
+
+# s: with no scan for this long the robot is blind and stops (three missed 10 Hz scans; a
+# 0.5 s command watchdog would stop the real base about then too)
+BLIND_AFTER_S = 0.35
 
 
 @dataclass
@@ -62,6 +73,8 @@ class SensorBridge:
         self.effort: ControlEffort | None = None
         self.sent = Command()
         self.last_filtered: FilteredCommand | None = None
+        self.blind = False  # the last command was stopped because the scan was too old
+        self.age = 0.0  # s: age of the scan when the last tick began
         self.client.set(keys.COMMAND_SENT, self.sent)
         self.client.set(keys.SPEECH, [])
 
@@ -78,6 +91,7 @@ class SensorBridge:
         if effort is not None:
             self.effort = effort
         age = now - self.laser.timestamp if self.laser is not None else float("inf")
+        self.age = age
         self.client.set(keys.TIME, now)
         self.client.set(keys.LASER, self.laser)
         self.client.set(keys.LASER_AGE, age)
@@ -92,7 +106,17 @@ class SensorBridge:
         wanted = self.client.get(keys.COMMAND)
         if not isinstance(wanted, Command):
             wanted = Command()
-        filtered = filter_command(wanted, self.points, self.filter_params)
+        # blind: no new scan for a while when the tick began; the age when the command leaves
+        # (later than that when the tick's compute takes time) sets the extra clearance
+        self.blind = self.laser is not None and self.age > BLIND_AFTER_S
+        age = self.io.now() - self.laser.timestamp if self.laser is not None else 0.0
+        if self.blind:
+            wanted = Command(blind_reverse=wanted.blind_reverse)
+        params = self.filter_params
+        if age > 0.0 and not self.blind:
+            moved = age * max(_speed(wanted), _speed(self.sent))
+            params = replace(params, safety_distance=params.safety_distance + moved)
+        filtered = filter_command(wanted, self.points, params)
         self.last_filtered = filtered
         self.io.send_base_reference(filtered.vx, filtered.vy, filtered.va)
         for text in self.client.get(keys.SPEECH) or []:
@@ -101,3 +125,7 @@ class SensorBridge:
         self.sent = Command(filtered.vx, filtered.vy, filtered.va, wanted.blind_reverse)
         self.client.set(keys.COMMAND_SENT, self.sent)
         return self.sent
+
+
+def _speed(c: Command) -> float:
+    return float((c.vx * c.vx + c.vy * c.vy) ** 0.5)

@@ -18,11 +18,13 @@ from typing import Any
 import numpy as np
 import py_trees
 
+from pico_bt.core.faults import FaultSet
 from pico_bt.core.geometry import compose
 from pico_bt.core.problems import InputError, Problem
 from pico_bt.core.truth import GroundTruth, SimulatedIO
 from pico_bt.missions.base import Mission, RunFiles, RunResult
 from pico_bt.missions.registry import MissionRegistry, default_missions
+from pico_bt.runtime.compute import ComputeModel
 from pico_bt.runtime.runner import (
     DEFAULT_TICK_HZ,
     EndReason,
@@ -34,9 +36,11 @@ from pico_bt.runtime.runner import (
 from pico_bt.session.progress import Progress
 from pico_bt.trees.loader import load_tree
 from pico_bt.trees.shapes import LoadedTree
-from pico_bt.worlds.maps import WorldMap, load_map
+from pico_bt.worlds.maps import WorldMap, load_map, without_rooms
 
-IOFactory = Callable[[WorldMap, str, int], SimulatedIO]
+# (world, profile, seed) -> IO; a run with faults calls it with the ``FaultSet`` as a fourth
+# argument (an IO that cannot apply faults should refuse them)
+IOFactory = Callable[..., SimulatedIO]
 
 
 @dataclass(frozen=True)
@@ -51,6 +55,7 @@ class RunOptions:
     time_limit_s: float | None = None
     tick_hz: float | None = None
     progress: bool = True
+    faults: FaultSet = field(default_factory=FaultSet)  # pico_bt.core.faults; none by default
 
 
 @dataclass
@@ -126,13 +131,19 @@ def run_mission(
     out = options.out or Path("runs") / options.tree.stem
     files = RunFiles(out=out, inputs=dict(options.inputs))
     mission.check_inputs(files)
-    io = make_io(mission.world_for_run(prep.world, files), options.profile, options.seed)
+    world = mission.world_for_run(prep.world, files)
+    if options.faults:
+        io = make_io(world, options.profile, options.seed, options.faults)
+    else:
+        io = make_io(world, options.profile, options.seed)
+    overrun = options.faults.get("tick_overrun")
     runner = MissionRunner(
         prep.loaded.root,
         io,
         tick_hz=prep.tick_hz,
         time_limit_s=prep.time_limit_s,
         seed=options.seed,
+        compute=ComputeModel(overrun["cpu"]) if overrun is not None else None,
     )
     estimated: list[tuple[float, float, float]] = []
     true_track: list[tuple[float, float, float]] = []
@@ -175,7 +186,8 @@ def run_mission(
                 mission=mission.name,
                 tick_hz=prep.tick_hz,
                 time_limit_s=prep.time_limit_s,
-            ),
+            )
+            | ({"faults": str(options.faults)} if options.faults else {}),
             pose=lambda: io.truth.pose,
             speech=(lambda: speech.lines) if speech is not None else None,
             contacts=lambda: getattr(io.truth, "contacts", ()),
@@ -197,9 +209,13 @@ def run_mission(
     board = dict(storage)
     speech_record = getattr(io, "speech", None)
     summary = summarise(options, prep, outcome, io.truth, wall)
+    if options.faults:
+        summary["faults"] = str(options.faults)
+        summary["fault_events"] = len(getattr(io, "fault_events", ()))
+    sealed = list(getattr(io.truth, "sealed_rooms", ()))  # closed by a fault before PICO came
     score = mission.score(
         RunResult(
-            world=prep.world,
+            world=without_rooms(prep.world, sealed) if sealed else prep.world,
             files=files,
             tree_succeeded=outcome.end == EndReason.SUCCESS,
             collisions=int(io.truth.collisions),

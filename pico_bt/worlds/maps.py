@@ -47,16 +47,32 @@ class Circle(_Strict):
     radius: Annotated[float, Field(gt=0.0)]
 
 
+class Motion(_Strict):
+    """An object that moves, as the course simulator's moving objects do: once PICO comes
+    within ``trigger_radius`` of it, it moves (translating, m/s) until its centre is at
+    ``to``; it waits while PICO is within ``safety_radius`` of it; with ``repeat`` it goes
+    back and forth for ever."""
+
+    to: Point = Field(description="where the object's centre goes, world frame (m)")
+    speed: Annotated[float, Field(gt=0.0, le=5.0, description="m/s")] = 0.3
+    trigger_radius: Annotated[float, Field(ge=0.0, description="m from the object")] = 1.5
+    safety_radius: Annotated[float, Field(ge=0.0, description="m of clearance to PICO")] = 0.5
+    repeat: bool = False
+
+
 class MapObject(_Strict):
     name: str
     polygon: Annotated[list[Point], Field(min_length=3)] | None = None
     circle: Circle | None = None
     appears: Literal["always", "after_parking"] = "always"
+    moves: Motion | None = None  # optional: the object moves (``Motion``)
 
     @model_validator(mode="after")
     def _one_shape(self) -> MapObject:
         if (self.polygon is None) == (self.circle is None):
             raise ValueError("an object needs exactly one of 'polygon' or 'circle'")
+        if self.moves is not None and self.appears != "always":
+            raise ValueError("a moving object must appear 'always'")
         return self
 
 
@@ -153,6 +169,15 @@ class WorldMap:
         xs = np.concatenate([w[:, 0], w[:, 2]])
         ys = np.concatenate([w[:, 1], w[:, 3]])
         return float(xs.min()), float(ys.min()), float(xs.max()), float(ys.max())
+
+
+def without_rooms(world: WorldMap, names: Collection[str]) -> WorldMap:
+    """``world`` whose annotations no longer count the rooms ``names`` (rooms a fault closed
+    off before the robot could reach them are not held against it when scoring)."""
+    from dataclasses import replace
+
+    kept = [r for r in world.annotations.rooms if r.name not in set(names)]
+    return replace(world, annotations=world.annotations.model_copy(update={"rooms": kept}))
 
 
 def polygon_segments(poly: list[Point] | FloatArray) -> FloatArray:
