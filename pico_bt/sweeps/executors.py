@@ -1,0 +1,122 @@
+"""Where a sweep's jobs run: local worker processes, or a Dask distributed cluster.
+
+Both are long-lived workers: a process imports pico-bt once and runs job after job, so no
+run pays a start-up. ``imap`` yields results as they finish (in any order: the table sorts
+them); ``close`` stops what is still running (Ctrl-C).
+
+* ``LocalExecutor(workers=N)``: a ``multiprocessing`` pool of N spawned processes that ignore
+  SIGINT (the coordinator handles Ctrl-C and terminates them).
+* ``DaskExecutor(address)``: a ``distributed.Client`` on a running scheduler
+  (``dask scheduler`` + ``dask worker tcp://HOST:8786 --nthreads 1`` per process wanted);
+  ``check_versions`` refuses workers whose pico-bt differs from the coordinator's.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import signal
+from collections.abc import Callable, Iterable, Iterator
+from typing import Any, Protocol
+
+from pico_bt.core.problems import InputError, Problem
+from pico_bt.sweeps.worker import code_version
+
+
+class Executor(Protocol):
+    """Runs ``fn(item)`` for many items in worker processes."""
+
+    workers: int
+
+    def imap(self, fn: Callable[[Any], Any], items: Iterable[Any]) -> Iterator[Any]: ...
+
+    def close(self) -> None: ...
+
+
+def _ignore_sigint() -> None:
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+class LocalExecutor:
+    """N worker processes on this machine."""
+
+    def __init__(self, workers: int) -> None:
+        if workers < 1:
+            raise ValueError(f"need at least one worker, got {workers}")
+        self.workers = workers
+        self._pool: Any = None
+
+    def imap(self, fn: Callable[[Any], Any], items: Iterable[Any]) -> Iterator[Any]:
+        # spawn, not fork: the coordinator may hold threads (the progress display)
+        ctx = multiprocessing.get_context("spawn")
+        self._pool = ctx.Pool(self.workers, initializer=_ignore_sigint)
+        yield from self._pool.imap_unordered(fn, items, chunksize=1)
+        self._pool.close()
+        self._pool.join()
+        self._pool = None
+
+    def close(self) -> None:
+        if self._pool is not None:
+            self._pool.terminate()
+            self._pool.join()
+            self._pool = None
+
+
+class DaskExecutor:
+    """The workers of a Dask distributed cluster (``distributed.Client(address)``)."""
+
+    def __init__(self, address: str, timeout_s: float = 10.0) -> None:
+        from distributed import Client
+
+        try:
+            self.client = Client(address, timeout=timeout_s, set_as_default=False)
+        except (OSError, TimeoutError) as exc:
+            raise InputError(
+                [Problem("--scheduler", None, address, f"cannot reach the scheduler: {exc}")]
+            ) from None
+        self._futures: list[Any] = []
+        self.workers = self._count()
+        if self.workers == 0:
+            self.client.close()
+            raise InputError(
+                [Problem("--scheduler", None, address, "the scheduler has no workers yet")]
+            )
+        self.check_versions()
+
+    def _count(self) -> int:
+        info = self.client.scheduler_info(n_workers=-1)
+        return sum(int(w.get("nthreads", 1)) for w in info["workers"].values())
+
+    def check_versions(self) -> None:
+        """Every worker runs the coordinator's pico-bt (version and source hash)."""
+        mine = code_version()
+        theirs = self.client.run(code_version)
+        wrong = {addr: v for addr, v in theirs.items() if v != mine}
+        if wrong:
+            self.client.close()
+            raise InputError(
+                [
+                    Problem(
+                        "--scheduler",
+                        None,
+                        addr,
+                        f"worker runs pico-bt {v}, this machine {mine}: install the same code",
+                    )
+                    for addr, v in sorted(wrong.items())
+                ]
+            )
+
+    def imap(self, fn: Callable[[Any], Any], items: Iterable[Any]) -> Iterator[Any]:
+        from distributed import as_completed
+
+        self._futures = [self.client.submit(fn, item, pure=False) for item in items]
+        for future in as_completed(self._futures):
+            result = future.result()
+            future.release()
+            yield result
+        self._futures = []
+
+    def close(self) -> None:
+        if self._futures:
+            self.client.cancel(self._futures)
+            self._futures = []
+        self.client.close()

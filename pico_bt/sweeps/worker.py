@@ -1,0 +1,243 @@
+"""One run of a sweep inside a long-lived worker process (local or a Dask worker).
+
+The coordinator ships the tree's files (and a file map's files) as bytes with every job, so a
+worker on another machine needs pico-bt installed at the same version and nothing else: it
+writes them once into a cache folder named by their hash, runs the mission through the
+session layer (``pico_bt.session.run.run_mission``) into a scratch folder, and sends back the
+table row and, for a run that is kept (a failure, or all with ``--keep all``), the files it
+wrote. The behaviours, the missions and the IO come in as a ``Toolkit`` of importable
+functions the CLI names, so every worker builds the same ones.
+
+py_trees' blackboard is process-global: a process runs one job at a time (a lock, should a
+Dask worker have several threads) and clears the blackboard before each.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import shutil
+import socket
+import tempfile
+import threading
+import time
+import traceback
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from functools import cache
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from pico_bt.core.faults import FaultSet
+from pico_bt.sweeps.spec import Job
+
+MAP_FILE_KEYS = ("image", "emc_json", "ros_map")  # keys of a map file that name another file
+KEEP_CHOICES = ("failures", "all", "none")
+_LOCK = threading.Lock()
+
+
+@dataclass(frozen=True)
+class Toolkit:
+    """What a run needs from the composition root, as importable module-level functions."""
+
+    registry: Callable[[], Any]  # the behaviours a tree may name
+    missions: Callable[[], Any]  # the installed missions
+    make_io: Callable[..., Any]  # (world, profile, seed[, faults]) -> IO
+
+
+@dataclass(frozen=True)
+class Bundle:
+    """Files by path relative to a root, and which one is the entry (the tree or the map)."""
+
+    entry: str
+    files: Mapping[str, bytes] = field(default_factory=dict)
+
+    @property
+    def digest(self) -> str:
+        h = hashlib.sha256(self.entry.encode())
+        for name in sorted(self.files):
+            h.update(name.encode() + b"\0" + hashlib.sha256(self.files[name]).digest())
+        return h.hexdigest()
+
+    @staticmethod
+    def of(entry: Path, others: list[Path]) -> Bundle:
+        """``entry`` and ``others`` relative to the folder that holds them all."""
+        paths = list(dict.fromkeys([entry.resolve(), *(p.resolve() for p in others)]))
+        root = Path(os.path.commonpath([str(p.parent) for p in paths]))
+        files = {str(p.relative_to(root)): p.read_bytes() for p in paths}
+        return Bundle(str(entry.resolve().relative_to(root)), files)
+
+
+def file_sha256(data: bytes) -> str:
+    return hashlib.sha256(data).hexdigest()
+
+
+def map_files(path: Path) -> list[Path]:
+    """A map file and the files it names (image, EMC JSON, a ROS map and its image)."""
+    others: list[Path] = []
+    try:
+        doc = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except (OSError, yaml.YAMLError, UnicodeDecodeError):
+        doc = None
+    if isinstance(doc, dict):
+        for key in MAP_FILE_KEYS:
+            named = path.parent / str(doc.get(key, ""))
+            if isinstance(doc.get(key), str) and named.is_file():
+                others.extend(map_files(named) if key == "ros_map" else [named])
+    return [path, *others]
+
+
+def map_bundle(path: Path) -> Bundle:
+    files = map_files(path)
+    return Bundle.of(files[0], files[1:])
+
+
+@dataclass(frozen=True)
+class SweepInputs:
+    """What every job of a sweep shares: the tree, the file maps, what to keep."""
+
+    tree: Bundle
+    tree_label: str  # the tree as the sweep was given it (the row's ``tree``)
+    maps: Mapping[str, Bundle]  # file maps by their path as given
+    keep: str = "failures"
+    toolkit: Toolkit | None = None
+    bounds: bool = True  # compute each map's lower bound (seconds per map: cached per process)
+
+
+@cache
+def _cache_root() -> Path:
+    return Path(tempfile.mkdtemp(prefix="pico-bt-sweep-"))
+
+
+def materialise(bundle: Bundle) -> Path:
+    """The bundle's entry file, written (once per process) under the cache folder."""
+    folder = _cache_root() / bundle.digest[:16]
+    if not (folder / ".complete").exists():
+        for name, data in bundle.files.items():
+            target = folder / name
+            target.parent.mkdir(parents=True, exist_ok=True)
+            target.write_bytes(data)
+        (folder / ".complete").write_text("", encoding="utf-8")
+    return folder / bundle.entry
+
+
+@cache
+def code_version() -> str:
+    """``VERSION+src.HASH``: the package version and a hash of every module's source, by
+    module name (the same for an editable checkout and an installed wheel)."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    import pico_bt
+    import pico_bt.behaviours
+    import pico_bt.sim
+
+    try:
+        ver = version("pico-bt")
+    except PackageNotFoundError:
+        ver = "unknown"
+    digests: dict[str, str] = {}
+    for prefix, mod in (("pico_bt", pico_bt), ("behaviours", pico_bt.behaviours), ("sim", pico_bt.sim)):
+        assert mod.__file__ is not None
+        folder = Path(mod.__file__).parent
+        for f in sorted(folder.rglob("*.py")):
+            rel = f.relative_to(folder)
+            if prefix == "pico_bt" and rel.parts[0] in ("behaviours", "sim", "data"):
+                continue  # an installed wheel nests them: counted under their own names
+            digests[f"{prefix}/{rel.as_posix()}"] = hashlib.sha256(f.read_bytes()).hexdigest()
+    h = hashlib.sha256("".join(f"{k}:{v}\n" for k, v in sorted(digests.items())).encode())
+    return f"{ver}+src.{h.hexdigest()[:12]}"
+
+
+def _map_for(job: Job, inputs: SweepInputs, scratch: Path, toolkit: Toolkit) -> Path:
+    if not job.source.generated:
+        return materialise(inputs.maps[str(job.source.path)])
+    from pico_bt.missions.generated import generate_map
+    from pico_bt.worlds.generation import write_map
+
+    assert job.source.mission is not None and job.source.style is not None
+    doc = generate_map(job.source.mission, job.seed, job.source.style, toolkit.missions())
+    return write_map(doc, scratch / "map.yaml")
+
+
+_BOUNDS: dict[str, float | None] = {}  # map file digest -> lower bound (m), this process
+
+
+def _bound_fields(map_path: Path, row: dict[str, Any], toolkit: Toolkit) -> dict[str, Any]:
+    """``lower_bound_m`` of the map (the mission's) and ``bound_ratio``: the mission time over
+    the time the bound takes at PICO's top speed."""
+    from pico_bt.core.io import MAX_TRANSLATION
+    from pico_bt.worlds.maps import load_map
+
+    digest = file_sha256(map_path.read_bytes())
+    if digest not in _BOUNDS:
+        world = load_map(map_path)
+        mission = toolkit.missions().get(str(row["mission"]))
+        _BOUNDS[digest] = mission.lower_bound_m(world)
+    bound = _BOUNDS[digest]
+    if bound is None or bound <= 0.0:
+        return {"lower_bound_m": None, "bound_ratio": None}
+    ratio = float(row["sim_time_s"]) / (bound / MAX_TRANSLATION)
+    return {"lower_bound_m": round(bound, 3), "bound_ratio": round(ratio, 3)}
+
+
+def run_job(job: Job, inputs: SweepInputs) -> dict[str, Any]:
+    """Run ``job``; ``{"row": ..., "files": {name: bytes}}`` (files only for a kept run)."""
+    import py_trees
+
+    from pico_bt.session.run import RunOptions, run_mission
+
+    toolkit = inputs.toolkit
+    assert toolkit is not None
+    with _LOCK:
+        t0 = time.perf_counter()
+        py_trees.blackboard.Blackboard.clear()
+        scratch = Path(tempfile.mkdtemp(prefix="run-", dir=_cache_root()))
+        out = scratch / "out"
+        row: dict[str, Any] = {}
+        error = None
+        try:
+            map_path = _map_for(job, inputs, scratch, toolkit)
+            options = RunOptions(
+                tree=materialise(inputs.tree),
+                map=map_path,
+                seed=job.seed,
+                profile=job.profile,
+                out=out,
+                log=inputs.keep != "none",
+                progress=False,
+                faults=FaultSet.parse(job.faults),
+            )
+            row = dict(run_mission(options, toolkit.registry(), toolkit.make_io, toolkit.missions()))
+            if inputs.bounds:
+                row.update(_bound_fields(map_path, row, toolkit))
+        except Exception:  # a bug in a run must not end the sweep: it is a row of its own
+            error = traceback.format_exc()
+            row = {"success": False, "result": "error: " + error.strip().splitlines()[-1]}
+        finally:
+            py_trees.blackboard.Blackboard.clear()
+        keep = inputs.keep == "all" or (inputs.keep == "failures" and not row.get("success"))
+        files: dict[str, bytes] = {}
+        if keep and out.is_dir():
+            files = {f.name: f.read_bytes() for f in sorted(out.iterdir()) if f.is_file()}
+        if keep and job.source.generated and (scratch / "map.yaml").exists():
+            files["map.yaml"] = (scratch / "map.yaml").read_bytes()
+        if error is not None:
+            files["error.txt"] = error.encode()
+        shutil.rmtree(scratch, ignore_errors=True)
+        row.update(
+            {
+                "map": job.map,
+                "family": job.family,
+                "seed": job.seed,
+                "profile": job.profile,
+                "faults": job.faults,
+                "tree": inputs.tree_label,
+                "error": error is not None,
+                "code_version": code_version(),
+                "worker": f"{socket.gethostname()}:{os.getpid()}",
+                "job_wall_s": round(time.perf_counter() - t0, 3),
+            }
+        )
+        return {"row": row, "files": files}
