@@ -19,7 +19,6 @@ from pathlib import Path
 from typing import Any
 
 from pico_bt.cli.common import (
-    EXIT_BAD_INPUT,
     EXIT_FAILED,
     EXIT_OK,
     bad_input,
@@ -56,12 +55,20 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         given = [f"--{k}" for k in SWEEP_ONLY if getattr(args, k) not in (None, [], False)]
         if given:
             return bad_input(
-                InputError([Problem(f"sweep {words[0]}", None, "", f"does not take {', '.join(given)}")])
+                InputError(
+                    [Problem(f"sweep {words[0]}", None, "", f"does not take {', '.join(given)}")]
+                )
             )
         return _report(args, words[1:]) if words[0] == "report" else _compare(args, words[1:])
     if len(words) != 1:
         return bad_input(
-            InputError([Problem("sweep", None, "", "give one TREE (or: sweep report DIR, sweep compare A B)")])
+            InputError(
+                [
+                    Problem(
+                        "sweep", None, "", "give one TREE (or: sweep report DIR, sweep compare A B)"
+                    )
+                ]
+            )
         )
     return _sweep(args, words[0])
 
@@ -88,13 +95,19 @@ def _sweep(args: argparse.Namespace, tree_name: str) -> int:
         if getattr(args, flag) is None:
             problems.append(Problem(f"--{flag}", None, "", "is required for a sweep"))
     styles = {m: missions.get(m).map_styles for m in generating_missions(missions)}
-    maps = collect(parse_maps, args.maps, styles) if args.maps else None
-    seeds = collect(parse_seeds, args.seeds) if args.seeds else None
+    maps: Any = collect(parse_maps, args.maps, styles) if args.maps else None
+    seeds: Any = collect(parse_seeds, args.seeds) if args.seeds else None
     profiles = tuple(p.strip() for p in (args.profiles or "realistic").split(",") if p.strip())
     for p in profiles:
         if p not in PROFILES:
             problems.append(
-                Problem("--profiles", None, p, f"unknown profile; valid: {', '.join(sorted(PROFILES))}", closest_name(p, PROFILES))
+                Problem(
+                    "--profiles",
+                    None,
+                    p,
+                    f"unknown profile; valid: {', '.join(sorted(PROFILES))}",
+                    closest_name(p, PROFILES),
+                )
             )
     fault_sets = collect(parse_fault_sets, args.faults)
     keep = args.keep or "failures"
@@ -159,7 +172,11 @@ def _report(args: argparse.Namespace, words: list[str]) -> int:
 
     problems: list[Problem] = []
     if len(words) != 1:
-        problems.append(Problem("sweep report", None, "", "give one sweep folder: sweep report DIR -o FILE.html"))
+        problems.append(
+            Problem(
+                "sweep report", None, "", "give one sweep folder: sweep report DIR -o FILE.html"
+            )
+        )
     if args.o is None:
         problems.append(Problem("-o", None, "", "is required: the HTML file to write"))
     else:
@@ -179,7 +196,16 @@ def _compare(args: argparse.Namespace, words: list[str]) -> int:
 
     if len(words) != 2:
         return bad_input(
-            InputError([Problem("sweep compare", None, "", "give two sweep folders: sweep compare DIR_A DIR_B")])
+            InputError(
+                [
+                    Problem(
+                        "sweep compare",
+                        None,
+                        "",
+                        "give two sweep folders: sweep compare DIR_A DIR_B",
+                    )
+                ]
+            )
         )
     try:
         result = compare_sweeps(Path(words[0]), Path(words[1]), alpha=args.alpha)
@@ -208,7 +234,9 @@ def add_parser(sub: Any) -> None:
         "times to repeat every run under each",
     )
     p.add_argument("--workers", type=int, help="local worker processes (default: 2 or the cores)")
-    p.add_argument("--scheduler", help="a Dask scheduler, tcp://HOST:PORT, instead of local workers")
+    p.add_argument(
+        "--scheduler", help="a Dask scheduler, tcp://HOST:PORT, instead of local workers"
+    )
     p.add_argument("--keep", help="run folders to keep: failures (default), all or none")
     p.add_argument("--no-bounds", action="store_true", help="skip each map's lower bound")
     p.add_argument("--out", help="the sweep folder (resumed when it holds the same sweep)")

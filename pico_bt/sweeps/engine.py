@@ -89,7 +89,12 @@ def prepare_sweep(spec: SweepSpec, toolkit: Toolkit, keep: str, bounds: bool) ->
         raise InputError(problems)
     files = [f.path for f in loaded.files]
     # the maps the tree files name must be there too (the loader checks them)
-    named = [m for f in loaded.files if f.map_path is not None and Path(f.map_path).is_file() for m in map_files(Path(f.map_path))]
+    named = [
+        m
+        for f in loaded.files
+        if f.map_path is not None and Path(f.map_path).is_file()
+        for m in map_files(Path(f.map_path))
+    ]
     bundle = Bundle.of(files[0], list(files[1:]) + named)
     return SweepInputs(bundle, spec.tree, maps, keep=keep, toolkit=toolkit, bounds=bounds)
 

@@ -83,11 +83,7 @@ class SweepSpec:
         out = []
         for source in self.maps:
             for seed in self.seeds:
-                name = (
-                    f"{source.family}/{seed}"
-                    if source.generated
-                    else str(source.path)
-                )
+                name = f"{source.family}/{seed}" if source.generated else str(source.path)
                 for profile in self.profiles:
                     for faults in self.fault_sets:
                         out.append(Job(name, source.family, seed, profile, str(faults), source))

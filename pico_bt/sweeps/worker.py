@@ -138,7 +138,11 @@ def code_version() -> str:
     except PackageNotFoundError:
         ver = "unknown"
     digests: dict[str, str] = {}
-    for prefix, mod in (("pico_bt", pico_bt), ("behaviours", pico_bt.behaviours), ("sim", pico_bt.sim)):
+    for prefix, mod in (
+        ("pico_bt", pico_bt),
+        ("behaviours", pico_bt.behaviours),
+        ("sim", pico_bt.sim),
+    ):
         assert mod.__file__ is not None
         folder = Path(mod.__file__).parent
         for f in sorted(folder.rglob("*.py")):
@@ -209,7 +213,9 @@ def run_job(job: Job, inputs: SweepInputs) -> dict[str, Any]:
                 progress=False,
                 faults=FaultSet.parse(job.faults),
             )
-            row = dict(run_mission(options, toolkit.registry(), toolkit.make_io, toolkit.missions()))
+            row = dict(
+                run_mission(options, toolkit.registry(), toolkit.make_io, toolkit.missions())
+            )
             if inputs.bounds:
                 row.update(_bound_fields(map_path, row, toolkit))
         except Exception:  # a bug in a run must not end the sweep: it is a row of its own
