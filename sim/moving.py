@@ -88,12 +88,12 @@ class Mover:
         return self.speed * (gx - cx) / d, self.speed * (gy - cy) / d
 
     def advance(self, vx: float, vy: float, dt: float) -> bool:
-        """Move one step at (vx, vy) m/s; True when it moved."""
-        if vx == 0.0 and vy == 0.0:
+        """Move one step at (vx, vy) m/s (its ``velocity``); True when it moved or arrived."""
+        if self.state != "moving" or self.paused:
             return False
         cx, cy = self.centre
         gx, gy = self.goal
-        if math.hypot(vx, vy) * dt >= math.hypot(gx - cx, gy - cy):
+        if self.speed * dt >= math.hypot(gx - cx, gy - cy) - _ARRIVED_M:
             self.offset = (gx - self.start[0], gy - self.start[1])
             if self.repeat:
                 self.heading_back = not self.heading_back

@@ -33,6 +33,10 @@ ALLOWED: dict[str, set[str]] = {
         "core", "perception", "mapping", "worlds", "control", "trees", "missions", "runtime",
         "review",
     },
+    "sweeps": {
+        "core", "perception", "mapping", "worlds", "control", "trees", "missions", "runtime",
+        "review", "session",
+    },
     "sim": {"core", "worlds"},
 }  # fmt: skip
 ROOTS = {

@@ -109,7 +109,7 @@ class DaskExecutor:
         from distributed import as_completed
 
         self._futures = [self.client.submit(fn, item, pure=False) for item in items]
-        for future in as_completed(self._futures):
+        for future in as_completed(self._futures, loop=self.client.loop):
             result = future.result()
             future.release()
             yield result

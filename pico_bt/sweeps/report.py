@@ -37,7 +37,7 @@ table{border-collapse:collapse;margin:.5em 0}td,th{padding:2px 8px;border-bottom
 td.n{text-align:right;font-variant-numeric:tabular-nums}
 .plots{display:flex;flex-wrap:wrap;gap:12px}.plot text{font-size:11px}.plot .t{font-weight:600}
 details{margin:.4em 0}summary{cursor:pointer;font-weight:600}
-.run{border:1px solid #ddd;padding:6px;margin:6px 0}.run img{max-width:420px;display:block}
+.run{border:1px solid #ddd;padding:6px;margin:6px 0}.run img{max-width:420px;max-height:420px;display:block}
 code{background:#f4f4f4;padding:1px 4px;word-break:break-all}
 .bad{color:#a00}
 """

@@ -1,6 +1,6 @@
 """What a sweep runs: maps (files, globs, generated families), seeds, profiles, fault sets.
 
-``--maps`` takes comma-separated items: a map file, a glob (``maps/escape_room*.yaml``) or a
+``--maps`` takes comma-separated items: a map file, a glob (``maps/*.yaml``) or a
 generated family ``generated:MISSION[:STYLE]`` (``pico_bt.missions.generated``): one map per
 seed, drawn from that seed, so ``--seeds 0-99`` is a hundred different maps. Every file map
 runs with every seed. ``--seeds`` takes ``A-B`` (inclusive) and single seeds, comma-separated.

@@ -128,23 +128,23 @@ def code_version() -> str:
     """``VERSION+src.HASH``: the package version and a hash of every module's source, by
     module name (the same for an editable checkout and an installed wheel)."""
     from importlib.metadata import PackageNotFoundError, version
-
-    import pico_bt
-    import pico_bt.behaviours
-    import pico_bt.sim
+    from importlib.util import find_spec
 
     try:
         ver = version("pico-bt")
     except PackageNotFoundError:
         ver = "unknown"
     digests: dict[str, str] = {}
-    for prefix, mod in (
-        ("pico_bt", pico_bt),
-        ("behaviours", pico_bt.behaviours),
-        ("sim", pico_bt.sim),
+    # the folders of the three installed packages, found without importing the two that this
+    # package may not use (only their source is read, to hash it)
+    for prefix, name in (
+        ("pico_bt", "pico_bt"),
+        ("behaviours", "pico_bt.behaviours"),
+        ("sim", "pico_bt.sim"),
     ):
-        assert mod.__file__ is not None
-        folder = Path(mod.__file__).parent
+        spec = find_spec(name)
+        assert spec is not None and spec.origin is not None
+        folder = Path(spec.origin).parent
         for f in sorted(folder.rglob("*.py")):
             rel = f.relative_to(folder)
             if prefix == "pico_bt" and rel.parts[0] in ("behaviours", "sim", "data"):

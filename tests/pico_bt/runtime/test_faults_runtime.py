@@ -1,0 +1,103 @@
+"""The runner's side of faults: the tick's compute charged in sim time (tick_overrun), the IO
+layer stopping the base while the laser is silent and keeping clearance for a scan's age."""
+
+from __future__ import annotations
+
+import numpy as np
+import py_trees
+import pytest
+from py_trees.common import Access, Status
+
+from pico_bt.core import keys
+from pico_bt.core.io import Command
+from pico_bt.runtime.compute import NODE_COST_S, SCAN_COST_S, ComputeModel
+from pico_bt.runtime.runner import MissionRunner
+from pico_bt.runtime.sensing import BLIND_AFTER_S, SensorBridge
+from tests.behaviours.helpers import laser_from_ranges
+from tests.pico_bt.runtime.test_runner import FakeIO, free_scan, tree_client
+
+
+class Commanding(py_trees.behaviour.Behaviour):
+    """Writes a forward command every tick and stays RUNNING."""
+
+    def __init__(self, vx: float = 0.3) -> None:
+        super().__init__("commanding")
+        self.vx = vx
+        self.bb = self.attach_blackboard_client(name="commanding")
+        self.bb.register_key(keys.COMMAND, access=Access.WRITE)
+
+    def update(self) -> Status:
+        self.bb.set(keys.COMMAND, Command(self.vx, 0.0, 0.0))
+        return Status.RUNNING
+
+
+def test_the_compute_model_is_a_line_through_nodes_and_scans() -> None:
+    m = ComputeModel(cpu=0.5)
+    assert m.cost_s(10, 1) == pytest.approx((10 * NODE_COST_S + SCAN_COST_S) / 0.5)
+    assert m.cost_s(0, 0) == 0.0
+    with pytest.raises(ValueError):
+        ComputeModel(cpu=0.0)
+
+
+def test_the_runner_charges_the_tick_before_sending_and_sleeps_the_rest() -> None:
+    scans = {round(0.1 * k, 3): free_scan(0.1 * k) for k in range(20)}
+    io = FakeIO(scans=scans)
+    cost = ComputeModel(cpu=0.1).cost_s(1, 1)  # one node, one scan: 16 ms
+    runner = MissionRunner(
+        Commanding(), io, tick_hz=10.0, time_limit_s=0.35, compute=ComputeModel(cpu=0.1)
+    )
+    runner.run()
+    assert io.sleeps[:4] == pytest.approx([cost, 0.1 - cost, cost, 0.1 - cost])
+
+
+def test_an_overrunning_tick_does_not_sleep_at_all() -> None:
+    io = FakeIO(scans={0.0: free_scan(0.0)})
+    runner = MissionRunner(
+        Commanding(), io, tick_hz=10.0, time_limit_s=1.0, compute=ComputeModel(cpu=0.001)
+    )  # 1.6 s per tick
+    runner.step()
+    assert io.sleeps == [pytest.approx(1.6)]
+    assert runner.charged_s > runner.period  # the loop's next sleep is max(0, negative) = 0
+
+
+def test_without_a_compute_model_nothing_is_charged() -> None:
+    io = FakeIO(scans={0.0: free_scan(0.0)})
+    MissionRunner(Commanding(), io, tick_hz=10.0, time_limit_s=0.3).run()
+    assert io.sleeps == [0.1, 0.1, 0.1]
+
+
+def test_the_bridge_stops_the_base_once_the_laser_has_been_silent() -> None:
+    io = FakeIO(scans={0.0: free_scan(0.0)})
+    bridge = SensorBridge(io)
+    tree = tree_client()
+    for t in (0.0, 0.2, round(BLIND_AFTER_S, 3), 0.4):
+        io.t = t
+        bridge.before_tick()
+        tree.set(keys.COMMAND, Command(0.3, 0.0, 0.5))
+        bridge.after_tick()
+    assert io.sent[:3] == [(0.3, 0.0, 0.5)] * 3  # up to BLIND_AFTER_S the scan still counts
+    assert io.sent[3] == (0.0, 0.0, 0.0) and bridge.blind  # past it: blind, stop everything
+    io.scans[0.5] = free_scan(0.5)
+    io.t = 0.5
+    bridge.before_tick()
+    tree.set(keys.COMMAND, Command(0.3, 0.0, 0.5))
+    bridge.after_tick()
+    assert io.sent[4] == (0.3, 0.0, 0.5) and not bridge.blind  # a new scan: go on
+
+
+def test_an_old_scan_keeps_more_clearance_ahead() -> None:
+    # a wall 0.5 m ahead of the centre: the filter blocks within 0.2 + 0.15 m (+ 0.5 m/s x age)
+    ranges = np.full(1000, 5.0)
+    ranges[450:550] = 0.5
+    for age, expect_blocked in ((0.0, False), (0.25, False), (0.34, True)):
+        py_trees.blackboard.Blackboard.clear()
+        io = FakeIO(scans={0.0: laser_from_ranges(ranges, timestamp=0.0)})
+        bridge = SensorBridge(io)
+        tree = tree_client()
+        bridge.before_tick()
+        io.t = age  # the tick's compute took this long before the command left
+        tree.set(keys.COMMAND, Command(0.5, 0.0, 0.0))
+        bridge.after_tick()
+        assert bridge.last_filtered is not None
+        # blocked once 0.35 + 0.5 x age reaches the wall at 0.5 m: age > 0.3 s
+        assert bridge.last_filtered.blocked == expect_blocked, age
