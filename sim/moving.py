@@ -24,6 +24,7 @@ from pico_bt.worlds.maps import MapObject
 from .obstacles import Piece, object_pieces
 
 _ARRIVED_M = 1e-9  # m: the object is at its target
+SIDE_MARGIN_M = 0.05  # m: PICO is in the object's way when its disc is this near its path
 
 
 @dataclass
@@ -77,15 +78,21 @@ class Mover:
             self.state = "moving"
         if self.state != "moving":
             return 0.0, 0.0
-        self.paused = self.clearance_to(*robot_xy) < self.safety_radius
-        if self.paused:
-            return 0.0, 0.0
         cx, cy = self.centre
         gx, gy = self.goal
         d = math.hypot(gx - cx, gy - cy)
         if d <= _ARRIVED_M:
+            self.paused = False
             return 0.0, 0.0
-        return self.speed * (gx - cx) / d, self.speed * (gy - cy) / d
+        ux, uy = (gx - cx) / d, (gy - cy) / d
+        rx, ry = robot_xy[0] - cx, robot_xy[1] - cy
+        in_way = rx * ux + ry * uy > 0.0 and abs(rx * uy - ry * ux) < (
+            self.radius + ROBOT_RADIUS + SIDE_MARGIN_M
+        )
+        self.paused = in_way and self.clearance_to(*robot_xy) < self.safety_radius
+        if self.paused:
+            return 0.0, 0.0
+        return self.speed * ux, self.speed * uy
 
     def advance(self, vx: float, vy: float, dt: float) -> bool:
         """Move one step at (vx, vy) m/s (its ``velocity``); True when it moved or arrived."""

@@ -113,6 +113,7 @@ class MissionRunner:
         seed: int = 0,
         bridge: SensorBridge | None = None,
         compute: ComputeModel | None = None,
+        wait_for_sensors: bool = False,
     ) -> None:
         self.io = io
         self.tick_hz = tick_hz
@@ -129,6 +130,9 @@ class MissionRunner:
         self.ticks = 0
         self.compute = compute  # None: the tree's compute is free (sim time moves in sleep)
         self.charged_s = 0.0  # sim time the last tick's compute took
+        # start the tree only once a scan and odometry have arrived (a robot's drivers may
+        # come up after the executive; a late laser at start-up): until then stop and wait
+        self.wait_for_sensors = wait_for_sensors
         self.start_time = io.now()
         self.tree.setup(rng=np.random.default_rng(seed))
 
@@ -160,6 +164,11 @@ class MissionRunner:
         status = Status.RUNNING
         end = EndReason.INTERRUPTED
         try:
+            while self.wait_for_sensors and self.io.ok() and not self.bridge.poll():
+                if self.io.now() - self.start_time >= self.time_limit_s:
+                    break
+                self.io.send_base_reference(0.0, 0.0, 0.0)
+                self.io.sleep(self.period)
             while True:
                 if not self.io.ok():
                     end = EndReason.IO_STOPPED

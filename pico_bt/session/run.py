@@ -144,6 +144,7 @@ def run_mission(
         time_limit_s=prep.time_limit_s,
         seed=options.seed,
         compute=ComputeModel(overrun["cpu"]) if overrun is not None else None,
+        wait_for_sensors=True,
     )
     estimated: list[tuple[float, float, float]] = []
     true_track: list[tuple[float, float, float]] = []

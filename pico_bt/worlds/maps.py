@@ -50,8 +50,8 @@ class Circle(_Strict):
 class Motion(_Strict):
     """An object that moves, as the course simulator's moving objects do: once PICO comes
     within ``trigger_radius`` of it, it moves (translating, m/s) until its centre is at
-    ``to``; it waits while PICO is within ``safety_radius`` of it; with ``repeat`` it goes
-    back and forth for ever."""
+    ``to``; it waits while PICO is within ``safety_radius`` of it and in its way; with
+    ``repeat`` it goes back and forth for ever."""
 
     to: Point = Field(description="where the object's centre goes, world frame (m)")
     speed: Annotated[float, Field(gt=0.0, le=5.0, description="m/s")] = 0.3

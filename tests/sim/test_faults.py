@@ -203,7 +203,9 @@ def test_a_mover_waits_while_pico_is_within_its_safety_radius() -> None:
     m = Mover("m", box_pieces("m", 0.0, 0.0, 0.4), (0.0, 0.0), (2.0, 0.0), 0.5, 5.0, 0.3)
     assert m.velocity((3.0, 0.0)) == (0.5, 0.0)  # within the trigger radius: it goes
     near = 0.2 * math.sqrt(2) + ROBOT_RADIUS + 0.2  # 0.2 m of clearance: within 0.3
-    assert m.velocity((near, 0.0)) == (0.0, 0.0) and m.paused
+    assert m.velocity((near, 0.0)) == (0.0, 0.0) and m.paused  # ahead, in its way: it waits
+    assert m.velocity((0.0, near)) == (0.5, 0.0) and not m.paused  # beside its path: it walks on
+    assert m.velocity((-near, 0.0)) == (0.5, 0.0)  # behind it
     for _ in range(100):
         m.advance(*m.velocity((-3.0, 0.0)), 0.1)
     assert m.state == "done" and m.centre == pytest.approx((2.0, 0.0))

@@ -3,13 +3,15 @@ layer stopping the base while the laser is silent and keeping clearance for a sc
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 import py_trees
 import pytest
 from py_trees.common import Access, Status
 
 from pico_bt.core import keys
-from pico_bt.core.io import Command
+from pico_bt.core.io import Command, OdometryData
 from pico_bt.runtime.compute import NODE_COST_S, SCAN_COST_S, ComputeModel
 from pico_bt.runtime.runner import MissionRunner
 from pico_bt.runtime.sensing import BLIND_AFTER_S, SensorBridge
@@ -101,3 +103,34 @@ def test_an_old_scan_keeps_more_clearance_ahead() -> None:
         assert bridge.last_filtered is not None
         # blocked once 0.35 + 0.5 x age reaches the wall at 0.5 m: age > 0.3 s
         assert bridge.last_filtered.blocked == expect_blocked, age
+
+
+def test_the_runner_can_wait_for_the_first_scan_before_the_first_tick() -> None:
+    odom = {round(0.1 * k, 3): OdometryData(0.0, 0.0, 0.0, 0.1 * k) for k in range(10)}
+    io = FakeIO(scans={0.3: free_scan(0.3)}, odometry=odom)  # the laser comes up late
+    runner = MissionRunner(Commanding(), io, tick_hz=10.0, time_limit_s=0.55, wait_for_sensors=True)
+    seen: list[Any] = []
+    runner.add_observer(seen.append)
+    runner.run()
+    assert [round(i.time, 3) for i in seen] == [0.3, 0.4, 0.5]  # no tick before the scan
+    assert seen[0].snapshot.new_laser and not seen[1].snapshot.new_laser
+    assert io.sent[:3] == [(0.0, 0.0, 0.0)] * 3  # stopped while waiting
+    assert io.sent[3] == (0.3, 0.0, 0.0)
+
+
+def test_waiting_for_sensors_changes_nothing_when_they_are_there() -> None:
+    def ticks(wait: bool) -> list[tuple[float, bool]]:
+        py_trees.blackboard.Blackboard.clear()
+        io = FakeIO(
+            scans={round(0.1 * k, 3): free_scan(0.1 * k) for k in range(5)},
+            odometry={0.0: OdometryData(0.0, 0.0, 0.0, 0.0)},
+        )
+        runner = MissionRunner(
+            Commanding(), io, tick_hz=10.0, time_limit_s=0.45, wait_for_sensors=wait
+        )
+        seen: list[Any] = []
+        runner.add_observer(seen.append)
+        runner.run()
+        return [(i.time, i.snapshot.new_laser) for i in seen]
+
+    assert ticks(True) == ticks(False)
