@@ -22,7 +22,7 @@ from pydantic import Field
 
 from pico_bt.control.drive import DriveParams, Setpoint, drive_to_setpoint
 from pico_bt.core import keys
-from pico_bt.core.io import ROBOT_RADIUS, Command, ControlEffort, OdometryData
+from pico_bt.core.io import ROBOT_RADIUS, Command, ControlEffort, LaserData, OdometryData
 from pico_bt.perception.lines import fit_lines
 
 from .base import BehaviourParams
@@ -34,6 +34,12 @@ AHEAD_MIN_BEAMS = 5
 SQUARE_TOLERANCE = math.radians(30.0)
 # m/s: odometry slower than this is "no movement".
 STILL_SPEED = 0.02
+# Slipping wheels make odometry move while the base is stalled, so the laser also tells "no
+# movement": the ranges ahead (within this angle) change by less than SCAN_STILL_M from one scan
+# to the next, as a median (reversing at 0.15 m/s moves them 0.015 m per 10 Hz scan; the median
+# of some 250 beams of 0.005 m noise moves about 0.0005 m).
+SCAN_STILL_HALF_ANGLE = 0.5  # rad
+SCAN_STILL_M = 0.003  # m per scan
 
 
 class ApproachWall(TimedMove):
@@ -92,12 +98,12 @@ class ApproachWall(TimedMove):
 class ReverseUntilContact(TimedMove):
     """Reverse blind and slowly until the effort rises without movement (touching the wall).
 
-    Succeeds once ``|effort.x|`` has stayed above ``effort_threshold`` with the odometry still
-    for ``settle_s``; fails with ``PARKING_FAILED`` after reversing ``max_distance_m``, or when
+    Succeeds once ``|effort.x|`` has stayed above ``effort_threshold`` with the odometry or the
+    scan ahead still (slipping wheels move the odometry of a stalled base) for ``settle_s``; fails with ``PARKING_FAILED`` after reversing ``max_distance_m``, or when
     it neither moves nor pushes for the stall time (held back by something else).
 
-    Blackboard: ``/odometry`` (r), ``/effort`` (ControlEffort, r), ``/command_sent`` (r),
-    ``/command`` (w, ``blind_reverse``), ``/failure`` (w).
+    Blackboard: ``/odometry`` (r), ``/effort`` (ControlEffort, r), ``/laser`` (r),
+    ``/command_sent`` (r), ``/command`` (w, ``blind_reverse``), ``/failure`` (w).
     """
 
     class Params(BehaviourParams):
@@ -119,12 +125,33 @@ class ReverseUntilContact(TimedMove):
     def __init__(self, name: str, params: Any = None) -> None:
         super().__init__(name, params)
         self.bb.register_key(keys.EFFORT, access=Access.READ)
+        self.bb.register_key(keys.LASER, access=Access.READ)
 
     def initialise(self) -> None:
         super().initialise()
         self.start: OdometryData | None = self.odometry
         self.prev: OdometryData | None = self.odometry
         self.pushing_since: float | None = None
+        self.prev_scan: LaserData | None = self._read(keys.LASER)
+        self.scan_still = False
+
+    def _scan_is_still(self) -> bool:
+        """Did the ranges ahead stay put since the last scan (see ``SCAN_STILL_M``)?"""
+        scan: LaserData | None = self._read(keys.LASER)
+        if scan is None or scan is self.prev_scan:
+            return self.scan_still  # no new scan: the last verdict stands
+        prev, self.prev_scan = self.prev_scan, scan
+        if prev is None or len(prev.ranges) != len(scan.ranges):
+            self.scan_still = False
+            return False
+        ahead = np.abs(scan.angles) < SCAN_STILL_HALF_ANGLE
+        both = ahead & scan.valid & prev.valid
+        if not both.any():
+            self.scan_still = False
+            return False
+        change = float(np.median(scan.ranges[both] - prev.ranges[both]))
+        self.scan_still = abs(change) < SCAN_STILL_M
+        return self.scan_still
 
     def update(self) -> Status:
         odom = self.odometry
@@ -137,7 +164,8 @@ class ReverseUntilContact(TimedMove):
         self.prev = odom
         reversed_m = math.hypot(odom.x - self.start.x, odom.y - self.start.y)
         push = effort is not None and abs(effort.x) >= self.params.effort_threshold
-        if push and speed < STILL_SPEED:
+        scan_still = self._scan_is_still()
+        if push and (speed < STILL_SPEED or scan_still):
             self.pushing_since = self.now if self.pushing_since is None else self.pushing_since
             if self.now - self.pushing_since >= self.params.settle_s:
                 self.halt()
