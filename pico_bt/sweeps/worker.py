@@ -227,8 +227,8 @@ def run_job(job: Job, inputs: SweepInputs) -> dict[str, Any]:
         files: dict[str, bytes] = {}
         if keep and out.is_dir():
             files = {f.name: f.read_bytes() for f in sorted(out.iterdir()) if f.is_file()}
-        if keep and job.source.generated and (scratch / "map.yaml").exists():
-            files["map.yaml"] = (scratch / "map.yaml").read_bytes()
+        if keep and job.source.generated:  # the generated map (a raster one has its picture)
+            files.update({f.name: f.read_bytes() for f in sorted(scratch.glob("map.*"))})
         if error is not None:
             files["error.txt"] = error.encode()
         shutil.rmtree(scratch, ignore_errors=True)
