@@ -47,8 +47,12 @@ def main() -> None:
         t0 = time.perf_counter()
         subprocess.run(cmd, check=False)
         rows = read_table(out)
-        print(f"\n{mission}: generated maps, seeds {a.seeds}, {len(rows)} runs in {time.perf_counter() - t0:.0f} s")
-        print(f"{'fault':18} {'runs':>5} {'success':>8} {'95 % interval':>15} {'collided':>8}  failed seeds")
+        print(
+            f"\n{mission}: generated maps, seeds {a.seeds}, {len(rows)} runs in {time.perf_counter() - t0:.0f} s"
+        )
+        print(
+            f"{'fault':18} {'runs':>5} {'success':>8} {'95 % interval':>15} {'collided':>8}  failed seeds"
+        )
         for f in faults:
             group = [r for r in rows if str(r["faults"]).split(":")[0] == f]
             n = len(group)

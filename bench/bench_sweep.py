@@ -95,10 +95,18 @@ def main() -> None:
             read_table(t / "w1-hospital") if a.hospital else []
         )
         inner = sum(float(r["wall_time_s"]) for r in rows)
-        print(f"{len(jobs)} runs ({a.escape} escape rooms, {a.hospital} hospitals, generated, seeds from 0)")
-        print(f"  in one process, one after another: {base:7.1f} s  (their simulation loops: {inner:.1f} s)")
-        print(f"  sweep, 1 local worker:             {walls[1]:7.1f} s  overhead {walls[1] / base - 1:+.1%} (target <= +5 %)")
-        print(f"  sweep, 2 local workers:            {walls[2]:7.1f} s  throughput x{walls[1] / walls[2]:.2f} one worker's (target >= 1.8)")
+        print(
+            f"{len(jobs)} runs ({a.escape} escape rooms, {a.hospital} hospitals, generated, seeds from 0)"
+        )
+        print(
+            f"  in one process, one after another: {base:7.1f} s  (their simulation loops: {inner:.1f} s)"
+        )
+        print(
+            f"  sweep, 1 local worker:             {walls[1]:7.1f} s  overhead {walls[1] / base - 1:+.1%} (target <= +5 %)"
+        )
+        print(
+            f"  sweep, 2 local workers:            {walls[2]:7.1f} s  throughput x{walls[1] / walls[2]:.2f} one worker's (target >= 1.8)"
+        )
         # a 1000-row report from these rows, their kept runs' pictures included
         big = t / "big"
         shutil.copytree(t / "w1-escape_room", big)

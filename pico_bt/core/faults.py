@@ -4,7 +4,9 @@
 ``NAME[:VALUE][:KEY=VALUE]...`` where a bare ``VALUE`` sets the fault's main parameter and
 values carry their unit (``2s``, ``200ms``, ``0.1m``, ``40deg``, ``0.2rad``, ``0.3m/s``; a bare
 number is in the parameter's unit). Every parameter has a default, so a bare name is the
-fault "at its default strength".
+fault "at its default strength". The defaults are pessimistic for a PICO-class robot, not
+extreme: a 0.1 s (+ up to 0.05 s) late scan or command is several times what a laser or a
+base on the robot's own computer shows; ``bench/bench_faults.py`` also runs 0.2 s.
 
 This module only names and checks faults (``FaultSet.parse``, all problems at once, with the
 closest name); the simulator applies the sensor, base and world faults (``pico_bt.sim.faults``)
@@ -93,8 +95,8 @@ KINDS: dict[str, FaultKind] = {
             "sim",
             "every scan arrives `latency` + U(0, `jitter`) late (timestamps stay true)",
             (
-                _p("latency", "s", 0.2, 0.0, 2.0, "fixed delay of each scan"),
-                _p("jitter", "s", 0.1, 0.0, 2.0, "extra delay, uniform in [0, jitter]"),
+                _p("latency", "s", 0.1, 0.0, 2.0, "fixed delay of each scan"),
+                _p("jitter", "s", 0.05, 0.0, 2.0, "extra delay, uniform in [0, jitter]"),
             ),
         ),
         FaultKind(
@@ -158,7 +160,7 @@ KINDS: dict[str, FaultKind] = {
             "sim",
             "every velocity command reaches the base `latency` + U(0, `jitter`) late",
             (
-                _p("latency", "s", 0.2, 0.0, 2.0, "fixed delay of each command"),
+                _p("latency", "s", 0.1, 0.0, 2.0, "fixed delay of each command"),
                 _p("jitter", "s", 0.05, 0.0, 2.0, "extra delay, uniform in [0, jitter]"),
             ),
         ),

@@ -134,3 +134,21 @@ def test_waiting_for_sensors_changes_nothing_when_they_are_there() -> None:
         return [(i.time, i.snapshot.new_laser) for i in seen]
 
     assert ticks(True) == ticks(False)
+
+
+def test_a_late_scan_comes_with_the_odometry_of_its_time() -> None:
+    odom = {round(0.1 * k, 3): OdometryData(0.1 * k, 0.0, 0.0, 0.1 * k) for k in range(6)}
+    io = FakeIO(scans={0.3: free_scan(0.0)}, odometry=odom)  # the scan of t = 0 arrives at 0.3
+    bridge = SensorBridge(io)
+    for t in (0.0, 0.1, 0.2, 0.3):
+        io.t = t
+        bridge.before_tick()
+    seen = py_trees.blackboard.Blackboard.storage[keys.ODOMETRY]
+    assert seen.timestamp == 0.0 and seen.x == 0.0  # the pose the scan was taken from
+    points, lag = bridge.points_now()
+    # the wall 5 m ahead, seen from 0.3 m further on: 4.7 m now, and the odometry is fresh
+    assert float(points.xy[500, 0]) == pytest.approx(5.0 - 0.3, abs=0.01)
+    assert lag == pytest.approx(0.0)
+    io.t = 0.4
+    bridge.before_tick()  # no newer scan: still the scan's odometry
+    assert py_trees.blackboard.Blackboard.storage[keys.ODOMETRY].timestamp == 0.0
