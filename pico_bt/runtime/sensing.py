@@ -24,14 +24,13 @@ from collections import deque
 from dataclasses import dataclass, field, replace
 
 import numpy as np
-
 import py_trees
 from py_trees.common import Access
 
 from pico_bt.control.velocity_filter import FilteredCommand, FilterParams, filter_command
 from pico_bt.core import keys
-from pico_bt.core.io import Command, ControlEffort, LaserData, OdometryData, RobotIO
 from pico_bt.core.geometry import relative
+from pico_bt.core.io import Command, ControlEffort, LaserData, OdometryData, RobotIO
 from pico_bt.core.scan import ScanPoints, scan_to_points
 
 # s: with no scan for this long the robot is blind and stops (three missed 10 Hz scans; a

@@ -42,4 +42,4 @@ def test_pushing_with_a_still_scan_is_touching_the_wall_even_if_the_wheels_slip(
 def test_pushing_while_the_scan_moves_is_not_touching() -> None:
     statuses = reverse_against_the_wall(0.015)  # really reversing at 0.15 m/s
     assert set(statuses) == {Status.RUNNING}
-    assert 0.015 > 4 * SCAN_STILL_M  # the two cases are far apart against the threshold
+    assert 4 * SCAN_STILL_M < 0.015  # the two cases are far apart against the threshold
