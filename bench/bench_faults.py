@@ -2,7 +2,7 @@
 
 For each mission, one sweep over generated maps (one per seed, default seeds 0-99) with every
 fault of ``pico_bt.core.faults.KINDS`` as a fault set of its own, plus ``none`` as the
-baseline, on two local workers; then a table per fault: runs, success with its Wilson 95 %
+baseline and (``--extra``) the two latencies at 0.2 s, on two local workers; then a table per fault: runs, success with its Wilson 95 %
 interval, runs with a collision, and the seeds that failed. Target: >= 95 % success and no
 collision under each fault.
 
@@ -25,7 +25,7 @@ TARGET = 0.95
 
 
 def main() -> None:
-    from pico_bt.core.faults import KINDS
+    from pico_bt.core.faults import KINDS, FaultSet
     from pico_bt.sweeps.stats import wilson
     from pico_bt.sweeps.table import read_table
 
@@ -35,8 +35,17 @@ def main() -> None:
     ap.add_argument("--faults", default=",".join(KINDS), help="fault names, comma-separated")
     ap.add_argument("--out", default=str(ROOT / "runs" / "bench-faults"))
     ap.add_argument("--workers", default="2")
+    ap.add_argument(
+        "--extra",
+        action="append",
+        default=None,
+        help="more fault sets (stronger strengths); default: both latencies at 0.2 s",
+    )
     a = ap.parse_args()
-    faults = ["none", *a.faults.split(",")]
+    extra = a.extra if a.extra is not None else [
+        "scan_latency:0.2s:jitter=0.1s", "command_latency:0.2s:jitter=0.05s"
+    ]  # fmt: skip
+    faults = [str(FaultSet.parse(f)) for f in ["none", *a.faults.split(","), *extra]]
     for mission in a.missions.split(","):
         out = Path(a.out) / mission
         cmd = [sys.executable, "-m", "pico_bt", "sweep", str(ROOT / "trees" / f"{mission}.yaml"),
@@ -54,7 +63,7 @@ def main() -> None:
             f"{'fault':18} {'runs':>5} {'success':>8} {'95 % interval':>15} {'collided':>8}  failed seeds"
         )
         for f in faults:
-            group = [r for r in rows if str(r["faults"]).split(":")[0] == f]
+            group = [r for r in rows if r["faults"] == f]
             n = len(group)
             if n == 0:
                 continue
@@ -64,7 +73,7 @@ def main() -> None:
             failed = sorted(int(r["seed"]) for r in group if not r["success"])
             meets = ok / n >= TARGET and not coll
             print(
-                f"{f:18} {n:>5} {ok / n:>8.1%} {lo:>7.1%}-{hi:<7.1%} {len(coll):>8}  "
+                f"{f:40} {n:>5} {ok / n:>8.1%} {lo:>7.1%}-{hi:<7.1%} {len(coll):>8}  "
                 f"{' '.join(map(str, failed)) or '-'}{'' if meets else '   <- below target'}"
             )
 

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import resource
 import shutil
 import subprocess
 import sys
@@ -29,17 +30,24 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def sweep(args: list[str], out: Path) -> float:
-    t0 = time.perf_counter()
+def _children_cpu() -> float:
+    ru = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return ru.ru_utime + ru.ru_stime
+
+
+def sweep(args: list[str], out: Path) -> tuple[float, float]:
+    """Wall and CPU seconds of one ``pico-bt sweep`` (the CPU of its workers included: the
+    coordinator waits for them, so they count among this process's children)."""
+    t0, c0 = time.perf_counter(), _children_cpu()
     subprocess.run(
         [sys.executable, "-m", "pico_bt", "sweep", *args, "--out", str(out), "--quiet"],
         check=False,
         capture_output=True,
     )
-    return time.perf_counter() - t0
+    return time.perf_counter() - t0, _children_cpu() - c0
 
 
-def in_process(jobs: list[tuple[str, str, int]], scratch: Path) -> float:
+def in_process(jobs: list[tuple[str, str, int]], scratch: Path) -> tuple[float, float]:
     """The same runs one after another in this process (maps generated as the sweep does)."""
     import py_trees
 
@@ -49,7 +57,7 @@ def in_process(jobs: list[tuple[str, str, int]], scratch: Path) -> float:
     from pico_bt.worlds.generation import write_map
 
     registry, missions = behaviour_registry(), mission_registry()
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     for k, (tree, mission, seed) in enumerate(jobs):
         py_trees.blackboard.Blackboard.clear()
         folder = scratch / f"r{k}"
@@ -59,7 +67,7 @@ def in_process(jobs: list[tuple[str, str, int]], scratch: Path) -> float:
             tree=Path(tree), map=map_path, seed=seed, out=folder / "out", progress=False
         )
         run_mission(options, registry, make_sim_io, missions)
-    return time.perf_counter() - t0
+    return time.perf_counter() - t0, time.process_time() - c0
 
 
 def main() -> None:
@@ -77,20 +85,23 @@ def main() -> None:
     print(f"load average before: {os.getloadavg()}")
     with tempfile.TemporaryDirectory(prefix="bench-sweep-") as tmp:
         t = Path(tmp)
-        base = in_process(jobs, t / "inproc")
-        walls = {}
+        base, base_cpu = in_process(jobs, t / "inproc")
+        walls: dict[int, float] = {}
+        cpus: dict[int, float] = {}
         for n in (1, 2):
-            walls[n] = 0.0
+            walls[n] = cpus[n] = 0.0
             for tree, fam, count in (
                 (esc_tree, "escape_room", a.escape),
                 (hosp_tree, "hospital", a.hospital),
             ):
                 if count:
-                    walls[n] += sweep(
+                    wall, cpu = sweep(
                         [tree, "--maps", f"generated:{fam}", "--seeds", f"0-{count - 1}",
                          "--workers", str(n), "--no-bounds"],
                         t / f"w{n}-{fam}",
                     )  # fmt: skip
+                    walls[n] += wall
+                    cpus[n] += cpu
         rows = read_table(t / "w1-escape_room") + (
             read_table(t / "w1-hospital") if a.hospital else []
         )
@@ -115,7 +126,7 @@ def main() -> None:
             r = dict(rows[k % len(rows)])
             r["seed"] = 10_000 + k
             many.append(r)
-        if a.hospital:
+        if a.hospital and (t / "w1-hospital" / "runs").is_dir():
             shutil.copytree(t / "w1-hospital" / "runs", big / "runs", dirs_exist_ok=True)
         write_table(big, many)
         (big / "rows.jsonl").unlink(missing_ok=True)
