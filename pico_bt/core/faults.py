@@ -169,7 +169,7 @@ KINDS: dict[str, FaultKind] = {
             "runner",
             "sim time is charged for the tree's compute on a CPU `cpu` times as fast as the "
             "reference (a deterministic cost per node ticked and per scan processed)",
-            (_p("cpu", "", 0.1, 0.001, 100.0, "CPU speed factor against the reference"),),
+            (_p("cpu", "", 0.02, 0.001, 100.0, "CPU speed factor against the reference"),),
         ),
     )
 }
