@@ -137,8 +137,8 @@ KINDS: dict[str, FaultKind] = {
         FaultKind(
             "moving_object",
             "sim",
-            "a box steps out across PICO's way at `speed`, pauses while PICO is within "
-            "`safety` of it, and leaves on the other side",
+            "a box steps out across PICO's way at `speed`, waits while PICO is within "
+            "`safety` of it and in its way, and leaves on the other side",
             (
                 _p("speed", "m/s", 0.3, 0.05, 2.0, "walking speed of the box"),
                 _p("size", "m", 0.4, 0.1, 1.0, "side of the square box"),

@@ -126,8 +126,8 @@ class SensorBridge:
     def _odometry_at_scan(self) -> OdometryData | None:
         """The odometry the tree sees: the newest, or for a scan older than it (a late scan)
         the one from the scan's time, so the scan and the pose the tree reads agree (measured
-        over 30 generated escape rooms under scan_latency: 29 -> 30 succeeded, min clearance
-        +0.012 m, Wilcoxon p = 0.007)."""
+        over 30 generated maps of the shorter bundled mission under scan_latency: 29 -> 30
+        succeeded, min clearance +0.012 m, Wilcoxon p = 0.007)."""
         odom, laser = self.odometry, self.laser
         if odom is None or laser is None or odom.timestamp <= laser.timestamp:
             return odom

@@ -49,10 +49,13 @@ class LocalExecutor:
         # spawn, not fork: the coordinator may hold threads (the progress display)
         ctx = multiprocessing.get_context("spawn")
         self._pool = ctx.Pool(self.workers, initializer=_ignore_sigint)
-        yield from self._pool.imap_unordered(fn, items, chunksize=1)
-        self._pool.close()
-        self._pool.join()
-        self._pool = None
+        try:
+            yield from self._pool.imap_unordered(fn, items, chunksize=1)
+            self._pool.close()
+            self._pool.join()
+            self._pool = None
+        finally:
+            self.close()  # the consumer stopped early (an error): stop the workers too
 
     def close(self) -> None:
         if self._pool is not None:
