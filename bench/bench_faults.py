@@ -60,7 +60,7 @@ def main() -> None:
             f"\n{mission}: generated maps, seeds {a.seeds}, {len(rows)} runs in {time.perf_counter() - t0:.0f} s"
         )
         print(
-            f"{'fault':18} {'runs':>5} {'success':>8} {'95 % interval':>15} {'collided':>8}  failed seeds"
+            f"{'fault':40} {'runs':>5} {'success':>8} {'95 % interval':>15} {'collided':>8}  failed seeds"
         )
         for f in faults:
             group = [r for r in rows if r["faults"] == f]

@@ -30,13 +30,22 @@ from py_trees.common import Access
 from pico_bt.control.velocity_filter import FilteredCommand, FilterParams, filter_command
 from pico_bt.core import keys
 from pico_bt.core.geometry import relative
-from pico_bt.core.io import Command, ControlEffort, LaserData, OdometryData, RobotIO
+from pico_bt.core.io import Command, ControlEffort, FloatArray, LaserData, OdometryData, RobotIO
 from pico_bt.core.scan import ScanPoints, scan_to_points
 
 # s: with no scan for this long the robot is blind and stops (three missed 10 Hz scans; a
 # 0.5 s command watchdog would stop the real base about then too)
 BLIND_AFTER_S = 0.35
 ODOMETRY_KEPT = 64  # odometry messages kept for moving late scans (6 s at 10 Hz)
+# The laser sees -2..+2 rad: a side-step can sweep the disc into a corner behind it that the
+# robot saw a moment ago (the moving-object sweeps found PICO repulsed from a box into one).
+# The filter also judges the points seen near the robot that have since gone into the
+# unseen rear (kept in the odometry frame while they stay unseen, within REAR_KEEP_M and for
+# REAR_KEEP_S), those within REAR_REACH_M; not for a blind reverse, which asks to touch what
+# is behind (parking).
+REAR_KEEP_M = 1.0  # m: points this near are remembered when they leave the laser's view
+REAR_KEEP_S = 30.0  # s: then forgotten (odometry drifts)
+REAR_REACH_M = 0.6  # m from the centre: farther points cannot stop a step of one tick
 
 
 @dataclass
@@ -82,6 +91,7 @@ class SensorBridge:
         self.age = 0.0  # s: age of the scan when the last tick began
         self._odometry_history: deque[OdometryData] = deque(maxlen=ODOMETRY_KEPT)
         self._polled_scan = False  # poll() read a scan the next snapshot has not reported
+        self._rear = np.zeros((0, 3))  # remembered points: x, y (odometry frame, m), time seen
         self.client.set(keys.COMMAND_SENT, self.sent)
         self.client.set(keys.SPEECH, [])
 
@@ -111,6 +121,9 @@ class SensorBridge:
         if self._polled_scan:
             scan = self.laser
         self._polled_scan = False
+        seen_from = self._odometry_at_scan()
+        if scan is not None and seen_from is not None:
+            self._remember(seen_from, now)
         age = now - self.laser.timestamp if self.laser is not None else float("inf")
         self.age = age
         self.client.set(keys.TIME, now)
@@ -163,6 +176,34 @@ class SensorBridge:
         )
         return moved, now - odom.timestamp
 
+    def _remember(self, seen_from: OdometryData, now: float) -> None:
+        """Keep the remembered points that are still unseen and the new scan's near ones."""
+        pose = (seen_from.x, seen_from.y, seen_from.a)
+        old = self._rear
+        if len(old):
+            local = _to_frame(pose, old[:, :2])
+            unseen = (
+                np.abs(np.arctan2(local[:, 1], local[:, 0])) > self.filter_params.fov_half_angle
+            )
+            near = np.hypot(local[:, 0], local[:, 1]) < REAR_KEEP_M
+            old = old[unseen & near & (now - old[:, 2] < REAR_KEEP_S)]
+        xy = self.points.xy
+        xy = xy[np.hypot(xy[:, 0], xy[:, 1]) < REAR_KEEP_M]
+        new = _from_frame(pose, xy)
+        self._rear = np.vstack([old, np.column_stack([new, np.full(len(new), now)])])
+
+    def rear_points(self) -> FloatArray:
+        """The remembered points now in the laser's unseen rear within ``REAR_REACH_M``, in the
+        robot's frame now (by the newest odometry), ``(M, 2)``."""
+        odom = self.odometry
+        if odom is None or len(self._rear) == 0:
+            return np.zeros((0, 2))
+        local = _to_frame((odom.x, odom.y, odom.a), self._rear[:, :2])
+        keep = (np.hypot(local[:, 0], local[:, 1]) < REAR_REACH_M) & (
+            np.abs(np.arctan2(local[:, 1], local[:, 0])) > self.filter_params.fov_half_angle
+        )
+        return np.asarray(local[keep])
+
     def after_tick(self) -> Command:
         wanted = self.client.get(keys.COMMAND)
         if not isinstance(wanted, Command):
@@ -172,6 +213,8 @@ class SensorBridge:
         if self.blind:
             wanted = Command(blind_reverse=wanted.blind_reverse)
         points, lag = self.points_now()
+        if not wanted.blind_reverse and (wanted.vx or wanted.vy):
+            points = with_points(points, self.rear_points())
         params = self.filter_params
         if lag > 0.0 and not self.blind:
             moved = lag * max(_speed(wanted), _speed(self.sent))
@@ -189,3 +232,36 @@ class SensorBridge:
 
 def _speed(c: Command) -> float:
     return float((c.vx * c.vx + c.vy * c.vy) ** 0.5)
+
+
+def with_points(points: ScanPoints, extra: FloatArray) -> ScanPoints:
+    """``points`` and ``extra`` (robot frame, m) as one set, the extra ones after the scan's in
+    the order of their bearing (so that neighbours support each other, ``scan.supported_mask``)."""
+    if len(extra) == 0:
+        return points
+    angles = np.arctan2(extra[:, 1], extra[:, 0])
+    order = np.argsort(angles, kind="stable")
+    extra, angles = extra[order], angles[order]
+    return replace(
+        points,
+        xy=np.vstack([points.xy, extra]),
+        ranges=np.concatenate([points.ranges, np.hypot(extra[:, 0], extra[:, 1])]),
+        angles=np.concatenate([points.angles, angles]),
+        index=np.concatenate([points.index, points.n_beams + np.arange(len(extra))]),
+        n_beams=points.n_beams + len(extra),
+    )
+
+
+def _from_frame(pose: tuple[float, float, float], xy: FloatArray) -> FloatArray:
+    """Points of the frame at ``pose`` in its parent frame."""
+    c, s = np.cos(pose[2]), np.sin(pose[2])
+    return np.column_stack(
+        [pose[0] + c * xy[:, 0] - s * xy[:, 1], pose[1] + s * xy[:, 0] + c * xy[:, 1]]
+    )
+
+
+def _to_frame(pose: tuple[float, float, float], xy: FloatArray) -> FloatArray:
+    """Points of the parent frame in the frame at ``pose``."""
+    c, s = np.cos(pose[2]), np.sin(pose[2])
+    dx, dy = xy[:, 0] - pose[0], xy[:, 1] - pose[1]
+    return np.column_stack([c * dx + s * dy, -s * dx + c * dy])

@@ -11,7 +11,7 @@ import pytest
 from py_trees.common import Access, Status
 
 from pico_bt.core import keys
-from pico_bt.core.io import Command, OdometryData
+from pico_bt.core.io import Command, LaserData, OdometryData
 from pico_bt.runtime.compute import NODE_COST_S, SCAN_COST_S, ComputeModel
 from pico_bt.runtime.runner import MissionRunner
 from pico_bt.runtime.sensing import BLIND_AFTER_S, SensorBridge
@@ -152,3 +152,35 @@ def test_a_late_scan_comes_with_the_odometry_of_its_time() -> None:
     io.t = 0.4
     bridge.before_tick()  # no newer scan: still the scan's odometry
     assert py_trees.blackboard.Blackboard.storage[keys.ODOMETRY].timestamp == 0.0
+
+
+def _wall_at(bearing: float, rng: float, t: float) -> LaserData:
+    """A scan with a short wall ``rng`` m away around ``bearing`` (rad), nothing else near."""
+    ranges = np.full(1000, 5.0)
+    angles = -2.0 + 4.0 / 999.0 * np.arange(1000)
+    ranges[np.abs(angles - bearing) < 0.05] = rng
+    return laser_from_ranges(ranges, timestamp=t)
+
+
+def test_a_wall_that_went_into_the_unseen_rear_still_stops_a_side_step() -> None:
+    def side_step(remember: bool, blind_reverse: bool = False) -> tuple[float, bool]:
+        py_trees.blackboard.Blackboard.clear()
+        scans = {0.1: laser_from_ranges(np.full(1000, 5.0), timestamp=0.1)}
+        if remember:
+            scans[0.0] = _wall_at(1.5, 0.3, 0.0)  # seen at +86 deg, 0.3 m away
+        odom = {0.0: OdometryData(0.0, 0.0, 0.0, 0.0), 0.1: OdometryData(0.0, 0.0, -0.8, 0.1)}
+        io = FakeIO(scans=scans, odometry=odom)
+        bridge = SensorBridge(io)
+        tree = tree_client()
+        for t in (0.0, 0.1):  # then PICO turned 0.8 rad right: the wall is at +132 deg, unseen
+            io.t = t
+            bridge.before_tick()
+            tree.set(keys.COMMAND, Command(0.0, 0.2, 0.0, blind_reverse=blind_reverse))
+            bridge.after_tick()
+        assert bridge.last_filtered is not None
+        return io.sent[-1][1], bridge.last_filtered.blocked
+
+    vy, blocked = side_step(remember=True)
+    assert blocked and vy < 0.2  # the remembered wall behind-left refuses the step toward it
+    assert side_step(remember=False) == (0.2, False)  # without having seen it: nothing to stop
+    assert side_step(remember=True, blind_reverse=True) == (0.2, False)  # parking asks for it
