@@ -6,8 +6,9 @@ workers, and how long a 1000-row report takes.
    with one local worker; a sweep with two. Overhead = sweep(1) / in-process - 1 (target
    <= 5 %); scaling = sweep(1) / sweep(2) (target >= 1.8 on a 2-core machine). Also printed:
    the sum of the runs' own ``wall_time_s`` (the simulation loop alone).
-2. A 1000-row report: the rows of sweep(1) repeated to 1000 (their kept failures' pictures
-   embedded as in a real report), built and written (target < 10 s).
+2. A 1000-row report: the rows of sweep(1) (run with ``--keep all``) repeated to 1000, a
+   tenth of them marked failed so the report groups them and embeds their real pictures (at
+   most 12 per reason, as always), built and written (target < 10 s).
 
     python bench/bench_sweep.py [--escape 20] [--hospital 4]
 
@@ -97,7 +98,7 @@ def main() -> None:
                 if count:
                     wall, cpu = sweep(
                         [tree, "--maps", f"generated:{fam}", "--seeds", f"0-{count - 1}",
-                         "--workers", str(n), "--no-bounds"],
+                         "--workers", str(n), "--no-bounds", "--keep", "all"],
                         t / f"w{n}-{fam}",
                     )  # fmt: skip
                     walls[n] += wall
@@ -118,6 +119,10 @@ def main() -> None:
         print(
             f"  sweep, 2 local workers:            {walls[2]:7.1f} s  throughput x{walls[1] / walls[2]:.2f} one worker's (target >= 1.8)"
         )
+        print(
+            f"  CPU time: in one process {base_cpu:.1f} s, sweep(1) {cpus[1]:.1f} s "
+            f"({cpus[1] / base_cpu - 1:+.1%}), sweep(2) {cpus[2]:.1f} s ({cpus[2] / base_cpu - 1:+.1%})"
+        )
         # a 1000-row report from these rows, their kept runs' pictures included
         big = t / "big"
         shutil.copytree(t / "w1-escape_room", big)
@@ -125,6 +130,8 @@ def main() -> None:
         for k in range(1000):
             r = dict(rows[k % len(rows)])
             r["seed"] = 10_000 + k
+            if k % 10 == 0:  # a tenth shown as failures, with their real kept pictures
+                r["success"] = False
             many.append(r)
         if a.hospital and (t / "w1-hospital" / "runs").is_dir():
             shutil.copytree(t / "w1-hospital" / "runs", big / "runs", dirs_exist_ok=True)
