@@ -36,6 +36,10 @@ from pico_bt.core.scan import ScanPoints, scan_to_points
 # s: with no scan for this long the robot is blind and stops (three missed 10 Hz scans; a
 # 0.5 s command watchdog would stop the real base about then too)
 BLIND_AFTER_S = 0.35
+# s: a scan and an odometry message this close in time count as simultaneous, and a lag this
+# short as none: a robot's messages come a few ms apart, in either order (a simulator's at the
+# same instant); a late scan or a slow tick (faults) is 0.1 s and more
+SAME_TIME_S = 0.02
 ODOMETRY_KEPT = 64  # odometry messages kept for moving late scans (6 s at 10 Hz)
 # The laser sees -2..+2 rad: a side-step can sweep the disc into a corner behind it that the
 # robot saw a moment ago (the moving-object sweeps found PICO repulsed from a box into one).
@@ -142,7 +146,7 @@ class SensorBridge:
         over 30 generated maps of the shorter bundled mission under scan_latency: 29 -> 30
         succeeded, min clearance +0.012 m, Wilcoxon p = 0.007)."""
         odom, laser = self.odometry, self.laser
-        if odom is None or laser is None or odom.timestamp <= laser.timestamp:
+        if odom is None or laser is None or odom.timestamp <= laser.timestamp + SAME_TIME_S:
             return odom
         past = next(
             (o for o in reversed(self._odometry_history) if o.timestamp <= laser.timestamp), None
@@ -157,7 +161,7 @@ class SensorBridge:
         laser, odom = self.laser, self.odometry
         if laser is None:
             return self.points, 0.0
-        if odom is None or odom.timestamp <= laser.timestamp:
+        if odom is None or odom.timestamp <= laser.timestamp + SAME_TIME_S:
             return self.points, now - laser.timestamp
         past = next(
             (o for o in reversed(self._odometry_history) if o.timestamp <= laser.timestamp), None
@@ -216,7 +220,7 @@ class SensorBridge:
         if not wanted.blind_reverse and (wanted.vx or wanted.vy):
             points = with_points(points, self.rear_points())
         params = self.filter_params
-        if lag > 0.0 and not self.blind:
+        if lag > SAME_TIME_S and not self.blind:
             moved = lag * max(_speed(wanted), _speed(self.sent))
             params = replace(params, safety_distance=params.safety_distance + moved)
         filtered = filter_command(wanted, points, params)

@@ -207,7 +207,8 @@ def run_mission(
         time_limit_s=prep.time_limit_s,
         seed=options.seed,
         compute=ComputeModel(overrun["cpu"]) if overrun is not None else None,
-        wait_for_sensors=True,
+        # a late laser at start-up is a fault's (scan_latency); without faults nothing changes
+        wait_for_sensors=bool(options.faults),
     )
     estimated: list[tuple[float, float, float]] = []
     true_track: list[tuple[float, float, float]] = []
