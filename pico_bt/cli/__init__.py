@@ -21,7 +21,18 @@ from pico_bt.cli.common import EXIT_BAD_INPUT, EXIT_FAILED, EXIT_OK
 __all__ = ["EXIT_BAD_INPUT", "EXIT_FAILED", "EXIT_OK", "build_parser", "main"]
 
 # one module per command, in the order ``pico-bt --help`` lists them
-COMMANDS = ("run", "render", "replay", "validate", "maps", "schema", "sim", "perceive", "export", "sweep")
+COMMANDS = (
+    "run",
+    "render",
+    "replay",
+    "validate",
+    "maps",
+    "schema",
+    "sim",
+    "perceive",
+    "export",
+    "sweep",
+)
 
 
 def _version() -> str:
