@@ -67,6 +67,23 @@ class Mover:
     def goal(self) -> tuple[float, float]:
         return self.start if self.heading_back else self.target
 
+    def half_width(self, ux: float, uy: float) -> float:
+        """Half the width of the band the pieces sweep moving along the unit ``(ux, uy)``, m:
+        their farthest reach across the motion (a 0.4 m box moving along an axis: 0.2 m; its
+        bounding circle, 0.28 m, would count a PICO 0.1 m clear of the band as in its way)."""
+        cx, cy = self.start
+        w = 0.0
+        for p in self.pieces:
+            if p.segment is not None:
+                x1, y1, x2, y2 = p.segment
+                for x, y in ((x1, y1), (x2, y2)):
+                    w = max(w, abs((x - cx) * uy - (y - cy) * ux))
+            else:
+                assert p.circle is not None
+                x, y, r = p.circle
+                w = max(w, abs((x - cx) * uy - (y - cy) * ux) + r)
+        return w
+
     def clearance_to(self, x: float, y: float) -> float:
         """Distance from the robot disc at (x, y) to the object's bounding circle, m."""
         cx, cy = self.centre
@@ -87,7 +104,7 @@ class Mover:
         ux, uy = (gx - cx) / d, (gy - cy) / d
         rx, ry = robot_xy[0] - cx, robot_xy[1] - cy
         in_way = rx * ux + ry * uy > 0.0 and abs(rx * uy - ry * ux) < (
-            self.radius + ROBOT_RADIUS + SIDE_MARGIN_M
+            self.half_width(ux, uy) + ROBOT_RADIUS + SIDE_MARGIN_M
         )
         self.paused = in_way and self.clearance_to(*robot_xy) < self.safety_radius
         if self.paused:

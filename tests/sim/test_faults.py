@@ -211,6 +211,19 @@ def test_a_mover_waits_while_pico_is_within_its_safety_radius() -> None:
     assert m.state == "done" and m.centre == pytest.approx((2.0, 0.0))
 
 
+def test_a_mover_judges_its_way_by_the_band_it_sweeps_not_its_bounding_circle() -> None:
+    """A 0.4 m box sweeps a band 0.2 m either side of its path: a PICO whose disc is 0.1 m clear
+    of that band is not in its way (found as a deadlock in a generated escape room: the box
+    waited for PICO beside the corridor's mouth, PICO waited for the box)."""
+    from pico_bt.sim.moving import Mover, box_pieces
+
+    m = Mover("m", box_pieces("m", 0.0, 0.0, 0.4), (0.0, 0.0), (0.0, -2.0), 0.3, 5.0, 0.5)
+    clear = 0.2 + 0.1 + ROBOT_RADIUS  # centre to centre across the path: 0.1 m clear
+    assert m.velocity((clear, -0.35)) == (0.0, -0.3) and not m.paused  # ahead, beside: walks on
+    grazing = 0.2 + 0.02 + ROBOT_RADIUS  # 0.02 m clear: within the side margin
+    assert m.velocity((grazing, -0.35)) == (0.0, 0.0) and m.paused  # in its way: it waits
+
+
 def test_a_moving_object_must_appear_always() -> None:
     with pytest.raises(ValueError, match="must appear 'always'"):
         MapObject(
