@@ -12,6 +12,7 @@ import py_trees
 from py_trees.common import Access, Status
 from pydantic import BaseModel, Field
 
+from pico_bt.control.velocity_filter import SAFETY_DISTANCE as FILTER_SAFETY_DISTANCE
 from pico_bt.core import keys
 from pico_bt.core.io import (
     MAX_ROTATION,
@@ -117,6 +118,14 @@ def assess_walls(points: ScanPoints, params: WallRepulsionParams, was_active: bo
             False, f"centred between walls ({where}, {opposite:.2f} m opposite): passing through"
         )
 
+    if not in_front and opposite is not None and opposite < FILTER_SAFETY_DISTANCE:
+        # Centring would drive toward a wall the final velocity filter already keeps PICO from
+        # (it refuses any motion toward a point this close): repulsing could only stop PICO
+        # between the two for good. Let the child drive along them, as when centred.
+        return Repulsion(
+            False, f"squeezed between walls ({where}, {opposite:.2f} m opposite): passing through"
+        )
+
     lateral_offset = float(closest[1])
     if in_front:
         # Wall in front: turn away without driving; turning right puts a wall that is
@@ -174,7 +183,9 @@ class WallRepulsion(py_trees.decorators.Decorator):
     keeps its RUNNING status and is not initialised again when it resumes. It releases above
     ``distance_m + release_margin_m`` (hysteresis). Between two walls about equally close (a
     narrow corridor, clearances within ``balance_tolerance_m``) it does nothing, as repulsing
-    from one into the other is useless; off-centre there it side-drives toward the centre.
+    from one into the other is useless; off-centre there it side-drives toward the centre,
+    unless the farther wall is itself within the final velocity filter's safety distance (the
+    filter refuses a side-drive toward it): then it lets the child drive along the two.
 
     Blackboard:
 

@@ -201,27 +201,55 @@ def test_centred_in_a_half_metre_corridor_is_not_active() -> None:
 
 def test_becoming_centred_releases() -> None:
     deco, child = make()
-    tick(deco, scan_of_walls(wall_left(0.02), wall_right(0.08)))
+    tick(deco, scan_of_walls(wall_left(0.10), wall_right(0.16)))
     assert safety_active() and child.updated == 0
-    tick(deco, scan_of_walls(wall_left(0.045), wall_right(0.055)))
+    tick(deco, scan_of_walls(wall_left(0.125), wall_right(0.135)))
     assert not safety_active() and child.updated == 1
 
 
 def test_off_centre_in_a_narrow_corridor_side_drives_toward_the_centre_slowly() -> None:
     deco, child = make()
-    tick(deco, scan_of_walls(wall_left(0.02), wall_right(0.08)))
+    tick(deco, scan_of_walls(wall_left(0.10), wall_right(0.16)))
     cmd = command()
     assert cmd.vy < 0.0 and cmd.vx == 0.0 and cmd.va == 0.0
     # half the offset (0.03 m) in CENTRING_TIME (0.5 s): 0.06 m/s, not the full 0.1 m/s
     assert cmd.vy == pytest.approx(-0.06, abs=1e-3)
-    assert deco.feedback_message.startswith("centring: wall 0.02 m at +90 deg")
+    assert deco.feedback_message.startswith("centring: wall 0.10 m at +90 deg")
     assert child.updated == 0
+
+
+def test_squeezed_between_walls_both_too_close_it_lets_the_child_drive() -> None:
+    """Off-centre between two walls both within the velocity filter's safety distance, a
+    side-drive toward the farther one is refused by the filter: repulsing would hold PICO
+    there for good (found in generated escape rooms under moving_object and 0.2 s scan
+    latency: 0.09 m and 0.13 m, no progress for 30 s). It passes through instead."""
+    deco, child = make()
+    assert tick(deco, scan_of_walls(wall_left(0.09), wall_right(0.13))) == Status.RUNNING
+    assert not safety_active() and child.updated == 1
+    assert deco.feedback_message.startswith("squeezed between walls (0.09 m at +90 deg")
+
+
+@pytest.mark.parametrize("near", [0.0, 0.02, 0.05, 0.09, 0.12])
+@pytest.mark.parametrize("gap", [0.031, 0.04, 0.08, 0.15])
+def test_off_centre_between_two_walls_it_never_commands_what_the_filter_refuses(
+    near: float, gap: float
+) -> None:
+    """Whatever the repulsion commands beside a wall with another opposite, the final filter
+    lets it move (or the repulsion lets the child drive): never a standstill of its making."""
+    from pico_bt.control.velocity_filter import filter_command
+
+    points = scan_of_walls(wall_left(near), wall_right(near + gap))
+    decision = assess_walls(points, WallRepulsionParams(), was_active=True)
+    if decision.active:
+        assert decision.command is not None
+        sent = filter_command(decision.command, points)
+        assert math.hypot(sent.vx, sent.vy) > 0.0 or sent.va != 0.0
 
 
 def test_balance_within_tolerance_both_sides() -> None:
     params = WallRepulsionParams()
-    inside = scan_of_walls(wall_left(0.05), wall_right(0.05 + 0.029))
-    outside = scan_of_walls(wall_left(0.05), wall_right(0.05 + 0.031))
+    inside = scan_of_walls(wall_left(0.13), wall_right(0.13 + 0.029))
+    outside = scan_of_walls(wall_left(0.12), wall_right(0.12 + 0.031))
     assert not assess_walls(inside, params, was_active=False).active
     assert assess_walls(outside, params, was_active=False).active
 
