@@ -46,6 +46,11 @@ def _pose(v: Any) -> Pose | None:
     return None
 
 
+# a status's letter by its value: a dict keyed by the enum would call Enum.__hash__ (Python
+# code) for every node of every tick, a sixth of a 10-minute run's export
+_CODE_OF_VALUE = {status._value_: code for status, code in STATUS_CODE.items()}
+
+
 def run_series(log: RunLog) -> RunSeries:
     """The series of ``log`` (each message once, when it was new)."""
     start = log.header.start
@@ -69,7 +74,7 @@ def run_series(log: RunLog) -> RunSeries:
             if last_pose is not None:
                 series.localised.append((t, last_pose))
         series.commands.append((t, rec.command))
-        codes = "".join(map(STATUS_CODE.__getitem__, rec.statuses))
+        codes = "".join([_CODE_OF_VALUE[status._value_] for status in rec.statuses])
         series.statuses.append((t, rec.tick, codes, list(rec.ticked)))
         for ev in rec.events:
             if ev.get("kind") == "speech":
