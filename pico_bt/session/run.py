@@ -21,12 +21,14 @@ from typing import Any
 import numpy as np
 import py_trees
 
+from pico_bt.core.faults import FaultSet
 from pico_bt.core.geometry import compose
 from pico_bt.core.io import RobotIO
 from pico_bt.core.problems import InputError, Problem
 from pico_bt.core.truth import GroundTruth
 from pico_bt.missions.base import Mission, RunFiles, RunResult
 from pico_bt.missions.registry import MissionRegistry, default_missions
+from pico_bt.runtime.compute import ComputeModel
 from pico_bt.runtime.runner import (
     DEFAULT_TICK_HZ,
     EndReason,
@@ -38,9 +40,11 @@ from pico_bt.runtime.runner import (
 from pico_bt.session.progress import Progress
 from pico_bt.trees.loader import load_tree
 from pico_bt.trees.shapes import LoadedTree
-from pico_bt.worlds.maps import WorldMap, load_map
+from pico_bt.worlds.maps import WorldMap, load_map, without_rooms
 
-IOFactory = Callable[[WorldMap, str, int], RobotIO]  # its ``truth``, if any, is for scoring
+# (world, profile, seed) -> IO; its ``truth``, if any, is for scoring. A run with faults
+# calls it with the ``FaultSet`` as a fourth argument (an IO that cannot apply faults refuses)
+IOFactory = Callable[..., RobotIO]
 NO_TRUTH_NOTE = "(no ground truth: the tree's own verdict)"
 
 
@@ -62,6 +66,7 @@ class RunOptions:
     tick_hz: float | None = None
     progress: bool = True
     unscored: bool = False  # run on a map the mission cannot score (``Mission.check_map``)
+    faults: FaultSet = field(default_factory=FaultSet)  # pico_bt.core.faults; none by default
 
 
 @dataclass
@@ -192,13 +197,21 @@ def run_mission(
     out = options.out or Path("runs") / options.tree.stem
     files = RunFiles(out=out, inputs=dict(options.inputs))
     mission.check_inputs(files)
-    io = make_io(mission.world_for_run(prep.world, files), options.profile, options.seed)
+    world = mission.world_for_run(prep.world, files)
+    if options.faults:
+        io = make_io(world, options.profile, options.seed, options.faults)
+    else:
+        io = make_io(world, options.profile, options.seed)
+    overrun = options.faults.get("tick_overrun")
     runner = MissionRunner(
         prep.loaded.root,
         io,
         tick_hz=prep.tick_hz,
         time_limit_s=prep.time_limit_s,
         seed=options.seed,
+        compute=ComputeModel(overrun["cpu"]) if overrun is not None else None,
+        # a late laser at start-up is a fault's (scan_latency); without faults nothing changes
+        wait_for_sensors=bool(options.faults),
     )
     estimated: list[tuple[float, float, float]] = []
     true_track: list[tuple[float, float, float]] = []
@@ -247,7 +260,8 @@ def run_mission(
                 tick_hz=prep.tick_hz,
                 time_limit_s=prep.time_limit_s,
                 tracks=mission.tracks,
-            ),
+            )
+            | ({"faults": str(options.faults)} if options.faults else {}),
             pose=lambda: truth.pose if (truth := truth_of(io)) is not None else None,
             speech=(lambda: speech.lines) if speech is not None else None,
             contacts=lambda: getattr(truth_of(io), "contacts", ()),
@@ -286,9 +300,13 @@ def run_mission(
     speech_record = getattr(io, "speech", None)
     truth = truth_of(io)
     summary = summarise(options, prep, outcome, truth, wall)
+    if options.faults:
+        summary["faults"] = str(options.faults)
+        summary["fault_events"] = len(getattr(io, "fault_events", ()))
+    sealed = list(getattr(truth, "sealed_rooms", ()))  # closed by a fault before PICO came
     score = mission.score(
         RunResult(
-            world=prep.world,
+            world=without_rooms(prep.world, sealed) if sealed else prep.world,
             files=files,
             tree_succeeded=outcome.end == EndReason.SUCCESS,
             collisions=summary["collisions"],
