@@ -35,8 +35,7 @@ laser whenever ``correct_every`` metres (or ``correct_every_turn`` radians) have
 since the last accepted fix: the team required at least every 0.2 m.
 
 The walls matched against are an ``(N, 4)`` array of global segments: the known map (phase 2,
-tests) or walls accumulated from fitted lines while exploring (``merge_walls``); the
-nearest wall of each scan point comes from ``pico_bt.mapping.walls`` (a candidate grid, exact).
+tests) or walls accumulated from fitted lines while exploring (``merge_walls``).
 """
 
 from __future__ import annotations
@@ -46,19 +45,11 @@ import math
 from dataclasses import dataclass, field, replace
 
 import numpy as np
+from scipy.spatial import cKDTree
 
 from pico_bt.core.geometry import wrap_angle
 from pico_bt.core.io import FloatArray, OdometryData
 from pico_bt.core.scan import ScanPoints
-from pico_bt.mapping.walls import (  # noqa: F401 (re-exported: the localiser's API)
-    BRUTE_FORCE_PAIRS,
-    CANDIDATES,
-    SAMPLE_SPACING,
-    Correspondences,
-    WallIndex,
-    build_wall_index,
-    nearest_walls,
-)
 
 # --- poses ------------------------------------------------------------------------------
 
@@ -96,6 +87,110 @@ def pose_difference(a: FloatArray, b: FloatArray) -> FloatArray:
     d = np.asarray(a, float) - np.asarray(b, float)
     d[2] = wrap_angle(float(d[2]))
     return d
+
+
+# --- walls: nearest segment -------------------------------------------------------------
+
+BRUTE_FORCE_PAIRS = 60_000  # point x segment pairs up to which all distances are computed
+SAMPLE_SPACING = 0.05  # m, spacing of the wall samples in the k-d tree
+CANDIDATES = 4  # nearest wall samples whose segments are checked exactly
+
+
+@dataclass(frozen=True, eq=False)
+class WallIndex:
+    """Wall segments with a k-d tree over points sampled along them (for large maps)."""
+
+    walls: FloatArray  # (M, 4), m
+    tree: cKDTree | None  # over samples; None when the map is small enough for brute force
+    sample_segment: np.ndarray  # (S,) segment of each sample
+
+    def __len__(self) -> int:
+        return len(self.walls)
+
+
+def build_wall_index(walls: FloatArray, spacing: float = SAMPLE_SPACING) -> WallIndex:
+    """Index ``walls`` for nearest-segment queries."""
+    w = np.asarray(walls, dtype=float).reshape(-1, 4)
+    if len(w) == 0:
+        return WallIndex(w, None, np.zeros(0, dtype=np.int64))
+    length = np.hypot(w[:, 2] - w[:, 0], w[:, 3] - w[:, 1])
+    n = np.maximum(2, np.ceil(length / spacing).astype(np.int64) + 1)
+    seg = np.repeat(np.arange(len(w)), n)
+    start = np.concatenate([[0], np.cumsum(n)[:-1]])
+    t = (np.arange(len(seg)) - start[seg]) / (n[seg] - 1)
+    pts = w[seg, 0:2] + t[:, None] * (w[seg, 2:4] - w[seg, 0:2])
+    return WallIndex(w, cKDTree(pts), seg)
+
+
+@dataclass(frozen=True, eq=False)
+class Correspondences:
+    """For each query point: its nearest segment, the closest point there and the normal."""
+
+    segment: np.ndarray  # (N,) int, -1 where none within reach
+    closest: FloatArray  # (N, 2)
+    normal: FloatArray  # (N, 2) unit vector along which the residual is measured
+    distance: FloatArray  # (N,), m, inf where none
+
+
+def _foot_parameters(
+    qx: FloatArray, qy: FloatArray, w: FloatArray
+) -> tuple[FloatArray, FloatArray]:
+    """Foot-point parameter t in [0, 1] and squared distance of points to segments.
+
+    ``qx, qy`` broadcast against the segment arrays ``w[..., k]`` (e.g. (N, 1) against (M,),
+    or (N, K) against (N, K)); plain element-wise arithmetic, no temporaries of shape (..., 2).
+    """
+    ax, ay = w[..., 0], w[..., 1]
+    dx, dy = w[..., 2] - ax, w[..., 3] - ay
+    len2 = dx * dx + dy * dy
+    t = ((qx - ax) * dx + (qy - ay) * dy) / np.where(len2 > 0.0, len2, 1.0)
+    np.clip(t, 0.0, 1.0, out=t)
+    ex = qx - (ax + t * dx)
+    ey = qy - (ay + t * dy)
+    return t, ex * ex + ey * ey
+
+
+def nearest_walls(index: WallIndex, q: FloatArray, reach: float = np.inf) -> Correspondences:
+    """Nearest wall segment of each point of ``q`` (N, 2), within ``reach`` m."""
+    n = len(q)
+    w = index.walls
+    none = Correspondences(np.full(n, -1), np.zeros((n, 2)), np.zeros((n, 2)), np.full(n, np.inf))
+    if n == 0 or len(w) == 0:
+        return none
+    rows = np.arange(n)
+    qx, qy = q[:, 0:1], q[:, 1:2]
+    if index.tree is None or n * len(w) <= BRUTE_FORCE_PAIRS:
+        t_all, d2_all = _foot_parameters(qx, qy, w)  # (N, M)
+        seg = np.argmin(d2_all, axis=1)
+        t, d2 = t_all[rows, seg], d2_all[rows, seg]
+    else:
+        upper = reach + SAMPLE_SPACING if np.isfinite(reach) else np.inf
+        _, idx = index.tree.query(q, k=CANDIDATES, distance_upper_bound=upper)
+        valid = idx < len(index.sample_segment)
+        cand = np.where(
+            valid, index.sample_segment[np.minimum(idx, len(index.sample_segment) - 1)], 0
+        )
+        t_all, d2_all = _foot_parameters(qx, qy, w[cand])  # (N, K)
+        d2_all = np.where(valid, d2_all, np.inf)
+        k = np.argmin(d2_all, axis=1)
+        seg, t, d2 = cand[rows, k], t_all[rows, k], d2_all[rows, k]
+    dist = np.sqrt(d2)
+    seg = np.where(np.isfinite(dist) & (dist <= reach), seg, -1)
+    dist = np.where(seg >= 0, dist, np.inf)
+    ws = w[np.maximum(seg, 0)]
+    d = ws[:, 2:4] - ws[:, 0:2]
+    closest = ws[:, 0:2] + t[:, None] * d
+    # Residual direction: the wall's normal where the foot point is inside the segment,
+    # the direction to the end point beyond it (point-to-point there).
+    line_n = (
+        np.column_stack([-d[:, 1], d[:, 0]])
+        / np.maximum(np.hypot(d[:, 0], d[:, 1]), 1e-12)[:, None]
+    )
+    to_q = q - closest
+    lq = np.hypot(to_q[:, 0], to_q[:, 1])
+    use_dir = ((t <= 0.0) | (t >= 1.0)) & (lq > 1e-6)
+    normal = np.where(use_dir[:, None], to_q / np.maximum(lq, 1e-12)[:, None], line_n)
+    return Correspondences(seg, closest, normal, dist)
 
 
 # --- scan matching ----------------------------------------------------------------------
