@@ -9,18 +9,29 @@ and the records both sides share; ``values`` makes the JSON copies of blackboard
 The file
 --------
 
-``MAGIC`` (8 bytes), then one record per frame: ``<u32 text length><u32 blob length>
-<u32 crc32 of both>``, the text chunk and the blob chunk. The text chunks are the successive
-outputs of ONE zlib stream, the blob chunks of another (run-length strategy: it suits the
-scans best and costs least), each flushed with ``Z_SYNC_FLUSH`` after every frame: a chunk
-decompresses, given the ones before it, to exactly its frame's part, and the text stream
+``MAGIC`` (8 bytes), then records: ``<u32 text length><u32 blob length><u32 crc32 of
+both>``, the text chunk and the blob chunk. The text chunks are the successive outputs of
+ONE zlib stream, the blob chunks of another (run-length strategy: it suits the scans best
+and costs least), each flushed with ``Z_SYNC_FLUSH`` at the end of a record: a chunk
+decompresses, given the ones before it, to exactly its record's frames, and the text stream
 shares its window across ticks (node names, feedback texts and keys that repeat cost almost
-nothing). Every record goes to the file in one unbuffered write as its tick ends, so a
-crashed or killed run reads up to its last whole tick: the reader stops at the first short
-or corrupt record and says so (``RunLog.truncated``).
+nothing).
 
-A frame's text is ``<u8 kind>`` and a UTF-8 JSON object; its blob is binary (maybe empty).
-Kinds: ``HEADER`` (first), ``TICK`` (one per tick), ``END`` (on a clean close).
+A record holds the frames since the last *sync point*: the header alone, then every
+``FLUSH_TICKS`` ticks (1 s at 10 Hz), and whatever is left (with the END frame) when the
+writer closes; each record goes to the file in one unbuffered write. What is guaranteed:
+
+* a run that ends, fails or raises (the writer closes in a ``finally``) reads to its last tick;
+* a run killed outright (SIGKILL, power loss, a hard crash of the interpreter) reads to its
+  last sync point: it loses at most ``FLUSH_TICKS - 1`` ticks, never a part of one, and what
+  it keeps is exactly what the full log would hold for those ticks;
+* the reader stops at the first short or corrupt record and says so (``RunLog.truncated``).
+
+Version 3 frames (a record's text holds one or more, each ending in a newline byte, which
+compact JSON never contains): ``<u8 kind><decimal blob length><JSON object>\n``; the blob
+chunk holds the frames' blobs one after another. Version 2 (read too): one frame a record,
+``<u8 kind><JSON object>``, the blob the whole blob chunk. Kinds: ``HEADER`` (first),
+``TICK`` (one per tick), ``END`` (on a clean close); a blob is binary (maybe empty).
 
 The header (``LogHeader``): format and version, the tree file (as given and resolved, with
 the SHA-256 of every file it includes), the map file, its walls, objects and start pose,
@@ -88,7 +99,13 @@ if TYPE_CHECKING:
 FORMAT = "pico-bt/run-log"
 
 
-VERSION = 2  # 2: blackboard patches (``bbp``)
+VERSION = 3  # 2: blackboard patches (``bbp``); 3: several frames a record (sync points)
+
+
+READ_VERSIONS = (2, 3)  # what the reader reads
+
+
+FLUSH_TICKS = 10  # ticks between sync points: what a killed run may lose (< 1 s at 10 Hz)
 
 
 MAGIC = b"PBLOG\x00\x01\n"

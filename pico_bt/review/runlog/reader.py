@@ -27,9 +27,9 @@ from pico_bt.review.runlog.format import (
     FORMAT,
     HEADER,
     MAGIC,
+    READ_VERSIONS,
     RECORD,
     TICK,
-    VERSION,
     HeaderModel,
     LogHeader,
     NodeInfo,
@@ -77,23 +77,48 @@ def _frames(
         try:
             text = _inflate(zt, tchunk, path)
             blob = _inflate(zb, bchunk, path) if bchunk else b""
-            doc = json.loads(text[1:])
+            record = _record_frames(text, blob)
         except (zlib.error, ValueError, RecursionError):
             return frames, True
-        if not text or not isinstance(doc, dict):
-            if not frames:  # the header frame: it must be a JSON object
-                raise _problem(path, "the run log's header is not a JSON object")
-            return frames, True  # a record that is not a tick: the log is damaged from here
-        frames.append((text[0], doc, blob))
+        for kind, doc, frame_blob in record:
+            if not isinstance(doc, dict):
+                if not frames:  # the header frame: it must be a JSON object
+                    raise _problem(path, "the run log's header is not a JSON object")
+                return frames, True  # a frame that is not a tick: the log is damaged from here
+            frames.append((kind, doc, frame_blob))
     return frames, False
+
+
+def _record_frames(text: bytes, blob: bytes) -> list[tuple[int, Any, bytes]]:
+    """The frames of one record: several, each ending in a newline (version 3), or one
+    (version 2). ``ValueError`` when they do not parse or do not account for the blob."""
+    if not text:
+        raise ValueError("an empty record")
+    if not text.endswith(b"\n"):  # version 2: one frame, the whole blob
+        return [(text[0], json.loads(text[1:]), blob)]
+    out: list[tuple[int, Any, bytes]] = []
+    used = 0
+    for line in text[:-1].split(b"\n"):
+        brace = line.find(b"{", 1)
+        if len(line) < 3 or brace < 0 or not line[1:brace].isdigit():
+            raise ValueError("a frame without its kind, blob length and JSON object")
+        end = used + int(line[1:brace])
+        if end > len(blob):
+            raise ValueError("a frame's blob beyond its record's")
+        out.append((line[0], json.loads(line[brace:]), blob[used:end]))
+        used = end
+    if used != len(blob):
+        raise ValueError("blob bytes no frame accounts for")
+    return out
 
 
 def _header(path: Path, doc: dict[str, Any]) -> LogHeader:
     if doc.get("format") != FORMAT:
         raise _problem(path, f"not a pico-bt run log (format {doc.get('format')!r})")
-    if doc.get("version") != VERSION:
+    if doc.get("version") not in READ_VERSIONS:
+        versions = " and ".join(map(str, READ_VERSIONS))
         raise _problem(
-            path, f"run log version {doc.get('version')} is not supported (this reads {VERSION})"
+            path, f"run log version {doc.get('version')} is not supported (this reads {versions})"
         )
     try:
         model = HeaderModel.model_validate(doc)

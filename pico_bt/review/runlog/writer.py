@@ -1,8 +1,9 @@
 """Writing the run log: the node table, the per-tick recorder and the streaming writer.
 
 ``RunLogWriter`` is a runner observer plus a py_trees visitor (``TickRecorder``) that sees
-every node as it is ticked; each tick goes to the file in one unbuffered write as it ends,
-so a killed run reads up to its last whole tick (``format`` describes the file).
+every node as it is ticked; the ticks are compressed as they end and go to the file in one
+unbuffered write at every sync point (``FLUSH_TICKS`` ticks, and the close), so a killed run
+reads up to its last sync point (``format`` describes the file and what is guaranteed).
 """
 
 from __future__ import annotations
@@ -31,6 +32,7 @@ if TYPE_CHECKING:
     from pico_bt.worlds.maps import WorldMap
 from pico_bt.review.runlog.format import (
     END,
+    FLUSH_TICKS,
     FORMAT,
     HEADER,
     MAGIC,
@@ -399,7 +401,8 @@ class RunLogWriter:
 
     ``sources``, ``pose``, ``speech``, ``contacts``: as for ``TickRecorder``; ``header``:
     the run's fields (``run_header``). ``keep=True`` also keeps the records written in
-    ``records`` (tests).
+    ``records`` (tests). ``flush_every``: ticks between sync points (``FLUSH_TICKS``; 1
+    writes every tick as it ends, as version 2 did).
     """
 
     def __init__(
@@ -414,8 +417,15 @@ class RunLogWriter:
         contacts: Callable[[], Sequence[Any]] | None = None,
         keep: bool = False,
         level: int = ZLIB_LEVEL,
+        flush_every: int = FLUSH_TICKS,
     ) -> None:
+        if flush_every < 1:
+            raise ValueError(f"flush_every must be >= 1 tick, not {flush_every}")
         self.path = Path(path)
+        self.flush_every = flush_every
+        self._text_parts: list[bytes] = []  # compressed, not yet on file (since the last sync)
+        self._blob_parts: list[bytes] = []
+        self._pending_ticks = 0
         self.recorder = TickRecorder(
             root, sources=sources, pose=pose, speech=speech, contacts=contacts
         )
@@ -429,7 +439,7 @@ class RunLogWriter:
         self._zb = zlib.compressobj(level, zlib.DEFLATED, 15, 9, zlib.Z_RLE)
         self._closed = False
         self.path.parent.mkdir(parents=True, exist_ok=True)
-        # unbuffered: each record is one write(2), in the file when the tick ends
+        # unbuffered: each record (the frames since the last sync point) is one write(2)
         self._file: IO[bytes] = open(self.path, "wb", buffering=0)  # noqa: SIM115
         self._file.write(MAGIC)
         head = {
@@ -443,6 +453,7 @@ class RunLogWriter:
             "initial_blackboard": rec.initial_blackboard,
         }
         self._frame(HEADER, head)
+        self.sync()
 
     # -- wiring ------------------------------------------------------------------------
 
@@ -464,7 +475,8 @@ class RunLogWriter:
     # -- encoding -----------------------------------------------------------------------
 
     def write_tick(self, rec: TickRecord) -> None:
-        """Append one tick (diffs against the last one written) and flush it to the file."""
+        """Append one tick (diffs against the last one written); every ``flush_every``
+        ticks, a sync point writes the ticks since the last one to the file."""
         doc: dict[str, Any] = {"k": rec.tick, "t": rec.time}
         if rec.ticked:
             doc["v"] = rec.ticked
@@ -530,13 +542,29 @@ class RunLogWriter:
         self._frame(TICK, doc, blob)
         if self.keep:
             self.records.append(rec)
+        self._pending_ticks += 1
+        if self._pending_ticks >= self.flush_every:
+            self.sync()
 
     def _frame(self, kind: int, doc: Mapping[str, Any], blob: bytes = b"") -> None:
+        """Compress one frame into the record the next sync point writes."""
         if self._closed:
             raise ValueError(f"run log {self.path} is closed")
-        text = bytes((kind,)) + json_text(doc).encode()
-        tchunk = self._zt.compress(text) + self._zt.flush(zlib.Z_SYNC_FLUSH)
-        bchunk = self._zb.compress(blob) + self._zb.flush(zlib.Z_SYNC_FLUSH) if blob else b""
+        text = b"%c%d%s\n" % (kind, len(blob), json_text(doc).encode())
+        self._text_parts.append(self._zt.compress(text))
+        if blob:
+            self._blob_parts.append(self._zb.compress(blob))
+
+    def sync(self) -> None:
+        """A sync point: the frames since the last one go to the file as one record (one
+        write), both zlib streams flushed, so the file reads whole up to here."""
+        if not self._text_parts or self._closed:
+            return
+        tchunk = b"".join(self._text_parts) + self._zt.flush(zlib.Z_SYNC_FLUSH)
+        bchunk = b""
+        if self._blob_parts:
+            bchunk = b"".join(self._blob_parts) + self._zb.flush(zlib.Z_SYNC_FLUSH)
+        self._text_parts, self._blob_parts, self._pending_ticks = [], [], 0
         crc = zlib.crc32(bchunk, zlib.crc32(tchunk))
         self._file.write(RECORD.pack(len(tchunk), len(bchunk), crc) + tchunk + bchunk)
 
@@ -549,6 +577,7 @@ class RunLogWriter:
         try:
             if end is not None:
                 self._frame(END, dict(end))
+            self.sync()
         finally:
             self._closed = True
             self._file.close()

@@ -18,6 +18,7 @@ from pico_bt.core.io import RobotIO
 from pico_bt.core.problems import InputError
 from pico_bt.review.replay import ReplayIO, record_at, replay_inputs, statuses_at_tick
 from pico_bt.review.runlog import MAGIC, RunLog, read_run_log
+from pico_bt.review.runlog.format import FLUSH_TICKS
 from pico_bt.review.stepper import Stepper, format_value
 from pico_bt.trees.loader import load_tree
 from pico_bt.trees.render import STATUS_COLOURS, TICKED_PENWIDTH, tree_to_dot_source
@@ -105,10 +106,11 @@ def test_a_changed_tree_file_is_caught_at_the_command(log: RunLog, tmp_path: Pat
 def test_a_cut_log_replays_up_to_its_last_whole_tick(escape_log: Path, tmp_path: Path) -> None:
     ends = record_offsets(escape_log)
     cut = tmp_path / "cut.pblog"
-    cut.write_bytes(escape_log.read_bytes()[: ends[81] - 5])  # inside tick 80
+    # inside record 9: the ticks from 80 (FLUSH_TICKS ticks a record after the header)
+    cut.write_bytes(escape_log.read_bytes()[: ends[9] - 5])
     report = replay_inputs(cut, default_registry())
     assert report.truncated and report.divergence is None
-    assert report.ticks_replayed == report.ticks_logged == 80
+    assert report.ticks_replayed == report.ticks_logged == 8 * FLUSH_TICKS
 
 
 def test_another_tree_is_refused(log: RunLog, tmp_path: Path) -> None:

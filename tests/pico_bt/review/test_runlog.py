@@ -7,6 +7,7 @@ import dataclasses
 import math
 import struct
 import typing
+import zlib
 from pathlib import Path
 
 import numpy as np
@@ -32,6 +33,7 @@ from pico_bt.review.runlog import (
     read_run_log,
     to_jsonable,
 )
+from pico_bt.review.runlog.format import FLUSH_TICKS
 from pico_bt.runtime.runner import MissionRunner
 from pico_bt.session.run import RunOptions, run_mission
 from pico_bt.trees.loader import load_tree
@@ -161,8 +163,11 @@ def test_a_cut_log_reads_up_to_its_last_whole_tick(escape_log: Path, tmp_path: P
     full = read_run_log(escape_log)
     data = escape_log.read_bytes()
     ends = record_offsets(escape_log)
-    # record 0 is the header, record k the tick k-1; cut inside record 51 (tick 50)
-    for cut, whole_ticks in ((ends[50] + 7, 50), (ends[50] + 3, 50), (ends[51] - 1, 50)):
+    # record 0 is the header, record k the ticks from (k - 1) F to k F - 1 (F ticks between
+    # sync points); cut inside record 6 (ticks 50 to 59 at F = 10)
+    f = FLUSH_TICKS
+    assert f > 1 and len(ends) == 2 + (len(full.ticks) - 1) // f
+    for cut, whole_ticks in ((ends[5] + 7, 5 * f), (ends[5] + 3, 5 * f), (ends[6] - 1, 5 * f)):
         path = tmp_path / "cut.pblog"
         path.write_bytes(data[:cut])
         log = read_run_log(path)
@@ -172,9 +177,9 @@ def test_a_cut_log_reads_up_to_its_last_whole_tick(escape_log: Path, tmp_path: P
         for a, b in zip(full.ticks, log.ticks, strict=False):
             assert_same_record(a, b)
     # cut exactly at a record boundary: nothing partial, but no END record either
-    path.write_bytes(data[: ends[20]])
+    path.write_bytes(data[: ends[2]])
     log = read_run_log(path)
-    assert not log.truncated and log.end is None and len(log.ticks) == 20
+    assert not log.truncated and log.end is None and len(log.ticks) == 2 * f
 
 
 def test_a_run_that_crashes_leaves_a_log_up_to_its_last_tick(
@@ -194,14 +199,97 @@ def test_a_run_that_crashes_leaves_a_log_up_to_its_last_tick(
     assert log.end is None and not log.truncated
 
 
+KILL_CHILD = """
+import os, signal, sys
+from pathlib import Path
+sys.path.insert(0, {root!r})
+from pico_bt.session.run import Progress
+from tests.pico_bt.review.test_runlog import record_escape_run
+def kill(self, info):
+    if info.tick == {tick}:
+        os.kill(os.getpid(), signal.SIGKILL)  # no finally, no close: as a power cut
+Progress.__call__ = kill
+record_escape_run(Path({out!r}))
+"""
+
+
+@pytest.mark.parametrize("tick", [57, 59, 60])
+def test_a_killed_run_reads_to_its_last_sync_point(
+    tick: int, escape_log: Path, tmp_path: Path
+) -> None:
+    """SIGKILL right after tick ``tick`` is recorded: every tick up to the last sync point
+    (0 to 49 when killed after tick 57, 0 to 59 after 59 or 60) is there, exactly as in the
+    run that was not killed; the rest is lost and nothing is half there."""
+    import signal
+    import subprocess
+    import sys
+
+    code = KILL_CHILD.format(root=str(PROJECT), tick=tick, out=str(tmp_path))
+    done = subprocess.run([sys.executable, "-c", code], cwd=PROJECT, timeout=600)
+    assert done.returncode == -signal.SIGKILL
+    log = read_run_log(tmp_path / LOG_NAME)
+    full = read_run_log(escape_log)
+    # the observer runs after the writer: tick ``tick`` was recorded, tick + 1 never was
+    kept = (tick + 1) // FLUSH_TICKS * FLUSH_TICKS
+    assert [r.tick for r in log.ticks] == list(range(kept))
+    assert log.end is None and not log.truncated
+    for a, b in zip(full.ticks, log.ticks, strict=False):
+        assert_same_record(a, b)
+
+
+def test_ticks_go_to_the_file_at_sync_points_only(tmp_path: Path) -> None:
+    root = py_trees.behaviours.Running(name="A")
+    tree = py_trees.trees.BehaviourTree(root)
+    writer = RunLogWriter(tmp_path / "s.pblog", root, flush_every=4)
+    writer.recorder.attach(tree)
+    sizes = []
+    for k in range(9):
+        writer.write_tick(tick_and_record(tree, writer.recorder, k))
+        sizes.append((tmp_path / "s.pblog").stat().st_size)
+        # what a kill would leave now: whole ticks up to the last multiple of 4
+        assert len(read_run_log(tmp_path / "s.pblog").ticks) == (k + 1) // 4 * 4
+    assert sizes[0] == sizes[2] < sizes[3] == sizes[6] < sizes[7] == sizes[8]
+    writer.close({"result": "x"})
+    log = read_run_log(tmp_path / "s.pblog")
+    assert len(log.ticks) == 9 and log.end == {"result": "x"}
+    with pytest.raises(ValueError, match="flush_every"):
+        RunLogWriter(tmp_path / "z.pblog", root, flush_every=0)
+
+
+def test_a_version_2_log_one_frame_a_record_still_reads(escape_log: Path, tmp_path: Path) -> None:
+    import json as _json
+
+    from pico_bt.review.runlog.reader import _frames
+
+    frames, _ = _frames(escape_log.read_bytes())
+    assert frames[0][1]["version"] == 3
+    frames[0][1]["version"] = 2
+    zt, zb = zlib.compressobj(1), zlib.compressobj(1)
+    out = bytearray(MAGIC)
+    from pico_bt.review.runlog.format import RECORD
+
+    for kind, doc, blob in frames:
+        tchunk = zt.compress(bytes((kind,)) + _json.dumps(doc).encode()) + zt.flush(
+            zlib.Z_SYNC_FLUSH
+        )
+        bchunk = zb.compress(blob) + zb.flush(zlib.Z_SYNC_FLUSH) if blob else b""
+        crc = zlib.crc32(bchunk, zlib.crc32(tchunk))
+        out += RECORD.pack(len(tchunk), len(bchunk), crc) + tchunk + bchunk
+    (tmp_path / "v2.pblog").write_bytes(bytes(out))
+    old, new = read_run_log(tmp_path / "v2.pblog"), read_run_log(escape_log)
+    assert len(old.ticks) == len(new.ticks) and old.end == new.end and not old.truncated
+    for a, b in zip(new.ticks, old.ticks, strict=True):
+        assert_same_record(a, b)
+
+
 def test_a_corrupt_record_ends_the_log_there(escape_log: Path, tmp_path: Path) -> None:
     data = bytearray(escape_log.read_bytes())
     ends = record_offsets(escape_log)
-    data[ends[30] + 12] ^= 0xFF  # a byte inside record 31 (tick 30)
+    data[ends[3] + 12] ^= 0xFF  # a byte inside record 4 (ticks 30 to 39)
     path = tmp_path / "bad.pblog"
     path.write_bytes(bytes(data))
     log = read_run_log(path)
-    assert log.truncated and len(log.ticks) == 30
+    assert log.truncated and len(log.ticks) == 3 * FLUSH_TICKS
 
 
 def test_not_a_log_is_an_input_error(tmp_path: Path) -> None:
