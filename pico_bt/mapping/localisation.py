@@ -73,7 +73,10 @@ def transform_points(pose: FloatArray, xy: FloatArray) -> FloatArray:
     """Points ``(N, 2)`` of the frame at ``pose`` in the parent frame."""
     c, s = math.cos(pose[2]), math.sin(pose[2])
     x, y = xy[:, 0], xy[:, 1]
-    return np.column_stack([pose[0] + c * x - s * y, pose[1] + s * x + c * y])
+    out = np.empty((len(xy), 2))
+    out[:, 0] = pose[0] + c * x - s * y
+    out[:, 1] = pose[1] + s * x + c * y
+    return out
 
 
 def transform_segments(pose: FloatArray, segs: FloatArray) -> FloatArray:
@@ -98,14 +101,40 @@ CANDIDATES = 4  # nearest wall samples whose segments are checked exactly
 
 @dataclass(frozen=True, eq=False)
 class WallIndex:
-    """Wall segments with a k-d tree over points sampled along them (for large maps)."""
+    """Wall segments with a k-d tree over points sampled along them (for large maps), and
+    what every query needs of each segment, computed once (``_SegmentTerms``)."""
 
     walls: FloatArray  # (M, 4), m
     tree: cKDTree | None  # over samples; None when the map is small enough for brute force
     sample_segment: np.ndarray  # (S,) segment of each sample
+    terms: _SegmentTerms | None = None
 
     def __len__(self) -> int:
         return len(self.walls)
+
+
+@dataclass(frozen=True, eq=False)
+class _SegmentTerms:
+    """Per segment, the terms ``_foot_parameters`` and ``nearest_walls`` compute from it, by
+    the same arithmetic (so the same bits as computing them per query)."""
+
+    ax: FloatArray  # (M,) start point
+    ay: FloatArray
+    dx: FloatArray  # (M,) end - start
+    dy: FloatArray
+    den: FloatArray  # (M,) squared length, 1 for a point segment
+    nx: FloatArray  # (M,) unit normal of the segment's line
+    ny: FloatArray
+
+
+def _segment_terms(w: FloatArray) -> _SegmentTerms:
+    ax, ay = w[:, 0], w[:, 1]
+    dx, dy = w[:, 2] - ax, w[:, 3] - ay
+    len2 = dx * dx + dy * dy
+    norm = np.maximum(np.hypot(dx, dy), 1e-12)
+    return _SegmentTerms(
+        ax.copy(), ay.copy(), dx, dy, np.where(len2 > 0.0, len2, 1.0), -dy / norm, dx / norm
+    )
 
 
 def build_wall_index(walls: FloatArray, spacing: float = SAMPLE_SPACING) -> WallIndex:
@@ -119,7 +148,7 @@ def build_wall_index(walls: FloatArray, spacing: float = SAMPLE_SPACING) -> Wall
     start = np.concatenate([[0], np.cumsum(n)[:-1]])
     t = (np.arange(len(seg)) - start[seg]) / (n[seg] - 1)
     pts = w[seg, 0:2] + t[:, None] * (w[seg, 2:4] - w[seg, 0:2])
-    return WallIndex(w, cKDTree(pts), seg)
+    return WallIndex(w, cKDTree(pts), seg, _segment_terms(w))
 
 
 @dataclass(frozen=True, eq=False)
@@ -154,13 +183,20 @@ def nearest_walls(index: WallIndex, q: FloatArray, reach: float = np.inf) -> Cor
     """Nearest wall segment of each point of ``q`` (N, 2), within ``reach`` m."""
     n = len(q)
     w = index.walls
-    none = Correspondences(np.full(n, -1), np.zeros((n, 2)), np.zeros((n, 2)), np.full(n, np.inf))
     if n == 0 or len(w) == 0:
-        return none
+        return Correspondences(
+            np.full(n, -1), np.zeros((n, 2)), np.zeros((n, 2)), np.full(n, np.inf)
+        )
+    st = index.terms if index.terms is not None else _segment_terms(w)
     rows = np.arange(n)
     qx, qy = q[:, 0:1], q[:, 1:2]
     if index.tree is None or n * len(w) <= BRUTE_FORCE_PAIRS:
-        t_all, d2_all = _foot_parameters(qx, qy, w)  # (N, M)
+        # _foot_parameters(qx, qy, w) with the segment terms computed once
+        t_all = ((qx - st.ax) * st.dx + (qy - st.ay) * st.dy) / st.den  # (N, M)
+        np.clip(t_all, 0.0, 1.0, out=t_all)
+        ex = qx - (st.ax + t_all * st.dx)
+        ey = qy - (st.ay + t_all * st.dy)
+        d2_all = ex * ex + ey * ey
         seg = np.argmin(d2_all, axis=1)
         t, d2 = t_all[rows, seg], d2_all[rows, seg]
     else:
@@ -177,19 +213,20 @@ def nearest_walls(index: WallIndex, q: FloatArray, reach: float = np.inf) -> Cor
     dist = np.sqrt(d2)
     seg = np.where(np.isfinite(dist) & (dist <= reach), seg, -1)
     dist = np.where(seg >= 0, dist, np.inf)
-    ws = w[np.maximum(seg, 0)]
-    d = ws[:, 2:4] - ws[:, 0:2]
-    closest = ws[:, 0:2] + t[:, None] * d
+    s0 = np.maximum(seg, 0)
+    closest = np.empty((n, 2))
+    closest[:, 0] = st.ax[s0] + t * st.dx[s0]
+    closest[:, 1] = st.ay[s0] + t * st.dy[s0]
     # Residual direction: the wall's normal where the foot point is inside the segment,
     # the direction to the end point beyond it (point-to-point there).
-    line_n = (
-        np.column_stack([-d[:, 1], d[:, 0]])
-        / np.maximum(np.hypot(d[:, 0], d[:, 1]), 1e-12)[:, None]
-    )
-    to_q = q - closest
-    lq = np.hypot(to_q[:, 0], to_q[:, 1])
+    to_x = q[:, 0] - closest[:, 0]
+    to_y = q[:, 1] - closest[:, 1]
+    lq = np.hypot(to_x, to_y)
     use_dir = ((t <= 0.0) | (t >= 1.0)) & (lq > 1e-6)
-    normal = np.where(use_dir[:, None], to_q / np.maximum(lq, 1e-12)[:, None], line_n)
+    lq = np.maximum(lq, 1e-12)
+    normal = np.empty((n, 2))
+    normal[:, 0] = np.where(use_dir, to_x / lq, st.nx[s0])
+    normal[:, 1] = np.where(use_dir, to_y / lq, st.ny[s0])
     return Correspondences(seg, closest, normal, dist)
 
 
@@ -260,9 +297,10 @@ def _huber_weights(r: FloatArray, k: float) -> FloatArray:
 def _jacobian(q: FloatArray, pose: FloatArray, normal: FloatArray) -> FloatArray:
     """d r / d (tx, ty, th) for r = n . (R p + t - c): [n_x, n_y, n . perp(R p)]."""
     rp = q - pose[0:2]
-    return np.column_stack(
-        [normal[:, 0], normal[:, 1], normal[:, 0] * -rp[:, 1] + normal[:, 1] * rp[:, 0]]
-    )
+    out = np.empty((len(q), 3))
+    out[:, 0:2] = normal
+    out[:, 2] = normal[:, 0] * -rp[:, 1] + normal[:, 1] * rp[:, 0]
+    return out
 
 
 def _correspond(

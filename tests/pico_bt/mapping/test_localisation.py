@@ -91,6 +91,58 @@ def test_nearest_walls_brute_force_and_kd_tree_agree(hospital: WorldMap) -> None
     np.testing.assert_allclose(small.distance, brute[:10], atol=1e-9)
 
 
+def reference_nearest_walls(walls: np.ndarray, q: np.ndarray, reach: float) -> tuple:
+    """The every-segment comparison as written before the segment terms were kept in the
+    index: what ``nearest_walls`` must answer bit for bit (segment, closest, normal, distance)."""
+    rows = np.arange(len(q))
+    qx, qy = q[:, 0:1], q[:, 1:2]
+    ax, ay = walls[:, 0], walls[:, 1]
+    dx, dy = walls[:, 2] - ax, walls[:, 3] - ay
+    len2 = dx * dx + dy * dy
+    t_all = ((qx - ax) * dx + (qy - ay) * dy) / np.where(len2 > 0.0, len2, 1.0)
+    np.clip(t_all, 0.0, 1.0, out=t_all)
+    ex, ey = qx - (ax + t_all * dx), qy - (ay + t_all * dy)
+    d2_all = ex * ex + ey * ey
+    seg = np.argmin(d2_all, axis=1)
+    t, dist = t_all[rows, seg], np.sqrt(d2_all[rows, seg])
+    seg = np.where(np.isfinite(dist) & (dist <= reach), seg, -1)
+    dist = np.where(seg >= 0, dist, np.inf)
+    ws = walls[np.maximum(seg, 0)]
+    d = ws[:, 2:4] - ws[:, 0:2]
+    closest = ws[:, 0:2] + t[:, None] * d
+    line_n = (
+        np.column_stack([-d[:, 1], d[:, 0]])
+        / np.maximum(np.hypot(d[:, 0], d[:, 1]), 1e-12)[:, None]
+    )
+    to_q = q - closest
+    lq = np.hypot(to_q[:, 0], to_q[:, 1])
+    use_dir = ((t <= 0.0) | (t >= 1.0)) & (lq > 1e-6)
+    normal = np.where(use_dir[:, None], to_q / np.maximum(lq, 1e-12)[:, None], line_n)
+    return seg, closest, normal, dist
+
+
+@pytest.mark.parametrize("name", ["hospital.yaml", "hospital_chain.yaml", "escape_room.yaml"])
+def test_nearest_walls_answers_bit_for_bit_what_it_did(name: str) -> None:
+    """On scans cast in the bundled maps from a guess off the truth (as the matcher's
+    iterations see them), ties included (a wall given twice: the first one wins)."""
+    walls = np.asarray(load_map(MAPS / name).walls, dtype=float).reshape(-1, 4)
+    walls = np.vstack([walls, walls[:3]])  # equally near duplicates
+    index = build_wall_index(walls)
+    lo, hi = walls[:, 0:2].min(axis=0), walls[:, 0:2].max(axis=0)
+    rng = np.random.default_rng(11)
+    for _ in range(30):
+        pose = np.array([*rng.uniform(lo, hi), rng.uniform(-np.pi, np.pi)])
+        pts = synthetic_scan(walls, pose, rng)[: 60_000 // len(walls)]  # the every-segment path
+        q = transform_points(pose + rng.normal(0.0, [0.1, 0.1, 0.05]), pts)
+        for reach in (np.inf, 0.5, 0.1):
+            got = nearest_walls(index, q, reach)
+            want = reference_nearest_walls(walls, q, reach)
+            for field, ref in zip(("segment", "closest", "normal", "distance"), want, strict=True):
+                x = getattr(got, field)
+                assert x.shape == ref.shape and x.tobytes() == ref.tobytes(), (name, field)
+            assert (got.segment < len(walls) - 3).all()  # a duplicate never wins the tie
+
+
 # --- scan matching on synthetic scans ---------------------------------------------------
 
 TRUE_POSES = [
