@@ -25,6 +25,7 @@ from pydantic import BaseModel, ConfigDict
 from pico_bt.core import keys
 from pico_bt.core.io import Command, OdometryData
 from pico_bt.core.scan import ScanPoints
+from pico_bt.trees import board
 
 
 class NoParams(BaseModel):
@@ -63,13 +64,10 @@ class PicoBehaviour(py_trees.behaviour.Behaviour):
 
     @property
     def now(self) -> float:
-        return float(self.bb.get(keys.TIME))
+        return float(board.get(self.bb, keys.TIME))
 
     def _read(self, key: str, default: Any = None) -> Any:
-        try:
-            return self.bb.get(key)
-        except KeyError:
-            return default
+        return board.read(self.bb, key, default)
 
 
 class MovingBehaviour(PicoBehaviour):
@@ -101,10 +99,10 @@ class MovingBehaviour(PicoBehaviour):
         return cmd if cmd is not None else Command()
 
     def command(self, cmd: Command) -> None:
-        self.bb.set(keys.COMMAND, cmd)
+        board.write(self.bb, keys.COMMAND, cmd)
 
     def halt(self) -> None:
-        self.bb.set(keys.COMMAND, Command())
+        board.write(self.bb, keys.COMMAND, Command())
 
     # No terminate() override is needed to stop motion: the IO layer resets ``/command`` to
     # STOP before every tick, so an interrupted behaviour that no longer writes stops the base.

@@ -32,6 +32,7 @@ from pico_bt.core import keys
 from pico_bt.core.geometry import relative
 from pico_bt.core.io import Command, ControlEffort, FloatArray, LaserData, OdometryData, RobotIO
 from pico_bt.core.scan import ScanPoints, scan_to_points
+from pico_bt.trees import board
 
 # s: with no scan for this long the robot is blind and stops (three missed 10 Hz scans; a
 # 0.5 s command watchdog would stop the real base about then too)
@@ -96,8 +97,8 @@ class SensorBridge:
         self._odometry_history: deque[OdometryData] = deque(maxlen=ODOMETRY_KEPT)
         self._polled_scan = False  # poll() read a scan the next snapshot has not reported
         self._rear = np.zeros((0, 3))  # remembered points: x, y (odometry frame, m), time seen
-        self.client.set(keys.COMMAND_SENT, self.sent)
-        self.client.set(keys.SPEECH, [])
+        board.write(self.client, keys.COMMAND_SENT, self.sent)
+        board.write(self.client, keys.SPEECH, [])
 
     def poll(self) -> bool:
         """Read what is new from the IO without a tick (the next snapshot reports it as new);
@@ -130,14 +131,14 @@ class SensorBridge:
             self._remember(seen_from, now)
         age = now - self.laser.timestamp if self.laser is not None else float("inf")
         self.age = age
-        self.client.set(keys.TIME, now)
-        self.client.set(keys.LASER, self.laser)
-        self.client.set(keys.LASER_AGE, age)
-        self.client.set(keys.POINTS, self.points)
-        self.client.set(keys.ODOMETRY, self._odometry_at_scan())
-        self.client.set(keys.EFFORT, self.effort)
-        self.client.set(keys.COMMAND, Command())
-        self.client.set(keys.SPEECH, [])
+        board.write(self.client, keys.TIME, now)
+        board.write(self.client, keys.LASER, self.laser)
+        board.write(self.client, keys.LASER_AGE, age)
+        board.write(self.client, keys.POINTS, self.points)
+        board.write(self.client, keys.ODOMETRY, self._odometry_at_scan())
+        board.write(self.client, keys.EFFORT, self.effort)
+        board.write(self.client, keys.COMMAND, Command())
+        board.write(self.client, keys.SPEECH, [])
         return Snapshot(now, self.laser, age, scan is not None, self.odometry, self.effort)
 
     def _odometry_at_scan(self) -> OdometryData | None:
@@ -209,7 +210,7 @@ class SensorBridge:
         return np.asarray(local[keep])
 
     def after_tick(self) -> Command:
-        wanted = self.client.get(keys.COMMAND)
+        wanted = board.get(self.client, keys.COMMAND)
         if not isinstance(wanted, Command):
             wanted = Command()
         # blind: no new scan for a while when the tick began
@@ -226,11 +227,11 @@ class SensorBridge:
         filtered = filter_command(wanted, points, params)
         self.last_filtered = filtered
         self.io.send_base_reference(filtered.vx, filtered.vy, filtered.va)
-        for text in self.client.get(keys.SPEECH) or []:
+        for text in board.get(self.client, keys.SPEECH) or []:
             self.io.speak(str(text))
-        self.client.set(keys.SPEECH, [])
+        board.write(self.client, keys.SPEECH, [])
         self.sent = Command(filtered.vx, filtered.vy, filtered.va, wanted.blind_reverse)
-        self.client.set(keys.COMMAND_SENT, self.sent)
+        board.write(self.client, keys.COMMAND_SENT, self.sent)
         return self.sent
 
 
