@@ -1,7 +1,7 @@
 """Per-tick cost of a whole mission run, this checkout against a baseline commit, side by side.
 
     python bench/bench_tick.py [--baseline fd13b2f] [--rounds 5] [--missions hospital,escape]
-                               [--no-profile]
+                               [--no-profile] [--profile-log]
 
 The baseline (default fd13b2f, the commit the speed issue starts from) is checked out into a
 temporary git worktree; every round runs each side's own ``pico-bt run`` of the bundled
@@ -9,12 +9,21 @@ default mission (seed 0, realistic profile) in a fresh process, alternating whic
 first, with the run log off and on. Each run reports the mission loop's wall time and its
 tick count (``summary.json``: ``wall_time_s``, ``ticks``): the figure is milliseconds per
 tick, median over the rounds, and the ratio baseline / this checkout (> 1: this checkout is
-faster). The tick counts are printed too: when they differ, the two sides took different
+faster), by the wall clock and by the CPU time the run's process spent in the mission loop
+(``time.process_time``; on a machine shared with other work the CPU figure is the steadier
+one). The tick counts are printed too: when they differ, the two sides took different
 decisions (expected after behaviour changes; the per-tick cost is still comparable).
 
-Then one run of this checkout under cProfile (log off) shows where a tick's time goes, by
-part (tree ticking, the localiser, the simulator, the IO layer) and by function, so the next
-person starts from numbers, not guesses.
+Then the recording overhead of each side (log on / log off - 1, per mission, from the same
+medians) and the issue's targets (default hospital: log off >= 2x, log on >= 1.8x; recording
+<= 15 % on both missions), PASS or FAIL. The load average (``os.getloadavg``) is printed
+before and after: on a shared machine it says how far to trust the figures.
+
+Then one run of this checkout under cProfile (log off, and once with the log: ``--profile-log``)
+shows where a tick's time goes, by part (tree ticking, blackboard, the localiser, the
+simulator, the IO layer, the run log) and by function, so the next person starts from
+numbers, not guesses. cProfile inflates Python-heavy parts (py_trees' generators, the
+blackboard) against numpy-heavy ones: a sampling profiler (py-spy) gives the honest split.
 
 Machines here are small and noisy: read ratios from the same run, not absolute times.
 """
@@ -34,32 +43,57 @@ from pathlib import Path
 
 PROJECT = Path(__file__).resolve().parents[1]
 MISSIONS = {"hospital": "trees/hospital.yaml", "escape": "trees/escape_room.yaml"}
+# the child also times the mission loop in CPU seconds (``time.process_time``: what this
+# process computed, not the time other processes took the cores from it), around
+# ``MissionRunner.run`` (``pico_bt.runner`` before the house's subpackages)
 CHILD = """
-import sys
+import json, sys, time
 sys.path.insert(0, {root!r})
+import importlib
+_runner = importlib.import_module({runner!r})
+_run = _runner.MissionRunner.run
+def run(self):
+    t0 = time.process_time()
+    try:
+        return _run(self)
+    finally:
+        with open({cpu!r}, "w") as f:
+            json.dump({{"cpu_s": time.process_time() - t0, "ticks": self.ticks}}, f)
+_runner.MissionRunner.run = run
 from pico_bt.cli import main
 sys.exit(main({args!r}))
 """
 # where a profiled tick's time goes: a function belongs to the first part whose marker is in
 # its file path (cumulative time of the part's entry points is not additive; own time is)
 PARTS = (
+    ("run log (recording)", ("/runlog/",)),
     ("simulator (pymunk, laser, sensors)", ("/sim/", "pymunk")),
     ("localiser (ICP, wall index)", ("localise.py", "localisation.py")),
     ("perception (lines, exits, features)", ("/perception/", "detection.py", "features.py")),
     ("IO layer and velocity filter", ("sensing.py", "velocity_filter.py", "/scan.py")),
+    ("blackboard (py_trees clients)", ("py_trees/blackboard.py", "/trees/board.py")),
     ("tree ticking (py_trees machinery)", ("py_trees",)),
     ("behaviours (own code)", ("/behaviours/",)),
 )
 
 
-def run_side(root: Path, tree: str, log: bool, out: Path) -> tuple[float, int]:
-    """(ms per tick, ticks) of one ``pico-bt run`` of ``root``'s own ``tree`` in a fresh process."""
+def run_side(root: Path, tree: str, log: bool, out: Path) -> tuple[float, float, int]:
+    """(wall ms per tick, CPU ms per tick, ticks) of one ``pico-bt run`` of ``root``'s own
+    ``tree`` in a fresh process."""
     args = ["run", str(root / tree), "--quiet", "--force", "--out", str(out), "--seed", "0"]
     if not log:
         args.append("--no-log")
     env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    cpu_path = out.with_name(out.name + "-cpu.json")
+    # (by the file: an editable install of this checkout would lend the baseline its modules)
+    new_layout = (root / "pico_bt" / "runtime" / "runner.py").exists()
+    runner = "pico_bt.runtime.runner" if new_layout else "pico_bt.runner"
     done = subprocess.run(
-        [sys.executable, "-c", CHILD.format(root=str(root), args=args)],
+        [
+            sys.executable,
+            "-c",
+            CHILD.format(root=str(root), args=args, cpu=str(cpu_path), runner=runner),
+        ],
         cwd=root,
         env=env,
         capture_output=True,
@@ -70,7 +104,9 @@ def run_side(root: Path, tree: str, log: bool, out: Path) -> tuple[float, int]:
     if not summary_path.exists():
         raise SystemExit(f"{root}: run failed (exit {done.returncode}):\n{done.stderr[-2000:]}")
     s = json.loads(summary_path.read_text())
-    return 1e3 * float(s["wall_time_s"]) / max(int(s["ticks"]), 1), int(s["ticks"])
+    ticks = max(int(s["ticks"]), 1)
+    cpu = json.loads(cpu_path.read_text())
+    return 1e3 * float(s["wall_time_s"]) / ticks, 1e3 * float(cpu["cpu_s"]) / ticks, int(s["ticks"])
 
 
 def baseline_worktree(rev: str, where: Path) -> Path:
@@ -90,41 +126,87 @@ def remove_worktree(path: Path) -> None:
     )
 
 
+TARGET_OFF = 2.0  # default hospital, log off: this checkout at least this much faster
+TARGET_ON = 1.8  # log on
+TARGET_OVERHEAD = 0.15  # recording: log on / log off - 1, on both missions
+
+
+def load() -> str:
+    one, five, fifteen = os.getloadavg()
+    return f"load average {one:.2f}, {five:.2f}, {fifteen:.2f} ({os.cpu_count()} CPUs)"
+
+
 def compare(rev: str, rounds: int, missions: list[str]) -> None:
+    # (mission, log, side, clock) -> median ms per tick; clock "wall" or "cpu"
+    medians: dict[tuple[str, bool, str, str], float] = {}
+    print(f"before: {load()}", flush=True)
     with tempfile.TemporaryDirectory(prefix="pico-bt-bench-tick-") as tmp:
         base = baseline_worktree(rev, Path(tmp))
         try:
             for mission in missions:
                 tree = MISSIONS[mission]
                 for log in (False, True):
-                    times: dict[str, list[float]] = {"baseline": [], "current": []}
+                    times: dict[tuple[str, str], list[float]] = {}
                     ticks: dict[str, set[int]] = {"baseline": set(), "current": set()}
                     for r in range(rounds):
                         order = [("baseline", base), ("current", PROJECT)]
                         if r % 2:
                             order.reverse()
                         for side, root in order:
-                            ms, n = run_side(root, tree, log, Path(tmp) / f"{side}-{mission}-{r}")
-                            times[side].append(ms)
+                            out = Path(tmp) / f"{side}-{mission}-{int(log)}-{r}"
+                            wall, cpu, n = run_side(root, tree, log, out)
+                            times.setdefault((side, "wall"), []).append(wall)
+                            times.setdefault((side, "cpu"), []).append(cpu)
                             ticks[side].add(n)
-                    b, c = statistics.median(times["baseline"]), statistics.median(times["current"])
+                    for (side, clock), values in times.items():
+                        medians[(mission, log, side, clock)] = statistics.median(values)
                     label = f"{mission:8s} log {'on ' if log else 'off'}"
-                    print(
-                        f"{label}  baseline {rev}: {b:6.3f} ms/tick  this checkout: {c:6.3f} "
-                        f"ms/tick  speed-up x{b / c:4.2f}  (ticks {sorted(ticks['baseline'])} vs "
-                        f"{sorted(ticks['current'])}, {rounds} rounds)",
-                        flush=True,
-                    )
+                    for clock in ("wall", "cpu"):
+                        b = medians[(mission, log, "baseline", clock)]
+                        c = medians[(mission, log, "current", clock)]
+                        print(
+                            f"{label} {clock:4s}  baseline {rev}: {b:6.3f} ms/tick  this "
+                            f"checkout: {c:6.3f} ms/tick  speed-up x{b / c:4.2f}  (ticks "
+                            f"{sorted(ticks['baseline'])} vs {sorted(ticks['current'])}, "
+                            f"{rounds} rounds)",
+                            flush=True,
+                        )
         finally:
             remove_worktree(base)
+    print(f"after: {load()}")
+    for clock in ("wall", "cpu"):
+        print(f"\nrecording overhead, {clock} (log on / log off - 1, medians above):")
+        for mission in missions:
+            over = {
+                side: medians[(mission, True, side, clock)] / medians[(mission, False, side, clock)]
+                - 1.0
+                for side in ("baseline", "current")
+            }
+            verdict = "PASS" if over["current"] <= TARGET_OVERHEAD else "FAIL"
+            print(
+                f"  {mission:8s} baseline {rev}: {100 * over['baseline']:+5.1f} %  this "
+                f"checkout: {100 * over['current']:+5.1f} %  "
+                f"(target <= {100 * TARGET_OVERHEAD:.0f} %: {verdict})"
+            )
+        if "hospital" in missions:
+            print(f"targets, default hospital per tick, {clock}:")
+            for log, target in ((False, TARGET_OFF), (True, TARGET_ON)):
+                b = medians[("hospital", log, "baseline", clock)]
+                x = b / medians[("hospital", log, "current", clock)]
+                verdict = "PASS" if x >= target else "FAIL"
+                print(
+                    f"  log {'on ' if log else 'off'}: x{x:4.2f} (target >= x{target}: {verdict})"
+                )
 
 
-def profile(mission: str) -> None:
+def profile(mission: str, log: bool = False) -> None:
     from pico_bt.cli import main
 
     with tempfile.TemporaryDirectory(prefix="pico-bt-profile-") as tmp:
         prof = cProfile.Profile()
-        args = ["run", str(PROJECT / MISSIONS[mission]), "--quiet", "--no-log", "--out", tmp]
+        args = ["run", str(PROJECT / MISSIONS[mission]), "--quiet", "--out", tmp]
+        if not log:
+            args.append("--no-log")
         prof.runcall(main, args)
         stats = pstats.Stats(prof)
         summary = json.loads((Path(tmp) / "summary.json").read_text())
@@ -136,7 +218,7 @@ def profile(mission: str) -> None:
         total += tt
         part = next((name for name, marks in PARTS if any(m in file for m in marks)), "other")
         own[part] += tt
-    print(f"\nprofile of this checkout, {mission}, log off: {ticks} ticks, "
+    print(f"\nprofile of this checkout, {mission}, log {'on' if log else 'off'}: {ticks} ticks, "
           f"{1e3 * total / ticks:.3f} ms/tick under cProfile (own time by part)")  # fmt: skip
     for name, t in sorted(own.items(), key=lambda kv: -kv[1]):
         print(f"  {name:40s} {1e3 * t / ticks:7.3f} ms/tick  {100 * t / total:5.1f} %")
@@ -155,11 +237,14 @@ def main() -> None:
     ap.add_argument("--rounds", type=int, default=5)
     ap.add_argument("--missions", default="hospital,escape")
     ap.add_argument("--no-profile", action="store_true")
+    ap.add_argument("--profile-log", action="store_true", help="profile a logged run too")
     args = ap.parse_args()
     missions = [m for m in args.missions.split(",") if m]
     compare(args.baseline, args.rounds, missions)
     if not args.no_profile:
         profile(missions[0])
+        if args.profile_log:
+            profile(missions[0], log=True)
 
 
 if __name__ == "__main__":

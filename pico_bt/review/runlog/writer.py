@@ -423,8 +423,8 @@ class RunLogWriter:
             raise ValueError(f"flush_every must be >= 1 tick, not {flush_every}")
         self.path = Path(path)
         self.flush_every = flush_every
-        self._text_parts: list[bytes] = []  # compressed, not yet on file (since the last sync)
-        self._blob_parts: list[bytes] = []
+        # the frames since the last sync point (kind, document, blob), not yet on file
+        self._pending: list[tuple[int, Mapping[str, Any], bytes]] = []
         self._pending_ticks = 0
         self.recorder = TickRecorder(
             root, sources=sources, pose=pose, speech=speech, contacts=contacts
@@ -547,24 +547,28 @@ class RunLogWriter:
             self.sync()
 
     def _frame(self, kind: int, doc: Mapping[str, Any], blob: bytes = b"") -> None:
-        """Compress one frame into the record the next sync point writes."""
+        """Keep one frame for the record the next sync point writes. Its document is
+        encoded there (the records' parts are fresh or never-mutated copies), all the
+        frames since the last sync point in a row: JSON and zlib run warm, once a record."""
         if self._closed:
             raise ValueError(f"run log {self.path} is closed")
-        text = b"%c%d%s\n" % (kind, len(blob), json_text(doc).encode())
-        self._text_parts.append(self._zt.compress(text))
-        if blob:
-            self._blob_parts.append(self._zb.compress(blob))
+        self._pending.append((kind, doc, blob))
 
     def sync(self) -> None:
         """A sync point: the frames since the last one go to the file as one record (one
         write), both zlib streams flushed, so the file reads whole up to here."""
-        if not self._text_parts or self._closed:
+        if not self._pending or self._closed:
             return
-        tchunk = b"".join(self._text_parts) + self._zt.flush(zlib.Z_SYNC_FLUSH)
-        bchunk = b""
-        if self._blob_parts:
-            bchunk = b"".join(self._blob_parts) + self._zb.flush(zlib.Z_SYNC_FLUSH)
-        self._text_parts, self._blob_parts, self._pending_ticks = [], [], 0
+        pending, self._pending, self._pending_ticks = self._pending, [], 0
+        text = b"".join(
+            [
+                b"%c%d%s\n" % (kind, len(blob), json_text(doc).encode())
+                for kind, doc, blob in pending
+            ]
+        )
+        tchunk = self._zt.compress(text) + self._zt.flush(zlib.Z_SYNC_FLUSH)
+        blob = b"".join([b for _, _, b in pending])
+        bchunk = self._zb.compress(blob) + self._zb.flush(zlib.Z_SYNC_FLUSH) if blob else b""
         crc = zlib.crc32(bchunk, zlib.crc32(tchunk))
         self._file.write(RECORD.pack(len(tchunk), len(bchunk), crc) + tchunk + bchunk)
 
