@@ -174,8 +174,7 @@ class SimIO:
         f = self.faults
         if f is None:
             vx, vy, va = self.command
-            w.step(vx, vy, va)
-            x, y, yaw = w.pose
+            x, y, yaw = w.step(vx, vy, va)
             self._odom.update(x, y, yaw)
         else:
             arrived = f.due_command(self.now()) if f.delays_commands else None
@@ -183,8 +182,7 @@ class SimIO:
                 self._cmd, self._cmd_step = arrived, w.steps
             vx, vy, va = self.command
             f.before_step(self.now())
-            w.step(vx, vy, va, f.push)
-            x, y, yaw = w.pose
+            x, y, yaw = w.step(vx, vy, va, f.push)
             if f.odometry_blind:
                 self._odom.skip(x, y, yaw)
             else:

@@ -215,9 +215,12 @@ class SimWorld:
     def time(self) -> float:
         return self.steps * self.dt
 
-    def step(self, vx: float, vy: float, va: float, push: tuple[float, float] = (0.0, 0.0)) -> None:
+    def step(
+        self, vx: float, vy: float, va: float, push: tuple[float, float] = (0.0, 0.0)
+    ) -> tuple[float, float, float]:
         """One physics step with the velocity reference (vx, vy, va) in the robot frame;
-        ``push`` (m/s, world frame) is added to the drive's target (a bump)."""
+        ``push`` (m/s, world frame) is added to the drive's target (a bump). Returns the true
+        pose after it (``pose``, read once: the step's caller needs it next)."""
         yaw = self.robot.angle
         c, s = math.cos(yaw), math.sin(yaw)
         wvx = c * vx - s * vy
@@ -249,4 +252,6 @@ class SimWorld:
         torque = self.gear.impulse / (DRIVE_MAX_TORQUE_NM * self.dt)
         self.load = DriveLoad(fx, fy, math.copysign(torque, va - w) if va != w else 0.0)
         p = self.robot.position
-        self.truth.record_pose(self.steps * self.dt, p.x, p.y, self.robot.angle)
+        x, y, yaw = p.x, p.y, self.robot.angle
+        self.truth.record_pose(self.steps * self.dt, x, y, yaw)
+        return x, y, yaw
