@@ -26,7 +26,7 @@ ALLOWED: dict[str, set[str]] = {
     "control": {"core", "mapping", "worlds"},
     "trees": {"core", "worlds"},
     "missions": {"core", "perception", "mapping", "worlds", "control"},
-    "runtime": {"core", "control"},
+    "runtime": {"core", "control", "trees"},
     "robots": {"core"},
     "behaviours": {"core", "perception", "mapping", "worlds", "control", "trees"},
     "review": {"core", "worlds", "trees", "runtime", "missions"},
