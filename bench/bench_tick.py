@@ -47,9 +47,18 @@ MISSIONS = {"hospital": "trees/hospital.yaml", "escape": "trees/escape_room.yaml
 # process computed, not the time other processes took the cores from it), around
 # ``MissionRunner.run`` (``pico_bt.runner`` before the house's subpackages)
 CHILD = """
-import json, sys, time
+import importlib, importlib.util, json, sys, time
 sys.path.insert(0, {root!r})
-import importlib
+# behaviours/ and sim/ install as pico_bt.behaviours and pico_bt.sim: an editable install of
+# this checkout maps those names to ITS folders, so a baseline of that layout loads its own
+for _name, _folder in {mapped!r}:
+    _spec = importlib.util.spec_from_file_location(
+        _name, {root!r} + "/" + _folder + "/__init__.py",
+        submodule_search_locations=[{root!r} + "/" + _folder],
+    )
+    _mod = importlib.util.module_from_spec(_spec)
+    sys.modules[_name] = _mod
+    _spec.loader.exec_module(_mod)
 _runner = importlib.import_module({runner!r})
 _run = _runner.MissionRunner.run
 def run(self):
@@ -88,11 +97,14 @@ def run_side(root: Path, tree: str, log: bool, out: Path) -> tuple[float, float,
     # (by the file: an editable install of this checkout would lend the baseline its modules)
     new_layout = (root / "pico_bt" / "runtime" / "runner.py").exists()
     runner = "pico_bt.runtime.runner" if new_layout else "pico_bt.runner"
+    mapped = [("pico_bt.behaviours", "behaviours"), ("pico_bt.sim", "sim")] if new_layout else []
     done = subprocess.run(
         [
             sys.executable,
             "-c",
-            CHILD.format(root=str(root), args=args, cpu=str(cpu_path), runner=runner),
+            CHILD.format(
+                root=str(root), args=args, cpu=str(cpu_path), runner=runner, mapped=mapped
+            ),
         ],
         cwd=root,
         env=env,
