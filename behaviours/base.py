@@ -31,6 +31,7 @@ from pydantic import BaseModel, ConfigDict
 from pico_bt.core import keys
 from pico_bt.core.io import Command, OdometryData
 from pico_bt.core.scan import ScanPoints
+from pico_bt.trees import board
 
 STALL_WINDOW_S = 3.0  # s without progress: the move is stuck (a tenth of the 30 s referee)
 STALL_PROGRESS = 0.02  # m or rad of progress that restarts the window
@@ -101,13 +102,10 @@ class PicoBehaviour(py_trees.behaviour.Behaviour):
 
     @property
     def now(self) -> float:
-        return float(self.bb.get(keys.TIME))
+        return float(board.get(self.bb, keys.TIME))
 
     def _read(self, key: str, default: Any = None) -> Any:
-        try:
-            return self.bb.get(key)
-        except KeyError:
-            return default
+        return board.read(self.bb, key, default)
 
 
 class MovingBehaviour(PicoBehaviour):
@@ -139,10 +137,10 @@ class MovingBehaviour(PicoBehaviour):
         return cmd if cmd is not None else Command()
 
     def command(self, cmd: Command) -> None:
-        self.bb.set(keys.COMMAND, cmd)
+        board.write(self.bb, keys.COMMAND, cmd)
 
     def halt(self) -> None:
-        self.bb.set(keys.COMMAND, Command())
+        board.write(self.bb, keys.COMMAND, Command())
 
     # No terminate() override is needed to stop motion: the IO layer resets ``/command`` to
     # STOP before every tick, so an interrupted behaviour that no longer writes stops the base.
