@@ -93,12 +93,14 @@ def test_a_changed_tree_file_is_caught_at_the_command(log: RunLog, tmp_path: Pat
     shutil.copytree(PROJECT / "maps", tmp_path / "maps")
     drive = trees / "escape" / "drive_to_exit.yaml"
     text = drive.read_text()
-    assert "offset_m: 0.2" in text
-    drive.write_text(text.replace("offset_m: 0.2", "offset_m: 0.6"))
+    assert "offset_m: 0.5" in text
+    drive.write_text(text.replace("offset_m: 0.5", "offset_m: 0.6"))
     report = replay_inputs(log, default_registry(), tree=trees / "escape_room.yaml")
     div = report.divergence
     assert div is not None
-    assert div.tick == first_tick(log, DRIVE, Status.RUNNING)  # its first command differs
+    # while it turns toward the mouth point the commands agree; once it drives they differ
+    start = first_tick(log, DRIVE, Status.RUNNING)
+    assert start <= div.tick < first_tick(log, DRIVE, Status.SUCCESS, after=start)
     assert div.what == "command"
     assert div.node is not None and div.node.name == DRIVE  # the tip that commanded it
 
@@ -234,7 +236,7 @@ def test_stepping_driven_by_a_script(log: RunLog) -> None:
     run("g -1")
     assert seen[-1] == log.ticks[-1].tick and 'said "I escaped!"' in out.getvalue()
     assert "no node matches" in run("s Nonexistent")
-    assert "matches" in run("s Exit in view")  # ambiguous: listed
+    assert "matches" in run("s Phase")  # ambiguous: listed
     assert "unknown command" in run("jump")
     assert "/failure = 'FailureReason.NONE'" in run("bb")
     assert not stepper.execute("q")
