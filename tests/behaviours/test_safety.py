@@ -330,3 +330,74 @@ def test_a_wall_behind_the_footprint_seen_by_the_hokuyo_is_not_repulsed_from() -
     assert not d.active and d.message.startswith("clear: closest wall")
     beside = hokuyo_points(((-2.0, -0.3), (2.0, -0.3)))
     assert assess_walls(beside, WallRepulsionParams(), was_active=False).active
+
+
+# --- giving way: no headway, and declared passages -------------------------------------------
+
+
+def seed_at(points: ScanPoints, now: float) -> None:
+    seed(points)
+    Blackboard.set(keys.TIME, now)
+
+
+def test_a_repulsion_that_makes_no_headway_yields_to_the_child() -> None:
+    """A wall in front: turning away gains no clearance. After stall_s the layer gives way
+    for yield_s (the child's own stall detection then acts), then repulses again."""
+    deco, child = make(stall_s=3.0, yield_s=2.0)
+    front = scan_of_walls(wall_ahead(0.10))
+    statuses = []
+    for k in range(80):  # 8 s at 10 Hz
+        seed_at(front, 10.0 + 0.1 * k)
+        deco.tick_once()
+        statuses.append(bool(Blackboard.get(keys.SAFETY_ACTIVE)))
+    first_yield = statuses.index(False)
+    assert 30 <= first_yield <= 32  # repulsed for the stall time
+    assert not any(statuses[first_yield : first_yield + 19])  # gave way for yield_s
+    assert statuses[first_yield + 21]  # and repulses again afterwards
+    assert deco.yields >= 1 and child.updated >= 19
+    assert Blackboard.get(keys.SAFETY_YIELD) == pytest.approx(10.0 + 0.1 * first_yield + 2.0)
+
+
+def test_a_repulsion_that_gains_clearance_keeps_going() -> None:
+    deco, child = make(stall_s=1.0)
+    for k in range(30):
+        clearance = 0.02 + 0.004 * k  # backing away steadily
+        seed_at(scan_of_walls(wall_left(clearance)), 0.1 * k)
+        deco.tick_once()
+        if clearance < 0.15:
+            assert safety_active(), k
+    assert deco.yields == 0
+
+
+def test_every_layer_gives_way_together() -> None:
+    """Nested layers (one per tree file) share the yield: an inner one does not take over
+    while the outer one gives way."""
+    inner_child = CountingChild()
+    inner = WallRepulsion(name="Inner", child=inner_child, params=WallRepulsionParams(stall_s=1.0))
+    outer = WallRepulsion(name="Outer", child=inner, params=WallRepulsionParams(stall_s=1.0))
+    front = scan_of_walls(wall_ahead(0.10))
+    for k in range(25):
+        seed_at(front, 0.1 * k)
+        outer.tick_once()
+    assert outer.yields == 1
+    assert inner.yields == 0  # it never had to find out for itself
+    assert not inner.active and inner_child.updated >= 10
+
+
+@pytest.mark.parametrize(("until", "active"), [(5.5, False), (4.9, True)])
+def test_a_declared_passage_lowers_the_distance_until_it_lapses(until: float, active: bool) -> None:
+    deco, child = make()
+    Blackboard.set(keys.PASSAGE, keys.Passage(0.03, until))
+    seed_at(scan_of_walls(wall_left(0.06)), 5.0)
+    deco.tick_once()
+    assert safety_active() == active
+    assert child.updated == (0 if active else 1)
+
+
+def test_a_passage_does_not_let_the_robot_touch() -> None:
+    deco, _ = make()
+    Blackboard.set(keys.PASSAGE, keys.Passage(0.03, 10.0))
+    seed_at(scan_of_walls(wall_left(0.02)), 5.0)
+    deco.tick_once()
+    assert safety_active()  # closer than the passage's clearance: repulsed
+    assert command().vy < 0.0

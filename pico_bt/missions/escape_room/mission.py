@@ -18,6 +18,7 @@ from pico_bt.worlds.generation import checked_map
 from pico_bt.worlds.maps import WorldMap
 
 PHASES = ("find exit", "drive to exit", "follow corridor")  # as the bundled tree names them
+COURSE_DRAWS = 5  # draws of a course room before its seed counts as a generator bug
 
 
 class EscapeRoom(Mission):
@@ -30,7 +31,7 @@ class EscapeRoom(Mission):
     default_tree: ClassVar[str | None] = "escape_room"
     time_limit_s: ClassVar[float] = 300.0
     summary_fields: ClassVar[tuple[str, ...]] = ("escaped",)
-    map_styles: ClassVar[tuple[str, ...]] = ("default",)
+    map_styles: ClassVar[tuple[str, ...]] = ("default", "course")
 
     def score(self, result: RunResult) -> Score:
         if result.truth is None:  # a robot: nobody knows where it is
@@ -63,21 +64,41 @@ class EscapeRoom(Mission):
         return []
 
     def generate_map(self, seed: int, style: str) -> dict[str, Any]:
+        from pico_bt.missions.escape_room.course import draw_course_room
         from pico_bt.missions.escape_room.generator import draw_escape_room
 
         if style not in self.map_styles:
             raise ValueError(f"unknown style '{style}'; valid: {', '.join(self.map_styles)}")
-        doc = draw_escape_room(np.random.default_rng(seed), seed)
-        return checked_map(doc, self.check_generated(doc), f"escape_room seed {seed}")
+        what = f"escape_room seed {seed}" + (f" ({style} style)" if style != "default" else "")
+        rng = np.random.default_rng(seed)
+        if style != "course":
+            doc = draw_escape_room(rng, seed)
+            return checked_map(doc, self.check_generated(doc), what)
+        # A course room's clutter may close the way (a cabinet before a flush exit's mouth):
+        # the checker refuses such a draw and the seed's generator draws again, up to
+        # COURSE_DRAWS times; a seed whose first draw passes keeps its map.
+        for _ in range(COURSE_DRAWS - 1):
+            doc = draw_course_room(rng, seed)
+            if not self.check_generated(doc):
+                return checked_map(doc, [], what)
+        doc = draw_course_room(rng, seed)
+        return checked_map(doc, self.check_generated(doc), what)
 
     def check_generated(self, doc: dict[str, Any]) -> list[str]:
+        """The default style's rules for a vector room; the course style's for a raster one
+        (a document whose ``image`` is its picture)."""
+        from pico_bt.missions.escape_room.course_rules import check_course_room
         from pico_bt.missions.escape_room.generator import check_escape_room
 
+        if "image" in doc:
+            return check_course_room(doc)
         return check_escape_room(doc)
 
     def summarize_map(self, doc: dict[str, Any]) -> str:
         from pico_bt.missions.escape_room.generator import summarize_escape_room
 
+        if "image" in doc:
+            return str(doc["description"])
         return summarize_escape_room(doc)
 
     def lower_bound_m(self, world: WorldMap) -> float | None:
