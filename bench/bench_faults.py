@@ -39,13 +39,16 @@ def main() -> None:
         "--extra",
         action="append",
         default=None,
-        help="more fault sets (stronger strengths); default: both latencies at 0.2 s",
+        help="more fault sets (stronger strengths); default: both latencies at 0.2 s; none: no more",
     )
     a = ap.parse_args()
     extra = a.extra if a.extra is not None else [
         "scan_latency:0.2s:jitter=0.1s", "command_latency:0.2s:jitter=0.05s"
     ]  # fmt: skip
-    faults = [str(FaultSet.parse(f)) for f in ["none", *a.faults.split(","), *extra]]
+    # each fault set once (``--extra none``: no stress rows)
+    faults = list(
+        dict.fromkeys(str(FaultSet.parse(f)) for f in ["none", *a.faults.split(","), *extra])
+    )
     for mission in a.missions.split(","):
         out = Path(a.out) / mission
         cmd = [sys.executable, "-m", "pico_bt", "sweep", str(ROOT / "trees" / f"{mission}.yaml"),
