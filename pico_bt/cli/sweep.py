@@ -6,15 +6,20 @@
     pico-bt sweep compare DIR_A DIR_B
 
 Exit codes: a sweep 0 when every run succeeded, 1 when some failed, 2 bad input, 130 when
-interrupted (what finished is kept: run the same command again to resume); ``report`` 0;
+interrupted by Ctrl-C or SIGTERM (the workers are stopped, what finished is kept: run the same
+command again to resume); ``report`` 0;
 ``compare`` 1 when B is significantly worse than A in success (so CI can gate a tree change).
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import os
+import signal
 import sys
+import threading
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -30,6 +35,27 @@ from pico_bt.cli.common import (
 from pico_bt.core.problems import InputError, Problem, closest_name
 
 EXIT_INTERRUPTED = 130
+
+
+@contextlib.contextmanager
+def _terminate_as_interrupt() -> Iterator[None]:
+    """SIGTERM (``kill``, a CI job's timeout) stops a sweep as Ctrl-C does: the workers are
+    stopped and the table of what finished is written (SIGTERM's default would end this
+    process alone and leave local workers running their jobs)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield  # signal handlers can be set only in the main thread
+        return
+
+    def interrupt(signum: int, frame: Any) -> None:
+        raise KeyboardInterrupt
+
+    previous = signal.signal(signal.SIGTERM, interrupt)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
 SWEEP_ONLY = ("maps", "seeds", "profiles", "faults", "workers", "scheduler", "keep")
 
 
@@ -139,15 +165,18 @@ def _execute(args: argparse.Namespace, spec: Any, keep: str, workers: int) -> in
     where = args.scheduler or f"{workers} local worker{'s' if workers != 1 else ''}"
     progress = SweepProgress(enabled=not args.quiet)
     try:
-        outcome = run_sweep(
-            spec,
-            inputs,
-            executor,
-            out,
-            force=args.force,
-            on_start=lambda total, skipped: progress.start(total, skipped, executor.workers, where),
-            on_row=progress.advance,
-        )
+        with _terminate_as_interrupt():
+            outcome = run_sweep(
+                spec,
+                inputs,
+                executor,
+                out,
+                force=args.force,
+                on_start=lambda total, skipped: progress.start(
+                    total, skipped, executor.workers, where
+                ),
+                on_row=progress.advance,
+            )
     except InputError as exc:
         return bad_input(exc)
     finally:

@@ -110,7 +110,24 @@ def test_interrupted_sweeps_keep_what_finished_and_resume_to_the_same_table(
     same_table(read_table(tmp_path), read_table(swept))  # 1 + 2 workers, resumed: same table
 
 
-def test_ctrl_c_on_the_command_line(tmp_path: Path) -> None:
+def _default_sigint() -> None:
+    """In the child: Ctrl-C as a terminal delivers it, even when this test runs with SIGINT
+    ignored (a shell's background job), which the child would inherit."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    return True
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["ctrl-c", "sigterm"])
+def test_ctrl_c_or_sigterm_on_the_command_line(tmp_path: Path, sig: signal.Signals) -> None:
+    """Either stops the workers and keeps what finished (SIGTERM's default would end the
+    coordinator alone, its local workers running on)."""
     out = tmp_path / "c"
     env = {**os.environ, "PYTHONUNBUFFERED": "1"}
     cmd = [
@@ -121,26 +138,36 @@ def test_ctrl_c_on_the_command_line(tmp_path: Path) -> None:
         TREE,
         *ARGS,
         "--workers",
-        "1",
+        "2",
         "--out",
         str(out),
     ]
-    proc = subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(
+        cmd,
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        preexec_fn=_default_sigint,
+    )
     try:
         deadline = time.monotonic() + WAIT_S  # waiting for a process, not for mission logic
         while not ((out / JOURNAL).exists() and (out / JOURNAL).read_text().strip()):
             assert proc.poll() is None, proc.communicate()
             assert time.monotonic() < deadline, "no run finished in time"
             time.sleep(0.2)
-        proc.send_signal(signal.SIGINT)
+        proc.send_signal(sig)
         _, err = proc.communicate(timeout=WAIT_S)
     finally:
         if proc.poll() is None:
             proc.kill()
+            proc.wait()
     assert proc.returncode == 130, err
     assert "INTERRUPTED" in err and "run the same command again" in err
     rows = read_table(out)
     assert 1 <= len(rows) < 8 and (out / "results.parquet").exists()
+    workers = {int(str(r["worker"]).rsplit(":", 1)[1]) for r in rows}
+    assert not [pid for pid in workers if _alive(pid)], "a worker outlived the sweep"
 
 
 def test_sweep_refuses_bad_input_before_anything_runs(
