@@ -8,6 +8,7 @@ so those runs fail for want of progress: failures to keep, group and picture).
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import signal
@@ -211,76 +212,99 @@ def _free_port() -> int:
         return int(s.getsockname()[1])
 
 
+STOP_S = 30.0  # bound on a cluster process's graceful stop before it is killed
+ORPHAN_S = 600  # a scheduler idle this long, or a worker without its scheduler, ends itself
+
+
+def _start(cmd: list[str], log: Path) -> subprocess.Popen[bytes]:
+    """``cmd`` in a session of its own (all it starts can be stopped with it), output in ``log``."""
+    with log.open("wb") as out:
+        return subprocess.Popen(cmd, stdout=out, stderr=subprocess.STDOUT, start_new_session=True)
+
+
+def _stop(proc: subprocess.Popen[bytes]) -> None:
+    """SIGTERM to the process's session, SIGKILL after ``STOP_S``; then SIGKILL to whatever of
+    the session is left (a child that outlived it)."""
+    for sig in (signal.SIGTERM, signal.SIGKILL):
+        if proc.poll() is not None:
+            break
+        with contextlib.suppress(ProcessLookupError):
+            os.killpg(proc.pid, sig)
+        with contextlib.suppress(subprocess.TimeoutExpired):
+            proc.wait(timeout=STOP_S)
+    with contextlib.suppress(ProcessLookupError, PermissionError):
+        os.killpg(proc.pid, signal.SIGKILL)
+
+
+def _wait_for(what: str, ready: Any, procs: list[subprocess.Popen[bytes]], logs: Path) -> None:
+    """Poll ``ready()`` until true; fail with the processes' logs if one exits or it takes
+    longer than ``WAIT_S`` (waiting for processes to start, not for mission logic)."""
+    deadline = time.monotonic() + WAIT_S
+    while not ready():
+        dead = [p.args for p in procs if p.poll() is not None]
+        late = time.monotonic() > deadline
+        if dead or late:
+            text = "\n".join(f"--- {f.name}\n{f.read_text()[-2000:]}" for f in logs.iterdir())
+            pytest.fail(
+                f"{what}: {f'{dead} exited' if dead else f'not within {WAIT_S:.0f} s'}\n{text}"
+            )
+        time.sleep(0.2)
+
+
 @pytest.fixture(scope="module")
 def cluster(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
-    """``dask scheduler`` and two ``dask worker`` processes (one thread each) on 127.0.0.1."""
-    pytest.importorskip("distributed")
-    port = _free_port()
-    address = f"tcp://127.0.0.1:{port}"
-    logs = tmp_path_factory.mktemp("dask")
-    common = ["--no-dashboard"]
-    files = [(logs / f"{name}.log").open("w") for name in ("scheduler", "worker0", "worker1")]
-    procs = [
-        subprocess.Popen(
-            [
-                sys.executable,
-                "-m",
-                "distributed.cli.dask_scheduler",
-                "--host",
-                "127.0.0.1",
-                "--port",
-                str(port),
-                *common,
-            ],
-            stdout=files[0],
-            stderr=subprocess.STDOUT,
-        )
-    ]
-    try:
-        from distributed import Client
+    """``dask scheduler`` and two ``dask worker`` processes (one thread each) on 127.0.0.1.
 
-        deadline = time.monotonic() + WAIT_S
-        while True:
-            try:
-                with socket.create_connection(("127.0.0.1", port), timeout=1.0):
-                    break
-            except OSError:
-                assert time.monotonic() < deadline, "the scheduler did not start"
-                time.sleep(0.2)
+    Robust on a loaded machine: the scheduler picks a free port itself and writes its address
+    to a scheduler file (no port chosen here that another process could take first); workers
+    run without a nanny (one process each, so stopping it stops the worker) in sessions of
+    their own, their scratch space in a temporary folder; every wait is bounded by ``WAIT_S``;
+    all of them are stopped whatever happens, and should this process die without stopping
+    them they end themselves (the scheduler when idle, the workers without a scheduler)."""
+    pytest.importorskip("distributed")
+    from distributed import Client
+
+    base = tmp_path_factory.mktemp("dask")
+    logs = base / "logs"
+    logs.mkdir()
+    address_file = base / "scheduler.json"
+    quiet = ["--no-dashboard"]
+    procs: list[subprocess.Popen[bytes]] = []
+    try:
+        procs.append(
+            _start(
+                [sys.executable, "-m", "distributed.cli.dask_scheduler", "--host", "127.0.0.1",
+                 "--port", "0", "--scheduler-file", str(address_file),
+                 "--idle-timeout", f"{ORPHAN_S}s", *quiet],
+                logs / "scheduler.log",
+            )
+        )  # fmt: skip
+
+        def address_written() -> bool:
+            with contextlib.suppress(OSError, ValueError):
+                return bool(json.loads(address_file.read_text()).get("address"))
+            return False
+
+        _wait_for("the scheduler", address_written, procs, logs)
+        address = str(json.loads(address_file.read_text())["address"])
         for k in range(2):
             procs.append(
-                subprocess.Popen(
-                    [
-                        sys.executable,
-                        "-m",
-                        "distributed.cli.dask_worker",
-                        address,
-                        "--nthreads",
-                        "1",
-                        "--host",
-                        "127.0.0.1",
-                        "--name",
-                        f"w{k}",
-                        *common,
-                    ],
-                    stdout=files[k + 1],
-                    stderr=subprocess.STDOUT,
+                _start(
+                    [sys.executable, "-m", "distributed.cli.dask_worker", "--scheduler-file",
+                     str(address_file), "--nthreads", "1", "--host", "127.0.0.1", "--name",
+                     f"w{k}", "--no-nanny", "--local-directory", str(base / f"w{k}"),
+                     "--death-timeout", f"{ORPHAN_S}s", *quiet],
+                    logs / f"worker{k}.log",
                 )
-            )
+            )  # fmt: skip
         with Client(address, timeout=WAIT_S) as client:
-            client.wait_for_workers(2, timeout=WAIT_S)
+            _wait_for(
+                "two workers", lambda: len(client.scheduler_info()["workers"]) >= 2, procs, logs
+            )
         yield address
     finally:
-        for p in reversed(procs):
-            p.terminate()
-        for p in procs:
-            try:
-                p.wait(timeout=30)
-            except subprocess.TimeoutExpired:
-                p.kill()
-                p.wait()
-        for f in files:
-            f.close()
+        for p in reversed(procs):  # the workers first, then the scheduler
+            _stop(p)
 
 
 def test_a_dask_cluster_gives_the_same_table(swept: Path, cluster: str, tmp_path: Path) -> None:
