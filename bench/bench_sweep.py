@@ -5,7 +5,10 @@ workers, and how long a 1000-row report takes.
    ``run_mission`` after another (the runs themselves: load, simulate, score, write); a sweep
    with one local worker; a sweep with two. Overhead = sweep(1) / in-process - 1 (target
    <= 5 %); scaling = sweep(1) / sweep(2) (target >= 1.8 on a 2-core machine). Also printed:
-   the sum of the runs' own ``wall_time_s`` (the simulation loop alone).
+   the sum of the runs' own ``wall_time_s`` (the simulation loop alone), the CPU time of
+   each, and the CPU time of a sweep without its fixed start-up (each process it starts,
+   the coordinator and every worker, imports pico-bt once: about 2 s of CPU on this machine,
+   a tenth of this benchmark's default 24 runs but nothing over hundreds).
 2. A 1000-row report: the rows of sweep(1) (run with ``--keep all``) repeated to 1000, a
    tenth of them marked failed so the report groups them and embeds their real pictures (at
    most 12 per reason, as always), built and written (target < 10 s).
@@ -46,6 +49,19 @@ def sweep(args: list[str], out: Path) -> tuple[float, float]:
         capture_output=True,
     )
     return time.perf_counter() - t0, _children_cpu() - c0
+
+
+def startup_cpu() -> float:
+    """CPU seconds one process takes to start and import what a sweep's worker (or its
+    coordinator) imports: the fixed cost of each process a sweep starts, whatever its size."""
+    c0 = _children_cpu()
+    subprocess.run(
+        [sys.executable, "-c", "from pico_bt.cli.sweep import _toolkit; t = _toolkit(); "
+         "t.registry(); t.missions(); import pico_bt.sweeps.worker, pico_bt.session.run, "
+         "pico_bt.sim.simio"],
+        check=True,
+    )  # fmt: skip
+    return _children_cpu() - c0
 
 
 def in_process(jobs: list[tuple[str, str, int]], scratch: Path) -> tuple[float, float]:
@@ -123,6 +139,16 @@ def main() -> None:
             f"  CPU time: in one process {base_cpu:.1f} s, sweep(1) {cpus[1]:.1f} s "
             f"({cpus[1] / base_cpu - 1:+.1%}), sweep(2) {cpus[2]:.1f} s ({cpus[2] / base_cpu - 1:+.1%})"
         )
+        # the fixed start-up: a coordinator and n workers per sweep, one sweep per family
+        start = startup_cpu()
+        sweeps = (1 if a.escape else 0) + (1 if a.hospital else 0)
+        for n in (1, 2):
+            fixed = sweeps * (1 + n) * start
+            print(
+                f"  sweep({n}) without its start-up ({sweeps * (1 + n)} processes x {start:.1f} s "
+                f"CPU): {cpus[n] - fixed:.1f} s CPU ({(cpus[n] - fixed) / base_cpu - 1:+.1%} over "
+                f"the runs in one process; the start-up is paid once per sweep, not per run)"
+            )
         # a 1000-row report from these rows, their kept runs' pictures included
         big = t / "big"
         shutil.copytree(t / "w1-escape_room", big)
