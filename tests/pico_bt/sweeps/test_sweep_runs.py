@@ -206,12 +206,6 @@ def test_sweep_refuses_bad_input_before_anything_runs(
 # --- a real Dask cluster on 127.0.0.1 -----------------------------------------------------------
 
 
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return int(s.getsockname()[1])
-
-
 STOP_S = 30.0  # bound on a cluster process's graceful stop before it is killed
 ORPHAN_S = 600  # a scheduler idle this long, or a worker without its scheduler, ends itself
 
@@ -318,15 +312,19 @@ def test_a_dask_cluster_gives_the_same_table(swept: Path, cluster: str, tmp_path
 def test_an_unreachable_scheduler_is_bad_input(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    code = main(
-        [
-            "sweep",
-            TREE,
-            *ARGS,
-            "--scheduler",
-            f"tcp://127.0.0.1:{_free_port()}",
-            "--out",
-            str(tmp_path / "x"),
-        ]
-    )
+    with socket.socket() as held:  # bound, never listening: refused, and no one else's port
+        held.bind(("127.0.0.1", 0))
+        port = int(held.getsockname()[1])
+        code = main(
+            [
+                "sweep",
+                TREE,
+                *ARGS,
+                "--scheduler",
+                f"tcp://127.0.0.1:{port}",
+                "--out",
+                str(tmp_path / "x"),
+            ]
+        )
     assert code == 2 and "cannot reach the scheduler" in capsys.readouterr().err
+    assert not (tmp_path / "x").exists()
