@@ -106,7 +106,9 @@ class Hospital(Mission):
     tracks: ClassVar[tuple[PoseTrack, ...]] = (
         PoseTrack(keys.POSE, "estimated (localised)", (40, 60, 200)),
     )
-    map_styles: ClassVar[tuple[str, ...]] = ("default",)
+    # default: the 2018 rules (``generator``); course: the course's later hospitals, vector
+    # or raster, with loops, bays, L/T hallways, cabinets and unmapped clutter (``course``)
+    map_styles: ClassVar[tuple[str, ...]] = ("default", "course")
 
     def check_inputs(self, files: RunFiles) -> None:
         super().check_inputs(files)
@@ -146,12 +148,30 @@ class Hospital(Mission):
 
         if style not in self.map_styles:
             raise ValueError(f"unknown style '{style}'; valid: {', '.join(self.map_styles)}")
+        if style == "course":
+            return self._course_map(seed)
         doc = draw_hospital(np.random.default_rng(seed), seed)
         return checked_map(doc, self.check_generated(doc), f"hospital seed {seed}")
 
+    def _course_map(self, seed: int) -> dict[str, Any]:
+        """A course-style hospital; its rules are checked on the vector drawing and, when it
+        is drawn as a heightmap, again on the picture (what the simulator sees)."""
+        from pico_bt.missions.hospital.course import draw_course_hospital
+        from pico_bt.missions.hospital.course_rules import check_course_hospital
+
+        vector, raster = draw_course_hospital(np.random.default_rng(seed), seed)
+        what = f"hospital (course) seed {seed}"
+        checked_map(vector, check_course_hospital(vector), what)
+        if raster is None:
+            return vector
+        return checked_map(raster, check_course_hospital(raster), what)
+
     def check_generated(self, doc: dict[str, Any]) -> list[str]:
+        from pico_bt.missions.hospital.course_rules import check_course_hospital
         from pico_bt.missions.hospital.map_rules import check_hospital
 
+        if str(doc.get("name", "")).startswith("hospital-course-"):
+            return check_course_hospital(doc)
         return check_hospital(doc)
 
     def summarize_map(self, doc: dict[str, Any]) -> str:
