@@ -27,6 +27,16 @@ def behaviour_classes() -> list[type]:
         MeasureRoom,
         RescanDoor,
     )
+    from .frontiers import (
+        BackOff,
+        FollowPath,
+        ForgiveFrontiers,
+        IsExplored,
+        MapOccupancy,
+        PlanPathTo,
+        PlanToFrontier,
+        SegmentRooms,
+    )
     from .localise import IsPoseGood, Localise, Relocalise, TrackRoom
     from .mission import MissionGuard, Say, SetPhase, Stop
     from .motion import DriveTowardFurthestPoint, TurnBy
@@ -76,6 +86,15 @@ def behaviour_classes() -> list[type]:
         PushRoomDoors,
         DropNextDoor,
         HasFailedBecause,
+        # exploring on the occupancy grid (frontiers), its paths and recoveries
+        MapOccupancy,
+        IsExplored,
+        PlanToFrontier,
+        FollowPath,
+        PlanPathTo,
+        BackOff,
+        ForgiveFrontiers,
+        SegmentRooms,
         # exploration, navigation, parking, search
         AverageFeatures,
         MeasureHallway,

@@ -43,6 +43,9 @@ TRACK_DISTANCE = 0.4
 MIN_CLEARANCE = 0.15
 # ... facing it within this (rad).
 FACING_TOLERANCE = 0.15
+# m: a point this close to a cell phase 1 saw occupied is that clutter (grid cell 0.05 m,
+# laser noise 0.01 m), never the object.
+KNOWN_CLUTTER_M = 0.1
 
 
 def room_rectangle(model: WorldModel, room_id: int) -> Rectangle | None:
@@ -53,12 +56,26 @@ def room_rectangle(model: WorldModel, room_id: int) -> Rectangle | None:
     return Rectangle.from_corners(np.array([[c.x, c.y] for c in room.corners]))
 
 
+def _doors_to(model: WorldModel, room_id: int) -> int:
+    """Doors from the room PICO is in to ``room_id`` (many when no way is known)."""
+    try:
+        return len(route_to_room(model, room_id))
+    except ValueError:
+        return 1000
+
+
 class PlanObjectSearch(PicoBehaviour):
     """The rooms to search: those with the most doors from the start (all the tied ones),
     nearest first.
 
+    With ``all_rooms`` the other rooms follow, deepest first (where to look next when the
+    object is not where the rule says).
+
     Blackboard: ``/world_model`` (r), ``/search_rooms`` (list[int], w), ``/failure`` (w).
     """
+
+    class Params(BehaviourParams):
+        all_rooms: bool = False
 
     def __init__(self, name: str, params: Any = None) -> None:
         super().__init__(name, params)
@@ -77,7 +94,10 @@ class PlanObjectSearch(PicoBehaviour):
             self.bb.set(keys.FAILURE, keys.FailureReason.NO_ROUTE)
             self.feedback_message = "the world model has no room"
             return Status.FAILURE
-        rooms.sort(key=lambda r: (len(route_to_room(model, r.id)), r.id))
+        rooms.sort(key=lambda r: (_doors_to(model, r.id), r.id))
+        if self.params.all_rooms:  # then the others, deepest first: the next candidates
+            rest = [r for r in model.rooms if r.kind == "room" and r not in rooms]
+            rooms += sorted(rest, key=lambda r: (-r.depth, r.id))
         self.bb.set(keys.SEARCH_ROOMS, [r.id for r in rooms])
         names = ", ".join(r.name for r in rooms)
         self.feedback_message = f"search {names} ({rooms[0].depth} doors from the start)"
@@ -130,8 +150,36 @@ class _ObjectLooker(GlobalMove):
         super().__init__(name, params)
         self.bb.register_key(keys.WORLD_MODEL, access=Access.READ)
         self.bb.register_key(keys.MAP_WALLS, access=Access.READ)
+        self.bb.register_key(keys.KNOWN_OCCUPANCY, access=Access.READ)
+        self.bb.register_key(keys.SEARCH_ROOM, access=Access.READ)
         self._walls_of: Any = None
         self._index: WallIndex | None = None
+        self._known_of: Any = None
+        self._known: np.ndarray | None = None
+
+    def searched_room(self, model: WorldModel) -> int:
+        """The room being searched (``/search_room``), else the room PICO is in."""
+        target = self._read(keys.SEARCH_ROOM)
+        return int(target) if target is not None else model.current_room
+
+    def _seen_before(self, xy: np.ndarray) -> np.ndarray:
+        """Which global points lie on (or beside) what phase 1 saw occupied: clutter, not the
+        object (it appeared after parking)."""
+        grid = self._read(keys.KNOWN_OCCUPANCY)
+        if grid is None or len(xy) == 0:
+            return np.zeros(len(xy), dtype=bool)
+        if self._known_of is not grid:
+            from scipy import ndimage
+
+            reach = int(np.ceil(KNOWN_CLUTTER_M / grid.frame.resolution))
+            self._known = ndimage.binary_dilation(grid.states() == 2, iterations=reach)
+            self._known_of = grid
+        assert self._known is not None
+        r, c = grid.frame.cells(xy)
+        ok = grid.frame.inside(r, c)
+        out = np.zeros(len(xy), dtype=bool)
+        out[ok] = self._known[r[ok], c[ok]]
+        return out
 
     def walls(self) -> WallIndex | None:
         walls = self._read(keys.MAP_WALLS)
@@ -147,6 +195,7 @@ class _ObjectLooker(GlobalMove):
         if pose is None:
             return []
         xy = to_parent(pose_tuple(pose), self.points.xy)
+        xy = xy[~self._seen_before(xy)]
         return object_sightings(xy, np.array([pose.x, pose.y]), rect, self.walls())
 
 
@@ -180,7 +229,7 @@ class FindObject(_ObjectLooker):
         model: WorldModel | None = self._read(keys.WORLD_MODEL)
         if model is None:
             return self.fail(keys.FailureReason.NO_WORLD_MODEL, "no world model")
-        room = model.room(model.current_room)
+        room = model.room(self.searched_room(model))
         rect = room_rectangle(model, room.id)
         if rect is None:
             return self.fail(
@@ -240,7 +289,7 @@ class StandNextToObject(_ObjectLooker):
         if obj is None or pose is None or model is None:
             return self.fail(keys.FailureReason.OBJECT_NOT_FOUND, "no object to go to")
         points = self.points
-        rect = room_rectangle(model, model.current_room)
+        rect = room_rectangle(model, self.searched_room(model))
         if rect is not None and len(points) and points.timestamp != self.last_scan:
             self.last_scan = points.timestamp
             near = [

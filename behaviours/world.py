@@ -108,6 +108,7 @@ class LoadWorldModel(PicoBehaviour):
 
     Blackboard: ``/world_model_file`` (r), ``/world_model_out`` (r), ``/pose`` (r),
     ``/world_model`` (w), ``/map_walls`` (w), ``/mapping`` (w), ``/pose_reset`` (w),
+    ``/occupancy`` and ``/known_occupancy`` (w: the saved grid, when the model has one),
     ``/failure`` (w).
     """
 
@@ -117,6 +118,8 @@ class LoadWorldModel(PicoBehaviour):
             self.bb.register_key(key, access=Access.READ)
         for key in (keys.WORLD_MODEL, keys.MAP_WALLS, keys.MAPPING, keys.POSE_RESET, keys.FAILURE):
             self.bb.register_key(key, access=Access.WRITE)
+        self.bb.register_key(keys.OCCUPANCY, access=Access.WRITE)
+        self.bb.register_key(keys.KNOWN_OCCUPANCY, access=Access.WRITE)
 
     def update(self) -> Status:
         path = self._read(keys.WORLD_MODEL_FILE) or self._read(keys.WORLD_MODEL_OUT)
@@ -139,6 +142,13 @@ class LoadWorldModel(PicoBehaviour):
             # PICO is where it is now, not where it was when the file was written
             model = model.model_copy(update={"pose": here, "current_room": room_at(model, here.xy)})
         walls = np.asarray(model.walls, dtype=float).reshape(-1, 4)
+        if model.occupancy is not None:
+            from .frontiers import known_grid_from
+
+            # plan on what phase 1 saw (clutter included); the object search compares
+            # against it (what was there before parking is not the object)
+            self.bb.set(keys.OCCUPANCY, known_grid_from(model))
+            self.bb.set(keys.KNOWN_OCCUPANCY, known_grid_from(model))
         self.bb.set(keys.WORLD_MODEL, model)
         self.bb.set(keys.MAP_WALLS, walls)
         self.bb.set(keys.MAPPING, False)

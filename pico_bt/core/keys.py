@@ -40,6 +40,11 @@ Localisation, the semantic world model and the object search add (``behaviours/l
 | ``/route`` | planning.Route | global | PlanRoute |
 | ``/search_rooms`` | list[int] | room ids still to search | PlanObjectSearch, PlanDoorStackToRoom |
 | ``/object`` | object_search.ObjectEstimate | global | FindObject, StandNextToObject |
+| ``/occupancy`` | frontiers.OccupancyMap | global grid | MapOccupancy, LoadWorldModel |
+| ``/known_occupancy`` | frontiers.OccupancyMap or None | the grid phase 1 saved | LoadWorldModel |
+| ``/frontier_plan`` | frontiers.FrontierPlan or None | global | IsExplored, PlanToFrontier |
+| ``/given_up`` | list of (x, y) | global, m | PlanToFrontier (frontiers given up) |
+| ``/search_room`` | int or None | room id being searched | PlanPathTo |
 """
 
 from __future__ import annotations
@@ -77,6 +82,12 @@ FEATURES = "/features"
 ROUTE = "/route"
 SEARCH_ROOMS = "/search_rooms"
 OBJECT = "/object"
+# the occupancy grid (everything the laser saw, clutter included) and the exploration of it
+OCCUPANCY = "/occupancy"
+KNOWN_OCCUPANCY = "/known_occupancy"
+FRONTIER_PLAN = "/frontier_plan"
+GIVEN_UP = "/given_up"
+SEARCH_ROOM = "/search_room"
 
 
 class FailureReason(enum.Enum):
@@ -100,3 +111,7 @@ class FailureReason(enum.Enum):
     NO_WORLD_MODEL = "no_world_model"
     WALL_NOT_FOUND = "wall_not_found"
     PARKING_FAILED = "parking_failed"
+    # the occupancy-grid exploration (frontiers) and its paths
+    PATH_BLOCKED = "path_blocked"
+    FRONTIER_UNREACHABLE = "frontier_unreachable"
+    ROOMS_UNSEEN = "rooms_unseen"

@@ -118,9 +118,22 @@ class Room(_Model):
     doors: tuple[int, ...] = ()
     corners: tuple[Corner, ...] = ()
     explored: bool = False
+    # a point well inside it (the farthest from its walls): where to look from (m)
+    view: tuple[float, float] | None = None
 
 
 Wall = tuple[float, float, float, float]
+
+
+class GridSnapshot(_Model):
+    """The occupancy grid's cell states (0 unknown, 1 free, 2 occupied) as saved: its cell
+    (0, 0) centre, m, cell size, m, shape and the states (``occupancy.encode_states``)."""
+
+    origin: tuple[float, float]
+    resolution: float = Field(gt=0.0)
+    rows: int = Field(ge=1)
+    cols: int = Field(ge=1)
+    cells: str
 
 
 class WorldModel(_Model):
@@ -135,6 +148,8 @@ class WorldModel(_Model):
     pose: Pose2D = Pose2D()
     current_room: int = HALLWAY_ID
     walls: tuple[Wall, ...] = ()
+    axis: float = 0.0  # rad, the building's axis (the hallway's direction at the start)
+    occupancy: GridSnapshot | None = None  # everything seen in phase 1, clutter included
 
     def room(self, room_id: int) -> Room:
         for r in self.rooms:

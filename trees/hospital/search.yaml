@@ -1,24 +1,46 @@
 # yaml-language-server: $schema=../tree.schema.json
 description: >-
   High state GO_TO_ROOM (phase 2): load the world model, take the rooms with the most doors
-  from the start (every tied one), and for each in turn drive there through its stack of
-  doors and look for the object until it is found and PICO stands next to it.
+  from the start (every tied one, then the others, deepest first), and for each in turn
+  drive there on the saved grid (around the clutter) and look for the object (what was not
+  there in phase 1) until it is found and PICO stands next to it.
 root:
   type: Sequence
   name: Search for the object
   memory: true
   children:
     - {type: LoadWorldModel, name: Load the world model}
-    - {type: PlanObjectSearch, name: Choose the deepest rooms}
+    - {type: PlanObjectSearch, name: Choose the deepest rooms first, all_rooms: true}
     - type: Retry
-      name: Search the tied rooms until found
-      num_failures: 6
+      name: Search the next candidate until found
+      num_failures: 12
       child:
         type: Sequence
         name: Search the next room
         memory: true
         children:
-          - {type: PlanDoorStackToRoom, name: Plan the doors to the next room}
-          - include: go_to_object_room.yaml
+          - type: Retry
+            name: Re-plan when blocked
+            num_failures: 3
+            child:
+              type: Selector
+              name: Drive or recover
+              memory: true
+              children:
+                - type: Sequence
+                  name: To the room
+                  memory: true
+                  children:
+                    - {type: PlanPathTo, name: Plan to the next room to search, to: next_search_room}
+                    - {type: FollowPath, name: Drive into the room, stop: false}
+                - type: SuccessIsFailure
+                  name: Then plan again
+                  child:
+                    type: Sequence
+                    name: Back off when wedged
+                    memory: true
+                    children:
+                      - {type: HasFailedBecause, name: "Blocked?", reasons: [setpoint_blocked, path_blocked]}
+                      - {type: BackOff, name: Back off from the nearest thing}
           - include: stand_next_to_object.yaml
     - {type: SaveWorldModel, name: Save the world model at the end of phase 2}

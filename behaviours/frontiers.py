@@ -1,0 +1,740 @@
+"""Exploring on the occupancy grid: map what the laser sees, go where the unknown begins.
+
+Whatever the layout (an L- or T-shaped hallway, bays open to it, rooms with several doors,
+clutter no map shows), the building is explored once no reachable *frontier* is left: a
+free cell beside an unknown one (``pico_bt.mapping.occupancy``). The leaves:
+
+* ``MapOccupancy`` runs beside the mission (RUNNING forever): it puts each scan into the
+  grid (``/occupancy``) from the localised pose, whenever PICO has moved or turned a little;
+* ``IsExplored`` asks whether a reachable frontier is left, and keeps the plan to the
+  nearest one (``/frontier_plan``: the path on the grid, ``pico_bt.control.grid_paths``);
+* ``PlanToFrontier`` writes that path as ``/route``; a frontier it has sent PICO to
+  ``GIVE_UP_AFTER`` times without it being seen is given up (``/given_up``);
+* ``FollowPath`` drives a route as ``FollowRoute`` does, and fails with ``PATH_BLOCKED``
+  when clutter seen since the plan lies on the rest of it (the recovery re-plans), or
+  succeeds early once the frontier it drives to has been seen;
+* ``PlanPathTo`` plans on the grid to the parking approach or the next room to search;
+* ``BackOff`` (a recovery) steps away from the nearest thing seen;
+* ``ForgiveFrontiers`` (a recovery) gives the given-up frontiers one more chance;
+* ``SegmentRooms`` turns the grid into the world model's rooms, bays and doorways
+  (``pico_bt.mapping.regions``): each room once, however many doors lead into it.
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from py_trees.common import Access, Status
+from pydantic import Field
+
+from pico_bt.control.drive import Pose2D, Setpoint, drive_to_setpoint
+from pico_bt.control.grid_paths import (
+    CostField,
+    GridPlannerParams,
+    cost_field,
+    path_blocked,
+    waypoints,
+)
+from pico_bt.control.planning import Route
+from pico_bt.core import keys
+from pico_bt.core.geometry import wrap_angle
+from pico_bt.core.io import ROBOT_RADIUS
+from pico_bt.mapping.occupancy import (
+    FREE,
+    OCCUPIED,
+    GridFrame,
+    OccupancyParams,
+    decode_states,
+    encode_states,
+    frontier_cells,
+    integrate_scan,
+    known_window,
+    new_grid,
+    states,
+)
+from pico_bt.mapping.regions import segment
+from pico_bt.mapping.rooms import Rectangle
+from pico_bt.mapping.world_model import (
+    Corner,
+    Door,
+    GridSnapshot,
+    Room,
+    WorldModel,
+    _room_name,
+)
+
+from .base import BehaviourParams, MovingBehaviour, PicoBehaviour
+from .navigation import FollowRoute, pose_tuple
+from .motion import TimedMove
+
+MAP_EVERY_M = 0.05  # m driven between grid updates ...
+MAP_EVERY_RAD = 0.1  # ... or rad turned ...
+MAP_EVERY_S = 0.5  # ... or s standing (a scan now and then keeps noise from piling up)
+VIEW_NEAR = 0.5  # m: a frontier is looked at from a drivable cell this close to it ...
+VIEW_DISTANCE = 1.2  # m: ... or, when there is none, this close ...
+VIEW_CLEARANCE = ROBOT_RADIUS + 0.22  # m ... clear of walls beyond the safety distance
+# FollowPath fails when its distance to go has not shrunk by PROGRESS_M in PROGRESS_S, pauses
+# by the safety layer included (a goal the safety layer keeps PICO from is not reached)
+PROGRESS_S = 6.0
+PROGRESS_M = 0.05
+GIVE_UP_AFTER = 3  # visits to a frontier that stays unseen before it is given up
+GIVE_UP_RADIUS = 0.6  # m: frontier cells this close to a given-up goal are ignored
+SEEN_SHARE = 0.8  # of a frontier's cells no longer frontier: it has been seen
+CHECK_EVERY_S = 0.5  # s between FollowPath's checks of the grid
+# m: the rest of a route closer than this to an occupied cell is blocked (the disc, and a
+# little less than the planner's margin, so that the cells of a wall along the path do not
+# block it again and again)
+BLOCK_CLEARANCE = ROBOT_RADIUS + 0.01
+SNAPSHOT_FREE, SNAPSHOT_OCCUPIED = -2.0, 2.0  # log-odds a loaded grid starts from
+
+
+class OccupancyMap:
+    """The grid on the blackboard: its frame, the log-odds (updated in place) and a version.
+
+    A plain class (not a dataclass): the run log keeps its short ``repr`` per tick, not a
+    million cells."""
+
+    def __init__(self, frame: GridFrame, logodds: np.ndarray, params: OccupancyParams) -> None:
+        self.frame = frame
+        self.logodds = logodds
+        self.params = params
+        self.version = 0
+        self._states: np.ndarray | None = None
+        self._states_version = -1
+
+    def states(self) -> np.ndarray:
+        if self._states is None or self._states_version != self.version:
+            self._states = states(self.logodds, self.params)
+            self._states_version = self.version
+        return self._states
+
+    def snapshot(self) -> GridSnapshot:
+        st = self.states()
+        return GridSnapshot(
+            origin=self.frame.origin,
+            resolution=self.frame.resolution,
+            rows=st.shape[0],
+            cols=st.shape[1],
+            cells=encode_states(st),
+        )
+
+    @staticmethod
+    def from_snapshot(snap: GridSnapshot, params: OccupancyParams = OccupancyParams()) -> OccupancyMap:
+        st = decode_states(snap.cells, (snap.rows, snap.cols))
+        logodds = np.zeros(st.shape, dtype=np.float32)
+        logodds[st == FREE] = SNAPSHOT_FREE
+        logodds[st == OCCUPIED] = SNAPSHOT_OCCUPIED
+        frame = GridFrame((float(snap.origin[0]), float(snap.origin[1])), snap.resolution, st.shape)
+        return OccupancyMap(frame, logodds, params)
+
+    def __repr__(self) -> str:
+        return f"OccupancyMap(version {self.version}, {self.frame.shape[0]}x{self.frame.shape[1]})"
+
+
+class MapOccupancy(PicoBehaviour):
+    """Put the scans into the occupancy grid from the localised pose; RUNNING forever.
+
+    Blackboard: ``/points`` (r), ``/pose`` (r), ``/occupancy`` (OccupancyMap, r/w).
+    """
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        self.bb.register_key(keys.POINTS, access=Access.READ)
+        self.bb.register_key(keys.POSE, access=Access.READ)
+        self.bb.register_key(keys.OCCUPANCY, access=Access.WRITE)
+        self.last: tuple[float, float, float] | None = None
+        self.last_time = -math.inf
+        self.last_scan: float | None = None
+
+    def update(self) -> Status:
+        grid: OccupancyMap | None = self._read(keys.OCCUPANCY)
+        if grid is None:
+            params = OccupancyParams()
+            grid = OccupancyMap(*new_grid(params), params)
+            self.bb.set(keys.OCCUPANCY, grid)
+        pose: Pose2D | None = self._read(keys.POSE)
+        points = self._read(keys.POINTS)
+        if pose is None or points is None or len(points) == 0 or points.timestamp == self.last_scan:
+            self.feedback_message = f"grid version {grid.version}"
+            return Status.RUNNING
+        p = pose_tuple(pose)
+        due = (
+            self.last is None
+            or math.hypot(p[0] - self.last[0], p[1] - self.last[1]) >= MAP_EVERY_M
+            or abs(wrap_angle(p[2] - self.last[2])) >= MAP_EVERY_RAD
+            or self.now - self.last_time >= MAP_EVERY_S
+        )
+        if due:
+            integrate_scan(grid.logodds, grid.frame, p, points.xy, grid.params)
+            grid.version += 1
+            self.last, self.last_time, self.last_scan = p, self.now, points.timestamp
+        self.feedback_message = f"grid version {grid.version}"
+        return Status.RUNNING
+
+
+@dataclass(frozen=True, eq=False)
+class FrontierPlan:
+    """The way to the nearest reachable frontier, as planned at ``time`` (s)."""
+
+    time: float
+    route: tuple[tuple[float, float], ...]  # global waypoints, m
+    goal: tuple[float, float]  # the frontier cell looked at (global, m)
+    cells: np.ndarray  # (K, 2) full-grid (row, col) of the frontier's cells
+    frontiers: int  # reachable frontier groups left (this one included)
+    cost: float  # m (weighted) to the goal
+    facing: float | None  # rad, the heading at the goal that looks at the frontier
+
+
+def _grid_and_field(behaviour: PicoBehaviour, pose: Pose2D) -> tuple[OccupancyMap, np.ndarray, CostField | None]:
+    grid: OccupancyMap = behaviour._read(keys.OCCUPANCY)
+    st = grid.states()
+    window = known_window(st, margin=4)
+    field = cost_field(st, grid.frame, window, np.array([pose.x, pose.y]))
+    return grid, st, field
+
+
+def plan_to_frontier(
+    grid: OccupancyMap, st: np.ndarray, field: CostField, given_up: list[Any], now: float, min_cells: int
+) -> FrontierPlan | None:
+    """The nearest reachable frontier (by path cost) and the path to look at it from."""
+    sub = st[field.window.rows, field.window.cols]
+    labels, n = frontier_cells(sub, min_cells)
+    if n == 0:
+        return None
+    res = grid.frame.resolution
+    rr, cc = np.nonzero(labels)
+    if given_up:  # a frontier group with a cell near a given-up point is given up whole
+        xy = field.world(rr, cc)
+        g = np.asarray(given_up, dtype=float).reshape(-1, 2)
+        near = np.zeros(len(rr), dtype=bool)
+        for q in g:
+            near |= np.hypot(*(xy - q).T) <= GIVE_UP_RADIUS
+        dropped = np.unique(labels[rr[near], cc[near]])
+        labels[np.isin(labels, dropped)] = 0
+    from scipy import ndimage
+
+    front = labels > 0
+    if not front.any():
+        return None
+    dist, (ir, ic) = ndimage.distance_transform_edt(~front, return_indices=True)
+    reach = field.drivable & np.isfinite(field.cost)
+    # the nearest frontier group by path cost (looked at from near any of its cells) ...
+    near_any = reach & (dist * res <= VIEW_DISTANCE)
+    if not near_any.any():
+        return None
+    reachable = np.unique(labels[ir[near_any], ic[near_any]])
+    reachable = reachable[reachable > 0]
+    k = int(np.argmin(np.where(near_any, field.cost, np.inf)))
+    target = labels[ir.reshape(-1)[k], ic.reshape(-1)[k]]
+    cells_r, cells_c = np.nonzero(labels == target)
+    # ... looked at in its middle: the cell of the group nearest its centroid (a frontier
+    # that runs into a room, seen through its door, is looked at from inside the room)
+    m = int(np.argmin(np.hypot(cells_r - cells_r.mean(), cells_c - cells_c.mean())))
+    fr, fc = int(cells_r[m]), int(cells_c[m])
+    d_mid = np.hypot(*np.mgrid[0 : labels.shape[0], 0 : labels.shape[1]] - np.array([fr, fc])[:, None, None]) * res
+    view = np.zeros_like(reach)
+    # from where the safety layer lets PICO stand (clear of walls); farther or closer to
+    # walls if need be
+    for d_max, c_min in (
+        (VIEW_NEAR, VIEW_CLEARANCE),
+        (VIEW_DISTANCE, VIEW_CLEARANCE),
+        (VIEW_DISTANCE, 0.0),
+        (2 * VIEW_DISTANCE, 0.0),
+    ):
+        view = reach & (d_mid <= d_max) & (field.clearance >= c_min)
+        if view.any():
+            break
+    if not view.any():
+        return None
+    cost = np.where(view, field.cost, np.inf)
+    goal = np.unravel_index(int(np.argmin(cost)), cost.shape)
+    full_r, full_c = field.window.to_full(cells_r, cells_c)
+    wps = waypoints(field, (int(goal[0]), int(goal[1])))
+    g_xy = field.world(np.array([goal[0]]), np.array([goal[1]]))[0]
+    if len(wps) == 0:
+        wps = g_xy.reshape(1, 2)
+    # face the frontier at the end: the laser sees 4 of the 2 pi rad around PICO
+    f_xy = field.world(np.array([fr]), np.array([fc]))[0]
+    look = f_xy - g_xy
+    if float(np.hypot(*look)) < 1e-6:  # standing on it: face the unknown beside it
+        look = f_xy - field.world(np.array([field.start[0]]), np.array([field.start[1]]))[0]
+    facing = math.atan2(float(look[1]), float(look[0])) if float(np.hypot(*look)) > 1e-6 else None
+    return FrontierPlan(
+        now,
+        tuple((float(x), float(y)) for x, y in wps),
+        (float(f_xy[0]), float(f_xy[1])),
+        np.column_stack([full_r, full_c]),
+        int(len(reachable[reachable > 0])),
+        float(cost[goal]),
+        facing,
+    )
+
+
+class IsExplored(PicoBehaviour):
+    """Is no reachable frontier left (every room seen)? Keeps the plan to the nearest one.
+
+    With ``strict`` the frontiers given up count too (the final check before success).
+
+    Blackboard: ``/pose`` (r), ``/occupancy`` (r), ``/given_up`` (r), ``/frontier_plan`` (w).
+    """
+
+    KIND = "condition"
+
+    class Params(BehaviourParams):
+        strict: bool = False
+        min_frontier_cells: int = Field(default=OccupancyParams().min_frontier_cells, ge=1)
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        for key in (keys.POSE, keys.OCCUPANCY, keys.GIVEN_UP):
+            self.bb.register_key(key, access=Access.READ)
+        self.bb.register_key(keys.FRONTIER_PLAN, access=Access.WRITE)
+
+    def update(self) -> Status:
+        pose: Pose2D | None = self._read(keys.POSE)
+        if pose is None or self._read(keys.OCCUPANCY) is None:
+            self.feedback_message = "no pose or grid yet"
+            return Status.FAILURE
+        grid, st, field = _grid_and_field(self, pose)
+        if field is None:
+            self.bb.set(keys.FRONTIER_PLAN, None)
+            self.feedback_message = "no drivable cell near PICO: cannot tell"
+            return Status.FAILURE
+        given_up = [] if self.params.strict else list(self._read(keys.GIVEN_UP) or [])
+        plan = plan_to_frontier(grid, st, field, given_up, self.now, self.params.min_frontier_cells)
+        self.bb.set(keys.FRONTIER_PLAN, plan)
+        if plan is None:
+            self.feedback_message = "explored: no reachable frontier left"
+            return Status.SUCCESS
+        self.feedback_message = (
+            f"{plan.frontiers} frontier(s) left, nearest {plan.cost:.1f} m away"
+        )
+        return Status.FAILURE
+
+
+class PlanToFrontier(PicoBehaviour):
+    """Write the path to the nearest reachable frontier as ``/route`` (from ``IsExplored``'s
+    plan of this tick, or planned afresh); a frontier sent to ``GIVE_UP_AFTER`` times is
+    given up first. Fails with ``FRONTIER_UNREACHABLE`` when none is left.
+
+    Blackboard: ``/pose``, ``/occupancy`` (r); ``/frontier_plan``, ``/given_up`` (r/w);
+    ``/route``, ``/failure`` (w).
+    """
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        for key in (keys.POSE, keys.OCCUPANCY):
+            self.bb.register_key(key, access=Access.READ)
+        for key in (keys.FRONTIER_PLAN, keys.GIVEN_UP, keys.ROUTE, keys.FAILURE):
+            self.bb.register_key(key, access=Access.WRITE)
+        self.visits: list[tuple[tuple[float, float], int]] = []
+        self.last: FrontierPlan | None = None
+
+    def _fail(self, message: str) -> Status:
+        self.bb.set(keys.FAILURE, keys.FailureReason.FRONTIER_UNREACHABLE)
+        self.feedback_message = message
+        return Status.FAILURE
+
+    def _forget_seen(self, st: np.ndarray) -> None:
+        """The last frontier sent to was seen: its visits do not count against it."""
+        last = self.last
+        if last is None or not len(last.cells):
+            return
+        r, c = last.cells[:, 0], last.cells[:, 1]
+        if frontier_cells_at(st, r, c) <= (1.0 - SEEN_SHARE) * len(r):
+            self.visits = [(g, n) for g, n in self.visits if math.dist(g, last.goal) > GIVE_UP_RADIUS]
+        self.last = None
+
+    def _count(self, goal: tuple[float, float]) -> int:
+        for i, (g, n) in enumerate(self.visits):
+            if math.dist(g, goal) <= GIVE_UP_RADIUS:
+                self.visits[i] = (g, n + 1)
+                return n + 1
+        self.visits.append((goal, 1))
+        return 1
+
+    def update(self) -> Status:
+        pose: Pose2D | None = self._read(keys.POSE)
+        if pose is None or self._read(keys.OCCUPANCY) is None:
+            return self._fail("no pose or grid")
+        given_up = list(self._read(keys.GIVEN_UP) or [])
+        plan: FrontierPlan | None = self._read(keys.FRONTIER_PLAN)
+        grid_now: OccupancyMap = self._read(keys.OCCUPANCY)
+        self._forget_seen(grid_now.states())
+        for _ in range(GIVE_UP_AFTER + 1):
+            if plan is None or plan.time != self.now:
+                grid, st, field = _grid_and_field(self, pose)
+                if field is None:
+                    return self._fail("no drivable cell near PICO")
+                plan = plan_to_frontier(
+                    grid, st, field, given_up, self.now, OccupancyParams().min_frontier_cells
+                )
+            if plan is None:
+                self.bb.set(keys.FRONTIER_PLAN, None)
+                return self._fail("no reachable frontier left")
+            if self._count(plan.goal) <= GIVE_UP_AFTER:
+                break
+            given_up.append(plan.goal)
+            self.bb.set(keys.GIVEN_UP, given_up)
+            plan = None
+        if plan is None:
+            return self._fail("every frontier given up")
+        self.bb.set(keys.FRONTIER_PLAN, plan)
+        self.last = plan
+        self.bb.set(keys.ROUTE, Route(plan.route, plan.facing, f"to the frontier at ({plan.goal[0]:.1f}, {plan.goal[1]:.1f})"))
+        self.feedback_message = (
+            f"to the nearest of {plan.frontiers} frontier(s): {len(plan.route)} waypoint(s)"
+        )
+        return Status.SUCCESS
+
+
+class FollowPath(FollowRoute):
+    """``FollowRoute`` on a path planned on the grid: fails with ``PATH_BLOCKED`` when clutter
+    seen since lies on the rest of the route; with ``until_seen`` it succeeds once the
+    frontier it drives to (``/frontier_plan``) has been seen.
+
+    Blackboard (besides ``FollowRoute``'s): ``/occupancy`` (r), ``/frontier_plan`` (r).
+    """
+
+    class Params(FollowRoute.Params):
+        until_seen: bool = False
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        self.bb.register_key(keys.OCCUPANCY, access=Access.READ)
+        self.bb.register_key(keys.FRONTIER_PLAN, access=Access.READ)
+
+    def initialise(self) -> None:
+        super().initialise()
+        self.checked = self.now
+        self.plan: FrontierPlan | None = self._read(keys.FRONTIER_PLAN) if self.params.until_seen else None
+        self.best_left = math.inf
+        self.best_at = self.now
+
+    def _progress(self) -> Status | None:
+        pose, route = self.pose, self.route
+        if pose is None or route is None:
+            return None
+        here = np.array([pose.x, pose.y])
+        left = Route(tuple(route.waypoints[self.index :])).length_from(here)
+        if left < self.best_left - PROGRESS_M:
+            self.best_left, self.best_at = left, self.now
+        if self.now - self.best_at > PROGRESS_S:
+            return self.fail(
+                keys.FailureReason.SETPOINT_BLOCKED, f"no progress for {PROGRESS_S:.0f} s, {left:.2f} m to go"
+            )
+        return None
+
+    def _check(self) -> Status | None:
+        grid: OccupancyMap | None = self._read(keys.OCCUPANCY)
+        pose = self.pose
+        if grid is None or pose is None or self.route is None:
+            return None
+        st = grid.states()
+        if self.plan is not None and len(self.plan.cells):
+            r, c = self.plan.cells[:, 0], self.plan.cells[:, 1]
+            still = frontier_cells_at(st, r, c)
+            if still <= (1.0 - SEEN_SHARE) * len(r):
+                self.halt()
+                self.feedback_message = "the frontier has been seen"
+                return Status.SUCCESS
+        rest = np.vstack([[pose.x, pose.y], np.asarray(self.route.waypoints[self.index :], float)])
+        if path_blocked(st, grid.frame, rest, BLOCK_CLEARANCE):
+            return self.fail(keys.FailureReason.PATH_BLOCKED, "clutter on the way: re-plan")
+        return None
+
+    def update(self) -> Status:
+        if self.now - self.checked >= CHECK_EVERY_S:
+            self.checked = self.now
+            status = self._check()
+            if status is not None:
+                return status
+        status = self._progress()
+        if status is not None:
+            return status
+        return super().update()
+
+
+def frontier_cells_at(st: np.ndarray, r: np.ndarray, c: np.ndarray) -> int:
+    """How many of the cells (r, c) are still frontier (free beside unknown)."""
+    h, w = st.shape
+    free = st[r, c] == FREE
+    near = np.zeros(len(r), dtype=bool)
+    for dr, dc in ((1, 0), (-1, 0), (0, 1), (0, -1)):
+        rr, cc = np.clip(r + dr, 0, h - 1), np.clip(c + dc, 0, w - 1)
+        near |= st[rr, cc] == 0
+    return int(np.count_nonzero(free & near))
+
+
+class PathGoal(enum.Enum):
+    PARKING_APPROACH = "parking_approach"
+    NEXT_SEARCH_ROOM = "next_search_room"
+
+
+class PlanPathTo(PicoBehaviour):
+    """Plan on the grid to a goal of the phase (``to``) and write it as ``/route``:
+
+    * ``parking_approach``: on the hallway's centre line ``parking_approach_m`` before the
+      parking wall (``/hallway``), facing it;
+    * ``next_search_room``: the next room of ``/search_rooms`` (popped), to the point well
+      inside it (``Room.view``); it becomes ``/search_room``.
+
+    Fails with ``NO_ROUTE`` when the goal is unknown or unreachable.
+
+    Blackboard: ``/pose``, ``/occupancy``, ``/hallway``, ``/world_model`` (r);
+    ``/search_rooms`` (r/w); ``/route``, ``/search_room``, ``/failure`` (w).
+    """
+
+    class Params(BehaviourParams):
+        to: PathGoal
+        parking_approach_m: float = Field(default=1.0, gt=0, description="from the parking wall, m")
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        for key in (keys.POSE, keys.OCCUPANCY, keys.HALLWAY, keys.WORLD_MODEL):
+            self.bb.register_key(key, access=Access.READ)
+        for key in (keys.SEARCH_ROOMS, keys.ROUTE, keys.SEARCH_ROOM, keys.FAILURE):
+            self.bb.register_key(key, access=Access.WRITE)
+
+    def _fail(self, message: str) -> Status:
+        self.bb.set(keys.FAILURE, keys.FailureReason.NO_ROUTE)
+        self.feedback_message = message
+        return Status.FAILURE
+
+    def update(self) -> Status:
+        pose: Pose2D | None = self._read(keys.POSE)
+        if pose is None or self._read(keys.OCCUPANCY) is None:
+            return self._fail("no pose or grid")
+        yaw: float | None = None
+        if self.params.to is PathGoal.PARKING_APPROACH:
+            hall: Rectangle | None = self._read(keys.HALLWAY)
+            if hall is None:
+                return self._fail("the hallway has not been measured")
+            goal = hall.from_frame(np.array([-hall.half_u + self.params.parking_approach_m, 0.0]))
+            yaw = wrap_angle(hall.angle + math.pi)
+            what = "the parking approach"
+        else:
+            model: WorldModel | None = self._read(keys.WORLD_MODEL)
+            rooms = list(self._read(keys.SEARCH_ROOMS) or [])
+            if model is None or not rooms:
+                self.bb.set(keys.FAILURE, keys.FailureReason.OBJECT_NOT_FOUND)
+                self.feedback_message = "no room left to search"
+                return Status.FAILURE
+            target = rooms.pop(0)
+            self.bb.set(keys.SEARCH_ROOMS, rooms)
+            room = model.room(target)
+            if room.view is None:
+                return self._fail(f"{room.name} has no known inside")
+            goal = np.asarray(room.view, dtype=float)
+            self.bb.set(keys.SEARCH_ROOM, target)
+            what = f"room {room.name}"
+        grid, st, field = _grid_and_field(self, pose)
+        if field is None:
+            return self._fail("no drivable cell near PICO")
+        cell = field.cell_of(goal)
+        if cell is None:
+            return self._fail(f"{what} is off the grid")
+        # the drivable cell nearest the goal that can be reached
+        ok = np.isfinite(field.cost)
+        cand = np.argwhere(ok)
+        if len(cand) == 0:
+            return self._fail(f"nowhere to go from here to {what}")
+        d = np.hypot(cand[:, 0] - cell[0], cand[:, 1] - cell[1])
+        k = int(np.argmin(d))
+        if d[k] * grid.frame.resolution > 1.0:
+            return self._fail(f"{what} cannot be reached")
+        wps = waypoints(field, (int(cand[k, 0]), int(cand[k, 1])))
+        if len(wps) == 0:
+            wps = field.world(np.array([cand[k, 0]]), np.array([cand[k, 1]]))
+        self.bb.set(keys.ROUTE, Route(tuple((float(x), float(y)) for x, y in wps), yaw, f"to {what}"))
+        self.feedback_message = f"planned to {what}: {len(wps)} waypoint(s)"
+        return Status.SUCCESS
+
+
+class BackOff(TimedMove):
+    """Step ``distance_m`` away from the nearest thing the laser sees (a recovery): the
+    way out when PICO is wedged against clutter.
+
+    Blackboard: ``/points``, ``/odometry``, ``/command_sent`` (r); ``/command``, ``/failure`` (w).
+    """
+
+    class Params(BehaviourParams):
+        distance_m: float = Field(default=0.3, gt=0, le=1.0)
+
+    def initialise(self) -> None:
+        super().initialise()
+        self.start = self.odometry
+        self.direction: np.ndarray | None = None
+        pts = self.points
+        if len(pts):
+            d = np.hypot(pts.xy[:, 0], pts.xy[:, 1])
+            near = pts.xy[int(np.argmin(d))]
+            away = -near / max(float(np.hypot(*near)), 1e-9)
+            # never backwards blind: at most sideways
+            if away[0] < 0.0:
+                away = np.array([0.0, 1.0 if away[1] >= 0 else -1.0])
+            self.direction = away
+
+    def update(self) -> Status:
+        odom = self.odometry
+        if odom is None or self.start is None or self.direction is None:
+            return self.fail(keys.FailureReason.NO_SENSOR_DATA, "nothing to back off from")
+        moved = math.hypot(odom.x - self.start.x, odom.y - self.start.y)
+        remaining = self.params.distance_m - moved
+        if remaining <= 0.02:
+            self.halt()
+            self.feedback_message = f"backed off {moved:.2f} m"
+            return Status.SUCCESS
+        if self.stalled(remaining):
+            return self.fail(keys.FailureReason.SETPOINT_BLOCKED, "cannot back off")
+        a = self.start.a
+        c, s = math.cos(odom.a - a), math.sin(odom.a - a)
+        dx, dy = self.direction * remaining
+        local = Setpoint(c * dx + s * dy, -s * dx + c * dy, 0.0)
+        out = drive_to_setpoint(local, self.last_command, self.period())
+        self.command(out.command)
+        self.feedback_message = f"backing off: {remaining:.2f} m to go"
+        return Status.RUNNING
+
+
+class ForgiveFrontiers(PicoBehaviour):
+    """Give the given-up frontiers one more chance (a recovery before the final check).
+
+    Blackboard: ``/given_up`` (r/w).
+    """
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        self.bb.register_key(keys.GIVEN_UP, access=Access.WRITE)
+
+    def update(self) -> Status:
+        n = len(self._read(keys.GIVEN_UP) or [])
+        self.bb.set(keys.GIVEN_UP, [])
+        self.feedback_message = f"{n} given-up frontier(s) to try again"
+        return Status.SUCCESS
+
+
+class SegmentRooms(PicoBehaviour):
+    """Put the rooms, bays and doorways found on the grid into the world model.
+
+    The hallway (the region holding the start, with the arms of an L or T) and every room
+    and bay once, with its doorways (``pico_bt.mapping.regions``); a room is explored when
+    no frontier is left in it; its corners are its floor's bounding box along the
+    building's axis, its ``view`` the point farthest from its walls. The grid goes into the
+    model (saved with it, for phase 2).
+
+    Blackboard: ``/occupancy``, ``/map_walls``, ``/hallway``, ``/pose`` (r);
+    ``/world_model`` (r/w); ``/failure`` (w).
+    """
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        for key in (keys.OCCUPANCY, keys.MAP_WALLS, keys.HALLWAY, keys.POSE):
+            self.bb.register_key(key, access=Access.READ)
+        self.bb.register_key(keys.WORLD_MODEL, access=Access.WRITE)
+        self.bb.register_key(keys.FAILURE, access=Access.WRITE)
+
+    def update(self) -> Status:
+        grid: OccupancyMap | None = self._read(keys.OCCUPANCY)
+        model: WorldModel | None = self._read(keys.WORLD_MODEL)
+        pose: Pose2D | None = self._read(keys.POSE)
+        if grid is None or model is None or pose is None:
+            self.bb.set(keys.FAILURE, keys.FailureReason.NO_WORLD_MODEL)
+            self.feedback_message = "no grid, world model or pose"
+            return Status.FAILURE
+        hall: Rectangle | None = self._read(keys.HALLWAY)
+        axis = hall.angle if hall is not None else 0.0
+        walls = self._read(keys.MAP_WALLS)
+        walls = np.zeros((0, 4)) if walls is None else np.asarray(walls, dtype=float)
+        st = grid.states()
+        window = known_window(st, margin=2)
+        seg = segment(st, grid.frame, window, walls, axis, np.zeros(2))
+        labels, _ = frontier_cells(st[window.rows, window.cols], OccupancyParams().min_frontier_cells)
+        rooms, doors = [], []
+        for d_id, d in enumerate(seg.doorways):
+            a, b = np.asarray(d.p1), np.asarray(d.p2)
+            t = (b - a) / max(float(np.hypot(*(b - a))), 1e-9)
+            n = np.array([-t[1], t[0]])
+            inner = {r.id: r for r in seg.regions}
+            side0 = np.asarray(inner[d.rooms[0]].inside)
+            if float(n @ (side0 - (a + b) / 2)) < 0:
+                n = -n
+            doors.append(
+                Door(
+                    id=d_id,
+                    p1=(float(a[0]), float(a[1])),
+                    p2=(float(b[0]), float(b[1])),
+                    rooms=d.rooms,
+                    normal=(float(n[0]), float(n[1])),
+                )
+            )
+        n_rooms = 0
+        for r in seg.regions:
+            mask = seg.labels == r.id + 1
+            unseen = int(np.count_nonzero(mask & (labels > 0)))
+            door_ids = tuple(i for i, d in enumerate(seg.doorways) if r.id in d.rooms)
+            parent = None
+            entrance = None
+            for i in door_ids:
+                other = doors[i].other_side(r.id)
+                if other is not None and seg.regions[other].depth == r.depth - 1:
+                    parent, entrance = other, i
+                    break
+            name = "hallway" if r.kind == "hallway" else _room_name(n_rooms)
+            n_rooms += r.kind == "room"
+            rooms.append(
+                Room(
+                    id=r.id,
+                    name=name,
+                    kind="hallway" if r.kind == "hallway" else "room",
+                    parent=parent,
+                    entrance=entrance,
+                    depth=max(r.depth, 0),
+                    doors=door_ids,
+                    corners=tuple(Corner(x=x, y=y) for x, y in r.corners),
+                    explored=unseen == 0,
+                    view=r.inside,
+                )
+            )
+        if not rooms:
+            self.bb.set(keys.FAILURE, keys.FailureReason.ROOM_NOT_MEASURED)
+            self.feedback_message = "nothing segmented"
+            return Status.FAILURE
+        here = seg.region_at(np.array([pose.x, pose.y]))
+        model = model.model_copy(
+            update={
+                "rooms": tuple(rooms),
+                "doors": tuple(doors),
+                "current_room": here if here is not None else 0,
+                "axis": axis,
+                "occupancy": grid.snapshot(),
+            }
+        )
+        self.bb.set(keys.WORLD_MODEL, model)
+        bays = ", ".join(f"{r.name} ({r.depth})" for r in rooms if r.kind == "room")
+        self.feedback_message = f"{n_rooms} room(s) and bay(s) by doors from the hallway: {bays}"
+        return Status.SUCCESS
+
+
+def known_grid_from(model: WorldModel) -> OccupancyMap | None:
+    """The saved grid of ``model`` (phase 1), or None."""
+    return None if model.occupancy is None else OccupancyMap.from_snapshot(model.occupancy)
+
+
+__all__ = [
+    "BackOff",
+    "FollowPath",
+    "ForgiveFrontiers",
+    "IsExplored",
+    "MapOccupancy",
+    "MovingBehaviour",
+    "OccupancyMap",
+    "PlanPathTo",
+    "PlanToFrontier",
+    "SegmentRooms",
+    "known_grid_from",
+]

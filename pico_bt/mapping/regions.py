@@ -1,0 +1,324 @@
+"""Rooms, bays and doorways from the occupancy grid and the wall lines: the building's graph.
+
+A doorway is where a wall stops and goes on again a little farther (a door's jambs), or
+where a wall stops and the next wall across its line lies a little farther (a bay's open
+side, the mouth of a hallway's arm). So every mapped wall line that runs along the
+building's axes (``axis``, within ``AXIS_TOLERANCE``; slanted clutter never cuts) is followed
+past each of its ends over free cells: when an occupied cell lies ahead within
+``CUT_RANGE`` (and not right at the end: that is a corner), the stretch to it is a *cut*.
+The free cells less the cuts fall apart into regions (4-connected); a cut between two
+regions is their doorway. Then, from the region holding the start:
+
+* a region reached through a cut that spans most of its narrow side and no wider than a
+  hallway (``HALLWAY_MAX_WIDTH``) is more hallway (an arm of an L or T, the square where
+  arms meet): it joins the hallway;
+* a sliver (narrower than ``MIN_ROOM_SIDE`` or smaller than ``MIN_ROOM_AREA``: the strip
+  behind a cabinet, a doorway's thickness) joins its largest neighbour;
+* the rest are rooms (bays among them), each once, however many doorways it has; the graph
+  may have loops, and a room's depth is the fewest doorways from the hallway.
+
+Pure numpy / scipy; global frame, metres.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import ndimage
+
+from pico_bt.core.io import FloatArray
+from pico_bt.mapping.occupancy import FREE, OCCUPIED, GridFrame, Window
+
+AXIS_TOLERANCE = math.radians(6.0)  # a wall line this close to an axis cuts
+MIN_CUT_WALL = 0.4  # m: shorter wall lines do not cut (jamb faces, clutter)
+CORNER_SKIP = 0.12  # m past a wall's end: occupied there means a corner, not an opening
+MIN_CUT = 0.45  # m: narrower openings are not doorways (no door is under 0.5 m)
+CUT_RANGE = 2.7  # m: wider than a bay's open side (2.5 m) is open floor, not an opening
+HALLWAY_MAX_WIDTH = 1.62  # m: a hallway is at most 1.5 m wide (the EMC 2019 one 1.6 m)
+ARM_CUT_SHARE = 0.75  # a cut this share of a narrow region's width is its mouth
+MIN_ROOM_SIDE = 0.8  # m
+MIN_ROOM_AREA = 1.2  # m^2
+
+
+@dataclass(frozen=True)
+class Cut:
+    """A doorway candidate: from a wall's end to the wall ahead (global, m)."""
+
+    p1: tuple[float, float]
+    p2: tuple[float, float]
+
+    @property
+    def length(self) -> float:
+        return float(math.dist(self.p1, self.p2))
+
+
+@dataclass(frozen=True)
+class Region:
+    """A room, bay or the hallway: its id, cells' bounding box in the axis frame (4 global
+    corners), area (m^2) and a point inside it (the cell farthest from its walls)."""
+
+    id: int
+    kind: str  # "hallway" or "room"
+    corners: tuple[tuple[float, float], ...]
+    area: float
+    inside: tuple[float, float]
+    depth: int
+
+
+@dataclass(frozen=True)
+class Doorway:
+    """A cut joining two regions (ids)."""
+
+    p1: tuple[float, float]
+    p2: tuple[float, float]
+    rooms: tuple[int, int]
+
+
+@dataclass(frozen=True, eq=False)
+class Segmentation:
+    regions: tuple[Region, ...]
+    doorways: tuple[Doorway, ...]
+    labels: np.ndarray  # (h, w) region id + 1 per window cell, 0: none
+    window: Window
+    frame: GridFrame
+
+    def region_at(self, xy: FloatArray) -> int | None:
+        r, c = self.frame.cells(np.asarray(xy, dtype=float).reshape(1, 2))
+        rr, cc = int(r[0]) - self.window.rows.start, int(c[0]) - self.window.cols.start
+        h, w = self.labels.shape
+        if not (0 <= rr < h and 0 <= cc < w):
+            return None
+        # the cell or, on a cut or wall, the nearest labelled one within 0.3 m
+        k = int(math.ceil(0.3 / self.frame.resolution))
+        patch = self.labels[max(rr - k, 0) : rr + k + 1, max(cc - k, 0) : cc + k + 1]
+        if self.labels[rr, cc]:
+            return int(self.labels[rr, cc]) - 1
+        vals = patch[patch > 0]
+        return int(np.bincount(vals).argmax()) - 1 if len(vals) else None
+
+
+def _axis_aligned(d: FloatArray, axis: float) -> bool:
+    a = math.atan2(float(d[1]), float(d[0])) - axis
+    off = abs((a + math.pi / 4) % (math.pi / 2) - math.pi / 4)
+    return off <= AXIS_TOLERANCE
+
+
+def find_cuts(
+    state: np.ndarray, frame: GridFrame, walls: FloatArray, axis: float
+) -> list[Cut]:
+    """Follow every axis-aligned wall line past its ends to the wall ahead (module doc).
+
+    A fitted line may end a little short of its wall's end: occupied cells on the line up
+    to ``CORNER_SKIP`` past it are the rest of the wall; then the cells must be free (else
+    the wall turns or goes on: a corner, no opening) until the wall ahead (an occupied cell
+    on the line or beside it) or unknown space (no opening known)."""
+    res = frame.resolution
+    cuts = []
+    steps = np.arange(res / 2, CUT_RANGE + 1e-9, res / 2)
+    for w in np.asarray(walls, dtype=float).reshape(-1, 4):
+        d = w[2:4] - w[0:2]
+        length = float(np.hypot(*d))
+        if length < MIN_CUT_WALL or not _axis_aligned(d, axis):
+            continue
+        u = d / length
+        n = np.array([-u[1], u[0]])
+        for p, out in ((w[2:4], u), (w[0:2], -u)):
+            pts = p + np.outer(steps, out)
+            rows, cols = frame.cells(np.vstack([pts, pts + res * n, pts - res * n]))
+            inside = frame.inside(rows, cols)
+            if not inside.all():
+                continue
+            s = state[rows, cols].reshape(3, -1)
+            on = s[0]
+            opened = None  # t where the free stretch begins
+            hit = None
+            for k, t in enumerate(steps):
+                if opened is None:
+                    if on[k] == OCCUPIED and t <= CORNER_SKIP:
+                        continue  # the rest of the wall past the line's end
+                    if on[k] != FREE:
+                        break  # a corner, or unknown
+                    opened = t
+                    continue
+                if on[k] == OCCUPIED or (s[1:, k] == OCCUPIED).any():
+                    hit = t
+                    break
+                if on[k] != FREE:
+                    break  # unknown ahead: not a known opening
+            if opened is not None and hit is not None and hit - opened >= MIN_CUT:
+                a = p + (opened - res / 2) * out
+                q = p + hit * out
+                cuts.append(Cut((float(a[0]), float(a[1])), (float(q[0]), float(q[1]))))
+    return cuts
+
+
+def _draw_cuts(shape: tuple[int, int], frame: GridFrame, window: Window, cuts: list[Cut]) -> np.ndarray:
+    mask = np.zeros(shape, dtype=bool)
+    res = frame.resolution
+    for cut in cuts:
+        a, b = np.asarray(cut.p1), np.asarray(cut.p2)
+        n = max(int(math.ceil(cut.length / (res / 4))), 1)
+        pts = a + np.linspace(0.0, 1.0, n + 1)[:, None] * (b - a)
+        r, c = frame.cells(pts)
+        r, c = r - window.rows.start, c - window.cols.start
+        ok = (r >= 0) & (r < shape[0]) & (c >= 0) & (c < shape[1])
+        mask[r[ok], c[ok]] = True
+    return mask
+
+
+def _frame_extent(cells_xy: FloatArray, axis: float) -> tuple[FloatArray, float, float]:
+    """(4 global corners, short side, long side) of points' bounding box along ``axis``."""
+    c, s = math.cos(axis), math.sin(axis)
+    u = cells_xy @ np.array([c, s])
+    v = cells_xy @ np.array([-s, c])
+    u0, u1, v0, v1 = float(u.min()), float(u.max()), float(v.min()), float(v.max())
+    corners = np.array([[u0, v0], [u1, v0], [u1, v1], [u0, v1]])
+    g = corners[:, 0:1] * np.array([c, s]) + corners[:, 1:2] * np.array([-s, c])
+    sides = sorted((u1 - u0, v1 - v0))
+    return g, sides[0], sides[1]
+
+
+def segment(
+    state: np.ndarray,
+    frame: GridFrame,
+    window: Window,
+    walls: FloatArray,
+    axis: float,
+    start_xy: FloatArray,
+) -> Segmentation:
+    """The hallway, the rooms and their doorways (module docstring)."""
+    res = frame.resolution
+    cuts = find_cuts(state, frame, walls, axis)
+    sub = state[window.rows, window.cols]
+    cut_mask = _draw_cuts(sub.shape, frame, window, cuts)
+    labels, n = ndimage.label((sub == FREE) & ~cut_mask)
+    if n == 0:
+        return Segmentation((), (), labels, window, frame)
+    cell_area = res * res
+    areas = np.bincount(labels.ravel(), minlength=n + 1) * cell_area
+    rr, cc = np.nonzero(labels)
+    xy = frame.centre(rr + window.rows.start, cc + window.cols.start)
+    lab = labels[rr, cc]
+    order = np.argsort(lab, kind="stable")
+    bounds = np.searchsorted(lab[order], np.arange(1, n + 2))
+    extents: dict[int, tuple[FloatArray, float, float]] = {}
+    for k in range(1, n + 1):
+        pts = xy[order[bounds[k - 1] : bounds[k]]]
+        extents[k] = _frame_extent(pts, axis) if len(pts) else (np.zeros((4, 2)), 0.0, 0.0)
+    # which regions each cut joins: the labels beside its cells
+    grow = ndimage.binary_dilation(cut_mask, iterations=1)
+    joins: list[tuple[int, int, Cut]] = []
+    for cut in cuts:
+        m = _draw_cuts(sub.shape, frame, window, [cut])
+        ring = ndimage.binary_dilation(m, iterations=2) & ~grow
+        vals = labels[ring]
+        vals = vals[vals > 0]
+        if len(vals) == 0:
+            continue
+        counts = np.bincount(vals)
+        top = np.argsort(counts)[::-1]
+        top = [int(t) for t in top if counts[t] > 0][:2]
+        if len(top) == 2:
+            joins.append((top[0], top[1], cut))
+    # union-find merges
+    parent = list(range(n + 1))
+
+    def find(a: int) -> int:
+        while parent[a] != a:
+            parent[a] = parent[parent[a]]
+            a = parent[a]
+        return a
+
+    def union(a: int, b: int) -> None:
+        parent[find(a)] = find(b)
+
+    r0, c0 = frame.cells(np.asarray(start_xy, dtype=float).reshape(1, 2))
+    sr, sc = int(r0[0]) - window.rows.start, int(c0[0]) - window.cols.start
+    start_label = int(labels[sr, sc]) if 0 <= sr < sub.shape[0] and 0 <= sc < sub.shape[1] else 0
+    if start_label == 0 and n:
+        start_label = int(np.argmax(areas[1:]) + 1)
+    # more hallway: narrow regions through a cut across most of their width, from the start
+    changed = True
+    while changed:
+        changed = False
+        for a, b, cut in joins:
+            for here, there in ((a, b), (b, a)):
+                if find(here) != find(start_label) or find(there) == find(start_label):
+                    continue
+                _, short, _ = extents[there]
+                if short <= HALLWAY_MAX_WIDTH and cut.length >= ARM_CUT_SHARE * short:
+                    union(there, start_label)
+                    changed = True
+    # slivers join their largest neighbour
+    for k in range(1, n + 1):
+        _, short, _ = extents[k]
+        if find(k) == find(start_label) or (short >= MIN_ROOM_SIDE and areas[k] >= MIN_ROOM_AREA):
+            continue
+        best, best_area = None, -1.0
+        for a, b, _ in joins:
+            if k in (a, b):
+                other = b if a == k else a
+                if find(other) != find(k) and areas[other] > best_area:
+                    best, best_area = other, float(areas[other])
+        if best is not None:
+            union(k, best)
+    roots = sorted({find(k) for k in range(1, n + 1)}, key=lambda k: (k != find(start_label), k))
+    # regions: the hallway first (id 0), then the rooms big enough
+    merged_area: dict[int, float] = {}
+    for k in range(1, n + 1):
+        merged_area[find(k)] = merged_area.get(find(k), 0.0) + float(areas[k])
+    ids: dict[int, int] = {}
+    for root in roots:
+        if root == find(start_label) or merged_area[root] >= MIN_ROOM_AREA:
+            ids[root] = len(ids)
+    out_labels = np.zeros_like(labels)
+    region_of = np.zeros(n + 1, dtype=np.int64)
+    for k in range(1, n + 1):
+        region_of[k] = ids.get(find(k), -1) + 1
+    out_labels = region_of[labels]
+    out_labels[labels == 0] = 0
+    doorways: list[Doorway] = []
+    seen: set[tuple[int, int]] = set()
+    for a, b, cut in sorted(joins, key=lambda j: -j[2].length):
+        ia, ib = ids.get(find(a)), ids.get(find(b))
+        if ia is None or ib is None or ia == ib:
+            continue
+        key = (min(ia, ib), max(ia, ib))
+        if key in seen:
+            continue
+        seen.add(key)
+        doorways.append(Doorway(cut.p1, cut.p2, key))
+    depth = {0: 0}
+    queue = deque([0])
+    while queue:
+        k = queue.popleft()
+        for d in doorways:
+            if k in d.rooms:
+                other = d.rooms[1] if d.rooms[0] == k else d.rooms[0]
+                if other not in depth:
+                    depth[other] = depth[k] + 1
+                    queue.append(other)
+    dist = ndimage.distance_transform_edt(out_labels > 0)
+    regions = []
+    for root, rid in sorted(ids.items(), key=lambda kv: kv[1]):
+        mask = out_labels == rid + 1
+        mr, mc = np.nonzero(mask)
+        pts = frame.centre(mr + window.rows.start, mc + window.cols.start)
+        corners, _, _ = _frame_extent(pts, axis)
+        k = int(np.argmax(np.where(mask, dist, -1)))
+        best = np.unravel_index(k, mask.shape)
+        inside = frame.centre(best[0] + window.rows.start, best[1] + window.cols.start)[0]
+        regions.append(
+            Region(
+                rid,
+                "hallway" if rid == 0 else "room",
+                tuple((float(x), float(y)) for x, y in corners),
+                float(mask.sum() * cell_area),
+                (float(inside[0]), float(inside[1])),
+                depth.get(rid, -1),
+            )
+        )
+    return Segmentation(tuple(regions), tuple(doorways), out_labels, window, frame)
