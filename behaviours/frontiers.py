@@ -81,14 +81,18 @@ VIEW_CLEARANCE = ROBOT_RADIUS + 0.22  # m ... clear of walls beyond the safety d
 # by the safety layer included (a goal the safety layer keeps PICO from is not reached)
 PROGRESS_S = 6.0
 PROGRESS_M = 0.05
-GIVE_UP_AFTER = 3  # visits to a frontier that stays unseen before it is given up
+GIVE_UP_AFTER = 2  # visits to a frontier that stays unseen before it is given up
+# cells: the final check ignores frontiers shorter than this (0.8 m: a pocket behind a
+# cabinet or clutter, never the way into a room, whose doorway is 0.5 m and wider and is
+# seen from both sides)
+STRICT_MIN_CELLS = 16
 GIVE_UP_RADIUS = 0.6  # m: frontier cells this close to a given-up goal are ignored
 SEEN_SHARE = 0.8  # of a frontier's cells no longer frontier: it has been seen
 CHECK_EVERY_S = 0.5  # s between FollowPath's checks of the grid
 # m: the rest of a route closer than this to an occupied cell is blocked (the disc, and a
 # little less than the planner's margin, so that the cells of a wall along the path do not
 # block it again and again)
-BLOCK_CLEARANCE = ROBOT_RADIUS + 0.01
+BLOCK_CLEARANCE = ROBOT_RADIUS - 0.02
 SNAPSHOT_FREE, SNAPSHOT_OCCUPIED = -2.0, 2.0  # log-odds a loaded grid starts from
 
 
@@ -305,7 +309,10 @@ class IsExplored(PicoBehaviour):
             self.feedback_message = "no drivable cell near PICO: cannot tell"
             return Status.FAILURE
         given_up = [] if self.params.strict else list(self._read(keys.GIVEN_UP) or [])
-        plan = plan_to_frontier(grid, st, field, given_up, self.now, self.params.min_frontier_cells)
+        min_cells = self.params.min_frontier_cells
+        if self.params.strict:  # a pocket behind a cabinet is not a room left unseen
+            min_cells = max(min_cells, STRICT_MIN_CELLS)
+        plan = plan_to_frontier(grid, st, field, given_up, self.now, min_cells)
         self.bb.set(keys.FRONTIER_PLAN, plan)
         if plan is None:
             self.feedback_message = "explored: no reachable frontier left"
@@ -472,7 +479,8 @@ def frontier_cells_at(st: np.ndarray, r: np.ndarray, c: np.ndarray) -> int:
 
 class PathGoal(enum.Enum):
     PARKING_APPROACH = "parking_approach"
-    NEXT_SEARCH_ROOM = "next_search_room"
+    NEXT_SEARCH_ROOM = "next_search_room"  # take the next room of /search_rooms
+    SEARCH_ROOM = "search_room"  # the room being searched again (re-planning)
 
 
 class PlanPathTo(PicoBehaviour):
@@ -481,7 +489,8 @@ class PlanPathTo(PicoBehaviour):
     * ``parking_approach``: on the hallway's centre line ``parking_approach_m`` before the
       parking wall (``/hallway``), facing it;
     * ``next_search_room``: the next room of ``/search_rooms`` (popped), to the point well
-      inside it (``Room.view``); it becomes ``/search_room``.
+      inside it (``Room.view``); it becomes ``/search_room``;
+    * ``search_room``: ``/search_room`` again (re-planning on the way there).
 
     Fails with ``NO_ROUTE`` when the goal is unknown or unreachable.
 
@@ -520,12 +529,16 @@ class PlanPathTo(PicoBehaviour):
         else:
             model: WorldModel | None = self._read(keys.WORLD_MODEL)
             rooms = list(self._read(keys.SEARCH_ROOMS) or [])
-            if model is None or not rooms:
+            current = self._read(keys.SEARCH_ROOM)
+            if self.params.to is PathGoal.SEARCH_ROOM and current is not None and model is not None:
+                target = int(current)
+            elif model is None or not rooms:
                 self.bb.set(keys.FAILURE, keys.FailureReason.OBJECT_NOT_FOUND)
                 self.feedback_message = "no room left to search"
                 return Status.FAILURE
-            target = rooms.pop(0)
-            self.bb.set(keys.SEARCH_ROOMS, rooms)
+            else:
+                target = rooms.pop(0)
+                self.bb.set(keys.SEARCH_ROOMS, rooms)
             room = model.room(target)
             if room.view is None:
                 return self._fail(f"{room.name} has no known inside")
@@ -653,7 +666,7 @@ class SegmentRooms(PicoBehaviour):
         st = grid.states()
         window = known_window(st, margin=2)
         seg = segment(st, grid.frame, window, walls, axis, np.zeros(2))
-        labels, _ = frontier_cells(st[window.rows, window.cols], OccupancyParams().min_frontier_cells)
+        labels, _ = frontier_cells(st[window.rows, window.cols], STRICT_MIN_CELLS)
         rooms, doors = [], []
         for d_id, d in enumerate(seg.doorways):
             a, b = np.asarray(d.p1), np.asarray(d.p2)

@@ -118,12 +118,13 @@ def integrate_scan(
         ey = gy[:: params.beam_step][beam]
         r, cc = frame.cells(np.column_stack([x + t * (ex - x), y + t * (ey - y)]))
         ok = frame.inside(r, cc)
-        flat = np.unique(r[ok] * frame.shape[1] + cc[ok])
+        # (a cell under several samples is assigned the same value: no unique() needed)
+        flat = r[ok] * frame.shape[1] + cc[ok]
         view = logodds.reshape(-1)
         view[flat] = np.maximum(view[flat] - params.miss, -params.clamp)
     r, cc = frame.cells(np.column_stack([gx, gy]))
     ok = frame.inside(r, cc)
-    flat = np.unique(r[ok] * frame.shape[1] + cc[ok])
+    flat = r[ok] * frame.shape[1] + cc[ok]
     view = logodds.reshape(-1)
     view[flat] = np.minimum(view[flat] + params.hit, params.clamp)
     # the robot's own disc is free (the laser does not see behind it, but it stands there)
