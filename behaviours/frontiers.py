@@ -668,11 +668,16 @@ class SegmentRooms(PicoBehaviour):
         seg = segment(st, grid.frame, window, walls, axis, np.zeros(2))
         labels, _ = frontier_cells(st[window.rows, window.cols], STRICT_MIN_CELLS)
         rooms, doors = [], []
-        for d_id, d in enumerate(seg.doorways):
+        # a region no doorway joins to the hallway is not a room PICO can go to (its way in
+        # was not seen): left out, so the room graph stays connected
+        joined = {r.id for r in seg.regions if r.depth >= 0}
+        doorways = [d for d in seg.doorways if set(d.rooms) <= joined]
+        regions = [r for r in seg.regions if r.id in joined]
+        for d_id, d in enumerate(doorways):
             a, b = np.asarray(d.p1), np.asarray(d.p2)
             t = (b - a) / max(float(np.hypot(*(b - a))), 1e-9)
             n = np.array([-t[1], t[0]])
-            inner = {r.id: r for r in seg.regions}
+            inner = {r.id: r for r in regions}
             side0 = np.asarray(inner[d.rooms[0]].inside)
             if float(n @ (side0 - (a + b) / 2)) < 0:
                 n = -n
@@ -686,15 +691,16 @@ class SegmentRooms(PicoBehaviour):
                 )
             )
         n_rooms = 0
-        for r in seg.regions:
+        by_id = {r.id: r for r in regions}
+        for r in regions:
             mask = seg.labels == r.id + 1
             unseen = int(np.count_nonzero(mask & (labels > 0)))
-            door_ids = tuple(i for i, d in enumerate(seg.doorways) if r.id in d.rooms)
+            door_ids = tuple(i for i, d in enumerate(doorways) if r.id in d.rooms)
             parent = None
             entrance = None
             for i in door_ids:
                 other = doors[i].other_side(r.id)
-                if other is not None and seg.regions[other].depth == r.depth - 1:
+                if other is not None and by_id[other].depth == r.depth - 1:
                     parent, entrance = other, i
                     break
             name = "hallway" if r.kind == "hallway" else _room_name(n_rooms)

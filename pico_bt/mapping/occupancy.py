@@ -31,6 +31,8 @@ from scipy import ndimage
 from pico_bt.core.io import FloatArray
 
 UNKNOWN, FREE, OCCUPIED = 0, 1, 2  # cell states (``states``)
+# cells (1 m^2 at 0.05 m): an enclosed pocket of unknown this small is no room left unseen
+MAX_POCKET_CELLS = 400
 
 
 @dataclass(frozen=True)
@@ -174,6 +176,19 @@ def frontier_cells(state: np.ndarray, min_cells: int) -> tuple[np.ndarray, int]:
     """(labels of the frontier groups, how many): free cells beside unknown ones, grouped
     8-connected; groups under ``min_cells`` dropped (label 0)."""
     unknown = state == UNKNOWN
+    # small pockets of unknown enclosed by what is known (inside clutter, a cabinet, a thick
+    # wall, the slot behind a cabinet) are no frontier: the unknown worth seeing is a room
+    # beyond a door, and that reaches the unknown outside the building
+    pockets, n_pockets = ndimage.label(unknown)
+    if n_pockets:
+        sizes = np.bincount(pockets.ravel(), minlength=n_pockets + 1)
+        edge = np.unique(
+            np.concatenate([pockets[0], pockets[-1], pockets[:, 0], pockets[:, -1]])
+        )
+        small = sizes <= MAX_POCKET_CELLS
+        small[edge] = False
+        small[0] = False
+        unknown = unknown & ~small[pockets]
     near = np.zeros_like(unknown)
     near[1:, :] |= unknown[:-1, :]
     near[:-1, :] |= unknown[1:, :]
