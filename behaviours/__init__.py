@@ -27,22 +27,15 @@ def behaviour_classes() -> list[type]:
         MeasureRoom,
         RescanDoor,
     )
-    from .frontiers import (
-        BackOff,
-        FollowPath,
-        ForgiveFrontiers,
-        IsExplored,
-        MapOccupancy,
-        PlanPathTo,
-        PlanToFrontier,
-        SegmentRooms,
-    )
+    from .frontiers import FollowPath, IsExplored, MapOccupancy, PlanToFrontier
+    from .grid_moves import BackOff, ForgiveFrontiers, PlanPathTo
     from .localise import IsPoseGood, Localise, Relocalise, TrackRoom
     from .mission import MissionGuard, Say, SetPhase, Stop
     from .motion import DriveTowardFurthestPoint, TurnBy
     from .navigation import FollowRoute, PassThroughDoor, PlanRoute, TurnInPlace
     from .parking import ApproachWall, ReverseUntilContact
     from .recovery import HasFailedBecause
+    from .rooms_from_grid import SegmentRooms
     from .safety import WallRepulsion
     from .search import (
         FindObject,

@@ -13,16 +13,12 @@ free cell beside an unknown one (``pico_bt.mapping.occupancy``). The leaves:
 * ``FollowPath`` drives a route as ``FollowRoute`` does, and fails with ``PATH_BLOCKED``
   when clutter seen since the plan lies on the rest of it (the recovery re-plans), or
   succeeds early once the frontier it drives to has been seen;
-* ``PlanPathTo`` plans on the grid to the parking approach or the next room to search;
-* ``BackOff`` (a recovery) steps away from the nearest thing seen;
-* ``ForgiveFrontiers`` (a recovery) gives the given-up frontiers one more chance;
-* ``SegmentRooms`` turns the grid into the world model's rooms, bays and doorways
-  (``pico_bt.mapping.regions``): each room once, however many doors lead into it.
+The moves and recoveries on the grid are ``grid_moves`` (``PlanPathTo``, ``BackOff``,
+``ForgiveFrontiers``); the rooms from the grid ``rooms_from_grid`` (``SegmentRooms``).
 """
 
 from __future__ import annotations
 
-import enum
 import math
 from dataclasses import dataclass
 from typing import Any
@@ -31,10 +27,9 @@ import numpy as np
 from py_trees.common import Access, Status
 from pydantic import Field
 
-from pico_bt.control.drive import Pose2D, Setpoint, drive_to_setpoint
+from pico_bt.control.drive import Pose2D
 from pico_bt.control.grid_paths import (
     CostField,
-    GridPlannerParams,
     cost_field,
     path_blocked,
     waypoints,
@@ -56,20 +51,13 @@ from pico_bt.mapping.occupancy import (
     new_grid,
     states,
 )
-from pico_bt.mapping.regions import segment
-from pico_bt.mapping.rooms import Rectangle
 from pico_bt.mapping.world_model import (
-    Corner,
-    Door,
     GridSnapshot,
-    Room,
     WorldModel,
-    _room_name,
 )
 
-from .base import BehaviourParams, MovingBehaviour, PicoBehaviour
+from .base import BehaviourParams, PicoBehaviour
 from .navigation import FollowRoute, pose_tuple
-from .motion import TimedMove
 
 MAP_EVERY_M = 0.05  # m driven between grid updates ...
 MAP_EVERY_RAD = 0.1  # ... or rad turned ...
@@ -127,7 +115,8 @@ class OccupancyMap:
         )
 
     @staticmethod
-    def from_snapshot(snap: GridSnapshot, params: OccupancyParams = OccupancyParams()) -> OccupancyMap:
+    def from_snapshot(snap: GridSnapshot, params: OccupancyParams | None = None) -> OccupancyMap:
+        params = params if params is not None else OccupancyParams()
         st = decode_states(snap.cells, (snap.rows, snap.cols))
         logodds = np.zeros(st.shape, dtype=np.float32)
         logodds[st == FREE] = SNAPSHOT_FREE
@@ -193,7 +182,9 @@ class FrontierPlan:
     facing: float | None  # rad, the heading at the goal that looks at the frontier
 
 
-def _grid_and_field(behaviour: PicoBehaviour, pose: Pose2D) -> tuple[OccupancyMap, np.ndarray, CostField | None]:
+def _grid_and_field(
+    behaviour: PicoBehaviour, pose: Pose2D
+) -> tuple[OccupancyMap, np.ndarray, CostField | None]:
     grid: OccupancyMap = behaviour._read(keys.OCCUPANCY)
     st = grid.states()
     window = known_window(st, margin=4)
@@ -202,7 +193,12 @@ def _grid_and_field(behaviour: PicoBehaviour, pose: Pose2D) -> tuple[OccupancyMa
 
 
 def plan_to_frontier(
-    grid: OccupancyMap, st: np.ndarray, field: CostField, given_up: list[Any], now: float, min_cells: int
+    grid: OccupancyMap,
+    st: np.ndarray,
+    field: CostField,
+    given_up: list[Any],
+    now: float,
+    min_cells: int,
 ) -> FrontierPlan | None:
     """The nearest reachable frontier (by path cost) and the path to look at it from."""
     sub = st[field.window.rows, field.window.cols]
@@ -239,7 +235,12 @@ def plan_to_frontier(
     # that runs into a room, seen through its door, is looked at from inside the room)
     m = int(np.argmin(np.hypot(cells_r - cells_r.mean(), cells_c - cells_c.mean())))
     fr, fc = int(cells_r[m]), int(cells_c[m])
-    d_mid = np.hypot(*np.mgrid[0 : labels.shape[0], 0 : labels.shape[1]] - np.array([fr, fc])[:, None, None]) * res
+    d_mid = (
+        np.hypot(
+            *np.mgrid[0 : labels.shape[0], 0 : labels.shape[1]] - np.array([fr, fc])[:, None, None]
+        )
+        * res
+    )
     view = np.zeros_like(reach)
     # from where the safety layer lets PICO stand (clear of walls); farther or closer to
     # walls if need be
@@ -317,9 +318,7 @@ class IsExplored(PicoBehaviour):
         if plan is None:
             self.feedback_message = "explored: no reachable frontier left"
             return Status.SUCCESS
-        self.feedback_message = (
-            f"{plan.frontiers} frontier(s) left, nearest {plan.cost:.1f} m away"
-        )
+        self.feedback_message = f"{plan.frontiers} frontier(s) left, nearest {plan.cost:.1f} m away"
         return Status.FAILURE
 
 
@@ -353,7 +352,9 @@ class PlanToFrontier(PicoBehaviour):
             return
         r, c = last.cells[:, 0], last.cells[:, 1]
         if frontier_cells_at(st, r, c) <= (1.0 - SEEN_SHARE) * len(r):
-            self.visits = [(g, n) for g, n in self.visits if math.dist(g, last.goal) > GIVE_UP_RADIUS]
+            self.visits = [
+                (g, n) for g, n in self.visits if math.dist(g, last.goal) > GIVE_UP_RADIUS
+            ]
         self.last = None
 
     def _count(self, goal: tuple[float, float]) -> int:
@@ -392,7 +393,14 @@ class PlanToFrontier(PicoBehaviour):
             return self._fail("every frontier given up")
         self.bb.set(keys.FRONTIER_PLAN, plan)
         self.last = plan
-        self.bb.set(keys.ROUTE, Route(plan.route, plan.facing, f"to the frontier at ({plan.goal[0]:.1f}, {plan.goal[1]:.1f})"))
+        self.bb.set(
+            keys.ROUTE,
+            Route(
+                plan.route,
+                plan.facing,
+                f"to the frontier at ({plan.goal[0]:.1f}, {plan.goal[1]:.1f})",
+            ),
+        )
         self.feedback_message = (
             f"to the nearest of {plan.frontiers} frontier(s): {len(plan.route)} waypoint(s)"
         )
@@ -418,7 +426,9 @@ class FollowPath(FollowRoute):
     def initialise(self) -> None:
         super().initialise()
         self.checked = self.now
-        self.plan: FrontierPlan | None = self._read(keys.FRONTIER_PLAN) if self.params.until_seen else None
+        self.plan: FrontierPlan | None = (
+            self._read(keys.FRONTIER_PLAN) if self.params.until_seen else None
+        )
         self.best_left = math.inf
         self.best_at = self.now
 
@@ -432,7 +442,8 @@ class FollowPath(FollowRoute):
             self.best_left, self.best_at = left, self.now
         if self.now - self.best_at > PROGRESS_S:
             return self.fail(
-                keys.FailureReason.SETPOINT_BLOCKED, f"no progress for {PROGRESS_S:.0f} s, {left:.2f} m to go"
+                keys.FailureReason.SETPOINT_BLOCKED,
+                f"no progress for {PROGRESS_S:.0f} s, {left:.2f} m to go",
             )
         return None
 
@@ -477,283 +488,6 @@ def frontier_cells_at(st: np.ndarray, r: np.ndarray, c: np.ndarray) -> int:
     return int(np.count_nonzero(free & near))
 
 
-class PathGoal(enum.Enum):
-    PARKING_APPROACH = "parking_approach"
-    NEXT_SEARCH_ROOM = "next_search_room"  # take the next room of /search_rooms
-    SEARCH_ROOM = "search_room"  # the room being searched again (re-planning)
-
-
-class PlanPathTo(PicoBehaviour):
-    """Plan on the grid to a goal of the phase (``to``) and write it as ``/route``:
-
-    * ``parking_approach``: on the hallway's centre line ``parking_approach_m`` before the
-      parking wall (``/hallway``), facing it;
-    * ``next_search_room``: the next room of ``/search_rooms`` (popped), to the point well
-      inside it (``Room.view``); it becomes ``/search_room``;
-    * ``search_room``: ``/search_room`` again (re-planning on the way there).
-
-    Fails with ``NO_ROUTE`` when the goal is unknown or unreachable.
-
-    Blackboard: ``/pose``, ``/occupancy``, ``/hallway``, ``/world_model`` (r);
-    ``/search_rooms`` (r/w); ``/route``, ``/search_room``, ``/failure`` (w).
-    """
-
-    class Params(BehaviourParams):
-        to: PathGoal
-        parking_approach_m: float = Field(default=1.0, gt=0, description="from the parking wall, m")
-
-    def __init__(self, name: str, params: Any = None) -> None:
-        super().__init__(name, params)
-        for key in (keys.POSE, keys.OCCUPANCY, keys.HALLWAY, keys.WORLD_MODEL):
-            self.bb.register_key(key, access=Access.READ)
-        for key in (keys.SEARCH_ROOMS, keys.ROUTE, keys.SEARCH_ROOM, keys.FAILURE):
-            self.bb.register_key(key, access=Access.WRITE)
-
-    def _fail(self, message: str) -> Status:
-        self.bb.set(keys.FAILURE, keys.FailureReason.NO_ROUTE)
-        self.feedback_message = message
-        return Status.FAILURE
-
-    def update(self) -> Status:
-        pose: Pose2D | None = self._read(keys.POSE)
-        if pose is None or self._read(keys.OCCUPANCY) is None:
-            return self._fail("no pose or grid")
-        yaw: float | None = None
-        if self.params.to is PathGoal.PARKING_APPROACH:
-            hall: Rectangle | None = self._read(keys.HALLWAY)
-            if hall is None:
-                return self._fail("the hallway has not been measured")
-            goal = hall.from_frame(np.array([-hall.half_u + self.params.parking_approach_m, 0.0]))
-            yaw = wrap_angle(hall.angle + math.pi)
-            what = "the parking approach"
-        else:
-            model: WorldModel | None = self._read(keys.WORLD_MODEL)
-            rooms = list(self._read(keys.SEARCH_ROOMS) or [])
-            current = self._read(keys.SEARCH_ROOM)
-            if self.params.to is PathGoal.SEARCH_ROOM and current is not None and model is not None:
-                target = int(current)
-            elif model is None or not rooms:
-                self.bb.set(keys.FAILURE, keys.FailureReason.OBJECT_NOT_FOUND)
-                self.feedback_message = "no room left to search"
-                return Status.FAILURE
-            else:
-                target = rooms.pop(0)
-                self.bb.set(keys.SEARCH_ROOMS, rooms)
-            room = model.room(target)
-            if room.view is None:
-                return self._fail(f"{room.name} has no known inside")
-            goal = np.asarray(room.view, dtype=float)
-            self.bb.set(keys.SEARCH_ROOM, target)
-            what = f"room {room.name}"
-        grid, st, field = _grid_and_field(self, pose)
-        if field is None:
-            return self._fail("no drivable cell near PICO")
-        cell = field.cell_of(goal)
-        if cell is None:
-            return self._fail(f"{what} is off the grid")
-        # the drivable cell nearest the goal that can be reached
-        ok = np.isfinite(field.cost)
-        cand = np.argwhere(ok)
-        if len(cand) == 0:
-            return self._fail(f"nowhere to go from here to {what}")
-        d = np.hypot(cand[:, 0] - cell[0], cand[:, 1] - cell[1])
-        k = int(np.argmin(d))
-        if d[k] * grid.frame.resolution > 1.0:
-            return self._fail(f"{what} cannot be reached")
-        wps = waypoints(field, (int(cand[k, 0]), int(cand[k, 1])))
-        if len(wps) == 0:
-            wps = field.world(np.array([cand[k, 0]]), np.array([cand[k, 1]]))
-        self.bb.set(keys.ROUTE, Route(tuple((float(x), float(y)) for x, y in wps), yaw, f"to {what}"))
-        self.feedback_message = f"planned to {what}: {len(wps)} waypoint(s)"
-        return Status.SUCCESS
-
-
-class BackOff(TimedMove):
-    """Step ``distance_m`` away from the nearest thing the laser sees (a recovery): the
-    way out when PICO is wedged against clutter.
-
-    Blackboard: ``/points``, ``/odometry``, ``/command_sent`` (r); ``/command``, ``/failure`` (w).
-    """
-
-    class Params(BehaviourParams):
-        distance_m: float = Field(default=0.3, gt=0, le=1.0)
-
-    def initialise(self) -> None:
-        super().initialise()
-        self.start = self.odometry
-        self.direction: np.ndarray | None = None
-        pts = self.points
-        if len(pts):
-            d = np.hypot(pts.xy[:, 0], pts.xy[:, 1])
-            near = pts.xy[int(np.argmin(d))]
-            away = -near / max(float(np.hypot(*near)), 1e-9)
-            # never backwards blind: at most sideways
-            if away[0] < 0.0:
-                away = np.array([0.0, 1.0 if away[1] >= 0 else -1.0])
-            self.direction = away
-
-    def update(self) -> Status:
-        odom = self.odometry
-        if odom is None or self.start is None or self.direction is None:
-            return self.fail(keys.FailureReason.NO_SENSOR_DATA, "nothing to back off from")
-        moved = math.hypot(odom.x - self.start.x, odom.y - self.start.y)
-        remaining = self.params.distance_m - moved
-        if remaining <= 0.02:
-            self.halt()
-            self.feedback_message = f"backed off {moved:.2f} m"
-            return Status.SUCCESS
-        if self.stalled(remaining):
-            return self.fail(keys.FailureReason.SETPOINT_BLOCKED, "cannot back off")
-        a = self.start.a
-        c, s = math.cos(odom.a - a), math.sin(odom.a - a)
-        dx, dy = self.direction * remaining
-        local = Setpoint(c * dx + s * dy, -s * dx + c * dy, 0.0)
-        out = drive_to_setpoint(local, self.last_command, self.period())
-        self.command(out.command)
-        self.feedback_message = f"backing off: {remaining:.2f} m to go"
-        return Status.RUNNING
-
-
-class ForgiveFrontiers(PicoBehaviour):
-    """Give the given-up frontiers one more chance (a recovery before the final check).
-
-    Blackboard: ``/given_up`` (r/w).
-    """
-
-    def __init__(self, name: str, params: Any = None) -> None:
-        super().__init__(name, params)
-        self.bb.register_key(keys.GIVEN_UP, access=Access.WRITE)
-
-    def update(self) -> Status:
-        n = len(self._read(keys.GIVEN_UP) or [])
-        self.bb.set(keys.GIVEN_UP, [])
-        self.feedback_message = f"{n} given-up frontier(s) to try again"
-        return Status.SUCCESS
-
-
-class SegmentRooms(PicoBehaviour):
-    """Put the rooms, bays and doorways found on the grid into the world model.
-
-    The hallway (the region holding the start, with the arms of an L or T) and every room
-    and bay once, with its doorways (``pico_bt.mapping.regions``); a room is explored when
-    no frontier is left in it; its corners are its floor's bounding box along the
-    building's axis, its ``view`` the point farthest from its walls. The grid goes into the
-    model (saved with it, for phase 2).
-
-    Blackboard: ``/occupancy``, ``/map_walls``, ``/hallway``, ``/pose`` (r);
-    ``/world_model`` (r/w); ``/failure`` (w).
-    """
-
-    def __init__(self, name: str, params: Any = None) -> None:
-        super().__init__(name, params)
-        for key in (keys.OCCUPANCY, keys.MAP_WALLS, keys.HALLWAY, keys.POSE):
-            self.bb.register_key(key, access=Access.READ)
-        self.bb.register_key(keys.WORLD_MODEL, access=Access.WRITE)
-        self.bb.register_key(keys.FAILURE, access=Access.WRITE)
-
-    def update(self) -> Status:
-        grid: OccupancyMap | None = self._read(keys.OCCUPANCY)
-        model: WorldModel | None = self._read(keys.WORLD_MODEL)
-        pose: Pose2D | None = self._read(keys.POSE)
-        if grid is None or model is None or pose is None:
-            self.bb.set(keys.FAILURE, keys.FailureReason.NO_WORLD_MODEL)
-            self.feedback_message = "no grid, world model or pose"
-            return Status.FAILURE
-        hall: Rectangle | None = self._read(keys.HALLWAY)
-        axis = hall.angle if hall is not None else 0.0
-        walls = self._read(keys.MAP_WALLS)
-        walls = np.zeros((0, 4)) if walls is None else np.asarray(walls, dtype=float)
-        st = grid.states()
-        window = known_window(st, margin=2)
-        seg = segment(st, grid.frame, window, walls, axis, np.zeros(2))
-        labels, _ = frontier_cells(st[window.rows, window.cols], STRICT_MIN_CELLS)
-        rooms, doors = [], []
-        # a region no doorway joins to the hallway is not a room PICO can go to (its way in
-        # was not seen): left out, so the room graph stays connected
-        joined = {r.id for r in seg.regions if r.depth >= 0}
-        doorways = [d for d in seg.doorways if set(d.rooms) <= joined]
-        regions = [r for r in seg.regions if r.id in joined]
-        for d_id, d in enumerate(doorways):
-            a, b = np.asarray(d.p1), np.asarray(d.p2)
-            t = (b - a) / max(float(np.hypot(*(b - a))), 1e-9)
-            n = np.array([-t[1], t[0]])
-            inner = {r.id: r for r in regions}
-            side0 = np.asarray(inner[d.rooms[0]].inside)
-            if float(n @ (side0 - (a + b) / 2)) < 0:
-                n = -n
-            doors.append(
-                Door(
-                    id=d_id,
-                    p1=(float(a[0]), float(a[1])),
-                    p2=(float(b[0]), float(b[1])),
-                    rooms=d.rooms,
-                    normal=(float(n[0]), float(n[1])),
-                )
-            )
-        n_rooms = 0
-        by_id = {r.id: r for r in regions}
-        for r in regions:
-            mask = seg.labels == r.id + 1
-            unseen = int(np.count_nonzero(mask & (labels > 0)))
-            door_ids = tuple(i for i, d in enumerate(doorways) if r.id in d.rooms)
-            parent = None
-            entrance = None
-            for i in door_ids:
-                other = doors[i].other_side(r.id)
-                if other is not None and by_id[other].depth == r.depth - 1:
-                    parent, entrance = other, i
-                    break
-            name = "hallway" if r.kind == "hallway" else _room_name(n_rooms)
-            n_rooms += r.kind == "room"
-            rooms.append(
-                Room(
-                    id=r.id,
-                    name=name,
-                    kind="hallway" if r.kind == "hallway" else "room",
-                    parent=parent,
-                    entrance=entrance,
-                    depth=max(r.depth, 0),
-                    doors=door_ids,
-                    corners=tuple(Corner(x=x, y=y) for x, y in r.corners),
-                    explored=unseen == 0,
-                    view=r.inside,
-                )
-            )
-        if not rooms:
-            self.bb.set(keys.FAILURE, keys.FailureReason.ROOM_NOT_MEASURED)
-            self.feedback_message = "nothing segmented"
-            return Status.FAILURE
-        here = seg.region_at(np.array([pose.x, pose.y]))
-        model = model.model_copy(
-            update={
-                "rooms": tuple(rooms),
-                "doors": tuple(doors),
-                "current_room": here if here is not None else 0,
-                "axis": axis,
-                "occupancy": grid.snapshot(),
-            }
-        )
-        self.bb.set(keys.WORLD_MODEL, model)
-        bays = ", ".join(f"{r.name} ({r.depth})" for r in rooms if r.kind == "room")
-        self.feedback_message = f"{n_rooms} room(s) and bay(s) by doors from the hallway: {bays}"
-        return Status.SUCCESS
-
-
 def known_grid_from(model: WorldModel) -> OccupancyMap | None:
     """The saved grid of ``model`` (phase 1), or None."""
     return None if model.occupancy is None else OccupancyMap.from_snapshot(model.occupancy)
-
-
-__all__ = [
-    "BackOff",
-    "FollowPath",
-    "ForgiveFrontiers",
-    "IsExplored",
-    "MapOccupancy",
-    "MovingBehaviour",
-    "OccupancyMap",
-    "PlanPathTo",
-    "PlanToFrontier",
-    "SegmentRooms",
-    "known_grid_from",
-]

@@ -1,7 +1,8 @@
 """Benchmark: the hospital mission's speed, its exploration time against the tour bound, and
 its success on generated hospitals.
 
-    python bench/bench_hospital.py [--seeds N] [--generated N] [--profile NAME]
+    python bench/bench_hospital.py [--seeds N] [--generated N] [--first-seed S]
+                                   [--style default|course] [--profile NAME]
 
 Targets (issue 4):
 
@@ -10,9 +11,18 @@ Targets (issue 4):
 * exploration time, from the start to "I am parked!", at most 2x the lower bound: the
   shortest closed tour from the start that enters every room at 0.5 m/s
   (``pico_bt.missions.hospital.bound.hospital_tour_lower_bound``), reported as a ratio;
-* success on 100 % of ``--generated`` generated hospitals (seeds 0..N-1) with 0 collisions;
-  the smallest clearance over them is reported (narrow doors leave less than the 0.15 m the
-  team kept from walls elsewhere: a 0.6 m door leaves 0.1 m beside a 0.4 m robot).
+* success on 100 % of ``--generated`` generated hospitals (seeds S..S+N-1, ``--style``)
+  with 0 collisions; the smallest clearance over them is reported (narrow doors leave less
+  than the 0.15 m the team kept from walls elsewhere: a 0.6 m door leaves 0.1 m beside a
+  0.4 m robot), and every failure with its seed.
+
+Issue 9 (the course-style family, ``--style course``): >= 99 % success and 0 collisions on
+200 maps under ``realistic`` and on 50 under ``emc2018``, reported on seeds never tuned on
+(``--first-seed 1000``); e.g.
+
+    python bench/bench_hospital.py --seeds 0 --style course --generated 200 --first-seed 1000
+    python bench/bench_hospital.py --seeds 0 --style course --generated 50 --first-seed 1000 \
+        --profile emc2018
 """
 
 from __future__ import annotations
@@ -92,14 +102,18 @@ def run_once(world: WorldMap, profile: str, seed: int) -> Result:
 def main() -> None:
     ap = argparse.ArgumentParser(description=(__doc__ or "").splitlines()[0])
     ap.add_argument("--seeds", type=int, default=3, help="simulator seeds on the default map")
-    ap.add_argument("--generated", type=int, default=30, help="generated hospitals (seeds 0..N-1)")
+    ap.add_argument("--generated", type=int, default=30, help="generated hospitals (N seeds)")
+    ap.add_argument("--first-seed", type=int, default=0, help="the first generated seed")
+    ap.add_argument("--style", default="default", help="map style: default | course")
     ap.add_argument("--profile", default="realistic")
     args = ap.parse_args()
 
     world = load_map(PROJECT / "maps" / "hospital.yaml")
     length, bound_s = hospital_tour_lower_bound(world)
     print(f"maps/hospital.yaml: tour lower bound {length:.2f} m = {bound_s:.1f} s at 0.5 m/s")
-    factors, cpu_factors, ratios = [], [], []
+    factors: list[float] = []
+    cpu_factors: list[float] = []
+    ratios: list[float] = []
     for seed in range(args.seeds):
         r = run_once(world, args.profile, seed)
         factor, cpu_factor = r.sim_s / r.wall_s, r.sim_s / r.cpu_s
@@ -113,26 +127,33 @@ def main() -> None:
             f"wall {r.wall_s:5.2f} s (x{factor:3.0f})  cpu {r.cpu_s:5.2f} s (x{cpu_factor:3.0f})  "
             f"parked at {parked} (x{ratio:.2f} the bound)  min clearance {r.clearance:.3f} m"
         )
-    print(
-        f"default map: median real-time factor x{statistics.median(factors):.0f} wall, "
-        f"x{statistics.median(cpu_factors):.0f} cpu (target >= 50), "
-        f"median exploration time / lower bound {statistics.median(ratios):.2f} (target <= 2.0)"
-    )
+    if args.seeds:
+        print(
+            f"default map: median real-time factor x{statistics.median(factors):.0f} wall, "
+            f"x{statistics.median(cpu_factors):.0f} cpu (target >= 50), "
+            f"median exploration time / lower bound {statistics.median(ratios):.2f} "
+            "(target <= 2.0)"
+        )
 
     if args.generated:
-        passed, clearances, gen_ratios = 0, [], []
+        passed, collisions, clearances, gen_ratios = 0, 0, [], []
+        failures: list[str] = []
+        seeds = range(args.first_seed, args.first_seed + args.generated)
         with tempfile.TemporaryDirectory() as tmp:
-            for seed in range(args.generated):
+            for seed in seeds:
                 path = write_map(
-                    generate_map("hospital", seed), Path(tmp) / f"hospital-{seed}.yaml"
+                    generate_map("hospital", seed, args.style), Path(tmp) / f"hospital-{seed}.yaml"
                 )
                 g = load_map(path)
                 r = run_once(g, args.profile, seed)
                 _, gb = hospital_tour_lower_bound(g, resolution=0.05)
                 ratio = (r.parked_at / gb) if r.parked_at is not None else float("nan")
                 passed += r.ok
+                collisions += r.collisions
                 clearances.append(r.clearance)
                 gen_ratios.append(ratio)
+                if not r.ok:
+                    failures.append(f"{seed}: {r.result}")
                 f = r.fields
                 print(
                     f"  generated {seed:2d}: {'ok  ' if r.ok else 'FAIL'} rooms {f['rooms_found']}/{f['rooms_total']} "
@@ -140,11 +161,17 @@ def main() -> None:
                     f"clearance {r.clearance:.3f} m sim {r.sim_s:5.1f} s exploration x{ratio:.2f} the bound"
                     + ("" if r.ok else f"  | {r.result}")
                 )
+        finite = [x for x in gen_ratios if x == x]
         print(
-            f"generated: {passed}/{args.generated} succeeded (target 100 %), smallest clearance "
-            f"{min(clearances):.3f} m, exploration / lower bound median {statistics.median(gen_ratios):.2f} "
-            f"max {max(gen_ratios):.2f}"
+            f"generated ({args.style}, {args.profile}, seeds {seeds.start}-{seeds.stop - 1}): "
+            f"{passed}/{args.generated} succeeded ({100.0 * passed / args.generated:.1f} %), "
+            f"{collisions} collisions, smallest clearance {min(clearances):.3f} m, "
+            f"exploration / lower bound median "
+            f"{statistics.median(finite) if finite else float('nan'):.2f} "
+            f"max {max(finite) if finite else float('nan'):.2f}"
         )
+        for line in failures:
+            print(f"  failed: seed {line}")
 
 
 if __name__ == "__main__":

@@ -171,12 +171,16 @@ def simplify(
     return out
 
 
-def waypoints(field: CostField, goal: tuple[int, int], params: GridPlannerParams = GridPlannerParams()) -> FloatArray:
+def waypoints(
+    field: CostField, goal: tuple[int, int], params: GridPlannerParams = GridPlannerParams()
+) -> FloatArray:
     """The simplified path to ``goal`` as global waypoints ``(K, 2)`` (the start excluded)."""
     cells = simplify(field, path_to(field, goal), params)
     if len(cells) < 2:
-        return np.zeros((0, 2)) if not cells else field.world(
-            np.array([cells[0][0]]), np.array([cells[0][1]])
+        return (
+            np.zeros((0, 2))
+            if not cells
+            else field.world(np.array([cells[0][0]]), np.array([cells[0][1]]))
         )
     rc = np.asarray(cells[1:])
     return field.world(rc[:, 0], rc[:, 1])

@@ -182,9 +182,7 @@ def frontier_cells(state: np.ndarray, min_cells: int) -> tuple[np.ndarray, int]:
     pockets, n_pockets = ndimage.label(unknown)
     if n_pockets:
         sizes = np.bincount(pockets.ravel(), minlength=n_pockets + 1)
-        edge = np.unique(
-            np.concatenate([pockets[0], pockets[-1], pockets[:, 0], pockets[:, -1]])
-        )
+        edge = np.unique(np.concatenate([pockets[0], pockets[-1], pockets[:, 0], pockets[:, -1]]))
         small = sizes <= MAX_POCKET_CELLS
         small[edge] = False
         small[0] = False
@@ -213,9 +211,9 @@ def frontier_cells(state: np.ndarray, min_cells: int) -> tuple[np.ndarray, int]:
 
 def encode_states(state: np.ndarray) -> str:
     """Cell states as text (zlib-compressed bytes in base64) for the world-model file."""
-    return base64.b64encode(zlib.compress(np.ascontiguousarray(state, np.uint8).tobytes(), 6)).decode(
-        "ascii"
-    )
+    return base64.b64encode(
+        zlib.compress(np.ascontiguousarray(state, np.uint8).tobytes(), 6)
+    ).decode("ascii")
 
 
 def decode_states(text: str, shape: tuple[int, int]) -> np.ndarray:

@@ -106,9 +106,7 @@ def _axis_aligned(d: FloatArray, axis: float) -> bool:
     return off <= AXIS_TOLERANCE
 
 
-def find_cuts(
-    state: np.ndarray, frame: GridFrame, walls: FloatArray, axis: float
-) -> list[Cut]:
+def find_cuts(state: np.ndarray, frame: GridFrame, walls: FloatArray, axis: float) -> list[Cut]:
     """Follow every axis-aligned wall line past its ends to the wall ahead (module doc).
 
     A fitted line may end a little short of its wall's end: occupied cells on the line up
@@ -155,7 +153,9 @@ def find_cuts(
     return cuts
 
 
-def _draw_cuts(shape: tuple[int, int], frame: GridFrame, window: Window, cuts: list[Cut]) -> np.ndarray:
+def _draw_cuts(
+    shape: tuple[int, int], frame: GridFrame, window: Window, cuts: list[Cut]
+) -> np.ndarray:
     mask = np.zeros(shape, dtype=bool)
     res = frame.resolution
     for cut in cuts:
@@ -303,7 +303,7 @@ def segment(
                     queue.append(other)
     dist = ndimage.distance_transform_edt(out_labels > 0)
     regions = []
-    for root, rid in sorted(ids.items(), key=lambda kv: kv[1]):
+    for _root, rid in sorted(ids.items(), key=lambda kv: kv[1]):
         mask = out_labels == rid + 1
         mr, mc = np.nonzero(mask)
         pts = frame.centre(mr + window.rows.start, mc + window.cols.start)

@@ -82,6 +82,8 @@ def hospital_tour_lower_bound(
     (brute force over the orders: the challenge has at most 6 rooms)."""
     import itertools
 
+    if _has_loops_or_many_rooms(world):
+        return _course_tour_lower_bound(world, resolution)
     entry = room_entry_points(world)
     names = sorted(entry)
     grid = free_grid(world, resolution)
@@ -97,3 +99,61 @@ def hospital_tour_lower_bound(
         tour = (0, *order, 0)
         best = min(best, float(sum(dist[a, b] for a, b in zip(tour[:-1], tour[1:], strict=True))))
     return best, best / MAX_TRANSLATION
+
+
+# --- the course family: rooms with several doors (loops), bays, up to ten rooms ----------------
+
+BRUTE_FORCE_ROOMS = 7  # up to this many rooms (a tree of doors) the orders are tried one by one
+
+
+def _room_doors(
+    world: WorldMap,
+) -> dict[str, list[tuple[tuple[float, float], tuple[float, float]]]]:
+    return {r.name: list(r.doors) for r in world.annotations.rooms}
+
+
+def _has_loops_or_many_rooms(world: WorldMap) -> bool:
+    rooms = world.annotations.rooms
+    doors = {_door_key(d) for r in rooms for d in r.doors}
+    return len(rooms) > BRUTE_FORCE_ROOMS or len(doors) > len(rooms)
+
+
+def _course_tour_lower_bound(world: WorldMap, resolution: float) -> tuple[float, float]:
+    """The shortest closed tour from the start that enters every room through any of its
+    doorways (a room of a loop, or a bay, may be entered by any): the point
+    ``ROOM_ENTRY_DEPTH`` inside each doorway of each room is a candidate, and the best tour
+    over one candidate per room is found by Held and Karp's dynamic programme over the
+    subsets of rooms (``2^n n^2`` steps for ``n`` rooms and their doors)."""
+    rooms = world.annotations.rooms
+    cands: list[tuple[int, FloatArray]] = []  # (room index, point)
+    for i, r in enumerate(rooms):
+        for d in r.doors:
+            cands.append((i, _inside(d, r.polygon)))
+    grid = free_grid(world, resolution)
+    points = [np.array([world.start.x, world.start.y])] + [p for _, p in cands]
+    cells = [grid.cell(float(p[0]), float(p[1])) for p in points]
+    dist = np.zeros((len(points), len(points)))
+    for i, p in enumerate(points):
+        d = distances_from(grid, float(p[0]), float(p[1]))
+        dist[i] = [d[r, c] for r, c in cells]
+    dist = np.minimum(dist, dist.T)
+    n = len(rooms)
+    of_room = [[k + 1 for k, (i, _) in enumerate(cands) if i == j] for j in range(n)]
+    full = (1 << n) - 1
+    # best[mask][k]: shortest path from the start visiting the rooms in mask, ending at point k
+    best: dict[int, dict[int, float]] = {0: {0: 0.0}}
+    for mask in range(full + 1):
+        here = best.get(mask)
+        if not here:
+            continue
+        for j in range(n):
+            if mask & (1 << j):
+                continue
+            nxt = best.setdefault(mask | (1 << j), {})
+            for k, cost in here.items():
+                for q in of_room[j]:
+                    c = cost + float(dist[k, q])
+                    if c < nxt.get(q, math.inf):
+                        nxt[q] = c
+    length = min((c + float(dist[k, 0]) for k, c in best.get(full, {}).items()), default=math.inf)
+    return length, length / MAX_TRANSLATION

@@ -16,10 +16,9 @@ from typing import Any
 
 import numpy as np
 
+from pico_bt.missions.hospital.course_clutter import Clutter, clutter
 from pico_bt.missions.hospital.course_layout import (
-    Clutter,
     Layout,
-    clutter,
     corridor_polygon,
     depths,
     edge_points,

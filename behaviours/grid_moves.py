@@ -1,0 +1,185 @@
+"""Moves on the occupancy grid and the recoveries of the grid exploration.
+
+* ``PlanPathTo`` plans on the grid (``pico_bt.control.grid_paths``) to the parking approach
+  or the next room to search, around everything phase 1 saw;
+* ``BackOff`` (a recovery) steps away from the nearest thing seen, when wedged;
+* ``ForgiveFrontiers`` (a recovery) gives the frontiers given up one more chance.
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+from typing import Any
+
+import numpy as np
+from py_trees.common import Access, Status
+from pydantic import Field
+
+from pico_bt.control.drive import Pose2D, Setpoint, drive_to_setpoint
+from pico_bt.control.grid_paths import waypoints
+from pico_bt.control.planning import Route
+from pico_bt.core import keys
+from pico_bt.core.geometry import wrap_angle
+from pico_bt.mapping.rooms import Rectangle
+from pico_bt.mapping.world_model import WorldModel
+
+from .base import BehaviourParams, PicoBehaviour
+from .frontiers import _grid_and_field
+from .motion import TimedMove
+
+
+class PathGoal(enum.Enum):
+    PARKING_APPROACH = "parking_approach"
+    NEXT_SEARCH_ROOM = "next_search_room"  # take the next room of /search_rooms
+    SEARCH_ROOM = "search_room"  # the room being searched again (re-planning)
+
+
+class PlanPathTo(PicoBehaviour):
+    """Plan on the grid to a goal of the phase (``to``) and write it as ``/route``:
+
+    * ``parking_approach``: on the hallway's centre line ``parking_approach_m`` before the
+      parking wall (``/hallway``), facing it;
+    * ``next_search_room``: the next room of ``/search_rooms`` (popped), to the point well
+      inside it (``Room.view``); it becomes ``/search_room``;
+    * ``search_room``: ``/search_room`` again (re-planning on the way there).
+
+    Fails with ``NO_ROUTE`` when the goal is unknown or unreachable.
+
+    Blackboard: ``/pose``, ``/occupancy``, ``/hallway``, ``/world_model`` (r);
+    ``/search_rooms`` (r/w); ``/route``, ``/search_room``, ``/failure`` (w).
+    """
+
+    class Params(BehaviourParams):
+        to: PathGoal
+        parking_approach_m: float = Field(default=1.0, gt=0, description="from the parking wall, m")
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        for key in (keys.POSE, keys.OCCUPANCY, keys.HALLWAY, keys.WORLD_MODEL):
+            self.bb.register_key(key, access=Access.READ)
+        for key in (keys.SEARCH_ROOMS, keys.ROUTE, keys.SEARCH_ROOM, keys.FAILURE):
+            self.bb.register_key(key, access=Access.WRITE)
+
+    def _fail(self, message: str) -> Status:
+        self.bb.set(keys.FAILURE, keys.FailureReason.NO_ROUTE)
+        self.feedback_message = message
+        return Status.FAILURE
+
+    def update(self) -> Status:
+        pose: Pose2D | None = self._read(keys.POSE)
+        if pose is None or self._read(keys.OCCUPANCY) is None:
+            return self._fail("no pose or grid")
+        yaw: float | None = None
+        if self.params.to is PathGoal.PARKING_APPROACH:
+            hall: Rectangle | None = self._read(keys.HALLWAY)
+            if hall is None:
+                return self._fail("the hallway has not been measured")
+            goal = hall.from_frame(np.array([-hall.half_u + self.params.parking_approach_m, 0.0]))
+            yaw = wrap_angle(hall.angle + math.pi)
+            what = "the parking approach"
+        else:
+            model: WorldModel | None = self._read(keys.WORLD_MODEL)
+            rooms = list(self._read(keys.SEARCH_ROOMS) or [])
+            current = self._read(keys.SEARCH_ROOM)
+            if self.params.to is PathGoal.SEARCH_ROOM and current is not None and model is not None:
+                target = int(current)
+            elif model is None or not rooms:
+                self.bb.set(keys.FAILURE, keys.FailureReason.OBJECT_NOT_FOUND)
+                self.feedback_message = "no room left to search"
+                return Status.FAILURE
+            else:
+                target = rooms.pop(0)
+                self.bb.set(keys.SEARCH_ROOMS, rooms)
+            room = model.room(target)
+            if room.view is None:
+                return self._fail(f"{room.name} has no known inside")
+            goal = np.asarray(room.view, dtype=float)
+            self.bb.set(keys.SEARCH_ROOM, target)
+            what = f"room {room.name}"
+        grid, st, field = _grid_and_field(self, pose)
+        if field is None:
+            return self._fail("no drivable cell near PICO")
+        cell = field.cell_of(goal)
+        if cell is None:
+            return self._fail(f"{what} is off the grid")
+        # the drivable cell nearest the goal that can be reached
+        ok = np.isfinite(field.cost)
+        cand = np.argwhere(ok)
+        if len(cand) == 0:
+            return self._fail(f"nowhere to go from here to {what}")
+        d = np.hypot(cand[:, 0] - cell[0], cand[:, 1] - cell[1])
+        k = int(np.argmin(d))
+        if d[k] * grid.frame.resolution > 1.0:
+            return self._fail(f"{what} cannot be reached")
+        wps = waypoints(field, (int(cand[k, 0]), int(cand[k, 1])))
+        if len(wps) == 0:
+            wps = field.world(np.array([cand[k, 0]]), np.array([cand[k, 1]]))
+        self.bb.set(
+            keys.ROUTE, Route(tuple((float(x), float(y)) for x, y in wps), yaw, f"to {what}")
+        )
+        self.feedback_message = f"planned to {what}: {len(wps)} waypoint(s)"
+        return Status.SUCCESS
+
+
+class BackOff(TimedMove):
+    """Step ``distance_m`` away from the nearest thing the laser sees (a recovery): the
+    way out when PICO is wedged against clutter.
+
+    Blackboard: ``/points``, ``/odometry``, ``/command_sent`` (r); ``/command``, ``/failure`` (w).
+    """
+
+    class Params(BehaviourParams):
+        distance_m: float = Field(default=0.3, gt=0, le=1.0)
+
+    def initialise(self) -> None:
+        super().initialise()
+        self.start = self.odometry
+        self.direction: np.ndarray | None = None
+        pts = self.points
+        if len(pts):
+            d = np.hypot(pts.xy[:, 0], pts.xy[:, 1])
+            near = pts.xy[int(np.argmin(d))]
+            away = -near / max(float(np.hypot(*near)), 1e-9)
+            # never backwards blind: at most sideways
+            if away[0] < 0.0:
+                away = np.array([0.0, 1.0 if away[1] >= 0 else -1.0])
+            self.direction = away
+
+    def update(self) -> Status:
+        odom = self.odometry
+        if odom is None or self.start is None or self.direction is None:
+            return self.fail(keys.FailureReason.NO_SENSOR_DATA, "nothing to back off from")
+        moved = math.hypot(odom.x - self.start.x, odom.y - self.start.y)
+        remaining = self.params.distance_m - moved
+        if remaining <= 0.02:
+            self.halt()
+            self.feedback_message = f"backed off {moved:.2f} m"
+            return Status.SUCCESS
+        if self.stalled(remaining):
+            return self.fail(keys.FailureReason.SETPOINT_BLOCKED, "cannot back off")
+        a = self.start.a
+        c, s = math.cos(odom.a - a), math.sin(odom.a - a)
+        dx, dy = self.direction * remaining
+        local = Setpoint(c * dx + s * dy, -s * dx + c * dy, 0.0)
+        out = drive_to_setpoint(local, self.last_command, self.period())
+        self.command(out.command)
+        self.feedback_message = f"backing off: {remaining:.2f} m to go"
+        return Status.RUNNING
+
+
+class ForgiveFrontiers(PicoBehaviour):
+    """Give the given-up frontiers one more chance (a recovery before the final check).
+
+    Blackboard: ``/given_up`` (r/w).
+    """
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        self.bb.register_key(keys.GIVEN_UP, access=Access.WRITE)
+
+    def update(self) -> Status:
+        n = len(self._read(keys.GIVEN_UP) or [])
+        self.bb.set(keys.GIVEN_UP, [])
+        self.feedback_message = f"{n} given-up frontier(s) to try again"
+        return Status.SUCCESS

@@ -1,0 +1,128 @@
+"""The world model's rooms, bays and doorways from the occupancy grid (end of exploring)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from py_trees.common import Access, Status
+
+from pico_bt.control.drive import Pose2D
+from pico_bt.core import keys
+from pico_bt.mapping.occupancy import frontier_cells, known_window
+from pico_bt.mapping.regions import segment
+from pico_bt.mapping.rooms import Rectangle
+from pico_bt.mapping.world_model import Corner, Door, Room, WorldModel, _room_name
+
+from .base import PicoBehaviour
+from .frontiers import STRICT_MIN_CELLS, OccupancyMap
+
+
+class SegmentRooms(PicoBehaviour):
+    """Put the rooms, bays and doorways found on the grid into the world model.
+
+    The hallway (the region holding the start, with the arms of an L or T) and every room
+    and bay once, with its doorways (``pico_bt.mapping.regions``); a room is explored when
+    no frontier is left in it; its corners are its floor's bounding box along the
+    building's axis, its ``view`` the point farthest from its walls. The grid goes into the
+    model (saved with it, for phase 2).
+
+    Blackboard: ``/occupancy``, ``/map_walls``, ``/hallway``, ``/pose`` (r);
+    ``/world_model`` (r/w); ``/failure`` (w).
+    """
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        for key in (keys.OCCUPANCY, keys.MAP_WALLS, keys.HALLWAY, keys.POSE):
+            self.bb.register_key(key, access=Access.READ)
+        self.bb.register_key(keys.WORLD_MODEL, access=Access.WRITE)
+        self.bb.register_key(keys.FAILURE, access=Access.WRITE)
+
+    def update(self) -> Status:
+        grid: OccupancyMap | None = self._read(keys.OCCUPANCY)
+        model: WorldModel | None = self._read(keys.WORLD_MODEL)
+        pose: Pose2D | None = self._read(keys.POSE)
+        if grid is None or model is None or pose is None:
+            self.bb.set(keys.FAILURE, keys.FailureReason.NO_WORLD_MODEL)
+            self.feedback_message = "no grid, world model or pose"
+            return Status.FAILURE
+        hall: Rectangle | None = self._read(keys.HALLWAY)
+        axis = hall.angle if hall is not None else 0.0
+        walls = self._read(keys.MAP_WALLS)
+        walls = np.zeros((0, 4)) if walls is None else np.asarray(walls, dtype=float)
+        st = grid.states()
+        window = known_window(st, margin=2)
+        seg = segment(st, grid.frame, window, walls, axis, np.zeros(2))
+        labels, _ = frontier_cells(st[window.rows, window.cols], STRICT_MIN_CELLS)
+        rooms, doors = [], []
+        # a region no doorway joins to the hallway is not a room PICO can go to (its way in
+        # was not seen): left out, so the room graph stays connected
+        joined = {r.id for r in seg.regions if r.depth >= 0}
+        doorways = [d for d in seg.doorways if set(d.rooms) <= joined]
+        regions = [r for r in seg.regions if r.id in joined]
+        for d_id, d in enumerate(doorways):
+            a, b = np.asarray(d.p1), np.asarray(d.p2)
+            t = (b - a) / max(float(np.hypot(*(b - a))), 1e-9)
+            n = np.array([-t[1], t[0]])
+            inner = {r.id: r for r in regions}
+            side0 = np.asarray(inner[d.rooms[0]].inside)
+            if float(n @ (side0 - (a + b) / 2)) < 0:
+                n = -n
+            doors.append(
+                Door(
+                    id=d_id,
+                    p1=(float(a[0]), float(a[1])),
+                    p2=(float(b[0]), float(b[1])),
+                    rooms=d.rooms,
+                    normal=(float(n[0]), float(n[1])),
+                )
+            )
+        n_rooms = 0
+        by_id = {r.id: r for r in regions}
+        for r in regions:
+            mask = seg.labels == r.id + 1
+            unseen = int(np.count_nonzero(mask & (labels > 0)))
+            door_ids = tuple(i for i, d in enumerate(doorways) if r.id in d.rooms)
+            parent = None
+            entrance = None
+            for i in door_ids:
+                other = doors[i].other_side(r.id)
+                if other is not None and by_id[other].depth == r.depth - 1:
+                    parent, entrance = other, i
+                    break
+            name = "hallway" if r.kind == "hallway" else _room_name(n_rooms)
+            n_rooms += r.kind == "room"
+            rooms.append(
+                Room(
+                    id=r.id,
+                    name=name,
+                    kind="hallway" if r.kind == "hallway" else "room",
+                    parent=parent,
+                    entrance=entrance,
+                    depth=max(r.depth, 0),
+                    doors=door_ids,
+                    corners=tuple(Corner(x=x, y=y) for x, y in r.corners),
+                    explored=unseen == 0,
+                    view=r.inside,
+                )
+            )
+        if not rooms:
+            self.bb.set(keys.FAILURE, keys.FailureReason.ROOM_NOT_MEASURED)
+            self.feedback_message = "nothing segmented"
+            return Status.FAILURE
+        here = seg.region_at(np.array([pose.x, pose.y]))
+        if here not in joined:
+            here = 0
+        model = model.model_copy(
+            update={
+                "rooms": tuple(rooms),
+                "doors": tuple(doors),
+                "current_room": here if here is not None else 0,
+                "axis": axis,
+                "occupancy": grid.snapshot(),
+            }
+        )
+        self.bb.set(keys.WORLD_MODEL, model)
+        bays = ", ".join(f"{r.name} ({r.depth})" for r in rooms if r.kind == "room")
+        self.feedback_message = f"{n_rooms} room(s) and bay(s) by doors from the hallway: {bays}"
+        return Status.SUCCESS
