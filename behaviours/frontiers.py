@@ -70,10 +70,10 @@ VIEW_CLEARANCE = ROBOT_RADIUS + 0.22  # m ... clear of walls beyond the safety d
 PROGRESS_S = 6.0
 PROGRESS_M = 0.05
 GIVE_UP_AFTER = 2  # visits to a frontier that stays unseen before it is given up
-# cells: the final check ignores frontiers shorter than this (0.8 m: a pocket behind a
-# cabinet or clutter, never the way into a room, whose doorway is 0.5 m and wider and is
-# seen from both sides)
-STRICT_MIN_CELLS = 16
+# cells: the final check ignores frontiers shorter than this (2 m: the mouth of a wedge
+# between a slanted wall and its wall, a pocket behind a cabinet or clutter; a room seen
+# only through its door leaves a frontier across the room, longer than that)
+STRICT_MIN_CELLS = 40
 GIVE_UP_RADIUS = 0.6  # m: frontier cells this close to a given-up goal are ignored
 SEEN_SHARE = 0.8  # of a frontier's cells no longer frontier: it has been seen
 CHECK_EVERY_S = 0.5  # s between FollowPath's checks of the grid

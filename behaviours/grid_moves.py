@@ -122,6 +122,10 @@ class PlanPathTo(PicoBehaviour):
         return Status.SUCCESS
 
 
+# m: backed off once this close to the distance asked (the drive slows in its last cm)
+BACKED_OFF_M = 0.05
+
+
 class BackOff(TimedMove):
     """Step ``distance_m`` away from the nearest thing the laser sees (a recovery): the
     way out when PICO is wedged against clutter.
@@ -152,7 +156,7 @@ class BackOff(TimedMove):
             return self.fail(keys.FailureReason.NO_SENSOR_DATA, "nothing to back off from")
         moved = math.hypot(odom.x - self.start.x, odom.y - self.start.y)
         remaining = self.params.distance_m - moved
-        if remaining <= 0.02:
+        if remaining <= BACKED_OFF_M:
             self.halt()
             self.feedback_message = f"backed off {moved:.2f} m"
             return Status.SUCCESS

@@ -9,8 +9,8 @@ past each of its ends over free cells: when an occupied cell lies ahead within
 The free cells less the cuts fall apart into regions (4-connected); a cut between two
 regions is their doorway. Then, from the region holding the start:
 
-* a region reached through a cut that spans most of its narrow side and no wider than a
-  hallway (``HALLWAY_MAX_WIDTH``) is more hallway (an arm of an L or T, the square where
+* a region reached through a cut that spans most of its narrow side, as wide as a hallway
+  (``HALLWAY_MIN_WIDTH`` to ``HALLWAY_MAX_WIDTH``) is more hallway (an arm of an L or T, the square where
   arms meet): it joins the hallway;
 * a sliver (narrower than ``MIN_ROOM_SIDE`` or smaller than ``MIN_ROOM_AREA``: the strip
   behind a cabinet, a doorway's thickness) joins its largest neighbour;
@@ -34,13 +34,18 @@ from pico_bt.mapping.occupancy import FREE, OCCUPIED, GridFrame, Window
 
 AXIS_TOLERANCE = math.radians(6.0)  # a wall line this close to an axis cuts
 MIN_CUT_WALL = 0.4  # m: shorter wall lines do not cut (jamb faces, clutter)
+LONG_WALL = 2.0  # m: only lines this long cut up to a wall across their line (a hallway's side)
+EDGE_CELLS = 3  # half-cells: an unseen jamb edge is this thin
+SIDE_PROBE = 0.15  # m off the line where a wall that goes on along it leaves free floor
 CORNER_SKIP = 0.12  # m past a wall's end: occupied there means a corner, not an opening
 MIN_CUT = 0.45  # m: narrower openings are not doorways (no door is under 0.5 m)
 CUT_RANGE = 2.7  # m: wider than a bay's open side (2.5 m) is open floor, not an opening
-HALLWAY_MAX_WIDTH = 1.62  # m: a hallway is at most 1.5 m wide (the EMC 2019 one 1.6 m)
+HALLWAY_MAX_WIDTH = 1.62  # m: a hallway is at most 1.5 m wide (the EMC 2019 one 1.6 m) ...
+HALLWAY_MIN_WIDTH = 0.9  # m ... and more than a sliver (the strip beside a cabinet, a door)
 ARM_CUT_SHARE = 0.75  # a cut this share of a narrow region's width is its mouth
 MIN_ROOM_SIDE = 0.8  # m
 MIN_ROOM_AREA = 1.2  # m^2
+MIN_BESIDE_CELLS = 3  # cells of a region beside a cut for the cut to join it
 
 
 @dataclass(frozen=True)
@@ -135,22 +140,42 @@ def find_cuts(state: np.ndarray, frame: GridFrame, walls: FloatArray, axis: floa
             hit = None
             for k, t in enumerate(steps):
                 if opened is None:
-                    if on[k] == OCCUPIED and t <= CORNER_SKIP:
-                        continue  # the rest of the wall past the line's end
+                    if on[k] != FREE and t <= CORNER_SKIP:
+                        continue  # the rest of the wall past the line's end (or its edge)
                     if on[k] != FREE:
-                        break  # a corner, or unknown
+                        break  # a corner
                     opened = t
                     continue
                 if on[k] == OCCUPIED or (s[1:, k] == OCCUPIED).any():
                     hit = t
                     break
                 if on[k] != FREE:
-                    break  # unknown ahead: not a known opening
+                    # unknown: the unseen edge of the far jamb, if the wall is right behind
+                    ahead = on[k + 1 : k + 1 + EDGE_CELLS]
+                    if (ahead == OCCUPIED).any():
+                        hit = t
+                    break
+            # the wall ahead crosses the line (a bay's far side, an arm's end wall): an
+            # opening only off a wall as long as a hallway's side; a short line (clutter,
+            # a cabinet's front) pointing at a wall is no doorway
+            across = hit is not None and not _collinear_hit(state, frame, p + (hit + res) * out, n)
+            if across and length < LONG_WALL:
+                hit = None
             if opened is not None and hit is not None and hit - opened >= MIN_CUT:
                 a = p + (opened - res / 2) * out
                 q = p + hit * out
                 cuts.append(Cut((float(a[0]), float(a[1])), (float(q[0]), float(q[1]))))
     return cuts
+
+
+def _collinear_hit(state: np.ndarray, frame: GridFrame, q: FloatArray, n: FloatArray) -> bool:
+    """Whether the wall hit just before ``q`` (a cell into it) goes on along the line (a
+    door's far jamb) rather than across it: free on at least one side, ``SIDE_PROBE`` off
+    the line there."""
+    rows, cols = frame.cells(np.array([q + SIDE_PROBE * n, q - SIDE_PROBE * n]))
+    if not frame.inside(rows, cols).all():
+        return False
+    return bool((state[rows, cols] == FREE).any())
 
 
 def _draw_cuts(
@@ -209,20 +234,21 @@ def segment(
         pts = xy[order[bounds[k - 1] : bounds[k]]]
         extents[k] = _frame_extent(pts, axis) if len(pts) else (np.zeros((4, 2)), 0.0, 0.0)
     # which regions each cut joins: the labels beside its cells
-    grow = ndimage.binary_dilation(cut_mask, iterations=1)
     joins: list[tuple[int, int, Cut]] = []
     for cut in cuts:
         m = _draw_cuts(sub.shape, frame, window, [cut])
-        ring = ndimage.binary_dilation(m, iterations=2) & ~grow
+        ring = ndimage.binary_dilation(m, iterations=2) & ~m
         vals = labels[ring]
         vals = vals[vals > 0]
         if len(vals) == 0:
             continue
         counts = np.bincount(vals)
-        top = np.argsort(counts)[::-1]
-        top = [int(t) for t in top if counts[t] > 0][:2]
-        if len(top) == 2:
-            joins.append((top[0], top[1], cut))
+        # every region beside the cut (where cuts cross, as where a hallway's arms meet,
+        # a cut has more than two): each pair is joined through it
+        beside = [int(t) for t in np.flatnonzero(counts >= MIN_BESIDE_CELLS)]
+        for i, a in enumerate(beside):
+            for b in beside[i + 1 :]:
+                joins.append((a, b, cut))
     # union-find merges
     parent = list(range(n + 1))
 
@@ -249,7 +275,10 @@ def segment(
                 if find(here) != find(start_label) or find(there) == find(start_label):
                     continue
                 _, short, _ = extents[there]
-                if short <= HALLWAY_MAX_WIDTH and cut.length >= ARM_CUT_SHARE * short:
+                if (
+                    HALLWAY_MIN_WIDTH <= short <= HALLWAY_MAX_WIDTH
+                    and cut.length >= ARM_CUT_SHARE * short
+                ):
                     union(there, start_label)
                     changed = True
     # slivers join their largest neighbour
