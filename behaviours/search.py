@@ -46,6 +46,12 @@ FACING_TOLERANCE = 0.15
 # m: a point this close to a cell phase 1 saw occupied is that clutter (grid cell 0.05 m,
 # laser noise 0.01 m), never the object.
 KNOWN_CLUTTER_M = 0.1
+# StandNextToObject: no closer by this (m) for this long (s, pauses included) ...
+STAND_PROGRESS_M = 0.03
+STAND_PATIENCE_S = 6.0
+# ... and this near the object (m, clearance): next to it, as near as it gets (the
+# challenge's "next to it" is within 0.3 m)
+AS_NEAR_AS_IT_GETS_M = 0.27
 
 
 def room_rectangle(model: WorldModel, room_id: int) -> Rectangle | None:
@@ -281,6 +287,8 @@ class StandNextToObject(_ObjectLooker):
     def initialise(self) -> None:
         super().initialise()
         self.last_scan: float | None = None
+        self.best_left = math.inf
+        self.best_at = self.now
 
     def update(self) -> Status:
         obj: ObjectEstimate | None = self._read(keys.OBJECT)
@@ -319,7 +327,16 @@ class StandNextToObject(_ObjectLooker):
             self.halt()
             self.feedback_message = f"next to the object: {clearance:.2f} m clearance"
             return Status.SUCCESS
-        if self.stalled(out.distance + 0.1 * abs(out.heading_error)):
+        left = out.distance + 0.1 * abs(out.heading_error)
+        if left < self.best_left - STAND_PROGRESS_M:
+            self.best_left, self.best_at = left, self.now
+        # no closer for a while, the safety layer's pauses included (they keep the stall
+        # timer of a move from running): as near as it gets, or blocked
+        if self.stalled(left) or self.now - self.best_at > STAND_PATIENCE_S:
+            if clearance <= AS_NEAR_AS_IT_GETS_M:
+                self.halt()
+                self.feedback_message = f"as near the object as it gets: {clearance:.2f} m"
+                return Status.SUCCESS
             return self.fail(
                 keys.FailureReason.SETPOINT_BLOCKED, f"blocked {out.distance:.2f} m from the object"
             )

@@ -338,8 +338,8 @@ def segment(
         pts = frame.centre(mr + window.rows.start, mc + window.cols.start)
         corners, _, _ = _frame_extent(pts, axis)
         k = int(np.argmax(np.where(mask, dist, -1)))
-        best = np.unravel_index(k, mask.shape)
-        inside = frame.centre(best[0] + window.rows.start, best[1] + window.cols.start)[0]
+        br, bc = (int(v) for v in np.unravel_index(k, mask.shape))
+        inside = frame.centre(br + window.rows.start, bc + window.cols.start)[0]
         regions.append(
             Region(
                 rid,

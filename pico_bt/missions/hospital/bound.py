@@ -134,8 +134,8 @@ def _course_tour_lower_bound(world: WorldMap, resolution: float) -> tuple[float,
     cells = [grid.cell(float(p[0]), float(p[1])) for p in points]
     dist = np.zeros((len(points), len(points)))
     for i, p in enumerate(points):
-        d = distances_from(grid, float(p[0]), float(p[1]))
-        dist[i] = [d[r, c] for r, c in cells]
+        far = distances_from(grid, float(p[0]), float(p[1]))
+        dist[i] = [far[r, c] for r, c in cells]
     dist = np.minimum(dist, dist.T)
     n = len(rooms)
     of_room = [[k + 1 for k, (i, _) in enumerate(cands) if i == j] for j in range(n)]

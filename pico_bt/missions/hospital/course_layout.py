@@ -327,7 +327,7 @@ def _loop_doors(rng: np.random.Generator, lay: Layout, n: int) -> None:
             shared = _shared(sa, sb)
             if shared is not None and shared[3] - shared[2] >= MIN_SHARED_WALL_MM:
                 pairs.append((a, b, shared))
-    rng.shuffle(pairs)  # type: ignore[arg-type]
+    rng.shuffle(pairs)
     for a, b, shared in pairs[:n]:
         # keep off the other openings on the same line (each keeps its jambs)
         lo, hi = shared[2], shared[3]
