@@ -158,7 +158,9 @@ def _hallway(rng: np.random.Generator) -> Layout:
     if lay.shape != "straight":
         arm = _draw_mm(rng, *SECOND_ARM_MM)
         north = bool(rng.random() < 0.5)
-        x0 = length - w if lay.shape == "L" else _draw_mm(rng, 4000, length - w - 3000)
+        # the T's branch leaves 4 m or more from the parking wall and 3 m from the end (or
+        # as near as a short arm allows)
+        x0 = length - w if lay.shape == "L" else _draw_mm(rng, 4000, max(4000, length - w - 3000))
         y0, y1 = (hw, hw + arm) if north else (-hw - arm, -hw)
         lay.spaces.append(Space(x0, y0, x0 + w, y1, "arm"))
         lay.joins.append(("h", hw if north else -hw, x0, x0 + w))
