@@ -85,6 +85,29 @@ def object_clearance(world: WorldMap, x: float, y: float) -> float | None:
     return best
 
 
+# m: wall pieces this close to the annotated parking wall's line are its faces (a heightmap
+# draws the wall a few pixels thick: PICO touches its face, not the line through it)
+PARKING_FACE_M = 0.12
+
+
+def _parking_faces(world: WorldMap, seg: FloatArray) -> FloatArray:
+    """The world's wall pieces along the annotated parking wall ``seg`` ``(1, 4)``, or
+    ``seg`` itself when there are none."""
+    a, b = seg[0, 0:2], seg[0, 2:4]
+    length = float(np.hypot(*(b - a)))
+    if length <= 0 or not len(world.walls):
+        return seg
+    u = (b - a) / length
+    n = np.array([-u[1], u[0]])
+    w = np.asarray(world.walls, dtype=float).reshape(-1, 4)
+    ends = np.vstack([w[:, 0:2], w[:, 2:4]]) - a
+    off = np.abs(ends @ n).reshape(2, -1).max(axis=0)
+    along = (ends @ u).reshape(2, -1)
+    inside = (along.max(axis=0) >= -PARKING_FACE_M) & (along.min(axis=0) <= length + PARKING_FACE_M)
+    faces = w[(off <= PARKING_FACE_M) & inside]
+    return faces if len(faces) else seg
+
+
 def score_hospital(
     world: WorldMap,
     model: WorldModel | None,
@@ -100,7 +123,10 @@ def score_hospital(
     if t_park is not None and wall is not None and len(traj):
         x, y, yaw = _pose_at(traj, t_park)
         seg = np.array([[*wall[0], *wall[1]]], dtype=float)
-        clearance = float(point_segment_distance(np.array([x, y]), seg)[0]) - ROBOT_RADIUS
+        clearance = (
+            float(point_segment_distance(np.array([x, y]), _parking_faces(world, seg)).min())
+            - ROBOT_RADIUS
+        )
         a, b = np.asarray(wall[0], float), np.asarray(wall[1], float)
         d = b - a
         t = float(np.clip((np.array([x, y]) - a) @ d / float(d @ d), 0.0, 1.0))
