@@ -5,7 +5,7 @@ description: >-
   bay off its north-east end with a room behind it, cabinets along the walls; the object
   is in the middle room, two doors from the start.
 mission: hospital
-emc_json: ../../../../shared/data/emc/finalmap.json
+emc_json: finalmap.json  # the test copies it here from ../shared/data/emc
 start: {x: 3.5, y: 0.6, yaw: 1.5708}
 objects:
   - name: object

@@ -5,7 +5,7 @@ description: >-
   into the bay, a wall stub partly across the hallway, cabinets and tilted boxes; the
   object is in the large room.
 mission: hospital
-image: ../../../../shared/data/emc/Hospital.png
+image: Hospital.png  # the test copies it here from ../shared/data/emc
 start: {x: -0.9, y: -3.35, yaw: 0.0}
 objects:
   - name: object
