@@ -333,7 +333,7 @@ class StandNextToObject(_ObjectLooker):
         # no closer for a while, the safety layer's pauses included (they keep the stall
         # timer of a move from running): as near as it gets, or blocked
         if self.stalled(left) or self.now - self.best_at > STAND_PATIENCE_S:
-            if clearance <= AS_NEAR_AS_IT_GETS_M:
+            if MIN_CLEARANCE <= clearance <= AS_NEAR_AS_IT_GETS_M:
                 self.halt()
                 self.feedback_message = f"as near the object as it gets: {clearance:.2f} m"
                 return Status.SUCCESS
