@@ -30,7 +30,6 @@ from pydantic import Field
 from pico_bt.control.drive import Pose2D
 from pico_bt.control.grid_paths import (
     CostField,
-    GridPlannerParams,
     cost_field,
     path_blocked,
     waypoints,
@@ -183,38 +182,14 @@ class FrontierPlan:
     facing: float | None  # rad, the heading at the goal that looks at the frontier
 
 
-# the planner first keeps the team's 0.15 m from walls (the disc, 0.15 m and a cell's
-# rounding); where that leaves no way (a door under 0.8 m), the disc and a margin only
-KEEP_CLEAR = GridPlannerParams(min_clearance=ROBOT_RADIUS + 0.18)
-SQUEEZE = GridPlannerParams()
-TIERS = (KEEP_CLEAR, SQUEEZE)
-
-
 def _grid_and_field(
-    behaviour: PicoBehaviour, pose: Pose2D, params: GridPlannerParams = SQUEEZE
+    behaviour: PicoBehaviour, pose: Pose2D
 ) -> tuple[OccupancyMap, np.ndarray, CostField | None]:
     grid: OccupancyMap = behaviour._read(keys.OCCUPANCY)
     st = grid.states()
     window = known_window(st, margin=4)
-    field = cost_field(st, grid.frame, window, np.array([pose.x, pose.y]), params)
+    field = cost_field(st, grid.frame, window, np.array([pose.x, pose.y]))
     return grid, st, field
-
-
-def _frontier_plan(
-    behaviour: PicoBehaviour, pose: Pose2D, given_up: list[Any], min_cells: int
-) -> tuple[bool, FrontierPlan | None]:
-    """(a drivable cell was near PICO, the plan to the nearest frontier) keeping clear of
-    walls when that reaches one, else squeezing through the narrow doors."""
-    near = False
-    for params in TIERS:
-        grid, st, field = _grid_and_field(behaviour, pose, params)
-        if field is None:
-            continue
-        near = True
-        plan = plan_to_frontier(grid, st, field, given_up, behaviour.now, min_cells)
-        if plan is not None:
-            return True, plan
-    return near, None
 
 
 def plan_to_frontier(
@@ -329,15 +304,16 @@ class IsExplored(PicoBehaviour):
         if pose is None or self._read(keys.OCCUPANCY) is None:
             self.feedback_message = "no pose or grid yet"
             return Status.FAILURE
+        grid, st, field = _grid_and_field(self, pose)
+        if field is None:
+            self.bb.set(keys.FRONTIER_PLAN, None)
+            self.feedback_message = "no drivable cell near PICO: cannot tell"
+            return Status.FAILURE
         given_up = [] if self.params.strict else list(self._read(keys.GIVEN_UP) or [])
         min_cells = self.params.min_frontier_cells
         if self.params.strict:  # a pocket behind a cabinet is not a room left unseen
             min_cells = max(min_cells, STRICT_MIN_CELLS)
-        near, plan = _frontier_plan(self, pose, given_up, min_cells)
-        if not near:
-            self.bb.set(keys.FRONTIER_PLAN, None)
-            self.feedback_message = "no drivable cell near PICO: cannot tell"
-            return Status.FAILURE
+        plan = plan_to_frontier(grid, st, field, given_up, self.now, min_cells)
         self.bb.set(keys.FRONTIER_PLAN, plan)
         if plan is None:
             self.feedback_message = "explored: no reachable frontier left"
@@ -399,10 +375,12 @@ class PlanToFrontier(PicoBehaviour):
         self._forget_seen(grid_now.states())
         for _ in range(GIVE_UP_AFTER + 1):
             if plan is None or plan.time != self.now:
-                cells = OccupancyParams().min_frontier_cells
-                near, plan = _frontier_plan(self, pose, given_up, cells)
-                if not near:
+                grid, st, field = _grid_and_field(self, pose)
+                if field is None:
                     return self._fail("no drivable cell near PICO")
+                plan = plan_to_frontier(
+                    grid, st, field, given_up, self.now, OccupancyParams().min_frontier_cells
+                )
             if plan is None:
                 self.bb.set(keys.FRONTIER_PLAN, None)
                 return self._fail("no reachable frontier left")

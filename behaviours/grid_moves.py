@@ -25,7 +25,7 @@ from pico_bt.mapping.rooms import Rectangle
 from pico_bt.mapping.world_model import WorldModel
 
 from .base import BehaviourParams, PicoBehaviour
-from .frontiers import TIERS, _grid_and_field
+from .frontiers import _grid_and_field
 from .motion import TimedMove
 
 
@@ -97,22 +97,21 @@ class PlanPathTo(PicoBehaviour):
             goal = np.asarray(room.view, dtype=float)
             self.bb.set(keys.SEARCH_ROOM, target)
             what = f"room {room.name}"
-        # keeping clear of walls when that reaches the goal, else through the narrow doors
-        for params in TIERS:
-            grid, st, field = _grid_and_field(self, pose, params)
-            if field is None:
-                continue
-            cell = field.cell_of(goal)
-            if cell is None:
-                return self._fail(f"{what} is off the grid")
-            # the drivable cell nearest the goal that can be reached
-            cand = np.argwhere(np.isfinite(field.cost))
-            d = np.hypot(cand[:, 0] - cell[0], cand[:, 1] - cell[1])
-            k = int(np.argmin(d))
-            if d[k] * grid.frame.resolution <= GOAL_REACH_M:
-                break
-        else:
-            return self._fail(f"{what} cannot be reached from here")
+        grid, st, field = _grid_and_field(self, pose)
+        if field is None:
+            return self._fail("no drivable cell near PICO")
+        cell = field.cell_of(goal)
+        if cell is None:
+            return self._fail(f"{what} is off the grid")
+        # the drivable cell nearest the goal that can be reached
+        ok = np.isfinite(field.cost)
+        cand = np.argwhere(ok)
+        if len(cand) == 0:
+            return self._fail(f"nowhere to go from here to {what}")
+        d = np.hypot(cand[:, 0] - cell[0], cand[:, 1] - cell[1])
+        k = int(np.argmin(d))
+        if d[k] * grid.frame.resolution > 1.0:
+            return self._fail(f"{what} cannot be reached")
         wps = waypoints(field, (int(cand[k, 0]), int(cand[k, 1])))
         if len(wps) == 0:
             wps = field.world(np.array([cand[k, 0]]), np.array([cand[k, 1]]))
@@ -123,7 +122,6 @@ class PlanPathTo(PicoBehaviour):
         return Status.SUCCESS
 
 
-GOAL_REACH_M = 1.0  # m: a goal this far from every reachable cell cannot be reached
 # m: backed off once this close to the distance asked (the drive slows in its last cm)
 BACKED_OFF_M = 0.05
 
