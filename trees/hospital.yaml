@@ -20,7 +20,6 @@ root:
     children:
       - {type: Localise, name: Localise}
       - {type: TrackRoom, name: Track the room}
-      - {type: MapOccupancy, name: Map what the laser sees}
       - type: Sequence
         name: Hospital
         memory: true

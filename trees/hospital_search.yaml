@@ -20,7 +20,6 @@ root:
     children:
       - {type: Localise, name: Localise on the saved walls, mapping: false}
       - {type: TrackRoom, name: Track the room}
-      - {type: MapOccupancy, name: Map what the laser sees}
       - type: Sequence
         name: Search
         memory: true

@@ -1,6 +1,6 @@
 """World-model behaviours and the door stack's depth-first order.
 
-The depth-first test runs the real ``trees/hospital/explore_door_stack.yaml`` with scripted
+The depth-first test runs the real ``trees/hospital/explore.yaml`` with scripted
 stand-ins for the moves (they move PICO in the world model and add the doors a scripted
 hospital has), so it checks the tree's logic: nested rooms before siblings, never a room
 twice, backing out through the entrance.
@@ -319,10 +319,10 @@ def scripted_registry(**overrides: type) -> Registry:
 
 
 def run_visits(registry: Registry) -> tuple[LocalisedBoard, list[Any]]:
-    """Run explore_door_stack.yaml: the corridor (scripted) leaves PICO at its end, then the doors."""
+    """Run explore.yaml: the corridor (scripted) leaves PICO at its end, then the doors."""
     log.clear()
     board = LocalisedBoard(odom_pose=(10.5, 0.0, 0.0))
-    loaded = load_tree(PROJECT / "trees" / "hospital" / "explore_door_stack.yaml", registry)
+    loaded = load_tree(PROJECT / "trees" / "hospital" / "explore.yaml", registry)
     return board, tick_n(loaded.root, board, 400, move=False)
 
 

@@ -18,7 +18,9 @@ import pytest
 from pico_bt.missions.generated import generate_map
 from pico_bt.worlds.generation import write_map
 
-from .test_hospital import assert_whole_mission, run
+from .test_hospital import PROJECT, assert_whole_mission, run
+
+GRID_TREE = PROJECT / "trees" / "hospital_grid.yaml"
 
 EMC = Path(__file__).resolve().parent / "emc"
 SHARED = Path(__file__).resolve().parents[3] / "shared" / "data" / "emc"
@@ -42,7 +44,11 @@ def _beside_its_map(tmp_path: Path, sidecar: str, data: str) -> Path:
 
 @needs_shared
 def test_the_emc_2019_json_hospital_end_to_end(tmp_path: Path) -> None:
-    s = run(tmp_path / "run", map_path=_beside_its_map(tmp_path, "finalmap.yaml", "finalmap.json"))
+    s = run(
+        tmp_path / "run",
+        tree=GRID_TREE,
+        map_path=_beside_its_map(tmp_path, "finalmap.yaml", "finalmap.json"),
+    )
     assert_whole_mission(s)
 
 
@@ -63,4 +69,6 @@ def test_the_emc_2019_heightmap_hospital_end_to_end(tmp_path: Path) -> None:
 @pytest.mark.parametrize(("seed", "profile"), COURSE_SAMPLE)
 def test_course_style_hospitals(tmp_path: Path, seed: int, profile: str) -> None:
     map_path = write_map(generate_map("hospital", seed, "course"), tmp_path / f"h{seed}.yaml")
-    assert_whole_mission(run(tmp_path / "run", map_path=map_path, seed=seed, profile=profile))
+    assert_whole_mission(
+        run(tmp_path / "run", tree=GRID_TREE, map_path=map_path, seed=seed, profile=profile)
+    )

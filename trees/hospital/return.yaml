@@ -1,47 +1,28 @@
 # yaml-language-server: $schema=../tree.schema.json
 description: >-
-  High state RETURN_TO_INIT: drive on the occupancy grid (around the clutter) to the point
-  1 m before the parking wall on the hallway's centre line, facing it, re-planning when
-  blocked; park backwards against the parking wall and save the world model (the end of
-  phase 1).
+  High state RETURN_TO_INIT: back out to the hallway if needed, drive to the start (exploring
+  any door seen on the way back), park backwards against the parking wall and save the world
+  model (the end of phase 1).
 root:
   type: Sequence
   name: Return to the start and park
   memory: true
   children:
     - type: Retry
-      name: Re-plan when blocked
-      num_failures: 5
+      name: Back out to the hallway
+      num_failures: 6
       child:
         type: Selector
-        name: Drive or recover
+        name: In the hallway
         memory: true
         children:
+          - {type: IsInHallway, name: "In the hallway?"}
           - type: Sequence
-            name: To the parking approach
+            name: Back out one room
             memory: true
             children:
-              - {type: PlanPathTo, name: Plan to the parking approach, to: parking_approach}
-              - {type: FollowPath, name: Drive to the parking approach}
-          - type: SuccessIsFailure
-            name: Then plan again
-            child:
-              type: Selector
-              name: Recover
-              memory: true
-              children:
-                - type: Sequence
-                  name: Back off when wedged
-                  memory: true
-                  children:
-                    - {type: HasFailedBecause, name: "Blocked?", reasons: [setpoint_blocked]}
-                    - {type: BackOff, name: Back off from the nearest thing}
-                - type: Sequence
-                  name: Re-localise
-                  memory: true
-                  children:
-                    - {type: HasFailedBecause, name: "Pose lost?", reasons: [pose_lost]}
-                    - {type: Relocalise, name: Re-localise}
-                - {type: HasFailedBecause, name: "Clutter on the path?", reasons: [path_blocked]}
+              - include: exit_to_previous_room.yaml
+              - {type: IsInHallway, name: "Now in the hallway?"}
+    - include: go_to_start.yaml
     - include: park.yaml
     - {type: SaveWorldModel, name: Save the world model at the end of phase 1}

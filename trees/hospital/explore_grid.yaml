@@ -1,0 +1,32 @@
+# yaml-language-server: $schema=../tree.schema.json
+description: >-
+  High state EXPLORE_HOSPITAL: start the world model and measure the hallway at the start,
+  explore the building on the occupancy grid until no reachable frontier is left (every
+  room, bay and arm of the hallway seen, clutter and all), give the frontiers given up one
+  more chance, and only then put the rooms, bays and doorways in the world model (each room
+  once, however many doors lead into it) and save it; a room never seen fails the phase.
+root:
+  type: Sequence
+  name: Explore the hospital
+  memory: true
+  children:
+    - {type: StartWorldModel, name: Start the world model}
+    - type: Retry
+      name: Measure it from the next scans if this one does not show both walls
+      num_failures: 5
+      child: {type: MeasureHallway, name: Measure the hallway}
+    - include: explore_frontiers.yaml
+    - type: Selector
+      name: Seen everything, or try the given-up frontiers again
+      memory: true
+      children:
+        - {type: IsExplored, name: "Nothing left unseen, given-up frontiers included?", strict: true}
+        - type: Sequence
+          name: Try the given-up frontiers again
+          memory: true
+          children:
+            - {type: ForgiveFrontiers, name: Forgive the given-up frontiers}
+            - include: explore_frontiers.yaml
+            - {type: IsExplored, name: "Nothing left unseen now?", strict: true}
+    - {type: SegmentRooms, name: Put the rooms and doorways in the world model}
+    - {type: SaveWorldModel, name: Save the world model after exploring}
