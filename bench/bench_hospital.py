@@ -68,9 +68,9 @@ class Result:
     result: str
 
 
-def run_once(world: WorldMap, profile: str, seed: int) -> Result:
+def run_once(world: WorldMap, profile: str, seed: int, tree: Path = TREE) -> Result:
     py_trees.blackboard.Blackboard.clear()
-    loaded = load_tree(TREE, default_registry())
+    loaded = load_tree(tree, default_registry())
     io = SimIO(world, profile=profile, seed=seed)
     runner = MissionRunner(loaded.root, io, time_limit_s=TIME_LIMIT_S, seed=seed)
     with tempfile.TemporaryDirectory() as out:
@@ -99,6 +99,46 @@ def run_once(world: WorldMap, profile: str, seed: int) -> Result:
     )
 
 
+def _report(label: str, r: Result, ratio: float) -> str:
+    f = r.fields
+    return (
+        f"  {label}: {'ok  ' if r.ok else 'FAIL'} rooms {f['rooms_found']}/{f['rooms_total']} "
+        f"parked {f['parked']} object {f['object_found']} collisions {r.collisions} "
+        f"clearance {r.clearance:.3f} m sim {r.sim_s:5.1f} s exploration x{ratio:.2f} the bound"
+        + ("" if r.ok else f"  | {r.result}")
+    )
+
+
+def _sweep(name: str, maps: list[tuple[str, WorldMap, int]], profile: str, tree: Path) -> None:
+    """Run every (label, map, seed) and print one line each and a total."""
+    passed, collisions, clearances, ratios = 0, 0, [], []
+    failures: list[str] = []
+    for label, g, seed in maps:
+        r = run_once(g, profile, seed, tree)
+        _, gb = hospital_tour_lower_bound(g, resolution=0.05)
+        ratio = (r.parked_at / gb) if r.parked_at is not None else float("nan")
+        passed += r.ok
+        collisions += r.collisions
+        clearances.append(r.clearance)
+        ratios.append(ratio)
+        if not r.ok:
+            failures.append(f"{label}: {r.result}")
+        print(_report(label, r, ratio), flush=True)
+    finite = [x for x in ratios if x == x]
+    print(
+        f"{name}: {passed}/{len(maps)} succeeded ({100.0 * passed / max(len(maps), 1):.1f} %), "
+        f"{collisions} collisions, smallest clearance {min(clearances):.3f} m, "
+        f"exploration / lower bound median "
+        f"{statistics.median(finite) if finite else float('nan'):.2f} "
+        f"max {max(finite) if finite else float('nan'):.2f}"
+    )
+    for line in failures:
+        print(f"  failed: {line}")
+
+
+BUNDLED = ("hospital_small", "hospital_chain", "hospital_large")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=(__doc__ or "").splitlines()[0])
     ap.add_argument("--seeds", type=int, default=3, help="simulator seeds on the default map")
@@ -106,7 +146,15 @@ def main() -> None:
     ap.add_argument("--first-seed", type=int, default=0, help="the first generated seed")
     ap.add_argument("--style", default="default", help="map style: default | course")
     ap.add_argument("--profile", default="realistic")
+    ap.add_argument("--tree", type=Path, default=TREE, help="the tree (trees/hospital.yaml)")
+    ap.add_argument(
+        "--bundled", action="store_true", help="also the other bundled layouts (seed 0)"
+    )
+    ap.add_argument(
+        "--maps", type=Path, nargs="*", default=[], help="also these map files (seed 0)"
+    )
     args = ap.parse_args()
+    print(f"tree {args.tree}, profile {args.profile}")
 
     world = load_map(PROJECT / "maps" / "hospital.yaml")
     length, bound_s = hospital_tour_lower_bound(world)
@@ -115,7 +163,7 @@ def main() -> None:
     cpu_factors: list[float] = []
     ratios: list[float] = []
     for seed in range(args.seeds):
-        r = run_once(world, args.profile, seed)
+        r = run_once(world, args.profile, seed, args.tree)
         factor, cpu_factor = r.sim_s / r.wall_s, r.sim_s / r.cpu_s
         ratio = (r.parked_at / bound_s) if r.parked_at is not None else float("nan")
         factors.append(factor)
@@ -126,52 +174,36 @@ def main() -> None:
             f"  {args.profile} seed {seed}: {'ok  ' if r.ok else 'FAIL'} sim {r.sim_s:6.1f} s "
             f"wall {r.wall_s:5.2f} s (x{factor:3.0f})  cpu {r.cpu_s:5.2f} s (x{cpu_factor:3.0f})  "
             f"parked at {parked} (x{ratio:.2f} the bound)  min clearance {r.clearance:.3f} m"
+            + ("" if r.ok else f"  | {r.result}"),
+            flush=True,
         )
     if args.seeds:
         print(
             f"default map: median real-time factor x{statistics.median(factors):.0f} wall, "
             f"x{statistics.median(cpu_factors):.0f} cpu (target >= 50), "
             f"median exploration time / lower bound {statistics.median(ratios):.2f} "
-            "(target <= 2.0)"
+            "(target <= 1.5)"
         )
-
+    files = [(p.name, load_map(p), 0) for p in args.maps]
+    if args.bundled:
+        files = [(n, load_map(PROJECT / "maps" / f"{n}.yaml"), 0) for n in BUNDLED] + files
+    if files:
+        _sweep("map files", files, args.profile, args.tree)
     if args.generated:
-        passed, collisions, clearances, gen_ratios = 0, 0, [], []
-        failures: list[str] = []
         seeds = range(args.first_seed, args.first_seed + args.generated)
         with tempfile.TemporaryDirectory() as tmp:
+            maps = []
             for seed in seeds:
                 path = write_map(
                     generate_map("hospital", seed, args.style), Path(tmp) / f"hospital-{seed}.yaml"
                 )
-                g = load_map(path)
-                r = run_once(g, args.profile, seed)
-                _, gb = hospital_tour_lower_bound(g, resolution=0.05)
-                ratio = (r.parked_at / gb) if r.parked_at is not None else float("nan")
-                passed += r.ok
-                collisions += r.collisions
-                clearances.append(r.clearance)
-                gen_ratios.append(ratio)
-                if not r.ok:
-                    failures.append(f"{seed}: {r.result}")
-                f = r.fields
-                print(
-                    f"  generated {seed:2d}: {'ok  ' if r.ok else 'FAIL'} rooms {f['rooms_found']}/{f['rooms_total']} "
-                    f"parked {f['parked']} object {f['object_found']} collisions {r.collisions} "
-                    f"clearance {r.clearance:.3f} m sim {r.sim_s:5.1f} s exploration x{ratio:.2f} the bound"
-                    + ("" if r.ok else f"  | {r.result}")
-                )
-        finite = [x for x in gen_ratios if x == x]
-        print(
-            f"generated ({args.style}, {args.profile}, seeds {seeds.start}-{seeds.stop - 1}): "
-            f"{passed}/{args.generated} succeeded ({100.0 * passed / args.generated:.1f} %), "
-            f"{collisions} collisions, smallest clearance {min(clearances):.3f} m, "
-            f"exploration / lower bound median "
-            f"{statistics.median(finite) if finite else float('nan'):.2f} "
-            f"max {max(finite) if finite else float('nan'):.2f}"
-        )
-        for line in failures:
-            print(f"  failed: seed {line}")
+                maps.append((f"generated {seed}", load_map(path), seed))
+            _sweep(
+                f"generated ({args.style}, {args.profile}, seeds {seeds.start}-{seeds.stop - 1})",
+                maps,
+                args.profile,
+                args.tree,
+            )
 
 
 if __name__ == "__main__":

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from pico_bt.control.paths import GRID_RESOLUTION, distances_from, free_grid
+from pico_bt.control.paths import GRID_RESOLUTION, FreeGrid, distances_from, free_grid
 from pico_bt.core.io import MAX_TRANSLATION, ROBOT_RADIUS, FloatArray
 from pico_bt.worlds.maps import WorldMap
 
@@ -118,6 +118,29 @@ def _has_loops_or_many_rooms(world: WorldMap) -> bool:
     return len(rooms) > BRUTE_FORCE_ROOMS or len(doors) > len(rooms)
 
 
+SNAP_M = 0.5  # m: a candidate point under clutter moves at most this far to free space
+
+
+def _snap(grid: FreeGrid, p: FloatArray) -> FloatArray | None:
+    """``p``, or the nearest free cell centre within ``SNAP_M`` (None: none)."""
+    r, c = grid.cell(float(p[0]), float(p[1]))
+    rows, cols = grid.free.shape
+    if 0 <= r < rows and 0 <= c < cols and grid.free[r, c]:
+        return p
+    k = int(math.ceil(SNAP_M / grid.resolution))
+    r0, c0 = max(r - k, 0), max(c - k, 0)
+    patch = grid.free[r0 : r + k + 1, c0 : c + k + 1]
+    cand = np.argwhere(patch)
+    if len(cand) == 0:
+        return None
+    d = np.hypot(cand[:, 0] + r0 - r, cand[:, 1] + c0 - c)
+    j = int(np.argmin(d))
+    if d[j] * grid.resolution > SNAP_M:
+        return None
+    rr, cc = int(cand[j, 0]) + r0, int(cand[j, 1]) + c0
+    return grid.origin + grid.resolution * np.array([cc, rr], dtype=float)
+
+
 def _course_tour_lower_bound(world: WorldMap, resolution: float) -> tuple[float, float]:
     """The shortest closed tour from the start that enters every room through any of its
     doorways (a room of a loop, or a bay, may be entered by any): the point
@@ -130,6 +153,10 @@ def _course_tour_lower_bound(world: WorldMap, resolution: float) -> tuple[float,
         for d in r.doors:
             cands.append((i, _inside(d, r.polygon)))
     grid = free_grid(world, resolution)
+    # a doorway's inside point under clutter (a cabinet beside a bay's open side) moves to
+    # the nearest free cell; one with none near is no candidate
+    snapped = [(i, _snap(grid, p)) for i, p in cands]
+    cands = [(i, p) for i, p in snapped if p is not None]
     points = [np.array([world.start.x, world.start.y])] + [p for _, p in cands]
     cells = [grid.cell(float(p[0]), float(p[1])) for p in points]
     dist = np.zeros((len(points), len(points)))
