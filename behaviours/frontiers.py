@@ -26,21 +26,18 @@ from typing import Any
 import numpy as np
 from py_trees.common import Access, Status
 from pydantic import Field
-from scipy import ndimage
 
 from pico_bt.control.drive import Pose2D
 from pico_bt.control.grid_paths import (
     CostField,
     cost_field,
     path_blocked,
-    path_with_clearance,
+    waypoints,
 )
 from pico_bt.control.planning import Route
-from pico_bt.control.tracking import PathTrack, TrackParams, track_path
 from pico_bt.core import keys
 from pico_bt.core.geometry import wrap_angle
 from pico_bt.core.io import ROBOT_RADIUS
-from pico_bt.core.scan import supported_mask
 from pico_bt.mapping.occupancy import (
     FREE,
     OCCUPIED,
@@ -80,8 +77,6 @@ STRICT_MIN_CELLS = 40
 GIVE_UP_RADIUS = 0.6  # m: frontier cells this close to a given-up goal are ignored
 SEEN_SHARE = 0.8  # of a frontier's cells no longer frontier: it has been seen
 CHECK_EVERY_S = 0.5  # s between FollowPath's checks of the grid
-# m: the last stretch of a path is driven to its end point and heading (FollowRoute's way)
-FINAL_APPROACH_M = 0.3
 # m: the rest of a route closer than this to an occupied cell is blocked (the disc, and a
 # little less than the planner's margin, so that the cells of a wall along the path do not
 # block it again and again)
@@ -180,7 +175,6 @@ class FrontierPlan:
 
     time: float
     route: tuple[tuple[float, float], ...]  # global waypoints, m
-    clearance: tuple[float, ...]  # m, the smallest on the way to each waypoint
     goal: tuple[float, float]  # the frontier cell looked at (global, m)
     cells: np.ndarray  # (K, 2) full-grid (row, col) of the frontier's cells
     frontiers: int  # reachable frontier groups left (this one included)
@@ -221,19 +215,13 @@ def plan_to_frontier(
             near |= np.hypot(*(xy - q).T) <= GIVE_UP_RADIUS
         dropped = np.unique(labels[rr[near], cc[near]])
         labels[np.isin(labels, dropped)] = 0
-    reach = field.drivable & np.isfinite(field.cost)
-    # only the free space PICO is in has frontiers worth a look: free cells seen through a
-    # pixel gap of a wall (outside the building, behind clutter) are another component
-    comp, _ = ndimage.label(sub == FREE, structure=np.ones((3, 3), dtype=bool))
-    mine = np.unique(comp[reach])
-    rr, cc = np.nonzero(labels)
-    foreign = np.unique(labels[rr, cc][~np.isin(comp[rr, cc], mine[mine > 0])])
-    if len(foreign):
-        labels[np.isin(labels, foreign)] = 0
+    from scipy import ndimage
+
     front = labels > 0
     if not front.any():
         return None
     dist, (ir, ic) = ndimage.distance_transform_edt(~front, return_indices=True)
+    reach = field.drivable & np.isfinite(field.cost)
     # the nearest frontier group by path cost (looked at from near any of its cells) ...
     near_any = reach & (dist * res <= VIEW_DISTANCE)
     if not near_any.any():
@@ -263,7 +251,6 @@ def plan_to_frontier(
         (2 * VIEW_DISTANCE, 0.0),
     ):
         view = reach & (d_mid <= d_max) & (field.clearance >= c_min)
-        view[view] = in_sight(sub, np.argwhere(view), (fr, fc))
         if view.any():
             break
     if not view.any():
@@ -271,10 +258,10 @@ def plan_to_frontier(
     cost = np.where(view, field.cost, np.inf)
     goal = np.unravel_index(int(np.argmin(cost)), cost.shape)
     full_r, full_c = field.window.to_full(cells_r, cells_c)
-    wps, clear = path_with_clearance(field, (int(goal[0]), int(goal[1])))
+    wps = waypoints(field, (int(goal[0]), int(goal[1])))
     g_xy = field.world(np.array([goal[0]]), np.array([goal[1]]))[0]
     if len(wps) == 0:
-        wps, clear = g_xy.reshape(1, 2), np.array([field.clearance[goal]])
+        wps = g_xy.reshape(1, 2)
     # face the frontier at the end: the laser sees 4 of the 2 pi rad around PICO
     f_xy = field.world(np.array([fr]), np.array([fc]))[0]
     look = f_xy - g_xy
@@ -284,26 +271,12 @@ def plan_to_frontier(
     return FrontierPlan(
         now,
         tuple((float(x), float(y)) for x, y in wps),
-        tuple(float(c) for c in clear),
         (float(f_xy[0]), float(f_xy[1])),
         np.column_stack([full_r, full_c]),
         int(len(reachable[reachable > 0])),
         float(cost[goal]),
         facing,
     )
-
-
-def in_sight(state: np.ndarray, cells: np.ndarray, target: tuple[int, int]) -> np.ndarray:
-    """Which of ``cells`` ``(M, 2)`` see ``target`` (no occupied cell on the straight line
-    between them, sampled every half cell): a view point behind a wall sees nothing."""
-    if len(cells) == 0:
-        return np.zeros(0, dtype=bool)
-    d = np.asarray(target, dtype=float) - cells
-    n = int(math.ceil(float(np.abs(d).max()) * 2)) + 1
-    t = np.linspace(0.0, 1.0, n)
-    r = np.rint(cells[:, 0:1] + t[None, :] * d[:, 0:1]).astype(np.int64)
-    c = np.rint(cells[:, 1:2] + t[None, :] * d[:, 1:2]).astype(np.int64)
-    return np.asarray(~(state[r, c] == OCCUPIED).any(axis=1))
 
 
 class IsExplored(PicoBehaviour):
@@ -426,7 +399,6 @@ class PlanToFrontier(PicoBehaviour):
                 plan.route,
                 plan.facing,
                 f"to the frontier at ({plan.goal[0]:.1f}, {plan.goal[1]:.1f})",
-                clearance=plan.clearance,
             ),
         )
         self.feedback_message = (
@@ -436,13 +408,9 @@ class PlanToFrontier(PicoBehaviour):
 
 
 class FollowPath(FollowRoute):
-    """Drive a path planned on the grid closely (``pico_bt.control.tracking``: on the path,
-    centred between the jambs the laser shows, slower in narrow stretches and sharp turns),
-    then take up the route's final heading at its end as ``FollowRoute`` does. Fails with
-    ``PATH_BLOCKED`` when clutter seen since lies on the rest of the path (the recovery
-    re-plans) and with ``SETPOINT_BLOCKED`` when the distance to go has not shrunk for
-    ``PROGRESS_S``; with ``until_seen`` it succeeds once the frontier it drives to
-    (``/frontier_plan``) has been seen.
+    """``FollowRoute`` on a path planned on the grid: fails with ``PATH_BLOCKED`` when clutter
+    seen since lies on the rest of the route; with ``until_seen`` it succeeds once the
+    frontier it drives to (``/frontier_plan``) has been seen.
 
     Blackboard (besides ``FollowRoute``'s): ``/occupancy`` (r), ``/frontier_plan`` (r).
     """
@@ -454,8 +422,6 @@ class FollowPath(FollowRoute):
         super().__init__(name, params)
         self.bb.register_key(keys.OCCUPANCY, access=Access.READ)
         self.bb.register_key(keys.FRONTIER_PLAN, access=Access.READ)
-        self.track: PathTrack | None = None
-        self.s = 0.0
 
     def initialise(self) -> None:
         super().initialise()
@@ -465,28 +431,13 @@ class FollowPath(FollowRoute):
         )
         self.best_left = math.inf
         self.best_at = self.now
-        self.s = 0.0
-        self.track = None
-        pose, route = self.pose, self.route
-        if pose is not None and route is not None:
-            pts = np.vstack([[pose.x, pose.y], np.asarray(route.waypoints, dtype=float)])
-            clear = (
-                np.asarray(route.clearance, dtype=float) if route.clearance is not None else None
-            )
-            self.track = PathTrack.of(pts, clear)
-
-    def _left(self, here: np.ndarray) -> float:
-        """Metres still to go: along the path from the robot's projection, and onto it."""
-        if self.track is None:
-            return 0.0
-        q = self.track.point_at(self.s)
-        return self.track.length - self.s + float(np.hypot(*(here - q)))
 
     def _progress(self) -> Status | None:
-        pose = self.pose
-        if pose is None or self.track is None:
+        pose, route = self.pose, self.route
+        if pose is None or route is None:
             return None
-        left = self._left(np.array([pose.x, pose.y]))
+        here = np.array([pose.x, pose.y])
+        left = Route(tuple(route.waypoints[self.index :])).length_from(here)
         if left < self.best_left - PROGRESS_M:
             self.best_left, self.best_at = left, self.now
         if self.now - self.best_at > PROGRESS_S:
@@ -496,15 +447,10 @@ class FollowPath(FollowRoute):
             )
         return None
 
-    def _rest(self, here: np.ndarray) -> np.ndarray:
-        assert self.track is not None
-        ahead = self.track.points[self.track.cumulative > self.s]
-        return np.vstack([here, ahead]) if len(ahead) else here.reshape(1, 2)
-
     def _check(self) -> Status | None:
         grid: OccupancyMap | None = self._read(keys.OCCUPANCY)
         pose = self.pose
-        if grid is None or pose is None or self.track is None:
+        if grid is None or pose is None or self.route is None:
             return None
         st = grid.states()
         if self.plan is not None and len(self.plan.cells):
@@ -514,7 +460,8 @@ class FollowPath(FollowRoute):
                 self.halt()
                 self.feedback_message = "the frontier has been seen"
                 return Status.SUCCESS
-        if path_blocked(st, grid.frame, self._rest(np.array([pose.x, pose.y])), BLOCK_CLEARANCE):
+        rest = np.vstack([[pose.x, pose.y], np.asarray(self.route.waypoints[self.index :], float)])
+        if path_blocked(st, grid.frame, rest, BLOCK_CLEARANCE):
             return self.fail(keys.FailureReason.PATH_BLOCKED, "clutter on the way: re-plan")
         return None
 
@@ -527,35 +474,7 @@ class FollowPath(FollowRoute):
         status = self._progress()
         if status is not None:
             return status
-        route, pose, track = self.route, self.pose, self.track
-        if route is None or pose is None or track is None:
-            return super().update()
-        if self.pose_lost():
-            return self.fail(keys.FailureReason.POSE_LOST, "pose lost on the way")
-        if track.length - self.s <= FINAL_APPROACH_M:
-            # the end: to the last waypoint and its heading, as FollowRoute does
-            self.index = len(route.waypoints) - 1
-            return super().update()
-        pts = self.points
-        xy = pts.xy[supported_mask(pts)] if len(pts) else np.zeros((0, 2))
-        step = track_path(
-            track,
-            pose_tuple(pose),
-            self.s,
-            xy,
-            self.last_command,
-            self.period(),
-            TrackParams(max_speed=min(route.max_speed, TrackParams().max_speed)),
-            route.final_yaw,
-        )
-        self.s = step.s
-        self.command(step.command)
-        centred = "" if step.balance is None else f", centring {step.balance:+.2f} m"
-        self.feedback_message = (
-            f"{route.purpose}: {track.length - self.s:.2f} m to go, "
-            f"{step.cross_track:+.2f} m off the path{centred}"
-        )
-        return Status.RUNNING
+        return super().update()
 
 
 def frontier_cells_at(st: np.ndarray, r: np.ndarray, c: np.ndarray) -> int:

@@ -17,7 +17,7 @@ from py_trees.common import Access, Status
 from pydantic import Field
 
 from pico_bt.control.drive import Pose2D, Setpoint, drive_to_setpoint
-from pico_bt.control.grid_paths import path_with_clearance
+from pico_bt.control.grid_paths import waypoints
 from pico_bt.control.planning import Route
 from pico_bt.core import keys
 from pico_bt.core.geometry import wrap_angle
@@ -112,19 +112,11 @@ class PlanPathTo(PicoBehaviour):
         k = int(np.argmin(d))
         if d[k] * grid.frame.resolution > 1.0:
             return self._fail(f"{what} cannot be reached")
-        end = (int(cand[k, 0]), int(cand[k, 1]))
-        wps, clear = path_with_clearance(field, end)
+        wps = waypoints(field, (int(cand[k, 0]), int(cand[k, 1])))
         if len(wps) == 0:
-            wps = field.world(np.array([end[0]]), np.array([end[1]]))
-            clear = np.array([field.clearance[end]])
+            wps = field.world(np.array([cand[k, 0]]), np.array([cand[k, 1]]))
         self.bb.set(
-            keys.ROUTE,
-            Route(
-                tuple((float(x), float(y)) for x, y in wps),
-                yaw,
-                f"to {what}",
-                clearance=tuple(float(c) for c in clear),
-            ),
+            keys.ROUTE, Route(tuple((float(x), float(y)) for x, y in wps), yaw, f"to {what}")
         )
         self.feedback_message = f"planned to {what}: {len(wps)} waypoint(s)"
         return Status.SUCCESS

@@ -155,21 +155,6 @@ def _limit_rotation(previous: Command, va: float, dt: float, params: DriveParams
     return min(max(va, -params.max_va), params.max_va)
 
 
-def limit_command(
-    previous: Command,
-    vx: float,
-    vy: float,
-    va: float,
-    dt: float,
-    params: DriveParams = DriveParams(),
-) -> Command:
-    """A wanted velocity ``(vx, vy, va)`` (robot frame) within the acceleration limits from
-    ``previous`` and the base's limits (for controllers that plan their own velocity)."""
-    _check_dt(dt)
-    vx, vy = _limit_translation(previous, vx, vy, dt, params)
-    return Command(vx, vy, _limit_rotation(previous, va, dt, params))
-
-
 def _rotation_rate(error: float, dt: float, params: DriveParams) -> float:
     rate = approach_speed(
         abs(error), params.rotation_gain, params.max_angular_acceleration, dt, params.max_va

@@ -1,22 +1,13 @@
 """Paths on the occupancy grid: around everything the laser saw, through doors and bays.
 
-The clearance of a cell is its distance to the nearest occupied *or unknown* cell (the
-Euclidean distance transform), less half a cell: a wall's surface lies somewhere inside
-the cell its laser points fell in, half a cell nearer on average than its centre. The
-robot's centre may be where the clearance is at least ``min_clearance`` (the disc: the
-configuration space of a disc, as in ``pico_bt.control.paths``); unknown space is not
-driven into. The shortest path is Dijkstra's algorithm over the 8-connected grid of those
-cells (``scipy.sparse.csgraph``) on a clearance-weighted cost: each step's length times
-
-    1 + w_p ((c_p - c) / (c_p - c_min))^2      below ``preferred_clearance`` c_p,
-      + w_s (c_s - c) / (c_s - c_min)          and more below ``safe_clearance`` c_s
-
-(the disc plus the team's 0.15 m): a path keeps to the medial axis of every door and
-passage (the cost falls toward the middle), crosses a door square on (a slant passes
-nearer a jamb) and keeps the 0.15 m wherever the geometry has room for it, squeezing
-closer only where the passage is narrower. The path is then shortened to waypoints by
-line of sight (a straight stretch is kept while every cell under it is as clear as the
-path it replaces, up to ``preferred_clearance``).
+The robot's centre may be where the clearance to every occupied *or unknown* cell is at
+least ``min_clearance`` (the disc plus a margin: the configuration space of a disc, as in
+``pico_bt.control.paths``); unknown space is not driven into. The shortest path is
+Dijkstra's algorithm over the 8-connected grid of those cells (``scipy.sparse.csgraph``),
+with each step's length weighted up where the clearance is below ``preferred_clearance``,
+so paths keep to the middle of doors and passages and away from clutter. The path is
+then shortened to waypoints by line of sight (a straight stretch is kept while every cell
+under it is as clear as the path it replaces, up to ``preferred_clearance``).
 
 Pure functions on a window of the grid (``pico_bt.mapping.occupancy``); metres, global frame.
 """
@@ -38,15 +29,12 @@ _STEPS = [(-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1)]
 
 @dataclass(frozen=True)
 class GridPlannerParams:
-    # m: the disc itself: a 0.5 m door (the narrowest the rules allow) leaves 0.25 m at its
-    # middle, and the grid sees that within half a cell; the follower centres on the jambs
-    min_clearance: float = ROBOT_RADIUS
-    # m: the team's 0.15 m beyond the disc: below it a step costs much more ...
-    safe_clearance: float = ROBOT_RADIUS + 0.15
-    safe_weight: float = 10.0
-    # m: ... and below this a little more (the middle of a door is cheaper than its side)
-    preferred_clearance: float = ROBOT_RADIUS + 0.3
-    clearance_weight: float = 8.0
+    # m: the disc (0.2 m) and 0.035 m of margin: a 0.6 m passage leaves 0.3 m at its middle
+    min_clearance: float = ROBOT_RADIUS + 0.035
+    # m: below this clearance a step costs more (the safety distance beyond the disc) ...
+    preferred_clearance: float = ROBOT_RADIUS + 0.35
+    # ... up to (1 + this) times its length at min_clearance
+    clearance_weight: float = 4.0
     # m: a start this far from a drivable cell is still planned from (the nearest one)
     snap_distance: float = 0.5
 
@@ -75,21 +63,9 @@ class CostField:
 
 
 def clearance_of(state: np.ndarray, resolution: float) -> FloatArray:
-    """Estimated distance (m) from each cell's centre to the surface of the nearest
-    occupied or unknown cell (module docstring); 0 in those cells."""
+    """Distance (m) from each cell to the nearest occupied or unknown cell."""
     blocked = state != FREE
-    d = ndimage.distance_transform_edt(~blocked) * resolution
-    return np.asarray(np.maximum(d - 0.5 * resolution, 0.0))
-
-
-def step_penalty(clear: FloatArray, params: GridPlannerParams = GridPlannerParams()) -> FloatArray:
-    """The factor on a step's length at clearance ``clear`` (m; module docstring)."""
-    c = np.asarray(clear, dtype=float)
-    lo = params.min_clearance
-    pref, safe = params.preferred_clearance, params.safe_clearance
-    soft = np.clip((pref - c) / max(pref - lo, 1e-9), 0.0, 1.0) ** 2
-    hard = np.clip((safe - c) / max(safe - lo, 1e-9), 0.0, 1.0)
-    return np.asarray(1.0 + params.clearance_weight * soft + params.safe_weight * hard)
+    return np.asarray(ndimage.distance_transform_edt(~blocked) * resolution)
 
 
 def cost_field(
@@ -117,7 +93,8 @@ def cost_field(
     sr, sc = int(cand[k, 0]), int(cand[k, 1])
     index = np.full((h, w), -1, dtype=np.int64)
     index[drivable] = np.arange(int(drivable.sum()))
-    penalty = step_penalty(clear, params)
+    pref = params.preferred_clearance
+    penalty = 1.0 + params.clearance_weight * np.clip((pref - clear) / pref, 0.0, 1.0)
     src, dst, wt = [], [], []
     for dr, dc in _STEPS:
         a = drivable[max(0, -dr) : h - max(0, dr), max(0, -dc) : w - max(0, dc)]
@@ -198,26 +175,15 @@ def waypoints(
     field: CostField, goal: tuple[int, int], params: GridPlannerParams = GridPlannerParams()
 ) -> FloatArray:
     """The simplified path to ``goal`` as global waypoints ``(K, 2)`` (the start excluded)."""
-    return path_with_clearance(field, goal, params)[0]
-
-
-def path_with_clearance(
-    field: CostField, goal: tuple[int, int], params: GridPlannerParams = GridPlannerParams()
-) -> tuple[FloatArray, FloatArray]:
-    """The simplified path to ``goal``: global waypoints ``(K, 2)`` (the start excluded) and
-    the smallest clearance (m) along the way to each, from the start cell on ``(K,)``."""
     cells = simplify(field, path_to(field, goal), params)
     if len(cells) < 2:
-        if not cells:
-            return np.zeros((0, 2)), np.zeros(0)
-        c = field.clearance[cells[0]]
-        return field.world(np.array([cells[0][0]]), np.array([cells[0][1]])), np.array([c])
-    clear = []
-    for a, b in zip(cells[:-1], cells[1:], strict=True):
-        r, c = _line_cells(a, b)
-        clear.append(float(field.clearance[r, c].min()))
+        return (
+            np.zeros((0, 2))
+            if not cells
+            else field.world(np.array([cells[0][0]]), np.array([cells[0][1]]))
+        )
     rc = np.asarray(cells[1:])
-    return field.world(rc[:, 0], rc[:, 1]), np.asarray(clear)
+    return field.world(rc[:, 0], rc[:, 1])
 
 
 def path_blocked(

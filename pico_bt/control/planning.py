@@ -43,15 +43,10 @@ class Route:
     final_yaw: float | None = None
     purpose: str = ""
     max_speed: float = 0.5  # m/s
-    # m: the smallest clearance on the way to each waypoint (from where the route was
-    # planned), when the planner knows it (a path on the occupancy grid); None otherwise
-    clearance: tuple[float, ...] | None = None
 
     def __post_init__(self) -> None:
         if not self.waypoints:
             raise ValueError("a route needs at least one waypoint")
-        if self.clearance is not None and len(self.clearance) != len(self.waypoints):
-            raise ValueError("a route's clearance needs one value per waypoint")
 
     @property
     def goal(self) -> FloatArray:

@@ -138,13 +138,9 @@ def find_cuts(state: np.ndarray, frame: GridFrame, walls: FloatArray, axis: floa
             on = s[0]
             opened = None  # t where the free stretch begins
             hit = None
-            crossed = False
             for k, t in enumerate(steps):
                 if opened is None:
                     if on[k] != FREE and t <= CORNER_SKIP:
-                        if _wall_across(state, frame, p + t * out, n):
-                            crossed = True  # a wall across the line's end: a corner
-                            break
                         continue  # the rest of the wall past the line's end (or its edge)
                     if on[k] != FREE:
                         break  # a corner
@@ -159,8 +155,6 @@ def find_cuts(state: np.ndarray, frame: GridFrame, walls: FloatArray, axis: floa
                     if (ahead == OCCUPIED).any():
                         hit = t
                     break
-            if crossed:
-                continue
             # the wall ahead crosses the line (a bay's far side, an arm's end wall): an
             # opening only off a wall as long as a hallway's side; a short line (clutter,
             # a cabinet's front) pointing at a wall is no doorway
@@ -172,25 +166,6 @@ def find_cuts(state: np.ndarray, frame: GridFrame, walls: FloatArray, axis: floa
                 q = p + hit * out
                 cuts.append(Cut((float(a[0]), float(a[1])), (float(q[0]), float(q[1]))))
     return cuts
-
-
-# m off the line: occupied cells this far beside the cells past a wall line's end belong to
-# a wall across it (a corner or a T: a room's side wall ending on the hallway's wall), not
-# to the same wall going on a little past its fitted end (a thick wall is at most 0.1 m)
-ACROSS_PROBES = (0.15, 0.225, 0.3)
-
-
-def _wall_across(state: np.ndarray, frame: GridFrame, q: FloatArray, n: FloatArray) -> bool:
-    """Whether the occupied cell at ``q`` (past a wall line's end) is part of a wall across
-    the line: occupied cells beside it, ``ACROSS_PROBES`` off the line, on either side."""
-    offs = np.asarray(ACROSS_PROBES)
-    pts = np.vstack([q + np.outer(offs, n), q - np.outer(offs, n)])
-    rows, cols = frame.cells(pts)
-    inside = frame.inside(rows, cols)
-    occ = np.zeros(len(pts), dtype=bool)
-    occ[inside] = state[rows[inside], cols[inside]] == OCCUPIED
-    k = len(offs)
-    return bool(occ[:k].sum() >= 2 or occ[k:].sum() >= 2)
 
 
 def _collinear_hit(state: np.ndarray, frame: GridFrame, q: FloatArray, n: FloatArray) -> bool:
