@@ -31,6 +31,9 @@ CENTRING_TIME = 0.5  # s
 # enough (a 0.6 m door drawn with thick walls leaves 0.1 m and 0.14 m beside the disc)
 NARROW_BALANCE = 0.06
 NARROW_PASS_CLEARANCE = 0.08  # m: ... when the near wall is this clear of the disc
+# m: a repulsion that has not raised the clearance by this is making no progress (laser
+# noise is +-0.01 m)
+REPULSION_PROGRESS_M = 0.01
 
 
 class WallRepulsionParams(BehaviourParams):
@@ -51,6 +54,19 @@ class WallRepulsionParams(BehaviourParams):
         ge=0.0,
         description="centred (m): opposite clearance within this of the near one, do nothing",
     )
+    give_way_after_s: float = Field(
+        3.0,
+        gt=0.0,
+        description="s: a repulsion that has not raised the clearance for this long gives way "
+        "to the subtree (wedged: the velocity filter stops the side-drive), so that its own "
+        "progress check fails it and a recovery acts",
+    )
+    give_way_for_s: float = Field(
+        8.0,
+        gt=0.0,
+        description="s the subtree runs unrepulsed after giving way (longer than a move's "
+        "progress check, so that it can fail)",
+    )
 
 
 @dataclass(frozen=True)
@@ -60,6 +76,7 @@ class Repulsion:
     active: bool
     message: str
     command: Command | None = None
+    clearance: float = math.inf  # m: the closest supported point beyond the footprint
 
 
 def _side(y: float) -> str:
@@ -115,6 +132,7 @@ def assess_walls(points: ScanPoints, params: WallRepulsionParams, was_active: bo
             True,
             f"repulsing: wall {where} in front, turning {'left' if turn_left else 'right'}",
             Command(0.0, 0.0, va),
+            clearance,
         )
 
     away = -1.0 if lateral_offset > 0.0 else 1.0
@@ -133,7 +151,7 @@ def assess_walls(points: ScanPoints, params: WallRepulsionParams, was_active: bo
     else:
         speed = params.repulse_speed
         message = f"repulsing: wall {where}, side-driving {direction}"
-    return Repulsion(True, message, Command(0.0, away * speed, 0.0))
+    return Repulsion(True, message, Command(0.0, away * speed, 0.0), clearance)
 
 
 # The loader nests a safety layer per tree file, so each tick several decorators assess the
@@ -165,11 +183,19 @@ class WallRepulsion(py_trees.decorators.Decorator):
     narrow corridor, clearances within ``balance_tolerance_m``) it does nothing, as repulsing
     from one into the other is useless; off-centre there it side-drives toward the centre.
 
+    A repulsion that makes no progress (the clearance not up by ``REPULSION_PROGRESS_M`` for
+    ``give_way_after_s``: wedged where the velocity filter stops the side-drive) gives way:
+    the child runs for ``give_way_for_s`` as if the wall were not there (the velocity filter
+    still stops every motion into it), so that the child's own progress check fails it with
+    a ``FailureReason`` and the tree's recovery acts, instead of a stall the referee ends.
+    Without ``/time`` on the blackboard it never gives way.
+
     Blackboard:
 
     | key | type | unit | r/w |
     |---|---|---|---|
     | ``/points`` | ScanPoints | robot frame, m | r |
+    | ``/time`` | float | s | r |
     | ``/command`` | Command | m/s, rad/s | w (only while repulsing) |
     | ``/safety_active`` | bool | | w (every tick) |
 
@@ -186,11 +212,40 @@ class WallRepulsion(py_trees.decorators.Decorator):
         self.params: Any = params if params is not None else self.Params()
         self.bb = self.attach_blackboard_client(name=name)
         self.bb.register_key(keys.POINTS, access=Access.READ)
+        self.bb.register_key(keys.TIME, access=Access.READ)
         self.bb.register_key(keys.COMMAND, access=Access.WRITE)
         self.bb.register_key(keys.SAFETY_ACTIVE, access=Access.WRITE)
         self.active = False
         self.activations = 0
+        self.give_ways = 0
         self._passing = ""
+        self._best = -math.inf  # m: the best clearance of this repulsion ...
+        self._best_at = 0.0  # s: ... reached then
+        self._giving_way_until = -math.inf  # s
+
+    def _time(self) -> float | None:
+        try:
+            t = self.bb.get(keys.TIME)
+        except KeyError:
+            return None
+        return None if t is None else float(t)
+
+    def _gives_way(self, decision: Repulsion, starting: bool) -> bool:
+        """Whether this active repulsion gives way to the child (class docstring)."""
+        now = self._time()
+        if now is None:
+            return False
+        if now < self._giving_way_until:
+            return True
+        if starting or decision.clearance > self._best + REPULSION_PROGRESS_M:
+            self._best, self._best_at = decision.clearance, now
+            return False
+        if now - self._best_at < self.params.give_way_after_s:
+            return False
+        self._giving_way_until = now + self.params.give_way_for_s
+        self._best, self._best_at = -math.inf, now
+        self.give_ways += 1
+        return True
 
     def _points(self) -> ScanPoints:
         try:
@@ -201,9 +256,18 @@ class WallRepulsion(py_trees.decorators.Decorator):
 
     def tick(self) -> typing.Iterator[py_trees.behaviour.Behaviour]:
         decision = _assess_once(self._points(), self.params, self.active)
-        if decision.active and not self.active:
+        starting = decision.active and not self.active
+        if starting:
             self.activations += 1
         self.active = decision.active
+        if decision.active and self._gives_way(decision, starting):
+            self.bb.set(keys.SAFETY_ACTIVE, False)
+            self._passing = (
+                f"giving way: {decision.message} made no progress for "
+                f"{self.params.give_way_after_s:.0f} s; the subtree's own checks act"
+            )
+            yield from super().tick()
+            return
         self.bb.set(keys.SAFETY_ACTIVE, decision.active)
         if not decision.active:
             self._passing = decision.message

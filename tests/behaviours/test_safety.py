@@ -288,3 +288,48 @@ def test_custom_distances() -> None:
     assert safety_active()
     tick(deco, scan_of_walls(wall_left(0.41)))
     assert not safety_active()
+
+
+# --- giving way when wedged (issue 9: no stall left to the referee) ----------------------
+
+
+def tick_at(deco: WallRepulsion, points: ScanPoints, t: float) -> Status:
+    Blackboard.set(keys.TIME, t)
+    return tick(deco, points)
+
+
+def test_a_wedged_repulsion_gives_way_to_the_child_then_resumes() -> None:
+    deco, child = make()
+    # 0.05 m left, 0.10 m right: centring to the right wall the velocity filter stops at
+    wedged = scan_of_walls(wall_left(0.05), wall_right(0.10))
+    t = 0.0
+    while t < 2.95:
+        tick_at(deco, wedged, t)
+        assert safety_active() and child.updated == 0, t
+        t += 0.1
+    assert deco.give_ways == 0
+    tick_at(deco, wedged, 3.05)  # no clearance gained for 3 s: the child runs
+    assert not safety_active()
+    assert child.updated == 1 and deco.give_ways == 1
+    assert deco.feedback_message.startswith("giving way: centring: wall 0.05 m")
+    for k in range(1, 80):  # ... for 8 s
+        tick_at(deco, wedged, 3.05 + 0.1 * k)
+        assert child.updated == k + 1
+    tick_at(deco, wedged, 11.1)  # then the repulsion acts again
+    assert safety_active() and child.updated == 80
+
+
+def test_a_repulsion_that_gains_clearance_does_not_give_way() -> None:
+    deco, child = make()
+    for k in range(60):  # 6 s, the clearance rising 1.5 cm a second
+        tick_at(deco, scan_of_walls(wall_left(0.05 + 0.0015 * k)), 0.1 * k)
+        assert safety_active()
+    assert child.updated == 0 and deco.give_ways == 0
+
+
+def test_without_a_clock_it_never_gives_way() -> None:
+    deco, child = make()
+    wedged = scan_of_walls(wall_left(0.05), wall_right(0.10))
+    for _ in range(200):
+        tick(deco, wedged)
+    assert safety_active() and child.updated == 0
