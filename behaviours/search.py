@@ -201,8 +201,9 @@ class _ObjectLooker(GlobalMove):
         if pose is None:
             return []
         xy = to_parent(pose_tuple(pose), self.points.xy)
-        xy = xy[~self._seen_before(xy)]
-        return object_sightings(xy, np.array([pose.x, pose.y]), rect, self.walls())
+        return object_sightings(
+            xy, np.array([pose.x, pose.y]), rect, self.walls(), known=self._seen_before(xy)
+        )
 
 
 class FindObject(_ObjectLooker):

@@ -5,7 +5,11 @@ a laser point that lies well inside the room (``INSET`` or more from its walls) 
 every mapped wall cannot be a wall: it is something new. The object is a *compact* cluster of
 such points (consecutive in beam order, neighbours closer than ``CLUSTER_GAP``, at least
 ``MIN_POINTS`` of them, no wider than ``MAX_EXTENT``) that persists: ``ObjectTracker`` keeps
-the clusters seen in several scans at about the same place. Points seen through a door lie
+the clusters seen in several scans at about the same place. With ``known`` (the points on
+what the exploration saw occupied: clutter, cabinets), a cluster with any known point is
+that clutter, its side not seen before included (the back of an arc seen only from the
+front), never the object: the object stands at least 0.35 m from clutter (the course
+family's rule), three times ``CLUSTER_GAP``, so its points never join a clutter's. Points seen through a door lie
 outside the room and never count; stray single returns are too few to make a cluster.
 
 Pure functions and a small tracker; global frame, metres.
@@ -56,11 +60,16 @@ def object_sightings(
     gap: float = CLUSTER_GAP,
     min_points: int = MIN_POINTS,
     max_extent: float = MAX_EXTENT,
+    known: np.ndarray | None = None,
 ) -> list[ObjectSighting]:
-    """Compact clusters of scan points (global, beam order) well inside ``room``."""
+    """Compact clusters of scan points (global, beam order) well inside ``room``, none with
+    a point in ``known`` (``(N,)`` bool, the points on clutter seen before; module docstring)."""
     pts = np.asarray(xy, dtype=float).reshape(-1, 2)
     if len(pts) == 0:
         return []
+    on_known = np.zeros(len(pts), dtype=bool) if known is None else np.asarray(known, dtype=bool)
+    if on_known.shape != (len(pts),):
+        raise ValueError(f"known needs one flag per point ({len(pts)}), not {on_known.shape}")
     keep = room.inside(pts, inset)
     if walls is not None and len(walls) and keep.any():
         near = nearest_walls(walls, pts[keep], reach=wall_distance)
@@ -70,6 +79,7 @@ def object_sightings(
     if len(idx) < min_points:
         return []
     cand = pts[idx]
+    cand_known = on_known[idx]
     jumps = np.hypot(*(np.diff(cand, axis=0)).T) > gap
     starts = np.concatenate([[0], np.flatnonzero(jumps) + 1])
     ends = np.concatenate([np.flatnonzero(jumps) + 1, [len(cand)]])
@@ -77,8 +87,8 @@ def object_sightings(
     out: list[ObjectSighting] = []
     for s, e in zip(starts.tolist(), ends.tolist(), strict=True):
         c = cand[s:e]
-        if len(c) < min_points:
-            continue
+        if cand_known[s:e].any():
+            continue  # clutter seen before, and its continuation
         extent = float(np.hypot(*(c.max(axis=0) - c.min(axis=0))))
         if extent > max_extent:
             continue

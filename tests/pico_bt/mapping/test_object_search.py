@@ -70,3 +70,20 @@ def test_the_tracker_confirms_what_persists() -> None:
 def test_standing_point_keeps_the_distance_and_faces_the_object() -> None:
     p, yaw = standing_point(np.array([3.0, 0.0]), np.array([0.0, 0.0]), 0.38)
     assert p == pytest.approx((2.62, 0.0)) and yaw == pytest.approx(0.0)
+
+
+def test_the_unseen_side_of_clutter_seen_before_is_not_the_object() -> None:
+    # a bar of clutter in the room: phase 1 saw its left half (the points with x < 1.6),
+    # the rest of its face is new; the object stands 0.5 m away from it
+    bar = np.array([[1.0, 1.5, 2.0, 1.5]])
+    obj = polygon_segments([(2.5, 2.0), (2.8, 2.0), (2.8, 2.3), (2.5, 2.3)])
+    xy = global_scan((1.5, 0.5, math.pi / 2), np.vstack([ROOM_WALLS, bar, obj]))
+    walls = build_wall_index(ROOM_WALLS)
+    on_bar = np.abs(xy[:, 1] - 1.5) < 0.02
+    known = on_bar & (xy[:, 0] < 1.6)
+    # without the flags the bar's new stretch is a compact cluster, as is the object
+    assert len(object_sightings(xy, np.array([1.5, 0.5]), ROOM, walls)) == 2
+    [s] = object_sightings(xy, np.array([1.5, 0.5]), ROOM, walls, known=known)
+    assert math.dist(s.centre, (2.65, 2.15)) < 0.2  # the object, not the bar
+    with pytest.raises(ValueError, match="one flag per point"):
+        object_sightings(xy, np.array([1.5, 0.5]), ROOM, walls, known=known[:-1])
