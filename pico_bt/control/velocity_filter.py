@@ -19,6 +19,9 @@ The method, in order:
    ``fov_half_angle - blind_margin`` is refused unless ``cmd.blind_reverse`` is set (parking
    backwards against a wall): its backward part is dropped, so a backward-sideways request
    keeps its sideways part and straight back becomes a stop (``project_into_seen_cone``).
+   With ``blind_reverse`` the points in that rear sector do not block either (step 3): a
+   laser that sees farther back (the real PICO's Hokuyo, +-135 degrees) sees the parking
+   wall it is asked to touch.
 
 Steps 3 and 4 are projections onto half-planes through the origin; they are repeated until
 the translation satisfies both (or it is zeroed after ``MAX_PROJECTIONS``); a point that
@@ -29,6 +32,7 @@ in place sweeps no new area.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -202,6 +206,22 @@ def project_into_seen_cone(v: FloatArray, params: FilterParams = FilterParams())
     return along * b_hat if along > 0.0 else np.zeros(2)
 
 
+# rad: a scan's own half field of view narrower than the parameters' by more than this counts
+FOV_EPS = 1e-9
+
+
+def _within_the_scans_field(points: ScanPoints, params: FilterParams) -> FilterParams:
+    """``params`` with the field of view no wider than the scan's own (a laser narrower than
+    the EMC framework's +-2 rad sees less; a wider one, the Hokuyo, is not trusted wider)."""
+    if points.n_beams < 2:
+        return params
+    last = points.angle_min + points.angle_increment * (points.n_beams - 1)
+    half = min(-points.angle_min, last)
+    if half < params.fov_half_angle - FOV_EPS:
+        return dataclasses.replace(params, fov_half_angle=half)
+    return params
+
+
 def filter_command(
     cmd: Command, points: ScanPoints, params: FilterParams = FilterParams()
 ) -> FilteredCommand:
@@ -209,8 +229,15 @@ def filter_command(
     if not all(math.isfinite(c) for c in (cmd.vx, cmd.vy, cmd.va)):
         return FilteredCommand(0.0, 0.0, 0.0, non_finite=True)
     vx, vy, va, clamped = clamp_components(cmd, params)
+    params = _within_the_scans_field(points, params)
 
     near = near_supported_points(points, params)
+    if cmd.blind_reverse and len(near):
+        # The request is to back into the rear (parking against a wall): what lies there does
+        # not block it, whether the laser sees it or not (the Hokuyo's 270 degrees see the
+        # parking wall's ends at contact; the EMC laser's +-2 rad never did).
+        rear = np.abs(np.arctan2(near[:, 1], near[:, 0])) > params.max_seen_bearing
+        near = near[~rear]
     v = np.array([vx, vy], dtype=float)
     blocked = blocked_reverse = False
     bearing: float | None = None
