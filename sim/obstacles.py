@@ -2,7 +2,10 @@
 
 Walls are split where they run along ``annotations.parking_wall`` (within
 ``PARKING_TOLERANCE_M`` of it and parallel to it), so that touching the parking wall - which
-the hospital mission does on purpose - is told apart from a collision. The same labelled
+the hospital mission does on purpose - is told apart from a collision. A raster draws the
+parking wall a few pixels thick with bumps on its face: every piece of its outline lies
+within the tolerance of the line, the short steps across it included, and is the parking
+wall too. The same labelled
 pieces back the physics shapes, the clearance measurements and the contact records.
 """
 
@@ -17,7 +20,11 @@ import numpy.typing as npt
 from pico_bt.core.io import ROBOT_RADIUS, FloatArray
 from pico_bt.worlds.maps import MapObject, WorldMap, polygon_segments
 
-PARKING_TOLERANCE_M = 0.05  # a wall piece within this of the parking wall is the parking wall
+# m: a wall piece within this of the parking wall is the parking wall: a raster's face lies
+# up to half a 4-pixel wall (0.05 m at 0.025 m/px), a one-pixel bump (0.025 m) and a pixel's
+# rounding (0.025 m) off the annotated line
+PARKING_TOLERANCE_M = 0.1
+PARKING_END_M = 0.05  # m: ... and past its ends along it by at most this
 PARKING_PARALLEL_RAD = 0.05  # ... if it is parallel to it within this angle
 _MIN_PIECE_M = 1e-9  # drop split pieces shorter than this
 
@@ -65,13 +72,19 @@ def split_along_parking_wall(
         off_a, off_b = float((a - p0) @ nrm), float((b - p0) @ nrm)
         parallel = seg_len > 0 and abs(float(e @ nrm)) <= sin_tol * seg_len
         near = max(abs(off_a), abs(off_b)) <= PARKING_TOLERANCE_M
+        if near and not parallel:
+            # a step across the drawn face (a bump's side), wholly in the band
+            mid = float(((a + b) / 2 - p0) @ u)
+            out.append(tuple(seg.tolist()))
+            flags.append(-PARKING_END_M <= mid <= length + PARKING_END_M)
+            continue
         if not (parallel and near):
             out.append(tuple(seg.tolist()))
             flags.append(False)
             continue
         # Cut at the parameters where the projection leaves [-tol, L + tol].
         sa, sb = float((a - p0) @ u), float((b - p0) @ u)
-        lo, hi = -PARKING_TOLERANCE_M, length + PARKING_TOLERANCE_M
+        lo, hi = -PARKING_END_M, length + PARKING_END_M
         cuts = sorted(
             {0.0, 1.0}
             | {(s - sa) / (sb - sa) for s in (lo, hi) if sb != sa and 0 < (s - sa) / (sb - sa) < 1}

@@ -91,7 +91,7 @@ def test_parking_wall_is_split_out_of_a_longer_wall():
     walls = np.array([[0.0, 0.0, 0.0, 3.0], [0.0, 3.0, 4.0, 3.0]])
     segs, parking = split_along_parking_wall(walls, ((0.02, 1.0), (0.02, 2.0)))
     assert parking.tolist() == [False, True, False, False]
-    np.testing.assert_allclose(segs[1], [0.0, 0.95, 0.0, 2.05])
+    np.testing.assert_allclose(segs[1], [0.0, 0.95, 0.0, 2.05])  # PARKING_END_M past its ends
     np.testing.assert_allclose(segs[0], [0.0, 0.0, 0.0, 0.95])
     # a perpendicular wall touching the parking wall's end is not part of it
     segs, parking = split_along_parking_wall(walls, ((0.0, 2.0), (0.0, 3.0)))
@@ -129,3 +129,23 @@ def test_clearance_counts_circles_and_is_negative_inside():
     other, parking = obs.clearances(np.array([[1.0, 1.5], [2.0, 1.5]]))
     np.testing.assert_allclose(other, [0.5, -0.5])
     assert np.isposinf(parking).all()
+
+
+def test_a_raster_parking_wall_drawn_thick_with_bumps_is_the_parking_wall():
+    # the outline of a wall drawn 4 px thick at 0.025 m/px about x = 0 (face at x = 0.05),
+    # a one-pixel bump on its face (to x = 0.075) with its two steps across, and a side wall
+    # leaving the corner: course hospital seed 1000 touched the bump while parking (x = -7.1
+    # before a parking wall annotated at -7.175) and it counted as a collision
+    walls = np.array(
+        [
+            [0.05, 0.0, 0.05, 1.0],
+            [0.05, 1.0, 0.075, 1.0],  # the bump's steps ...
+            [0.075, 1.0, 0.075, 1.025],
+            [0.075, 1.025, 0.05, 1.025],
+            [0.05, 1.025, 0.05, 2.0],
+            [0.05, 2.0, 3.0, 2.0],  # the side wall
+        ]
+    )
+    segs, parking = split_along_parking_wall(walls, ((0.0, 0.0), (0.0, 2.0)))
+    assert parking.tolist() == [True, True, True, True, True, False]
+    np.testing.assert_allclose(segs[-1], walls[-1])
