@@ -20,13 +20,16 @@ from pico_bt.control.drive import Pose2D, Setpoint, drive_to_setpoint
 from pico_bt.control.grid_paths import waypoints
 from pico_bt.control.planning import Route
 from pico_bt.core import keys
-from pico_bt.core.geometry import wrap_angle
+from pico_bt.core.geometry import to_child, wrap_angle
+from pico_bt.core.io import ROBOT_RADIUS, FloatArray
+from pico_bt.mapping.occupancy import OCCUPIED
 from pico_bt.mapping.rooms import Rectangle
 from pico_bt.mapping.world_model import WorldModel
 
 from .base import BehaviourParams, PicoBehaviour
-from .frontiers import _grid_and_field
+from .frontiers import OccupancyMap, _grid_and_field
 from .motion import TimedMove
+from .navigation import pose_tuple
 
 
 class PathGoal(enum.Enum):
@@ -126,29 +129,84 @@ class PlanPathTo(PicoBehaviour):
 BACKED_OFF_M = 0.05
 
 
-class BackOff(TimedMove):
-    """Step ``distance_m`` away from the nearest thing the laser sees (a recovery): the
-    way out when PICO is wedged against clutter.
+# rad: the directions BackOff may step in, robot frame: the laser's front half (sideways at
+# most: never backwards blind), every 10 degrees
+BACK_OFF_BEARINGS = np.radians(np.arange(-90.0, 91.0, 10.0))
+# m: occupied grid cells this near count for BackOff's step (the grid remembers what the
+# laser no longer sees: the blind rear)
+BACK_OFF_REACH = 1.0
 
-    Blackboard: ``/points``, ``/odometry``, ``/command_sent`` (r); ``/command``, ``/failure`` (w).
+
+def swept_clearance(obstacles: FloatArray, direction: FloatArray, length: float) -> float:
+    """The smallest clearance (m, beyond the disc) to ``obstacles`` (robot frame ``(N, 2)``)
+    on a straight step of ``length`` m along the unit ``direction``; points the step moves
+    away from (behind it) do not count."""
+    if len(obstacles) == 0:
+        return math.inf
+    along = obstacles @ direction
+    ahead = along > 0.0
+    if not ahead.any():
+        return math.inf
+    p, t = obstacles[ahead], along[ahead]
+    lateral = np.abs(p[:, 0] * direction[1] - p[:, 1] * direction[0])
+    past = np.hypot(*(p - length * direction).T)
+    d = np.where(t <= length, lateral, past)
+    return float(d.min()) - ROBOT_RADIUS
+
+
+class BackOff(TimedMove):
+    """Step ``distance_m`` out of where PICO is wedged (a recovery): in the direction of the
+    laser's front half (never backwards blind) whose straight step keeps the most clearance
+    from what the laser sees and from the occupied cells of ``/occupancy`` near ``/pose``
+    (what was seen before, the blind rear included); of equally clear ones the nearest to
+    straight away from the nearest thing. Without a grid, the scan alone decides.
+
+    Blackboard: ``/points``, ``/odometry``, ``/command_sent``, ``/pose``, ``/occupancy`` (r);
+    ``/command``, ``/failure`` (w).
     """
 
     class Params(BehaviourParams):
         distance_m: float = Field(default=0.3, gt=0, le=1.0)
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        for key in (keys.POSE, keys.OCCUPANCY):
+            self.bb.register_key(key, access=Access.READ)
+
+    def _remembered(self) -> FloatArray:
+        """Occupied cells of the grid within ``BACK_OFF_REACH``, robot frame."""
+        grid: OccupancyMap | None = self._read(keys.OCCUPANCY)
+        pose: Pose2D | None = self._read(keys.POSE)
+        if grid is None or pose is None:
+            return np.zeros((0, 2))
+        frame = grid.frame
+        k = int(math.ceil(BACK_OFF_REACH / frame.resolution))
+        r0, c0 = frame.cells(np.array([[pose.x, pose.y]]))
+        rr, cc = np.mgrid[int(r0[0]) - k : int(r0[0]) + k + 1, int(c0[0]) - k : int(c0[0]) + k + 1]
+        rr, cc = rr.ravel(), cc.ravel()
+        ok = frame.inside(rr, cc)
+        rr, cc = rr[ok], cc[ok]
+        occ = grid.states()[rr, cc] == OCCUPIED
+        xy = frame.centre(rr[occ], cc[occ])
+        return to_child(pose_tuple(pose), xy) if len(xy) else np.zeros((0, 2))
 
     def initialise(self) -> None:
         super().initialise()
         self.start = self.odometry
         self.direction: np.ndarray | None = None
         pts = self.points
-        if len(pts):
-            d = np.hypot(pts.xy[:, 0], pts.xy[:, 1])
-            near = pts.xy[int(np.argmin(d))]
-            away = -near / max(float(np.hypot(*near)), 1e-9)
-            # never backwards blind: at most sideways
-            if away[0] < 0.0:
-                away = np.array([0.0, 1.0 if away[1] >= 0 else -1.0])
-            self.direction = away
+        if not len(pts):
+            return
+        d = np.hypot(pts.xy[:, 0], pts.xy[:, 1])
+        near = pts.xy[int(np.argmin(d))]
+        away = -near / max(float(np.hypot(*near)), 1e-9)
+        obstacles = np.vstack([pts.xy, self._remembered()])
+        dirs = np.column_stack([np.cos(BACK_OFF_BEARINGS), np.sin(BACK_OFF_BEARINGS)])
+        clear = np.array([swept_clearance(obstacles, u, self.params.distance_m) for u in dirs])
+        # the clearest, to the centimetre; then the nearest to straight away
+        best = np.floor(np.minimum(clear, 1.0) * 100.0) >= np.floor(min(clear.max(), 1.0) * 100.0)
+        k = int(np.argmax(np.where(best, dirs @ away, -np.inf)))
+        self.direction = dirs[k]
 
     def update(self) -> Status:
         odom = self.odometry

@@ -25,6 +25,7 @@ from pico_bt.behaviours.grid_moves import BackOff, ForgiveFrontiers, PlanPathTo
 from pico_bt.behaviours.rooms_from_grid import SegmentRooms
 from pico_bt.control.planning import Route
 from pico_bt.core import keys
+from pico_bt.core.io import ROBOT_RADIUS
 from pico_bt.mapping.occupancy import (
     FREE,
     OCCUPIED,
@@ -253,3 +254,29 @@ def test_back_off_steps_away_from_the_nearest_thing(wall_y: float, side: float) 
     assert ticks[-1].status == Status.SUCCESS, ticks[-1].feedback
     x, y, _ = board.odom_pose  # type: ignore[misc]
     assert side * y >= 0.24 and abs(x) < 0.1
+
+
+def _to_segment(p: tuple[float, float], seg: tuple[float, float, float, float]) -> float:
+    a, b, q = np.asarray(seg[:2]), np.asarray(seg[2:]), np.asarray(p)
+    t = float(np.clip((q - a) @ (b - a) / float((b - a) @ (b - a)), 0.0, 1.0))
+    return float(np.hypot(*(q - a - t * (b - a))))
+
+
+def test_back_off_keeps_clear_of_what_the_grid_remembers_behind() -> None:
+    # a wall 0.14 m clear on the left, another 0.4 m ahead: straight away is sideways right,
+    # where a cabinet stands behind PICO's right, out of the laser's sight (course hospital
+    # 1005: BackOff side-drove into a wall at -157 deg). The grid remembers it.
+    seen = segments(((-2.0, 0.34), (2.0, 0.34)), ((0.6, -2.0), (0.6, 2.0)))
+    cabinet = (-0.6, -0.3, -0.15, -0.3)
+    grid = grid_of([(-1.5, -1.5, 0.55, 0.3)], [cabinet])
+    without = LocalisedBoard(odom_pose=(0.0, 0.0, 0.0), walls=seen)
+    assert tick_n(BackOff("back off"), without, 60, move=True)[-1].status == Status.SUCCESS
+    wx, wy, _ = without.odom_pose  # type: ignore[misc]
+    assert wy < -0.2 and _to_segment((wx, wy), cabinet) < ROBOT_RADIUS  # the scan alone: into it
+    board = LocalisedBoard(odom_pose=(0.0, 0.0, 0.0), walls=seen)
+    board.set(keys.OCCUPANCY, grid)
+    ticks = tick_n(BackOff("back off"), board, 60, move=True)
+    assert ticks[-1].status == Status.SUCCESS, ticks[-1].feedback
+    x, y, _ = board.odom_pose  # type: ignore[misc]
+    assert y < -0.1 and math.hypot(x, y) > 0.24  # stepped out, away from the left wall ...
+    assert _to_segment((x, y), cabinet) > ROBOT_RADIUS + 0.05  # ... clear of the cabinet
