@@ -87,6 +87,8 @@ def object_sightings(
     out: list[ObjectSighting] = []
     for s, e in zip(starts.tolist(), ends.tolist(), strict=True):
         c = cand[s:e]
+        if len(c) < min_points:
+            continue
         if cand_known[s:e].any():
             continue  # clutter seen before, and its continuation
         extent = float(np.hypot(*(c.max(axis=0) - c.min(axis=0))))

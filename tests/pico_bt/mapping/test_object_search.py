@@ -85,5 +85,8 @@ def test_the_unseen_side_of_clutter_seen_before_is_not_the_object() -> None:
     assert len(object_sightings(xy, np.array([1.5, 0.5]), ROOM, walls)) == 2
     [s] = object_sightings(xy, np.array([1.5, 0.5]), ROOM, walls, known=known)
     assert math.dist(s.centre, (2.65, 2.15)) < 0.2  # the object, not the bar
+    # scattered single returns are noise, known flags or not
+    stray = np.column_stack([np.linspace(1.0, 3.0, 6), np.full(6, 1.2)])
+    assert object_sightings(stray, np.zeros(2), ROOM, known=np.zeros(6, dtype=bool)) == []
     with pytest.raises(ValueError, match="one flag per point"):
         object_sightings(xy, np.array([1.5, 0.5]), ROOM, walls, known=known[:-1])
