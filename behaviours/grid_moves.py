@@ -17,13 +17,14 @@ from py_trees.common import Access, Status
 from pydantic import Field
 
 from pico_bt.control.drive import Pose2D, Setpoint, drive_to_setpoint
-from pico_bt.control.grid_paths import waypoints
+from pico_bt.control.grid_paths import CostField, waypoints
 from pico_bt.control.planning import Route
 from pico_bt.core import keys
 from pico_bt.core.geometry import to_child, wrap_angle
 from pico_bt.core.io import ROBOT_RADIUS, FloatArray
-from pico_bt.mapping.occupancy import OCCUPIED
+from pico_bt.mapping.occupancy import FREE, OCCUPIED
 from pico_bt.mapping.rooms import Rectangle
+from pico_bt.mapping.views import hidden_view
 from pico_bt.mapping.world_model import WorldModel
 
 from .base import BehaviourParams, PicoBehaviour
@@ -36,6 +37,7 @@ class PathGoal(enum.Enum):
     PARKING_APPROACH = "parking_approach"
     NEXT_SEARCH_ROOM = "next_search_room"  # take the next room of /search_rooms
     SEARCH_ROOM = "search_room"  # the room being searched again (re-planning)
+    ANOTHER_VIEW = "another_view"  # where the room being searched shows what was hidden
 
 
 class PlanPathTo(PicoBehaviour):
@@ -45,7 +47,10 @@ class PlanPathTo(PicoBehaviour):
       parking wall (``/hallway``), facing it;
     * ``next_search_room``: the next room of ``/search_rooms`` (popped), to the point well
       inside it (``Room.view``); it becomes ``/search_room``;
-    * ``search_room``: ``/search_room`` again (re-planning on the way there).
+    * ``search_room``: ``/search_room`` again (re-planning on the way there);
+    * ``another_view``: the reachable point inside ``/search_room`` that sees most of its
+      floor hidden from where PICO stands (behind clutter: ``pico_bt.mapping.views``); fails
+      with ``OBJECT_NOT_FOUND`` when nothing of the room is hidden from here.
 
     Fails with ``NO_ROUTE`` when the goal is unknown or unreachable.
 
@@ -69,12 +74,48 @@ class PlanPathTo(PicoBehaviour):
         self.feedback_message = message
         return Status.FAILURE
 
+    def _another_view(self, field: CostField | None) -> tuple[np.ndarray, str] | Status:
+        """The goal for ``another_view`` (class docstring), or the failure."""
+        model: WorldModel | None = self._read(keys.WORLD_MODEL)
+        current = self._read(keys.SEARCH_ROOM)
+        if model is None or current is None:
+            return self._fail("no room is being searched")
+        if field is None:
+            return self._fail("no drivable cell near PICO")
+        room = model.room(int(current))
+        if len(room.corners) < 3:
+            return self._fail(f"the walls of {room.name} are not known")
+        rect = Rectangle.from_corners(np.array([[c.x, c.y] for c in room.corners]))
+        grid: OccupancyMap = self._read(keys.OCCUPANCY)
+        sub = grid.states()[field.window.rows, field.window.cols]
+        h, w = sub.shape
+        rr, cc = np.mgrid[0:h, 0:w]
+        inside = rect.inside(field.world(rr.ravel(), cc.ravel()), ROBOT_RADIUS).reshape(h, w)
+        views = inside & field.drivable & np.isfinite(field.cost)
+        views &= field.clearance >= VIEW_CLEARANCE
+        best = hidden_view(
+            sub, np.argwhere(inside & (sub == FREE)), np.argwhere(views), np.array(field.start)
+        )
+        if best is None:
+            self.bb.set(keys.FAILURE, keys.FailureReason.OBJECT_NOT_FOUND)
+            self.feedback_message = f"nothing of {room.name} is hidden from here"
+            return Status.FAILURE
+        goal = field.world(np.array([best[0]]), np.array([best[1]]))[0]
+        return goal, f"another view of room {room.name}"
+
     def update(self) -> Status:
         pose: Pose2D | None = self._read(keys.POSE)
         if pose is None or self._read(keys.OCCUPANCY) is None:
             return self._fail("no pose or grid")
         yaw: float | None = None
-        if self.params.to is PathGoal.PARKING_APPROACH:
+        planned: tuple[OccupancyMap, np.ndarray, CostField | None] | None = None
+        if self.params.to is PathGoal.ANOTHER_VIEW:
+            planned = _grid_and_field(self, pose)
+            view = self._another_view(planned[2])
+            if isinstance(view, Status):
+                return view
+            goal, what = view
+        elif self.params.to is PathGoal.PARKING_APPROACH:
             hall: Rectangle | None = self._read(keys.HALLWAY)
             if hall is None:
                 return self._fail("the hallway has not been measured")
@@ -100,7 +141,7 @@ class PlanPathTo(PicoBehaviour):
             goal = np.asarray(room.view, dtype=float)
             self.bb.set(keys.SEARCH_ROOM, target)
             what = f"room {room.name}"
-        grid, st, field = _grid_and_field(self, pose)
+        grid, st, field = planned if planned is not None else _grid_and_field(self, pose)
         if field is None:
             return self._fail("no drivable cell near PICO")
         cell = field.cell_of(goal)
@@ -125,6 +166,8 @@ class PlanPathTo(PicoBehaviour):
         return Status.SUCCESS
 
 
+# m: a view point keeps this clear of walls and clutter (the safety distance beyond the disc)
+VIEW_CLEARANCE = ROBOT_RADIUS + 0.15
 # m: backed off once this close to the distance asked (the drive slows in its last cm)
 BACKED_OFF_M = 0.05
 

@@ -38,7 +38,8 @@ from pico_bt.mapping.occupancy import (
 )
 from pico_bt.mapping.regions import segment
 from pico_bt.mapping.rooms import Rectangle
-from pico_bt.mapping.world_model import Room, WorldModel, new_world_model
+from pico_bt.mapping.views import in_sight
+from pico_bt.mapping.world_model import Corner, Room, WorldModel, new_world_model
 from tests.behaviours.helpers import Board, scan_at, segments, tick_n, tick_once
 from tests.behaviours.hospital_helpers import LocalisedBoard
 
@@ -280,3 +281,56 @@ def test_back_off_keeps_clear_of_what_the_grid_remembers_behind() -> None:
     x, y, _ = board.odom_pose  # type: ignore[misc]
     assert y < -0.1 and math.hypot(x, y) > 0.24  # stepped out, away from the left wall ...
     assert _to_segment((x, y), cabinet) > ROBOT_RADIUS + 0.05  # ... clear of the cabinet
+
+
+def _room_a_with_a_screen(screen: bool) -> tuple[LocalisedBoard, OccupancyMap]:
+    """Room A of ``hallway_and_room`` (x 1..4, y 0.7..3.7) searched from (2.0, 1.5); with
+    ``screen`` a wall of clutter from (2.6, 2.3) to (3.6, 2.3) hides its north-east corner."""
+    grid, walls = hallway_and_room()
+    if screen:
+        grid = grid_of(
+            [(-0.5, -0.7, 8.0, 0.7), (1.0, 0.7, 4.0, 3.7), (4.0, -3.1, 6.4, -0.7)],
+            [tuple(w) for w in walls] + [(2.6, 2.3, 3.6, 2.3)],
+        )
+    board = LocalisedBoard(odom_pose=(2.0, 1.5, 0.0))
+    board.set(keys.OCCUPANCY, grid)
+    corners = tuple(Corner(x=x, y=y) for x, y in ((1.0, 0.7), (4.0, 0.7), (4.0, 3.7), (1.0, 3.7)))
+    rooms = (
+        Room(id=0, name="hallway", kind="hallway"),
+        Room(id=1, name="A", parent=0, depth=1, view=(2.0, 1.5), corners=corners),
+    )
+    board.set(keys.WORLD_MODEL, WorldModel(rooms=rooms))
+    board.set(keys.SEARCH_ROOM, 1)
+    return board, grid
+
+
+def test_another_view_looks_behind_the_clutter_that_hid_part_of_the_room() -> None:
+    board, grid = _room_a_with_a_screen(screen=True)
+    other = PlanPathTo("other", PlanPathTo.Params(to="another_view"))
+    status, feedback = tick_once(other)
+    assert status == Status.SUCCESS, feedback
+    route: Route = board.get(keys.ROUTE)
+    x, y = route.waypoints[-1]
+    assert 1.0 + 0.3 < x < 4.0 - 0.3 and 0.7 + 0.3 < y < 3.7 - 0.3  # inside the room
+    behind = np.array([[3.5, 2.8], [3.6, 3.3]])  # hidden from the first view, not from this
+    cells = np.column_stack(grid.frame.cells(behind))
+    first = np.column_stack(grid.frame.cells(np.array([[2.0, 1.5]])))
+    goal = np.column_stack(grid.frame.cells(np.array([[x, y]])))
+    assert not in_sight(grid.states(), first, cells).any()
+    assert in_sight(grid.states(), goal, cells).all()
+
+
+def test_another_view_fails_when_nothing_of_the_room_is_hidden() -> None:
+    board, _ = _room_a_with_a_screen(screen=False)
+    other = PlanPathTo("other", PlanPathTo.Params(to="another_view"))
+    status, feedback = tick_once(other)
+    assert status == Status.FAILURE and "nothing of A is hidden" in feedback
+    assert board.get(keys.FAILURE) is keys.FailureReason.OBJECT_NOT_FOUND
+
+
+def test_in_sight_stops_at_occupied_cells() -> None:
+    state = np.full((5, 9), FREE, dtype=np.int8)
+    state[:, 4] = OCCUPIED  # a wall down the middle
+    state[2, 4] = FREE  # with a hole
+    sight = in_sight(state, np.array([[2, 0], [0, 0]]), np.array([[2, 8], [0, 8], [0, 3]]))
+    assert sight.tolist() == [[True, False, True], [False, False, True]]

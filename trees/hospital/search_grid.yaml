@@ -4,7 +4,8 @@ description: >-
   from the start (every tied one, then the others, deepest first), and for each in turn
   drive there on the saved grid (around the clutter, re-planning when blocked; when the way
   stays blocked, from as near as it got) and look for the object (what was not there in
-  phase 1) until it is found and PICO stands next to it.
+  phase 1), turning about, then from the point of the room that sees most of what clutter
+  hid, until it is found and PICO stands next to it.
 root:
   type: Sequence
   name: Search for the object
@@ -54,5 +55,39 @@ root:
                             - {type: HasFailedBecause, name: "Clutter on the path?", reasons: [path_blocked, pose_lost]}
                         - {type: PlanPathTo, name: Plan to the room again, to: search_room}
                         - {type: FollowPath, name: Drive on into the room, stop: false}
-          - include: stand_next_to_object.yaml
+          - type: Sequence
+            name: Stand next to the object
+            memory: true
+            children:
+              - type: Selector
+                name: Find the object
+                memory: true
+                children:
+                  - {type: FindObject, name: Look for the object}
+                  - type: Sequence
+                    name: Turn and look again
+                    memory: true
+                    children:
+                      - {type: TurnInPlace, name: Turn about 180 deg, angle_deg: 180}
+                      - {type: FindObject, name: Look for the object again}
+                  - type: Sequence
+                    name: Look from where clutter hid the floor
+                    memory: true
+                    children:
+                      - {type: PlanPathTo, name: Plan to another view of the room, to: another_view}
+                      - {type: FollowPath, name: Drive to the other view, stop: false}
+                      - type: Selector
+                        name: Look there
+                        memory: true
+                        children:
+                          - {type: FindObject, name: Look for the object from there}
+                          - type: Sequence
+                            name: Turn and look from there
+                            memory: true
+                            children:
+                              - {type: TurnInPlace, name: Turn about 180 deg there, angle_deg: 180}
+                              - {type: FindObject, name: Look for the object there again}
+              - {type: StandNextToObject, name: Drive next to the object}
+              - {type: Stop, name: Stop next to the object}
+              - {type: Say, name: Announce the object, text: "I found the object!"}
     - {type: SaveWorldModel, name: Save the world model at the end of phase 2}

@@ -1,0 +1,72 @@
+"""Where to look from: line of sight on the occupancy grid.
+
+The object search looks at a room from one point; clutter (an arc, a cabinet) may hide part
+of the floor from there. ``hidden_view`` picks another point of the room that sees most of
+the floor the first one does not: sight is a straight line of cells with no occupied cell
+on it, sampled every half cell, up to the laser's useful range.
+
+Pure numpy on (row, col) cells of one grid.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from pico_bt.mapping.occupancy import OCCUPIED
+
+SIGHT_RANGE_CELLS = 100  # cells (5 m at 0.05 m): farther, the object is too few points
+MAX_TARGETS = 300  # floor cells sampled for the count (evenly)
+MAX_VIEWS = 120  # candidate view cells sampled (evenly)
+CHUNK = 16  # candidates at a time (a chunk's line samples stay a few MB)
+
+
+def in_sight(state: np.ndarray, cells: np.ndarray, target: np.ndarray) -> np.ndarray:
+    """``(M, T)`` bool: whether cell ``cells[m]`` sees cell ``target[t]`` (``(M, 2)``,
+    ``(T, 2)`` (row, col); no occupied cell on the straight line between them, and within
+    ``SIGHT_RANGE_CELLS``)."""
+    a = np.asarray(cells, dtype=float).reshape(-1, 1, 2)
+    b = np.asarray(target, dtype=float).reshape(1, -1, 2)
+    d = b - a
+    span = float(np.abs(d).max()) if d.size else 0.0
+    n = int(math.ceil(span * 2)) + 1
+    t = np.linspace(0.0, 1.0, n).reshape(1, 1, -1)
+    r = np.rint(a[..., 0:1] + t * d[..., 0:1]).astype(np.int64)
+    c = np.rint(a[..., 1:2] + t * d[..., 1:2]).astype(np.int64)
+    r = np.clip(r, 0, state.shape[0] - 1)
+    c = np.clip(c, 0, state.shape[1] - 1)
+    blocked = (state[r, c] == OCCUPIED).any(axis=2)
+    near = np.hypot(d[..., 0], d[..., 1]) <= SIGHT_RANGE_CELLS
+    return np.asarray(~blocked & near)
+
+
+def _even(cells: np.ndarray, k: int) -> np.ndarray:
+    if len(cells) <= k:
+        return cells
+    return cells[np.linspace(0, len(cells) - 1, k).round().astype(np.int64)]
+
+
+def hidden_view(
+    state: np.ndarray, floor: np.ndarray, views: np.ndarray, seen_from: np.ndarray
+) -> tuple[int, int] | None:
+    """Of the candidate ``views`` ``(V, 2)``, the cell that sees the most ``floor`` cells
+    ``(F, 2)`` hidden from ``seen_from`` ``(2,)`` (all (row, col) of ``state``); None when
+    nothing hidden is seen from any (every cell of the floor was in sight)."""
+    if len(floor) == 0 or len(views) == 0:
+        return None
+    targets = _even(np.asarray(floor), MAX_TARGETS)
+    hidden = ~in_sight(state, np.asarray(seen_from).reshape(1, 2), targets)[0]
+    if not hidden.any():
+        return None
+    cand = _even(np.asarray(views), MAX_VIEWS)
+    gain = np.concatenate(
+        [
+            in_sight(state, cand[i : i + CHUNK], targets[hidden]).sum(axis=1)
+            for i in range(0, len(cand), CHUNK)
+        ]
+    )
+    k = int(np.argmax(gain))
+    if gain[k] == 0:
+        return None
+    return int(cand[k, 0]), int(cand[k, 1])
