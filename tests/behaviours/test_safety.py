@@ -300,8 +300,9 @@ def tick_at(deco: WallRepulsion, points: ScanPoints, t: float) -> Status:
 
 def test_a_wedged_repulsion_gives_way_to_the_child_then_resumes() -> None:
     deco, child = make()
-    # 0.05 m left, 0.10 m right: centring to the right wall the velocity filter stops at
-    wedged = scan_of_walls(wall_left(0.05), wall_right(0.10))
+    # a wall 0.05 m left, and the same scan tick after tick: the side-drive away from it
+    # does not move PICO (wedged: the base or the velocity filter keeps it there)
+    wedged = scan_of_walls(wall_left(0.05))
     t = 0.0
     while t < 2.95:
         tick_at(deco, wedged, t)
@@ -311,7 +312,7 @@ def test_a_wedged_repulsion_gives_way_to_the_child_then_resumes() -> None:
     tick_at(deco, wedged, 3.05)  # no clearance gained for 3 s: the child runs
     assert not safety_active()
     assert child.updated == 1 and deco.give_ways == 1
-    assert deco.feedback_message.startswith("giving way: centring: wall 0.05 m")
+    assert deco.feedback_message.startswith("giving way: repulsing: wall 0.05 m")
     for k in range(1, 80):  # ... for 8 s
         tick_at(deco, wedged, 3.05 + 0.1 * k)
         assert child.updated == k + 1
@@ -329,7 +330,7 @@ def test_a_repulsion_that_gains_clearance_does_not_give_way() -> None:
 
 def test_without_a_clock_it_never_gives_way() -> None:
     deco, child = make()
-    wedged = scan_of_walls(wall_left(0.05), wall_right(0.10))
+    wedged = scan_of_walls(wall_left(0.05))
     for _ in range(200):
         tick(deco, wedged)
     assert safety_active() and child.updated == 0

@@ -30,8 +30,15 @@ needs_shared = pytest.mark.skipif(
 )
 # seeds of the course family run in CI: a vector and a raster map under the realistic
 # profile, two vector maps under emc2018 (seen to pass; the raster maps do not all pass yet:
-# the benchmark reports them)
-COURSE_SAMPLE = [(1008, "realistic"), (1011, "realistic"), (1002, "emc2018"), (1003, "emc2018")]
+# the benchmark reports them), and 1005 (realistic, raster): an arc hides the object from
+# the room's first view point and the search looks again from behind it
+COURSE_SAMPLE = [
+    (1008, "realistic"),
+    (1011, "realistic"),
+    (1005, "realistic"),
+    (1002, "emc2018"),
+    (1003, "emc2018"),
+]
 
 
 def _beside_its_map(tmp_path: Path, sidecar: str, data: str) -> Path:
