@@ -36,8 +36,8 @@ from pico_bt.control.grid_paths import (
 )
 from pico_bt.control.planning import Route
 from pico_bt.core import keys
-from pico_bt.core.geometry import wrap_angle
-from pico_bt.core.io import ROBOT_RADIUS
+from pico_bt.core.geometry import to_child, wrap_angle
+from pico_bt.core.io import PICO_ANGLE_MAX, ROBOT_RADIUS, Command
 from pico_bt.mapping.occupancy import (
     FREE,
     OCCUPIED,
@@ -410,7 +410,9 @@ class PlanToFrontier(PicoBehaviour):
 class FollowPath(FollowRoute):
     """``FollowRoute`` on a path planned on the grid: fails with ``PATH_BLOCKED`` when clutter
     seen since lies on the rest of the route; with ``until_seen`` it succeeds once the
-    frontier it drives to (``/frontier_plan``) has been seen.
+    frontier it drives to (``/frontier_plan``) has been seen. Its commands move toward no
+    occupied cell the grid remembers just behind PICO, out of the laser's sight
+    (``guard_rear``).
 
     Blackboard (besides ``FollowRoute``'s): ``/occupancy`` (r), ``/frontier_plan`` (r).
     """
@@ -465,6 +467,14 @@ class FollowPath(FollowRoute):
             return self.fail(keys.FailureReason.PATH_BLOCKED, "clutter on the way: re-plan")
         return None
 
+    def command(self, cmd: Command) -> None:
+        """The route's command, kept from what the grid remembers just behind PICO."""
+        grid: OccupancyMap | None = self._read(keys.OCCUPANCY)
+        pose = self.pose
+        if grid is not None and pose is not None:
+            cmd = guard_rear(cmd, remembered_cells(grid, pose, ROBOT_RADIUS + REAR_GUARD_M))
+        super().command(cmd)
+
     def update(self) -> Status:
         if self.now - self.checked >= CHECK_EVERY_S:
             self.checked = self.now
@@ -491,3 +501,48 @@ def frontier_cells_at(st: np.ndarray, r: np.ndarray, c: np.ndarray) -> int:
 def known_grid_from(model: WorldModel) -> OccupancyMap | None:
     """The saved grid of ``model`` (phase 1), or None."""
     return None if model.occupancy is None else OccupancyMap.from_snapshot(model.occupancy)
+
+
+# m beyond the disc: a remembered occupied cell this near and out of the laser's sight
+# (behind PICO) stops any motion toward it (a grid cell's centre is up to half a cell, 2.5 cm,
+# off the surface it stands for; a step of 0.05 s at 0.5 m/s is 2.5 cm more)
+REAR_GUARD_M = 0.1
+# rad: bearings beyond this are out of the laser's sight (PICO's +-2 rad, a little less)
+UNSEEN_BEARING = PICO_ANGLE_MAX - 0.1
+
+
+def remembered_cells(grid: OccupancyMap, pose: Pose2D, reach: float) -> np.ndarray:
+    """The occupied cells of ``grid`` within ``reach`` (m) of ``pose``, robot frame ``(N, 2)``."""
+    frame = grid.frame
+    k = int(math.ceil(reach / frame.resolution))
+    r0, c0 = frame.cells(np.array([[pose.x, pose.y]]))
+    rr, cc = np.mgrid[int(r0[0]) - k : int(r0[0]) + k + 1, int(c0[0]) - k : int(c0[0]) + k + 1]
+    rr, cc = rr.ravel(), cc.ravel()
+    ok = frame.inside(rr, cc)
+    rr, cc = rr[ok], cc[ok]
+    occ = grid.states()[rr, cc] == OCCUPIED
+    xy = frame.centre(rr[occ], cc[occ])
+    if not len(xy):
+        return np.zeros((0, 2))
+    near = to_child(pose_tuple(pose), xy)
+    return np.asarray(near[np.hypot(near[:, 0], near[:, 1]) <= reach])
+
+
+def guard_rear(cmd: Command, remembered: np.ndarray) -> Command:
+    """``cmd`` without its translation toward a remembered occupied cell (robot frame) that
+    is out of the laser's sight and within ``REAR_GUARD_M`` of the disc: the velocity filter
+    sees only what the laser sees, and a side-drive or a turn on the way brushes what stands
+    just behind (course hospital 1022: 9 contacts behind-left while following a path)."""
+    if len(remembered) == 0 or (cmd.vx == 0.0 and cmd.vy == 0.0):
+        return cmd
+    d = np.hypot(remembered[:, 0], remembered[:, 1])
+    bearing = np.abs(np.arctan2(remembered[:, 1], remembered[:, 0]))
+    close = (d <= ROBOT_RADIUS + REAR_GUARD_M) & (bearing > UNSEEN_BEARING) & (d > 1e-6)
+    if not close.any():
+        return cmd
+    v = np.array([cmd.vx, cmd.vy])
+    for u in remembered[close] / d[close, None]:
+        toward = float(v @ u)
+        if toward > 0.0:
+            v = v - toward * u
+    return Command(float(v[0]), float(v[1]), cmd.va, cmd.blind_reverse)

@@ -20,17 +20,16 @@ from pico_bt.control.drive import Pose2D, Setpoint, drive_to_setpoint
 from pico_bt.control.grid_paths import CostField, waypoints
 from pico_bt.control.planning import Route
 from pico_bt.core import keys
-from pico_bt.core.geometry import to_child, wrap_angle
+from pico_bt.core.geometry import wrap_angle
 from pico_bt.core.io import ROBOT_RADIUS, FloatArray
-from pico_bt.mapping.occupancy import FREE, OCCUPIED
+from pico_bt.mapping.occupancy import FREE
 from pico_bt.mapping.rooms import Rectangle
 from pico_bt.mapping.views import hidden_view
 from pico_bt.mapping.world_model import WorldModel
 
 from .base import BehaviourParams, PicoBehaviour
-from .frontiers import OccupancyMap, _grid_and_field
+from .frontiers import OccupancyMap, _grid_and_field, remembered_cells
 from .motion import TimedMove
-from .navigation import pose_tuple
 
 
 class PathGoal(enum.Enum):
@@ -222,16 +221,7 @@ class BackOff(TimedMove):
         pose: Pose2D | None = self._read(keys.POSE)
         if grid is None or pose is None:
             return np.zeros((0, 2))
-        frame = grid.frame
-        k = int(math.ceil(BACK_OFF_REACH / frame.resolution))
-        r0, c0 = frame.cells(np.array([[pose.x, pose.y]]))
-        rr, cc = np.mgrid[int(r0[0]) - k : int(r0[0]) + k + 1, int(c0[0]) - k : int(c0[0]) + k + 1]
-        rr, cc = rr.ravel(), cc.ravel()
-        ok = frame.inside(rr, cc)
-        rr, cc = rr[ok], cc[ok]
-        occ = grid.states()[rr, cc] == OCCUPIED
-        xy = frame.centre(rr[occ], cc[occ])
-        return to_child(pose_tuple(pose), xy) if len(xy) else np.zeros((0, 2))
+        return remembered_cells(grid, pose, BACK_OFF_REACH)
 
     def initialise(self) -> None:
         super().initialise()

@@ -209,7 +209,9 @@ class WallRepulsion(py_trees.decorators.Decorator):
     the child runs for ``give_way_for_s`` as if the wall were not there (the velocity filter
     still stops every motion into it), so that the child's own progress check fails it with
     a ``FailureReason`` and the tree's recovery acts, instead of a stall the referee ends.
-    Without ``/time`` on the blackboard it never gives way.
+    Without ``/time`` on the blackboard it never gives way. Where an occupancy grid is mapped
+    (``/occupancy``, ``/pose``), its side-drive moves toward no occupied cell the grid
+    remembers just behind PICO, out of the laser's sight.
 
     Blackboard:
 
@@ -217,6 +219,7 @@ class WallRepulsion(py_trees.decorators.Decorator):
     |---|---|---|---|
     | ``/points`` | ScanPoints | robot frame, m | r |
     | ``/time`` | float | s | r |
+    | ``/occupancy``, ``/pose`` | OccupancyMap, Pose2D | global, m | r (where mapped) |
     | ``/command`` | Command | m/s, rad/s | w (only while repulsing) |
     | ``/safety_active`` | bool | | w (every tick) |
 
@@ -234,6 +237,8 @@ class WallRepulsion(py_trees.decorators.Decorator):
         self.bb = self.attach_blackboard_client(name=name)
         self.bb.register_key(keys.POINTS, access=Access.READ)
         self.bb.register_key(keys.TIME, access=Access.READ)
+        self.bb.register_key(keys.OCCUPANCY, access=Access.READ)
+        self.bb.register_key(keys.POSE, access=Access.READ)
         self.bb.register_key(keys.COMMAND, access=Access.WRITE)
         self.bb.register_key(keys.SAFETY_ACTIVE, access=Access.WRITE)
         self.active = False
@@ -243,6 +248,20 @@ class WallRepulsion(py_trees.decorators.Decorator):
         self._best = -math.inf  # m: the best clearance of this repulsion ...
         self._best_at = 0.0  # s: ... reached then
         self._giving_way_until = -math.inf  # s
+
+    def _guarded(self, cmd: Command) -> Command:
+        """``cmd`` kept from the occupied cells the grid remembers just behind PICO, out of
+        the laser's sight (``frontiers.guard_rear``), where a grid is mapped."""
+        from .frontiers import REAR_GUARD_M, guard_rear, remembered_cells
+
+        try:
+            grid = self.bb.get(keys.OCCUPANCY)
+            pose = self.bb.get(keys.POSE)
+        except KeyError:
+            return cmd
+        if grid is None or pose is None:
+            return cmd
+        return guard_rear(cmd, remembered_cells(grid, pose, ROBOT_RADIUS + REAR_GUARD_M))
 
     def _time(self) -> float | None:
         try:
@@ -298,7 +317,7 @@ class WallRepulsion(py_trees.decorators.Decorator):
         if self.status != Status.RUNNING:
             self.initialise()
         assert decision.command is not None
-        self.bb.set(keys.COMMAND, decision.command)
+        self.bb.set(keys.COMMAND, self._guarded(decision.command))
         self.feedback_message = decision.message
         self.status = Status.RUNNING
         yield self

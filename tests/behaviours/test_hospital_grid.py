@@ -20,12 +20,15 @@ from pico_bt.behaviours.frontiers import (
     IsExplored,
     OccupancyMap,
     PlanToFrontier,
+    guard_rear,
+    remembered_cells,
 )
 from pico_bt.behaviours.grid_moves import BackOff, ForgiveFrontiers, PlanPathTo
 from pico_bt.behaviours.rooms_from_grid import SegmentRooms
+from pico_bt.control.drive import Pose2D
 from pico_bt.control.planning import Route
 from pico_bt.core import keys
-from pico_bt.core.io import ROBOT_RADIUS
+from pico_bt.core.io import ROBOT_RADIUS, Command
 from pico_bt.mapping.occupancy import (
     FREE,
     OCCUPIED,
@@ -334,3 +337,23 @@ def test_in_sight_stops_at_occupied_cells() -> None:
     state[2, 4] = FREE  # with a hole
     sight = in_sight(state, np.array([[2, 0], [0, 0]]), np.array([[2, 8], [0, 8], [0, 3]]))
     assert sight.tolist() == [[True, False, True], [False, False, True]]
+
+
+def test_guard_rear_drops_the_motion_toward_what_stands_unseen_just_behind() -> None:
+    behind_right = np.array([[-0.2, -0.15]])  # 0.25 m away at -143 deg: out of the laser's sight
+    cmd = guard_rear(Command(0.0, -0.3, 0.4), behind_right)  # side-driving right, turning
+    u = behind_right[0] / np.hypot(*behind_right[0])
+    assert float(np.array([cmd.vx, cmd.vy]) @ u) <= 1e-12  # nothing toward it ...
+    assert cmd.vy < 0.0 and cmd.va == 0.4  # ... the rest kept
+    assert guard_rear(Command(0.0, 0.3, 0.0), behind_right) == Command(0.0, 0.3, 0.0)  # away
+    ahead = np.array([[0.25, -0.1]])  # seen: the velocity filter's business
+    assert guard_rear(Command(0.3, -0.3, 0.0), ahead) == Command(0.3, -0.3, 0.0)
+    far = np.array([[-0.5, -0.3]])
+    assert guard_rear(Command(0.0, -0.3, 0.0), far) == Command(0.0, -0.3, 0.0)
+
+
+def test_remembered_cells_are_the_occupied_cells_near_pico_in_its_frame() -> None:
+    grid = grid_of([(-1.0, -1.0, 1.0, 1.0)], [(-0.25, -1.0, -0.25, 1.0)])  # a wall 0.25 m west
+    near = remembered_cells(grid, Pose2D(0.0, 0.0, math.pi / 2), 0.3)  # facing north
+    assert len(near) and np.all(np.hypot(near[:, 0], near[:, 1]) <= 0.3)
+    assert np.allclose(near[:, 1], 0.25, atol=0.03)  # west is PICO's left

@@ -348,3 +348,24 @@ def test_a_wall_behind_the_footprint_seen_by_the_hokuyo_is_not_repulsed_from() -
     assert not d.active and d.message.startswith("clear: closest wall")
     beside = hokuyo_points(((-2.0, -0.3), (2.0, -0.3)))
     assert assess_walls(beside, WallRepulsionParams(), was_active=False).active
+
+
+def test_the_side_drive_keeps_from_what_the_grid_remembers_behind() -> None:
+    from pico_bt.behaviours.frontiers import OccupancyMap
+    from pico_bt.control.drive import Pose2D
+    from pico_bt.mapping.occupancy import OccupancyParams, new_grid
+
+    params = OccupancyParams(x_range=(-2.0, 2.0), y_range=(-2.0, 2.0))
+    frame, logodds = new_grid(params)
+    r, c = frame.cells(np.array([[-0.2, -0.15]]))  # behind-right, out of the laser's sight
+    logodds[r, c] = 2.0
+    deco, _ = make()
+    Blackboard.set(keys.POSE, Pose2D(0.0, 0.0, 0.0))
+    Blackboard.set(keys.OCCUPANCY, OccupancyMap(frame, logodds, params))
+    tick(deco, scan_of_walls(wall_left(0.10)))  # repulsing: side-driving right
+    cmd = command()
+    u = np.array([-0.2, -0.15]) / 0.25
+    assert float(np.array([cmd.vx, cmd.vy]) @ u) <= 1e-9 and cmd.vy < 0.0
+    Blackboard.set(keys.OCCUPANCY, None)  # no grid: the plain side-drive
+    tick(deco, scan_of_walls(wall_left(0.10)))
+    assert command().vy == pytest.approx(-0.1) and command().vx == 0.0
