@@ -34,6 +34,10 @@ ALLOWED: dict[str, set[str]] = {
         "core", "perception", "mapping", "worlds", "control", "trees", "missions", "runtime",
         "review",
     },
+    "sweeps": {
+        "core", "perception", "mapping", "worlds", "control", "trees", "missions", "runtime",
+        "review", "session",
+    },
     "sim": {"core", "worlds"},
     # recordings read what a robot recorded and run perception and localisation on it
     "recordings": {"core", "perception", "mapping"},
