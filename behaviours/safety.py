@@ -37,10 +37,6 @@ GUARDED_HALF_ANGLE = PICO_ANGLE_MAX + 1e-6
 # Off-centre in a narrow corridor the side-drive is proportional to the offset: the robot
 # would reach the centre in about this time, so it slows down there instead of overshooting.
 CENTRING_TIME = 0.5  # s
-# m: in a passage narrower than the band on both sides, clearances this close are centred
-# enough (a 0.6 m door drawn with thick walls leaves 0.1 m and 0.14 m beside the disc)
-NARROW_BALANCE = 0.06
-NARROW_PASS_CLEARANCE = 0.08  # m: ... when the near wall is this clear of the disc
 # m: a repulsion that has not raised the clearance by this is making no progress (laser
 # noise is +-0.01 m)
 REPULSION_PROGRESS_M = 0.01
@@ -170,12 +166,6 @@ def assess_walls(points: ScanPoints, params: WallRepulsionParams, was_active: bo
     narrow = opposite is not None and opposite < params.distance_m + params.release_margin_m
     if narrow:
         assert opposite is not None
-        if clearance >= NARROW_PASS_CLEARANCE and opposite - clearance <= NARROW_BALANCE:
-            # a doorway as narrow as the band: the velocity filter keeps the side-drive from
-            # the far wall, so centring would stall; the child, centred by its planner, goes on
-            return Repulsion(
-                False, f"nearly centred in a narrow passage ({where}, {opposite:.2f} m opposite)"
-            )
         speed = min(params.repulse_speed, 0.5 * (opposite - clearance) / CENTRING_TIME)
         message = f"centring: wall {where}, {opposite:.2f} m opposite, side-driving {direction}"
     else:
