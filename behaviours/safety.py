@@ -60,12 +60,13 @@ class WallRepulsionParams(BehaviourParams):
         ge=0.0,
         description="centred (m): opposite clearance within this of the near one, do nothing",
     )
-    give_way_after_s: float = Field(
-        3.0,
+    give_way_after_s: float | None = Field(
+        None,
         gt=0.0,
         description="s: a repulsion that has not raised the clearance for this long gives way "
         "to the subtree (wedged: the velocity filter stops the side-drive), so that its own "
-        "progress check fails it and a recovery acts",
+        "progress check fails it and a recovery acts; none: never (the trees that recover "
+        "from a stall under it set it)",
     )
     give_way_for_s: float = Field(
         8.0,
@@ -205,8 +206,8 @@ class WallRepulsion(py_trees.decorators.Decorator):
     unless the farther wall is itself within the final velocity filter's safety distance (the
     filter refuses a side-drive toward it): then it lets the child drive along the two.
 
-    A repulsion that makes no progress (the clearance not up by ``REPULSION_PROGRESS_M`` for
-    ``give_way_after_s``: wedged where the velocity filter stops the side-drive) gives way:
+    With ``give_way_after_s`` set, a repulsion that makes no progress (the clearance not up by
+    ``REPULSION_PROGRESS_M`` for that long: wedged where the velocity filter stops the side-drive) gives way:
     the child runs for ``give_way_for_s`` as if the wall were not there (the velocity filter
     still stops every motion into it), so that the child's own progress check fails it with
     a ``FailureReason`` and the tree's recovery acts, instead of a stall the referee ends.
@@ -273,15 +274,16 @@ class WallRepulsion(py_trees.decorators.Decorator):
 
     def _gives_way(self, decision: Repulsion, starting: bool) -> bool:
         """Whether this active repulsion gives way to the child (class docstring)."""
+        after = self.params.give_way_after_s
         now = self._time()
-        if now is None:
+        if now is None or after is None:
             return False
         if now < self._giving_way_until:
             return True
         if starting or decision.clearance > self._best + REPULSION_PROGRESS_M:
             self._best, self._best_at = decision.clearance, now
             return False
-        if now - self._best_at < self.params.give_way_after_s:
+        if now - self._best_at < after:
             return False
         self._giving_way_until = now + self.params.give_way_for_s
         self._best, self._best_at = -math.inf, now
@@ -305,7 +307,7 @@ class WallRepulsion(py_trees.decorators.Decorator):
             self.bb.set(keys.SAFETY_ACTIVE, False)
             self._passing = (
                 f"giving way: {decision.message} made no progress for "
-                f"{self.params.give_way_after_s:.0f} s; the subtree's own checks act"
+                f"{self.params.give_way_after_s or 0.0:.0f} s; the subtree's own checks act"
             )
             yield from super().tick()
             return

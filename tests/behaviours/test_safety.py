@@ -327,7 +327,7 @@ def tick_at(deco: WallRepulsion, points: ScanPoints, t: float) -> Status:
 
 
 def test_a_wedged_repulsion_gives_way_to_the_child_then_resumes() -> None:
-    deco, child = make()
+    deco, child = make(give_way_after_s=3.0)
     # a wall 0.05 m left, and the same scan tick after tick: the side-drive away from it
     # does not move PICO (wedged: the base or the velocity filter keeps it there)
     wedged = scan_of_walls(wall_left(0.05))
@@ -349,19 +349,23 @@ def test_a_wedged_repulsion_gives_way_to_the_child_then_resumes() -> None:
 
 
 def test_a_repulsion_that_gains_clearance_does_not_give_way() -> None:
-    deco, child = make()
+    deco, child = make(give_way_after_s=3.0)
     for k in range(60):  # 6 s, the clearance rising 1.5 cm a second
         tick_at(deco, scan_of_walls(wall_left(0.05 + 0.0015 * k)), 0.1 * k)
         assert safety_active()
     assert child.updated == 0 and deco.give_ways == 0
 
 
-def test_without_a_clock_it_never_gives_way() -> None:
-    deco, child = make()
+def test_without_a_clock_or_the_setting_it_never_gives_way() -> None:
+    deco, child = make(give_way_after_s=3.0)
     wedged = scan_of_walls(wall_left(0.05))
     for _ in range(200):
         tick(deco, wedged)
     assert safety_active() and child.updated == 0
+    deco, child = make()  # the default: never
+    for k in range(200):
+        tick_at(deco, wedged, 0.1 * k)
+    assert safety_active() and child.updated == 0 and deco.give_ways == 0
 
 
 def test_a_wall_behind_the_footprint_seen_by_the_hokuyo_is_not_repulsed_from() -> None:
