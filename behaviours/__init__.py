@@ -28,12 +28,15 @@ def behaviour_classes() -> list[type]:
         MeasureRoom,
         RescanDoor,
     )
+    from .frontiers import FollowPath, IsExplored, MapOccupancy, PlanToFrontier
+    from .grid_moves import BackOffOnGrid, ForgiveFrontiers, PlanPathTo
     from .localise import IsPoseGood, Localise, Relocalise, TrackRoom
     from .mission import MissionGuard, Say, SetPhase, Stop
     from .motion import BackOff, DriveTowardFurthestPoint, TurnBy
     from .navigation import FollowRoute, PassThroughDoor, PlanRoute, TurnInPlace
     from .parking import ApproachWall, ReverseUntilContact
     from .recovery import HasFailedBecause
+    from .rooms_from_grid import SegmentRooms
     from .safety import WallRepulsion
     from .search import (
         FindObject,
@@ -80,6 +83,15 @@ def behaviour_classes() -> list[type]:
         PushRoomDoors,
         DropNextDoor,
         HasFailedBecause,
+        # exploring on the occupancy grid (frontiers), its paths and recoveries
+        MapOccupancy,
+        IsExplored,
+        PlanToFrontier,
+        FollowPath,
+        PlanPathTo,
+        BackOffOnGrid,
+        ForgiveFrontiers,
+        SegmentRooms,
         # exploration, navigation, parking, search
         AverageFeatures,
         MeasureHallway,

@@ -318,6 +318,57 @@ def test_custom_distances() -> None:
     assert not safety_active()
 
 
+# --- giving way when wedged (issue 9: no stall left to the referee) ----------------------
+
+
+def tick_at(deco: WallRepulsion, points: ScanPoints, t: float) -> Status:
+    Blackboard.set(keys.TIME, t)
+    return tick(deco, points)
+
+
+def test_a_wedged_repulsion_gives_way_to_the_child_then_resumes() -> None:
+    deco, child = make(give_way_after_s=3.0)
+    # a wall 0.05 m left, and the same scan tick after tick: the side-drive away from it
+    # does not move PICO (wedged: the base or the velocity filter keeps it there)
+    wedged = scan_of_walls(wall_left(0.05))
+    t = 0.0
+    while t < 2.95:
+        tick_at(deco, wedged, t)
+        assert safety_active() and child.updated == 0, t
+        t += 0.1
+    assert deco.give_ways == 0
+    tick_at(deco, wedged, 3.05)  # no clearance gained for 3 s: the child runs
+    assert not safety_active()
+    assert child.updated == 1 and deco.give_ways == 1
+    assert deco.feedback_message.startswith("giving way: repulsing: wall 0.05 m")
+    for k in range(1, 80):  # ... for 8 s
+        tick_at(deco, wedged, 3.05 + 0.1 * k)
+        assert child.updated == k + 1
+    tick_at(deco, wedged, 11.1)  # then the repulsion acts again
+    assert safety_active() and child.updated == 80
+
+
+def test_a_repulsion_that_gains_clearance_does_not_give_way() -> None:
+    deco, child = make(give_way_after_s=3.0)
+    for k in range(60):  # 6 s, the clearance rising 1.5 cm a second
+        tick_at(deco, scan_of_walls(wall_left(0.05 + 0.0015 * k)), 0.1 * k)
+        assert safety_active()
+    assert child.updated == 0 and deco.give_ways == 0
+
+
+def test_without_a_clock_or_the_setting_it_never_gives_way() -> None:
+    deco, child = make(give_way_after_s=3.0)
+    wedged = scan_of_walls(wall_left(0.05))
+    for _ in range(200):
+        tick(deco, wedged)
+    assert safety_active() and child.updated == 0
+    # the default: never (the other way of giving way, stall_s, kept out of this test)
+    deco, child = make(stall_s=1000.0)
+    for k in range(200):
+        tick_at(deco, wedged, 0.1 * k)
+    assert safety_active() and child.updated == 0 and deco.give_ways == 0
+
+
 def test_a_wall_behind_the_footprint_seen_by_the_hokuyo_is_not_repulsed_from() -> None:
     """The real PICO's laser sees +-135 degrees: standing before the parking wall
     with its back to it 0.23 m away, the wall seen at +-135 deg is 0.13 m clear. Side-driving
@@ -401,3 +452,24 @@ def test_a_passage_does_not_let_the_robot_touch() -> None:
     deco.tick_once()
     assert safety_active()  # closer than the passage's clearance: repulsed
     assert command().vy < 0.0
+
+
+def test_the_side_drive_keeps_from_what_the_grid_remembers_behind() -> None:
+    from pico_bt.behaviours.frontiers import OccupancyMap
+    from pico_bt.control.drive import Pose2D
+    from pico_bt.mapping.occupancy import OccupancyParams, new_grid
+
+    params = OccupancyParams(x_range=(-2.0, 2.0), y_range=(-2.0, 2.0))
+    frame, logodds = new_grid(params)
+    r, c = frame.cells(np.array([[-0.2, -0.15]]))  # behind-right, out of the laser's sight
+    logodds[r, c] = 2.0
+    deco, _ = make()
+    Blackboard.set(keys.POSE, Pose2D(0.0, 0.0, 0.0))
+    Blackboard.set(keys.OCCUPANCY, OccupancyMap(frame, logodds, params))
+    tick(deco, scan_of_walls(wall_left(0.10)))  # repulsing: side-driving right
+    cmd = command()
+    u = np.array([-0.2, -0.15]) / 0.25
+    assert float(np.array([cmd.vx, cmd.vy]) @ u) <= 1e-9 and cmd.vy < 0.0
+    Blackboard.set(keys.OCCUPANCY, None)  # no grid: the plain side-drive
+    tick(deco, scan_of_walls(wall_left(0.10)))
+    assert command().vy == pytest.approx(-0.1) and command().vx == 0.0

@@ -1,0 +1,81 @@
+"""End to end: the hospital on the course's own maps and on the course-style family.
+
+The EMC 2019 hospital maps (``../shared/data/emc/``: ``finalmap.json`` and
+``Hospital.png``) run through sidecars in ``tests/e2e/emc/`` that start PICO in the
+hallway and carry annotations drawn from the geometry; they are skipped when ``../shared``
+is absent (a plain clone). A small sample of the course-style family (generated, vector
+and raster) runs under both profiles; the benchmark (``bench/bench_hospital.py --style
+course``) sweeps 200 and 50 of them.
+"""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import pytest
+
+from pico_bt.missions.generated import generate_map
+from pico_bt.worlds.generation import write_map
+
+from .test_hospital import PROJECT, assert_whole_mission, run
+
+GRID_TREE = PROJECT / "trees" / "hospital_grid.yaml"
+
+EMC = Path(__file__).resolve().parent / "emc"
+SHARED = Path(__file__).resolve().parents[3] / "shared" / "data" / "emc"
+needs_shared = pytest.mark.skipif(
+    not (SHARED / "finalmap.json").is_file() or not (SHARED / "Hospital.png").is_file(),
+    reason=f"the course's maps are not here ({SHARED} is absent: a plain clone has no ../shared)",
+)
+# seeds of the course family run in CI: a vector and a raster map under the realistic
+# profile, two vector maps under emc2018 (seen to pass; the raster maps do not all pass yet:
+# the benchmark reports them), and 1005 (realistic, raster): an arc hides the object from
+# the room's first view point and the search looks again from behind it
+COURSE_SAMPLE = [
+    (1008, "realistic"),
+    (1011, "realistic"),
+    (1005, "realistic"),
+    (1002, "emc2018"),
+    (1003, "emc2018"),
+]
+
+
+def _beside_its_map(tmp_path: Path, sidecar: str, data: str) -> Path:
+    """The sidecar and the course's map file it names, together in ``tmp_path`` (a map may
+    name only files beside it or under the project's own folders)."""
+    shutil.copy(SHARED / data, tmp_path / data)
+    shutil.copy(EMC / sidecar, tmp_path / sidecar)
+    return tmp_path / sidecar
+
+
+@needs_shared
+def test_the_emc_2019_json_hospital_end_to_end(tmp_path: Path) -> None:
+    s = run(
+        tmp_path / "run",
+        tree=GRID_TREE,
+        map_path=_beside_its_map(tmp_path, "finalmap.yaml", "finalmap.json"),
+    )
+    assert_whole_mission(s)
+
+
+@needs_shared
+@pytest.mark.xfail(
+    strict=True,
+    reason="Hospital.png does not pass yet (seen: 2 of its 3 rooms found, not parked): "
+    "issue 9, not done",
+)
+def test_the_emc_2019_heightmap_hospital_end_to_end(tmp_path: Path) -> None:
+    s = run(
+        tmp_path / "run", map_path=_beside_its_map(tmp_path, "hospital_png.yaml", "Hospital.png")
+    )
+    assert_whole_mission(s)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("seed", "profile"), COURSE_SAMPLE)
+def test_course_style_hospitals(tmp_path: Path, seed: int, profile: str) -> None:
+    map_path = write_map(generate_map("hospital", seed, "course"), tmp_path / f"h{seed}.yaml")
+    assert_whole_mission(
+        run(tmp_path / "run", tree=GRID_TREE, map_path=map_path, seed=seed, profile=profile)
+    )

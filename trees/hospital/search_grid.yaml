@@ -1,0 +1,93 @@
+# yaml-language-server: $schema=../tree.schema.json
+description: >-
+  High state GO_TO_ROOM (phase 2): load the world model, take the rooms with the most doors
+  from the start (every tied one, then the others, deepest first), and for each in turn
+  drive there on the saved grid (around the clutter, re-planning when blocked; when the way
+  stays blocked, from as near as it got) and look for the object (what was not there in
+  phase 1), turning about, then from the point of the room that sees most of what clutter
+  hid, until it is found and PICO stands next to it.
+root:
+  type: Sequence
+  name: Search for the object
+  memory: true
+  children:
+    - {type: LoadWorldModel, name: Load the world model}
+    - {type: PlanObjectSearch, name: Choose the deepest rooms first, all_rooms: true}
+    - type: Retry
+      name: Search the next candidate until found
+      num_failures: 12
+      child:
+        type: Sequence
+        name: Search the next room
+        memory: true
+        children:
+          - type: FailureIsSuccess
+            name: Look from as near as PICO got
+            child:
+              type: Selector
+              name: Drive there, re-planning when blocked
+              memory: true
+              children:
+                  - type: Sequence
+                    name: To the next room
+                    memory: true
+                    children:
+                      - {type: PlanPathTo, name: Plan to the next room to search, to: next_search_room}
+                      - {type: FollowPath, name: Drive into the room, stop: false}
+                  - type: Retry
+                    name: Re-plan when blocked
+                    num_failures: 3
+                    child:
+                      type: Sequence
+                      name: Recover and drive on
+                      memory: true
+                      children:
+                        - type: Selector
+                          name: Recover
+                          memory: true
+                          children:
+                            - type: Sequence
+                              name: Back off when wedged
+                              memory: true
+                              children:
+                                - {type: HasFailedBecause, name: "Blocked?", reasons: [setpoint_blocked]}
+                                - {type: BackOffOnGrid, name: Back off from the nearest thing}
+                            - {type: HasFailedBecause, name: "Clutter on the path?", reasons: [path_blocked, pose_lost]}
+                        - {type: PlanPathTo, name: Plan to the room again, to: search_room}
+                        - {type: FollowPath, name: Drive on into the room, stop: false}
+          - type: Sequence
+            name: Stand next to the object
+            memory: true
+            children:
+              - type: Selector
+                name: Find the object
+                memory: true
+                children:
+                  - {type: FindObject, name: Look for the object}
+                  - type: Sequence
+                    name: Turn and look again
+                    memory: true
+                    children:
+                      - {type: TurnInPlace, name: Turn about 180 deg, angle_deg: 180}
+                      - {type: FindObject, name: Look for the object again}
+                  - type: Sequence
+                    name: Look from where clutter hid the floor
+                    memory: true
+                    children:
+                      - {type: PlanPathTo, name: Plan to another view of the room, to: another_view}
+                      - {type: FollowPath, name: Drive to the other view, stop: false}
+                      - type: Selector
+                        name: Look there
+                        memory: true
+                        children:
+                          - {type: FindObject, name: Look for the object from there}
+                          - type: Sequence
+                            name: Turn and look from there
+                            memory: true
+                            children:
+                              - {type: TurnInPlace, name: Turn about 180 deg there, angle_deg: 180}
+                              - {type: FindObject, name: Look for the object there again}
+              - {type: StandNextToObject, name: Drive next to the object}
+              - {type: Stop, name: Stop next to the object}
+              - {type: Say, name: Announce the object, text: "I found the object!"}
+    - {type: SaveWorldModel, name: Save the world model at the end of phase 2}
