@@ -165,6 +165,7 @@ class MissionRunner:
     def run(self) -> RunOutcome:
         status = Status.RUNNING
         end = EndReason.INTERRUPTED
+        finished_at: float | None = None  # IO time the root finished (None: it did not)
         try:
             while self.wait_for_sensors and self.io.ok() and not self.bridge.poll():
                 if self.io.now() - self.start_time >= self.time_limit_s:
@@ -183,6 +184,10 @@ class MissionRunner:
                 status = info.root_status
                 if status in (Status.SUCCESS, Status.FAILURE):
                     end = EndReason.SUCCESS if status == Status.SUCCESS else EndReason.FAILURE
+                    # the run ended when its last tick did: not whenever a robot's clock
+                    # moves on after that tick's command (a lock-step server steps on it and
+                    # its /clock may or may not have arrived by the time the clock is read)
+                    finished_at = self.io.now() if self.compute is not None else info.time
                     break
                 self.io.sleep(max(0.0, self.period - self.charged_s))
         finally:
@@ -196,7 +201,7 @@ class MissionRunner:
             end=end,
             status=status,
             ticks=self.ticks,
-            sim_time=self.io.now() - self.start_time,
+            sim_time=(finished_at if finished_at is not None else self.io.now()) - self.start_time,
             failure=failure,
             result=self._result_line(end, failure),
         )
