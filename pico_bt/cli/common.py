@@ -51,6 +51,17 @@ def bad_input(exc: InputError) -> int:
     return EXIT_BAD_INPUT
 
 
+def read_log(path: str, doing: str) -> Any:
+    """The run log at ``path`` (``InputError`` as ``read_run_log``); a log cut short (a killed
+    run) is said on stderr: "note: PATH is cut short; DOING N whole ticks"."""
+    from pico_bt.review.runlog import read_run_log
+
+    log = read_run_log(Path(path))
+    if log.truncated:
+        print(f"note: {path} is cut short; {doing} {len(log.ticks)} whole ticks", file=sys.stderr)
+    return log
+
+
 def make_sim_io(world: Any, profile: str, seed: int, faults: Any = None) -> Any:
     from pico_bt.sim.simio import SimIO
 

@@ -3,18 +3,16 @@
 from __future__ import annotations
 
 import argparse
-import sys
 import time
 from pathlib import Path
 from typing import Any
 
-from pico_bt.cli.common import EXIT_OK, bad_input, output_problems
+from pico_bt.cli.common import EXIT_OK, bad_input, output_problems, read_log
 from pico_bt.core.problems import InputError, Problem
 
 
 def cmd_export(args: argparse.Namespace) -> int:
     from pico_bt.export import run_series, write_mcap, write_rosbag2
-    from pico_bt.review.runlog import read_run_log
 
     problems: list[Problem] = []
     if args.mcap:
@@ -32,14 +30,9 @@ def cmd_export(args: argparse.Namespace) -> int:
     if problems:
         return bad_input(InputError(problems))
     try:
-        log = read_run_log(Path(args.log))
+        log = read_log(args.log, "exporting")
     except InputError as exc:
         return bad_input(exc)
-    if log.truncated:
-        print(
-            f"note: {args.log} is cut short; exporting {len(log.ticks)} whole ticks",
-            file=sys.stderr,
-        )
     series = run_series(log)
     log_bytes = Path(args.log).stat().st_size
     if args.mcap:

@@ -14,23 +14,18 @@ from pico_bt.cli.common import (
     bad_input,
     behaviour_registry,
     mission_registry,
+    read_log,
 )
 from pico_bt.core.problems import InputError
 
 
 def cmd_replay(args: argparse.Namespace) -> int:
     """Step through a run log, print one tick, write the HTML viewer, or replay the inputs."""
-    from pico_bt.review.runlog import read_run_log
 
     try:
-        log = read_run_log(Path(args.log))
+        log = read_log(args.log, "reading")
     except InputError as exc:
         return bad_input(exc)
-    if log.truncated:
-        print(
-            f"note: {args.log} is cut short; read up to its last whole tick ({len(log.ticks)} ticks)",
-            file=sys.stderr,
-        )
     did = False
     if args.html:
         from pico_bt.review.html_viewer import write_html
