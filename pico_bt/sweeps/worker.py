@@ -196,7 +196,6 @@ def run_job(job: Job, inputs: SweepInputs) -> dict[str, Any]:
     assert toolkit is not None
     with _LOCK:
         t0 = time.perf_counter()
-        py_trees.blackboard.Blackboard.clear()
         scratch = Path(tempfile.mkdtemp(prefix="run-", dir=_cache_root()))
         out = scratch / "out"
         row: dict[str, Any] = {}
@@ -221,7 +220,7 @@ def run_job(job: Job, inputs: SweepInputs) -> dict[str, Any]:
         except Exception:  # a bug in a run must not end the sweep: it is a row of its own
             error = traceback.format_exc()
             row = {"success": False, "result": "error: " + error.strip().splitlines()[-1]}
-        finally:
+        finally:  # run_mission starts on an empty blackboard; this frees the run's keys
             py_trees.blackboard.Blackboard.clear()
         keep = inputs.keep == "all" or (inputs.keep == "failures" and not row.get("success"))
         files: dict[str, bytes] = {}
