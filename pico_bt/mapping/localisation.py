@@ -102,39 +102,38 @@ CANDIDATES = 4  # nearest wall samples whose segments are checked exactly
 @dataclass(frozen=True, eq=False)
 class WallIndex:
     """Wall segments with a k-d tree over points sampled along them (for large maps), and
-    what every query needs of each segment, computed once (``_SegmentTerms``)."""
+    what every query needs of each segment, computed once (``segment_terms``)."""
 
     walls: FloatArray  # (M, 4), m
-    tree: cKDTree | None  # over samples; None when the map is small enough for brute force
+    tree: cKDTree | None  # over samples; None when there are no walls
     sample_segment: np.ndarray  # (S,) segment of each sample
-    terms: _SegmentTerms | None = None
+    terms: FloatArray | None = None  # (TERMS, M), ``segment_terms(walls)``
+    # (TERMS, S + 1): ``terms`` of each sample's segment; the last column, for the k-d tree's
+    # "no sample" index S, is segment 0's (a query gathers its candidates' terms at once)
+    sample_terms: FloatArray | None = None
 
     def __len__(self) -> int:
         return len(self.walls)
 
 
-@dataclass(frozen=True, eq=False)
-class _SegmentTerms:
-    """Per segment, the terms ``_foot_parameters`` and ``nearest_walls`` compute from it, by
-    the same arithmetic (so the same bits as computing them per query)."""
-
-    ax: FloatArray  # (M,) start point
-    ay: FloatArray
-    dx: FloatArray  # (M,) end - start
-    dy: FloatArray
-    den: FloatArray  # (M,) squared length, 1 for a point segment
-    nx: FloatArray  # (M,) unit normal of the segment's line
-    ny: FloatArray
+# rows of ``segment_terms``: start point, end - start, squared length (1 for a point
+# segment), the segment's index, the unit normal of its line
+AX, AY, DX, DY, DEN, SEG, NX, NY = range(8)
+TERMS = 8
 
 
-def _segment_terms(w: FloatArray) -> _SegmentTerms:
+def segment_terms(w: FloatArray) -> FloatArray:
+    """``(TERMS, M)``: per segment, what ``nearest_walls`` computes the foot points from."""
+    out = np.empty((TERMS, len(w)))
     ax, ay = w[:, 0], w[:, 1]
     dx, dy = w[:, 2] - ax, w[:, 3] - ay
     len2 = dx * dx + dy * dy
     norm = np.maximum(np.hypot(dx, dy), 1e-12)
-    return _SegmentTerms(
-        ax.copy(), ay.copy(), dx, dy, np.where(len2 > 0.0, len2, 1.0), -dy / norm, dx / norm
-    )
+    out[AX], out[AY], out[DX], out[DY] = ax, ay, dx, dy
+    out[DEN] = np.where(len2 > 0.0, len2, 1.0)
+    out[SEG] = np.arange(len(w))
+    out[NX], out[NY] = -dy / norm, dx / norm
+    return out
 
 
 def build_wall_index(walls: FloatArray, spacing: float = SAMPLE_SPACING) -> WallIndex:
@@ -148,7 +147,8 @@ def build_wall_index(walls: FloatArray, spacing: float = SAMPLE_SPACING) -> Wall
     start = np.concatenate([[0], np.cumsum(n)[:-1]])
     t = (np.arange(len(seg)) - start[seg]) / (n[seg] - 1)
     pts = w[seg, 0:2] + t[:, None] * (w[seg, 2:4] - w[seg, 0:2])
-    return WallIndex(w, cKDTree(pts), seg, _segment_terms(w))
+    terms = segment_terms(w)
+    return WallIndex(w, cKDTree(pts), seg, terms, terms[:, np.append(seg, 0)])
 
 
 @dataclass(frozen=True, eq=False)
@@ -161,62 +161,55 @@ class Correspondences:
     distance: FloatArray  # (N,), m, inf where none
 
 
-def _foot_parameters(
-    qx: FloatArray, qy: FloatArray, w: FloatArray
-) -> tuple[FloatArray, FloatArray]:
-    """Foot-point parameter t in [0, 1] and squared distance of points to segments.
-
-    ``qx, qy`` broadcast against the segment arrays ``w[..., k]`` (e.g. (N, 1) against (M,),
-    or (N, K) against (N, K)); plain element-wise arithmetic, no temporaries of shape (..., 2).
-    """
-    ax, ay = w[..., 0], w[..., 1]
-    dx, dy = w[..., 2] - ax, w[..., 3] - ay
-    len2 = dx * dx + dy * dy
-    t = ((qx - ax) * dx + (qy - ay) * dy) / np.where(len2 > 0.0, len2, 1.0)
-    np.clip(t, 0.0, 1.0, out=t)
-    ex = qx - (ax + t * dx)
-    ey = qy - (ay + t * dy)
-    return t, ex * ex + ey * ey
-
-
 def nearest_walls(index: WallIndex, q: FloatArray, reach: float = np.inf) -> Correspondences:
-    """Nearest wall segment of each point of ``q`` (N, 2), within ``reach`` m."""
+    """Nearest wall segment of each point of ``q`` (N, 2), within ``reach`` m.
+
+    Up to ``BRUTE_FORCE_PAIRS`` point x segment pairs every segment is tried; beyond, the
+    segments of the ``CANDIDATES`` nearest wall samples (k-d tree). Plain element-wise
+    arithmetic on the segment terms computed once per index (``segment_terms``), no
+    temporaries of shape (..., 2).
+    """
     n = len(q)
     w = index.walls
     if n == 0 or len(w) == 0:
         return Correspondences(
             np.full(n, -1), np.zeros((n, 2)), np.zeros((n, 2)), np.full(n, np.inf)
         )
-    st = index.terms if index.terms is not None else _segment_terms(w)
+    terms = index.terms if index.terms is not None else segment_terms(w)
     rows = np.arange(n)
     qx, qy = q[:, 0:1], q[:, 1:2]
     if index.tree is None or n * len(w) <= BRUTE_FORCE_PAIRS:
-        # _foot_parameters(qx, qy, w) with the segment terms computed once
-        t_all = ((qx - st.ax) * st.dx + (qy - st.ay) * st.dy) / st.den  # (N, M)
-        np.clip(t_all, 0.0, 1.0, out=t_all)
-        ex = qx - (st.ax + t_all * st.dx)
-        ey = qy - (st.ay + t_all * st.dy)
-        d2_all = ex * ex + ey * ey
-        seg = np.argmin(d2_all, axis=1)
-        t, d2 = t_all[rows, seg], d2_all[rows, seg]
+        ax, ay, dx, dy, den = terms[AX], terms[AY], terms[DX], terms[DY], terms[DEN]  # (M,)
+        table, col = terms, None
     else:
         upper = reach + SAMPLE_SPACING if np.isfinite(reach) else np.inf
         _, idx = index.tree.query(q, k=CANDIDATES, distance_upper_bound=upper)
-        valid = idx < len(index.sample_segment)
-        cand = np.where(
-            valid, index.sample_segment[np.minimum(idx, len(index.sample_segment) - 1)], 0
-        )
-        t_all, d2_all = _foot_parameters(qx, qy, w[cand])  # (N, K)
-        d2_all = np.where(valid, d2_all, np.inf)
-        k = np.argmin(d2_all, axis=1)
-        seg, t, d2 = cand[rows, k], t_all[rows, k], d2_all[rows, k]
+        assert index.sample_terms is not None  # built with the tree
+        ax, ay, dx, dy, den = index.sample_terms[AX : DEN + 1, idx]  # each (N, K)
+        table, col = index.sample_terms, idx
+    # the foot point's parameter on each candidate, clipped to the segment, and the squared
+    # distance to it
+    t_all = ((qx - ax) * dx + (qy - ay) * dy) / den
+    np.clip(t_all, 0.0, 1.0, out=t_all)
+    ex = qx - (ax + t_all * dx)
+    ey = qy - (ay + t_all * dy)
+    d2_all = ex * ex + ey * ey
+    if col is not None:
+        d2_all[col >= len(index.sample_segment)] = np.inf  # fewer than K samples in reach
+    k = np.argmin(d2_all, axis=1)
+    t, d2 = t_all[rows, k], d2_all[rows, k]
     dist = np.sqrt(d2)
-    seg = np.where(np.isfinite(dist) & (dist <= reach), seg, -1)
-    dist = np.where(seg >= 0, dist, np.inf)
-    s0 = np.maximum(seg, 0)
+    hit = dist <= reach if np.isfinite(reach) else np.isfinite(dist)
+    dist[~hit] = np.inf
+    # the nearest segment's terms (segment 0's where none is in reach)
+    if col is None:
+        nearest = table[:, np.where(hit, k, 0)]
+    else:
+        nearest = table[:, np.where(hit, col[rows, k], len(index.sample_segment))]
+    seg = np.where(hit, nearest[SEG].astype(np.int64), -1)
     closest = np.empty((n, 2))
-    closest[:, 0] = st.ax[s0] + t * st.dx[s0]
-    closest[:, 1] = st.ay[s0] + t * st.dy[s0]
+    closest[:, 0] = nearest[AX] + t * nearest[DX]
+    closest[:, 1] = nearest[AY] + t * nearest[DY]
     # Residual direction: the wall's normal where the foot point is inside the segment,
     # the direction to the end point beyond it (point-to-point there).
     to_x = q[:, 0] - closest[:, 0]
@@ -225,8 +218,8 @@ def nearest_walls(index: WallIndex, q: FloatArray, reach: float = np.inf) -> Cor
     use_dir = ((t <= 0.0) | (t >= 1.0)) & (lq > 1e-6)
     lq = np.maximum(lq, 1e-12)
     normal = np.empty((n, 2))
-    normal[:, 0] = np.where(use_dir, to_x / lq, st.nx[s0])
-    normal[:, 1] = np.where(use_dir, to_y / lq, st.ny[s0])
+    normal[:, 0] = np.where(use_dir, to_x / lq, nearest[NX])
+    normal[:, 1] = np.where(use_dir, to_y / lq, nearest[NY])
     return Correspondences(seg, closest, normal, dist)
 
 
@@ -365,12 +358,15 @@ def match_scan(
     for it in range(1, params.max_iterations + 1):  # noqa: B007 (it is reported)
         gate = max(params.gate_end, params.gate_start * shrink ** (it - 1))
         q, r, normal, ok = _correspond(index, xy, x, gate)
-        if ok.sum() < params.min_points:
-            return rejected(f"too few points near a wall ({int(ok.sum())})", it)
-        j = _jacobian(q[ok], x, normal[ok])
-        w = _huber_weights(r[ok], params.huber)
-        h = (j.T * w) @ j * inv_s2 + prior_info
-        g = (j.T * w) @ r[ok] * inv_s2 + prior_info @ pose_difference(x, x0)
+        matched = int(np.count_nonzero(ok))
+        if matched < params.min_points:
+            return rejected(f"too few points near a wall ({matched})", it)
+        if matched < len(ok):
+            q, r, normal = q[ok], r[ok], normal[ok]
+        j = _jacobian(q, x, normal)
+        jw = j.T * _huber_weights(r, params.huber)
+        h = jw @ j * inv_s2 + prior_info
+        g = jw @ r * inv_s2 + prior_info @ pose_difference(x, x0)
         step = -np.linalg.solve(h, g)
         x = x + step
         x[2] = wrap_angle(float(x[2]))
