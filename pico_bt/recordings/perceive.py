@@ -66,27 +66,51 @@ def perceive_scans(recording: Recording, localise: bool = True) -> Iterator[Perc
         yield Perceived(i, s, feats, furthest_point(pts), len(pts), pose, match)
 
 
-def _r(v: Any) -> Any:
-    return np.round(np.asarray(v, dtype=float), DIGITS).tolist()
-
-
 def as_json(p: Perceived) -> dict[str, Any]:
-    """One JSON line's object (module docstring)."""
+    """One JSON line's object (module docstring).
+
+    Every number of the scan is rounded in one ``np.round`` (per number the same as
+    rounding each group on its own), then cut back into its groups."""
     s, f = p.scan, p.features
     o = s.odometry
+    flat: list[float] = []
+    spans: list[tuple[int, int] | None] = []
+
+    def add(values: list[float] | None) -> None:
+        if values is None:
+            spans.append(None)
+        else:
+            spans.append((len(flat), len(flat) + len(values)))
+            flat.extend(values)
+
+    add(None if o is None else [o.x, o.y, o.a])
+    add(None if p.pose is None else np.asarray(p.pose, dtype=float).tolist())
+    add(None if s.reference is None else np.asarray(s.reference, dtype=float).tolist())
+    add(None if p.furthest is None else np.asarray(p.furthest.xy, dtype=float).tolist())
+    for ln in f.lines:
+        add([*ln.start.tolist(), *ln.end.tolist(), float(ln.rms)])
+    for c in f.corners:
+        add(np.asarray(c.xy, dtype=float).tolist())
+    for d in f.doors:
+        add([*d.first.tolist(), *d.second.tolist(), float(d.width)])
+    rounded = np.round(np.array(flat, dtype=float), DIGITS).tolist()
+    groups: list[Any] = [None if sp is None else rounded[sp[0] : sp[1]] for sp in spans]
+    odometry, pose, reference, furthest = groups[0:4]
+    n_lines, n_corners = len(f.lines), len(f.corners)
+    corners = groups[4 + n_lines : 4 + n_lines + n_corners]
     return {
         "i": p.index,
         "t": round(s.laser.timestamp, 6),
         "beams": len(s.laser.ranges),
         "valid": p.valid,
-        "odometry": None if o is None else _r([o.x, o.y, o.a]),
-        "pose": None if p.pose is None else _r(p.pose),
+        "odometry": odometry,
+        "pose": pose,
         "match": p.match,
-        "reference": None if s.reference is None else _r(s.reference),
-        "lines": [_r([*ln.start, *ln.end, ln.rms]) for ln in f.lines],
-        "corners": [[*_r(c.xy), c.kind.value] for c in f.corners],
-        "doors": [_r([*d.first, *d.second, d.width]) for d in f.doors],
-        "furthest": None if p.furthest is None else _r(p.furthest.xy),
+        "reference": reference,
+        "lines": groups[4 : 4 + n_lines],
+        "corners": [[*xy, c.kind.value] for xy, c in zip(corners, f.corners, strict=True)],
+        "doors": groups[4 + n_lines + n_corners :],
+        "furthest": furthest,
     }
 
 

@@ -8,6 +8,7 @@ reference (green) tracks; the doors found (blue), as seen from their scan's pose
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -63,6 +64,33 @@ def _poses(
     return draw, odo, ref
 
 
+def _door_ends(kept: list[Perceived], pose: FloatArray) -> FloatArray:
+    """The jambs of every door found, in turn (first, second), placed with their scan's
+    pose: ``transform_points`` for all doors at once, by the same arithmetic."""
+    xy: list[FloatArray] = []
+    c: list[float] = []
+    s: list[float] = []
+    tx: list[float] = []
+    ty: list[float] = []
+    for p, q in zip(kept, pose.tolist(), strict=True):
+        if p.features.doors:
+            k = 2 * len(p.features.doors)
+            for door in p.features.doors:
+                xy.extend((door.first, door.second))
+            c.extend([math.cos(q[2])] * k)
+            s.extend([math.sin(q[2])] * k)
+            tx.extend([q[0]] * k)
+            ty.extend([q[1]] * k)
+    if not xy:
+        return np.zeros((0, 2))
+    pts = np.array(xy, dtype=np.float64)
+    cc, ss = np.array(c), np.array(s)
+    out = np.empty_like(pts)
+    out[:, 0] = np.array(tx) + cc * pts[:, 0] - ss * pts[:, 1]
+    out[:, 1] = np.array(ty) + ss * pts[:, 0] + cc * pts[:, 1]
+    return out
+
+
 def draw_recording(recording: Recording, kept: list[Perceived], path: Path) -> None:
     """Write the picture to ``path`` (module docstring)."""
     pose, odo, ref = _poses(recording, kept)
@@ -102,10 +130,9 @@ def draw_recording(recording: Recording, kept: list[Perceived], path: Path) -> N
     ):
         if track is not None and len(track) > 1:
             d.line([tuple(v) for v in px(track[:, :2])], fill=colour, width=2)
-    for p, q in zip(kept, pose, strict=True):
-        for door in p.features.doors:
-            ends = transform_points(q, np.vstack([door.first, door.second]))
-            d.line([tuple(v) for v in px(ends)], fill=DOOR, width=2)
+    ends = px(_door_ends(kept, pose))  # first, second jamb of each door in turn
+    for a, b in zip(ends[0::2].tolist(), ends[1::2].tolist(), strict=True):
+        d.line([tuple(a), tuple(b)], fill=DOOR, width=2)
     tmp = path.with_name(path.name + ".part")
     img.save(tmp, format="PNG")
     tmp.replace(path)
