@@ -48,6 +48,7 @@ class Progress:
         self.last_sim = -math.inf
         self._bar: Any = None
         self._task: Any = None
+        self._shown = 0.0  # the furthest fraction shown: the bar never moves back
 
     def _start_bar(self) -> None:
         from rich.console import Console
@@ -100,7 +101,11 @@ class Progress:
 
         fraction, words = self.mission_progress(Blackboard.storage)
         if fraction is not None:
-            fraction = min(1.0, max(0.0, float(fraction)))
+            # a mission's own estimate can fall (rooms found after others were explored make
+            # the share of explored ones smaller); the bar holds its furthest point, the words
+            # say the current count
+            self._shown = max(self._shown, min(1.0, max(0.0, float(fraction))))
+            fraction = self._shown
         return fraction, words
 
     def fit(self, line: str) -> str:

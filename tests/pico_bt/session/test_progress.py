@@ -77,6 +77,16 @@ def test_on_a_terminal_the_bar_fits_its_width(
     assert "…" in text  # the long feedback was cut to fit
 
 
+def test_the_bar_never_moves_back_when_the_mission_estimate_falls() -> None:
+    out = io.StringIO()
+    shares = iter([(0.3, "1/2 known rooms explored"), (0.2, "1/3 known rooms explored")])
+    p = Progress(True, 600.0, lambda board: next(shares), stream=out)
+    ticks(p, 11)  # t = 0 and t = 10
+    first, second = out.getvalue().splitlines()
+    assert first.startswith("[ 30%]") and second.startswith("[ 30%]")
+    assert "1/3 known rooms explored" in second  # the words still say the current count
+
+
 def test_a_mission_that_cannot_tell_shows_no_percentage() -> None:
     out = io.StringIO()
     p = Progress(True, 600.0, stream=out)
