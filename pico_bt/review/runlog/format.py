@@ -247,6 +247,9 @@ class TickRecord:
     command: Command = field(default_factory=Command)  # what was sent to the base
     pose: tuple[float, float, float] | None = None  # true pose (simulator)
     events: tuple[dict[str, Any], ...] = ()
+    # the nodes whose status or feedback may differ from the record of the tick before
+    # (``TickRecorder`` knows; a writer then compares only these); None: any node may
+    changed_nodes: tuple[int, ...] | None = field(default=None, compare=False)
 
     def status_of(self, node: int) -> Status:
         return self.statuses[node]

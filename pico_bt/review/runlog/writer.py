@@ -197,6 +197,24 @@ class _Capture(py_trees.visitors.VisitorBase):
 _STATUS_OF = operator.attrgetter("status")
 
 
+INVALID = Status.INVALID
+
+
+def _stop_chains(nodes: Sequence[Behaviour]) -> dict[int, tuple[int, ...]]:
+    """Per decorator (by preorder index): the nodes its ``stop`` reaches whatever their
+    status, its child and, while that is a decorator too, the child's child and on."""
+    index = {id(node): i for i, node in enumerate(nodes)}
+    chains: dict[int, tuple[int, ...]] = {}
+    for i, node in enumerate(nodes):
+        reached: list[int] = []
+        while isinstance(node, py_trees.decorators.Decorator) and id(node.decorated) in index:
+            node = node.decorated
+            reached.append(index[id(node)])
+        if reached:
+            chains[i] = tuple(reached)
+    return chains
+
+
 _FEEDBACK_OF = operator.attrgetter("feedback_message")
 
 
@@ -218,6 +236,7 @@ class TickRecorder:
         pose: Callable[[], Sequence[float] | None] | None = None,
         speech: Callable[[], Sequence[tuple[float, str]]] | None = None,
         contacts: Callable[[], Sequence[Any]] | None = None,
+        full_read: bool = False,
     ) -> None:
         self.root = root
         self.table = node_table(root, sources)
@@ -244,6 +263,14 @@ class TickRecorder:
         self.initial_statuses = tuple(n.status for n in self.nodes)
         self.initial_feedback = tuple(n.feedback_message for n in self.nodes)
         self.initial_blackboard = self.board_changes()[0]
+        # every node's status and feedback at the end of the last tick, the nodes not
+        # INVALID then, and the ones ticked in it (``record``: which nodes to read again)
+        self._end_statuses: list[Status] = list(self.initial_statuses)
+        self._end_feedback: list[str] = list(self.initial_feedback)
+        self._live: set[int] = {i for i, st in enumerate(self.initial_statuses) if st != INVALID}
+        self._last_seen: frozenset[int] = frozenset()
+        self._chain = _stop_chains(self.nodes)
+        self.full_read = full_read
 
     def attach(self, tree: py_trees.trees.BehaviourTree) -> None:
         tree.add_visitor(self.capture)
@@ -276,8 +303,32 @@ class TickRecorder:
         """The record of the tick just ended, from the visitor's capture and the tree now."""
         seen = self.capture.seen
         # every node as it is now, then the ticked ones as they were at their visit
-        statuses: list[Status] = list(map(_STATUS_OF, self.nodes))
-        feedback: list[str] = list(map(_FEEDBACK_OF, self.nodes))
+        touched = self._touched(seen)
+        if touched is None:
+            statuses: list[Status] = list(map(_STATUS_OF, self.nodes))
+            feedback: list[str] = list(map(_FEEDBACK_OF, self.nodes))
+            self._end_statuses, self._end_feedback = list(statuses), list(feedback)
+            self._live = {i for i, st in enumerate(statuses) if st is not INVALID}
+            changed_nodes = None
+        else:
+            end_statuses, end_feedback, live, nodes = (
+                self._end_statuses,
+                self._end_feedback,
+                self._live,
+                self.nodes,
+            )
+            for i in touched:
+                node = nodes[i]
+                st = end_statuses[i] = node.status
+                end_feedback[i] = node.feedback_message
+                if st is INVALID:
+                    live.discard(i)
+                else:
+                    live.add(i)
+            statuses, feedback = list(end_statuses), list(end_feedback)
+            # (a node ticked last tick but not now may have been logged as at its visit)
+            changed_nodes = tuple(sorted(touched.union(self._last_seen)))
+        self._last_seen = frozenset(seen)
         ended: dict[int, Status] = {}
         for i, (status, message) in seen.items():
             if statuses[i] is not status:
@@ -340,7 +391,27 @@ class TickRecorder:
             command=command,
             pose=pose,
             events=tuple(events),
+            changed_nodes=changed_nodes,
         )
+
+    def _touched(self, seen: Mapping[int, Any]) -> set[int] | None:
+        """The nodes whose status or feedback may have changed in the tick just ended (None:
+        read them all, ``full_read``).
+
+        py_trees changes a node's status and feedback only in its tick (then the visitor saw
+        it) or in its ``stop``; a composite stops only children that are not INVALID, and a
+        decorator stops its child whatever its status. So a node not ticked can have changed
+        only if it was not INVALID after the last tick, or hangs by a chain of decorators
+        under one that was, or under one ticked now; every other node keeps what it had
+        (``tests/pico_bt/review/test_runlog_sparse.py`` checks this against reading every
+        node, on the bundled missions)."""
+        if self.full_read:
+            return None
+        touched = self._live.union(seen)
+        chain = self._chain
+        for i in [i for i in touched if i in chain]:
+            touched.update(chain[i])
+        return touched
 
     def board_changes(self) -> tuple[dict[str, Any], tuple[str, ...]]:
         """Blackboard keys changed (JSON copies) and removed since the last call.
@@ -435,6 +506,7 @@ class RunLogWriter:
         self._statuses = rec.initial_statuses
         self._feedback = rec.initial_feedback
         self._written: dict[str, Any] = dict(rec.initial_blackboard)  # the reader's blackboard
+        self._in_step = True  # the last tick written (none yet) is the recorder's last one
         self._zt = zlib.compressobj(level)
         self._zb = zlib.compressobj(level, zlib.DEFLATED, 15, 9, zlib.Z_RLE)
         self._closed = False
@@ -470,13 +542,20 @@ class RunLogWriter:
 
     def __call__(self, info: TickInfo) -> None:
         """The runner observer: log the tick that just ended."""
-        self.write_tick(self.recorder.from_info(info))
+        self._write_tick(self.recorder.from_info(info), self._in_step)
+        self._in_step = True
 
     # -- encoding -----------------------------------------------------------------------
 
     def write_tick(self, rec: TickRecord) -> None:
         """Append one tick (diffs against the last one written); every ``flush_every``
         ticks, a sync point writes the ticks since the last one to the file."""
+        self._write_tick(rec, False)
+        self._in_step = False  # the next record's ``changed_nodes`` are not against this one
+
+    def _write_tick(self, rec: TickRecord, in_step: bool) -> None:
+        """``write_tick``; ``in_step``: the last tick written is the one before ``rec`` in
+        the recorder's eyes, so its ``changed_nodes`` say which nodes to compare."""
         doc: dict[str, Any] = {"k": rec.tick, "t": rec.time}
         if rec.ticked:
             doc["v"] = rec.ticked
@@ -484,12 +563,22 @@ class RunLogWriter:
         n = len(statuses)
         if len(self._statuses) != n or len(feedback) != n or len(self._feedback) != n:
             raise ValueError(f"tick {rec.tick}: statuses or feedback of the wrong length")
-        if statuses != self._statuses:  # (the loops run in C: a tree has hundreds of nodes)
-            changed = compress(range(n), map(operator.is_not, statuses, self._statuses))
-            doc["s"] = [[i, STATUS_CODE[statuses[i]]] for i in changed]
-        if feedback != self._feedback:
-            changed = compress(range(n), map(operator.ne, feedback, self._feedback))
-            doc["f"] = [[i, feedback[i]] for i in changed]
+        last_s, last_f = self._statuses, self._feedback
+        maybe = rec.changed_nodes if in_step else None
+        if maybe is not None:  # only the nodes the recorder says may differ
+            doc_s = [[i, STATUS_CODE[statuses[i]]] for i in maybe if statuses[i] is not last_s[i]]
+            if doc_s:
+                doc["s"] = doc_s
+            doc_f = [[i, feedback[i]] for i in maybe if feedback[i] != last_f[i]]
+            if doc_f:
+                doc["f"] = doc_f
+        else:
+            if statuses != last_s:  # (the loops run in C: a tree has hundreds of nodes)
+                changed = compress(range(n), map(operator.is_not, statuses, last_s))
+                doc["s"] = [[i, STATUS_CODE[statuses[i]]] for i in changed]
+            if feedback != last_f:
+                changed = compress(range(n), map(operator.ne, feedback, last_f))
+                doc["f"] = [[i, feedback[i]] for i in changed]
         self._statuses, self._feedback = statuses, feedback
         if rec.ended:
             doc["e"] = [[i, STATUS_CODE[st]] for i, st in sorted(rec.ended.items())]
