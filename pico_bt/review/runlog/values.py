@@ -70,6 +70,12 @@ def stable_repr(value: Any) -> str:
     return _ADDRESS.sub("", repr(value))[:MAX_TEXT]
 
 
+_OBJECT_REPR = object.__repr__
+
+
+_DEFAULT_REPRS: dict[type, str] = {}  # a type with object's repr -> its ``stable_repr``
+
+
 def _digest(data: bytes) -> str:
     return f"{zlib.crc32(data):08x}"
 
@@ -178,7 +184,8 @@ class Copier:
     """``to_jsonable`` that reuses the parts of an earlier copy of the same key.
 
     ``copy`` also says whether the value is *deeply frozen* (atoms, tuples, frozen dataclasses
-    and frozen pydantic models of deeply frozen values): such a value cannot change without
+    and frozen pydantic models of deeply frozen values, and objects logged by ``object``'s own
+    repr, whose copy is their type's name): such a value cannot change without
     being replaced, so an object met again (same identity, same depth) reuses its copy without
     a look inside. A numpy array met again reuses its copy when its bytes are unchanged; a
     list, dict or non-frozen object of deeply frozen items, when it holds the same items.
@@ -290,6 +297,13 @@ class Copier:
                 self.new[id(value)] = (value, depth, out, ("o", getter, getter(value)))
                 return out, False
             frozen = frozen and frozen_type
+        elif t.__repr__ is _OBJECT_REPR:
+            # object's own repr: the same text for every object of the type (the address
+            # aside), so made once a type; the copy cannot change: deeply frozen for the log
+            text = _DEFAULT_REPRS.get(t)
+            if text is None:
+                text = _DEFAULT_REPRS[t] = stable_repr(value)
+            return {"__repr__": text}, True
         else:
             return {"__repr__": stable_repr(value)}, False
         if frozen:

@@ -180,3 +180,27 @@ def test_a_logged_run_reads_back_each_nodes_status_as_read_in_full(tmp_path: Pat
     assert len(log.ticks) == len(seen) > 100
     for rec, (statuses, feedback, ended) in zip(log.ticks, seen, strict=True):
         assert (rec.statuses, rec.feedback, rec.ended) == (statuses, feedback, ended), rec.tick
+
+
+def test_objects_with_objects_own_repr_copy_as_their_stable_repr_made_once_a_type() -> None:
+    from pico_bt.review.runlog.values import Copier, stable_repr
+
+    class Plain:
+        pass
+
+    class Talks:
+        def __init__(self) -> None:
+            self.said = "hello"
+
+        def __repr__(self) -> str:
+            return f"Talks({self.said})"
+
+    a, b = Plain(), Plain()
+    copy, frozen = Copier().copy(a, 0)
+    assert copy == {"__repr__": stable_repr(a)} == {"__repr__": stable_repr(b)}
+    assert frozen  # (its copy cannot change: the same object is not looked at again)
+    assert Copier().copy(b, 0) == (copy, True)
+    t = Talks()
+    assert Copier().copy(t, 0) == ({"__repr__": "Talks(hello)"}, False)
+    t.said = "bye"  # a repr of its own is read every time
+    assert Copier().copy(t, 0) == ({"__repr__": "Talks(bye)"}, False)
