@@ -1,7 +1,7 @@
 """Per-tick cost of a whole mission run, this checkout against a baseline commit, side by side.
 
     python bench/bench_tick.py [--baseline fd13b2f] [--rounds 5] [--missions hospital,escape]
-                               [--no-profile] [--profile-log]
+                               [--no-profile] [--profile-log] [--sample] [--only-profile]
 
 The baseline (default fd13b2f, the commit the speed issue starts from) is checked out into a
 temporary git worktree; every round runs each side's own ``pico-bt run`` of the bundled
@@ -24,6 +24,12 @@ shows where a tick's time goes, by part (tree ticking, blackboard, the localiser
 simulator, the IO layer, the run log) and by function, so the next person starts from
 numbers, not guesses. cProfile inflates Python-heavy parts (py_trees' generators, the
 blackboard) against numpy-heavy ones: a sampling profiler (py-spy) gives the honest split.
+
+With ``--sample`` (py-spy on PATH: ``pip install py-spy``, a measuring tool, not a dependency),
+the same runs are sampled instead (``py-spy record``, 250 Hz, in a child process): each sample
+of the mission loop goes to the part of its innermost frame that has one (numpy called from
+the localiser is the localiser's), which is the split to trust between Python-heavy and
+numpy-heavy parts.
 
 Machines here are small and noisy: read ratios from the same run, not absolute times.
 """
@@ -243,6 +249,67 @@ def profile(mission: str, log: bool = False) -> None:
         print(f"  {1e3 * ct / ticks:8.3f} ms/tick {nc:9d} calls  {where}")
 
 
+# the sampled split (``--sample``): a sample belongs to the part of its innermost frame that
+# has one; py-spy names frames ``function (path:line)`` with paths cut to the package
+SAMPLE_PARTS = (
+    ("run log (recording)", ("/runlog/",)),
+    ("simulator (pymunk, laser, sensors)", ("sim/", "pymunk/")),
+    ("localiser (ICP, wall index)", ("localise.py", "localisation.py")),
+    ("perception (lines, exits, features)", ("perception/",)),
+    ("IO layer and velocity filter", ("sensing.py", "velocity_filter.py", "core/scan.py")),
+    ("safety layers (behaviours/safety.py)", ("behaviours/safety.py",)),
+    ("behaviours (own code, others)", ("behaviours/",)),
+    ("mapping (world model, grids)", ("mapping/",)),
+    ("blackboard (py_trees clients)", ("py_trees/blackboard.py", "trees/board.py")),
+    ("tree ticking (py_trees machinery)", ("py_trees/",)),
+    ("run observers (tracks, progress)", ("session/",)),
+)
+LOOP_FRAME = "runtime/runner.py"  # a sample inside ``MissionRunner.run``
+
+
+def sample(mission: str, log: bool) -> None:
+    """One run of this checkout under py-spy; the mission loop's samples by part."""
+    import shutil
+
+    spy = shutil.which("py-spy")
+    if spy is None:
+        print("\n--sample: py-spy is not on PATH (pip install py-spy); no sampled profile")
+        return
+    with tempfile.TemporaryDirectory(prefix="pico-bt-sample-") as tmp:
+        raw = Path(tmp) / "samples.txt"
+        args = ["run", str(PROJECT / MISSIONS[mission]), "--quiet", "--out", f"{tmp}/run"]
+        if not log:
+            args.append("--no-log")
+        code = f"import sys; from pico_bt.cli import main; sys.exit(main({args!r}))"
+        cmd = [spy, "record", "-r", "250", "-f", "raw", "-o", str(raw), "--"]
+        subprocess.run(
+            [*cmd, sys.executable, "-c", code], cwd=PROJECT, capture_output=True, check=True
+        )
+        lines = raw.read_text().splitlines()
+    parts: dict[str, int] = {name: 0 for name, _ in SAMPLE_PARTS}
+    parts["other"] = 0
+    total = 0
+    for line in lines:
+        stack, _, count = line.rpartition(" ")
+        if LOOP_FRAME not in stack:
+            continue
+        n = int(count)
+        total += n
+        for frame in reversed(stack.split(";")):
+            part = next(
+                (name for name, marks in SAMPLE_PARTS if any(m in frame for m in marks)), None
+            )
+            if part is not None:
+                parts[part] += n
+                break
+        else:
+            parts["other"] += n
+    print(f"\nsampled profile of this checkout, {mission}, log {'on' if log else 'off'}: "
+          f"{total} samples of the mission loop (py-spy, 250 Hz), by innermost part")  # fmt: skip
+    for name, n in sorted(parts.items(), key=lambda kv: -kv[1]):
+        print(f"  {name:40s} {100 * n / max(total, 1):5.1f} %")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--baseline", default="fd13b2f", help="commit to compare against")
@@ -250,9 +317,15 @@ def main() -> None:
     ap.add_argument("--missions", default="hospital,escape")
     ap.add_argument("--no-profile", action="store_true")
     ap.add_argument("--profile-log", action="store_true", help="profile a logged run too")
+    ap.add_argument("--sample", action="store_true", help="sampled profiles too (py-spy)")
+    ap.add_argument("--only-profile", action="store_true", help="no comparison, profiles only")
     args = ap.parse_args()
     missions = [m for m in args.missions.split(",") if m]
-    compare(args.baseline, args.rounds, missions)
+    if not args.only_profile:
+        compare(args.baseline, args.rounds, missions)
+    if args.sample:
+        sample(missions[0], log=False)
+        sample(missions[0], log=True)
     if not args.no_profile:
         profile(missions[0])
         if args.profile_log:
