@@ -260,6 +260,7 @@ SAMPLE_PARTS = (
     ("safety layers (behaviours/safety.py)", ("behaviours/safety.py",)),
     ("behaviours (own code, others)", ("behaviours/",)),
     ("mapping (world model, grids)", ("mapping/",)),
+    ("control (drive, paths, detours)", ("control/",)),
     ("blackboard (py_trees clients)", ("py_trees/blackboard.py", "trees/board.py")),
     ("tree ticking (py_trees machinery)", ("py_trees/",)),
     ("run observers (tracks, progress)", ("session/",)),
