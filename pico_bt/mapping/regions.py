@@ -3,15 +3,30 @@
 A doorway is where a wall stops and goes on again a little farther (a door's jambs), or
 where a wall stops and the next wall across its line lies a little farther (a bay's open
 side, the mouth of a hallway's arm). So every mapped wall line that runs along the
-building's axes (``axis``, within ``AXIS_TOLERANCE``; slanted clutter never cuts) is followed
-past each of its ends over free cells: when an occupied cell lies ahead within
+building's axes (``axis``, within ``AXIS_TOLERANCE``; slanted clutter never cuts), taken
+only where the grid holds it as wall (``wall_pieces``: a line the localiser merged over an
+opening, or fitted past its wall's end, would hide the opening), is followed past each of
+its ends over free cells: when an occupied cell lies ahead within
 ``CUT_RANGE`` (and not right at the end: that is a corner), the stretch to it is a *cut*.
-The free cells less the cuts fall apart into regions (4-connected); a cut between two
+The free cells less the cuts fall apart into regions (4-connected, a passage narrower than
+PICO joining none: ``LEAK_CELLS``); a cut between two
 regions is their doorway. Then, from the region holding the start:
 
-* a region reached through a cut that spans most of its narrow side, as wide as a hallway
-  (``HALLWAY_MIN_WIDTH`` to ``HALLWAY_MAX_WIDTH``) is more hallway (an arm of an L or T, the square where
-  arms meet): it joins the hallway;
+* a region as wide as a hallway (``HALLWAY_MIN_WIDTH`` to ``HALLWAY_MAX_WIDTH``) beside the
+  hallway is more hallway (it joins it) when it *goes on along* the hallway piece it touches
+  (not longer across the piece's direction, the building's axis for a square piece, and
+  across that direction the same band: the hallway's far end past clutter that narrowed it, where the cut is only the
+  passage beside the clutter), or when the cut
+  spans most of its narrow side and it is no bay: about square (the square where arms meet),
+  through a cut across the hallway piece (the hallway goes on: an L's corner), or as long
+  as an arm (``ARM_MIN_LENGTH``, an L's or T's arm) with the cut across its
+  narrow side, its mouth (a door on its long side is a way into a strip of a room that a
+  cabinet's front cut off). A bay as narrow as a
+  hallway (its 1.5 m open side across its narrow side) is 1.8 m deep or more and shorter
+  than an arm: a room;
+* two rooms joined through a cut wider than a door (``MAX_DOOR``) are one room: only a
+  bay is open that wide, and only to the hallway (the cut crosses a room between two
+  cabinets' fronts);
 * a sliver (narrower than ``MIN_ROOM_SIDE`` or smaller than ``MIN_ROOM_AREA``: the strip
   behind a cabinet, a doorway's thickness) joins its largest neighbour;
 * the rest are rooms (bays among them), each once, however many doorways it has; the graph
@@ -34,6 +49,7 @@ from pico_bt.mapping.occupancy import FREE, OCCUPIED, GridFrame, Window
 
 AXIS_TOLERANCE = math.radians(6.0)  # a wall line this close to an axis cuts
 MIN_CUT_WALL = 0.4  # m: shorter wall lines do not cut (jamb faces, clutter)
+MIN_PIECE = 0.25  # m: a stretch of a line the grid holds as wall this long cuts (a 0.3 m jamb)
 LONG_WALL = 2.0  # m: only lines this long cut up to a wall across their line (a hallway's side)
 EDGE_CELLS = 3  # half-cells: an unseen jamb edge is this thin
 SIDE_PROBE = 0.15  # m off the line where a wall that goes on along it leaves free floor
@@ -43,9 +59,24 @@ CUT_RANGE = 2.7  # m: wider than a bay's open side (2.5 m) is open floor, not an
 HALLWAY_MAX_WIDTH = 1.62  # m: a hallway is at most 1.5 m wide (the EMC 2019 one 1.6 m) ...
 HALLWAY_MIN_WIDTH = 0.9  # m ... and more than a sliver (the strip beside a cabinet, a door)
 ARM_CUT_SHARE = 0.75  # a cut this share of a narrow region's width is its mouth
+# m: an arm of an L or T is 4 m long or more; a bay at most 3 m deep: longer is an arm
+ARM_MIN_LENGTH = 3.3
+# m: a region's long side at most this much over its short side is square (where arms meet;
+# a bay as narrow as a hallway is 1.8 m deep or more, 0.2 m over the widest hallway)
+SQUARE_SLACK = 0.15
+# a region goes on along a hallway piece when their bands across overlap by this share of
+# its own width (the hallway's walls run on; a bay's side walls stand across them)
+BAND_SHARE = 0.8
+BOX_TRIM = 0.01  # of a region's cells at each end along an axis: outliers for its extent
+ELONGATED = 1.5  # a hallway piece has a long direction when its long side is this x its short
 MIN_ROOM_SIDE = 0.8  # m
 MIN_ROOM_AREA = 1.2  # m^2
-MIN_BESIDE_CELLS = 3  # cells of a region beside a cut for the cut to join it
+# m: doors are 0.5-1.3 m wide (the course's, the EMC 2019 map's); only a bay's open side to
+# the hallway is wider
+MAX_DOOR = 1.4
+MIN_BESIDE_CELLS = 3
+# cells: a passage narrower than twice this plus one (0.25 m) joins no two regions
+LEAK_CELLS = 2  # cells of a region beside a cut for the cut to join it
 
 
 @dataclass(frozen=True)
@@ -121,11 +152,16 @@ def find_cuts(state: np.ndarray, frame: GridFrame, walls: FloatArray, axis: floa
     res = frame.resolution
     cuts = []
     steps = np.arange(res / 2, CUT_RANGE + 1e-9, res / 2)
-    for w in np.asarray(walls, dtype=float).reshape(-1, 4):
+    lines = [
+        w
+        for w in np.asarray(walls, dtype=float).reshape(-1, 4)
+        if float(np.hypot(*(w[2:4] - w[0:2]))) >= MIN_CUT_WALL
+        and _axis_aligned(w[2:4] - w[0:2], axis)
+    ]
+    pieces = [p for w in lines for p in wall_pieces(state, frame, w)]
+    for w in pieces:
         d = w[2:4] - w[0:2]
         length = float(np.hypot(*d))
-        if length < MIN_CUT_WALL or not _axis_aligned(d, axis):
-            continue
         u = d / length
         n = np.array([-u[1], u[0]])
         for p, out in ((w[2:4], u), (w[0:2], -u)):
@@ -168,6 +204,42 @@ def find_cuts(state: np.ndarray, frame: GridFrame, walls: FloatArray, axis: floa
     return cuts
 
 
+def wall_pieces(state: np.ndarray, frame: GridFrame, line: FloatArray) -> list[FloatArray]:
+    """The stretches of a fitted wall line ``(4,)`` the grid holds as wall: the line split
+    where the grid shows free floor across it for ``MIN_CUT`` or more (a line merged over a
+    doorway or a bay's open side), each trimmed to its occupied cells (a line fitted past
+    its wall's end over the open floor beyond); pieces shorter than ``MIN_PIECE`` are left
+    out. Each ``(4,)``, global m."""
+    res = frame.resolution
+    a, b = line[0:2], line[2:4]
+    length = float(np.hypot(*(b - a)))
+    u = (b - a) / length
+    n = np.array([-u[1], u[0]])
+    t = np.arange(0.0, length + 1e-9, res / 2)
+    pts = a + np.outer(t, u)
+    rows, cols = frame.cells(np.vstack([pts, pts + res * n, pts - res * n]))
+    if not frame.inside(rows, cols).all():
+        return [np.asarray(line, dtype=float)]
+    s = state[rows, cols].reshape(3, -1)
+    occupied = (s == OCCUPIED).any(axis=0)
+    free = (s == FREE).all(axis=0)
+    # split at runs of free floor across the line at least MIN_CUT long
+    gap = max(int(math.ceil(MIN_CUT / (res / 2))), 1)
+    edges = np.diff(np.concatenate([[0], free.astype(np.int8), [0]]))
+    starts, ends = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)
+    bounds = [0]
+    for s0, e0 in zip(starts, ends, strict=True):
+        if e0 - s0 >= gap:
+            bounds += [int(s0), int(e0)]
+    bounds.append(len(t))
+    out = []
+    for lo, hi in zip(bounds[0::2], bounds[1::2], strict=True):
+        k = np.flatnonzero(occupied[lo:hi])
+        if len(k) and t[lo + k[-1]] - t[lo + k[0]] >= MIN_PIECE:
+            out.append(np.concatenate([pts[lo + k[0]], pts[lo + k[-1]]]))
+    return out
+
+
 def _collinear_hit(state: np.ndarray, frame: GridFrame, q: FloatArray, n: FloatArray) -> bool:
     """Whether the wall hit just before ``q`` (a cell into it) goes on along the line (a
     door's far jamb) rather than across it: free on at least one side, ``SIDE_PROBE`` off
@@ -206,6 +278,72 @@ def _frame_extent(cells_xy: FloatArray, axis: float) -> tuple[FloatArray, float,
     return g, sides[0], sides[1]
 
 
+def _axis_box(cells_xy: FloatArray, axis: float) -> tuple[float, float, float, float]:
+    """(u0, u1, v0, v1): points' extent in the building's axis frame, less the
+    ``BOX_TRIM`` share of them at each end (a cell or two in a doorway or a wall's notch
+    does not make a region wider)."""
+    c, s = math.cos(axis), math.sin(axis)
+    u = cells_xy @ np.array([c, s])
+    v = cells_xy @ np.array([-s, c])
+    q = (100 * BOX_TRIM, 100 * (1 - BOX_TRIM))
+    (u0, u1), (v0, v1) = np.percentile(u, q), np.percentile(v, q)
+    return float(u0), float(u1), float(v0), float(v1)
+
+
+def _more_hallway(
+    here: tuple[float, float, float, float],
+    there: tuple[float, float, float, float],
+    cut: Cut,
+    axis: float,
+) -> bool:
+    """Whether region ``there`` (axis box), beside hallway piece ``here`` through ``cut``,
+    is more hallway (module docstring)."""
+    sides = (there[1] - there[0], there[3] - there[2])
+    short, long_ = min(sides), max(sides)
+    if not HALLWAY_MIN_WIDTH <= short <= HALLWAY_MAX_WIDTH:
+        return False
+    h_sides = (here[1] - here[0], here[3] - here[2])
+    # the piece's long direction (0: along u, 1: along v); a square piece (between two cuts
+    # across the hallway) goes along the building's axis, the hallway's at the start
+    h_long = int(h_sides[1] > h_sides[0]) if max(h_sides) >= ELONGATED * min(h_sides) else 0
+    t_long = int(sides[1] > sides[0])
+    if long_ < ELONGATED * short or h_long == t_long:
+        # the band across the piece's direction: v for a piece along u, u for one along v
+        lo, hi = (2, 3) if h_long == 0 else (0, 1)
+        width = there[hi] - there[lo]
+        overlap = min(here[hi], there[hi]) - max(here[lo], there[lo])
+        if width <= HALLWAY_MAX_WIDTH and overlap >= BAND_SHARE * width:
+            return True
+    if cut.length < ARM_CUT_SHARE * short:
+        return False
+    if long_ <= short + SQUARE_SLACK:
+        return True
+    d = np.subtract(cut.p2, cut.p1)
+    cut_dir = int(
+        abs(d[0] * math.cos(axis) + d[1] * math.sin(axis))
+        < abs(-d[0] * math.sin(axis) + d[1] * math.cos(axis))
+    )  # 0: along u, 1: along v
+    if cut_dir != h_long:
+        return True  # the cut crosses the hallway piece: the hallway goes on (an L's corner)
+    # an arm's mouth lies across its narrow side; a cut along its long side is a door into
+    # a strip of a room (cut off from the rest of it by a cabinet's front)
+    return long_ >= ARM_MIN_LENGTH and cut_dir != t_long
+
+
+def _label_without_leaks(free: np.ndarray) -> tuple[np.ndarray, int]:
+    """4-connected regions of ``free`` that a passage narrower than PICO could pass
+    (``LEAK_CELLS`` each side: a cell or two of a wall the laser never hit, a cut's end a
+    cell off its wall) does not join: the regions of ``free`` less ``LEAK_CELLS`` at its
+    edges, every other free cell then given the region nearest to it."""
+    core = ndimage.binary_erosion(free, iterations=LEAK_CELLS)
+    labels, n = ndimage.label(core)
+    if n == 0:
+        return ndimage.label(free)
+    _, (ri, ci) = ndimage.distance_transform_edt(labels == 0, return_indices=True)
+    out = np.where(free, labels[ri, ci], 0)
+    return out, n
+
+
 def segment(
     state: np.ndarray,
     frame: GridFrame,
@@ -219,7 +357,7 @@ def segment(
     cuts = find_cuts(state, frame, walls, axis)
     sub = state[window.rows, window.cols]
     cut_mask = _draw_cuts(sub.shape, frame, window, cuts)
-    labels, n = ndimage.label((sub == FREE) & ~cut_mask)
+    labels, n = _label_without_leaks((sub == FREE) & ~cut_mask)
     if n == 0:
         return Segmentation((), (), labels, window, frame)
     cell_area = res * res
@@ -230,9 +368,11 @@ def segment(
     order = np.argsort(lab, kind="stable")
     bounds = np.searchsorted(lab[order], np.arange(1, n + 2))
     extents: dict[int, tuple[FloatArray, float, float]] = {}
+    boxes: dict[int, tuple[float, float, float, float]] = {}
     for k in range(1, n + 1):
         pts = xy[order[bounds[k - 1] : bounds[k]]]
         extents[k] = _frame_extent(pts, axis) if len(pts) else (np.zeros((4, 2)), 0.0, 0.0)
+        boxes[k] = _axis_box(pts, axis) if len(pts) else (0.0, 0.0, 0.0, 0.0)
     # which regions each cut joins: the labels beside its cells
     joins: list[tuple[int, int, Cut]] = []
     for cut in cuts:
@@ -274,13 +414,16 @@ def segment(
             for here, there in ((a, b), (b, a)):
                 if find(here) != find(start_label) or find(there) == find(start_label):
                     continue
-                _, short, _ = extents[there]
-                if (
-                    HALLWAY_MIN_WIDTH <= short <= HALLWAY_MAX_WIDTH
-                    and cut.length >= ARM_CUT_SHARE * short
-                ):
+                if _more_hallway(boxes[here], boxes[there], cut, axis):
                     union(there, start_label)
                     changed = True
+    # an opening wider than any door between two rooms is no doorway: a bay opens only to
+    # the hallway; it is a cut across one room (between two cabinets' fronts, a cabinet and
+    # a jamb), so the two sides are one room
+    for a, b, cut in joins:
+        hall = find(start_label)
+        if cut.length > MAX_DOOR and find(a) != hall and find(b) != hall:
+            union(a, b)
     # slivers join their largest neighbour
     for k in range(1, n + 1):
         _, short, _ = extents[k]
