@@ -28,7 +28,7 @@ HALL_ENDS: list[Line] = [(-0.5, -0.7, -0.5, 0.7), (10.0, -0.7, 10.0, 0.7)]
 def grid_states(
     free: list[Box],
     walls: list[Line],
-    gaps: list[Box] = (),  # type: ignore[assignment]
+    gaps: Sequence[Box] = (),
 ) -> tuple[np.ndarray, GridFrame]:
     """The cell states of a grid with ``free`` boxes, ``walls`` occupied, then ``gaps``
     (boxes) free again; and its frame."""
