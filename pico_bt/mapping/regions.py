@@ -24,9 +24,10 @@ regions is their doorway. Then, from the region holding the start:
   cabinet's front cut off). A bay as narrow as a
   hallway (its 1.5 m open side across its narrow side) is 1.8 m deep or more and shorter
   than an arm: a room;
-* two rooms joined through a cut wider than a door (``MAX_DOOR``) are one room: only a
-  bay is open that wide, and only to the hallway (the cut crosses a room between two
-  cabinets' fronts);
+* two rooms joined through a cut wider than a door (``MAX_DOOR``) that spans both from
+  side to side (less a cabinet at each end, ``CABINET_DEPTH``) are one room: only a bay is
+  open that wide, and only to the hallway, so the cut crosses one room between two
+  cabinets' fronts;
 * a sliver (narrower than ``MIN_ROOM_SIDE`` or smaller than ``MIN_ROOM_AREA``: the strip
   behind a cabinet, a doorway's thickness) joins its largest neighbour;
 * the rest are rooms (bays among them), each once, however many doorways it has; the graph
@@ -53,6 +54,7 @@ MIN_PIECE = 0.25  # m: a stretch of a line the grid holds as wall this long cuts
 LONG_WALL = 2.0  # m: only lines this long cut up to a wall across their line (a hallway's side)
 EDGE_CELLS = 3  # half-cells: an unseen jamb edge is this thin
 SIDE_PROBE = 0.15  # m off the line where a wall that goes on along it leaves free floor
+COLLINEAR_RUN = 0.1  # m on into a wall hit that goes on along the line (a jamb: 0.3 m)
 CORNER_SKIP = 0.12  # m past a wall's end: occupied there means a corner, not an opening
 MIN_CUT = 0.45  # m: narrower openings are not doorways (no door is under 0.5 m)
 CUT_RANGE = 2.7  # m: wider than a bay's open side (2.5 m) is open floor, not an opening
@@ -74,6 +76,7 @@ MIN_ROOM_AREA = 1.2  # m^2
 # m: doors are 0.5-1.3 m wide (the course's, the EMC 2019 map's); only a bay's open side to
 # the hallway is wider
 MAX_DOOR = 1.4
+CABINET_DEPTH = 0.65  # m: a cabinet stands at most 0.6 m out from its wall
 MIN_BESIDE_CELLS = 3
 # cells: a passage narrower than twice this plus one (0.25 m) joins no two regions
 LEAK_CELLS = 2  # cells of a region beside a cut for the cut to join it
@@ -194,14 +197,44 @@ def find_cuts(state: np.ndarray, frame: GridFrame, walls: FloatArray, axis: floa
             # the wall ahead crosses the line (a bay's far side, an arm's end wall): an
             # opening only off a wall as long as a hallway's side; a short line (clutter,
             # a cabinet's front) pointing at a wall is no doorway
-            across = hit is not None and not _collinear_hit(state, frame, p + (hit + res) * out, n)
+            across = hit is not None and not _collinear_hit(
+                state, frame, p + (hit + res) * out, n, out
+            )
             if across and length < LONG_WALL:
                 hit = None
             if opened is not None and hit is not None and hit - opened >= MIN_CUT:
                 a = p + (opened - res / 2) * out
                 q = p + hit * out
                 cuts.append(Cut((float(a[0]), float(a[1])), (float(q[0]), float(q[1]))))
-    return cuts
+    return _cut_back_at_crossings(cuts)
+
+
+def _cut_back_at_crossings(cuts: list[Cut]) -> list[Cut]:
+    """Where two cuts cross, the longer ends at the crossing: a cut across the hallway from a
+    room's side wall does not run on through the doorway opposite into the room behind."""
+    out = list(cuts)
+    for i in range(len(out)):
+        for j in range(len(out)):
+            a, b = out[i], out[j]
+            if i == j or a.length <= b.length:
+                continue
+            t = _crossing(np.asarray(a.p1), np.asarray(a.p2), np.asarray(b.p1), np.asarray(b.p2))
+            if t is not None and t * a.length >= MIN_CUT:
+                p = np.asarray(a.p1) + t * np.subtract(a.p2, a.p1)
+                out[i] = Cut(a.p1, (float(p[0]), float(p[1])))
+    return out
+
+
+def _crossing(a1: FloatArray, a2: FloatArray, b1: FloatArray, b2: FloatArray) -> float | None:
+    """Where segment a crosses segment b inside both (t along a, 0..1), or None."""
+    da, db, w = a2 - a1, b2 - b1, b1 - a1
+    den = float(da[0] * db[1] - da[1] * db[0])
+    if abs(den) < 1e-12:
+        return None
+    t = float(w[0] * db[1] - w[1] * db[0]) / den
+    u = float(w[0] * da[1] - w[1] * da[0]) / den
+    eps = 1e-6
+    return t if eps < t < 1 - eps and eps < u < 1 - eps else None
 
 
 def wall_pieces(state: np.ndarray, frame: GridFrame, line: FloatArray) -> list[FloatArray]:
@@ -240,14 +273,24 @@ def wall_pieces(state: np.ndarray, frame: GridFrame, line: FloatArray) -> list[F
     return out
 
 
-def _collinear_hit(state: np.ndarray, frame: GridFrame, q: FloatArray, n: FloatArray) -> bool:
-    """Whether the wall hit just before ``q`` (a cell into it) goes on along the line (a
-    door's far jamb) rather than across it: free on at least one side, ``SIDE_PROBE`` off
-    the line there."""
-    rows, cols = frame.cells(np.array([q + SIDE_PROBE * n, q - SIDE_PROBE * n]))
+def _collinear_hit(
+    state: np.ndarray, frame: GridFrame, q: FloatArray, n: FloatArray, out: FloatArray
+) -> bool:
+    """Whether the wall hit just before ``q`` (a cell into it, going ``out``) goes on along
+    the line (a door's far jamb) rather than across it: free on at least one side,
+    ``SIDE_PROBE`` off the line there, and occupied ``COLLINEAR_RUN`` farther on."""
+    res = frame.resolution
+    ahead = q + COLLINEAR_RUN * out
+    probes = np.array(
+        [q + SIDE_PROBE * n, q - SIDE_PROBE * n, ahead, ahead + res * n, ahead - res * n]
+    )
+    rows, cols = frame.cells(probes)
     if not frame.inside(rows, cols).all():
         return False
-    return bool((state[rows, cols] == FREE).any())
+    s = state[rows, cols]
+    # ... and it goes on ahead (a jamb is 0.3 m long): the end of a wall across the line,
+    # beside a doorway in it, is free on one side too
+    return bool((s[:2] == FREE).any() and (s[2:] == OCCUPIED).any())
 
 
 def _draw_cuts(
@@ -290,6 +333,29 @@ def _axis_box(cells_xy: FloatArray, axis: float) -> tuple[float, float, float, f
     return float(u0), float(u1), float(v0), float(v1)
 
 
+def _cut_direction(cut: Cut, axis: float) -> int:
+    """0: the cut runs along the building's axis (u), 1: across it (v)."""
+    d = np.subtract(cut.p2, cut.p1)
+    c, s = math.cos(axis), math.sin(axis)
+    return int(abs(d[0] * c + d[1] * s) < abs(-d[0] * s + d[1] * c))
+
+
+def _across_one_room(
+    a: tuple[float, float, float, float],
+    b: tuple[float, float, float, float],
+    cut: Cut,
+    axis: float,
+) -> bool:
+    """Whether ``cut``, wider than a door, crosses one room from side to side (between two
+    cabinets' fronts): both regions (axis boxes) as wide along it as the cut and at most a
+    cabinet at each end (not a bay's open side, whose hallway side runs on past it)."""
+    if cut.length <= MAX_DOOR:
+        return False
+    lo, hi = (0, 1) if _cut_direction(cut, axis) == 0 else (2, 3)
+    reach = cut.length + 2 * CABINET_DEPTH
+    return a[hi] - a[lo] <= reach and b[hi] - b[lo] <= reach
+
+
 def _more_hallway(
     here: tuple[float, float, float, float],
     there: tuple[float, float, float, float],
@@ -300,29 +366,26 @@ def _more_hallway(
     is more hallway (module docstring)."""
     sides = (there[1] - there[0], there[3] - there[2])
     short, long_ = min(sides), max(sides)
-    if not HALLWAY_MIN_WIDTH <= short <= HALLWAY_MAX_WIDTH:
-        return False
     h_sides = (here[1] - here[0], here[3] - here[2])
     # the piece's long direction (0: along u, 1: along v); a square piece (between two cuts
     # across the hallway) goes along the building's axis, the hallway's at the start
     h_long = int(h_sides[1] > h_sides[0]) if max(h_sides) >= ELONGATED * min(h_sides) else 0
     t_long = int(sides[1] > sides[0])
     if long_ < ELONGATED * short or h_long == t_long:
-        # the band across the piece's direction: v for a piece along u, u for one along v
+        # the band across the piece's direction: v for a piece along u, u for one along v;
+        # as wide as a hallway across it, however short along it (a slice between two cuts)
         lo, hi = (2, 3) if h_long == 0 else (0, 1)
         width = there[hi] - there[lo]
         overlap = min(here[hi], there[hi]) - max(here[lo], there[lo])
-        if width <= HALLWAY_MAX_WIDTH and overlap >= BAND_SHARE * width:
+        if HALLWAY_MIN_WIDTH <= width <= HALLWAY_MAX_WIDTH and overlap >= BAND_SHARE * width:
             return True
+    if not HALLWAY_MIN_WIDTH <= short <= HALLWAY_MAX_WIDTH:
+        return False
     if cut.length < ARM_CUT_SHARE * short:
         return False
     if long_ <= short + SQUARE_SLACK:
         return True
-    d = np.subtract(cut.p2, cut.p1)
-    cut_dir = int(
-        abs(d[0] * math.cos(axis) + d[1] * math.sin(axis))
-        < abs(-d[0] * math.sin(axis) + d[1] * math.cos(axis))
-    )  # 0: along u, 1: along v
+    cut_dir = _cut_direction(cut, axis)
     if cut_dir != h_long:
         return True  # the cut crosses the hallway piece: the hallway goes on (an L's corner)
     # an arm's mouth lies across its narrow side; a cut along its long side is a door into
@@ -422,7 +485,7 @@ def segment(
     # a jamb), so the two sides are one room
     for a, b, cut in joins:
         hall = find(start_label)
-        if cut.length > MAX_DOOR and find(a) != hall and find(b) != hall:
+        if find(a) != hall and find(b) != hall and _across_one_room(boxes[a], boxes[b], cut, axis):
             union(a, b)
     # slivers join their largest neighbour
     for k in range(1, n + 1):
