@@ -356,6 +356,19 @@ def _across_one_room(
     return a[hi] - a[lo] <= reach and b[hi] - b[lo] <= reach
 
 
+def _direction(box: tuple[float, float, float, float]) -> int | None:
+    """The way a hallway piece (axis box) runs, 0: along u, 1: along v: a long piece along
+    its long side, a slice (thinner than any hallway, a hallway's width the other way)
+    across its thin side; None for a square one."""
+    sides = (box[1] - box[0], box[3] - box[2])
+    thin, wide = int(sides[1] < sides[0]), int(sides[1] >= sides[0])
+    if sides[thin] < HALLWAY_MIN_WIDTH and HALLWAY_MIN_WIDTH <= sides[wide] <= HALLWAY_MAX_WIDTH:
+        return thin
+    if sides[wide] >= ELONGATED * sides[thin]:
+        return wide
+    return None
+
+
 def _more_hallway(
     here: tuple[float, float, float, float],
     there: tuple[float, float, float, float],
@@ -366,15 +379,14 @@ def _more_hallway(
     is more hallway (module docstring)."""
     sides = (there[1] - there[0], there[3] - there[2])
     short, long_ = min(sides), max(sides)
-    h_sides = (here[1] - here[0], here[3] - here[2])
-    # the piece's long direction (0: along u, 1: along v); a square piece (between two cuts
-    # across the hallway) goes along the building's axis, the hallway's at the start
-    h_long = int(h_sides[1] > h_sides[0]) if max(h_sides) >= ELONGATED * min(h_sides) else 0
-    t_long = int(sides[1] > sides[0])
-    if long_ < ELONGATED * short or h_long == t_long:
+    # a square piece (between two cuts across the hallway) goes along the building's axis,
+    # the hallway's at the start
+    h_long = _direction(here) or 0
+    t_long = _direction(there)
+    if t_long is None or h_long == t_long:
         # the band across the piece's direction: v for a piece along u, u for one along v;
         # as wide as a hallway across it, however short along it (a slice between two cuts)
-        lo, hi = (2, 3) if h_long == 0 else (0, 1)
+        lo, hi = (0, 1) if h_long == 1 else (2, 3)
         width = there[hi] - there[lo]
         overlap = min(here[hi], there[hi]) - max(here[lo], there[lo])
         if HALLWAY_MIN_WIDTH <= width <= HALLWAY_MAX_WIDTH and overlap >= BAND_SHARE * width:
@@ -390,7 +402,7 @@ def _more_hallway(
         return True  # the cut crosses the hallway piece: the hallway goes on (an L's corner)
     # an arm's mouth lies across its narrow side; a cut along its long side is a door into
     # a strip of a room (cut off from the rest of it by a cabinet's front)
-    return long_ >= ARM_MIN_LENGTH and cut_dir != t_long
+    return long_ >= ARM_MIN_LENGTH and cut_dir != int(sides[1] > sides[0])
 
 
 def _label_without_leaks(free: np.ndarray) -> tuple[np.ndarray, int]:
@@ -468,7 +480,10 @@ def segment(
     sr, sc = int(r0[0]) - window.rows.start, int(c0[0]) - window.cols.start
     start_label = int(labels[sr, sc]) if 0 <= sr < sub.shape[0] and 0 <= sc < sub.shape[1] else 0
     if start_label == 0 and n:
-        start_label = int(np.argmax(areas[1:]) + 1)
+        # the start on a cut (or a wall's cell): the region of the labelled cell nearest it
+        lr, lc = np.nonzero(labels)
+        k = int(np.argmin((lr - sr) ** 2 + (lc - sc) ** 2))
+        start_label = int(labels[lr[k], lc[k]])
     # more hallway: narrow regions through a cut across most of their width, from the start
     changed = True
     while changed:

@@ -177,3 +177,14 @@ def test_rooms_with_three_doorways_a_nested_room_and_a_loop_count_once() -> None
     assert (depth[a], depth[b], depth[c]) == (1, 1, 2)
     pairs = sorted(tuple(sorted(d.rooms)) for d in seg.doorways)
     assert len(pairs) == len(set(pairs)) == 5  # one doorway per pair of neighbours
+
+
+def test_a_slice_of_hallway_between_two_cuts_is_hallway() -> None:
+    # two rooms south of the hallway (x 0..2 and 2.8..5, doors x 0.6..1.4 and 3.5..4.3);
+    # their side walls' lines at x 2.0 and 2.8 run on across the hallway: a slice 0.8 m long
+    walls = [(-0.5, 0.7, 10.0, 0.7)] + HALL_ENDS
+    walls += [(-0.5, -0.7, 0.6, -0.7), (1.4, -0.7, 3.5, -0.7), (4.3, -0.7, 10.0, -0.7)]
+    walls += box_walls(0.0, -3.7, 2.0, -0.7, skip="N") + box_walls(2.8, -3.7, 5.0, -0.7, skip="N")
+    seg = segmented([HALL, (0.0, -3.7, 2.0, -0.7), (2.8, -3.7, 5.0, -0.7)], walls)
+    assert region_at(seg, 2.4, 0.0) == region_at(seg, 8.0, 0.0) == 0, seg.regions
+    assert len(rooms(seg)) == 2
