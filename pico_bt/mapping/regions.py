@@ -3,15 +3,31 @@
 A doorway is where a wall stops and goes on again a little farther (a door's jambs), or
 where a wall stops and the next wall across its line lies a little farther (a bay's open
 side, the mouth of a hallway's arm). So every mapped wall line that runs along the
-building's axes (``axis``, within ``AXIS_TOLERANCE``; slanted clutter never cuts) is followed
-past each of its ends over free cells: when an occupied cell lies ahead within
+building's axes (``axis``, within ``AXIS_TOLERANCE``; slanted clutter never cuts), taken
+only where the grid holds it as wall (``wall_pieces``: a line the localiser merged over an
+opening, or fitted past its wall's end, would hide the opening), is followed past each of
+its ends over free cells: when an occupied cell lies ahead within
 ``CUT_RANGE`` (and not right at the end: that is a corner), the stretch to it is a *cut*.
-The free cells less the cuts fall apart into regions (4-connected); a cut between two
+The free cells less the cuts fall apart into regions (4-connected, a passage narrower than
+PICO joining none: ``LEAK_CELLS``); a cut between two
 regions is their doorway. Then, from the region holding the start:
 
-* a region reached through a cut that spans most of its narrow side, as wide as a hallway
-  (``HALLWAY_MIN_WIDTH`` to ``HALLWAY_MAX_WIDTH``) is more hallway (an arm of an L or T, the square where
-  arms meet): it joins the hallway;
+* a region as wide as a hallway (``HALLWAY_MIN_WIDTH`` to ``HALLWAY_MAX_WIDTH``) beside the
+  hallway is more hallway (it joins it) when it *goes on along* the hallway piece it touches
+  (not longer across the piece's direction, the building's axis for a square piece, and
+  across that direction the same band: the hallway's far end past clutter that narrowed it, where the cut is only the
+  passage beside the clutter), or when the cut
+  spans most of its narrow side and it is no bay: about square (the square where arms meet),
+  through a cut across the hallway piece (the hallway goes on: an L's corner), or as long
+  as an arm (``ARM_MIN_LENGTH``, an L's or T's arm) with the cut across its
+  narrow side, its mouth (a door on its long side is a way into a strip of a room that a
+  cabinet's front cut off). A bay as narrow as a
+  hallway (its 1.5 m open side across its narrow side) is 1.8 m deep or more and shorter
+  than an arm: a room;
+* two rooms joined through a cut wider than a door (``MAX_DOOR``) that spans both from
+  side to side (less a cabinet at each end, ``CABINET_DEPTH``) are one room: only a bay is
+  open that wide, and only to the hallway, so the cut crosses one room between two
+  cabinets' fronts;
 * a sliver (narrower than ``MIN_ROOM_SIDE`` or smaller than ``MIN_ROOM_AREA``: the strip
   behind a cabinet, a doorway's thickness) joins its largest neighbour;
 * the rest are rooms (bays among them), each once, however many doorways it has; the graph
@@ -34,18 +50,36 @@ from pico_bt.mapping.occupancy import FREE, OCCUPIED, GridFrame, Window
 
 AXIS_TOLERANCE = math.radians(6.0)  # a wall line this close to an axis cuts
 MIN_CUT_WALL = 0.4  # m: shorter wall lines do not cut (jamb faces, clutter)
+MIN_PIECE = 0.25  # m: a stretch of a line the grid holds as wall this long cuts (a 0.3 m jamb)
 LONG_WALL = 2.0  # m: only lines this long cut up to a wall across their line (a hallway's side)
 EDGE_CELLS = 3  # half-cells: an unseen jamb edge is this thin
 SIDE_PROBE = 0.15  # m off the line where a wall that goes on along it leaves free floor
+COLLINEAR_RUN = 0.1  # m on into a wall hit that goes on along the line (a jamb: 0.3 m)
 CORNER_SKIP = 0.12  # m past a wall's end: occupied there means a corner, not an opening
 MIN_CUT = 0.45  # m: narrower openings are not doorways (no door is under 0.5 m)
 CUT_RANGE = 2.7  # m: wider than a bay's open side (2.5 m) is open floor, not an opening
 HALLWAY_MAX_WIDTH = 1.62  # m: a hallway is at most 1.5 m wide (the EMC 2019 one 1.6 m) ...
 HALLWAY_MIN_WIDTH = 0.9  # m ... and more than a sliver (the strip beside a cabinet, a door)
 ARM_CUT_SHARE = 0.75  # a cut this share of a narrow region's width is its mouth
+# m: an arm of an L or T is 4 m long or more; a bay at most 3 m deep: longer is an arm
+ARM_MIN_LENGTH = 3.3
+# m: a region's long side at most this much over its short side is square (where arms meet;
+# a bay as narrow as a hallway is 1.8 m deep or more, 0.2 m over the widest hallway)
+SQUARE_SLACK = 0.15
+# a region goes on along a hallway piece when their bands across overlap by this share of
+# its own width (the hallway's walls run on; a bay's side walls stand across them)
+BAND_SHARE = 0.8
+BOX_TRIM = 0.01  # of a region's cells at each end along an axis: outliers for its extent
+ELONGATED = 1.5  # a hallway piece has a long direction when its long side is this x its short
 MIN_ROOM_SIDE = 0.8  # m
 MIN_ROOM_AREA = 1.2  # m^2
-MIN_BESIDE_CELLS = 3  # cells of a region beside a cut for the cut to join it
+# m: doors are 0.5-1.3 m wide (the course's, the EMC 2019 map's); only a bay's open side to
+# the hallway is wider
+MAX_DOOR = 1.4
+CABINET_DEPTH = 0.65  # m: a cabinet stands at most 0.6 m out from its wall
+MIN_BESIDE_CELLS = 3
+# cells: a passage narrower than twice this plus one (0.25 m) joins no two regions
+LEAK_CELLS = 2  # cells of a region beside a cut for the cut to join it
 
 
 @dataclass(frozen=True)
@@ -121,11 +155,16 @@ def find_cuts(state: np.ndarray, frame: GridFrame, walls: FloatArray, axis: floa
     res = frame.resolution
     cuts = []
     steps = np.arange(res / 2, CUT_RANGE + 1e-9, res / 2)
-    for w in np.asarray(walls, dtype=float).reshape(-1, 4):
+    lines = [
+        w
+        for w in np.asarray(walls, dtype=float).reshape(-1, 4)
+        if float(np.hypot(*(w[2:4] - w[0:2]))) >= MIN_CUT_WALL
+        and _axis_aligned(w[2:4] - w[0:2], axis)
+    ]
+    pieces = [p for w in lines for p in wall_pieces(state, frame, w)]
+    for w in pieces:
         d = w[2:4] - w[0:2]
         length = float(np.hypot(*d))
-        if length < MIN_CUT_WALL or not _axis_aligned(d, axis):
-            continue
         u = d / length
         n = np.array([-u[1], u[0]])
         for p, out in ((w[2:4], u), (w[0:2], -u)):
@@ -158,24 +197,100 @@ def find_cuts(state: np.ndarray, frame: GridFrame, walls: FloatArray, axis: floa
             # the wall ahead crosses the line (a bay's far side, an arm's end wall): an
             # opening only off a wall as long as a hallway's side; a short line (clutter,
             # a cabinet's front) pointing at a wall is no doorway
-            across = hit is not None and not _collinear_hit(state, frame, p + (hit + res) * out, n)
+            across = hit is not None and not _collinear_hit(
+                state, frame, p + (hit + res) * out, n, out
+            )
             if across and length < LONG_WALL:
                 hit = None
             if opened is not None and hit is not None and hit - opened >= MIN_CUT:
                 a = p + (opened - res / 2) * out
                 q = p + hit * out
                 cuts.append(Cut((float(a[0]), float(a[1])), (float(q[0]), float(q[1]))))
-    return cuts
+    return _cut_back_at_crossings(cuts)
 
 
-def _collinear_hit(state: np.ndarray, frame: GridFrame, q: FloatArray, n: FloatArray) -> bool:
-    """Whether the wall hit just before ``q`` (a cell into it) goes on along the line (a
-    door's far jamb) rather than across it: free on at least one side, ``SIDE_PROBE`` off
-    the line there."""
-    rows, cols = frame.cells(np.array([q + SIDE_PROBE * n, q - SIDE_PROBE * n]))
+def _cut_back_at_crossings(cuts: list[Cut]) -> list[Cut]:
+    """Where two cuts cross, the longer ends at the crossing: a cut across the hallway from a
+    room's side wall does not run on through the doorway opposite into the room behind."""
+    out = list(cuts)
+    for i in range(len(out)):
+        for j in range(len(out)):
+            a, b = out[i], out[j]
+            if i == j or a.length <= b.length:
+                continue
+            t = _crossing(np.asarray(a.p1), np.asarray(a.p2), np.asarray(b.p1), np.asarray(b.p2))
+            if t is not None and t * a.length >= MIN_CUT:
+                p = np.asarray(a.p1) + t * np.subtract(a.p2, a.p1)
+                out[i] = Cut(a.p1, (float(p[0]), float(p[1])))
+    return out
+
+
+def _crossing(a1: FloatArray, a2: FloatArray, b1: FloatArray, b2: FloatArray) -> float | None:
+    """Where segment a crosses segment b inside both (t along a, 0..1), or None."""
+    da, db, w = a2 - a1, b2 - b1, b1 - a1
+    den = float(da[0] * db[1] - da[1] * db[0])
+    if abs(den) < 1e-12:
+        return None
+    t = float(w[0] * db[1] - w[1] * db[0]) / den
+    u = float(w[0] * da[1] - w[1] * da[0]) / den
+    eps = 1e-6
+    return t if eps < t < 1 - eps and eps < u < 1 - eps else None
+
+
+def wall_pieces(state: np.ndarray, frame: GridFrame, line: FloatArray) -> list[FloatArray]:
+    """The stretches of a fitted wall line ``(4,)`` the grid holds as wall: the line split
+    where the grid shows free floor across it for ``MIN_CUT`` or more (a line merged over a
+    doorway or a bay's open side), each trimmed to its occupied cells (a line fitted past
+    its wall's end over the open floor beyond); pieces shorter than ``MIN_PIECE`` are left
+    out. Each ``(4,)``, global m."""
+    res = frame.resolution
+    a, b = line[0:2], line[2:4]
+    length = float(np.hypot(*(b - a)))
+    u = (b - a) / length
+    n = np.array([-u[1], u[0]])
+    t = np.arange(0.0, length + 1e-9, res / 2)
+    pts = a + np.outer(t, u)
+    rows, cols = frame.cells(np.vstack([pts, pts + res * n, pts - res * n]))
+    if not frame.inside(rows, cols).all():
+        return [np.asarray(line, dtype=float)]
+    s = state[rows, cols].reshape(3, -1)
+    occupied = (s == OCCUPIED).any(axis=0)
+    free = (s == FREE).all(axis=0)
+    # split at runs of free floor across the line at least MIN_CUT long
+    gap = max(int(math.ceil(MIN_CUT / (res / 2))), 1)
+    edges = np.diff(np.concatenate([[0], free.astype(np.int8), [0]]))
+    starts, ends = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)
+    bounds = [0]
+    for s0, e0 in zip(starts, ends, strict=True):
+        if e0 - s0 >= gap:
+            bounds += [int(s0), int(e0)]
+    bounds.append(len(t))
+    out = []
+    for lo, hi in zip(bounds[0::2], bounds[1::2], strict=True):
+        k = np.flatnonzero(occupied[lo:hi])
+        if len(k) and t[lo + k[-1]] - t[lo + k[0]] >= MIN_PIECE:
+            out.append(np.concatenate([pts[lo + k[0]], pts[lo + k[-1]]]))
+    return out
+
+
+def _collinear_hit(
+    state: np.ndarray, frame: GridFrame, q: FloatArray, n: FloatArray, out: FloatArray
+) -> bool:
+    """Whether the wall hit just before ``q`` (a cell into it, going ``out``) goes on along
+    the line (a door's far jamb) rather than across it: free on at least one side,
+    ``SIDE_PROBE`` off the line there, and occupied ``COLLINEAR_RUN`` farther on."""
+    res = frame.resolution
+    ahead = q + COLLINEAR_RUN * out
+    probes = np.array(
+        [q + SIDE_PROBE * n, q - SIDE_PROBE * n, ahead, ahead + res * n, ahead - res * n]
+    )
+    rows, cols = frame.cells(probes)
     if not frame.inside(rows, cols).all():
         return False
-    return bool((state[rows, cols] == FREE).any())
+    s = state[rows, cols]
+    # ... and it goes on ahead (a jamb is 0.3 m long): the end of a wall across the line,
+    # beside a doorway in it, is free on one side too
+    return bool((s[:2] == FREE).any() and (s[2:] == OCCUPIED).any())
 
 
 def _draw_cuts(
@@ -206,6 +321,104 @@ def _frame_extent(cells_xy: FloatArray, axis: float) -> tuple[FloatArray, float,
     return g, sides[0], sides[1]
 
 
+def _axis_box(cells_xy: FloatArray, axis: float) -> tuple[float, float, float, float]:
+    """(u0, u1, v0, v1): points' extent in the building's axis frame, less the
+    ``BOX_TRIM`` share of them at each end (a cell or two in a doorway or a wall's notch
+    does not make a region wider)."""
+    c, s = math.cos(axis), math.sin(axis)
+    u = cells_xy @ np.array([c, s])
+    v = cells_xy @ np.array([-s, c])
+    q = (100 * BOX_TRIM, 100 * (1 - BOX_TRIM))
+    (u0, u1), (v0, v1) = np.percentile(u, q), np.percentile(v, q)
+    return float(u0), float(u1), float(v0), float(v1)
+
+
+def _cut_direction(cut: Cut, axis: float) -> int:
+    """0: the cut runs along the building's axis (u), 1: across it (v)."""
+    d = np.subtract(cut.p2, cut.p1)
+    c, s = math.cos(axis), math.sin(axis)
+    return int(abs(d[0] * c + d[1] * s) < abs(-d[0] * s + d[1] * c))
+
+
+def _across_one_room(
+    a: tuple[float, float, float, float],
+    b: tuple[float, float, float, float],
+    cut: Cut,
+    axis: float,
+) -> bool:
+    """Whether ``cut``, wider than a door, crosses one room from side to side (between two
+    cabinets' fronts): both regions (axis boxes) as wide along it as the cut and at most a
+    cabinet at each end (not a bay's open side, whose hallway side runs on past it)."""
+    if cut.length <= MAX_DOOR:
+        return False
+    lo, hi = (0, 1) if _cut_direction(cut, axis) == 0 else (2, 3)
+    reach = cut.length + 2 * CABINET_DEPTH
+    return a[hi] - a[lo] <= reach and b[hi] - b[lo] <= reach
+
+
+def _direction(box: tuple[float, float, float, float]) -> int | None:
+    """The way a hallway piece (axis box) runs, 0: along u, 1: along v: a long piece along
+    its long side, a slice (thinner than any hallway, a hallway's width the other way)
+    across its thin side; None for a square one."""
+    sides = (box[1] - box[0], box[3] - box[2])
+    thin, wide = int(sides[1] < sides[0]), int(sides[1] >= sides[0])
+    if sides[thin] < HALLWAY_MIN_WIDTH and HALLWAY_MIN_WIDTH <= sides[wide] <= HALLWAY_MAX_WIDTH:
+        return thin
+    if sides[wide] >= ELONGATED * sides[thin]:
+        return wide
+    return None
+
+
+def _more_hallway(
+    here: tuple[float, float, float, float],
+    there: tuple[float, float, float, float],
+    cut: Cut,
+    axis: float,
+) -> bool:
+    """Whether region ``there`` (axis box), beside hallway piece ``here`` through ``cut``,
+    is more hallway (module docstring)."""
+    sides = (there[1] - there[0], there[3] - there[2])
+    short, long_ = min(sides), max(sides)
+    # a square piece (between two cuts across the hallway) goes along the building's axis,
+    # the hallway's at the start
+    h_long = _direction(here) or 0
+    t_long = _direction(there)
+    if t_long is None or h_long == t_long:
+        # the band across the piece's direction: v for a piece along u, u for one along v;
+        # as wide as a hallway across it, however short along it (a slice between two cuts)
+        lo, hi = (0, 1) if h_long == 1 else (2, 3)
+        width = there[hi] - there[lo]
+        overlap = min(here[hi], there[hi]) - max(here[lo], there[lo])
+        if HALLWAY_MIN_WIDTH <= width <= HALLWAY_MAX_WIDTH and overlap >= BAND_SHARE * width:
+            return True
+    if not HALLWAY_MIN_WIDTH <= short <= HALLWAY_MAX_WIDTH:
+        return False
+    if cut.length < ARM_CUT_SHARE * short:
+        return False
+    if long_ <= short + SQUARE_SLACK:
+        return True
+    cut_dir = _cut_direction(cut, axis)
+    if cut_dir != h_long:
+        return True  # the cut crosses the hallway piece: the hallway goes on (an L's corner)
+    # an arm's mouth lies across its narrow side; a cut along its long side is a door into
+    # a strip of a room (cut off from the rest of it by a cabinet's front)
+    return long_ >= ARM_MIN_LENGTH and cut_dir != int(sides[1] > sides[0])
+
+
+def _label_without_leaks(free: np.ndarray) -> tuple[np.ndarray, int]:
+    """4-connected regions of ``free`` that a passage narrower than PICO could pass
+    (``LEAK_CELLS`` each side: a cell or two of a wall the laser never hit, a cut's end a
+    cell off its wall) does not join: the regions of ``free`` less ``LEAK_CELLS`` at its
+    edges, every other free cell then given the region nearest to it."""
+    core = ndimage.binary_erosion(free, iterations=LEAK_CELLS)
+    labels, n = ndimage.label(core)
+    if n == 0:
+        return ndimage.label(free)
+    _, (ri, ci) = ndimage.distance_transform_edt(labels == 0, return_indices=True)
+    out = np.where(free, labels[ri, ci], 0)
+    return out, n
+
+
 def segment(
     state: np.ndarray,
     frame: GridFrame,
@@ -219,7 +432,7 @@ def segment(
     cuts = find_cuts(state, frame, walls, axis)
     sub = state[window.rows, window.cols]
     cut_mask = _draw_cuts(sub.shape, frame, window, cuts)
-    labels, n = ndimage.label((sub == FREE) & ~cut_mask)
+    labels, n = _label_without_leaks((sub == FREE) & ~cut_mask)
     if n == 0:
         return Segmentation((), (), labels, window, frame)
     cell_area = res * res
@@ -230,9 +443,11 @@ def segment(
     order = np.argsort(lab, kind="stable")
     bounds = np.searchsorted(lab[order], np.arange(1, n + 2))
     extents: dict[int, tuple[FloatArray, float, float]] = {}
+    boxes: dict[int, tuple[float, float, float, float]] = {}
     for k in range(1, n + 1):
         pts = xy[order[bounds[k - 1] : bounds[k]]]
         extents[k] = _frame_extent(pts, axis) if len(pts) else (np.zeros((4, 2)), 0.0, 0.0)
+        boxes[k] = _axis_box(pts, axis) if len(pts) else (0.0, 0.0, 0.0, 0.0)
     # which regions each cut joins: the labels beside its cells
     joins: list[tuple[int, int, Cut]] = []
     for cut in cuts:
@@ -265,7 +480,10 @@ def segment(
     sr, sc = int(r0[0]) - window.rows.start, int(c0[0]) - window.cols.start
     start_label = int(labels[sr, sc]) if 0 <= sr < sub.shape[0] and 0 <= sc < sub.shape[1] else 0
     if start_label == 0 and n:
-        start_label = int(np.argmax(areas[1:]) + 1)
+        # the start on a cut (or a wall's cell): the region of the labelled cell nearest it
+        lr, lc = np.nonzero(labels)
+        k = int(np.argmin((lr - sr) ** 2 + (lc - sc) ** 2))
+        start_label = int(labels[lr[k], lc[k]])
     # more hallway: narrow regions through a cut across most of their width, from the start
     changed = True
     while changed:
@@ -274,13 +492,16 @@ def segment(
             for here, there in ((a, b), (b, a)):
                 if find(here) != find(start_label) or find(there) == find(start_label):
                     continue
-                _, short, _ = extents[there]
-                if (
-                    HALLWAY_MIN_WIDTH <= short <= HALLWAY_MAX_WIDTH
-                    and cut.length >= ARM_CUT_SHARE * short
-                ):
+                if _more_hallway(boxes[here], boxes[there], cut, axis):
                     union(there, start_label)
                     changed = True
+    # an opening wider than any door between two rooms is no doorway: a bay opens only to
+    # the hallway; it is a cut across one room (between two cabinets' fronts, a cabinet and
+    # a jamb), so the two sides are one room
+    for a, b, cut in joins:
+        hall = find(start_label)
+        if find(a) != hall and find(b) != hall and _across_one_room(boxes[a], boxes[b], cut, axis):
+            union(a, b)
     # slivers join their largest neighbour
     for k in range(1, n + 1):
         _, short, _ = extents[k]
