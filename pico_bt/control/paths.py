@@ -56,21 +56,42 @@ def free_grid(
     radius: float = ROBOT_RADIUS,
     margin: float = 1.0,
 ) -> FreeGrid:
-    """The robot-centre free space of ``world`` (objects that are always there included)."""
+    """The robot-centre free space of ``world`` (objects that are always there included).
+
+    A cell is blocked when its centre lies within ``radius`` of a wall segment or an object;
+    each segment and circle is measured only on the cells of its bounding box grown by
+    ``radius`` (no cell outside can be that near), so a raster map's thousands of one-pixel
+    segments cost their own small windows, not the whole grid each."""
     xmin, ymin, xmax, ymax = world.bounds
     xmin, ymin, xmax, ymax = xmin - margin, ymin - margin, xmax + margin, ymax + margin
     xs = np.arange(xmin, xmax + resolution, resolution)
     ys = np.arange(ymin, ymax + resolution, resolution)
-    gx, gy = np.meshgrid(xs, ys)
-    pts = np.column_stack([gx.ravel(), gy.ravel()])
+    blocked = np.zeros((len(ys), len(xs)), dtype=bool)
+    reach = radius + resolution  # a window one cell wider than needed: never too small
+
+    def window(lo_x: float, hi_x: float, lo_y: float, hi_y: float) -> tuple[slice, slice]:
+        c0, c1 = np.searchsorted(xs, [lo_x - reach, hi_x + reach])
+        r0, r1 = np.searchsorted(ys, [lo_y - reach, hi_y + reach])
+        return slice(int(r0), int(r1)), slice(int(c0), int(c1))
+
     segs = np.vstack([world.walls, world.object_segments(include_after_parking=False)])
-    dist = np.full(len(pts), np.inf)
-    for seg in segs:  # one segment at a time keeps memory at O(cells)
-        dist = np.minimum(dist, _distance_to_segment(pts, seg))
+    for seg in segs:
+        rs, cs = window(
+            min(seg[0], seg[2]), max(seg[0], seg[2]), min(seg[1], seg[3]), max(seg[1], seg[3])
+        )
+        if rs.start >= rs.stop or cs.start >= cs.stop:
+            continue
+        gx, gy = np.meshgrid(xs[cs], ys[rs])
+        pts = np.column_stack([gx.ravel(), gy.ravel()])
+        near = _distance_to_segment(pts, seg) <= radius
+        blocked[rs, cs] |= near.reshape(gx.shape)
     for cx, cy, r in world.object_circles(include_after_parking=False):
-        dist = np.minimum(dist, np.hypot(pts[:, 0] - cx, pts[:, 1] - cy) - r)
-    free = (dist > radius).reshape(gx.shape)
-    return FreeGrid(np.array([xmin, ymin]), resolution, free)
+        rs, cs = window(cx - r, cx + r, cy - r, cy + r)
+        if rs.start >= rs.stop or cs.start >= cs.stop:
+            continue
+        gx, gy = np.meshgrid(xs[cs], ys[rs])
+        blocked[rs, cs] |= np.hypot(gx - cx, gy - cy) - r <= radius
+    return FreeGrid(np.array([xmin, ymin]), resolution, ~blocked)
 
 
 def _distance_to_segment(pts: FloatArray, seg: FloatArray) -> FloatArray:
