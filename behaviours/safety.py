@@ -47,9 +47,6 @@ GUARDED_HALF_ANGLE = PICO_ANGLE_MAX + 1e-6
 # Off-centre in a narrow corridor the side-drive is proportional to the offset: the robot
 # would reach the centre in about this time, so it slows down there instead of overshooting.
 CENTRING_TIME = 0.5  # s
-# m: a repulsion that has not raised the clearance by this is making no progress (laser
-# noise is +-0.01 m)
-REPULSION_PROGRESS_M = 0.01
 
 
 class WallRepulsionParams(BehaviourParams):
@@ -71,22 +68,17 @@ class WallRepulsionParams(BehaviourParams):
         description="centred (m): opposite clearance within this of the near one, do nothing",
     )
     stall_s: float = Field(
-        3.0, gt=0.0, description="repulsing this long without gaining clearance: yield (s)"
-    )
-    yield_s: float = Field(3.0, ge=0.0, description="... to the subtree for this long (s)")
-    give_way_after_s: float | None = Field(
-        None,
+        3.0,
         gt=0.0,
-        description="s: a repulsion that has not raised the clearance for this long gives way "
-        "to the subtree (wedged: the velocity filter stops the side-drive), so that its own "
-        "progress check fails it and a recovery acts; none: never (the trees that recover "
-        "from a stall under it set it)",
+        description="s: a repulsion (over activations less than this apart) that has not gained "
+        "clearance for this long gives way to the subtree (wedged: turning gains nothing, or "
+        "the velocity filter stops the side-drive)",
     )
-    give_way_for_s: float = Field(
-        8.0,
-        gt=0.0,
-        description="s the subtree runs unrepulsed after giving way (longer than a move's "
-        "progress check, so that it can fail)",
+    yield_s: float = Field(
+        3.0,
+        ge=0.0,
+        description="s the subtree then runs unrepulsed, every nested layer with it (long "
+        "enough for the subtree's own progress check to fail it, so that a recovery acts)",
     )
 
 
@@ -230,14 +222,8 @@ class WallRepulsion(py_trees.decorators.Decorator):
     unless the farther wall is itself within the final velocity filter's safety distance (the
     filter refuses a side-drive toward it): then it lets the child drive along the two.
 
-    With ``give_way_after_s`` set, a repulsion that makes no progress (the clearance not up by
-    ``REPULSION_PROGRESS_M`` for that long: wedged where the velocity filter stops the side-drive) gives way:
-    the child runs for ``give_way_for_s`` as if the wall were not there (the velocity filter
-    still stops every motion into it), so that the child's own progress check fails it with
-    a ``FailureReason`` and the tree's recovery acts, instead of a stall the referee ends.
-    Without ``/time`` on the blackboard it never gives way. Where an occupancy grid is mapped
-    (``/occupancy``, ``/pose``), its side-drive moves toward no occupied cell the grid
-    remembers just behind PICO, out of the laser's sight.
+    Where an occupancy grid is mapped (``/occupancy``, ``/pose``), its side-drive moves
+    toward no occupied cell the grid remembers just behind PICO, out of the laser's sight.
 
     Blackboard:
 
@@ -251,10 +237,15 @@ class WallRepulsion(py_trees.decorators.Decorator):
     | ``/command`` | Command | m/s, rad/s | w (only while repulsing) |
     | ``/safety_active`` | bool | | w (every tick) |
 
-    A repulsion the velocity filter would mostly refuse does not overrule (the robot would
-    only stand still); one that has not gained ``GAIN_M`` of clearance for ``stall_s``,
-    over activations less than ``stall_s`` apart, yields to the subtree for ``yield_s``:
-    every layer does (``/safety_yield``), or the nested layers would take turns.
+    Giving way (one mechanism, ``stall_s`` and ``yield_s``): a repulsion the velocity filter
+    would mostly refuse does not overrule (the robot would only stand still); one that has
+    not gained ``GAIN_M`` of clearance for ``stall_s``, over activations less than
+    ``stall_s`` apart (wedged: turning from a wall in front gains nothing, or the filter
+    stops the side-drive), yields to the subtree for ``yield_s``, as if the wall were not
+    there (the velocity filter still stops every motion into it), so that the subtree's own
+    progress check fails it with a ``FailureReason`` and the tree's recovery acts instead of
+    a stall the referee ends. Every layer yields together (``/safety_yield``), or the nested
+    layers would take turns. Without ``/time`` on the blackboard it never yields.
 
     ``activations`` counts how often it took over, ``yields`` how often it gave way.
     """
@@ -284,10 +275,6 @@ class WallRepulsion(py_trees.decorators.Decorator):
         self._episode_best = -math.inf  # m, the best clearance it reached
         self._last_active = -math.inf
         self._narrow: dict[float, WallRepulsionParams] = {}
-        self.give_ways = 0
-        self._best = -math.inf  # m: the best clearance of this repulsion ...
-        self._best_at = 0.0  # s: ... reached then
-        self._giving_way_until = -math.inf  # s
 
     def _guarded(self, cmd: Command) -> Command:
         """``cmd`` kept from the occupied cells the grid remembers just behind PICO, out of
@@ -302,24 +289,6 @@ class WallRepulsion(py_trees.decorators.Decorator):
         if grid is None or pose is None:
             return cmd
         return guard_rear(cmd, remembered_cells(grid, pose, ROBOT_RADIUS + REAR_GUARD_M))
-
-    def _gives_way_after(self, decision: Repulsion, starting: bool, now: float | None) -> bool:
-        """Whether this active repulsion gives way to the child after ``give_way_after_s``
-        without gaining clearance (class docstring); off unless a tree sets it."""
-        after = self.params.give_way_after_s
-        if now is None or after is None:
-            return False
-        if now < self._giving_way_until:
-            return True
-        if starting or decision.clearance > self._best + REPULSION_PROGRESS_M:
-            self._best, self._best_at = decision.clearance, now
-            return False
-        if now - self._best_at < after:
-            return False
-        self._giving_way_until = now + self.params.give_way_for_s
-        self._best, self._best_at = -math.inf, now
-        self.give_ways += 1
-        return True
 
     def _points(self) -> ScanPoints:
         try:
@@ -352,10 +321,8 @@ class WallRepulsion(py_trees.decorators.Decorator):
         return narrow
 
     def _gives_way(self, decision: Repulsion, points: ScanPoints, now: float | None) -> Repulsion:
-        """The decision, unless it should give way to the subtree (class docstring). A tree
-        that sets ``give_way_after_s`` chose the other way of giving way
-        (``_gives_way_after``, made with it) instead of this one."""
-        if not decision.active or self.params.give_way_after_s is not None:
+        """The decision, unless it should give way to the subtree (class docstring)."""
+        if not decision.active:
             return decision
         cmd = decision.command
         assert cmd is not None
@@ -392,18 +359,9 @@ class WallRepulsion(py_trees.decorators.Decorator):
         decision = self._gives_way(
             _assess_once(points, self._params(now), self.active), points, now
         )
-        starting = decision.active and not self.active
-        if starting:
+        if decision.active and not self.active:
             self.activations += 1
         self.active = decision.active
-        if decision.active and self._gives_way_after(decision, starting, now):
-            self.bb.set(keys.SAFETY_ACTIVE, False)
-            self._passing = (
-                f"giving way: {decision.message} made no progress for "
-                f"{self.params.give_way_after_s or 0.0:.0f} s; the subtree's own checks act"
-            )
-            yield from super().tick()
-            return
         self.bb.set(keys.SAFETY_ACTIVE, decision.active)
         if not decision.active:
             self._passing = decision.message

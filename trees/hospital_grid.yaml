@@ -9,7 +9,7 @@ mission: hospital
 map: ../maps/hospital.yaml
 time_limit_s: 600
 tick_hz: 10
-safety: {distance_m: 0.15, give_way_after_s: 3.0}
+safety: {distance_m: 0.15, yield_s: 8.0}
 root:
   type: MissionGuard
   name: Hospital within the rules

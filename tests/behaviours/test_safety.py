@@ -327,7 +327,7 @@ def tick_at(deco: WallRepulsion, points: ScanPoints, t: float) -> Status:
 
 
 def test_a_wedged_repulsion_gives_way_to_the_child_then_resumes() -> None:
-    deco, child = make(give_way_after_s=3.0)
+    deco, child = make(stall_s=3.0, yield_s=8.0)
     # a wall 0.05 m left, and the same scan tick after tick: the side-drive away from it
     # does not move PICO (wedged: the base or the velocity filter keeps it there)
     wedged = scan_of_walls(wall_left(0.05))
@@ -336,37 +336,41 @@ def test_a_wedged_repulsion_gives_way_to_the_child_then_resumes() -> None:
         tick_at(deco, wedged, t)
         assert safety_active() and child.updated == 0, t
         t += 0.1
-    assert deco.give_ways == 0
+    assert deco.yields == 0
     tick_at(deco, wedged, 3.05)  # no clearance gained for 3 s: the child runs
     assert not safety_active()
-    assert child.updated == 1 and deco.give_ways == 1
-    assert deco.feedback_message.startswith("giving way: repulsing: wall 0.05 m")
-    for k in range(1, 80):  # ... for 8 s
+    assert child.updated == 1 and deco.yields == 1
+    assert deco.feedback_message.startswith("yielding to the subtree: repulsing made no headway")
+    assert Blackboard.get(keys.SAFETY_YIELD) == pytest.approx(3.05 + 8.0)
+    for k in range(1, 80):  # ... for yield_s, 8 s
         tick_at(deco, wedged, 3.05 + 0.1 * k)
         assert child.updated == k + 1
-    tick_at(deco, wedged, 11.1)  # then the repulsion acts again
-    assert safety_active() and child.updated == 80
+    tick_at(deco, wedged, 11.1)  # then the repulsion acts again, a fresh run of it
+    assert safety_active() and child.updated == 80 and deco.yields == 1
 
 
 def test_a_repulsion_that_gains_clearance_does_not_give_way() -> None:
-    deco, child = make(give_way_after_s=3.0)
-    for k in range(60):  # 6 s, the clearance rising 1.5 cm a second
-        tick_at(deco, scan_of_walls(wall_left(0.05 + 0.0015 * k)), 0.1 * k)
+    deco, child = make(stall_s=3.0, yield_s=8.0)
+    for k in range(60):  # 6 s, the clearance rising 1 cm every 0.6 s (2 cm in under 3 s)
+        tick_at(deco, scan_of_walls(wall_left(0.03 + 0.0017 * k)), 0.1 * k)
         assert safety_active()
-    assert child.updated == 0 and deco.give_ways == 0
+    assert child.updated == 0 and deco.yields == 0
 
 
-def test_without_a_clock_or_the_setting_it_never_gives_way() -> None:
-    deco, child = make(give_way_after_s=3.0)
+def test_without_a_clock_it_never_gives_way() -> None:
+    deco, child = make(stall_s=3.0)
     wedged = scan_of_walls(wall_left(0.05))
     for _ in range(200):
         tick(deco, wedged)
-    assert safety_active() and child.updated == 0
-    # the default: never (the other way of giving way, stall_s, kept out of this test)
-    deco, child = make(stall_s=1000.0)
-    for k in range(200):
-        tick_at(deco, wedged, 0.1 * k)
-    assert safety_active() and child.updated == 0 and deco.give_ways == 0
+    assert safety_active() and child.updated == 0 and deco.yields == 0
+
+
+def test_the_old_give_way_parameters_are_refused() -> None:
+    """One way of giving way, one set of parameters: the second one's are gone."""
+    with pytest.raises(ValidationError):
+        WallRepulsionParams(give_way_after_s=3.0)  # type: ignore[call-arg]
+    with pytest.raises(ValidationError):
+        WallRepulsionParams(give_way_for_s=8.0)  # type: ignore[call-arg]
 
 
 def test_a_wall_behind_the_footprint_seen_by_the_hokuyo_is_not_repulsed_from() -> None:
