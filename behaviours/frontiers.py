@@ -32,6 +32,7 @@ from pico_bt.control.grid_paths import (
     CostField,
     cost_field,
     path_blocked,
+    narrow_points,
     waypoints,
 )
 from pico_bt.control.planning import Route
@@ -57,6 +58,7 @@ from pico_bt.mapping.world_model import (
 )
 
 from .base import BehaviourParams, PicoBehaviour
+from .motion import declare_passage
 from .navigation import FollowRoute, pose_tuple
 
 MAP_EVERY_M = 0.05  # m driven between grid updates ...
@@ -82,6 +84,13 @@ CHECK_EVERY_S = 0.5  # s between FollowPath's checks of the grid
 # block it again and again)
 BLOCK_CLEARANCE = ROBOT_RADIUS - 0.02
 SNAPSHOT_FREE, SNAPSHOT_OCCUPIED = -2.0, 2.0  # log-odds a loaded grid starts from
+# m: FollowPath declares /passage while PICO is this near a narrow stretch of its route ...
+PASSAGE_NEAR = 0.4
+# m: ... one with occupied cells this near on both sides: an opening under 0.56 m, a 0.5 m
+# door (the rules' narrowest) with the grid's notches; the safety layer's 0.15 m cannot be
+# kept there, and repulsing from one jamb toward the other wedged PICO in bundled
+# hospital_small's door until the referee's 30 s
+PASSAGE_HALF_WIDTH = ROBOT_RADIUS + 0.08
 
 
 class OccupancyMap:
@@ -412,9 +421,12 @@ class FollowPath(FollowRoute):
     seen since lies on the rest of the route; with ``until_seen`` it succeeds once the
     frontier it drives to (``/frontier_plan``) has been seen. Its commands move toward no
     occupied cell the grid remembers just behind PICO, out of the laser's sight
-    (``guard_rear``).
+    (``guard_rear``). Within ``PASSAGE_NEAR`` of a narrow stretch of the route (occupied
+    cells within ``PASSAGE_HALF_WIDTH`` on both sides: a 0.5 m door) it declares
+    ``/passage``, so that the safety layer keeps only ``motion.PASSAGE_CLEARANCE`` there.
 
-    Blackboard (besides ``FollowRoute``'s): ``/occupancy`` (r), ``/frontier_plan`` (r).
+    Blackboard (besides ``FollowRoute``'s): ``/occupancy`` (r), ``/frontier_plan`` (r),
+    ``/passage`` (w).
     """
 
     class Params(FollowRoute.Params):
@@ -424,6 +436,7 @@ class FollowPath(FollowRoute):
         super().__init__(name, params)
         self.bb.register_key(keys.OCCUPANCY, access=Access.READ)
         self.bb.register_key(keys.FRONTIER_PLAN, access=Access.READ)
+        self.bb.register_key(keys.PASSAGE, access=Access.WRITE)
 
     def initialise(self) -> None:
         super().initialise()
@@ -433,6 +446,20 @@ class FollowPath(FollowRoute):
         )
         self.best_left = math.inf
         self.best_at = self.now
+        self.tight = np.zeros((0, 2))
+        grid: OccupancyMap | None = self._read(keys.OCCUPANCY)
+        pose = self.pose
+        if grid is not None and pose is not None and self.route is not None:
+            line = np.vstack([[pose.x, pose.y], np.asarray(self.route.waypoints, float)])
+            self.tight = narrow_points(grid.states(), grid.frame, line, PASSAGE_HALF_WIDTH)
+
+    def _passage(self) -> None:
+        """Declare ``/passage`` while PICO is near a narrow stretch of the route."""
+        pose = self.pose
+        if pose is None or not len(self.tight):
+            return
+        if float(np.hypot(*(self.tight - [pose.x, pose.y]).T).min()) <= PASSAGE_NEAR:
+            declare_passage(self.bb, self.now)
 
     def _progress(self) -> Status | None:
         pose, route = self.pose, self.route
@@ -484,6 +511,7 @@ class FollowPath(FollowRoute):
         status = self._progress()
         if status is not None:
             return status
+        self._passage()
         return super().update()
 
 

@@ -2,7 +2,9 @@
 
 The robot's centre may be where the clearance to every occupied *or unknown* cell is at
 least ``min_clearance`` (the disc plus a margin: the configuration space of a disc, as in
-``pico_bt.control.paths``); unknown space is not driven into. The shortest path is
+``pico_bt.control.paths``), or, at ``tight_weight`` times the cost, at least
+``tight_clearance`` (the narrowest door the rules allow, 0.5 m, measures less than
+``min_clearance`` at its middle on a 5 cm grid); unknown space is not driven into. The shortest path is
 Dijkstra's algorithm over the 8-connected grid of those cells (``scipy.sparse.csgraph``),
 with each step's length weighted up where the clearance is below ``preferred_clearance``,
 so paths keep to the middle of doors and passages and away from clutter. The path is
@@ -37,6 +39,15 @@ class GridPlannerParams:
     clearance_weight: float = 4.0
     # m: a start this far from a drivable cell is still planned from (the nearest one)
     snap_distance: float = 0.5
+    # m: cells less clear than min_clearance but this clear are drivable at tight_weight
+    # times the cost: a 0.5 m door (the rules' narrowest) measures 0.21-0.25 m at its middle
+    # on the grid (occupied cells stand up to half a cell's diagonal, 3.5 cm, inside the
+    # opening, and a grid turned to the walls notches its jambs; bundled hospital_small,
+    # 17 deg off: 0.22 m), and the disc is 0.2 m
+    tight_clearance: float = ROBOT_RADIUS
+    # ... so that a path takes a tight passage only when no comfortable one is near: about
+    # 0.3 m of a 0.5 m door then costs as much as a 10 m detour
+    tight_weight: float = 10.0
 
 
 @dataclass(frozen=True, eq=False)
@@ -79,7 +90,7 @@ def cost_field(
     sub = state[window.rows, window.cols]
     res = frame.resolution
     clear = clearance_of(sub, res)
-    drivable = (sub == FREE) & (clear >= params.min_clearance)
+    drivable = (sub == FREE) & (clear >= min(params.tight_clearance, params.min_clearance))
     h, w = sub.shape
     r, c = frame.cells(np.asarray(start_xy, dtype=float).reshape(1, 2))
     r0, c0 = int(r[0]) - window.rows.start, int(c[0]) - window.cols.start
@@ -95,6 +106,7 @@ def cost_field(
     index[drivable] = np.arange(int(drivable.sum()))
     pref = params.preferred_clearance
     penalty = 1.0 + params.clearance_weight * np.clip((pref - clear) / pref, 0.0, 1.0)
+    penalty = np.where(clear < params.min_clearance, params.tight_weight * penalty, penalty)
     src, dst, wt = [], [], []
     for dr, dc in _STEPS:
         a = drivable[max(0, -dr) : h - max(0, dr), max(0, -dc) : w - max(0, dc)]
@@ -186,6 +198,44 @@ def waypoints(
     return field.world(rc[:, 0], rc[:, 1])
 
 
+def _near_occupied(
+    state: np.ndarray, frame: GridFrame, points: FloatArray, clearance: float
+) -> tuple[FloatArray, np.ndarray, np.ndarray]:
+    """Samples along a polyline of global ``points`` (one per cell), and for each whether an
+    occupied cell lies closer than ``clearance`` to it on its left, and on its right (or
+    on the line: both)."""
+    pts = np.asarray(points, dtype=float).reshape(-1, 2)
+    if len(pts) < 2:
+        none = np.zeros(len(pts), dtype=bool)
+        return pts, none, none
+    res = frame.resolution
+    seg, heading = [], []
+    for a, b in zip(pts[:-1], pts[1:], strict=True):
+        n = max(int(math.ceil(float(np.hypot(*(b - a))) / res)), 1)
+        t = np.linspace(0.0, 1.0, n + 1)[:, None]
+        seg.append(a + t * (b - a))
+        u = (b - a) / max(float(np.hypot(*(b - a))), 1e-9)
+        heading.append(np.repeat(u[None, :], n + 1, axis=0))
+    samples, along = np.vstack(seg), np.vstack(heading)
+    reach = int(math.ceil(clearance / res))
+    r, c = frame.cells(samples)
+    occ = state == OCCUPIED
+    offs = np.arange(-reach, reach + 1)
+    dr, dc = np.meshgrid(offs, offs, indexing="ij")
+    disc = (dr**2 + dc**2) * res * res < clearance**2
+    dr, dc = dr[disc], dc[disc]
+    rr = r[:, None] + dr[None, :]
+    cc = c[:, None] + dc[None, :]
+    ok = frame.inside(rr.ravel(), cc.ravel()).reshape(rr.shape)
+    hit = np.zeros(rr.shape, dtype=bool)
+    hit[ok] = occ[rr[ok], cc[ok]]
+    # the side of each offset (x along columns, y along rows): the cross product's sign
+    cross = along[:, 0:1] * dr[None, :] - along[:, 1:2] * dc[None, :]
+    left = (hit & (cross >= 0.0)).any(axis=1)
+    right = (hit & (cross <= 0.0)).any(axis=1)
+    return samples, left, right
+
+
 def path_blocked(
     state: np.ndarray,
     frame: GridFrame,
@@ -194,24 +244,14 @@ def path_blocked(
 ) -> bool:
     """Whether a polyline of global ``points`` now runs closer than ``min_clearance`` to an
     occupied cell (clutter seen since it was planned)."""
-    pts = np.asarray(points, dtype=float).reshape(-1, 2)
-    if len(pts) < 2:
-        return False
-    res = frame.resolution
-    seg = []
-    for a, b in zip(pts[:-1], pts[1:], strict=True):
-        n = max(int(math.ceil(float(np.hypot(*(b - a))) / res)), 1)
-        t = np.linspace(0.0, 1.0, n + 1)[:, None]
-        seg.append(a + t * (b - a))
-    samples = np.vstack(seg)
-    reach = int(math.ceil(min_clearance / res))
-    r, c = frame.cells(samples)
-    occ = state == OCCUPIED
-    offs = np.arange(-reach, reach + 1)
-    dr, dc = np.meshgrid(offs, offs, indexing="ij")
-    disc = (dr**2 + dc**2) * res * res < min_clearance**2
-    dr, dc = dr[disc], dc[disc]
-    rr = (r[:, None] + dr[None, :]).ravel()
-    cc = (c[:, None] + dc[None, :]).ravel()
-    ok = frame.inside(rr, cc)
-    return bool(occ[rr[ok], cc[ok]].any())
+    _, left, right = _near_occupied(state, frame, points, min_clearance)
+    return bool((left | right).any())
+
+
+def narrow_points(
+    state: np.ndarray, frame: GridFrame, points: FloatArray, half_width: float
+) -> FloatArray:
+    """The samples of a polyline of global ``points`` with an occupied cell closer than
+    ``half_width`` on *both* sides (a narrow opening, not a wall beside the way), ``(K, 2)``."""
+    samples, left, right = _near_occupied(state, frame, points, half_width)
+    return np.asarray(samples[left & right]).reshape(-1, 2)

@@ -1,0 +1,153 @@
+"""Driving on the occupancy grid through the narrowest doors the rules allow (0.5 m).
+
+A 0.5 m door measures less than the planner's comfortable clearance at its middle on a 5 cm
+grid (bundled ``hospital_small``, grid turned 17 deg to its walls: 0.22 m), so the room
+behind it was unreachable and never explored. Grids are drawn cell by cell, turned to the
+walls as a start pose off the hallway's axis turns them.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from py_trees.common import Status
+
+from pico_bt.behaviours.frontiers import (
+    PASSAGE_HALF_WIDTH,
+    PASSAGE_NEAR,
+    FollowPath,
+    OccupancyMap,
+)
+from pico_bt.behaviours.motion import PASSAGE_CLEARANCE
+from pico_bt.control.grid_paths import (
+    GridPlannerParams,
+    cost_field,
+    path_to,
+    narrow_points,
+    waypoints,
+)
+from pico_bt.control.planning import Route
+from pico_bt.core import keys
+from pico_bt.core.io import ROBOT_RADIUS
+from pico_bt.mapping.occupancy import OccupancyParams, known_window, new_grid
+from tests.behaviours.helpers import tick_n
+from tests.behaviours.hospital_helpers import LocalisedBoard
+
+PARAMS = OccupancyParams(x_range=(-3.0, 8.0), y_range=(-3.0, 7.0))
+PLANNER = GridPlannerParams()
+
+
+def two_rooms(turn: float, doors: list[tuple[float, float]]) -> OccupancyMap:
+    """Two 3 x 3 m rooms (x 0..3 and 3..6, y -1.5..1.5) side by side, the wall between them
+    at x = 3 open at each door (y0, y1), all turned by ``turn`` rad about the origin."""
+    frame, logodds = new_grid(PARAMS)
+    res = frame.resolution
+    rows, cols = frame.shape
+    gx, gy = np.meshgrid(
+        frame.origin[0] + res * np.arange(cols), frame.origin[1] + res * np.arange(rows)
+    )
+    c, s = math.cos(turn), math.sin(turn)
+    lx, ly = c * gx + s * gy, -s * gx + c * gy  # the cells in the rooms' frame
+    logodds[(lx >= 0.0) & (lx <= 6.0) & (ly >= -1.5) & (ly <= 1.5)] = -2.0
+    walls = [((0.0, -1.5), (6.0, -1.5)), ((6.0, -1.5), (6.0, 1.5))]
+    walls += [((6.0, 1.5), (0.0, 1.5)), ((0.0, 1.5), (0.0, -1.5))]
+    edges = [-1.5] + [y for d in sorted(doors) for y in d] + [1.5]
+    walls += [((3.0, a), (3.0, b)) for a, b in zip(edges[0::2], edges[1::2], strict=True)]
+    for (ax, ay), (bx, by) in walls:
+        n = int(math.ceil(math.hypot(bx - ax, by - ay) / (res / 4))) + 1
+        t = np.linspace(0.0, 1.0, n)
+        px, py = ax + t * (bx - ax), ay + t * (by - ay)
+        r, cc = frame.cells(np.column_stack([c * px - s * py, s * px + c * py]))
+        logodds[r, cc] = 2.0
+    return OccupancyMap(frame, logodds, PARAMS)
+
+
+def world(turn: float, x: float, y: float) -> np.ndarray:
+    c, s = math.cos(turn), math.sin(turn)
+    return np.array([c * x - s * y, s * x + c * y])
+
+
+def plan(grid: OccupancyMap, start: np.ndarray, goal: np.ndarray) -> tuple[float, np.ndarray]:
+    """The path cost and waypoints from ``start`` to ``goal`` (inf and none: unreachable)."""
+    st = grid.states()
+    field = cost_field(st, grid.frame, known_window(st, margin=4), start)
+    assert field is not None
+    cell = field.cell_of(goal)
+    assert cell is not None
+    return float(field.cost[cell]), waypoints(field, cell)
+
+
+@pytest.mark.parametrize("turn_deg", [0.0, 17.2, 30.0, 45.0])
+def test_a_half_metre_door_is_passable_at_any_turn_of_the_grid(turn_deg: float) -> None:
+    turn = math.radians(turn_deg)
+    grid = two_rooms(turn, [(-0.25, 0.25)])
+    cost, wps = plan(grid, world(turn, 1.5, 0.0), world(turn, 4.5, 0.0))
+    assert math.isfinite(cost), f"the room behind the 0.5 m door is unreachable at {turn_deg}"
+    assert len(wps) >= 1
+
+
+def test_a_passage_narrower_than_the_disc_stays_closed() -> None:
+    grid = two_rooms(0.3, [(-0.17, 0.17)])  # 0.34 m: PICO (0.4 m) does not fit
+    cost, _ = plan(grid, world(0.3, 1.5, 0.0), world(0.3, 4.5, 0.0))
+    assert not math.isfinite(cost)
+
+
+def test_a_tight_door_is_taken_only_when_no_comfortable_way_is_near() -> None:
+    turn = 0.3
+    # a 0.5 m door in the middle and a 1 m door 1 m off the straight line: the wide one
+    grid = two_rooms(turn, [(-0.25, 0.25), (0.4, 1.4)])
+    start, goal = world(turn, 1.5, 0.0), world(turn, 4.5, 0.0)
+    st = grid.states()
+    field = cost_field(st, grid.frame, known_window(st, margin=4), start)
+    assert field is not None
+    cell = field.cell_of(goal)
+    assert cell is not None
+    cells = np.asarray(path_to(field, cell))
+    at_wall = cells[np.argmin(np.abs(field.world(cells[:, 0], cells[:, 1]) @ world(turn, 1, 0) - 3))]
+    door_y = float(field.world(np.array([at_wall[0]]), np.array([at_wall[1]]))[0] @ world(turn, 0, 1))
+    assert 0.4 < door_y < 1.4, f"crossed the wall at y {door_y:.2f}, not in the wide door"
+    assert min(field.clearance[r, c] for r, c in cells) >= PLANNER.min_clearance
+
+
+def test_narrow_points_are_where_a_route_passes_a_narrow_door_not_along_a_wall() -> None:
+    turn = 0.3
+    grid = two_rooms(turn, [(-0.25, 0.25)])
+    st = grid.states()
+    route = np.array([world(turn, 1.5, 0.0), world(turn, 4.5, 0.0)])
+    narrow = narrow_points(st, grid.frame, route, PASSAGE_HALF_WIDTH)
+    assert len(narrow) > 0
+    along = narrow @ world(turn, 1.0, 0.0)
+    assert along.min() > 3.0 - 0.3 and along.max() < 3.0 + 0.3  # at the door only
+    # along a wall 0.25 m away (one side only): not narrow
+    beside = np.array([world(turn, 0.5, 1.25), world(turn, 2.5, 1.25)])
+    assert len(narrow_points(st, grid.frame, beside, PASSAGE_HALF_WIDTH)) == 0
+    # a 1 m door: not narrow
+    wide = two_rooms(turn, [(-0.5, 0.5)])
+    assert len(narrow_points(wide.states(), wide.frame, route, PASSAGE_HALF_WIDTH)) == 0
+
+
+def follow_board(turn: float, at: tuple[float, float]) -> tuple[LocalisedBoard, FollowPath]:
+    grid = two_rooms(turn, [(-0.25, 0.25)])
+    x, y = world(turn, *at)
+    board = LocalisedBoard(odom_pose=(float(x), float(y), turn))
+    board.set(keys.OCCUPANCY, grid)
+    board.set(keys.FRONTIER_PLAN, None)
+    board.set(keys.PASSAGE, None)
+    goal = world(turn, 4.5, 0.0)
+    board.set(keys.ROUTE, Route(((float(goal[0]), float(goal[1])),), None, "through the door"))
+    return board, FollowPath("follow")
+
+
+def test_follow_path_declares_a_passage_near_a_tight_door() -> None:
+    turn = 0.3
+    board, follow = follow_board(turn, (3.0 - PASSAGE_NEAR - 0.3, 0.0))
+    tick_n(follow, board, 1, move=False)
+    assert board.get(keys.PASSAGE) is None  # far from the door yet
+    board, follow = follow_board(turn, (3.0 - ROBOT_RADIUS - 0.1, 0.0))
+    ticks = tick_n(follow, board, 1, move=False)
+    assert ticks[-1].status == Status.RUNNING
+    passage = board.get(keys.PASSAGE)
+    assert isinstance(passage, keys.Passage)
+    assert passage.clearance_m == PASSAGE_CLEARANCE and passage.until_s > board.time
