@@ -30,9 +30,10 @@ from pydantic import Field
 from pico_bt.control.drive import Pose2D
 from pico_bt.control.grid_paths import (
     CostField,
+    clearance_along,
     cost_field,
-    path_blocked,
     narrow_points,
+    path_blocked,
     waypoints,
 )
 from pico_bt.control.planning import Route
@@ -83,6 +84,31 @@ CHECK_EVERY_S = 0.5  # s between FollowPath's checks of the grid
 # little less than the planner's margin, so that the cells of a wall along the path do not
 # block it again and again)
 BLOCK_CLEARANCE = ROBOT_RADIUS - 0.02
+# m: ... or, on a route planned nearer than that to what the grid held (through a 0.5 m door),
+# this much less than the route's own clearance then, but never under BLOCK_FLOOR (jamb cells
+# 0.17 m from PICO's line into such a door blocked it again every 0.5 s: bundled
+# hospital_small, seed 0, the frontier behind the door given up)
+BLOCK_MARGIN = 0.05
+BLOCK_FLOOR = 0.1
+# m of the route ahead of PICO its check leaves out: what stands that near is the laser's
+# and the velocity filter's (PICO at a 0.5 m door's mouth, its line to the next waypoint
+# grazing the jamb, was blocked again at every check: bundled hospital_small, seed 0)
+BLOCK_SKIP = ROBOT_RADIUS + 0.1
+
+
+def route_ahead(here: np.ndarray, waypoints: np.ndarray, skip: float) -> np.ndarray:
+    """The polyline from ``here`` through ``waypoints``, less its first ``skip`` m."""
+    line = np.vstack([here.reshape(1, 2), waypoints.reshape(-1, 2)])
+    left = skip
+    for k in range(len(line) - 1):
+        step = float(np.hypot(*(line[k + 1] - line[k])))
+        if step > left:
+            start = line[k] + (line[k + 1] - line[k]) * (left / step)
+            return np.vstack([start, line[k + 1 :]])
+        left -= step
+    return line[-1:]
+
+
 SNAPSHOT_FREE, SNAPSHOT_OCCUPIED = -2.0, 2.0  # log-odds a loaded grid starts from
 # m: FollowPath declares /passage while PICO is this near a narrow stretch of its route ...
 PASSAGE_NEAR = 0.4
@@ -418,7 +444,9 @@ class PlanToFrontier(PicoBehaviour):
 
 class FollowPath(FollowRoute):
     """``FollowRoute`` on a path planned on the grid: fails with ``PATH_BLOCKED`` when clutter
-    seen since lies on the rest of the route; with ``until_seen`` it succeeds once the
+    seen since lies on the rest of the route beyond ``BLOCK_SKIP`` ahead (nearer than
+    ``BLOCK_CLEARANCE``, or than the route's own clearance at the start less
+    ``BLOCK_MARGIN``); with ``until_seen`` it succeeds once the
     frontier it drives to (``/frontier_plan``) has been seen. Its commands move toward no
     occupied cell the grid remembers just behind PICO, out of the laser's sight
     (``guard_rear``). Within ``PASSAGE_NEAR`` of a narrow stretch of the route (occupied
@@ -447,11 +475,17 @@ class FollowPath(FollowRoute):
         self.best_left = math.inf
         self.best_at = self.now
         self.tight = np.zeros((0, 2))
+        self.block_clearance = BLOCK_CLEARANCE
         grid: OccupancyMap | None = self._read(keys.OCCUPANCY)
         pose = self.pose
         if grid is not None and pose is not None and self.route is not None:
-            line = np.vstack([[pose.x, pose.y], np.asarray(self.route.waypoints, float)])
-            self.tight = narrow_points(grid.states(), grid.frame, line, PASSAGE_HALF_WIDTH)
+            here, wps = np.array([pose.x, pose.y]), np.asarray(self.route.waypoints, float)
+            line = np.vstack([here, wps])
+            st = grid.states()
+            self.tight = narrow_points(st, grid.frame, line, PASSAGE_HALF_WIDTH)
+            ahead = route_ahead(here, wps, BLOCK_SKIP)
+            own = clearance_along(st, grid.frame, ahead, BLOCK_CLEARANCE)
+            self.block_clearance = max(min(BLOCK_CLEARANCE, own - BLOCK_MARGIN), BLOCK_FLOOR)
 
     def _passage(self) -> None:
         """Declare ``/passage`` while PICO is near a narrow stretch of the route."""
@@ -489,8 +523,12 @@ class FollowPath(FollowRoute):
                 self.halt()
                 self.feedback_message = "the frontier has been seen"
                 return Status.SUCCESS
-        rest = np.vstack([[pose.x, pose.y], np.asarray(self.route.waypoints[self.index :], float)])
-        if path_blocked(st, grid.frame, rest, BLOCK_CLEARANCE):
+        rest = route_ahead(
+            np.array([pose.x, pose.y]),
+            np.asarray(self.route.waypoints[self.index :], float),
+            BLOCK_SKIP,
+        )
+        if path_blocked(st, grid.frame, rest, self.block_clearance):
             return self.fail(keys.FailureReason.PATH_BLOCKED, "clutter on the way: re-plan")
         return None
 

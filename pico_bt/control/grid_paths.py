@@ -26,6 +26,12 @@ from scipy.sparse.csgraph import dijkstra
 from pico_bt.core.io import ROBOT_RADIUS, FloatArray
 from pico_bt.mapping.occupancy import FREE, OCCUPIED, GridFrame, Window
 
+# m before and after a tight opening that the path runs along its normal (``waypoints``):
+# PICO lines up with the door before its jambs could enter the velocity filter's swept band
+TIGHT_APPROACH = 0.3
+DOOR_PROBE = 0.45  # m around a tight cell where its jambs are looked for ...
+DOOR_MAX_WIDTH = 0.75  # m ... at most this far apart (wider is no tight door)
+DOOR_PASSED = 0.05  # m: a point of the line through a door this little ahead is passed
 _STEPS = [(-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1)]
 
 
@@ -48,6 +54,9 @@ class GridPlannerParams:
     # ... so that a path takes a tight passage only when no comfortable one is near: about
     # 0.3 m of a 0.5 m door then costs as much as a 10 m detour
     tight_weight: float = 10.0
+    # m: a path less clear than this passes a narrow opening (under 0.56 m, a 0.5 m door
+    # however the grid measures it) straight through its middle (``waypoints``)
+    narrow_clearance: float = ROBOT_RADIUS + 0.08
 
 
 @dataclass(frozen=True, eq=False)
@@ -61,6 +70,7 @@ class CostField:
     cost: FloatArray  # (h, w) path cost from the start (inf where unreachable)
     previous: np.ndarray  # (h, w) int: flat index of the previous cell (-1: none)
     start: tuple[int, int]  # window (row, col) the search began at
+    occupied: np.ndarray  # (h, w) bool: the window's occupied cells
 
     def world(self, r: np.ndarray, c: np.ndarray) -> FloatArray:
         rr, cc = self.window.to_full(r, c)
@@ -131,7 +141,7 @@ def cost_field(
     previous = np.full((h, w), -1, dtype=np.int64)
     has = pred >= 0
     previous[drivable] = np.where(has, flat_of[np.maximum(pred, 0)], -1)
-    return CostField(frame, window, clear, drivable, cost, previous, (sr, sc))
+    return CostField(frame, window, clear, drivable, cost, previous, (sr, sc), sub == OCCUPIED)
 
 
 def path_to(field: CostField, goal: tuple[int, int]) -> list[tuple[int, int]]:
@@ -183,31 +193,126 @@ def simplify(
     return out
 
 
+def door_line(
+    field: CostField, cell: tuple[int, int], heading: FloatArray
+) -> tuple[FloatArray, FloatArray] | None:
+    """The middle (global, m) and unit normal (along ``heading``) of the narrow opening at
+    window ``cell``: between the nearest occupied cell within ``DOOR_PROBE`` and the nearest
+    on its other side; None when there are not two such, or they stand wider apart than
+    ``DOOR_MAX_WIDTH`` (no door)."""
+    res = field.frame.resolution
+    k = int(math.ceil(DOOR_PROBE / res))
+    h, w = field.occupied.shape
+    r0, r1 = max(cell[0] - k, 0), min(cell[0] + k + 1, h)
+    c0, c1 = max(cell[1] - k, 0), min(cell[1] + k + 1, w)
+    rr, cc = np.nonzero(field.occupied[r0:r1, c0:c1])
+    if len(rr) < 2:
+        return None
+    d = np.column_stack([cc + c0 - cell[1], rr + r0 - cell[0]]) * res  # (x, y), m
+    dist = np.hypot(d[:, 0], d[:, 1])
+    first = int(np.argmin(dist))
+    if dist[first] > DOOR_PROBE or dist[first] < 1e-9:
+        return None
+    other = (d @ d[first]) < 0.0
+    if not other.any():
+        return None
+    second = int(np.flatnonzero(other)[np.argmin(dist[other])])
+    jamb_a, jamb_b = d[first], d[second]
+    if float(np.hypot(*(jamb_b - jamb_a))) > DOOR_MAX_WIDTH:
+        return None
+    here = field.world(np.array([cell[0]]), np.array([cell[1]]))[0]
+    middle = here + 0.5 * (jamb_a + jamb_b)
+    across = (jamb_b - jamb_a) / float(np.hypot(*(jamb_b - jamb_a)))
+    normal = np.array([-across[1], across[0]])
+    if float(normal @ heading) < 0.0:
+        normal = -normal
+    return middle, normal
+
+
 def waypoints(
     field: CostField, goal: tuple[int, int], params: GridPlannerParams = GridPlannerParams()
 ) -> FloatArray:
-    """The simplified path to ``goal`` as global waypoints ``(K, 2)`` (the start excluded)."""
-    cells = simplify(field, path_to(field, goal), params)
-    if len(cells) < 2:
-        return (
-            np.zeros((0, 2))
-            if not cells
-            else field.world(np.array([cells[0][0]]), np.array([cells[0][1]]))
-        )
-    rc = np.asarray(cells[1:])
-    return field.world(rc[:, 0], rc[:, 1])
+    """The simplified path to ``goal`` as global waypoints ``(K, 2)`` (the start excluded).
+
+    Through a narrow stretch (less clear than ``narrow_clearance``: a 0.5 m door) it goes
+    straight through the opening's middle along its normal (``door_line``), from
+    ``TIGHT_APPROACH`` before it to as far behind: cell by cell, the path's ridge wanders a
+    cell (5 cm, the whole margin of such a door) and meets the door at a slant, and the
+    velocity filter then stops PICO at a jamb (bundled hospital_small, seeds 0, 1, 4)."""
+    path = path_to(field, goal)
+    if not path:
+        return np.zeros((0, 2))
+    clear = field.clearance
+    tight = np.flatnonzero([clear[c] < params.narrow_clearance for c in path])
+    out: list[FloatArray] = []
+    begin = 0
+    res = field.frame.resolution
+    span = int(math.ceil(TIGHT_APPROACH / res))
+    i = 0
+    while i < len(tight):
+        j = i
+        while j + 1 < len(tight) and tight[j + 1] - tight[j] <= 2:
+            j += 1
+        lo, hi = int(tight[i]), int(tight[j])
+        worst = lo + int(np.argmin([clear[c] for c in path[lo : hi + 1]]))
+        a, b = max(lo - span, begin), min(hi + span, len(path) - 1)
+        pa = field.world(np.array([path[a][0]]), np.array([path[a][1]]))[0]
+        pb = field.world(np.array([path[b][0]]), np.array([path[b][1]]))[0]
+        door = door_line(field, path[worst], pb - pa) if b > a else None
+        i = j + 1
+        if door is None:
+            continue
+        middle, normal = door
+        through = [pa, middle - TIGHT_APPROACH * normal, middle + TIGHT_APPROACH * normal, pb]
+        if not _drivable_line(field, through):
+            continue  # not a door in a wall (clutter): the path as planned
+        out.extend(_cells_world(field, simplify(field, path[begin : a + 1], params), begin > 0))
+        # what of the line PICO is already along (planned again from inside the door, it
+        # turned back to the point before it, again and again)
+        along = float((pa - middle) @ normal) if a == 0 else -math.inf
+        line = [-TIGHT_APPROACH, 0.0, TIGHT_APPROACH]
+        out.extend(middle + t * normal for t in line if t > along + DOOR_PASSED)
+        begin = b
+    out.extend(_cells_world(field, simplify(field, path[begin:], params), begin > 0))
+    if len(path) == 1:
+        return field.world(np.array([path[0][0]]), np.array([path[0][1]]))
+    return np.asarray(out[1:], dtype=float).reshape(-1, 2)  # the start left out
+
+
+def _drivable_line(field: CostField, points: list[FloatArray]) -> bool:
+    """Whether the polyline of global ``points`` runs over drivable cells of the window only."""
+    cells = [field.cell_of(p) for p in points]
+    if any(c is None for c in cells):
+        return False
+    for a, b in zip(cells[:-1], cells[1:], strict=True):
+        assert a is not None and b is not None
+        r, c = _line_cells(a, b)
+        if not field.drivable[r, c].all():
+            return False
+    return True
+
+
+def _cells_world(
+    field: CostField, cells: list[tuple[int, int]], skip_first: bool
+) -> list[FloatArray]:
+    """Window cells as global points, the first left out with ``skip_first``."""
+    cells = cells[1:] if skip_first else cells
+    if not cells:
+        return []
+    rc = np.asarray(cells)
+    return list(field.world(rc[:, 0], rc[:, 1]))
 
 
 def _near_occupied(
     state: np.ndarray, frame: GridFrame, points: FloatArray, clearance: float
-) -> tuple[FloatArray, np.ndarray, np.ndarray]:
-    """Samples along a polyline of global ``points`` (one per cell), and for each whether an
-    occupied cell lies closer than ``clearance`` to it on its left, and on its right (or
-    on the line: both)."""
+) -> tuple[FloatArray, FloatArray, np.ndarray, FloatArray, np.ndarray, np.ndarray]:
+    """Samples along a polyline of global ``points`` (one per cell), their unit headings,
+    and which cell offsets within ``clearance`` of each are occupied ``(samples, offsets)``,
+    with the offsets' lengths (m) and (row, col) steps."""
     pts = np.asarray(points, dtype=float).reshape(-1, 2)
     if len(pts) < 2:
-        none = np.zeros(len(pts), dtype=bool)
-        return pts, none, none
+        empty = np.zeros(0)
+        return pts, np.zeros((len(pts), 2)), np.zeros((len(pts), 0), bool), empty, empty, empty
     res = frame.resolution
     seg, heading = [], []
     for a, b in zip(pts[:-1], pts[1:], strict=True):
@@ -229,6 +334,19 @@ def _near_occupied(
     ok = frame.inside(rr.ravel(), cc.ravel()).reshape(rr.shape)
     hit = np.zeros(rr.shape, dtype=bool)
     hit[ok] = occ[rr[ok], cc[ok]]
+    return samples, along, hit, res * np.hypot(dr, dc), dr, dc
+
+
+def _sides(
+    state: np.ndarray, frame: GridFrame, points: FloatArray, clearance: float
+) -> tuple[FloatArray, np.ndarray, np.ndarray]:
+    """Samples along a polyline of global ``points`` (one per cell), and for each whether an
+    occupied cell lies closer than ``clearance`` to it on its left, and on its right (or
+    on the line: both)."""
+    samples, along, hit, _, dr, dc = _near_occupied(state, frame, points, clearance)
+    if not hit.size:
+        none = np.zeros(len(samples), dtype=bool)
+        return samples, none, none
     # the side of each offset (x along columns, y along rows): the cross product's sign
     cross = along[:, 0:1] * dr[None, :] - along[:, 1:2] * dc[None, :]
     left = (hit & (cross >= 0.0)).any(axis=1)
@@ -244,8 +362,16 @@ def path_blocked(
 ) -> bool:
     """Whether a polyline of global ``points`` now runs closer than ``min_clearance`` to an
     occupied cell (clutter seen since it was planned)."""
-    _, left, right = _near_occupied(state, frame, points, min_clearance)
-    return bool((left | right).any())
+    _, _, hit, _, _, _ = _near_occupied(state, frame, points, min_clearance)
+    return bool(hit.any())
+
+
+def clearance_along(state: np.ndarray, frame: GridFrame, points: FloatArray, reach: float) -> float:
+    """The smallest distance (m) from a polyline of global ``points`` to an occupied cell's
+    centre, up to ``reach`` (inf when none is that near)."""
+    _, _, hit, dist, _, _ = _near_occupied(state, frame, points, reach)
+    near = hit.any(axis=0)
+    return float(dist[near].min()) if near.any() else math.inf
 
 
 def narrow_points(
@@ -253,5 +379,5 @@ def narrow_points(
 ) -> FloatArray:
     """The samples of a polyline of global ``points`` with an occupied cell closer than
     ``half_width`` on *both* sides (a narrow opening, not a wall beside the way), ``(K, 2)``."""
-    samples, left, right = _near_occupied(state, frame, points, half_width)
+    samples, left, right = _sides(state, frame, points, half_width)
     return np.asarray(samples[left & right]).reshape(-1, 2)

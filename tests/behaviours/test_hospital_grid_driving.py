@@ -22,10 +22,12 @@ from pico_bt.behaviours.frontiers import (
 )
 from pico_bt.behaviours.motion import PASSAGE_CLEARANCE
 from pico_bt.control.grid_paths import (
+    TIGHT_APPROACH,
     GridPlannerParams,
     cost_field,
-    path_to,
+    door_line,
     narrow_points,
+    path_to,
     waypoints,
 )
 from pico_bt.control.planning import Route
@@ -105,8 +107,12 @@ def test_a_tight_door_is_taken_only_when_no_comfortable_way_is_near() -> None:
     cell = field.cell_of(goal)
     assert cell is not None
     cells = np.asarray(path_to(field, cell))
-    at_wall = cells[np.argmin(np.abs(field.world(cells[:, 0], cells[:, 1]) @ world(turn, 1, 0) - 3))]
-    door_y = float(field.world(np.array([at_wall[0]]), np.array([at_wall[1]]))[0] @ world(turn, 0, 1))
+    at_wall = cells[
+        np.argmin(np.abs(field.world(cells[:, 0], cells[:, 1]) @ world(turn, 1, 0) - 3))
+    ]
+    door_y = float(
+        field.world(np.array([at_wall[0]]), np.array([at_wall[1]]))[0] @ world(turn, 0, 1)
+    )
     assert 0.4 < door_y < 1.4, f"crossed the wall at y {door_y:.2f}, not in the wide door"
     assert min(field.clearance[r, c] for r, c in cells) >= PLANNER.min_clearance
 
@@ -151,3 +157,93 @@ def test_follow_path_declares_a_passage_near_a_tight_door() -> None:
     passage = board.get(keys.PASSAGE)
     assert isinstance(passage, keys.Passage)
     assert passage.clearance_m == PASSAGE_CLEARANCE and passage.until_s > board.time
+
+
+def test_follow_path_into_a_tight_door_is_not_blocked_by_its_own_jambs() -> None:
+    """PICO 12 cm off the door's middle: its line into the 0.5 m door runs 0.16 m from a jamb,
+    nearer than BLOCK_CLEARANCE (0.18 m); the route was planned so, nothing new stands on it."""
+    turn = 0.0
+    board, follow = follow_board(turn, (2.5, 0.12))
+    ticks = tick_n(follow, board, 12, move=False)  # past a grid check (every 0.5 s)
+    assert ticks[-1].status == Status.RUNNING, ticks[-1].feedback
+    # clutter seen since on the route still blocks it
+    grid = board.get(keys.OCCUPANCY)
+    r, c = grid.frame.cells(np.array([[4.0, 0.05]]))
+    grid.logodds[r[0], c[0]] = 2.0
+    grid.version += 1
+    ticks = tick_n(follow, board, 12, move=False)
+    assert ticks[-1].status == Status.FAILURE
+    assert board.get(keys.FAILURE) is keys.FailureReason.PATH_BLOCKED
+
+
+@pytest.mark.parametrize("turn_deg", [0.0, 17.2, 30.0])
+def test_a_path_through_a_half_metre_door_goes_straight_through_its_middle(turn_deg: float) -> None:
+    """From a corner of one room to the far corner of the other: the waypoints do not cut
+    the 0.5 m door at a slant (the velocity filter would stop PICO at a jamb)."""
+    turn = math.radians(turn_deg)
+    grid = two_rooms(turn, [(-0.25, 0.25)])
+    _, wps = plan(grid, world(turn, 1.0, -1.0), world(turn, 5.0, 1.0))
+    u, v = world(turn, 1.0, 0.0), world(turn, 0.0, 1.0)  # along the rooms, along the wall
+    line = np.vstack([world(turn, 1.0, -1.0), wps])
+    x, y = line @ u, line @ v
+    assert np.all(np.diff(x) > -1e-9)  # on, room to room
+    y0, y1 = np.interp([3.0 - 0.25, 3.0 + 0.25], x, y)  # where it meets and leaves the door
+    slant = math.degrees(math.atan2(abs(y1 - y0), 0.5))
+    assert slant < 10.0, f"crosses the door at {slant:.0f} deg to its normal"
+    assert abs(float(np.interp(3.0, x, y))) <= 0.05  # through its middle
+
+
+def test_the_line_through_a_tight_door_is_its_middle_and_normal() -> None:
+    """At 30 deg the grid's door is tight (under min_clearance): the path then runs through
+    its middle along its normal, 0.3 m before to 0.3 m behind (cell by cell, it met the door
+    at a slant, and the velocity filter stopped PICO at a jamb)."""
+    turn = math.radians(30.0)
+    grid = two_rooms(turn, [(-0.25, 0.25)])
+    st = grid.states()
+    start = world(turn, 1.0, -1.0)
+    field = cost_field(st, grid.frame, known_window(st, margin=4), start)
+    assert field is not None
+    cell = field.cell_of(world(turn, 3.0, 0.0))
+    assert cell is not None
+    door = door_line(field, cell, world(turn, 1.0, 0.0))
+    assert door is not None
+    middle, normal = door
+    assert float(np.hypot(*(middle - world(turn, 3.0, 0.0)))) <= 0.03
+    assert float(normal @ world(turn, 1.0, 0.0)) >= math.cos(math.radians(5.0))
+    goal = field.cell_of(world(turn, 5.0, 1.0))
+    assert goal is not None
+    wps = waypoints(field, goal)
+    for p in (middle - TIGHT_APPROACH * normal, middle, middle + TIGHT_APPROACH * normal):
+        assert np.hypot(*(wps - p).T).min() < 1e-9
+    # a wide opening is no tight door
+    wide = two_rooms(turn, [(-0.5, 0.5)])
+    wst = wide.states()
+    wfield = cost_field(wst, wide.frame, known_window(wst, margin=4), start)
+    assert wfield is not None
+    wcell = wfield.cell_of(world(turn, 3.0, 0.0))
+    assert wcell is not None
+    assert door_line(wfield, wcell, world(turn, 1.0, 0.0)) is None
+
+
+def test_route_ahead_leaves_out_the_stretch_just_ahead() -> None:
+    from pico_bt.behaviours.frontiers import route_ahead
+
+    out = route_ahead(np.zeros(2), np.array([[0.1, 0.0], [1.0, 0.0]]), 0.3)
+    assert out[0] == pytest.approx([0.3, 0.0]) and out[-1] == pytest.approx([1.0, 0.0])
+    assert route_ahead(np.zeros(2), np.array([[0.2, 0.0]]), 0.3).tolist() == [[0.2, 0.0]]
+
+
+def test_planned_again_from_inside_a_tight_door_it_does_not_turn_back() -> None:
+    """Re-planned with PICO already in the door, the way on leaves out the points of the
+    door's line behind it (it turned back to the point before the door, again and again)."""
+    turn = math.radians(30.0)
+    grid = two_rooms(turn, [(-0.25, 0.25)])
+    st = grid.states()
+    start = world(turn, 2.95, 0.02)
+    field = cost_field(st, grid.frame, known_window(st, margin=4), start)
+    assert field is not None
+    goal = field.cell_of(world(turn, 5.0, 1.0))
+    assert goal is not None
+    wps = waypoints(field, goal)
+    along = (wps - start) @ world(turn, 1.0, 0.0)
+    assert along.min() > -0.05, along  # nothing back toward the room it leaves
