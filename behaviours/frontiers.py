@@ -30,6 +30,7 @@ from pydantic import Field
 from pico_bt.control.drive import Pose2D
 from pico_bt.control.grid_paths import (
     CostField,
+    GridPlannerParams,
     clearance_along,
     cost_field,
     narrow_points,
@@ -110,6 +111,10 @@ def route_ahead(here: np.ndarray, waypoints: np.ndarray, skip: float) -> np.ndar
 
 
 SNAPSHOT_FREE, SNAPSHOT_OCCUPIED = -2.0, 2.0  # log-odds a loaded grid starts from
+# m: a view point stands where the planner is comfortable when it can (its tight cells, a
+# 0.5 m door's, are for passing: views there made PICO look into rooms from their
+# doorways only, bundled hospital_large seeds 0-2, a room then merged into the hallway)
+COMFORTABLE = GridPlannerParams().min_clearance
 # m: FollowPath declares /passage while PICO is this near a narrow stretch of its route ...
 PASSAGE_NEAR = 0.4
 # m: ... one with occupied cells this near on both sides: an opening under 0.56 m, a 0.5 m
@@ -282,7 +287,8 @@ def plan_to_frontier(
     for d_max, c_min in (
         (VIEW_NEAR, VIEW_CLEARANCE),
         (VIEW_DISTANCE, VIEW_CLEARANCE),
-        (VIEW_DISTANCE, 0.0),
+        (VIEW_DISTANCE, COMFORTABLE),
+        (2 * VIEW_DISTANCE, COMFORTABLE),
         (2 * VIEW_DISTANCE, 0.0),
     ):
         view = reach & (d_mid <= d_max) & (field.clearance >= c_min)

@@ -17,7 +17,7 @@ from py_trees.common import Access, Status
 from pydantic import Field
 
 from pico_bt.control.drive import Pose2D, Setpoint, drive_to_setpoint
-from pico_bt.control.grid_paths import CostField, waypoints
+from pico_bt.control.grid_paths import CostField, GridPlannerParams, waypoints
 from pico_bt.control.planning import Route
 from pico_bt.core import keys
 from pico_bt.core.geometry import wrap_angle
@@ -148,6 +148,9 @@ class PlanPathTo(PicoBehaviour):
             return self._fail(f"{what} is off the grid")
         # the drivable cell nearest the goal that can be reached
         ok = np.isfinite(field.cost)
+        comfortable = ok & (field.clearance >= GridPlannerParams().min_clearance)
+        if comfortable.any():  # a goal where the planner is comfortable, not in a tight door
+            ok = comfortable
         cand = np.argwhere(ok)
         if len(cand) == 0:
             return self._fail(f"nowhere to go from here to {what}")
