@@ -30,7 +30,10 @@ from pydantic import Field
 from pico_bt.control.drive import Pose2D
 from pico_bt.control.grid_paths import (
     CostField,
+    GridPlannerParams,
+    clearance_along,
     cost_field,
+    narrow_points,
     path_blocked,
     waypoints,
 )
@@ -57,6 +60,7 @@ from pico_bt.mapping.world_model import (
 )
 
 from .base import BehaviourParams, PicoBehaviour
+from .motion import declare_passage
 from .navigation import FollowRoute, pose_tuple
 
 MAP_EVERY_M = 0.05  # m driven between grid updates ...
@@ -81,7 +85,43 @@ CHECK_EVERY_S = 0.5  # s between FollowPath's checks of the grid
 # little less than the planner's margin, so that the cells of a wall along the path do not
 # block it again and again)
 BLOCK_CLEARANCE = ROBOT_RADIUS - 0.02
+# m: ... or, on a route planned nearer than that to what the grid held (through a 0.5 m door),
+# this much less than the route's own clearance then, but never under BLOCK_FLOOR (jamb cells
+# 0.17 m from PICO's line into such a door blocked it again every 0.5 s: bundled
+# hospital_small, seed 0, the frontier behind the door given up)
+BLOCK_MARGIN = 0.05
+BLOCK_FLOOR = 0.1
+# m of the route ahead of PICO its check leaves out: what stands that near is the laser's
+# and the velocity filter's (PICO at a 0.5 m door's mouth, its line to the next waypoint
+# grazing the jamb, was blocked again at every check: bundled hospital_small, seed 0)
+BLOCK_SKIP = ROBOT_RADIUS + 0.1
+
+
+def route_ahead(here: np.ndarray, waypoints: np.ndarray, skip: float) -> np.ndarray:
+    """The polyline from ``here`` through ``waypoints``, less its first ``skip`` m."""
+    line = np.vstack([here.reshape(1, 2), waypoints.reshape(-1, 2)])
+    left = skip
+    for k in range(len(line) - 1):
+        step = float(np.hypot(*(line[k + 1] - line[k])))
+        if step > left:
+            start = line[k] + (line[k + 1] - line[k]) * (left / step)
+            return np.vstack([start, line[k + 1 :]])
+        left -= step
+    return line[-1:]
+
+
 SNAPSHOT_FREE, SNAPSHOT_OCCUPIED = -2.0, 2.0  # log-odds a loaded grid starts from
+# m: a view point stands where the planner is comfortable when it can (its tight cells, a
+# 0.5 m door's, are for passing: views there made PICO look into rooms from their
+# doorways only, bundled hospital_large seeds 0-2, a room then merged into the hallway)
+COMFORTABLE = GridPlannerParams().min_clearance
+# m: FollowPath declares /passage while PICO is this near a narrow stretch of its route ...
+PASSAGE_NEAR = 0.4
+# m: ... one with occupied cells this near on both sides: an opening under 0.56 m, a 0.5 m
+# door (the rules' narrowest) with the grid's notches; the safety layer's 0.15 m cannot be
+# kept there, and repulsing from one jamb toward the other wedged PICO in bundled
+# hospital_small's door until the referee's 30 s
+PASSAGE_HALF_WIDTH = ROBOT_RADIUS + 0.08
 
 
 class OccupancyMap:
@@ -247,7 +287,8 @@ def plan_to_frontier(
     for d_max, c_min in (
         (VIEW_NEAR, VIEW_CLEARANCE),
         (VIEW_DISTANCE, VIEW_CLEARANCE),
-        (VIEW_DISTANCE, 0.0),
+        (VIEW_DISTANCE, COMFORTABLE),
+        (2 * VIEW_DISTANCE, COMFORTABLE),
         (2 * VIEW_DISTANCE, 0.0),
     ):
         view = reach & (d_mid <= d_max) & (field.clearance >= c_min)
@@ -409,12 +450,17 @@ class PlanToFrontier(PicoBehaviour):
 
 class FollowPath(FollowRoute):
     """``FollowRoute`` on a path planned on the grid: fails with ``PATH_BLOCKED`` when clutter
-    seen since lies on the rest of the route; with ``until_seen`` it succeeds once the
+    seen since lies on the rest of the route beyond ``BLOCK_SKIP`` ahead (nearer than
+    ``BLOCK_CLEARANCE``, or than the route's own clearance at the start less
+    ``BLOCK_MARGIN``); with ``until_seen`` it succeeds once the
     frontier it drives to (``/frontier_plan``) has been seen. Its commands move toward no
     occupied cell the grid remembers just behind PICO, out of the laser's sight
-    (``guard_rear``).
+    (``guard_rear``). Within ``PASSAGE_NEAR`` of a narrow stretch of the route (occupied
+    cells within ``PASSAGE_HALF_WIDTH`` on both sides: a 0.5 m door) it declares
+    ``/passage``, so that the safety layer keeps only ``motion.PASSAGE_CLEARANCE`` there.
 
-    Blackboard (besides ``FollowRoute``'s): ``/occupancy`` (r), ``/frontier_plan`` (r).
+    Blackboard (besides ``FollowRoute``'s): ``/occupancy`` (r), ``/frontier_plan`` (r),
+    ``/passage`` (w).
     """
 
     class Params(FollowRoute.Params):
@@ -424,6 +470,7 @@ class FollowPath(FollowRoute):
         super().__init__(name, params)
         self.bb.register_key(keys.OCCUPANCY, access=Access.READ)
         self.bb.register_key(keys.FRONTIER_PLAN, access=Access.READ)
+        self.bb.register_key(keys.PASSAGE, access=Access.WRITE)
 
     def initialise(self) -> None:
         super().initialise()
@@ -433,6 +480,26 @@ class FollowPath(FollowRoute):
         )
         self.best_left = math.inf
         self.best_at = self.now
+        self.tight = np.zeros((0, 2))
+        self.block_clearance = BLOCK_CLEARANCE
+        grid: OccupancyMap | None = self._read(keys.OCCUPANCY)
+        pose = self.pose
+        if grid is not None and pose is not None and self.route is not None:
+            here, wps = np.array([pose.x, pose.y]), np.asarray(self.route.waypoints, float)
+            line = np.vstack([here, wps])
+            st = grid.states()
+            self.tight = narrow_points(st, grid.frame, line, PASSAGE_HALF_WIDTH)
+            ahead = route_ahead(here, wps, BLOCK_SKIP)
+            own = clearance_along(st, grid.frame, ahead, BLOCK_CLEARANCE)
+            self.block_clearance = max(min(BLOCK_CLEARANCE, own - BLOCK_MARGIN), BLOCK_FLOOR)
+
+    def _passage(self) -> None:
+        """Declare ``/passage`` while PICO is near a narrow stretch of the route."""
+        pose = self.pose
+        if pose is None or not len(self.tight):
+            return
+        if float(np.hypot(*(self.tight - [pose.x, pose.y]).T).min()) <= PASSAGE_NEAR:
+            declare_passage(self.bb, self.now)
 
     def _progress(self) -> Status | None:
         pose, route = self.pose, self.route
@@ -462,8 +529,12 @@ class FollowPath(FollowRoute):
                 self.halt()
                 self.feedback_message = "the frontier has been seen"
                 return Status.SUCCESS
-        rest = np.vstack([[pose.x, pose.y], np.asarray(self.route.waypoints[self.index :], float)])
-        if path_blocked(st, grid.frame, rest, BLOCK_CLEARANCE):
+        rest = route_ahead(
+            np.array([pose.x, pose.y]),
+            np.asarray(self.route.waypoints[self.index :], float),
+            BLOCK_SKIP,
+        )
+        if path_blocked(st, grid.frame, rest, self.block_clearance):
             return self.fail(keys.FailureReason.PATH_BLOCKED, "clutter on the way: re-plan")
         return None
 
@@ -484,6 +555,7 @@ class FollowPath(FollowRoute):
         status = self._progress()
         if status is not None:
             return status
+        self._passage()
         return super().update()
 
 
