@@ -1,9 +1,11 @@
 """The IO layer between a ``RobotIO`` and the tree: data gathering and command sending.
 
 Before each tick ``SensorBridge.before_tick`` reads whatever is new from the IO and writes
-one snapshot to the blackboard (with a late scan, the odometry of the scan's time) (``pico_bt.core.keys``): the time, the last scan (kept, with its
-age, when nothing new came), its valid points in the robot frame, odometry and control
-effort. It also resets ``/command`` to STOP, so a tree that commands nothing stops the base.
+one snapshot to the blackboard (``pico_bt.core.keys``): the time, the last scan (kept, with
+its age, when nothing new came), its valid points in the robot frame, odometry and control
+effort; a scan older than the odometry (a late scan) comes moved into the robot's frame at
+that odometry, so the points and the pose the tree builds on them are of one time, the
+newest. It also resets ``/command`` to STOP, so a tree that commands nothing stops the base.
 
 After the tick ``after_tick`` takes the tree's ``/command``, passes it through the final
 velocity filter (which no tree bug can bypass), sends it once, speaks what the tree queued
@@ -134,18 +136,17 @@ class SensorBridge:
         board.write(self.client, keys.TIME, now)
         board.write(self.client, keys.LASER, self.laser)
         board.write(self.client, keys.LASER_AGE, age)
-        board.write(self.client, keys.POINTS, self.points)
-        board.write(self.client, keys.ODOMETRY, self._odometry_at_scan())
+        points, odometry = self._tree_view()
+        board.write(self.client, keys.POINTS, points)
+        board.write(self.client, keys.ODOMETRY, odometry)
         board.write(self.client, keys.EFFORT, self.effort)
         board.write(self.client, keys.COMMAND, Command())
         board.write(self.client, keys.SPEECH, [])
         return Snapshot(now, self.laser, age, scan is not None, self.odometry, self.effort)
 
     def _odometry_at_scan(self) -> OdometryData | None:
-        """The odometry the tree sees: the newest, or for a scan older than it (a late scan)
-        the one from the scan's time, so the scan and the pose the tree reads agree (measured
-        over 30 generated maps of the shorter bundled mission under scan_latency: 29 -> 30
-        succeeded, min clearance +0.012 m, Wilcoxon p = 0.007)."""
+        """The odometry of the last scan's time: the newest, or for a scan older than it (a
+        late scan) the newest one taken no later than the scan."""
         odom, laser = self.odometry, self.laser
         if odom is None or laser is None or odom.timestamp <= laser.timestamp + SAME_TIME_S:
             return odom
@@ -153,6 +154,20 @@ class SensorBridge:
             (o for o in reversed(self._odometry_history) if o.timestamp <= laser.timestamp), None
         )
         return past if past is not None else odom
+
+    def _tree_view(self) -> tuple[ScanPoints, OdometryData | None]:
+        """The scan points and the odometry the tree sees, of one time: the newest odometry,
+        and a scan older than it (a late scan) moved into the robot's frame at that odometry
+        by the odometry between the two. The pose the localiser builds on it is then PICO's
+        pose now, not the scan's: a moving PICO steering on a pose 0.1-0.15 s old overshot
+        every final heading and circled its goal (the default hospital under scan_latency:
+        "blocked 0.07 m before the end of the route to the scan point", rooms unmeasured);
+        the earlier fix, the odometry of the scan's time, kept scan and pose agreeing but
+        the pose late."""
+        odom, past = self.odometry, self._odometry_at_scan()
+        if odom is None or past is None or past is odom:
+            return self.points, odom
+        return _moved(self.points, past, odom), odom
 
     def points_now(self) -> tuple[ScanPoints, float]:
         """The last scan's points in the robot's frame now, and how long ago (s) the newer of
@@ -162,24 +177,10 @@ class SensorBridge:
         laser, odom = self.laser, self.odometry
         if laser is None:
             return self.points, 0.0
-        if odom is None or odom.timestamp <= laser.timestamp + SAME_TIME_S:
+        past = self._odometry_at_scan()
+        if odom is None or past is None or past is odom:
             return self.points, now - laser.timestamp
-        past = next(
-            (o for o in reversed(self._odometry_history) if o.timestamp <= laser.timestamp), None
-        )
-        if past is None:
-            return self.points, now - laser.timestamp
-        dx, dy, da = relative((past.x, past.y, past.a), (odom.x, odom.y, odom.a))
-        c, s = np.cos(da), np.sin(da)
-        rx, ry = self.points.xy[:, 0] - dx, self.points.xy[:, 1] - dy
-        xy = np.column_stack([c * rx + s * ry, -s * rx + c * ry])
-        moved = replace(
-            self.points,
-            xy=xy,
-            ranges=np.hypot(xy[:, 0], xy[:, 1]),
-            angles=np.arctan2(xy[:, 1], xy[:, 0]),
-        )
-        return moved, now - odom.timestamp
+        return _moved(self.points, past, odom), now - odom.timestamp
 
     def _remember(self, seen_from: OdometryData, now: float) -> None:
         """Keep the remembered points that are still unseen and the new scan's near ones."""
@@ -233,6 +234,22 @@ class SensorBridge:
         self.sent = Command(filtered.vx, filtered.vy, filtered.va, wanted.blind_reverse)
         board.write(self.client, keys.COMMAND_SENT, self.sent)
         return self.sent
+
+
+def _moved(points: ScanPoints, seen_from: OdometryData, now: OdometryData) -> ScanPoints:
+    """``points`` seen from the odometry pose ``seen_from`` in the robot's frame at ``now``
+    (a rotation shifts the beams' bearings, so ``angle_min`` with them)."""
+    dx, dy, da = relative((seen_from.x, seen_from.y, seen_from.a), (now.x, now.y, now.a))
+    c, s = np.cos(da), np.sin(da)
+    rx, ry = points.xy[:, 0] - dx, points.xy[:, 1] - dy
+    xy = np.column_stack([c * rx + s * ry, -s * rx + c * ry])
+    return replace(
+        points,
+        xy=xy,
+        ranges=np.hypot(xy[:, 0], xy[:, 1]),
+        angles=np.arctan2(xy[:, 1], xy[:, 0]),
+        angle_min=points.angle_min - float(da),
+    )
 
 
 def _speed(c: Command) -> float:

@@ -136,22 +136,49 @@ def test_waiting_for_sensors_changes_nothing_when_they_are_there() -> None:
     assert ticks(True) == ticks(False)
 
 
-def test_a_late_scan_comes_with_the_odometry_of_its_time() -> None:
-    odom = {round(0.1 * k, 3): OdometryData(0.1 * k, 0.0, 0.0, 0.1 * k) for k in range(6)}
+def test_a_late_scan_comes_moved_to_the_newest_odometry() -> None:
+    """The tree sees the newest odometry and the late scan moved into its frame (scan and pose
+    of one time, and that time now): with the odometry of the scan's time the pose lagged and
+    a turning PICO circled its goal."""
+    odom = {round(0.1 * k, 3): OdometryData(0.1 * k, 0.0, 0.2 * k, 0.1 * k) for k in range(6)}
     io = FakeIO(scans={0.3: free_scan(0.0)}, odometry=odom)  # the scan of t = 0 arrives at 0.3
     bridge = SensorBridge(io)
     for t in (0.0, 0.1, 0.2, 0.3):
         io.t = t
         bridge.before_tick()
-    seen = py_trees.blackboard.Blackboard.storage[keys.ODOMETRY]
-    assert seen.timestamp == 0.0 and seen.x == 0.0  # the pose the scan was taken from
+    storage = py_trees.blackboard.Blackboard.storage
+    seen = storage[keys.ODOMETRY]
+    assert seen.timestamp == pytest.approx(0.3) and seen.x == pytest.approx(0.3)
+    assert seen.a == pytest.approx(0.6)
+    # the wall 5 m ahead, seen from 0.3 m further on and turned 0.6 rad left: the beam ahead
+    # then is at -0.6 rad, 4.7 m along the old heading
+    tree_points = storage[keys.POINTS]
+    ahead = np.array([5.0 - 0.3, 0.0])
+    c, s = np.cos(0.6), np.sin(0.6)
+    expected = np.array([c * ahead[0] + s * ahead[1], -s * ahead[0] + c * ahead[1]])
+    assert tree_points.xy[500] == pytest.approx(expected, abs=0.01)
+    assert tree_points.angle_min == pytest.approx(-2.0 - 0.6)
     points, lag = bridge.points_now()
-    # the wall 5 m ahead, seen from 0.3 m further on: 4.7 m now, and the odometry is fresh
-    assert float(points.xy[500, 0]) == pytest.approx(5.0 - 0.3, abs=0.01)
+    assert points.xy[500] == pytest.approx(expected, abs=0.01)  # the filter judges the same
     assert lag == pytest.approx(0.0)
     io.t = 0.4
-    bridge.before_tick()  # no newer scan: still the scan's odometry
-    assert py_trees.blackboard.Blackboard.storage[keys.ODOMETRY].timestamp == 0.0
+    bridge.before_tick()  # no newer scan: the newest odometry, the scan moved on to it
+    assert storage[keys.ODOMETRY].timestamp == pytest.approx(0.4)
+    c, s = np.cos(0.8), np.sin(0.8)
+    ahead = np.array([5.0 - 0.4, 0.0])
+    assert storage[keys.POINTS].xy[500] == pytest.approx(
+        [c * ahead[0] + s * ahead[1], -s * ahead[0] + c * ahead[1]], abs=0.01
+    )
+
+
+def test_a_fresh_scan_comes_as_it_is() -> None:
+    odom = {0.0: OdometryData(0.0, 0.0, 0.0, 0.0), 0.1: OdometryData(0.1, 0.0, 0.1, 0.1)}
+    io = FakeIO(scans={0.0: free_scan(0.0), 0.1: free_scan(0.1)}, odometry=odom)
+    bridge = SensorBridge(io)
+    for t in (0.0, 0.1):
+        io.t = t
+        bridge.before_tick()
+    assert py_trees.blackboard.Blackboard.storage[keys.POINTS] is bridge.points
 
 
 def _wall_at(bearing: float, rng: float, t: float) -> LaserData:
