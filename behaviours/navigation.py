@@ -41,6 +41,7 @@ from pico_bt.control.planning import (
     passage_heading,
     passage_points,
 )
+from pico_bt.control.velocity_filter import MAX_SEEN_BEARING
 from pico_bt.core import keys
 from pico_bt.core.geometry import to_child, to_parent, wrap_angle
 from pico_bt.core.io import FloatArray
@@ -60,6 +61,13 @@ PASS_RADIUS = 0.15
 # m: the final heading is taken up within this distance of the goal; before, PICO faces
 # where it drives (the laser sees ahead, and the velocity filter lets it move there).
 FINAL_HEADING_RANGE = 0.6
+# m: at the end of a route a goal this near that has slipped into the unseen rear (a late pose
+# or a late command carried PICO past it: 0.5 m/s x 0.15 s ~ 0.07 m) is not chased by turning
+# round to face it (which, with the same lag, overshot again and circled the goal until the
+# stall timer failed the move: the default hospital under tick_overrun, "blocked 0.04 m
+# before the end of the route to the scan point"); PICO takes up the final heading and the
+# goal counts as reached if it is still out of the seen cone.
+SETTLE_RADIUS = 0.1
 # m: the carrot of a door passage runs this far ahead of PICO along the door's centre line.
 DOOR_LOOKAHEAD = 0.4
 # Live jamb detection (m): points within ``JAMB_BAND`` of the door's line, from
@@ -325,6 +333,13 @@ class FollowRoute(GlobalMove):
             else:
                 yaw = 0.0
             params = drive_params(route.max_speed, self.params.reach_m, self.params.reach_yaw_rad)
+        if (
+            self.index == last
+            and self.params.stop
+            and self.params.reach_m < to_target <= SETTLE_RADIUS
+            and abs(math.atan2(float(local[1]), float(local[0]))) > MAX_SEEN_BEARING
+        ):
+            return self._settle(route, pose, to_target)
         out = drive_to_setpoint(
             Setpoint(float(setpoint_xy[0]), float(setpoint_xy[1]), yaw),
             self.last_command,
@@ -344,6 +359,27 @@ class FollowRoute(GlobalMove):
         self.feedback_message = (
             f"{route.purpose}: waypoint {self.index + 1}/{last + 1}, {remaining:.2f} m to go"
         )
+        return Status.RUNNING
+
+    def _settle(self, route: Route, pose: Pose2D, to_target: float) -> Status:
+        """The goal is within ``SETTLE_RADIUS`` but behind PICO: turn to the final heading
+        (braking any translation); reached once it is taken up."""
+        err = wrap_angle(route.final_yaw - pose.yaw) if route.final_yaw is not None else 0.0
+        if abs(err) <= self.params.reach_yaw_rad:
+            self.halt()
+            self.feedback_message = (
+                f"reached the end of the route {route.purpose} "
+                f"({to_target:.2f} m off, in the unseen rear)"
+            )
+            return Status.SUCCESS
+        params = drive_params(route.max_speed, self.params.reach_m, self.params.reach_yaw_rad)
+        if self.stalled(to_target + 0.1 * abs(err)):
+            return self.fail(
+                keys.FailureReason.SETPOINT_BLOCKED,
+                f"blocked {to_target:.2f} m before the end of the route {route.purpose}",
+            )
+        self.command(remaining_turn_command(err, self.last_command, self.period(), params))
+        self.feedback_message = f"{route.purpose}: settling, {to_target:.2f} m behind"
         return Status.RUNNING
 
 

@@ -141,6 +141,27 @@ def test_follow_route_fails_blocked_when_it_stops_getting_closer() -> None:
     assert board.get(keys.FAILURE) is keys.FailureReason.SETPOINT_BLOCKED
 
 
+def test_follow_route_does_not_turn_round_for_a_goal_a_few_cm_behind() -> None:
+    # a late pose or command carried PICO 6 cm past the end of its route: chasing the goal in
+    # the unseen rear meant a half turn (and with the same lag, an overshoot and another)
+    board = board_at((3.06, 0.0, 0.2), walls=BOX)
+    board.set(keys.ROUTE, Route(((3.0, 0.0),), 0.0, "test"))
+    ticks = run(FollowRoute("Follow"), board, 100)
+    assert ticks[-1].status == Status.SUCCESS and "unseen rear" in ticks[-1].feedback
+    assert max(abs(t.pose[2]) for t in ticks if t.pose is not None) <= 0.25  # no half turn
+    assert abs(board.odom_pose[2]) <= 0.05  # type: ignore[index]
+    assert len(ticks) < 15
+
+
+def test_follow_route_still_drives_to_a_goal_behind_beyond_the_settle_radius() -> None:
+    board = board_at((3.3, 0.0, 0.0), walls=BOX)
+    board.set(keys.ROUTE, Route(((3.0, 0.0),), 0.0, "test"))
+    ticks = run(FollowRoute("Follow"), board, 300)
+    assert ticks[-1].status == Status.SUCCESS
+    x, y, a = board.odom_pose  # type: ignore[misc]
+    assert math.hypot(x - 3.0, y) <= 0.04 and abs(a) <= 0.05
+
+
 def test_follow_route_fails_when_the_pose_is_lost() -> None:
     board = board_at((1.0, 0.0, 0.0), walls=BOX)
     board.quality = LOST
