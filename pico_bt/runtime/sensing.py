@@ -5,7 +5,10 @@ one snapshot to the blackboard (``pico_bt.core.keys``): the time, the last scan 
 its age, when nothing new came), its valid points in the robot frame, odometry and control
 effort; a scan older than the odometry (a late scan) comes moved into the robot's frame at
 that odometry, so the points and the pose the tree builds on them are of one time, the
-newest. It also resets ``/command`` to STOP, so a tree that commands nothing stops the base.
+newest; after a tick whose command left late (compute time charged, ``tick_overrun``) or on
+odometry gone stale, the odometry (and the scan with it) is carried on by the last command
+to when this tick's command will leave. It also resets ``/command`` to STOP, so a tree that
+commands nothing stops the base.
 
 After the tick ``after_tick`` takes the tree's ``/command``, passes it through the final
 velocity filter (which no tree bug can bypass), sends it once, speaks what the tree queued
@@ -99,6 +102,8 @@ class SensorBridge:
         self._odometry_history: deque[OdometryData] = deque(maxlen=ODOMETRY_KEPT)
         self._polled_scan = False  # poll() read a scan the next snapshot has not reported
         self._rear = np.zeros((0, 3))  # remembered points: x, y (odometry frame, m), time seen
+        self._tick_began: float | None = None  # s, IO clock at the last before_tick
+        self._compute_s = 0.0  # s from the last tick's before_tick to its command leaving
         board.write(self.client, keys.COMMAND_SENT, self.sent)
         board.write(self.client, keys.SPEECH, [])
 
@@ -121,6 +126,7 @@ class SensorBridge:
 
     def before_tick(self) -> Snapshot:
         now = self.io.now()
+        self._tick_began = now
         polled = self._polled_scan
         self._polled_scan = False
         scan = self.laser if polled else None
@@ -155,6 +161,27 @@ class SensorBridge:
         )
         return past if past is not None else odom
 
+    def _ahead(self, odom: OdometryData, now: float) -> OdometryData:
+        """``odom`` carried on to when this tick's command will leave: by the last command
+        sent (a constant body twist), over the odometry's age now plus the last tick's
+        compute time. Both are nothing in a simulated run without faults and a few ms on a
+        robot (under ``SAME_TIME_S``: ``odom`` as it is); under ``tick_overrun`` they are
+        0.15-0.25 s, 0.1 m at 0.5 m/s, and a PICO steering on where it had been overshot each
+        goal by that (the default hospital: circling its scan points, rooms unmeasured)."""
+        lead = now - odom.timestamp + self._compute_s
+        c = self.sent
+        if lead <= SAME_TIME_S or not (c.vx or c.vy or c.va):
+            return odom
+        dx, dy, da = c.vx * lead, c.vy * lead, c.va * lead
+        h = odom.a + 0.5 * da  # the translation turns with the base: its mean heading
+        ch, sh = float(np.cos(h)), float(np.sin(h))
+        return OdometryData(
+            odom.x + ch * dx - sh * dy,
+            odom.y + sh * dx + ch * dy,
+            odom.a + da,
+            odom.timestamp + lead,
+        )
+
     def _tree_view(self) -> tuple[ScanPoints, OdometryData | None]:
         """The scan points and the odometry the tree sees, of one time: the newest odometry,
         and a scan older than it (a late scan) moved into the robot's frame at that odometry
@@ -165,7 +192,10 @@ class SensorBridge:
         the earlier fix, the odometry of the scan's time, kept scan and pose agreeing but
         the pose late."""
         odom, past = self.odometry, self._odometry_at_scan()
-        if odom is None or past is None or past is odom:
+        if odom is None or past is None:
+            return self.points, odom
+        odom = self._ahead(odom, self.io.now())
+        if past is odom:
             return self.points, odom
         return _moved(self.points, past, odom), odom
 
@@ -211,6 +241,8 @@ class SensorBridge:
         return np.asarray(local[keep])
 
     def after_tick(self) -> Command:
+        if self._tick_began is not None:  # the tick's compute, as the IO's clock saw it
+            self._compute_s = max(0.0, self.io.now() - self._tick_began)
         wanted = board.get(self.client, keys.COMMAND)
         if not isinstance(wanted, Command):
             wanted = Command()

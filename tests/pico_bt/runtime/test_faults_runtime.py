@@ -211,3 +211,46 @@ def test_a_wall_that_went_into_the_unseen_rear_still_stops_a_side_step() -> None
     assert blocked and vy < 0.2  # the remembered wall behind-left refuses the step toward it
     assert side_step(remember=False) == (0.2, False)  # without having seen it: nothing to stop
     assert side_step(remember=True, blind_reverse=True) == (0.2, False)  # parking asks for it
+
+
+def test_after_a_slow_tick_the_tree_sees_the_odometry_carried_on_by_the_last_command() -> None:
+    """A tick that took 0.15 s of compute sends its command that late: the next tick's
+    odometry (and the scan with it) is carried on to when its command leaves, by the command
+    being driven, so PICO steers on where it will be, not where it was."""
+    odom = {0.0: OdometryData(0.0, 0.0, 0.0, 0.0), 0.3: OdometryData(0.1, 0.0, 0.0, 0.2)}
+    io = FakeIO(scans={0.0: free_scan(0.0), 0.3: free_scan(0.2)}, odometry=odom)
+    bridge = SensorBridge(io)
+    tree = tree_client()
+    bridge.before_tick()
+    tree.set(keys.COMMAND, Command(0.5, 0.0, 0.4))
+    io.t = 0.15  # the tick's compute
+    bridge.after_tick()
+    io.t = 0.3
+    bridge.before_tick()
+    storage = py_trees.blackboard.Blackboard.storage
+    seen = storage[keys.ODOMETRY]
+    lead = 0.3 - 0.2 + 0.15  # the odometry's age and the last tick's compute
+    assert seen.timestamp == pytest.approx(0.2 + lead)
+    assert seen.a == pytest.approx(0.4 * lead)
+    h = 0.5 * 0.4 * lead
+    assert (seen.x, seen.y) == pytest.approx((0.1 + 0.5 * lead * np.cos(h), 0.5 * lead * np.sin(h)))
+    ahead = np.array([5.0 - 0.5 * lead * np.cos(h), -0.5 * lead * np.sin(h)])
+    c, s = np.cos(0.4 * lead), np.sin(0.4 * lead)
+    assert storage[keys.POINTS].xy[500] == pytest.approx(
+        [c * ahead[0] + s * ahead[1], -s * ahead[0] + c * ahead[1]], abs=0.01
+    )
+
+
+def test_without_compute_time_or_stale_odometry_nothing_is_carried_on() -> None:
+    odom = {0.0: OdometryData(0.0, 0.0, 0.0, 0.0), 0.1: OdometryData(0.05, 0.0, 0.0, 0.1)}
+    io = FakeIO(scans={0.0: free_scan(0.0), 0.1: free_scan(0.1)}, odometry=odom)
+    bridge = SensorBridge(io)
+    tree = tree_client()
+    bridge.before_tick()
+    tree.set(keys.COMMAND, Command(0.5, 0.0, 0.4))
+    bridge.after_tick()
+    io.t = 0.1
+    bridge.before_tick()
+    storage = py_trees.blackboard.Blackboard.storage
+    assert storage[keys.ODOMETRY] == OdometryData(0.05, 0.0, 0.0, 0.1)
+    assert storage[keys.POINTS] is bridge.points
