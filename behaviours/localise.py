@@ -29,6 +29,7 @@ from pydantic import Field
 
 from pico_bt.control.drive import Pose2D
 from pico_bt.core import keys
+from pico_bt.core.io import MAX_ROTATION, MAX_TRANSLATION, OdometryData
 from pico_bt.core.scan import ScanPoints
 from pico_bt.mapping.localisation import (
     LocaliserParams,
@@ -43,7 +44,9 @@ from pico_bt.mapping.localisation import (
     match_scan,
     merge_walls,
     nearest_walls,
+    pose_difference,
     predict,
+    relative,
     transform_points,
 )
 from pico_bt.mapping.world_model import Pose2D as ModelPose
@@ -80,6 +83,47 @@ RELOCALISE_OFFSETS = (0.0, -0.25, 0.25)
 RELOCALISE_TURNS = (0.0, -0.15, 0.15)
 # The prior a candidate pose is matched with (std, m, m, rad): wide, it is only a guess.
 RESET_PRIOR_STD = (0.3, 0.3, 0.2)
+# After a good match rejected as an implausible jump the pose's std per axis grows by this
+# times the rejected correction (``widen_after_jump``): the same correction found again is
+# then (1 / 1.5)^2 ~ 0.44 per axis in Mahalanobis^2, well inside the 3-dof gate (16.3).
+JUMP_WIDEN = 1.5
+
+
+# Odometry that moves faster than the base can (its limits times JUMP_SPEED_FACTOR, plus the
+# slack) between two messages has jumped: that is no motion the scan can be mapped with.
+JUMP_SPEED_FACTOR = 1.5
+JUMP_SLACK_M = 0.02  # m
+JUMP_SLACK_RAD = 0.02  # rad
+
+
+def odometry_jump(previous: OdometryData, odom: OdometryData) -> np.ndarray | None:
+    """The unexplained part (|x|, |y|, |yaw| of the delta, odometry frame) when the odometry
+    moved from ``previous`` to ``odom`` faster than PICO's base can, else None."""
+    d = relative(_odom_array(previous), _odom_array(odom))
+    dt = max(0.0, odom.timestamp - previous.timestamp)
+    reach = JUMP_SPEED_FACTOR * MAX_TRANSLATION * dt + JUMP_SLACK_M
+    turn = JUMP_SPEED_FACTOR * MAX_ROTATION * dt + JUMP_SLACK_RAD
+    if math.hypot(d[0], d[1]) <= reach and abs(d[2]) <= turn:
+        return None
+    return np.abs(d)
+
+
+def _odom_array(o: OdometryData) -> np.ndarray:
+    return np.array([o.x, o.y, o.a])
+
+
+def widen_after_jump(state: LocaliserState) -> LocaliserState:
+    """The localiser's state after a correction, its gate widened if the match was good but
+    rejected only as too far from the prediction (the odometry jumped, or the base was
+    pushed): the next scan that agrees with that match is accepted, one that does not is
+    judged as before. A single stray match moves nothing; a real jump is corrected one scan
+    later instead of being driven on, 0.1 m off, until the pose counts as lost after 1.5 m
+    (the default tree on generated hospitals under odometry_jump: doors and rooms missed)."""
+    m = state.last_match
+    if m is None or m.accepted or m.proposed is None:
+        return state
+    d = pose_difference(m.proposed, state.pose)
+    return replace(state, covariance=state.covariance + np.diag(np.square(JUMP_WIDEN * d)))
 
 
 class PoseStatus(enum.Enum):
@@ -222,9 +266,13 @@ class Localise(PicoBehaviour):
         self._since_map_m = math.inf
         self._since_map_rad = 0.0
         self._resets = 0
+        self._odom: OdometryData | None = None  # the last odometry read
+        self._jumped = False  # the odometry jumped and no scan has been matched since
 
     def initialise(self) -> None:
         self.state = initial_state((0.0, 0.0, 0.0), self.loc_params)
+        self._odom = None
+        self._jumped = False
         self._last_scan = None
         self._since_map_m = math.inf
         self._since_map_rad = 0.0
@@ -323,7 +371,15 @@ class Localise(PicoBehaviour):
         points: ScanPoints | None = self._read(keys.POINTS)
         before = self.state
         if odom is not None:
+            jump = odometry_jump(self._odom, odom) if self._odom is not None else None
+            self._odom = odom
             self.state = predict(self.state, odom, self.loc_params)
+            if jump is not None:
+                # not motion: the pose is that uncertain now, nothing is mapped until a
+                # scan has been matched, and the next scan is matched whatever the distance
+                widened = self.state.covariance + np.diag(np.square(JUMP_WIDEN * jump))
+                self.state = replace(self.state, covariance=widened)
+                self._jumped = True
         moved = math.hypot(*(self.state.pose[0:2] - before.pose[0:2]))
         turned = abs(float(self.state.pose[2] - before.pose[2]))
         self._since_map_m += moved
@@ -340,12 +396,19 @@ class Localise(PicoBehaviour):
             if reset and len(walls):
                 note = self._reset(list(reset), points, index)
                 self.bb.set(keys.POSE_RESET, None)
-            elif len(walls) and correction_due(self.state, self.loc_params):
-                self.state = correct(
-                    self.state, self._on_mapped_walls(points, index), index, self.loc_params
+                self._jumped = self._jumped and self.state.fallback
+            elif len(walls) and (self._jumped or correction_due(self.state, self.loc_params)):
+                self.state = widen_after_jump(
+                    correct(
+                        self.state, self._on_mapped_walls(points, index), index, self.loc_params
+                    )
                 )
+                match = self.state.last_match
+                if match is not None and match.accepted:
+                    self._jumped = False
             mapping = self._mapping()
             fixed = self.state.last_match is not None and self.state.last_match.accepted
+            fixed = fixed and not self._jumped
             due = (
                 len(walls) == 0
                 or self._since_map_m >= self.params.map_every_m

@@ -276,6 +276,7 @@ class ScanMatch:
     iterations: int
     weak_directions: FloatArray  # (k, 3) unit pose directions the scan does not constrain
     reason: str = ""
+    proposed: FloatArray | None = None  # where a good match rejected only as a jump converged
 
     @property
     def accepted(self) -> bool:
@@ -405,14 +406,9 @@ def match_scan(
     if maha > params.max_mahalanobis and (
         math.hypot(d[0], d[1]) > params.free_jump or abs(d[2]) > params.free_jump_angle
     ):
-        return rejected(
-            f"correction ({d[0]:.3f} m, {d[1]:.3f} m, {d[2]:.3f} rad) implausible for the "
-            f"odometry uncertainty (Mahalanobis^2 {maha:.1f})",
-            it,
-            rms,
-            ratio,
-            n_in,
-        )
+        why = f"correction ({d[0]:.3f} m, {d[1]:.3f} m, {d[2]:.3f} rad) implausible for the "
+        why += f"odometry uncertainty (Mahalanobis^2 {maha:.1f})"
+        return replace(rejected(why, it, rms, ratio, n_in), proposed=x.copy())
     if len(weak):
         return ScanMatch(
             MatchStatus.PARTIAL,

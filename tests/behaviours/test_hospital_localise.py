@@ -24,7 +24,9 @@ from pico_bt.behaviours.localise import (
 )
 from pico_bt.core import keys
 from pico_bt.core.io import OdometryData
+from pico_bt.mapping.localisation import compose
 from pico_bt.mapping.world_model import HALLWAY_ID, WorldModel
+from pico_bt.worlds.maps import point_segment_distance
 from tests.behaviours.helpers import Board, scan_at, tick_n
 from tests.behaviours.hospital_helpers import (
     GOOD,
@@ -132,6 +134,71 @@ def test_scans_of_another_place_are_rejected_and_the_pose_is_lost_after_a_while(
     drive(node, board, straight(1.85, 2.5))
     q: PoseQuality = board.get(keys.POSE_QUALITY)
     assert q.status is PoseStatus.LOST and q.rejections > 0
+
+
+@pytest.mark.parametrize("jump", [(0.0, 0.1, 0.05), (0.08, -0.06, -0.05), (0.0, 0.0, 0.1)])
+def test_after_an_odometry_jump_the_next_agreeing_scan_puts_the_pose_back(
+    jump: tuple[float, float, float],
+) -> None:
+    """The odometry jumps (its frame shifts by ``jump``) on the way: the first match is
+    rejected as implausible for the odometry's tight uncertainty, the gate is widened, and the
+    next scan, which agrees, is accepted; without that the pose stayed ``jump`` off."""
+    board = Board(odom_pose=None)
+    board.set(keys.MAP_WALLS, WALLS_GLOBAL)
+    board.set(keys.MAPPING, False)
+    node = Localise("Localise")
+    errors = []
+    for k, p in enumerate(straight(1.0, 4.0)):
+        true = np.array(p) - START
+        odom = compose(np.array(jump), true) if k >= 20 else true
+        feed(board, p, tuple(odom))
+        node.tick_once()
+        errors.append(float(np.hypot(*(np.array(node.state.pose) - true)[:2])))
+        board.time += 0.1
+    assert max(errors[:20]) < 0.02
+    assert max(errors[30:]) < 0.02, errors[20:30]  # back within 10 scans (0.5 m)
+    assert board.get(keys.POSE_QUALITY).status in (PoseStatus.OK, PoseStatus.PARTIAL)
+
+
+@pytest.mark.parametrize("at", [20, 23, 26])  # just after a fix, between, just before the next
+def test_a_jump_while_mapping_maps_nothing_where_the_jumped_pose_would(at: int) -> None:
+    """Mapping as it goes, the odometry jumps by more than the base can move in a tick: the
+    scans are not mapped with the jumped pose (which then agreed with its own walls and kept
+    the pose off by the jump), the next scan is matched and the pose comes back."""
+    board = Board(odom_pose=None)
+    node = Localise("Localise")
+    jump = np.array([0.06, 0.08, 0.05])
+    errors = []
+    for k, p in enumerate(straight(1.0, 5.0)):
+        true = np.array(p) - START
+        odom = compose(jump, true) if k >= at else true
+        feed(board, p, tuple(odom))
+        node.tick_once()
+        errors.append(float(np.hypot(*(np.array(node.state.pose) - true)[:2])))
+        board.time += 0.1
+    assert max(errors[at + 10 :]) < 0.03, errors[at:]
+    walls = board.get(keys.MAP_WALLS)
+    ends = np.vstack([walls[:, 0:2], walls[:, 2:4]])
+    off = [float(point_segment_distance(e, WALLS_GLOBAL).min()) for e in ends]
+    assert max(off) < 0.04, max(off)
+
+
+def test_a_single_stray_match_does_not_move_the_pose() -> None:
+    """One scan of another place (a match that converges elsewhere) only widens the gate: the
+    scans after it agree with the pose again and the pose never follows the stray one."""
+    board = Board(odom_pose=None)
+    board.set(keys.MAP_WALLS, WALLS_GLOBAL)
+    board.set(keys.MAPPING, False)
+    node = Localise("Localise")
+    errors = []
+    for k, p in enumerate(straight(1.0, 3.0)):
+        true = np.array(p) - START
+        seen = (p[0] + 0.15, p[1] + 0.1, p[2]) if k in (8, 12) else p  # two stray scans
+        feed(board, seen, tuple(true))
+        node.tick_once()
+        errors.append(float(np.hypot(*(np.array(node.state.pose) - true)[:2])))
+        board.time += 0.1
+    assert max(errors) < 0.03, errors
 
 
 def test_a_reset_request_picks_the_candidate_that_matches() -> None:
