@@ -40,6 +40,10 @@ STILL_SPEED = 0.02
 # of some 250 beams of 0.005 m noise moves about 0.0005 m).
 SCAN_STILL_HALF_ANGLE = 0.5  # rad
 SCAN_STILL_M = 0.003  # m per scan
+# s: with nothing seen straight ahead (no returns: a hand or a person in front of the laser,
+# the blanked_sector fault) the approach stands and waits this long for the view before it
+# calls the wall not found; with the wall gone for good it still fails, only later.
+VIEW_WAIT_S = 8.0
 
 
 class ApproachWall(TimedMove):
@@ -58,11 +62,26 @@ class ApproachWall(TimedMove):
         max_speed: float = Field(default=0.25, gt=0, le=0.5, description="m/s")
         tolerance_m: float = Field(default=0.02, gt=0, description="m")
 
+    def initialise(self) -> None:
+        super().initialise()
+        self.unseen_since: float | None = None
+
     def update(self) -> Status:
         pts = self.points
         ahead = np.abs(pts.angles) < AHEAD_HALF_ANGLE if len(pts) else np.zeros(0, dtype=bool)
         if np.count_nonzero(ahead) < AHEAD_MIN_BEAMS:
-            return self.fail(keys.FailureReason.WALL_NOT_FOUND, "no wall straight ahead")
+            if self.unseen_since is None:
+                self.unseen_since = self.now
+            if self.now - self.unseen_since >= VIEW_WAIT_S:
+                return self.fail(keys.FailureReason.WALL_NOT_FOUND, "no wall straight ahead")
+            self.halt()
+            self.stall.since = self.now  # waiting is not stalling
+            self.feedback_message = (
+                f"nothing seen straight ahead: waiting for the view "
+                f"({self.now - self.unseen_since:.1f} of {VIEW_WAIT_S:.0f} s)"
+            )
+            return Status.RUNNING
+        self.unseen_since = None
         distance = float(np.median(pts.xy[ahead, 0]))
         if distance > self.params.max_distance_m:
             return self.fail(

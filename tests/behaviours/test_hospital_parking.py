@@ -4,11 +4,10 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 import pytest
 from py_trees.common import Status
 
-from pico_bt.behaviours.parking import ApproachWall, ReverseUntilContact
+from pico_bt.behaviours.parking import VIEW_WAIT_S, ApproachWall, ReverseUntilContact
 from pico_bt.core import keys
 from pico_bt.core.io import ROBOT_RADIUS, ControlEffort
 from tests.behaviours.helpers import Board, segments, tick_n
@@ -29,14 +28,34 @@ def test_approach_wall_stops_at_the_clearance_square_to_the_wall() -> None:
     assert abs(abs(a) - math.pi) < 0.05  # squared up to the wall
 
 
-@pytest.mark.parametrize(
-    "walls", [segments([(5.0, 3.0), (6.0, 3.0)]), segments([(-4.0, -1.0), (-4.0, 1.0)])]
-)
-def test_approach_wall_fails_without_a_wall_ahead(walls: np.ndarray) -> None:
-    board = Board(odom_pose=(1.0, 0.0, math.pi), walls=walls)
+def test_approach_wall_fails_when_the_wall_ahead_is_too_far() -> None:
+    board = Board(odom_pose=(1.0, 0.0, math.pi), walls=segments([(-4.0, -1.0), (-4.0, 1.0)]))
     [tick] = tick_n(ApproachWall("Approach"), board, 1)
     assert tick.status == Status.FAILURE
     assert board.get(keys.FAILURE) is keys.FailureReason.WALL_NOT_FOUND
+
+
+def test_approach_wall_with_nothing_seen_ahead_waits_standing_then_fails() -> None:
+    board = Board(odom_pose=(1.0, 0.0, math.pi), walls=segments([(5.0, 3.0), (6.0, 3.0)]))
+    ticks = tick_n(ApproachWall("Approach"), board, 200)
+    assert ticks[-1].status == Status.FAILURE
+    assert board.get(keys.FAILURE) is keys.FailureReason.WALL_NOT_FOUND
+    assert ticks[-1].time - ticks[0].time == pytest.approx(VIEW_WAIT_S, abs=0.11)
+    assert all(t.command.is_stop for t in ticks)
+
+
+def test_approach_wall_goes_on_once_a_blanked_view_ahead_comes_back() -> None:
+    # someone's hand on the laser for 5 s (the blanked_sector fault): it failed at once, and
+    # the parking with it
+    board = Board(odom_pose=(1.2, 0.0, math.pi), walls=segments([(5.0, 3.0), (6.0, 3.0)]))
+    node = ApproachWall("Approach", ApproachWall.Params(clearance_m=0.3))
+    blind = tick_n(node, board, 50, move=True)
+    assert blind[-1].status == Status.RUNNING and all(t.command.is_stop for t in blind)
+    board.walls = PARKING_WALL
+    ticks = tick_n(node, board, 100, move=True)
+    assert ticks[-1].status == Status.SUCCESS
+    x, _, _ = board.odom_pose  # type: ignore[misc]
+    assert x - ROBOT_RADIUS == pytest.approx(0.3, abs=0.03)
 
 
 def effort(x: float) -> ControlEffort:
