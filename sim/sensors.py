@@ -140,8 +140,10 @@ class OdometrySensor:
         self.y += s * dx + c * dy
         self.a += da
 
-    def skip(self, x: float, y: float, yaw: float) -> None:
-        """The base moved to (x, y, yaw) without the wheels seeing it (a push)."""
+    def update_pushed(self, x: float, y: float, yaw: float, dx: float, dy: float) -> None:
+        """The base moved to (x, y, yaw), ``(dx, dy)`` m of it (world frame) a push the wheels
+        did not see: they see (and odometry integrates) only the rest, the base's own motion."""
+        self.update(x - dx, y - dy, yaw)
         self._last = (x, y, yaw)
 
     def message(self, t: float) -> OdometryData:

@@ -184,7 +184,7 @@ class SimIO:
             f.before_step(self.now())
             x, y, yaw = w.step(vx, vy, va, f.push)
             if f.odometry_blind:
-                self._odom.skip(x, y, yaw)
+                self._odom.update_pushed(x, y, yaw, f.push[0] * w.dt, f.push[1] * w.dt)
             else:
                 self._odom.update(x, y, yaw)
             f.after_step(self.now(), (vx, vy, va))

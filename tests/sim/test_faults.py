@@ -125,6 +125,18 @@ def test_bump_pushes_the_base_without_the_odometry_seeing_it() -> None:
     assert BUMP_TIME_S < 1.0
 
 
+def test_a_bump_hides_only_the_push_from_the_odometry_not_the_base_turning() -> None:
+    # the odometry skipped whole physics steps during a push: PICO turning at 1.2 rad/s lost
+    # 0.24 rad (14 deg) of heading to a 0.1 m bump, and the localiser then matched 13 deg off
+    sio = faulted("bump:0.1m:every=100s", seed=4, world=box_map(start=(2.0, 1.5, 0.0)))
+    run(sio, 60.0, (0.0, 0.0, 1.2))
+    assert sio.fault_events
+    last = sio.read_odometry_data()  # of now, as the true pose
+    assert last is not None
+    _, _, yaw = sio.truth.pose
+    assert math.remainder(last.a - yaw, 2 * math.pi) == pytest.approx(0.0, abs=0.01)
+
+
 def test_a_bump_waits_for_room() -> None:
     world = box_map(start=(ROBOT_RADIUS + 0.05, 1.5, 0.0))  # 5 cm from the west wall
     sio = faulted("bump:0.1m:every=100s", seed=4, world=world)
