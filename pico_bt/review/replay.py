@@ -29,10 +29,12 @@ import py_trees
 from py_trees.behaviour import Behaviour
 from py_trees.common import Status
 
+from pico_bt.core.faults import FaultSet
 from pico_bt.core.io import Command, ControlEffort, LaserData, OdometryData
 from pico_bt.core.problems import InputError, Problem
 from pico_bt.missions.registry import MissionRegistry, default_missions
 from pico_bt.review.runlog import NodeInfo, RunLog, TickRecord, TickRecorder, read_run_log
+from pico_bt.runtime.compute import ComputeModel
 from pico_bt.runtime.runner import DEFAULT_TICK_HZ, MissionRunner, seed_blackboard
 from pico_bt.trees.loader import load_tree
 from pico_bt.trees.shapes import LoadedTree
@@ -90,6 +92,18 @@ class ReplayIO:
 
     def shutdown(self) -> None:
         self._ok = False
+
+
+def _logged_overrun(faults: object) -> float | None:
+    """The CPU factor of the run's ``tick_overrun`` fault (its header's ``faults``), if any:
+    the replay charges the same compute, so the IO layer sees each command leave as late."""
+    if not isinstance(faults, str) or not faults:
+        return None
+    try:
+        fault = FaultSet.parse(faults).get("tick_overrun")
+    except InputError:
+        return None
+    return None if fault is None else float(fault["cpu"])
 
 
 @dataclass(frozen=True)
@@ -312,12 +326,14 @@ def replay_inputs(
     start = log.ticks[0].time if log.ticks else 0.0
     io = ReplayIO(start)
     head = log.header
+    overrun = _logged_overrun(head.raw.get("faults"))
     runner = MissionRunner(
         loaded.root,
         io,
         tick_hz=head.tick_hz or DEFAULT_TICK_HZ,
         time_limit_s=head.time_limit_s or math.inf,
         seed=head.seed,
+        compute=ComputeModel(overrun) if overrun is not None else None,
     )
     recorder = TickRecorder(loaded.root, sources=loaded.sources)
     recorder.attach(runner.tree)

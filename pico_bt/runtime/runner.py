@@ -148,6 +148,7 @@ class MissionRunner:
         if self.compute is not None:
             self.charged_s = self.compute.cost_s(ticked, int(snapshot.new_laser))
             self.io.sleep(self.charged_s)  # the command leaves when the tick is done
+            self.bridge.compute_s = self.charged_s  # the next snapshot is carried on by it
         command = self.bridge.after_tick()
         info = TickInfo(
             tick=self.ticks,

@@ -102,8 +102,10 @@ class SensorBridge:
         self._odometry_history: deque[OdometryData] = deque(maxlen=ODOMETRY_KEPT)
         self._polled_scan = False  # poll() read a scan the next snapshot has not reported
         self._rear = np.zeros((0, 3))  # remembered points: x, y (odometry frame, m), time seen
-        self._tick_began: float | None = None  # s, IO clock at the last before_tick
-        self._compute_s = 0.0  # s from the last tick's before_tick to its command leaving
+        # s: the last tick's compute, from its snapshot to its command leaving, as the runner
+        # charged it (0 without a compute model; a replay charges the same, where the IO's
+        # clock would round it to the simulator's steps)
+        self.compute_s = 0.0
         board.write(self.client, keys.COMMAND_SENT, self.sent)
         board.write(self.client, keys.SPEECH, [])
 
@@ -126,7 +128,6 @@ class SensorBridge:
 
     def before_tick(self) -> Snapshot:
         now = self.io.now()
-        self._tick_began = now
         polled = self._polled_scan
         self._polled_scan = False
         scan = self.laser if polled else None
@@ -168,7 +169,7 @@ class SensorBridge:
         robot (under ``SAME_TIME_S``: ``odom`` as it is); under ``tick_overrun`` they are
         0.15-0.25 s, 0.1 m at 0.5 m/s, and a PICO steering on where it had been overshot each
         goal by that (the default hospital: circling its scan points, rooms unmeasured)."""
-        lead = now - odom.timestamp + self._compute_s
+        lead = now - odom.timestamp + self.compute_s
         c = self.sent
         if lead <= SAME_TIME_S or not (c.vx or c.vy or c.va):
             return odom
@@ -241,8 +242,6 @@ class SensorBridge:
         return np.asarray(local[keep])
 
     def after_tick(self) -> Command:
-        if self._tick_began is not None:  # the tick's compute, as the IO's clock saw it
-            self._compute_s = max(0.0, self.io.now() - self._tick_began)
         wanted = board.get(self.client, keys.COMMAND)
         if not isinstance(wanted, Command):
             wanted = Command()

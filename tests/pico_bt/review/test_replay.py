@@ -277,3 +277,18 @@ def test_input_replay_of_a_hospital_run_is_exact_and_leaves_its_files(tmp_path: 
     assert report.divergence is None, report.divergence
     assert report.ticks_replayed == report.ticks_logged > 1000
     assert (out / "world_model.json").read_bytes() == saved
+
+
+def test_a_run_under_tick_overrun_replays_exactly(tmp_path: Path) -> None:
+    """The IO layer carries each snapshot on by the last tick's compute (as the runner charged
+    it): the replay charges the same compute from the log's faults, else it diverged at the
+    first overrun tick."""
+    out = tmp_path / "run"
+    tree = str(PROJECT / "trees" / "escape_room.yaml")
+    code = main(
+        ["run", tree, "--faults", "tick_overrun", "--seed", "1", "--out", str(out), "--quiet"]
+    )
+    assert code == 0
+    report = replay_inputs(out / "run.pblog", default_registry())
+    assert report.divergence is None, report.divergence
+    assert report.ticks_replayed == report.ticks_logged > 100

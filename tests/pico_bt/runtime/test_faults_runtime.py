@@ -223,7 +223,8 @@ def test_after_a_slow_tick_the_tree_sees_the_odometry_carried_on_by_the_last_com
     tree = tree_client()
     bridge.before_tick()
     tree.set(keys.COMMAND, Command(0.5, 0.0, 0.4))
-    io.t = 0.15  # the tick's compute
+    io.t = 0.15  # the tick's compute, charged by the runner
+    bridge.compute_s = 0.15
     bridge.after_tick()
     io.t = 0.3
     bridge.before_tick()
