@@ -168,7 +168,7 @@ class SensorBridge:
         compute time. Both are nothing in a simulated run without faults and a few ms on a
         robot (under ``SAME_TIME_S``: ``odom`` as it is); under ``tick_overrun`` they are
         0.15-0.25 s, 0.1 m at 0.5 m/s, and a PICO steering on where it had been overshot each
-        goal by that (the default hospital: circling its scan points, rooms unmeasured)."""
+        goal by that (circling its scan points, rooms unmeasured)."""
         lead = now - odom.timestamp + self.compute_s
         c = self.sent
         if lead <= SAME_TIME_S or not (c.vx or c.vy or c.va):
@@ -188,7 +188,7 @@ class SensorBridge:
         and a scan older than it (a late scan) moved into the robot's frame at that odometry
         by the odometry between the two. The pose the localiser builds on it is then PICO's
         pose now, not the scan's: a moving PICO steering on a pose 0.1-0.15 s old overshot
-        every final heading and circled its goal (the default hospital under scan_latency:
+        every final heading and circled its goal (under scan_latency:
         "blocked 0.07 m before the end of the route to the scan point", rooms unmeasured);
         the earlier fix, the odometry of the scan's time, kept scan and pose agreeing but
         the pose late."""
