@@ -136,22 +136,49 @@ def test_waiting_for_sensors_changes_nothing_when_they_are_there() -> None:
     assert ticks(True) == ticks(False)
 
 
-def test_a_late_scan_comes_with_the_odometry_of_its_time() -> None:
-    odom = {round(0.1 * k, 3): OdometryData(0.1 * k, 0.0, 0.0, 0.1 * k) for k in range(6)}
+def test_a_late_scan_comes_moved_to_the_newest_odometry() -> None:
+    """The tree sees the newest odometry and the late scan moved into its frame (scan and pose
+    of one time, and that time now): with the odometry of the scan's time the pose lagged and
+    a turning PICO circled its goal."""
+    odom = {round(0.1 * k, 3): OdometryData(0.1 * k, 0.0, 0.2 * k, 0.1 * k) for k in range(6)}
     io = FakeIO(scans={0.3: free_scan(0.0)}, odometry=odom)  # the scan of t = 0 arrives at 0.3
     bridge = SensorBridge(io)
     for t in (0.0, 0.1, 0.2, 0.3):
         io.t = t
         bridge.before_tick()
-    seen = py_trees.blackboard.Blackboard.storage[keys.ODOMETRY]
-    assert seen.timestamp == 0.0 and seen.x == 0.0  # the pose the scan was taken from
+    storage = py_trees.blackboard.Blackboard.storage
+    seen = storage[keys.ODOMETRY]
+    assert seen.timestamp == pytest.approx(0.3) and seen.x == pytest.approx(0.3)
+    assert seen.a == pytest.approx(0.6)
+    # the wall 5 m ahead, seen from 0.3 m further on and turned 0.6 rad left: the beam ahead
+    # then is at -0.6 rad, 4.7 m along the old heading
+    tree_points = storage[keys.POINTS]
+    ahead = np.array([5.0 - 0.3, 0.0])
+    c, s = np.cos(0.6), np.sin(0.6)
+    expected = np.array([c * ahead[0] + s * ahead[1], -s * ahead[0] + c * ahead[1]])
+    assert tree_points.xy[500] == pytest.approx(expected, abs=0.01)
+    assert tree_points.angle_min == pytest.approx(-2.0 - 0.6)
     points, lag = bridge.points_now()
-    # the wall 5 m ahead, seen from 0.3 m further on: 4.7 m now, and the odometry is fresh
-    assert float(points.xy[500, 0]) == pytest.approx(5.0 - 0.3, abs=0.01)
+    assert points.xy[500] == pytest.approx(expected, abs=0.01)  # the filter judges the same
     assert lag == pytest.approx(0.0)
     io.t = 0.4
-    bridge.before_tick()  # no newer scan: still the scan's odometry
-    assert py_trees.blackboard.Blackboard.storage[keys.ODOMETRY].timestamp == 0.0
+    bridge.before_tick()  # no newer scan: the newest odometry, the scan moved on to it
+    assert storage[keys.ODOMETRY].timestamp == pytest.approx(0.4)
+    c, s = np.cos(0.8), np.sin(0.8)
+    ahead = np.array([5.0 - 0.4, 0.0])
+    assert storage[keys.POINTS].xy[500] == pytest.approx(
+        [c * ahead[0] + s * ahead[1], -s * ahead[0] + c * ahead[1]], abs=0.01
+    )
+
+
+def test_a_fresh_scan_comes_as_it_is() -> None:
+    odom = {0.0: OdometryData(0.0, 0.0, 0.0, 0.0), 0.1: OdometryData(0.1, 0.0, 0.1, 0.1)}
+    io = FakeIO(scans={0.0: free_scan(0.0), 0.1: free_scan(0.1)}, odometry=odom)
+    bridge = SensorBridge(io)
+    for t in (0.0, 0.1):
+        io.t = t
+        bridge.before_tick()
+    assert py_trees.blackboard.Blackboard.storage[keys.POINTS] is bridge.points
 
 
 def _wall_at(bearing: float, rng: float, t: float) -> LaserData:
@@ -184,3 +211,47 @@ def test_a_wall_that_went_into_the_unseen_rear_still_stops_a_side_step() -> None
     assert blocked and vy < 0.2  # the remembered wall behind-left refuses the step toward it
     assert side_step(remember=False) == (0.2, False)  # without having seen it: nothing to stop
     assert side_step(remember=True, blind_reverse=True) == (0.2, False)  # parking asks for it
+
+
+def test_after_a_slow_tick_the_tree_sees_the_odometry_carried_on_by_the_last_command() -> None:
+    """A tick that took 0.15 s of compute sends its command that late: the next tick's
+    odometry (and the scan with it) is carried on to when its command leaves, by the command
+    being driven, so PICO steers on where it will be, not where it was."""
+    odom = {0.0: OdometryData(0.0, 0.0, 0.0, 0.0), 0.3: OdometryData(0.1, 0.0, 0.0, 0.2)}
+    io = FakeIO(scans={0.0: free_scan(0.0), 0.3: free_scan(0.2)}, odometry=odom)
+    bridge = SensorBridge(io)
+    tree = tree_client()
+    bridge.before_tick()
+    tree.set(keys.COMMAND, Command(0.5, 0.0, 0.4))
+    io.t = 0.15  # the tick's compute, charged by the runner
+    bridge.compute_s = 0.15
+    bridge.after_tick()
+    io.t = 0.3
+    bridge.before_tick()
+    storage = py_trees.blackboard.Blackboard.storage
+    seen = storage[keys.ODOMETRY]
+    lead = 0.3 - 0.2 + 0.15  # the odometry's age and the last tick's compute
+    assert seen.timestamp == pytest.approx(0.2 + lead)
+    assert seen.a == pytest.approx(0.4 * lead)
+    h = 0.5 * 0.4 * lead
+    assert (seen.x, seen.y) == pytest.approx((0.1 + 0.5 * lead * np.cos(h), 0.5 * lead * np.sin(h)))
+    ahead = np.array([5.0 - 0.5 * lead * np.cos(h), -0.5 * lead * np.sin(h)])
+    c, s = np.cos(0.4 * lead), np.sin(0.4 * lead)
+    assert storage[keys.POINTS].xy[500] == pytest.approx(
+        [c * ahead[0] + s * ahead[1], -s * ahead[0] + c * ahead[1]], abs=0.01
+    )
+
+
+def test_without_compute_time_or_stale_odometry_nothing_is_carried_on() -> None:
+    odom = {0.0: OdometryData(0.0, 0.0, 0.0, 0.0), 0.1: OdometryData(0.05, 0.0, 0.0, 0.1)}
+    io = FakeIO(scans={0.0: free_scan(0.0), 0.1: free_scan(0.1)}, odometry=odom)
+    bridge = SensorBridge(io)
+    tree = tree_client()
+    bridge.before_tick()
+    tree.set(keys.COMMAND, Command(0.5, 0.0, 0.4))
+    bridge.after_tick()
+    io.t = 0.1
+    bridge.before_tick()
+    storage = py_trees.blackboard.Blackboard.storage
+    assert storage[keys.ODOMETRY] == OdometryData(0.05, 0.0, 0.0, 0.1)
+    assert storage[keys.POINTS] is bridge.points
