@@ -153,14 +153,21 @@ class SensorBridge:
 
     def _odometry_at_scan(self) -> OdometryData | None:
         """The odometry of the last scan's time: the newest, or for a scan older than it (a
-        late scan) the newest one taken no later than the scan."""
+        late scan) the pose between the two odometry messages around the scan's time,
+        interpolated (a laser faster than the odometry, the Hokuyo's 36 Hz against 10 Hz,
+        is a few ms older than a message that came up to 0.1 s after the one before it:
+        the one before is not the scan's pose, and moving its points by the odometry since
+        that one moved them by motion they had already seen)."""
         odom, laser = self.odometry, self.laser
         if odom is None or laser is None or odom.timestamp <= laser.timestamp + SAME_TIME_S:
             return odom
-        past = next(
-            (o for o in reversed(self._odometry_history) if o.timestamp <= laser.timestamp), None
-        )
-        return past if past is not None else odom
+        t = laser.timestamp
+        after = odom
+        for o in reversed(self._odometry_history):
+            if o.timestamp <= t:
+                return _between(o, after, t)
+            after = o
+        return odom
 
     def _ahead(self, odom: OdometryData, now: float) -> OdometryData:
         """``odom`` carried on to when this tick's command will leave: by the last command
@@ -265,6 +272,17 @@ class SensorBridge:
         self.sent = Command(filtered.vx, filtered.vy, filtered.va, wanted.blind_reverse)
         board.write(self.client, keys.COMMAND_SENT, self.sent)
         return self.sent
+
+
+def _between(a: OdometryData, b: OdometryData, t: float) -> OdometryData:
+    """The odometry pose at ``t`` between the messages ``a`` (at or before ``t``) and ``b``
+    (after it), linear in position and in heading (the shorter way round)."""
+    span = b.timestamp - a.timestamp
+    if span <= 0.0 or t <= a.timestamp:
+        return a
+    f = min(1.0, (t - a.timestamp) / span)
+    da = float(np.arctan2(np.sin(b.a - a.a), np.cos(b.a - a.a)))
+    return OdometryData(a.x + f * (b.x - a.x), a.y + f * (b.y - a.y), a.a + f * da, t)
 
 
 def _moved(points: ScanPoints, seen_from: OdometryData, now: OdometryData) -> ScanPoints:

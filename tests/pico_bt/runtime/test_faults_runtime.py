@@ -11,6 +11,7 @@ import pytest
 from py_trees.common import Access, Status
 
 from pico_bt.core import keys
+from pico_bt.core.geometry import relative
 from pico_bt.core.io import Command, LaserData, OdometryData
 from pico_bt.runtime.compute import NODE_COST_S, SCAN_COST_S, ComputeModel
 from pico_bt.runtime.runner import MissionRunner
@@ -169,6 +170,25 @@ def test_a_late_scan_comes_moved_to_the_newest_odometry() -> None:
     assert storage[keys.POINTS].xy[500] == pytest.approx(
         [c * ahead[0] + s * ahead[1], -s * ahead[0] + c * ahead[1]], abs=0.01
     )
+
+
+def test_a_scan_between_two_odometry_messages_is_moved_from_the_pose_of_its_own_time() -> None:
+    """A laser faster than the odometry (the Hokuyo's 36 Hz against 10 Hz) gives a scan a few
+    ms older than the newest odometry: it is moved from the pose interpolated at its time, not
+    from the message before it (that moved it by 0.07 m and 0.14 rad it had already seen, and
+    the default hospital failed under the hokuyo profile)."""
+    odom = {round(0.1 * k, 3): OdometryData(0.1 * k, 0.0, 0.2 * k, 0.1 * k) for k in range(4)}
+    io = FakeIO(scans={0.3: free_scan(0.27)}, odometry=odom)
+    bridge = SensorBridge(io)
+    for t in (0.0, 0.1, 0.2, 0.3):
+        io.t = t
+        bridge.before_tick()
+    storage = py_trees.blackboard.Blackboard.storage
+    dx, dy, da = relative((0.27, 0.0, 0.54), (0.3, 0.0, 0.6))
+    seen = bridge.points.xy[500] - [dx, dy]  # the beam as the scan saw it, from PICO now
+    c, s = np.cos(da), np.sin(da)
+    expected = np.array([c * seen[0] + s * seen[1], -s * seen[0] + c * seen[1]])
+    assert storage[keys.POINTS].xy[500] == pytest.approx(expected, abs=1e-6)
 
 
 def test_a_fresh_scan_comes_as_it_is() -> None:
