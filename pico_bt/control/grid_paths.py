@@ -48,7 +48,7 @@ class GridPlannerParams:
     # m: cells less clear than min_clearance but this clear are drivable at tight_weight
     # times the cost: a 0.5 m door (the rules' narrowest) measures 0.21-0.25 m at its middle
     # on the grid (occupied cells stand up to half a cell's diagonal, 3.5 cm, inside the
-    # opening, and a grid turned to the walls notches its jambs; bundled hospital_small,
+    # opening, and a grid turned to the walls notches its jambs; the smallest bundled map,
     # 17 deg off: 0.22 m), and the disc is 0.2 m
     tight_clearance: float = ROBOT_RADIUS
     # ... so that a path takes a tight passage only when no comfortable one is near: about
@@ -238,7 +238,7 @@ def waypoints(
     straight through the opening's middle along its normal (``door_line``), from
     ``TIGHT_APPROACH`` before it to as far behind: cell by cell, the path's ridge wanders a
     cell (5 cm, the whole margin of such a door) and meets the door at a slant, and the
-    velocity filter then stops PICO at a jamb (bundled hospital_small, seeds 0, 1, 4)."""
+    velocity filter then stops PICO at a jamb (the smallest bundled map, seeds 0, 1, 4)."""
     path = path_to(field, goal)
     if not path:
         return np.zeros((0, 2))
