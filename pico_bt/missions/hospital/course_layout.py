@@ -38,6 +38,7 @@ from pico_bt.missions.hospital.generator import (
     _m,
     _too_close,
     _wall_edges,
+    object_at,
 )
 from pico_bt.missions.hospital.map_rules import (
     OBJECT_CLEARANCE_M,
@@ -412,20 +413,7 @@ def place_object(
         if near.any():
             cand = cand[near]
     cx, cy = (round_to(v, 3) for v in cand[int(rng.integers(len(cand)))])
-    if round_object:
-        return {
-            "name": "object",
-            "circle": {"center": [cx, cy], "radius": OBJECT_RADIUS_M},
-            "appears": "after_parking",
-        }
-    yaw = float(rng.uniform(0.0, math.pi / 2))
-    half = OBJECT_BOX_M / 2
-    c, s = math.cos(yaw), math.sin(yaw)
-    corners = [
-        [round_to(cx + c * dx - s * dy, 4), round_to(cy + s * dx + c * dy, 4)]
-        for dx, dy in ((-half, -half), (half, -half), (half, half), (-half, half))
-    ]
-    return {"name": "object", "polygon": corners, "appears": "after_parking"}
+    return object_at(rng, cx, cy, round_object)
 
 
 def start_pose(rng: np.random.Generator, lay: Layout) -> dict[str, float]:

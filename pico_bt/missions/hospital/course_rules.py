@@ -32,12 +32,11 @@ from pico_bt.missions.hospital.map_rules import (
     HALLWAY_WIDTH_RULE_M,
     OBJECT_RADIUS_M,
     START_CLEARANCE_M,
-    START_TO_PARKING_WALL_MAX_M,
-    START_YAW_MAX_RAD,
     _on_boundary,
     _overlap_area,
     door_depths,
     door_key,
+    start_by_parking_wall,
 )
 from pico_bt.worlds.layout_checks import (
     ANGLE_TOL_RAD,
@@ -252,18 +251,7 @@ def _start_problems(
             problems.append(f"the start is {clearance:.3f} m from a wall")
         if not (dist_to_segs(samples(pw[0], pw[1], trim=0.01), walls).min(axis=1) < 1e-3).all():
             problems.append("the parking wall is not a wall")
-    dist = float(dist_to_segs(sp[None, :], pw.reshape(1, 4))[0, 0])
-    if dist > START_TO_PARKING_WALL_MAX_M + 1e-9:
-        problems.append(f"the start is {dist:.3f} m from the parking wall, more than 1 m")
-    t = (pw[1] - pw[0]) / np.linalg.norm(pw[1] - pw[0])
-    away = np.array([-t[1], t[0]])
-    if float((sp - pw[0]) @ away) < 0:
-        away = -away
-    heading = np.array([math.cos(s["yaw"]), math.sin(s["yaw"])])
-    off = math.acos(float(np.clip(heading @ away, -1.0, 1.0)))
-    if off > START_YAW_MAX_RAD + 1e-9:
-        problems.append(f"the start is turned {math.degrees(off):.1f} deg from the hallway")
-    return problems
+    return problems + start_by_parking_wall(sp, float(s["yaw"]), pw)
 
 
 def _object_problems(doc: dict[str, Any], rooms: list[dict[str, Any]], target: Any) -> list[str]:

@@ -286,6 +286,12 @@ def _place_object(
     if not len(candidates):
         raise MapGenerationError("no place for the object in its room")
     cx, cy = (round_to(v, 3) for v in candidates[int(rng.integers(len(candidates)))])
+    return object_at(rng, cx, cy, round_object)
+
+
+def object_at(rng: np.random.Generator, cx: float, cy: float, round_object: bool) -> dict[str, Any]:
+    """The after-parking object centred at (cx, cy): a bin (circle) or a box at a yaw drawn
+    from ``rng``."""
     if round_object:
         return {
             "name": "object",

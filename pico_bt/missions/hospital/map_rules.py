@@ -286,20 +286,7 @@ def check_hospital(doc: dict[str, Any]) -> list[str]:
         problems.append(
             f"the start is {clearance:.3f} m from a wall, less than {START_CLEARANCE_M} m"
         )
-    dist = float(dist_to_segs(sp[None, :], pw.reshape(1, 4))[0, 0])
-    if dist > START_TO_PARKING_WALL_MAX_M + 1e-9:
-        problems.append(f"the start is {dist:.3f} m from the parking wall, more than 1 m")
-    t = (pw[1] - pw[0]) / np.linalg.norm(pw[1] - pw[0])
-    away = np.array([-t[1], t[0]])
-    if float((sp - pw[0]) @ away) < 0:
-        away = -away
-    heading = np.array([math.cos(s["yaw"]), math.sin(s["yaw"])])
-    off = math.acos(float(np.clip(heading @ away, -1.0, 1.0)))
-    if off > START_YAW_MAX_RAD + 1e-9:
-        problems.append(
-            f"the start is turned {math.degrees(off):.1f} deg from facing away from the parking "
-            "wall, more than 10 deg"
-        )
+    problems += start_by_parking_wall(sp, float(s["yaw"]), pw)
 
     # the object: in the deepest room
     target = ann.get("object_room")
@@ -329,3 +316,24 @@ def summarize_hospital(doc: dict[str, Any]) -> str:
         f"{len(nested)} nested: {', '.join(nested) or 'none'}), {len(doors)} doors, "
         f"deepest {deepest} doors from the start, object in room {ann.get('object_room')}"
     )
+
+
+def start_by_parking_wall(sp: np.ndarray, yaw: float, pw: np.ndarray) -> list[str]:
+    """What is wrong with a start at ``sp`` facing ``yaw`` for the parking wall ``pw``
+    ((2, 2), m): it must be within 1 m of the wall and face away from it (10 deg)."""
+    problems = []
+    dist = float(dist_to_segs(sp[None, :], pw.reshape(1, 4))[0, 0])
+    if dist > START_TO_PARKING_WALL_MAX_M + 1e-9:
+        problems.append(f"the start is {dist:.3f} m from the parking wall, more than 1 m")
+    t = (pw[1] - pw[0]) / np.linalg.norm(pw[1] - pw[0])
+    away = np.array([-t[1], t[0]])
+    if float((sp - pw[0]) @ away) < 0:
+        away = -away
+    heading = np.array([math.cos(yaw), math.sin(yaw)])
+    off = math.acos(float(np.clip(heading @ away, -1.0, 1.0)))
+    if off > START_YAW_MAX_RAD + 1e-9:
+        problems.append(
+            f"the start is turned {math.degrees(off):.1f} deg from facing away from the parking "
+            "wall, more than 10 deg"
+        )
+    return problems
