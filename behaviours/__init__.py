@@ -36,6 +36,7 @@ def behaviour_classes() -> list[type]:
     from .navigation import FollowRoute, PassThroughDoor, PlanRoute, TurnInPlace
     from .parking import ApproachWall, ReverseUntilContact
     from .recovery import HasFailedBecause
+    from .room_view import GatherFeatures, TurnToView
     from .rooms_from_grid import SegmentRooms
     from .safety import WallRepulsion
     from .search import (
@@ -94,6 +95,8 @@ def behaviour_classes() -> list[type]:
         SegmentRooms,
         # exploration, navigation, parking, search
         AverageFeatures,
+        GatherFeatures,
+        TurnToView,
         MeasureHallway,
         ExploreCorridor,
         MeasureRoom,

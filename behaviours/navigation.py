@@ -45,6 +45,7 @@ from pico_bt.control.velocity_filter import MAX_SEEN_BEARING
 from pico_bt.core import keys
 from pico_bt.core.geometry import to_child, to_parent, wrap_angle
 from pico_bt.core.io import FloatArray
+from pico_bt.mapping.room_views import positions_to_see, seen_counts, view_point
 from pico_bt.mapping.rooms import Rectangle, scan_point
 from pico_bt.mapping.world_model import HALLWAY_ID, Door, WorldModel
 
@@ -56,6 +57,8 @@ from .world import door_stack
 # s: a gap this long between two ticks of a move means its branch was paused (the safety
 # layer overruled it); the stall timer restarts and the control period is not stretched.
 PAUSE_GAP = 0.35
+# A wall position counts as seen once seen well in this many scans (``room_view.MIN_SIGHTINGS``).
+MIN_VIEW_SIGHTINGS = 3
 # m: intermediate waypoints count as passed this close.
 PASS_RADIUS = 0.15
 # m: the final heading is taken up within this distance of the goal; before, PICO faces
@@ -150,6 +153,7 @@ class RouteGoal(enum.Enum):
     FRONT_OF_ENTRANCE = "front_of_entrance"
     ROOM_CENTRE = "room_centre"
     SCAN_POINT = "scan_point"
+    VIEW_POINT = "view_point"
     PARKING_APPROACH = "parking_approach"
 
 
@@ -163,6 +167,10 @@ class PlanRoute(PicoBehaviour):
     * ``scan_point``: the point nearest PICO from which every wall of that room is seen well
       enough to find its doors (``pico_bt.mapping.rooms.scan_point``), facing along a diagonal of the
       room so that each wall is well inside the view of one of the two scans;
+    * ``view_point``: the point quickest to reach from which every wall position of that room
+      not yet seen well (``/room_views``, gathered on the way) is seen well from one heading
+      (``pico_bt.mapping.room_views.view_point``), with no final heading (``TurnToView``
+      turns as far as needed there); the scan point when no point sees them all at once;
     * ``parking_approach``: on the hallway's centre line ``parking_approach_m`` before the
       parking wall (``/hallway``), facing it.
 
@@ -183,6 +191,8 @@ class PlanRoute(PicoBehaviour):
         super().__init__(name, params)
         for key in (keys.WORLD_MODEL, keys.DOOR_STACK, keys.ROOM_ESTIMATE, keys.HALLWAY, keys.POSE):
             self.bb.register_key(key, access=Access.READ)
+        if self.params.to is RouteGoal.VIEW_POINT:
+            self.bb.register_key(keys.ROOM_VIEWS, access=Access.READ)
         self.bb.register_key(keys.ROUTE, access=Access.WRITE)
         self.bb.register_key(keys.FAILURE, access=Access.WRITE)
 
@@ -222,7 +232,7 @@ class PlanRoute(PicoBehaviour):
                 passage_heading(door, here),
                 f"to the front of the entrance of {room.name}",
             )
-        elif goal in (RouteGoal.ROOM_CENTRE, RouteGoal.SCAN_POINT):
+        elif goal in (RouteGoal.ROOM_CENTRE, RouteGoal.SCAN_POINT, RouteGoal.VIEW_POINT):
             rect: Rectangle | None = self._read(keys.ROOM_ESTIMATE)
             room = model.room(here)
             pose: Pose2D | None = self._read(keys.POSE)
@@ -233,6 +243,8 @@ class PlanRoute(PicoBehaviour):
             yaw = passage_heading(door, parent) if parent is not None else None
             if goal is RouteGoal.ROOM_CENTRE:
                 point, what = rect.centre, "centre"
+            elif goal is RouteGoal.VIEW_POINT:
+                point, yaw, what = self._view_point(model, rect, pose)
             else:
                 point, yaw = scan_point(rect, np.array([pose.x, pose.y]))
                 what = "scan point"
@@ -256,6 +268,19 @@ class PlanRoute(PicoBehaviour):
         self.bb.set(keys.ROUTE, route)
         self.feedback_message = f"planned {route.purpose}: {len(route.waypoints)} waypoint(s)"
         return Status.SUCCESS
+
+    def _view_point(
+        self, model: WorldModel, rect: Rectangle, pose: Pose2D
+    ) -> tuple[FloatArray, float | None, str]:
+        """(point, final heading, what) of the ``view_point`` goal."""
+        pos = positions_to_see(model, rect)
+        views = self._read(keys.ROOM_VIEWS)
+        seen = seen_counts(pos, np.zeros((0, 3)) if views is None else np.asarray(views))
+        found = view_point(rect, pos.subset(seen < MIN_VIEW_SIGHTINGS), pose_tuple(pose))
+        if found is None:
+            point, yaw = scan_point(rect, np.array([pose.x, pose.y]))
+            return point, yaw, "scan point (no single view)"
+        return found[0], None, "view point"
 
 
 # --- driving ------------------------------------------------------------------------------

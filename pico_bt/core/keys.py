@@ -87,6 +87,8 @@ UNREACHABLE_DOORS = "/unreachable_doors"
 HALLWAY = "/hallway"
 ROOM_ESTIMATE = "/room_estimate"
 FEATURES = "/features"
+# poses (N, 3) of the scans gathered in the room so far (the room routine that gathers moving)
+ROOM_VIEWS = "/room_views"
 ROUTE = "/route"
 SEARCH_ROOMS = "/search_rooms"
 OBJECT = "/object"

@@ -1,0 +1,52 @@
+"""The default hospital tree and its copy with the team's 2018 room routine stay the same
+tree but for the room routine: ``trees/hospital_2018.yaml`` and ``trees/hospital/2018/*.yaml``
+are the default files with their includes pointing at the 2018 ``explore_room.yaml``."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import pytest
+import yaml
+
+from pico_bt.behaviours import default_registry
+from pico_bt.trees.loader import load_tree
+
+TREES = Path(__file__).resolve().parents[3] / "trees"
+COPIES = {
+    "hospital_2018.yaml": "hospital.yaml",
+    "hospital/2018/explore.yaml": "hospital/explore.yaml",
+    "hospital/2018/return.yaml": "hospital/return.yaml",
+    "hospital/2018/go_to_start.yaml": "hospital/go_to_start.yaml",
+}
+
+
+def _normalised(node: Any) -> Any:
+    """The tree without its description, includes named by their file stem."""
+    if isinstance(node, dict):
+        return {
+            k: (Path(v).stem if k == "include" else _normalised(v))
+            for k, v in node.items()
+            if k != "description"
+        }
+    if isinstance(node, list):
+        return [_normalised(v) for v in node]
+    return node
+
+
+@pytest.mark.parametrize(("copy", "original"), sorted(COPIES.items()))
+def test_the_2018_copies_differ_only_in_their_includes(copy: str, original: str) -> None:
+    a = yaml.safe_load((TREES / copy).read_text())
+    b = yaml.safe_load((TREES / original).read_text())
+    assert _normalised(a) == _normalised(b)
+
+
+def test_the_2018_tree_runs_the_2018_room_routine_and_the_default_the_new_one() -> None:
+    def types(path: Path) -> set[str]:
+        tree = load_tree(path, default_registry())
+        return {type(n).__name__ for n in tree.root.iterate()}
+
+    old, new = types(TREES / "hospital_2018.yaml"), types(TREES / "hospital.yaml")
+    assert {"AverageFeatures", "TurnInPlace"} <= old and "GatherFeatures" not in old
+    assert {"GatherFeatures", "TurnToView"} <= new and "AverageFeatures" not in new
