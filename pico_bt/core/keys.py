@@ -40,7 +40,8 @@ Localisation, the semantic world model and the object search add (``behaviours/l
 | ``/unreachable_doors`` | list[int] | door ids | DropNextDoor |
 | ``/hallway`` | rooms.Rectangle | global | MeasureHallway, ExploreCorridor |
 | ``/room_estimate`` | rooms.Rectangle | global | MeasureRoom, AddRoomToWorldModel |
-| ``/features`` | rooms.AveragedFeatures | global | AverageFeatures |
+| ``/features`` | rooms.AveragedFeatures | global | AverageFeatures, GatherFeatures |
+| ``/room_views`` | (N, 3) float array | global x, y, yaw of the scans gathered | GatherFeatures |
 | ``/route`` | planning.Route | global | PlanRoute |
 | ``/search_rooms`` | list[int] | room ids still to search | PlanObjectSearch, PlanDoorStackToRoom |
 | ``/object`` | object_search.ObjectEstimate | global | FindObject, StandNextToObject |
