@@ -36,7 +36,7 @@ def behaviour_classes() -> list[type]:
     from .navigation import FollowRoute, PassThroughDoor, PlanRoute, TurnInPlace
     from .parking import ApproachWall, ReverseUntilContact
     from .recovery import HasFailedBecause
-    from .room_view import GatherFeatures, TurnToView
+    from .room_view import GatherFeatures, IsAtEntranceFacingIn, TurnToView
     from .rooms_from_grid import SegmentRooms
     from .safety import WallRepulsion
     from .search import (
@@ -97,6 +97,7 @@ def behaviour_classes() -> list[type]:
         AverageFeatures,
         GatherFeatures,
         TurnToView,
+        IsAtEntranceFacingIn,
         MeasureHallway,
         ExploreCorridor,
         MeasureRoom,

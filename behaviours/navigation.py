@@ -19,6 +19,7 @@ re-scans it), ``NO_ROUTE`` when there is nothing to plan to.
 
 from __future__ import annotations
 
+import dataclasses
 import enum
 import math
 from typing import Any
@@ -44,7 +45,7 @@ from pico_bt.control.planning import (
 from pico_bt.control.velocity_filter import MAX_SEEN_BEARING
 from pico_bt.core import keys
 from pico_bt.core.geometry import to_child, to_parent, wrap_angle
-from pico_bt.core.io import FloatArray
+from pico_bt.core.io import Command, FloatArray
 from pico_bt.mapping.room_views import positions_to_see, seen_counts, view_point
 from pico_bt.mapping.rooms import Rectangle, scan_point
 from pico_bt.mapping.world_model import HALLWAY_ID, Door, WorldModel
@@ -71,6 +72,10 @@ FINAL_HEADING_RANGE = 0.6
 # before the end of the route to the scan point"); PICO takes up the final heading and the
 # goal counts as reached if it is still out of the seen cone.
 SETTLE_RADIUS = 0.1
+# rad: backing through a door the drive translates toward setpoints at any bearing (the
+# controller otherwise turns to keep them in the seen cone): twice round, so that it never
+# turns to bring the way behind into view.
+BACKWARD_BEARING = 2.0 * math.pi
 # m: the carrot of a door passage runs this far ahead of PICO along the door's centre line.
 DOOR_LOOKAHEAD = 0.4
 # Live jamb detection (m): points within ``JAMB_BAND`` of the door's line, from
@@ -448,7 +453,11 @@ class PassThroughDoor(GlobalMove):
     ``door: next`` passes the top door of the stack and pops it; ``door: entrance`` backs out
     of the room PICO is in. The jambs are re-detected from the scan while the door is still
     ahead, and the passage line follows them (the map's door moves with them when PICO is
-    through). A wall inside the door's span fails with ``DOOR_MISSED``.
+    through). A wall inside the door's span fails with ``DOOR_MISSED``. With ``backward``
+    PICO reverses through it, facing the way it came (leaving a room it has just looked into
+    from its entrance, without turning round): the door is then in the laser's unseen rear,
+    so the passage line is the map's (refined on the way in) and the commands are
+    ``blind_reverse`` (the velocity filter lets them into the unseen rear).
 
     Blackboard: ``/world_model`` (r/w), ``/door_stack`` (r/w), ``/pose`` (r),
     ``/pose_quality`` (r), ``/points`` (r), ``/command_sent`` (r), ``/command`` (w),
@@ -466,6 +475,9 @@ class PassThroughDoor(GlobalMove):
         )
         stop: bool = Field(
             default=True, description="stop behind the door; false: hand over on the move"
+        )
+        backward: bool = Field(
+            default=False, description="reverse through it, facing the way PICO came"
         )
 
     def __init__(self, name: str, params: Any = None) -> None:
@@ -504,7 +516,7 @@ class PassThroughDoor(GlobalMove):
         self.door, self.from_room = door, here
         h = passage_heading(door, here)
         self.heading = np.array([math.cos(h), math.sin(h)])
-        self.yaw = h
+        self.yaw = wrap_angle(h + math.pi) if self.params.backward else h
         p1, p2 = np.asarray(door.p1, dtype=float), np.asarray(door.p2, dtype=float)
         self.along = (p2 - p1) / max(float(np.hypot(*(p2 - p1))), 1e-9)
         self.centre = door.center
@@ -512,7 +524,7 @@ class PassThroughDoor(GlobalMove):
 
     def _look(self, pose: Pose2D, s: float) -> None:
         """Refine the passage line from the jambs while the door is ahead."""
-        if s > -0.1 or self.door is None:
+        if s > -0.1 or self.door is None or self.params.backward:
             return
         xy = to_parent(pose_tuple(pose), self.points.xy)
         seen = live_jambs(xy, self.door.center, self.along, self.heading, self.door.width)
@@ -579,11 +591,14 @@ class PassThroughDoor(GlobalMove):
             setpoint = local / norm * dist_goal
         else:
             setpoint = goal_local
+        params = drive_params(self.params.max_speed, self.params.reach_m)
+        if self.params.backward:  # translate in any direction, not only in the seen cone
+            params = dataclasses.replace(params, max_translation_bearing=BACKWARD_BEARING)
         out = drive_to_setpoint(
             Setpoint(float(setpoint[0]), float(setpoint[1]), wrap_angle(self.yaw - pose.yaw)),
             self.last_command,
             self.period(),
-            drive_params(self.params.max_speed, self.params.reach_m),
+            params,
         )
         through = not self.params.stop and s >= after - 2 * self.params.reach_m
         if out.reached or through:
@@ -599,7 +614,8 @@ class PassThroughDoor(GlobalMove):
                 keys.FailureReason.SETPOINT_BLOCKED,
                 f"stuck {remaining:.2f} m before the end of door {self.door.id}",
             )
-        self.command(out.command)
+        c = out.command
+        self.command(Command(c.vx, c.vy, c.va, blind_reverse=True) if self.params.backward else c)
         self.feedback_message = f"through door {self.door.id}: {remaining:.2f} m to go" + (
             f", centred on jambs seen {self.seen} times" if self.seen else ""
         )

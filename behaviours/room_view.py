@@ -14,7 +14,10 @@ for 10 scans, turns about 180 degrees and stands for 10 more. This one counts ev
   reach (``pico_bt.mapping.room_views.view_point``): often where PICO already is;
 * ``TurnToView`` turns only as far as the field of view needs to see what is left, and
   stands until it has been seen in ``min_sightings`` scans: no turn at all when the room is
-  already in view.
+  already in view;
+* ``IsAtEntranceFacingIn``: is PICO still just inside the entrance, on its centre line,
+  facing in? Then it backs out the way it came (``PassThroughDoor`` with ``backward``,
+  ``trees/hospital/exit_to_previous_room.yaml``) instead of turning round to drive out.
 
 The wall PICO entered through is not searched (``pico_bt.mapping.room_views.wall_positions``):
 it was searched from the other side.
@@ -30,11 +33,13 @@ from py_trees.common import Access, Status
 from pydantic import Field
 
 from pico_bt.control.drive import Pose2D, remaining_turn_command
+from pico_bt.control.planning import passage_heading
 from pico_bt.core import keys
 from pico_bt.core.io import FloatArray
 from pico_bt.core.scan import ScanPoints
 from pico_bt.mapping.room_views import positions_to_see, seen_counts, view_turn, well_placed
 from pico_bt.mapping.rooms import AveragedFeatures, DoorTracker, Rectangle
+from pico_bt.mapping.world_model import WorldModel
 from pico_bt.perception.lines import ScanLines
 
 from .base import BehaviourParams, PicoBehaviour
@@ -211,3 +216,54 @@ class TurnToView(GlobalMove):
         self.halt()
         self.feedback_message = message
         return Status.SUCCESS
+
+
+class IsAtEntranceFacingIn(PicoBehaviour):
+    """Is PICO just inside the entrance of the room it is in (at most ``within_m`` past the
+    door's line), on the door's centre line (``off_line_m``) and facing into the room
+    (``off_yaw_rad``)? Then the way it came in is clear behind it.
+
+    Blackboard: ``/world_model`` (r), ``/pose`` (r).
+    """
+
+    KIND = "condition"
+
+    class Params(BehaviourParams):
+        within_m: float = Field(default=0.8, gt=0, description="past the door's line, m")
+        off_line_m: float = Field(
+            default=0.06, gt=0, description="off the door's centre line at most, m"
+        )
+        off_yaw_rad: float = Field(default=0.35, gt=0, description="off facing in at most, rad")
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        self.bb.register_key(keys.WORLD_MODEL, access=Access.READ)
+        self.bb.register_key(keys.POSE, access=Access.READ)
+
+    def update(self) -> Status:
+        model: WorldModel | None = self._read(keys.WORLD_MODEL)
+        pose: Pose2D | None = self._read(keys.POSE)
+        if model is None or pose is None:
+            self.feedback_message = "no world model or pose"
+            return Status.FAILURE
+        room = model.room(model.current_room)
+        parent = None
+        if room.entrance is not None:
+            parent = model.door(room.entrance).other_side(room.id)
+        if room.entrance is None or parent is None:
+            self.feedback_message = f"{room.name} has no entrance from a known room"
+            return Status.FAILURE
+        door = model.door(room.entrance)
+        inward = passage_heading(door, parent)
+        normal = np.array([math.cos(inward), math.sin(inward)])
+        d = np.array([pose.x, pose.y]) - door.center
+        depth = float(d @ normal)
+        off_line = abs(float(d @ np.array([-normal[1], normal[0]])))
+        off_yaw = abs(math.remainder(pose.yaw - inward, 2.0 * math.pi))
+        p = self.params
+        ok = 0.0 < depth <= p.within_m and off_line <= p.off_line_m and off_yaw <= p.off_yaw_rad
+        self.feedback_message = (
+            f"{depth:.2f} m inside door {door.id}, {off_line:.2f} m off its line, "
+            f"{math.degrees(off_yaw):.0f} deg off facing in"
+        )
+        return Status.SUCCESS if ok else Status.FAILURE

@@ -41,7 +41,7 @@ root:
                       name: Back out one room
                       memory: true
                       children:
-                        - include: ../exit_to_previous_room.yaml
+                        - include: exit_to_previous_room.yaml
                         - {type: IsInRoomOfNextDoor, name: "Now in the room of the next door?"}
               - type: Selector
                 name: Go in, or give the door up
@@ -79,5 +79,5 @@ root:
             name: Back out one room
             memory: true
             children:
-              - include: ../exit_to_previous_room.yaml
+              - include: exit_to_previous_room.yaml
               - {type: IsInHallway, name: "Now in the hallway?"}

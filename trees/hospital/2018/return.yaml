@@ -23,7 +23,7 @@ root:
             name: Back out one room
             memory: true
             children:
-              - include: ../exit_to_previous_room.yaml
+              - include: exit_to_previous_room.yaml
               - {type: IsInHallway, name: "Now in the hallway?"}
     - include: go_to_start.yaml
     - include: ../park.yaml

@@ -1,0 +1,76 @@
+# yaml-language-server: $schema=../../tree.schema.json
+description: >-
+  exit_to_previous_room.yaml as it was with the team's 2018 room routine (turning round to
+  drive out); the same file but for its description.
+  Low state EXIT_TO_PREV_ROOM: drive to the front of the room's entrance and back out through
+  it into the room it was entered from; save the world model when that is the hallway.
+root:
+  type: Sequence
+  name: Exit to the previous room
+  memory: true
+  children:
+    - type: Retry
+      name: Re-plan when blocked
+      num_failures: 3
+      child:
+        type: Selector
+        name: Drive or recover
+        memory: true
+        children:
+          - type: Sequence
+            name: To the front of the entrance
+            memory: true
+            children:
+              - {type: PlanRoute, name: Plan to the front of the entrance, to: front_of_entrance}
+              - {type: FollowRoute, name: Drive to the front of the entrance, stop: false}
+          - type: SuccessIsFailure
+            name: Then plan again
+            child:
+              type: Selector
+              name: Recover
+              memory: true
+              children:
+                - type: Sequence
+                  name: Re-localise
+                  memory: true
+                  children:
+                    - {type: HasFailedBecause, name: "Pose lost?", reasons: [pose_lost]}
+                    - {type: Relocalise, name: Re-localise}
+                - {type: HasFailedBecause, name: "Blocked?", reasons: [setpoint_blocked]}
+    - type: Retry
+      name: Re-scan when missed
+      num_failures: 3
+      child:
+        type: Selector
+        name: Go out or recover
+        memory: true
+        children:
+          - {type: PassThroughDoor, name: Out through the entrance, door: entrance, stop: false}
+          - type: SuccessIsFailure
+            name: Then try again
+            child:
+              type: Selector
+              name: Recover
+              memory: true
+              children:
+                - type: Sequence
+                  name: Re-scan the entrance
+                  memory: true
+                  children:
+                    - {type: HasFailedBecause, name: "Door missed?", reasons: [door_missed]}
+                    - {type: RescanDoor, name: Re-scan the entrance, door: entrance}
+                - type: Sequence
+                  name: Re-localise
+                  memory: true
+                  children:
+                    - {type: HasFailedBecause, name: "Pose lost?", reasons: [pose_lost]}
+                    - {type: Relocalise, name: Re-localise}
+                - {type: HasFailedBecause, name: "Blocked?", reasons: [setpoint_blocked]}
+    - type: Selector
+      name: Save when back in the hallway
+      memory: true
+      children:
+        - type: Inverter
+          name: Not in the hallway
+          child: {type: IsInHallway, name: "Back in the hallway?"}
+        - {type: SaveWorldModel, name: Save the world model in the hallway}
