@@ -1,6 +1,8 @@
 """The room routine that gathers while moving, on ray-cast scans of the small hospital:
 ``GatherFeatures`` (every scan from a known pose), ``TurnToView`` (only as far as the view
-needs), ``PlanRoute`` to the ``view_point``, and ``AddRoomToWorldModel`` on what was gathered."""
+needs), ``PlanRoute`` to the ``view_point``, ``AddRoomToWorldModel`` on what was gathered,
+and backing out the way PICO came in (``IsAtEntranceFacingIn``, ``PassThroughDoor``
+``backward``)."""
 
 from __future__ import annotations
 
@@ -12,15 +14,21 @@ import pytest
 from py_trees.common import Status
 
 from pico_bt.behaviours.exploration import AddRoomToWorldModel
-from pico_bt.behaviours.navigation import PlanRoute, RouteGoal
-from pico_bt.behaviours.room_view import GatherFeatures, TurnToView
+from pico_bt.behaviours.navigation import PassThroughDoor, PlanRoute, RouteGoal
+from pico_bt.behaviours.room_view import GatherFeatures, IsAtEntranceFacingIn, TurnToView
 from pico_bt.control.planning import Route
 from pico_bt.core import keys
 from pico_bt.core.io import Command
 from pico_bt.mapping.rooms import AveragedFeatures, Rectangle
 from pico_bt.mapping.world_model import Door, Room, WorldModel, move_to, new_world_model
 from pico_bt.mapping.world_model import Pose2D as ModelPose
-from tests.behaviours.hospital_helpers import LOST, LocalisedBoard, run, small_hospital
+from tests.behaviours.hospital_helpers import (
+    LOST,
+    LocalisedBoard,
+    hospital_model,
+    run,
+    small_hospital,
+)
 
 # Room B of the small hospital (x 4..7, y -3.7..-0.7), entered from the hallway through its
 # north wall at x 5.1..5.9; a door in its south wall (x 5.1..5.9) leads to room C.
@@ -144,3 +152,46 @@ def test_the_view_point_of_a_long_room_lies_deeper_in() -> None:
     route: Route = board.get(keys.ROUTE)
     x, y = route.waypoints[0]
     assert x == pytest.approx(5.5, abs=0.15) and -3.7 < y < -1.4
+
+
+# --- backing out the way PICO came in -----------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("pose", "answer"),
+    [
+        ((5.5, -4.1, -math.pi / 2), Status.SUCCESS),  # just inside C's entrance, facing in
+        ((5.53, -4.1, -math.pi / 2 + 0.3), Status.SUCCESS),
+        ((5.5, -4.1, math.pi / 2), Status.FAILURE),  # facing out: drive out as before
+        ((5.6, -4.1, -math.pi / 2), Status.FAILURE),  # 0.1 m off the door's centre line
+        ((5.5, -5.2, -math.pi / 2), Status.FAILURE),  # deep in the room
+    ],
+)
+def test_is_at_entrance_facing_in(pose: tuple[float, float, float], answer: Status) -> None:
+    board = LocalisedBoard(odom_pose=pose, walls=small_hospital())
+    board.set(keys.WORLD_MODEL, hospital_model(current_room=3, pose=pose))
+    [tick] = run(IsAtEntranceFacingIn("At the entrance?"), board, 1, move=False)
+    assert tick.status == answer, tick.feedback
+
+
+def test_is_at_entrance_facing_in_fails_in_the_hallway() -> None:
+    board = LocalisedBoard(odom_pose=(2.5, 0.0, 0.0), walls=small_hospital())
+    board.set(keys.WORLD_MODEL, hospital_model())
+    [tick] = run(IsAtEntranceFacingIn("At the entrance?"), board, 1, move=False)
+    assert tick.status == Status.FAILURE
+
+
+def test_backing_out_through_the_entrance_without_turning_round() -> None:
+    # from just inside C, facing in: reverse through C's entrance into B, still facing C
+    board = LocalisedBoard(odom_pose=(5.5, -4.1, -math.pi / 2), walls=small_hospital())
+    board.set(keys.WORLD_MODEL, hospital_model(current_room=3))
+    board.set(keys.DOOR_STACK, [])
+    node = PassThroughDoor("Back out", PassThroughDoor.Params(door="entrance", backward=True))
+    ticks = run(node, board, 100)
+    assert ticks[-1].status == Status.SUCCESS, ticks[-1].feedback
+    assert board.odom_pose is not None
+    x, y, yaw = board.odom_pose
+    assert y == pytest.approx(-3.3, abs=0.05) and x == pytest.approx(5.5, abs=0.03)
+    assert all(abs(math.remainder(t.pose[2] + math.pi / 2, 2 * math.pi)) < 0.05 for t in ticks)
+    moving = [t.command for t in ticks if t.command.vx or t.command.vy]
+    assert moving and all(c.blind_reverse and c.vx < 0 for c in moving)

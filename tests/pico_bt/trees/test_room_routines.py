@@ -1,6 +1,7 @@
 """The default hospital tree and its copy with the team's 2018 room routine stay the same
-tree but for the room routine: ``trees/hospital_2018.yaml`` and ``trees/hospital/2018/*.yaml``
-are the default files with their includes pointing at the 2018 ``explore_room.yaml``."""
+tree but for the room routine and the exit: ``trees/hospital_2018.yaml`` and
+``trees/hospital/2018/{explore,return,go_to_start}.yaml`` are the default files with their
+includes pointing at the 2018 ``explore_room.yaml`` and ``exit_to_previous_room.yaml``."""
 
 from __future__ import annotations
 
@@ -48,5 +49,7 @@ def test_the_2018_tree_runs_the_2018_room_routine_and_the_default_the_new_one() 
         return {type(n).__name__ for n in tree.root.iterate()}
 
     old, new = types(TREES / "hospital_2018.yaml"), types(TREES / "hospital.yaml")
-    assert {"AverageFeatures", "TurnInPlace"} <= old and "GatherFeatures" not in old
-    assert {"GatherFeatures", "TurnToView"} <= new and "AverageFeatures" not in new
+    assert {"AverageFeatures", "TurnInPlace"} <= old
+    assert not {"GatherFeatures", "IsAtEntranceFacingIn"} & old
+    assert {"GatherFeatures", "TurnToView", "IsAtEntranceFacingIn"} <= new
+    assert "AverageFeatures" not in new
