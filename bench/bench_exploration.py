@@ -105,8 +105,10 @@ def main(argv: list[str]) -> int:
         if both:
             ma = statistics.median(a[k][0] / a[k][1] for k in both)
             mb = statistics.median(b[k][0] / b[k][1] for k in both)
-            print(f"median exploration ratio on {len(both)} pairs: {ma:.3f} -> {mb:.3f} "
-                  f"(after / before {mb / ma:.3f})")
+            print(
+                f"median exploration ratio on {len(both)} pairs: {ma:.3f} -> {mb:.3f} "
+                f"(after / before {mb / ma:.3f})"
+            )
     return 0
 
 
