@@ -6,9 +6,10 @@ workers, and how long a 1000-row report takes.
    with one local worker; a sweep with two. Overhead = sweep(1) / in-process - 1 (target
    <= 5 %); scaling = sweep(1) / sweep(2) (target >= 1.8 on a 2-core machine). Also printed:
    the sum of the runs' own ``wall_time_s`` (the simulation loop alone), the CPU time of
-   each, and the CPU time of a sweep without its fixed start-up (each process it starts,
-   the coordinator and every worker, imports pico-bt once: about 2 s of CPU on this machine,
-   a tenth of this benchmark's default 24 runs but nothing over hundreds).
+   each, and the CPU time of a sweep without its fixed start-up (each process that imports
+   pico-bt pays about 2 s of CPU on this machine: the coordinator always, a worker only when
+   spawned; on Linux the local workers are forked from the coordinator and import nothing,
+   ``pico_bt.sweeps.executors``).
 2. A 1000-row report: the rows of sweep(1) (run with ``--keep all``) repeated to 1000, a
    tenth of them marked failed so the report groups them and embeds their real pictures (at
    most 12 per reason, as always), built and written (target < 10 s).
@@ -92,6 +93,7 @@ def main() -> None:
     ap.add_argument("--escape", type=int, default=20, help="generated escape rooms (seeds 0..)")
     ap.add_argument("--hospital", type=int, default=4, help="generated hospitals (seeds 0..)")
     a = ap.parse_args()
+    from pico_bt.sweeps.executors import start_method
     from pico_bt.sweeps.report import build_report
     from pico_bt.sweeps.table import read_table, write_table
 
@@ -142,10 +144,13 @@ def main() -> None:
         # the fixed start-up: a coordinator and n workers per sweep, one sweep per family
         start = startup_cpu()
         sweeps = (1 if a.escape else 0) + (1 if a.hospital else 0)
+        method = start_method()
+        print(f"  local workers are started by {method}")
         for n in (1, 2):
-            fixed = sweeps * (1 + n) * start
+            importing = sweeps * (1 + (n if method == "spawn" else 0))
+            fixed = importing * start
             print(
-                f"  sweep({n}) without its start-up ({sweeps * (1 + n)} processes x {start:.1f} s "
+                f"  sweep({n}) without its start-up ({importing} processes x {start:.1f} s "
                 f"CPU): {cpus[n] - fixed:.1f} s CPU ({(cpus[n] - fixed) / base_cpu - 1:+.1%} over "
                 f"the runs in one process; the start-up is paid once per sweep, not per run)"
             )

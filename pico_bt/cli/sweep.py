@@ -59,6 +59,16 @@ def _terminate_as_interrupt() -> Iterator[None]:
 SWEEP_ONLY = ("maps", "seeds", "profiles", "faults", "workers", "scheduler", "keep")
 
 
+# what a run imports beyond the tree's behaviours (loaded by ``prepare_sweep``): imported once
+# by the coordinator before it forks its local workers, so none of them imports it again
+RUN_MODULES = (
+    "pico_bt.session.run",
+    "pico_bt.sim.simio",
+    "pico_bt.missions.generated",
+    "pico_bt.worlds.generation",
+)
+
+
 def _toolkit() -> Any:
     from pico_bt.sweeps.worker import Toolkit
 
@@ -158,7 +168,11 @@ def _execute(args: argparse.Namespace, spec: Any, keep: str, workers: int) -> in
     toolkit = _toolkit()
     try:
         inputs = prepare_sweep(spec, toolkit, keep, bounds=not args.no_bounds)
-        executor: Any = DaskExecutor(args.scheduler) if args.scheduler else LocalExecutor(workers)
+        executor: Any = (
+            DaskExecutor(args.scheduler)
+            if args.scheduler
+            else LocalExecutor(workers, preload=RUN_MODULES)
+        )
     except InputError as exc:
         return bad_input(exc)
     out = Path(args.out)
@@ -181,8 +195,7 @@ def _execute(args: argparse.Namespace, spec: Any, keep: str, workers: int) -> in
         return bad_input(exc)
     finally:
         progress.close()
-        if args.scheduler:
-            executor.close()
+        executor.close()  # also when the sweep was refused before it ran (local workers too)
     finished = len(outcome.rows)
     ok = finished - outcome.failed
     print(

@@ -4,8 +4,13 @@ Both are long-lived workers: a process imports pico-bt once and runs job after j
 run pays a start-up. ``imap`` yields results as they finish (in any order: the table sorts
 them); ``close`` stops what is still running (Ctrl-C).
 
-* ``LocalExecutor(workers=N)``: a ``multiprocessing`` pool of N spawned processes that ignore
-  SIGINT (the coordinator handles Ctrl-C and terminates them).
+* ``LocalExecutor(workers=N)``: a ``multiprocessing`` pool of N processes that ignore SIGINT
+  (the coordinator handles Ctrl-C and terminates them). On Linux, while the coordinator runs
+  no other thread, they are *forked* from it once it has imported what a run needs
+  (``preload``), so a worker starts in milliseconds instead of importing pico-bt again (about
+  2 s of CPU here, paid per worker per sweep); otherwise (another thread alive, which a fork
+  would copy mid-step, or a platform without a safe fork) they are spawned. The pool starts
+  when the executor is made: make it before starting a display thread.
 * ``DaskExecutor(address)``: a ``distributed.Client`` on a running scheduler
   (``dask scheduler`` + ``dask worker tcp://HOST:8786 --nthreads 1`` per process wanted);
   ``check_versions`` refuses workers whose pico-bt differs from the coordinator's.
@@ -13,8 +18,11 @@ them); ``close`` stops what is still running (Ctrl-C).
 
 from __future__ import annotations
 
+import importlib
 import multiprocessing
 import signal
+import sys
+import threading
 from collections.abc import Callable, Iterable, Iterator
 from typing import Any, Protocol
 
@@ -36,19 +44,32 @@ def _ignore_sigint() -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
-class LocalExecutor:
-    """N worker processes on this machine."""
+def start_method() -> str:
+    """``fork`` where it is safe here (Linux, this process runs one thread), else ``spawn``."""
+    if sys.platform.startswith("linux") and threading.active_count() == 1:
+        return "fork"
+    return "spawn"
 
-    def __init__(self, workers: int) -> None:
+
+class LocalExecutor:
+    """N worker processes on this machine, started at once (see the module's docstring)."""
+
+    def __init__(
+        self, workers: int, preload: Iterable[str] = (), method: str | None = None
+    ) -> None:
         if workers < 1:
             raise ValueError(f"need at least one worker, got {workers}")
         self.workers = workers
-        self._pool: Any = None
+        self.method = method or start_method()
+        if self.method == "fork":
+            for name in preload:  # imported once here, inherited by every worker
+                importlib.import_module(name)
+        ctx = multiprocessing.get_context(self.method)
+        self._pool: Any = ctx.Pool(workers, initializer=_ignore_sigint)
 
     def imap(self, fn: Callable[[Any], Any], items: Iterable[Any]) -> Iterator[Any]:
-        # spawn, not fork: the coordinator may hold threads (the progress display)
-        ctx = multiprocessing.get_context("spawn")
-        self._pool = ctx.Pool(self.workers, initializer=_ignore_sigint)
+        if self._pool is None:
+            raise RuntimeError("this executor was closed")
         try:
             yield from self._pool.imap_unordered(fn, items, chunksize=1)
             self._pool.close()

@@ -1,0 +1,68 @@
+"""Local workers forked from the coordinator (when safe) run the same sweep as spawned ones."""
+
+from __future__ import annotations
+
+import sys
+import threading
+from pathlib import Path
+
+import pytest
+
+from pico_bt.cli.sweep import RUN_MODULES, _toolkit
+from pico_bt.sweeps.engine import prepare_sweep, run_sweep
+from pico_bt.sweeps.executors import LocalExecutor, start_method
+from pico_bt.sweeps.spec import SweepSpec, parse_fault_sets, parse_maps, parse_seeds
+from pico_bt.sweeps.table import read_table
+from tests.pico_bt.sweeps.conftest import BLIND, MAPS, TREE
+from tests.pico_bt.sweeps.test_sweep_runs import same_table
+
+linux_only = pytest.mark.skipif(
+    not sys.platform.startswith("linux"), reason="fork is used on Linux"
+)
+
+
+def _modules_loaded(names: tuple[str, ...]) -> list[bool]:
+    return [name in sys.modules for name in names]
+
+
+@linux_only
+def test_a_second_thread_makes_the_workers_spawned() -> None:
+    """Forking copies a thread's locks mid-step: with any other thread alive, spawn."""
+    stop = threading.Event()
+    thread = threading.Thread(target=stop.wait, daemon=True)
+    thread.start()
+    try:
+        assert start_method() == "spawn"
+    finally:
+        stop.set()
+        thread.join()
+
+
+@linux_only
+def test_forked_workers_have_what_the_coordinator_preloaded() -> None:
+    forked = LocalExecutor(1, preload=RUN_MODULES, method="fork")
+    spawned = LocalExecutor(1, preload=RUN_MODULES, method="spawn")
+    try:
+        assert list(forked.imap(_modules_loaded, [RUN_MODULES])) == [[True] * len(RUN_MODULES)]
+        assert list(spawned.imap(_modules_loaded, [RUN_MODULES])) == [[False] * len(RUN_MODULES)]
+    finally:
+        forked.close()
+        spawned.close()
+    with pytest.raises(RuntimeError, match="closed"):
+        list(forked.imap(_modules_loaded, [RUN_MODULES]))
+
+
+@linux_only
+def test_forked_and_spawned_workers_write_the_same_table(swept: Path, tmp_path: Path) -> None:
+    toolkit = _toolkit()
+    styles = {m.name: m.map_styles for m in toolkit.missions() if m.map_styles}
+    spec = SweepSpec(
+        TREE,
+        parse_maps(MAPS, styles),
+        parse_seeds("0-1"),
+        ("realistic",),
+        parse_fault_sets(["none", BLIND]),
+    )
+    inputs = prepare_sweep(spec, toolkit, "failures", bounds=False)
+    run_sweep(spec, inputs, LocalExecutor(2, preload=RUN_MODULES, method="fork"), tmp_path / "f")
+    same_table(read_table(tmp_path / "f"), read_table(swept))
