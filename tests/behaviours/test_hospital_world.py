@@ -301,8 +301,9 @@ def scripted_registry(**overrides: type) -> Registry:
         ),
         "FollowRoute": _stub("FollowRoute", fields=("stop", "reach_m", "reach_yaw_rad")),
         "PassThroughDoor": _stub(
-            "PassThroughDoor", _pass_door, ("door", "stop", "after_m", "max_speed")
+            "PassThroughDoor", _pass_door, ("door", "stop", "after_m", "max_speed", "backward")
         ),
+        "TurnToView": _stub("TurnToView", fields=("min_sightings",)),
         "MeasureRoom": _stub("MeasureRoom"),
         "AverageFeatures": _stub("AverageFeatures", fields=("scans", "append")),
         "TurnInPlace": _stub("TurnInPlace", fields=("angle_deg",)),
