@@ -80,6 +80,20 @@ class ExitEstimate:
     verdict: DepthVerdict = DepthVerdict.UNKNOWN
     shallow: int = 0
     open: int = 0
+    weight: float = 0.0  # the sightings' summed weights (sighting_weight); 0: unweighted
+
+
+# m: a sighting's weight is 1 / max(range, this)^2: its error grows with its range (the jambs'
+# ends resolved to a beam step and the range noise, both times the range, and the odometry's
+# drift since it was taken, which the near sightings taken last carry least), so the
+# estimate is an inverse-variance mean dominated by what was seen nearest; nearer than this
+# the gap fills the view and its jambs are seen at the field's edges, no better.
+SIGHTING_RANGE_FLOOR = 0.5
+
+
+def sighting_weight(centre: FloatArray) -> float:
+    """The weight of a sighting whose centre lies at ``centre`` (robot frame, m)."""
+    return 1.0 / max(float(np.hypot(*centre)), SIGHTING_RANGE_FLOOR) ** 2
 
 
 @dataclass(frozen=True)
@@ -127,7 +141,9 @@ def exit_in_odom(ex: Exit, odom: OdometryData, now: float) -> ExitEstimate:
     pose = odom_pose(odom)
     first, second, centre = to_parent(pose, np.vstack([ex.first, ex.second, ex.centre]))
     normal = to_parent((0.0, 0.0, odom.a), ex.normal)
-    return ExitEstimate(first, second, centre, normal, ex.width, now)
+    return ExitEstimate(
+        first, second, centre, normal, ex.width, now, weight=sighting_weight(ex.centre)
+    )
 
 
 def visible_exits(points: ScanPoints, params: ExitParams) -> list[Exit]:
@@ -333,6 +349,40 @@ FACE_ON = math.radians(40.0)
 SHALLOW_SIGHTINGS = 2
 
 
+def merge_sighting(
+    current: ExitEstimate, seen: ExitEstimate, s: Sighting, now: float
+) -> ExitEstimate:
+    """``current`` with one more sighting ``s`` of it (``seen``: the sighting in the odometry
+    frame): a running mean weighted by range (``sighting_weight``), so the near sightings,
+    taken last, dominate (course seed 1392: 49 sightings from 6-4 m, off by the odometry's
+    drift since and a notch at a jamb, held the estimate 0.25 m beside a 0.7 m exit, and the
+    gap was judged no exit from in front of its jamb); the depth seen, the verdict (once DEEP
+    it stays so) and the face-on shallow / open counts go on."""
+    k = current.sightings
+    mine = sighting_weight(s.exit.centre)
+    before = current.weight if current.weight > 0.0 else k * mine
+    w = mine / (before + mine)
+    normal = (1 - w) * current.normal + w * seen.normal
+    normal /= np.linalg.norm(normal)
+    deep = current.verdict is DepthVerdict.DEEP or s.verdict is DepthVerdict.DEEP
+    face_on = s.exit.incidence <= FACE_ON
+    shallow = face_on and s.verdict is DepthVerdict.SHALLOW and not deep
+    return ExitEstimate(
+        (1 - w) * current.first + w * seen.first,
+        (1 - w) * current.second + w * seen.second,
+        (1 - w) * current.centre + w * seen.centre,
+        normal,
+        (1 - w) * current.width + w * seen.width,
+        now,
+        k + 1,
+        max(current.depth, s.depth),
+        DepthVerdict.DEEP if deep else current.verdict,
+        current.shallow + int(shallow),
+        current.open + int(face_on and not shallow),
+        before + mine,
+    )
+
+
 class DriveToExit(RememberingMove):
     """Drive to ``offset_m`` before the exit's centre, facing out, re-detecting on the way;
     nearer the mouth when a cabinet or block seen near it leaves the disc no room there
@@ -391,27 +441,7 @@ class DriveToExit(RememberingMove):
             seen = exit_in_odom(s.exit, odom, self.now)
             near = float(np.linalg.norm(seen.centre - current.centre)) <= self.params.match_m
             if near and abs(seen.width - current.width) <= SAME_WIDTH_M:
-                # running mean over the sightings: later ones are closer and count the same
-                k = current.sightings
-                w = 1.0 / (k + 1)
-                normal = (1 - w) * current.normal + w * seen.normal
-                normal /= np.linalg.norm(normal)
-                deep = current.verdict is DepthVerdict.DEEP or s.verdict is DepthVerdict.DEEP
-                face_on = s.exit.incidence <= FACE_ON
-                shallow = face_on and s.verdict is DepthVerdict.SHALLOW and not deep
-                return ExitEstimate(
-                    (1 - w) * current.first + w * seen.first,
-                    (1 - w) * current.second + w * seen.second,
-                    (1 - w) * current.centre + w * seen.centre,
-                    normal,
-                    (1 - w) * current.width + w * seen.width,
-                    self.now,
-                    k + 1,
-                    max(current.depth, s.depth),
-                    DepthVerdict.DEEP if deep else current.verdict,
-                    current.shallow + int(shallow),
-                    current.open + int(face_on and not shallow),
-                )
+                return merge_sighting(current, seen, s, self.now)
         return current
 
     def initialise(self) -> None:

@@ -573,3 +573,43 @@ def test_a_gap_seen_open_face_on_more_often_than_shallow_is_not_refused_yet() ->
     assert ticks[-1].feedback.startswith("not an exit: seen face on")
     est: ExitEstimate = board.get(EXIT_KEY)
     assert (est.shallow, est.open) == (4, 3)
+
+
+def _sighting_at(x: float, y: float, width: float = 0.7) -> tuple[Any, Any]:
+    """An exit seen with its centre at (x, y) in the robot frame (facing +x at the origin),
+    normal +x: the sighting and its estimate in the odometry frame (odometry at the origin)."""
+    from pico_bt.behaviours.escape import Sighting, exit_in_odom
+    from pico_bt.core.io import OdometryData
+    from pico_bt.perception.exits import Exit, ScanDirection
+
+    c = np.array([x, y])
+    half = np.array([0.0, width / 2])
+    ex = Exit(
+        c + half, c - half, c, width, np.array([1.0, 0.0]), 0.0,
+        ScanDirection.RIGHT_TO_LEFT, (0, 1), 0.0, 0.0, 20, 20, 0,
+    )  # fmt: skip
+    s = Sighting(ex, 5.0, DepthVerdict.DEEP)
+    return s, exit_in_odom(ex, OdometryData(0.0, 0.0, 0.0, 0.0), 0.0)
+
+
+def test_near_sightings_outweigh_many_far_ones() -> None:
+    """Course seed 1392: 49 sightings from 4-6 m held the estimate 0.25 m beside the exit the
+    near ones saw; with every sighting counting the same, 5 near ones moved it 2.5 cm and the
+    gap was judged no exit from in front of its jamb. Weighted by range, they move it most of
+    the way; the order of equally far sightings does not matter."""
+    from pico_bt.behaviours.escape import merge_sighting
+
+    far, est = _sighting_at(6.0, 0.25)
+    for k in range(48):
+        s, seen = _sighting_at(6.0 - k * 0.04, 0.25)
+        est = merge_sighting(est, seen, s, 0.1 * k)
+    assert est.sightings == 49 and abs(est.centre[1] - 0.25) < 1e-9
+    for k in range(5):
+        s, seen = _sighting_at(0.6, 0.0)
+        est = merge_sighting(est, seen, s, 5.0 + 0.1 * k)
+    assert est.sightings == 54 and est.verdict is DepthVerdict.DEEP
+    assert abs(est.centre[1]) < 0.05  # within 5 cm of the near sightings (equal weights: 0.23 m)
+    a, b = _sighting_at(2.0, 0.1), _sighting_at(2.0, -0.1)
+    one = merge_sighting(merge_sighting(est, a[1], a[0], 6.0), b[1], b[0], 6.1)
+    two = merge_sighting(merge_sighting(est, b[1], b[0], 6.0), a[1], a[0], 6.1)
+    assert np.allclose(one.centre, two.centre) and one.weight == pytest.approx(two.weight)
