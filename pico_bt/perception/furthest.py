@@ -46,9 +46,16 @@ def _windows(points: ScanPoints, params: FurthestPointParams) -> tuple[np.ndarra
     n = len(points)
     idx = points.index
     consecutive = (idx[k - 1 :] - idx[: n - k + 1]) == k - 1  # no invalid beam inside
-    win = np.lib.stride_tricks.sliding_window_view(points.ranges, k)
-    lo = win.min(axis=1)
-    ok = consecutive & ((win.max(axis=1) - lo) <= params.range_tolerance)
+    # the shortest and longest range of each window, as the window's shifted slices' running
+    # minimum and maximum (exact operations: the same numbers as reducing each window, in
+    # k - 1 whole-array calls instead of a reduction over strided windows)
+    r = points.ranges
+    m = n - k + 1
+    lo, hi = r[:m].copy(), r[:m].copy()
+    for s in range(1, k):
+        np.minimum(lo, r[s : s + m], out=lo)
+        np.maximum(hi, r[s : s + m], out=hi)
+    ok = consecutive & ((hi - lo) <= params.range_tolerance)
     return ok, lo
 
 

@@ -104,3 +104,32 @@ def test_furthest_points_gives_each_sector_its_furthest_farthest_first() -> None
     best = furthest_point(pts)
     assert best is not None and found[0].index == best.index
     assert furthest_points(ScanPoints.empty(PICO_BEAMS)) == []
+
+
+def _windows_by_reduction(
+    points: ScanPoints, params: FurthestPointParams
+) -> tuple[FloatArray, FloatArray]:
+    """The windows' test as first written: each window of ``min_beams`` ranges reduced."""
+    k, n, idx = params.min_beams, len(points), points.index
+    consecutive = (idx[k - 1 :] - idx[: n - k + 1]) == k - 1
+    win = np.lib.stride_tricks.sliding_window_view(points.ranges, k)
+    lo = win.min(axis=1)
+    return consecutive & ((win.max(axis=1) - lo) <= params.range_tolerance), lo
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_the_windows_are_the_very_numbers_each_windows_reduction_gives(seed: int) -> None:
+    """``_windows`` runs the minimum and maximum over shifted slices (speed, issue 11): the
+    same bits as reducing each window, on scans with lost beams, equal ranges, rounding."""
+    from pico_bt.perception.furthest import _windows
+
+    rng = np.random.default_rng(seed)
+    ranges = np.round(rng.uniform(0.2, 9.0, PICO_BEAMS), 3 if seed % 2 else 12)
+    ranges[rng.random(PICO_BEAMS) < 0.1] = 0.0  # invalid
+    ranges[100:140] = ranges[100]  # a run of equal ranges
+    for params in (FurthestPointParams(), FurthestPointParams(min_beams=3, range_tolerance=0.5)):
+        points = _ranges_scan(ranges)
+        got, want = _windows(points, params), _windows_by_reduction(points, params)
+        for a, b in zip(got, want, strict=True):
+            assert a.dtype == b.dtype and a.shape == b.shape and a.tobytes() == b.tobytes()
+    assert furthest_point(_ranges_scan(ranges)) is not None
