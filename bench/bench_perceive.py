@@ -8,8 +8,10 @@ rosbag2 MCAP recording with ``rosbags``;
 then, best of ``--rounds`` (the machine is shared): reading it (``open_recording``), the
 perception pipeline alone on every scan (points, lines, corners, doors both ways, furthest
 point), the same with localisation, and the whole command (``perceive_recording``: JSON lines,
-picture, summary). Each is printed as scans/s and its ratio to the target. The same for the
-CARMEN logs of ``../shared`` when present (180 and 360 beams).
+picture, summary). Each is printed as scans/s and its ratio to the target (wall clock, what
+the target is about), and as scans/s of the process's CPU time (``time.process_time``: on a
+machine shared with other work, the steadier figure). The same for the CARMEN logs of
+``../shared`` when present (180 and 360 beams).
 """
 
 from __future__ import annotations
@@ -53,13 +55,15 @@ def hospital_drive(seconds: float) -> Drive:
     return d
 
 
-def best(fn: Callable[[], object], rounds: int) -> float:
-    out = math.inf
+def best(fn: Callable[[], object], rounds: int) -> tuple[float, float]:
+    """The shortest wall time and the shortest CPU time of ``rounds`` calls, s."""
+    wall = cpu = math.inf
     for _ in range(rounds):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         fn()
-        out = min(out, time.perf_counter() - t0)
-    return out
+        wall = min(wall, time.perf_counter() - t0)
+        cpu = min(cpu, time.process_time() - c0)
+    return wall, cpu
 
 
 def report(name: str, rec: Recording, rounds: int, out: Path) -> None:
@@ -72,9 +76,11 @@ def report(name: str, rec: Recording, rounds: int, out: Path) -> None:
     ]
     print(f"{name}: {n} scans of {beams} beams")
     for label, fn in rows:
-        rate = n / best(fn, rounds)
+        wall, cpu = best(fn, rounds)
+        rate = n / wall
         print(
             f"  {label:32s} {rate:7.0f} scans/s  ({rate / TARGET:.2f}x the {TARGET:.0f}/s target)"
+            f"  CPU {n / cpu:5.0f} scans/s"
         )
 
 
@@ -85,7 +91,7 @@ def main() -> None:
     args = ap.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         bag = write_bag(hospital_drive(args.seconds), Path(tmp) / "hokuyo_mcap", "mcap")
-        read = best(lambda: open_recording(bag), args.rounds)
+        read, _ = best(lambda: open_recording(bag), args.rounds)
         rec = open_recording(bag)
         print(f"reading the MCAP recording: {len(rec) / read:.0f} scans/s")
         report("hokuyo drive through maps/hospital.yaml", rec, args.rounds, Path(tmp) / "out")
