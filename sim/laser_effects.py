@@ -24,6 +24,7 @@ Readings at range_max (a Hokuyo's "no return") are the sensor's job (``sensors``
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -63,13 +64,44 @@ def grazing_loss(true: FloatArray, increment: float, p: SimProfile) -> FloatArra
     return np.asarray(p.laser_grazing_loss_max * frac)
 
 
+@dataclass(frozen=True, eq=False)
+class EffectDraws:
+    """The random values one scan's effects use, drawn before anything is computed (the
+    same values in the same order whatever the scene: ``draw_effects``)."""
+
+    mixed_draw: FloatArray | None = None  # (n,) uniform [0, 1): whether a beam mixes
+    mixed_frac: FloatArray | None = None  # (n,) where between the two surfaces it reads
+    grazing: FloatArray | None = None  # (n,) uniform [0, 1) against the loss probability
+    self_return: FloatArray | None = None  # (n,) m, the body's reading
+
+
+def draw_effects(n: int, p: SimProfile, rng: np.random.Generator) -> EffectDraws:
+    """The draws of ``apply_effects`` for ``n`` beams, in its order."""
+    mixed_draw = mixed_frac = grazing = self_return = None
+    if p.laser_mixed_prob > 0.0:
+        mixed_draw = rng.random(n)
+        mixed_frac = rng.random(n)
+    if p.laser_grazing_loss_max > 0.0:
+        grazing = rng.random(n)
+    if math.isfinite(p.laser_self_return_from_rad):
+        self_return = rng.uniform(p.laser_self_return_min_m, p.laser_self_return_max_m, n)
+    return EffectDraws(mixed_draw, mixed_frac, grazing, self_return)
+
+
 def apply_effects(
     true: FloatArray, angles: FloatArray, p: SimProfile, rng: np.random.Generator
 ) -> FloatArray:
     """The ranges a real laser reports for ``true`` (``inf`` = no return), before noise."""
+    return apply_drawn_effects(true, angles, p, draw_effects(len(true), p, rng))
+
+
+def apply_drawn_effects(
+    true: FloatArray, angles: FloatArray, p: SimProfile, draws: EffectDraws
+) -> FloatArray:
+    """``apply_effects`` with its random values drawn already (``draw_effects``)."""
     r = np.array(true, dtype=float)
     n = len(r)
-    if p.laser_mixed_prob > 0.0:
+    if draws.mixed_draw is not None and draws.mixed_frac is not None:
         with np.errstate(invalid="ignore"):
             jump = np.abs(np.diff(r)) > p.laser_mixed_jump_m  # nan (inf - inf) is no jump
         jump &= np.isfinite(r[:-1]) & np.isfinite(r[1:])
@@ -82,16 +114,13 @@ def apply_effects(
             free = np.isnan(lo[sl]) & side
             lo[sl] = np.where(free, near, lo[sl])
             hi[sl] = np.where(free, far, hi[sl])
-        draw = rng.random(n)
-        frac = rng.random(n)
-        mixed = ~np.isnan(lo) & (draw < p.laser_mixed_prob)
-        r = np.where(mixed, lo + frac * (np.nan_to_num(hi) - np.nan_to_num(lo)), r)
-    if p.laser_grazing_loss_max > 0.0:
+        mixed = ~np.isnan(lo) & (draws.mixed_draw < p.laser_mixed_prob)
+        r = np.where(mixed, lo + draws.mixed_frac * (np.nan_to_num(hi) - np.nan_to_num(lo)), r)
+    if draws.grazing is not None:
         increment = p.laser_angle_increment_rad
-        lost = rng.random(n) < grazing_loss(true, increment, p)
+        lost = draws.grazing < grazing_loss(true, increment, p)
         r[lost] = np.inf
-    if math.isfinite(p.laser_self_return_from_rad):
+    if draws.self_return is not None:
         body = np.abs(np.asarray(angles)) >= p.laser_self_return_from_rad
-        own = rng.uniform(p.laser_self_return_min_m, p.laser_self_return_max_m, n)
-        r = np.where(body, own, r)
+        r = np.where(body, draws.self_return, r)
     return r

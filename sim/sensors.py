@@ -8,6 +8,7 @@ number of draws every scan, whatever the scene), so a seed repeats a run bit for
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -22,7 +23,7 @@ from pico_bt.core.io import (
 )
 
 from .laser import RayCaster
-from .laser_effects import apply_effects
+from .laser_effects import EffectDraws, apply_drawn_effects, draw_effects
 from .profiles import SimProfile
 from .world import DriveLoad
 
@@ -69,26 +70,46 @@ class LaserSensor:
     def measure(
         self, x: float, y: float, yaw: float, t: float, rng: np.random.Generator
     ) -> LaserData:
+        """The scan from pose (x, y, yaw) at time ``t``, its randomness drawn from ``rng``."""
+        return self.compute(x, y, yaw, t, self.draw(rng))
+
+    def draw(self, rng: np.random.Generator) -> LaserDraws:
+        """Every random value one scan uses, in the order ``measure`` has always drawn them:
+        the effects', the noise, the spurious returns', the dropouts'. The counts depend on
+        the profile only, so a scan can be drawn when it is due and cast when it is read
+        (``SimIO``: a 36 Hz laser's scans between two ticks of a 10 Hz tree are never read)."""
         p = self.profile
-        true = self.true_ranges(x, y, yaw)
-        if p.has_laser_effects:
-            true = apply_effects(true, self.angles, p, rng)
-        hit = np.isfinite(true)
-        n = len(true)
+        n = len(self.angles)
+        effects = draw_effects(n, p, rng) if p.has_laser_effects else None
         if p.laser_noise_kind == "uniform":
             noise = rng.uniform(-p.laser_noise_m, p.laser_noise_m, n)
         elif p.laser_noise_kind == "gaussian":
             noise = rng.normal(0.0, p.laser_noise_m, n)
         else:
             noise = np.zeros(n)
-        ranges = np.where(hit, true + noise, p.laser_no_return_m)
+        spurious = short = dropout = None
         if p.laser_spurious_prob > 0.0:
-            spurious = rng.random(n) < p.laser_spurious_prob
+            spurious = rng.random(n)
             short = rng.uniform(p.laser_spurious_min_m, p.laser_spurious_max_m, n)
+        if p.laser_dropout_prob > 0.0:
+            dropout = rng.random(n)
+        return LaserDraws(effects, noise, spurious, short, dropout)
+
+    def compute(self, x: float, y: float, yaw: float, t: float, draws: LaserDraws) -> LaserData:
+        """The scan from pose (x, y, yaw) at time ``t`` with its random values ``draws``."""
+        p = self.profile
+        true = self.true_ranges(x, y, yaw)
+        if draws.effects is not None:
+            true = apply_drawn_effects(true, self.angles, p, draws.effects)
+        hit = np.isfinite(true)
+        ranges = np.where(hit, true + draws.noise, p.laser_no_return_m)
+        if draws.spurious is not None and draws.short is not None:
+            spurious = draws.spurious < p.laser_spurious_prob
+            short = draws.short
             spurious &= short < np.where(hit, true, np.inf)
             ranges = np.where(spurious, short, ranges)
-        if p.laser_dropout_prob > 0.0:
-            ranges[rng.random(n) < p.laser_dropout_prob] = DROPOUT_READING
+        if draws.dropout is not None:
+            ranges[draws.dropout < p.laser_dropout_prob] = DROPOUT_READING
         # A laser reports whole millimetres (as PICO's Hokuyo does); this also lets a run log
         # store scans exactly as integers, so an input replay sees bit-identical ranges.
         ranges = np.round(ranges / RANGE_RESOLUTION_M) / MM_PER_M
@@ -101,6 +122,17 @@ class LaserSensor:
             ranges=ranges,
             timestamp=t,
         )
+
+
+@dataclass(frozen=True, eq=False)
+class LaserDraws:
+    """One scan's random values (``LaserSensor.draw``), ``None`` where the profile draws none."""
+
+    effects: EffectDraws | None
+    noise: FloatArray  # (n,) m
+    spurious: FloatArray | None  # (n,) uniform [0, 1): whether a beam returns short
+    short: FloatArray | None  # (n,) m, the short return's range
+    dropout: FloatArray | None  # (n,) uniform [0, 1): whether a beam drops out
 
 
 class OdometrySensor:

@@ -26,7 +26,7 @@ from pico_bt.worlds.maps import WorldMap
 
 from .faults import SimFaults
 from .profiles import DEFAULT_PROFILE, SimProfile, get_profile
-from .sensors import EffortSensor, LaserSensor, OdometrySensor
+from .sensors import EffortSensor, LaserDraws, LaserSensor, OdometrySensor
 from .truth import GroundTruth
 from .world import SimWorld
 
@@ -79,6 +79,9 @@ class SimIO:
         self._requested_time = 0.0
         self._ok = True
         self._new_laser: LaserData | None = None
+        # a scan that is due but not cast yet: pose, time and its random values, drawn when it
+        # was due (``LaserSensor.draw``); cast when read, or before the geometry changes
+        self._pending_laser: tuple[float, float, float, float, LaserDraws] | None = None
         self._new_odom: OdometryData | None = None
         self._new_effort: ControlEffort | None = None
         self._geometry_version = self.world.geometry_version
@@ -87,6 +90,7 @@ class SimIO:
 
     # -- RobotIO ----------------------------------------------------------------------------
     def read_laser_data(self) -> LaserData | None:
+        self._cast_pending()
         msg, self._new_laser = self._new_laser, None
         return msg
 
@@ -119,6 +123,7 @@ class SimIO:
         if self.echo:
             print(f"[PICO {self.now():7.2f} s] {text}")
         if text == PARKED_PHRASE and self.world.reveal_hidden_objects():
+            self._cast_pending()  # a scan due before the objects appeared does not see them
             obs = self.world.obstacles
             self._laser.set_geometry(obs.laser_segments(), obs.circles)
 
@@ -169,6 +174,13 @@ class SimIO:
         return self._laser.true_ranges(*self.world.pose)
 
     # -- internals ------------------------------------------------------------------------------
+    def _cast_pending(self) -> None:
+        """Cast the scan that is due and not read yet, from the pose and time it was due."""
+        if self._pending_laser is not None:
+            x, y, yaw, t, draws = self._pending_laser
+            self._pending_laser = None
+            self._new_laser = self._laser.compute(x, y, yaw, t, draws)
+
     def _step(self) -> None:
         w = self.world
         f = self.faults
@@ -189,6 +201,7 @@ class SimIO:
                 self._odom.update(x, y, yaw)
             f.after_step(self.now(), (vx, vy, va))
         if w.geometry_version != self._geometry_version:
+            self._cast_pending()  # a scan due before the change sees the geometry before it
             self._geometry_version = w.geometry_version
             self._laser.set_geometry(w.obstacles.laser_segments(), w.obstacles.circles)
         v = w.robot.velocity
@@ -210,14 +223,21 @@ class SimIO:
 
     def _publish(self, *, laser: bool, odom: bool, effort: bool) -> None:
         t = self.now()
-        scan = None
-        if laser:
-            x, y, yaw = self.world.pose
-            scan = self._laser.measure(x, y, yaw, t, self.rng)
-        if self.faults is not None:
-            scan = self.faults.laser(scan, t)
-        if scan is not None:
-            self._new_laser = scan
+        if self.faults is None:
+            if laser:
+                # drawn now (the run's random stream as ever), cast only if it is read before
+                # the next scan replaces it: the same scan, bit for bit, as casting it now
+                x, y, yaw = self.world.pose
+                self._pending_laser = (x, y, yaw, t, self._laser.draw(self.rng))
+                self._new_laser = None
+        else:
+            scan = None
+            if laser:
+                x, y, yaw = self.world.pose
+                scan = self._laser.measure(x, y, yaw, t, self.rng)
+            scan = self.faults.laser(scan, t)  # faults see every scan, as it is due
+            if scan is not None:
+                self._new_laser = scan
         if odom:
             self._new_odom = self._odom.message(t)
         if effort:
