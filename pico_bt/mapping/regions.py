@@ -56,7 +56,11 @@ EDGE_CELLS = 3  # half-cells: an unseen jamb edge is this thin
 SIDE_PROBE = 0.15  # m off the line where a wall that goes on along it leaves free floor
 COLLINEAR_RUN = 0.1  # m on into a wall hit that goes on along the line (a jamb: 0.3 m)
 CORNER_SKIP = 0.12  # m past a wall's end: occupied there means a corner, not an opening
-MIN_CUT = 0.45  # m: narrower openings are not doorways (no door is under 0.5 m)
+# m: narrower free runs are not doorways. No door is under 0.5 m, but the grid measures one
+# short: a 5 cm cell of wall can reach up to a cell into the opening on each side, and the
+# run is stepped in half cells (the bundled small map's 0.5 m door measured 0.40 and
+# 0.425 m from its two jambs, and was not cut at 0.45: room C merged with B, unsearched)
+MIN_CUT = 0.5 - 2 * 0.05 - 0.05 / 2
 CUT_RANGE = 2.7  # m: wider than a bay's open side (2.5 m) is open floor, not an opening
 HALLWAY_MAX_WIDTH = 1.62  # m: a hallway is at most 1.5 m wide (the EMC 2019 one 1.6 m) ...
 HALLWAY_MIN_WIDTH = 0.9  # m ... and more than a sliver (the strip beside a cabinet, a door)
