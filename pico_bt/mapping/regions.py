@@ -46,7 +46,7 @@ import numpy as np
 from scipy import ndimage
 
 from pico_bt.core.io import FloatArray
-from pico_bt.mapping.occupancy import FREE, OCCUPIED, GridFrame, Window
+from pico_bt.mapping.occupancy import FREE, OCCUPIED, UNKNOWN, GridFrame, Window
 
 AXIS_TOLERANCE = math.radians(6.0)  # a wall line this close to an axis cuts
 MIN_CUT_WALL = 0.4  # m: shorter wall lines do not cut (jamb faces, clutter)
@@ -193,10 +193,15 @@ def find_cuts(state: np.ndarray, frame: GridFrame, walls: FloatArray, axis: floa
                     hit = t
                     break
                 if on[k] != FREE:
-                    # unknown: the unseen edge of the far jamb, if the wall is right behind
+                    # unknown: the unseen edge of the far jamb, if the wall is right behind;
+                    # a speck with free floor right behind (a jamb's corner cell, grazed by
+                    # as many rays as hit it) is passed over
                     ahead = on[k + 1 : k + 1 + EDGE_CELLS]
                     if (ahead == OCCUPIED).any():
                         hit = t
+                        break
+                    if _speck(on, k):
+                        continue
                     break
             # the wall ahead crosses the line (a bay's far side, an arm's end wall): an
             # opening only off a wall as long as a hallway's side; a short line (clutter,
@@ -211,6 +216,14 @@ def find_cuts(state: np.ndarray, frame: GridFrame, walls: FloatArray, axis: floa
                 q = p + hit * out
                 cuts.append(Cut((float(a[0]), float(a[1])), (float(q[0]), float(q[1]))))
     return _cut_back_at_crossings(cuts)
+
+
+def _speck(on: np.ndarray, k: int) -> bool:
+    """Whether the unknown samples from ``k`` on along a traced line are a speck: fewer than
+    ``EDGE_CELLS`` of them, free floor right after."""
+    run = on[k : k + EDGE_CELLS]
+    known = np.flatnonzero(run != UNKNOWN)
+    return len(known) > 0 and bool(run[known[0]] == FREE)
 
 
 def _cut_back_at_crossings(cuts: list[Cut]) -> list[Cut]:

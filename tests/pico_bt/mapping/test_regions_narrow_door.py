@@ -1,4 +1,5 @@
-"""The narrowest door the rules allow (0.5 m) cuts two rooms apart on the grid.
+"""Doors the grid draws imperfectly are still cut: the narrowest the rules allow (0.5 m), one
+with an unseen cell at its jamb.
 
 The grid measures a door short: a scan's endpoints on a jamb's face fill the cell they fall
 in, which can reach up to a cell (5 cm) into the opening on each side. Drawn here as the
@@ -7,10 +8,15 @@ jambs' walls running one cell on into the door, the fitted lines ending at the t
 
 from __future__ import annotations
 
+import numpy as np
+
+from pico_bt.mapping.occupancy import UNKNOWN, known_window
+from pico_bt.mapping.regions import segment
 from tests.pico_bt.mapping.test_regions import (
     HALL,
     HALL_ENDS,
     box_walls,
+    grid_states,
     region_at,
     rooms,
     segmented,
@@ -35,3 +41,20 @@ def test_a_half_metre_door_between_two_rooms_the_grid_measures_short_is_cut() ->
     assert pairs == sorted([tuple(sorted((0, b))), tuple(sorted((b, c)))])
     depth = {r.id: r.depth for r in seg.regions}
     assert (depth[b], depth[c]) == (1, 2)
+
+
+def test_a_door_with_an_unseen_cell_at_its_jamb_is_cut() -> None:
+    # D south of the hallway (x 1..4, door x 1.9..2.9): the jamb's cells end a cell short of
+    # its face, the cell at its corner, grazed by as many rays as hit it, stays unknown, and
+    # the wall's line ends between them (bundled large map, seed 4: the trace from the line's
+    # end stopped at that cell, D merged into the hallway, 5 of 6 rooms)
+    walls = [(-0.5, 0.7, 10.0, 0.7), (2.9, -0.7, 10.0, -0.7)]
+    walls += HALL_ENDS + box_walls(1.0, -3.7, 4.0, -0.7, skip="N")
+    lines = [*walls, (-0.5, -0.7, 1.85, -0.7)]
+    st, frame = grid_states([HALL, (1.0, -3.7, 4.0, -0.7)], [*walls, (-0.5, -0.7, 1.8, -0.7)])
+    r, c = frame.cells(np.array([[1.9, -0.7]]))
+    st[r, c] = UNKNOWN
+    seg = segment(st, frame, known_window(st, 2), np.asarray(lines), 0.0, np.zeros(2))
+    room = region_at(seg, 2.5, -2.0)
+    assert room is not None and room != 0 and rooms(seg) == [room], seg.regions
+    assert len(seg.doorways) == 1
