@@ -526,8 +526,6 @@ class FollowPath(FollowRoute):
             r, c = self.plan.cells[:, 0], self.plan.cells[:, 1]
             still = frontier_cells_at(st, r, c)
             if still <= (1.0 - SEEN_SHARE) * len(r):
-                self.halt()
-                self.feedback_message = "the frontier has been seen"
                 return Status.SUCCESS
         rest = route_ahead(
             np.array([pose.x, pose.y]),
@@ -550,6 +548,13 @@ class FollowPath(FollowRoute):
         if self.now - self.checked >= CHECK_EVERY_S:
             self.checked = self.now
             status = self._check()
+            if status == Status.SUCCESS:
+                # the frontier is seen: drive on along the route this tick, not stop, so the
+                # next frontier's route starts from PICO's speed (stopping at each one and
+                # accelerating again cost ~0.35 s a frontier, one every 1-2 s of exploring)
+                super().update()
+                self.feedback_message = "the frontier has been seen"
+                return Status.SUCCESS
             if status is not None:
                 return status
         status = self._progress()

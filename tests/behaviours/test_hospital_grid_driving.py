@@ -18,6 +18,7 @@ from pico_bt.behaviours.frontiers import (
     PASSAGE_HALF_WIDTH,
     PASSAGE_NEAR,
     FollowPath,
+    FrontierPlan,
     OccupancyMap,
 )
 from pico_bt.behaviours.motion import PASSAGE_CLEARANCE
@@ -247,3 +248,22 @@ def test_planned_again_from_inside_a_tight_door_it_does_not_turn_back() -> None:
     wps = waypoints(field, goal)
     along = (wps - start) @ world(turn, 1.0, 0.0)
     assert along.min() > -0.05, along  # nothing back toward the room it leaves
+
+
+def test_follow_path_drives_on_when_its_frontier_is_seen() -> None:
+    """Seeing the frontier it drives to, FollowPath succeeds with the route's command, not a
+    stop: the next frontier's route then starts from PICO's speed (stopping at each frontier
+    and accelerating again cost ~0.35 s a frontier, one every 1-2 s of exploring)."""
+    board, _ = follow_board(0.0, (0.8, 0.0))
+    far = world(0.0, 5.0, 0.0)
+    board.set(keys.ROUTE, Route(((float(far[0]), float(far[1])),), None, "to the frontier"))
+    grid = board.get(keys.OCCUPANCY)
+    r, c = grid.frame.cells(np.array([[1.5, 0.5], [1.5, 0.55]]))  # free all round: seen
+    plan = FrontierPlan(0.0, ((5.0, 0.0),), (1.5, 0.5), np.column_stack([r, c]), 1, 4.2, None)
+    board.set(keys.FRONTIER_PLAN, plan)
+    follow = FollowPath("follow", FollowPath.Params(until_seen=True, stop=False))
+    ticks = tick_n(follow, board, 30, move=True)
+    assert ticks[-1].status == Status.SUCCESS, ticks[-1].feedback
+    assert ticks[-1].feedback == "the frontier has been seen"
+    assert ticks[-2].command.vx > 0.1
+    assert ticks[-1].command.vx >= ticks[-2].command.vx - 1e-9  # no brake, no stop
