@@ -209,7 +209,9 @@ def find_cuts(state: np.ndarray, frame: GridFrame, walls: FloatArray, axis: floa
             across = hit is not None and not _collinear_hit(
                 state, frame, p + (hit + res) * out, n, out
             )
-            if across and length < LONG_WALL:
+            # (a line is fitted to its occupied cells: up to a cell short at each end; the
+            # bundled chain map's 2 m wall beside a door by a corner measured 1.98 m)
+            if across and length < LONG_WALL - 2 * res:
                 hit = None
             if opened is not None and hit is not None and hit - opened >= MIN_CUT:
                 a = p + (opened - res / 2) * out

@@ -58,3 +58,21 @@ def test_a_door_with_an_unseen_cell_at_its_jamb_is_cut() -> None:
     room = region_at(seg, 2.5, -2.0)
     assert room is not None and room != 0 and rooms(seg) == [room], seg.regions
     assert len(seg.doorways) == 1
+
+
+def test_a_door_beside_a_corner_off_a_two_metre_wall_the_grid_measures_short_is_cut() -> None:
+    # A north of the hallway (x 1..4, door x 1.5..2.2); B behind A (y 3.7..6) through a 0.9 m
+    # door x 3.0..3.9 that ends 0.1 m before A's east wall: the door's far side is the wall
+    # across its line, which cuts only off a wall as long as a hallway's side (2 m), and A's
+    # north wall west of the door is 2 m, fitted 2 cm short (bundled chain map, seed 9: no
+    # cut, B merged with A, 4 of 5 rooms)
+    walls = [(-0.5, -0.7, 10.0, -0.7), (-0.5, 0.7, 1.5, 0.7), (2.2, 0.7, 10.0, 0.7)]
+    walls += HALL_ENDS + [(1.0, 0.7, 1.0, 6.0), (4.0, 0.7, 4.0, 6.0), (1.0, 6.0, 4.0, 6.0)]
+    between = [(1.0, 3.7, 3.0, 3.7), (3.9, 3.7, 4.0, 3.7)]
+    lines = [*walls, (1.01, 3.7, 2.99, 3.7)]
+    seg = segmented([HALL, (1.0, 0.7, 4.0, 6.0)], walls + between, lines)
+    a, b = region_at(seg, 2.5, 2.2), region_at(seg, 2.5, 4.8)
+    assert a is not None and b is not None and len({0, a, b}) == 3, seg.regions
+    assert sorted(rooms(seg)) == sorted([a, b])
+    depth = {r.id: r.depth for r in seg.regions}
+    assert (depth[a], depth[b]) == (1, 2)
