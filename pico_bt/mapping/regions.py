@@ -328,6 +328,22 @@ def _draw_cuts(
     return mask
 
 
+def _alongside(mask: np.ndarray, frame: GridFrame, window: Window, cut: Cut) -> np.ndarray:
+    """The cells of ``mask`` alongside ``cut``: their foot on its line within its length. A
+    region beside only the ring's cap past a cut's end is not beside it (a cut across a room
+    that ends at a doorway's jamb touched the room behind the doorway with 3 cells, and the
+    two rooms were merged as one cut across: generated hospital 5019, rooms C and D)."""
+    rr, cc = np.nonzero(mask)
+    xy = frame.centre(rr + window.rows.start, cc + window.cols.start)
+    a, b = np.asarray(cut.p1), np.asarray(cut.p2)
+    u = (b - a) / max(cut.length, 1e-9)
+    t = (xy - a) @ u
+    out = np.zeros_like(mask)
+    keep = (t >= 0.0) & (t <= cut.length)
+    out[rr[keep], cc[keep]] = True
+    return out
+
+
 def _frame_extent(cells_xy: FloatArray, axis: float) -> tuple[FloatArray, float, float]:
     """(4 global corners, short side, long side) of points' bounding box along ``axis``."""
     c, s = math.cos(axis), math.sin(axis)
@@ -472,6 +488,7 @@ def segment(
     for cut in cuts:
         m = _draw_cuts(sub.shape, frame, window, [cut])
         ring = ndimage.binary_dilation(m, iterations=2) & ~m
+        ring &= _alongside(ring, frame, window, cut)
         vals = labels[ring]
         vals = vals[vals > 0]
         if len(vals) == 0:

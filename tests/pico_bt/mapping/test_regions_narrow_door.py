@@ -76,3 +76,20 @@ def test_a_door_beside_a_corner_off_a_two_metre_wall_the_grid_measures_short_is_
     assert sorted(rooms(seg)) == sorted([a, b])
     depth = {r.id: r.depth for r in seg.regions}
     assert (depth[a], depth[b]) == (1, 2)
+
+
+def test_a_cut_across_a_room_ending_at_a_doorway_does_not_join_the_room_behind() -> None:
+    # generated hospital 5019 (held out): A (x 0..4.15, y -3.8..-0.7) and C (x 4.15..6.8,
+    # y -4.3..-0.7) south of the hallway; A's south wall line (4 m) runs on across C to C's
+    # east wall at the jamb of C's 0.95 m door (y -3.75..-2.8) into D (x 6.8..9.5); the cut
+    # across C touched D through the doorway with the ring past its end: C and D merged
+    walls = [(-0.5, 0.7, 10.0, 0.7), (-0.5, -0.7, 1.5, -0.7), (2.5, -0.7, 5.3, -0.7)]
+    walls += [(6.0, -0.7, 10.0, -0.7)] + HALL_ENDS
+    walls += [(0.0, -3.8, 4.15, -3.8), (0.0, -3.8, 0.0, -0.7), (4.15, -4.3, 4.15, -0.7)]
+    walls += [(4.15, -4.3, 6.8, -4.3), (6.8, -4.8, 6.8, -3.75), (6.8, -2.8, 6.8, -0.7)]
+    walls += [(6.8, -4.8, 9.5, -4.8), (9.5, -4.8, 9.5, -2.1), (6.8, -2.1, 9.5, -2.1)]
+    free = [HALL, (0.0, -3.8, 4.15, -0.7), (4.15, -4.3, 6.8, -0.7), (6.8, -4.8, 9.5, -2.1)]
+    seg = segmented(free, walls)
+    c, d = region_at(seg, 5.5, -2.0), region_at(seg, 8.2, -3.4)
+    assert c is not None and d is not None and len({0, c, d}) == 3, seg.regions
+    assert len(rooms(seg)) == 3
