@@ -332,7 +332,7 @@ def _alongside(mask: np.ndarray, frame: GridFrame, window: Window, cut: Cut) -> 
     """The cells of ``mask`` alongside ``cut``: their foot on its line within its length. A
     region beside only the ring's cap past a cut's end is not beside it (a cut across a room
     that ends at a doorway's jamb touched the room behind the doorway with 3 cells, and the
-    two rooms were merged as one cut across: generated hospital 5019, rooms C and D)."""
+    two rooms were merged as one cut across: generated map 5019, rooms C and D)."""
     rr, cc = np.nonzero(mask)
     xy = frame.centre(rr + window.rows.start, cc + window.cols.start)
     a, b = np.asarray(cut.p1), np.asarray(cut.p2)
