@@ -46,7 +46,7 @@ import numpy as np
 from scipy import ndimage
 
 from pico_bt.core.io import FloatArray
-from pico_bt.mapping.occupancy import FREE, OCCUPIED, GridFrame, Window
+from pico_bt.mapping.occupancy import FREE, OCCUPIED, UNKNOWN, GridFrame, Window
 
 AXIS_TOLERANCE = math.radians(6.0)  # a wall line this close to an axis cuts
 MIN_CUT_WALL = 0.4  # m: shorter wall lines do not cut (jamb faces, clutter)
@@ -56,7 +56,11 @@ EDGE_CELLS = 3  # half-cells: an unseen jamb edge is this thin
 SIDE_PROBE = 0.15  # m off the line where a wall that goes on along it leaves free floor
 COLLINEAR_RUN = 0.1  # m on into a wall hit that goes on along the line (a jamb: 0.3 m)
 CORNER_SKIP = 0.12  # m past a wall's end: occupied there means a corner, not an opening
-MIN_CUT = 0.45  # m: narrower openings are not doorways (no door is under 0.5 m)
+# m: narrower free runs are not doorways. No door is under 0.5 m, but the grid measures one
+# short: a 5 cm cell of wall can reach up to a cell into the opening on each side, and the
+# run is stepped in half cells (the bundled small map's 0.5 m door measured 0.40 and
+# 0.425 m from its two jambs, and was not cut at 0.45: room C merged with B, unsearched)
+MIN_CUT = 0.5 - 2 * 0.05 - 0.05 / 2
 CUT_RANGE = 2.7  # m: wider than a bay's open side (2.5 m) is open floor, not an opening
 HALLWAY_MAX_WIDTH = 1.62  # m: a hallway is at most 1.5 m wide (the EMC 2019 one 1.6 m) ...
 HALLWAY_MIN_WIDTH = 0.9  # m ... and more than a sliver (the strip beside a cabinet, a door)
@@ -189,10 +193,15 @@ def find_cuts(state: np.ndarray, frame: GridFrame, walls: FloatArray, axis: floa
                     hit = t
                     break
                 if on[k] != FREE:
-                    # unknown: the unseen edge of the far jamb, if the wall is right behind
+                    # unknown: the unseen edge of the far jamb, if the wall is right behind;
+                    # a speck with free floor right behind (a jamb's corner cell, grazed by
+                    # as many rays as hit it) is passed over
                     ahead = on[k + 1 : k + 1 + EDGE_CELLS]
                     if (ahead == OCCUPIED).any():
                         hit = t
+                        break
+                    if _speck(on, k):
+                        continue
                     break
             # the wall ahead crosses the line (a bay's far side, an arm's end wall): an
             # opening only off a wall as long as a hallway's side; a short line (clutter,
@@ -200,13 +209,23 @@ def find_cuts(state: np.ndarray, frame: GridFrame, walls: FloatArray, axis: floa
             across = hit is not None and not _collinear_hit(
                 state, frame, p + (hit + res) * out, n, out
             )
-            if across and length < LONG_WALL:
+            # (a line is fitted to its occupied cells: up to a cell short at each end; the
+            # bundled chain map's 2 m wall beside a door by a corner measured 1.98 m)
+            if across and length < LONG_WALL - 2 * res:
                 hit = None
             if opened is not None and hit is not None and hit - opened >= MIN_CUT:
                 a = p + (opened - res / 2) * out
                 q = p + hit * out
                 cuts.append(Cut((float(a[0]), float(a[1])), (float(q[0]), float(q[1]))))
     return _cut_back_at_crossings(cuts)
+
+
+def _speck(on: np.ndarray, k: int) -> bool:
+    """Whether the unknown samples from ``k`` on along a traced line are a speck: fewer than
+    ``EDGE_CELLS`` of them, free floor right after."""
+    run = on[k : k + EDGE_CELLS]
+    known = np.flatnonzero(run != UNKNOWN)
+    return len(known) > 0 and bool(run[known[0]] == FREE)
 
 
 def _cut_back_at_crossings(cuts: list[Cut]) -> list[Cut]:
@@ -307,6 +326,22 @@ def _draw_cuts(
         ok = (r >= 0) & (r < shape[0]) & (c >= 0) & (c < shape[1])
         mask[r[ok], c[ok]] = True
     return mask
+
+
+def _alongside(mask: np.ndarray, frame: GridFrame, window: Window, cut: Cut) -> np.ndarray:
+    """The cells of ``mask`` alongside ``cut``: their foot on its line within its length. A
+    region beside only the ring's cap past a cut's end is not beside it (a cut across a room
+    that ends at a doorway's jamb touched the room behind the doorway with 3 cells, and the
+    two rooms were merged as one cut across: generated map 5019, rooms C and D)."""
+    rr, cc = np.nonzero(mask)
+    xy = frame.centre(rr + window.rows.start, cc + window.cols.start)
+    a, b = np.asarray(cut.p1), np.asarray(cut.p2)
+    u = (b - a) / max(cut.length, 1e-9)
+    t = (xy - a) @ u
+    out = np.zeros_like(mask)
+    keep = (t >= 0.0) & (t <= cut.length)
+    out[rr[keep], cc[keep]] = True
+    return out
 
 
 def _frame_extent(cells_xy: FloatArray, axis: float) -> tuple[FloatArray, float, float]:
@@ -453,6 +488,7 @@ def segment(
     for cut in cuts:
         m = _draw_cuts(sub.shape, frame, window, [cut])
         ring = ndimage.binary_dilation(m, iterations=2) & ~m
+        ring &= _alongside(ring, frame, window, cut)
         vals = labels[ring]
         vals = vals[vals > 0]
         if len(vals) == 0:
