@@ -29,7 +29,7 @@ from pydantic import Field
 
 from pico_bt.control.drive import Pose2D
 from pico_bt.core import keys
-from pico_bt.core.io import MAX_ROTATION, MAX_TRANSLATION, OdometryData
+from pico_bt.core.io import MAX_ROTATION, MAX_TRANSLATION, Command, OdometryData
 from pico_bt.core.scan import ScanPoints
 from pico_bt.mapping.localisation import (
     LocaliserParams,
@@ -106,6 +106,50 @@ def odometry_jump(previous: OdometryData, odom: OdometryData) -> np.ndarray | No
     if math.hypot(d[0], d[1]) <= reach and abs(d[2]) <= turn:
         return None
     return np.abs(d)
+
+
+# The base follows a velocity command within 0.04 s (12 m/s^2): between two odometry messages
+# it moved at a mix of the velocity it had, the commands sent since (the last
+# COMMAND_HISTORY ticks' worth: a command latency up to 0.3 s) and standing still (a stall
+# against a wall). An odometry step farther than UNEXPLAINED_M (or turned UNEXPLAINED_RAD)
+# from every such mix has jumped though it is no faster than the base: a 0.1 m jump against
+# 0.05 m of motion leaves a step of 0.05 m backwards (a generated hospital under
+# odometry_jump, seed 3: driven on 0.1 m off, walls mapped there, a door crossing missed).
+COMMAND_HISTORY = 4
+UNEXPLAINED_M = 0.03  # m: odometry gain errors and a sliding contact stay below 0.015 m
+UNEXPLAINED_RAD = 0.03  # rad
+
+
+def unexplained_motion(step: np.ndarray, dt: float, velocities: list[np.ndarray]) -> np.ndarray:
+    """|x|, |y|, |yaw| of the part of the odometry ``step`` (x, y, yaw in the frame of the
+    message before) that no mix of standing still and driving at two of ``velocities``
+    ((vx, vy, va), robot frame, m/s and rad/s) for ``dt`` s explains: the distance from the
+    step to the nearest point on a segment between two of them (or zero)."""
+    refs = np.vstack([np.zeros(3), *(np.asarray(v, dtype=float) * dt for v in velocities)])
+    a = refs[:, None, :2]
+    ab = refs[None, :, :2] - a  # (k, k, 2): every pair, a point itself on the diagonal
+    length2 = np.einsum("ijk,ijk->ij", ab, ab)
+    along = np.einsum("ijk,ijk->ij", step[None, None, :2] - a, ab)
+    t = np.clip(np.divide(along, length2, out=np.zeros_like(along), where=length2 > 0), 0, 1)
+    off = (step[None, None, :2] - (a + t[..., None] * ab)).reshape(-1, 2)
+    nearest = off[int(np.argmin(np.einsum("ij,ij->i", off, off)))]
+    turn = max(float(refs[:, 2].min() - step[2]), float(step[2] - refs[:, 2].max()), 0.0)
+    return np.array([abs(nearest[0]), abs(nearest[1]), turn])
+
+
+def commanded_jump(
+    previous: OdometryData, odom: OdometryData, velocities: list[np.ndarray]
+) -> np.ndarray | None:
+    """The unexplained part of the odometry's move from ``previous`` to ``odom`` when it is
+    more than UNEXPLAINED_M / UNEXPLAINED_RAD (``unexplained_motion``), else None."""
+    dt = odom.timestamp - previous.timestamp
+    if dt <= 0.0:
+        return None
+    step = relative(_odom_array(previous), _odom_array(odom))
+    r = unexplained_motion(step, dt, velocities)
+    if math.hypot(r[0], r[1]) <= UNEXPLAINED_M and r[2] <= UNEXPLAINED_RAD:
+        return None
+    return r
 
 
 def _odom_array(o: OdometryData) -> np.ndarray:
@@ -203,6 +247,7 @@ class Localise(PicoBehaviour):
     | key | type | unit | r/w |
     |---|---|---|---|
     | ``/odometry`` | OdometryData | m, rad | r |
+    | ``/command_sent`` | Command | m/s, rad/s | r (odometry against the motion commanded) |
     | ``/points`` | ScanPoints | robot frame, m | r |
     | ``/mapping`` | bool | | r (absent: ``mapping`` parameter) |
     | ``/pose_reset`` | list of (x, y, yaw) or None | global | r/w (cleared when done) |
@@ -243,7 +288,7 @@ class Localise(PicoBehaviour):
 
     def __init__(self, name: str, params: Any = None) -> None:
         super().__init__(name, params)
-        for key in (keys.ODOMETRY, keys.POINTS, keys.MAPPING):
+        for key in (keys.ODOMETRY, keys.POINTS, keys.MAPPING, keys.COMMAND_SENT):
             self.bb.register_key(key, access=Access.READ)
         for key in (keys.POSE_RESET, keys.MAP_WALLS, keys.POSE, keys.POSE_QUALITY, keys.SCAN_LINES):
             self.bb.register_key(key, access=Access.WRITE)
@@ -268,11 +313,15 @@ class Localise(PicoBehaviour):
         self._resets = 0
         self._odom: OdometryData | None = None  # the last odometry read
         self._jumped = False  # the odometry jumped and no scan has been matched since
+        self._sent: list[np.ndarray] = []  # the last COMMAND_HISTORY commands sent (vx, vy, va)
+        self._step_velocity: np.ndarray | None = None  # of the last odometry step
 
     def initialise(self) -> None:
         self.state = initial_state((0.0, 0.0, 0.0), self.loc_params)
         self._odom = None
         self._jumped = False
+        self._sent = []
+        self._step_velocity = None
         self._last_scan = None
         self._since_map_m = math.inf
         self._since_map_rad = 0.0
@@ -370,8 +419,11 @@ class Localise(PicoBehaviour):
         odom = self._read(keys.ODOMETRY)
         points: ScanPoints | None = self._read(keys.POINTS)
         before = self.state
+        sent: Command | None = self._read(keys.COMMAND_SENT)
+        if sent is not None:
+            self._sent = [*self._sent, np.array([sent.vx, sent.vy, sent.va])][-COMMAND_HISTORY:]
         if odom is not None:
-            jump = odometry_jump(self._odom, odom) if self._odom is not None else None
+            jump = self._jump(odom)
             self._odom = odom
             self.state = predict(self.state, odom, self.loc_params)
             if jump is not None:
@@ -429,6 +481,24 @@ class Localise(PicoBehaviour):
             f"std {quality.std_xy * 100:.0f} cm" + (f"; {note}" if note else "")
         )
         return Status.RUNNING
+
+    def _jump(self, odom: OdometryData) -> np.ndarray | None:
+        """The unexplained part of the odometry's move since the last message when it
+        jumped: faster than the base can (``odometry_jump``) or away from every motion the
+        commands sent, the velocity it had and a stall explain (``commanded_jump``)."""
+        previous = self._odom
+        if previous is None:
+            return None
+        jump = odometry_jump(previous, odom)
+        dt = odom.timestamp - previous.timestamp
+        if dt <= 0.0:
+            return jump
+        if jump is None:
+            had = [] if self._step_velocity is None else [self._step_velocity]
+            jump = commanded_jump(previous, odom, [*self._sent, *had])
+        step = relative(_odom_array(previous), _odom_array(odom))
+        self._step_velocity = step / dt
+        return jump
 
     def _quality(self) -> PoseQuality:
         st = self.state
