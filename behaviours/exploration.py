@@ -33,7 +33,7 @@ from pydantic import Field
 from pico_bt.control.drive import Pose2D, Setpoint, drive_to_setpoint
 from pico_bt.core import keys
 from pico_bt.core.geometry import to_child, to_parent, wrap_angle
-from pico_bt.core.io import FloatArray
+from pico_bt.core.io import FloatArray, LaserData
 from pico_bt.core.scan import ScanPoints, supported_mask
 from pico_bt.mapping.rooms import (
     AveragedDoor,
@@ -56,6 +56,7 @@ from pico_bt.mapping.world_model import (
 from pico_bt.perception.averaging import AveragingParams, average_features
 from pico_bt.perception.features import ScanFeatures, detect_doors, extract_features, to_frame
 from pico_bt.perception.lines import ScanLines
+from pico_bt.perception.moving_view import MovingViewParams, view_moving
 
 from .base import BehaviourParams, MovingBehaviour
 from .localise import TimedLines, scan_lines_for
@@ -84,6 +85,11 @@ STILL_SPEED = 1e-3
 # Scans an average may wait for, per scan asked (a late or lost scan is not fatal).
 SCAN_WAIT_FACTOR = 3.0
 SCAN_PERIOD = 0.1  # s, PICO's laser at 10 Hz
+# Something moving in view while averaging starts the scans over (``moving_view``), for at
+# most this long: a box crossing 2 m at 0.3 m/s is through in 6.7 s.
+MOVING_WAIT_S = 10.0
+MOVING_VIEW = MovingViewParams()
+MOVING_FIRST = MovingViewParams(min_run=2 * MOVING_VIEW.min_run)
 
 
 def line_segments(lines: ScanLines, pose: Pose2D, min_length: float = 0.0) -> FloatArray:
@@ -173,8 +179,11 @@ class AverageFeatures(_Reader):
     each scan placed with the localised pose). With ``append`` the result adds to the
     previous ``/features`` (the scan after turning about 180 degrees).
 
-    Blackboard: ``/points`` (r), ``/pose`` (r), ``/scan_lines`` (r), ``/command_sent`` (r),
-    ``/features`` (AveragedFeatures, r/w), ``/command`` (w), ``/failure`` (w).
+    Something moving in view (``pico_bt.perception.moving_view``) starts the scans over.
+
+    Blackboard: ``/points`` (r), ``/laser`` (r), ``/pose`` (r), ``/scan_lines`` (r),
+    ``/command_sent`` (r), ``/features`` (AveragedFeatures, r/w), ``/command`` (w),
+    ``/failure`` (w).
     """
 
     class Params(BehaviourParams):
@@ -185,6 +194,7 @@ class AverageFeatures(_Reader):
     def __init__(self, name: str, params: Any = None) -> None:
         super().__init__(name, params)
         self.bb.register_key(keys.FEATURES, access=Access.WRITE)
+        self.bb.register_key(keys.LASER, access=Access.READ)
 
     def initialise(self) -> None:
         super().initialise()
@@ -193,6 +203,9 @@ class AverageFeatures(_Reader):
         self.count = 0
         self.last_scan: float | None = None
         self.started = self.now
+        self.began = self.now
+        self.first: LaserData | None = None  # the window's first scan
+        self.reference: LaserData | None = None  # its second
 
     def update(self) -> Status:
         self.halt()
@@ -202,6 +215,10 @@ class AverageFeatures(_Reader):
         points = self.points
         if pose is not None and still and len(points) and points.timestamp != self.last_scan:
             self.last_scan = points.timestamp
+            if self._moving():  # start over: these scans saw something walk through
+                self.scans, self.segments, self.count = [], [], 0
+                self.started, self.reference = self.now, None
+                self.first = self._read(keys.LASER)  # this scan starts the new window
             lines = self.lines()
             self.scans.append(scan_features(points, lines, pose))
             self.segments.append(line_segments(lines, pose, 0.2))
@@ -217,6 +234,21 @@ class AverageFeatures(_Reader):
             return Status.SUCCESS
         self.feedback_message = f"standing still: scan {self.count}/{n}"
         return Status.RUNNING
+
+    def _moving(self) -> bool:
+        """Something moved in view since the window's second scan, for ``MOVING_WAIT_S`` at
+        most. The first scan may have been taken as the base stopped (up to 22 beams differ
+        from the second in the default tree's runs): it is judged with ``MOVING_FIRST``."""
+        laser: LaserData | None = self._read(keys.LASER)
+        if laser is None or self.now - self.began > MOVING_WAIT_S:
+            return False
+        if self.count == 0:
+            self.first = laser
+            return False
+        if self.count == 1:
+            self.reference = laser
+            return self.first is not None and view_moving(self.first, laser, MOVING_FIRST)
+        return self.reference is not None and view_moving(self.reference, laser, MOVING_VIEW)
 
     def _publish(self, pose: Pose2D | None) -> None:
         doors = averaged_doors(self.scans, self.params.min_fraction)

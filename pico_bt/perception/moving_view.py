@@ -1,0 +1,55 @@
+"""Something moving in a still robot's view: two scans of the same beams compared.
+
+A robot standing still to average its scans (``averaging``) must not average a person or a
+box walking through its view: their edges, seen at a new place in every scan, chain into
+tracks of their own (0.03 m a scan at 0.3 m/s, inside the 0.1 m association gate) and their
+faces into wall lines, so a box 1 m in front measured a room 1.35 m long with two doors
+beside the box (a generated map under the moving_object fault, seed 2: two rooms not
+there, searched until the time ran out).
+
+Between two scans taken standing still a wall reads the same in each beam up to the range
+noise (0.01 m); a lost beam or a grazed jamb changes one or two beams at a time. Something
+moving changes a run of adjacent beams where it was and where it is: a 0.4 m box crossing
+1 m ahead at 0.3 m/s changes 19 adjacent beams in 0.2 s, 28 in 0.3 s. (The first scan taken
+after the base stopped may still have been taken moving: compare with a later one.)
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from pico_bt.core.io import LaserData
+
+
+@dataclass(frozen=True)
+class MovingViewParams:
+    # m: a beam whose range changed by this much sees something else (ten times the noise)
+    changed_m: float = 0.1
+    # adjacent changed beams (lost beams between neither break nor count) that make a moving
+    # thing: at PICO's 0.004 rad a beam, 0.09 m at 1.5 m; a still view changes at most 1-5
+    # (the default tree's runs on generated maps 0 and 3 and on a chain of rooms)
+    min_run: int = 15
+
+
+def moved_run(before: LaserData, after: LaserData, params: MovingViewParams) -> int:
+    """The longest run of adjacent beams whose range changed by more than ``changed_m``
+    from ``before`` to ``after`` (beams valid in both; scans of another layout: 0)."""
+    a = np.asarray(before.ranges, dtype=float)
+    b = np.asarray(after.ranges, dtype=float)
+    if a.shape != b.shape:
+        return 0
+    valid = (a > before.range_min) & (a < before.range_max)
+    valid &= (b > after.range_min) & (b < after.range_max)
+    changed = (np.abs(a - b) > params.changed_m)[valid].astype(np.int8)
+    if not changed.any():
+        return 0
+    # run lengths of the ones: where each run starts and ends in the padded sequence
+    edges = np.flatnonzero(np.diff(np.concatenate(([0], changed, [0]))))
+    return int((edges[1::2] - edges[0::2]).max())
+
+
+def view_moving(before: LaserData, after: LaserData, params: MovingViewParams) -> bool:
+    """True when something moved in the view between the two scans of a still robot."""
+    return moved_run(before, after, params) >= params.min_run
