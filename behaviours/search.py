@@ -39,6 +39,11 @@ SCAN_PERIOD = 0.1  # s
 SCAN_WAIT_FACTOR = 3.0
 # m: while approaching, a sighting this close to the estimate is the object.
 TRACK_DISTANCE = 0.4
+# m: the object stands still: the centres it is sighted at over one look stay this close to
+# the first (standing still, a still object's wander a few mm); something walking through
+# at 0.3 m/s moves 0.03 m a scan (a generated map under moving_object, seed 3: a crossing
+# box 0.6 m ahead taken for the object, 3.6 m from it).
+STILL_OBJECT_M = 0.03
 # m: standing next to the object, the clearance is at least this (the safety distance) ...
 MIN_CLEARANCE = 0.15
 # ... facing it within this (rad).
@@ -209,8 +214,9 @@ class _ObjectLooker(GlobalMove):
 class FindObject(_ObjectLooker):
     """Stand still and look for the object in the room PICO is in, over ``scans`` scans.
 
-    Succeeds with ``/object`` once a compact cluster well inside the room was seen in
-    ``min_scans`` of them; else fails with ``OBJECT_NOT_FOUND``.
+    Succeeds with ``/object`` once a compact cluster well inside the room, standing still
+    (``STILL_OBJECT_M``), was seen in ``min_scans`` of them; else fails with
+    ``OBJECT_NOT_FOUND``.
 
     Blackboard: ``/points``, ``/pose``, ``/world_model``, ``/map_walls``, ``/command_sent``
     (r); ``/object`` (ObjectEstimate, w); ``/command``, ``/failure`` (w).
@@ -249,6 +255,8 @@ class FindObject(_ObjectLooker):
             self.count += 1
         n = self.params.scans
         found = self.tracker.best(min(self.params.min_scans, n))
+        if found is not None and self._walking(found):
+            found = None
         if found is not None and self.count >= self.params.min_scans:
             self.bb.set(keys.OBJECT, found)
             pose = self.pose
@@ -263,6 +271,14 @@ class FindObject(_ObjectLooker):
             )
         self.feedback_message = f"looking for the object in {room.name}: scan {self.count}/{n}"
         return Status.RUNNING
+
+    def _walking(self, found: ObjectEstimate) -> bool:
+        """The sightings of ``found`` moved more than ``STILL_OBJECT_M`` from the first."""
+        for t in self.tracker.tracks:
+            if len(t.scans) == found.seen and np.allclose(t.centre, found.centre):
+                c = np.asarray(t.centres)
+                return float(np.max(np.hypot(*(c - c[0]).T))) > STILL_OBJECT_M
+        return False
 
 
 class StandNextToObject(_ObjectLooker):

@@ -1,0 +1,44 @@
+"""FindObject takes only a still object: a box walking through the room is not the object
+(a generated hospital under moving_object, seed 3: a crossing box 0.6 m ahead was stood next
+to and announced, 3.6 m from the object)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from py_trees.common import Status
+
+from pico_bt.behaviours.search import FindObject
+from pico_bt.core import keys
+from pico_bt.worlds.maps import polygon_segments
+from tests.behaviours.hospital_helpers import run
+from tests.behaviours.test_hospital_search import WALLS, board_in
+
+VIEW = (5.5, -4.1, -math.pi / 2)  # in room C, looking south
+
+
+def box_at(x: float, y: float = -5.35, side: float = 0.3) -> np.ndarray:
+    h = side / 2
+    return polygon_segments([(x - h, y - h), (x + h, y - h), (x + h, y + h), (x - h, y + h)])
+
+
+@pytest.mark.parametrize("speed", [0.3, 0.2])  # m/s across the view (0.15: 0.03 m in 3 scans)
+def test_a_box_walking_through_the_view_is_not_the_object(speed: float) -> None:
+    board = board_in(3, VIEW, walls=WALLS)
+    node = FindObject("Find")
+    statuses = []
+    for k in range(10):
+        board.walls = np.vstack([WALLS, box_at(4.8 + speed * 0.1 * k)])
+        statuses.extend(t.status for t in run(node, board, 1, move=False))
+        if statuses[-1] != Status.RUNNING:
+            break
+    assert statuses[-1] == Status.FAILURE, statuses
+    assert board.get(keys.FAILURE) is keys.FailureReason.OBJECT_NOT_FOUND
+
+
+def test_a_box_standing_still_is_the_object() -> None:
+    board = board_in(3, VIEW, walls=np.vstack([WALLS, box_at(5.0)]))
+    ticks = run(FindObject("Find"), board, 10, move=False)
+    assert ticks[-1].status == Status.SUCCESS and len(ticks) == 3
