@@ -39,11 +39,11 @@ SCAN_PERIOD = 0.1  # s
 SCAN_WAIT_FACTOR = 3.0
 # m: while approaching, a sighting this close to the estimate is the object.
 TRACK_DISTANCE = 0.4
-# m: the object stands still: the centres it is sighted at over one look stay this close to
-# the first (standing still, a still object's wander a few mm); something walking through
-# at 0.3 m/s moves 0.03 m a scan (a generated map under moving_object, seed 3: a crossing
-# box 0.6 m ahead taken for the object, 3.6 m from it).
-STILL_OBJECT_M = 0.03
+# m: the object stands still: its two newest sightings in a look lie this close (a still
+# object's a few mm apart; the first may be off by 0.2 m, seen partly or as PICO stopped);
+# something walking through at 0.3 m/s moves 0.03 m a scan (a generated map under
+# moving_object, seed 3: a crossing box 0.6 m ahead taken for the object, 3.6 m from it).
+STILL_OBJECT_M = 0.01
 # m: standing next to the object, the clearance is at least this (the safety distance) ...
 MIN_CLEARANCE = 0.15
 # ... facing it within this (rad).
@@ -273,11 +273,12 @@ class FindObject(_ObjectLooker):
         return Status.RUNNING
 
     def _walking(self, found: ObjectEstimate) -> bool:
-        """The sightings of ``found`` moved more than ``STILL_OBJECT_M`` from the first."""
+        """The two newest sightings of ``found`` lie more than ``STILL_OBJECT_M`` apart."""
         for t in self.tracker.tracks:
             if len(t.scans) == found.seen and np.allclose(t.centre, found.centre):
-                c = np.asarray(t.centres)
-                return float(np.max(np.hypot(*(c - c[0]).T))) > STILL_OBJECT_M
+                return (
+                    len(t.centres) >= 2 and math.dist(t.centres[-1], t.centres[-2]) > STILL_OBJECT_M
+                )
         return False
 
 

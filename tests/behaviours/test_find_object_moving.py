@@ -42,3 +42,15 @@ def test_a_box_standing_still_is_the_object() -> None:
     board = board_in(3, VIEW, walls=np.vstack([WALLS, box_at(5.0)]))
     ticks = run(FindObject("Find"), board, 10, move=False)
     assert ticks[-1].status == Status.SUCCESS and len(ticks) == 3
+
+
+def test_a_still_object_first_seen_a_little_off_is_the_object() -> None:
+    """The first sighting 0.2 m off (seen partly, or as PICO stopped), then still: the
+    object (a generated hospital, seed 30, unfaulted: the object was missed when every
+    sighting had to lie within 0.03 m of the first)."""
+    board = board_in(3, VIEW, walls=np.vstack([WALLS, box_at(5.2)]))
+    node = FindObject("Find")
+    statuses = [t.status for t in run(node, board, 1, move=False)]
+    board.walls = np.vstack([WALLS, box_at(5.0)])
+    statuses += [t.status for t in run(node, board, 9, move=False)]
+    assert statuses[-1] == Status.SUCCESS and len(statuses) <= 4, statuses
