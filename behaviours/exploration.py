@@ -56,7 +56,7 @@ from pico_bt.mapping.world_model import (
 from pico_bt.perception.averaging import AveragingParams, average_features
 from pico_bt.perception.features import ScanFeatures, detect_doors, extract_features, to_frame
 from pico_bt.perception.lines import ScanLines
-from pico_bt.perception.moving_view import MovingViewParams, view_moving
+from pico_bt.perception.moving_view import MovingViewParams, view_covered, view_moving
 
 from .base import BehaviourParams, MovingBehaviour
 from .localise import TimedLines, scan_lines_for
@@ -90,6 +90,11 @@ SCAN_PERIOD = 0.1  # s, PICO's laser at 10 Hz
 MOVING_WAIT_S = 10.0
 MOVING_VIEW = MovingViewParams()
 MOVING_FIRST = MovingViewParams(min_run=2 * MOVING_VIEW.min_run)
+# s: a room not measured while a sector of the view sees nothing (a hand or a person in
+# front of the laser, the blanked_sector fault) is measured again from the scans that come
+# for this long (generated hospital seed 30 under blanked_sector: a room given up after 5
+# scans, 0.5 s, of a 5 s outage)
+COVERED_WAIT_S = 8.0
 
 
 def line_segments(lines: ScanLines, pose: Pose2D, min_length: float = 0.0) -> FloatArray:
@@ -470,9 +475,10 @@ class MeasureRoom(_Reader):
 
     The axis is the entrance's direction refined by the walls seen; the entrance wall is the
     door's line; the others are the nearest walls ahead and on both sides. Fails with
-    ``ROOM_NOT_MEASURED`` when they are not all seen.
+    ``ROOM_NOT_MEASURED`` when they are not all seen; while a sector of the view sees nothing
+    (``COVERED_WAIT_S``) it stands and measures again from the next scans instead.
 
-    Blackboard: ``/points``, ``/pose``, ``/scan_lines``, ``/world_model`` (r);
+    Blackboard: ``/points``, ``/pose``, ``/scan_lines``, ``/world_model``, ``/laser`` (r);
     ``/room_estimate`` (Rectangle, w); ``/command``, ``/failure`` (w).
     """
 
@@ -480,9 +486,33 @@ class MeasureRoom(_Reader):
         super().__init__(name, params)
         self.bb.register_key(keys.WORLD_MODEL, access=Access.READ)
         self.bb.register_key(keys.ROOM_ESTIMATE, access=Access.WRITE)
+        self.bb.register_key(keys.LASER, access=Access.READ)
+        self.covered_since: float | None = None  # the view was covered from then on
+        self.covered_last = -math.inf  # ... until then
+        self.view_short = False
 
     def update(self) -> Status:
+        status = self._measure()
+        if status is not Status.FAILURE:
+            self.covered_since = None
+            return status
+        laser: LaserData | None = self._read(keys.LASER)
+        covered = laser is not None and view_covered(laser)
+        if not covered or not self.view_short:
+            self.covered_since = None
+            return status
+        if self.covered_since is None or self.now - self.covered_last > 1.0:
+            self.covered_since = self.now  # a new episode (not the retry of a timed-out one)
+        self.covered_last = self.now
+        if self.now - self.covered_since > COVERED_WAIT_S:
+            return status
+        self.halt()
+        self.feedback_message = f"{self.feedback_message}; the view is covered: waiting"
+        return Status.RUNNING
+
+    def _measure(self) -> Status:
         # An instant measurement: it commands nothing, so the move after it carries on.
+        self.view_short = False  # failed for what the view shows (not for missing inputs)
         pose = self.pose
         model: WorldModel | None = self._read(keys.WORLD_MODEL)
         if pose is None or model is None or len(self.points) == 0:
@@ -499,6 +529,7 @@ class MeasureRoom(_Reader):
         here = np.array([pose.x, pose.y])
         fit = fit_rectangle(segs, here, axis)
         u_door = float((door.center - here) @ np.array([math.cos(axis), math.sin(axis)]))
+        self.view_short = True
         if fit.u_max is None or fit.v_min is None or fit.v_max is None:
             return self.fail(
                 keys.FailureReason.ROOM_NOT_MEASURED, f"not every wall of {room.name} is in view"

@@ -1,4 +1,5 @@
-"""Something moving in a still robot's view: two scans of the same beams compared.
+"""Something moving in a still robot's view (two scans of the same beams compared), and a
+view covered (a sector that sees nothing).
 
 A robot standing still to average its scans (``averaging``) must not average a person or a
 box walking through its view: their edges, seen at a new place in every scan, chain into
@@ -53,3 +54,23 @@ def moved_run(before: LaserData, after: LaserData, params: MovingViewParams) -> 
 def view_moving(before: LaserData, after: LaserData, params: MovingViewParams) -> bool:
     """True when something moved in the view between the two scans of a still robot."""
     return moved_run(before, after, params) >= params.min_run
+
+
+# adjacent beams with no return that make a covered view (a hand or a person in front of the
+# laser): 0.2 rad; indoors a wall is in range everywhere, and a lost beam is one at a time
+COVERED_BEAMS = 50
+
+
+def covered_run(scan: LaserData) -> int:
+    """The longest run of adjacent beams of ``scan`` without a valid return."""
+    r = np.asarray(scan.ranges, dtype=float)
+    lost = (~((r > scan.range_min) & (r < scan.range_max))).astype(np.int8)
+    if not lost.any():
+        return 0
+    edges = np.flatnonzero(np.diff(np.concatenate(([0], lost, [0]))))
+    return int((edges[1::2] - edges[0::2]).max())
+
+
+def view_covered(scan: LaserData, beams: int = COVERED_BEAMS) -> bool:
+    """True when a sector of at least ``beams`` adjacent beams sees nothing."""
+    return covered_run(scan) >= beams
