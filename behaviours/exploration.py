@@ -33,7 +33,7 @@ from pydantic import Field
 from pico_bt.control.drive import Pose2D, Setpoint, drive_to_setpoint
 from pico_bt.core import keys
 from pico_bt.core.geometry import to_child, to_parent, wrap_angle
-from pico_bt.core.io import FloatArray
+from pico_bt.core.io import FloatArray, LaserData
 from pico_bt.core.scan import ScanPoints, supported_mask
 from pico_bt.mapping.rooms import (
     AveragedDoor,
@@ -56,6 +56,7 @@ from pico_bt.mapping.world_model import (
 from pico_bt.perception.averaging import AveragingParams, average_features
 from pico_bt.perception.features import ScanFeatures, detect_doors, extract_features, to_frame
 from pico_bt.perception.lines import ScanLines
+from pico_bt.perception.moving_view import MovingViewParams, view_covered, view_moving
 
 from .base import BehaviourParams, MovingBehaviour
 from .localise import TimedLines, scan_lines_for
@@ -84,6 +85,16 @@ STILL_SPEED = 1e-3
 # Scans an average may wait for, per scan asked (a late or lost scan is not fatal).
 SCAN_WAIT_FACTOR = 3.0
 SCAN_PERIOD = 0.1  # s, PICO's laser at 10 Hz
+# Something moving in view while averaging starts the scans over (``moving_view``), for at
+# most this long: a box crossing 2 m at 0.3 m/s is through in 6.7 s.
+MOVING_WAIT_S = 10.0
+MOVING_VIEW = MovingViewParams()
+MOVING_FIRST = MovingViewParams(min_run=2 * MOVING_VIEW.min_run)
+# s: a room not measured while a sector of the view sees nothing (a hand or a person in
+# front of the laser, the blanked_sector fault) is measured again from the scans that come
+# for this long (generated hospital seed 30 under blanked_sector: a room given up after 5
+# scans, 0.5 s, of a 5 s outage)
+COVERED_WAIT_S = 8.0
 
 
 def line_segments(lines: ScanLines, pose: Pose2D, min_length: float = 0.0) -> FloatArray:
@@ -173,8 +184,11 @@ class AverageFeatures(_Reader):
     each scan placed with the localised pose). With ``append`` the result adds to the
     previous ``/features`` (the scan after turning about 180 degrees).
 
-    Blackboard: ``/points`` (r), ``/pose`` (r), ``/scan_lines`` (r), ``/command_sent`` (r),
-    ``/features`` (AveragedFeatures, r/w), ``/command`` (w), ``/failure`` (w).
+    Something moving in view (``pico_bt.perception.moving_view``) starts the scans over.
+
+    Blackboard: ``/points`` (r), ``/laser`` (r), ``/pose`` (r), ``/scan_lines`` (r),
+    ``/command_sent`` (r), ``/features`` (AveragedFeatures, r/w), ``/command`` (w),
+    ``/failure`` (w).
     """
 
     class Params(BehaviourParams):
@@ -185,6 +199,7 @@ class AverageFeatures(_Reader):
     def __init__(self, name: str, params: Any = None) -> None:
         super().__init__(name, params)
         self.bb.register_key(keys.FEATURES, access=Access.WRITE)
+        self.bb.register_key(keys.LASER, access=Access.READ)
 
     def initialise(self) -> None:
         super().initialise()
@@ -193,6 +208,9 @@ class AverageFeatures(_Reader):
         self.count = 0
         self.last_scan: float | None = None
         self.started = self.now
+        self.began = self.now
+        self.first: LaserData | None = None  # the window's first scan
+        self.reference: LaserData | None = None  # its second
 
     def update(self) -> Status:
         self.halt()
@@ -202,6 +220,10 @@ class AverageFeatures(_Reader):
         points = self.points
         if pose is not None and still and len(points) and points.timestamp != self.last_scan:
             self.last_scan = points.timestamp
+            if self._moving():  # start over: these scans saw something walk through
+                self.scans, self.segments, self.count = [], [], 0
+                self.started, self.reference = self.now, None
+                self.first = self._read(keys.LASER)  # this scan starts the new window
             lines = self.lines()
             self.scans.append(scan_features(points, lines, pose))
             self.segments.append(line_segments(lines, pose, 0.2))
@@ -217,6 +239,21 @@ class AverageFeatures(_Reader):
             return Status.SUCCESS
         self.feedback_message = f"standing still: scan {self.count}/{n}"
         return Status.RUNNING
+
+    def _moving(self) -> bool:
+        """Something moved in view since the window's second scan, for ``MOVING_WAIT_S`` at
+        most. The first scan may have been taken as the base stopped (up to 22 beams differ
+        from the second in the default tree's runs): it is judged with ``MOVING_FIRST``."""
+        laser: LaserData | None = self._read(keys.LASER)
+        if laser is None or self.now - self.began > MOVING_WAIT_S:
+            return False
+        if self.count == 0:
+            self.first = laser
+            return False
+        if self.count == 1:
+            self.reference = laser
+            return self.first is not None and view_moving(self.first, laser, MOVING_FIRST)
+        return self.reference is not None and view_moving(self.reference, laser, MOVING_VIEW)
 
     def _publish(self, pose: Pose2D | None) -> None:
         doors = averaged_doors(self.scans, self.params.min_fraction)
@@ -438,9 +475,10 @@ class MeasureRoom(_Reader):
 
     The axis is the entrance's direction refined by the walls seen; the entrance wall is the
     door's line; the others are the nearest walls ahead and on both sides. Fails with
-    ``ROOM_NOT_MEASURED`` when they are not all seen.
+    ``ROOM_NOT_MEASURED`` when they are not all seen; while a sector of the view sees nothing
+    (``COVERED_WAIT_S``) it stands and measures again from the next scans instead.
 
-    Blackboard: ``/points``, ``/pose``, ``/scan_lines``, ``/world_model`` (r);
+    Blackboard: ``/points``, ``/pose``, ``/scan_lines``, ``/world_model``, ``/laser`` (r);
     ``/room_estimate`` (Rectangle, w); ``/command``, ``/failure`` (w).
     """
 
@@ -448,9 +486,33 @@ class MeasureRoom(_Reader):
         super().__init__(name, params)
         self.bb.register_key(keys.WORLD_MODEL, access=Access.READ)
         self.bb.register_key(keys.ROOM_ESTIMATE, access=Access.WRITE)
+        self.bb.register_key(keys.LASER, access=Access.READ)
+        self.covered_since: float | None = None  # the view was covered from then on
+        self.covered_last = -math.inf  # ... until then
+        self.view_short = False
 
     def update(self) -> Status:
+        status = self._measure()
+        if status is not Status.FAILURE:
+            self.covered_since = None
+            return status
+        laser: LaserData | None = self._read(keys.LASER)
+        covered = laser is not None and view_covered(laser)
+        if not covered or not self.view_short:
+            self.covered_since = None
+            return status
+        if self.covered_since is None or self.now - self.covered_last > 1.0:
+            self.covered_since = self.now  # a new episode (not the retry of a timed-out one)
+        self.covered_last = self.now
+        if self.now - self.covered_since > COVERED_WAIT_S:
+            return status
+        self.halt()
+        self.feedback_message = f"{self.feedback_message}; the view is covered: waiting"
+        return Status.RUNNING
+
+    def _measure(self) -> Status:
         # An instant measurement: it commands nothing, so the move after it carries on.
+        self.view_short = False  # failed for what the view shows (not for missing inputs)
         pose = self.pose
         model: WorldModel | None = self._read(keys.WORLD_MODEL)
         if pose is None or model is None or len(self.points) == 0:
@@ -467,6 +529,7 @@ class MeasureRoom(_Reader):
         here = np.array([pose.x, pose.y])
         fit = fit_rectangle(segs, here, axis)
         u_door = float((door.center - here) @ np.array([math.cos(axis), math.sin(axis)]))
+        self.view_short = True
         if fit.u_max is None or fit.v_min is None or fit.v_max is None:
             return self.fail(
                 keys.FailureReason.ROOM_NOT_MEASURED, f"not every wall of {room.name} is in view"
