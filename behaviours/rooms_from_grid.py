@@ -10,7 +10,7 @@ from py_trees.common import Access, Status
 from pico_bt.control.drive import Pose2D
 from pico_bt.core import keys
 from pico_bt.mapping.occupancy import frontier_cells, known_window
-from pico_bt.mapping.regions import segment
+from pico_bt.mapping.regions import floor_in_no_room, segment
 from pico_bt.mapping.rooms import Rectangle
 from pico_bt.mapping.world_model import Corner, Door, Room, WorldModel, _room_name
 
@@ -25,7 +25,9 @@ class SegmentRooms(PicoBehaviour):
     and bay once, with its doorways (``pico_bt.mapping.regions``); a room is explored when
     no frontier is left in it; its corners are its floor's bounding box along the
     building's axis, its ``view`` the point farthest from its walls. The grid goes into the
-    model (saved with it, for phase 2).
+    model (saved with it, for phase 2). It fails (``rooms_unseen``), claiming nothing, when
+    the grid shows floor no room holds (``regions.floor_in_no_room``) or a room with a
+    frontier left in it.
 
     Blackboard: ``/occupancy``, ``/map_walls``, ``/hallway``, ``/pose`` (r);
     ``/world_model`` (r/w); ``/failure`` (w).
@@ -60,6 +62,18 @@ class SegmentRooms(PicoBehaviour):
         joined = {r.id for r in seg.regions if r.depth >= 0}
         doorways = [d for d in seg.doorways if set(d.rooms) <= joined]
         regions = [r for r in seg.regions if r.id in joined]
+        # no success with a room unseen, whatever the cuts did: floor a room would fit in
+        # that no room holds (a room seen but its doorway not found, or merged into the
+        # hallway) fails the phase
+        left_out = floor_in_no_room(seg, st, joined)
+        if left_out:
+            x, y, area = max(left_out, key=lambda p: p[2])
+            self.bb.set(keys.FAILURE, keys.FailureReason.ROOMS_UNSEEN)
+            self.feedback_message = (
+                f"{len(left_out)} piece(s) of floor in no room, the largest {area:.1f} m^2 "
+                f"at ({x:.1f}, {y:.1f}): a room not told apart"
+            )
+            return Status.FAILURE
         for d_id, d in enumerate(doorways):
             a, b = np.asarray(d.p1), np.asarray(d.p2)
             t = (b - a) / max(float(np.hypot(*(b - a))), 1e-9)
@@ -109,6 +123,11 @@ class SegmentRooms(PicoBehaviour):
         if not rooms:
             self.bb.set(keys.FAILURE, keys.FailureReason.ROOM_NOT_MEASURED)
             self.feedback_message = "nothing segmented"
+            return Status.FAILURE
+        unseen_rooms = [r.name for r in rooms if not r.explored]
+        if unseen_rooms:
+            self.bb.set(keys.FAILURE, keys.FailureReason.ROOMS_UNSEEN)
+            self.feedback_message = f"room(s) {', '.join(unseen_rooms)} not seen whole"
             return Status.FAILURE
         here = seg.region_at(np.array([pose.x, pose.y]))
         if here not in joined:

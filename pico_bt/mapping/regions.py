@@ -80,6 +80,10 @@ CABINET_DEPTH = 0.65  # m: a cabinet stands at most 0.6 m out from its wall
 MIN_BESIDE_CELLS = 3
 # cells: a passage narrower than twice this plus one (0.25 m) joins no two regions
 LEAK_CELLS = 2  # cells of a region beside a cut for the cut to join it
+# m: hallway floor this far from anything but hallway is a room's floor: a hallway is at
+# most 1.6 m wide (0.8 m), where four arms meet 1.06 m from the corners (0.8 m x sqrt 2 less
+# the corners' cells; seen at most 0.75 m on course grids), a room or bay 2 m or more across
+ROOM_IN_HALLWAY = 1.0
 
 
 @dataclass(frozen=True)
@@ -405,6 +409,49 @@ def _more_hallway(
     return long_ >= ARM_MIN_LENGTH and cut_dir != int(sides[1] > sides[0])
 
 
+def _run_box(
+    k: int,
+    joins: list[tuple[int, int, Cut]],
+    boxes: dict[int, tuple[float, float, float, float]],
+    axis: float,
+    skip: int,
+) -> tuple[float, float, float, float]:
+    """The axis box of narrow region ``k`` and the pieces it goes on into: through a cut
+    across its narrow side (most of its width) into a region of the same band across its
+    direction, and on from there; an arm cut into pieces by bays' and rooms' side walls is
+    as long as the arm (a narrow bay ends at its back wall). Regions whose root is ``skip``
+    (the hallway) are not followed."""
+    box = boxes[k]
+    d = _direction(box)
+    if d is None:
+        return box
+    lo, hi = (2, 3) if d == 0 else (0, 1)
+    width = box[hi] - box[lo]
+    if not HALLWAY_MIN_WIDTH <= width <= HALLWAY_MAX_WIDTH:
+        return box
+    run, seen, todo = list(box), {k}, [k]
+    while todo:
+        here = todo.pop()
+        for a, b, cut in joins:
+            if here not in (a, b):
+                continue
+            other = b if a == here else a
+            o = boxes[other]
+            if other in seen or other == skip or _cut_direction(cut, axis) == d:
+                continue
+            o_width = o[hi] - o[lo]
+            overlap = min(box[hi], o[hi]) - max(box[lo], o[lo])
+            if (
+                HALLWAY_MIN_WIDTH <= o_width <= HALLWAY_MAX_WIDTH
+                and overlap >= BAND_SHARE * max(width, o_width)
+                and cut.length >= ARM_CUT_SHARE * width
+            ):
+                seen.add(other)
+                todo.append(other)
+                run = [min(run[0], o[0]), max(run[1], o[1]), min(run[2], o[2]), max(run[3], o[3])]
+    return (run[0], run[1], run[2], run[3])
+
+
 def _label_without_leaks(free: np.ndarray) -> tuple[np.ndarray, int]:
     """4-connected regions of ``free`` that a passage narrower than PICO could pass
     (``LEAK_CELLS`` each side: a cell or two of a wall the laser never hit, a cut's end a
@@ -492,7 +539,9 @@ def segment(
             for here, there in ((a, b), (b, a)):
                 if find(here) != find(start_label) or find(there) == find(start_label):
                     continue
-                if _more_hallway(boxes[here], boxes[there], cut, axis):
+                if _more_hallway(boxes[here], boxes[there], cut, axis) or _more_hallway(
+                    boxes[here], _run_box(there, joins, boxes, axis, here), cut, axis
+                ):
                     union(there, start_label)
                     changed = True
     # an opening wider than any door between two rooms is no doorway: a bay opens only to
@@ -572,3 +621,38 @@ def segment(
             )
         )
     return Segmentation(tuple(regions), tuple(doorways), out_labels, window, frame)
+
+
+def floor_in_no_room(
+    seg: Segmentation, state: np.ndarray, keep: set[int]
+) -> list[tuple[float, float, float]]:
+    """Free floor the grid shows that no room holds: (x, y, area m^2) per piece.
+
+    Whatever the cuts and merges did, a room seen but left out of the rooms is either floor
+    no kept region (ids in ``keep``) holds that a room's narrowest side would fit in (a disc
+    of ``MIN_ROOM_SIDE``; the cuts themselves, a cell thick, a doorway's thickness and the
+    slivers that joined no room are not: a disc that wide never fits in them), or floor of
+    the hallway (region 0) farther than ``ROOM_IN_HALLWAY`` from anything but hallway (a room
+    whose doorway was not cut, merged into the hallway)."""
+    res = seg.frame.resolution
+    hall = seg.labels == 1
+    wide = ndimage.distance_transform_edt(hall) * res > ROOM_IN_HALLWAY
+    out = []
+    if wide.any():
+        r, c = np.nonzero(wide)
+        xy = seg.frame.centre(r[:1] + seg.window.rows.start, c[:1] + seg.window.cols.start)[0]
+        out.append((float(xy[0]), float(xy[1]), float(wide.sum() * res * res)))
+    sub = state[seg.window.rows, seg.window.cols]
+    kept = np.isin(seg.labels, [k + 1 for k in keep]) if keep else np.zeros(sub.shape, bool)
+    rest = (sub == FREE) & ~kept
+    # the disc's centre: a cell at least MIN_ROOM_SIDE / 2 from anything not in ``rest``
+    deep = ndimage.distance_transform_edt(rest) * res >= MIN_ROOM_SIDE / 2
+    if not deep.any():
+        return out
+    labels, _ = ndimage.label(rest, structure=np.ones((3, 3)))
+    for k in np.unique(labels[deep]):
+        mask = labels == k
+        r, c = np.nonzero(mask & deep)
+        xy = seg.frame.centre(r[:1] + seg.window.rows.start, c[:1] + seg.window.cols.start)[0]
+        out.append((float(xy[0]), float(xy[1]), float(mask.sum() * res * res)))
+    return out

@@ -188,3 +188,22 @@ def test_a_slice_of_hallway_between_two_cuts_is_hallway() -> None:
     seg = segmented([HALL, (0.0, -3.7, 2.0, -0.7), (2.8, -3.7, 5.0, -0.7)], walls)
     assert region_at(seg, 2.4, 0.0) == region_at(seg, 8.0, 0.0) == 0, seg.regions
     assert len(rooms(seg)) == 2
+
+
+def test_bays_opposite_each_other_off_a_short_arm_piece_are_two_rooms() -> None:
+    # a T: an arm 1.3 m wide leaves the hallway south (x 6.5..7.8, to y -7); 2.3 m down it
+    # two bays open their whole side onto it, one each side (course seed 3049): the arm's
+    # piece before them is as short as a narrow bay, but the arm goes on past its far end;
+    # the bays and the arm between them were one region (6 of 8 rooms, a false success)
+    walls = [(-0.5, 0.7, 10.0, 0.7), (-0.5, -0.7, 6.5, -0.7), (7.8, -0.7, 10.0, -0.7)]
+    walls += [(6.5, -0.7, 6.5, -3.1), (6.5, -5.5, 6.5, -7.0), (6.5, -7.0, 7.8, -7.0)]
+    walls += [(7.8, -0.7, 7.8, -3.0), (7.8, -5.6, 7.8, -7.0)]
+    walls += HALL_ENDS + box_walls(4.1, -5.5, 6.5, -3.1, skip="E")
+    walls += box_walls(7.8, -5.6, 10.7, -3.0, skip="W")
+    free = [HALL, (6.5, -7.0, 7.8, -0.7), (4.1, -5.5, 6.5, -3.1), (7.8, -5.6, 10.7, -3.0)]
+    seg = segmented(free, walls)
+    west, east = region_at(seg, 5.3, -4.3), region_at(seg, 9.2, -4.3)
+    assert region_at(seg, 7.15, -4.3) == region_at(seg, 7.15, -2.0) == 0, seg.regions
+    assert region_at(seg, 7.15, -6.5) == 0
+    assert west is not None and east is not None and west != east
+    assert sorted(rooms(seg)) == sorted([west, east])

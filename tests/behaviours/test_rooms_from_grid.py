@@ -1,0 +1,67 @@
+"""No success with a room unseen: SegmentRooms fails when the grid shows floor no room holds.
+
+Grids drawn in the test (``test_hospital_grid``'s hallway with a room north through a 0.8 m
+door and a bay south); the wall lines handed over are what the localiser fitted, which may
+miss a wall: whatever the cuts then make of the grid, a room the grid shows must be a room
+of the world model, or the phase fails and nothing is claimed.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from py_trees.common import Status
+
+from pico_bt.behaviours.rooms_from_grid import SegmentRooms
+from pico_bt.core import keys
+from pico_bt.mapping.rooms import Rectangle
+from pico_bt.mapping.world_model import WorldModel, new_world_model
+from tests.behaviours.helpers import tick_once
+from tests.behaviours.hospital_helpers import LocalisedBoard
+from tests.behaviours.test_hospital_grid import grid_of, hallway_and_room
+
+
+def segment_on(grid: object, walls: np.ndarray) -> tuple[Status, str, LocalisedBoard]:
+    board = LocalisedBoard(odom_pose=(0.0, 0.0, 0.0))
+    board.set(keys.OCCUPANCY, grid)
+    board.set(keys.MAP_WALLS, walls)
+    board.set(keys.HALLWAY, Rectangle(4.0, 0.0, 0.0, 4.0, 0.7))
+    board.set(keys.WORLD_MODEL, new_world_model())
+    status, msg = tick_once(SegmentRooms("segment"))
+    return status, msg, board
+
+
+def test_the_whole_grid_in_rooms_succeeds() -> None:
+    grid, walls = hallway_and_room()
+    status, msg, board = segment_on(grid, walls)
+    model: WorldModel = board.get(keys.WORLD_MODEL)
+    assert status == Status.SUCCESS, msg
+    assert [r.kind for r in model.rooms].count("room") == 2
+
+
+def test_a_room_merged_into_the_hallway_fails_the_phase() -> None:
+    # the localiser fitted no line along the hallway's north wall nor the room's: no cut
+    # across the room's door, so the room's floor falls into the hallway's region (it was
+    # one room fewer, and a success)
+    grid, walls = hallway_and_room()
+    fitted = walls[(walls[:, 1] < 0.5) & (walls[:, 3] < 0.5)]
+    status, msg, board = segment_on(grid, fitted)
+    assert status == Status.FAILURE, msg
+    assert board.get(keys.FAILURE) is keys.FailureReason.ROOMS_UNSEEN
+    assert "in no room" in msg
+
+
+def test_a_room_seen_through_a_crack_but_joined_by_no_doorway_fails_the_phase() -> None:
+    # a 2.6 x 2.4 m room south of the hallway's far part (x 6.8..9.4), seen through a 0.1 m
+    # crack in the hallway's wall: no doorway joins it, so it was left out (and the phase
+    # succeeded)
+    _, walls = hallway_and_room()
+    extra = [(6.8, -0.7, 6.8, -3.1), (6.8, -3.1, 9.4, -3.1), (9.4, -3.1, 9.4, -0.7)]
+    free = [(-0.5, -0.7, 8.0, 0.7), (1.0, 0.7, 4.0, 3.7), (4.0, -3.1, 6.4, -0.7)]
+    free += [(6.8, -3.1, 9.4, -0.7)]
+    grid = grid_of(free, [tuple(w) for w in walls] + extra)
+    # the crack: two cells of the wall the laser went through
+    r, c = grid.frame.cells(np.array([[7.5, -0.7], [7.525, -0.7]]))
+    grid.logodds[r, c] = -2.0
+    status, msg, board = segment_on(grid, np.vstack([walls, np.asarray(extra)]))
+    assert status == Status.FAILURE, msg
+    assert board.get(keys.FAILURE) is keys.FailureReason.ROOMS_UNSEEN
