@@ -4,7 +4,8 @@ The search phase (``specs/mission.md``, phase 2): the room's walls are known fro
 a laser point that lies well inside the room (``INSET`` or more from its walls) and away from
 every mapped wall cannot be a wall: it is something new. The object is a *compact* cluster of
 such points (consecutive in beam order, neighbours closer than ``CLUSTER_GAP``, at least
-``MIN_POINTS`` of them, no wider than ``MAX_EXTENT``) that persists: ``ObjectTracker`` keeps
+``MIN_POINTS`` of them, no wider than ``MAX_EXTENT``, going on into no other point: not the
+end of a wall or of clutter) that persists: ``ObjectTracker`` keeps
 the clusters seen in several scans at about the same place. With ``known`` (the points on
 what the exploration saw occupied: clutter, cabinets), a cluster with any known point is
 that clutter, its side not seen before included (the back of an arc seen only from the
@@ -75,22 +76,22 @@ def object_sightings(
         near = nearest_walls(walls, pts[keep], reach=wall_distance)
         sub = np.flatnonzero(keep)
         keep[sub[near.segment >= 0]] = False
-    idx = np.flatnonzero(keep)
-    if len(idx) < min_points:
+    if np.count_nonzero(keep) < min_points:
         return []
-    cand = pts[idx]
-    cand_known = on_known[idx]
-    jumps = np.hypot(*(np.diff(cand, axis=0)).T) > gap
+    # clusters over all the points in beam order: one that goes on into a point of a wall,
+    # of clutter seen before or outside the room is part of that (the object stands 0.35 m
+    # or more from everything, ``CLUSTER_GAP`` three times over, so its points join none)
+    jumps = np.hypot(*(np.diff(pts, axis=0)).T) > gap
     starts = np.concatenate([[0], np.flatnonzero(jumps) + 1])
-    ends = np.concatenate([np.flatnonzero(jumps) + 1, [len(cand)]])
+    ends = np.concatenate([np.flatnonzero(jumps) + 1, [len(pts)]])
     robot = np.asarray(robot_xy, dtype=float)
     out: list[ObjectSighting] = []
     for s, e in zip(starts.tolist(), ends.tolist(), strict=True):
-        c = cand[s:e]
+        c = pts[s:e]
         if len(c) < min_points:
             continue
-        if cand_known[s:e].any():
-            continue  # clutter seen before, and its continuation
+        if not keep[s:e].all() or on_known[s:e].any():
+            continue  # a wall, clutter seen before (its continuation too), or outside
         extent = float(np.hypot(*(c.max(axis=0) - c.min(axis=0))))
         if extent > max_extent:
             continue

@@ -90,3 +90,16 @@ def test_the_unseen_side_of_clutter_seen_before_is_not_the_object() -> None:
     assert object_sightings(stray, np.zeros(2), ROOM, known=np.zeros(6, dtype=bool)) == []
     with pytest.raises(ValueError, match="one flag per point"):
         object_sightings(xy, np.array([1.5, 0.5]), ROOM, walls, known=known[:-1])
+
+
+def test_the_end_of_clutter_a_wall_line_was_fitted_on_is_not_the_object() -> None:
+    # course seed 3042: the tip of an arc of clutter, its body on a wall line the localiser
+    # fitted in phase 1 (so its points are that wall and dropped), the tip past the line's
+    # end never seen: a compact cluster of new points, and PICO said it found the object
+    # 6 m from it. The object stands 0.35 m or more from everything: a cluster that goes on
+    # (points closer than CLUSTER_GAP) into points of a wall or of clutter is that thing
+    bar = np.array([[1.0, 1.5, 2.0, 1.5]])
+    xy = global_scan((1.5, 0.5, math.pi / 2), np.vstack([ROOM_WALLS, bar, BOX]))
+    fitted = build_wall_index(np.vstack([ROOM_WALLS, [[0.9, 1.5, 1.75, 1.5]]]))
+    [s] = object_sightings(xy, np.array([1.5, 0.5]), ROOM, fitted)
+    assert math.dist(s.centre, (2.65, 2.15)) < 0.2  # the object, not the bar's tip
