@@ -551,10 +551,16 @@ def segment(
         hall = find(start_label)
         if find(a) != hall and find(b) != hall and _across_one_room(boxes[a], boxes[b], cut, axis):
             union(a, b)
-    # slivers join their largest neighbour
+    # slivers join their largest neighbour; one already joined to a room (through a cut
+    # across one room) is part of that room, not a sliver to take it elsewhere
+    group_area: dict[int, float] = {}
+    for k in range(1, n + 1):
+        group_area[find(k)] = group_area.get(find(k), 0.0) + float(areas[k])
     for k in range(1, n + 1):
         _, short, _ = extents[k]
         if find(k) == find(start_label) or (short >= MIN_ROOM_SIDE and areas[k] >= MIN_ROOM_AREA):
+            continue
+        if group_area[find(k)] > areas[k] and group_area[find(k)] >= MIN_ROOM_AREA:
             continue
         best, best_area = None, -1.0
         for a, b, _ in joins:

@@ -207,3 +207,20 @@ def test_bays_opposite_each_other_off_a_short_arm_piece_are_two_rooms() -> None:
     assert region_at(seg, 7.15, -6.5) == 0
     assert west is not None and east is not None and west != east
     assert sorted(rooms(seg)) == sorted([west, east])
+
+
+def test_a_sliver_of_a_bay_joined_to_it_does_not_take_the_bay_into_the_hallway() -> None:
+    # a bay 2.2 m wide off the hallway's south side (x 6.5..8.7, 2.8 m deep), a free-standing
+    # line of clutter in it 0.35 m from its west wall (x 6.85, y -1.2..-3.3): the line's cut
+    # runs on north across the hallway, and the strip between it and the west wall is a
+    # sliver, one room with the bay through the cuts across it; as a sliver it then joined
+    # its largest neighbour, the hallway, and took the bay with it (course seed 3014: the bay
+    # in the hallway, 4 of 5 rooms)
+    walls = [(-0.5, 0.7, 10.0, 0.7), (-0.5, -0.7, 6.5, -0.7), (8.7, -0.7, 10.0, -0.7)]
+    walls += HALL_ENDS + box_walls(6.5, -3.5, 8.7, -0.7, skip="N")
+    clutter = [(6.85, -1.2, 6.85, -3.3)]
+    seg = segmented([HALL, (6.5, -3.5, 8.7, -0.7)], walls + clutter)
+    bay = region_at(seg, 7.8, -2.5)
+    assert bay is not None and bay != 0, seg.regions
+    assert rooms(seg) == [bay]
+    assert region_at(seg, 6.65, -1.0) == bay
