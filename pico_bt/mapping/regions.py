@@ -80,6 +80,9 @@ CABINET_DEPTH = 0.65  # m: a cabinet stands at most 0.6 m out from its wall
 MIN_BESIDE_CELLS = 3
 # cells: a passage narrower than twice this plus one (0.25 m) joins no two regions
 LEAK_CELLS = 2  # cells of a region beside a cut for the cut to join it
+# cells (0.2 m): parallel cuts this near each other are one doorway through a thick wall
+# (4 px at 0.025 m/px and the jambs' notches: seen 0.17 m)
+THICK_DOOR_CELLS = 4
 # m: hallway floor this far from anything but hallway is a room's floor: a hallway is at
 # most 1.6 m wide (0.8 m), where four arms meet 1.06 m from the corners (0.8 m x sqrt 2 less
 # the corners' cells; seen at most 0.75 m on course grids), a room or bay 2 m or more across
@@ -452,6 +455,21 @@ def _run_box(
     return (run[0], run[1], run[2], run[3])
 
 
+def _segment_gap(a: Cut, b: Cut) -> float:
+    """The least distance (m) between two cuts (segments that do not cross)."""
+    best = math.inf
+    for p, (q1, q2) in (
+        (a.p1, (b.p1, b.p2)),
+        (a.p2, (b.p1, b.p2)),
+        (b.p1, (a.p1, a.p2)),
+        (b.p2, (a.p1, a.p2)),
+    ):
+        d = np.subtract(q2, q1)
+        t = float(np.clip(np.dot(np.subtract(p, q1), d) / max(float(d @ d), 1e-12), 0.0, 1.0))
+        best = min(best, float(math.dist(p, np.add(q1, t * d))))
+    return best
+
+
 def _label_without_leaks(free: np.ndarray) -> tuple[np.ndarray, int]:
     """4-connected regions of ``free`` that a passage narrower than PICO could pass
     (``LEAK_CELLS`` each side: a cell or two of a wall the laser never hit, a cut's end a
@@ -495,11 +513,24 @@ def segment(
         pts = xy[order[bounds[k - 1] : bounds[k]]]
         extents[k] = _frame_extent(pts, axis) if len(pts) else (np.zeros((4, 2)), 0.0, 0.0)
         boxes[k] = _axis_box(pts, axis) if len(pts) else (0.0, 0.0, 0.0, 0.0)
-    # which regions each cut joins: the labels beside its cells
+    # which regions each cut joins: the labels beside its cells, and beside the parallel
+    # cuts just beside it (a thick wall's doorway is cut from each face of its jambs: cuts
+    # side by side, each with one room beside it)
     joins: list[tuple[int, int, Cut]] = []
+    reach = THICK_DOOR_CELLS * res
     for cut in cuts:
         m = _draw_cuts(sub.shape, frame, window, [cut])
-        ring = ndimage.binary_dilation(m, iterations=2) & ~m
+        beside = [
+            other
+            for other in cuts
+            if other is not cut
+            and _cut_direction(other, axis) == _cut_direction(cut, axis)
+            and _segment_gap(cut, other) <= reach
+        ]
+        if beside:
+            near = ndimage.binary_dilation(m, iterations=THICK_DOOR_CELLS)
+            m |= near & _draw_cuts(sub.shape, frame, window, beside)
+        ring = ndimage.binary_dilation(m, iterations=2) & ~cut_mask
         vals = labels[ring]
         vals = vals[vals > 0]
         if len(vals) == 0:

@@ -13,7 +13,14 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from pico_bt.mapping.occupancy import GridFrame, OccupancyParams, known_window, new_grid, states
+from pico_bt.mapping.occupancy import (
+    OCCUPIED,
+    GridFrame,
+    OccupancyParams,
+    known_window,
+    new_grid,
+    states,
+)
 from pico_bt.mapping.regions import Segmentation, segment, wall_pieces
 
 PARAMS = OccupancyParams(x_range=(-2.0, 12.0), y_range=(-8.0, 8.0))
@@ -224,3 +231,27 @@ def test_a_sliver_of_a_bay_joined_to_it_does_not_take_the_bay_into_the_hallway()
     assert bay is not None and bay != 0, seg.regions
     assert rooms(seg) == [bay]
     assert region_at(seg, 6.65, -1.0) == bay
+
+
+def test_a_door_through_a_thick_wall_joins_its_two_sides() -> None:
+    # a room north of the hallway behind a wall 0.15 m thick, its door x 3.0..3.8; the
+    # localiser fitted each jamb's faces a little differently (y 0.7 and 0.85 west, 0.75
+    # and 0.8 east): four cuts across the door side by side, covering its thickness, each
+    # with one room beside it; no doorway joined them and the room was left out (course
+    # seed 3101: two nested rooms behind such a door, the phase failed)
+    grid_walls = [(-0.5, -0.7, 10.0, -0.7), *HALL_ENDS, *box_walls(1.0, 0.85, 6.0, 3.9, skip="S")]
+    fitted = [*grid_walls, (-0.5, 0.7, 3.0, 0.7), (-0.5, 0.85, 3.0, 0.85)]
+    fitted += [(3.8, 0.75, 10.0, 0.75), (3.8, 0.8, 10.0, 0.8)]
+    st, frame = grid_states([HALL, (1.0, 0.85, 6.0, 3.9), (3.0, 0.7, 3.8, 0.85)], grid_walls)
+    # the wall, 0.15 m thick, either side of the door
+    gx, gy = np.meshgrid(
+        frame.origin[0] + frame.resolution * np.arange(frame.shape[1]),
+        frame.origin[1] + frame.resolution * np.arange(frame.shape[0]),
+    )
+    for x0, x1 in ((-0.5, 2.99), (3.81, 10.0)):
+        st[(gx >= x0) & (gx <= x1) & (gy >= 0.68) & (gy <= 0.87)] = OCCUPIED
+    seg = segment(st, frame, known_window(st, 2), np.asarray(fitted, float), 0.0, np.zeros(2))
+    room = region_at(seg, 3.5, 2.5)
+    assert room is not None and room != 0, seg.regions
+    assert rooms(seg) == [room]
+    assert [r.depth for r in seg.regions if r.id == room] == [1]
