@@ -41,6 +41,7 @@ from pico_bt.control.planning import Route
 from pico_bt.core import keys
 from pico_bt.core.geometry import to_child, wrap_angle
 from pico_bt.core.io import PICO_ANGLE_MAX, ROBOT_RADIUS, Command
+from pico_bt.mapping.cracks import behind_cracks
 from pico_bt.mapping.occupancy import (
     FREE,
     OCCUPIED,
@@ -232,6 +233,20 @@ def _grid_and_field(
     return grid, st, field
 
 
+def seen_through_cracks(st: np.ndarray, field: CostField, min_cells: int) -> list[Any]:
+    """A point of each frontier group seen only through a crack PICO cannot pass
+    (``pico_bt.mapping.cracks``): no room lies beyond one (a room seen so and not told
+    apart makes the rooms' segmentation fail instead)."""
+    sub = st[field.window.rows, field.window.cols]
+    labels, _ = frontier_cells(sub, min_cells)
+    reach = field.drivable & np.isfinite(field.cost)
+    out: list[Any] = []
+    for g in behind_cracks(sub, labels, reach, field.frame.resolution):
+        r, c = np.nonzero(labels == g)
+        out.append(tuple(float(v) for v in field.world(r[:1], c[:1])[0]))
+    return out
+
+
 def plan_to_frontier(
     grid: OccupancyMap,
     st: np.ndarray,
@@ -354,6 +369,7 @@ class IsExplored(PicoBehaviour):
         min_cells = self.params.min_frontier_cells
         if self.params.strict:  # a pocket behind a cabinet is not a room left unseen
             min_cells = max(min_cells, STRICT_MIN_CELLS)
+            given_up = seen_through_cracks(st, field, min_cells)
         plan = plan_to_frontier(grid, st, field, given_up, self.now, min_cells)
         self.bb.set(keys.FRONTIER_PLAN, plan)
         if plan is None:

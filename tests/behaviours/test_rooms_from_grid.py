@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 from py_trees.common import Status
 
+from pico_bt.behaviours.frontiers import IsExplored
 from pico_bt.behaviours.rooms_from_grid import SegmentRooms
 from pico_bt.core import keys
 from pico_bt.mapping.rooms import Rectangle
@@ -65,3 +66,37 @@ def test_a_room_seen_through_a_crack_but_joined_by_no_doorway_fails_the_phase() 
     status, msg, board = segment_on(grid, np.vstack([walls, np.asarray(extra)]))
     assert status == Status.FAILURE, msg
     assert board.get(keys.FAILURE) is keys.FailureReason.ROOMS_UNSEEN
+
+
+def crack_board(crack: float) -> LocalisedBoard:
+    """The hallway and room of ``hallway_and_room``, and beyond the hallway's south wall
+    (x 1..3) a wedge of floor the laser saw through a gap ``crack`` m wide at x 2: free
+    cells fanning out to y -3, unknown past them (a frontier, outside the building)."""
+    grid, _ = hallway_and_room()
+    frame = grid.frame
+    res = frame.resolution
+    gx, gy = np.meshgrid(
+        frame.origin[0] + res * np.arange(frame.shape[1]),
+        frame.origin[1] + res * np.arange(frame.shape[0]),
+    )
+    wedge = (gy < -0.75) & (gy > -3.0) & (np.abs(gx - 2.0) < 0.05 + 0.4 * (-0.75 - gy))
+    grid.logodds[wedge] = -2.0
+    gap = (np.abs(gy + 0.7) <= 0.06) & (np.abs(gx - 2.0) <= crack / 2)
+    grid.logodds[gap] = -2.0
+    board = LocalisedBoard(odom_pose=(0.0, 0.0, 0.0))
+    board.set(keys.OCCUPANCY, grid)
+    board.set(keys.GIVEN_UP, [])
+    return board
+
+
+def test_a_frontier_seen_through_a_crack_in_a_wall_leaves_nothing_unseen() -> None:
+    # course seed 1005: a wedge seen through a raster wall's missing pixel; its frontier was
+    # given up, forgiven, given up again, and the final check failed the run (0 of 6 rooms)
+    crack_board(0.1)
+    strict = IsExplored("strict?", IsExplored.Params(strict=True))
+    status, msg = tick_once(strict)
+    assert status == Status.SUCCESS, msg
+    # through an opening PICO can pass (a 0.6 m door) the same frontier is a room unseen
+    crack_board(0.6)
+    status, msg = tick_once(IsExplored("strict?", IsExplored.Params(strict=True)))
+    assert status == Status.FAILURE, msg
