@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
@@ -10,7 +11,8 @@ from py_trees.common import Access, Status
 from pico_bt.control.drive import Pose2D
 from pico_bt.core import keys
 from pico_bt.mapping.occupancy import frontier_cells, known_window
-from pico_bt.mapping.regions import floor_in_no_room, segment
+from pico_bt.mapping.regions import segment
+from pico_bt.mapping.room_check import floor_in_no_room
 from pico_bt.mapping.rooms import Rectangle
 from pico_bt.mapping.world_model import Corner, Door, Room, WorldModel, _room_name
 
@@ -26,7 +28,7 @@ class SegmentRooms(PicoBehaviour):
     no frontier is left in it; its corners are its floor's bounding box along the
     building's axis, its ``view`` the point farthest from its walls. The grid goes into the
     model (saved with it, for phase 2). It fails (``rooms_unseen``), claiming nothing, when
-    the grid shows floor no room holds (``regions.floor_in_no_room``) or a room with a
+    the grid shows floor no room holds (``room_check.floor_in_no_room``) or a room with a
     frontier left in it.
 
     Blackboard: ``/occupancy``, ``/map_walls``, ``/hallway``, ``/pose`` (r);
@@ -65,13 +67,16 @@ class SegmentRooms(PicoBehaviour):
         # no success with a room unseen, whatever the cuts did: floor a room would fit in
         # that no room holds (a room seen but its doorway not found, or merged into the
         # hallway) fails the phase
-        left_out = floor_in_no_room(seg, st, joined)
+        left_out = floor_in_no_room(seg, st, joined, axis)
         if left_out:
             x, y, area = max(left_out, key=lambda p: p[2])
+            where = (
+                "in the hallway, as wide as a room" if math.isnan(x) else f"at ({x:.1f}, {y:.1f})"
+            )
             self.bb.set(keys.FAILURE, keys.FailureReason.ROOMS_UNSEEN)
             self.feedback_message = (
                 f"{len(left_out)} piece(s) of floor in no room, the largest {area:.1f} m^2 "
-                f"at ({x:.1f}, {y:.1f}): a room not told apart"
+                f"{where}: a room not told apart"
             )
             return Status.FAILURE
         for d_id, d in enumerate(doorways):

@@ -83,10 +83,6 @@ LEAK_CELLS = 2  # cells of a region beside a cut for the cut to join it
 # cells (0.2 m): parallel cuts this near each other are one doorway through a thick wall
 # (4 px at 0.025 m/px and the jambs' notches: seen 0.17 m)
 THICK_DOOR_CELLS = 4
-# m: hallway floor this far from anything but hallway is a room's floor: a hallway is at
-# most 1.6 m wide (0.8 m), where four arms meet 1.06 m from the corners (0.8 m x sqrt 2 less
-# the corners' cells; seen at most 0.75 m on course grids), a room or bay 2 m or more across
-ROOM_IN_HALLWAY = 1.0
 
 
 @dataclass(frozen=True)
@@ -658,38 +654,3 @@ def segment(
             )
         )
     return Segmentation(tuple(regions), tuple(doorways), out_labels, window, frame)
-
-
-def floor_in_no_room(
-    seg: Segmentation, state: np.ndarray, keep: set[int]
-) -> list[tuple[float, float, float]]:
-    """Free floor the grid shows that no room holds: (x, y, area m^2) per piece.
-
-    Whatever the cuts and merges did, a room seen but left out of the rooms is either floor
-    no kept region (ids in ``keep``) holds that a room's narrowest side would fit in (a disc
-    of ``MIN_ROOM_SIDE``; the cuts themselves, a cell thick, a doorway's thickness and the
-    slivers that joined no room are not: a disc that wide never fits in them), or floor of
-    the hallway (region 0) farther than ``ROOM_IN_HALLWAY`` from anything but hallway (a room
-    whose doorway was not cut, merged into the hallway)."""
-    res = seg.frame.resolution
-    hall = seg.labels == 1
-    wide = ndimage.distance_transform_edt(hall) * res > ROOM_IN_HALLWAY
-    out = []
-    if wide.any():
-        r, c = np.nonzero(wide)
-        xy = seg.frame.centre(r[:1] + seg.window.rows.start, c[:1] + seg.window.cols.start)[0]
-        out.append((float(xy[0]), float(xy[1]), float(wide.sum() * res * res)))
-    sub = state[seg.window.rows, seg.window.cols]
-    kept = np.isin(seg.labels, [k + 1 for k in keep]) if keep else np.zeros(sub.shape, bool)
-    rest = (sub == FREE) & ~kept
-    # the disc's centre: a cell at least MIN_ROOM_SIDE / 2 from anything not in ``rest``
-    deep = ndimage.distance_transform_edt(rest) * res >= MIN_ROOM_SIDE / 2
-    if not deep.any():
-        return out
-    labels, _ = ndimage.label(rest, structure=np.ones((3, 3)))
-    for k in np.unique(labels[deep]):
-        mask = labels == k
-        r, c = np.nonzero(mask & deep)
-        xy = seg.frame.centre(r[:1] + seg.window.rows.start, c[:1] + seg.window.cols.start)[0]
-        out.append((float(xy[0]), float(xy[1]), float(mask.sum() * res * res)))
-    return out

@@ -100,3 +100,31 @@ def test_a_frontier_seen_through_a_crack_in_a_wall_leaves_nothing_unseen() -> No
     crack_board(0.6)
     status, msg = tick_once(IsExplored("strict?", IsExplored.Params(strict=True)))
     assert status == Status.FAILURE, msg
+
+
+def test_a_small_room_merged_into_the_hallway_fails_the_phase() -> None:
+    # a hallway 1.2 m wide (y -0.5..0.7) and a bay 1.9 x 2 m off its north side (x 2..3.9),
+    # open along its whole side; no line fitted along the hallway's north wall nor the bay's:
+    # no cut across its open side, so the bay is hallway, and 1.9 m across, its floor is
+    # never 1 m from a wall (course seed 3104: 7 of 8 rooms and a false success). The
+    # hallway is as wide as a room both ways there
+    walls = [(-0.5, -0.5, 8.0, -0.5), (-0.5, 0.7, 2.0, 0.7), (3.9, 0.7, 8.0, 0.7)]
+    walls += [(-0.5, -0.5, -0.5, 0.7), (8.0, -0.5, 8.0, 0.7)]
+    walls += [(2.0, 0.7, 2.0, 2.7), (2.0, 2.7, 3.9, 2.7), (3.9, 2.7, 3.9, 0.7)]
+    grid = grid_of([(-0.5, -0.5, 8.0, 0.7), (2.0, 0.7, 3.9, 2.7)], walls)
+    fitted = np.asarray([w for w in walls if max(w[1], w[3]) < 0.5], dtype=float)
+    status, msg, board = segment_on(grid, fitted)
+    assert status == Status.FAILURE, msg
+    assert board.get(keys.FAILURE) is keys.FailureReason.ROOMS_UNSEEN
+    assert "as wide as a room" in msg
+
+
+def test_where_arms_meet_the_hallway_is_no_room() -> None:
+    # a T: an arm 1.4 m wide and 4 m long leaves the hallway south at x 4..5.4; where the
+    # arms meet the floor is wider than a hallway both ways, and runs on along both arms
+    walls = [(-0.5, 0.7, 8.0, 0.7), (-0.5, -0.7, 4.0, -0.7), (5.4, -0.7, 8.0, -0.7)]
+    walls += [(-0.5, -0.7, -0.5, 0.7), (8.0, -0.7, 8.0, 0.7)]
+    walls += [(4.0, -0.7, 4.0, -4.7), (5.4, -0.7, 5.4, -4.7), (4.0, -4.7, 5.4, -4.7)]
+    grid = grid_of([(-0.5, -0.7, 8.0, 0.7), (4.0, -4.7, 5.4, -0.7)], walls)
+    status, msg, _ = segment_on(grid, np.asarray(walls, dtype=float))
+    assert status == Status.SUCCESS, msg

@@ -1,0 +1,110 @@
+"""Is every room the grid shows a room of the segmentation? (no success with a room unseen)
+
+Whatever the cuts and merges of ``pico_bt.mapping.regions`` did, a room seen but not told
+apart shows on the grid as one of:
+
+* free floor no kept region holds that a room's narrowest side would fit in (a disc of
+  ``MIN_ROOM_SIDE``): a room whose doorway was not found (the cuts themselves, a cell thick,
+  a doorway's thickness and the slivers that joined no room never hold such a disc);
+* hallway floor farther than ``ROOM_IN_HALLWAY`` from anything but hallway (a room 2 m or
+  more across merged into the hallway: its doorway was not cut);
+* hallway floor as wide as a room both ways along the building's axes
+  (``ROOM_RUN_MIN``..``ROOM_RUN_MAX`` across its narrower way, over ``MIN_ROOM_AREA``): a
+  hallway is at most ``HALLWAY_MAX_WIDTH`` across one of them, except where arms meet, and
+  there the floor runs on along both arms (an arm is 4 m long or more).
+
+Pure numpy / scipy; one grid window.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy import ndimage
+
+from pico_bt.mapping.occupancy import FREE
+from pico_bt.mapping.regions import (
+    HALLWAY_MAX_WIDTH,
+    MIN_ROOM_AREA,
+    MIN_ROOM_SIDE,
+    Segmentation,
+)
+
+# m: hallway floor this far from anything but hallway is a room's floor: a hallway is at
+# most 1.6 m wide (0.8 m), where four arms meet 1.06 m from the corners (0.8 m x sqrt 2 less
+# the corners' cells; seen at most 0.75 m on course grids)
+ROOM_IN_HALLWAY = 1.0
+# m: the hallway's floor is at most this wide across one axis (the widest hallway and a
+# jamb's notch or two) ...
+ROOM_RUN_MIN = HALLWAY_MAX_WIDTH + 0.15
+# ... and where it is wider both ways, as where arms meet, runs on along an arm: at least
+# an arm's 4 m (less its notches) and a hallway's width
+ROOM_RUN_MAX = 4.0
+
+
+def _runs(mask: np.ndarray) -> np.ndarray:
+    """Per cell of ``mask`` the length (cells) of its run of True along its row (0 off it)."""
+    h, w = mask.shape
+    padded = np.zeros((h, w + 1), dtype=bool)
+    padded[:, :w] = mask
+    flat = padded.ravel()
+    starts = flat & ~np.concatenate([[False], flat[:-1]])
+    ids = np.cumsum(starts)
+    lengths = np.bincount(ids[flat], minlength=int(ids[-1]) + 1 if len(ids) else 1)
+    out = np.where(flat, lengths[ids], 0)
+    return out.reshape(h, w + 1)[:, :w]
+
+
+def _rotated(mask: np.ndarray, angle: float) -> np.ndarray:
+    """``mask`` turned by ``angle`` (rad, counter-clockwise), nearest cell, grown to fit."""
+    return ndimage.rotate(mask.astype(np.uint8), math.degrees(angle), order=0, reshape=True) > 0
+
+
+def room_in_hallway(seg: Segmentation, axis: float) -> float:
+    """The area (m^2) of hallway floor as wide as a room both ways along the building's
+    axes (module docstring)."""
+    res = seg.frame.resolution
+    hall = _rotated(seg.labels == 1, -axis)
+    if not hall.any():
+        return 0.0
+    across = np.minimum(_runs(hall), _runs(hall.T).T) * res
+    wide = hall & (across >= ROOM_RUN_MIN) & (across <= ROOM_RUN_MAX)
+    if not wide.any():
+        return 0.0
+    labels, n = ndimage.label(wide)
+    sizes = np.bincount(labels.ravel(), minlength=n + 1)[1:] * res * res
+    return float(sizes.max())
+
+
+def floor_in_no_room(
+    seg: Segmentation, state: np.ndarray, keep: set[int], axis: float = 0.0
+) -> list[tuple[float, float, float]]:
+    """Free floor the grid shows that no room holds (module docstring): (x, y, area m^2) per
+    piece (x, y nan for the hallway's floor as wide as a room); ``keep``, the ids of the
+    regions kept as rooms and hallway."""
+    res = seg.frame.resolution
+    hall = seg.labels == 1
+    out = []
+    far = ndimage.distance_transform_edt(hall) * res > ROOM_IN_HALLWAY
+    if far.any():
+        r, c = np.nonzero(far)
+        xy = seg.frame.centre(r[:1] + seg.window.rows.start, c[:1] + seg.window.cols.start)[0]
+        out.append((float(xy[0]), float(xy[1]), float(far.sum() * res * res)))
+    wide = room_in_hallway(seg, axis)
+    if wide >= MIN_ROOM_AREA and not far.any():
+        out.append((math.nan, math.nan, wide))
+    sub = state[seg.window.rows, seg.window.cols]
+    kept = np.isin(seg.labels, [k + 1 for k in keep]) if keep else np.zeros(sub.shape, bool)
+    rest = (sub == FREE) & ~kept
+    # the disc's centre: a cell at least MIN_ROOM_SIDE / 2 from anything not in ``rest``
+    deep = ndimage.distance_transform_edt(rest) * res >= MIN_ROOM_SIDE / 2
+    if not deep.any():
+        return out
+    labels, _ = ndimage.label(rest, structure=np.ones((3, 3)))
+    for k in np.unique(labels[deep]):
+        mask = labels == k
+        r, c = np.nonzero(mask & deep)
+        xy = seg.frame.centre(r[:1] + seg.window.rows.start, c[:1] + seg.window.cols.start)[0]
+        out.append((float(xy[0]), float(xy[1]), float(mask.sum() * res * res)))
+    return out
