@@ -42,10 +42,11 @@ COURSE_SAMPLE = [
         "realistic",
         marks=pytest.mark.xfail(
             strict=True,
-            reason="seed 1005 as drawn since the raster notch change: the drawn walls leave "
-            "a 0.65 m gap in a room's outer wall at its corner (map frame x 4.1-4.2, "
-            "y 2.3-2.9); the laser sees out through it, and the frontier outside (not "
-            "reachable) fails the final check (issue 9, hospital half, not done)",
+            reason="seed 1005 as drawn since the raster notch change: room F (the object's) "
+            "is seen only through the 0.65 m loop door from room E at E's corner (map frame "
+            "x 4.15, y 2.3-2.9); no path is planned through it, its frontier is given up "
+            "twice and the final check fails the run at 99 s (issue 9, hospital half, "
+            "not done)",
         ),
     ),
     (1002, "emc2018"),
