@@ -516,16 +516,16 @@ def segment(
     reach = THICK_DOOR_CELLS * res
     for cut in cuts:
         m = _draw_cuts(sub.shape, frame, window, [cut])
-        beside = [
-            other
-            for other in cuts
-            if other is not cut
-            and _cut_direction(other, axis) == _cut_direction(cut, axis)
-            and _segment_gap(cut, other) <= reach
+        parallel = [
+            c2
+            for c2 in cuts
+            if c2 is not cut
+            and _cut_direction(c2, axis) == _cut_direction(cut, axis)
+            and _segment_gap(cut, c2) <= reach
         ]
-        if beside:
+        if parallel:
             near = ndimage.binary_dilation(m, iterations=THICK_DOOR_CELLS)
-            m |= near & _draw_cuts(sub.shape, frame, window, beside)
+            m |= near & _draw_cuts(sub.shape, frame, window, parallel)
         ring = ndimage.binary_dilation(m, iterations=2) & ~cut_mask
         vals = labels[ring]
         vals = vals[vals > 0]
