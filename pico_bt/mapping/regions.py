@@ -84,6 +84,9 @@ CABINET_DEPTH = 0.65  # m: a cabinet stands at most 0.6 m out from its wall
 MIN_BESIDE_CELLS = 3
 # cells: a passage narrower than twice this plus one (0.25 m) joins no two regions
 LEAK_CELLS = 2  # cells of a region beside a cut for the cut to join it
+# cells (0.2 m): parallel cuts this near each other are one doorway through a thick wall
+# (4 px at 0.025 m/px and the jambs' notches: seen 0.17 m)
+THICK_DOOR_CELLS = 4
 
 
 @dataclass(frozen=True)
@@ -440,6 +443,64 @@ def _more_hallway(
     return long_ >= ARM_MIN_LENGTH and cut_dir != int(sides[1] > sides[0])
 
 
+def _run_box(
+    k: int,
+    joins: list[tuple[int, int, Cut]],
+    boxes: dict[int, tuple[float, float, float, float]],
+    axis: float,
+    skip: int,
+) -> tuple[float, float, float, float]:
+    """The axis box of narrow region ``k`` and the pieces it goes on into: through a cut
+    across its narrow side (most of its width) into a region of the same band across its
+    direction, and on from there; an arm cut into pieces by bays' and rooms' side walls is
+    as long as the arm (a narrow bay ends at its back wall). Regions whose root is ``skip``
+    (the hallway) are not followed."""
+    box = boxes[k]
+    d = _direction(box)
+    if d is None:
+        return box
+    lo, hi = (2, 3) if d == 0 else (0, 1)
+    width = box[hi] - box[lo]
+    if not HALLWAY_MIN_WIDTH <= width <= HALLWAY_MAX_WIDTH:
+        return box
+    run, seen, todo = list(box), {k}, [k]
+    while todo:
+        here = todo.pop()
+        for a, b, cut in joins:
+            if here not in (a, b):
+                continue
+            other = b if a == here else a
+            o = boxes[other]
+            if other in seen or other == skip or _cut_direction(cut, axis) == d:
+                continue
+            o_width = o[hi] - o[lo]
+            overlap = min(box[hi], o[hi]) - max(box[lo], o[lo])
+            if (
+                HALLWAY_MIN_WIDTH <= o_width <= HALLWAY_MAX_WIDTH
+                and overlap >= BAND_SHARE * max(width, o_width)
+                and cut.length >= ARM_CUT_SHARE * width
+            ):
+                seen.add(other)
+                todo.append(other)
+                run = [min(run[0], o[0]), max(run[1], o[1]), min(run[2], o[2]), max(run[3], o[3])]
+    return (run[0], run[1], run[2], run[3])
+
+
+def _segment_gap(a: Cut, b: Cut) -> float:
+    """The least distance (m) between two cuts (segments that do not cross)."""
+    best = math.inf
+    for p, (q1, q2) in (
+        (a.p1, (b.p1, b.p2)),
+        (a.p2, (b.p1, b.p2)),
+        (b.p1, (a.p1, a.p2)),
+        (b.p2, (a.p1, a.p2)),
+    ):
+        d = np.subtract(q2, q1)
+        t = float(np.clip(np.dot(np.subtract(p, q1), d) / max(float(d @ d), 1e-12), 0.0, 1.0))
+        best = min(best, float(math.dist(p, np.add(q1, t * d))))
+    return best
+
+
 def _label_without_leaks(free: np.ndarray) -> tuple[np.ndarray, int]:
     """4-connected regions of ``free`` that a passage narrower than PICO could pass
     (``LEAK_CELLS`` each side: a cell or two of a wall the laser never hit, a cut's end a
@@ -483,11 +544,24 @@ def segment(
         pts = xy[order[bounds[k - 1] : bounds[k]]]
         extents[k] = _frame_extent(pts, axis) if len(pts) else (np.zeros((4, 2)), 0.0, 0.0)
         boxes[k] = _axis_box(pts, axis) if len(pts) else (0.0, 0.0, 0.0, 0.0)
-    # which regions each cut joins: the labels beside its cells
+    # which regions each cut joins: the labels beside its cells, and beside the parallel
+    # cuts just beside it (a thick wall's doorway is cut from each face of its jambs: cuts
+    # side by side, each with one room beside it)
     joins: list[tuple[int, int, Cut]] = []
+    reach = THICK_DOOR_CELLS * res
     for cut in cuts:
         m = _draw_cuts(sub.shape, frame, window, [cut])
-        ring = ndimage.binary_dilation(m, iterations=2) & ~m
+        parallel = [
+            c2
+            for c2 in cuts
+            if c2 is not cut
+            and _cut_direction(c2, axis) == _cut_direction(cut, axis)
+            and _segment_gap(cut, c2) <= reach
+        ]
+        if parallel:
+            near = ndimage.binary_dilation(m, iterations=THICK_DOOR_CELLS)
+            m |= near & _draw_cuts(sub.shape, frame, window, parallel)
+        ring = ndimage.binary_dilation(m, iterations=2) & ~cut_mask
         ring &= _alongside(ring, frame, window, cut)
         vals = labels[ring]
         vals = vals[vals > 0]
@@ -528,7 +602,9 @@ def segment(
             for here, there in ((a, b), (b, a)):
                 if find(here) != find(start_label) or find(there) == find(start_label):
                     continue
-                if _more_hallway(boxes[here], boxes[there], cut, axis):
+                if _more_hallway(boxes[here], boxes[there], cut, axis) or _more_hallway(
+                    boxes[here], _run_box(there, joins, boxes, axis, here), cut, axis
+                ):
                     union(there, start_label)
                     changed = True
     # an opening wider than any door between two rooms is no doorway: a bay opens only to
@@ -538,10 +614,16 @@ def segment(
         hall = find(start_label)
         if find(a) != hall and find(b) != hall and _across_one_room(boxes[a], boxes[b], cut, axis):
             union(a, b)
-    # slivers join their largest neighbour
+    # slivers join their largest neighbour; one already joined to a room (through a cut
+    # across one room) is part of that room, not a sliver to take it elsewhere
+    group_area: dict[int, float] = {}
+    for k in range(1, n + 1):
+        group_area[find(k)] = group_area.get(find(k), 0.0) + float(areas[k])
     for k in range(1, n + 1):
         _, short, _ = extents[k]
         if find(k) == find(start_label) or (short >= MIN_ROOM_SIDE and areas[k] >= MIN_ROOM_AREA):
+            continue
+        if group_area[find(k)] > areas[k] and group_area[find(k)] >= MIN_ROOM_AREA:
             continue
         best, best_area = None, -1.0
         for a, b, _ in joins:

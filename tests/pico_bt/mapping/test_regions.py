@@ -13,7 +13,14 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from pico_bt.mapping.occupancy import GridFrame, OccupancyParams, known_window, new_grid, states
+from pico_bt.mapping.occupancy import (
+    OCCUPIED,
+    GridFrame,
+    OccupancyParams,
+    known_window,
+    new_grid,
+    states,
+)
 from pico_bt.mapping.regions import Segmentation, segment, wall_pieces
 
 PARAMS = OccupancyParams(x_range=(-2.0, 12.0), y_range=(-8.0, 8.0))
@@ -188,3 +195,63 @@ def test_a_slice_of_hallway_between_two_cuts_is_hallway() -> None:
     seg = segmented([HALL, (0.0, -3.7, 2.0, -0.7), (2.8, -3.7, 5.0, -0.7)], walls)
     assert region_at(seg, 2.4, 0.0) == region_at(seg, 8.0, 0.0) == 0, seg.regions
     assert len(rooms(seg)) == 2
+
+
+def test_bays_opposite_each_other_off_a_short_arm_piece_are_two_rooms() -> None:
+    # a T: an arm 1.3 m wide leaves the hallway south (x 6.5..7.8, to y -7); 2.3 m down it
+    # two bays open their whole side onto it, one each side (course seed 3049): the arm's
+    # piece before them is as short as a narrow bay, but the arm goes on past its far end;
+    # the bays and the arm between them were one region (6 of 8 rooms, a false success)
+    walls = [(-0.5, 0.7, 10.0, 0.7), (-0.5, -0.7, 6.5, -0.7), (7.8, -0.7, 10.0, -0.7)]
+    walls += [(6.5, -0.7, 6.5, -3.1), (6.5, -5.5, 6.5, -7.0), (6.5, -7.0, 7.8, -7.0)]
+    walls += [(7.8, -0.7, 7.8, -3.0), (7.8, -5.6, 7.8, -7.0)]
+    walls += HALL_ENDS + box_walls(4.1, -5.5, 6.5, -3.1, skip="E")
+    walls += box_walls(7.8, -5.6, 10.7, -3.0, skip="W")
+    free = [HALL, (6.5, -7.0, 7.8, -0.7), (4.1, -5.5, 6.5, -3.1), (7.8, -5.6, 10.7, -3.0)]
+    seg = segmented(free, walls)
+    west, east = region_at(seg, 5.3, -4.3), region_at(seg, 9.2, -4.3)
+    assert region_at(seg, 7.15, -4.3) == region_at(seg, 7.15, -2.0) == 0, seg.regions
+    assert region_at(seg, 7.15, -6.5) == 0
+    assert west is not None and east is not None and west != east
+    assert sorted(rooms(seg)) == sorted([west, east])
+
+
+def test_a_sliver_of_a_bay_joined_to_it_does_not_take_the_bay_into_the_hallway() -> None:
+    # a bay 2.2 m wide off the hallway's south side (x 6.5..8.7, 2.8 m deep), a free-standing
+    # line of clutter in it 0.35 m from its west wall (x 6.85, y -1.2..-3.3): the line's cut
+    # runs on north across the hallway, and the strip between it and the west wall is a
+    # sliver, one room with the bay through the cuts across it; as a sliver it then joined
+    # its largest neighbour, the hallway, and took the bay with it (course seed 3014: the bay
+    # in the hallway, 4 of 5 rooms)
+    walls = [(-0.5, 0.7, 10.0, 0.7), (-0.5, -0.7, 6.5, -0.7), (8.7, -0.7, 10.0, -0.7)]
+    walls += HALL_ENDS + box_walls(6.5, -3.5, 8.7, -0.7, skip="N")
+    clutter = [(6.85, -1.2, 6.85, -3.3)]
+    seg = segmented([HALL, (6.5, -3.5, 8.7, -0.7)], walls + clutter)
+    bay = region_at(seg, 7.8, -2.5)
+    assert bay is not None and bay != 0, seg.regions
+    assert rooms(seg) == [bay]
+    assert region_at(seg, 6.65, -1.0) == bay
+
+
+def test_a_door_through_a_thick_wall_joins_its_two_sides() -> None:
+    # a room north of the hallway behind a wall 0.15 m thick, its door x 3.0..3.8; the
+    # localiser fitted each jamb's faces a little differently (y 0.7 and 0.85 west, 0.75
+    # and 0.8 east): four cuts across the door side by side, covering its thickness, each
+    # with one room beside it; no doorway joined them and the room was left out (course
+    # seed 3101: two nested rooms behind such a door, the phase failed)
+    grid_walls = [(-0.5, -0.7, 10.0, -0.7), *HALL_ENDS, *box_walls(1.0, 0.85, 6.0, 3.9, skip="S")]
+    fitted = [*grid_walls, (-0.5, 0.7, 3.0, 0.7), (-0.5, 0.85, 3.0, 0.85)]
+    fitted += [(3.8, 0.75, 10.0, 0.75), (3.8, 0.8, 10.0, 0.8)]
+    st, frame = grid_states([HALL, (1.0, 0.85, 6.0, 3.9), (3.0, 0.7, 3.8, 0.85)], grid_walls)
+    # the wall, 0.15 m thick, either side of the door
+    gx, gy = np.meshgrid(
+        frame.origin[0] + frame.resolution * np.arange(frame.shape[1]),
+        frame.origin[1] + frame.resolution * np.arange(frame.shape[0]),
+    )
+    for x0, x1 in ((-0.5, 2.99), (3.81, 10.0)):
+        st[(gx >= x0) & (gx <= x1) & (gy >= 0.68) & (gy <= 0.87)] = OCCUPIED
+    seg = segment(st, frame, known_window(st, 2), np.asarray(fitted, float), 0.0, np.zeros(2))
+    room = region_at(seg, 3.5, 2.5)
+    assert room is not None and room != 0, seg.regions
+    assert rooms(seg) == [room]
+    assert [r.depth for r in seg.regions if r.id == room] == [1]
