@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -25,3 +26,21 @@ def swept(tmp_path_factory: pytest.TempPathFactory) -> Path:
     out = tmp_path_factory.mktemp("sweep") / "a"
     assert main(["sweep", TREE, *ARGS, "--workers", "2", "--out", str(out)]) == 1  # some failed
     return out
+
+
+def small_sweep() -> tuple[Any, Any]:
+    """The ``swept`` fixture's sweep as a spec and its prepared inputs (to run it in-process)."""
+    from pico_bt.cli.sweep import _toolkit
+    from pico_bt.sweeps.engine import prepare_sweep
+    from pico_bt.sweeps.spec import SweepSpec, parse_fault_sets, parse_maps, parse_seeds
+
+    toolkit = _toolkit()
+    styles = {m.name: m.map_styles for m in toolkit.missions() if m.map_styles}
+    spec = SweepSpec(
+        TREE,
+        parse_maps(MAPS, styles),
+        parse_seeds("0-1"),
+        ("realistic",),
+        parse_fault_sets(["none", BLIND]),
+    )
+    return spec, prepare_sweep(spec, toolkit, "failures", bounds=False)

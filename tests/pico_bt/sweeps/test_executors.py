@@ -8,12 +8,11 @@ from pathlib import Path
 
 import pytest
 
-from pico_bt.cli.sweep import RUN_MODULES, _toolkit
-from pico_bt.sweeps.engine import prepare_sweep, run_sweep
+from pico_bt.cli.sweep import RUN_MODULES
+from pico_bt.sweeps.engine import run_sweep
 from pico_bt.sweeps.executors import LocalExecutor, start_method
-from pico_bt.sweeps.spec import SweepSpec, parse_fault_sets, parse_maps, parse_seeds
 from pico_bt.sweeps.table import read_table
-from tests.pico_bt.sweeps.conftest import BLIND, MAPS, TREE
+from tests.pico_bt.sweeps.conftest import small_sweep
 from tests.pico_bt.sweeps.test_sweep_runs import same_table
 
 linux_only = pytest.mark.skipif(
@@ -54,15 +53,6 @@ def test_forked_workers_have_what_the_coordinator_preloaded() -> None:
 
 @linux_only
 def test_forked_and_spawned_workers_write_the_same_table(swept: Path, tmp_path: Path) -> None:
-    toolkit = _toolkit()
-    styles = {m.name: m.map_styles for m in toolkit.missions() if m.map_styles}
-    spec = SweepSpec(
-        TREE,
-        parse_maps(MAPS, styles),
-        parse_seeds("0-1"),
-        ("realistic",),
-        parse_fault_sets(["none", BLIND]),
-    )
-    inputs = prepare_sweep(spec, toolkit, "failures", bounds=False)
+    spec, inputs = small_sweep()
     run_sweep(spec, inputs, LocalExecutor(2, preload=RUN_MODULES, method="fork"), tmp_path / "f")
     same_table(read_table(tmp_path / "f"), read_table(swept))

@@ -23,12 +23,10 @@ from typing import Any
 import pytest
 
 from pico_bt.cli import main
-from pico_bt.cli.sweep import _toolkit
-from pico_bt.sweeps.engine import prepare_sweep, run_sweep
+from pico_bt.sweeps.engine import run_sweep
 from pico_bt.sweeps.executors import LocalExecutor
-from pico_bt.sweeps.spec import SweepSpec, parse_fault_sets, parse_maps, parse_seeds
 from pico_bt.sweeps.table import JOURNAL, WALL_COLUMNS, read_table
-from tests.pico_bt.sweeps.conftest import ARGS, BLIND, MAPS, TREE
+from tests.pico_bt.sweeps.conftest import ARGS, BLIND, TREE, small_sweep
 
 WAIT_S = 120.0  # bound on every wait for a process or a file
 
@@ -86,17 +84,7 @@ def test_a_rerun_skips_what_finished(swept: Path, capsys: pytest.CaptureFixture[
 def test_interrupted_sweeps_keep_what_finished_and_resume_to_the_same_table(
     swept: Path, tmp_path: Path
 ) -> None:
-    toolkit = _toolkit()
-    missions = toolkit.missions()
-    styles = {m.name: m.map_styles for m in missions if m.map_styles}
-    spec = SweepSpec(
-        TREE,
-        parse_maps(MAPS, styles),
-        parse_seeds("0-1"),
-        ("realistic",),
-        parse_fault_sets(["none", BLIND]),
-    )
-    inputs = prepare_sweep(spec, toolkit, "failures", bounds=False)
+    spec, inputs = small_sweep()
 
     def stop_after_two(row: dict[str, Any]) -> None:
         if len(seen) == 1:
