@@ -141,14 +141,19 @@ def test_a_room_with_two_doors_counts_once() -> None:
     assert sum(1 for d in seg.doorways if room.id in d.rooms) == 1  # one edge per neighbour
 
 
-def test_segment_rooms_fills_the_world_model() -> None:
-    grid, walls = hallway_and_room()
+def segment_on(grid: object, walls: np.ndarray) -> tuple[Status, str, LocalisedBoard]:
+    """``SegmentRooms`` ticked once on ``grid`` with ``walls``, the hallway along x from 0."""
     board = LocalisedBoard(odom_pose=(0.0, 0.0, 0.0))
     board.set(keys.OCCUPANCY, grid)
     board.set(keys.MAP_WALLS, walls)
     board.set(keys.HALLWAY, Rectangle(4.0, 0.0, 0.0, 4.0, 0.7))
     board.set(keys.WORLD_MODEL, new_world_model())
     status, msg = tick_once(SegmentRooms("segment"))
+    return status, msg, board
+
+
+def test_segment_rooms_fills_the_world_model() -> None:
+    status, msg, board = segment_on(*hallway_and_room())
     model: WorldModel = board.get(keys.WORLD_MODEL)
     assert status == Status.SUCCESS, msg
     assert [r.kind for r in model.rooms].count("room") == 2

@@ -23,7 +23,7 @@ from pico_bt.behaviours.localise import (
     scan_lines_for,
 )
 from pico_bt.core import keys
-from pico_bt.core.io import OdometryData
+from pico_bt.core.io import Command, OdometryData
 from pico_bt.mapping.localisation import compose
 from pico_bt.mapping.world_model import HALLWAY_ID, WorldModel
 from pico_bt.worlds.maps import point_segment_distance
@@ -165,22 +165,32 @@ def test_a_jump_while_mapping_maps_nothing_where_the_jumped_pose_would(at: int) 
     """Mapping as it goes, the odometry jumps by more than the base can move in a tick: the
     scans are not mapped with the jumped pose (which then agreed with its own walls and kept
     the pose off by the jump), the next scan is matched and the pose comes back."""
+    errors, off = map_through_jump(np.array([0.06, 0.08, 0.05]), at)
+    assert max(errors[at + 10 :]) < 0.03, errors[at:]
+    assert max(off) < 0.04, max(off)
+
+
+def map_through_jump(
+    jump: np.ndarray, at: int, sent: Command | None = None
+) -> tuple[list[float], list[float]]:
+    """Localise mapping as it goes along ``straight(1.0, 5.0)``, the odometry jumping by
+    ``jump`` from scan ``at`` on (``sent``: the command the IO reports sent each tick): the
+    pose's error per scan, and how far each mapped wall's end lies from the true walls."""
     board = Board(odom_pose=None)
     node = Localise("Localise")
-    jump = np.array([0.06, 0.08, 0.05])
     errors = []
     for k, p in enumerate(straight(1.0, 5.0)):
         true = np.array(p) - START
         odom = compose(jump, true) if k >= at else true
+        if sent is not None:
+            board.set_sent(sent)
         feed(board, p, tuple(odom))
         node.tick_once()
         errors.append(float(np.hypot(*(np.array(node.state.pose) - true)[:2])))
         board.time += 0.1
-    assert max(errors[at + 10 :]) < 0.03, errors[at:]
     walls = board.get(keys.MAP_WALLS)
     ends = np.vstack([walls[:, 0:2], walls[:, 2:4]])
-    off = [float(point_segment_distance(e, WALLS_GLOBAL).min()) for e in ends]
-    assert max(off) < 0.04, max(off)
+    return errors, [float(point_segment_distance(e, WALLS_GLOBAL).min()) for e in ends]
 
 
 def test_a_single_stray_match_does_not_move_the_pose() -> None:

@@ -10,13 +10,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from pico_bt.behaviours.localise import Localise, commanded_jump
-from pico_bt.core import keys
+from pico_bt.behaviours.localise import commanded_jump
 from pico_bt.core.io import Command, OdometryData
-from pico_bt.mapping.localisation import compose
-from pico_bt.worlds.maps import point_segment_distance
-from tests.behaviours.helpers import Board
-from tests.behaviours.test_hospital_localise import START, WALLS_GLOBAL, feed, straight
+from tests.behaviours.test_hospital_localise import map_through_jump
 
 FORWARD = np.array([0.5, 0.0, 0.0])  # m/s, m/s, rad/s
 STOP = np.zeros(3)
@@ -60,20 +56,6 @@ def test_a_jump_against_the_motion_maps_nothing_where_the_jumped_pose_would(at: 
     is within the base's speed, but not the commanded motion. The scans are not mapped with
     the jumped pose and the next scan puts the pose back (before: the pose stayed 0.1 m off
     and the walls mapped there kept it so)."""
-    board = Board(odom_pose=None)
-    node = Localise("Localise")
-    jump = np.array([-0.1, 0.0, 0.05])
-    errors = []
-    for k, p in enumerate(straight(1.0, 5.0)):
-        true = np.array(p) - START
-        odom = compose(jump, true) if k >= at else true
-        board.set_sent(Command(0.5, 0.0, 0.0))
-        feed(board, p, tuple(odom))
-        node.tick_once()
-        errors.append(float(np.hypot(*(np.array(node.state.pose) - true)[:2])))
-        board.time += 0.1
+    errors, off = map_through_jump(np.array([-0.1, 0.0, 0.05]), at, Command(0.5, 0.0, 0.0))
     assert max(errors[at + 10 :]) < 0.03, errors[at:]
-    walls = board.get(keys.MAP_WALLS)
-    ends = np.vstack([walls[:, 0:2], walls[:, 2:4]])
-    off = [float(point_segment_distance(e, WALLS_GLOBAL).min()) for e in ends]
     assert max(off) < 0.04, max(off)

@@ -12,23 +12,11 @@ import numpy as np
 from py_trees.common import Status
 
 from pico_bt.behaviours.frontiers import IsExplored
-from pico_bt.behaviours.rooms_from_grid import SegmentRooms
 from pico_bt.core import keys
-from pico_bt.mapping.rooms import Rectangle
-from pico_bt.mapping.world_model import WorldModel, new_world_model
+from pico_bt.mapping.world_model import WorldModel
 from tests.behaviours.helpers import tick_once
 from tests.behaviours.hospital_helpers import LocalisedBoard
-from tests.behaviours.test_hospital_grid import grid_of, hallway_and_room
-
-
-def segment_on(grid: object, walls: np.ndarray) -> tuple[Status, str, LocalisedBoard]:
-    board = LocalisedBoard(odom_pose=(0.0, 0.0, 0.0))
-    board.set(keys.OCCUPANCY, grid)
-    board.set(keys.MAP_WALLS, walls)
-    board.set(keys.HALLWAY, Rectangle(4.0, 0.0, 0.0, 4.0, 0.7))
-    board.set(keys.WORLD_MODEL, new_world_model())
-    status, msg = tick_once(SegmentRooms("segment"))
-    return status, msg, board
+from tests.behaviours.test_hospital_grid import grid_of, hallway_and_room, segment_on
 
 
 def test_the_whole_grid_in_rooms_succeeds() -> None:
