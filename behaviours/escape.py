@@ -28,7 +28,7 @@ import numpy as np
 from py_trees.common import Access, Status
 from pydantic import Field
 
-from pico_bt.control.detour import plan_detour
+from pico_bt.control.detour import DetourParams, plan_detour
 from pico_bt.control.drive import DriveParams, Setpoint, drive_to_setpoint
 from pico_bt.core import keys
 from pico_bt.core.geometry import Pose2, to_child, to_parent, wrap_angle
@@ -46,7 +46,7 @@ from pico_bt.perception.openings import (
 )
 
 from .base import BehaviourParams, PicoBehaviour
-from .motion import RememberingMove, clear_of, declare_passage
+from .motion import RecentPoints, RememberingMove, clear_of_remembered, declare_passage
 
 EXIT_KEY = "/exit"
 EXIT_MEMORY_KEY = "/exit_memory"
@@ -383,6 +383,30 @@ def merge_sighting(
     )
 
 
+def mouth_obstacles(
+    memory: RecentPoints, odom: OdometryData, centre: FloatArray, normal: FloatArray, offset: float
+) -> FloatArray:
+    """The remembered points that can crowd a mouth point up to ``offset`` before the exit's
+    ``centre`` along ``normal`` (odometry frame), in the robot frame (``RecentPoints.within``):
+    those within the disc's clearance of that way (``mouth_offset``)."""
+    along = offset * max(1.0, float(np.linalg.norm(normal)))
+    return memory.within(odom, centre, along + ROBOT_RADIUS + MOUTH_CLEARANCE)
+
+
+DETOUR = DetourParams()  # the parameters DriveToExit plans its detours with
+
+
+def detour_obstacles(memory: RecentPoints, odom: OdometryData, target: Setpoint) -> FloatArray:
+    """The remembered points a detour to ``target`` (robot frame) can be decided by, in the
+    robot frame (``RecentPoints.within``): the straight way's test sees only points nearer
+    the segment than a clearance, and the grid covers the box around robot and target
+    ``margin`` wide; the disc about the segment's middle that holds both."""
+    half = 0.5 * math.hypot(target.x, target.y)
+    reach = half + max(DETOUR.margin * math.sqrt(2.0), DETOUR.clearance, DETOUR.goal_clearance)
+    middle = to_parent(odom_pose(odom), np.array([0.5 * target.x, 0.5 * target.y]))
+    return memory.within(odom, middle, reach)
+
+
 class DriveToExit(RememberingMove):
     """Drive to ``offset_m`` before the exit's centre, facing out, re-detecting on the way;
     nearer the mouth when a cabinet or block seen near it leaves the disc no room there
@@ -448,10 +472,11 @@ class DriveToExit(RememberingMove):
         super().initialise()
         self.offset = self.params.offset_m  # m, the mouth point's offset: only ever shrinks
 
-    def _slide_mouth(self, current: ExitEstimate, odom: OdometryData, seen: FloatArray) -> None:
+    def _slide_mouth(self, current: ExitEstimate, odom: OdometryData, memory: RecentPoints) -> None:
         """Bring the mouth point nearer the mouth when what was seen crowds it (``mouth_offset``)."""
         if self.offset <= MOUTH_MIN_OFFSET:
             return
+        seen = mouth_obstacles(memory, odom, current.centre, current.normal, self.params.offset_m)
         pose = odom_pose(odom)
         centre = to_child(pose, current.centre)
         normal = to_parent((0.0, 0.0, -odom.a), current.normal)
@@ -497,8 +522,7 @@ class DriveToExit(RememberingMove):
                 keys.FailureReason.NOT_AN_EXIT,
                 f"not an exit: seen face on, it ends {current.depth:.2f} m behind its jambs",
             )
-        remembered = memory.around(odom)
-        self._slide_mouth(current, odom, remembered)
+        self._slide_mouth(current, odom, memory)
         goal, yaw = self._goal_yaw(current, odom)
         local = to_child(odom_pose(odom), goal)
         remaining = float(np.hypot(*local))
@@ -519,7 +543,9 @@ class DriveToExit(RememberingMove):
         else:
             target = Setpoint(float(local[0]), float(local[1]), yaw)
         if self.params.detour and remaining > DETOUR_MIN:
-            detour = plan_detour(remembered, np.array([target.x, target.y]))
+            detour = plan_detour(
+                detour_obstacles(memory, odom, target), np.array([target.x, target.y])
+            )
         if detour is not None:
             wp = detour.waypoint
             target = Setpoint(float(wp[0]), float(wp[1]), math.atan2(float(wp[1]), float(wp[0])))
@@ -549,7 +575,7 @@ class DriveToExit(RememberingMove):
             return Status.SUCCESS
         if self.stalled(remaining + 0.1 * abs(yaw)):
             return self.fail(keys.FailureReason.SETPOINT_BLOCKED, "blocked on the way to the exit")
-        self.command(clear_of(out.command, remembered))
+        self.command(clear_of_remembered(out.command, memory, odom))
         self.feedback_message = f"to the exit: {remaining:.2f} m, {math.degrees(yaw):+.0f} deg" + (
             " (around an obstacle)" if detour is not None else ""
         )

@@ -34,7 +34,7 @@ from pico_bt.control.velocity_filter import (
     filter_command,
 )
 from pico_bt.core import keys
-from pico_bt.core.geometry import to_child, to_parent, wrap_angle
+from pico_bt.core.geometry import to_parent, wrap_angle
 from pico_bt.core.io import Command, FloatArray, OdometryData
 from pico_bt.core.scan import ScanPoints, supported_mask
 from pico_bt.perception.furthest import furthest_points
@@ -56,10 +56,18 @@ RECENT_STRIDE = 3  # every third point of each: 4 mm apart at 1 m, enough for ob
 class RecentPoints:
     """The supported points of the last ``RECENT_SCANS`` scans, kept in the odometry frame
     and handed back in the robot's current frame: what was seen a moment ago beside or
-    behind the robot (outside the laser's 229 degrees) is still an obstacle."""
+    behind the robot (outside the laser's 229 degrees) is still an obstacle.
+
+    ``around`` hands back every kept point (~16k); ``within`` only those near a place, for
+    the queries that look no farther (the velocity filter's reach, the mouth point's disc,
+    a detour's grid): the points are picked in the odometry frame, where they are kept, and
+    only those are moved into the robot's frame, with the same values and in the same order
+    as ``around``'s rows (``_to_robot``: per point, not a matrix product, whose rounding
+    depends on where a row falls in the array)."""
 
     def __init__(self) -> None:
         self._scans: list[tuple[float, FloatArray]] = []
+        self._stack: FloatArray | None = None  # the kept points as one array, oldest first
 
     def add(self, points: ScanPoints, odom: OdometryData) -> None:
         if len(points) == 0:
@@ -70,13 +78,50 @@ class RecentPoints:
         xy = points.xy[supported_mask(points)][::RECENT_STRIDE]
         self._scans.append((stamp, to_parent((odom.x, odom.y, odom.a), xy)))
         del self._scans[:-RECENT_SCANS]
+        self._stack = None
+
+    def _kept(self) -> FloatArray:
+        """Every kept point in the odometry frame, oldest scan first, ``(N, 2)``."""
+        if self._stack is None:
+            self._stack = (
+                np.vstack([xy for _, xy in self._scans]) if self._scans else np.zeros((0, 2))
+            )
+        return self._stack
+
+    def __len__(self) -> int:
+        return len(self._kept())
 
     def around(self, odom: OdometryData) -> FloatArray:
         """Every kept point in the robot frame at ``odom``, ``(N, 2)``."""
         if not self._scans:
             return np.zeros((0, 2))
-        pts = np.vstack([xy for _, xy in self._scans])
-        return to_child((odom.x, odom.y, odom.a), pts)
+        return _to_robot(odom, self._kept())
+
+    def within(self, odom: OdometryData, centre: FloatArray, radius: float) -> FloatArray:
+        """The kept points within ``radius`` (m) of ``centre`` (odometry frame) in the robot
+        frame at ``odom``: the rows of ``around(odom)`` that lie there, in its order, plus
+        any up to ``WITHIN_SLACK`` beyond (a query then applies its own test to them, in
+        the robot frame, and finds exactly what it would among all of ``around``'s)."""
+        kept = self._kept()
+        d = kept - np.asarray(centre, dtype=float)
+        r = radius + WITHIN_SLACK
+        near = kept[d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1] < r * r]
+        return _to_robot(odom, near)
+
+
+def _to_robot(odom: OdometryData, pts: FloatArray) -> FloatArray:
+    """Odometry-frame points ``(N, 2)`` in the robot frame at ``odom``, point by point
+    (``geometry.to_child``'s transform without the matrix product: the same rounding for a
+    point wherever it stands in ``pts``)."""
+    c, s = math.cos(odom.a), math.sin(odom.a)
+    dx, dy = pts[:, 0] - odom.x, pts[:, 1] - odom.y
+    return np.column_stack([dx * c + dy * s, dy * c - dx * s])
+
+
+# m: ``RecentPoints.within`` also hands back points this far beyond the radius asked for:
+# a distance measured in the odometry frame and the same one in the robot frame differ by
+# rounding only (~1e-14 m at 10 m), so no point a query would count is left out.
+WITHIN_SLACK = 1e-6
 
 
 FILTER = FilterParams()  # the velocity filter's parameters, as the IO layer applies them
@@ -91,6 +136,24 @@ def clear_of(cmd: Command, obstacles: FloatArray, params: FilterParams = FILTER)
         return cmd
     reach = params.robot_radius + params.safety_distance
     near = obstacles[np.hypot(obstacles[:, 0], obstacles[:, 1]) < reach]
+    return _clear_of_near(cmd, near, params)
+
+
+def clear_of_remembered(
+    cmd: Command, memory: RecentPoints, odom: OdometryData, params: FilterParams = FILTER
+) -> Command:
+    """``clear_of(cmd, memory.around(odom), params)``, moving only the remembered points
+    within the filter's reach into the robot's frame (``RecentPoints.within``)."""
+    if len(memory) == 0 or (cmd.vx == 0.0 and cmd.vy == 0.0):
+        return cmd
+    reach = params.robot_radius + params.safety_distance
+    near = memory.within(odom, np.array([odom.x, odom.y]), reach)
+    near = near[np.hypot(near[:, 0], near[:, 1]) < reach]
+    return _clear_of_near(cmd, near, params)
+
+
+def _clear_of_near(cmd: Command, near: FloatArray, params: FilterParams) -> Command:
+    """``clear_of``'s projections, given the obstacle points within the filter's reach."""
     v = np.array([cmd.vx, cmd.vy], dtype=float)
     for _ in range(MAX_PROJECTIONS):
         ahead = near[blocking_points(near, v, params)]
@@ -392,6 +455,6 @@ class BackOff(RememberingMove):
         cmd = Command(
             vx, -moved.y * TRANSLATION_GAIN, -moved.yaw * ROTATION_GAIN, blind_reverse=True
         )
-        self.command(clear_of(cmd, memory.around(odom)))
+        self.command(clear_of_remembered(cmd, memory, odom))
         self.feedback_message = f"backing off: {remaining:.2f} m to go"
         return Status.RUNNING
