@@ -387,7 +387,11 @@ class BridgeIO:
                 truth = self._truth or RemoteTruth(self._ask_totals)
                 truth.update(doc)
                 self._truth = truth
-                self._cond.notify_all()
+                # once running, a step's pose comes in the clock's batch, before the clock,
+                # whose wake-up finds it (``truth``): only the totals asked for wake the
+                # run's thread (one wake-up per step, not two)
+                if not self._running or "request" in doc:
+                    self._cond.notify_all()
         except (rosmsg.MessageError, ValueError, KeyError, TypeError) as exc:
             self._bad("ground truth", exc)
 
