@@ -413,7 +413,10 @@ def summarise(
         "profile": options.profile,
         "result": outcome.result,
         "end": outcome.end.value,
-        "failure": outcome.failure.value,
+        # the reason the run failed; a run that succeeded failed for no reason, whatever a
+        # recovery overcame on the way (that is ``recovered_failure``: the last one)
+        "failure": "none" if outcome.end == EndReason.SUCCESS else outcome.failure.value,
+        "recovered_failure": outcome.failure.value if outcome.end == EndReason.SUCCESS else "none",
         "sim_time_s": round(outcome.sim_time, 3),
         "wall_time_s": round(wall, 3),
         "realtime_factor": round(outcome.sim_time / wall, 1) if wall > 0 else None,

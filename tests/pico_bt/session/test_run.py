@@ -11,6 +11,7 @@ import py_trees
 import pytest
 
 from pico_bt.behaviours import default_registry
+from pico_bt.core import keys
 from pico_bt.runtime.runner import EndReason
 from pico_bt.session.run import RunOptions, run_mission
 from pico_bt.sim.simio import SimIO
@@ -109,3 +110,32 @@ def test_consecutive_runs_in_one_process_start_on_an_empty_blackboard(tmp_path: 
         k: v for k, v in second.items() if k not in wall
     }
     py_trees.blackboard.Blackboard.clear()
+
+
+class RecoveredOnce(SimIO):
+    """The simulator, with a failure reason left on the blackboard at the ``at``-th tick, as a
+    branch that failed and was recovered from leaves it (the tree goes on and succeeds)."""
+
+    def __init__(self, *args: Any, at: int, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        self.at, self.calls = at, 0
+
+    def sleep(self, seconds: float) -> None:
+        self.calls += 1
+        if self.calls == self.at:
+            py_trees.blackboard.Blackboard.set(keys.FAILURE, keys.FailureReason.NO_PROGRESS)
+        super().sleep(seconds)
+
+
+def test_a_run_that_succeeds_names_no_failure_and_keeps_the_one_recovered_from(
+    tmp_path: Path,
+) -> None:
+    def make_io(world: Any, profile: str, seed: int) -> SimIO:
+        return RecoveredOnce(world, profile=profile, seed=seed, at=20)
+
+    summary = _run(tmp_path / "run", make_io)
+    assert summary["success"] is True and summary["end"] == "success"
+    assert summary["failure"] == "none"  # it did not fail
+    assert summary["recovered_failure"] == "no_progress"
+    plain = _run(tmp_path / "plain", lambda w, p, s: SimIO(w, profile=p, seed=s))
+    assert plain["failure"] == "none" and plain["recovered_failure"] == "none"
