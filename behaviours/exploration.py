@@ -44,6 +44,7 @@ from pico_bt.mapping.rooms import (
     doors_on_rectangle,
     fit_rectangle,
 )
+from pico_bt.mapping.wall_coverage import WallCoverage
 from pico_bt.mapping.world_model import (
     HALLWAY_ID,
     CornerSighting,
@@ -324,7 +325,10 @@ class CorridorEnd(enum.Enum):
 
 class ExploreCorridor(_Reader):
     """Drive along the hallway's centre line toward one of its ends (``toward``), counting the
-    doors in its walls, until ``stop_m`` before the wall there.
+    doors in its walls, until ``stop_m`` before the wall there; with ``stop_when_seen``
+    already where every stretch of both side walls, from where the drive began to the end,
+    and the end wall itself, has been seen as wall or is a counted door
+    (``pico_bt.mapping.wall_coverage``): driving on would show nothing new.
 
     A door counts once seen in ``min_sightings`` scans; at the end the doors not known yet
     (with those of ``/features`` in the hallway's walls), the hallway's corners and the
@@ -346,6 +350,11 @@ class ExploreCorridor(_Reader):
             default=0.8, gt=0, description="setpoint ahead on the centre line, m"
         )
         min_sightings: int = Field(default=CORRIDOR_MIN_SIGHTINGS, ge=1)
+        stop_when_seen: bool = Field(
+            default=False,
+            description="stop (handing over on the move) once the walls up to the end and the "
+            "end wall are seen as wall or counted doors; stop_m stays the farthest",
+        )
 
     def __init__(self, name: str, params: Any = None) -> None:
         super().__init__(name, params)
@@ -360,6 +369,11 @@ class ExploreCorridor(_Reader):
         self.scan = 0
         self.last_scan: float | None = None
         self.end_u: float | None = None
+        self.start_u: float | None = None
+        self.coverage: WallCoverage | None = None
+        if self.hall is not None and self.params.stop_when_seen:
+            h = self.hall
+            self.coverage = WallCoverage(-h.half_u - 1.0, h.half_u + UNKNOWN_END, h.half_v)
 
     @property
     def sign(self) -> float:
@@ -380,6 +394,8 @@ class ExploreCorridor(_Reader):
         ahead = (np.abs(uv[:, 1]) < band) & (along > robot_u + 0.3) & supported_mask(points)
         if np.count_nonzero(ahead) >= END_MIN_POINTS:
             self.end_u = float(np.percentile(along[ahead], 10))
+        if self.coverage is not None:
+            self.coverage.add_points(along, uv[:, 1], self.end_u)
         self.scan += 1
         if self.scan % DOOR_SCAN_EVERY:
             return  # a door stays in view for metres: every other scan is plenty
@@ -417,7 +433,13 @@ class ExploreCorridor(_Reader):
             return self.fail(keys.FailureReason.POSE_LOST, "pose lost in the corridor")
         here = np.array([pose.x, pose.y])
         robot_u = self.sign * float(hall.to_frame(here)[0])
+        if self.start_u is None:
+            self.start_u = robot_u
         self._observe(pose, hall, robot_u)
+        if self._all_seen(hall):
+            self._finish(hall)
+            self.feedback_message += " (every wall up to the end seen)"
+            return Status.SUCCESS  # on the move: the next move commands this tick
         stop_u = (self.end_u - self.params.stop_m) if self.end_u is not None else robot_u + 2.0
         remaining = stop_u - robot_u
         # already at (or past) the stop: no step back, only face along the hallway there
@@ -450,6 +472,15 @@ class ExploreCorridor(_Reader):
         end = f"{remaining:.1f} m to the end" if self.end_u is not None else "end not seen yet"
         self.feedback_message = f"driving the corridor: {found} door(s) counted, {end}"
         return Status.RUNNING
+
+    def _all_seen(self, hall: Rectangle) -> bool:
+        """``stop_when_seen``: nothing more to see between the drive's start and the end."""
+        if self.coverage is None or self.end_u is None or self.start_u is None:
+            return False
+        for d in self.tracker.doors(self.params.min_sightings):
+            uv = hall.to_frame(np.array([d.p1, d.p2]))
+            self.coverage.add_door(self.sign * uv[:, 0], uv[:, 1], self.end_u)
+        return self.coverage.unseen(self.start_u, self.end_u) == 0.0
 
     def _finish(self, hall: Rectangle) -> None:
         u0, u1 = self._limits(hall)

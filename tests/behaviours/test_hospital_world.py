@@ -309,7 +309,9 @@ def scripted_registry(**overrides: type) -> Registry:
         "TurnInPlace": _stub("TurnInPlace", fields=("angle_deg",)),
         "AddRoomToWorldModel": _stub("AddRoomToWorldModel", _explore),
         "MeasureHallway": _stub("MeasureHallway"),
-        "ExploreCorridor": _stub("ExploreCorridor", _corridor, ("toward", "stop_m")),
+        "ExploreCorridor": _stub(
+            "ExploreCorridor", _corridor, ("toward", "stop_m", "stop_when_seen")
+        ),
         **overrides,
     }
     reg = Registry.with_builtins()

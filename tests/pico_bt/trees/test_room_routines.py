@@ -1,7 +1,8 @@
 """The default hospital tree and its copy with the team's 2018 room routine stay the same
 tree but for the room routine and the exit: ``trees/hospital_2018.yaml`` and
 ``trees/hospital/2018/{explore,return,go_to_start}.yaml`` are the default files with their
-includes pointing at the 2018 ``explore_room.yaml`` and ``exit_to_previous_room.yaml``."""
+includes pointing at the 2018 ``explore_room.yaml`` and ``exit_to_previous_room.yaml`` (and
+the default's corridor, which stops once every wall is seen, at the fixed-stop corridor)."""
 
 from __future__ import annotations
 
@@ -23,11 +24,15 @@ COPIES = {
 }
 
 
+# the default tree's include stem -> the 2018 tree's in its place
+SAME_PLACE = {"explore_corridor_seen": "explore_corridor"}
+
+
 def _normalised(node: Any) -> Any:
     """The tree without its description, includes named by their file stem."""
     if isinstance(node, dict):
         return {
-            k: (Path(v).stem if k == "include" else _normalised(v))
+            k: (SAME_PLACE.get(Path(v).stem, Path(v).stem) if k == "include" else _normalised(v))
             for k, v in node.items()
             if k != "description"
         }
@@ -53,3 +58,16 @@ def test_the_2018_tree_runs_the_2018_room_routine_and_the_default_the_new_one() 
     assert not {"GatherFeatures", "IsAtEntranceFacingIn"} & old
     assert {"GatherFeatures", "TurnToView", "IsAtEntranceFacingIn"} <= new
     assert "AverageFeatures" not in new
+
+
+def test_only_the_default_corridor_stops_once_every_wall_is_seen() -> None:
+    def corridor_params(path: Path) -> set[tuple[str, bool]]:
+        tree = load_tree(path, default_registry())
+        return {
+            (n.params.toward.value, n.params.stop_when_seen)
+            for n in tree.root.iterate()
+            if type(n).__name__ == "ExploreCorridor"
+        }
+
+    assert corridor_params(TREES / "hospital_2018.yaml") == {("end", False), ("start", False)}
+    assert corridor_params(TREES / "hospital.yaml") == {("end", True), ("start", False)}

@@ -1,0 +1,42 @@
+# yaml-language-server: $schema=../tree.schema.json
+description: >-
+  Low state EXPLORE_CORRIDOR, stopping once nothing is left to see: measure the hallway from
+  the start, drive along its centre line toward its end counting its doors, and stop (on the
+  move) as soon as both side walls from the start to the end wall, and the end wall, have been
+  seen as wall (points at most 0.3 m apart: no room for a 0.5 m door) or are doors counted in
+  3 scans, at the latest 3.0 m before the end wall; push the doors on the door stack (nearest
+  on top). The 2018 tree drives to the fixed 3.0 m: explore_corridor.yaml.
+root:
+  type: Sequence
+  name: Explore the corridor
+  memory: true
+  children:
+    - {type: MeasureHallway, name: Measure the hallway}
+    - type: Retry
+      name: Re-localise when lost
+      num_failures: 3
+      child:
+        type: Selector
+        name: Drive or recover
+        memory: true
+        children:
+          - type: ExploreCorridor
+            name: Drive to the end counting doors
+            toward: end
+            stop_m: 3.0
+            stop_when_seen: true
+          - type: SuccessIsFailure
+            name: Then drive on
+            child:
+              type: Selector
+              name: Recover
+              memory: true
+              children:
+                - type: Sequence
+                  name: Re-localise
+                  memory: true
+                  children:
+                    - {type: HasFailedBecause, name: "Pose lost?", reasons: [pose_lost]}
+                    - {type: Relocalise, name: Re-localise}
+                - {type: HasFailedBecause, name: "Blocked?", reasons: [setpoint_blocked]}
+    - {type: PushRoomDoors, name: Push the hallway's doors}
