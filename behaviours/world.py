@@ -8,6 +8,7 @@ door stack (``/door_stack``, door ids, top last) drives the depth-first explorat
 
 from __future__ import annotations
 
+import enum
 from pathlib import Path
 from typing import Any
 
@@ -23,7 +24,7 @@ from pico_bt.mapping.rooms import Rectangle
 from pico_bt.mapping.world_model import HALLWAY_ID, WorldModel, new_world_model, with_walls
 from pico_bt.mapping.world_model import Pose2D as ModelPose
 
-from .base import PicoBehaviour
+from .base import BehaviourParams, PicoBehaviour
 
 
 def door_stack(behaviour: PicoBehaviour) -> list[int]:
@@ -239,19 +240,31 @@ class IsInRoomOfNextDoor(_ModelQuestion):
         return Status.FAILURE
 
 
+class NearestTo(enum.Enum):
+    POSE = "pose"  # where PICO is
+    # the centre of the hallway's end wall: the hallway's doors are then visited from the far
+    # end back toward the start, wherever the corridor drive stopped (the shortest tour along
+    # a line that ends at the start; nearest to a pose halfway down it would zig-zag)
+    HALLWAY_END = "hallway_end"
+
+
 class PushRoomDoors(PicoBehaviour):
-    """Push the doors of the room PICO is in whose far side is unknown (nearest on top).
+    """Push the doors of the room PICO is in whose far side is unknown (nearest to
+    ``nearest_to`` on top).
 
     Doors already on the stack or found unreachable are not pushed again, so no room is
     explored twice.
 
-    Blackboard: ``/world_model`` (r), ``/pose`` (r), ``/unreachable_doors`` (r),
-    ``/door_stack`` (r/w).
+    Blackboard: ``/world_model`` (r), ``/pose`` (r), ``/hallway`` (r), ``/unreachable_doors``
+    (r), ``/door_stack`` (r/w).
     """
+
+    class Params(BehaviourParams):
+        nearest_to: NearestTo = NearestTo.POSE
 
     def __init__(self, name: str, params: Any = None) -> None:
         super().__init__(name, params)
-        for key in (keys.WORLD_MODEL, keys.POSE, keys.UNREACHABLE_DOORS):
+        for key in (keys.WORLD_MODEL, keys.POSE, keys.HALLWAY, keys.UNREACHABLE_DOORS):
             self.bb.register_key(key, access=Access.READ)
         self.bb.register_key(keys.DOOR_STACK, access=Access.WRITE)
 
@@ -264,6 +277,9 @@ class PushRoomDoors(PicoBehaviour):
         skip = set(stack) | set(self._read(keys.UNREACHABLE_DOORS) or [])
         pose: Pose2D | None = self._read(keys.POSE)
         here = np.array([pose.x, pose.y]) if pose is not None else model.pose.xy
+        hall: Rectangle | None = self._read(keys.HALLWAY)
+        if self.params.nearest_to is NearestTo.HALLWAY_END and hall is not None:
+            here = hall.from_frame(np.array([hall.half_u, 0.0]))
         new = push_order(doors_to_explore(model, model.current_room, skip), here)
         self.bb.set(keys.DOOR_STACK, stack + new)
         room = model.room(model.current_room)

@@ -7,12 +7,14 @@ import numpy as np
 import pytest
 from py_trees.common import Status
 
-from pico_bt.behaviours.exploration import ExploreCorridor, MeasureHallway
+from pico_bt.behaviours.exploration import ExploreCorridor, MeasureHallway, add_doors
+from pico_bt.behaviours.world import NearestTo, PushRoomDoors
 from pico_bt.core import keys
+from pico_bt.mapping.rooms import AveragedDoor, Rectangle
 from pico_bt.mapping.wall_coverage import WallCoverage
 from pico_bt.mapping.world_model import Pose2D as ModelPose
 from pico_bt.mapping.world_model import WorldModel, new_world_model
-from tests.behaviours.helpers import segments
+from tests.behaviours.helpers import segments, tick_n
 from tests.behaviours.hospital_helpers import LocalisedBoard, run, small_hospital
 
 # --- WallCoverage -----------------------------------------------------------------------------
@@ -124,3 +126,25 @@ def test_a_wall_hidden_behind_a_box_keeps_the_drive_going_to_stop_m() -> None:
     run(node, board, 400)
     # the wall right behind the box (x 3.3..3.6 on the left) is seen only from beside it
     assert board.odom_pose[0] > 3.0  # type: ignore[index]
+
+
+# --- the hallway's doors visited from the far end back ------------------------------------------
+
+
+def test_the_hallways_doors_are_pushed_nearest_the_end_wall_on_top_wherever_pico_stopped() -> None:
+    model = new_world_model(ModelPose(x=0.6, y=0.0))
+    doors = [
+        AveragedDoor(a, b, 5, 0.01)
+        for a, b in [((2.1, 0.7), (2.9, 0.7)), ((3.6, -0.7), (4.4, -0.7)), ((6.5, 0.7), (7.3, 0.7))]
+    ]
+    model, _ = add_doors(model, doors)
+    stacks = {}
+    for nearest_to in NearestTo:
+        board = LocalisedBoard(odom_pose=(3.2, 0.0, 0.0))  # stopped between doors 0 and 1
+        board.set(keys.WORLD_MODEL, model)
+        board.set(keys.DOOR_STACK, [])
+        board.set(keys.HALLWAY, Rectangle.from_limits(np.zeros(2), 0.0, 0.0, 8.0, -0.7, 0.7))
+        tick_n(PushRoomDoors("Push", PushRoomDoors.Params(nearest_to=nearest_to)), board, 1)
+        stacks[nearest_to] = board.get(keys.DOOR_STACK)
+    assert stacks[NearestTo.POSE] == [2, 1, 0]  # nearest PICO on top: 0, then 1, then back to 2
+    assert stacks[NearestTo.HALLWAY_END] == [0, 1, 2]  # the far door first, then back: 1, 0

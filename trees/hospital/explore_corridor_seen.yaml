@@ -4,8 +4,9 @@ description: >-
   the start, drive along its centre line toward its end counting its doors, and stop (on the
   move) as soon as both side walls from the start to the end wall, and the end wall, have been
   seen as wall (points at most 0.3 m apart: no room for a 0.5 m door) or are doors counted in
-  3 scans, at the latest 3.0 m before the end wall; push the doors on the door stack (nearest
-  on top). The 2018 tree drives to the fixed 3.0 m: explore_corridor.yaml.
+  3 scans, at the latest 3.0 m before the end wall; push the doors on the door stack nearest
+  the end wall on top (visited from the far end back, wherever the drive stopped). The 2018
+  tree drives to the fixed 3.0 m and pushes nearest PICO: explore_corridor.yaml.
 root:
   type: Sequence
   name: Explore the corridor
@@ -39,4 +40,4 @@ root:
                     - {type: HasFailedBecause, name: "Pose lost?", reasons: [pose_lost]}
                     - {type: Relocalise, name: Re-localise}
                 - {type: HasFailedBecause, name: "Blocked?", reasons: [setpoint_blocked]}
-    - {type: PushRoomDoors, name: Push the hallway's doors}
+    - {type: PushRoomDoors, name: Push the hallway's doors, nearest_to: hallway_end}
