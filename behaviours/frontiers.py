@@ -34,6 +34,7 @@ from pico_bt.control.grid_paths import (
     clearance_along,
     cost_field,
     narrow_points,
+    nearest_group,
     path_blocked,
     waypoints,
 )
@@ -254,8 +255,11 @@ def plan_to_frontier(
     given_up: list[Any],
     now: float,
     min_cells: int,
+    heading: float | None = None,
 ) -> FrontierPlan | None:
-    """The nearest reachable frontier (by path cost) and the path to look at it from."""
+    """The nearest reachable frontier and the path to look at it from: nearest by path
+    cost, plus, given PICO's ``heading`` (rad), the turn in place of a route that sets off
+    behind PICO (``turn_penalty``)."""
     sub = st[field.window.rows, field.window.cols]
     labels, n = frontier_cells(sub, min_cells)
     if n == 0:
@@ -283,8 +287,7 @@ def plan_to_frontier(
         return None
     reachable = np.unique(labels[ir[near_any], ic[near_any]])
     reachable = reachable[reachable > 0]
-    k = int(np.argmin(np.where(near_any, field.cost, np.inf)))
-    target = labels[ir.reshape(-1)[k], ic.reshape(-1)[k]]
+    target = nearest_group(field, labels[ir, ic], near_any, reachable, heading)
     cells_r, cells_c = np.nonzero(labels == target)
     # ... looked at in its middle: the cell of the group nearest its centroid (a frontier
     # that runs into a room, seen through its door, is looked at from inside the room)
@@ -370,7 +373,7 @@ class IsExplored(PicoBehaviour):
         if self.params.strict:  # a pocket behind a cabinet is not a room left unseen
             min_cells = max(min_cells, STRICT_MIN_CELLS)
             given_up = seen_through_cracks(st, field, min_cells)
-        plan = plan_to_frontier(grid, st, field, given_up, self.now, min_cells)
+        plan = plan_to_frontier(grid, st, field, given_up, self.now, min_cells, pose.yaw)
         self.bb.set(keys.FRONTIER_PLAN, plan)
         if plan is None:
             self.feedback_message = "explored: no reachable frontier left"
@@ -436,7 +439,13 @@ class PlanToFrontier(PicoBehaviour):
                 if field is None:
                     return self._fail("no drivable cell near PICO")
                 plan = plan_to_frontier(
-                    grid, st, field, given_up, self.now, OccupancyParams().min_frontier_cells
+                    grid,
+                    st,
+                    field,
+                    given_up,
+                    self.now,
+                    OccupancyParams().min_frontier_cells,
+                    pose.yaw,
                 )
             if plan is None:
                 self.bb.set(keys.FRONTIER_PLAN, None)

@@ -9,7 +9,9 @@ Dijkstra's algorithm over the 8-connected grid of those cells (``scipy.sparse.cs
 with each step's length weighted up where the clearance is below ``preferred_clearance``,
 so paths keep to the middle of doors and passages and away from clutter. The path is
 then shortened to waypoints by line of sight (a straight stretch is kept while every cell
-under it is as clear as the path it replaces, up to ``preferred_clearance``).
+under it is as clear as the path it replaces, up to ``preferred_clearance``). The next
+frontier is the one reached soonest (``nearest_group``): path cost plus the turn in place of
+a route that sets off behind PICO (``turn_penalty``).
 
 Pure functions on a window of the grid (``pico_bt.mapping.occupancy``); metres, global frame.
 """
@@ -23,7 +25,10 @@ import numpy as np
 from scipy import ndimage, sparse
 from scipy.sparse.csgraph import dijkstra
 
-from pico_bt.core.io import ROBOT_RADIUS, FloatArray
+from pico_bt.control.drive import TURN_IN_MARGIN
+from pico_bt.control.velocity_filter import MAX_SEEN_BEARING
+from pico_bt.core.geometry import wrap_angle
+from pico_bt.core.io import MAX_ROTATION, MAX_TRANSLATION, ROBOT_RADIUS, FloatArray
 from pico_bt.mapping.occupancy import FREE, OCCUPIED, GridFrame, Window
 
 # m before and after a tight opening that the path runs along its normal (``waypoints``):
@@ -33,6 +38,18 @@ DOOR_PROBE = 0.45  # m around a tight cell where its jambs are looked for ...
 DOOR_MAX_WIDTH = 0.75  # m ... at most this far apart (wider is no tight door)
 DOOR_PASSED = 0.05  # m: a point of the line through a door this little ahead is passed
 _STEPS = [(-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1)]
+# m along the path from PICO whose direction says where a route sets off (FollowRoute
+# aims past waypoints nearer than its pass radius)
+SET_OFF_M = 0.4
+# s: braking and accelerating the turn of a route that sets off behind PICO; ...
+TURN_START_S = 0.5
+# ... such a route turns in place (the base translates only toward the laser's seen cone,
+# ``drive_to_setpoint``) by its bearing beyond the cone for this many s per rad: a frontier
+# is chosen by the time to reach it, this turn included, as metres at full speed (nearest
+# by path length alone, the next frontier behind PICO cost ~1 s standing and turning after
+# each frontier ahead, generated maps 7000-7029: 0.11 of the exploration's time over
+# the tour bound)
+TURN_S_PER_RAD = 1.0 / MAX_ROTATION
 
 
 @dataclass(frozen=True)
@@ -381,3 +398,52 @@ def narrow_points(
     ``half_width`` on *both* sides (a narrow opening, not a wall beside the way), ``(K, 2)``."""
     samples, left, right = _sides(state, frame, points, half_width)
     return np.asarray(samples[left & right]).reshape(-1, 2)
+
+
+def turn_penalty(field: CostField, cell: tuple[int, int], heading: float) -> float:
+    """Metres at full speed that the route to window ``cell`` loses turning in place before
+    it sets off: its direction ``SET_OFF_M`` along the path from PICO, beyond the cone the
+    base translates toward (0 inside it)."""
+    path = path_to(field, cell)
+    if len(path) < 2:
+        return 0.0
+    res = field.frame.resolution
+    steps = np.hypot(*np.diff(np.asarray(path, dtype=float), axis=0).T) * res
+    along = np.cumsum(steps)
+    k = min(int(np.searchsorted(along, SET_OFF_M)), len(path) - 2) + 1
+    xy = field.world(np.array([path[0][0], path[k][0]]), np.array([path[0][1], path[k][1]]))
+    d = xy[1] - xy[0]
+    if float(np.hypot(*d)) < 1e-9:
+        return 0.0
+    bearing = abs(wrap_angle(math.atan2(float(d[1]), float(d[0])) - heading))
+    beyond = bearing - (MAX_SEEN_BEARING - TURN_IN_MARGIN)
+    if beyond <= 0.0:
+        return 0.0
+    return MAX_TRANSLATION * (TURN_START_S + beyond * TURN_S_PER_RAD)
+
+
+def nearest_group(
+    field: CostField,
+    group_of: np.ndarray,
+    near_any: np.ndarray,
+    groups: np.ndarray,
+    heading: float | None,
+) -> int:
+    """The frontier group (label) looked at soonest: the least path cost to a cell near it
+    (``group_of``: each window cell's nearest frontier group), plus, given ``heading``,
+    the ``turn_penalty`` of setting off there."""
+    cost = np.where(near_any, field.cost, np.inf).reshape(-1)
+    if heading is None:
+        k = int(np.argmin(cost))
+        return int(group_of.reshape(-1)[k])
+    flat = group_of.reshape(-1)
+    best, best_score = 0, math.inf
+    w = field.cost.shape[1]
+    for g in groups:
+        k = int(np.argmin(np.where(flat == g, cost, np.inf)))
+        if not np.isfinite(cost[k]):
+            continue
+        score = float(cost[k]) + turn_penalty(field, (k // w, k % w), heading)
+        if score < best_score:
+            best, best_score = int(g), score
+    return best

@@ -20,6 +20,7 @@ from pico_bt.behaviours.frontiers import (
     FollowPath,
     FrontierPlan,
     OccupancyMap,
+    plan_to_frontier,
 )
 from pico_bt.behaviours.motion import PASSAGE_CLEARANCE
 from pico_bt.control.grid_paths import (
@@ -29,6 +30,7 @@ from pico_bt.control.grid_paths import (
     door_line,
     narrow_points,
     path_to,
+    turn_penalty,
     waypoints,
 )
 from pico_bt.control.planning import Route
@@ -267,3 +269,47 @@ def test_follow_path_drives_on_when_its_frontier_is_seen() -> None:
     assert ticks[-1].feedback == "the frontier has been seen"
     assert ticks[-2].command.vx > 0.1
     assert ticks[-1].command.vx >= ticks[-2].command.vx - 1e-9  # no brake, no stop
+
+
+def hallway_open_at_both_ends() -> OccupancyMap:
+    """A 1.5 m wide hallway seen from x 0 to 6 m (walls at y = +-0.75), unknown beyond both
+    ends: a frontier across each end."""
+    frame, logodds = new_grid(PARAMS)
+    res = frame.resolution
+    rows, cols = frame.shape
+    gx, gy = np.meshgrid(
+        frame.origin[0] + res * np.arange(cols), frame.origin[1] + res * np.arange(rows)
+    )
+    logodds[(gx >= 0.0) & (gx <= 6.0) & (np.abs(gy) <= 0.75)] = -2.0
+    logodds[(gx >= 0.0) & (gx <= 6.0) & (np.abs(np.abs(gy) - 0.8) <= 0.05)] = 2.0
+    return OccupancyMap(frame, logodds, PARAMS)
+
+
+@pytest.mark.parametrize(("heading", "end_x"), [(None, 0.0), (0.0, 6.0), (math.pi, 0.0)])
+def test_the_next_frontier_is_the_soonest_reached_turns_in_place_included(
+    heading: float | None, end_x: float
+) -> None:
+    # PICO 2.8 m from the hallway's west end, 3.2 m from its east end: by path length alone
+    # the west end is nearer; facing east, the route there turns in place first (~1.2 s at
+    # 1.2 rad/s), and the east end is reached sooner
+    grid = hallway_open_at_both_ends()
+    st = grid.states()
+    here = np.array([2.8, 0.0])
+    field = cost_field(st, grid.frame, known_window(st, margin=4), here)
+    assert field is not None
+    plan = plan_to_frontier(grid, st, field, [], 0.0, 3, heading)
+    assert plan is not None and plan.frontiers == 2
+    assert abs(plan.goal[0] - end_x) < 0.2, plan.goal
+
+
+def test_a_route_setting_off_behind_pico_costs_its_turn_one_ahead_nothing() -> None:
+    grid = hallway_open_at_both_ends()
+    st = grid.states()
+    field = cost_field(st, grid.frame, known_window(st, margin=4), np.array([2.8, 0.0]))
+    assert field is not None
+    west, east = field.cell_of(np.array([1.0, 0.0])), field.cell_of(np.array([5.0, 0.0]))
+    assert west is not None and east is not None
+    assert turn_penalty(field, east, 0.0) == 0.0
+    assert turn_penalty(field, west, math.pi / 2) == 0.0  # sideways: the base drives there
+    behind = turn_penalty(field, west, 0.0)
+    assert 0.6 < behind < 1.0  # m at 0.5 m/s: 0.5 s + (pi - 1.65 rad) / 1.2 rad/s
