@@ -67,7 +67,8 @@ class SegmentRooms(PicoBehaviour):
         # no success with a room unseen, whatever the cuts did: floor a room would fit in
         # that no room holds (a room seen but its doorway not found, or merged into the
         # hallway) fails the phase
-        left_out = floor_in_no_room(seg, st, joined, axis)
+        width = 2.0 * hall.half_v if hall is not None else 0.0
+        left_out = floor_in_no_room(seg, st, joined, axis, width)
         if left_out:
             x, y, area = max(left_out, key=lambda p: p[2])
             where = (

@@ -61,15 +61,18 @@ def _rotated(mask: np.ndarray, angle: float) -> np.ndarray:
     return ndimage.rotate(mask.astype(np.uint8), math.degrees(angle), order=0, reshape=True) > 0
 
 
-def room_in_hallway(seg: Segmentation, axis: float) -> float:
+def room_in_hallway(seg: Segmentation, axis: float, hallway_width: float = 0.0) -> float:
     """The area (m^2) of hallway floor as wide as a room both ways along the building's
-    axes (module docstring)."""
+    axes (module docstring); a hallway measured wider than ``HALLWAY_MAX_WIDTH``
+    (``hallway_width``, m: the EMC 2019 Hospital.png's is 1.96 m) raises ``ROOM_RUN_MIN``
+    by as much (its own floor is no room)."""
     res = seg.frame.resolution
+    run_min = ROOM_RUN_MIN + max(hallway_width - HALLWAY_MAX_WIDTH, 0.0)
     hall = _rotated(seg.labels == 1, -axis)
     if not hall.any():
         return 0.0
     across = np.minimum(_runs(hall), _runs(hall.T).T) * res
-    wide = hall & (across >= ROOM_RUN_MIN) & (across <= ROOM_RUN_MAX)
+    wide = hall & (across >= run_min) & (across <= ROOM_RUN_MAX)
     if not wide.any():
         return 0.0
     labels, n = ndimage.label(wide)
@@ -78,11 +81,15 @@ def room_in_hallway(seg: Segmentation, axis: float) -> float:
 
 
 def floor_in_no_room(
-    seg: Segmentation, state: np.ndarray, keep: set[int], axis: float = 0.0
+    seg: Segmentation,
+    state: np.ndarray,
+    keep: set[int],
+    axis: float = 0.0,
+    hallway_width: float = 0.0,
 ) -> list[tuple[float, float, float]]:
     """Free floor the grid shows that no room holds (module docstring): (x, y, area m^2) per
     piece (x, y nan for the hallway's floor as wide as a room); ``keep``, the ids of the
-    regions kept as rooms and hallway."""
+    regions kept as rooms and hallway; ``hallway_width`` (m), as measured (``room_in_hallway``)."""
     res = seg.frame.resolution
     hall = seg.labels == 1
     out = []
@@ -91,7 +98,7 @@ def floor_in_no_room(
         r, c = np.nonzero(far)
         xy = seg.frame.centre(r[:1] + seg.window.rows.start, c[:1] + seg.window.cols.start)[0]
         out.append((float(xy[0]), float(xy[1]), float(far.sum() * res * res)))
-    wide = room_in_hallway(seg, axis)
+    wide = room_in_hallway(seg, axis, hallway_width)
     if wide >= MIN_ROOM_AREA and not far.any():
         out.append((math.nan, math.nan, wide))
     sub = state[seg.window.rows, seg.window.cols]
