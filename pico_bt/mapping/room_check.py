@@ -57,14 +57,19 @@ def _runs(mask: np.ndarray) -> np.ndarray:
 
 
 def _rotated(mask: np.ndarray, angle: float) -> np.ndarray:
-    """``mask`` turned by ``angle`` (rad, counter-clockwise), nearest cell, grown to fit."""
-    return ndimage.rotate(mask.astype(np.uint8), math.degrees(angle), order=0, reshape=True) > 0
+    """``mask`` turned by ``angle`` (rad, counter-clockwise in the world), nearest cell, grown
+    to fit. A grid's rows run along +y, so the world turns the other way from
+    ``ndimage.rotate``'s angle (counter-clockwise as drawn with row 0 at the top): turned by
+    +angle, a hallway along 21 deg lay at 42 deg, 2 m across both ways, and the bundled
+    large map (PICO 21 deg off its hallway) failed every run, seeds 10-14 at e80a6fe."""
+    deg = -math.degrees(angle)
+    return ndimage.rotate(mask.astype(np.uint8), deg, order=0, reshape=True) > 0
 
 
 def room_in_hallway(seg: Segmentation, axis: float, hallway_width: float = 0.0) -> float:
     """The area (m^2) of hallway floor as wide as a room both ways along the building's
     axes (module docstring); a hallway measured wider than ``HALLWAY_MAX_WIDTH``
-    (``hallway_width``, m: the EMC 2019 Hospital.png's is 1.96 m) raises ``ROOM_RUN_MIN``
+    (``hallway_width``, m: the EMC 2019 heightmap's is 1.96 m) raises ``ROOM_RUN_MIN``
     by as much (its own floor is no room)."""
     res = seg.frame.resolution
     run_min = ROOM_RUN_MIN + max(hallway_width - HALLWAY_MAX_WIDTH, 0.0)
