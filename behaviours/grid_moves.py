@@ -37,6 +37,7 @@ class PathGoal(enum.Enum):
     NEXT_SEARCH_ROOM = "next_search_room"  # take the next room of /search_rooms
     SEARCH_ROOM = "search_room"  # the room being searched again (re-planning)
     ANOTHER_VIEW = "another_view"  # where the room being searched shows what was hidden
+    UNCLAIMED_FLOOR = "unclaimed_floor"  # floor no room holds (SegmentRooms' recovery)
 
 
 class PlanPathTo(PicoBehaviour):
@@ -49,11 +50,14 @@ class PlanPathTo(PicoBehaviour):
     * ``search_room``: ``/search_room`` again (re-planning on the way there);
     * ``another_view``: the reachable point inside ``/search_room`` that sees most of its
       floor hidden from where PICO stands (behind clutter: ``pico_bt.mapping.views``); fails
-      with ``OBJECT_NOT_FOUND`` when nothing of the room is hidden from here.
+      with ``OBJECT_NOT_FOUND`` when nothing of the room is hidden from here;
+    * ``unclaimed_floor``: ``/unclaimed_floor``, the floor the segmentation left in no room
+      (to look at it again).
 
     Fails with ``NO_ROUTE`` when the goal is unknown or unreachable.
 
-    Blackboard: ``/pose``, ``/occupancy``, ``/hallway``, ``/world_model`` (r);
+    Blackboard: ``/pose``, ``/occupancy``, ``/hallway``, ``/world_model``,
+    ``/unclaimed_floor`` (r);
     ``/search_rooms`` (r/w); ``/route``, ``/search_room``, ``/failure`` (w).
     """
 
@@ -65,6 +69,7 @@ class PlanPathTo(PicoBehaviour):
         super().__init__(name, params)
         for key in (keys.POSE, keys.OCCUPANCY, keys.HALLWAY, keys.WORLD_MODEL):
             self.bb.register_key(key, access=Access.READ)
+        self.bb.register_key(keys.UNCLAIMED_FLOOR, access=Access.READ)
         for key in (keys.SEARCH_ROOMS, keys.ROUTE, keys.SEARCH_ROOM, keys.FAILURE):
             self.bb.register_key(key, access=Access.WRITE)
 
@@ -121,6 +126,12 @@ class PlanPathTo(PicoBehaviour):
             goal = hall.from_frame(np.array([-hall.half_u + self.params.parking_approach_m, 0.0]))
             yaw = wrap_angle(hall.angle + math.pi)
             what = "the parking approach"
+        elif self.params.to is PathGoal.UNCLAIMED_FLOOR:
+            floor = self._read(keys.UNCLAIMED_FLOOR)
+            if floor is None:
+                return self._fail("no floor left in no room")
+            goal = np.asarray(floor, dtype=float)
+            what = "the floor no room holds"
         else:
             model: WorldModel | None = self._read(keys.WORLD_MODEL)
             rooms = list(self._read(keys.SEARCH_ROOMS) or [])

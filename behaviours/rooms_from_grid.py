@@ -28,11 +28,12 @@ class SegmentRooms(PicoBehaviour):
     no frontier is left in it; its corners are its floor's bounding box along the
     building's axis, its ``view`` the point farthest from its walls. The grid goes into the
     model (saved with it, for phase 2). It fails (``rooms_unseen``), claiming nothing, when
-    the grid shows floor no room holds (``room_check.floor_in_no_room``) or a room with a
-    frontier left in it.
+    the grid shows floor no room holds (``room_check.floor_in_no_room``: the largest
+    piece's point goes to ``/unclaimed_floor``, for the recovery that looks at it again)
+    or a room with a frontier left in it (its ``view`` goes there).
 
     Blackboard: ``/occupancy``, ``/map_walls``, ``/hallway``, ``/pose`` (r);
-    ``/world_model`` (r/w); ``/failure`` (w).
+    ``/world_model`` (r/w); ``/failure``, ``/unclaimed_floor`` (w).
     """
 
     def __init__(self, name: str, params: Any = None) -> None:
@@ -41,6 +42,7 @@ class SegmentRooms(PicoBehaviour):
             self.bb.register_key(key, access=Access.READ)
         self.bb.register_key(keys.WORLD_MODEL, access=Access.WRITE)
         self.bb.register_key(keys.FAILURE, access=Access.WRITE)
+        self.bb.register_key(keys.UNCLAIMED_FLOOR, access=Access.WRITE)
 
     def update(self) -> Status:
         grid: OccupancyMap | None = self._read(keys.OCCUPANCY)
@@ -69,14 +71,14 @@ class SegmentRooms(PicoBehaviour):
         # hallway) fails the phase
         left_out = floor_in_no_room(seg, st, joined, axis)
         if left_out:
-            x, y, area = max(left_out, key=lambda p: p[2])
-            where = (
-                "in the hallway, as wide as a room" if math.isnan(x) else f"at ({x:.1f}, {y:.1f})"
-            )
+            piece = max(left_out, key=lambda p: p.area_m2)
+            found = math.isfinite(piece.x) and math.isfinite(piece.y)
+            self.bb.set(keys.UNCLAIMED_FLOOR, (piece.x, piece.y) if found else None)
             self.bb.set(keys.FAILURE, keys.FailureReason.ROOMS_UNSEEN)
+            at = f" at ({piece.x:.1f}, {piece.y:.1f})" if found else ""
             self.feedback_message = (
-                f"{len(left_out)} piece(s) of floor in no room, the largest {area:.1f} m^2 "
-                f"{where}: a room not told apart"
+                f"{len(left_out)} piece(s) of floor in no room, the largest "
+                f"{piece.area_m2:.1f} m^2 {piece.where}{at}: a room not told apart"
             )
             return Status.FAILURE
         for d_id, d in enumerate(doorways):
@@ -131,6 +133,8 @@ class SegmentRooms(PicoBehaviour):
             return Status.FAILURE
         unseen_rooms = [r.name for r in rooms if not r.explored]
         if unseen_rooms:
+            first = next(r for r in rooms if not r.explored)
+            self.bb.set(keys.UNCLAIMED_FLOOR, first.view)
             self.bb.set(keys.FAILURE, keys.FailureReason.ROOMS_UNSEEN)
             self.feedback_message = f"room(s) {', '.join(unseen_rooms)} not seen whole"
             return Status.FAILURE

@@ -99,6 +99,9 @@ KNOWN_OCCUPANCY = "/known_occupancy"
 FRONTIER_PLAN = "/frontier_plan"
 GIVEN_UP = "/given_up"
 SEARCH_ROOM = "/search_room"
+# (x, y) m: a point of the floor the grid shows that no room of the segmentation holds (the
+# largest piece), where the exploration goes to look again before it gives up
+UNCLAIMED_FLOOR = "/unclaimed_floor"
 
 
 @dataclass(frozen=True)

@@ -19,6 +19,7 @@ Pure numpy / scipy; one grid window.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 from scipy import ndimage
@@ -43,6 +44,22 @@ ROOM_RUN_MIN = HALLWAY_MAX_WIDTH + 0.15
 ROOM_RUN_MAX = 4.0
 
 
+@dataclass(frozen=True)
+class UnclaimedFloor:
+    """A piece of floor the grid shows that no room holds: ``x``, ``y`` (m, world) a point
+    of it well inside (where PICO would go to look at it again), its area (m^2) and what it
+    is (``where``: ``in no room`` or ``in the hallway, as wide as a room``)."""
+
+    x: float
+    y: float
+    area_m2: float
+    where: str
+
+
+IN_NO_ROOM = "in no room"
+WIDE_HALLWAY = "in the hallway, as wide as a room"
+
+
 def _runs(mask: np.ndarray) -> np.ndarray:
     """Per cell of ``mask`` the length (cells) of its run of True along its row (0 off it)."""
     h, w = mask.shape
@@ -61,39 +78,62 @@ def _rotated(mask: np.ndarray, angle: float) -> np.ndarray:
     return ndimage.rotate(mask.astype(np.uint8), math.degrees(angle), order=0, reshape=True) > 0
 
 
-def room_in_hallway(seg: Segmentation, axis: float) -> float:
+def _rotated_index(shape: tuple[int, int], angle: float) -> np.ndarray:
+    """Per cell of a grid of ``shape`` turned as ``_rotated`` turns it, the flat index (+1)
+    of the cell it was taken from (0 outside the grid): nearest cell, the same sampling."""
+    index = np.arange(1, shape[0] * shape[1] + 1, dtype=np.int64).reshape(shape)
+    return ndimage.rotate(index, math.degrees(angle), order=0, reshape=True)
+
+
+def room_in_hallway(seg: Segmentation, axis: float) -> tuple[float, tuple[int, int] | None]:
     """The area (m^2) of hallway floor as wide as a room both ways along the building's
-    axes (module docstring)."""
+    axes (module docstring), and a cell of it (row, column in ``seg.labels``) the farthest
+    from its edge (None when there is none)."""
     res = seg.frame.resolution
     hall = _rotated(seg.labels == 1, -axis)
     if not hall.any():
-        return 0.0
+        return 0.0, None
     across = np.minimum(_runs(hall), _runs(hall.T).T) * res
     wide = hall & (across >= ROOM_RUN_MIN) & (across <= ROOM_RUN_MAX)
     if not wide.any():
-        return 0.0
+        return 0.0, None
     labels, n = ndimage.label(wide)
     sizes = np.bincount(labels.ravel(), minlength=n + 1)[1:] * res * res
-    return float(sizes.max())
+    largest = labels == int(np.argmax(sizes)) + 1
+    source = _rotated_index(seg.labels.shape, -axis)
+    depth = ndimage.distance_transform_edt(largest)
+    depth[~largest | (source == 0)] = -1.0
+    cell: tuple[int, int] | None = None
+    if depth.max() >= 0:
+        flat = int(source.ravel()[int(np.argmax(depth))]) - 1
+        cell = (flat // seg.labels.shape[1], flat % seg.labels.shape[1])
+    return float(sizes.max()), cell
 
 
 def floor_in_no_room(
     seg: Segmentation, state: np.ndarray, keep: set[int], axis: float = 0.0
-) -> list[tuple[float, float, float]]:
-    """Free floor the grid shows that no room holds (module docstring): (x, y, area m^2) per
-    piece (x, y nan for the hallway's floor as wide as a room); ``keep``, the ids of the
-    regions kept as rooms and hallway."""
+) -> list[UnclaimedFloor]:
+    """Free floor the grid shows that no room holds (module docstring), one piece each;
+    ``keep``, the ids of the regions kept as rooms and hallway."""
     res = seg.frame.resolution
+    r0, c0 = seg.window.rows.start, seg.window.cols.start
     hall = seg.labels == 1
     out = []
     far = ndimage.distance_transform_edt(hall) * res > ROOM_IN_HALLWAY
     if far.any():
         r, c = np.nonzero(far)
-        xy = seg.frame.centre(r[:1] + seg.window.rows.start, c[:1] + seg.window.cols.start)[0]
-        out.append((float(xy[0]), float(xy[1]), float(far.sum() * res * res)))
-    wide = room_in_hallway(seg, axis)
+        xy = seg.frame.centre(r[:1] + r0, c[:1] + c0)[0]
+        out.append(
+            UnclaimedFloor(float(xy[0]), float(xy[1]), float(far.sum() * res * res), IN_NO_ROOM)
+        )
+    wide, cell = room_in_hallway(seg, axis)
     if wide >= MIN_ROOM_AREA and not far.any():
-        out.append((math.nan, math.nan, wide))
+        xy = (
+            seg.frame.centre(np.array([cell[0] + r0]), np.array([cell[1] + c0]))[0]
+            if cell is not None
+            else np.array([math.nan, math.nan])
+        )
+        out.append(UnclaimedFloor(float(xy[0]), float(xy[1]), wide, WIDE_HALLWAY))
     sub = state[seg.window.rows, seg.window.cols]
     kept = np.isin(seg.labels, [k + 1 for k in keep]) if keep else np.zeros(sub.shape, bool)
     rest = (sub == FREE) & ~kept
@@ -105,6 +145,8 @@ def floor_in_no_room(
     for k in np.unique(labels[deep]):
         mask = labels == k
         r, c = np.nonzero(mask & deep)
-        xy = seg.frame.centre(r[:1] + seg.window.rows.start, c[:1] + seg.window.cols.start)[0]
-        out.append((float(xy[0]), float(xy[1]), float(mask.sum() * res * res)))
+        xy = seg.frame.centre(r[:1] + r0, c[:1] + c0)[0]
+        out.append(
+            UnclaimedFloor(float(xy[0]), float(xy[1]), float(mask.sum() * res * res), IN_NO_ROOM)
+        )
     return out
