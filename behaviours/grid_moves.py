@@ -52,7 +52,7 @@ class PlanPathTo(PicoBehaviour):
       floor hidden from where PICO stands (behind clutter: ``pico_bt.mapping.views``); fails
       with ``OBJECT_NOT_FOUND`` when nothing of the room is hidden from here;
     * ``unclaimed_floor``: ``/unclaimed_floor``, the floor the segmentation left in no room
-      (to look at it again).
+      (to look at it again), from as near as PICO can get (``LOOK_REACH_M``).
 
     Fails with ``NO_ROUTE`` when the goal is unknown or unreachable.
 
@@ -167,7 +167,8 @@ class PlanPathTo(PicoBehaviour):
             return self._fail(f"nowhere to go from here to {what}")
         d = np.hypot(cand[:, 0] - cell[0], cand[:, 1] - cell[1])
         k = int(np.argmin(d))
-        if d[k] * grid.frame.resolution > 1.0:
+        reach = LOOK_REACH_M if self.params.to is PathGoal.UNCLAIMED_FLOOR else 1.0
+        if d[k] * grid.frame.resolution > reach:
             return self._fail(f"{what} cannot be reached")
         wps = waypoints(field, (int(cand[k, 0]), int(cand[k, 1])))
         if len(wps) == 0:
@@ -179,6 +180,10 @@ class PlanPathTo(PicoBehaviour):
         return Status.SUCCESS
 
 
+# m: floor no room holds is looked at from as near as the grid lets PICO go, this near at
+# most (its doorway may not be drawn yet: seen from a hallway beside it, 1.2 m wide at least,
+# through a door 0.5 m or more into the room, the laser sees its floor well from there)
+LOOK_REACH_M = 2.5
 # m: a view point keeps this clear of walls and clutter (the safety distance beyond the disc)
 VIEW_CLEARANCE = ROBOT_RADIUS + 0.15
 # m: backed off once this close to the distance asked (the drive slows in its last cm)

@@ -96,6 +96,14 @@ def test_plan_path_to_the_floor_no_room_holds() -> None:
     assert status == Status.SUCCESS, msg
     route: Route = board.get(keys.ROUTE)
     assert np.hypot(route.waypoints[-1][0] - 6.0, route.waypoints[-1][1]) < 0.3
+    # beyond the hallway's north wall, 2 m from where PICO can stand (a room whose doorway
+    # is not drawn yet, seen from the hallway): it plans as near as it can (course seed
+    # 3137: room E's floor 1.4 m from the arm's comfortable cells was "out of reach")
+    board.set(keys.UNCLAIMED_FLOOR, (6.0, 2.4))
+    status, msg = tick_once(PlanPathTo("plan", PlanPathTo.Params(to=PathGoal.UNCLAIMED_FLOOR)))
+    assert status == Status.SUCCESS, msg
+    route = board.get(keys.ROUTE)
+    assert abs(route.waypoints[-1][0] - 6.0) < 0.3 and route.waypoints[-1][1] < 0.7
     board.set(keys.UNCLAIMED_FLOOR, None)
     status, msg = tick_once(PlanPathTo("plan", PlanPathTo.Params(to=PathGoal.UNCLAIMED_FLOOR)))
     assert status == Status.FAILURE and board.get(keys.FAILURE) is keys.FailureReason.NO_ROUTE
