@@ -115,8 +115,8 @@ log: list[str] = []
 
 
 def _stub(name: str, action: Any = None) -> type:
-    """A behaviour class called ``name`` that runs ``action(self)`` and succeeds; it takes
-    the real one's parameters."""
+    """A behaviour class called ``name`` that runs ``action(self)`` and succeeds (or returns
+    what ``action`` returns); it takes the real one's parameters."""
     params = next(c for c in behaviour_classes() if c.__name__ == name).Params
 
     def init(self: PicoBehaviour, name: str, params: Any = None) -> None:
@@ -127,10 +127,9 @@ def _stub(name: str, action: Any = None) -> type:
     kind = name
 
     def update(self: PicoBehaviour) -> Status:
-        if action is not None:
-            action(self)
+        status = action(self) if action is not None else None
         self.feedback_message = f"{kind} (scripted)"
-        return Status.SUCCESS
+        return status if isinstance(status, Status) else Status.SUCCESS
 
     return type(name, (PicoBehaviour,), {"Params": params, "update": update, "__init__": init})
 
@@ -149,9 +148,16 @@ def _drive(self: PicoBehaviour) -> None:
     log.append(f"drive to ({x:.1f}, {y:.1f})")
 
 
-def registry(looking_helps: bool) -> Registry:
+def _drive_blocked(self: PicoBehaviour) -> Status:
+    _drive(self)
+    self.bb.set(keys.FAILURE, keys.FailureReason.SETPOINT_BLOCKED)
+    return Status.FAILURE
+
+
+def registry(looking_helps: bool, blocked: bool = False) -> Registry:
     """The real registry, the moves and the exploration scripted: the building is explored
-    at once; a look all around draws the door free when ``looking_helps``."""
+    at once; a look all around draws the door free when ``looking_helps``; the drive is
+    blocked short of its end when ``blocked``."""
 
     def look(self: PicoBehaviour) -> None:
         log.append("look")
@@ -162,7 +168,7 @@ def registry(looking_helps: bool) -> Registry:
         "StartWorldModel": _stub("StartWorldModel", _start),
         "MeasureHallway": _stub("MeasureHallway", _hallway),
         "IsExplored": _stub("IsExplored"),
-        "FollowPath": _stub("FollowPath", _drive),
+        "FollowPath": _stub("FollowPath", _drive_blocked if blocked else _drive),
         "TurnInPlace": _stub("TurnInPlace", look),
         "SaveWorldModel": _stub("SaveWorldModel"),
     }
@@ -173,7 +179,7 @@ def registry(looking_helps: bool) -> Registry:
     return reg
 
 
-def explore(looking_helps: bool) -> tuple[LocalisedBoard, Status]:
+def explore(looking_helps: bool, blocked: bool = False) -> tuple[LocalisedBoard, Status]:
     log.clear()
     grid, walls = door_drawn_shut()
     board = LocalisedBoard(odom_pose=(0.0, 0.0, 0.0))
@@ -206,3 +212,11 @@ def test_looking_again_is_bounded_then_the_phase_fails_claiming_nothing() -> Non
     assert board.get(keys.FAILURE) is keys.FailureReason.ROOMS_UNSEEN
     model: WorldModel = board.get(keys.WORLD_MODEL)
     assert [r.kind for r in model.rooms] == ["hallway"]  # the new model's, nothing claimed
+
+
+def test_blocked_short_of_the_floor_it_looks_from_as_near_as_it_got() -> None:
+    # course seed 3137: the drive to room E's floor ended blocked 0.07 m before its end, and
+    # the look was skipped three times: the phase failed without having looked
+    board, status = explore(looking_helps=True, blocked=True)
+    assert status == Status.SUCCESS, log
+    assert log[1] == "look"

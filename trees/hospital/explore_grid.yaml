@@ -52,7 +52,9 @@ root:
                   children:
                     - {type: HasFailedBecause, name: "Floor in no room?", reasons: [rooms_unseen]}
                     - {type: PlanPathTo, name: Plan to the floor no room holds, to: unclaimed_floor}
-                    - {type: FollowPath, name: Drive to the floor no room holds}
+                    - type: FailureIsSuccess
+                      name: Look from as near as PICO got
+                      child: {type: FollowPath, name: Drive to the floor no room holds}
                     - {type: TurnInPlace, name: Look all around there, angle_deg: 360}
                     - include: explore_frontiers.yaml
         - {type: SegmentRooms, name: Put the rooms and doorways in the world model at last}
