@@ -19,6 +19,11 @@ from pico_bt.mapping.world_model import Corner, Door, Room, WorldModel, _room_na
 from .base import PicoBehaviour
 from .frontiers import STRICT_MIN_CELLS, OccupancyMap
 
+# m: floor no room holds this near a point already looked at from as near as PICO got is
+# the same floor: the look changed nothing there (a room's piece keeps its first cell to a
+# cell or two; pieces of different rooms lie a room's side, 1.8 m or more, apart)
+LOOKED_AGAIN_M = 0.5
+
 
 class SegmentRooms(PicoBehaviour):
     """Put the rooms, bays and doorways found on the grid into the world model.
@@ -29,8 +34,10 @@ class SegmentRooms(PicoBehaviour):
     building's axis, its ``view`` the point farthest from its walls. The grid goes into the
     model (saved with it, for phase 2). It fails (``rooms_unseen``), claiming nothing, when
     the grid shows floor no room holds (``room_check.floor_in_no_room``: the largest
-    piece's point goes to ``/unclaimed_floor``, for the recovery that looks at it again)
-    or a room with a frontier left in it (its ``view`` goes there).
+    piece's point goes to ``/unclaimed_floor``, for the recovery that looks at it again;
+    None when this node already sent PICO within ``LOOKED_AGAIN_M`` of it: a look that
+    changed nothing is not repeated) or a room with a frontier left in it (its ``view``
+    goes there).
 
     Blackboard: ``/occupancy``, ``/map_walls``, ``/hallway``, ``/pose`` (r);
     ``/world_model`` (r/w); ``/failure``, ``/unclaimed_floor`` (w).
@@ -43,6 +50,21 @@ class SegmentRooms(PicoBehaviour):
         self.bb.register_key(keys.WORLD_MODEL, access=Access.WRITE)
         self.bb.register_key(keys.FAILURE, access=Access.WRITE)
         self.bb.register_key(keys.UNCLAIMED_FLOOR, access=Access.WRITE)
+        # the points sent to ``/unclaimed_floor`` so far this run (the recovery looked there)
+        self.looked: list[tuple[float, float]] = []
+
+    def _look_at(self, point: tuple[float, float] | None) -> str:
+        """Write ``point`` to ``/unclaimed_floor`` unless already looked at (class
+        docstring); what was done, for the feedback."""
+        if point is None:
+            self.bb.set(keys.UNCLAIMED_FLOOR, None)
+            return ""
+        seen = any(math.dist(point, p) < LOOKED_AGAIN_M for p in self.looked)
+        self.bb.set(keys.UNCLAIMED_FLOOR, None if seen else point)
+        if seen:
+            return "; looked at already"
+        self.looked.append(point)
+        return ""
 
     def update(self) -> Status:
         grid: OccupancyMap | None = self._read(keys.OCCUPANCY)
@@ -73,12 +95,12 @@ class SegmentRooms(PicoBehaviour):
         if left_out:
             piece = max(left_out, key=lambda p: p.area_m2)
             found = math.isfinite(piece.x) and math.isfinite(piece.y)
-            self.bb.set(keys.UNCLAIMED_FLOOR, (piece.x, piece.y) if found else None)
+            again = self._look_at((piece.x, piece.y) if found else None)
             self.bb.set(keys.FAILURE, keys.FailureReason.ROOMS_UNSEEN)
             at = f" at ({piece.x:.1f}, {piece.y:.1f})" if found else ""
             self.feedback_message = (
                 f"{len(left_out)} piece(s) of floor in no room, the largest "
-                f"{piece.area_m2:.1f} m^2 {piece.where}{at}: a room not told apart"
+                f"{piece.area_m2:.1f} m^2 {piece.where}{at}: a room not told apart{again}"
             )
             return Status.FAILURE
         for d_id, d in enumerate(doorways):
@@ -134,9 +156,9 @@ class SegmentRooms(PicoBehaviour):
         unseen_rooms = [r.name for r in rooms if not r.explored]
         if unseen_rooms:
             first = next(r for r in rooms if not r.explored)
-            self.bb.set(keys.UNCLAIMED_FLOOR, first.view)
+            again = self._look_at(first.view)
             self.bb.set(keys.FAILURE, keys.FailureReason.ROOMS_UNSEEN)
-            self.feedback_message = f"room(s) {', '.join(unseen_rooms)} not seen whole"
+            self.feedback_message = f"room(s) {', '.join(unseen_rooms)} not seen whole{again}"
             return Status.FAILURE
         here = seg.region_at(np.array([pose.x, pose.y]))
         if here not in joined:

@@ -18,6 +18,7 @@ from py_trees.common import Access, Status
 from pico_bt.behaviours import behaviour_classes
 from pico_bt.behaviours.base import PicoBehaviour
 from pico_bt.behaviours.grid_moves import PathGoal, PlanPathTo
+from pico_bt.behaviours.rooms_from_grid import SegmentRooms
 from pico_bt.control.planning import Route
 from pico_bt.core import keys
 from pico_bt.mapping.rooms import Rectangle
@@ -205,13 +206,34 @@ def test_floor_in_no_room_is_driven_to_and_looked_at_then_segmented_again() -> N
     assert [r.kind for r in model.rooms].count("room") == 2
 
 
-def test_looking_again_is_bounded_then_the_phase_fails_claiming_nothing() -> None:
+def test_a_look_that_changed_nothing_is_not_repeated_and_the_phase_fails_claiming_nothing() -> None:
+    # course seed 3137: three looks at the same floor from the same place, 30 s without
+    # moving, and the no-progress referee ended the run: the second look is skipped and the
+    # phase fails (rooms_unseen) at once
     board, status = explore(looking_helps=False)
     assert status == Status.FAILURE
-    assert log.count("look") == 3
+    assert log.count("look") == 1
     assert board.get(keys.FAILURE) is keys.FailureReason.ROOMS_UNSEEN
     model: WorldModel = board.get(keys.WORLD_MODEL)
     assert [r.kind for r in model.rooms] == ["hallway"]  # the new model's, nothing claimed
+
+
+def test_floor_looked_at_is_not_sent_again_but_other_floor_is() -> None:
+    grid, walls = door_drawn_shut()
+    board = LocalisedBoard(odom_pose=(0.0, 0.0, 0.0))
+    board.set(keys.OCCUPANCY, grid)
+    board.set(keys.MAP_WALLS, walls)
+    board.set(keys.HALLWAY, Rectangle(4.0, 0.0, 0.0, 4.0, 0.7))
+    board.set(keys.WORLD_MODEL, new_world_model())
+    node = SegmentRooms("segment")
+    tick_once(node)
+    first = board.get(keys.UNCLAIMED_FLOOR)
+    status, msg = tick_once(node)
+    assert first is not None and board.get(keys.UNCLAIMED_FLOOR) is None
+    assert status == Status.FAILURE and "looked at already" in msg
+    node.looked = [(first[0] + 1.0, first[1])]  # looked at elsewhere: this floor is new
+    tick_once(node)
+    assert board.get(keys.UNCLAIMED_FLOOR) == first
 
 
 def test_blocked_short_of_the_floor_it_looks_from_as_near_as_it_got() -> None:
