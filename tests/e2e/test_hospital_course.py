@@ -45,8 +45,9 @@ COURSE_SAMPLE = [
             reason="seed 1005 as drawn since the raster notch change: room F (the object's) "
             "is seen only through the 0.65 m loop door from room E at E's corner (map frame "
             "x 4.15, y 2.3-2.9); no path is planned through it, its frontier is given up "
-            "twice and the final check fails the run at 99 s (issue 9, hospital half, "
-            "not done)",
+            "twice and the strict check ends the phase (frontier_unreachable) at 143 s, "
+            "before the rooms are cut, so looking again at floor in no room does not "
+            "reach it (issue 9, hospital half, not done)",
         ),
     ),
     (1002, "emc2018"),
