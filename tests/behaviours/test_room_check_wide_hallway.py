@@ -17,7 +17,7 @@ import pytest
 from pico_bt.behaviours.frontiers import OccupancyMap
 from pico_bt.mapping.occupancy import OccupancyParams, known_window, new_grid
 from pico_bt.mapping.regions import MIN_ROOM_AREA, segment
-from pico_bt.mapping.room_check import room_in_hallway
+from pico_bt.mapping.room_check import _rotated, _rotated_index, room_in_hallway
 from tests.behaviours.test_hospital_grid import grid_of
 
 
@@ -33,16 +33,16 @@ def straight_hallway(width: float) -> object:
 
 def test_a_hallway_measured_two_metres_wide_is_no_room_in_the_hallway() -> None:
     seg = straight_hallway(2.0)
-    assert room_in_hallway(seg, 0.0) >= MIN_ROOM_AREA  # the check alone: a room (fails before)
-    assert room_in_hallway(seg, 0.0, hallway_width=1.96) == 0.0
+    assert room_in_hallway(seg, 0.0)[0] >= MIN_ROOM_AREA  # the check alone: a room (fails before)
+    assert room_in_hallway(seg, 0.0, hallway_width=1.96)[0] == 0.0
 
 
 def test_measured_narrower_the_same_floor_is_a_room_merged_into_the_hallway() -> None:
     # what the check is for: a hallway measured 1.4 m wide whose floor runs 2 m across both
     # ways holds a room the cuts missed
     seg = straight_hallway(2.0)
-    assert room_in_hallway(seg, 0.0, hallway_width=1.4) >= MIN_ROOM_AREA
-    assert room_in_hallway(straight_hallway(1.4), 0.0, hallway_width=1.4) == 0.0
+    assert room_in_hallway(seg, 0.0, hallway_width=1.4)[0] >= MIN_ROOM_AREA
+    assert room_in_hallway(straight_hallway(1.4), 0.0, hallway_width=1.4)[0] == 0.0
 
 
 def turned_hallway(angle: float, width: float = 1.5, length: float = 8.0) -> object:
@@ -70,4 +70,16 @@ def test_a_hallway_turned_to_the_grid_is_no_room_along_its_own_axis(deg: float) 
     # grid the wrong way, the hallway then lay at 42 deg, 2 m across both ways (9.4 m^2
     # here before the fix)
     angle = math.radians(deg)
-    assert room_in_hallway(turned_hallway(angle), angle) == 0.0
+    assert room_in_hallway(turned_hallway(angle), angle)[0] == 0.0
+
+
+@pytest.mark.parametrize("angle", [0.37, -0.37, 1.1])
+def test_the_cell_a_turned_grid_names_is_the_cell_it_was_turned_from(angle: float) -> None:
+    # the wide hallway's location is read back through _rotated_index: it must turn the way
+    # _rotated turns (the two were written apart and one was turned the other way once)
+    mask = np.random.default_rng(3).random((40, 60)) > 0.5
+    turned = _rotated(mask, angle)
+    index = _rotated_index(mask.shape, angle)
+    inside = index > 0
+    assert inside.sum() > 1000
+    np.testing.assert_array_equal(turned[inside], mask.ravel()[index[inside] - 1])
