@@ -17,11 +17,12 @@ from pico_bt.cli.common import (
 from pico_bt.core.files import atomic_path
 from pico_bt.core.problems import InputError, Problem, closest_name
 from pico_bt.worlds.ros_maps import EXPORT_RESOLUTION, MAX_RESOLUTION
+from pico_bt.worlds.rotation import Rotation, parse_rotation, resolve_rotation
 
 
 def cmd_map_generate(args: argparse.Namespace) -> int:
     from pico_bt.missions.generated import generate_map, generating_missions, summarize
-    from pico_bt.worlds.generation import write_map
+    from pico_bt.worlds.generation import MapGenerationError, write_map
 
     missions = mission_registry()
     names = generating_missions(missions)
@@ -55,14 +56,25 @@ def cmd_map_generate(args: argparse.Namespace) -> int:
     problems += output_problems(out, "-o")
     if problems:
         return bad_input(InputError(problems))
-    doc = generate_map(args.mission, args.seed, args.style, missions)
+    try:
+        doc = generate_map(args.mission, args.seed, args.style, missions, rotate=args.rotate)
+    except MapGenerationError as exc:
+        if args.rotate is None:
+            raise  # a generator bug, not bad input
+        # the mission's rules refuse the map at this angle (e.g. an exit narrowed below them)
+        return bad_input(
+            InputError([Problem("--rotate", None, "", f"{exc}; try another angle or seed")])
+        )
     try:
         write_map(doc, out)
     except InputError as exc:
         return bad_input(exc)
     except OSError as exc:
         return bad_input(InputError([Problem(str(out), None, "", f"cannot write: {exc}")]))
-    print(f"wrote {out}: {summarize(doc, missions)}")
+    summary = summarize(doc, missions)
+    if args.rotate is not None and "rotated" not in summary:
+        summary += f"; rotated {resolve_rotation(args.rotate, args.seed):.1f} deg"
+    print(f"wrote {out}: {summary}")
     return EXIT_OK
 
 
@@ -114,6 +126,17 @@ def cmd_map_export(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _rotation(text: str) -> Rotation:
+    """An argparse ``type=``: ``DEG`` or ``random`` (``pico_bt.worlds.rotation``)."""
+    try:
+        return parse_rotation(text)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
+_rotation.__name__ = "rotation"  # argparse names the type in its messages
+
+
 def add_parser(sub: Any) -> None:
     maps = sub.add_parser("map", help="generate and draw maps")
     map_sub = maps.add_subparsers(dest="map_command", required=True)
@@ -125,6 +148,14 @@ def add_parser(sub: Any) -> None:
     )
     gen.add_argument("--style", default="default", help="the mission's map style (default)")
     gen.add_argument("--seed", type=int, default=0, help="random seed; a seed repeats a map")
+    gen.add_argument(
+        "--rotate",
+        type=_rotation,
+        default=None,
+        metavar="DEG|random",
+        help="turn the map about the world origin by DEG degrees counter-clockwise, or by an "
+        "angle in [0, 360) drawn from the seed ('random'); checked again by the mission's rules",
+    )
     gen.add_argument("-o", "--output", required=True, help="map file to write (YAML)")
     gen.set_defaults(func=cmd_map_generate)
     show = map_sub.add_parser("show", help="draw a map as PNG")

@@ -10,6 +10,8 @@ from functools import cache
 from typing import Any
 
 from pico_bt.missions.registry import MissionRegistry, default_missions
+from pico_bt.worlds.generation import checked_map
+from pico_bt.worlds.rotation import Rotation, resolve_rotation, rotate_document
 
 DEFAULT_STYLE = "default"
 
@@ -29,9 +31,15 @@ def generating_missions(missions: MissionRegistry | None = None) -> list[str]:
 
 
 def generate_map(
-    mission: str, seed: int, style: str = DEFAULT_STYLE, missions: MissionRegistry | None = None
+    mission: str,
+    seed: int,
+    style: str = DEFAULT_STYLE,
+    missions: MissionRegistry | None = None,
+    rotate: Rotation | None = None,
 ) -> dict[str, Any]:
-    """The map document (``specs/map-format.md``) for ``mission`` drawn from ``seed``.
+    """The map document (``specs/map-format.md``) for ``mission`` drawn from ``seed``;
+    with ``rotate`` (degrees, or ``random``: drawn from ``seed``) turned about the world
+    origin (``pico_bt.worlds.rotation``) and checked again by the mission's rules.
 
     Raises ``ValueError`` for an unknown mission or style or a negative seed, and
     ``MapGenerationError`` if the map breaks the mission's rules or the map file model (a
@@ -44,7 +52,13 @@ def generate_map(
         raise ValueError(f"unknown mission '{mission}'; valid: {', '.join(names)}")
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise ValueError(f"seed must be a non-negative integer, not {seed!r}")
-    return registry.get(mission).generate_map(seed, style)
+    doc = registry.get(mission).generate_map(seed, style)
+    if rotate is None:
+        return doc
+    degrees = resolve_rotation(rotate, seed)
+    rotated = rotate_document(doc, degrees)
+    what = f"{mission} map (style {style}, seed {seed}) rotated {degrees:g} deg"
+    return checked_map(rotated, check_generated(rotated, registry), what)
 
 
 def check_generated(doc: dict[str, Any], missions: MissionRegistry | None = None) -> list[str]:

@@ -132,6 +132,8 @@ def reproduce_command(job: Job, tree: str) -> str:
     if job.source.generated:
         gen = f"pico-bt map generate --mission {job.source.mission} --style {job.source.style} "
         gen += f"--seed {job.seed} -o map.yaml"
+        if job.source.rotate is not None:
+            gen += f" --rotate {shlex.quote(job.source.rotate)}"
         run += ["--map", "map.yaml"]
     else:
         gen = ""

@@ -1,8 +1,10 @@
 """What a sweep runs: maps (files, globs, generated families), seeds, profiles, fault sets.
 
 ``--maps`` takes comma-separated items: a map file, a glob (``maps/*.yaml``) or a
-generated family ``generated:MISSION[:STYLE]`` (``pico_bt.missions.generated``): one map per
-seed, drawn from that seed, so ``--seeds 0-99`` is a hundred different maps. Every file map
+generated family ``generated:MISSION[:STYLE][@DEG|@random]`` (``pico_bt.missions.generated``):
+one map per seed, drawn from that seed, so ``--seeds 0-99`` is a hundred different maps;
+``@DEG`` turns each about the origin by DEG degrees, ``@random`` by an angle drawn from its seed
+(``pico_bt.worlds.rotation``). Every file map
 runs with every seed. ``--seeds`` takes ``A-B`` (inclusive) and single seeds, comma-separated.
 ``--faults`` may be given several times: each is one fault set (faults composed with commas,
 ``pico_bt.core.faults``), and every run is repeated under each; without it a sweep runs
@@ -20,6 +22,7 @@ from pathlib import Path
 
 from pico_bt.core.faults import FaultSet
 from pico_bt.core.problems import InputError, Problem
+from pico_bt.worlds.rotation import parse_rotation, rotation_text
 
 GENERATED = "generated:"
 _SEEDS = re.compile(r"^\s*(\d+)\s*(?:-\s*(\d+)\s*)?$")
@@ -30,10 +33,11 @@ MAX_SEEDS = 1_000_000  # a typo like 0-99999999 is refused rather than queued
 class MapSource:
     """One map of a sweep: a file, or a generated family's member for one seed."""
 
-    family: str  # the --maps item it came from (a path, a glob or generated:MISSION:STYLE)
+    family: str  # the --maps item it came from (a path, a glob or generated:MISSION:STYLE[@R])
     path: str | None = None  # a file map, as given (relative to where the sweep started)
     mission: str | None = None  # a generated family's mission ...
     style: str | None = None  # ... and style
+    rotate: str | None = None  # ... and its rotation: degrees or "random" (``@DEG|random``)
 
     @property
     def generated(self) -> bool:
@@ -119,8 +123,16 @@ def parse_maps(
         if not item:
             continue
         if item.startswith(GENERATED):
-            mission, _, style = item.removeprefix(GENERATED).partition(":")
+            body, at, turn = item.removeprefix(GENERATED).partition("@")
+            mission, _, style = body.partition(":")
             style = style or "default"
+            rotate = None
+            if at:
+                try:
+                    rotate = rotation_text(parse_rotation(turn))
+                except ValueError as exc:
+                    problems.append(Problem(where, None, item, f"after '@': {exc}"))
+                    continue
             if mission not in generating:
                 problems.append(
                     Problem(
@@ -142,7 +154,8 @@ def parse_maps(
                     )
                 )
             else:
-                out.append(MapSource(f"{GENERATED}{mission}:{style}", mission=mission, style=style))
+                family = f"{GENERATED}{mission}:{style}" + (f"@{rotate}" if rotate else "")
+                out.append(MapSource(family, mission=mission, style=style, rotate=rotate))
             continue
         if glob.has_magic(item):
             found = sorted(glob.glob(item, recursive=True))

@@ -159,9 +159,13 @@ def _map_for(job: Job, inputs: SweepInputs, scratch: Path, toolkit: Toolkit) -> 
         return materialise(inputs.maps[str(job.source.path)])
     from pico_bt.missions.generated import generate_map
     from pico_bt.worlds.generation import write_map
+    from pico_bt.worlds.rotation import parse_rotation
 
     assert job.source.mission is not None and job.source.style is not None
-    doc = generate_map(job.source.mission, job.seed, job.source.style, toolkit.missions())
+    rotate = None if job.source.rotate is None else parse_rotation(job.source.rotate)
+    doc = generate_map(
+        job.source.mission, job.seed, job.source.style, toolkit.missions(), rotate=rotate
+    )
     return write_map(doc, scratch / "map.yaml")
 
 
