@@ -266,7 +266,10 @@ def add_parser(sub: Any) -> None:
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     p.add_argument("target", nargs="+", metavar="TREE | report DIR | compare A B")
-    p.add_argument("--maps", help="map files, globs or generated:MISSION[:STYLE][@DEG|@random] (rotated), comma-separated")
+    p.add_argument(
+        "--maps",
+        help="map files, globs or generated:MISSION[:STYLE][@DEG|@random] (rotated), comma-separated",
+    )
     p.add_argument("--seeds", help="seeds: A-B (inclusive) and single seeds, comma-separated")
     p.add_argument("--profiles", help="simulator profiles, comma-separated (default: realistic)")
     p.add_argument(

@@ -11,8 +11,9 @@ centre rotated back (nearest neighbour; no interpolation, so no new grey levels 
 half-covered pixel turned into wall): a pixel is wall when its centre lies in the rotated
 wall region, so each edge of a wall or a corridor moves by at most half a pixel's diagonal
 (0.71 px) and on average not at all. Point sampling alone can drop a pixel where a
-one-pixel wall steps sideways (opening the wall to a flood of free space), so the links
-between the centres of 8-adjacent wall pixels are drawn too (``_draw_wall_links``): they lie
+one-pixel wall steps sideways (opening the wall to a flood of free space), so at thin
+walls and diagonal steps the links between the centres of 8-adjacent wall pixels are drawn
+too (``_draw_wall_links``): they lie
 in the rotated wall, so the bound holds, and an 8-connected wall (closed to a 4-connected
 flood, as the rules test) stays closed. ``parse_rotation`` reads ``DEG`` or ``random`` (an
 angle drawn from the seed by ``angle_for_seed``, from a stream of its own, so the map itself
@@ -31,7 +32,7 @@ import numpy as np
 
 from pico_bt.worlds.raster import FREE, Frame
 
-RANDOM = "random"
+RANDOM: Literal["random"] = "random"
 ROTATION_STREAM = 0x5E7A  # the seed's stream for a random angle, apart from the generator's
 Rotation = float | Literal["random"]  # degrees counter-clockwise, or drawn from the seed
 COORD_DECIMALS = 9  # nm: shared and collinear edges stay so for the rules (0.1 mm did not)
@@ -115,12 +116,11 @@ def rotate_image(image: np.ndarray, resolution: float, angle: float) -> np.ndarr
 LINK_STEPS = 5  # points along each link between adjacent wall pixel centres (every 1/4 px)
 
 
-def _draw_wall_links(
-    result: np.ndarray, src: np.ndarray, out: Frame, c: float, s: float
-) -> None:
-    """Mark, in ``result``, every source wall pixel's rotated centre and the pixels on the
-    rotated link between the centres of every two 8-adjacent source wall pixels (the darker
-    grey of the two): a wall that is 8-connected (closed to a 4-connected flood of free
+def _draw_wall_links(result: np.ndarray, src: np.ndarray, out: Frame, c: float, s: float) -> None:
+    """Mark, in ``result``, the rotated centre of every thin source wall pixel (one pixel
+    across a row or a column) and the pixels on the rotated link between the centres of two
+    8-adjacent wall pixels where one is thin or they meet only at a corner (the darker grey
+    of the two): a wall that is 8-connected (closed to a 4-connected flood of free
     space, as the rules test), however thin or jagged, stays so; point sampling alone drops
     pixels where a one-pixel wall steps sideways. The links lie inside the rotated wall (or
     through a corner two pixels share), so a pixel they mark has its centre within half a
@@ -128,10 +128,20 @@ def _draw_wall_links(
     h, w = src.shape
     res = out.resolution
     wall = src < FREE
+    free = np.pad(~wall, 1, constant_values=True)
+    # one pixel thick across a row or a column: point sampling may drop it
+    thin = wall & ((free[1:-1, :-2] & free[1:-1, 2:]) | (free[:-2, 1:-1] & free[2:, 1:-1]))
     r0, c0, r1, c1, grey = [], [], [], [], []
     for dr, dc in ((0, 0), (0, 1), (1, 0), (1, 1), (1, -1)):
         lo, hi = max(0, -dc), w - max(0, dc)  # the columns cc with cc + dc inside
         a = wall[: h - dr, lo:hi] & wall[dr:, lo + dc : hi + dc]
+        if dr and dc:  # a diagonal step: the wall's only link there when both sides are free
+            beside = free[1:h, lo + 1 + dc : hi + 1 + dc]  # (r, c + dc)
+            below = free[2 : h + 1, lo + 1 : hi + 1]  # (r + 1, c)
+            step = beside & below
+            a &= step | thin[: h - dr, lo:hi] | thin[dr:, lo + dc : hi + dc]
+        else:
+            a &= thin[: h - dr, lo:hi] | thin[dr:, lo + dc : hi + dc]
         rr, cc = np.nonzero(a)
         cc = cc + lo
         r0.append(rr)
