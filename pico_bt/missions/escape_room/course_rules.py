@@ -91,6 +91,21 @@ class Picture:
         return np.clip(rows, 0, f.h - 1), np.clip(cols, 0, f.w - 1)
 
 
+BOX_TURNS = np.radians(np.arange(0.0, 90.0, 1.0))  # the box orientations tried, 1 deg apart
+
+
+def _box_side_px(rows: npt.NDArray[np.int64], cols: npt.NDArray[np.int64]) -> float:
+    """The side (px) of the smallest square box, at any orientation (1 deg steps), that
+    holds the pixels: a cabinet's size whichever way the map is turned. Image-aligned (the
+    first orientation) it is the pixel span, max(rows, columns)."""
+    r = rows.astype(float)[:, None]
+    c = cols.astype(float)[:, None]
+    u = r * np.cos(BOX_TURNS) + c * np.sin(BOX_TURNS)
+    v = -r * np.sin(BOX_TURNS) + c * np.cos(BOX_TURNS)
+    spans = np.maximum(np.ptp(u, axis=0), np.ptp(v, axis=0)) + 1.0
+    return float(spans.min())
+
+
 def _unit(v: FloatArray) -> FloatArray:
     return np.asarray(v / np.linalg.norm(v), dtype=float)
 
@@ -266,10 +281,11 @@ def _picture_rules(
         inset.append(poly[i] + bis * CLUTTER_INSET_M / math.sin(half))
     room_wall = pic.wall & mask_of_polygon(pic.frame, np.asarray(inset))
     pieces, count = ndimage.label(room_wall, structure=np.ones((3, 3)))
-    for sl in ndimage.find_objects(pieces):
+    for label, sl in enumerate(ndimage.find_objects(pieces), start=1):
         if sl is None:
             continue
-        extent = max(sl[0].stop - sl[0].start, sl[1].stop - sl[1].start) * res
+        rr, cc = np.nonzero(pieces[sl] == label)
+        extent = _box_side_px(rr, cc) * res
         if extent > CLUTTER_BOX_M:
             problems.append(f"a piece of clutter in the room is {extent:.2f} m across")
             break

@@ -35,6 +35,7 @@ from pico_bt.missions.hospital.map_rules import (
     _on_boundary,
     _overlap_area,
     door_depths,
+    door_ends,
     door_key,
     start_by_parking_wall,
 )
@@ -170,8 +171,9 @@ def check_structure(doc: dict[str, Any]) -> list[str]:
     groups = _door_groups(rooms)
     walls = wall_segs(doc) if "walls" in doc else None
     doors, bays = [], []
+    drawn = door_ends(rooms)  # the ends as drawn (a turned map's are not whole mm)
     for key, owners in groups.items():
-        ends = np.asarray(key, dtype=float)
+        ends = drawn[key]
         width = float(np.hypot(*(ends[1] - ends[0])))
         pts = np.vstack([ends, ends.mean(axis=0)])
         between = [name for name, poly in spaces if _on_boundary(pts, poly)]
@@ -183,13 +185,13 @@ def check_structure(doc: dict[str, Any]) -> list[str]:
         if width > DOOR_RULE_M[1] + 1e-6:
             bays.append((tag, width))
         else:
-            doors.append(list(key))
+            doors.append(ends.tolist())
     for tag, width in bays:
         if not BAY_RULE_M[0] - 1e-6 <= width <= BAY_RULE_M[1] + 1e-6:
             problems.append(f"{tag} is {width:.3f} m wide, outside the bay rule {BAY_RULE_M} m")
     if walls is not None:
         problems += check_openings(doors, walls, "the")
-        door_segs = np.asarray(list(groups), dtype=float).reshape(-1, 4)
+        door_segs = np.asarray([drawn[k] for k in groups], dtype=float).reshape(-1, 4)
         for name, poly in spaces:
             problems += check_enclosed(poly.tolist(), door_segs, walls, name)
     depths = door_depths(doc)

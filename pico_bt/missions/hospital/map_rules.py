@@ -95,6 +95,21 @@ def door_key(door: Sequence[Sequence[float]]) -> tuple[tuple[float, float], ...]
     return (a, b) if a <= b else (b, a)
 
 
+def door_ends(rooms: Sequence[dict[str, Any]]) -> dict[tuple[tuple[float, float], ...], FloatArray]:
+    """Each door's ends as drawn (in its key's order), by ``door_key``: the key is rounded to
+    group both rooms' copies, and a rule measured on it would be off by up to 0.7 mm on a map
+    whose coordinates are not whole millimetres (one turned about the origin)."""
+    out: dict[tuple[tuple[float, float], ...], FloatArray] = {}
+    for r in rooms:
+        for d in r["doors"]:
+            key = door_key(d)
+            if key not in out:
+                e = np.asarray(d, dtype=float)
+                first = (round(float(e[0][0]), 3), round(float(e[0][1]), 3))
+                out[key] = e if first == key[0] else e[::-1]
+    return out
+
+
 def _on_boundary(pts: FloatArray, poly: npt.ArrayLike) -> bool:
     return bool(on_walls(pts, loop_segs(poly)).all())
 
@@ -227,11 +242,12 @@ def check_hospital(doc: dict[str, Any]) -> list[str]:
     for r in rooms:
         for d in r["doors"]:
             doors_by_key[door_key(d)].append(r["name"])
-    all_doors = [list(k) for k in doors_by_key]
+    drawn = door_ends(rooms)
+    all_doors = [drawn[k].tolist() for k in doors_by_key]
     door_segs = np.asarray(all_doors, dtype=float).reshape(-1, 4)
     problems += check_openings(all_doors, walls, "the")
     for key, owners in doors_by_key.items():
-        ends = np.asarray(key, dtype=float)
+        ends = drawn[key]
         pts = np.vstack([ends, ends.mean(axis=0)])
         between = [name for name, poly in spaces if _on_boundary(pts, poly)]
         tag = f"door {np.round(ends, 3).tolist()}"

@@ -182,9 +182,20 @@ def test_rotations_are_read_and_random_comes_from_the_seed() -> None:
     assert all(0.0 <= a < 360.0 for a in angles) and len(set(angles)) == 50
 
 
+# 7228 (escape, course): a 0.75 m cabinet turned 198 deg spanned 1.06 m of image rows and
+# columns, and the clutter rule refused it; 7109 (hospital, course) and 7101 (default): a
+# 2.5 m bay and a door 0.3 m from a corner measured on mm-rounded door keys. All failed
+# before the rules measured the way they do now.
 @pytest.mark.parametrize(
     ("mission", "style", "seed"),
-    [("escape_room", "default", 3), ("hospital", "default", 3), ("escape_room", "course", 5)],
+    [
+        ("escape_room", "default", 3),
+        ("hospital", "default", 3),
+        ("escape_room", "course", 5),
+        ("escape_room", "course", 7228),
+        ("hospital", "course", 7109),
+        ("hospital", "default", 7101),
+    ],
 )
 def test_a_rotated_generated_map_follows_the_rules_and_loads(
     mission: str, style: str, seed: int, tmp_path: Path
