@@ -38,6 +38,12 @@ MIN_POINTS = 4  # a cluster of fewer points is noise
 MAX_EXTENT = 1.0  # m: wider is not a compact object
 # m: sightings this close in two scans are the same object.
 SAME_OBJECT = 0.3
+# m: a point this much nearer the robot than its neighbours in beam order is a stray return
+# (the realistic laser's spurious short reading; range noise is 0.01 m, and along a face seen
+# at 0.004 rad a beam the range changes by millimetres), never the object's nearest point
+# (generated hospital seed 33 under moving_object: one beam 0.11 m short amid the object's
+# points was taken for its face, and PICO stopped 0.31 m from it, 0.3 m being next to it).
+STRAY_M = 0.05
 
 
 @dataclass(frozen=True)
@@ -95,7 +101,7 @@ def object_sightings(
         extent = float(np.hypot(*(c.max(axis=0) - c.min(axis=0))))
         if extent > max_extent:
             continue
-        k = int(np.argmin(np.hypot(*(c - robot).T)))
+        k = nearest_index(np.hypot(*(c - robot).T))
         m = c.mean(axis=0)
         out.append(
             ObjectSighting(
@@ -103,6 +109,20 @@ def object_sightings(
             )
         )
     return out
+
+
+def nearest_index(d: FloatArray, stray: float = STRAY_M) -> int:
+    """The index of the smallest of ``d`` (distances of a cluster's points, beam order) that
+    is not a stray return: nearer than each of its neighbours by more than ``stray``."""
+    d = np.asarray(d, dtype=float)
+    if len(d) < 2:
+        return 0
+    prev = np.concatenate([[np.inf], d[:-1]])
+    nxt = np.concatenate([d[1:], [np.inf]])
+    alone = (d < prev - stray) & (d < nxt - stray)
+    if alone.all():
+        return int(np.argmin(d))
+    return int(np.argmin(np.where(alone, np.inf, d)))
 
 
 @dataclass(frozen=True)
