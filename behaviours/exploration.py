@@ -56,7 +56,12 @@ from pico_bt.mapping.world_model import (
 from pico_bt.perception.averaging import AveragingParams, average_features
 from pico_bt.perception.features import ScanFeatures, detect_doors, extract_features, to_frame
 from pico_bt.perception.lines import ScanLines
-from pico_bt.perception.moving_view import MovingViewParams, view_covered, view_moving
+from pico_bt.perception.moving_view import (
+    MovingViewParams,
+    SteadyDistance,
+    view_covered,
+    view_moving,
+)
 
 from .base import BehaviourParams, MovingBehaviour
 from .localise import TimedLines, scan_lines_for
@@ -360,6 +365,7 @@ class ExploreCorridor(_Reader):
         self.scan = 0
         self.last_scan: float | None = None
         self.end_u: float | None = None
+        self.end_steady = SteadyDistance()  # a box crossing ahead is not the end (i12)
 
     @property
     def sign(self) -> float:
@@ -379,7 +385,7 @@ class ExploreCorridor(_Reader):
         # supported points only: a stray short return is one beam, the end wall many
         ahead = (np.abs(uv[:, 1]) < band) & (along > robot_u + 0.3) & supported_mask(points)
         if np.count_nonzero(ahead) >= END_MIN_POINTS:
-            self.end_u = float(np.percentile(along[ahead], 10))
+            self.end_u = self.end_steady.update(float(np.percentile(along[ahead], 10)), self.now)
         self.scan += 1
         if self.scan % DOOR_SCAN_EVERY:
             return  # a door stays in view for metres: every other scan is plenty

@@ -74,3 +74,36 @@ def covered_run(scan: LaserData) -> int:
 def view_covered(scan: LaserData, beams: int = COVERED_BEAMS) -> bool:
     """True when a sector of at least ``beams`` adjacent beams sees nothing."""
     return covered_run(scan) >= beams
+
+
+# m: a distance ahead measured this much nearer than the one before ...
+JUMP_M = 0.5
+# s: ... is something that stepped in (a person, a box crossing), taken only once it has held
+# this long: the moving_object fault's 0.4 m box crosses a 0.6 m band at 0.3 m/s in 3.3 s.
+HOLD_S = 4.0
+
+
+@dataclass
+class SteadyDistance:
+    """A distance ahead (the end of a corridor, measured from a moving robot) that comes
+    nearer by a jump only once the nearer reading has held for ``hold_s``.
+
+    A wall ahead reads the same from scan to scan (up to noise); a box stepping into the
+    band in front makes the reading jump nearer from one scan to the next, and leave again
+    when it has passed. Farther readings and small changes are taken at once.
+    """
+
+    jump_m: float = JUMP_M
+    hold_s: float = HOLD_S
+    value: float | None = None
+    nearer_since: float | None = None  # s: a nearer reading has held since then
+
+    def update(self, reading: float, now: float) -> float:
+        """Take ``reading`` at time ``now`` (s); the distance (m)."""
+        if self.value is None or reading >= self.value - self.jump_m:
+            self.value, self.nearer_since = reading, None
+        elif self.nearer_since is None:
+            self.nearer_since = now
+        elif now - self.nearer_since >= self.hold_s:
+            self.value, self.nearer_since = reading, None
+        return self.value
