@@ -22,15 +22,24 @@ import numpy as np
 from py_trees.common import Access, Status
 from pydantic import Field
 
-from pico_bt.control.drive import Setpoint, drive_to_setpoint
+from pico_bt.control.drive import (
+    MAX_ACCELERATION,
+    POSITION_TOLERANCE,
+    ROTATION_GAIN,
+    TRANSLATION_GAIN,
+    Setpoint,
+    approach_speed,
+    drive_to_setpoint,
+    pose_delta,
+)
 from pico_bt.core import keys
-from pico_bt.core.io import MAX_ROTATION, ROBOT_RADIUS, Command
+from pico_bt.core.io import MAX_ROTATION, ROBOT_RADIUS, Command, OdometryData
 from pico_bt.core.scan import ScanPoints, supported_mask
 from pico_bt.perception.lines import LineSegment, fit_lines
 from pico_bt.perception.openings import free_along
 
 from .base import BehaviourParams
-from .motion import RememberingMove, declare_passage, passable_command
+from .motion import RecentPoints, RememberingMove, clear_of, declare_passage, passable_command
 
 
 @dataclass(frozen=True)
@@ -90,6 +99,25 @@ STEER_GAIN = 2.0  # 1/s: rad/s of turn per rad of bearing to the setpoint, when 
 # corridor's centre line this far either side (a jamb met off-centre lies outside it)
 DEAD_END_BAND = 0.1
 
+# Giving way (generated escape rooms 11 and 59 under moving_object: a box stepped across the
+# corridor's end in front of PICO and waited there while PICO was in its way; PICO took it
+# for a dead end, gave the exit up and got lost outside). A way ahead that closes in by a
+# jump is something that stepped in, not a dead end: a wall across a corridor is seen from
+# afar and comes nearer only as fast as the robot drives.
+# m: the way ahead came this much nearer from one tick to the next than the robot drove ...
+STEPPED_IN_M = 0.5
+# s: ... this long or less before it closed: something stepped into the way
+STEPPED_IN_RECENT_S = 4.0
+# m: the robot backs off this far, out of the way of a box that waits for it (the fault's box
+# pauses while PICO is within 0.5 m of it and in its path), ...
+GIVE_WAY_M = 0.5
+GIVE_WAY_SPEED = 0.2  # m/s, reversing
+# s: ... and waits at most this long for the way ahead to clear, ...
+GIVE_WAY_WAIT_S = 5.0
+# m: ... clear meaning this much free along the centre line; then it follows on
+GIVE_WAY_CLEAR_M = 1.0
+GIVE_WAYS = 3  # times per corridor; a way closed after that is a dead end
+
 
 class FollowCorridor(RememberingMove):
     """Follow the corridor centred and aligned with its walls until out of it.
@@ -99,7 +127,11 @@ class FollowCorridor(RememberingMove):
     for at least ``min_length_m`` of driving; out after a shorter stretch, the way was a
     recess or the space between a wall and the clutter beside it: ``DEAD_END``, as when
     less than ``dead_end_m`` is free straight along the corridor for ``dead_end_s``.
-    Stuck for ``StallMonitor``'s window: ``SETPOINT_BLOCKED``. While it runs it declares
+    A way that closes in by a jump (``STEPPED_IN_M``) shortly before it closes is something
+    that stepped in, a person or a box crossing, not a dead end: the robot gives way (backs
+    off ``GIVE_WAY_M``, waits up to ``GIVE_WAY_WAIT_S`` for the way to clear) and follows on,
+    at most ``GIVE_WAYS`` times. Stuck for ``StallMonitor``'s window: ``SETPOINT_BLOCKED``.
+    While it runs it declares
     ``/passage`` (the safety layer keeps ``motion.PASSAGE_CLEARANCE`` from the corridor's
     walls; the corridor's own rule is equal distance left and right).
 
@@ -139,6 +171,12 @@ class FollowCorridor(RememberingMove):
         self.longest = 0.0  # m, the longest drive with walls on both sides all along
         self.prev: tuple[float, float] | None = None
         self.closed_since: float | None = None
+        self.last_ahead: tuple[float, float] | None = None  # (ahead, travelled) last tick
+        self.jumped_at = -math.inf  # s: when the way ahead last came nearer by a jump
+        self.give_ways = 0
+        self.giving_way: str | None = None  # "back", then "wait"
+        self.give_way_from: OdometryData | None = None
+        self.give_way_since = 0.0
 
     def _odometry_step(self) -> None:
         odom = self.odometry
@@ -175,9 +213,11 @@ class FollowCorridor(RememberingMove):
 
     def update(self) -> Status:
         declare_passage(self.bb, self.now)
-        self.remember()
+        memory = self.remember()
         self._odometry_step()
         points = self.points
+        if self.giving_way is not None:
+            return self._give_way(points, memory)
         left_free, right_free = side_clearance(points)
         free = self.params.free_m
         if left_free < free and right_free < free:  # walls on both sides: in a corridor
@@ -206,10 +246,14 @@ class FollowCorridor(RememberingMove):
         view = corridor_view(fit_lines(points))
         offset = self._offset(view)
         ahead = self._free_along_centre(points, view, offset)
+        self._note_jump(ahead)
         if ahead < self.params.dead_end_m:
             if self.closed_since is None:
                 self.closed_since = self.now
             if self.now - self.closed_since >= self.params.dead_end_s:
+                stepped_in = self.now - self.jumped_at <= STEPPED_IN_RECENT_S
+                if stepped_in and self.inside and self.give_ways < GIVE_WAYS:
+                    return self._start_giving_way(ahead)
                 return self.fail(
                     keys.FailureReason.DEAD_END, f"the way ahead is closed {ahead:.2f} m on"
                 )
@@ -231,4 +275,58 @@ class FollowCorridor(RememberingMove):
             + (", steering" if cmd is steer else "")
             + ")"
         )
+        return Status.RUNNING
+
+    def _note_jump(self, ahead: float) -> None:
+        """Note when the way ahead comes nearer by more than the robot drove, by a jump."""
+        if self.last_ahead is not None:
+            before, at = self.last_ahead
+            if ahead < before - (self.travelled - at) - STEPPED_IN_M:
+                self.jumped_at = self.now
+        self.last_ahead = (ahead, self.travelled)
+
+    def _start_giving_way(self, ahead: float) -> Status:
+        self.give_ways += 1
+        self.giving_way = "back"
+        self.give_way_from = self.odometry
+        self.stall.reset(self.now)
+        self.halt()
+        self.feedback_message = (
+            f"giving way ({self.give_ways}/{GIVE_WAYS}): something stepped in {ahead:.2f} m on"
+        )
+        return Status.RUNNING
+
+    def _give_way(self, points: ScanPoints, memory: RecentPoints) -> Status:
+        """Back off ``GIVE_WAY_M`` the way the robot came (blind, clear of what it saw
+        there, as ``BackOff``), then stand until the way ahead is clear; then follow on."""
+        odom = self.odometry
+        if odom is None or self.give_way_from is None:
+            return self.fail(keys.FailureReason.NO_SENSOR_DATA, "no odometry")
+        if self.giving_way == "back":
+            moved = pose_delta(self.give_way_from, odom)
+            remaining = GIVE_WAY_M + moved.x  # moved.x < 0 going back
+            if remaining > POSITION_TOLERANCE and not self.stalled(remaining):
+                dt = self.period()
+                speed = approach_speed(
+                    remaining, TRANSLATION_GAIN, MAX_ACCELERATION, dt, GIVE_WAY_SPEED
+                )
+                vx = max(-speed, self.last_command.vx - MAX_ACCELERATION * dt)
+                cmd = Command(
+                    vx, -moved.y * TRANSLATION_GAIN, -moved.yaw * ROTATION_GAIN, blind_reverse=True
+                )
+                self.command(clear_of(cmd, memory.around(odom)))
+                self.feedback_message = f"giving way: backing off, {remaining:.2f} m to go"
+                return Status.RUNNING
+            self.giving_way, self.give_way_since = "wait", self.now
+        self.halt()
+        view = corridor_view(fit_lines(points))
+        ahead = self._free_along_centre(points, view, self._offset(view))
+        waited = self.now - self.give_way_since
+        if ahead >= GIVE_WAY_CLEAR_M or waited > GIVE_WAY_WAIT_S:
+            self.giving_way = None
+            self.closed_since, self.last_ahead, self.jumped_at = None, None, -math.inf
+            self.stall.reset(self.now)
+            self.feedback_message = f"following on after giving way: {ahead:.2f} m free ahead"
+            return Status.RUNNING
+        self.feedback_message = f"giving way: waiting, {ahead:.2f} m free ahead"
         return Status.RUNNING
