@@ -41,7 +41,7 @@ SAME_OBJECT = 0.3
 # m: a point this much nearer the robot than its neighbours in beam order is a stray return
 # (the realistic laser's spurious short reading; range noise is 0.01 m, and along a face seen
 # at 0.004 rad a beam the range changes by millimetres), never the object's nearest point
-# (generated hospital seed 33 under moving_object: one beam 0.11 m short amid the object's
+# (a generated map, seed 33, under moving_object: one beam 0.11 m short amid the object's
 # points was taken for its face, and PICO stopped 0.31 m from it, 0.3 m being next to it).
 STRAY_M = 0.05
 
