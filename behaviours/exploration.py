@@ -57,7 +57,12 @@ from pico_bt.mapping.world_model import (
 from pico_bt.perception.averaging import AveragingParams, average_features
 from pico_bt.perception.features import ScanFeatures, detect_doors, extract_features, to_frame
 from pico_bt.perception.lines import ScanLines
-from pico_bt.perception.moving_view import MovingViewParams, view_covered, view_moving
+from pico_bt.perception.moving_view import (
+    MovingViewParams,
+    SteadyDistance,
+    view_covered,
+    view_moving,
+)
 
 from .base import BehaviourParams, MovingBehaviour
 from .localise import TimedLines, scan_lines_for
@@ -374,6 +379,7 @@ class ExploreCorridor(_Reader):
         if self.hall is not None and self.params.stop_when_seen:
             h = self.hall
             self.coverage = WallCoverage(-h.half_u - 1.0, h.half_u + UNKNOWN_END, h.half_v)
+        self.end_steady = SteadyDistance()  # a box crossing ahead is not the end
 
     @property
     def sign(self) -> float:
@@ -393,7 +399,7 @@ class ExploreCorridor(_Reader):
         # supported points only: a stray short return is one beam, the end wall many
         ahead = (np.abs(uv[:, 1]) < band) & (along > robot_u + 0.3) & supported_mask(points)
         if np.count_nonzero(ahead) >= END_MIN_POINTS:
-            self.end_u = float(np.percentile(along[ahead], 10))
+            self.end_u = self.end_steady.update(float(np.percentile(along[ahead], 10)), self.now)
         if self.coverage is not None:
             self.coverage.add_points(along, uv[:, 1], self.end_u)
         self.scan += 1
