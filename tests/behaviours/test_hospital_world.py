@@ -236,16 +236,26 @@ def _key(door: Any) -> tuple[tuple[float, float], tuple[float, float]]:
     raise KeyError(door)
 
 
-def _stub(name: str, action: Any = None, fields: tuple[str, ...] = ()) -> type:
+def _stub(
+    name: str,
+    action: Any = None,
+    fields: tuple[str, ...] = (),
+    params: Any = None,
+    writes: tuple[str, ...] = (keys.WORLD_MODEL, keys.DOOR_STACK, keys.FAILURE),
+) -> type:
     """A behaviour class called ``name`` that runs ``action(self)`` and succeeds (or returns
-    what ``action`` returns); it accepts the parameters ``fields`` of the real one."""
-    params = create_model(
-        f"{name}Params", __config__=ConfigDict(extra="forbid"), **{f: (Any, None) for f in fields}
-    )
+    what ``action`` returns); it accepts the parameters ``fields`` of the real one (or takes
+    ``params``, a Params class) and may write the keys ``writes``."""
+    if params is None:
+        params = create_model(
+            f"{name}Params",
+            __config__=ConfigDict(extra="forbid"),
+            **{f: (Any, None) for f in fields},
+        )
 
     def init(self: PicoBehaviour, name: str, params: Any = None) -> None:
         PicoBehaviour.__init__(self, name, params)
-        for key in (keys.WORLD_MODEL, keys.DOOR_STACK, keys.FAILURE):
+        for key in writes:
             self.bb.register_key(key, access=Access.WRITE)
 
     kind = name

@@ -8,6 +8,8 @@ of the world model, or the phase fails and nothing is claimed.
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from py_trees.common import Status
 
@@ -90,18 +92,24 @@ def test_a_frontier_seen_through_a_crack_in_a_wall_leaves_nothing_unseen() -> No
     assert status == Status.FAILURE, msg
 
 
+def bay_merged_into_hallway() -> tuple[Any, np.ndarray]:
+    """A 1.2 m hallway (y -0.5..0.7) and a 1.9 x 2 m bay off its north side (x 2..3.9), open
+    along its whole side, with the lines fitted along the hallway's south wall only: the grid
+    and the fitted walls."""
+    walls = [(-0.5, -0.5, 8.0, -0.5), (-0.5, 0.7, 2.0, 0.7), (3.9, 0.7, 8.0, 0.7)]
+    walls += [(-0.5, -0.5, -0.5, 0.7), (8.0, -0.5, 8.0, 0.7)]
+    walls += [(2.0, 0.7, 2.0, 2.7), (2.0, 2.7, 3.9, 2.7), (3.9, 2.7, 3.9, 0.7)]
+    grid = grid_of([(-0.5, -0.5, 8.0, 0.7), (2.0, 0.7, 3.9, 2.7)], walls)
+    return grid, np.asarray([w for w in walls if max(w[1], w[3]) < 0.5], dtype=float)
+
+
 def test_a_small_room_merged_into_the_hallway_fails_the_phase() -> None:
     # a hallway 1.2 m wide (y -0.5..0.7) and a bay 1.9 x 2 m off its north side (x 2..3.9),
     # open along its whole side; no line fitted along the hallway's north wall nor the bay's:
     # no cut across its open side, so the bay is hallway, and 1.9 m across, its floor is
     # never 1 m from a wall (course seed 3104: 7 of 8 rooms and a false success). The
     # hallway is as wide as a room both ways there
-    walls = [(-0.5, -0.5, 8.0, -0.5), (-0.5, 0.7, 2.0, 0.7), (3.9, 0.7, 8.0, 0.7)]
-    walls += [(-0.5, -0.5, -0.5, 0.7), (8.0, -0.5, 8.0, 0.7)]
-    walls += [(2.0, 0.7, 2.0, 2.7), (2.0, 2.7, 3.9, 2.7), (3.9, 2.7, 3.9, 0.7)]
-    grid = grid_of([(-0.5, -0.5, 8.0, 0.7), (2.0, 0.7, 3.9, 2.7)], walls)
-    fitted = np.asarray([w for w in walls if max(w[1], w[3]) < 0.5], dtype=float)
-    status, msg, board = segment_on(grid, fitted)
+    status, msg, board = segment_on(*bay_merged_into_hallway())
     assert status == Status.FAILURE, msg
     assert board.get(keys.FAILURE) is keys.FailureReason.ROOMS_UNSEEN
     assert "as wide as a room" in msg

@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from py_trees.common import Access, Status
+from py_trees.common import Status
 
 from pico_bt.behaviours import behaviour_classes
 from pico_bt.behaviours.base import PicoBehaviour
@@ -27,7 +27,9 @@ from pico_bt.trees.loader import load_tree
 from pico_bt.trees.registry import Registry
 from tests.behaviours.helpers import tick_n, tick_once
 from tests.behaviours.hospital_helpers import LocalisedBoard
-from tests.behaviours.test_hospital_grid import OccupancyMap, grid_of, hallway_and_room, segment_on
+from tests.behaviours.test_hospital_grid import OccupancyMap, hallway_and_room, segment_on
+from tests.behaviours.test_hospital_world import _stub as world_stub
+from tests.behaviours.test_rooms_from_grid import bay_merged_into_hallway
 
 PROJECT = Path(__file__).resolve().parents[2]
 DOOR = (2.0, 2.8)  # the room's door along y 0.7, x from .. to (m)
@@ -77,12 +79,7 @@ def test_segment_rooms_says_where_the_floor_in_no_room_is() -> None:
 def test_a_hallway_as_wide_as_a_room_says_where() -> None:
     # test_rooms_from_grid's bay 1.9 x 2 m (x 2..3.9, y 0.7..2.7) merged into a 1.2 m hallway:
     # the point written lies where the hallway is as wide as a room (it was nowhere)
-    walls = [(-0.5, -0.5, 8.0, -0.5), (-0.5, 0.7, 2.0, 0.7), (3.9, 0.7, 8.0, 0.7)]
-    walls += [(-0.5, -0.5, -0.5, 0.7), (8.0, -0.5, 8.0, 0.7)]
-    walls += [(2.0, 0.7, 2.0, 2.7), (2.0, 2.7, 3.9, 2.7), (3.9, 2.7, 3.9, 0.7)]
-    grid = grid_of([(-0.5, -0.5, 8.0, 0.7), (2.0, 0.7, 3.9, 2.7)], walls)
-    fitted = np.asarray([w for w in walls if max(w[1], w[3]) < 0.5], dtype=float)
-    status, msg, board = segment_on(grid, fitted)
+    status, msg, board = segment_on(*bay_merged_into_hallway())
     assert status == Status.FAILURE and "as wide as a room" in msg
     x, y = board.get(keys.UNCLAIMED_FLOOR)
     assert 2.0 < x < 3.9 and -0.5 < y < 2.7, (x, y, msg)
@@ -116,23 +113,14 @@ log: list[str] = []
 
 
 def _stub(name: str, action: Any = None) -> type:
-    """A behaviour class called ``name`` that runs ``action(self)`` and succeeds (or returns
-    what ``action`` returns); it takes the real one's parameters."""
-    params = next(c for c in behaviour_classes() if c.__name__ == name).Params
-
-    def init(self: PicoBehaviour, name: str, params: Any = None) -> None:
-        PicoBehaviour.__init__(self, name, params)
-        for key in (keys.WORLD_MODEL, keys.HALLWAY, keys.ROUTE, keys.OCCUPANCY, keys.FAILURE):
-            self.bb.register_key(key, access=Access.WRITE)
-
-    kind = name
-
-    def update(self: PicoBehaviour) -> Status:
-        status = action(self) if action is not None else None
-        self.feedback_message = f"{kind} (scripted)"
-        return status if isinstance(status, Status) else Status.SUCCESS
-
-    return type(name, (PicoBehaviour,), {"Params": params, "update": update, "__init__": init})
+    """A scripted stand-in for ``name`` (``test_hospital_world._stub``) that takes the real
+    one's parameters and writes what the grid tree's moves write."""
+    return world_stub(
+        name,
+        action,
+        params=next(c for c in behaviour_classes() if c.__name__ == name).Params,
+        writes=(keys.WORLD_MODEL, keys.HALLWAY, keys.ROUTE, keys.OCCUPANCY, keys.FAILURE),
+    )
 
 
 def _start(self: PicoBehaviour) -> None:
