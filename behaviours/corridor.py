@@ -22,16 +22,7 @@ import numpy as np
 from py_trees.common import Access, Status
 from pydantic import Field
 
-from pico_bt.control.drive import (
-    MAX_ACCELERATION,
-    POSITION_TOLERANCE,
-    ROTATION_GAIN,
-    TRANSLATION_GAIN,
-    Setpoint,
-    approach_speed,
-    drive_to_setpoint,
-    pose_delta,
-)
+from pico_bt.control.drive import POSITION_TOLERANCE, Setpoint, drive_to_setpoint
 from pico_bt.core import keys
 from pico_bt.core.io import MAX_ROTATION, ROBOT_RADIUS, Command, OdometryData
 from pico_bt.core.scan import ScanPoints, supported_mask
@@ -39,7 +30,14 @@ from pico_bt.perception.lines import LineSegment, fit_lines
 from pico_bt.perception.openings import free_along
 
 from .base import BehaviourParams
-from .motion import RecentPoints, RememberingMove, clear_of, declare_passage, passable_command
+from .motion import (
+    RecentPoints,
+    RememberingMove,
+    declare_passage,
+    passable_command,
+    reverse_command,
+    reverse_remaining,
+)
 
 
 @dataclass(frozen=True)
@@ -303,18 +301,19 @@ class FollowCorridor(RememberingMove):
         if odom is None or self.give_way_from is None:
             return self.fail(keys.FailureReason.NO_SENSOR_DATA, "no odometry")
         if self.giving_way == "back":
-            moved = pose_delta(self.give_way_from, odom)
-            remaining = GIVE_WAY_M + moved.x  # moved.x < 0 going back
+            remaining = reverse_remaining(self.give_way_from, odom, GIVE_WAY_M)
             if remaining > POSITION_TOLERANCE and not self.stalled(remaining):
-                dt = self.period()
-                speed = approach_speed(
-                    remaining, TRANSLATION_GAIN, MAX_ACCELERATION, dt, GIVE_WAY_SPEED
+                self.command(
+                    reverse_command(
+                        self.give_way_from,
+                        odom,
+                        remaining,
+                        GIVE_WAY_SPEED,
+                        self.last_command,
+                        self.period(),
+                        memory,
+                    )
                 )
-                vx = max(-speed, self.last_command.vx - MAX_ACCELERATION * dt)
-                cmd = Command(
-                    vx, -moved.y * TRANSLATION_GAIN, -moved.yaw * ROTATION_GAIN, blind_reverse=True
-                )
-                self.command(clear_of(cmd, memory.around(odom)))
                 self.feedback_message = f"giving way: backing off, {remaining:.2f} m to go"
                 return Status.RUNNING
             self.giving_way, self.give_way_since = "wait", self.now

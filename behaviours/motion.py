@@ -439,22 +439,47 @@ class BackOff(RememberingMove):
             return self.fail(keys.FailureReason.NO_SENSOR_DATA, "no odometry")
         if self.params.passage:
             declare_passage(self.bb, self.now)
-        moved = pose_delta(self.start, odom)
-        remaining = self.params.distance_m + moved.x  # moved.x < 0 going back
+        remaining = reverse_remaining(self.start, odom, self.params.distance_m)
         if remaining <= POSITION_TOLERANCE:
             self.halt()
-            self.feedback_message = f"backed off {-moved.x:.2f} m"
+            self.feedback_message = f"backed off {self.params.distance_m - remaining:.2f} m"
             return Status.SUCCESS
         if self.stalled(remaining):
             return self.fail(keys.FailureReason.SETPOINT_BLOCKED, "cannot back off")
-        dt = self.period()
-        speed = approach_speed(remaining, TRANSLATION_GAIN, MAX_ACCELERATION, dt, self.params.speed)
-        previous = self.last_command.vx
-        vx = max(-speed, previous - MAX_ACCELERATION * dt)  # accelerate backward gently
-        # hold the heading and the line: the drift sideways and in yaw since the start
-        cmd = Command(
-            vx, -moved.y * TRANSLATION_GAIN, -moved.yaw * ROTATION_GAIN, blind_reverse=True
+        self.command(
+            reverse_command(
+                self.start,
+                odom,
+                remaining,
+                self.params.speed,
+                self.last_command,
+                self.period(),
+                memory,
+            )
         )
-        self.command(clear_of_remembered(cmd, memory, odom))
         self.feedback_message = f"backing off: {remaining:.2f} m to go"
         return Status.RUNNING
+
+
+def reverse_remaining(start: OdometryData, odom: OdometryData, distance_m: float) -> float:
+    """Metres left to reverse of ``distance_m`` straight back from ``start``."""
+    return distance_m + pose_delta(start, odom).x  # moved.x < 0 going back
+
+
+def reverse_command(
+    start: OdometryData,
+    odom: OdometryData,
+    remaining: float,
+    speed: float,
+    last: Command,
+    dt: float,
+    memory: RecentPoints,
+) -> Command:
+    """One tick of reversing blind straight back from ``start`` (``BackOff``): gently
+    accelerated up to ``speed``, holding the heading and the line (the drift sideways and in
+    yaw since ``start`` steered out), clear of what was seen there (``/recent_points``)."""
+    moved = pose_delta(start, odom)
+    v = approach_speed(remaining, TRANSLATION_GAIN, MAX_ACCELERATION, dt, speed)
+    vx = max(-v, last.vx - MAX_ACCELERATION * dt)  # accelerate backward gently
+    cmd = Command(vx, -moved.y * TRANSLATION_GAIN, -moved.yaw * ROTATION_GAIN, blind_reverse=True)
+    return clear_of_remembered(cmd, memory, odom)
