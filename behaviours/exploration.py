@@ -58,6 +58,7 @@ from pico_bt.perception.averaging import AveragingParams, average_features
 from pico_bt.perception.features import ScanFeatures, detect_doors, extract_features, to_frame
 from pico_bt.perception.lines import ScanLines
 from pico_bt.perception.moving_view import (
+    COVERED_WAIT_S,
     MovingViewParams,
     SteadyDistance,
     view_covered,
@@ -96,11 +97,6 @@ SCAN_PERIOD = 0.1  # s, PICO's laser at 10 Hz
 MOVING_WAIT_S = 10.0
 MOVING_VIEW = MovingViewParams()
 MOVING_FIRST = MovingViewParams(min_run=2 * MOVING_VIEW.min_run)
-# s: a room not measured while a sector of the view sees nothing (a hand or a person in
-# front of the laser, the blanked_sector fault) is measured again from the scans that come
-# for this long (generated hospital seed 30 under blanked_sector: a room given up after 5
-# scans, 0.5 s, of a 5 s outage)
-COVERED_WAIT_S = 8.0
 
 
 def line_segments(lines: ScanLines, pose: Pose2D, min_length: float = 0.0) -> FloatArray:

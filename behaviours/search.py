@@ -31,18 +31,13 @@ from pico_bt.mapping.object_search import (
 )
 from pico_bt.mapping.rooms import Rectangle
 from pico_bt.mapping.world_model import WorldModel, deepest_rooms
-from pico_bt.perception.moving_view import view_covered
+from pico_bt.perception.moving_view import COVERED_WAIT_S, view_covered
 
 from .base import BehaviourParams, PicoBehaviour
 from .navigation import GlobalMove, drive_params, pose_tuple
 
 SCAN_PERIOD = 0.1  # s
 SCAN_WAIT_FACTOR = 3.0
-# s: a look waits at most this long in all while a sector of the view sees nothing (someone in
-# front of the laser), its scans not counted (generated hospital seed 40 under blanked_sector:
-# the sector covered the object through both looks, and the search gave the room up); as
-# ``MeasureRoom``'s covered wait.
-COVERED_LOOK_S = 8.0
 # m: while approaching, a sighting this close to the estimate is the object.
 TRACK_DISTANCE = 0.4
 # m: the object stands still: its two newest sightings in a look lie this close (a still
@@ -223,7 +218,7 @@ class FindObject(_ObjectLooker):
     Succeeds with ``/object`` once a compact cluster well inside the room, standing still
     (``STILL_OBJECT_M``), was seen in ``min_scans`` of them; else fails with
     ``OBJECT_NOT_FOUND``. While a sector of the view sees nothing (``view_covered``) its scans
-    do not count and the look waits, up to ``COVERED_LOOK_S`` in all.
+    do not count and the look waits, up to ``COVERED_WAIT_S`` in all.
 
     Blackboard: ``/points``, ``/pose``, ``/world_model``, ``/map_walls``, ``/command_sent``,
     ``/laser`` (r); ``/object`` (ObjectEstimate, w); ``/command``, ``/failure`` (w).
@@ -260,7 +255,7 @@ class FindObject(_ObjectLooker):
         points = self.points
         if len(points) and points.timestamp != self.last_scan:
             laser: LaserData | None = self._read(keys.LASER)
-            if laser is not None and view_covered(laser) and self.covered_s < COVERED_LOOK_S:
+            if laser is not None and view_covered(laser) and self.covered_s < COVERED_WAIT_S:
                 # the view is covered: this scan does not count, and the look waits
                 wait = points.timestamp - self.last_scan if self.last_scan is not None else 0.0
                 self.covered_s += min(max(wait, 0.0), 1.0)

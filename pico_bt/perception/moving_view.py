@@ -71,6 +71,12 @@ def covered_run(scan: LaserData) -> int:
     return int((edges[1::2] - edges[0::2]).max())
 
 
+# s: a move that needs the view waits at most this long while it is covered (a hand or a
+# person in front of the laser, the blanked_sector fault: a 5 s outage), then goes on as if
+# it saw what it sees (generated maps under blanked_sector, seeds 30 and 40)
+COVERED_WAIT_S = 8.0
+
+
 def view_covered(scan: LaserData, beams: int = COVERED_BEAMS) -> bool:
     """True when a sector of at least ``beams`` adjacent beams sees nothing."""
     return covered_run(scan) >= beams
