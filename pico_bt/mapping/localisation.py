@@ -51,6 +51,9 @@ from pico_bt.core.geometry import wrap_angle
 from pico_bt.core.io import FloatArray, OdometryData
 from pico_bt.core.scan import ScanPoints
 
+# (merge_walls and its params lived here: still importable from here)
+from pico_bt.mapping.wall_merge import WallMergeParams, merge_walls  # noqa: F401
+
 # --- poses ------------------------------------------------------------------------------
 
 
@@ -582,87 +585,12 @@ class Localiser:
         return self.state.pose
 
 
-# --- walls from fitted lines ------------------------------------------------------------
-
-
-@dataclass(frozen=True)
-class WallMergeParams:
-    max_angle: float = 0.05  # rad (~3 deg): segments this parallel may be one wall
-    max_offset: float = 0.05  # m, the world-model margin: lateral distance still one wall
-    max_gap: float = (
-        0.1  # m, end-to-end gap bridged; far below a door (>= 0.5 m) so doors stay open
-    )
-    min_length: float = 0.1  # m, shorter fitted lines are not added
+# --- walls from fitted lines (``pico_bt.mapping.wall_merge``) ------------------------------
 
 
 def lines_to_global(pose: FloatArray, lines: FloatArray) -> FloatArray:
     """Fitted lines ``(K, 4)`` in the robot frame to the global frame with ``pose``."""
     return transform_segments(np.asarray(pose, float), lines)
-
-
-def _unit(seg: FloatArray) -> FloatArray:
-    d = seg[2:4] - seg[0:2]
-    return np.asarray(d / max(float(np.hypot(*d)), 1e-12))
-
-
-def _same_wall(a: FloatArray, b: FloatArray, p: WallMergeParams) -> bool:
-    ua, ub = _unit(a), _unit(b)
-    if abs(float(ua[0] * ub[1] - ua[1] * ub[0])) > math.sin(p.max_angle):
-        return False
-    la = float(np.hypot(*(a[2:4] - a[0:2])))
-    lb = float(np.hypot(*(b[2:4] - b[0:2])))
-    longer, shorter = (a, b) if la >= lb else (b, a)
-    u = _unit(longer)
-    n = np.array([-u[1], u[0]])
-    off = [abs(float(n @ (shorter[k : k + 2] - longer[0:2]))) for k in (0, 2)]
-    if max(off) > p.max_offset:
-        return False
-    s0 = sorted([float(u @ (longer[k : k + 2] - longer[0:2])) for k in (0, 2)])
-    s1 = sorted([float(u @ (shorter[k : k + 2] - longer[0:2])) for k in (0, 2)])
-    gap = max(s0[0], s1[0]) - min(s0[1], s1[1])  # > 0: apart by that much; <= 0: overlapping
-    return gap <= p.max_gap
-
-
-def _merge_two(a: FloatArray, b: FloatArray) -> FloatArray:
-    la = float(np.hypot(*(a[2:4] - a[0:2])))
-    lb = float(np.hypot(*(b[2:4] - b[0:2])))
-    ua, ub = _unit(a), _unit(b)
-    if ua @ ub < 0:
-        ub = -ub
-    u = ua * la + ub * lb
-    u = u / max(float(np.hypot(*u)), 1e-12)
-    centre = ((a[0:2] + a[2:4]) / 2 * la + (b[0:2] + b[2:4]) / 2 * lb) / max(la + lb, 1e-12)
-    ends = np.array([a[0:2], a[2:4], b[0:2], b[2:4]])
-    s = (ends - centre) @ u
-    return np.concatenate([centre + s.min() * u, centre + s.max() * u])
-
-
-def merge_walls(
-    walls: FloatArray, lines: FloatArray, params: WallMergeParams = WallMergeParams()
-) -> FloatArray:
-    """Accumulate global lines into wall segments: collinear overlapping ones become one.
-
-    A new line joins every wall it lies on (parallel within ``max_angle``, within
-    ``max_offset`` laterally, overlapping or within ``max_gap`` end to end); the merged wall
-    is the length-weighted mean line spanning all their end points. Lines shorter than
-    ``min_length`` are dropped. Returns a new ``(M', 4)`` array.
-    """
-    out = [np.asarray(w, dtype=float) for w in np.asarray(walls, dtype=float).reshape(-1, 4)]
-    for line in np.asarray(lines, dtype=float).reshape(-1, 4):
-        if float(np.hypot(*(line[2:4] - line[0:2]))) < params.min_length:
-            continue
-        seg = line
-        merged = True
-        while merged:
-            merged = False
-            for i, w in enumerate(out):
-                if _same_wall(w, seg, params):
-                    seg = _merge_two(w, seg)
-                    del out[i]
-                    merged = True
-                    break
-        out.append(seg)
-    return np.asarray(out, dtype=float).reshape(-1, 4)
 
 
 def scan_segments(
