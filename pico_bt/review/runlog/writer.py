@@ -13,7 +13,7 @@ import math
 import operator
 import zlib
 from collections.abc import Callable, Mapping, Sequence
-from itertools import compress
+from itertools import compress, repeat
 from pathlib import Path
 from typing import IO, TYPE_CHECKING, Any
 from uuid import UUID
@@ -198,6 +198,7 @@ _STATUS_OF = operator.attrgetter("status")
 
 
 INVALID = Status.INVALID
+_INVALIDS = repeat(INVALID)  # (``map(operator.is_not, statuses, _INVALIDS)``: not INVALID)
 
 
 def _stop_chains(nodes: Sequence[Behaviour]) -> dict[int, tuple[int, ...]]:
@@ -311,20 +312,16 @@ class TickRecorder:
             self._live = {i for i, st in enumerate(statuses) if st is not INVALID}
             changed_nodes = None
         else:
-            end_statuses, end_feedback, live, nodes = (
-                self._end_statuses,
-                self._end_feedback,
-                self._live,
-                self.nodes,
-            )
-            for i in touched:
-                node = nodes[i]
-                st = end_statuses[i] = node.status
-                end_feedback[i] = node.feedback_message
-                if st is INVALID:
-                    live.discard(i)
-                else:
-                    live.add(i)
+            end_statuses, end_feedback, nodes = self._end_statuses, self._end_feedback, self.nodes
+            order = list(touched)
+            now = [nodes[i] for i in order]
+            now_statuses = list(map(_STATUS_OF, now))
+            for i, st, message in zip(order, now_statuses, map(_FEEDBACK_OF, now), strict=True):
+                end_statuses[i] = st
+                end_feedback[i] = message
+            # every node not INVALID after the last tick is among the touched ones: the
+            # nodes not INVALID now are the touched ones not INVALID now
+            self._live = set(compress(order, map(operator.is_not, now_statuses, _INVALIDS)))
             statuses, feedback = list(end_statuses), list(end_feedback)
             # (a node ticked last tick but not now may have been logged as at its visit)
             changed_nodes = tuple(sorted(touched.union(self._last_seen)))
@@ -409,7 +406,7 @@ class TickRecorder:
             return None
         touched = self._live.union(seen)
         chain = self._chain
-        for i in [i for i in touched if i in chain]:
+        for i in chain.keys() & touched:
             touched.update(chain[i])
         return touched
 
