@@ -19,8 +19,8 @@ medians) and the issue's targets (default hospital: log off >= 2x, log on >= 1.8
 <= 15 % on both missions), PASS or FAIL. The load average (``os.getloadavg``) is printed
 before and after: on a shared machine it says how far to trust the figures.
 
-Then one run of this checkout under cProfile (log off, and once with the log: ``--profile-log``)
-shows where a tick's time goes, by part (tree ticking, blackboard, the localiser, the
+Then one run of this checkout under cProfile (log off, and once with the log: ``--profile-log``;
+the mission loop only, not the imports before it) shows where a tick's time goes, by part (tree ticking, blackboard, the localiser, the
 simulator, the IO layer, the run log) and by function, so the next person starts from
 numbers, not guesses. cProfile inflates Python-heavy parts (py_trees' generators, the
 blackboard) against numpy-heavy ones: a sampling profiler (py-spy) gives the honest split.
@@ -218,14 +218,30 @@ def compare(rev: str, rounds: int, missions: list[str]) -> None:
 
 
 def profile(mission: str, log: bool = False) -> None:
+    """One run of this checkout with cProfile on for the mission loop only
+    (``MissionRunner.run``: not the imports, the tree's loading or the scoring after)."""
     from pico_bt.cli import main
+    from pico_bt.runtime import runner
+
+    prof = cProfile.Profile()
+    loop = runner.MissionRunner.run
+
+    def profiled(self: runner.MissionRunner) -> runner.RunOutcome:
+        prof.enable()
+        try:
+            return loop(self)
+        finally:
+            prof.disable()
 
     with tempfile.TemporaryDirectory(prefix="pico-bt-profile-") as tmp:
-        prof = cProfile.Profile()
         args = ["run", str(PROJECT / MISSIONS[mission]), "--quiet", "--out", tmp]
         if not log:
             args.append("--no-log")
-        prof.runcall(main, args)
+        runner.MissionRunner.run = profiled  # type: ignore[method-assign]
+        try:
+            main(args)
+        finally:
+            runner.MissionRunner.run = loop  # type: ignore[method-assign]
         stats = pstats.Stats(prof)
         summary = json.loads((Path(tmp) / "summary.json").read_text())
     ticks = int(summary["ticks"])
