@@ -47,7 +47,7 @@ from pico_bt.core.io import (
     Command,
     FloatArray,
 )
-from pico_bt.core.scan import ClosestPointParams, ScanPoints, supported_mask
+from pico_bt.core.scan import ClosestPointParams, ScanPoints, supported_at
 
 # Default clearance kept beyond the footprint: the team's "at least 0.15 m from walls".
 SAFETY_DISTANCE = 0.15  # m
@@ -171,10 +171,12 @@ def near_supported_points(points: ScanPoints, params: FilterParams = FilterParam
     """Supported points within ``robot_radius + safety_distance`` of the centre, (M, 2) m."""
     if len(points) == 0:
         return np.zeros((0, 2))
-    ok = supported_mask(points, params.support)
-    xy = points.xy[ok]
     reach = params.robot_radius + params.safety_distance
-    return xy[np.hypot(xy[:, 0], xy[:, 1]) < reach]
+    xy = points.xy
+    # the points within reach, then which of them are supported (``supported_at``: their
+    # neighbours only, not the whole scan's mask), in beam order as ever
+    near = np.flatnonzero(np.hypot(xy[:, 0], xy[:, 1]) < reach)
+    return xy[near[supported_at(points, near, params.support)]]
 
 
 def blocking_points(

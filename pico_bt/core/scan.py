@@ -132,6 +132,28 @@ def _supported_mask(points: ScanPoints, params: ClosestPointParams) -> npt.NDArr
     return support >= params.min_support
 
 
+def supported_at(
+    points: ScanPoints, idx: IntArray, params: ClosestPointParams = ClosestPointParams()
+) -> npt.NDArray[np.bool_]:
+    """``supported_mask(points, params)[idx]``, computed for those points only (the same
+    neighbour distances, counted the same way): cheaper when ``idx`` holds few of them."""
+    n = len(points)
+    idx = np.asarray(idx, dtype=np.int64)
+    if len(idx) == 0:
+        return np.zeros(0, dtype=bool)
+    xy = points.xy
+    support = np.zeros(len(idx), dtype=np.int64)
+    for k in range(1, params.support_window + 1):
+        if k >= n:
+            break
+        for other, has in ((idx + k, idx + k < n), (idx - k, idx - k >= 0)):
+            j = other[has]
+            # (the pair in the order ``_supported_mask`` subtracts it: later minus earlier)
+            d = xy[np.maximum(j, idx[has])] - xy[np.minimum(j, idx[has])]
+            support[has] += np.hypot(d[:, 0], d[:, 1]) <= params.support_distance
+    return support >= params.min_support
+
+
 def closest_point(
     points: ScanPoints, params: ClosestPointParams = ClosestPointParams()
 ) -> ClosestPoint | None:
