@@ -2,7 +2,16 @@
 
 A hallway's doors are plain openings 0.5-1.5 m wide in its side walls (or its end wall). A
 stretch of wall seen as wall points no more than ``2 * half_gap`` apart cannot hide one; a
-stretch covered by a counted door is explained. Driving the corridor, PICO may stop once
+stretch covered by a counted door is explained.
+
+A wall point counts only when its neighbours in beam order agree: both lie on the same wall
+line, each within ``neighbour_gap`` of it. A real laser's *mixed return* (a beam at a depth
+jump reads a range between the two surfaces) seen through a doorway at a grazing angle lies
+on the wall's line inside the opening; but its neighbours are the wall before the opening
+and what the next beam sees beyond it: off the line (the room) or on it past the far jamb,
+at least a door's width (0.5 m) from the near one. A chain of agreeing points across the
+opening needs at least three points in it (``0.5 / neighbour_gap > 3``), and only the two
+beams beside a jump can be mixed, so mixed returns alone can never make an opening seen. Driving the corridor, PICO may stop once
 every stretch from where it is to the end wall, and the end wall itself, is one or the
 other: driving on would show nothing new (``ExploreCorridor``'s ``stop_when_seen``).
 
@@ -19,6 +28,8 @@ import numpy.typing as npt
 
 from pico_bt.core.io import FloatArray
 
+BoolArray = npt.NDArray[np.bool_]
+
 # m: the cells the walls are split into along their length.
 CELL = 0.05
 # m: a wall point covers this far either side along its wall: two points farther apart than
@@ -32,9 +43,13 @@ DOOR_TOL = 0.2
 # m: the last stretch before a corner is not asked for (its points are the corner's).
 CORNER = 0.1
 # A cell is seen once wall points fell on it in this many scans: a stray return in a doorway
-# is one scan's, a wall is there in every scan (all points count, not only those backed by
-# their neighbours: far down a hallway the wall's points are 0.1-0.3 m apart).
+# is one scan's, a wall is there in every scan.
 MIN_SCANS = 2
+# m: a wall point counts only with both its neighbours in beam order on the same wall line
+# within this distance: less than a third of the narrowest door (0.5 m), so the two mixed
+# returns a depth jump can make cannot bridge an opening (module docstring). Far down a
+# hallway, where the wall's points are further apart, the wall is counted as PICO comes nearer.
+NEIGHBOUR_GAP = 0.15
 
 
 @dataclass(frozen=True)
@@ -45,6 +60,7 @@ class WallCoverageParams:
     door_tol: float = DOOR_TOL
     corner: float = CORNER
     min_scans: int = MIN_SCANS
+    neighbour_gap: float = NEIGHBOUR_GAP
 
 
 def _mark(
@@ -80,14 +96,28 @@ class WallCoverage:
         self.end = np.zeros(max(int(np.ceil(2 * half_v / self.p.cell)), 1), dtype=np.int32)
 
     def add_points(self, along: FloatArray, v: FloatArray, end: float | None) -> None:
-        """One scan's points (``along``, ``v``); ``end``: the end wall's ``along``."""
+        """One scan's points (``along``, ``v``) in beam order; ``end``: the end wall's
+        ``along``. Only points whose neighbours agree count (``agreeing``)."""
         h, tol = self.p.half_gap, self.p.wall_tol
         for side, wall_v in enumerate((-self.half_v, self.half_v)):
-            a = along[np.abs(v - wall_v) < tol]
+            a = along[self.agreeing(along, v, np.abs(v - wall_v) < tol)]
             _mark(self.sides[side], self.lo, self.p.cell, a - h, a + h)
         if end is not None:
             on = (np.abs(along - end) < tol) & (np.abs(v) <= self.half_v + tol)
-            _mark(self.end, self.end_lo, self.p.cell, v[on] - h, v[on] + h)
+            w = v[self.agreeing(along, v, on)]
+            _mark(self.end, self.end_lo, self.p.cell, w - h, w + h)
+
+    def agreeing(self, along: FloatArray, v: FloatArray, on: npt.NDArray[np.bool_]) -> BoolArray:
+        """The points ``on`` a wall line whose two neighbours in beam order are on it too,
+        each within ``neighbour_gap``: a mixed return beside a doorway has one neighbour
+        off the line or across the opening."""
+        ok = np.zeros(len(on), dtype=bool)
+        if len(on) < 3:
+            return ok
+        near = np.hypot(np.diff(along), np.diff(v)) <= self.p.neighbour_gap
+        link = near & on[:-1] & on[1:]  # point k and k + 1 agree
+        ok[1:-1] = on[1:-1] & link[:-1] & link[1:]
+        return ok
 
     def add_door(self, along: FloatArray, v: FloatArray, end: float | None) -> None:
         """A counted door's two jambs (``along``, ``v`` each of 2): its opening is explained."""

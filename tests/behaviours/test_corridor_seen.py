@@ -3,6 +3,8 @@ coverage it reads (``pico_bt.mapping.wall_coverage``) and the drive on ray-cast 
 
 from __future__ import annotations
 
+from dataclasses import dataclass, field
+
 import numpy as np
 import pytest
 from py_trees.common import Status
@@ -10,11 +12,16 @@ from py_trees.common import Status
 from pico_bt.behaviours.exploration import ExploreCorridor, MeasureHallway, add_doors
 from pico_bt.behaviours.world import NearestTo, PushRoomDoors
 from pico_bt.core import keys
+from pico_bt.core.io import PICO_RANGE_MAX
+from pico_bt.core.scan import scan_to_points
 from pico_bt.mapping.rooms import AveragedDoor, Rectangle
 from pico_bt.mapping.wall_coverage import WallCoverage
 from pico_bt.mapping.world_model import Pose2D as ModelPose
 from pico_bt.mapping.world_model import WorldModel, new_world_model
-from tests.behaviours.helpers import segments, tick_n
+from pico_bt.sim.laser import cast_rays
+from pico_bt.sim.laser_effects import apply_effects
+from pico_bt.sim.profiles import get_profile
+from tests.behaviours.helpers import BEAM_ANGLES, laser_from_ranges, segments, tick_n
 from tests.behaviours.hospital_helpers import LocalisedBoard, run, small_hospital
 
 # --- WallCoverage -----------------------------------------------------------------------------
@@ -42,8 +49,9 @@ def test_a_gap_a_door_fits_in_stays_unseen_until_a_door_explains_it() -> None:
     cov = WallCoverage(-1.0, 30.0, 0.7)
     for _ in range(2):
         cov.add_points(*_walls((6.0, 6.6)), end=8.0)
-    # the last point before the gap at 5.9, the first after it at 6.6: 0.7 m less 2 x 0.15
-    assert cov.unseen(0.5, 8.0) == pytest.approx(0.4, abs=0.06)
+    # the points beside the gap (5.9, 6.6) have a neighbour across it and do not count: the
+    # last that does at 5.8, the first after it at 6.7: 0.9 m less 2 x 0.15
+    assert cov.unseen(0.5, 8.0) == pytest.approx(0.6, abs=0.06)
     assert cov.unseen(6.8, 8.0) == 0.0  # already behind
     cov.add_door(np.array([6.05, 6.55]), np.array([0.7, 0.7]), end=8.0)
     assert cov.unseen(0.5, 8.0) == 0.0
@@ -59,6 +67,30 @@ def test_points_off_the_wall_line_and_an_unseen_end_wall_do_not_count() -> None:
     for _ in range(2):
         cov.add_points(along[side], v[side], end=None)  # the side walls, the end wall not yet
     assert cov.unseen(0.5, 8.0) == pytest.approx(1.2, abs=0.06)  # 1.4 m end wall less corners
+
+
+def _grazing_door_scan(mixed: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Beam-order points of a right wall (v = -0.7) with a door at 8.6..9.4 seen from 3 m at
+    a grazing angle: every 0.1 m up to the jamb, then ``mixed`` (points a mixed return puts on
+    the line in the opening), then the room's wall behind the far jamb, on the line at 10.0."""
+    along = np.concatenate([np.arange(3.0, 8.61, 0.1), mixed, [10.0, 10.2]])
+    return along, np.full(len(along), -0.7)
+
+
+def test_mixed_returns_in_a_doorway_do_not_make_it_seen() -> None:
+    cov = WallCoverage(-1.0, 30.0, 0.7)
+    for mixed in ([8.75, 9.1], [9.0, 9.3], [8.8], [9.2, 9.35]):  # a few scans' mixed returns
+        cov.add_points(*_grazing_door_scan(np.array(mixed)), end=None)
+    door = slice(int((8.8 + 1.0) / 0.05), int((9.2 + 1.0) / 0.05))
+    assert np.all(cov.sides[0, door] < 2)  # the opening is not seen: a door may be there
+    assert np.all(cov.sides[0, int(4.0 / 0.05) : int(9.4 / 0.05)] >= 2)  # the wall before it is
+
+
+def test_three_points_agreeing_across_a_stretch_make_it_seen() -> None:
+    cov = WallCoverage(-1.0, 30.0, 0.7)
+    for _ in range(2):  # real wall: every point's neighbours on the line within 0.15 m
+        cov.add_points(*_grazing_door_scan(np.arange(8.7, 9.95, 0.1)), end=None)
+    assert np.all(cov.sides[0, int(4.0 / 0.05) : int(11.0 / 0.05)] >= 2)  # seen to 10.0
 
 
 # --- ExploreCorridor(stop_when_seen) on ray-cast scans ------------------------------------------
@@ -126,6 +158,50 @@ def test_a_wall_hidden_behind_a_box_keeps_the_drive_going_to_stop_m() -> None:
     run(node, board, 400)
     # the wall right behind the box (x 3.3..3.6 on the left) is seen only from beside it
     assert board.odom_pose[0] > 3.0  # type: ignore[index]
+
+
+HOKUYO = get_profile("hokuyo")
+
+
+@dataclass
+class RealLaserBoard(LocalisedBoard):
+    """Scans with the real laser's effects (the simulator's ``hokuyo`` profile: mixed returns
+    at depth jumps, sparse returns at grazing incidence) drawn from ``rng``."""
+
+    rng: np.random.Generator = field(default_factory=lambda: np.random.default_rng(0))
+
+    def snapshot(self) -> None:
+        super().snapshot()
+        if self.walls is not None and self.odom_pose is not None:
+            x, y, yaw = self.odom_pose
+            true = cast_rays(
+                np.array([x, y]), yaw + BEAM_ANGLES, self.walls, max_range=PICO_RANGE_MAX
+            )
+            ranges = apply_effects(true, BEAM_ANGLES, HOKUYO, self.rng)
+            self.set_points(scan_to_points(laser_from_ranges(ranges, self.time)))
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_a_far_door_seen_at_a_grazing_angle_through_mixed_returns_is_counted(seed: int) -> None:
+    """The default map's room D: a 0.8 m door 8 m down an 11 m hallway, the room's wall behind
+    its far jamb. Mixed returns beside the jamb fill the opening on the wall's line; the drive
+    (the default tree's: 3 m from the end at the latest) must not stop before counting it."""
+    walls = segments(
+        [(0.0, -0.7), (0.0, 0.7)],
+        [(11.0, -0.7), (11.0, 0.7)],
+        [(0.0, 0.7), (11.0, 0.7)],
+        [(0.0, -0.7), (8.6, -0.7)],
+        [(9.4, -0.7), (11.0, -0.7)],
+        [(6.0, -0.7), (6.0, -3.7), (10.0, -3.7), (10.0, -0.7)],
+    )
+    board = RealLaserBoard(odom_pose=(0.6, 0.0, 0.0), walls=walls, rng=np.random.default_rng(seed))
+    board.set(keys.WORLD_MODEL, new_world_model(ModelPose(x=0.6, y=0.0, yaw=0.0)))
+    board.set(keys.DOOR_STACK, [])
+    run(MeasureHallway("Measure"), board, 1, move=False)
+    node = ExploreCorridor("Corridor", ExploreCorridor.Params(stop_m=3.0, stop_when_seen=True))
+    ticks = run(node, board, 300)
+    assert ticks[-1].status == Status.SUCCESS
+    assert _door_centres(board) == [(9.0, -0.7)]
 
 
 # --- the hallway's doors visited from the far end back ------------------------------------------

@@ -11,7 +11,7 @@ root:
   memory: true
   children:
     - {type: StartWorldModel, name: Start the world model}
-    - include: explore_corridor.yaml
+    - include: explore_corridor_seen.yaml
     - {type: SaveWorldModel, name: Save the world model after the corridor}
     - type: Retry
       name: Until the door stack is empty (at most 30 visits)

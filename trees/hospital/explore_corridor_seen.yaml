@@ -3,8 +3,10 @@ description: >-
   Low state EXPLORE_CORRIDOR, stopping once nothing is left to see: measure the hallway from
   the start, drive along its centre line toward its end counting its doors, and stop (on the
   move) as soon as both side walls from the start to the end wall, and the end wall, have been
-  seen as wall (points at most 0.3 m apart: no room for a 0.5 m door) or are doors counted in
-  3 scans, at the latest 3.0 m before the end wall; push the doors on the door stack nearest
+  seen as wall (points at most 0.3 m apart: no room for a 0.5 m door; a point counts only with
+  both its neighbours in beam order on the wall within 0.15 m, so the real laser's mixed
+  returns in a doorway seen at a grazing angle do not) or are doors counted in 3 scans, at
+  the latest 3.0 m before the end wall; push the doors on the door stack nearest
   the end wall on top (visited from the far end back, wherever the drive stopped). The 2018
   tree drives to the fixed 3.0 m and pushes nearest PICO: explore_corridor.yaml.
 root:

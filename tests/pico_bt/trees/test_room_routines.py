@@ -60,9 +60,9 @@ def test_the_2018_tree_runs_the_2018_room_routine_and_the_default_the_new_one() 
     assert "AverageFeatures" not in new
 
 
-def test_the_corridor_stop_once_every_wall_is_seen_is_an_option_no_bundled_tree_takes() -> None:
-    # under the real laser's mixed returns a grazing doorway looks like wall: the default
-    # tree keeps the fixed stop (tests/e2e/test_real_laser.py failed with it)
+def test_only_the_default_corridor_stops_once_every_wall_is_seen() -> None:
+    # the wall coverage counts only points whose neighbours agree, so the real laser's mixed
+    # returns in a grazing doorway no longer look like wall (tests/e2e/test_real_laser.py)
     def corridor_params(path: Path) -> set[tuple[str, bool]]:
         tree = load_tree(path, default_registry())
         return {
@@ -72,6 +72,6 @@ def test_the_corridor_stop_once_every_wall_is_seen_is_an_option_no_bundled_tree_
         }
 
     assert corridor_params(TREES / "hospital_2018.yaml") == {("end", False), ("start", False)}
-    assert corridor_params(TREES / "hospital.yaml") == {("end", False), ("start", False)}
+    assert corridor_params(TREES / "hospital.yaml") == {("end", True), ("start", False)}
     option = TREES / "hospital" / "explore_corridor_seen.yaml"
     assert corridor_params(option) == {("end", True)}
