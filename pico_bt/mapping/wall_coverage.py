@@ -50,6 +50,11 @@ MIN_SCANS = 2
 # returns a depth jump can make cannot bridge an opening (module docstring). Far down a
 # hallway, where the wall's points are further apart, the wall is counted as PICO comes nearer.
 NEIGHBOUR_GAP = 0.15
+# m: an opening that begins where the drive set off, no longer than the widest door (1.5 m)
+# with the half gaps beside it, is left to the drive back: its near jamb is behind PICO's
+# field of view from the start on (a door beside and behind the start is never counted
+# driving away from it), and driving back toward the start PICO faces it and counts it.
+BESIDE_START = 1.5 + 2 * HALF_GAP
 
 
 @dataclass(frozen=True)
@@ -61,6 +66,7 @@ class WallCoverageParams:
     corner: float = CORNER
     min_scans: int = MIN_SCANS
     neighbour_gap: float = NEIGHBOUR_GAP
+    beside_start: float = BESIDE_START
 
 
 def _mark(
@@ -135,12 +141,19 @@ class WallCoverage:
 
     def unseen(self, start: float, end: float) -> float:
         """Metres of wall not known to be door-free from ``start`` to the end wall at ``end``
-        (both side walls, then the end wall); 0 when driving on would show nothing new."""
+        (both side walls, then the end wall); 0 when driving on would show nothing new. An
+        unseen stretch of a side wall that begins at ``start`` and is at most
+        ``beside_start`` long is not counted: it is left to the drive back (``BESIDE_START``)."""
         c, k = self.p.cell, self.p.corner
         i0 = max(int(np.floor((start - self.lo) / c)), 0)
         i1 = min(int(np.floor((end - k - self.lo) / c)), self.sides.shape[1])
         m = self.p.min_scans
-        sides = int(np.count_nonzero(self.sides[:, i0:i1] < m)) if i1 > i0 else 0
+        sides = 0
+        for cells in self.sides[:, i0:i1] < m:
+            lead = int(np.argmin(cells)) if not cells.all() else len(cells)
+            if lead * c <= self.p.beside_start:  # an opening where the drive set off
+                cells = cells[lead:]
+            sides += int(np.count_nonzero(cells))
         j0 = int(np.ceil(k / c))
         j1 = len(self.end) - j0
         ends = int(np.count_nonzero(self.end[j0:j1] < m)) if j1 > j0 else 0

@@ -93,6 +93,21 @@ def test_three_points_agreeing_across_a_stretch_make_it_seen() -> None:
     assert np.all(cov.sides[0, int(4.0 / 0.05) : int(11.0 / 0.05)] >= 2)  # seen to 10.0
 
 
+def test_an_opening_where_the_drive_set_off_is_left_to_the_drive_back() -> None:
+    cov = WallCoverage(-1.0, 30.0, 0.7)
+    for _ in range(2):
+        cov.add_points(*_walls((0.0, 1.1)), end=8.0)  # a door from behind the start to 1.1
+    assert cov.unseen(0.6, 8.0) == 0.0  # 0.6..1.1 and the half gap: driving back sees it
+    cov = WallCoverage(-1.0, 30.0, 0.7)
+    for _ in range(2):
+        cov.add_points(*_walls((0.0, 2.5)), end=8.0)  # wider than any door: not a door
+    assert cov.unseen(0.6, 8.0) == pytest.approx(2.0, abs=0.06)
+    cov = WallCoverage(-1.0, 30.0, 0.7)
+    for _ in range(2):
+        cov.add_points(*_walls((1.2, 2.0)), end=8.0)  # ahead of the start: this drive's
+    assert cov.unseen(0.6, 8.0) == pytest.approx(0.9, abs=0.06)  # from 1.0 + 0.15 to 2.2 - 0.15
+
+
 # --- ExploreCorridor(stop_when_seen) on ray-cast scans ------------------------------------------
 
 
@@ -202,6 +217,22 @@ def test_a_far_door_seen_at_a_grazing_angle_through_mixed_returns_is_counted(see
     ticks = run(node, board, 300)
     assert ticks[-1].status == Status.SUCCESS
     assert _door_centres(board) == [(9.0, -0.7)]
+
+
+def test_a_door_beside_and_behind_the_start_does_not_keep_the_drive_going() -> None:
+    walls = segments(
+        [(0.0, -0.7), (0.0, 0.7)],
+        [(8.0, -0.7), (8.0, 0.7)],
+        [(0.0, 0.7), (8.0, 0.7)],
+        [(0.0, -0.7), (0.2, -0.7)],  # a 0.8 m door at 0.2..1.0, PICO starting at 0.6
+        [(1.0, -0.7), (8.0, -0.7)],
+        [(0.2, -0.7), (0.2, -3.0), (3.0, -3.0), (3.0, -0.7)],
+    )
+    board = _board(walls)
+    node = ExploreCorridor("Corridor", ExploreCorridor.Params(stop_m=1.0, stop_when_seen=True))
+    ticks = run(node, board, 300)
+    assert ticks[-1].status == Status.SUCCESS
+    assert board.odom_pose[0] < 5.0  # type: ignore[index]  # not to the fixed stop at 7.0
 
 
 # --- the hallway's doors visited from the far end back ------------------------------------------
