@@ -62,7 +62,7 @@ def sweep_times(folder: Path) -> dict[str, tuple[float, float, bool, collections
         if not log.is_file() or not row.get("lower_bound_m"):
             continue
         t, leaves = run_times(log)
-        key = f"{row['family']} s{row['seed']}"
+        key = f"{row['family']} s{row['seed']} {row.get('profile', '')}".rstrip()
         out[key] = (t, row["lower_bound_m"] / MAX_TRANSLATION, bool(row["success"]), leaves)
     return out
 
