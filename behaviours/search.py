@@ -40,11 +40,15 @@ SCAN_PERIOD = 0.1  # s
 SCAN_WAIT_FACTOR = 3.0
 # m: while approaching, a sighting this close to the estimate is the object.
 TRACK_DISTANCE = 0.4
-# m: the object stands still: its two newest sightings in a look lie this close (a still
-# object's a few mm apart; the first may be off by 0.2 m, seen partly or as PICO stopped);
-# something walking through at 0.3 m/s moves 0.03 m a scan (a generated map under
-# moving_object, seed 3: a crossing box 0.6 m ahead taken for the object, 3.6 m from it).
-STILL_OBJECT_M = 0.01
+# m a sighting: the object stands still: its newest sighting lies at most this far (times the
+# sightings between) from the one two before it, one centre a scan; something walking through
+# at 0.3 m/s moves 0.03 m a scan (a generated map under moving_object, seed 3: a crossing box
+# 0.6 m ahead taken for the object, 3.6 m from it), 0.2 m/s 0.02 m; a still object's centre
+# jitters by up to about 0.012 m scan to scan as its edge beams come and go (seed 47 under
+# moving_object: 0.0114 m between the two newest, when they alone were compared within
+# 0.01 m, and the object was never taken); the first may be off by 0.2 m (seen partly, or
+# as PICO stopped), and the next sightings settle it
+STILL_OBJECT_M = 0.015
 # m: standing next to the object, the clearance is at least this (the safety distance) ...
 MIN_CLEARANCE = 0.15
 # ... facing it within this (rad).
@@ -202,13 +206,18 @@ class _ObjectLooker(GlobalMove):
             self._walls_of = walls
         return self._index
 
-    def sightings(self, rect: Rectangle) -> list[Any]:
+    def sightings(self, rect: Rectangle, drop_strays: bool = False) -> list[Any]:
         pose = self.pose
         if pose is None:
             return []
         xy = to_parent(pose_tuple(pose), self.points.xy)
         return object_sightings(
-            xy, np.array([pose.x, pose.y]), rect, self.walls(), known=self._seen_before(xy)
+            xy,
+            np.array([pose.x, pose.y]),
+            rect,
+            self.walls(),
+            known=self._seen_before(xy),
+            drop_strays=drop_strays,
         )
 
 
@@ -264,7 +273,8 @@ class FindObject(_ObjectLooker):
                 self.feedback_message = f"looking in {room.name}: the view is covered, waiting"
                 return Status.RUNNING
             self.last_scan = points.timestamp
-            self.tracker.add(self.sightings(rect), self.count)
+            # no stray return may cut the object in two: the halves would look like walking
+            self.tracker.add(self.sightings(rect, drop_strays=True), self.count)
             self.count += 1
         n = self.params.scans
         found = self.tracker.best(min(self.params.min_scans, n))
@@ -286,12 +296,15 @@ class FindObject(_ObjectLooker):
         return Status.RUNNING
 
     def _walking(self, found: ObjectEstimate) -> bool:
-        """The two newest sightings of ``found`` lie more than ``STILL_OBJECT_M`` apart."""
+        """The newest sighting of ``found`` lies more than ``STILL_OBJECT_M`` a sighting from
+        the one two before (or the one before, with two)."""
         for t in self.tracker.tracks:
             if len(t.scans) == found.seen and np.allclose(t.centre, found.centre):
-                return (
-                    len(t.centres) >= 2 and math.dist(t.centres[-1], t.centres[-2]) > STILL_OBJECT_M
-                )
+                if len(t.centres) < 2:
+                    return False
+                back = min(2, len(t.centres) - 1)
+                moved = math.dist(t.centres[-1], t.centres[-1 - back])
+                return moved > STILL_OBJECT_M * back
         return False
 
 

@@ -44,6 +44,12 @@ SAME_OBJECT = 0.3
 # (a generated map, seed 33, under moving_object: one beam 0.11 m short amid the object's
 # points was taken for its face, and PICO stopped 0.31 m from it, 0.3 m being next to it).
 STRAY_M = 0.05
+# m: a single beam this much nearer than both its neighbours is a stray return dropped before
+# clustering (``CLUSTER_GAP``: nearer by less, it stays in its neighbours' cluster, and only
+# ``STRAY_M`` keeps it from being the nearest point); one read 1.5 m short amid the object's
+# points cut it in two, the halves' centres 0.15 m apart (a generated hospital, seed 47,
+# under moving_object: the still object taken for something walking, the search failed)
+STRAY_GAP_M = CLUSTER_GAP
 
 
 @dataclass(frozen=True)
@@ -68,15 +74,22 @@ def object_sightings(
     min_points: int = MIN_POINTS,
     max_extent: float = MAX_EXTENT,
     known: np.ndarray | None = None,
+    drop_strays: bool = False,
 ) -> list[ObjectSighting]:
     """Compact clusters of scan points (global, beam order) well inside ``room``, none with
-    a point in ``known`` (``(N,)`` bool, the points on clutter seen before; module docstring)."""
+    a point in ``known`` (``(N,)`` bool, the points on clutter seen before; module docstring);
+    with ``drop_strays``, stray returns (``stray_returns``) are left out first, so none cuts
+    an object in two."""
     pts = np.asarray(xy, dtype=float).reshape(-1, 2)
     if len(pts) == 0:
         return []
     on_known = np.zeros(len(pts), dtype=bool) if known is None else np.asarray(known, dtype=bool)
     if on_known.shape != (len(pts),):
         raise ValueError(f"known needs one flag per point ({len(pts)}), not {on_known.shape}")
+    robot = np.asarray(robot_xy, dtype=float)
+    if drop_strays:
+        stray = stray_returns(np.hypot(*(pts - robot).T))
+        pts, on_known = pts[~stray], on_known[~stray]
     keep = room.inside(pts, inset)
     if walls is not None and len(walls) and keep.any():
         near = nearest_walls(walls, pts[keep], reach=wall_distance)
@@ -90,7 +103,6 @@ def object_sightings(
     jumps = np.hypot(*(np.diff(pts, axis=0)).T) > gap
     starts = np.concatenate([[0], np.flatnonzero(jumps) + 1])
     ends = np.concatenate([np.flatnonzero(jumps) + 1, [len(pts)]])
-    robot = np.asarray(robot_xy, dtype=float)
     out: list[ObjectSighting] = []
     for s, e in zip(starts.tolist(), ends.tolist(), strict=True):
         c = pts[s:e]
@@ -108,6 +120,17 @@ def object_sightings(
                 (float(m[0]), float(m[1])), (float(c[k, 0]), float(c[k, 1])), extent, len(c)
             )
         )
+    return out
+
+
+def stray_returns(d: FloatArray, stray: float = STRAY_GAP_M) -> np.ndarray:
+    """Which of ``d`` (ranges of points in beam order) are stray returns: one beam nearer than
+    both its neighbours by more than ``stray`` (a real surface that near spans many beams)."""
+    d = np.asarray(d, dtype=float)
+    if len(d) < 3:
+        return np.zeros(len(d), dtype=bool)
+    out = np.zeros(len(d), dtype=bool)
+    out[1:-1] = (d[1:-1] < d[:-2] - stray) & (d[1:-1] < d[2:] - stray)
     return out
 
 
@@ -141,6 +164,7 @@ class _ObjectTrack:
     nearest: FloatArray = field(default_factory=lambda: np.zeros(2))
     extent: float = 0.0
     scans: set[int] = field(default_factory=set)
+    last_points: int = 0  # points behind the newest centre (its scan's sightings in this track)
 
     @property
     def centre(self) -> FloatArray:
@@ -155,6 +179,8 @@ class ObjectTracker:
         self.tracks: list[_ObjectTrack] = []
 
     def add(self, sightings: list[ObjectSighting], scan: int) -> None:
+        """Add one scan's sightings; those of it that fall into one track (an object cut in
+        pieces) make one centre there, weighted by their points."""
         for s in sightings:
             c = np.asarray(s.centre)
             best = min(
@@ -165,7 +191,13 @@ class ObjectTracker:
             if best is None or float(np.hypot(*(best.centre - c))) > self.same:
                 best = _ObjectTrack()
                 self.tracks.append(best)
-            best.centres.append(c)
+            if scan in best.scans and best.centres:
+                n = best.last_points
+                best.centres[-1] = (best.centres[-1] * n + c * s.points) / (n + s.points)
+                best.last_points = n + s.points
+            else:
+                best.centres.append(c)
+                best.last_points = s.points
             best.nearest = np.asarray(s.nearest, dtype=float)
             best.extent = max(best.extent, s.extent)
             best.scans.add(scan)

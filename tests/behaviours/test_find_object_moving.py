@@ -54,3 +54,18 @@ def test_a_still_object_first_seen_a_little_off_is_the_object() -> None:
     board.walls = np.vstack([WALLS, box_at(5.0)])
     statuses += [t.status for t in run(node, board, 9, move=False)]
     assert statuses[-1] == Status.SUCCESS and len(statuses) <= 4, statuses
+
+
+def test_a_still_object_whose_centre_jitters_is_the_object() -> None:
+    """A still object's centroid moves up to about 0.012 m from scan to scan (its edge beams
+    come and go); it is still the object (a generated hospital, seed 47, under moving_object:
+    0.0114 m between the two newest sightings, the object never taken, the search failed)."""
+    board = board_in(3, VIEW, walls=WALLS)
+    node = FindObject("Find")
+    statuses = []
+    for k in range(10):
+        board.walls = np.vstack([WALLS, box_at(5.0 + (0.006 if k % 2 else -0.006))])
+        statuses.extend(t.status for t in run(node, board, 1, move=False))
+        if statuses[-1] != Status.RUNNING:
+            break
+    assert statuses[-1] == Status.SUCCESS and len(statuses) == 3, statuses
