@@ -41,6 +41,7 @@ from pico_bt.mapping.room_views import positions_to_see, seen_counts, view_turn,
 from pico_bt.mapping.rooms import AveragedFeatures, DoorTracker, Rectangle
 from pico_bt.mapping.world_model import WorldModel
 from pico_bt.perception.lines import ScanLines
+from pico_bt.perception.moving_view import CoveredWait
 
 from .base import BehaviourParams, PicoBehaviour
 from .exploration import line_segments, scan_doors
@@ -94,6 +95,7 @@ class GatherFeatures(PicoBehaviour):
             keys.POSE_QUALITY,
             keys.SCAN_LINES,
             keys.ROOM_ESTIMATE,
+            keys.LASER,
         ):
             self.bb.register_key(key, access=Access.READ)
         self.bb.register_key(keys.FEATURES, access=Access.WRITE)
@@ -104,6 +106,7 @@ class GatherFeatures(PicoBehaviour):
         self.segments: list[FloatArray] = []
         self.views: list[tuple[float, float, float]] = []
         self.last_scan: float | None = None
+        self.covered = CoveredWait()  # a covered scan is no view of what it hides (i12)
         self.bb.set(keys.ROOM_VIEWS, np.zeros((0, 3)))
 
     def update(self) -> Status:
@@ -129,7 +132,8 @@ class GatherFeatures(PicoBehaviour):
         rect: Rectangle | None = self._read(keys.ROOM_ESTIMATE)
         if rect is None or rect.contains(np.array([pose.x, pose.y]), LINES_INSIDE):
             self.segments.append(line_segments(lines, pose, 0.2))
-        self.views.append(pose_tuple(pose))
+        if not self.covered.waiting(self._read(keys.LASER), self.now):
+            self.views.append(pose_tuple(pose))
         self._publish(pose)
         return Status.RUNNING
 
@@ -162,7 +166,7 @@ class TurnToView(GlobalMove):
 
     def __init__(self, name: str, params: Any = None) -> None:
         super().__init__(name, params)
-        for key in (keys.ROOM_ESTIMATE, keys.ROOM_VIEWS, keys.WORLD_MODEL):
+        for key in (keys.ROOM_ESTIMATE, keys.ROOM_VIEWS, keys.WORLD_MODEL, keys.LASER):
             self.bb.register_key(key, access=Access.READ)
 
     def initialise(self) -> None:
@@ -171,6 +175,7 @@ class TurnToView(GlobalMove):
         self.turned = 0.0
         self.prev_yaw: float | None = pose.yaw if pose is not None else None
         self.still_since: float | None = None
+        self.covered = CoveredWait()  # standing, a covered view is waited out (i12)
 
     def update(self) -> Status:
         pose = self.pose
@@ -198,7 +203,7 @@ class TurnToView(GlobalMove):
             return self._done(f"{int(left.sum())} wall position(s) unseen after a full turn")
         if abs(turn) <= TURN_TOLERANCE and abs(self.last_command.va) < STILL_TURN:
             self.halt()
-            if self.still_since is None:
+            if self.still_since is None or self.covered.waiting(self._read(keys.LASER), self.now):
                 self.still_since = self.now
             if self.now - self.still_since > MAX_STAND:
                 return self._done(f"{int(left.sum())} wall position(s) seen too few times")

@@ -82,6 +82,25 @@ def view_covered(scan: LaserData, beams: int = COVERED_BEAMS) -> bool:
     return covered_run(scan) >= beams
 
 
+@dataclass
+class CoveredWait:
+    """Waiting out a covered view, episode by episode: ``waiting`` is True while the view is
+    covered and has been for at most ``wait_s`` (then the move goes on with what it sees);
+    an uncovered scan ends the episode."""
+
+    wait_s: float = COVERED_WAIT_S
+    since: float | None = None  # s: the view has been covered since then
+
+    def waiting(self, scan: LaserData | None, now: float) -> bool:
+        """Should a move that needs the view wait, with ``scan`` the newest scan at ``now``?"""
+        if scan is None or not view_covered(scan):
+            self.since = None
+            return False
+        if self.since is None:
+            self.since = now
+        return now - self.since <= self.wait_s
+
+
 # m: a distance ahead measured this much nearer than the one before ...
 JUMP_M = 0.5
 # s: ... is something that stepped in (a person, a box crossing), taken only once it has held
