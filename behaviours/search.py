@@ -80,6 +80,15 @@ def _doors_to(model: WorldModel, room_id: int) -> int:
         return 1000
 
 
+def walking(centres: list[Any]) -> bool:
+    """A track's centres (one a scan, oldest first) show it walking: the newest lies more than
+    ``STILL_OBJECT_M`` a sighting from the one two before (or the one before, with two)."""
+    if len(centres) < 2:
+        return False
+    back = min(2, len(centres) - 1)
+    return math.dist(centres[-1], centres[-1 - back]) > STILL_OBJECT_M * back
+
+
 class PlanObjectSearch(PicoBehaviour):
     """The rooms to search: those with the most doors from the start (all the tied ones),
     nearest first.
@@ -277,9 +286,8 @@ class FindObject(_ObjectLooker):
             self.tracker.add(self.sightings(rect, drop_strays=True), self.count)
             self.count += 1
         n = self.params.scans
-        found = self.tracker.best(min(self.params.min_scans, n))
-        if found is not None and self._walking(found):
-            found = None
+        # the most often seen of the still ones: a box walking through, seen as often, is not
+        found = self.tracker.best(min(self.params.min_scans, n), skip=walking)
         if found is not None and self.count >= self.params.min_scans:
             self.bb.set(keys.OBJECT, found)
             pose = self.pose
@@ -294,18 +302,6 @@ class FindObject(_ObjectLooker):
             )
         self.feedback_message = f"looking for the object in {room.name}: scan {self.count}/{n}"
         return Status.RUNNING
-
-    def _walking(self, found: ObjectEstimate) -> bool:
-        """The newest sighting of ``found`` lies more than ``STILL_OBJECT_M`` a sighting from
-        the one two before (or the one before, with two)."""
-        for t in self.tracker.tracks:
-            if len(t.scans) == found.seen and np.allclose(t.centre, found.centre):
-                if len(t.centres) < 2:
-                    return False
-                back = min(2, len(t.centres) - 1)
-                moved = math.dist(t.centres[-1], t.centres[-1 - back])
-                return moved > STILL_OBJECT_M * back
-        return False
 
 
 class StandNextToObject(_ObjectLooker):

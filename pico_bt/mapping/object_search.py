@@ -19,6 +19,7 @@ Pure functions and a small tracker; global frame, metres.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -202,9 +203,14 @@ class ObjectTracker:
             best.extent = max(best.extent, s.extent)
             best.scans.add(scan)
 
-    def best(self, min_scans: int) -> ObjectEstimate | None:
-        """The most often seen object with at least ``min_scans`` sightings, or None."""
+    def best(
+        self, min_scans: int, skip: Callable[[list[FloatArray]], bool] | None = None
+    ) -> ObjectEstimate | None:
+        """The most often seen object with at least ``min_scans`` sightings, or None; with
+        ``skip``, none whose centres (one a scan, oldest first) it is true of (walking)."""
         ok = [t for t in self.tracks if len(t.scans) >= min_scans]
+        if skip is not None:
+            ok = [t for t in ok if not skip(t.centres)]
         if not ok:
             return None
         t = max(ok, key=lambda t: len(t.scans))

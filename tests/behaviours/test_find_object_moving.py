@@ -69,3 +69,19 @@ def test_a_still_object_whose_centre_jitters_is_the_object() -> None:
         if statuses[-1] != Status.RUNNING:
             break
     assert statuses[-1] == Status.SUCCESS and len(statuses) == 3, statuses
+
+
+def test_a_still_object_is_taken_beside_a_box_walking_through_seen_as_often() -> None:
+    """A box walking through and the still object, both seen in every scan, the box first:
+    the object is taken (a generated hospital, seed 49, under moving_object: only the most
+    often seen track was asked whether it walked, the box's, and the look failed)."""
+    board = board_in(3, VIEW, walls=WALLS)
+    node = FindObject("Find")
+    statuses = []
+    for k in range(10):
+        board.walls = np.vstack([WALLS, box_at(4.9 - 0.03 * k), box_at(5.7)])
+        statuses.extend(t.status for t in run(node, board, 1, move=False))
+        if statuses[-1] != Status.RUNNING:
+            break
+    assert statuses[-1] == Status.SUCCESS, statuses
+    assert math.dist(board.get(keys.OBJECT).centre, (5.7, -5.35)) < 0.2
