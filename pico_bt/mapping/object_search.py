@@ -48,7 +48,7 @@ STRAY_M = 0.05
 # m: a single beam this much nearer than both its neighbours is a stray return dropped before
 # clustering (``CLUSTER_GAP``: nearer by less, it stays in its neighbours' cluster, and only
 # ``STRAY_M`` keeps it from being the nearest point); one read 1.5 m short amid the object's
-# points cut it in two, the halves' centres 0.15 m apart (a generated hospital, seed 47,
+# points cut it in two, the halves' centres 0.15 m apart (a generated map, seed 47,
 # under moving_object: the still object taken for something walking, the search failed)
 STRAY_GAP_M = CLUSTER_GAP
 
