@@ -68,6 +68,7 @@ from pico_bt.perception.moving_view import (
 from .base import BehaviourParams, MovingBehaviour
 from .localise import TimedLines, scan_lines_for
 from .navigation import DoorChoice, GlobalMove, drive_params, pose_tuple, replace_door
+from .standing import fit_past_standing, outside_lines
 from .world import door_stack
 
 # m: a door whose centre lies this close to a known door's is that door.
@@ -560,8 +561,9 @@ class MeasureRoom(_Reader):
         segs = line_segments(self.lines(), pose, 0.3)
         axis = dominant_axis(segs, guess)
         here = np.array([pose.x, pose.y])
-        fit = fit_rectangle(segs, here, axis)
         u_door = float((door.center - here) @ np.array([math.cos(axis), math.sin(axis)]))
+        xy = to_parent(pose_tuple(pose), self.points.xy)  # no box standing in it is a wall (i12)
+        fit = fit_past_standing(segs, here, axis, xy, u_door)
         self.view_short = True
         if fit.u_max is None or fit.v_min is None or fit.v_max is None:
             return self.fail(
@@ -607,7 +609,7 @@ class AddRoomToWorldModel(MovingBehaviour):
             return Status.FAILURE
         view = np.array(features.viewpoint[0:2])
         axis = dominant_axis(features.lines, rect.angle)
-        fit = fit_rectangle(features.lines, view, axis)
+        fit = fit_rectangle(outside_lines(features.lines, rect), view, axis)  # none inside (i12)
         if fit.complete:
             refit = fit.rectangle()
             if all(ROOM_SIZE[0] <= s <= ROOM_SIZE[1] for s in refit.size):

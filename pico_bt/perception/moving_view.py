@@ -132,3 +132,44 @@ class SteadyDistance:
         elif now - self.nearer_since >= self.hold_s:
             self.value, self.nearer_since = reading, None
         return self.value
+
+
+# m: a line the scan sees through over a stretch longer than this is no wall of the room:
+# through a wall the scan sees only doorways, at most 1.5 m wide (``specs/mission.md``)
+SEEN_THROUGH_M = 1.7
+# m: a point this far beyond a line was seen through it (range noise 0.01 m, a wall's line
+# fitted to a few cm)
+BEYOND_M = 0.3
+# m: crossings of the line this far apart are two stretches (a jamb between them: beams hit
+# it, none cross; at 4 m, 0.004 rad a beam puts them 0.02 m apart, more at a grazing angle)
+THROUGH_GAP_M = 0.15
+
+
+def seen_through(
+    points_uv: np.ndarray, across: int, offset: float, lo: float = -np.inf, hi: float = np.inf
+) -> float:
+    """The longest stretch of a line through which the scan saw something beyond it, m.
+
+    ``points_uv`` (N, 2): scan points in a frame whose origin is the viewpoint; the line is
+    ``uv[:, across] == offset`` (``across`` 0: a line of constant u, 1: of constant v),
+    taken between ``lo`` and ``hi`` along it. A beam to a point more than ``BEYOND_M`` beyond
+    the line crossed it on the way; those crossings, sorted along the line, make stretches
+    (broken where ``THROUGH_GAP_M`` apart). A room's wall is seen through only at its
+    doorways; the face of something standing in the room (a box, a person) is seen past all
+    along the room's side.
+    """
+    uv = np.asarray(points_uv, dtype=float).reshape(-1, 2)
+    if offset == 0.0 or len(uv) == 0:
+        return 0.0
+    a = uv[:, across] * np.sign(offset)  # depth along the line's normal, away from the viewer
+    beyond = a > abs(offset) + BEYOND_M
+    if not beyond.any():
+        return 0.0
+    along = uv[beyond, 1 - across] * (abs(offset) / a[beyond])  # where each beam crossed it
+    along = np.sort(along[(along > lo) & (along < hi)])
+    if len(along) < 2:
+        return 0.0
+    breaks = np.flatnonzero(np.diff(along) > THROUGH_GAP_M)
+    starts = np.concatenate([[0], breaks + 1])
+    ends = np.concatenate([breaks, [len(along) - 1]])
+    return float((along[ends] - along[starts]).max())

@@ -1,0 +1,117 @@
+"""Something standing in a room (a box, a person) is not one of its walls.
+
+The rooms are empty rectangles (``specs/mission.md``), so the room routine measures a room by
+the nearest wall line ahead and on either side. A box that stepped in front of PICO as it
+entered (the ``moving_object`` fault: it waits while PICO is in its way, 0.5 m off) is a
+nearer line than the wall behind it: a room measured 1.7 m wide instead of 4.3 m (a
+generated hospital, seed 49), or 1.2 m deep instead of 3 m (seed 43), and the gap between the
+box and the wall became a door to a room that was not there. A wall is seen through only at
+its doorways; the box's face is seen past along the room's side
+(``pico_bt.perception.moving_view.seen_through``): such a line is left out and the room
+measured by the walls beyond it. Once measured, lines lying well inside the room are not
+walls either (``outside_lines``: the averaged lines of every scan, the box's included).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from pico_bt.core.io import FloatArray
+from pico_bt.mapping.rooms import SAME_WALL, Rectangle, RectangleFit, fit_rectangle
+from pico_bt.perception.moving_view import SEEN_THROUGH_M, seen_through
+
+# a room has three walls to measure from its entrance, so at most that many faces to leave out
+MAX_FACES = 3
+# m: a line lying this far inside a measured room (every end) is no wall of it
+INSIDE_M = 0.3
+# m: a wall line seen over less than this in all (the moving_object fault's box is 0.4 m a
+# side; a room's wall is 2 m or more, at most a 1.5 m doorway of it unseen) with a longer
+# wall line parallel beyond it on the same side is the face of something standing in front
+SHORT_FACE_M = 0.6
+
+
+def _frame(xy: FloatArray, origin: FloatArray, angle: float) -> FloatArray:
+    c, s = math.cos(angle), math.sin(angle)
+    rot = np.array([[c, -s], [s, c]])
+    return np.asarray((np.asarray(xy, dtype=float).reshape(-1, 2) - origin) @ rot)
+
+
+def _support(a: FloatArray, b: FloatArray, across: int, offset: float, sign: float) -> FloatArray:
+    """Per wall line: its length when parallel to the line ``across == offset`` and on the
+    same side of the viewer, else 0; and how far beyond that line it lies (for ranking)."""
+    d = b - a
+    length = np.hypot(d[:, 0], d[:, 1])
+    parallel = np.abs(d[:, across]) <= 0.1 * np.maximum(length, 1e-9)
+    mid = 0.5 * (a[:, across] + b[:, across]) * sign
+    return np.where(parallel & (mid > 0), length, 0.0), mid - abs(offset)
+
+
+def _is_face(
+    a: FloatArray, b: FloatArray, uv: FloatArray, across: int, offset: float, lo: float, hi: float
+) -> bool:
+    """Is the wall line ``across == offset`` the face of something standing in the room?"""
+    if seen_through(uv, across, offset, lo, hi) > SEEN_THROUGH_M:
+        return True
+    length, beyond = _support(a, b, across, offset, float(np.sign(offset)))
+    on_line = np.abs(beyond) <= SAME_WALL
+    farther = beyond > SAME_WALL
+    if length[on_line].sum() >= SHORT_FACE_M or not farther.any():
+        return False
+    # a longer wall line parallel beyond it, on the same side (the wall behind the box)
+    far = farther & (length > 0)
+    lines_beyond, lengths = beyond[far], length[far]
+    same = np.abs(lines_beyond[:, None] - lines_beyond[None, :]) <= SAME_WALL
+    return bool((same @ lengths).max(initial=0.0) > length[on_line].sum() + SHORT_FACE_M)
+
+
+def _standing_face(
+    fit: RectangleFit, a: FloatArray, b: FloatArray, uv: FloatArray, u_door: float
+) -> tuple[int, float] | None:
+    """The first measured wall that is the face of something standing in the room."""
+    v_lo = fit.v_min if fit.v_min is not None else -np.inf
+    v_hi = fit.v_max if fit.v_max is not None else np.inf
+    u_hi = fit.u_max if fit.u_max is not None else np.inf
+    for across, offset, lo, hi in (
+        (0, fit.u_max, v_lo, v_hi),
+        (1, fit.v_min, u_door, u_hi),
+        (1, fit.v_max, u_door, u_hi),
+    ):
+        if offset is not None and _is_face(a, b, uv, across, offset, lo, hi):
+            return across, offset
+    return None
+
+
+def fit_past_standing(
+    segments: FloatArray, viewpoint: FloatArray, angle: float, points: FloatArray, u_door: float
+) -> RectangleFit:
+    """``fit_rectangle`` of ``segments`` (global) around ``viewpoint``, leaving out every wall
+    line that is the face of something standing in the room: seen through by the scan
+    ``points`` (global) over more than a doorway, or short with a longer wall beyond it
+    (module docstring); ``u_door``: the entrance wall's offset along the axis (behind)."""
+    segs = np.asarray(segments, dtype=float).reshape(-1, 4)
+    origin = np.asarray(viewpoint, dtype=float)
+    uv = _frame(points, origin, angle)
+    fit = fit_rectangle(segs, origin, angle)
+    for _ in range(MAX_FACES):
+        a, b = _frame(segs[:, 0:2], origin, angle), _frame(segs[:, 2:4], origin, angle)
+        face = _standing_face(fit, a, b, uv, u_door)
+        if face is None:
+            break
+        across, offset = face
+        on_face = (np.abs(a[:, across] - offset) <= SAME_WALL) & (
+            np.abs(b[:, across] - offset) <= SAME_WALL
+        )
+        segs = segs[~on_face]
+        fit = fit_rectangle(segs, origin, angle)
+    return fit
+
+
+def outside_lines(lines: FloatArray, rect: Rectangle) -> FloatArray:
+    """The wall ``lines`` (N, 4, global) not lying wholly ``INSIDE_M`` inside ``rect``."""
+    s = np.asarray(lines, dtype=float).reshape(-1, 4)
+    if len(s) == 0:
+        return s
+    inside = rect.inside(s[:, 0:2], INSIDE_M) & rect.inside(s[:, 2:4], INSIDE_M)
+    return s[~inside]
