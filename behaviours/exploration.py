@@ -68,7 +68,7 @@ from pico_bt.perception.moving_view import (
 from .base import BehaviourParams, MovingBehaviour
 from .localise import TimedLines, scan_lines_for
 from .navigation import DoorChoice, GlobalMove, drive_params, pose_tuple, replace_door
-from .standing import fit_past_standing, outside_lines
+from .standing import fit_past_standing, outside_lines, uncovered_doors
 from .world import door_stack
 
 # m: a door whose centre lies this close to a known door's is that door.
@@ -363,6 +363,7 @@ class ExploreCorridor(_Reader):
         self.bb.register_key(keys.FEATURES, access=Access.READ)
         self.bb.register_key(keys.HALLWAY, access=Access.WRITE)
         self.bb.register_key(keys.WORLD_MODEL, access=Access.WRITE)
+        self.bb.register_key(keys.LASER, access=Access.READ)
 
     def initialise(self) -> None:
         super().initialise()
@@ -396,14 +397,16 @@ class ExploreCorridor(_Reader):
         # supported points only: a stray short return is one beam, the end wall many
         ahead = (np.abs(uv[:, 1]) < band) & (along > robot_u + 0.3) & supported_mask(points)
         if np.count_nonzero(ahead) >= END_MIN_POINTS:
-            self.end_u = self.end_steady.update(float(np.percentile(along[ahead], 10)), self.now)
+            end, first = float(np.percentile(along[ahead], 10)), self.scan == 0
+            self.end_u = self.end_steady.update(end, self.now, None if first else end - robot_u)
         if self.coverage is not None:
             self.coverage.add_points(along, uv[:, 1], self.end_u)
         self.scan += 1
         if self.scan % DOOR_SCAN_EVERY:
             return  # a door stays in view for metres: every other scan is plenty
         open_hall = Rectangle(hall.cx, hall.cy, hall.angle, hall.half_u + UNKNOWN_END, hall.half_v)
-        for a, b in scan_doors(points, self.lines(), pose):
+        seen = scan_doors(points, self.lines(), pose)  # no jamb at a covered sector's edge:
+        for a, b in uncovered_doors(seen, pose_tuple(pose), self._read(keys.LASER)):
             d = AveragedDoor((float(a[0]), float(a[1])), (float(b[0]), float(b[1])), 1, 0.0)
             on_sides = doors_on_rectangle([d], open_hall)
             end_rect = self._end_rect(hall)

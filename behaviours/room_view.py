@@ -47,6 +47,7 @@ from .base import BehaviourParams, PicoBehaviour
 from .exploration import line_segments, scan_doors
 from .localise import PoseQuality, PoseStatus, TimedLines, scan_lines_for
 from .navigation import MIN_VIEW_SIGHTINGS, GlobalMove, drive_params, pose_tuple
+from .standing import uncovered_doors
 
 # A door counts once seen in this many scans (as in the corridor, ``CORRIDOR_MIN_SIGHTINGS``),
 # and a wall position once seen well in as many.
@@ -127,7 +128,8 @@ class GatherFeatures(PicoBehaviour):
         published: TimedLines | None = self._read(keys.SCAN_LINES)
         lines: ScanLines = scan_lines_for(points, published)
         n = len(self.views)
-        for a, b in scan_doors(points, lines, pose):
+        laser = self._read(keys.LASER)  # no jamb at a covered sector's edge (i12)
+        for a, b in uncovered_doors(scan_doors(points, lines, pose), pose_tuple(pose), laser):
             self.tracker.add(a, b, n)
         rect: Rectangle | None = self._read(keys.ROOM_ESTIMATE)
         if rect is None or rect.contains(np.array([pose.x, pose.y]), LINES_INSIDE):

@@ -10,6 +10,14 @@ its doorways; the box's face is seen past along the room's side
 (``pico_bt.perception.moving_view.seen_through``): such a line is left out and the room
 measured by the walls beyond it. Once measured, lines lying well inside the room are not
 walls either (``outside_lines``: the averaged lines of every scan, the box's included).
+
+Nor is the edge of a covered sector a door jamb. While someone stands in front of the
+laser (the ``blanked_sector`` fault: 40 deg without a return for 5 s), the scan jumps from a
+wall to no return at the sector's edges, as it does at a doorway: the hallway drive and the
+room routine counted doors there that were not (a generated map, seed 50, under
+blanked_sector: 8 doors counted in a hallway of 5, the exploration lost among them). A door
+with a jamb in or beside a covered sector (``moving_view.beside_covered``) is not taken from
+that scan (``uncovered_doors``).
 """
 
 from __future__ import annotations
@@ -18,9 +26,10 @@ import math
 
 import numpy as np
 
-from pico_bt.core.io import FloatArray
+from pico_bt.core.geometry import to_child
+from pico_bt.core.io import FloatArray, LaserData
 from pico_bt.mapping.rooms import SAME_WALL, Rectangle, RectangleFit, fit_rectangle
-from pico_bt.perception.moving_view import SEEN_THROUGH_M, seen_through
+from pico_bt.perception.moving_view import SEEN_THROUGH_M, beside_covered, seen_through
 
 # a room has three walls to measure from its entrance, so at most that many faces to leave out
 MAX_FACES = 3
@@ -38,7 +47,9 @@ def _frame(xy: FloatArray, origin: FloatArray, angle: float) -> FloatArray:
     return np.asarray((np.asarray(xy, dtype=float).reshape(-1, 2) - origin) @ rot)
 
 
-def _support(a: FloatArray, b: FloatArray, across: int, offset: float, sign: float) -> FloatArray:
+def _support(
+    a: FloatArray, b: FloatArray, across: int, offset: float, sign: float
+) -> tuple[FloatArray, FloatArray]:
     """Per wall line: its length when parallel to the line ``across == offset`` and on the
     same side of the viewer, else 0; and how far beyond that line it lies (for ranking)."""
     d = b - a
@@ -115,3 +126,18 @@ def outside_lines(lines: FloatArray, rect: Rectangle) -> FloatArray:
         return s
     inside = rect.inside(s[:, 0:2], INSIDE_M) & rect.inside(s[:, 2:4], INSIDE_M)
     return s[~inside]
+
+
+def uncovered_doors(
+    doors: list[tuple[FloatArray, FloatArray]],
+    pose: tuple[float, float, float],
+    scan: LaserData | None,
+) -> list[tuple[FloatArray, FloatArray]]:
+    """The ``doors`` (jamb pairs, global) of ``scan`` seen from ``pose`` with neither jamb in
+    or beside a covered sector of it."""
+    if scan is None or not doors:
+        return doors
+    local = to_child(pose, np.array([p for d in doors for p in d], dtype=float).reshape(-1, 2))
+    bearings = np.arctan2(local[:, 1], local[:, 0])
+    bad: np.ndarray = np.any(beside_covered(bearings, scan).reshape(-1, 2), axis=1)
+    return [d for d, b in zip(doors, bad.tolist(), strict=True) if not b]

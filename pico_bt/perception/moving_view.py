@@ -108,6 +108,14 @@ JUMP_M = 0.5
 HOLD_S = 4.0
 
 
+# m: the first distance ahead ever measured is taken at once when it is this far or more (the
+# end of a long hallway comes into range far off), or from the drive's first scan (in view
+# from the start); nearer, after scans that saw nothing ahead, it stepped in: held
+# ``HOLD_S`` like a jump (a generated map, seed 59, under moving_object: a box stepping out 1.5 m ahead in a
+# 14.5 m hallway, its end not yet in range, was taken for the end: 2 rooms of 6 found)
+FIRST_FAR_M = 6.0
+
+
 @dataclass
 class SteadyDistance:
     """A distance ahead (the end of a corridor, measured from a moving robot) that comes
@@ -115,16 +123,25 @@ class SteadyDistance:
 
     A wall ahead reads the same from scan to scan (up to noise); a box stepping into the
     band in front makes the reading jump nearer from one scan to the next, and leave again
-    when it has passed. Farther readings and small changes are taken at once.
+    when it has passed. Farther readings and small changes are taken at once. Before any
+    reading is taken, a first one nearer than ``FIRST_FAR_M`` (``ahead``: its distance from
+    the robot; None on the drive's first scan, taken at once) is held the same way.
     """
 
     jump_m: float = JUMP_M
     hold_s: float = HOLD_S
     value: float | None = None
     nearer_since: float | None = None  # s: a nearer reading has held since then
+    held: float | None = None  # the first reading being held (no value yet)
 
-    def update(self, reading: float, now: float) -> float:
-        """Take ``reading`` at time ``now`` (s); the distance (m)."""
+    def update(self, reading: float, now: float, ahead: float | None = None) -> float | None:
+        """Take ``reading`` at time ``now`` (s); the distance (m), None while none is taken."""
+        if self.value is None and ahead is not None and ahead < FIRST_FAR_M:
+            if self.held is None or abs(reading - self.held) > self.jump_m:
+                self.held, self.nearer_since = reading, now  # a new first reading: hold it
+            elif now - self.nearer_since >= self.hold_s:  # type: ignore[operator]
+                self.value, self.nearer_since, self.held = reading, None, None
+            return self.value
         if self.value is None or reading >= self.value - self.jump_m:
             self.value, self.nearer_since = reading, None
         elif self.nearer_since is None:
@@ -173,3 +190,27 @@ def seen_through(
     starts = np.concatenate([[0], breaks + 1])
     ends = np.concatenate([breaks, [len(along) - 1]])
     return float((along[ends] - along[starts]).max())
+
+
+# beams: a jamb seen within this many beams of a covered sector's edge may be that edge (the
+# scan jumps from a wall to no return there, as at a doorway), 0.02 rad
+COVERED_EDGE_BEAMS = 5
+
+
+def beside_covered(bearings: np.ndarray, scan: LaserData, beams: int = COVERED_BEAMS) -> np.ndarray:
+    """Which ``bearings`` (rad, the robot's frame) lie in or within ``COVERED_EDGE_BEAMS`` of a
+    covered sector of ``scan`` (``beams`` or more adjacent beams without a return)."""
+    b = np.asarray(bearings, dtype=float).reshape(-1)
+    r = np.asarray(scan.ranges, dtype=float)
+    lost = (~((r > scan.range_min) & (r < scan.range_max))).astype(np.int8)
+    out = np.zeros(len(b), dtype=bool)
+    if not lost.any():
+        return out
+    edges = np.flatnonzero(np.diff(np.concatenate(([0], lost, [0]))))
+    for start, end in zip(edges[0::2].tolist(), edges[1::2].tolist(), strict=True):
+        if end - start < beams:
+            continue
+        lo = scan.angle_min + (start - COVERED_EDGE_BEAMS) * scan.angle_increment
+        hi = scan.angle_min + (end - 1 + COVERED_EDGE_BEAMS) * scan.angle_increment
+        out |= (b >= lo) & (b <= hi)
+    return out
