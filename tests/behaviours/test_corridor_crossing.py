@@ -55,3 +55,18 @@ def test_a_distance_comes_nearer_by_a_jump_only_once_the_nearer_reading_has_held
     assert d.update(2.0, 3.2) == 5.8
     assert d.update(2.0, 7.3) == 2.0  # ... or stayed: it is in the way
     assert d.update(6.0, 7.4) == 6.0  # farther: taken at once
+
+
+def test_a_first_distance_near_after_none_is_held_far_or_at_once_is_taken() -> None:
+    """Before any end is seen, a first reading 1.5 m ahead stepped in (a generated hospital,
+    seed 59, under moving_object: a box 1.5 m ahead in a 14.5 m hallway, its end out of range,
+    taken for the end); the end of a long hallway comes into range far off."""
+    d = SteadyDistance(jump_m=0.5, hold_s=4.0)
+    assert d.update(5.0, 0.0) == 5.0  # the drive's first scan: in view from the start
+    late = SteadyDistance(jump_m=0.5, hold_s=4.0)  # scans before saw nothing ahead
+    assert late.update(5.0, 1.0, ahead=1.5) is None
+    assert late.update(5.0, 3.0, ahead=1.4) is None
+    assert late.update(12.0, 3.1, ahead=8.0) == 12.0  # the end, far: taken at once
+    stays = SteadyDistance(jump_m=0.5, hold_s=4.0)
+    assert stays.update(5.0, 1.0, ahead=1.5) is None
+    assert stays.update(5.0, 5.1, ahead=1.5) == 5.0  # it stayed: in the way
