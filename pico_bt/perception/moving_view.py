@@ -82,11 +82,38 @@ def view_covered(scan: LaserData, beams: int = COVERED_BEAMS) -> bool:
     return covered_run(scan) >= beams
 
 
+@dataclass
+class CoveredWait:
+    """Waiting out a covered view, episode by episode: ``waiting`` is True while the view is
+    covered and has been for at most ``wait_s`` (then the move goes on with what it sees);
+    an uncovered scan ends the episode."""
+
+    wait_s: float = COVERED_WAIT_S
+    since: float | None = None  # s: the view has been covered since then
+
+    def waiting(self, scan: LaserData | None, now: float) -> bool:
+        """Should a move that needs the view wait, with ``scan`` the newest scan at ``now``?"""
+        if scan is None or not view_covered(scan):
+            self.since = None
+            return False
+        if self.since is None:
+            self.since = now
+        return now - self.since <= self.wait_s
+
+
 # m: a distance ahead measured this much nearer than the one before ...
 JUMP_M = 0.5
 # s: ... is something that stepped in (a person, a box crossing), taken only once it has held
 # this long: the moving_object fault's 0.4 m box crosses a 0.6 m band at 0.3 m/s in 3.3 s.
 HOLD_S = 4.0
+
+
+# m: the first distance ahead ever measured is taken at once when it is this far or more (the
+# end of a long hallway comes into range far off), or from the drive's first scan (in view
+# from the start); nearer, after scans that saw nothing ahead, it stepped in: held
+# ``HOLD_S`` like a jump (a generated map, seed 59, under moving_object: a box stepping out 1.5 m ahead in a
+# 14.5 m hallway, its end not yet in range, was taken for the end: 2 rooms of 6 found)
+FIRST_FAR_M = 6.0
 
 
 @dataclass
@@ -96,16 +123,25 @@ class SteadyDistance:
 
     A wall ahead reads the same from scan to scan (up to noise); a box stepping into the
     band in front makes the reading jump nearer from one scan to the next, and leave again
-    when it has passed. Farther readings and small changes are taken at once.
+    when it has passed. Farther readings and small changes are taken at once. Before any
+    reading is taken, a first one nearer than ``FIRST_FAR_M`` (``ahead``: its distance from
+    the robot; None on the drive's first scan, taken at once) is held the same way.
     """
 
     jump_m: float = JUMP_M
     hold_s: float = HOLD_S
     value: float | None = None
     nearer_since: float | None = None  # s: a nearer reading has held since then
+    held: float | None = None  # the first reading being held (no value yet)
 
-    def update(self, reading: float, now: float) -> float:
-        """Take ``reading`` at time ``now`` (s); the distance (m)."""
+    def update(self, reading: float, now: float, ahead: float | None = None) -> float | None:
+        """Take ``reading`` at time ``now`` (s); the distance (m), None while none is taken."""
+        if self.value is None and ahead is not None and ahead < FIRST_FAR_M:
+            if self.held is None or abs(reading - self.held) > self.jump_m:
+                self.held, self.nearer_since = reading, now  # a new first reading: hold it
+            elif now - self.nearer_since >= self.hold_s:  # type: ignore[operator]
+                self.value, self.nearer_since, self.held = reading, None, None
+            return self.value
         if self.value is None or reading >= self.value - self.jump_m:
             self.value, self.nearer_since = reading, None
         elif self.nearer_since is None:
@@ -113,3 +149,68 @@ class SteadyDistance:
         elif now - self.nearer_since >= self.hold_s:
             self.value, self.nearer_since = reading, None
         return self.value
+
+
+# m: a line the scan sees through over a stretch longer than this is no wall of the room:
+# through a wall the scan sees only doorways, at most 1.5 m wide (``specs/mission.md``)
+SEEN_THROUGH_M = 1.7
+# m: a point this far beyond a line was seen through it (range noise 0.01 m, a wall's line
+# fitted to a few cm)
+BEYOND_M = 0.3
+# m: crossings of the line this far apart are two stretches (a jamb between them: beams hit
+# it, none cross; at 4 m, 0.004 rad a beam puts them 0.02 m apart, more at a grazing angle)
+THROUGH_GAP_M = 0.15
+
+
+def seen_through(
+    points_uv: np.ndarray, across: int, offset: float, lo: float = -np.inf, hi: float = np.inf
+) -> float:
+    """The longest stretch of a line through which the scan saw something beyond it, m.
+
+    ``points_uv`` (N, 2): scan points in a frame whose origin is the viewpoint; the line is
+    ``uv[:, across] == offset`` (``across`` 0: a line of constant u, 1: of constant v),
+    taken between ``lo`` and ``hi`` along it. A beam to a point more than ``BEYOND_M`` beyond
+    the line crossed it on the way; those crossings, sorted along the line, make stretches
+    (broken where ``THROUGH_GAP_M`` apart). A room's wall is seen through only at its
+    doorways; the face of something standing in the room (a box, a person) is seen past all
+    along the room's side.
+    """
+    uv = np.asarray(points_uv, dtype=float).reshape(-1, 2)
+    if offset == 0.0 or len(uv) == 0:
+        return 0.0
+    a = uv[:, across] * np.sign(offset)  # depth along the line's normal, away from the viewer
+    beyond = a > abs(offset) + BEYOND_M
+    if not beyond.any():
+        return 0.0
+    along = uv[beyond, 1 - across] * (abs(offset) / a[beyond])  # where each beam crossed it
+    along = np.sort(along[(along > lo) & (along < hi)])
+    if len(along) < 2:
+        return 0.0
+    breaks = np.flatnonzero(np.diff(along) > THROUGH_GAP_M)
+    starts = np.concatenate([[0], breaks + 1])
+    ends = np.concatenate([breaks, [len(along) - 1]])
+    return float((along[ends] - along[starts]).max())
+
+
+# beams: a jamb seen within this many beams of a covered sector's edge may be that edge (the
+# scan jumps from a wall to no return there, as at a doorway), 0.02 rad
+COVERED_EDGE_BEAMS = 5
+
+
+def beside_covered(bearings: np.ndarray, scan: LaserData, beams: int = COVERED_BEAMS) -> np.ndarray:
+    """Which ``bearings`` (rad, the robot's frame) lie in or within ``COVERED_EDGE_BEAMS`` of a
+    covered sector of ``scan`` (``beams`` or more adjacent beams without a return)."""
+    b = np.asarray(bearings, dtype=float).reshape(-1)
+    r = np.asarray(scan.ranges, dtype=float)
+    lost = (~((r > scan.range_min) & (r < scan.range_max))).astype(np.int8)
+    out = np.zeros(len(b), dtype=bool)
+    if not lost.any():
+        return out
+    edges = np.flatnonzero(np.diff(np.concatenate(([0], lost, [0]))))
+    for start, end in zip(edges[0::2].tolist(), edges[1::2].tolist(), strict=True):
+        if end - start < beams:
+            continue
+        lo = scan.angle_min + (start - COVERED_EDGE_BEAMS) * scan.angle_increment
+        hi = scan.angle_min + (end - 1 + COVERED_EDGE_BEAMS) * scan.angle_increment
+        out |= (b >= lo) & (b <= hi)
+    return out
