@@ -7,7 +7,8 @@ building's axes (``axis``, within ``AXIS_TOLERANCE``; slanted clutter never cuts
 only where the grid holds it as wall (``wall_pieces``: a line the localiser merged over an
 opening, or fitted past its wall's end, would hide the opening), is followed past each of
 its ends over free cells: when an occupied cell lies ahead within
-``CUT_RANGE`` (and not right at the end: that is a corner), the stretch to it is a *cut*.
+``CUT_RANGE`` (and not right at the end: that is a corner), the stretch to it is a *cut*
+(``pico_bt.mapping.wall_cuts``).
 The free cells less the cuts fall apart into regions (4-connected, a passage narrower than
 PICO joining none: ``LEAK_CELLS``); a cut between two
 regions is their doorway. Then, from the region holding the start:
@@ -46,22 +47,9 @@ import numpy as np
 from scipy import ndimage
 
 from pico_bt.core.io import FloatArray
-from pico_bt.mapping.occupancy import FREE, OCCUPIED, UNKNOWN, GridFrame, Window
+from pico_bt.mapping.occupancy import FREE, GridFrame, Window
+from pico_bt.mapping.wall_cuts import Cut, find_cuts
 
-AXIS_TOLERANCE = math.radians(6.0)  # a wall line this close to an axis cuts
-MIN_CUT_WALL = 0.4  # m: shorter wall lines do not cut (jamb faces, clutter)
-MIN_PIECE = 0.25  # m: a stretch of a line the grid holds as wall this long cuts (a 0.3 m jamb)
-LONG_WALL = 2.0  # m: only lines this long cut up to a wall across their line (a hallway's side)
-EDGE_CELLS = 3  # half-cells: an unseen jamb edge is this thin
-SIDE_PROBE = 0.15  # m off the line where a wall that goes on along it leaves free floor
-COLLINEAR_RUN = 0.1  # m on into a wall hit that goes on along the line (a jamb: 0.3 m)
-CORNER_SKIP = 0.12  # m past a wall's end: occupied there means a corner, not an opening
-# m: narrower free runs are not doorways. No door is under 0.5 m, but the grid measures one
-# short: a 5 cm cell of wall can reach up to a cell into the opening on each side, and the
-# run is stepped in half cells (the bundled small map's 0.5 m door measured 0.40 and
-# 0.425 m from its two jambs, and was not cut at 0.45: room C merged with B, unsearched)
-MIN_CUT = 0.5 - 2 * 0.05 - 0.05 / 2
-CUT_RANGE = 2.7  # m: wider than a bay's open side (2.5 m) is open floor, not an opening
 HALLWAY_MAX_WIDTH = 1.62  # m: a hallway is at most 1.5 m wide (the EMC 2019 one 1.6 m) ...
 HALLWAY_MIN_WIDTH = 0.9  # m ... and more than a sliver (the strip beside a cabinet, a door)
 ARM_CUT_SHARE = 0.75  # a cut this share of a narrow region's width is its mouth
@@ -87,18 +75,6 @@ LEAK_CELLS = 2  # cells of a region beside a cut for the cut to join it
 # cells (0.2 m): parallel cuts this near each other are one doorway through a thick wall
 # (4 px at 0.025 m/px and the jambs' notches: seen 0.17 m)
 THICK_DOOR_CELLS = 4
-
-
-@dataclass(frozen=True)
-class Cut:
-    """A doorway candidate: from a wall's end to the wall ahead (global, m)."""
-
-    p1: tuple[float, float]
-    p2: tuple[float, float]
-
-    @property
-    def length(self) -> float:
-        return float(math.dist(self.p1, self.p2))
 
 
 @dataclass(frozen=True)
@@ -144,175 +120,6 @@ class Segmentation:
             return int(self.labels[rr, cc]) - 1
         vals = patch[patch > 0]
         return int(np.bincount(vals).argmax()) - 1 if len(vals) else None
-
-
-def _axis_aligned(d: FloatArray, axis: float) -> bool:
-    a = math.atan2(float(d[1]), float(d[0])) - axis
-    off = abs((a + math.pi / 4) % (math.pi / 2) - math.pi / 4)
-    return off <= AXIS_TOLERANCE
-
-
-def find_cuts(state: np.ndarray, frame: GridFrame, walls: FloatArray, axis: float) -> list[Cut]:
-    """Follow every axis-aligned wall line past its ends to the wall ahead (module doc).
-
-    A fitted line may end a little short of its wall's end: occupied cells on the line up
-    to ``CORNER_SKIP`` past it are the rest of the wall; then the cells must be free (else
-    the wall turns or goes on: a corner, no opening) until the wall ahead (an occupied cell
-    on the line or beside it) or unknown space (no opening known)."""
-    res = frame.resolution
-    cuts = []
-    steps = np.arange(res / 2, CUT_RANGE + 1e-9, res / 2)
-    lines = [
-        w
-        for w in np.asarray(walls, dtype=float).reshape(-1, 4)
-        if float(np.hypot(*(w[2:4] - w[0:2]))) >= MIN_CUT_WALL
-        and _axis_aligned(w[2:4] - w[0:2], axis)
-    ]
-    pieces = [p for w in lines for p in wall_pieces(state, frame, w)]
-    for w in pieces:
-        d = w[2:4] - w[0:2]
-        length = float(np.hypot(*d))
-        u = d / length
-        n = np.array([-u[1], u[0]])
-        for p, out in ((w[2:4], u), (w[0:2], -u)):
-            pts = p + np.outer(steps, out)
-            rows, cols = frame.cells(np.vstack([pts, pts + res * n, pts - res * n]))
-            inside = frame.inside(rows, cols)
-            if not inside.all():
-                continue
-            s = state[rows, cols].reshape(3, -1)
-            on = s[0]
-            opened = None  # t where the free stretch begins
-            hit = None
-            for k, t in enumerate(steps):
-                if opened is None:
-                    if on[k] != FREE and t <= CORNER_SKIP:
-                        continue  # the rest of the wall past the line's end (or its edge)
-                    if on[k] != FREE:
-                        break  # a corner
-                    opened = t
-                    continue
-                if on[k] == OCCUPIED or (s[1:, k] == OCCUPIED).any():
-                    hit = t
-                    break
-                if on[k] != FREE:
-                    # unknown: the unseen edge of the far jamb, if the wall is right behind;
-                    # a speck with free floor right behind (a jamb's corner cell, grazed by
-                    # as many rays as hit it) is passed over
-                    ahead = on[k + 1 : k + 1 + EDGE_CELLS]
-                    if (ahead == OCCUPIED).any():
-                        hit = t
-                        break
-                    if _speck(on, k):
-                        continue
-                    break
-            # the wall ahead crosses the line (a bay's far side, an arm's end wall): an
-            # opening only off a wall as long as a hallway's side; a short line (clutter,
-            # a cabinet's front) pointing at a wall is no doorway
-            across = hit is not None and not _collinear_hit(
-                state, frame, p + (hit + res) * out, n, out
-            )
-            # (a line is fitted to its occupied cells: up to a cell short at each end; the
-            # bundled chain map's 2 m wall beside a door by a corner measured 1.98 m)
-            if across and length < LONG_WALL - 2 * res:
-                hit = None
-            if opened is not None and hit is not None and hit - opened >= MIN_CUT:
-                a = p + (opened - res / 2) * out
-                q = p + hit * out
-                cuts.append(Cut((float(a[0]), float(a[1])), (float(q[0]), float(q[1]))))
-    return _cut_back_at_crossings(cuts)
-
-
-def _speck(on: np.ndarray, k: int) -> bool:
-    """Whether the unknown samples from ``k`` on along a traced line are a speck: fewer than
-    ``EDGE_CELLS`` of them, free floor right after."""
-    run = on[k : k + EDGE_CELLS]
-    known = np.flatnonzero(run != UNKNOWN)
-    return len(known) > 0 and bool(run[known[0]] == FREE)
-
-
-def _cut_back_at_crossings(cuts: list[Cut]) -> list[Cut]:
-    """Where two cuts cross, the longer ends at the crossing: a cut across the hallway from a
-    room's side wall does not run on through the doorway opposite into the room behind."""
-    out = list(cuts)
-    for i in range(len(out)):
-        for j in range(len(out)):
-            a, b = out[i], out[j]
-            if i == j or a.length <= b.length:
-                continue
-            t = _crossing(np.asarray(a.p1), np.asarray(a.p2), np.asarray(b.p1), np.asarray(b.p2))
-            if t is not None and t * a.length >= MIN_CUT:
-                p = np.asarray(a.p1) + t * np.subtract(a.p2, a.p1)
-                out[i] = Cut(a.p1, (float(p[0]), float(p[1])))
-    return out
-
-
-def _crossing(a1: FloatArray, a2: FloatArray, b1: FloatArray, b2: FloatArray) -> float | None:
-    """Where segment a crosses segment b inside both (t along a, 0..1), or None."""
-    da, db, w = a2 - a1, b2 - b1, b1 - a1
-    den = float(da[0] * db[1] - da[1] * db[0])
-    if abs(den) < 1e-12:
-        return None
-    t = float(w[0] * db[1] - w[1] * db[0]) / den
-    u = float(w[0] * da[1] - w[1] * da[0]) / den
-    eps = 1e-6
-    return t if eps < t < 1 - eps and eps < u < 1 - eps else None
-
-
-def wall_pieces(state: np.ndarray, frame: GridFrame, line: FloatArray) -> list[FloatArray]:
-    """The stretches of a fitted wall line ``(4,)`` the grid holds as wall: the line split
-    where the grid shows free floor across it for ``MIN_CUT`` or more (a line merged over a
-    doorway or a bay's open side), each trimmed to its occupied cells (a line fitted past
-    its wall's end over the open floor beyond); pieces shorter than ``MIN_PIECE`` are left
-    out. Each ``(4,)``, global m."""
-    res = frame.resolution
-    a, b = line[0:2], line[2:4]
-    length = float(np.hypot(*(b - a)))
-    u = (b - a) / length
-    n = np.array([-u[1], u[0]])
-    t = np.arange(0.0, length + 1e-9, res / 2)
-    pts = a + np.outer(t, u)
-    rows, cols = frame.cells(np.vstack([pts, pts + res * n, pts - res * n]))
-    if not frame.inside(rows, cols).all():
-        return [np.asarray(line, dtype=float)]
-    s = state[rows, cols].reshape(3, -1)
-    occupied = (s == OCCUPIED).any(axis=0)
-    free = (s == FREE).all(axis=0)
-    # split at runs of free floor across the line at least MIN_CUT long
-    gap = max(int(math.ceil(MIN_CUT / (res / 2))), 1)
-    edges = np.diff(np.concatenate([[0], free.astype(np.int8), [0]]))
-    starts, ends = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)
-    bounds = [0]
-    for s0, e0 in zip(starts, ends, strict=True):
-        if e0 - s0 >= gap:
-            bounds += [int(s0), int(e0)]
-    bounds.append(len(t))
-    out = []
-    for lo, hi in zip(bounds[0::2], bounds[1::2], strict=True):
-        k = np.flatnonzero(occupied[lo:hi])
-        if len(k) and t[lo + k[-1]] - t[lo + k[0]] >= MIN_PIECE:
-            out.append(np.concatenate([pts[lo + k[0]], pts[lo + k[-1]]]))
-    return out
-
-
-def _collinear_hit(
-    state: np.ndarray, frame: GridFrame, q: FloatArray, n: FloatArray, out: FloatArray
-) -> bool:
-    """Whether the wall hit just before ``q`` (a cell into it, going ``out``) goes on along
-    the line (a door's far jamb) rather than across it: free on at least one side,
-    ``SIDE_PROBE`` off the line there, and occupied ``COLLINEAR_RUN`` farther on."""
-    res = frame.resolution
-    ahead = q + COLLINEAR_RUN * out
-    probes = np.array(
-        [q + SIDE_PROBE * n, q - SIDE_PROBE * n, ahead, ahead + res * n, ahead - res * n]
-    )
-    rows, cols = frame.cells(probes)
-    if not frame.inside(rows, cols).all():
-        return False
-    s = state[rows, cols]
-    # ... and it goes on ahead (a jamb is 0.3 m long): the end of a wall across the line,
-    # beside a doorway in it, is free on one side too
-    return bool((s[:2] == FREE).any() and (s[2:] == OCCUPIED).any())
 
 
 def _draw_cuts(

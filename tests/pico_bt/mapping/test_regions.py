@@ -21,7 +21,8 @@ from pico_bt.mapping.occupancy import (
     new_grid,
     states,
 )
-from pico_bt.mapping.regions import Segmentation, segment, wall_pieces
+from pico_bt.mapping.regions import Segmentation, segment
+from pico_bt.mapping.wall_cuts import wall_pieces
 
 PARAMS = OccupancyParams(x_range=(-2.0, 12.0), y_range=(-8.0, 8.0))
 Box = tuple[float, float, float, float]
