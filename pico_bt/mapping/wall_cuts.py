@@ -41,7 +41,11 @@ COLLINEAR_RUN = 0.1  # m on into a wall hit that goes on along the line (a jamb:
 # maps 3204 and 3248: the far jamb seen 0.15 m, then unknown; or with a 0.15 m gap;
 # taken as a wall across, no cut, two rooms merged through their door)
 JAMB_REACH = 0.35
-CORNER_SKIP = 0.12  # m past a wall's end: occupied there means a corner, not an opening
+# m past a wall's end: occupied there is the rest of its wall (a line is fitted up to a cell
+# or two short; a 4 px wall across its end is two cells thick), occupied farther on means a
+# corner, not an opening (generated course map 3257: the hallway's wall line ended 0.125 m
+# before the free floor of a bay's open side, no cut, the bay merged into the hallway)
+CORNER_SKIP = 0.15
 # m: narrower free runs are not doorways. No door is under 0.5 m, but the grid measures one
 # short: a 5 cm cell of wall can reach up to a cell into the opening on each side, and the
 # run is stepped in half cells (the bundled small map's 0.5 m door measured 0.40 and

@@ -116,3 +116,23 @@ def test_a_wall_ending_at_a_wall_across_it_cuts_nothing_in_the_room_behind() -> 
     assert len({0, c, e, f}) == 4, seg.regions
     assert region_at(seg, 4.3, 2.7) == c
     assert sorted(rooms(seg)) == sorted([c, e, f]), seg.regions
+
+
+def test_a_bays_open_side_off_a_line_fitted_short_of_a_thick_corner_is_cut() -> None:
+    # the hallway (x -0.5..6.6) ends at a bay south of it (x 4..6.5, y -3.7..-0.7) open
+    # from its west wall to a 0.1 m jamb (x 4.0..6.4), too short for a line; the bay's west
+    # wall two cells thick, and the hallway's wall line fitted 0.07 m short of it: 0.125 m
+    # of wall past the line's end before the open side (3257: no cut, the bay merged into
+    # the hallway, floor in no room, rooms_unseen)
+    hall: Box = (-0.5, -0.7, 6.6, 0.7)
+    walls = [(-0.5, 0.7, 6.6, 0.7), (-0.5, -0.7, 4.0, -0.7), (6.4, -0.7, 6.6, -0.7)]
+    walls += [(-0.5, -0.7, -0.5, 0.7), (6.6, -0.7, 6.6, 0.7)]
+    walls += box_walls(4.0, -3.7, 6.5, -0.7, skip="N")
+    thick = (4.05, -3.7, 4.05, -0.7)
+    lines = [w for w in walls if w != (6.4, -0.7, 6.6, -0.7)]
+    lines = [w if w[2] != 4.0 else (-0.5, -0.7, 3.93, -0.7) for w in lines]
+    st, frame = grid_states([hall, (4.0, -3.7, 6.5, -0.7)], [*walls, thick])
+    seg = _segment(st, frame, lines)
+    bay = region_at(seg, 5.2, -2.2)
+    assert bay is not None and bay != 0 and rooms(seg) == [bay], seg.regions
+    assert {0, bay} in [set(d.rooms) for d in seg.doorways], seg.doorways
