@@ -80,7 +80,12 @@ class SegmentRooms(PicoBehaviour):
         walls = np.zeros((0, 4)) if walls is None else np.asarray(walls, dtype=float)
         st = grid.states()
         window = known_window(st, margin=2)
-        seg = segment(st, grid.frame, window, walls, axis, np.zeros(2))
+        sides: tuple[float, ...] = ()
+        if hall is not None:
+            # the hallway's side walls, offsets across the axis (regions.segment)
+            across = -math.sin(axis) * hall.cx + math.cos(axis) * hall.cy
+            sides = (across - hall.half_v, across + hall.half_v)
+        seg = segment(st, grid.frame, window, walls, axis, np.zeros(2), sides)
         labels, _ = frontier_cells(st[window.rows, window.cols], STRICT_MIN_CELLS)
         rooms, doors = [], []
         # a region no doorway joins to the hallway is not a room PICO can go to (its way in

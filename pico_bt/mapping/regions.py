@@ -41,6 +41,7 @@ from __future__ import annotations
 
 import math
 from collections import deque
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -329,10 +330,12 @@ def segment(
     walls: FloatArray,
     axis: float,
     start_xy: FloatArray,
+    hallway_sides: Sequence[float] = (),
 ) -> Segmentation:
-    """The hallway, the rooms and their doorways (module docstring)."""
+    """The hallway, the rooms and their doorways (module docstring); ``hallway_sides``, the
+    measured hallway's side walls (``wall_cuts.find_cuts``)."""
     res = frame.resolution
-    cuts = find_cuts(state, frame, walls, axis)
+    cuts = find_cuts(state, frame, walls, axis, hallway_sides)
     sub = state[window.rows, window.cols]
     cut_mask = _draw_cuts(sub.shape, frame, window, cuts)
     labels, n = _label_without_leaks((sub == FREE) & ~cut_mask)

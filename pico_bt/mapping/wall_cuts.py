@@ -15,6 +15,7 @@ Pure numpy; global frame, metres.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -46,6 +47,13 @@ JAMB_REACH = 0.35
 # corner, not an opening (generated course map 3257: the hallway's wall line ended 0.125 m
 # before the free floor of a bay's open side, no cut, the bay merged into the hallway)
 CORNER_SKIP = 0.15
+# m: a wall piece this near a side of the hallway as measured (its width to a cell or two,
+# a wall 1-4 px thick) is the hallway's side, however short between two doors: off it, the
+# wall across ahead is a bay's side wall, the stretch to it the bay's open side (generated
+# course map 3256: the hallway's wall between a bay's open side and a door, 1.55 m, traced
+# 2.5 m to the bay's side wall: no cut, being under LONG_WALL; the bay merged into the
+# hallway, floor in no room, rooms_unseen)
+HALLWAY_SIDE_TOLERANCE = 0.15
 # m: narrower free runs are not doorways. No door is under 0.5 m, but the grid measures one
 # short: a 5 cm cell of wall can reach up to a cell into the opening on each side, and the
 # run is stepped in half cells (the bundled small map's 0.5 m door measured 0.40 and
@@ -72,14 +80,24 @@ def _axis_aligned(d: FloatArray, axis: float) -> bool:
     return off <= AXIS_TOLERANCE
 
 
-def find_cuts(state: np.ndarray, frame: GridFrame, walls: FloatArray, axis: float) -> list[Cut]:
+def find_cuts(
+    state: np.ndarray,
+    frame: GridFrame,
+    walls: FloatArray,
+    axis: float,
+    hallway_sides: Sequence[float] = (),
+) -> list[Cut]:
     """Follow every axis-aligned wall line past its ends to the wall ahead (module doc).
 
     A fitted line may end a little short of its wall's end: occupied cells on the line up
     to ``CORNER_SKIP`` past it are the rest of the wall; then the cells must be free (else
     the wall turns or goes on: a corner, no opening) until the wall ahead (an occupied cell
-    on the line or beside it) or unknown space (no opening known)."""
+    on the line or beside it) or unknown space (no opening known). ``hallway_sides``: the
+    offsets (m, across the building's axis: ``-sin(axis) x + cos(axis) y``) of the measured
+    hallway's two side walls; a piece of wall on one of them (``HALLWAY_SIDE_TOLERANCE``)
+    is a hallway's side however short (doors beside it), and cuts up to a wall across it."""
     res = frame.resolution
+    cos_a, sin_a = math.cos(axis), math.sin(axis)
     cuts = []
     steps = np.arange(res / 2, CUT_RANGE + 1e-9, res / 2)
     lines = [
@@ -136,13 +154,25 @@ def find_cuts(state: np.ndarray, frame: GridFrame, walls: FloatArray, axis: floa
             )
             # (a line is fitted to its occupied cells: up to a cell short at each end; the
             # bundled chain map's 2 m wall beside a door by a corner measured 1.98 m)
-            if across and length < LONG_WALL - 2 * res:
+            side = _on_side(w, cos_a, sin_a, hallway_sides)
+            if across and length < LONG_WALL - 2 * res and not side:
                 hit = None
             if opened is not None and hit is not None and hit - opened >= MIN_CUT:
                 a = p + (opened - res / 2) * out
                 q = p + hit * out
                 cuts.append(Cut((float(a[0]), float(a[1])), (float(q[0]), float(q[1]))))
     return _cut_back_at_crossings(cuts)
+
+
+def _on_side(w: FloatArray, c: float, s: float, sides: Sequence[float]) -> bool:
+    """Whether wall piece ``w`` runs along the building's axis (``c``, ``s``: its cosine
+    and sine) on one of the hallway's ``sides`` (offsets across it, m)."""
+    d = w[2:4] - w[0:2]
+    if abs(float(d[0] * c + d[1] * s)) < abs(float(-d[0] * s + d[1] * c)):
+        return False  # across the axis
+    mid = (w[0:2] + w[2:4]) / 2
+    v = float(-s * mid[0] + c * mid[1])
+    return any(abs(v - side) <= HALLWAY_SIDE_TOLERANCE for side in sides)
 
 
 def _wall_across_end(

@@ -136,3 +136,24 @@ def test_a_bays_open_side_off_a_line_fitted_short_of_a_thick_corner_is_cut() -> 
     bay = region_at(seg, 5.2, -2.2)
     assert bay is not None and bay != 0 and rooms(seg) == [bay], seg.regions
     assert {0, bay} in [set(d.rooms) for d in seg.doorways], seg.doorways
+
+
+def test_a_bays_open_side_off_a_short_piece_of_the_hallways_side_is_cut() -> None:
+    # a bay south of the hallway at its parking end (x -0.5..2.5, y -3.7..-0.7), open from
+    # the parking wall's line to x 2.0; the hallway's wall beside it only 1.5 m (x 2.0..3.5)
+    # before C's door (x 3.5..4.5): off a line that short a wall across ahead ends no cut,
+    # unless the line is the measured hallway's side (3256: the bay merged into the hallway)
+    walls = [(-0.5, 0.7, 10.0, 0.7), (2.0, -0.7, 3.5, -0.7), (4.5, -0.7, 10.0, -0.7)]
+    walls += [(-0.5, -3.7, -0.5, 0.7), (10.0, -0.7, 10.0, 0.7), (-0.5, -3.7, 6.0, -3.7)]
+    walls += [(2.5, -3.7, 2.5, -0.7), (6.0, -3.7, 6.0, -0.7)]
+    st, frame = grid_states([HALL, (-0.5, -3.7, 6.0, -0.7)], walls)
+    window = known_window(st, 2)
+    seg = segment(st, frame, window, np.asarray(walls), 0.0, np.zeros(2), (-0.7, 0.7))
+    bay, c = region_at(seg, 1.0, -2.2), region_at(seg, 4.2, -2.2)
+    assert bay is not None and c is not None and len({0, bay, c}) == 3, seg.regions
+    assert sorted(rooms(seg)) == sorted([bay, c])
+    pairs = sorted(tuple(sorted(d.rooms)) for d in seg.doorways)
+    assert pairs == sorted([tuple(sorted((0, bay))), tuple(sorted((0, c)))]), pairs
+    # the measured hallway unknown, the bay is hallway floor as before
+    merged = segment(st, frame, window, np.asarray(walls), 0.0, np.zeros(2))
+    assert region_at(merged, 1.0, -2.2) == 0
