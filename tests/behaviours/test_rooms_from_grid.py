@@ -124,3 +124,18 @@ def test_where_arms_meet_the_hallway_is_no_room() -> None:
     grid = grid_of([(-0.5, -0.7, 8.0, 0.7), (4.0, -4.7, 5.4, -0.7)], walls)
     status, msg, _ = segment_on(grid, np.asarray(walls, dtype=float))
     assert status == Status.SUCCESS, msg
+
+
+def test_a_bay_beside_a_short_piece_of_the_hallways_side_is_a_room() -> None:
+    # a bay at the hallway's parking end (x -0.5..2.5, y -3.7..-0.7) open to x 2.0, the
+    # hallway's wall beside it 1.5 m before C's door (x 3.5..4.5): SegmentRooms hands the
+    # measured hallway's sides to the segmentation, so the bay's open side is cut off that
+    # short piece (course seed 3256: the bay merged into the hallway, rooms_unseen)
+    walls = [(-0.5, 0.7, 8.0, 0.7), (2.0, -0.7, 3.5, -0.7), (4.5, -0.7, 8.0, -0.7)]
+    walls += [(-0.5, -3.7, -0.5, 0.7), (8.0, -0.7, 8.0, 0.7), (-0.5, -3.7, 6.0, -3.7)]
+    walls += [(2.5, -3.7, 2.5, -0.7), (6.0, -3.7, 6.0, -0.7)]
+    grid = grid_of([(-0.5, -0.7, 8.0, 0.7), (-0.5, -3.7, 6.0, -0.7)], walls)
+    status, msg, board = segment_on(grid, np.asarray(walls, dtype=float))
+    assert status == Status.SUCCESS, msg
+    model: WorldModel = board.get(keys.WORLD_MODEL)
+    assert [r.kind for r in model.rooms].count("room") == 2, msg
