@@ -50,6 +50,11 @@ COURSE_SAMPLE = [
             "reach it (issue 9, hospital half, not done)",
         ),
     ),
+    # 3223 (realistic, raster): a triangle hides the object from the room's door, and the
+    # object itself (not there in phase 1) stands on the way to the view behind the
+    # triangle: the search looks from as near that view as PICO got (it drove on to the
+    # next room before: object_not_found)
+    (3223, "realistic"),
     (1002, "emc2018"),
     (1003, "emc2018"),
 ]

@@ -5,7 +5,8 @@ description: >-
   drive there on the saved grid (around the clutter, re-planning when blocked; when the way
   stays blocked, from as near as it got) and look for the object (what was not there in
   phase 1), turning about, then from the point of the room that sees most of what clutter
-  hid, until it is found and PICO stands next to it.
+  hid (from as near it as PICO got: the object, not there in phase 1, may stand on the way),
+  until it is found and PICO stands next to it.
 root:
   type: Sequence
   name: Search for the object
@@ -75,7 +76,9 @@ root:
                     memory: true
                     children:
                       - {type: PlanPathTo, name: Plan to another view of the room, to: another_view}
-                      - {type: FollowPath, name: Drive to the other view, stop: false}
+                      - type: FailureIsSuccess
+                        name: Look from as near the other view as PICO got
+                        child: {type: FollowPath, name: Drive to the other view, stop: false}
                       - type: Selector
                         name: Look there
                         memory: true
