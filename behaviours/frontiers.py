@@ -46,6 +46,7 @@ from pico_bt.mapping.cracks import behind_cracks
 from pico_bt.mapping.occupancy import (
     FREE,
     OCCUPIED,
+    UNKNOWN,
     GridFrame,
     OccupancyParams,
     decode_states,
@@ -56,6 +57,7 @@ from pico_bt.mapping.occupancy import (
     new_grid,
     states,
 )
+from pico_bt.mapping.views import first_in_sight
 from pico_bt.mapping.world_model import (
     GridSnapshot,
     WorldModel,
@@ -248,6 +250,17 @@ def seen_through_cracks(st: np.ndarray, field: CostField, min_cells: int) -> lis
     return out
 
 
+def _beside(st: np.ndarray, r: np.ndarray, c: np.ndarray) -> np.ndarray:
+    """``(U, 2)`` the unknown cells 4-beside the cells (r, c) of ``st``, each once."""
+    h, w = st.shape
+    out = []
+    for dr, dc in ((1, 0), (-1, 0), (0, 1), (0, -1)):
+        rr, cc = np.clip(r + dr, 0, h - 1), np.clip(c + dc, 0, w - 1)
+        k = st[rr, cc] == UNKNOWN
+        out.append(np.stack([rr[k], cc[k]], axis=1))
+    return np.unique(np.concatenate(out), axis=0)
+
+
 def plan_to_frontier(
     grid: OccupancyMap,
     st: np.ndarray,
@@ -299,9 +312,14 @@ def plan_to_frontier(
         )
         * res
     )
-    view = np.zeros_like(reach)
-    # from where the safety layer lets PICO stand (clear of walls); farther or closer to
-    # walls if need be
+    # from where the safety layer lets PICO stand (clear of walls), the nearest cell that
+    # sees the unknown beside the frontier (course hospital 1005: the nearest cell 1.2 m
+    # from a room's frontier seen through a 0.65 m door stood beside the door, the jamb
+    # between: visited twice unseen, given up, the room never explored); farther or closer
+    # to walls if need be; at last the nearest cell, seen or not
+    unknown = _beside(sub, cells_r, cells_c)
+    goal: tuple[int, int] | None = None
+    nearest: tuple[int, int] | None = None
     for d_max, c_min in (
         (VIEW_NEAR, VIEW_CLEARANCE),
         (VIEW_DISTANCE, VIEW_CLEARANCE),
@@ -309,15 +327,23 @@ def plan_to_frontier(
         (2 * VIEW_DISTANCE, COMFORTABLE),
         (2 * VIEW_DISTANCE, 0.0),
     ):
-        view = reach & (d_mid <= d_max) & (field.clearance >= c_min)
-        if view.any():
+        vr, vc = np.nonzero(reach & (d_mid <= d_max) & (field.clearance >= c_min))
+        if not len(vr):
+            continue
+        order = np.argsort(field.cost[vr, vc], kind="stable")
+        vr, vc = vr[order], vc[order]
+        if nearest is None:
+            nearest = (int(vr[0]), int(vc[0]))
+        k = first_in_sight(sub, np.stack([vr, vc], axis=1), unknown)
+        if k is not None:
+            goal = (int(vr[k]), int(vc[k]))
             break
-    if not view.any():
+    if goal is None:
+        goal = nearest
+    if goal is None:
         return None
-    cost = np.where(view, field.cost, np.inf)
-    goal = np.unravel_index(int(np.argmin(cost)), cost.shape)
     full_r, full_c = field.window.to_full(cells_r, cells_c)
-    wps = waypoints(field, (int(goal[0]), int(goal[1])))
+    wps = waypoints(field, goal)
     g_xy = field.world(np.array([goal[0]]), np.array([goal[1]]))[0]
     if len(wps) == 0:
         wps = g_xy.reshape(1, 2)
@@ -333,7 +359,7 @@ def plan_to_frontier(
         (float(f_xy[0]), float(f_xy[1])),
         np.column_stack([full_r, full_c]),
         int(len(reachable[reachable > 0])),
-        float(cost[goal]),
+        float(field.cost[goal]),
         facing,
     )
 

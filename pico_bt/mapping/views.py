@@ -2,8 +2,9 @@
 
 The object search looks at a room from one point; clutter (an arc, a cabinet) may hide part
 of the floor from there. ``hidden_view`` picks another point of the room that sees most of
-the floor the first one does not: sight is a straight line of cells with no occupied cell
-on it, sampled every half cell, up to the laser's useful range.
+the floor the first one does not; exploring looks at a frontier from the cheapest cell that
+sees the unknown beside it (``first_in_sight``). Sight is a straight line of cells with no
+occupied cell on it, sampled every half cell, up to the laser's useful range.
 
 Pure numpy on (row, col) cells of one grid.
 """
@@ -70,3 +71,34 @@ def hidden_view(
     if gain[k] == 0:
         return None
     return int(cand[k, 0]), int(cand[k, 1])
+
+
+# a view of a frontier sees this share of the unknown cells beside it (sampled evenly) ...
+SIGHT_SHARE = 0.5
+# ... and, of the candidates tried, nearly as many as the best (a view from the line a
+# narrow cone through a door was seen from sees its edges only as the jamb lets it)
+BEST_SHARE = 0.9
+MAX_FRONTIER_TARGETS = 40  # unknown cells sampled at most
+MAX_TRIED = 400  # candidate views tried (the cheapest)
+
+
+def first_in_sight(state: np.ndarray, candidates: np.ndarray, unknown: np.ndarray) -> int | None:
+    """The index of the first of ``candidates`` ``(V, 2)`` (cheapest first; the first
+    ``MAX_TRIED``) that sees ``SIGHT_SHARE`` of the ``unknown`` cells ``(U, 2)`` beside a
+    frontier and ``BEST_SHARE`` of what the best of them sees (all (row, col) of
+    ``state``); None when none sees enough. A frontier seen through a door at a grazing
+    angle is hidden from the cells beside the door by its jamb."""
+    if len(candidates) == 0 or len(unknown) == 0:
+        return None
+    targets = _even(np.asarray(unknown), MAX_FRONTIER_TARGETS)
+    cand = np.asarray(candidates)[:MAX_TRIED]
+    seen = np.concatenate(
+        [
+            in_sight(state, cand[i : i + CHUNK], targets).sum(axis=1)
+            for i in range(0, len(cand), CHUNK)
+        ]
+    )
+    best = int(seen.max())
+    if best < SIGHT_SHARE * len(targets):
+        return None
+    return int(np.flatnonzero(seen >= BEST_SHARE * best)[0])

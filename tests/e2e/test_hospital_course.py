@@ -30,26 +30,15 @@ needs_shared = pytest.mark.skipif(
 )
 # seeds of the course family run in CI: a vector and a raster map under the realistic
 # profile, two vector maps under emc2018 (seen to pass; the raster maps do not all pass yet:
-# the benchmark reports them), and 1005 (realistic, raster): an arc hides the object from
-# the room's first view point and the search looks again from behind it. Since the escape
-# half's raster change (notches keep every wall closed) 1005 draws a different picture, on
-# which the search does not find the object: a known failure, kept visible (strict).
+# the benchmark reports them), and the course seeds that failed before a fix (below).
 COURSE_SAMPLE = [
     (1008, "realistic"),
     (1011, "realistic"),
-    pytest.param(
-        1005,
-        "realistic",
-        marks=pytest.mark.xfail(
-            strict=True,
-            reason="seed 1005 as drawn since the raster notch change: room F (the object's) "
-            "is seen only through the 0.65 m loop door from room E at E's corner (map frame "
-            "x 4.15, y 2.3-2.9); no path is planned through it, its frontier is given up "
-            "twice and the strict check ends the phase (frontier_unreachable) at 143 s, "
-            "before the rooms are cut, so looking again at floor in no room does not "
-            "reach it (issue 9, hospital half, not done)",
-        ),
-    ),
+    # 1005 (realistic, raster): room F (the object's) is seen first only through the
+    # 0.65 m loop door from room E at a grazing angle; the nearest view of its frontier
+    # stood beside the door, the jamb between, and the frontier was given up
+    # (frontier_unreachable at 143 s): a view now sees the unknown beyond the frontier
+    (1005, "realistic"),
     # 3223 (realistic, raster): a triangle hides the object from the room's door, and the
     # object itself (not there in phase 1) stands on the way to the view behind the
     # triangle: the search looks from as near that view as PICO got (it drove on to the
