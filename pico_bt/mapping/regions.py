@@ -87,6 +87,7 @@ LEAK_CELLS = 2  # cells of a region beside a cut for the cut to join it
 # cells (0.2 m): parallel cuts this near each other are one doorway through a thick wall
 # (4 px at 0.025 m/px and the jambs' notches: seen 0.17 m)
 THICK_DOOR_CELLS = 4
+SLIVER_CELLS = 2 * LEAK_CELLS + 2  # cells: cuts side by side this near leave no region: one door
 
 
 @dataclass(frozen=True)
@@ -332,10 +333,8 @@ def _draw_cuts(
 
 
 def _alongside(mask: np.ndarray, frame: GridFrame, window: Window, cut: Cut) -> np.ndarray:
-    """The cells of ``mask`` alongside ``cut``: their foot on its line within its length. A
-    region beside only the ring's cap past a cut's end is not beside it (a cut across a room
-    that ends at a doorway's jamb touched the room behind the doorway with 3 cells, and the
-    two rooms were merged as one cut across: generated map 5019, rooms C and D)."""
+    """The cells of ``mask`` whose foot on ``cut``'s line lies within it (not the ring's cap
+    past its end: a jamb's cut there touched the room behind, generated 5019 C and D)."""
     rr, cc = np.nonzero(mask)
     xy = frame.centre(rr + window.rows.start, cc + window.cols.start)
     a, b = np.asarray(cut.p1), np.asarray(cut.p2)
@@ -486,6 +485,14 @@ def _run_box(
     return (run[0], run[1], run[2], run[3])
 
 
+def _side_by_side(a: Cut, b: Cut) -> bool:
+    """``b`` runs beside ``a`` over half the shorter's length (not on from its end)."""
+    n = max(a.length, 1e-9)
+    u = np.subtract(a.p2, a.p1) / n
+    t = sorted(float(np.dot(np.subtract(p, a.p1), u)) for p in (b.p1, b.p2))
+    return min(t[1], n) - max(t[0], 0.0) > 0.5 * min(n, b.length)
+
+
 def _segment_gap(a: Cut, b: Cut) -> float:
     """The least distance (m) between two cuts (segments that do not cross)."""
     best = math.inf
@@ -548,7 +555,7 @@ def segment(
     # cuts just beside it (a thick wall's doorway is cut from each face of its jambs: cuts
     # side by side, each with one room beside it)
     joins: list[tuple[int, int, Cut]] = []
-    reach = THICK_DOOR_CELLS * res
+    reach, sliver = THICK_DOOR_CELLS * res, SLIVER_CELLS * res
     for cut in cuts:
         m = _draw_cuts(sub.shape, frame, window, [cut])
         parallel = [
@@ -556,10 +563,11 @@ def segment(
             for c2 in cuts
             if c2 is not cut
             and _cut_direction(c2, axis) == _cut_direction(cut, axis)
-            and _segment_gap(cut, c2) <= reach
+            and _segment_gap(cut, c2) <= (sliver if _side_by_side(cut, c2) else reach)
         ]
         if parallel:
-            near = ndimage.binary_dilation(m, iterations=THICK_DOOR_CELLS)
+            k = SLIVER_CELLS if any(_side_by_side(cut, c2) for c2 in parallel) else THICK_DOOR_CELLS
+            near = ndimage.binary_dilation(m, iterations=k)
             m |= near & _draw_cuts(sub.shape, frame, window, parallel)
         ring = ndimage.binary_dilation(m, iterations=2) & ~cut_mask
         ring &= _alongside(ring, frame, window, cut)
