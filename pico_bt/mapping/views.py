@@ -84,21 +84,24 @@ MAX_TRIED = 400  # candidate views tried (the cheapest)
 
 def first_in_sight(state: np.ndarray, candidates: np.ndarray, unknown: np.ndarray) -> int | None:
     """The index of the first of ``candidates`` ``(V, 2)`` (cheapest first; the first
-    ``MAX_TRIED``) that sees ``SIGHT_SHARE`` of the ``unknown`` cells ``(U, 2)`` beside a
-    frontier and ``BEST_SHARE`` of what the best of them sees (all (row, col) of
-    ``state``); None when none sees enough. A frontier seen through a door at a grazing
-    angle is hidden from the cells beside the door by its jamb."""
+    ``MAX_TRIED``) that sees ``BEST_SHARE`` of the ``unknown`` cells ``(U, 2)`` beside a
+    frontier (sampled; all (row, col) of ``state``), else the first that sees
+    ``BEST_SHARE`` of what the best of them sees, if that is ``SIGHT_SHARE`` of them; None
+    when none sees that much. A frontier seen through a door at a grazing angle is hidden
+    from the cells beside the door by its jamb."""
     if len(candidates) == 0 or len(unknown) == 0:
         return None
     targets = _even(np.asarray(unknown), MAX_FRONTIER_TARGETS)
     cand = np.asarray(candidates)[:MAX_TRIED]
-    seen = np.concatenate(
-        [
-            in_sight(state, cand[i : i + CHUNK], targets).sum(axis=1)
-            for i in range(0, len(cand), CHUNK)
-        ]
-    )
-    best = int(seen.max())
+    counts = []
+    for i in range(0, len(cand), CHUNK):
+        seen = in_sight(state, cand[i : i + CHUNK], targets).sum(axis=1)
+        ok = np.flatnonzero(seen >= BEST_SHARE * len(targets))
+        if len(ok):  # the cheapest that sees nearly all (the first chunk, mostly)
+            return i + int(ok[0])
+        counts.append(seen)
+    every = np.concatenate(counts)
+    best = int(every.max())
     if best < SIGHT_SHARE * len(targets):
         return None
-    return int(np.flatnonzero(seen >= BEST_SHARE * best)[0])
+    return int(np.flatnonzero(every >= BEST_SHARE * best)[0])
