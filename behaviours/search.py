@@ -364,7 +364,10 @@ class StandNextToObject(_ObjectLooker):
         # no closer for a while, the safety layer's pauses included (they keep the stall
         # timer of a move from running): as near as it gets, or blocked
         if self.stalled(left) or self.now - self.best_at > STAND_PATIENCE_S:
-            if MIN_CLEARANCE <= clearance <= AS_NEAR_AS_IT_GETS_M:
+            # nearer than the safety distance and unable to back off (wedged between the
+            # object and a wall or clutter: course hospital 4214 under emc2018, 0.05 m from
+            # each) is next to it too: failing sent PICO on to the other rooms
+            if 0.0 < clearance <= AS_NEAR_AS_IT_GETS_M:
                 self.halt()
                 self.feedback_message = f"as near the object as it gets: {clearance:.2f} m"
                 return Status.SUCCESS

@@ -131,3 +131,15 @@ def test_stand_next_to_the_object_at_the_safety_distance() -> None:
     assert clearance == pytest.approx(0.18, abs=0.04)
     to_obj = math.atan2(-5.35 - y, 6.05 - x)
     assert abs((a - to_obj + math.pi) % (2 * math.pi) - math.pi) < 0.5  # facing it
+
+
+def test_wedged_nearer_than_the_safety_distance_is_next_to_the_object() -> None:
+    # course hospital 4214 under emc2018: the drive into the room ended 0.05 m from the
+    # object (not there in phase 1) and 0.06 m from a wall opposite; PICO could not move
+    # away to the safety distance, StandNextToObject failed (blocked) and the search went
+    # on to the other rooms (object_not_found). PICO that cannot move is next to it.
+    board = board_in(3, (6.05, -4.95, -math.pi / 2))
+    assert run(FindObject("Find"), board, 10, move=False)[-1].status == Status.SUCCESS
+    ticks = run(StandNextToObject("Next to it"), board, 100, move=False)
+    assert ticks[-1].status == Status.SUCCESS, ticks[-1]
+    assert "as near the object as it gets: 0.05 m" in ticks[-1].feedback
