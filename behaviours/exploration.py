@@ -329,9 +329,8 @@ class ExploreCorridor(_Reader):
     """Drive along the hallway's centre line toward one of its ends (``toward``), counting the
     doors in its walls, until ``stop_m`` before the wall there; with ``stop_when_seen``
     already where every stretch of both side walls, from where the drive began to the end,
-    and the end wall itself, has been seen as wall (points whose neighbours agree, so mixed
-    returns in a doorway do not count) or is a counted door (``pico_bt.mapping.wall_coverage``):
-    driving on would show nothing new.
+    and the end wall itself, has been seen as wall (points whose neighbours agree: no mixed
+    returns) or is a counted door (``pico_bt.mapping.wall_coverage``): nothing new lies ahead.
 
     A door counts once seen in ``min_sightings`` scans; at the end the doors not known yet
     (with those of ``/features`` in the hallway's walls), the hallway's corners and the
