@@ -12,6 +12,7 @@ from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 from py_trees.common import Access, Status
 from pydantic import Field
 
@@ -35,7 +36,7 @@ from pico_bt.control.velocity_filter import (
 )
 from pico_bt.core import keys
 from pico_bt.core.geometry import to_parent, wrap_angle
-from pico_bt.core.io import Command, FloatArray, OdometryData
+from pico_bt.core.io import ROBOT_RADIUS, Command, FloatArray, OdometryData
 from pico_bt.core.scan import ScanPoints, supported_mask
 from pico_bt.perception.furthest import furthest_points
 from pico_bt.perception.openings import free_ahead
@@ -67,6 +68,8 @@ class RecentPoints:
 
     def __init__(self) -> None:
         self._scans: list[tuple[float, FloatArray]] = []
+        # each kept scan's odometry pose and the scan itself (its beams: ``seen_free``)
+        self._views: list[tuple[tuple[float, float, float], ScanPoints]] = []
         self._stack: FloatArray | None = None  # the kept points as one array, oldest first
 
     def add(self, points: ScanPoints, odom: OdometryData) -> None:
@@ -77,7 +80,9 @@ class RecentPoints:
             return  # the same scan again (no new one this tick)
         xy = points.xy[supported_mask(points)][::RECENT_STRIDE]
         self._scans.append((stamp, to_parent((odom.x, odom.y, odom.a), xy)))
+        self._views.append(((odom.x, odom.y, odom.a), points))
         del self._scans[:-RECENT_SCANS]
+        del self._views[:-RECENT_SCANS]
         self._stack = None
 
     def _kept(self) -> FloatArray:
@@ -107,6 +112,42 @@ class RecentPoints:
         r = radius + WITHIN_SLACK
         near = kept[d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1] < r * r]
         return _to_robot(odom, near)
+
+    def seen_free(self, odom: OdometryData, query: FloatArray) -> npt.NDArray[np.bool_]:
+        """Which of ``query`` (robot frame at ``odom``, ``(N, 2)``) a kept scan saw free: a
+        beam of it passed the place by ``SEEN_FREE_MARGIN`` before it returned (or did not
+        return at all). A place outside every kept scan's cone is not known free."""
+        return self.seen(odom, query)[0]
+
+    def seen(
+        self, odom: OdometryData, query: FloatArray
+    ) -> tuple[npt.NDArray[np.bool_], npt.NDArray[np.bool_]]:
+        """``(free, covered)`` for ``query`` (robot frame at ``odom``): seen free by a kept
+        scan (``seen_free``), and within a kept scan's cone at all (free or not: what is
+        covered and not free was seen taken, or hidden behind something nearer)."""
+        free = np.zeros(len(query), dtype=bool)
+        covered = np.zeros(len(query), dtype=bool)
+        if len(query) == 0:
+            return free, covered
+        q = to_parent((odom.x, odom.y, odom.a), query)
+        for (x, y, a), scan in self._views:
+            if scan.n_beams == 0:
+                continue
+            d = q - (x, y)
+            dist = np.hypot(d[:, 0], d[:, 1])
+            bearing = (np.arctan2(d[:, 1], d[:, 0]) - a + math.pi) % (2.0 * math.pi) - math.pi
+            beam = np.rint((bearing - scan.angle_min) / scan.angle_increment).astype(np.int64)
+            inside = (beam >= 0) & (beam < scan.n_beams)
+            ranges = np.full(scan.n_beams, np.inf)  # no return: nothing before the range
+            ranges[scan.index] = scan.ranges
+            covered |= inside
+            free[inside] |= ranges[beam[inside]] >= dist[inside] + SEEN_FREE_MARGIN
+        return free, covered
+
+
+# m: a beam that returned at least this much beyond a place saw it free (range noise, the
+# beam's width at a grazing wall)
+SEEN_FREE_MARGIN = 0.05
 
 
 def _to_robot(odom: OdometryData, pts: FloatArray) -> FloatArray:
@@ -400,16 +441,46 @@ class DriveTowardFurthestPoint(RememberingMove):
         return Status.RUNNING
 
 
-class BackOff(RememberingMove):
-    """Back straight off by ``distance_m``, the way the robot came: out of a dead end, or
-    away from a corridor's mouth it could not pass, before trying again.
+# m: the band a step's way is checked in is this much narrower than the disc on either side
+# (a wall the robot passes at the safety distance is not in its way; range noise)
+WAY_INSET = 0.02
+WAY_SAMPLE = 0.04  # m, spacing of the places checked along and across a step's way
+# deg, the seen directions BackOff may step in when the way straight back is not known free:
+# the most backward first (the laser's edge, within the velocity filter's seen cone), down to
+# a step half sideways-forward (still away from what stopped the move ahead)
+SIDE_BEARINGS_DEG = (100.0, 90.0, 80.0, 70.0, 60.0)
 
-    The laser never sees behind the robot, so this reverses blind (``Command.blind_reverse``):
-    it is for going back over ground the robot has just come over, and it never moves toward
-    what the moves before it saw there (``/recent_points``, ``clear_of``). It keeps its
-    heading (no turn: odometry drifts most in turns) and fails with ``SETPOINT_BLOCKED``
-    when it stops moving. Backing out of a narrow opening (``passage``), it declares the
-    passage as the moves that went in did.
+
+def step_way(direction: FloatArray, length: float, radius: float = ROBOT_RADIUS) -> FloatArray:
+    """The places (robot frame, ``(N, 2)``) a disc of ``radius`` sweeps on a straight step of
+    ``length`` m along the unit ``direction``, beyond where it stands now, ``WAY_INSET``
+    narrower on each side, every ``WAY_SAMPLE`` m."""
+    half = radius - WAY_INSET
+    along = np.arange(0.0, length + half + 1e-9, WAY_SAMPLE)
+    across = np.linspace(-half, half, max(int(round(2.0 * half / WAY_SAMPLE)) + 1, 2))
+    t, n = (g.ravel() for g in np.meshgrid(along, across))
+    u = np.asarray(direction, dtype=float)
+    p = np.column_stack([t * u[0] - n * u[1], t * u[1] + n * u[0]])
+    s = np.clip(t, 0.0, length)  # nearest point of the centre's path
+    in_sweep = np.hypot(t - s, n) <= half
+    return p[in_sweep & (np.hypot(p[:, 0], p[:, 1]) > radius)]
+
+
+class BackOff(RememberingMove):
+    """Back off by ``distance_m``: out of a dead end, or away from a corridor's mouth it could
+    not pass, before trying again.
+
+    The laser never sees behind the robot: it reverses straight back blind
+    (``Command.blind_reverse``), holding its heading (odometry drifts most in turns), only
+    where a scan it remembers (``/recent_points``, ``RecentPoints.seen_free``) saw the whole
+    way free, and even then never toward what was seen there (``clear_of``). Where the way
+    back is not known free (not seen for the memory's 5 s, or something remembered in it: a
+    jamb, a block the robot turned its back on), it steps the same distance in the most
+    backward seen direction (``SIDE_BEARINGS_DEG``, left or right) whose way no kept scan saw
+    taken (its leading part lies in the laser's cone, which watches it; of its trailing flank,
+    beside the disc and outside the cone, only what was seen counts), heading held; where
+    none is, it fails at once (``SETPOINT_BLOCKED``). It fails so too when it stops moving. Backing out of a narrow opening (``passage``), it declares
+    the passage as the moves that went in did.
 
     Blackboard: ``/odometry`` (r), ``/points`` (r), ``/command_sent`` (r), ``/command`` (w),
     ``/failure`` (w), ``/passage`` (keys.Passage, w, with ``passage``),
@@ -431,14 +502,48 @@ class BackOff(RememberingMove):
     def initialise(self) -> None:
         super().initialise()
         self.start: OdometryData | None = self.odometry
+        # None: straight back; else the unit step direction in the start's frame
+        self.side: FloatArray | None = None
+        self.nowhere = False  # no way known free
+        if self.start is None:
+            return
+        memory = self.remember()
+        length = self.params.distance_m
+        if memory.seen_free(self.start, step_way(np.array([-1.0, 0.0]), length)).all():
+            return
+        for deg in SIDE_BEARINGS_DEG:
+            ways = []
+            for sign in (1.0, -1.0):
+                b = math.radians(sign * deg)
+                u = np.array([math.cos(b), math.sin(b)])
+                free, covered = memory.seen(self.start, step_way(u, length))
+                if (free | ~covered).all():
+                    ways.append(u)
+            if ways:
+                # both free: the side farther from the nearest thing seen
+                self.side = ways[0] if len(ways) == 1 else self._roomier(ways)
+                return
+        self.nowhere = True
+
+    def _roomier(self, ways: list[FloatArray]) -> FloatArray:
+        """Of two step directions, the one pointing farther from the nearest scan point."""
+        xy = self.points.xy
+        if len(xy) == 0:
+            return ways[0]
+        near = xy[int(np.argmin(np.hypot(xy[:, 0], xy[:, 1])))]
+        return ways[0] if float(ways[0] @ near) <= float(ways[1] @ near) else ways[1]
 
     def update(self) -> Status:
         memory = self.remember()
         odom = self.odometry
         if self.start is None or odom is None:
             return self.fail(keys.FailureReason.NO_SENSOR_DATA, "no odometry")
+        if self.nowhere:
+            return self.fail(keys.FailureReason.SETPOINT_BLOCKED, "no way back or aside known free")
         if self.params.passage:
             declare_passage(self.bb, self.now)
+        if self.side is not None:
+            return self._step_aside(memory, odom, self.side)
         remaining = reverse_remaining(self.start, odom, self.params.distance_m)
         if remaining <= POSITION_TOLERANCE:
             self.halt()
@@ -458,6 +563,28 @@ class BackOff(RememberingMove):
             )
         )
         self.feedback_message = f"backing off: {remaining:.2f} m to go"
+        return Status.RUNNING
+
+    def _step_aside(self, memory: RecentPoints, odom: OdometryData, u: FloatArray) -> Status:
+        """One tick of the step along ``u`` (the start's frame), heading held, in view."""
+        assert self.start is not None
+        moved = pose_delta(self.start, odom)
+        target = Setpoint(self.params.distance_m * u[0], self.params.distance_m * u[1], 0.0)
+        local = to_local(target, moved)
+        remaining = math.hypot(local.x, local.y)
+        side = "left" if u[1] > 0 else "right"
+        if remaining <= POSITION_TOLERANCE:
+            self.halt()
+            self.feedback_message = (
+                f"stepped {self.params.distance_m - remaining:.2f} m back to the {side}"
+                " (the way straight back not known free)"
+            )
+            return Status.SUCCESS
+        if self.stalled(remaining):
+            return self.fail(keys.FailureReason.SETPOINT_BLOCKED, "cannot step aside")
+        out = drive_to_setpoint(local, self.last_command, self.period())
+        self.command(clear_of_remembered(out.command, memory, odom))
+        self.feedback_message = f"stepping back to the {side}: {remaining:.2f} m to go"
         return Status.RUNNING
 
 

@@ -247,8 +247,22 @@ def test_drive_toward_furthest_point_goes_back_when_nothing_else_is_in_reach() -
 # --- BackOff ------------------------------------------------------------------------------------
 
 
+# a room 6 m square around the robots of the BackOff tests: every beam returns
+ROOM = segments([(-2.0, -2.0), (4.0, -2.0), (4.0, 4.0), (-2.0, 4.0), (-2.0, -2.0)])
+
+
+def looked_back(pose: tuple[float, float, float], walls=ROOM) -> Board:  # noqa: ANN001
+    """A board at ``pose`` whose ``/recent_points`` hold a scan taken facing the other way
+    (the way back seen, as after driving forward over it)."""
+    x, y, a = pose
+    board = Board(odom_pose=(x, y, a + math.pi), walls=walls)
+    tick_n(TurnBy("Look", TurnBy.Params(angle_deg=0.0)), board, 1)
+    board.odom_pose = pose
+    return board
+
+
 def test_back_off_reverses_straight_back_blind() -> None:
-    board = Board(odom_pose=(1.0, 1.0, 0.7))
+    board = looked_back((1.0, 1.0, 0.7))
     node = BackOff("Back", BackOff.Params(distance_m=0.3))
     ticks = tick_n(node, board, 100, move=True)
     assert ticks[-1].status == Status.SUCCESS
@@ -263,12 +277,12 @@ def test_back_off_reverses_straight_back_blind() -> None:
 
 
 def test_back_off_fails_when_it_cannot_move() -> None:
-    board = Board(time=0.0, odom_pose=(0.0, 0.0, 0.0))  # the odometry never changes
+    board = looked_back((0.0, 0.0, 0.0))  # the odometry never changes
     ticks = tick_n(BackOff("Back"), board, 100)
     assert ticks[-1].status == Status.FAILURE
     assert ticks[-1].feedback == "cannot back off"
     assert board.get(keys.FAILURE) == keys.FailureReason.SETPOINT_BLOCKED
-    assert STALL_TIME < ticks[-1].time <= STALL_TIME + 0.2
+    assert STALL_TIME < ticks[-1].time - ticks[0].time <= STALL_TIME + 0.2
 
 
 def test_back_off_without_odometry_fails() -> None:
@@ -317,21 +331,22 @@ def test_clear_of_removes_motion_toward_remembered_points() -> None:
 
 
 def test_back_off_never_reverses_into_what_was_seen_behind() -> None:
-    """The wall 0.4 m behind was seen while the robot faced it (any remembering move keeps
-    it in /recent_points); backing off toward it is refused, so the move stalls short of it."""
+    """The wall 0.45 m behind was seen while the robot faced it (any remembering move keeps
+    it in /recent_points): the way back is not free, so BackOff steps aside instead, in view,
+    and never nears the wall."""
     wall_behind = segments([(-0.45, -1.0), (-0.45, 1.0)])
-    board = Board(odom_pose=(0.0, 0.0, math.pi), walls=wall_behind)
-    tick_n(TurnBy("Look", TurnBy.Params(angle_deg=0.0)), board, 1)  # facing it: remembered
-    board.odom_pose = (0.0, 0.0, 0.0)  # turned round: the wall is now behind, unseen
+    board = looked_back((0.0, 0.0, 0.0), wall_behind)  # the wall is now behind, unseen
     ticks = tick_n(BackOff("Back", BackOff.Params(distance_m=0.4)), board, 100, move=True)
-    assert ticks[-1].status == Status.FAILURE and ticks[-1].feedback == "cannot back off"
+    assert ticks[-1].status == Status.SUCCESS and "stepped" in ticks[-1].feedback
     assert board.odom_pose is not None
-    assert board.odom_pose[0] > -0.45 + ROBOT_RADIUS  # never touched it
+    assert all(t.pose is not None and t.pose[0] > -0.45 + ROBOT_RADIUS for t in ticks)
+    assert abs(board.odom_pose[1]) > 0.3  # aside
+    assert not any(t.command.blind_reverse for t in ticks)
     assert isinstance(board.get(RECENT_POINTS_KEY), RecentPoints)
 
 
 def test_back_off_declares_the_passage_when_asked() -> None:
-    board = Board(time=2.0, odom_pose=(0.0, 0.0, 0.0))
+    board = looked_back((0.0, 0.0, 0.0))
     tick_n(BackOff("Back", BackOff.Params(passage=True)), board, 1)
     assert isinstance(board.get(keys.PASSAGE), keys.Passage)
     board2 = Board(time=2.0, odom_pose=(0.0, 0.0, 0.0))
