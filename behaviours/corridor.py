@@ -115,13 +115,21 @@ GIVE_WAY_WAIT_S = 5.0
 # m: ... clear meaning this much free along the centre line; then it follows on
 GIVE_WAY_CLEAR_M = 1.0
 GIVE_WAYS = 3  # times per corridor; a way closed after that is a dead end
+# m: off its centre line with one wall beyond ``free_m``, the robot is still in the corridor
+# while the two walls beside it lie as far apart as when both were within ``free_m`` (course
+# rasters' walls are jagged by up to 4 px, 0.1 m; the space between a wall and a cabinet
+# beside it is as wide only by chance). Generated escape room 47 under moving_object: a box
+# crossing its 1.47 m corridor pushed PICO 0.5 m off the centre line; the corridor read as
+# 1.6 m long, a dead end, and the exit was given up.
+SAME_CORRIDOR_M = 0.15
 
 
 class FollowCorridor(RememberingMove):
     """Follow the corridor centred and aligned with its walls until out of it.
 
     Out of the corridor means more than ``free_m`` free on both sides for ``out_ticks``
-    ticks, after having been inside it (walls within ``free_m`` on both sides, all along)
+    ticks, after having been inside it (walls within ``free_m`` on both sides, all along,
+    or off the centre line with the walls as far apart as then: ``SAME_CORRIDOR_M``)
     for at least ``min_length_m`` of driving; out after a shorter stretch, the way was a
     recess or the space between a wall and the clutter beside it: ``DEAD_END``, as when
     less than ``dead_end_m`` is free straight along the corridor for ``dead_end_s``.
@@ -167,6 +175,7 @@ class FollowCorridor(RememberingMove):
         self.travelled = 0.0  # m driven since the move began
         self.run_from: float | None = None  # travelled when walls closed in on both sides
         self.longest = 0.0  # m, the longest drive with walls on both sides all along
+        self.walled_width: float | None = None  # m, left + right free when last walled in
         self.prev: tuple[float, float] | None = None
         self.closed_since: float | None = None
         self.last_ahead: tuple[float, float] | None = None  # (ahead, travelled) last tick
@@ -218,7 +227,18 @@ class FollowCorridor(RememberingMove):
             return self._give_way(points, memory)
         left_free, right_free = side_clearance(points)
         free = self.params.free_m
-        if left_free < free and right_free < free:  # walls on both sides: in a corridor
+        walled = left_free < free and right_free < free  # walls on both sides: in a corridor
+        # or still in it off its centre line, one wall beyond free_m (a corridor wider than
+        # free_m, the robot pushed aside by a box crossing it): as wide as when walled in
+        wide = left_free + right_free
+        aside = (
+            self.run_from is not None
+            and self.walled_width is not None
+            and abs(wide - self.walled_width) <= SAME_CORRIDOR_M
+        )
+        if walled or aside:
+            if walled:
+                self.walled_width = wide
             if self.run_from is None:
                 self.run_from = self.travelled
             self.longest = max(self.longest, self.travelled - self.run_from)
