@@ -30,9 +30,10 @@ from pydantic import Field
 
 from pico_bt.control.detour import DetourParams, plan_detour
 from pico_bt.control.drive import DriveParams, Setpoint, drive_to_setpoint
+from pico_bt.control.velocity_filter import filter_command
 from pico_bt.core import keys
 from pico_bt.core.geometry import Pose2, to_child, to_parent, wrap_angle
-from pico_bt.core.io import ROBOT_RADIUS, FloatArray, OdometryData
+from pico_bt.core.io import ROBOT_RADIUS, Command, FloatArray, OdometryData
 from pico_bt.core.scan import ScanPoints
 from pico_bt.perception.exits import Exit, ExitParams, ScanDirection, detect_exits
 from pico_bt.perception.lines import segment_scan
@@ -46,7 +47,13 @@ from pico_bt.perception.openings import (
 )
 
 from .base import BehaviourParams, PicoBehaviour
-from .motion import RecentPoints, RememberingMove, clear_of_remembered, declare_passage
+from .motion import (
+    PASSABLE_SHARE,
+    RecentPoints,
+    RememberingMove,
+    clear_of_remembered,
+    declare_passage,
+)
 
 EXIT_KEY = "/exit"
 EXIT_MEMORY_KEY = "/exit_memory"
@@ -293,6 +300,7 @@ PASSAGE_ZONE = 1.0  # m: within this of the mouth point the robot is passing the
 MERGE_ZONE = 1.0
 MERGE_LOOKAHEAD = 0.5
 DETOUR_MIN = 0.3  # m: closer to the mouth point than this the way is driven straight
+AXIS_STEP_SPEED = 0.1  # m/s, the sideways step toward the axis the velocity filter is asked about
 
 
 # m: the exit's centre line is checked free this far either side of it, from the mouth
@@ -509,6 +517,19 @@ class DriveToExit(RememberingMove):
             return f"no corridor behind the gap ({left} / {right} wall points)"
         return None
 
+    def _held_off_axis(self, across: float, m: FloatArray, width: float) -> bool:
+        """Whether the velocity filter holds the robot off the exit's axis: within the exit's
+        span, a step toward the axis (``m`` its left, robot frame) would be refused (a side
+        wall that runs on into a corridor flush with it, nearer than the filter's 0.35 m:
+        course room 1430, a 0.51 m exit, the room's wall 0.23 m off its axis). FollowCorridor,
+        driving on, merges the rest."""
+        if abs(across) > width / 2:
+            return False
+        toward = -math.copysign(1.0, across) * m * AXIS_STEP_SPEED
+        step = Command(float(toward[0]), float(toward[1]), 0.0)
+        got = filter_command(step, self.points)
+        return math.hypot(got.vx, got.vy) < PASSABLE_SHARE * AXIS_STEP_SPEED
+
     def update(self) -> Status:
         odom = self.odometry
         current: ExitEstimate | None = self._read(EXIT_KEY)
@@ -546,6 +567,12 @@ class DriveToExit(RememberingMove):
             detour = plan_detour(
                 detour_obstacles(memory, odom, target), np.array([target.x, target.y])
             )
+            if detour is not None and detour.length <= self.params.reach_m:
+                # the grid's nearest open cell to a goal it has closed is where the robot
+                # stands (a mouth point nearer a flush side wall than the grid's hard
+                # clearance: course room 1430): that way goes nowhere, the straight one is
+                # driven (the velocity filter keeps the disc off what stands in it)
+                detour = None
         if detour is not None:
             wp = detour.waypoint
             target = Setpoint(float(wp[0]), float(wp[1]), math.atan2(float(wp[1]), float(wp[0])))
@@ -562,8 +589,11 @@ class DriveToExit(RememberingMove):
         # here, toward a side wall closer than the filter's 0.35 m, would be refused
         arrived = (
             abs(along) <= self.params.reach_m
-            and abs(across) <= self.params.lateral_m
             and abs(yaw) <= self.params.reach_yaw_rad
+            and (
+                abs(across) <= self.params.lateral_m
+                or self._held_off_axis(across, m, current.width)
+            )
         )
         if arrived or (out.reached and detour is None and not merging):
             why = self._no_exit_here(local, n, current)
