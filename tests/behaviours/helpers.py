@@ -59,6 +59,13 @@ def laser_from_ranges(ranges: FloatArray, timestamp: float = 0.0) -> LaserData:
     )
 
 
+def covered_ahead(laser: LaserData) -> LaserData:
+    """``laser`` with a hand in front of it: no return within 0.8 rad of ahead."""
+    r = laser.ranges.copy()
+    r[np.abs(BEAM_ANGLES) < 0.8] = 0.0
+    return laser_from_ranges(r, laser.timestamp)
+
+
 def laser_at(pose: Pose, walls: FloatArray, timestamp: float = 0.0) -> LaserData:
     """The scan seen from ``pose`` (world frame) among ``walls`` ``(N, 4)``."""
     x, y, yaw = pose

@@ -262,6 +262,21 @@ def test_follow_declares_the_passage_every_tick() -> None:
     assert 5.0 < passage.until_s <= 5.0 + PASSAGE_HOLD
 
 
+def drive_centred_then_beside(
+    node: FollowCorridor, board: Board, beside: np.ndarray
+) -> list[Status]:
+    """1 m along a 1.47 m corridor on its centre line, then 1.5 m with ``beside``'s walls
+    (pushed aside, or another space), all RUNNING; the statuses of 3 ticks out in the open."""
+    x = 0.0
+    for walls, ticks in [(corridor(0.735, -0.735), 10), (beside, 15)]:
+        for _ in range(ticks + 1):
+            board.odom_pose = (x, 0.0, 0.0)
+            assert tick_with(node, board, walls) == Status.RUNNING
+            x += 0.1
+        x -= 0.1
+    return [tick_with(node, board, corridor(3.0, -3.0)) for _ in range(3)]
+
+
 def test_follow_pushed_off_the_centre_of_a_wide_corridor_stays_in_it() -> None:
     """A corridor 1.47 m wide (generated escape room 47 under moving_object): 1 m driven
     centred, then a box crossing it pushes the robot 0.5 m aside, one wall now beyond free_m,
@@ -270,15 +285,7 @@ def test_follow_pushed_off_the_centre_of_a_wide_corridor_stays_in_it() -> None:
     end, and the exit was given up)."""
     board = Board(odom_pose=(0.0, 0.0, 0.0))
     node = FollowCorridor("Follow", FollowCorridor.Params(out_ticks=3, min_length_m=2.0))
-    centred, aside, outside = corridor(0.735, -0.735), corridor(1.235, -0.235), corridor(3.0, -3.0)
-    x = 0.0
-    for walls, ticks in [(centred, 10), (aside, 15)]:
-        for _ in range(ticks + 1):
-            board.odom_pose = (x, 0.0, 0.0)
-            assert tick_with(node, board, walls) == Status.RUNNING
-            x += 0.1
-        x -= 0.1
-    statuses = [tick_with(node, board, outside) for _ in range(3)]
+    statuses = drive_centred_then_beside(node, board, corridor(1.235, -0.235))
     assert statuses == [Status.RUNNING, Status.RUNNING, Status.SUCCESS], node.feedback_message
     assert node.feedback_message.startswith("out of the corridor")
 
@@ -288,14 +295,6 @@ def test_follow_a_wider_space_beside_a_wall_after_a_corridor_is_no_corridor() ->
     lie as far apart as when walled in: 0.3 m wider is another space."""
     board = Board(odom_pose=(0.0, 0.0, 0.0))
     node = FollowCorridor("Follow", FollowCorridor.Params(out_ticks=3, min_length_m=2.0))
-    centred, wider, outside = corridor(0.735, -0.735), corridor(1.535, -0.235), corridor(3.0, -3.0)
-    x = 0.0
-    for walls, ticks in [(centred, 10), (wider, 15)]:
-        for _ in range(ticks + 1):
-            board.odom_pose = (x, 0.0, 0.0)
-            assert tick_with(node, board, walls) == Status.RUNNING
-            x += 0.1
-        x -= 0.1
-    statuses = [tick_with(node, board, outside) for _ in range(3)]
+    statuses = drive_centred_then_beside(node, board, corridor(1.535, -0.235))
     assert statuses == [Status.RUNNING, Status.RUNNING, Status.FAILURE]
     assert node.feedback_message == "the corridor ended after 1.0 m: not the way out"

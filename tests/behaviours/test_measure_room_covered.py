@@ -6,14 +6,13 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 from py_trees.common import Status
 
 from pico_bt.behaviours.exploration import COVERED_WAIT_S, MeasureRoom
 from pico_bt.core import keys
 from pico_bt.core.scan import scan_to_points
 from pico_bt.perception.moving_view import covered_run, view_covered
-from tests.behaviours.helpers import BEAM_ANGLES, laser_at, laser_from_ranges
+from tests.behaviours.helpers import covered_ahead, laser_at, laser_from_ranges
 from tests.behaviours.hospital_helpers import run
 from tests.behaviours.test_hospital_exploration import WALLS, board_at, entered_b
 
@@ -23,9 +22,7 @@ POSE = (5.5, -1.1, -math.pi / 2)  # just inside B, looking in
 def scan(board, covered: bool) -> None:  # type: ignore[no-untyped-def]
     laser = laser_at(POSE, WALLS, board.time)
     if covered:  # a hand in front of the laser: no return within 0.8 rad of ahead
-        r = laser.ranges.copy()
-        r[np.abs(BEAM_ANGLES) < 0.8] = 0.0
-        laser = laser_from_ranges(r, board.time)
+        laser = covered_ahead(laser)
     board.set(keys.LASER, laser)
     board.set_points(scan_to_points(laser))
 

@@ -7,14 +7,13 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numpy as np
 from py_trees.common import Status
 
 from pico_bt.behaviours.room_view import MAX_STAND, GatherFeatures, TurnToView
 from pico_bt.core import keys
 from pico_bt.core.scan import scan_to_points
 from pico_bt.perception.moving_view import COVERED_WAIT_S, CoveredWait
-from tests.behaviours.helpers import BEAM_ANGLES, laser_at, laser_from_ranges
+from tests.behaviours.helpers import covered_ahead, laser_at
 from tests.behaviours.hospital_helpers import LocalisedBoard, run
 from tests.behaviours.test_room_view import INSIDE_FACING_IN, board_in_b
 
@@ -33,9 +32,7 @@ class CoveredBoard(LocalisedBoard):
         assert self.odom_pose is not None and walls is not None
         laser = laser_at(self.odom_pose, walls, self.time)
         if self.covered:
-            r = laser.ranges.copy()
-            r[np.abs(BEAM_ANGLES) < 0.8] = 0.0
-            laser = laser_from_ranges(r, self.time)
+            laser = covered_ahead(laser)
         self.set(keys.LASER, laser)
         self.set_points(scan_to_points(laser))
 
