@@ -43,12 +43,8 @@ def moved_run(before: LaserData, after: LaserData, params: MovingViewParams) -> 
         return 0
     valid = (a > before.range_min) & (a < before.range_max)
     valid &= (b > after.range_min) & (b < after.range_max)
-    changed = (np.abs(a - b) > params.changed_m)[valid].astype(np.int8)
-    if not changed.any():
-        return 0
-    # run lengths of the ones: where each run starts and ends in the padded sequence
-    edges = np.flatnonzero(np.diff(np.concatenate(([0], changed, [0]))))
-    return int((edges[1::2] - edges[0::2]).max())
+    starts, ends = _runs(np.abs(a - b)[valid] > params.changed_m)
+    return int((ends - starts).max(initial=0))
 
 
 def view_moving(before: LaserData, after: LaserData, params: MovingViewParams) -> bool:
@@ -61,14 +57,22 @@ def view_moving(before: LaserData, after: LaserData, params: MovingViewParams) -
 COVERED_BEAMS = 50
 
 
+def _runs(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Where each run of True in ``mask`` starts and ends (exclusive), in order."""
+    edges = np.flatnonzero(np.diff(np.concatenate(([0], mask.astype(np.int8), [0]))))
+    return edges[0::2], edges[1::2]
+
+
+def _lost_runs(scan: LaserData) -> tuple[np.ndarray, np.ndarray]:
+    """The runs of adjacent beams of ``scan`` without a valid return."""
+    r = np.asarray(scan.ranges, dtype=float)
+    return _runs(~((r > scan.range_min) & (r < scan.range_max)))
+
+
 def covered_run(scan: LaserData) -> int:
     """The longest run of adjacent beams of ``scan`` without a valid return."""
-    r = np.asarray(scan.ranges, dtype=float)
-    lost = (~((r > scan.range_min) & (r < scan.range_max))).astype(np.int8)
-    if not lost.any():
-        return 0
-    edges = np.flatnonzero(np.diff(np.concatenate(([0], lost, [0]))))
-    return int((edges[1::2] - edges[0::2]).max())
+    starts, ends = _lost_runs(scan)
+    return int((ends - starts).max(initial=0))
 
 
 # s: a move that needs the view waits at most this long while it is covered (a hand or a
@@ -201,13 +205,9 @@ def beside_covered(bearings: np.ndarray, scan: LaserData, beams: int = COVERED_B
     """Which ``bearings`` (rad, the robot's frame) lie in or within ``COVERED_EDGE_BEAMS`` of a
     covered sector of ``scan`` (``beams`` or more adjacent beams without a return)."""
     b = np.asarray(bearings, dtype=float).reshape(-1)
-    r = np.asarray(scan.ranges, dtype=float)
-    lost = (~((r > scan.range_min) & (r < scan.range_max))).astype(np.int8)
     out = np.zeros(len(b), dtype=bool)
-    if not lost.any():
-        return out
-    edges = np.flatnonzero(np.diff(np.concatenate(([0], lost, [0]))))
-    for start, end in zip(edges[0::2].tolist(), edges[1::2].tolist(), strict=True):
+    starts, ends = _lost_runs(scan)
+    for start, end in zip(starts.tolist(), ends.tolist(), strict=True):
         if end - start < beams:
             continue
         lo = scan.angle_min + (start - COVERED_EDGE_BEAMS) * scan.angle_increment
