@@ -127,12 +127,18 @@ def object_sightings(
 def stray_returns(d: FloatArray, stray: float = STRAY_GAP_M) -> np.ndarray:
     """Which of ``d`` (ranges of points in beam order) are stray returns: one beam nearer than
     both its neighbours by more than ``stray`` (a real surface that near spans many beams)."""
-    d = np.asarray(d, dtype=float)
-    if len(d) < 3:
-        return np.zeros(len(d), dtype=bool)
-    out = np.zeros(len(d), dtype=bool)
-    out[1:-1] = (d[1:-1] < d[:-2] - stray) & (d[1:-1] < d[2:] - stray)
+    out = _nearer_than_neighbours(d, stray)
+    out[[0, -1] if len(out) else []] = False  # an end has one neighbour: not known alone
     return out
+
+
+def _nearer_than_neighbours(d: FloatArray, by: float) -> np.ndarray:
+    """Which of ``d`` (beam order) are nearer than each of their neighbours by more than
+    ``by`` (an end is compared with its one neighbour)."""
+    d = np.asarray(d, dtype=float)
+    prev = np.concatenate([[np.inf], d[:-1]])
+    nxt = np.concatenate([d[1:], [np.inf]])
+    return np.asarray((d < prev - by) & (d < nxt - by))
 
 
 def nearest_index(d: FloatArray, stray: float = STRAY_M) -> int:
@@ -141,9 +147,7 @@ def nearest_index(d: FloatArray, stray: float = STRAY_M) -> int:
     d = np.asarray(d, dtype=float)
     if len(d) < 2:
         return 0
-    prev = np.concatenate([[np.inf], d[:-1]])
-    nxt = np.concatenate([d[1:], [np.inf]])
-    alone = (d < prev - stray) & (d < nxt - stray)
+    alone = _nearer_than_neighbours(d, stray)
     if alone.all():
         return int(np.argmin(d))
     return int(np.argmin(np.where(alone, np.inf, d)))
