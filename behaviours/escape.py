@@ -5,7 +5,8 @@ hold on the course's own maps (issue 9): hand-drawn rooms with cabinets, blocks 
   has not been given up? The deep ones first (the beams through them reach far beyond the
   jambs, ``pico_bt.perception.openings``), then those seen too obliquely to tell; a gap that
   shows less depth than a corridor would from here (a recess beside a cabinet) is passed
-  over. The chosen one goes to ``/exit`` in the odometry frame.
+  over, and so is a given-up one seen again where the odometry's drift has moved it since
+  (``ExitMemory.seen_again``). The chosen one goes to ``/exit`` in the odometry frame.
 * ``IsExitKnown``: is there an exit estimate on ``/exit`` that has not been given up?
 * ``DriveToExit``: drive to a point ``offset_m`` before the exit's centre, facing out,
   re-detecting the exit on the way and going around what stands in the straight way
@@ -103,15 +104,37 @@ def sighting_weight(centre: FloatArray) -> float:
     return 1.0 / max(float(np.hypot(*centre)), SIGHTING_RANGE_FLOOR) ** 2
 
 
+# m/s: how fast a given-up exit may seem to move in the odometry frame while it is out of
+# view: the odometry's heading errs with every turn (the realistic profile: rotation gain
+# errors up to 3 %, the search turning ~0.4 rad/s on average) and drifts 0.01 rad/m driven,
+# which shifts a gap 1-4 m away by a few cm per second (course seed 1742: a refused gap
+# re-seen 0.5-1 m off after each 40 s round of the room, and driven to again and again).
+GIVEN_UP_DRIFT = 0.03
+# m: ... up to this far off: more is another gap, or the odometry lost beyond telling.
+GIVEN_UP_REACH = 1.5
+
+
 @dataclass(frozen=True)
 class ExitRecord:
     """What befell one exit candidate: its centre (odometry frame, m), how often a move to
-    or through it failed, whether it was given up, and the last failure's reason."""
+    or through it failed, whether it was given up, and the last failure's reason; its
+    ``width`` (m; 0: not known) and when it was last placed (``seen_at``, s)."""
 
     centre: tuple[float, float]
     failures: int
     given_up: bool
     reason: keys.FailureReason
+    width: float = 0.0
+    seen_at: float = 0.0
+
+    def reach(self, now: float) -> float:
+        """How far (m) from ``centre`` a sighting of this exit may lie at time ``now``: the
+        odometry's drift since it was placed (``GIVEN_UP_DRIFT``); ``SAME_EXIT_M`` when its
+        width is not known."""
+        if self.width <= 0.0:
+            return SAME_EXIT_M
+        grown = SAME_EXIT_M + GIVEN_UP_DRIFT * max(now - self.seen_at, 0.0)
+        return min(grown, GIVEN_UP_REACH)
 
 
 @dataclass(frozen=True)
@@ -131,13 +154,46 @@ class ExitMemory:
         return rec is not None and rec.given_up
 
     def with_failure(
-        self, centre: FloatArray, reason: keys.FailureReason, give_up: bool
+        self,
+        centre: FloatArray,
+        reason: keys.FailureReason,
+        give_up: bool,
+        width: float = 0.0,
+        now: float = 0.0,
     ) -> tuple[ExitMemory, ExitRecord]:
         old = self.find(centre)
         failures = (old.failures if old is not None else 0) + 1
-        rec = ExitRecord((float(centre[0]), float(centre[1])), failures, give_up, reason)
+        c = (float(centre[0]), float(centre[1]))
+        rec = ExitRecord(c, failures, give_up, reason, width, now)
         rest = tuple(r for r in self.records if r is not old)
         return ExitMemory((*rest, rec)), rec
+
+    def seen_again(self, seen: list[ExitEstimate], now: float) -> tuple[ExitMemory, list[bool]]:
+        """Which of one scan's sightings (odometry frame) are given-up exits seen again, and
+        the memory with each such record moved onto its sighting (placed anew at ``now``),
+        so it follows the odometry's drift while in view. A given-up record claims at most
+        one sighting: the nearest as wide (``SAME_WIDTH_M``) within its ``reach``, so a
+        refused gap in view never hides another gap beside it; others are matched as
+        ``given_up`` matches them (``SAME_EXIT_M``)."""
+        claimed = [False] * len(seen)
+        records = list(self.records)
+        for i, rec in enumerate(records):
+            if not rec.given_up:
+                continue
+            reach = rec.reach(now)
+            best, best_d = -1, math.inf
+            for j, est in enumerate(seen):
+                d = math.dist(rec.centre, (float(est.centre[0]), float(est.centre[1])))
+                wide_alike = rec.width <= 0.0 or abs(est.width - rec.width) <= SAME_WIDTH_M
+                if not claimed[j] and wide_alike and d <= reach and d < best_d:
+                    best, best_d = j, d
+            if best < 0:
+                continue
+            claimed[best] = True
+            if rec.width > 0.0:
+                c = seen[best].centre
+                records[i] = replace(rec, centre=(float(c[0]), float(c[1])), seen_at=now)
+        return ExitMemory(tuple(records)), claimed
 
 
 def odom_pose(odom: OdometryData) -> Pose2:
@@ -211,7 +267,8 @@ class IsExitVisible(PicoBehaviour):
     holds the best one: the nearest deep one, else the nearest that cannot be told yet.
 
     Blackboard: ``/points`` (ScanPoints, r), ``/odometry`` (OdometryData, r),
-    ``/exit_memory`` (ExitMemory, r), ``/exit`` (ExitEstimate, odometry frame, w).
+    ``/exit_memory`` (ExitMemory, r/w: a given-up exit seen again is moved onto the
+    sighting, ``ExitMemory.seen_again``), ``/exit`` (ExitEstimate, odometry frame, w).
     """
 
     KIND = "condition"
@@ -221,7 +278,7 @@ class IsExitVisible(PicoBehaviour):
         super().__init__(name, params)
         self.bb.register_key(keys.POINTS, access=Access.READ)
         self.bb.register_key(keys.ODOMETRY, access=Access.READ)
-        self.bb.register_key(EXIT_MEMORY_KEY, access=Access.READ)
+        self.bb.register_key(EXIT_MEMORY_KEY, access=Access.WRITE)
         self.bb.register_key(EXIT_KEY, access=Access.WRITE)
 
     def update(self) -> Status:
@@ -232,10 +289,13 @@ class IsExitVisible(PicoBehaviour):
             return Status.FAILURE
         memory: ExitMemory = self._read(EXIT_MEMORY_KEY) or ExitMemory()
         seen = sightings(points, _exit_params(self.params), _depth_params(self.params))
+        ests = [exit_in_odom(s.exit, odom, self.now) for s in seen]
+        tracked, again = memory.seen_again(ests, self.now)
+        if tracked != memory:
+            self.bb.set(EXIT_MEMORY_KEY, tracked)
         kept, passed = [], []
-        for s in seen:
-            est = exit_in_odom(s.exit, odom, self.now)
-            if memory.given_up(est.centre):
+        for s, est, given_up in zip(seen, ests, again, strict=True):
+            if given_up:
                 passed.append("given up")
             elif s.verdict is DepthVerdict.SHALLOW:
                 passed.append("a recess")
@@ -663,7 +723,7 @@ class GiveUpExit(PicoBehaviour):
             deep and reason in self.params.counted_if_deep
         )
         give_up = at_once or failures >= self.params.max_failures
-        memory, rec = memory.with_failure(ex.centre, reason, give_up)
+        memory, rec = memory.with_failure(ex.centre, reason, give_up, ex.width, self.now)
         self.bb.set(EXIT_MEMORY_KEY, memory)
         if give_up:
             self.bb.set(EXIT_KEY, None)
