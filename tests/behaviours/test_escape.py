@@ -18,12 +18,12 @@ from pico_bt.behaviours.escape import (
     DriveToExit,
     ExitEstimate,
     ExitMemory,
-    ExitRecord,
     GiveUpExit,
     IsExitKnown,
     IsExitVisible,
     mouth_offset,
 )
+from pico_bt.behaviours.exit_memory import ExitRecord
 from pico_bt.core import keys
 from pico_bt.core.geometry import wrap_angle
 from pico_bt.core.io import ROBOT_RADIUS, Command

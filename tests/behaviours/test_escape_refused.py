@@ -7,15 +7,8 @@ from __future__ import annotations
 import numpy as np
 from py_trees.common import Status
 
-from pico_bt.behaviours.escape import (
-    EXIT_KEY,
-    EXIT_MEMORY_KEY,
-    GIVEN_UP_DRIFT,
-    SAME_EXIT_M,
-    ExitMemory,
-    GiveUpExit,
-    IsExitVisible,
-)
+from pico_bt.behaviours.escape import EXIT_KEY, EXIT_MEMORY_KEY, GiveUpExit, IsExitVisible
+from pico_bt.behaviours.exit_memory import GIVEN_UP_DRIFT, SAME_EXIT_M, ExitMemory
 from pico_bt.core import keys
 from tests.behaviours.helpers import Board, segments, tick_n
 from tests.behaviours.test_escape import (
