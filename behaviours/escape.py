@@ -26,6 +26,7 @@ from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 from py_trees.common import Access, Status
 from pydantic import Field
 
@@ -35,7 +36,7 @@ from pico_bt.control.velocity_filter import filter_command
 from pico_bt.core import keys
 from pico_bt.core.geometry import Pose2, to_child, to_parent, wrap_angle
 from pico_bt.core.io import ROBOT_RADIUS, Command, FloatArray, OdometryData
-from pico_bt.core.scan import ScanPoints
+from pico_bt.core.scan import ScanPoints, supported_mask
 from pico_bt.perception.exits import Exit, ExitParams, ScanDirection, detect_exits
 from pico_bt.perception.lines import segment_scan
 from pico_bt.perception.openings import (
@@ -247,6 +248,54 @@ CORRIDOR_POINTS = 5
 # far side of a small block standing at a jamb (the course's are up to 0.16 m, seen
 # diagonally 0.23 m), which otherwise passes for the start of a corridor wall.
 CORRIDOR_FROM = 0.3
+# A corridor's wall seen from its mouth at a grazing angle is sampled sparser than a point's
+# support distance (``pico_bt.core.scan.supported_mask``): its points also count when this
+# many consecutive beams in a row all fall on that side's wall band (a stray pixel or a
+# block's corner is one or two beams). Course seed 1764: a 0.58 m exit flush with a side
+# wall, its far wall's beams 0.1-0.2 m apart, one of eleven supported.
+GRAZING_RUN = 3
+
+
+def corridor_walls(
+    points: ScanPoints,
+    origin: FloatArray,
+    direction: FloatArray,
+    half_width: float,
+    depth: float,
+    slack: float,
+    start: float,
+) -> tuple[int, int]:
+    """(left, right): ``walls_beside``'s wall points behind a gap (the same band, robot
+    frame), each side also counting its points in a row of ``GRAZING_RUN`` or more
+    consecutive beams within the band, supported or not."""
+    left, right = walls_beside(points, origin, direction, half_width, depth, slack, start)
+    if len(points) < GRAZING_RUN:
+        return left, right
+    xy = points.xy - np.asarray(origin, dtype=float)
+    u = np.asarray(direction, dtype=float)
+    u = u / float(np.hypot(*u))
+    along = xy @ u
+    across = xy @ np.array([-u[1], u[0]])
+    band = (along > start) & (along < depth) & (np.abs(np.abs(across) - half_width) < slack)
+    supported = supported_mask(points)
+    counts = []
+    for side in (across > 0, across < 0):
+        on = band & side
+        runs = _in_runs(on, points.index, GRAZING_RUN)
+        counts.append(int(np.count_nonzero(on & (runs | supported))))
+    return max(left, counts[0]), max(right, counts[1])
+
+
+def _in_runs(
+    mask: npt.NDArray[np.bool_], index: npt.NDArray[np.int64], run: int
+) -> npt.NDArray[np.bool_]:
+    """Which of ``mask``'s points lie in a row of ``run`` or more set points of consecutive
+    beams (``index``, the beam numbers in order)."""
+    follows = np.zeros(len(mask), dtype=bool)  # set, and the beam before it is set too
+    follows[1:] = mask[1:] & mask[:-1] & (np.diff(index) == 1)
+    run_id = np.cumsum(mask & ~follows) * mask
+    lengths = np.bincount(run_id)
+    return mask & (lengths[run_id] >= run)
 
 
 # The mouth point slides along the exit's axis toward the mouth, in MOUTH_STEP steps down to
@@ -354,7 +403,7 @@ class DriveToExit(RememberingMove):
     checked: seen face on and shallow ``SHALLOW_SIGHTINGS`` times (and more often than not,
     face on), or once in front of it
     with less than ``deep_m`` free along its centre line beyond it (``free_along``) or no
-    corridor walls behind it (``walls_beside``), it is not an exit (``NOT_AN_EXIT``; with
+    corridor walls behind it (``corridor_walls``), it is not an exit (``NOT_AN_EXIT``; with
     no scan at all nothing is checked). When what is in the scan stands in the straight way
     to the mouth point, the move goes around it (``plan_detour``); it never moves toward what
     it saw a moment ago beside or behind itself (``clear_of``). Stuck: ``SETPOINT_BLOCKED``.
@@ -440,7 +489,7 @@ class DriveToExit(RememberingMove):
         if beyond < self.params.deep_m:
             return f"{beyond:.2f} m free beyond the gap"
         gap = local + n * self.offset
-        left, right = walls_beside(
+        left, right = corridor_walls(
             points, gap, n, current.width / 2, CORRIDOR_PROBE, CORRIDOR_SLACK, CORRIDOR_FROM
         )
         if min(left, right) < CORRIDOR_POINTS:
