@@ -24,19 +24,18 @@ from pydantic import Field
 
 from pico_bt.control.drive import POSITION_TOLERANCE, Setpoint, drive_to_setpoint
 from pico_bt.core import keys
-from pico_bt.core.io import MAX_ROTATION, ROBOT_RADIUS, Command, OdometryData
+from pico_bt.core.io import MAX_ROTATION, ROBOT_RADIUS, Command
 from pico_bt.core.scan import ScanPoints, supported_mask
 from pico_bt.perception.lines import LineSegment, fit_lines
 from pico_bt.perception.openings import free_along
 
 from .base import BehaviourParams
 from .motion import (
+    BackStep,
     RecentPoints,
     RememberingMove,
     declare_passage,
     passable_command,
-    reverse_command,
-    reverse_remaining,
 )
 
 
@@ -182,7 +181,7 @@ class FollowCorridor(RememberingMove):
         self.jumped_at = -math.inf  # s: when the way ahead last came nearer by a jump
         self.give_ways = 0
         self.giving_way: str | None = None  # "back", then "wait"
-        self.give_way_from: OdometryData | None = None
+        self.give_way_step: BackStep | None = None  # the step back, planned as it begins
         self.give_way_since = 0.0
 
     def _odometry_step(self) -> None:
@@ -271,7 +270,7 @@ class FollowCorridor(RememberingMove):
             if self.now - self.closed_since >= self.params.dead_end_s:
                 stepped_in = self.now - self.jumped_at <= STEPPED_IN_RECENT_S
                 if stepped_in and self.inside and self.give_ways < GIVE_WAYS:
-                    return self._start_giving_way(ahead)
+                    return self._start_giving_way(ahead, memory)
                 return self.fail(
                     keys.FailureReason.DEAD_END, f"the way ahead is closed {ahead:.2f} m on"
                 )
@@ -303,10 +302,15 @@ class FollowCorridor(RememberingMove):
                 self.jumped_at = self.now
         self.last_ahead = (ahead, self.travelled)
 
-    def _start_giving_way(self, ahead: float) -> Status:
+    def _start_giving_way(self, ahead: float, memory: RecentPoints) -> Status:
         self.give_ways += 1
         self.giving_way = "back"
-        self.give_way_from = self.odometry
+        odom = self.odometry
+        self.give_way_step = (
+            None
+            if odom is None
+            else BackStep.plan(memory, odom, GIVE_WAY_M, GIVE_WAY_SPEED, self.points)
+        )
         self.stall.reset(self.now)
         self.halt()
         self.feedback_message = (
@@ -315,26 +319,19 @@ class FollowCorridor(RememberingMove):
         return Status.RUNNING
 
     def _give_way(self, points: ScanPoints, memory: RecentPoints) -> Status:
-        """Back off ``GIVE_WAY_M`` the way the robot came (blind, clear of what it saw
-        there, as ``BackOff``), then stand until the way ahead is clear; then follow on."""
+        """Step ``GIVE_WAY_M`` away (``motion.BackStep``, as ``BackOff``: straight back blind
+        only where a remembered scan saw the way free, else aside in view; where neither is
+        known free, no step), then stand until the way ahead is clear; then follow on."""
         odom = self.odometry
-        if odom is None or self.give_way_from is None:
+        step = self.give_way_step
+        if odom is None or step is None:
             return self.fail(keys.FailureReason.NO_SENSOR_DATA, "no odometry")
         if self.giving_way == "back":
-            remaining = reverse_remaining(self.give_way_from, odom, GIVE_WAY_M)
+            remaining = step.remaining(odom) if step.way is not None else 0.0
             if remaining > POSITION_TOLERANCE and not self.stalled(remaining):
-                self.command(
-                    reverse_command(
-                        self.give_way_from,
-                        odom,
-                        remaining,
-                        GIVE_WAY_SPEED,
-                        self.last_command,
-                        self.period(),
-                        memory,
-                    )
-                )
-                self.feedback_message = f"giving way: backing off, {remaining:.2f} m to go"
+                self.command(step.command(odom, self.last_command, self.period(), memory))
+                how = "backing off" if step.straight_back else f"stepping back to the {step.side}"
+                self.feedback_message = f"giving way: {how}, {remaining:.2f} m to go"
                 return Status.RUNNING
             self.giving_way, self.give_way_since = "wait", self.now
         self.halt()

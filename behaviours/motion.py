@@ -466,21 +466,102 @@ def step_way(direction: FloatArray, length: float, radius: float = ROBOT_RADIUS)
     return p[in_sweep & (np.hypot(p[:, 0], p[:, 1]) > radius)]
 
 
-class BackOff(RememberingMove):
-    """Back off by ``distance_m``: out of a dead end, or away from a corridor's mouth it could
-    not pass, before trying again.
+class BackStep:
+    """One step of ``length`` m away from what lies ahead, from the pose ``start``: the one
+    reverse step ``BackOff`` and ``corridor.FollowCorridor``'s giving way both take.
 
     The laser never sees behind the robot: it reverses straight back blind
     (``Command.blind_reverse``), holding its heading (odometry drifts most in turns), only
-    where a scan it remembers (``/recent_points``, ``RecentPoints.seen_free``) saw the whole
-    way free, and even then never toward what was seen there (``clear_of``). Where the way
-    back is not known free (not seen for the memory's 5 s, or something remembered in it: a
-    jamb, a block the robot turned its back on), it steps the same distance in the most
-    backward seen direction (``SIDE_BEARINGS_DEG``, left or right) whose way no kept scan saw
-    taken (its leading part lies in the laser's cone, which watches it; of its trailing flank,
-    beside the disc and outside the cone, only what was seen counts), heading held; where
-    none is, it fails at once (``SETPOINT_BLOCKED``). It fails so too when it stops moving. Backing out of a narrow opening (``passage``), it declares
-    the passage as the moves that went in did.
+    where a scan it remembers (``RecentPoints.seen_free``) saw the whole way free, and even
+    then never toward what was seen there (``clear_of``). Where the way back is not known
+    free (not seen for the memory's 5 s, or something remembered in it: a jamb, a block the
+    robot turned its back on), it steps the same distance in the most backward seen
+    direction (``SIDE_BEARINGS_DEG``, left or right) whose way no kept scan saw taken (its
+    leading part lies in the laser's cone, which watches it; of its trailing flank, beside
+    the disc and outside the cone, only what was seen counts), heading held; where none is,
+    ``way`` is None: there is no step to take (``plan``)."""
+
+    def __init__(
+        self, start: OdometryData, length: float, speed: float, way: FloatArray | None
+    ) -> None:
+        self.start = start
+        self.length = length  # m
+        self.speed = speed  # m/s, reversing straight back
+        # the unit step direction in the start's frame: (-1, 0) straight back; None: nowhere
+        self.way = way
+
+    @staticmethod
+    def plan(
+        memory: RecentPoints, start: OdometryData, length: float, speed: float, points: ScanPoints
+    ) -> BackStep:
+        """The step from ``start``: straight back if seen free, else the side way (of two,
+        the one farther from the nearest point of ``points``), else none."""
+        back = np.array([-1.0, 0.0])
+        if memory.seen_free(start, step_way(back, length)).all():
+            return BackStep(start, length, speed, back)
+        for deg in SIDE_BEARINGS_DEG:
+            ways = []
+            for sign in (1.0, -1.0):
+                b = math.radians(sign * deg)
+                u = np.array([math.cos(b), math.sin(b)])
+                free, covered = memory.seen(start, step_way(u, length))
+                if (free | ~covered).all():
+                    ways.append(u)
+            if ways:
+                way = ways[0] if len(ways) == 1 else _roomier(ways, points)
+                return BackStep(start, length, speed, way)
+        return BackStep(start, length, speed, None)
+
+    @property
+    def straight_back(self) -> bool:
+        return self.way is not None and float(self.way[0]) == -1.0 and float(self.way[1]) == 0.0
+
+    @property
+    def side(self) -> str:
+        """The side stepped to: "left", "right" ("" straight back or nowhere)."""
+        if self.way is None or self.straight_back:
+            return ""
+        return "left" if self.way[1] > 0 else "right"
+
+    def remaining(self, odom: OdometryData) -> float:
+        """Metres left of the step at ``odom``."""
+        if self.straight_back:
+            return reverse_remaining(self.start, odom, self.length)
+        assert self.way is not None
+        local = to_local(self._target(), pose_delta(self.start, odom))
+        return math.hypot(local.x, local.y)
+
+    def _target(self) -> Setpoint:
+        assert self.way is not None
+        return Setpoint(self.length * float(self.way[0]), self.length * float(self.way[1]), 0.0)
+
+    def command(
+        self, odom: OdometryData, last: Command, dt: float, memory: RecentPoints
+    ) -> Command:
+        """One tick of the step at ``odom`` (``last``: the command sent the tick before)."""
+        remaining = self.remaining(odom)
+        if self.straight_back:
+            return reverse_command(self.start, odom, remaining, self.speed, last, dt, memory)
+        local = to_local(self._target(), pose_delta(self.start, odom))
+        out = drive_to_setpoint(local, last, dt)
+        return clear_of_remembered(out.command, memory, odom)
+
+
+def _roomier(ways: list[FloatArray], points: ScanPoints) -> FloatArray:
+    """Of two step directions, the one pointing farther from the nearest scan point."""
+    xy = points.xy
+    if len(xy) == 0:
+        return ways[0]
+    near = xy[int(np.argmin(np.hypot(xy[:, 0], xy[:, 1])))]
+    return ways[0] if float(ways[0] @ near) <= float(ways[1] @ near) else ways[1]
+
+
+class BackOff(RememberingMove):
+    """Back off by ``distance_m``: out of a dead end, or away from a corridor's mouth it could
+    not pass, before trying again: the ``BackStep`` (straight back blind only where a
+    remembered scan saw the way free, else a step aside in view). Where no way is known
+    free it fails at once (``SETPOINT_BLOCKED``); so too when it stops moving. Backing out
+    of a narrow opening (``passage``), it declares the passage as the moves that went in did.
 
     Blackboard: ``/odometry`` (r), ``/points`` (r), ``/command_sent`` (r), ``/command`` (w),
     ``/failure`` (w), ``/passage`` (keys.Passage, w, with ``passage``),
@@ -501,90 +582,47 @@ class BackOff(RememberingMove):
 
     def initialise(self) -> None:
         super().initialise()
-        self.start: OdometryData | None = self.odometry
-        # None: straight back; else the unit step direction in the start's frame
-        self.side: FloatArray | None = None
-        self.nowhere = False  # no way known free
-        if self.start is None:
+        start = self.odometry
+        self.step: BackStep | None = None
+        if start is None:
             return
         memory = self.remember()
-        length = self.params.distance_m
-        if memory.seen_free(self.start, step_way(np.array([-1.0, 0.0]), length)).all():
-            return
-        for deg in SIDE_BEARINGS_DEG:
-            ways = []
-            for sign in (1.0, -1.0):
-                b = math.radians(sign * deg)
-                u = np.array([math.cos(b), math.sin(b)])
-                free, covered = memory.seen(self.start, step_way(u, length))
-                if (free | ~covered).all():
-                    ways.append(u)
-            if ways:
-                # both free: the side farther from the nearest thing seen
-                self.side = ways[0] if len(ways) == 1 else self._roomier(ways)
-                return
-        self.nowhere = True
-
-    def _roomier(self, ways: list[FloatArray]) -> FloatArray:
-        """Of two step directions, the one pointing farther from the nearest scan point."""
-        xy = self.points.xy
-        if len(xy) == 0:
-            return ways[0]
-        near = xy[int(np.argmin(np.hypot(xy[:, 0], xy[:, 1])))]
-        return ways[0] if float(ways[0] @ near) <= float(ways[1] @ near) else ways[1]
+        self.step = BackStep.plan(
+            memory, start, self.params.distance_m, self.params.speed, self.points
+        )
 
     def update(self) -> Status:
         memory = self.remember()
         odom = self.odometry
-        if self.start is None or odom is None:
+        step = self.step
+        if step is None or odom is None:
             return self.fail(keys.FailureReason.NO_SENSOR_DATA, "no odometry")
-        if self.nowhere:
+        if step.way is None:
             return self.fail(keys.FailureReason.SETPOINT_BLOCKED, "no way back or aside known free")
         if self.params.passage:
             declare_passage(self.bb, self.now)
-        if self.side is not None:
-            return self._step_aside(memory, odom, self.side)
-        remaining = reverse_remaining(self.start, odom, self.params.distance_m)
-        if remaining <= POSITION_TOLERANCE:
-            self.halt()
-            self.feedback_message = f"backed off {self.params.distance_m - remaining:.2f} m"
-            return Status.SUCCESS
-        if self.stalled(remaining):
-            return self.fail(keys.FailureReason.SETPOINT_BLOCKED, "cannot back off")
-        self.command(
-            reverse_command(
-                self.start,
-                odom,
-                remaining,
-                self.params.speed,
-                self.last_command,
-                self.period(),
-                memory,
-            )
-        )
-        self.feedback_message = f"backing off: {remaining:.2f} m to go"
-        return Status.RUNNING
-
-    def _step_aside(self, memory: RecentPoints, odom: OdometryData, u: FloatArray) -> Status:
-        """One tick of the step along ``u`` (the start's frame), heading held, in view."""
-        assert self.start is not None
-        moved = pose_delta(self.start, odom)
-        target = Setpoint(self.params.distance_m * u[0], self.params.distance_m * u[1], 0.0)
-        local = to_local(target, moved)
-        remaining = math.hypot(local.x, local.y)
-        side = "left" if u[1] > 0 else "right"
+        remaining = step.remaining(odom)
+        done = self.params.distance_m - remaining
         if remaining <= POSITION_TOLERANCE:
             self.halt()
             self.feedback_message = (
-                f"stepped {self.params.distance_m - remaining:.2f} m back to the {side}"
+                f"backed off {done:.2f} m"
+                if step.straight_back
+                else f"stepped {done:.2f} m back to the {step.side}"
                 " (the way straight back not known free)"
             )
             return Status.SUCCESS
         if self.stalled(remaining):
-            return self.fail(keys.FailureReason.SETPOINT_BLOCKED, "cannot step aside")
-        out = drive_to_setpoint(local, self.last_command, self.period())
-        self.command(clear_of_remembered(out.command, memory, odom))
-        self.feedback_message = f"stepping back to the {side}: {remaining:.2f} m to go"
+            return self.fail(
+                keys.FailureReason.SETPOINT_BLOCKED,
+                "cannot back off" if step.straight_back else "cannot step aside",
+            )
+        self.command(step.command(odom, self.last_command, self.period(), memory))
+        self.feedback_message = (
+            f"backing off: {remaining:.2f} m to go"
+            if step.straight_back
+            else f"stepping back to the {step.side}: {remaining:.2f} m to go"
+        )
         return Status.RUNNING
 
 
