@@ -53,6 +53,7 @@ from .exit_memory import (
     SAME_WIDTH_M,
     ExitEstimate,
     ExitMemory,
+    nested_in,
     sighting_weight,
 )
 from .motion import (
@@ -172,6 +173,8 @@ class IsExitVisible(PicoBehaviour):
                 passed.append("a recess")
             else:
                 kept.append((s, est))
+        # a gap drawn across the front of a narrower one behind it is not the exit: that is
+        kept = [k for k in kept if not any(nested_in(k[1], o[1]) for o in kept if o is not k)]
         if not kept:
             self.feedback_message = "no exit in view" + (
                 f" (passed over: {', '.join(passed)})" if passed else ""
@@ -448,7 +451,13 @@ class DriveToExit(RememberingMove):
         if float(np.linalg.norm(to_child(pose, current.centre))) < self.params.redetect_beyond_m:
             return current
         depth = _depth_params(self.params)
-        for s in sightings(self.points, _exit_params(self.params), depth):
+        seen_now = sightings(self.points, _exit_params(self.params), depth)
+        for s in seen_now:
+            seen = exit_in_odom(s.exit, odom, self.now)
+            if s.verdict is not DepthVerdict.SHALLOW and nested_in(current, seen):
+                # the estimate was drawn across the front of the exit: that one from now on
+                return replace(seen, depth=s.depth, verdict=s.verdict)
+        for s in seen_now:
             seen = exit_in_odom(s.exit, odom, self.now)
             near = float(np.linalg.norm(seen.centre - current.centre)) <= self.params.match_m
             if near and abs(seen.width - current.width) <= SAME_WIDTH_M:

@@ -150,3 +150,30 @@ class ExitMemory:
                 c = seen[best].centre
                 records[i] = replace(rec, centre=(float(c[0]), float(c[1])), seen_at=now)
         return ExitMemory(tuple(records)), claimed
+
+
+# A narrower gap seen behind a gap's line and within its span is the exit the wider one was
+# drawn in front of: a cabinet's front face beside the exit, extrapolated across to the side
+# wall, makes a gap 0.4 m before the wall that holds the exit (course seed 1879, rotated: a
+# 1.55 m "gap" across a 0.67 m exit beside a cabinet, whose centre led 0.2 m off the exit's
+# axis into its jamb, three times each round). Behind by more than a sighting's error (a few
+# cm), less than a cabinet is deep (the course's are up to ~0.6 m); within the span with
+# ``NESTED_SLACK`` to spare; facing the same way within ``NESTED_TURN``.
+NESTED_BEHIND_MIN = 0.15  # m
+NESTED_BEHIND_MAX = 1.0  # m
+NESTED_SLACK = 0.1  # m
+NESTED_TURN = math.radians(30.0)
+
+
+def nested_in(outer: ExitEstimate, inner: ExitEstimate) -> bool:
+    """Whether ``inner`` (odometry frame, as ``outer``) is a narrower gap behind ``outer``'s
+    line and within its span: the exit ``outer`` was seen across the front of."""
+    if inner.width >= outer.width - SAME_WIDTH_M:
+        return False
+    if float(inner.normal @ outer.normal) < math.cos(NESTED_TURN):
+        return False
+    d = inner.centre - outer.centre
+    behind = float(d @ outer.normal)
+    lateral = abs(float(d[0] * -outer.normal[1] + d[1] * outer.normal[0]))
+    within = lateral + inner.width / 2 <= outer.width / 2 + NESTED_SLACK
+    return NESTED_BEHIND_MIN <= behind <= NESTED_BEHIND_MAX and within
