@@ -51,7 +51,7 @@ def _segment_distance_to_origin(
     ax: FloatArray, ay: FloatArray, ex: FloatArray, ey: FloatArray
 ) -> FloatArray:
     len2 = ex * ex + ey * ey
-    t = np.clip(-(ax * ex + ay * ey) / len2, 0.0, 1.0)
+    t = (-(ax * ex + ay * ey) / len2).clip(0.0, 1.0)
     return np.asarray(np.hypot(ax + t * ex, ay + t * ey))
 
 
@@ -72,7 +72,7 @@ def _nearest_segment_hits(
     """
     best = np.full(len(angles), np.inf)
     num = ax * ey - ay * ex  # (a - o) x e; s = num / (d x e)
-    seen = np.flatnonzero(num != 0.0)  # origin on a segment's line: only edge-on, ignore
+    seen = (num != 0.0).nonzero()[0]  # origin on a segment's line: only edge-on, ignore
     if len(seen) == 0:
         return best
     ax, ay, ex, ey, num = ax[seen], ay[seen], ex[seen], ey[seen], num[seen]
@@ -84,7 +84,7 @@ def _nearest_segment_hits(
     wrap = hi - lo > math.pi
     seg = np.arange(len(seen))
     if wrap.any():
-        w = np.flatnonzero(wrap)
+        w = wrap.nonzero()[0]
         straight = ~wrap
         seg = np.concatenate([seg[straight], w, w])
         lo, hi = (

@@ -175,7 +175,7 @@ def near_supported_points(points: ScanPoints, params: FilterParams = FilterParam
     xy = points.xy
     # the points within reach, then which of them are supported (``supported_at``: their
     # neighbours only, not the whole scan's mask), in beam order as ever
-    near = np.flatnonzero(np.hypot(xy[:, 0], xy[:, 1]) < reach)
+    near = (np.hypot(xy[:, 0], xy[:, 1]) < reach).nonzero()[0]
     return xy[near[supported_at(points, near, params.support)]]
 
 
@@ -256,14 +256,14 @@ def filter_command(
         if len(ahead):
             dist = np.hypot(ahead[:, 0], ahead[:, 1])
             if not blocked:
-                k = int(np.argmin(dist))
+                k = int(dist.argmin())
                 blocked = True
                 bearing = float(math.atan2(ahead[k, 1], ahead[k, 0]))
                 distance = float(dist[k])
             normals = np.vstack([normals, ahead / dist[:, None]])
         toward = normals @ v
         if len(toward) and float(toward.max()) > VIOLATION_EPS:
-            k = int(np.argmax(toward))
+            k = int(toward.argmax())
             v = v - toward[k] * normals[k]
         elif refused_rear(v):
             blocked_reverse = True

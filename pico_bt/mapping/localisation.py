@@ -193,13 +193,13 @@ def nearest_walls(index: WallIndex, q: FloatArray, reach: float = np.inf) -> Cor
     # the foot point's parameter on each candidate, clipped to the segment, and the squared
     # distance to it
     t_all = ((qx - ax) * dx + (qy - ay) * dy) / den
-    np.clip(t_all, 0.0, 1.0, out=t_all)
+    t_all.clip(0.0, 1.0, out=t_all)  # (the method: np.clip's wrappers cost more than it)
     ex = qx - (ax + t_all * dx)
     ey = qy - (ay + t_all * dy)
     d2_all = ex * ex + ey * ey
     if col is not None:
         d2_all[col >= len(index.sample_segment)] = np.inf  # fewer than K samples in reach
-    k = np.argmin(d2_all, axis=1)
+    k = d2_all.argmin(axis=1)
     t, d2 = t_all[rows, k], d2_all[rows, k]
     dist = np.sqrt(d2)
     hit = dist <= reach if np.isfinite(reach) else np.isfinite(dist)
@@ -306,8 +306,12 @@ def _correspond(
     q = transform_points(pose, pts)
     c = nearest_walls(index, q, reach)
     ok = c.segment >= 0
-    r = np.einsum("ij,ij->i", c.normal, q - c.closest)
-    return q, r, c.normal, ok
+    # n . (q - c): the two products, their sum and a zero added (what ``einsum("ij,ij->i")``
+    # computes, bit for bit, its sum starting from +0: a -0 comes out +0), without its parsing
+    n, cl = c.normal, c.closest
+    r = n[:, 0] * (q[:, 0] - cl[:, 0]) + n[:, 1] * (q[:, 1] - cl[:, 1])
+    r += 0.0
+    return q, r, n, ok
 
 
 def match_scan(
@@ -374,7 +378,7 @@ def match_scan(
         step = -np.linalg.solve(h, g)
         x = x + step
         x[2] = wrap_angle(float(x[2]))
-        if gate <= params.gate_end and np.max(np.abs(step)) < params.step_tolerance:
+        if gate <= params.gate_end and abs(step).max() < params.step_tolerance:
             break
 
     # Quality of the converged match, with correspondences at the final gate.
@@ -457,7 +461,8 @@ class LocaliserState:
 
     @property
     def std(self) -> FloatArray:
-        return np.sqrt(np.clip(np.diag(self.covariance), 0.0, None))
+        # (``np.maximum``: what ``np.clip`` with no upper bound computes, without its wrappers)
+        return np.sqrt(np.maximum(self.covariance.diagonal(), 0.0))
 
 
 def initial_state(

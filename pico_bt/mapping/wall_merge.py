@@ -81,7 +81,7 @@ def merge_walls(
             merged = False
             # ``_same_wall`` decides, in the walls' order; the walls it surely refuses (far
             # from parallel, or too far apart) are left out of the asking at once
-            for i in np.flatnonzero(_may_be_same_wall(out, seg, params)):
+            for i in _may_be_same_wall(out, seg, params).nonzero()[0]:
                 w = out[i]
                 if _same_wall(w, seg, params):
                     seg = _merge_two(w, seg)
@@ -123,7 +123,7 @@ def _segment_distances(w: FloatArray, seg: FloatArray) -> FloatArray:
         ex, ey = b[..., 0] - a[..., 0], b[..., 1] - a[..., 1]
         len2 = ex * ex + ey * ey
         t = ((px - a[..., 0]) * ex + (py - a[..., 1]) * ey) / np.where(len2 > 0, len2, 1.0)
-        t = np.clip(t, 0.0, 1.0)
+        t = t.clip(0.0, 1.0)
         return np.asarray(np.hypot(px - (a[..., 0] + t * ex), py - (a[..., 1] + t * ey)))
 
     a, b = w[:, 0:2], w[:, 2:4]

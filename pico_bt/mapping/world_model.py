@@ -416,7 +416,7 @@ def move_to(model: WorldModel, pose: Pose2D) -> WorldModel:
     """
     old, new = model.pose.xy, pose.xy
     model = model.model_copy(update={"pose": pose})
-    if np.allclose(old, new):
+    if _allclose(old, new):
         return model
     here = model.room(model.current_room)
     for door_id in here.doors:
@@ -428,6 +428,16 @@ def move_to(model: WorldModel, pose: Pose2D) -> WorldModel:
             model, beyond = _new_room_behind(model, d, here)
         return model.model_copy(update={"current_room": beyond})
     return model
+
+
+def _allclose(a: FloatArray, b: FloatArray) -> bool:
+    """``np.allclose(a, b)`` (rtol 1e-5, atol 1e-8) of two short vectors, element by element
+    in floats: numpy's formula (``|a - b| <= atol + rtol |b|`` where ``b`` is finite, or
+    ``a == b``) without the tens of microseconds of its wrappers, per tick."""
+    return all(
+        (abs(x - y) <= 1e-8 + 1e-5 * abs(y) and math.isfinite(y)) or x == y
+        for x, y in zip(a.tolist(), b.tolist(), strict=True)
+    )
 
 
 def _new_room_behind(model: WorldModel, door: Door, parent: Room) -> tuple[WorldModel, int]:

@@ -415,11 +415,11 @@ def _small_objects(pts: FloatArray, front: BoolArray, longest: float) -> BoolArr
     under ``_OBJECT_STEP``) no longer than ``longest`` with a point behind the line on both
     sides: small objects standing free in front of the gap."""
     out = np.zeros(len(pts), dtype=bool)
-    k = np.flatnonzero(front)
+    k = front.nonzero()[0]
     if len(k) == 0:
         return out
     cut = (np.diff(k) > 1) | (np.hypot(*np.diff(pts[k], axis=0).T) > _OBJECT_STEP)
-    runs = np.split(k, np.flatnonzero(cut) + 1)
+    runs = np.split(k, cut.nonzero()[0] + 1)
     for run in runs:
         lo, hi = int(run[0]), int(run[-1])
         if lo == 0 or hi == len(pts) - 1 or front[lo - 1] or front[hi + 1]:

@@ -185,7 +185,7 @@ def beam_runs(kept: IntArray, brk: BoolArray) -> BeamRuns:
     if len(kept) == 0:
         z = np.zeros(0, dtype=np.int64)
         return BeamRuns(kept, z, z)
-    cut = np.flatnonzero(brk)
+    cut = brk.nonzero()[0]
     starts = np.empty(len(cut) + 1, dtype=np.int64)
     starts[0] = 0
     np.add(cut, 1, out=starts[1:])
@@ -205,7 +205,7 @@ def _rebreak(
     adjacent = np.diff(survivors) == 1
     out = np.empty(len(kept) - 1, dtype=bool)
     out[adjacent] = brk[survivors[:-1][adjacent]]
-    bridged = np.flatnonzero(~adjacent)  # pairs that had dropped points between them
+    bridged = (~adjacent).nonzero()[0]  # pairs that had dropped points between them
     a, b = kept[bridged], kept[bridged + 1]
     out[bridged] = break_between(
         points.xy[a],
@@ -263,7 +263,7 @@ def scan_clusters(points: ScanPoints, params: LineParams) -> tuple[BoolArray, Be
             break
         drop = np.repeat(stray, runs.sizes)  # over the kept points
         keep[kept[drop]] = False
-        survivors = np.flatnonzero(~drop)
+        survivors = (~drop).nonzero()[0]
         kept = kept[survivors]
         brk = _rebreak(points, kept, survivors, brk, params)
         runs = beam_runs(kept, brk)
@@ -388,7 +388,7 @@ def split_cluster(
         else:
             dev = np.hypot(rel[:, 0], rel[:, 1])
         dev[~off_line] = -1.0
-        k = a + int(np.argmax(dev))
+        k = a + int(dev.argmax())
         if k >= b:  # only the last point is off the line: peel it off
             k = b - 1
         # the right half first on the stack so runs pop out in beam order
@@ -455,7 +455,7 @@ def refine_breakpoints(
         tail = np.zeros(m + 1)
         np.cumsum(d2[::-1], out=tail[m - 1 :: -1])
         cost += tail
-        k = lo + int(np.argmin(cost))  # first point of run 2
+        k = lo + int(cost.argmin())  # first point of run 2
         runs[i] = (s1, k - 1)
         runs[i + 1] = (k, e2)
     return runs
@@ -502,7 +502,7 @@ def segment_scan(points: ScanPoints, params: LineParams = LineParams()) -> ScanL
     keep, clusters = scan_clusters(points, params)
     kept = clusters.kept
     sizes = clusters.ends - clusters.starts + 1
-    big = np.flatnonzero(sizes >= params.min_points)  # clusters that may hold a line
+    big = (sizes >= params.min_points).nonzero()[0]  # clusters that may hold a line
     if len(big) == 0:
         return ScanLines((), keep)
     # column-major: numpy is faster on (N, 2) arrays whose columns are contiguous
