@@ -17,6 +17,7 @@ from pydantic import Field
 
 from pico_bt.core import keys
 from pico_bt.core.io import OdometryData
+from pico_bt.trees import board
 
 from .base import BehaviourParams, MovingBehaviour, PicoBehaviour
 
@@ -139,11 +140,8 @@ class MissionGuard(py_trees.decorators.Decorator):
     def tick(self) -> Iterator[py_trees.behaviour.Behaviour]:
         if self.status != Status.RUNNING:
             self.initialise()
-        now = float(self.bb.get(keys.TIME))
-        try:
-            odom = self.bb.get(keys.ODOMETRY)
-        except KeyError:
-            odom = None
+        now = float(board.get(self.bb, keys.TIME))
+        odom = board.read(self.bb, keys.ODOMETRY)
         self._observe(now, odom)
         assert self.start_time is not None
         elapsed = now - self.start_time

@@ -33,6 +33,7 @@ from pico_bt.core.io import (
     FloatArray,
 )
 from pico_bt.core.scan import ScanPoints, supported_mask
+from pico_bt.trees import board
 
 from .base import BehaviourParams
 
@@ -282,8 +283,8 @@ class WallRepulsion(py_trees.decorators.Decorator):
         from .frontiers import REAR_GUARD_M, guard_rear, remembered_cells
 
         try:
-            grid = self.bb.get(keys.OCCUPANCY)
-            pose = self.bb.get(keys.POSE)
+            grid = board.get(self.bb, keys.OCCUPANCY)
+            pose = board.get(self.bb, keys.POSE)
         except KeyError:
             return cmd
         if grid is None or pose is None:
@@ -291,17 +292,11 @@ class WallRepulsion(py_trees.decorators.Decorator):
         return guard_rear(cmd, remembered_cells(grid, pose, ROBOT_RADIUS + REAR_GUARD_M))
 
     def _points(self) -> ScanPoints:
-        try:
-            points: ScanPoints | None = self.bb.get(keys.POINTS)
-        except KeyError:
-            points = None
+        points: ScanPoints | None = board.read(self.bb, keys.POINTS)
         return points if points is not None else ScanPoints.empty()
 
     def _read(self, key: str) -> Any:
-        try:
-            return self.bb.get(key)
-        except KeyError:
-            return None
+        return board.read(self.bb, key)  # (None when not on the blackboard yet)
 
     def _params(self, now: float | None) -> WallRepulsionParams:
         """The parameters, with ``distance_m`` lowered to ``/passage`` while it holds."""
@@ -346,7 +341,7 @@ class WallRepulsion(py_trees.decorators.Decorator):
             self._episode_since, self._episode_best = now, decision.clearance
         self._last_active = now
         if now - self._episode_since > self.params.stall_s:
-            self.bb.set(keys.SAFETY_YIELD, now + self.params.yield_s)
+            board.write(self.bb, keys.SAFETY_YIELD, now + self.params.yield_s)
             self.yields += 1
             self._last_active = -math.inf
             return Repulsion(False, "yielding to the subtree: repulsing made no headway")
@@ -362,7 +357,7 @@ class WallRepulsion(py_trees.decorators.Decorator):
         if decision.active and not self.active:
             self.activations += 1
         self.active = decision.active
-        self.bb.set(keys.SAFETY_ACTIVE, decision.active)
+        board.write(self.bb, keys.SAFETY_ACTIVE, decision.active)
         if not decision.active:
             self._passing = decision.message
             yield from super().tick()
@@ -371,7 +366,7 @@ class WallRepulsion(py_trees.decorators.Decorator):
         if self.status != Status.RUNNING:
             self.initialise()
         assert decision.command is not None
-        self.bb.set(keys.COMMAND, self._guarded(decision.command))
+        board.write(self.bb, keys.COMMAND, self._guarded(decision.command))
         self.feedback_message = decision.message
         self.status = Status.RUNNING
         yield self
