@@ -2,6 +2,7 @@
 
     python bench/bench_tick.py [--baseline fd13b2f] [--rounds 5] [--missions hospital,escape]
                                [--no-profile] [--profile-log] [--sample] [--only-profile]
+                               [--split]
 
 The baseline (default fd13b2f, the commit the speed issue starts from) is checked out into a
 temporary git worktree; every round runs each side's own ``pico-bt run`` of the bundled
@@ -30,6 +31,10 @@ the same runs are sampled instead (``py-spy record``, 250 Hz, in a child process
 of the mission loop goes to the part of its innermost frame that has one (numpy called from
 the localiser is the localiser's), which is the split to trust between Python-heavy and
 numpy-heavy parts.
+
+With ``--split``, one run of this checkout with named entry points (the tree's tick, the
+localiser, ICP, the IO layer, the simulator's physics and laser, ...) timed in CPU seconds
+(``time.process_time``, inclusive): the split that stays put when the machine is loaded.
 
 Machines here are small and noisy: read ratios from the same run, not absolute times.
 """
@@ -327,6 +332,93 @@ def sample(mission: str, log: bool) -> None:
         print(f"  {name:40s} {100 * n / max(total, 1):5.1f} %")
 
 
+# the CPU split (``--split``): inclusive CPU seconds (``time.process_time``) of named entry
+# points, wrapped in one run of this checkout; nested ones overlap (match_scan is inside
+# Localise.update). Unlike a sampler's split it does not drift with the machine's load (on
+# a loaded machine py-spy gave ``np.allclose`` in ``move_to`` 2.7 % of a run: its calls
+# measured 0.5 %).
+SPLIT = (
+    ("pico_bt.runtime.runner", "tick_tree"),
+    ("pico_bt.behaviours.localise", "Localise.update"),
+    ("pico_bt.mapping.localisation", "match_scan"),
+    ("pico_bt.mapping.localisation", "nearest_walls"),
+    ("pico_bt.mapping.localisation", "predict"),
+    ("pico_bt.perception.lines", "segment_scan"),
+    ("pico_bt.behaviours.localise", "TrackRoom.update"),
+    ("pico_bt.behaviours.exploration", "ExploreCorridor.update"),
+    ("pico_bt.behaviours.safety", "assess_walls"),
+    ("pico_bt.runtime.sensing", "SensorBridge.before_tick"),
+    ("pico_bt.runtime.sensing", "SensorBridge.after_tick"),
+    ("pico_bt.control.velocity_filter", "filter_command"),
+    ("pico_bt.core.scan", "scan_to_points"),
+    ("pico_bt.sim.simio", "SimIO.sleep"),
+    ("pico_bt.sim.simio", "SimIO._cast_pending"),
+    ("pico_bt.sim.laser", "RayCaster.scan"),
+)
+
+
+def cpu_split(mission: str) -> None:
+    """One run of this checkout with the ``SPLIT`` entry points timed in CPU seconds."""
+    import importlib
+    import time
+    from typing import Any
+
+    from pico_bt.cli import main
+    from pico_bt.runtime import runner
+
+    spent: dict[str, list[float]] = {}
+    undo: list[tuple[Any, str, Any]] = []
+    for module_name, qual in SPLIT:
+        module = importlib.import_module(module_name)
+        *outer, name = qual.split(".")
+        owner: Any = module
+        for part in outer:
+            owner = getattr(owner, part, None)
+        fn = getattr(owner, name, None)
+        if fn is None:
+            continue  # not in this checkout
+        cell = spent.setdefault(qual, [0.0, 0.0])
+
+        def timed(*a: Any, _fn: Any = fn, _cell: list[float] = cell, **k: Any) -> Any:
+            t0 = time.process_time()
+            try:
+                return _fn(*a, **k)
+            finally:
+                _cell[0] += 1
+                _cell[1] += time.process_time() - t0
+
+        # module functions are also imported by name elsewhere: patch those names too
+        holders = [owner] if outer else [m for m in list(sys.modules.values()) if m is not None
+                                         and getattr(m, name, None) is fn]  # fmt: skip
+        for holder in holders:
+            undo.append((holder, name, fn))
+            setattr(holder, name, timed)
+    loop = runner.MissionRunner.run
+    total = [0.0, 0.0]
+
+    def run(self: runner.MissionRunner) -> runner.RunOutcome:
+        t0 = time.process_time()
+        try:
+            return loop(self)
+        finally:
+            total[0], total[1] = time.process_time() - t0, float(self.ticks)
+
+    runner.MissionRunner.run = run  # type: ignore[method-assign]
+    try:
+        with tempfile.TemporaryDirectory(prefix="pico-bt-split-") as tmp:
+            main(["run", str(PROJECT / MISSIONS[mission]), "--quiet", "--no-log", "--out", tmp])
+    finally:
+        runner.MissionRunner.run = loop  # type: ignore[method-assign]
+        for holder, name, fn in reversed(undo):
+            setattr(holder, name, fn)
+    cpu, ticks = total[0], max(total[1], 1.0)
+    print(f"\nCPU split of this checkout, {mission}, log off: {1e3 * cpu / ticks:.3f} ms/tick "
+          f"CPU in the mission loop ({int(ticks)} ticks); inclusive, nested entries overlap")  # fmt: skip
+    for qual, (calls, t) in sorted(spent.items(), key=lambda kv: -kv[1][1]):
+        print(f"  {qual:32s} {int(calls):6d} calls {1e3 * t / ticks:7.3f} ms/tick "
+              f"{100 * t / max(cpu, 1e-9):5.1f} %")  # fmt: skip
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--baseline", default="fd13b2f", help="commit to compare against")
@@ -336,6 +428,7 @@ def main() -> None:
     ap.add_argument("--profile-log", action="store_true", help="profile a logged run too")
     ap.add_argument("--sample", action="store_true", help="sampled profiles too (py-spy)")
     ap.add_argument("--only-profile", action="store_true", help="no comparison, profiles only")
+    ap.add_argument("--split", action="store_true", help="the CPU split by entry point too")
     args = ap.parse_args()
     missions = [m for m in args.missions.split(",") if m]
     if not args.only_profile:
@@ -343,6 +436,8 @@ def main() -> None:
     if args.sample:
         sample(missions[0], log=False)
         sample(missions[0], log=True)
+    if args.split:
+        cpu_split(missions[0])
     if not args.no_profile:
         profile(missions[0])
         if args.profile_log:

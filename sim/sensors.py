@@ -112,7 +112,7 @@ class LaserSensor:
             ranges[draws.dropout < p.laser_dropout_prob] = DROPOUT_READING
         # A laser reports whole millimetres (as PICO's Hokuyo does); this also lets a run log
         # store scans exactly as integers, so an input replay sees bit-identical ranges.
-        ranges = np.round(ranges / RANGE_RESOLUTION_M) / MM_PER_M
+        ranges = (ranges / RANGE_RESOLUTION_M).round() / MM_PER_M  # (np.round's method)
         return LaserData(
             range_min=p.laser_range_min_m,
             range_max=p.laser_range_max_m,

@@ -215,11 +215,13 @@ class SimIO:
             MAX_ROTATION,
         )
         k = w.steps
-        self._publish(
-            laser=k % self._laser_every == 0,
-            odom=k % self._odom_every == 0,
-            effort=k % self._effort_every == 0,
-        )
+        laser = k % self._laser_every == 0
+        odom = k % self._odom_every == 0
+        effort = k % self._effort_every == 0
+        # (without faults a step with nothing due publishes nothing: most steps; faults see
+        # every step's laser, due or not)
+        if laser or odom or effort or f is not None:
+            self._publish(laser=laser, odom=odom, effort=effort)
 
     def _publish(self, *, laser: bool, odom: bool, effort: bool) -> None:
         t = self.now()
