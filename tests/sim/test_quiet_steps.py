@@ -19,9 +19,7 @@ class EverySteppedSimIO(SimIO):
     def _step(self) -> None:
         super()._step()
         k = self.world.steps
-        due = (
-            k % self._laser_every == 0 or k % self._odom_every == 0 or k % self._effort_every == 0
-        )
+        due = k % self._laser_every == 0 or k % self._odom_every == 0 or k % self._effort_every == 0
         if not due and self.faults is None:  # the call the step now leaves out
             self._publish(laser=False, odom=False, effort=False)
 
