@@ -30,6 +30,7 @@ def behaviour_classes() -> list[type]:
     )
     from .frontiers import FollowPath, IsExplored, MapOccupancy, PlanToFrontier
     from .grid_moves import BackOffOnGrid, ForgiveFrontiers, PlanPathTo
+    from .hallway_doors import AddHallwayDoors
     from .localise import IsPoseGood, Localise, Relocalise, TrackRoom
     from .mission import MissionGuard, Say, SetPhase, Stop
     from .motion import BackOff, DriveTowardFurthestPoint, TurnBy
@@ -100,6 +101,7 @@ def behaviour_classes() -> list[type]:
         IsAtEntranceFacingIn,
         MeasureHallway,
         ExploreCorridor,
+        AddHallwayDoors,
         MeasureRoom,
         AddRoomToWorldModel,
         RescanDoor,

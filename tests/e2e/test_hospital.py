@@ -99,6 +99,21 @@ def test_generated_hospitals_under_the_realistic_profile(tmp_path: Path, seed: i
     assert_whole_mission(run(tmp_path / "run", map_path=map_path, seed=seed))
 
 
+@pytest.mark.parametrize("seed", [72, 8002])
+def test_a_door_beside_the_start_is_explored(tmp_path: Path, seed: int) -> None:
+    """Generated hospitals whose room A door spans from just behind to just beside the start
+    (seed 72: 0.75..1.85 m, the start at 0.90; seed 8002: 0.80..1.85, the start at 0.97),
+    the object's room B behind A: the corridor drive set off with the near jamb in the
+    laser's unseen rear, and the drive back passed it still turning from the last room's
+    door, so A and B were never entered (4 of 6 and 1 of 3 rooms found). Now the drive back
+    turns around beside the start and looks along the hallway (go_to_start.yaml)."""
+    doc = generate_map("hospital", seed)
+    a_door = doc["annotations"]["rooms"][0]["doors"][0]
+    assert a_door[0][0] < doc["start"]["x"] < a_door[1][0]  # the door the start is beside
+    map_path = write_map(doc, tmp_path / f"hospital-{seed}.yaml")
+    assert_whole_mission(run(tmp_path / "run", map_path=map_path, seed=seed))
+
+
 def test_the_viewer_draws_the_localised_estimate_on_the_truth(tmp_path: Path) -> None:
     """Issue 10: the viewer drew ``/pose`` in the start frame (0.6 m behind the truth on this
     map). The mission's pose track, recorded in the run log's header, is now composed with

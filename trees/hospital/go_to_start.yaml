@@ -2,8 +2,11 @@
 description: >-
   Low state GO_TO_START: drive back along the hallway's centre line to 0.5 m before the
   parking wall, facing it, counting doors on the way (facing the parking wall PICO sees the
-  doors beside and behind the start, which it could not see when it set off); rooms behind
-  new doors are explored before driving back again.
+  doors beside and behind the start, which it could not see when it set off), then turn
+  around there, average 10 scans and count the doors seen in the hallway's walls (a door
+  beside the start, its near jamb in the laser's unseen rear as the corridor drive set off,
+  passed by the drive back while it was still turning from the last room's door), and face
+  the parking wall again; rooms behind new doors are explored before driving back again.
 root:
   type: Retry
   name: Until no door is left on the way back
@@ -36,6 +39,14 @@ root:
                       - {type: HasFailedBecause, name: "Pose lost?", reasons: [pose_lost]}
                       - {type: Relocalise, name: Re-localise}
                   - {type: HasFailedBecause, name: "Blocked?", reasons: [setpoint_blocked]}
+      - type: Sequence
+        name: Look along the hallway from beside the start
+        memory: true
+        children:
+          - {type: TurnInPlace, name: Face along the hallway, angle_deg: 180}
+          - {type: AverageFeatures, name: Average 10 scans beside the start, scans: 10}
+          - {type: AddHallwayDoors, name: Count the doors beside the start}
+          - {type: TurnInPlace, name: Face the parking wall again, angle_deg: 180}
       - {type: PushRoomDoors, name: Push the doors found on the way back}
       - type: Selector
         name: No door left, or explore and drive back again
