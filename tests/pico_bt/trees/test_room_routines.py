@@ -2,7 +2,9 @@
 tree but for the room routine and the exit: ``trees/hospital_2018.yaml`` and
 ``trees/hospital/2018/{explore,return,go_to_start}.yaml`` are the default files with their
 includes pointing at the 2018 ``explore_room.yaml`` and ``exit_to_previous_room.yaml`` (and
-the default's corridor, which stops once every wall is seen, at the fixed-stop corridor)."""
+the default's corridor, which stops once every wall is seen, at the fixed-stop corridor), and
+the default's drive back alone looking along the hallway from beside the start (i13b: a door
+beside the start never counted; the 2018 tree keeps its runs)."""
 
 from __future__ import annotations
 
@@ -26,6 +28,8 @@ COPIES = {
 
 # the default tree's include stem -> the 2018 tree's in its place
 SAME_PLACE = {"explore_corridor_seen": "explore_corridor"}
+# the default tree's steps the 2018 tree does not take
+DEFAULT_ONLY = {"Look along the hallway from beside the start"}
 
 
 def _normalised(node: Any) -> Any:
@@ -37,7 +41,11 @@ def _normalised(node: Any) -> Any:
             if k != "description"
         }
     if isinstance(node, list):
-        return [_normalised(v) for v in node]
+        return [
+            _normalised(v)
+            for v in node
+            if not (isinstance(v, dict) and v.get("name") in DEFAULT_ONLY)
+        ]
     return node
 
 
@@ -51,13 +59,21 @@ def test_the_2018_copies_differ_only_in_their_includes(copy: str, original: str)
 def test_the_2018_tree_runs_the_2018_room_routine_and_the_default_the_new_one() -> None:
     def types(path: Path) -> set[str]:
         tree = load_tree(path, default_registry())
-        return {type(n).__name__ for n in tree.root.iterate()}
+        skip = {id(d) for n in tree.root.iterate() if n.name in DEFAULT_ONLY for d in n.iterate()}
+        return {type(n).__name__ for n in tree.root.iterate() if id(n) not in skip}
 
     old, new = types(TREES / "hospital_2018.yaml"), types(TREES / "hospital.yaml")
     assert {"AverageFeatures", "TurnInPlace"} <= old
     assert not {"GatherFeatures", "IsAtEntranceFacingIn"} & old
     assert {"GatherFeatures", "TurnToView", "IsAtEntranceFacingIn"} <= new
-    assert "AverageFeatures" not in new
+    assert "AverageFeatures" not in new  # but for the look beside the start:
+    look = [
+        n
+        for n in load_tree(TREES / "hospital.yaml", default_registry()).root.iterate()
+        if n.name in DEFAULT_ONLY
+    ]
+    assert len(look) == 1
+    assert {"AverageFeatures", "AddHallwayDoors"} <= {type(n).__name__ for n in look[0].iterate()}
 
 
 def test_only_the_default_corridor_stops_once_every_wall_is_seen() -> None:
