@@ -23,7 +23,6 @@ def behaviour_classes() -> list[type]:
     from .exploration import (
         AddRoomToWorldModel,
         AverageFeatures,
-        ExploreCorridor,
         MeasureHallway,
         MeasureRoom,
         RescanDoor,
@@ -31,6 +30,7 @@ def behaviour_classes() -> list[type]:
     from .frontiers import FollowPath, IsExplored, MapOccupancy, PlanToFrontier
     from .grid_moves import BackOffOnGrid, ForgiveFrontiers, PlanPathTo
     from .hallway_doors import AddHallwayDoors
+    from .hallway_drive import ExploreCorridor
     from .localise import IsPoseGood, Localise, Relocalise, TrackRoom
     from .mission import MissionGuard, Say, SetPhase, Stop
     from .motion import BackOff, DriveTowardFurthestPoint, TurnBy

@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 from py_trees.common import Status
 
-from pico_bt.behaviours.exploration import ExploreCorridor, MeasureHallway
+from pico_bt.behaviours.exploration import MeasureHallway
+from pico_bt.behaviours.hallway_drive import ExploreCorridor
 from pico_bt.perception.moving_view import SteadyDistance
 from tests.behaviours.helpers import segments
 from tests.behaviours.hospital_helpers import run, small_hospital

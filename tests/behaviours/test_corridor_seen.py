@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 from py_trees.common import Status
 
-from pico_bt.behaviours.exploration import ExploreCorridor, MeasureHallway, add_doors
+from pico_bt.behaviours.exploration import MeasureHallway, add_doors
+from pico_bt.behaviours.hallway_drive import ExploreCorridor
 from pico_bt.behaviours.world import NearestTo, PushRoomDoors
 from pico_bt.core import keys
 from pico_bt.core.io import PICO_RANGE_MAX

@@ -12,11 +12,11 @@ from py_trees.common import Status
 from pico_bt.behaviours.exploration import (
     AddRoomToWorldModel,
     AverageFeatures,
-    ExploreCorridor,
     MeasureHallway,
     MeasureRoom,
     RescanDoor,
 )
+from pico_bt.behaviours.hallway_drive import ExploreCorridor
 from pico_bt.core import keys
 from pico_bt.core.io import Command
 from pico_bt.mapping.rooms import AveragedFeatures, Rectangle

@@ -1,0 +1,234 @@
+"""Driving the hallway counting its doors (phase 1): ``ExploreCorridor``.
+
+After the team's plan (``specs/mission.md``, challenge 2): drive along the hallway's centre
+line toward one of its ends, counting the doors in its walls as they go by (a door counts
+once seen in several scans, ``pico_bt.mapping.rooms.DoorTracker``), then put them and the
+hallway's corners in the world model. With ``stop_when_seen`` the drive stops as soon as
+nothing is left to see up to the end (``pico_bt.mapping.wall_coverage``).
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+from typing import Any
+
+import numpy as np
+from py_trees.common import Access, Status
+from pydantic import Field
+
+from pico_bt.control.drive import Pose2D, Setpoint, drive_to_setpoint
+from pico_bt.core import keys
+from pico_bt.core.geometry import to_child, to_parent, wrap_angle
+from pico_bt.core.scan import supported_mask
+from pico_bt.mapping.rooms import (
+    AveragedDoor,
+    AveragedFeatures,
+    DoorTracker,
+    Rectangle,
+    doors_on_rectangle,
+)
+from pico_bt.mapping.wall_coverage import WallCoverage
+from pico_bt.mapping.world_model import HALLWAY_ID, WorldModel, mark_explored
+from pico_bt.perception.moving_view import SteadyDistance
+
+from .base import BehaviourParams
+from .exploration import UNKNOWN_END, _Reader, add_corners, add_doors, scan_doors
+from .navigation import drive_params, pose_tuple
+from .standing import uncovered_doors
+
+# m: the end wall is read from the points this close to the hallway's centre line ...
+END_BAND = 0.3
+# ... needing this many of them.
+END_MIN_POINTS = 8
+# A door is counted in the corridor once seen in this many scans while driving past ...
+CORRIDOR_MIN_SIGHTINGS = 3
+# ... looking for doors in every this many scans (at 0.5 m/s, one every 0.1 m).
+DOOR_SCAN_EVERY = 2
+
+
+class CorridorEnd(enum.Enum):
+    END = "end"  # away from the start, to the hallway's far end
+    START = "start"  # back to the parking wall
+
+
+class ExploreCorridor(_Reader):
+    """Drive along the hallway's centre line toward one of its ends (``toward``), counting the
+    doors in its walls, until ``stop_m`` before the wall there; with ``stop_when_seen``
+    already where every stretch of both side walls, from where the drive began to the end,
+    and the end wall itself, has been seen as wall (points whose neighbours agree: no mixed
+    returns) or is a counted door (``pico_bt.mapping.wall_coverage``): nothing new lies ahead.
+
+    A door counts once seen in ``min_sightings`` scans; at the end the doors not known yet
+    (with those of ``/features`` in the hallway's walls), the hallway's corners and the
+    measured end go into the world model and ``/hallway``, and the hallway is explored.
+    Driving back to the start this way PICO faces the parking wall and sees the doors beside
+    and behind the start, which it could not see when it set off.
+
+    Blackboard: ``/points``, ``/pose``, ``/pose_quality``, ``/scan_lines``, ``/features``,
+    ``/command_sent`` (r); ``/hallway`` (r/w), ``/world_model`` (r/w); ``/command``,
+    ``/failure`` (w).
+    """
+
+    class Params(BehaviourParams):
+        toward: CorridorEnd = CorridorEnd.END
+        stop_m: float = Field(
+            default=0.6, gt=0.3, description="stop (centre) this far before the end wall, m"
+        )
+        lookahead_m: float = Field(
+            default=0.8, gt=0, description="setpoint ahead on the centre line, m"
+        )
+        min_sightings: int = Field(default=CORRIDOR_MIN_SIGHTINGS, ge=1)
+        stop_when_seen: bool = Field(
+            default=False,
+            description="stop (handing over on the move) once the walls up to the end and the "
+            "end wall are seen as wall or counted doors; stop_m stays the farthest",
+        )
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        self.bb.register_key(keys.FEATURES, access=Access.READ)
+        self.bb.register_key(keys.HALLWAY, access=Access.WRITE)
+        self.bb.register_key(keys.WORLD_MODEL, access=Access.WRITE)
+        self.bb.register_key(keys.LASER, access=Access.READ)
+
+    def initialise(self) -> None:
+        super().initialise()
+        self.hall: Rectangle | None = self._read(keys.HALLWAY)
+        self.tracker = DoorTracker()
+        self.scan = 0
+        self.last_scan: float | None = None
+        self.end_u: float | None = None
+        self.start_u: float | None = None
+        self.coverage: WallCoverage | None = None
+        if self.hall is not None and self.params.stop_when_seen:
+            h = self.hall
+            self.coverage = WallCoverage(-h.half_u - 1.0, h.half_u + UNKNOWN_END, h.half_v)
+        self.end_steady = SteadyDistance()  # a box crossing ahead is not the end
+
+    @property
+    def sign(self) -> float:
+        """+1 driving toward the far end (+u), -1 back toward the start."""
+        return 1.0 if self.params.toward is CorridorEnd.END else -1.0
+
+    def _observe(self, pose: Pose2D, hall: Rectangle, robot_u: float) -> None:
+        """``robot_u`` and ``end_u`` are along the direction of travel (``sign`` u)."""
+        points = self.points
+        if len(points) == 0 or points.timestamp == self.last_scan:
+            return
+        self.last_scan = points.timestamp
+        xy = to_parent(pose_tuple(pose), points.xy)
+        uv = hall.to_frame(xy)
+        along = self.sign * uv[:, 0]
+        band = min(END_BAND, max(hall.half_v - 0.25, 0.1))
+        # supported points only: a stray short return is one beam, the end wall many
+        ahead = (np.abs(uv[:, 1]) < band) & (along > robot_u + 0.3) & supported_mask(points)
+        if np.count_nonzero(ahead) >= END_MIN_POINTS:
+            end, first = float(np.percentile(along[ahead], 10)), self.scan == 0
+            self.end_u = self.end_steady.update(end, self.now, None if first else end - robot_u)
+        if self.coverage is not None:
+            self.coverage.add_points(along, uv[:, 1], self.end_u)
+        self.scan += 1
+        if self.scan % DOOR_SCAN_EVERY:
+            return  # a door stays in view for metres: every other scan is plenty
+        open_hall = Rectangle(hall.cx, hall.cy, hall.angle, hall.half_u + UNKNOWN_END, hall.half_v)
+        seen = scan_doors(points, self.lines(), pose)  # no jamb at a covered sector's edge:
+        for a, b in uncovered_doors(seen, pose_tuple(pose), self._read(keys.LASER)):
+            d = AveragedDoor((float(a[0]), float(a[1])), (float(b[0]), float(b[1])), 1, 0.0)
+            on_sides = doors_on_rectangle([d], open_hall)
+            end_rect = self._end_rect(hall)
+            on_end = end_rect is not None and doors_on_rectangle([d], end_rect)
+            if on_sides or on_end:
+                self.tracker.add(a, b, self.scan)
+
+    def _limits(self, hall: Rectangle) -> tuple[float, float]:
+        """The hallway's (u_min, u_max) with the end driven to as measured."""
+        assert self.end_u is not None
+        if self.sign > 0:
+            return -hall.half_u, self.end_u
+        return -self.end_u, hall.half_u
+
+    def _end_rect(self, hall: Rectangle) -> Rectangle | None:
+        if self.end_u is None:
+            return None
+        u0, u1 = self._limits(hall)
+        return Rectangle.from_limits(hall.centre, hall.angle, u0, u1, -hall.half_v, hall.half_v)
+
+    def update(self) -> Status:
+        hall, pose = self.hall, self.pose
+        if hall is None:
+            return self.fail(
+                keys.FailureReason.HALLWAY_NOT_FOUND, "the hallway has not been measured"
+            )
+        if pose is None:
+            return self.fail(keys.FailureReason.NO_SENSOR_DATA, "no pose")
+        if self.pose_lost():
+            return self.fail(keys.FailureReason.POSE_LOST, "pose lost in the corridor")
+        here = np.array([pose.x, pose.y])
+        robot_u = self.sign * float(hall.to_frame(here)[0])
+        if self.start_u is None:
+            self.start_u = robot_u
+        self._observe(pose, hall, robot_u)
+        if self._all_seen(hall):
+            self._finish(hall)
+            self.feedback_message += " (every wall up to the end seen)"
+            return Status.SUCCESS  # on the move: the next move commands this tick
+        stop_u = (self.end_u - self.params.stop_m) if self.end_u is not None else robot_u + 2.0
+        remaining = stop_u - robot_u
+        # already at (or past) the stop: no step back, only face along the hallway there
+        carrot_u = min(robot_u + self.params.lookahead_m, max(stop_u, robot_u))
+        carrot = hall.from_frame(np.array([self.sign * carrot_u, 0.0]))
+        local = to_child(pose_tuple(pose), carrot)
+        norm = float(np.hypot(*local))
+        if remaining > self.params.lookahead_m and norm > 1e-9:
+            local = local / norm * remaining
+        heading = hall.angle if self.sign > 0 else hall.angle + math.pi
+        yaw = wrap_angle(heading - pose.yaw)
+        out = drive_to_setpoint(
+            Setpoint(float(local[0]), float(local[1]), yaw),
+            self.last_command,
+            self.period(),
+            drive_params(0.5, 0.05, 0.05),
+        )
+        found = len(self.tracker.doors(self.params.min_sightings))
+        if self.end_u is not None and out.reached:
+            self.halt()
+            self._finish(hall)
+            return Status.SUCCESS
+        # progress is distance driven along the hallway (the end may not be seen yet)
+        if self.stalled(-robot_u + 0.1 * abs(out.heading_error)):
+            return self.fail(
+                keys.FailureReason.SETPOINT_BLOCKED,
+                f"blocked {remaining:.2f} m before the end of the corridor",
+            )
+        self.command(out.command)
+        end = f"{remaining:.1f} m to the end" if self.end_u is not None else "end not seen yet"
+        self.feedback_message = f"driving the corridor: {found} door(s) counted, {end}"
+        return Status.RUNNING
+
+    def _all_seen(self, hall: Rectangle) -> bool:
+        """``stop_when_seen``: nothing more to see between the drive's start and the end."""
+        if self.coverage is None or self.end_u is None or self.start_u is None:
+            return False
+        for d in self.tracker.doors(self.params.min_sightings):
+            uv = hall.to_frame(np.array([d.p1, d.p2]))
+            self.coverage.add_door(self.sign * uv[:, 0], uv[:, 1], self.end_u)
+        return self.coverage.unseen(self.start_u, self.end_u) == 0.0
+
+    def _finish(self, hall: Rectangle) -> None:
+        u0, u1 = self._limits(hall)
+        hall = Rectangle.from_limits(hall.centre, hall.angle, u0, u1, -hall.half_v, hall.half_v)
+        self.bb.set(keys.HALLWAY, hall)
+        doors = self.tracker.doors(self.params.min_sightings)
+        features: AveragedFeatures | None = self._read(keys.FEATURES)
+        if features is not None:
+            doors = doors_on_rectangle(features.doors, hall) + doors
+        model: WorldModel | None = self._read(keys.WORLD_MODEL)
+        if model is None:
+            self.feedback_message = "end of the corridor (no world model to fill)"
+            return
+        model, added = add_doors(model, doors)
+        model = add_corners(model, hall)
+        model = mark_explored(model, HALLWAY_ID)
+        self.bb.set(keys.WORLD_MODEL, model)
+        self.feedback_message = f"end of the corridor: {added} new door(s) counted"
