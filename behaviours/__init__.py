@@ -29,7 +29,7 @@ def behaviour_classes() -> list[type]:
     )
     from .frontiers import FollowPath, IsExplored, MapOccupancy, PlanToFrontier
     from .grid_moves import BackOffOnGrid, ForgiveFrontiers, PlanPathTo
-    from .hallway_doors import AddHallwayDoors
+    from .hallway_doors import AddHallwayDoors, IsBesideStartSeen
     from .hallway_drive import ExploreCorridor
     from .localise import IsPoseGood, Localise, Relocalise, TrackRoom
     from .mission import MissionGuard, Say, SetPhase, Stop
@@ -102,6 +102,7 @@ def behaviour_classes() -> list[type]:
         MeasureHallway,
         ExploreCorridor,
         AddHallwayDoors,
+        IsBesideStartSeen,
         MeasureRoom,
         AddRoomToWorldModel,
         RescanDoor,

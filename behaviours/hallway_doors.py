@@ -1,4 +1,5 @@
-"""Counting the hallway's doors seen standing still: ``AddHallwayDoors``.
+"""Counting the hallway's doors seen standing still: ``AddHallwayDoors``; whether that is
+needed beside the start: ``IsBesideStartSeen``.
 
 The corridor drive sets off facing away from the parking wall and counts a door once seen in
 several scans on the move: a door whose near jamb lies beside or just behind the start is in
@@ -12,10 +13,12 @@ from __future__ import annotations
 
 from typing import Any
 
+import numpy as np
 from py_trees.common import Access, Status
 
 from pico_bt.core import keys
 from pico_bt.mapping.rooms import AveragedFeatures, Rectangle, doors_on_rectangle
+from pico_bt.mapping.wall_coverage_start import BesideStart
 from pico_bt.mapping.world_model import HALLWAY_ID, WorldModel
 
 from .base import PicoBehaviour
@@ -29,7 +32,10 @@ class AddHallwayDoors(PicoBehaviour):
     Fails when there is no world model, no averaged scan or no measured hallway, or when PICO
     is not in the hallway.
 
-    Blackboard: ``/features`` (r), ``/hallway`` (r), ``/world_model`` (r/w).
+    The doors counted go into ``/beside_start`` too (when gathered): they are explained.
+
+    Blackboard: ``/features`` (r), ``/hallway`` (r), ``/world_model`` (r/w),
+    ``/beside_start`` (r/w).
     """
 
     def __init__(self, name: str, params: Any = None) -> None:
@@ -37,6 +43,7 @@ class AddHallwayDoors(PicoBehaviour):
         self.bb.register_key(keys.FEATURES, access=Access.READ)
         self.bb.register_key(keys.HALLWAY, access=Access.READ)
         self.bb.register_key(keys.WORLD_MODEL, access=Access.WRITE)
+        self.bb.register_key(keys.BESIDE_START, access=Access.WRITE)
 
     def update(self) -> Status:
         model: WorldModel | None = self._read(keys.WORLD_MODEL)
@@ -48,7 +55,42 @@ class AddHallwayDoors(PicoBehaviour):
         if model.current_room != HALLWAY_ID:
             self.feedback_message = "not in the hallway"
             return Status.FAILURE
-        model, added = add_doors(model, doors_on_rectangle(features.doors, hall))
+        doors = doors_on_rectangle(features.doors, hall)
+        model, added = add_doors(model, doors)
+        beside: BesideStart | None = self._read(keys.BESIDE_START)
+        if beside is not None:  # these doors are counted now
+            beside = beside.copy()
+            for d in doors:
+                beside.add_door(np.array(d.p1), np.array(d.p2))
+            self.bb.set(keys.BESIDE_START, beside)
         self.bb.set(keys.WORLD_MODEL, model)
         self.feedback_message = f"{added} new door(s) in the hallway's walls"
+        return Status.SUCCESS
+
+
+class IsBesideStartSeen(PicoBehaviour):
+    """Are both side walls of the hallway, from the parking wall to 1.8 m past the start,
+    known to hold no door not counted yet (``/beside_start``, gathered by the corridor
+    drives with ``watch_beside_start``: seen as wall or a counted door)? Then looking along
+    the hallway from beside the start would show nothing new.
+
+    Fails when some of it was not seen, or when nothing was gathered.
+
+    Blackboard: ``/beside_start`` (r).
+    """
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        self.bb.register_key(keys.BESIDE_START, access=Access.READ)
+
+    def update(self) -> Status:
+        beside: BesideStart | None = self._read(keys.BESIDE_START)
+        if beside is None:
+            self.feedback_message = "the walls beside the start were not watched"
+            return Status.FAILURE
+        unseen = beside.unseen()
+        if unseen > 0.0:
+            self.feedback_message = f"{unseen:.2f} m of wall beside the start not seen"
+            return Status.FAILURE
+        self.feedback_message = "every wall beside the start seen"
         return Status.SUCCESS

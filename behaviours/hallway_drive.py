@@ -29,6 +29,7 @@ from pico_bt.mapping.rooms import (
     doors_on_rectangle,
 )
 from pico_bt.mapping.wall_coverage import WallCoverage
+from pico_bt.mapping.wall_coverage_start import BesideStart
 from pico_bt.mapping.world_model import HALLWAY_ID, WorldModel, mark_explored
 from pico_bt.perception.moving_view import SteadyDistance
 
@@ -84,6 +85,12 @@ class ExploreCorridor(_Reader):
             description="stop (handing over on the move) once the walls up to the end and the "
             "end wall are seen as wall or counted doors; stop_m stays the farthest",
         )
+        watch_beside_start: bool = Field(
+            default=False,
+            description="gather in /beside_start which stretches of the side walls from the "
+            "parking wall to 1.8 m past the start were seen as wall or counted doors (the "
+            "drive toward the end starts it, the drive back adds to it)",
+        )
 
     def __init__(self, name: str, params: Any = None) -> None:
         super().__init__(name, params)
@@ -91,6 +98,8 @@ class ExploreCorridor(_Reader):
         self.bb.register_key(keys.HALLWAY, access=Access.WRITE)
         self.bb.register_key(keys.WORLD_MODEL, access=Access.WRITE)
         self.bb.register_key(keys.LASER, access=Access.READ)
+        if self.params.watch_beside_start:
+            self.bb.register_key(keys.BESIDE_START, access=Access.WRITE)
 
     def initialise(self) -> None:
         super().initialise()
@@ -105,6 +114,10 @@ class ExploreCorridor(_Reader):
             h = self.hall
             self.coverage = WallCoverage(-h.half_u - 1.0, h.half_u + UNKNOWN_END, h.half_v)
         self.end_steady = SteadyDistance()  # a box crossing ahead is not the end
+        self.beside: BesideStart | None = None
+        if self.params.watch_beside_start:
+            known: BesideStart | None = self._read(keys.BESIDE_START)
+            self.beside = known.copy() if known is not None else None
 
     @property
     def sign(self) -> float:
@@ -128,6 +141,8 @@ class ExploreCorridor(_Reader):
             self.end_u = self.end_steady.update(end, self.now, None if first else end - robot_u)
         if self.coverage is not None:
             self.coverage.add_points(along, uv[:, 1], self.end_u)
+        if self.beside is not None and self.beside.add_scan(xy):
+            self.bb.set(keys.BESIDE_START, self.beside.copy())
         self.scan += 1
         if self.scan % DOOR_SCAN_EVERY:
             return  # a door stays in view for metres: every other scan is plenty
@@ -168,6 +183,8 @@ class ExploreCorridor(_Reader):
         robot_u = self.sign * float(hall.to_frame(here)[0])
         if self.start_u is None:
             self.start_u = robot_u
+            if self.params.watch_beside_start and self.beside is None and self.sign > 0:
+                self.beside = BesideStart(hall, robot_u)
         self._observe(pose, hall, robot_u)
         if self._all_seen(hall):
             self._finish(hall)
@@ -223,6 +240,12 @@ class ExploreCorridor(_Reader):
         features: AveragedFeatures | None = self._read(keys.FEATURES)
         if features is not None:
             doors = doors_on_rectangle(features.doors, hall) + doors
+        if self.beside is not None:
+            for d in doors:
+                self.beside.add_door(np.array(d.p1), np.array(d.p2))
+            if self.sign < 0:  # the parking wall, measured
+                self.beside.set_back(hall.from_frame(np.array([u0, 0.0])))
+            self.bb.set(keys.BESIDE_START, self.beside.copy())
         model: WorldModel | None = self._read(keys.WORLD_MODEL)
         if model is None:
             self.feedback_message = "end of the corridor (no world model to fill)"

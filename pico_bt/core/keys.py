@@ -39,6 +39,7 @@ Localisation, the semantic world model and the object search add (``behaviours/l
 | ``/door_stack`` | list[int] | door ids, top = last | exploration / search leaves |
 | ``/unreachable_doors`` | list[int] | door ids | DropNextDoor |
 | ``/hallway`` | rooms.Rectangle | global | MeasureHallway, ExploreCorridor |
+| ``/beside_start`` | wall_coverage_start.BesideStart | the hallway's frame at the start | ExploreCorridor (``watch_beside_start``) |
 | ``/room_estimate`` | rooms.Rectangle | global | MeasureRoom, AddRoomToWorldModel |
 | ``/features`` | rooms.AveragedFeatures | global | AverageFeatures, GatherFeatures |
 | ``/room_views`` | (N, 3) float array | global x, y, yaw of the scans gathered | GatherFeatures |
@@ -86,6 +87,7 @@ WORLD_MODEL_OUT = "/world_model_out"
 DOOR_STACK = "/door_stack"
 UNREACHABLE_DOORS = "/unreachable_doors"
 HALLWAY = "/hallway"
+BESIDE_START = "/beside_start"
 ROOM_ESTIMATE = "/room_estimate"
 FEATURES = "/features"
 # poses (N, 3) of the scans gathered in the room so far (the room routine that gathers moving)

@@ -320,7 +320,9 @@ def scripted_registry(**overrides: type) -> Registry:
         "AddRoomToWorldModel": _stub("AddRoomToWorldModel", _explore),
         "MeasureHallway": _stub("MeasureHallway"),
         "ExploreCorridor": _stub(
-            "ExploreCorridor", _corridor, ("toward", "stop_m", "stop_when_seen")
+            "ExploreCorridor",
+            _corridor,
+            ("toward", "stop_m", "stop_when_seen", "watch_beside_start"),
         ),
         **overrides,
     }

@@ -8,7 +8,9 @@ description: >-
   returns in a doorway seen at a grazing angle do not) or are doors counted in 3 scans, at
   the latest 3.0 m before the end wall; push the doors on the door stack nearest
   the end wall on top (visited from the far end back, wherever the drive stopped). The 2018
-  tree drives to the fixed 3.0 m and pushes nearest PICO: explore_corridor.yaml.
+  tree drives to the fixed 3.0 m and pushes nearest PICO: explore_corridor.yaml. The drive
+  also gathers which walls beside and behind the start it saw (watch_beside_start, for the
+  drive back).
 root:
   type: Sequence
   name: Explore the corridor
@@ -28,6 +30,7 @@ root:
             toward: end
             stop_m: 3.0
             stop_when_seen: true
+            watch_beside_start: true
           - type: SuccessIsFailure
             name: Then drive on
             child:

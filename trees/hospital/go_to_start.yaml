@@ -2,11 +2,13 @@
 description: >-
   Low state GO_TO_START: drive back along the hallway's centre line to 0.5 m before the
   parking wall, facing it, counting doors on the way (facing the parking wall PICO sees the
-  doors beside and behind the start, which it could not see when it set off), then turn
-  around there, average 10 scans and count the doors seen in the hallway's walls (a door
-  beside the start, its near jamb in the laser's unseen rear as the corridor drive set off,
-  passed by the drive back while it was still turning from the last room's door), and face
-  the parking wall again; rooms behind new doors are explored before driving back again.
+  doors beside and behind the start, which it could not see when it set off); unless both
+  side walls from the parking wall to 1.8 m past the start were seen as wall or counted
+  doors on the drives (IsBesideStartSeen), turn around there, average 10 scans and count
+  the doors seen in the hallway's walls (a door beside the start, its near jamb in the
+  laser's unseen rear as the corridor drive set off, passed by the drive back while it was
+  still turning from the last room's door), and face the parking wall again; rooms behind
+  new doors are explored before driving back again.
 root:
   type: Retry
   name: Until no door is left on the way back
@@ -24,7 +26,11 @@ root:
           name: Drive or recover
           memory: true
           children:
-            - {type: ExploreCorridor, name: Drive back to the start counting doors, toward: start, stop_m: 0.5}
+            - type: ExploreCorridor
+              name: Drive back to the start counting doors
+              toward: start
+              stop_m: 0.5
+              watch_beside_start: true
             - type: SuccessIsFailure
               name: Then drive on
               child:
@@ -39,14 +45,19 @@ root:
                       - {type: HasFailedBecause, name: "Pose lost?", reasons: [pose_lost]}
                       - {type: Relocalise, name: Re-localise}
                   - {type: HasFailedBecause, name: "Blocked?", reasons: [setpoint_blocked]}
-      - type: Sequence
-        name: Look along the hallway from beside the start
+      - type: Selector
+        name: Beside the start seen, or look along the hallway
         memory: true
         children:
-          - {type: TurnInPlace, name: Face along the hallway, angle_deg: 180}
-          - {type: AverageFeatures, name: Average 10 scans beside the start, scans: 10}
-          - {type: AddHallwayDoors, name: Count the doors beside the start}
-          - {type: TurnInPlace, name: Face the parking wall again, angle_deg: 180}
+          - {type: IsBesideStartSeen, name: "Walls beside the start seen?"}
+          - type: Sequence
+            name: Look along the hallway from beside the start
+            memory: true
+            children:
+              - {type: TurnInPlace, name: Face along the hallway, angle_deg: 180}
+              - {type: AverageFeatures, name: Average 10 scans beside the start, scans: 10}
+              - {type: AddHallwayDoors, name: Count the doors beside the start}
+              - {type: TurnInPlace, name: Face the parking wall again, angle_deg: 180}
       - {type: PushRoomDoors, name: Push the doors found on the way back}
       - type: Selector
         name: No door left, or explore and drive back again

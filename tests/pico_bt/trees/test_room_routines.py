@@ -3,8 +3,9 @@ tree but for the room routine and the exit: ``trees/hospital_2018.yaml`` and
 ``trees/hospital/2018/{explore,return,go_to_start}.yaml`` are the default files with their
 includes pointing at the 2018 ``explore_room.yaml`` and ``exit_to_previous_room.yaml`` (and
 the default's corridor, which stops once every wall is seen, at the fixed-stop corridor), and
-the default's drive back alone looking along the hallway from beside the start (i13b: a door
-beside the start never counted; the 2018 tree keeps its runs)."""
+the default's drive back alone looking along the hallway from beside the start, only when the
+corridor drives, watching the walls there, left some unseen (i13b, i13: a door beside the
+start never counted; the 2018 tree keeps its runs)."""
 
 from __future__ import annotations
 
@@ -29,7 +30,10 @@ COPIES = {
 # the default tree's include stem -> the 2018 tree's in its place
 SAME_PLACE = {"explore_corridor_seen": "explore_corridor"}
 # the default tree's steps the 2018 tree does not take
-DEFAULT_ONLY = {"Look along the hallway from beside the start"}
+DEFAULT_ONLY = {"Beside the start seen, or look along the hallway"}
+# ... and the parameters its steps set that the 2018 tree's do not (the walls beside the start
+# watched for that look)
+DEFAULT_ONLY_PARAMS = {"watch_beside_start"}
 
 
 def _normalised(node: Any) -> Any:
@@ -38,7 +42,7 @@ def _normalised(node: Any) -> Any:
         return {
             k: (SAME_PLACE.get(Path(v).stem, Path(v).stem) if k == "include" else _normalised(v))
             for k, v in node.items()
-            if k != "description"
+            if k != "description" and k not in DEFAULT_ONLY_PARAMS
         }
     if isinstance(node, list):
         return [
@@ -73,21 +77,24 @@ def test_the_2018_tree_runs_the_2018_room_routine_and_the_default_the_new_one() 
         if n.name in DEFAULT_ONLY
     ]
     assert len(look) == 1
-    assert {"AverageFeatures", "AddHallwayDoors"} <= {type(n).__name__ for n in look[0].iterate()}
+    look_types = {type(n).__name__ for n in look[0].iterate()}
+    assert {"IsBesideStartSeen", "AverageFeatures", "AddHallwayDoors"} <= look_types
 
 
 def test_only_the_default_corridor_stops_once_every_wall_is_seen() -> None:
     # the wall coverage counts only points whose neighbours agree, so the real laser's mixed
     # returns in a grazing doorway no longer look like wall (tests/e2e/test_real_laser.py)
-    def corridor_params(path: Path) -> set[tuple[str, bool]]:
+    def corridor_params(path: Path) -> set[tuple[str, bool, bool]]:
         tree = load_tree(path, default_registry())
         return {
-            (n.params.toward.value, n.params.stop_when_seen)
+            (n.params.toward.value, n.params.stop_when_seen, n.params.watch_beside_start)
             for n in tree.root.iterate()
             if type(n).__name__ == "ExploreCorridor"
         }
 
-    assert corridor_params(TREES / "hospital_2018.yaml") == {("end", False), ("start", False)}
-    assert corridor_params(TREES / "hospital.yaml") == {("end", True), ("start", False)}
+    old = {("end", False, False), ("start", False, False)}
+    assert corridor_params(TREES / "hospital_2018.yaml") == old
+    # both drives of the default watch the walls beside the start (IsBesideStartSeen)
+    assert corridor_params(TREES / "hospital.yaml") == {("end", True, True), ("start", False, True)}
     option = TREES / "hospital" / "explore_corridor_seen.yaml"
-    assert corridor_params(option) == {("end", True)}
+    assert corridor_params(option) == {("end", True, True)}
