@@ -4,7 +4,12 @@ After the team's plan (``specs/mission.md``, challenge 2): drive along the hallw
 line toward one of its ends, counting the doors in its walls as they go by (a door counts
 once seen in several scans, ``pico_bt.mapping.rooms.DoorTracker``), then put them and the
 hallway's corners in the world model. With ``stop_when_seen`` the drive stops as soon as
-nothing is left to see up to the end (``pico_bt.mapping.wall_coverage``).
+nothing is left to see up to the end (``pico_bt.mapping.wall_coverage``). With
+``walls_as_seen`` the side walls are read where each scan sees them: the localised pose
+drifts from the hallway measured at the start (the generated map of seed 8011: 0.15 m and a
+degree 15 m down), and the walls and doors seen drift off the lines by as much. With
+``watch_beside_start`` the drives gather what they saw of the walls beside and behind the
+start (``pico_bt.mapping.wall_coverage_start``) for ``IsBesideStartSeen``.
 """
 
 from __future__ import annotations
@@ -28,7 +33,7 @@ from pico_bt.mapping.rooms import (
     Rectangle,
     doors_on_rectangle,
 )
-from pico_bt.mapping.wall_coverage import WallCoverage
+from pico_bt.mapping.wall_coverage import WallCoverage, WallCoverageParams, lateral_offset
 from pico_bt.mapping.wall_coverage_start import BesideStart
 from pico_bt.mapping.world_model import HALLWAY_ID, WorldModel, mark_explored
 from pico_bt.perception.moving_view import SteadyDistance
@@ -46,6 +51,7 @@ END_MIN_POINTS = 8
 CORRIDOR_MIN_SIGHTINGS = 3
 # ... looking for doors in every this many scans (at 0.5 m/s, one every 0.1 m).
 DOOR_SCAN_EVERY = 2
+COVERAGE = WallCoverageParams()
 
 
 class CorridorEnd(enum.Enum):
@@ -91,6 +97,12 @@ class ExploreCorridor(_Reader):
             "parking wall to 1.8 m past the start were seen as wall or counted doors (the "
             "drive toward the end starts it, the drive back adds to it)",
         )
+        walls_as_seen: bool = Field(
+            default=False,
+            description="read the side walls where each scan sees them, moved across from "
+            "the hallway's lines by the localised pose's drift since the hallway was measured "
+            "(beyond 5 cm), for the doors in them, the wall coverage and /beside_start",
+        )
 
     def __init__(self, name: str, params: Any = None) -> None:
         super().__init__(name, params)
@@ -115,6 +127,8 @@ class ExploreCorridor(_Reader):
             self.coverage = WallCoverage(-h.half_u - 1.0, h.half_u + UNKNOWN_END, h.half_v)
         self.end_steady = SteadyDistance()  # a box crossing ahead is not the end
         self.beside: BesideStart | None = None
+        # m: how far this scan sees the side walls beside the hallway's lines (pose drift)
+        self.dv = 0.0
         if self.params.watch_beside_start:
             known: BesideStart | None = self._read(keys.BESIDE_START)
             self.beside = known.copy() if known is not None else None
@@ -133,28 +147,40 @@ class ExploreCorridor(_Reader):
         xy = to_parent(pose_tuple(pose), points.xy)
         uv = hall.to_frame(xy)
         along = self.sign * uv[:, 0]
+        if self.params.walls_as_seen:
+            self.dv = lateral_offset(along, uv[:, 1], robot_u, hall.half_v, COVERAGE)
+        v = uv[:, 1] - self.dv  # across the hallway as the walls are seen from here
         band = min(END_BAND, max(hall.half_v - 0.25, 0.1))
         # supported points only: a stray short return is one beam, the end wall many
-        ahead = (np.abs(uv[:, 1]) < band) & (along > robot_u + 0.3) & supported_mask(points)
+        ahead = (np.abs(v) < band) & (along > robot_u + 0.3) & supported_mask(points)
         if np.count_nonzero(ahead) >= END_MIN_POINTS:
             end, first = float(np.percentile(along[ahead], 10)), self.scan == 0
             self.end_u = self.end_steady.update(end, self.now, None if first else end - robot_u)
         if self.coverage is not None:
-            self.coverage.add_points(along, uv[:, 1], self.end_u)
-        if self.beside is not None and self.beside.add_scan(xy):
+            self.coverage.add_points(along, v, self.end_u)
+        if self.beside is not None and self.beside.add_scan(xy, self.dv):
             self.bb.set(keys.BESIDE_START, self.beside.copy())
         self.scan += 1
         if self.scan % DOOR_SCAN_EVERY:
             return  # a door stays in view for metres: every other scan is plenty
-        open_hall = Rectangle(hall.cx, hall.cy, hall.angle, hall.half_u + UNKNOWN_END, hall.half_v)
+        seen_hall = self._as_seen(hall)
+        wide = seen_hall.half_u + UNKNOWN_END
+        open_hall = Rectangle(seen_hall.cx, seen_hall.cy, hall.angle, wide, hall.half_v)
         seen = scan_doors(points, self.lines(), pose)  # no jamb at a covered sector's edge:
         for a, b in uncovered_doors(seen, pose_tuple(pose), self._read(keys.LASER)):
             d = AveragedDoor((float(a[0]), float(a[1])), (float(b[0]), float(b[1])), 1, 0.0)
             on_sides = doors_on_rectangle([d], open_hall)
-            end_rect = self._end_rect(hall)
+            end_rect = self._end_rect(seen_hall)
             on_end = end_rect is not None and doors_on_rectangle([d], end_rect)
             if on_sides or on_end:
                 self.tracker.add(a, b, self.scan)
+
+    def _as_seen(self, hall: Rectangle) -> Rectangle:
+        """``hall`` moved across by ``dv``: its walls where this scan sees them."""
+        if self.dv == 0.0:
+            return hall
+        c = hall.centre + self.dv * hall.normal
+        return Rectangle(float(c[0]), float(c[1]), hall.angle, hall.half_u, hall.half_v)
 
     def _limits(self, hall: Rectangle) -> tuple[float, float]:
         """The hallway's (u_min, u_max) with the end driven to as measured."""
@@ -229,7 +255,7 @@ class ExploreCorridor(_Reader):
             return False
         for d in self.tracker.doors(self.params.min_sightings):
             uv = hall.to_frame(np.array([d.p1, d.p2]))
-            self.coverage.add_door(self.sign * uv[:, 0], uv[:, 1], self.end_u)
+            self.coverage.add_door(self.sign * uv[:, 0], uv[:, 1] - self.dv, self.end_u)
         return self.coverage.unseen(self.start_u, self.end_u) == 0.0
 
     def _finish(self, hall: Rectangle) -> None:
@@ -242,7 +268,7 @@ class ExploreCorridor(_Reader):
             doors = doors_on_rectangle(features.doors, hall) + doors
         if self.beside is not None:
             for d in doors:
-                self.beside.add_door(np.array(d.p1), np.array(d.p2))
+                self.beside.add_door(np.array(d.p1), np.array(d.p2), self.dv)
             if self.sign < 0:  # the parking wall, measured
                 self.beside.set_back(hall.from_frame(np.array([u0, 0.0])))
             self.bb.set(keys.BESIDE_START, self.beside.copy())

@@ -55,6 +55,21 @@ NEIGHBOUR_GAP = 0.15
 # field of view from the start on (a door beside and behind the start is never counted
 # driving away from it), and driving back toward the start PICO faces it and counts it.
 BESIDE_START = 1.5 + 2 * HALF_GAP
+# m: the localised pose drifts from the hallway measured at the start (the generated map of
+# seed 8011: both side walls seen 0.15 m to the right of their lines, 1 degree turned, 15 m down
+# the hallway, beyond WALL_TOL and DOOR_ON_WALL: its last door never counted, its walls never
+# seen). How far the walls are seen beside their lines is read from the side-wall points
+# this close to a line (a room's wall behind a door lies 1 m or more beyond it) ...
+OFFSET_BAND = 0.3
+# ... at most this far behind and ahead of PICO along the hallway (dense points, and the
+# drift's turn makes little of the offset over 4 m) ...
+OFFSET_BEHIND = 1.0
+OFFSET_AHEAD = 3.0
+# ... needing this many of them (one side wall's 3 m ahead holds hundreds) ...
+OFFSET_MIN_POINTS = 20
+# ... and is taken only beyond this (m): laser noise and the hallway's fit are centimetres,
+# within WALL_TOL, and where the pose has not drifted the lines are kept as measured.
+OFFSET_DEADBAND = 0.05
 
 
 @dataclass(frozen=True)
@@ -67,6 +82,11 @@ class WallCoverageParams:
     min_scans: int = MIN_SCANS
     neighbour_gap: float = NEIGHBOUR_GAP
     beside_start: float = BESIDE_START
+    offset_band: float = OFFSET_BAND
+    offset_behind: float = OFFSET_BEHIND
+    offset_ahead: float = OFFSET_AHEAD
+    offset_min_points: int = OFFSET_MIN_POINTS
+    offset_deadband: float = OFFSET_DEADBAND
 
 
 def _mark(
@@ -84,6 +104,22 @@ def _mark(
     np.add.at(diff, i0[keep], 1)
     np.add.at(diff, i1[keep], -1)
     seen += n_ * (np.cumsum(diff[:n]) > 0)
+
+
+def lateral_offset(
+    along: FloatArray, v: FloatArray, robot_u: float, half_v: float, params: WallCoverageParams
+) -> float:
+    """How far (m, along ``v``) a scan sees the hallway's side walls beside their measured
+    lines at ``v = +-half_v``: the median offset of the side-wall points near PICO, 0 when
+    there are too few or it is within ``offset_deadband``."""
+    band = min(params.offset_band, 0.5 * half_v)
+    near = (along > robot_u - params.offset_behind) & (along < robot_u + params.offset_ahead)
+    off = v - np.where(v < 0.0, -half_v, half_v)
+    pick = near & (np.abs(off) < band)
+    if np.count_nonzero(pick) < params.offset_min_points:
+        return 0.0
+    dv = float(np.median(off[pick]))
+    return dv if abs(dv) > params.offset_deadband else 0.0
 
 
 class WallCoverage:

@@ -322,7 +322,7 @@ def scripted_registry(**overrides: type) -> Registry:
         "ExploreCorridor": _stub(
             "ExploreCorridor",
             _corridor,
-            ("toward", "stop_m", "stop_when_seen", "watch_beside_start"),
+            ("toward", "stop_m", "stop_when_seen", "watch_beside_start", "walls_as_seen"),
         ),
         **overrides,
     }

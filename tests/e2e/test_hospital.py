@@ -114,6 +114,22 @@ def test_a_door_beside_the_start_is_explored(tmp_path: Path, seed: int) -> None:
     assert_whole_mission(run(tmp_path / "run", map_path=map_path, seed=seed))
 
 
+def test_the_last_door_is_counted_with_the_pose_drifted_down_a_long_hallway(tmp_path: Path) -> None:
+    """Generated hospital 8011: an 18.35 m hallway, room F's door 0.85..2.05 m before its end
+    wall. 15 m down, the localised pose had drifted 0.15 m and a degree from the hallway
+    measured at the start, so the side walls and the door were seen beyond their lines'
+    tolerances: the door was never counted, the drive stopped at its farthest stop with 5 m
+    of wall unseen, and the tree claimed 5 of 6 rooms a success. Now the drives read the walls
+    where each scan sees them (``walls_as_seen``)."""
+    seed = 8011
+    doc = generate_map("hospital", seed)
+    f_door = doc["annotations"]["rooms"][5]["doors"][0]
+    end = max(max(w[0][0], w[1][0]) for w in doc["walls"])
+    assert 0.5 < end - f_door[1][0] < 1.0  # the far jamb 0.85 m before the end wall
+    map_path = write_map(doc, tmp_path / f"hospital-{seed}.yaml")
+    assert_whole_mission(run(tmp_path / "run", map_path=map_path, seed=seed))
+
+
 def test_the_viewer_draws_the_localised_estimate_on_the_truth(tmp_path: Path) -> None:
     """Issue 10: the viewer drew ``/pose`` in the start frame (0.6 m behind the truth on this
     map). The mission's pose track, recorded in the run log's header, is now composed with

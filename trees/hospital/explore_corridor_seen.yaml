@@ -10,7 +10,9 @@ description: >-
   the end wall on top (visited from the far end back, wherever the drive stopped). The 2018
   tree drives to the fixed 3.0 m and pushes nearest PICO: explore_corridor.yaml. The drive
   also gathers which walls beside and behind the start it saw (watch_beside_start, for the
-  drive back).
+  drive back). Both drives read the side walls where each scan sees them (walls_as_seen: the
+  localised pose drifts from the hallway measured at the start, 0.15 m 15 m down on
+  generated hospital 8011).
 root:
   type: Sequence
   name: Explore the corridor
@@ -31,6 +33,7 @@ root:
             stop_m: 3.0
             stop_when_seen: true
             watch_beside_start: true
+            walls_as_seen: true
           - type: SuccessIsFailure
             name: Then drive on
             child:

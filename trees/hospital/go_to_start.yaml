@@ -8,7 +8,8 @@ description: >-
   the doors seen in the hallway's walls (a door beside the start, its near jamb in the
   laser's unseen rear as the corridor drive set off, passed by the drive back while it was
   still turning from the last room's door), and face the parking wall again; rooms behind
-  new doors are explored before driving back again.
+  new doors are explored before driving back again. The drive reads the side walls where
+  each scan sees them (walls_as_seen, as the corridor drive).
 root:
   type: Retry
   name: Until no door is left on the way back
@@ -31,6 +32,7 @@ root:
               toward: start
               stop_m: 0.5
               watch_beside_start: true
+              walls_as_seen: true
             - type: SuccessIsFailure
               name: Then drive on
               child:

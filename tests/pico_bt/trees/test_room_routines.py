@@ -32,8 +32,8 @@ SAME_PLACE = {"explore_corridor_seen": "explore_corridor"}
 # the default tree's steps the 2018 tree does not take
 DEFAULT_ONLY = {"Beside the start seen, or look along the hallway"}
 # ... and the parameters its steps set that the 2018 tree's do not (the walls beside the start
-# watched for that look)
-DEFAULT_ONLY_PARAMS = {"watch_beside_start"}
+# watched for that look; the walls read where they are seen, the pose drifted)
+DEFAULT_ONLY_PARAMS = {"watch_beside_start", "walls_as_seen"}
 
 
 def _normalised(node: Any) -> Any:
@@ -84,17 +84,19 @@ def test_the_2018_tree_runs_the_2018_room_routine_and_the_default_the_new_one() 
 def test_only_the_default_corridor_stops_once_every_wall_is_seen() -> None:
     # the wall coverage counts only points whose neighbours agree, so the real laser's mixed
     # returns in a grazing doorway no longer look like wall (tests/e2e/test_real_laser.py)
-    def corridor_params(path: Path) -> set[tuple[str, bool, bool]]:
+    def corridor_params(path: Path) -> set[tuple[str, bool, bool, bool]]:
         tree = load_tree(path, default_registry())
         return {
             (n.params.toward.value, n.params.stop_when_seen, n.params.watch_beside_start)
+            + (n.params.walls_as_seen,)
             for n in tree.root.iterate()
             if type(n).__name__ == "ExploreCorridor"
         }
 
-    old = {("end", False, False), ("start", False, False)}
+    old = {("end", False, False, False), ("start", False, False, False)}
     assert corridor_params(TREES / "hospital_2018.yaml") == old
     # both drives of the default watch the walls beside the start (IsBesideStartSeen)
-    assert corridor_params(TREES / "hospital.yaml") == {("end", True, True), ("start", False, True)}
+    new = {("end", True, True, True), ("start", False, True, True)}
+    assert corridor_params(TREES / "hospital.yaml") == new
     option = TREES / "hospital" / "explore_corridor_seen.yaml"
-    assert corridor_params(option) == {("end", True, True)}
+    assert corridor_params(option) == {("end", True, True, True)}
