@@ -23,13 +23,14 @@ def behaviour_classes() -> list[type]:
     from .exploration import (
         AddRoomToWorldModel,
         AverageFeatures,
-        ExploreCorridor,
         MeasureHallway,
         MeasureRoom,
         RescanDoor,
     )
     from .frontiers import FollowPath, IsExplored, MapOccupancy, PlanToFrontier
     from .grid_moves import BackOffOnGrid, ForgiveFrontiers, PlanPathTo
+    from .hallway_doors import AddHallwayDoors, IsBesideStartSeen
+    from .hallway_drive import ExploreCorridor
     from .localise import IsPoseGood, Localise, Relocalise, TrackRoom
     from .mission import MissionGuard, Say, SetPhase, Stop
     from .motion import BackOff, DriveTowardFurthestPoint, TurnBy
@@ -100,6 +101,8 @@ def behaviour_classes() -> list[type]:
         IsAtEntranceFacingIn,
         MeasureHallway,
         ExploreCorridor,
+        AddHallwayDoors,
+        IsBesideStartSeen,
         MeasureRoom,
         AddRoomToWorldModel,
         RescanDoor,

@@ -8,7 +8,11 @@ description: >-
   returns in a doorway seen at a grazing angle do not) or are doors counted in 3 scans, at
   the latest 3.0 m before the end wall; push the doors on the door stack nearest
   the end wall on top (visited from the far end back, wherever the drive stopped). The 2018
-  tree drives to the fixed 3.0 m and pushes nearest PICO: explore_corridor.yaml.
+  tree drives to the fixed 3.0 m and pushes nearest PICO: explore_corridor.yaml. The drive
+  also gathers which walls beside and behind the start it saw (watch_beside_start, for the
+  drive back). Both drives read the side walls where each scan sees them (walls_as_seen: the
+  localised pose drifts from the hallway measured at the start, 0.15 m 15 m down on
+  generated hospital 8011).
 root:
   type: Sequence
   name: Explore the corridor
@@ -28,6 +32,8 @@ root:
             toward: end
             stop_m: 3.0
             stop_when_seen: true
+            watch_beside_start: true
+            walls_as_seen: true
           - type: SuccessIsFailure
             name: Then drive on
             child:
