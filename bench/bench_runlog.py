@@ -4,12 +4,20 @@
                                  [--only overhead|escape|hospital|size]
 
 1. Recording overhead, on the escape room (trees/escape_room.yaml) and on the hospital
-   mission (trees/hospital.yaml on maps/hospital.yaml: ~1350 ticks of a ~360-node tree), seed
+   mission (trees/hospital.yaml on maps/hospital.yaml: ~1040 ticks of a ~370-node tree), seed
    0, realistic profile: the same run with and without the log, as ``pico-bt run`` does it
-   (``run_mission`` with the CLI's simulator factory), alternated in the same benchmark run;
-   the wall time of the mission loop (``summary.json``'s ``wall_time_s``, which includes
-   closing the log) and of the whole ``run_mission`` call, median over the rounds, and the log's
-   size per tick. Target: <= 30 % added.
+   (``run_mission`` with the CLI's simulator factory), alternated in one process (which goes
+   first alternates too), after one warm-up pair. Per run: the CPU time of the mission loop
+   (``time.process_time`` around ``MissionRunner.run``: what this process computed, not the
+   time other processes took the cores from it; the figure to trust on a shared machine; the
+   log's last sync point, at its close, falls just outside: at most 10 ticks' encoding), its
+   wall time (``summary.json``'s ``wall_time_s``, which includes closing the log), medians
+   over the rounds, the ratios from those medians, and the log's size per tick. Then one more
+   logged run with the recorder's parts timed (``time.thread_time`` around each: reading the
+   tree, copying the blackboard, the scan encoding, the sync points' JSON, zlib and write; the
+   visitor's own calls are not timed, they are what is left), so the next person sees where
+   the recording's time goes. The load average is printed before and after. Target: <= 15 %
+   added (CPU).
 2. Log size of a synthetic hospital-sized run: 6000 ticks (10 min at 10 Hz) of the simulator's
    1000-beam scans, odometry, effort and true pose on maps/hospital.yaml (a scripted drive),
    with a 129-node tree whose running leaf changes its feedback every tick and a blackboard
@@ -24,6 +32,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import statistics
 import tempfile
 import time
@@ -41,7 +50,7 @@ from pico_bt.worlds.maps import load_map
 
 PROJECT = Path(__file__).resolve().parents[1]
 MB = 1e6
-TARGET_OVERHEAD = 0.30
+TARGET_OVERHEAD = 0.15  # issue 13: recording overhead <= 15 % on both missions
 TARGET_LOG_MB = 20.0
 TARGET_HTML_MB = 30.0
 TARGET_OPEN_S = 3.0
@@ -58,74 +67,168 @@ ESCAPE = (
 HOSPITAL = ("hospital run", PROJECT / "trees" / "hospital.yaml", PROJECT / "maps" / "hospital.yaml")
 
 
+class LoopClock:
+    """The mission loop's CPU time (``time.process_time`` around ``MissionRunner.run``, wrapped
+    for the benchmark's lifetime: the runner itself is not changed)."""
+
+    def __init__(self) -> None:
+        from pico_bt.runtime import runner
+
+        self.cpu_s = 0.0
+        original = runner.MissionRunner.run
+        clock = self
+
+        def run(self: Any) -> Any:
+            t0 = time.process_time()
+            try:
+                return original(self)
+            finally:
+                clock.cpu_s = time.process_time() - t0
+
+        runner.MissionRunner.run = run  # type: ignore[method-assign]
+
+
+# the recorder's parts, timed in one extra logged run: (label, module, owner, attribute);
+# an owner of "" is a module function. Nested: "reading the tree" includes the blackboard
+# copy, "sync points" the scan encoding and the JSON
+PARTS = (
+    ("whole observer (tick record + encoding + sync points)", "writer", "RunLogWriter", "__call__"),
+    ("  record: tree, events, blackboard", "writer", "TickRecorder", "record"),
+    ("    blackboard copies and diffs", "writer", "TickRecorder", "board_changes"),
+    ("  sync points: JSON, scans, zlib, write", "writer", "RunLogWriter", "sync"),
+    ("    scan encoding", "writer", "", "encode_scans"),
+    ("    scan encoding", "writer", "", "encode_ranges"),
+    ("    JSON text", "writer", "", "json_text"),
+)
+
+
+def timed_parts(run: Any, ticks_of: Any) -> list[tuple[str, float]]:
+    """``run()`` with the recorder's parts timed: (label, thread CPU microseconds a tick)."""
+    import importlib
+
+    spent: dict[str, float] = {}
+    undo: list[tuple[Any, str, Any]] = []
+    for label, module_name, owner_name, attr in PARTS:
+        module = importlib.import_module(f"pico_bt.review.runlog.{module_name}")
+        owner = getattr(module, owner_name) if owner_name else module
+        original = getattr(owner, attr, None)
+        if original is None:
+            continue
+
+        def wrapped(*a: Any, _f: Any = original, _label: str = label, **k: Any) -> Any:
+            t0 = time.thread_time()
+            try:
+                return _f(*a, **k)
+            finally:
+                spent[_label] = spent.get(_label, 0.0) + time.thread_time() - t0
+
+        undo.append((owner, attr, original))
+        setattr(owner, attr, wrapped)
+    try:
+        summary = run()
+    finally:
+        for owner, attr, original in reversed(undo):
+            setattr(owner, attr, original)
+    ticks = max(int(ticks_of(summary)), 1)
+    seen: set[str] = set()
+    out = []
+    for label, *_ in PARTS:
+        if label in spent and label not in seen:
+            seen.add(label)
+            out.append((label, spent[label] / ticks * 1e6))
+    return out
+
+
+CLOCK: LoopClock | None = None
+
+
 def timed_run(
     tree: Path, map_path: Path, out: Path, log: bool
 ) -> tuple[float, float, dict[str, Any]]:
     """One run as ``pico-bt run TREE --map MAP --out OUT [--no-log] --quiet`` does it: the
-    mission loop's wall time, the whole call's, and the summary."""
+    mission loop's wall time and CPU time, and the summary."""
     from pico_bt.behaviours import default_registry
     from pico_bt.cli.common import make_sim_io as _make_sim_io
 
+    global CLOCK
+    if CLOCK is None:
+        CLOCK = LoopClock()
     py_trees.blackboard.Blackboard.clear()
     options = RunOptions(tree=tree, map=map_path, out=out, log=log, progress=False)
-    t0 = time.perf_counter()
     summary = run_mission(options, default_registry(), _make_sim_io)
-    whole = time.perf_counter() - t0
     py_trees.blackboard.Blackboard.clear()
-    return float(summary["wall_time_s"]), whole, summary
+    return float(summary["wall_time_s"]), CLOCK.cpu_s, summary
+
+
+def load() -> str:
+    one, five, fifteen = os.getloadavg()
+    return f"load average {one:.2f} {five:.2f} {fifteen:.2f} ({os.cpu_count()} cores)"
 
 
 def bench_overhead(
     which: tuple[str, Path, Path], rounds: int, tmp: Path, *, must_succeed: bool = True
 ) -> float:
-    """Median wall time with and without the log, alternating which goes first; the ratio."""
+    """Median CPU and wall time of the mission loop with and without the log, alternating
+    which goes first, in this process; the added fraction (CPU)."""
     label, tree, map_path = which
     base = tmp / tree.stem
-    timed_run(tree, map_path, base / "warm", True)  # imports, caches
-    loop: dict[bool, list[float]] = {True: [], False: []}
-    whole: dict[bool, list[float]] = {True: [], False: []}
+    print(f"1. {label}: {load()}")
+    timed_run(tree, map_path, base / "warm1", True)  # imports, caches
+    timed_run(tree, map_path, base / "warm0", False)
+    cpu: dict[bool, list[float]] = {True: [], False: []}
+    wall: dict[bool, list[float]] = {True: [], False: []}
     outcomes: set[str] = set()
+    ticks_seen: set[int] = set()
     for k in range(rounds):
         for log in (k % 2 == 0, k % 2 != 0):  # alternate which goes first
             out = base / f"r{k}{int(log)}"
-            a, b, summary = timed_run(tree, map_path, out, log)
+            w, c, summary = timed_run(tree, map_path, out, log)
             if must_succeed:
                 assert summary["success"], summary["result"]
             result = str(summary["result"]).replace(str(out), "OUT")
             outcomes.add(f"{'success' if summary['success'] else 'FAILED'}: {result}")
-            loop[log].append(a)
-            whole[log].append(b)
-    med = {key: statistics.median(v) for key, v in loop.items()}
-    med_whole = {key: statistics.median(v) for key, v in whole.items()}
-    ratio = med[True] / med[False] - 1.0
-    ratio_whole = med_whole[True] / med_whole[False] - 1.0
+            ticks_seen.add(int(summary["ticks"]))
+            cpu[log].append(c)
+            wall[log].append(w)
+    ticks = max(ticks_seen)
     log_path = base / "r01" / "run.pblog"
     run_log = read_run_log(log_path)
-    ticks, nodes = len(run_log.ticks), len(run_log.nodes)
+    nodes = len(run_log.nodes)
     size = log_path.stat().st_size
-    print(f"1. {label} ({ticks} ticks, {nodes} nodes), median of {rounds} rounds each, alternated:")
+    print(f"   {ticks} ticks, {nodes} nodes; median of {rounds} runs each, alternated:")
+    if len(ticks_seen) > 1:
+        print(f"   TICK COUNTS DIFFER between runs: {sorted(ticks_seen)} (not deterministic?)")
     for line in sorted(outcomes):
         print(f"   {line[:110]}")
-    print(
-        f"   mission loop  without log {med[False] * 1e3:7.1f} ms   "
-        f"with log {med[True] * 1e3:7.1f} ms   added {ratio:+.1%} "
-        f"({(med[True] - med[False]) / ticks * 1e6:.0f} us/tick)"
-    )
-    print(
-        f"   run_mission   without log {med_whole[False] * 1e3:7.1f} ms   "
-        f"with log {med_whole[True] * 1e3:7.1f} ms   added {ratio_whole:+.1%}"
-    )
-    spread = ", ".join(
-        f"{'with' if key else 'without'} {min(v) * 1e3:.0f}..{max(v) * 1e3:.0f} ms"
-        for key, v in sorted(loop.items(), reverse=True)
-    )
-    print(f"   mission loop spread: {spread}")
+    ratio = 0.0
+    for clock, values in (("CPU ", cpu), ("wall", wall)):
+        on, off = statistics.median(values[True]), statistics.median(values[False])
+        added = on / off - 1.0
+        if clock == "CPU ":
+            ratio = added
+        spread = ", ".join(
+            f"{'with' if key else 'without'} {min(v) * 1e3:.0f}..{max(v) * 1e3:.0f}"
+            for key, v in sorted(values.items(), reverse=True)
+        )
+        print(
+            f"   mission loop {clock}  without log {off * 1e3:7.0f} ms   with log {on * 1e3:7.0f} ms"
+            f"   added {added:+.1%} ({(on - off) / ticks * 1e6:.0f} us/tick; spread {spread} ms)"
+        )
+    # the same-run ratios pair by pair (round k's two runs), for how far the median holds
+    pairs = sorted(a / b - 1.0 for a, b in zip(cpu[True], cpu[False], strict=True))
+    print("   CPU added, pair by pair: " + ", ".join(f"{p:+.1%}" for p in pairs))
     print(
         f"   log {size / 1e3:.0f} kB = {size / ticks:.0f} B/tick "
         f"({size / ticks * 6000 / MB:.1f} MB for 6000 ticks, 10 min at 10 Hz)"
     )
+    parts = timed_parts(
+        lambda: timed_run(tree, map_path, base / "parts", True)[2], lambda s: s["ticks"]
+    )
+    print("   where the recording goes (thread CPU a tick, one more logged run, parts timed):")
+    for part, us in parts:
+        print(f"   {us:8.1f} us  {part}")
     verdict = "PASS" if ratio <= TARGET_OVERHEAD else "FAIL"
-    print(f"   target <= {TARGET_OVERHEAD:.0%} added: {verdict}")
+    print(f"   target <= {TARGET_OVERHEAD:.0%} added (CPU): {verdict}; {load()}")
     return ratio
 
 
