@@ -85,6 +85,7 @@ from __future__ import annotations
 
 import dataclasses
 import struct
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any
@@ -190,6 +191,49 @@ def encode_ranges(ranges: npt.NDArray[np.float64]) -> tuple[str, bytes]:
     if np.array_equal(f32.astype(np.float64), r, equal_nan=True):
         return SCAN_F32, shuffle(f32.astype("<f4").tobytes(), 4)
     return SCAN_F64, shuffle(r.astype("<f8").tobytes(), 8)
+
+
+def encode_scans(scans: Sequence[npt.NDArray[np.float64]]) -> list[tuple[str, bytes]]:
+    """``[encode_ranges(r) for r in scans]``, the same bytes, in one pass a beam count.
+
+    A sync point encodes its ticks' scans together: numpy's per-call cost, most of a
+    1000-beam scan's encoding one at a time, is paid once for all of them. A scan that is
+    not whole millimetres in range goes through ``encode_ranges`` alone."""
+    out: list[tuple[str, bytes] | None] = [None] * len(scans)
+    by_beams: dict[int, list[int]] = {}
+    for i, r in enumerate(scans):
+        by_beams.setdefault(len(r), []).append(i)
+    for n, idx in by_beams.items():
+        if n == 0:
+            for i in idx:
+                out[i] = (SCAN_MM, b"")
+            continue
+        r = np.array([scans[i] for i in idx], dtype=np.float64).reshape(len(idx), n)
+        mm = r * MM_PER_M
+        np.rint(mm, out=mm)
+        # (a row with NaN or inf fails the range test, as in ``encode_ranges``)
+        rows = np.flatnonzero((mm.min(axis=1) >= 0.0) & (mm.max(axis=1) <= 65535.0))
+        if rows.size:
+            m16 = mm[rows].astype(U2)
+            # bit for bit, row by row (so -0.0 is not taken for 0.0)
+            back = np.divide(m16, MM_PER_M).view(np.uint64)
+            exact = (back == r[rows].view(np.uint64)).all(axis=1)
+            rows, m16 = rows[exact], m16[exact]
+        if rows.size:
+            d = m16.view(I2)
+            delta = np.empty_like(d)
+            delta[:, 0] = d[:, 0]
+            np.subtract(d[:, 1:], d[:, :-1], out=delta[:, 1:])  # wraps mod 2^16
+            zig = (delta << 1) ^ (delta >> 15)
+            # per row: all low bytes, then all high bytes (``encode_ranges``' byte shuffle)
+            data = zig.view(np.uint8).reshape(len(rows), n, 2).transpose(0, 2, 1).tobytes()
+            width = 2 * n
+            for j, row in enumerate(rows.tolist()):
+                out[idx[row]] = (SCAN_MM, data[j * width : (j + 1) * width])
+        for i in idx:
+            if out[i] is None:
+                out[i] = encode_ranges(scans[i])
+    return [o for o in out if o is not None]
 
 
 def decode_ranges(encoding: str, data: bytes, n: int) -> npt.NDArray[np.float64]:

@@ -19,6 +19,7 @@ from typing import IO, TYPE_CHECKING, Any
 from uuid import UUID
 
 import numpy as np
+import numpy.typing as npt
 import py_trees
 from py_trees.behaviour import Behaviour
 from py_trees.common import Status
@@ -43,7 +44,7 @@ from pico_bt.review.runlog.format import (
     ZLIB_LEVEL,
     NodeInfo,
     TickRecord,
-    encode_ranges,
+    encode_scans,
 )
 from pico_bt.review.runlog.values import SKIPPED_KEYS, Copier, _still, changed_entries, json_text
 
@@ -492,7 +493,7 @@ class RunLogWriter:
         self.path = Path(path)
         self.flush_every = flush_every
         # the frames since the last sync point (kind, document, blob), not yet on file
-        self._pending: list[tuple[int, Mapping[str, Any], bytes]] = []
+        self._pending: list[tuple[int, Any, bytes, npt.NDArray[np.float64] | None]] = []
         self._pending_ticks = 0
         self.recorder = TickRecorder(
             root, sources=sources, pose=pose, speech=speech, contacts=contacts
@@ -604,12 +605,14 @@ class RunLogWriter:
         if rec.effort is not None:
             e = rec.effort
             doc["ef"] = [e.x, e.y, e.th, e.timestamp]
-        blob = b""
+        ranges = None
         if rec.laser is not None:
             las = rec.laser
-            enc, blob = encode_ranges(las.ranges)
+            # encoded at the sync point, with the other ticks' scans (``encode_scans``); a
+            # copy, so what the record holds cannot change before then
+            ranges = np.array(las.ranges, dtype=np.float64)
             doc["sc"] = {
-                "enc": enc,
+                "enc": "",  # the encoding, set at the sync point
                 "n": len(las.ranges),
                 "m": [
                     las.range_min,
@@ -625,20 +628,28 @@ class RunLogWriter:
             doc["p"] = rec.pose
         if rec.events:
             doc["ev"] = rec.events
-        self._frame(TICK, doc, blob)
+        self._frame(TICK, doc, ranges=ranges)
         if self.keep:
             self.records.append(rec)
         self._pending_ticks += 1
         if self._pending_ticks >= self.flush_every:
             self.sync()
 
-    def _frame(self, kind: int, doc: Mapping[str, Any], blob: bytes = b"") -> None:
+    def _frame(
+        self,
+        kind: int,
+        doc: Mapping[str, Any],
+        blob: bytes = b"",
+        *,
+        ranges: npt.NDArray[np.float64] | None = None,
+    ) -> None:
         """Keep one frame for the record the next sync point writes. Its document is
         encoded there (the records' parts are fresh or never-mutated copies), all the
-        frames since the last sync point in a row: JSON and zlib run warm, once a record."""
+        frames since the last sync point in a row: JSON and zlib run warm, once a record.
+        ``ranges``: a scan, encoded there too (its blob; ``doc["sc"]["enc"]`` says how)."""
         if self._closed:
             raise ValueError(f"run log {self.path} is closed")
-        self._pending.append((kind, doc, blob))
+        self._pending.append((kind, doc, blob, ranges))
 
     def sync(self) -> None:
         """A sync point: the frames since the last one go to the file as one record (one
@@ -646,14 +657,25 @@ class RunLogWriter:
         if not self._pending or self._closed:
             return
         pending, self._pending, self._pending_ticks = self._pending, [], 0
+        scans = [r for _, _, _, r in pending if r is not None]
+        blobs: list[bytes] = []
+        if scans:
+            encoded = iter(encode_scans(scans))
+            for _, doc, blob, r in pending:
+                if r is not None:
+                    enc, blob = next(encoded)
+                    doc["sc"]["enc"] = enc
+                blobs.append(blob)
+        else:
+            blobs = [b for _, _, b, _ in pending]
         text = b"".join(
             [
                 b"%c%d%s\n" % (kind, len(blob), json_text(doc).encode())
-                for kind, doc, blob in pending
+                for (kind, doc, _, _), blob in zip(pending, blobs, strict=True)
             ]
         )
         tchunk = self._zt.compress(text) + self._zt.flush(zlib.Z_SYNC_FLUSH)
-        blob = b"".join([b for _, _, b in pending])
+        blob = b"".join(blobs)
         bchunk = self._zb.compress(blob) + self._zb.flush(zlib.Z_SYNC_FLUSH) if blob else b""
         crc = zlib.crc32(bchunk, zlib.crc32(tchunk))
         self._file.write(RECORD.pack(len(tchunk), len(bchunk), crc) + tchunk + bchunk)
