@@ -68,22 +68,25 @@ HOSPITAL = ("hospital run", PROJECT / "trees" / "hospital.yaml", PROJECT / "maps
 
 
 class LoopClock:
-    """The mission loop's CPU time (``time.process_time`` around ``MissionRunner.run``, wrapped
-    for the benchmark's lifetime: the runner itself is not changed)."""
+    """The mission loop's CPU time, wrapped around ``MissionRunner.run`` for the benchmark's
+    lifetime (the runner itself is not changed): the process's (``time.process_time``, which
+    counts numpy's OpenBLAS worker thread too, busy-waiting included) and the main thread's
+    (``time.thread_time``: the one the tree, the simulator and the recording run in)."""
 
     def __init__(self) -> None:
         from pico_bt.runtime import runner
 
-        self.cpu_s = 0.0
+        self.cpu_s = self.thread_s = 0.0
         original = runner.MissionRunner.run
         clock = self
 
         def run(self: Any) -> Any:
-            t0 = time.process_time()
+            t0, t1 = time.process_time(), time.thread_time()
             try:
                 return original(self)
             finally:
                 clock.cpu_s = time.process_time() - t0
+                clock.thread_s = time.thread_time() - t1
 
         runner.MissionRunner.run = run  # type: ignore[method-assign]
 
@@ -99,6 +102,7 @@ PARTS = (
     ("    scan encoding", "writer", "", "encode_scans"),
     ("    scan encoding", "writer", "", "encode_ranges"),
     ("    JSON text", "writer", "", "json_text"),
+    ("visitor: each ticked node at its visit", "writer", "_Capture", "run"),
 )
 
 
@@ -144,9 +148,9 @@ CLOCK: LoopClock | None = None
 
 def timed_run(
     tree: Path, map_path: Path, out: Path, log: bool
-) -> tuple[float, float, dict[str, Any]]:
+) -> tuple[float, float, float, dict[str, Any]]:
     """One run as ``pico-bt run TREE --map MAP --out OUT [--no-log] --quiet`` does it: the
-    mission loop's wall time and CPU time, and the summary."""
+    mission loop's wall time, process CPU time and main-thread CPU time, and the summary."""
     from pico_bt.behaviours import default_registry
     from pico_bt.cli.common import make_sim_io as _make_sim_io
 
@@ -157,7 +161,7 @@ def timed_run(
     options = RunOptions(tree=tree, map=map_path, out=out, log=log, progress=False)
     summary = run_mission(options, default_registry(), _make_sim_io)
     py_trees.blackboard.Blackboard.clear()
-    return float(summary["wall_time_s"]), CLOCK.cpu_s, summary
+    return float(summary["wall_time_s"]), CLOCK.cpu_s, CLOCK.thread_s, summary
 
 
 def load() -> str:
@@ -176,19 +180,21 @@ def bench_overhead(
     timed_run(tree, map_path, base / "warm1", True)  # imports, caches
     timed_run(tree, map_path, base / "warm0", False)
     cpu: dict[bool, list[float]] = {True: [], False: []}
+    thread: dict[bool, list[float]] = {True: [], False: []}
     wall: dict[bool, list[float]] = {True: [], False: []}
     outcomes: set[str] = set()
     ticks_seen: set[int] = set()
     for k in range(rounds):
         for log in (k % 2 == 0, k % 2 != 0):  # alternate which goes first
             out = base / f"r{k}{int(log)}"
-            w, c, summary = timed_run(tree, map_path, out, log)
+            w, c, th, summary = timed_run(tree, map_path, out, log)
             if must_succeed:
                 assert summary["success"], summary["result"]
             result = str(summary["result"]).replace(str(out), "OUT")
             outcomes.add(f"{'success' if summary['success'] else 'FAILED'}: {result}")
             ticks_seen.add(int(summary["ticks"]))
             cpu[log].append(c)
+            thread[log].append(th)
             wall[log].append(w)
     ticks = max(ticks_seen)
     log_path = base / "r01" / "run.pblog"
@@ -201,7 +207,7 @@ def bench_overhead(
     for line in sorted(outcomes):
         print(f"   {line[:110]}")
     ratio = 0.0
-    for clock, values in (("CPU ", cpu), ("wall", wall)):
+    for clock, values in (("CPU ", cpu), ("main thread CPU", thread), ("wall", wall)):
         on, off = statistics.median(values[True]), statistics.median(values[False])
         added = on / off - 1.0
         if clock == "CPU ":
@@ -211,18 +217,19 @@ def bench_overhead(
             for key, v in sorted(values.items(), reverse=True)
         )
         print(
-            f"   mission loop {clock}  without log {off * 1e3:7.0f} ms   with log {on * 1e3:7.0f} ms"
+            f"   mission loop {clock:15s}  without log {off * 1e3:7.0f} ms   with log {on * 1e3:7.0f} ms"
             f"   added {added:+.1%} ({(on - off) / ticks * 1e6:.0f} us/tick; spread {spread} ms)"
         )
     # the same-run ratios pair by pair (round k's two runs), for how far the median holds
-    pairs = sorted(a / b - 1.0 for a, b in zip(cpu[True], cpu[False], strict=True))
-    print("   CPU added, pair by pair: " + ", ".join(f"{p:+.1%}" for p in pairs))
+    for clock, values in (("CPU", cpu), ("main thread CPU", thread)):
+        pairs = sorted(a / b - 1.0 for a, b in zip(values[True], values[False], strict=True))
+        print(f"   {clock} added, pair by pair: " + ", ".join(f"{p:+.1%}" for p in pairs))
     print(
         f"   log {size / 1e3:.0f} kB = {size / ticks:.0f} B/tick "
         f"({size / ticks * 6000 / MB:.1f} MB for 6000 ticks, 10 min at 10 Hz)"
     )
     parts = timed_parts(
-        lambda: timed_run(tree, map_path, base / "parts", True)[2], lambda s: s["ticks"]
+        lambda: timed_run(tree, map_path, base / "parts", True)[3], lambda s: s["ticks"]
     )
     print("   where the recording goes (thread CPU a tick, one more logged run, parts timed):")
     for part, us in parts:

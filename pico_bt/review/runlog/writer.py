@@ -13,7 +13,7 @@ import math
 import operator
 import zlib
 from collections.abc import Callable, Mapping, Sequence
-from itertools import compress, repeat
+from itertools import compress
 from pathlib import Path
 from typing import IO, TYPE_CHECKING, Any
 from uuid import UUID
@@ -198,23 +198,19 @@ class _Capture(py_trees.visitors.VisitorBase):
 _STATUS_OF = operator.attrgetter("status")
 
 
-INVALID = Status.INVALID
-_INVALIDS = repeat(INVALID)  # (``map(operator.is_not, statuses, _INVALIDS)``: not INVALID)
-
-
-def _stop_chains(nodes: Sequence[Behaviour]) -> dict[int, tuple[int, ...]]:
-    """Per decorator (by preorder index): the nodes its ``stop`` reaches whatever their
-    status, its child and, while that is a decorator too, the child's child and on."""
-    index = {id(node): i for i, node in enumerate(nodes)}
-    chains: dict[int, tuple[int, ...]] = {}
+def _watch_stops(nodes: Sequence[Behaviour], stopped: set[int]) -> None:
+    """Make each node's ``stop`` note the node's preorder index in ``stopped`` first (an
+    attribute of the node wrapping the ``stop`` it had, so recorders chain; the tree, its
+    behaviours and py_trees are not changed): what a tick can have changed besides the nodes
+    it ticked."""
     for i, node in enumerate(nodes):
-        reached: list[int] = []
-        while isinstance(node, py_trees.decorators.Decorator) and id(node.decorated) in index:
-            node = node.decorated
-            reached.append(index[id(node)])
-        if reached:
-            chains[i] = tuple(reached)
-    return chains
+        stop = node.stop
+
+        def noted(*args: Any, _i: int = i, _stop: Any = stop, **kwargs: Any) -> None:
+            stopped.add(_i)
+            _stop(*args, **kwargs)
+
+        node.stop = noted  # type: ignore[method-assign]
 
 
 _FEEDBACK_OF = operator.attrgetter("feedback_message")
@@ -265,14 +261,16 @@ class TickRecorder:
         self.initial_statuses = tuple(n.status for n in self.nodes)
         self.initial_feedback = tuple(n.feedback_message for n in self.nodes)
         self.initial_blackboard = self.board_changes()[0]
-        # every node's status and feedback at the end of the last tick, the nodes not
-        # INVALID then, and the ones ticked in it (``record``: which nodes to read again)
+        # every node's status and feedback at the end of the last tick, and the nodes ticked
+        # in it (``record``: which nodes to read again)
         self._end_statuses: list[Status] = list(self.initial_statuses)
         self._end_feedback: list[str] = list(self.initial_feedback)
-        self._live: set[int] = {i for i, st in enumerate(self.initial_statuses) if st != INVALID}
         self._last_seen: frozenset[int] = frozenset()
-        self._chain = _stop_chains(self.nodes)
+        # the nodes whose ``stop`` ran since the last record (``_watch_stops``)
+        self._stopped: set[int] = set()
         self.full_read = full_read
+        if not full_read:
+            _watch_stops(self.nodes, self._stopped)
 
     def attach(self, tree: py_trees.trees.BehaviourTree) -> None:
         tree.add_visitor(self.capture)
@@ -310,7 +308,6 @@ class TickRecorder:
             statuses: list[Status] = list(map(_STATUS_OF, self.nodes))
             feedback: list[str] = list(map(_FEEDBACK_OF, self.nodes))
             self._end_statuses, self._end_feedback = list(statuses), list(feedback)
-            self._live = {i for i, st in enumerate(statuses) if st is not INVALID}
             changed_nodes = None
         else:
             end_statuses, end_feedback, nodes = self._end_statuses, self._end_feedback, self.nodes
@@ -320,9 +317,6 @@ class TickRecorder:
             for i, st, message in zip(order, now_statuses, map(_FEEDBACK_OF, now), strict=True):
                 end_statuses[i] = st
                 end_feedback[i] = message
-            # every node not INVALID after the last tick is among the touched ones: the
-            # nodes not INVALID now are the touched ones not INVALID now
-            self._live = set(compress(order, map(operator.is_not, now_statuses, _INVALIDS)))
             statuses, feedback = list(end_statuses), list(end_feedback)
             # (a node ticked last tick but not now may have been logged as at its visit)
             changed_nodes = tuple(sorted(touched.union(self._last_seen)))
@@ -397,18 +391,15 @@ class TickRecorder:
         read them all, ``full_read``).
 
         py_trees changes a node's status and feedback only in its tick (then the visitor saw
-        it) or in its ``stop``; a composite stops only children that are not INVALID, and a
-        decorator stops its child whatever its status. So a node not ticked can have changed
-        only if it was not INVALID after the last tick, or hangs by a chain of decorators
-        under one that was, or under one ticked now; every other node keeps what it had
-        (``tests/pico_bt/review/test_runlog_sparse.py`` checks this against reading every
-        node, on the bundled missions)."""
+        it) or in its ``stop`` (a composite stopping its children, a decorator its child, a
+        node itself as it ends, the runner the root): the ticked nodes and those whose
+        ``stop`` ran since the last record (``_watch_stops``), whatever they were before;
+        every other node keeps what it had (``tests/pico_bt/review/test_runlog_sparse.py``
+        checks this against reading every node, on the bundled missions)."""
         if self.full_read:
             return None
-        touched = self._live.union(seen)
-        chain = self._chain
-        for i in chain.keys() & touched:
-            touched.update(chain[i])
+        touched = self._stopped.union(seen)
+        self._stopped.clear()
         return touched
 
     def board_changes(self) -> tuple[dict[str, Any], tuple[str, ...]]:
