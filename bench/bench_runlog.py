@@ -13,10 +13,10 @@
    log's last sync point, at its close, falls just outside: at most 10 ticks' encoding), its
    wall time (``summary.json``'s ``wall_time_s``, which includes closing the log), medians
    over the rounds, the ratios from those medians, and the log's size per tick. Then one more
-   logged run with the recorder's parts timed (``time.thread_time`` around each: reading the
-   tree, copying the blackboard, the scan encoding, the sync points' JSON, zlib and write; the
-   visitor's own calls are not timed, they are what is left), so the next person sees where
-   the recording's time goes. The load average is printed before and after. Target: <= 15 %
+   logged run with the recorder's parts timed (``time.perf_counter`` around each, a call's
+   time capped at 5x the part's median against descheduling: the visitor, reading the tree,
+   copying the blackboard, the scan encoding, the sync points' JSON, zlib and write), so the
+   next person sees where the recording's time goes. The load average is printed before and after. Target: <= 15 %
    added (CPU).
 2. Log size of a synthetic hospital-sized run: 6000 ticks (10 min at 10 Hz) of the simulator's
    1000-beam scans, odometry, effort and true pose on maps/hospital.yaml (a scripted drive),
@@ -102,29 +102,35 @@ PARTS = (
     ("    scan encoding", "writer", "", "encode_scans"),
     ("    scan encoding", "writer", "", "encode_ranges"),
     ("    JSON text", "writer", "", "json_text"),
-    ("visitor: each ticked node at its visit", "writer", "_Capture", "run"),
+    ("visitor: each ticked node at its visit (calls)", "writer", "_Capture", "run"),
 )
 
 
-def timed_parts(run: Any, ticks_of: Any) -> list[tuple[str, float]]:
-    """``run()`` with the recorder's parts timed: (label, thread CPU microseconds a tick)."""
+def timed_parts(run: Any, ticks_of: Any) -> list[tuple[str, float, float]]:
+    """``run()`` with the recorder's parts timed: (label, microseconds a tick, median
+    microseconds a call). By ``time.perf_counter`` (0.1 us a call here; ``thread_time`` is a
+    system call of ~3.5 us on this machine, more than some parts take), each call's time
+    capped at 5x the part's median call: on a shared machine a call the process was
+    descheduled in would otherwise count the other processes' milliseconds."""
     import importlib
 
-    spent: dict[str, float] = {}
+    calls: dict[str, list[float]] = {}
     undo: list[tuple[Any, str, Any]] = []
+    clock = time.perf_counter
     for label, module_name, owner_name, attr in PARTS:
         module = importlib.import_module(f"pico_bt.review.runlog.{module_name}")
         owner = getattr(module, owner_name) if owner_name else module
         original = getattr(owner, attr, None)
         if original is None:
             continue
+        spent = calls.setdefault(label, [])
 
-        def wrapped(*a: Any, _f: Any = original, _label: str = label, **k: Any) -> Any:
-            t0 = time.thread_time()
+        def wrapped(*a: Any, _f: Any = original, _spent: list[float] = spent, **k: Any) -> Any:
+            t0 = clock()
             try:
                 return _f(*a, **k)
             finally:
-                spent[_label] = spent.get(_label, 0.0) + time.thread_time() - t0
+                _spent.append(clock() - t0)
 
         undo.append((owner, attr, original))
         setattr(owner, attr, wrapped)
@@ -134,12 +140,13 @@ def timed_parts(run: Any, ticks_of: Any) -> list[tuple[str, float]]:
         for owner, attr, original in reversed(undo):
             setattr(owner, attr, original)
     ticks = max(int(ticks_of(summary)), 1)
-    seen: set[str] = set()
     out = []
     for label, *_ in PARTS:
-        if label in spent and label not in seen:
-            seen.add(label)
-            out.append((label, spent[label] / ticks * 1e6))
+        times = calls.pop(label, None)
+        if times:
+            cap = 5.0 * statistics.median(times)
+            total = sum(min(t, cap) for t in times)
+            out.append((label, total / ticks * 1e6, statistics.median(times) * 1e6))
     return out
 
 
@@ -231,9 +238,9 @@ def bench_overhead(
     parts = timed_parts(
         lambda: timed_run(tree, map_path, base / "parts", True)[3], lambda s: s["ticks"]
     )
-    print("   where the recording goes (thread CPU a tick, one more logged run, parts timed):")
-    for part, us in parts:
-        print(f"   {us:8.1f} us  {part}")
+    print("   where the recording goes (one more logged run, parts timed; us a tick, a call):")
+    for part, us, call in parts:
+        print(f"   {us:8.1f} us {call:8.1f} us  {part}")
     verdict = "PASS" if ratio <= TARGET_OVERHEAD else "FAIL"
     print(f"   target <= {TARGET_OVERHEAD:.0%} added (CPU): {verdict}; {load()}")
     return ratio

@@ -1,9 +1,9 @@
 """The run log: one file per run, streamed tick by tick, read back whole.
 
 ``format`` describes the file and holds what writer and reader share (constants, the scan
-encoding, the records); ``values`` makes the JSON copies of blackboard values; ``writer``
-records each tick from a runner observer and a py_trees visitor; ``reader`` reads a log
-back up to its last whole tick. This package's names below are its public API.
+encoding, the records); ``values`` makes the JSON copies of blackboard values; ``header``
+the header's node table and run fields; ``writer`` records each tick from a runner
+observer and a py_trees visitor; ``reader`` reads a log back up to its last whole tick. This package's names below are its public API.
 """
 
 from pico_bt.review.runlog.format import (
@@ -20,9 +20,10 @@ from pico_bt.review.runlog.format import (
     decode_ranges,
     encode_ranges,
 )
+from pico_bt.review.runlog.header import node_table, run_header
 from pico_bt.review.runlog.reader import iter_status_changes, read_run_log
 from pico_bt.review.runlog.values import to_jsonable
-from pico_bt.review.runlog.writer import RunLogWriter, TickRecorder, node_table, run_header
+from pico_bt.review.runlog.writer import RunLogWriter, TickRecorder
 
 __all__ = [
     "LOG_NAME",

@@ -127,6 +127,15 @@ def _kind(t: type) -> int:
     return kind
 
 
+def copied_by_type(t: type) -> bool:
+    """Whether every value of type ``t`` copies the same (``Copier``): an object logged by
+    ``object``'s own repr, its copy its type's stable repr."""
+    kind = _KINDS.get(t)
+    if kind is None:
+        kind = _kind(t)
+    return kind == _REPR and t.__repr__ is _OBJECT_REPR
+
+
 _Fields = tuple[bool, tuple[str, ...], Callable[[Any], tuple[Any, ...]]]
 
 
