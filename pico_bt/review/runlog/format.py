@@ -69,16 +69,20 @@ adds about 0.25-0.35 kB a tick (about 1.2 kB a tick in all on the 10-minute miss
 Floats go as JSON ``repr``, which reads back bit for bit, so input replay
 (``pico_bt.review.replay``) feeds the tree exactly what it saw.
 
-Cost (``bench/bench_runlog.py`` and ``bench/bench_tick.py`` measure it on both bundled
-missions): per tick the recorder reads again the status and feedback of only the nodes the
-tick can have changed (those ticked, those not INVALID after the last tick, and the chains of
-decorators under either: py_trees changes a node only in its tick or its ``stop``; about 65
-of the largest tree's 373 nodes), the visitor's capture of the ticked ones, and the
-blackboard, copying again only what may have changed: a key still holding the same deeply
-frozen object is skipped, and a new copy reuses the copies of the parts met again
-(``Copier``), so a new world model that differs from the last in its pose costs a pose. The
-log holds the same bytes as reading every node would give. Version 1 (whole copies only) is
-no longer read.
+Cost (``bench/bench_runlog.py`` measures it on both bundled missions: the mission loop's CPU
+time with and without the log, alternated in one process, and the recorder's parts): per
+tick the recorder reads again the status and feedback of only the nodes the tick can have
+changed: those ticked (the visitor saw them) and those whose ``stop`` ran since the last
+record (each node's ``stop`` is wrapped, as an attribute of the node, to note it: py_trees
+changes a node only in its tick or its ``stop``; about 20 of the largest tree's 400 nodes).
+The blackboard is copied again only where it may have changed: a key still holding the same
+deeply frozen object is skipped, a new object of a type logged by its name alone or a new
+empty list where the last copy was one is no change, and a new copy reuses the copies of the
+parts met again (``Copier``), so a new world model that differs from the last in its pose
+costs a pose. JSON text, scan encoding (all the record's scans in one numpy pass a beam
+count, ``encode_scans``) and zlib run at the sync point, once a record. The log holds the
+same bytes as reading every node and encoding each scan alone would give. Version 1 (whole
+copies only) is no longer read.
 """
 
 from __future__ import annotations

@@ -1,8 +1,9 @@
 """Writing the run log: the node table, the per-tick recorder and the streaming writer.
 
 ``RunLogWriter`` is a runner observer plus a py_trees visitor (``TickRecorder``) that sees
-every node as it is ticked; the ticks are compressed as they end and go to the file in one
-unbuffered write at every sync point (``FLUSH_TICKS`` ticks, and the close), so a killed run
+every node as it is ticked; each tick's frame is kept as it ends and, at every sync point
+(``FLUSH_TICKS`` ticks, and the close), the frames since the last one are encoded (JSON,
+scans) and compressed together and go to the file in one unbuffered write, so a killed run
 reads up to its last sync point (``format`` describes the file and what is guaranteed).
 """
 
