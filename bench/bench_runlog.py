@@ -13,10 +13,12 @@
    log's last sync point, at its close, falls just outside: at most 10 ticks' encoding), its
    wall time (``summary.json``'s ``wall_time_s``, which includes closing the log), medians
    over the rounds, the ratios from those medians, and the log's size per tick. Then one more
-   logged run with the recorder's parts timed (``time.perf_counter`` around each, a call's
-   time capped at 5x the part's median against descheduling: the visitor, reading the tree,
+   logged run with the recorder's parts timed (``PARTS``: the visitor, reading the tree,
    copying the blackboard, the scan encoding, the sync points' JSON, zlib and write), so the
-   next person sees where the recording's time goes. The load average is printed before and after. Target: <= 15 %
+   next person sees where the recording's time goes, and the recorder's own time a tick from
+   the medians of its parts against the loop's CPU a tick without the log (steadier than the
+   difference of two runs on a busy machine, but without what the recording costs the rest
+   of the tick in caches). The load average is printed before and after. Target: <= 15 %
    added (CPU).
 2. Log size of a synthetic hospital-sized run: 6000 ticks (10 min at 10 Hz) of the simulator's
    1000-beam scans, odometry, effort and true pose on maps/hospital.yaml (a scripted drive),
@@ -91,33 +93,47 @@ class LoopClock:
         runner.MissionRunner.run = run  # type: ignore[method-assign]
 
 
-# the recorder's parts, timed in one extra logged run: (label, module, owner, attribute);
-# an owner of "" is a module function. Nested: "reading the tree" includes the blackboard
-# copy, "sync points" the scan encoding and the JSON
+# the recorder's parts, timed in one extra logged run: (label, module, owner, attribute,
+# clock); an owner of "" is a module function. Nested as indented. The two outer parts by the
+# thread's CPU time (``time.thread_time``: a system call of ~3.5 us here, taken off each call;
+# what the process waited for the cores is not in it), the inner ones, some of a few
+# microseconds a call, by ``time.perf_counter`` (0.1 us; wall time: a call the process was
+# descheduled in counts the other processes' milliseconds, so each call is capped at 5x the
+# part's median)
 PARTS = (
-    ("whole observer (tick record + encoding + sync points)", "writer", "RunLogWriter", "__call__"),
-    ("  record: tree, events, blackboard", "writer", "TickRecorder", "record"),
-    ("    blackboard copies and diffs", "writer", "TickRecorder", "board_changes"),
-    ("  sync points: JSON, scans, zlib, write", "writer", "RunLogWriter", "sync"),
-    ("    scan encoding", "writer", "", "encode_scans"),
-    ("    scan encoding", "writer", "", "encode_ranges"),
-    ("    JSON text", "writer", "", "json_text"),
-    ("visitor: each ticked node at its visit (calls)", "writer", "_Capture", "run"),
-)
+    ("whole observer (record + encoding + sync points)", "writer", "RunLogWriter", "__call__", "cpu"),
+    ("  record: tree, events, blackboard", "writer", "TickRecorder", "record", "wall"),
+    ("    blackboard copies and diffs", "writer", "TickRecorder", "board_changes", "wall"),
+    ("  sync points: JSON, scans, zlib, write", "writer", "RunLogWriter", "sync", "cpu"),
+    ("    scan encoding", "writer", "", "encode_scans", "wall"),
+    ("    scan encoding", "writer", "", "encode_ranges", "wall"),
+    ("    JSON text", "writer", "", "json_text", "wall"),
+    ("visitor: each ticked node at its visit", "writer", "_Capture", "run", "wall"),
+)  # fmt: skip
 
 
-def timed_parts(run: Any, ticks_of: Any) -> list[tuple[str, float, float]]:
-    """``run()`` with the recorder's parts timed: (label, microseconds a tick, median
-    microseconds a call). By ``time.perf_counter`` (0.1 us a call here; ``thread_time`` is a
-    system call of ~3.5 us on this machine, more than some parts take), each call's time
-    capped at 5x the part's median call: on a shared machine a call the process was
-    descheduled in would otherwise count the other processes' milliseconds."""
+OBSERVER, SYNC, VISITOR = PARTS[0][0], PARTS[3][0], PARTS[-1][0]
+
+
+def _call_cost(clock: Any) -> float:
+    """The median time one call of ``clock`` adds to an interval it measures."""
+    gaps = []
+    for _ in range(201):
+        t0 = clock()
+        gaps.append(clock() - t0)
+    return statistics.median(gaps)
+
+
+def timed_parts(run: Any, ticks_of: Any) -> list[tuple[str, float, float, int]]:
+    """``run()`` with the recorder's parts timed (``PARTS``): per part its label,
+    microseconds a tick, median microseconds a call, and calls."""
     import importlib
 
     calls: dict[str, list[float]] = {}
     undo: list[tuple[Any, str, Any]] = []
-    clock = time.perf_counter
-    for label, module_name, owner_name, attr in PARTS:
+    clocks = {"cpu": time.thread_time, "wall": time.perf_counter}
+    cost = {name: _call_cost(clock) for name, clock in clocks.items()}
+    for label, module_name, owner_name, attr, clock_name in PARTS:
         module = importlib.import_module(f"pico_bt.review.runlog.{module_name}")
         owner = getattr(module, owner_name) if owner_name else module
         original = getattr(owner, attr, None)
@@ -125,12 +141,19 @@ def timed_parts(run: Any, ticks_of: Any) -> list[tuple[str, float, float]]:
             continue
         spent = calls.setdefault(label, [])
 
-        def wrapped(*a: Any, _f: Any = original, _spent: list[float] = spent, **k: Any) -> Any:
-            t0 = clock()
+        def wrapped(
+            *a: Any,
+            _f: Any = original,
+            _spent: list[float] = spent,
+            _clock: Any = clocks[clock_name],
+            _cost: float = cost[clock_name],
+            **k: Any,
+        ) -> Any:
+            t0 = _clock()
             try:
                 return _f(*a, **k)
             finally:
-                _spent.append(clock() - t0)
+                _spent.append(max(_clock() - t0 - _cost, 0.0))
 
         undo.append((owner, attr, original))
         setattr(owner, attr, wrapped)
@@ -141,12 +164,12 @@ def timed_parts(run: Any, ticks_of: Any) -> list[tuple[str, float, float]]:
             setattr(owner, attr, original)
     ticks = max(int(ticks_of(summary)), 1)
     out = []
-    for label, *_ in PARTS:
+    for label, *_, clock_name in PARTS:
         times = calls.pop(label, None)
         if times:
-            cap = 5.0 * statistics.median(times)
-            total = sum(min(t, cap) for t in times)
-            out.append((label, total / ticks * 1e6, statistics.median(times) * 1e6))
+            median = statistics.median(times)
+            total = sum(times) if clock_name == "cpu" else sum(min(t, 5.0 * median) for t in times)
+            out.append((label, total / ticks * 1e6, median * 1e6, len(times)))
     return out
 
 
@@ -239,8 +262,23 @@ def bench_overhead(
         lambda: timed_run(tree, map_path, base / "parts", True)[3], lambda s: s["ticks"]
     )
     print("   where the recording goes (one more logged run, parts timed; us a tick, a call):")
-    for part, us, call in parts:
+    for part, us, call, _ in parts:
         print(f"   {us:8.1f} us {call:8.1f} us  {part}")
+    # the recorder's own time by medians, steadier than the difference of two runs on a busy
+    # machine: the observer on a tick without a sync point (its median call), the sync points
+    # (their median, as often as they came), the visitor (its calls); against the loop's CPU
+    # a tick without the log (cache effects on the rest of the tick are not in it)
+    got = {part: (call, n) for part, _, call, n in parts}
+    if OBSERVER in got and SYNC in got and VISITOR in got:
+        own = (
+            got[OBSERVER][0]
+            + (got[SYNC][0] * got[SYNC][1] + got[VISITOR][0] * got[VISITOR][1]) / ticks
+        )
+        off = statistics.median(cpu[False]) / ticks * 1e6
+        print(
+            f"   the recorder's own time by medians: {own:.0f} us a tick = {own / off:.1%} of "
+            f"the loop's CPU a tick without the log ({off:.0f} us)"
+        )
     verdict = "PASS" if ratio <= TARGET_OVERHEAD else "FAIL"
     print(f"   target <= {TARGET_OVERHEAD:.0%} added (CPU): {verdict}; {load()}")
     return ratio
