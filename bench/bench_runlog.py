@@ -4,12 +4,22 @@
                                  [--only overhead|escape|hospital|size]
 
 1. Recording overhead, on the escape room (trees/escape_room.yaml) and on the hospital
-   mission (trees/hospital.yaml on maps/hospital.yaml: ~1350 ticks of a ~360-node tree), seed
+   mission (trees/hospital.yaml on maps/hospital.yaml: ~1040 ticks of a ~370-node tree), seed
    0, realistic profile: the same run with and without the log, as ``pico-bt run`` does it
-   (``run_mission`` with the CLI's simulator factory), alternated in the same benchmark run;
-   the wall time of the mission loop (``summary.json``'s ``wall_time_s``, which includes
-   closing the log) and of the whole ``run_mission`` call, median over the rounds, and the log's
-   size per tick. Target: <= 30 % added.
+   (``run_mission`` with the CLI's simulator factory), alternated in one process (which goes
+   first alternates too), after one warm-up pair. Per run: the CPU time of the mission loop
+   (``time.process_time`` around ``MissionRunner.run``: what this process computed, not the
+   time other processes took the cores from it; the figure to trust on a shared machine; the
+   log's last sync point, at its close, falls just outside: at most 10 ticks' encoding), its
+   wall time (``summary.json``'s ``wall_time_s``, which includes closing the log), medians
+   over the rounds, the ratios from those medians, and the log's size per tick. Then one more
+   logged run with the recorder's parts timed (``PARTS``: the visitor, reading the tree,
+   copying the blackboard, the scan encoding, the sync points' JSON, zlib and write), so the
+   next person sees where the recording's time goes, and the recorder's own time a tick from
+   the medians of its parts against the loop's CPU a tick without the log (steadier than the
+   difference of two runs on a busy machine, but without what the recording costs the rest
+   of the tick in caches). The load average is printed before and after. Target: <= 15 %
+   added (CPU).
 2. Log size of a synthetic hospital-sized run: 6000 ticks (10 min at 10 Hz) of the simulator's
    1000-beam scans, odometry, effort and true pose on maps/hospital.yaml (a scripted drive),
    with a 129-node tree whose running leaf changes its feedback every tick and a blackboard
@@ -24,6 +34,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import statistics
 import tempfile
 import time
@@ -41,7 +52,7 @@ from pico_bt.worlds.maps import load_map
 
 PROJECT = Path(__file__).resolve().parents[1]
 MB = 1e6
-TARGET_OVERHEAD = 0.30
+TARGET_OVERHEAD = 0.15  # issue 13: recording overhead <= 15 % on both missions
 TARGET_LOG_MB = 20.0
 TARGET_HTML_MB = 30.0
 TARGET_OPEN_S = 3.0
@@ -58,74 +69,218 @@ ESCAPE = (
 HOSPITAL = ("hospital run", PROJECT / "trees" / "hospital.yaml", PROJECT / "maps" / "hospital.yaml")
 
 
+class LoopClock:
+    """The mission loop's CPU time, wrapped around ``MissionRunner.run`` for the benchmark's
+    lifetime (the runner itself is not changed): the process's (``time.process_time``, which
+    counts numpy's OpenBLAS worker thread too, busy-waiting included) and the main thread's
+    (``time.thread_time``: the one the tree, the simulator and the recording run in)."""
+
+    def __init__(self) -> None:
+        from pico_bt.runtime import runner
+
+        self.cpu_s = self.thread_s = 0.0
+        original = runner.MissionRunner.run
+        clock = self
+
+        def run(self: Any) -> Any:
+            t0, t1 = time.process_time(), time.thread_time()
+            try:
+                return original(self)
+            finally:
+                clock.cpu_s = time.process_time() - t0
+                clock.thread_s = time.thread_time() - t1
+
+        runner.MissionRunner.run = run  # type: ignore[method-assign]
+
+
+# the recorder's parts, timed in one extra logged run: (label, module, owner, attribute,
+# clock); an owner of "" is a module function. Nested as indented. The two outer parts by the
+# thread's CPU time (``time.thread_time``: a system call of ~3.5 us here, taken off each call;
+# what the process waited for the cores is not in it), the inner ones, some of a few
+# microseconds a call, by ``time.perf_counter`` (0.1 us; wall time: a call the process was
+# descheduled in counts the other processes' milliseconds, so each call is capped at 5x the
+# part's median)
+PARTS = (
+    ("whole observer (record + encoding + sync points)", "writer", "RunLogWriter", "__call__", "cpu"),
+    ("  record: tree, events, blackboard", "writer", "TickRecorder", "record", "wall"),
+    ("    blackboard copies and diffs", "writer", "TickRecorder", "board_changes", "wall"),
+    ("  sync points: JSON, scans, zlib, write", "writer", "RunLogWriter", "sync", "cpu"),
+    ("    scan encoding", "writer", "", "encode_scans", "wall"),
+    ("    scan encoding", "writer", "", "encode_ranges", "wall"),
+    ("    JSON text", "writer", "", "json_text", "wall"),
+    ("visitor: each ticked node at its visit", "writer", "_Capture", "run", "wall"),
+)  # fmt: skip
+
+
+OBSERVER, SYNC, VISITOR = PARTS[0][0], PARTS[3][0], PARTS[-1][0]
+
+
+def _call_cost(clock: Any) -> float:
+    """The median time one call of ``clock`` adds to an interval it measures."""
+    gaps = []
+    for _ in range(201):
+        t0 = clock()
+        gaps.append(clock() - t0)
+    return statistics.median(gaps)
+
+
+def timed_parts(run: Any, ticks_of: Any) -> list[tuple[str, float, float, int]]:
+    """``run()`` with the recorder's parts timed (``PARTS``): per part its label,
+    microseconds a tick, median microseconds a call, and calls."""
+    import importlib
+
+    calls: dict[str, list[float]] = {}
+    undo: list[tuple[Any, str, Any]] = []
+    clocks = {"cpu": time.thread_time, "wall": time.perf_counter}
+    cost = {name: _call_cost(clock) for name, clock in clocks.items()}
+    for label, module_name, owner_name, attr, clock_name in PARTS:
+        module = importlib.import_module(f"pico_bt.review.runlog.{module_name}")
+        owner = getattr(module, owner_name) if owner_name else module
+        original = getattr(owner, attr, None)
+        if original is None:
+            continue
+        spent = calls.setdefault(label, [])
+
+        def wrapped(
+            *a: Any,
+            _f: Any = original,
+            _spent: list[float] = spent,
+            _clock: Any = clocks[clock_name],
+            _cost: float = cost[clock_name],
+            **k: Any,
+        ) -> Any:
+            t0 = _clock()
+            try:
+                return _f(*a, **k)
+            finally:
+                _spent.append(max(_clock() - t0 - _cost, 0.0))
+
+        undo.append((owner, attr, original))
+        setattr(owner, attr, wrapped)
+    try:
+        summary = run()
+    finally:
+        for owner, attr, original in reversed(undo):
+            setattr(owner, attr, original)
+    ticks = max(int(ticks_of(summary)), 1)
+    out = []
+    for label, *_, clock_name in PARTS:
+        times = calls.pop(label, None)
+        if times:
+            median = statistics.median(times)
+            total = sum(times) if clock_name == "cpu" else sum(min(t, 5.0 * median) for t in times)
+            out.append((label, total / ticks * 1e6, median * 1e6, len(times)))
+    return out
+
+
+CLOCK: LoopClock | None = None
+
+
 def timed_run(
     tree: Path, map_path: Path, out: Path, log: bool
-) -> tuple[float, float, dict[str, Any]]:
+) -> tuple[float, float, float, dict[str, Any]]:
     """One run as ``pico-bt run TREE --map MAP --out OUT [--no-log] --quiet`` does it: the
-    mission loop's wall time, the whole call's, and the summary."""
+    mission loop's wall time, process CPU time and main-thread CPU time, and the summary."""
     from pico_bt.behaviours import default_registry
     from pico_bt.cli.common import make_sim_io as _make_sim_io
 
+    global CLOCK
+    if CLOCK is None:
+        CLOCK = LoopClock()
     py_trees.blackboard.Blackboard.clear()
     options = RunOptions(tree=tree, map=map_path, out=out, log=log, progress=False)
-    t0 = time.perf_counter()
     summary = run_mission(options, default_registry(), _make_sim_io)
-    whole = time.perf_counter() - t0
     py_trees.blackboard.Blackboard.clear()
-    return float(summary["wall_time_s"]), whole, summary
+    return float(summary["wall_time_s"]), CLOCK.cpu_s, CLOCK.thread_s, summary
+
+
+def load() -> str:
+    one, five, fifteen = os.getloadavg()
+    return f"load average {one:.2f} {five:.2f} {fifteen:.2f} ({os.cpu_count()} cores)"
 
 
 def bench_overhead(
     which: tuple[str, Path, Path], rounds: int, tmp: Path, *, must_succeed: bool = True
 ) -> float:
-    """Median wall time with and without the log, alternating which goes first; the ratio."""
+    """Median CPU and wall time of the mission loop with and without the log, alternating
+    which goes first, in this process; the added fraction (CPU)."""
     label, tree, map_path = which
     base = tmp / tree.stem
-    timed_run(tree, map_path, base / "warm", True)  # imports, caches
-    loop: dict[bool, list[float]] = {True: [], False: []}
-    whole: dict[bool, list[float]] = {True: [], False: []}
+    print(f"1. {label}: {load()}")
+    timed_run(tree, map_path, base / "warm1", True)  # imports, caches
+    timed_run(tree, map_path, base / "warm0", False)
+    cpu: dict[bool, list[float]] = {True: [], False: []}
+    thread: dict[bool, list[float]] = {True: [], False: []}
+    wall: dict[bool, list[float]] = {True: [], False: []}
     outcomes: set[str] = set()
+    ticks_seen: set[int] = set()
     for k in range(rounds):
         for log in (k % 2 == 0, k % 2 != 0):  # alternate which goes first
             out = base / f"r{k}{int(log)}"
-            a, b, summary = timed_run(tree, map_path, out, log)
+            w, c, th, summary = timed_run(tree, map_path, out, log)
             if must_succeed:
                 assert summary["success"], summary["result"]
             result = str(summary["result"]).replace(str(out), "OUT")
             outcomes.add(f"{'success' if summary['success'] else 'FAILED'}: {result}")
-            loop[log].append(a)
-            whole[log].append(b)
-    med = {key: statistics.median(v) for key, v in loop.items()}
-    med_whole = {key: statistics.median(v) for key, v in whole.items()}
-    ratio = med[True] / med[False] - 1.0
-    ratio_whole = med_whole[True] / med_whole[False] - 1.0
+            ticks_seen.add(int(summary["ticks"]))
+            cpu[log].append(c)
+            thread[log].append(th)
+            wall[log].append(w)
+    ticks = max(ticks_seen)
     log_path = base / "r01" / "run.pblog"
     run_log = read_run_log(log_path)
-    ticks, nodes = len(run_log.ticks), len(run_log.nodes)
+    nodes = len(run_log.nodes)
     size = log_path.stat().st_size
-    print(f"1. {label} ({ticks} ticks, {nodes} nodes), median of {rounds} rounds each, alternated:")
+    print(f"   {ticks} ticks, {nodes} nodes; median of {rounds} runs each, alternated:")
+    if len(ticks_seen) > 1:
+        print(f"   TICK COUNTS DIFFER between runs: {sorted(ticks_seen)} (not deterministic?)")
     for line in sorted(outcomes):
         print(f"   {line[:110]}")
-    print(
-        f"   mission loop  without log {med[False] * 1e3:7.1f} ms   "
-        f"with log {med[True] * 1e3:7.1f} ms   added {ratio:+.1%} "
-        f"({(med[True] - med[False]) / ticks * 1e6:.0f} us/tick)"
-    )
-    print(
-        f"   run_mission   without log {med_whole[False] * 1e3:7.1f} ms   "
-        f"with log {med_whole[True] * 1e3:7.1f} ms   added {ratio_whole:+.1%}"
-    )
-    spread = ", ".join(
-        f"{'with' if key else 'without'} {min(v) * 1e3:.0f}..{max(v) * 1e3:.0f} ms"
-        for key, v in sorted(loop.items(), reverse=True)
-    )
-    print(f"   mission loop spread: {spread}")
+    ratio = 0.0
+    for clock, values in (("CPU ", cpu), ("main thread CPU", thread), ("wall", wall)):
+        on, off = statistics.median(values[True]), statistics.median(values[False])
+        added = on / off - 1.0
+        if clock == "CPU ":
+            ratio = added
+        spread = ", ".join(
+            f"{'with' if key else 'without'} {min(v) * 1e3:.0f}..{max(v) * 1e3:.0f}"
+            for key, v in sorted(values.items(), reverse=True)
+        )
+        print(
+            f"   mission loop {clock:15s}  without log {off * 1e3:7.0f} ms   with log {on * 1e3:7.0f} ms"
+            f"   added {added:+.1%} ({(on - off) / ticks * 1e6:.0f} us/tick; spread {spread} ms)"
+        )
+    # the same-run ratios pair by pair (round k's two runs), for how far the median holds
+    for clock, values in (("CPU", cpu), ("main thread CPU", thread)):
+        pairs = sorted(a / b - 1.0 for a, b in zip(values[True], values[False], strict=True))
+        print(f"   {clock} added, pair by pair: " + ", ".join(f"{p:+.1%}" for p in pairs))
     print(
         f"   log {size / 1e3:.0f} kB = {size / ticks:.0f} B/tick "
         f"({size / ticks * 6000 / MB:.1f} MB for 6000 ticks, 10 min at 10 Hz)"
     )
+    parts = timed_parts(
+        lambda: timed_run(tree, map_path, base / "parts", True)[3], lambda s: s["ticks"]
+    )
+    print("   where the recording goes (one more logged run, parts timed; us a tick, a call):")
+    for part, us, call, _ in parts:
+        print(f"   {us:8.1f} us {call:8.1f} us  {part}")
+    # the recorder's own time by medians, steadier than the difference of two runs on a busy
+    # machine: the observer on a tick without a sync point (its median call), the sync points
+    # (their median, as often as they came), the visitor (its calls); against the loop's CPU
+    # a tick without the log (cache effects on the rest of the tick are not in it)
+    got = {part: (call, n) for part, _, call, n in parts}
+    if OBSERVER in got and SYNC in got and VISITOR in got:
+        own = (
+            got[OBSERVER][0]
+            + (got[SYNC][0] * got[SYNC][1] + got[VISITOR][0] * got[VISITOR][1]) / ticks
+        )
+        off = statistics.median(cpu[False]) / ticks * 1e6
+        print(
+            f"   the recorder's own time by medians: {own:.0f} us a tick = {own / off:.1%} of "
+            f"the loop's CPU a tick without the log ({off:.0f} us)"
+        )
     verdict = "PASS" if ratio <= TARGET_OVERHEAD else "FAIL"
-    print(f"   target <= {TARGET_OVERHEAD:.0%} added: {verdict}")
+    print(f"   target <= {TARGET_OVERHEAD:.0%} added (CPU): {verdict}; {load()}")
     return ratio
 
 

@@ -69,22 +69,27 @@ adds about 0.25-0.35 kB a tick (about 1.2 kB a tick in all on the 10-minute miss
 Floats go as JSON ``repr``, which reads back bit for bit, so input replay
 (``pico_bt.review.replay``) feeds the tree exactly what it saw.
 
-Cost (``bench/bench_runlog.py`` and ``bench/bench_tick.py`` measure it on both bundled
-missions): per tick the recorder reads again the status and feedback of only the nodes the
-tick can have changed (those ticked, those not INVALID after the last tick, and the chains of
-decorators under either: py_trees changes a node only in its tick or its ``stop``; about 65
-of the largest tree's 373 nodes), the visitor's capture of the ticked ones, and the
-blackboard, copying again only what may have changed: a key still holding the same deeply
-frozen object is skipped, and a new copy reuses the copies of the parts met again
-(``Copier``), so a new world model that differs from the last in its pose costs a pose. The
-log holds the same bytes as reading every node would give. Version 1 (whole copies only) is
-no longer read.
+Cost (``bench/bench_runlog.py`` measures it on both bundled missions: the mission loop's CPU
+time with and without the log, alternated in one process, and the recorder's parts): per
+tick the recorder reads again the status and feedback of only the nodes the tick can have
+changed: those ticked (the visitor saw them) and those whose ``stop`` ran since the last
+record (each node's ``stop`` is wrapped, as an attribute of the node, to note it: py_trees
+changes a node only in its tick or its ``stop``; about 20 of the largest tree's 400 nodes).
+The blackboard is copied again only where it may have changed: a key still holding the same
+deeply frozen object is skipped, a new object of a type logged by its name alone or a new
+empty list where the last copy was one is no change, and a new copy reuses the copies of the
+parts met again (``Copier``), so a new world model that differs from the last in its pose
+costs a pose. JSON text, scan encoding (all the record's scans in one numpy pass a beam
+count, ``encode_scans``) and zlib run at the sync point, once a record. The log holds the
+same bytes as reading every node and encoding each scan alone would give. Version 1 (whole
+copies only) is no longer read.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import struct
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any
@@ -190,6 +195,49 @@ def encode_ranges(ranges: npt.NDArray[np.float64]) -> tuple[str, bytes]:
     if np.array_equal(f32.astype(np.float64), r, equal_nan=True):
         return SCAN_F32, shuffle(f32.astype("<f4").tobytes(), 4)
     return SCAN_F64, shuffle(r.astype("<f8").tobytes(), 8)
+
+
+def encode_scans(scans: Sequence[npt.NDArray[np.float64]]) -> list[tuple[str, bytes]]:
+    """``[encode_ranges(r) for r in scans]``, the same bytes, in one pass a beam count.
+
+    A sync point encodes its ticks' scans together: numpy's per-call cost, most of a
+    1000-beam scan's encoding one at a time, is paid once for all of them. A scan that is
+    not whole millimetres in range goes through ``encode_ranges`` alone."""
+    out: list[tuple[str, bytes] | None] = [None] * len(scans)
+    by_beams: dict[int, list[int]] = {}
+    for i, r in enumerate(scans):
+        by_beams.setdefault(len(r), []).append(i)
+    for n, idx in by_beams.items():
+        if n == 0:
+            for i in idx:
+                out[i] = (SCAN_MM, b"")
+            continue
+        r = np.array([scans[i] for i in idx], dtype=np.float64).reshape(len(idx), n)
+        mm = r * MM_PER_M
+        np.rint(mm, out=mm)
+        # (a row with NaN or inf fails the range test, as in ``encode_ranges``)
+        rows = np.flatnonzero((mm.min(axis=1) >= 0.0) & (mm.max(axis=1) <= 65535.0))
+        if rows.size:
+            m16 = mm[rows].astype(U2)
+            # bit for bit, row by row (so -0.0 is not taken for 0.0)
+            back = np.divide(m16, MM_PER_M).view(np.uint64)
+            exact = (back == r[rows].view(np.uint64)).all(axis=1)
+            rows, m16 = rows[exact], m16[exact]
+        if rows.size:
+            d = m16.view(I2)
+            delta = np.empty_like(d)
+            delta[:, 0] = d[:, 0]
+            np.subtract(d[:, 1:], d[:, :-1], out=delta[:, 1:])  # wraps mod 2^16
+            zig = (delta << 1) ^ (delta >> 15)
+            # per row: all low bytes, then all high bytes (``encode_ranges``' byte shuffle)
+            data = zig.view(np.uint8).reshape(len(rows), n, 2).transpose(0, 2, 1).tobytes()
+            width = 2 * n
+            for j, row in enumerate(rows.tolist()):
+                out[idx[row]] = (SCAN_MM, data[j * width : (j + 1) * width])
+        for i in idx:
+            if out[i] is None:
+                out[i] = encode_ranges(scans[i])
+    return [o for o in out if o is not None]
 
 
 def decode_ranges(encoding: str, data: bytes, n: int) -> npt.NDArray[np.float64]:

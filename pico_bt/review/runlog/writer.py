@@ -1,24 +1,25 @@
 """Writing the run log: the node table, the per-tick recorder and the streaming writer.
 
 ``RunLogWriter`` is a runner observer plus a py_trees visitor (``TickRecorder``) that sees
-every node as it is ticked; the ticks are compressed as they end and go to the file in one
-unbuffered write at every sync point (``FLUSH_TICKS`` ticks, and the close), so a killed run
+every node as it is ticked; each tick's frame is kept as it ends and, at every sync point
+(``FLUSH_TICKS`` ticks, and the close), the frames since the last one are encoded (JSON,
+scans) and compressed together and go to the file in one unbuffered write, so a killed run
 reads up to its last sync point (``format`` describes the file and what is guaranteed).
 """
 
 from __future__ import annotations
 
-import hashlib
 import math
 import operator
 import zlib
 from collections.abc import Callable, Mapping, Sequence
-from itertools import compress, repeat
+from itertools import compress
 from pathlib import Path
 from typing import IO, TYPE_CHECKING, Any
 from uuid import UUID
 
 import numpy as np
+import numpy.typing as npt
 import py_trees
 from py_trees.behaviour import Behaviour
 from py_trees.common import Status
@@ -28,8 +29,7 @@ from pico_bt.core.io import Command, ControlEffort, LaserData, OdometryData
 
 if TYPE_CHECKING:
     from pico_bt.runtime.runner import MissionRunner, TickInfo
-    from pico_bt.trees.shapes import LoadedTree, NodeSource
-    from pico_bt.worlds.maps import WorldMap
+    from pico_bt.trees.shapes import NodeSource
 from pico_bt.review.runlog.format import (
     END,
     FLUSH_TICKS,
@@ -41,131 +41,22 @@ from pico_bt.review.runlog.format import (
     TICK,
     VERSION,
     ZLIB_LEVEL,
-    NodeInfo,
     TickRecord,
-    encode_ranges,
+    encode_scans,
 )
-from pico_bt.review.runlog.values import SKIPPED_KEYS, Copier, _still, changed_entries, json_text
-
-
-def _preorder(root: Behaviour) -> list[tuple[Behaviour | None, Behaviour]]:
-    out: list[tuple[Behaviour | None, Behaviour]] = []
-    stack: list[tuple[Behaviour | None, Behaviour]] = [(None, root)]
-    while stack:
-        parent, node = stack.pop()
-        out.append((parent, node))
-        stack.extend((node, c) for c in reversed(node.children))
-    return out
-
-
-def _kind_of(node: Behaviour) -> str:
-    kind = getattr(type(node), "KIND", None)
-    if isinstance(kind, str):
-        return kind
-    if isinstance(node, py_trees.composites.Composite):
-        return "composite"
-    if isinstance(node, py_trees.decorators.Decorator):
-        return "decorator"
-    return "action"
-
-
-def node_table(root: Behaviour, sources: Mapping[UUID, NodeSource] | None = None) -> list[NodeInfo]:
-    """The tree's nodes in preorder; paths, types and kinds from the loader when given,
-    else made up from the names (``root/Name/children[i]/Child``)."""
-    sources = sources or {}
-    pairs = _preorder(root)
-    index = {node.id: i for i, (_, node) in enumerate(pairs)}
-    made_up: dict[UUID, str] = {}
-    table: list[NodeInfo] = []
-    for i, (parent, node) in enumerate(pairs):
-        src = sources.get(node.id)
-        if src is not None:
-            path, type_name, kind, safety = src.path, src.type_name, str(src.kind), src.is_safety
-            file, line = str(src.file), src.line
-        else:
-            if parent is None:
-                path = f"root/{node.name}"
-            else:
-                k = parent.children.index(node)
-                path = f"{made_up[parent.id]}/children[{k}]/{node.name}"
-            type_name, kind, file, line = type(node).__name__, _kind_of(node), None, None
-            safety = kind == "decorator" and node.name.startswith("Safety: ")
-        made_up[node.id] = path
-        memory = getattr(node, "memory", None)
-        table.append(
-            NodeInfo(
-                index=i,
-                name=node.name,
-                type=type_name,
-                kind=kind,
-                parent=None if parent is None else index[parent.id],
-                path=path,
-                is_safety=safety,
-                file=file,
-                line=line,
-                memory=memory if isinstance(memory, bool) else None,
-            )
-        )
-    return table
+from pico_bt.review.runlog.header import _preorder, node_table
+from pico_bt.review.runlog.values import (
+    SKIPPED_KEYS,
+    Copier,
+    _still,
+    changed_entries,
+    copied_by_type,
+    json_text,
+)
 
 
 def _command_json(c: Command) -> list[Any]:
     return [c.vx, c.vy, c.va, bool(c.blind_reverse)]
-
-
-def _file_digest(path: Path) -> str | None:
-    try:
-        return hashlib.sha256(path.read_bytes()).hexdigest()
-    except OSError:
-        return None
-
-
-def run_header(
-    *,
-    tree: str | Path,
-    loaded: LoadedTree | None = None,
-    world: WorldMap | None = None,
-    map_path: str | Path | None = None,
-    seed: int = 0,
-    profile: str = "",
-    mission: str | None = None,
-    tick_hz: float | None = None,
-    time_limit_s: float | None = None,
-    tracks: Sequence[Any] = (),
-) -> dict[str, Any]:
-    """The header fields of a run (the writer adds the node table and initial state).
-
-    ``tracks``: the mission's pose tracks (``PoseTrack``: key, label, colour), so a viewer
-    draws them in the map frame without knowing the mission; the map's annotated rooms go
-    in ``rooms`` (names and polygons)."""
-    tree_path = Path(tree)
-    out: dict[str, Any] = {
-        "tree": str(tree),
-        "tree_resolved": str(tree_path.resolve()),
-        "map": str(map_path) if map_path is not None else None,
-        "seed": int(seed),
-        "profile": profile,
-        "mission": mission,
-        "tick_hz": tick_hz,
-        "time_limit_s": time_limit_s,
-    }
-    if loaded is not None:
-        out["description"] = loaded.description
-        out["files"] = [
-            {"path": str(f.path), "sha256": _file_digest(Path(f.path))} for f in loaded.files
-        ]
-    if world is not None:
-        out["map_name"] = world.name
-        out["walls"] = np.asarray(world.walls, dtype=float).reshape(-1, 4).tolist()
-        out["object_segments"] = world.object_segments().tolist()
-        out["object_circles"] = world.object_circles().tolist()
-        out["start"] = [world.start.x, world.start.y, world.start.yaw]
-        out["rooms"] = [
-            {"name": r.name, "polygon": [list(p) for p in r.polygon]}
-            for r in world.annotations.rooms
-        ]
-    out["tracks"] = [{"key": t.key, "label": t.label, "colour": list(t.colour)} for t in tracks]
-    return out
 
 
 class _Capture(py_trees.visitors.VisitorBase):
@@ -197,23 +88,19 @@ class _Capture(py_trees.visitors.VisitorBase):
 _STATUS_OF = operator.attrgetter("status")
 
 
-INVALID = Status.INVALID
-_INVALIDS = repeat(INVALID)  # (``map(operator.is_not, statuses, _INVALIDS)``: not INVALID)
-
-
-def _stop_chains(nodes: Sequence[Behaviour]) -> dict[int, tuple[int, ...]]:
-    """Per decorator (by preorder index): the nodes its ``stop`` reaches whatever their
-    status, its child and, while that is a decorator too, the child's child and on."""
-    index = {id(node): i for i, node in enumerate(nodes)}
-    chains: dict[int, tuple[int, ...]] = {}
+def _watch_stops(nodes: Sequence[Behaviour], stopped: set[int]) -> None:
+    """Make each node's ``stop`` note the node's preorder index in ``stopped`` first (an
+    attribute of the node wrapping the ``stop`` it had, so recorders chain; the tree, its
+    behaviours and py_trees are not changed): what a tick can have changed besides the nodes
+    it ticked."""
     for i, node in enumerate(nodes):
-        reached: list[int] = []
-        while isinstance(node, py_trees.decorators.Decorator) and id(node.decorated) in index:
-            node = node.decorated
-            reached.append(index[id(node)])
-        if reached:
-            chains[i] = tuple(reached)
-    return chains
+        stop = node.stop
+
+        def noted(*args: Any, _i: int = i, _stop: Any = stop, **kwargs: Any) -> None:
+            stopped.add(_i)
+            _stop(*args, **kwargs)
+
+        node.stop = noted  # type: ignore[method-assign]
 
 
 _FEEDBACK_OF = operator.attrgetter("feedback_message")
@@ -264,14 +151,16 @@ class TickRecorder:
         self.initial_statuses = tuple(n.status for n in self.nodes)
         self.initial_feedback = tuple(n.feedback_message for n in self.nodes)
         self.initial_blackboard = self.board_changes()[0]
-        # every node's status and feedback at the end of the last tick, the nodes not
-        # INVALID then, and the ones ticked in it (``record``: which nodes to read again)
+        # every node's status and feedback at the end of the last tick, and the nodes ticked
+        # in it (``record``: which nodes to read again)
         self._end_statuses: list[Status] = list(self.initial_statuses)
         self._end_feedback: list[str] = list(self.initial_feedback)
-        self._live: set[int] = {i for i, st in enumerate(self.initial_statuses) if st != INVALID}
         self._last_seen: frozenset[int] = frozenset()
-        self._chain = _stop_chains(self.nodes)
+        # the nodes whose ``stop`` ran since the last record (``_watch_stops``)
+        self._stopped: set[int] = set()
         self.full_read = full_read
+        if not full_read:
+            _watch_stops(self.nodes, self._stopped)
 
     def attach(self, tree: py_trees.trees.BehaviourTree) -> None:
         tree.add_visitor(self.capture)
@@ -309,7 +198,6 @@ class TickRecorder:
             statuses: list[Status] = list(map(_STATUS_OF, self.nodes))
             feedback: list[str] = list(map(_FEEDBACK_OF, self.nodes))
             self._end_statuses, self._end_feedback = list(statuses), list(feedback)
-            self._live = {i for i, st in enumerate(statuses) if st is not INVALID}
             changed_nodes = None
         else:
             end_statuses, end_feedback, nodes = self._end_statuses, self._end_feedback, self.nodes
@@ -319,9 +207,6 @@ class TickRecorder:
             for i, st, message in zip(order, now_statuses, map(_FEEDBACK_OF, now), strict=True):
                 end_statuses[i] = st
                 end_feedback[i] = message
-            # every node not INVALID after the last tick is among the touched ones: the
-            # nodes not INVALID now are the touched ones not INVALID now
-            self._live = set(compress(order, map(operator.is_not, now_statuses, _INVALIDS)))
             statuses, feedback = list(end_statuses), list(end_feedback)
             # (a node ticked last tick but not now may have been logged as at its visit)
             changed_nodes = tuple(sorted(touched.union(self._last_seen)))
@@ -396,18 +281,15 @@ class TickRecorder:
         read them all, ``full_read``).
 
         py_trees changes a node's status and feedback only in its tick (then the visitor saw
-        it) or in its ``stop``; a composite stops only children that are not INVALID, and a
-        decorator stops its child whatever its status. So a node not ticked can have changed
-        only if it was not INVALID after the last tick, or hangs by a chain of decorators
-        under one that was, or under one ticked now; every other node keeps what it had
-        (``tests/pico_bt/review/test_runlog_sparse.py`` checks this against reading every
-        node, on the bundled missions)."""
+        it) or in its ``stop`` (a composite stopping its children, a decorator its child, a
+        node itself as it ends, the runner the root): the ticked nodes and those whose
+        ``stop`` ran since the last record (``_watch_stops``), whatever they were before;
+        every other node keeps what it had (``tests/pico_bt/review/test_runlog_sparse.py``
+        checks this against reading every node, on the bundled missions)."""
         if self.full_read:
             return None
-        touched = self._live.union(seen)
-        chain = self._chain
-        for i in chain.keys() & touched:
-            touched.update(chain[i])
+        touched = self._stopped.union(seen)
+        self._stopped.clear()
         return touched
 
     def board_changes(self) -> tuple[dict[str, Any], tuple[str, ...]]:
@@ -433,7 +315,8 @@ class TickRecorder:
                 present += 1
                 continue
             present += 1
-            if state[0] is value:
+            last_value = state[0]
+            if last_value is value:
                 if state[1]:
                     continue
                 # the same array, list, dict or object: unchanged if its memo entry holds
@@ -445,6 +328,17 @@ class TickRecorder:
                     and hit[3] is not None
                     and _still(hit[3], value)
                 ):
+                    continue
+            elif type(value) is type(last_value):
+                # two kinds of value a key gets anew every tick, copied the same as the last:
+                # a new object of a type logged by its name alone (the localiser's lines)...
+                if state[1] and copied_by_type(type(value)):
+                    state[0] = value
+                    continue
+                # ... and a new empty list (the speech queue), as ``Copier`` would note it
+                if type(value) is list and not value and state[2] == []:
+                    state[0], state[1] = value, False
+                    state[3] = {id(value): (value, 0, state[2], ("s", ()))}
                     continue
             copier = Copier(state[3])
             copy, is_frozen = copier.copy(value, 0)
@@ -492,7 +386,7 @@ class RunLogWriter:
         self.path = Path(path)
         self.flush_every = flush_every
         # the frames since the last sync point (kind, document, blob), not yet on file
-        self._pending: list[tuple[int, Mapping[str, Any], bytes]] = []
+        self._pending: list[tuple[int, Any, bytes, npt.NDArray[np.float64] | None]] = []
         self._pending_ticks = 0
         self.recorder = TickRecorder(
             root, sources=sources, pose=pose, speech=speech, contacts=contacts
@@ -604,12 +498,14 @@ class RunLogWriter:
         if rec.effort is not None:
             e = rec.effort
             doc["ef"] = [e.x, e.y, e.th, e.timestamp]
-        blob = b""
+        ranges = None
         if rec.laser is not None:
             las = rec.laser
-            enc, blob = encode_ranges(las.ranges)
+            # encoded at the sync point, with the other ticks' scans (``encode_scans``); a
+            # copy, so what the record holds cannot change before then
+            ranges = np.array(las.ranges, dtype=np.float64)
             doc["sc"] = {
-                "enc": enc,
+                "enc": "",  # the encoding, set at the sync point
                 "n": len(las.ranges),
                 "m": [
                     las.range_min,
@@ -625,20 +521,28 @@ class RunLogWriter:
             doc["p"] = rec.pose
         if rec.events:
             doc["ev"] = rec.events
-        self._frame(TICK, doc, blob)
+        self._frame(TICK, doc, ranges=ranges)
         if self.keep:
             self.records.append(rec)
         self._pending_ticks += 1
         if self._pending_ticks >= self.flush_every:
             self.sync()
 
-    def _frame(self, kind: int, doc: Mapping[str, Any], blob: bytes = b"") -> None:
+    def _frame(
+        self,
+        kind: int,
+        doc: Mapping[str, Any],
+        blob: bytes = b"",
+        *,
+        ranges: npt.NDArray[np.float64] | None = None,
+    ) -> None:
         """Keep one frame for the record the next sync point writes. Its document is
         encoded there (the records' parts are fresh or never-mutated copies), all the
-        frames since the last sync point in a row: JSON and zlib run warm, once a record."""
+        frames since the last sync point in a row: JSON and zlib run warm, once a record.
+        ``ranges``: a scan, encoded there too (its blob; ``doc["sc"]["enc"]`` says how)."""
         if self._closed:
             raise ValueError(f"run log {self.path} is closed")
-        self._pending.append((kind, doc, blob))
+        self._pending.append((kind, doc, blob, ranges))
 
     def sync(self) -> None:
         """A sync point: the frames since the last one go to the file as one record (one
@@ -646,14 +550,25 @@ class RunLogWriter:
         if not self._pending or self._closed:
             return
         pending, self._pending, self._pending_ticks = self._pending, [], 0
+        scans = [r for _, _, _, r in pending if r is not None]
+        blobs: list[bytes] = []
+        if scans:
+            encoded = iter(encode_scans(scans))
+            for _, doc, blob, r in pending:
+                if r is not None:
+                    enc, blob = next(encoded)
+                    doc["sc"]["enc"] = enc
+                blobs.append(blob)
+        else:
+            blobs = [b for _, _, b, _ in pending]
         text = b"".join(
             [
                 b"%c%d%s\n" % (kind, len(blob), json_text(doc).encode())
-                for kind, doc, blob in pending
+                for (kind, doc, _, _), blob in zip(pending, blobs, strict=True)
             ]
         )
         tchunk = self._zt.compress(text) + self._zt.flush(zlib.Z_SYNC_FLUSH)
-        blob = b"".join([b for _, _, b in pending])
+        blob = b"".join(blobs)
         bchunk = self._zb.compress(blob) + self._zb.flush(zlib.Z_SYNC_FLUSH) if blob else b""
         crc = zlib.crc32(bchunk, zlib.crc32(tchunk))
         self._file.write(RECORD.pack(len(tchunk), len(bchunk), crc) + tchunk + bchunk)
