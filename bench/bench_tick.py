@@ -6,8 +6,9 @@
 
 The baseline (default fd13b2f, the commit the speed issue starts from) is checked out into a
 temporary git worktree; every round runs each side's own ``pico-bt run`` of the bundled
-default mission (seed 0, realistic profile) in a fresh process, alternating which side goes
-first, with the run log off and on. Each run reports the mission loop's wall time and its
+default mission (seed 0, realistic profile) in a fresh process, with the run log off and on,
+both inside every round (log off and on, and the two sides within each, in an order reversed
+every other round, so a change of load during the bench falls on both sides of each ratio). Each run reports the mission loop's wall time and its
 tick count (``summary.json``: ``wall_time_s``, ``ticks``): the figure is milliseconds per
 tick, median over the rounds, and the ratio baseline / this checkout (> 1: this checkout is
 faster), by the wall clock and by the CPU time the run's process spent in the mission loop
@@ -168,21 +169,26 @@ def compare(rev: str, rounds: int, missions: list[str]) -> None:
         try:
             for mission in missions:
                 tree = MISSIONS[mission]
-                for log in (False, True):
-                    times: dict[tuple[str, str], list[float]] = {}
-                    ticks: dict[str, set[int]] = {"baseline": set(), "current": set()}
-                    for r in range(rounds):
+                # log off and log on alternate inside every round (and the two checkouts
+                # inside every log setting), each order reversed every other round: a load
+                # change during the bench then falls on both sides of every ratio alike
+                times: dict[tuple[bool, str, str], list[float]] = {}
+                ticks: dict[tuple[bool, str], set[int]] = {}
+                for r in range(rounds):
+                    logs = (False, True) if r % 2 == 0 else (True, False)
+                    for log in logs:
                         order = [("baseline", base), ("current", PROJECT)]
                         if r % 2:
                             order.reverse()
                         for side, root in order:
                             out = Path(tmp) / f"{side}-{mission}-{int(log)}-{r}"
                             wall, cpu, n = run_side(root, tree, log, out)
-                            times.setdefault((side, "wall"), []).append(wall)
-                            times.setdefault((side, "cpu"), []).append(cpu)
-                            ticks[side].add(n)
-                    for (side, clock), values in times.items():
-                        medians[(mission, log, side, clock)] = statistics.median(values)
+                            times.setdefault((log, side, "wall"), []).append(wall)
+                            times.setdefault((log, side, "cpu"), []).append(cpu)
+                            ticks.setdefault((log, side), set()).add(n)
+                for (log, side, clock), values in times.items():
+                    medians[(mission, log, side, clock)] = statistics.median(values)
+                for log in (False, True):
                     label = f"{mission:8s} log {'on ' if log else 'off'}"
                     for clock in ("wall", "cpu"):
                         b = medians[(mission, log, "baseline", clock)]
@@ -190,8 +196,8 @@ def compare(rev: str, rounds: int, missions: list[str]) -> None:
                         print(
                             f"{label} {clock:4s}  baseline {rev}: {b:6.3f} ms/tick  this "
                             f"checkout: {c:6.3f} ms/tick  speed-up x{b / c:4.2f}  (ticks "
-                            f"{sorted(ticks['baseline'])} vs {sorted(ticks['current'])}, "
-                            f"{rounds} rounds)",
+                            f"{sorted(ticks[(log, 'baseline')])} vs "
+                            f"{sorted(ticks[(log, 'current')])}, {rounds} rounds)",
                             flush=True,
                         )
         finally:
