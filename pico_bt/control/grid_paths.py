@@ -31,12 +31,25 @@ from pico_bt.core.geometry import wrap_angle
 from pico_bt.core.io import MAX_ROTATION, MAX_TRANSLATION, ROBOT_RADIUS, FloatArray
 from pico_bt.mapping.occupancy import FREE, OCCUPIED, GridFrame, Window
 
-# m before and after a tight opening that the path runs along its normal (``waypoints``):
-# PICO lines up with the door before its jambs could enter the velocity filter's swept band
+# m before and after a door that the path runs along its normal (``waypoints``): PICO
+# lines up with the door before its jambs could enter the velocity filter's swept band
 TIGHT_APPROACH = 0.3
-DOOR_PROBE = 0.45  # m around a tight cell where its jambs are looked for ...
-DOOR_MAX_WIDTH = 0.75  # m ... at most this far apart (wider is no tight door)
+# m between the points of that line: FollowRoute passes a waypoint 0.15 m off
+# (``navigation.PASS_RADIUS``), so PICO aims 0.15-0.25 m ahead on the line and keeps to it
+# (the three points -0.3, 0, 0.3 let it aim at the middle from wherever it passed the first,
+# 6.5 cm off it in the default map's 0.8 m doors: 0.13 m to a jamb, the e2e tests want 0.15)
+DOOR_STEP = 0.1
+DOOR_PROBE = 0.55  # m around a narrow cell where its nearest jamb is looked for ...
+DOOR_MAX_WIDTH = 1.05  # m ... and the other at most this far from it (wider is no door)
 DOOR_PASSED = 0.05  # m: a point of the line through a door this little ahead is passed
+# cosine: the two jambs stand on opposite sides of the narrow cell, over 120 deg apart as
+# seen from it (a cell near a room's corner sees its two walls 90 deg apart: no door; the
+# narrowest cell of a 0.5 m door 0.1 m before its plane sees its jambs 136 deg apart)
+DOOR_OPPOSITE_COS = math.cos(math.radians(120.0))
+# cells: a straight stretch of a simplified path is held to the path's clearance this many
+# cells either side of the same share of the stretch (a path and its shortcut part and meet
+# again unevenly)
+SIMPLIFY_NEAR_CELLS = 4
 _STEPS = [(-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1)]
 # m along the path from PICO whose direction says where a route sets off (FollowRoute
 # aims past waypoints nearer than its pass radius)
@@ -71,9 +84,12 @@ class GridPlannerParams:
     # ... so that a path takes a tight passage only when no comfortable one is near: about
     # 0.3 m of a 0.5 m door then costs as much as a 10 m detour
     tight_weight: float = 10.0
-    # m: a path less clear than this passes a narrow opening (under 0.56 m, a 0.5 m door
-    # however the grid measures it) straight through its middle (``waypoints``)
-    narrow_clearance: float = ROBOT_RADIUS + 0.08
+    # m: a path less clear than this passes a narrow opening (under about 1 m: a door,
+    # 0.5-1 m by the rules, however the grid measures it) straight through its middle along
+    # its normal (``waypoints``): a 0.8 m door leaves 0.2 m to each jamb at its middle, and
+    # the safety distance is 0.15 m (cut at a slant, as the grid's ridge leads into a door
+    # from a hallway, the default map's doors were passed 0.13 m from a jamb)
+    narrow_clearance: float = ROBOT_RADIUS + 0.3
 
 
 @dataclass(frozen=True, eq=False)
@@ -188,20 +204,27 @@ def _line_cells(a: tuple[int, int], b: tuple[int, int]) -> tuple[np.ndarray, np.
 def simplify(
     field: CostField, cells: list[tuple[int, int]], params: GridPlannerParams = GridPlannerParams()
 ) -> list[tuple[int, int]]:
-    """Waypoint cells along ``cells`` by line of sight, never less clear than the path."""
+    """Waypoint cells along ``cells`` by line of sight, never less clear than the path
+    *where it runs*: each point of a straight stretch at least as clear as the path's
+    cells near the same share of the stretch (within ``SIMPLIFY_NEAR_CELLS``), up to
+    ``preferred_clearance``. (Held to the least clearance of the whole stretch, a line from
+    a door's mouth ran along the wall beside it at the door's clearance, 0.3 m from the
+    wall, where the path kept to the hallway's middle: the default map, 0.13 m from a jamb.)"""
     if len(cells) <= 2:
         return cells
     clear = field.clearance
+    pref = params.preferred_clearance
+    along = np.array([min(float(clear[c]), pref) for c in cells])
+    local = ndimage.minimum_filter1d(along, 2 * SIMPLIFY_NEAR_CELLS + 1, mode="nearest")
     out = [cells[0]]
     i = 0
     while i < len(cells) - 1:
         j = i + 1
-        need = min(clear[cells[i + 1]], params.preferred_clearance)
         k = i + 2
         while k < len(cells):
-            need = min(need, clear[cells[k]], params.preferred_clearance)
             r, c = _line_cells(cells[i], cells[k])
-            if not field.drivable[r, c].all() or clear[r, c].min() < need - 1e-9:
+            share = np.rint(np.linspace(i, k, len(r))).astype(np.int64)
+            if not field.drivable[r, c].all() or (clear[r, c] < local[share] - 1e-9).any():
                 break
             j = k
             k += 1
@@ -215,10 +238,10 @@ def door_line(
 ) -> tuple[FloatArray, FloatArray] | None:
     """The middle (global, m) and unit normal (along ``heading``) of the narrow opening at
     window ``cell``: between the nearest occupied cell within ``DOOR_PROBE`` and the nearest
-    on its other side; None when there are not two such, or they stand wider apart than
-    ``DOOR_MAX_WIDTH`` (no door)."""
+    on its other side; None when there are not two such, they stand wider apart than
+    ``DOOR_MAX_WIDTH``, or not about opposite each other across the cell (no door)."""
     res = field.frame.resolution
-    k = int(math.ceil(DOOR_PROBE / res))
+    k = int(math.ceil(DOOR_MAX_WIDTH / res))
     h, w = field.occupied.shape
     r0, r1 = max(cell[0] - k, 0), min(cell[0] + k + 1, h)
     c0, c1 = max(cell[1] - k, 0), min(cell[1] + k + 1, w)
@@ -237,6 +260,8 @@ def door_line(
     jamb_a, jamb_b = d[first], d[second]
     if float(np.hypot(*(jamb_b - jamb_a))) > DOOR_MAX_WIDTH:
         return None
+    if float(jamb_a @ jamb_b) > DOOR_OPPOSITE_COS * dist[first] * dist[second]:
+        return None
     here = field.world(np.array([cell[0]]), np.array([cell[1]]))[0]
     middle = here + 0.5 * (jamb_a + jamb_b)
     across = (jamb_b - jamb_a) / float(np.hypot(*(jamb_b - jamb_a)))
@@ -251,11 +276,13 @@ def waypoints(
 ) -> FloatArray:
     """The simplified path to ``goal`` as global waypoints ``(K, 2)`` (the start excluded).
 
-    Through a narrow stretch (less clear than ``narrow_clearance``: a 0.5 m door) it goes
+    Through a narrow stretch (less clear than ``narrow_clearance``: a door) it goes
     straight through the opening's middle along its normal (``door_line``), from
-    ``TIGHT_APPROACH`` before it to as far behind: cell by cell, the path's ridge wanders a
-    cell (5 cm, the whole margin of such a door) and meets the door at a slant, and the
-    velocity filter then stops PICO at a jamb (the smallest bundled map, seeds 0, 1, 4)."""
+    ``TIGHT_APPROACH`` before it to as far behind, a point every ``DOOR_STEP``: cell by
+    cell, the path's ridge wanders a cell (5 cm, the whole margin of a 0.5 m door) and
+    meets the door at a slant, and the velocity filter then stops PICO at a jamb (the
+    smallest bundled map, seeds 0, 1, 4), or PICO cuts the corner into it from a hallway
+    (the default map's 0.8 m doors: 0.13 m from a jamb)."""
     path = path_to(field, goal)
     if not path:
         return np.zeros((0, 2))
@@ -283,17 +310,25 @@ def waypoints(
         through = [pa, middle - TIGHT_APPROACH * normal, middle + TIGHT_APPROACH * normal, pb]
         if not _drivable_line(field, through):
             continue  # not a door in a wall (clutter): the path as planned
-        out.extend(_cells_world(field, simplify(field, path[begin : a + 1], params), begin > 0))
+        out.extend(_cells_world(field, simplify(field, path[begin : a + 1], params)))
         # what of the line PICO is already along (planned again from inside the door, it
         # turned back to the point before it, again and again)
         along = float((pa - middle) @ normal) if a == 0 else -math.inf
-        line = [-TIGHT_APPROACH, 0.0, TIGHT_APPROACH]
-        out.extend(middle + t * normal for t in line if t > along + DOOR_PASSED)
+        out.extend(middle + t * normal for t in door_steps() if t > along + DOOR_PASSED)
         begin = b
-    out.extend(_cells_world(field, simplify(field, path[begin:], params), begin > 0))
+    out.extend(_cells_world(field, simplify(field, path[begin:], params)))
     if len(path) == 1:
         return field.world(np.array([path[0][0]]), np.array([path[0][1]]))
     return np.asarray(out[1:], dtype=float).reshape(-1, 2)  # the start left out
+
+
+def door_steps() -> FloatArray:
+    """Where the points of the line through a door stand along its normal, m from its
+    middle: ``TIGHT_APPROACH`` before it to as far behind, ``DOOR_STEP`` apart, the middle
+    among them."""
+    n = int(math.ceil(TIGHT_APPROACH / DOOR_STEP))
+    half = np.linspace(0.0, TIGHT_APPROACH, n + 1)
+    return np.concatenate([-half[:0:-1], half])
 
 
 def _drivable_line(field: CostField, points: list[FloatArray]) -> bool:
@@ -309,11 +344,10 @@ def _drivable_line(field: CostField, points: list[FloatArray]) -> bool:
     return True
 
 
-def _cells_world(
-    field: CostField, cells: list[tuple[int, int]], skip_first: bool
-) -> list[FloatArray]:
-    """Window cells as global points, the first left out with ``skip_first``."""
-    cells = cells[1:] if skip_first else cells
+def _cells_world(field: CostField, cells: list[tuple[int, int]]) -> list[FloatArray]:
+    """Window cells as global points (after a door, the path's cell where the line through
+    it rejoins the path is one: left out, the route ran from the line's end straight to the
+    next waypoint, along the wall beside the door)."""
     if not cells:
         return []
     rc = np.asarray(cells)

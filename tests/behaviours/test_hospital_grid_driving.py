@@ -218,8 +218,8 @@ def test_the_line_through_a_tight_door_is_its_middle_and_normal() -> None:
     wps = waypoints(field, goal)
     for p in (middle - TIGHT_APPROACH * normal, middle, middle + TIGHT_APPROACH * normal):
         assert np.hypot(*(wps - p).T).min() < 1e-9
-    # a wide opening is no tight door
-    wide = two_rooms(turn, [(-0.5, 0.5)])
+    # an opening wider than any door (1.4 m: a bay) is none
+    wide = two_rooms(turn, [(-0.7, 0.7)])
     wst = wide.states()
     wfield = cost_field(wst, wide.frame, known_window(wst, margin=4), start)
     assert wfield is not None
