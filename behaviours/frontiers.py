@@ -261,6 +261,45 @@ def _beside(st: np.ndarray, r: np.ndarray, c: np.ndarray) -> np.ndarray:
     return np.unique(np.concatenate(out), axis=0)
 
 
+def _view_cell(
+    sub: np.ndarray,
+    field: CostField,
+    reach: np.ndarray,
+    cells_r: np.ndarray,
+    cells_c: np.ndarray,
+    at: tuple[int, int],
+) -> tuple[int, int] | None:
+    """The window cell to look at the frontier (cells ``cells_r``, ``cells_c``) from, near
+    its cell ``at``: from where the safety layer lets PICO stand (clear of walls), the
+    nearest cell that sees the unknown beside the frontier (course hospital 1005: the
+    nearest cell 1.2 m from a room's frontier seen through a 0.65 m door stood beside the
+    door, the jamb between: visited twice unseen, given up, the room never explored);
+    farther or closer to walls if need be; at last the nearest cell, seen or not; None
+    when no reachable cell is within ``2 * VIEW_DISTANCE`` of ``at``."""
+    rc = np.mgrid[0 : sub.shape[0], 0 : sub.shape[1]]
+    d_mid = np.hypot(*(rc - np.array(at)[:, None, None])) * field.frame.resolution
+    unknown = _beside(sub, cells_r, cells_c)
+    nearest: tuple[int, int] | None = None
+    for d_max, c_min in (
+        (VIEW_NEAR, VIEW_CLEARANCE),
+        (VIEW_DISTANCE, VIEW_CLEARANCE),
+        (VIEW_DISTANCE, COMFORTABLE),
+        (2 * VIEW_DISTANCE, COMFORTABLE),
+        (2 * VIEW_DISTANCE, 0.0),
+    ):
+        vr, vc = np.nonzero(reach & (d_mid <= d_max) & (field.clearance >= c_min))
+        if not len(vr):
+            continue
+        order = np.argsort(field.cost[vr, vc], kind="stable")
+        vr, vc = vr[order], vc[order]
+        if nearest is None:
+            nearest = (int(vr[0]), int(vc[0]))
+        k = first_in_sight(sub, np.stack([vr, vc], axis=1), unknown)
+        if k is not None:
+            return (int(vr[k]), int(vc[k]))
+    return nearest
+
+
 def plan_to_frontier(
     grid: OccupancyMap,
     st: np.ndarray,
@@ -300,46 +339,29 @@ def plan_to_frontier(
         return None
     reachable = np.unique(labels[ir[near_any], ic[near_any]])
     reachable = reachable[reachable > 0]
-    target = nearest_group(field, labels[ir, ic], near_any, reachable, heading)
-    cells_r, cells_c = np.nonzero(labels == target)
-    # ... looked at in its middle: the cell of the group nearest its centroid (a frontier
-    # that runs into a room, seen through its door, is looked at from inside the room)
-    m = int(np.argmin(np.hypot(cells_r - cells_r.mean(), cells_c - cells_c.mean())))
-    fr, fc = int(cells_r[m]), int(cells_c[m])
-    d_mid = (
-        np.hypot(
-            *np.mgrid[0 : labels.shape[0], 0 : labels.shape[1]] - np.array([fr, fc])[:, None, None]
-        )
-        * res
-    )
-    # from where the safety layer lets PICO stand (clear of walls), the nearest cell that
-    # sees the unknown beside the frontier (course hospital 1005: the nearest cell 1.2 m
-    # from a room's frontier seen through a 0.65 m door stood beside the door, the jamb
-    # between: visited twice unseen, given up, the room never explored); farther or closer
-    # to walls if need be; at last the nearest cell, seen or not
-    unknown = _beside(sub, cells_r, cells_c)
+    # the group looked at soonest, then the others (one no view of which is found, a fan of
+    # rays seen through a gap, its middle far in the unknown, is no building explored:
+    # course hospital 4243, emc2018, an L hallway's arm behind a slanted wall left unseen);
+    # in its middle, the cell nearest its centroid (a frontier running into a room, seen
+    # through its door, is looked at from inside the room); only when no group's middle
+    # can be, beside its cell nearest the cheapest cell that has it nearest
+    nearest_of = labels[ir, ic]
     goal: tuple[int, int] | None = None
-    nearest: tuple[int, int] | None = None
-    for d_max, c_min in (
-        (VIEW_NEAR, VIEW_CLEARANCE),
-        (VIEW_DISTANCE, VIEW_CLEARANCE),
-        (VIEW_DISTANCE, COMFORTABLE),
-        (2 * VIEW_DISTANCE, COMFORTABLE),
-        (2 * VIEW_DISTANCE, 0.0),
-    ):
-        vr, vc = np.nonzero(reach & (d_mid <= d_max) & (field.clearance >= c_min))
-        if not len(vr):
-            continue
-        order = np.argsort(field.cost[vr, vc], kind="stable")
-        vr, vc = vr[order], vc[order]
-        if nearest is None:
-            nearest = (int(vr[0]), int(vc[0]))
-        k = first_in_sight(sub, np.stack([vr, vc], axis=1), unknown)
-        if k is not None:
-            goal = (int(vr[k]), int(vc[k]))
+    for from_middle in (True, False):
+        left = reachable
+        while goal is None and len(left):
+            target = nearest_group(field, nearest_of, near_any, left, heading)
+            left = left[left != target]
+            cells_r, cells_c = np.nonzero(labels == target)
+            if from_middle:
+                m = int(np.argmin(np.hypot(cells_r - cells_r.mean(), cells_c - cells_c.mean())))
+                fr, fc = int(cells_r[m]), int(cells_c[m])
+            else:
+                k = int(np.argmin(np.where(near_any & (nearest_of == target), field.cost, np.inf)))
+                fr, fc = int(ir.reshape(-1)[k]), int(ic.reshape(-1)[k])
+            goal = _view_cell(sub, field, reach, cells_r, cells_c, (fr, fc))
+        if goal is not None:
             break
-    if goal is None:
-        goal = nearest
     if goal is None:
         return None
     full_r, full_c = field.window.to_full(cells_r, cells_c)
