@@ -17,8 +17,11 @@ point and where the next beam crosses the wall line (the true edge lies uniforml
 the two, so this removes the half-spacing bias). The second jamb is where the points come
 back onto the extrapolated line: where the rejoining line reaches it, unless a run of
 points on it lies before that, beginning at an edge (a wall stub too short to be a line,
-between the jamb and a corner; ``_rejoin_onset``). The search in both directions and the
-averaging of coincident results is ``pico_bt.perception.features``.
+between the jamb and a corner; ``_rejoin_onset``). Where the gap so measured fails (the
+wall seems to go on inside it), the first jamb is carried on over a piece of the same wall
+that resumes less than a door's width on (a notch, lost beams, a jagged stretch;
+``_carried_jamb``) and the gap tested again from there. The search in both directions and
+the averaging of coincident results is ``pico_bt.perception.features``.
 
 Frames: the robot frame (x forward, y left), metres and radians, beam order = increasing
 angle (right to left).
@@ -82,6 +85,10 @@ class ExitParams:
     band: float = 0.05
     # m, ... unless it is this close to a jamb (a corridor wall meeting the jamb).
     jamb_clearance: float = 0.1
+    # m, a piece of the wall that carries the near jamb on past a notch or lost beams
+    # (``_carried_jamb``) lies within this of the wall line: a jagged stretch (walls drawn
+    # at 0.025 m/px step by 2-3 pixels) or a piece a few centimetres off a crooked wall.
+    piece_band: float = 0.1
     # rad, gaps seen more obliquely than this are refused: beyond it the beams on the wall
     # are over 4 times sparser than face-on and the jamb positions degrade.
     max_incidence: float = math.radians(75.0)
@@ -438,8 +445,12 @@ def _exit_from(
     rejoin: _Rejoin,
     direction: ScanDirection,
     params: ExitParams,
+    near_beam: float | None = None,
 ) -> Exit | None:
-    """The exit from line ``i``'s jamb ``first`` to the rejoin point on line ``j``, if any."""
+    """The exit from line ``i``'s jamb ``first`` to the rejoin point on line ``j``, if any.
+
+    ``near_beam``: the beam of the last wall point before the gap, if not line ``i``'s end
+    (a jamb carried on over a piece of the same wall, ``_carried_jamb``)."""
     ref = sl.lines[i]
     second = rejoin.point
     width = float(np.hypot(*(second - first)))
@@ -453,8 +464,10 @@ def _exit_from(
     incidence = math.acos(min(1.0, float(centre @ ref.normal) / dist))
     if incidence > params.max_incidence:
         return None
-    edge = ref.last if direction is ScanDirection.RIGHT_TO_LEFT else ref.first
-    beams = (float(points.index[edge]), rejoin.beam)
+    if near_beam is None:
+        edge = ref.last if direction is ScanDirection.RIGHT_TO_LEFT else ref.first
+        near_beam = float(points.index[edge])
+    beams = (near_beam, rejoin.beam)
     evidence = _gap_evidence(points, sl.inliers, first, second, beams, params)
     if evidence is None:
         return None
@@ -474,6 +487,92 @@ def _exit_from(
         far_beams=far,
         invalid_beams=invalid,
     )
+
+
+def _carried_jamb(
+    points: ScanPoints,
+    sl: ScanLines,
+    i: int,
+    g: LineGeometry,
+    first: FloatArray,
+    rejoin: _Rejoin,
+    forward: bool,
+    params: ExitParams,
+) -> tuple[FloatArray, float] | None:
+    """The near jamb carried on from line ``i``'s jamb ``first`` over the pieces of the same
+    wall that follow it toward the gap, and the beam of the last of their points; None if
+    fewer than ``min_rejoin_points`` points carry it.
+
+    A wall's last stretch before an exit may break away from its line: a notch or lost
+    beams leave a short collinear piece of its own (a line, or points too few or too jagged
+    for one) that the gap test would see as the wall going on inside the gap. The points
+    between the jamb and the rejoin point are walked toward the gap: a point within
+    ``piece_band`` of the extrapolated line ``g`` less than a door's width (``min_width -
+    width_tolerance``) beyond the last one carries the jamb on to it; points behind the line
+    (the notch, the gap) are passed; the walk ends at a point in front of the line (a corner,
+    an occluder: the gap test's to judge) or at the first on the line a door's width on (the
+    far side). The jamb is the farthest point carried, projected on ``g`` (the long reference
+    line's geometry extends the wall) and moved half-way to the next beam's crossing (as in
+    ``_jamb``); the gap's beams begin after the last point carried in beam order.
+    """
+    index, ref = points.index, sl.lines[i]
+    if forward:  # the gap lies at higher beam indices
+        stop = int(index.searchsorted(rejoin.beam, side="left"))
+        pos = np.arange(ref.last + 1, stop)
+    else:
+        stop = int(index.searchsorted(rejoin.beam, side="right"))
+        pos = np.arange(ref.first - 1, stop - 1, -1)
+    pos = pos[sl.inliers[pos]]
+    if len(pos) < params.min_rejoin_points:
+        return None
+    xy = points.xy[pos]
+    ox, oy = (g.dx, g.dy) if forward else (-g.dx, -g.dy)  # outward, toward the gap
+    fx, fy = first.tolist()
+    along = ((xy[:, 0] - fx) * ox + (xy[:, 1] - fy) * oy).tolist()
+    behind = (xy[:, 0] * g.nx + xy[:, 1] * g.ny - g.offset) * math.copysign(1.0, g.offset)
+    shortest = params.min_width - params.width_tolerance
+    band = params.piece_band
+    last, farthest, final, count = 0.0, -1, -1, 0
+    for k, d in enumerate(behind.tolist()):
+        if d < -band:
+            break  # in front of the wall line
+        if d > band:
+            continue  # behind it: a notch, or the gap
+        if along[k] - last >= shortest:
+            break  # the wall resumes a door's width on: the far side
+        if along[k] > last:
+            last, farthest = along[k], k
+        final, count = k, count + 1
+    if count < params.min_rejoin_points or farthest < 0:
+        return None
+    px, py = xy[farthest].tolist()
+    d = g.nx * px + g.ny * py - g.offset
+    ex, ey = px - d * g.nx, py - d * g.ny  # on the reference line
+    beam = int(index[pos[farthest]]) + (1 if forward else -1)
+    point = _half_beam_edge(points, g.nx, g.ny, g.offset, ex, ey, ox, oy, beam, params)
+    # the gap's beams begin after the last point carried (in beam order)
+    return np.array(point), float(index[pos[final]])
+
+
+def _exit_past_piece(
+    points: ScanPoints,
+    sl: ScanLines,
+    i: int,
+    j: int,
+    g: LineGeometry,
+    first: FloatArray,
+    rejoin: _Rejoin,
+    direction: ScanDirection,
+    params: ExitParams,
+) -> Exit | None:
+    """The exit from the near jamb carried on past a piece of the same wall
+    (``_carried_jamb``) to the rejoin point on line ``j``, if any."""
+    forward = direction is ScanDirection.RIGHT_TO_LEFT
+    carried = _carried_jamb(points, sl, i, g, first, rejoin, forward, params)
+    if carried is None:
+        return None
+    near, beam = carried
+    return _exit_from(points, sl, i, j, near, rejoin, direction, params, beam)
 
 
 def detect_exits(
@@ -526,10 +625,11 @@ def detect_exits(
                 rejoin = _rejoin_onset(points, sl, bounds, i, g, rejoin, forward, params)
                 px, py = rejoin.point.tolist()
                 along = (px - fx) * ox + (py - fy) * oy
-                if shortest <= along <= longest and (
-                    along * slope_error[i] <= params.max_extrapolation_error
-                ):
-                    ex = _exit_from(points, sl, i, j, first, rejoin, direction, params)
+                if along >= shortest and along * slope_error[i] <= params.max_extrapolation_error:
+                    if along <= longest:
+                        ex = _exit_from(points, sl, i, j, first, rejoin, direction, params)
+                    if ex is None:  # the wall may go on past the jamb in a piece of its own
+                        ex = _exit_past_piece(points, sl, i, j, g, first, rejoin, direction, params)
                 break
             if ex is not None:
                 found.append(ex)
