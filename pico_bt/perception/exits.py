@@ -86,8 +86,10 @@ class ExitParams:
     # m, ... unless it is this close to a jamb (a corridor wall meeting the jamb).
     jamb_clearance: float = 0.1
     # m, a piece of the wall that carries the near jamb on past a notch or lost beams
-    # (``_carried_jamb``) lies within this of the wall line: a jagged stretch (walls drawn
-    # at 0.025 m/px step by 2-3 pixels) or a piece a few centimetres off a crooked wall.
+    # (``_carried_jamb``) lies within ``band`` behind the wall line and within this in
+    # front of it: a jagged stretch (walls drawn at 0.025 m/px step out by 2-3 pixels).
+    # Behind the line only ``band``: what leaves it behind is the gap's own (a corridor
+    # wall, the face of a jamb).
     piece_band: float = 0.1
     # rad, gaps seen more obliquely than this are refused: beyond it the beams on the wall
     # are over 4 times sparser than face-on and the jamb positions degrade.
@@ -506,10 +508,12 @@ def _carried_jamb(
     A wall's last stretch before an exit may break away from its line: a notch or lost
     beams leave a short collinear piece of its own (a line, or points too few or too jagged
     for one) that the gap test would see as the wall going on inside the gap. The points
-    between the jamb and the rejoin point are walked toward the gap: a point within
-    ``piece_band`` of the extrapolated line ``g`` less than a door's width (``min_width -
-    width_tolerance``) beyond the last one carries the jamb on to it; points behind the line
-    (the notch, the gap) are passed; the walk ends at a point in front of the line (a corner,
+    between the jamb and the rejoin point are walked toward the gap: a point on the
+    extrapolated line ``g`` (within ``band`` behind it, ``piece_band`` in front) more than
+    ``jamb_clearance`` beyond the jamb (nearer, it is the jamb's own corner, which the gap
+    test passes too) and less than a door's width (``min_width - width_tolerance``) beyond
+    the last one carries the jamb on to it; points behind the line (the notch, the gap) are
+    passed; the walk ends at a point in front of the line (a corner,
     an occluder: the gap test's to judge) or at the first on the line a door's width on (the
     far side). The jamb is the farthest point carried, projected on ``g`` (the long reference
     line's geometry extends the wall) and moved half-way to the next beam's crossing (as in
@@ -531,13 +535,14 @@ def _carried_jamb(
     along = ((xy[:, 0] - fx) * ox + (xy[:, 1] - fy) * oy).tolist()
     behind = (xy[:, 0] * g.nx + xy[:, 1] * g.ny - g.offset) * math.copysign(1.0, g.offset)
     shortest = params.min_width - params.width_tolerance
-    band = params.piece_band
     last, farthest, final, count = 0.0, -1, -1, 0
     for k, d in enumerate(behind.tolist()):
-        if d < -band:
+        if d < -params.piece_band:
             break  # in front of the wall line
-        if d > band:
+        if d > params.band:
             continue  # behind it: a notch, or the gap
+        if along[k] <= params.jamb_clearance:
+            continue  # at the jamb: its corner (a corridor wall meeting it), not a piece
         if along[k] - last >= shortest:
             break  # the wall resumes a door's width on: the far side
         if along[k] > last:
