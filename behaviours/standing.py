@@ -120,12 +120,24 @@ def fit_past_standing(
 
 
 def outside_lines(lines: FloatArray, rect: Rectangle) -> FloatArray:
-    """The wall ``lines`` (N, 4, global) not lying wholly ``INSIDE_M`` inside ``rect``."""
+    """The wall ``lines`` (N, 4, global) of ``rect``: none lying wholly ``INSIDE_M`` inside
+    it, nor a short one (under ``SHORT_FACE_M``) within it whose offset across lies
+    ``INSIDE_M`` inside both walls parallel to it (the face of a box standing beside a wall:
+    its end lies near that wall, its offset far from any wall it could be)."""
     s = np.asarray(lines, dtype=float).reshape(-1, 4)
     if len(s) == 0:
         return s
     inside = rect.inside(s[:, 0:2], INSIDE_M) & rect.inside(s[:, 2:4], INSIDE_M)
-    return s[~inside]
+    a, b = rect.to_frame(s[:, 0:2]), rect.to_frame(s[:, 2:4])
+    d = np.abs(b - a)
+    within = rect.inside(s[:, 0:2]) & rect.inside(s[:, 2:4])
+    # across: v for a line along u, u for one along v; its offset well inside both walls
+    along_u = d[:, 0] >= d[:, 1]
+    mid = 0.5 * (a + b)
+    half = np.where(along_u, rect.half_v, rect.half_u)
+    offset = np.abs(np.where(along_u, mid[:, 1], mid[:, 0]))
+    face = within & (np.hypot(d[:, 0], d[:, 1]) < SHORT_FACE_M) & (offset <= half - INSIDE_M)
+    return s[~(inside | face)]
 
 
 def uncovered_doors(

@@ -57,3 +57,41 @@ def test_the_room_is_fitted_again_without_the_lines_inside_it() -> None:
     [tick] = run(AddRoomToWorldModel("Add"), board, 1, move=False)
     assert tick.status == Status.SUCCESS
     assert sorted(board.get(keys.ROOM_ESTIMATE).size) == pytest.approx([3.0, 3.0], abs=0.05)
+
+
+def seen_faces(box: np.ndarray) -> np.ndarray:
+    """The faces of a box (counter-clockwise segments) that face PICO at ``POSE``."""
+    d = box[:, 2:4] - box[:, 0:2]
+    outward = np.stack([d[:, 1], -d[:, 0]], axis=1)
+    return box[np.einsum("ij,ij->i", np.array(POSE[:2]) - box[:, 0:2], outward) > 0]
+
+
+@pytest.mark.parametrize(
+    "box",
+    [
+        (4.4, -2.1),  # 0.2 m from the west wall, 1.2 m in from the door (generated 43)
+        (6.6, -2.6),  # 0.2 m from the east wall, 0.9 m before the south wall
+        (5.5, -3.3),  # 0.2 m before the south wall, the end
+    ],
+)
+def test_a_box_beside_a_wall_is_not_a_wall_when_refitted(box: tuple[float, float]) -> None:
+    """A box 0.2 m from a wall does not lie wholly 0.3 m inside the room, yet its short
+    faces, well inside it across, are no walls: the room refitted from every scan's lines
+    (the box's faces among them, as the box walked past) keeps its size (generated hospital
+    seed 43 under moving_object: a 3.35 x 3.45 m room measured at the entrance, refitted
+    1.11 m deep on a box 0.2 m from its side wall, the door in its far side wall lost)."""
+    board = board_at(POSE, model=entered_b())
+    run(MeasureRoom("Measure"), board, 1, move=False)
+    rect: Rectangle = board.get(keys.ROOM_ESTIMATE)
+    shifted = [seen_faces(box_at(box[0] + dx, box[1], side=0.4)) for dx in (-0.03, 0.0, 0.03)]
+    lines = np.vstack([rect.sides(), *shifted])
+    board.set(keys.FEATURES, AveragedFeatures((), lines, 10, POSE))
+    [tick] = run(AddRoomToWorldModel("Add"), board, 1, move=False)
+    assert tick.status == Status.SUCCESS
+    assert sorted(board.get(keys.ROOM_ESTIMATE).size) == pytest.approx([3.0, 3.0], abs=0.05)
+
+
+def test_a_short_wall_piece_on_the_measured_wall_is_kept() -> None:
+    """A short line on (or just inside) a measured wall is that wall, not a face."""
+    piece = np.array([[4.05, -2.0, 4.05, -2.4]])  # 0.05 m inside the west wall, 0.4 m long
+    assert outside_lines(piece, TRUE_B).tolist() == piece.tolist()
