@@ -35,19 +35,20 @@ from pydantic import Field
 from pico_bt.control.drive import Pose2D, remaining_turn_command
 from pico_bt.control.planning import passage_heading
 from pico_bt.core import keys
+from pico_bt.core.geometry import to_parent
 from pico_bt.core.io import FloatArray
 from pico_bt.core.scan import ScanPoints
 from pico_bt.mapping.room_views import positions_to_see, seen_counts, view_turn, well_placed
 from pico_bt.mapping.rooms import AveragedFeatures, DoorTracker, Rectangle
 from pico_bt.mapping.world_model import WorldModel
 from pico_bt.perception.lines import ScanLines
-from pico_bt.perception.moving_view import CoveredWait
+from pico_bt.perception.moving_view import CoveredWait, EpisodeWait
 
 from .base import BehaviourParams, PicoBehaviour
 from .exploration import line_segments, scan_doors
 from .localise import PoseQuality, PoseStatus, TimedLines, scan_lines_for
 from .navigation import MIN_VIEW_SIGHTINGS, GlobalMove, drive_params, pose_tuple
-from .standing import uncovered_doors
+from .standing import standing_inside, uncovered_doors
 
 # A door counts once seen in this many scans (as in the corridor, ``CORRIDOR_MIN_SIGHTINGS``),
 # and a wall position once seen well in as many.
@@ -108,6 +109,7 @@ class GatherFeatures(PicoBehaviour):
         self.views: list[tuple[float, float, float]] = []
         self.last_scan: float | None = None
         self.covered = CoveredWait()  # a covered scan is no view of what it hides (i12)
+        self.standing = EpisodeWait()  # nor one with something standing in the room (i12)
         self.bb.set(keys.ROOM_VIEWS, np.zeros((0, 3)))
 
     def update(self) -> Status:
@@ -134,7 +136,9 @@ class GatherFeatures(PicoBehaviour):
         rect: Rectangle | None = self._read(keys.ROOM_ESTIMATE)
         if rect is None or rect.contains(np.array([pose.x, pose.y]), LINES_INSIDE):
             self.segments.append(line_segments(lines, pose, 0.2))
-        if not self.covered.waiting(self._read(keys.LASER), self.now):
+        covered = self.covered.waiting(self._read(keys.LASER), self.now)
+        inside = standing_inside(to_parent(pose_tuple(pose), points.xy), rect)
+        if not self.standing.waiting_while(inside, self.now) and not covered:
             self.views.append(pose_tuple(pose))
         self._publish(pose)
         return Status.RUNNING
@@ -178,6 +182,7 @@ class TurnToView(GlobalMove):
         self.prev_yaw: float | None = pose.yaw if pose is not None else None
         self.still_since: float | None = None
         self.covered = CoveredWait()  # standing, a covered view is waited out (i12)
+        self.standing = EpisodeWait()  # and something standing in the room (i12)
 
     def update(self) -> Status:
         pose = self.pose
@@ -205,7 +210,12 @@ class TurnToView(GlobalMove):
             return self._done(f"{int(left.sum())} wall position(s) unseen after a full turn")
         if abs(turn) <= TURN_TOLERANCE and abs(self.last_command.va) < STILL_TURN:
             self.halt()
-            if self.still_since is None or self.covered.waiting(self._read(keys.LASER), self.now):
+            inside = standing_inside(to_parent(here, self.points.xy), rect)
+            if (
+                self.still_since is None
+                or self.covered.waiting(self._read(keys.LASER), self.now)
+                or self.standing.waiting_while(inside, self.now)
+            ):
                 self.still_since = self.now
             if self.now - self.still_since > MAX_STAND:
                 return self._done(f"{int(left.sum())} wall position(s) seen too few times")

@@ -140,6 +140,22 @@ def outside_lines(lines: FloatArray, rect: Rectangle) -> FloatArray:
     return s[~(inside | face)]
 
 
+# points: this many scan points lying ``INSIDE_M`` inside the measured room are something
+# standing in it (the moving_object fault's 0.4 m box: 100 at 1 m, 25 at 4 m; the rooms are
+# empty, ``specs/mission.md``, and a stray return between a jamb and what lies behind it lies
+# beyond the room's wall)
+STANDING_POINTS = 10
+
+
+def standing_inside(xy: FloatArray, rect: Rectangle | None) -> bool:
+    """Do the scan points ``xy`` (global) show something standing ``INSIDE_M`` inside
+    ``rect`` (a box or a person in the room, hiding what lies behind it)?"""
+    pts = np.asarray(xy, dtype=float).reshape(-1, 2)
+    if rect is None or len(pts) < STANDING_POINTS:
+        return False
+    return int(np.count_nonzero(rect.inside(pts, INSIDE_M))) >= STANDING_POINTS
+
+
 def uncovered_doors(
     doors: list[tuple[FloatArray, FloatArray]],
     pose: tuple[float, float, float],

@@ -87,22 +87,31 @@ def view_covered(scan: LaserData, beams: int = COVERED_BEAMS) -> bool:
 
 
 @dataclass
-class CoveredWait:
-    """Waiting out a covered view, episode by episode: ``waiting`` is True while the view is
-    covered and has been for at most ``wait_s`` (then the move goes on with what it sees);
-    an uncovered scan ends the episode."""
+class EpisodeWait:
+    """Waiting out a spoilt view, episode by episode: ``waiting_while`` is True while the view
+    is spoilt and has been for at most ``wait_s`` (then the move goes on with what it sees);
+    a view not spoilt ends the episode."""
 
     wait_s: float = COVERED_WAIT_S
-    since: float | None = None  # s: the view has been covered since then
+    since: float | None = None  # s: the view has been spoilt since then
 
-    def waiting(self, scan: LaserData | None, now: float) -> bool:
-        """Should a move that needs the view wait, with ``scan`` the newest scan at ``now``?"""
-        if scan is None or not view_covered(scan):
+    def waiting_while(self, spoilt: bool, now: float) -> bool:
+        """Should a move that needs the view wait, the view at ``now`` ``spoilt`` or not?"""
+        if not spoilt:
             self.since = None
             return False
         if self.since is None:
             self.since = now
         return now - self.since <= self.wait_s
+
+
+@dataclass
+class CoveredWait(EpisodeWait):
+    """Waiting out a covered view (``view_covered``), episode by episode (``EpisodeWait``)."""
+
+    def waiting(self, scan: LaserData | None, now: float) -> bool:
+        """Should a move that needs the view wait, with ``scan`` the newest scan at ``now``?"""
+        return self.waiting_while(scan is not None and view_covered(scan), now)
 
 
 # m: a distance ahead measured this much nearer than the one before ...
