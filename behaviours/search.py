@@ -35,6 +35,7 @@ from pico_bt.perception.moving_view import COVERED_WAIT_S, view_covered
 
 from .base import BehaviourParams, PicoBehaviour
 from .navigation import GlobalMove, drive_params, pose_tuple
+from .standing import moved_here
 
 SCAN_PERIOD = 0.1  # s
 SCAN_WAIT_FACTOR = 3.0
@@ -177,6 +178,7 @@ class _ObjectLooker(GlobalMove):
         self.bb.register_key(keys.MAP_WALLS, access=Access.READ)
         self.bb.register_key(keys.KNOWN_OCCUPANCY, access=Access.READ)
         self.bb.register_key(keys.SEARCH_ROOM, access=Access.READ)
+        self.bb.register_key(keys.MOVED_IN, access=Access.READ)
         self._walls_of: Any = None
         self._index: WallIndex | None = None
         self._known_of: Any = None
@@ -220,7 +222,7 @@ class _ObjectLooker(GlobalMove):
         if pose is None:
             return []
         xy = to_parent(pose_tuple(pose), self.points.xy)
-        return object_sightings(
+        found = object_sightings(
             xy,
             np.array([pose.x, pose.y]),
             rect,
@@ -228,6 +230,16 @@ class _ObjectLooker(GlobalMove):
             known=self._seen_before(xy),
             drop_strays=drop_strays,
         )
+        # nothing that moved in lately is the object (a box crossing, waiting for PICO: i12)
+        odom = self.odometry
+        moved = moved_here(
+            np.array([s.centre for s in found]).reshape(-1, 2),
+            np.array([s.extent for s in found]),
+            self._read(keys.MOVED_IN),
+            (odom.x, odom.y, odom.a) if odom is not None else None,
+            pose_tuple(pose),
+        )
+        return [s for s, m in zip(found, moved.tolist(), strict=True) if not m]
 
 
 class FindObject(_ObjectLooker):

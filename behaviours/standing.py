@@ -26,7 +26,7 @@ import math
 
 import numpy as np
 
-from pico_bt.core.geometry import to_child
+from pico_bt.core.geometry import to_child, to_parent
 from pico_bt.core.io import FloatArray, LaserData
 from pico_bt.mapping.rooms import SAME_WALL, Rectangle, RectangleFit, fit_rectangle
 from pico_bt.perception.moving_view import SEEN_THROUGH_M, beside_covered, seen_through
@@ -169,3 +169,29 @@ def uncovered_doors(
     bearings = np.arctan2(local[:, 1], local[:, 0])
     bad: np.ndarray = np.any(beside_covered(bearings, scan).reshape(-1, 2), axis=1)
     return [d for d, b in zip(doors, bad.tolist(), strict=True) if not b]
+
+
+# m: a sighting is something that moved in when a place where something moved in lately lies
+# within this beyond its half extent of its centre (a 0.4 m box's faces as they stepped in
+# lie within its half diagonal, 0.28 m, of its centre once it stands)
+MOVED_NEAR_M = 0.1
+
+
+def moved_here(
+    centres: FloatArray,
+    extents: FloatArray,
+    moved: FloatArray | None,
+    odom: tuple[float, float, float] | None,
+    pose: tuple[float, float, float],
+) -> np.ndarray:
+    """Which things seen at ``centres`` (K, 2, global) ``extents`` (K,) m across are something
+    that moved in lately: a place of ``moved`` (``/moved_in``: x, y in the odometry frame,
+    when) within ``MOVED_NEAR_M`` beyond half its extent; ``odom`` and ``pose``: PICO's now in
+    the odometry and the global frame."""
+    c = np.asarray(centres, dtype=float).reshape(-1, 2)
+    out = np.zeros(len(c), dtype=bool)
+    if moved is None or odom is None or len(moved) == 0 or len(c) == 0:
+        return out
+    xy = to_parent(pose, to_child(odom, np.asarray(moved, dtype=float)[:, 0:2]))
+    d = np.hypot(xy[None, :, 0] - c[:, None, 0], xy[None, :, 1] - c[:, None, 1]).min(axis=1)
+    return np.asarray(d <= 0.5 * np.asarray(extents, dtype=float) + MOVED_NEAR_M)

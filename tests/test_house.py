@@ -26,7 +26,8 @@ ALLOWED: dict[str, set[str]] = {
     "control": {"core", "mapping", "worlds"},
     "trees": {"core", "worlds"},
     "missions": {"core", "perception", "mapping", "worlds", "control"},
-    "runtime": {"core", "control", "trees"},
+    # the IO layer remembers where something moved into space its scans saw free (perception)
+    "runtime": {"core", "perception", "control", "trees"},
     "robots": {"core"},
     "behaviours": {"core", "perception", "mapping", "worlds", "control", "trees"},
     "review": {"core", "worlds", "trees", "runtime", "missions"},

@@ -72,6 +72,9 @@ TIME_LIMIT = "/time_limit"
 SAFETY_ACTIVE = "/safety_active"
 PASSAGE = "/passage"
 SAFETY_YIELD = "/safety_yield"
+# (N, 3): where something moved into space the laser saw free lately: x, y (odometry frame,
+# m), when (s); written by the IO layer (``pico_bt.perception.moving_view.MovedInMemory``)
+MOVED_IN = "/moved_in"
 
 # --- localisation, the semantic world model, exploration and the object search ---
 POSE = "/pose"

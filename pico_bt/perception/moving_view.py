@@ -17,11 +17,13 @@ after the base stopped may still have been taken moving: compare with a later on
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
+from pico_bt.core.geometry import to_child, to_parent
 from pico_bt.core.io import LaserData
+from pico_bt.core.scan import ScanPoints
 
 
 @dataclass(frozen=True)
@@ -223,3 +225,114 @@ def beside_covered(bearings: np.ndarray, scan: LaserData, beams: int = COVERED_B
         hi = scan.angle_min + (end - 1 + COVERED_EDGE_BEAMS) * scan.angle_increment
         out |= (b >= lo) & (b <= hi)
     return out
+
+
+# -- what moved in: returns in space an earlier scan saw through ------------------------------
+
+# m: a return this much nearer than where the earlier scan's beams through it ended (its own
+# and both neighbours) lies in space that scan saw free: something moved in (range noise
+# 0.01 m; the moving_object fault's box moves 0.3 m in ``MOVED_COMPARE_S``)
+MOVED_IN_M = 0.2
+# beams: adjacent returns that moved in make something that moved (a jamb's edge seen from a
+# new place, or a mixed return, is a beam or two)
+MOVED_MIN_BEAMS = 5
+# m: returns farther than this are not judged (a grazing wall far off changes range fast
+# from beam to beam)
+MOVED_RANGE_M = 4.0
+# m a beam: nor returns off a surface whose range changes faster than this from beam to beam
+# (a wall grazed at under ~17 deg: a pose off by a beam's angle moves its range 0.03 m+; the
+# default mission tree's unfaulted runs flagged runs of such walls backing out of a room)
+MOVED_GRAZING_M = 0.03
+# rad/s: nor scans taken turning faster than this (a 0.1 s scan turning 1.2 rad/s is skewed
+# 0.12 rad: walls seem to move; unfaulted runs flagged them in every turn)
+MOVED_MAX_TURN = 0.3
+# s: a scan is compared with the newest one at least this much older (the box's edge moves
+# 0.03 m a scan: scan to scan it stays within the margin)
+MOVED_COMPARE_S = 1.0
+# s: where something moved in is remembered this long (a box crossing waits while PICO is in
+# its way, 0.5 m off: still then, it is still the box)
+MOVED_KEEP_S = 10.0
+
+
+def _beam_ranges(points: ScanPoints) -> np.ndarray:
+    """The range of every beam of ``points``' scan (NaN: no return)."""
+    r = np.full(points.n_beams, np.nan)
+    r[points.index] = points.ranges
+    return r
+
+
+def moved_in(
+    before: ScanPoints,
+    before_pose: tuple[float, float, float],
+    after: ScanPoints,
+    after_pose: tuple[float, float, float],
+) -> np.ndarray:
+    """Which points of ``after`` lie in space ``before`` saw through (poses: where each scan
+    was taken, one frame; the points as the scan measured them): its beam towards the point
+    and both neighbours ended more than ``MOVED_IN_M`` beyond it; in runs of
+    ``MOVED_MIN_BEAMS`` adjacent beams, within ``MOVED_RANGE_M``, off surfaces not grazed
+    (``MOVED_GRAZING_M``). A still world has none; a box or a person stepping in, many."""
+    n = len(after)
+    out = np.zeros(n, dtype=bool)
+    if n == 0 or len(before) == 0 or before.n_beams < 3:
+        return out
+    q = to_child(before_pose, to_parent(after_pose, after.xy))
+    dist = np.hypot(q[:, 0], q[:, 1])
+    beam = np.rint((np.arctan2(q[:, 1], q[:, 0]) - before.angle_min) / before.angle_increment)
+    ok = (beam >= 1) & (beam <= before.n_beams - 2) & (dist < MOVED_RANGE_M)
+    ok &= after.ranges < MOVED_RANGE_M
+    b = np.where(ok, beam, 1).astype(int)
+    r = _beam_ranges(before)
+    ended = np.minimum(np.minimum(r[b - 1], r[b]), r[b + 1])  # NaN: one of them saw nothing
+    seen_through = ok & (ended > dist + MOVED_IN_M)
+    if np.count_nonzero(seen_through) < MOVED_MIN_BEAMS:
+        return out
+    ra = _beam_ranges(after)
+    i = np.clip(after.index, 1, after.n_beams - 2)
+    slope = 0.5 * np.abs(ra[i + 1] - ra[i - 1])  # NaN (a lost neighbour): not judged
+    seen_through &= slope < MOVED_GRAZING_M
+    # runs of adjacent beams of ``after``
+    gap = np.diff(after.index) > 2  # a lost beam or two between neither breaks nor counts
+    starts, ends = _runs(seen_through)
+    for s, e in zip(starts.tolist(), ends.tolist(), strict=True):
+        if e - s >= MOVED_MIN_BEAMS and not gap[s : e - 1].any():
+            out[s:e] = True
+    return out
+
+
+@dataclass
+class MovedInMemory:
+    """Where something moved in lately (``moved_in``), kept ``MOVED_KEEP_S``: each new scan
+    (``add``, with the pose it was taken from, one frame throughout) is compared with the
+    newest kept one at least ``MOVED_COMPARE_S`` older; ``places`` (N, 3): x, y (that frame,
+    m) and when (s)."""
+
+    scans: list[tuple[float, tuple[float, float, float], ScanPoints]] = field(default_factory=list)
+    places: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
+
+    def add(
+        self, points: ScanPoints, pose: tuple[float, float, float], now: float, turn: float = 0.0
+    ) -> bool:
+        """Take the scan ``points`` seen from ``pose`` at ``now``, turning at ``turn`` (rad/s;
+        a scan taken turning faster than ``MOVED_MAX_TURN`` is neither judged nor kept to judge
+        by, and the scans before it are dropped); True when ``places`` changed."""
+        changed = False
+        if len(self.places) and now - float(self.places[0, 2]) > MOVED_KEEP_S:
+            self.places = self.places[now - self.places[:, 2] <= MOVED_KEEP_S]
+            changed = True
+        if abs(turn) > MOVED_MAX_TURN:  # and none from before the turn (odometry's turns
+            self.scans = []  # are off by 2 %: 0.04 rad a half turn, 0.15 m at 4 m)
+            return changed
+        older = [s for s in self.scans if now - s[0] >= MOVED_COMPARE_S]
+        if older:
+            _, before_pose, before = older[-1]
+            moved = moved_in(before, before_pose, points, pose)
+            if moved.any():
+                xy = to_parent(pose, points.xy[moved])
+                new = np.column_stack([xy, np.full(len(xy), now)])
+                self.places = np.vstack([self.places, new])
+                changed = True
+        # keep the newest scan older than the comparison interval, and all newer ones
+        keep_from = len(older) - 1 if older else 0
+        self.scans = self.scans[keep_from:] + [(now, pose, points)]
+        return changed

@@ -25,6 +25,7 @@ leaves the filter as it was.
 
 from __future__ import annotations
 
+import math
 from collections import deque
 from dataclasses import dataclass, field, replace
 
@@ -37,6 +38,7 @@ from pico_bt.core import keys
 from pico_bt.core.geometry import relative
 from pico_bt.core.io import Command, ControlEffort, FloatArray, LaserData, OdometryData, RobotIO
 from pico_bt.core.scan import ScanPoints, scan_to_points
+from pico_bt.perception.moving_view import MovedInMemory
 from pico_bt.trees import board
 
 # s: with no scan for this long the robot is blind and stops (three missed 10 Hz scans; a
@@ -89,6 +91,7 @@ class SensorBridge:
             keys.COMMAND_SENT,
             keys.COMMAND,
             keys.SPEECH,
+            keys.MOVED_IN,
         ):
             self.client.register_key(key, access=Access.WRITE)
         self.laser: LaserData | None = None
@@ -102,6 +105,7 @@ class SensorBridge:
         self._odometry_history: deque[OdometryData] = deque(maxlen=ODOMETRY_KEPT)
         self._polled_scan = False  # poll() read a scan the next snapshot has not reported
         self._rear = np.zeros((0, 3))  # remembered points: x, y (odometry frame, m), time seen
+        self._moved = MovedInMemory()  # where something moved in lately (odometry frame)
         # s: the last tick's compute, from its snapshot to its command leaving, as the runner
         # charged it (0 without a compute model; a replay charges the same, where the IO's
         # clock would round it to the simulator's steps)
@@ -138,6 +142,8 @@ class SensorBridge:
         seen_from = self._odometry_at_scan()
         if scan is not None and seen_from is not None:
             self._remember(seen_from, now)
+            pose = (seen_from.x, seen_from.y, seen_from.a)
+            self._moved.add(self.points, pose, self.points.timestamp, self._turn_rate())
         age = now - self.laser.timestamp if self.laser is not None else float("inf")
         self.age = age
         board.write(self.client, keys.TIME, now)
@@ -149,6 +155,7 @@ class SensorBridge:
         board.write(self.client, keys.EFFORT, self.effort)
         board.write(self.client, keys.COMMAND, Command())
         board.write(self.client, keys.SPEECH, [])
+        board.write(self.client, keys.MOVED_IN, self._moved.places)
         return Snapshot(now, self.laser, age, scan is not None, self.odometry, self.effort)
 
     def _odometry_at_scan(self) -> OdometryData | None:
@@ -168,6 +175,14 @@ class SensorBridge:
                 return _between(o, after, t)
             after = o
         return odom
+
+    def _turn_rate(self) -> float:
+        """rad/s: how fast the base turned between the two newest odometry messages."""
+        if len(self._odometry_history) < 2:
+            return 0.0
+        a, b = self._odometry_history[-2], self._odometry_history[-1]
+        dt = b.timestamp - a.timestamp
+        return abs(math.remainder(b.a - a.a, 2.0 * math.pi)) / dt if dt > 0 else 0.0
 
     def _ahead(self, odom: OdometryData, now: float) -> OdometryData:
         """``odom`` carried on to when this tick's command will leave: by the last command
