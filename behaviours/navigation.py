@@ -51,6 +51,7 @@ from pico_bt.mapping.rooms import Rectangle, scan_point
 from pico_bt.mapping.world_model import HALLWAY_ID, Door, WorldModel
 
 from .base import BehaviourParams, PicoBehaviour
+from .give_way import GiveWay
 from .localise import PoseQuality, PoseStatus
 from .motion import DEFAULT_PERIOD, TimedMove
 from .world import door_stack
@@ -313,6 +314,7 @@ class FollowRoute(GlobalMove):
     def __init__(self, name: str, params: Any = None) -> None:
         super().__init__(name, params)
         self.bb.register_key(keys.ROUTE, access=Access.READ)
+        self.bb.register_key(keys.MOVED_IN, access=Access.READ)
         self.route: Route | None = None
         self.index = 0
 
@@ -320,6 +322,7 @@ class FollowRoute(GlobalMove):
         super().initialise()
         self.route = self._read(keys.ROUTE)
         self.index = 0
+        self.give_way = GiveWay()  # to something that moved in and stands in the way (i12)
 
     def update(self) -> Status:
         route, pose = self.route, self.pose
@@ -329,6 +332,19 @@ class FollowRoute(GlobalMove):
             return self.fail(keys.FailureReason.NO_SENSOR_DATA, "no pose")
         if self.pose_lost():
             return self.fail(keys.FailureReason.POSE_LOST, "pose lost on the way")
+        odom = self.odometry
+        way = self.give_way.step(
+            self.now,
+            (pose.x, pose.y, pose.yaw),
+            (odom.x, odom.y, odom.a) if odom is not None else None,
+            self._read(keys.MOVED_IN),
+            self.points.xy,
+        )
+        if way is not None:
+            self.stall.reset(self.now)
+            self.command(way)
+            self.feedback_message = self.give_way.message
+            return Status.RUNNING
         here = np.array([pose.x, pose.y])
         wps = [np.asarray(w, dtype=float) for w in route.waypoints]
         last = len(wps) - 1

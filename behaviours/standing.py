@@ -171,6 +171,18 @@ def uncovered_doors(
     return [d for d, b in zip(doors, bad.tolist(), strict=True) if not b]
 
 
+def moved_places(
+    moved: FloatArray | None,
+    odom: tuple[float, float, float] | None,
+    pose: tuple[float, float, float],
+) -> FloatArray:
+    """The places of ``moved`` (``/moved_in``: x, y in the odometry frame, when) in the global
+    frame, ``odom`` and ``pose`` being PICO's now in each (none without odometry)."""
+    if moved is None or odom is None or len(moved) == 0:
+        return np.zeros((0, 2))
+    return to_parent(pose, to_child(odom, np.asarray(moved, dtype=float)[:, 0:2]))
+
+
 # m: a sighting is something that moved in when a place where something moved in lately lies
 # within this beyond its half extent of its centre (a 0.4 m box's faces as they stepped in
 # lie within its half diagonal, 0.28 m, of its centre once it stands)
@@ -190,8 +202,8 @@ def moved_here(
     the odometry and the global frame."""
     c = np.asarray(centres, dtype=float).reshape(-1, 2)
     out = np.zeros(len(c), dtype=bool)
-    if moved is None or odom is None or len(moved) == 0 or len(c) == 0:
+    xy = moved_places(moved, odom, pose)
+    if len(xy) == 0 or len(c) == 0:
         return out
-    xy = to_parent(pose, to_child(odom, np.asarray(moved, dtype=float)[:, 0:2]))
     d = np.hypot(xy[None, :, 0] - c[:, None, 0], xy[None, :, 1] - c[:, None, 1]).min(axis=1)
     return np.asarray(d <= 0.5 * np.asarray(extents, dtype=float) + MOVED_NEAR_M)

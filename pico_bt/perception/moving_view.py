@@ -233,9 +233,9 @@ def beside_covered(bearings: np.ndarray, scan: LaserData, beams: int = COVERED_B
 # and both neighbours) lies in space that scan saw free: something moved in (range noise
 # 0.01 m; the moving_object fault's box moves 0.3 m in ``MOVED_COMPARE_S``)
 MOVED_IN_M = 0.2
-# beams: adjacent returns that moved in make something that moved (a jamb's edge seen from a
-# new place, or a mixed return, is a beam or two)
-MOVED_MIN_BEAMS = 5
+# beams: adjacent returns that moved in make something that moved (a 0.4 m box at 4 m spans
+# 23; a mixed return is a beam, a jamb's corner seen from the doorway beside it up to 7)
+MOVED_MIN_BEAMS = 10
 # m: returns farther than this are not judged (a grazing wall far off changes range fast
 # from beam to beam)
 MOVED_RANGE_M = 4.0
@@ -270,8 +270,8 @@ def moved_in(
     """Which points of ``after`` lie in space ``before`` saw through (poses: where each scan
     was taken, one frame; the points as the scan measured them): its beam towards the point
     and both neighbours ended more than ``MOVED_IN_M`` beyond it; in runs of
-    ``MOVED_MIN_BEAMS`` adjacent beams, within ``MOVED_RANGE_M``, off surfaces not grazed
-    (``MOVED_GRAZING_M``). A still world has none; a box or a person stepping in, many."""
+    ``MOVED_MIN_BEAMS`` adjacent beams, within ``MOVED_RANGE_M``, off surfaces neither scan
+    grazed (``MOVED_GRAZING_M``). A still world has none; a box or a person stepping in, many."""
     n = len(after)
     out = np.zeros(n, dtype=bool)
     if n == 0 or len(before) == 0 or before.n_beams < 3:
@@ -291,6 +291,8 @@ def moved_in(
     i = np.clip(after.index, 1, after.n_beams - 2)
     slope = 0.5 * np.abs(ra[i + 1] - ra[i - 1])  # NaN (a lost neighbour): not judged
     seen_through &= slope < MOVED_GRAZING_M
+    # nor through a surface the earlier scan grazed (seen from a doorway, the wall it is in)
+    seen_through &= 0.5 * np.abs(r[b + 1] - r[b - 1]) < MOVED_GRAZING_M
     # runs of adjacent beams of ``after``
     gap = np.diff(after.index) > 2  # a lost beam or two between neither breaks nor counts
     starts, ends = _runs(seen_through)

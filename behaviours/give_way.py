@@ -1,0 +1,97 @@
+"""Giving way to something that moved in and stands in PICO's way.
+
+A box crossing PICO's way (the ``moving_object`` fault, as a person would) waits while PICO
+is within 0.5 m of it and in its way; a move that keeps pressing on towards it, repulsed by
+the safety layer, never lets it go: both wait for the other (a generated hospital, seed 65,
+under moving_object: PICO and a box 0.3 m apart in the hallway for 30 s, no progress, the
+mission over). Where something moved in lately (``/moved_in``, the IO layer's) and still
+stands (a return there now) within ``GIVE_WAY_NEAR_M`` ahead, the move gives way: it backs
+off ``GIVE_WAY_BACK_M`` the way it came (it drove through there a moment ago) and waits
+until nothing that moved in stands within ``GIVE_WAY_CLEAR_M``, at most ``GIVE_WAY_WAIT_S``;
+then it goes on. At most ``GIVE_WAYS`` times a move.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from pico_bt.core.geometry import to_parent
+from pico_bt.core.io import Command, FloatArray
+
+from .standing import moved_places
+
+# m: a place where something moved in, within this of PICO's centre and ahead, is in its way
+# (the box waits within 0.5 m clearance: its centre within ~1 m of PICO's)
+GIVE_WAY_NEAR_M = 0.9
+GIVE_WAY_AHEAD_RAD = 1.0  # rad: ahead means within this of PICO's heading
+# m: a return this near a place where something moved in: it still stands there
+STILL_THERE_M = 0.1
+# places: this many standing in the way make something there (a box 1 m off: 60 and more)
+GIVE_WAY_PLACES = 15
+GIVE_WAY_BACK_M = 0.4  # m backed off the way PICO came: 0.3 m clearance becomes 0.7
+GIVE_WAY_SPEED = 0.2  # m/s backing off
+GIVE_WAY_BACK_S = 3.0  # s: backing off ends after this at the latest
+GIVE_WAY_CLEAR_M = 1.5  # m: waiting ends when nothing that moved in stands this near ...
+GIVE_WAY_WAIT_S = 6.0  # s: ... or after this (a 2 m crossing at 0.3 m/s takes 6.7 s in all)
+GIVE_WAYS = 3  # a move gives way at most this often
+
+
+def standing_moved(places: FloatArray, points: FloatArray) -> FloatArray:
+    """The ``places`` (K, 2) where something moved in that still hold a return of ``points``
+    (N, 2), one frame."""
+    p = np.asarray(places, dtype=float).reshape(-1, 2)
+    q = np.asarray(points, dtype=float).reshape(-1, 2)
+    if len(p) == 0 or len(q) == 0:
+        return np.zeros((0, 2))
+    d = np.hypot(p[:, None, 0] - q[None, :, 0], p[:, None, 1] - q[None, :, 1]).min(axis=1)
+    return p[d <= STILL_THERE_M]
+
+
+@dataclass
+class GiveWay:
+    """A move's giving way (module docstring): ``step`` every tick before the move drives;
+    a command while giving way, None while the move should drive on."""
+
+    count: int = 0
+    phase: str = ""  # "" | "back" | "wait"
+    since: float = 0.0  # s: the phase began then
+    start: tuple[float, float] = (0.0, 0.0)  # where backing off began (global)
+    message: str = ""
+
+    def step(
+        self,
+        now: float,
+        pose: tuple[float, float, float],
+        odom: tuple[float, float, float] | None,
+        moved: FloatArray | None,
+        points: FloatArray,
+    ) -> Command | None:
+        """``pose`` global, ``odom`` the same instant in the odometry frame, ``moved`` the
+        ``/moved_in`` places, ``points`` the scan's (robot frame)."""
+        places = moved_places(moved, odom, pose)
+        standing = standing_moved(places, to_parent(pose, points)) if len(places) else places
+        rel = standing - np.array(pose[0:2])
+        dist = np.hypot(rel[:, 0], rel[:, 1])
+        if self.phase == "":
+            bearing = np.arctan2(rel[:, 1], rel[:, 0]) - pose[2]
+            ahead = np.abs(np.remainder(bearing + math.pi, 2 * math.pi) - math.pi)
+            in_way = (dist <= GIVE_WAY_NEAR_M) & (ahead <= GIVE_WAY_AHEAD_RAD)
+            if self.count >= GIVE_WAYS or int(np.count_nonzero(in_way)) < GIVE_WAY_PLACES:
+                return None
+            self.count += 1
+            self.phase, self.since, self.start = "back", now, (pose[0], pose[1])
+        if self.phase == "back":
+            backed = math.dist(self.start, pose[0:2])
+            if backed < GIVE_WAY_BACK_M and now - self.since < GIVE_WAY_BACK_S:
+                self.message = f"giving way to something that moved in: backed {backed:.2f} m"
+                return Command(vx=-GIVE_WAY_SPEED, blind_reverse=True)
+            self.phase, self.since = "wait", now
+        near = int(np.count_nonzero(dist <= GIVE_WAY_CLEAR_M))
+        if near >= GIVE_WAY_PLACES and now - self.since < GIVE_WAY_WAIT_S:
+            self.message = f"giving way: waiting for what moved in to pass ({near} places)"
+            return Command()
+        self.phase = ""
+        return None
