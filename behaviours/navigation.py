@@ -130,6 +130,7 @@ class GlobalMove(TimedMove):
         super().__init__(name, params)
         self.bb.register_key(keys.POSE, access=Access.READ)
         self.bb.register_key(keys.POSE_QUALITY, access=Access.READ)
+        self.bb.register_key(keys.MOVED_IN, access=Access.READ)
 
     @property
     def pose(self) -> Pose2D | None:
@@ -149,6 +150,24 @@ class GlobalMove(TimedMove):
 
     def local(self, pose: Pose2D, xy: FloatArray) -> FloatArray:
         return to_child(pose_tuple(pose), np.asarray(xy, dtype=float))
+
+    def giving_way(self, way: GiveWay, pose: Pose2D) -> bool:
+        """Give way to something that moved in and stands ahead (``give_way``, i12): True
+        while it does (its command sent, the stall window restarted)."""
+        odom = self.odometry
+        cmd = way.step(
+            self.now,
+            pose_tuple(pose),
+            (odom.x, odom.y, odom.a) if odom is not None else None,
+            self._read(keys.MOVED_IN),
+            self.points.xy,
+        )
+        if cmd is None:
+            return False
+        self.stall.reset(self.now)
+        self.command(cmd)
+        self.feedback_message = way.message
+        return True
 
 
 # --- planning -----------------------------------------------------------------------------
@@ -314,7 +333,6 @@ class FollowRoute(GlobalMove):
     def __init__(self, name: str, params: Any = None) -> None:
         super().__init__(name, params)
         self.bb.register_key(keys.ROUTE, access=Access.READ)
-        self.bb.register_key(keys.MOVED_IN, access=Access.READ)
         self.route: Route | None = None
         self.index = 0
 
@@ -332,18 +350,7 @@ class FollowRoute(GlobalMove):
             return self.fail(keys.FailureReason.NO_SENSOR_DATA, "no pose")
         if self.pose_lost():
             return self.fail(keys.FailureReason.POSE_LOST, "pose lost on the way")
-        odom = self.odometry
-        way = self.give_way.step(
-            self.now,
-            (pose.x, pose.y, pose.yaw),
-            (odom.x, odom.y, odom.a) if odom is not None else None,
-            self._read(keys.MOVED_IN),
-            self.points.xy,
-        )
-        if way is not None:
-            self.stall.reset(self.now)
-            self.command(way)
-            self.feedback_message = self.give_way.message
+        if self.giving_way(self.give_way, pose):
             return Status.RUNNING
         here = np.array([pose.x, pose.y])
         wps = [np.asarray(w, dtype=float) for w in route.waypoints]
@@ -509,6 +516,7 @@ class PassThroughDoor(GlobalMove):
         self.door, self.problem = None, ""
         self.shift_sum, self.width_sum, self.seen = 0.0, 0.0, 0
         self.blocked_since: float | None = None
+        self.give_way = GiveWay()  # to something that moved in and stands in the way (i12)
         model: WorldModel | None = self._read(keys.WORLD_MODEL)
         if model is None:
             self.problem = "no world model"
@@ -587,6 +595,9 @@ class PassThroughDoor(GlobalMove):
             return self.fail(keys.FailureReason.NO_SENSOR_DATA, "no pose")
         if self.pose_lost():
             return self.fail(keys.FailureReason.POSE_LOST, "pose lost in the door")
+        if not self.params.backward and self.giving_way(self.give_way, pose):
+            self.blocked_since = None  # what stands in the door is no wall in it
+            return Status.RUNNING
         here = np.array([pose.x, pose.y])
         s = float((here - self.centre) @ self.heading)
         self._look(pose, s)
