@@ -123,7 +123,8 @@ def pose_tuple(pose: Pose2D) -> tuple[float, float, float]:
 class GlobalMove(TimedMove):
     """A move on the localised global pose that resumes cleanly after a pause.
 
-    Blackboard (besides ``TimedMove``'s): ``/pose`` (drive.Pose2D, r), ``/pose_quality`` (r).
+    Blackboard (besides ``TimedMove``'s): ``/pose`` (drive.Pose2D, r), ``/pose_quality`` (r),
+    ``/moved_in`` (r, for ``giving_way``).
     """
 
     def __init__(self, name: str, params: Any = None) -> None:
@@ -313,10 +314,11 @@ class PlanRoute(PicoBehaviour):
 
 class FollowRoute(GlobalMove):
     """Drive through the waypoints of ``/route`` on the localised pose, facing where it goes,
-    taking up the route's final heading at its end.
+    taking up the route's final heading at its end. Something that moved in and stands in
+    the way is given way to (``give_way``: backing off, waiting for it to pass).
 
     Blackboard: ``/route`` (Route, r), ``/pose`` (r), ``/pose_quality`` (r), ``/command_sent``
-    (r), ``/command`` (w), ``/failure`` (w).
+    (r), ``/moved_in`` (r), ``/command`` (w), ``/failure`` (w).
     """
 
     class Params(BehaviourParams):
@@ -480,11 +482,12 @@ class PassThroughDoor(GlobalMove):
     PICO reverses through it, facing the way it came (leaving a room it has just looked into
     from its entrance, without turning round): the door is then in the laser's unseen rear,
     so the passage line is the map's (refined on the way in) and the commands are
-    ``blind_reverse`` (the velocity filter lets them into the unseen rear).
+    ``blind_reverse`` (the velocity filter lets them into the unseen rear). Going forward,
+    something that moved in and stands in the way is given way to (``give_way``).
 
     Blackboard: ``/world_model`` (r/w), ``/door_stack`` (r/w), ``/pose`` (r),
-    ``/pose_quality`` (r), ``/points`` (r), ``/command_sent`` (r), ``/command`` (w),
-    ``/failure`` (w).
+    ``/pose_quality`` (r), ``/points`` (r), ``/command_sent`` (r), ``/moved_in`` (r),
+    ``/command`` (w), ``/failure`` (w).
     """
 
     class Params(BehaviourParams):

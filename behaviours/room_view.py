@@ -80,7 +80,8 @@ def room_views(value: Any) -> FloatArray:
 class GatherFeatures(PicoBehaviour):
     """Gather the doors and wall lines of every scan from a known pose, while the room
     routine moves (it commands nothing, and stays RUNNING: put it in a ``Parallel`` beside
-    the moves, which end it).
+    the moves, which end it). A covered scan, or one with something standing in the room
+    (``standing.standing_inside``), is no view of the room.
 
     Blackboard: ``/points``, ``/pose``, ``/pose_quality``, ``/scan_lines``, ``/room_estimate``
     (r); ``/features`` (AveragedFeatures), ``/room_views`` ((N, 3) poses) (w).
@@ -157,7 +158,9 @@ class GatherFeatures(PicoBehaviour):
 class TurnToView(GlobalMove):
     """Turn only as far as the field of view needs to see the room's walls not yet seen
     well (``/room_views``, from ``GatherFeatures``), and stand until they have been seen in
-    ``min_sightings`` scans; succeeds at once when the room is already in view.
+    ``min_sightings`` scans; succeeds at once when the room is already in view. The stand
+    waits while the view is covered or something stands in the room, up to ``COVERED_WAIT_S``
+    an episode.
 
     Wall positions that cannot be seen well from here (too far or too oblique) are left out:
     the view point was chosen so that there are none. After a full turn, what is still

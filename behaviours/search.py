@@ -248,10 +248,12 @@ class FindObject(_ObjectLooker):
     Succeeds with ``/object`` once a compact cluster well inside the room, standing still
     (``STILL_OBJECT_M``), was seen in ``min_scans`` of them; else fails with
     ``OBJECT_NOT_FOUND``. While a sector of the view sees nothing (``view_covered``) its scans
-    do not count and the look waits, up to ``COVERED_WAIT_S`` in all.
+    do not count and the look waits, up to ``COVERED_WAIT_S`` in all. Nothing that moved in
+    lately (``/moved_in``: a box that crossed PICO's way, then stood) is the object.
 
     Blackboard: ``/points``, ``/pose``, ``/world_model``, ``/map_walls``, ``/command_sent``,
-    ``/laser`` (r); ``/object`` (ObjectEstimate, w); ``/command``, ``/failure`` (w).
+    ``/laser``, ``/moved_in`` (r); ``/object`` (ObjectEstimate, w); ``/command``, ``/failure``
+    (w).
     """
 
     class Params(BehaviourParams):
@@ -320,7 +322,7 @@ class StandNextToObject(_ObjectLooker):
     """Drive up to the object until its clearance is ``clearance_m``, facing it.
 
     Blackboard: ``/points``, ``/pose``, ``/pose_quality``, ``/world_model``, ``/map_walls``,
-    ``/command_sent`` (r); ``/object`` (r/w); ``/command``, ``/failure`` (w).
+    ``/command_sent``, ``/moved_in`` (r); ``/object`` (r/w); ``/command``, ``/failure`` (w).
     """
 
     class Params(BehaviourParams):
