@@ -42,7 +42,7 @@ from pico_bt.mapping.room_views import positions_to_see, seen_counts, view_turn,
 from pico_bt.mapping.rooms import AveragedFeatures, DoorTracker, Rectangle
 from pico_bt.mapping.world_model import WorldModel
 from pico_bt.perception.lines import ScanLines
-from pico_bt.perception.moving_view import CoveredWait, EpisodeWait
+from pico_bt.perception.moving_view import CoveredWait, EpisodeWait, scan_stale
 
 from .base import BehaviourParams, PicoBehaviour
 from .exploration import line_segments, scan_doors
@@ -159,15 +159,16 @@ class TurnToView(GlobalMove):
     """Turn only as far as the field of view needs to see the room's walls not yet seen
     well (``/room_views``, from ``GatherFeatures``), and stand until they have been seen in
     ``min_sightings`` scans; succeeds at once when the room is already in view. The stand
-    waits while the view is covered or something stands in the room, up to ``COVERED_WAIT_S``
-    an episode.
+    waits while the view is covered, something stands in the room or the laser is silent
+    (``scan_stale``), up to ``COVERED_WAIT_S`` an episode.
 
     Wall positions that cannot be seen well from here (too far or too oblique) are left out:
     the view point was chosen so that there are none. After a full turn, what is still
     unseen is named in the feedback and the look ends (``MAX_LOOK_TURN``, ``MAX_STAND``).
 
     Blackboard: ``/pose``, ``/pose_quality``, ``/command_sent``, ``/room_estimate``,
-    ``/room_views``, ``/world_model`` (r); ``/command``, ``/failure`` (w).
+    ``/room_views``, ``/world_model``, ``/laser``, ``/laser_age`` (r); ``/command``,
+    ``/failure`` (w).
     """
 
     class Params(BehaviourParams):
@@ -175,7 +176,13 @@ class TurnToView(GlobalMove):
 
     def __init__(self, name: str, params: Any = None) -> None:
         super().__init__(name, params)
-        for key in (keys.ROOM_ESTIMATE, keys.ROOM_VIEWS, keys.WORLD_MODEL, keys.LASER):
+        for key in (
+            keys.ROOM_ESTIMATE,
+            keys.ROOM_VIEWS,
+            keys.WORLD_MODEL,
+            keys.LASER,
+            keys.LASER_AGE,
+        ):
             self.bb.register_key(key, access=Access.READ)
 
     def initialise(self) -> None:
@@ -186,6 +193,7 @@ class TurnToView(GlobalMove):
         self.still_since: float | None = None
         self.covered = CoveredWait()  # standing, a covered view is waited out (i12)
         self.standing = EpisodeWait()  # and something standing in the room (i12)
+        self.silent = EpisodeWait()  # and a silent laser: no view at all (i12)
 
     def update(self) -> Status:
         pose = self.pose
@@ -218,6 +226,7 @@ class TurnToView(GlobalMove):
                 self.still_since is None
                 or self.covered.waiting(self._read(keys.LASER), self.now)
                 or self.standing.waiting_while(inside, self.now)
+                or self.silent.waiting_while(scan_stale(self._read(keys.LASER_AGE)), self.now)
             ):
                 self.still_since = self.now
             if self.now - self.still_since > MAX_STAND:

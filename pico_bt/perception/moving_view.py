@@ -83,6 +83,18 @@ def covered_run(scan: LaserData) -> int:
 COVERED_WAIT_S = 8.0
 
 
+# s: a scan older than this is no view now (three missed 10 Hz scans: the laser is silent,
+# the laser_outage fault's 2 s; the IO layer stops the base then too); a stand that needs
+# the view waits it out like a covered one (generated hospitals 5000, 5020, 5024 under
+# laser_outage: a room's stand timed out blind, its doors unseen)
+STALE_SCAN_S = 0.35
+
+
+def scan_stale(age: float | None) -> bool:
+    """Is the newest scan, ``age`` s old (``/laser_age``; None: not known), no view now?"""
+    return age is not None and age > STALE_SCAN_S
+
+
 def view_covered(scan: LaserData, beams: int = COVERED_BEAMS) -> bool:
     """True when a sector of at least ``beams`` adjacent beams sees nothing."""
     return covered_run(scan) >= beams

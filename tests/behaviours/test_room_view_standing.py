@@ -59,3 +59,17 @@ def test_turn_to_view_stands_while_something_stands_in_the_room() -> None:
     more = run(node, board, int((COVERED_WAIT_S + MAX_STAND) / 0.1) + 5, move=False)
     assert more[-1].status == Status.SUCCESS, more[-1].feedback
     assert "seen too few times" in more[-1].feedback
+
+
+def test_turn_to_view_stands_while_the_laser_is_silent() -> None:
+    """No scan for 2 s (laser_outage): the stand waits, not timing out blind (generated
+    hospitals 5000, 5020 and 5024 under laser_outage: 'seen too few times' after MAX_STAND
+    without a scan, the room's doors unseen, rooms missed)."""
+    board = board_in_b(INSIDE_FACING_IN)  # no views yet: the far walls are still to see
+    node = TurnToView("Look")
+    board.set(keys.LASER_AGE, 1.0)
+    ticks = run(node, board, int(3 * MAX_STAND / 0.1), move=False)
+    assert all(t.status == Status.RUNNING for t in ticks), ticks[-1].feedback
+    board.set(keys.LASER_AGE, 0.0)  # scans again: the usual stand, then on
+    more = run(node, board, int(MAX_STAND / 0.1) + 3, move=False)
+    assert more[-1].status == Status.SUCCESS, more[-1].feedback
