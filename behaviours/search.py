@@ -35,7 +35,7 @@ from pico_bt.perception.moving_view import COVERED_WAIT_S, view_covered
 
 from .base import BehaviourParams, PicoBehaviour
 from .navigation import GlobalMove, drive_params, pose_tuple
-from .standing import moved_here
+from .standing import moved_here, moving_in
 
 SCAN_PERIOD = 0.1  # s
 SCAN_WAIT_FACTOR = 3.0
@@ -248,8 +248,9 @@ class FindObject(_ObjectLooker):
     Succeeds with ``/object`` once a compact cluster well inside the room, standing still
     (``STILL_OBJECT_M``), was seen in ``min_scans`` of them; else fails with
     ``OBJECT_NOT_FOUND``. While a sector of the view sees nothing (``view_covered``) its scans
-    do not count and the look waits, up to ``COVERED_WAIT_S`` in all. Nothing that moved in
-    lately (``/moved_in``: a box that crossed PICO's way, then stood) is the object.
+    do not count and the look waits, up to ``COVERED_WAIT_S`` in all, and so while something
+    moves in the room (``/moved_in``: it may hide the object). Nothing that moved in lately
+    (a box that crossed PICO's way, then stood) is the object.
 
     Blackboard: ``/points``, ``/pose``, ``/world_model``, ``/map_walls``, ``/command_sent``,
     ``/laser``, ``/moved_in`` (r); ``/object`` (ObjectEstimate, w); ``/command``, ``/failure``
@@ -273,6 +274,19 @@ class FindObject(_ObjectLooker):
         self.started = self.now
         self.covered_s = 0.0  # waited for a covered view to clear (i12)
 
+    def _moving_in(self, rect: Rectangle, now: float) -> bool:
+        """Something moved in lately in the room (``/moved_in``, ``standing.moving_in``)."""
+        pose, odom = self.pose, self.odometry
+        if pose is None:
+            return False
+        return moving_in(
+            self._read(keys.MOVED_IN),
+            (odom.x, odom.y, odom.a) if odom is not None else None,
+            pose_tuple(pose),
+            rect,
+            now,
+        )
+
     def update(self) -> Status:
         self.halt()
         model: WorldModel | None = self._read(keys.WORLD_MODEL)
@@ -287,13 +301,17 @@ class FindObject(_ObjectLooker):
         points = self.points
         if len(points) and points.timestamp != self.last_scan:
             laser: LaserData | None = self._read(keys.LASER)
-            if laser is not None and view_covered(laser) and self.covered_s < COVERED_WAIT_S:
-                # the view is covered: this scan does not count, and the look waits
+            covered = laser is not None and view_covered(laser)
+            moving = not covered and self._moving_in(rect, points.timestamp)  # (i12)
+            if (covered or moving) and self.covered_s < COVERED_WAIT_S:
+                # the view is covered, or something moves in the room (it may hide the
+                # object): this scan does not count, and the look waits
                 wait = points.timestamp - self.last_scan if self.last_scan is not None else 0.0
                 self.covered_s += min(max(wait, 0.0), 1.0)
                 self.last_scan = points.timestamp
                 self.started = min(self.now, self.started + min(max(wait, 0.0), 1.0))
-                self.feedback_message = f"looking in {room.name}: the view is covered, waiting"
+                what = "the view is covered" if covered else "something moves in view"
+                self.feedback_message = f"looking in {room.name}: {what}, waiting"
                 return Status.RUNNING
             self.last_scan = points.timestamp
             # no stray return may cut the object in two: the halves would look like walking

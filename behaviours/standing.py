@@ -207,3 +207,26 @@ def moved_here(
         return out
     d = np.hypot(xy[None, :, 0] - c[:, None, 0], xy[None, :, 1] - c[:, None, 1]).min(axis=1)
     return np.asarray(d <= 0.5 * np.asarray(extents, dtype=float) + MOVED_NEAR_M)
+
+
+# s: a place where something moved in this lately is something moving in view now (the box
+# moves 0.3 m/s: a second ago it was 0.3 m off)
+MOVING_NOW_S = 1.0
+
+
+def moving_in(
+    moved: FloatArray | None,
+    odom: tuple[float, float, float] | None,
+    pose: tuple[float, float, float],
+    rect: Rectangle,
+    now: float,
+) -> bool:
+    """Is something moving in ``rect`` now: ``STANDING_POINTS`` places of ``moved``
+    (``/moved_in``) from the last ``MOVING_NOW_S`` inside it (a box crossing the room, hiding
+    what lies behind it)?"""
+    if moved is None or len(moved) == 0:
+        return False
+    m = np.asarray(moved, dtype=float)
+    fresh = m[now - m[:, 2] <= MOVING_NOW_S]
+    xy = moved_places(fresh, odom, pose)
+    return len(xy) > 0 and int(np.count_nonzero(rect.inside(xy))) >= STANDING_POINTS

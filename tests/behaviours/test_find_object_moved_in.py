@@ -10,6 +10,7 @@ from py_trees.common import Status
 
 from pico_bt.behaviours.search import FindObject
 from pico_bt.core import keys
+from pico_bt.perception.moving_view import COVERED_WAIT_S
 from tests.behaviours.hospital_helpers import run
 from tests.behaviours.test_find_object_moving import VIEW, box_at
 from tests.behaviours.test_hospital_search import WALLS, board_in
@@ -29,3 +30,19 @@ def test_a_still_object_away_from_what_moved_in_is_the_object() -> None:
     board.set(keys.MOVED_IN, np.array([[6.2, -5.0, 0.0]]))  # something 1.2 m off
     ticks = run(FindObject("Find"), board, 10, move=False)
     assert ticks[-1].status == Status.SUCCESS and len(ticks) == 3
+
+
+def test_the_look_waits_while_something_moves_in_the_room() -> None:
+    """Something moving in the room now may hide the object: the look waits (up to the
+    covered-view limit) instead of failing after its five scans (a generated hospital, seed
+    5118, under moving_object: a box crossing in front of the object through both looks,
+    'no object in view', no room left to search)."""
+    board = board_in(3, VIEW, walls=np.vstack([WALLS, box_at(5.0)]))
+    moving = np.column_stack([np.linspace(5.8, 6.2, 15), np.full(15, -4.8), np.full(15, np.inf)])
+    board.set(keys.MOVED_IN, moving)  # 15 places inside C, seen "now" on every tick
+    node = FindObject("Find")
+    ticks = run(node, board, int(COVERED_WAIT_S / 0.1) - 5, move=False)
+    assert all(t.status == Status.RUNNING for t in ticks), ticks[-1].feedback
+    assert "something moves in view" in ticks[-1].feedback
+    more = run(node, board, 40, move=False)  # it waited its limit: then it looks
+    assert more[-1].status == Status.SUCCESS, more[-1].feedback
