@@ -6,7 +6,8 @@ the safety layer, never lets it go: both wait for the other (a generated hospita
 under moving_object: PICO and a box 0.3 m apart in the hallway for 30 s, no progress, the
 mission over). Where something moved in lately (``/moved_in``, the IO layer's) and still
 stands (a return there now) within ``GIVE_WAY_NEAR_M`` ahead, the move gives way: it backs
-off ``GIVE_WAY_BACK_M`` the way it came (it drove through there a moment ago) and waits
+off ``GIVE_WAY_BACK_M`` the way it came (it drove through there a moment ago; it stops
+backing at anything it sees beside or behind it, ``GIVE_WAY_REAR_M``) and waits
 until nothing that moved in stands within ``GIVE_WAY_CLEAR_M``, at most ``GIVE_WAY_WAIT_S``;
 then it goes on. At most ``GIVE_WAYS`` times a move.
 """
@@ -19,7 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from pico_bt.core.geometry import to_parent
-from pico_bt.core.io import Command, FloatArray
+from pico_bt.core.io import ROBOT_RADIUS, Command, FloatArray
 
 from .standing import moved_places
 
@@ -34,6 +35,11 @@ GIVE_WAY_PLACES = 15
 GIVE_WAY_BACK_M = 0.4  # m backed off the way PICO came: 0.3 m clearance becomes 0.7
 GIVE_WAY_SPEED = 0.2  # m/s backing off
 GIVE_WAY_BACK_S = 3.0  # s: backing off ends after this at the latest
+# m: ... or when a return beside or behind PICO (in view: the laser sees 115 deg each side)
+# lies this near its footprint: backing blind, the way it came is not always the way behind
+# (a generated hospital, seed 5130: PICO had turned before giving way, and backed to 0.02 m
+# from a wall)
+GIVE_WAY_REAR_M = 0.12
 GIVE_WAY_CLEAR_M = 1.5  # m: waiting ends when nothing that moved in stands this near ...
 GIVE_WAY_WAIT_S = 6.0  # s: ... or after this (a 2 m crossing at 0.3 m/s takes 6.7 s in all)
 GIVE_WAYS = 3  # a move gives way at most this often
@@ -85,7 +91,12 @@ class GiveWay:
             self.phase, self.since, self.start = "back", now, (pose[0], pose[1])
         if self.phase == "back":
             backed = math.dist(self.start, pose[0:2])
-            if backed < GIVE_WAY_BACK_M and now - self.since < GIVE_WAY_BACK_S:
+            p = np.asarray(points, dtype=float).reshape(-1, 2)
+            rear = p[p[:, 0] < 0.05]
+            blocked = rear.size > 0 and float(np.hypot(rear[:, 0], rear[:, 1]).min()) < (
+                ROBOT_RADIUS + GIVE_WAY_REAR_M
+            )
+            if backed < GIVE_WAY_BACK_M and now - self.since < GIVE_WAY_BACK_S and not blocked:
                 self.message = f"giving way to something that moved in: backed {backed:.2f} m"
                 return Command(vx=-GIVE_WAY_SPEED, blind_reverse=True)
             self.phase, self.since = "wait", now

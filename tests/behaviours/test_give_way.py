@@ -57,3 +57,14 @@ def test_waits_at_most_its_limit_and_gives_way_at_most_so_often() -> None:
         assert g.step(t, POSE, POSE, MOVED, scan_with_box(POSE)) is None  # gives up waiting
         t += 0.1
     assert g.step(t, POSE, POSE, MOVED, scan_with_box(POSE)) is None  # no more
+
+
+def test_backing_off_stops_at_a_wall_seen_beside_behind() -> None:
+    """Backing blind, the way PICO came is not always the way behind (seed 5130: PICO had
+    turned, and backed to 0.02 m from a wall): a return beside or behind it within 0.12 m of
+    its footprint ends the backing off."""
+    g = GiveWay()
+    wall = np.column_stack([np.linspace(-0.4, 0.0, 10), np.full(10, -0.3)])  # 0.3 m right
+    seen = np.vstack([scan_with_box(POSE), wall])
+    cmd = g.step(0.0, POSE, POSE, MOVED, seen)
+    assert cmd is not None and cmd.is_stop  # no backing: it waits where it is
