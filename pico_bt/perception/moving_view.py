@@ -85,7 +85,7 @@ COVERED_WAIT_S = 8.0
 
 # s: a scan older than this is no view now (three missed 10 Hz scans: the laser is silent,
 # the laser_outage fault's 2 s; the IO layer stops the base then too); a stand that needs
-# the view waits it out like a covered one (generated hospitals 5000, 5020, 5024 under
+# the view waits it out like a covered one (generated maps 5000, 5020, 5024 under
 # laser_outage: a room's stand timed out blind, its doors unseen)
 STALE_SCAN_S = 0.35
 
