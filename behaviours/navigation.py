@@ -51,6 +51,7 @@ from pico_bt.mapping.rooms import Rectangle, scan_point
 from pico_bt.mapping.world_model import HALLWAY_ID, Door, WorldModel
 
 from .base import BehaviourParams, PicoBehaviour
+from .give_way import GiveWay
 from .localise import PoseQuality, PoseStatus
 from .motion import DEFAULT_PERIOD, TimedMove
 from .world import door_stack
@@ -122,13 +123,15 @@ def pose_tuple(pose: Pose2D) -> tuple[float, float, float]:
 class GlobalMove(TimedMove):
     """A move on the localised global pose that resumes cleanly after a pause.
 
-    Blackboard (besides ``TimedMove``'s): ``/pose`` (drive.Pose2D, r), ``/pose_quality`` (r).
+    Blackboard (besides ``TimedMove``'s): ``/pose`` (drive.Pose2D, r), ``/pose_quality`` (r),
+    ``/moved_in`` (r, for ``giving_way``).
     """
 
     def __init__(self, name: str, params: Any = None) -> None:
         super().__init__(name, params)
         self.bb.register_key(keys.POSE, access=Access.READ)
         self.bb.register_key(keys.POSE_QUALITY, access=Access.READ)
+        self.bb.register_key(keys.MOVED_IN, access=Access.READ)
 
     @property
     def pose(self) -> Pose2D | None:
@@ -148,6 +151,24 @@ class GlobalMove(TimedMove):
 
     def local(self, pose: Pose2D, xy: FloatArray) -> FloatArray:
         return to_child(pose_tuple(pose), np.asarray(xy, dtype=float))
+
+    def giving_way(self, way: GiveWay, pose: Pose2D) -> bool:
+        """Give way to something that moved in and stands ahead (``give_way``, i12): True
+        while it does (its command sent, the stall window restarted)."""
+        odom = self.odometry
+        cmd = way.step(
+            self.now,
+            pose_tuple(pose),
+            (odom.x, odom.y, odom.a) if odom is not None else None,
+            self._read(keys.MOVED_IN),
+            self.points.xy,
+        )
+        if cmd is None:
+            return False
+        self.stall.reset(self.now)
+        self.command(cmd)
+        self.feedback_message = way.message
+        return True
 
 
 # --- planning -----------------------------------------------------------------------------
@@ -293,10 +314,11 @@ class PlanRoute(PicoBehaviour):
 
 class FollowRoute(GlobalMove):
     """Drive through the waypoints of ``/route`` on the localised pose, facing where it goes,
-    taking up the route's final heading at its end.
+    taking up the route's final heading at its end. Something that moved in and stands in
+    the way is given way to (``give_way``: backing off, waiting for it to pass).
 
     Blackboard: ``/route`` (Route, r), ``/pose`` (r), ``/pose_quality`` (r), ``/command_sent``
-    (r), ``/command`` (w), ``/failure`` (w).
+    (r), ``/moved_in`` (r), ``/command`` (w), ``/failure`` (w).
     """
 
     class Params(BehaviourParams):
@@ -320,6 +342,7 @@ class FollowRoute(GlobalMove):
         super().initialise()
         self.route = self._read(keys.ROUTE)
         self.index = 0
+        self.give_way = GiveWay()  # to something that moved in and stands in the way (i12)
 
     def update(self) -> Status:
         route, pose = self.route, self.pose
@@ -329,6 +352,8 @@ class FollowRoute(GlobalMove):
             return self.fail(keys.FailureReason.NO_SENSOR_DATA, "no pose")
         if self.pose_lost():
             return self.fail(keys.FailureReason.POSE_LOST, "pose lost on the way")
+        if self.giving_way(self.give_way, pose):
+            return Status.RUNNING
         here = np.array([pose.x, pose.y])
         wps = [np.asarray(w, dtype=float) for w in route.waypoints]
         last = len(wps) - 1
@@ -457,11 +482,12 @@ class PassThroughDoor(GlobalMove):
     PICO reverses through it, facing the way it came (leaving a room it has just looked into
     from its entrance, without turning round): the door is then in the laser's unseen rear,
     so the passage line is the map's (refined on the way in) and the commands are
-    ``blind_reverse`` (the velocity filter lets them into the unseen rear).
+    ``blind_reverse`` (the velocity filter lets them into the unseen rear). Going forward,
+    something that moved in and stands in the way is given way to (``give_way``).
 
     Blackboard: ``/world_model`` (r/w), ``/door_stack`` (r/w), ``/pose`` (r),
-    ``/pose_quality`` (r), ``/points`` (r), ``/command_sent`` (r), ``/command`` (w),
-    ``/failure`` (w).
+    ``/pose_quality`` (r), ``/points`` (r), ``/command_sent`` (r), ``/moved_in`` (r),
+    ``/command`` (w), ``/failure`` (w).
     """
 
     class Params(BehaviourParams):
@@ -493,6 +519,7 @@ class PassThroughDoor(GlobalMove):
         self.door, self.problem = None, ""
         self.shift_sum, self.width_sum, self.seen = 0.0, 0.0, 0
         self.blocked_since: float | None = None
+        self.give_way = GiveWay()  # to something that moved in and stands in the way (i12)
         model: WorldModel | None = self._read(keys.WORLD_MODEL)
         if model is None:
             self.problem = "no world model"
@@ -571,6 +598,9 @@ class PassThroughDoor(GlobalMove):
             return self.fail(keys.FailureReason.NO_SENSOR_DATA, "no pose")
         if self.pose_lost():
             return self.fail(keys.FailureReason.POSE_LOST, "pose lost in the door")
+        if not self.params.backward and self.giving_way(self.give_way, pose):
+            self.blocked_since = None  # what stands in the door is no wall in it
+            return Status.RUNNING
         here = np.array([pose.x, pose.y])
         s = float((here - self.centre) @ self.heading)
         self._look(pose, s)

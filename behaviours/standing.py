@@ -26,7 +26,7 @@ import math
 
 import numpy as np
 
-from pico_bt.core.geometry import to_child
+from pico_bt.core.geometry import to_child, to_parent
 from pico_bt.core.io import FloatArray, LaserData
 from pico_bt.mapping.rooms import SAME_WALL, Rectangle, RectangleFit, fit_rectangle
 from pico_bt.perception.moving_view import SEEN_THROUGH_M, beside_covered, seen_through
@@ -120,12 +120,40 @@ def fit_past_standing(
 
 
 def outside_lines(lines: FloatArray, rect: Rectangle) -> FloatArray:
-    """The wall ``lines`` (N, 4, global) not lying wholly ``INSIDE_M`` inside ``rect``."""
+    """The wall ``lines`` (N, 4, global) of ``rect``: none lying wholly ``INSIDE_M`` inside
+    it, nor a short one (under ``SHORT_FACE_M``) within it whose offset across lies
+    ``INSIDE_M`` inside both walls parallel to it (the face of a box standing beside a wall:
+    its end lies near that wall, its offset far from any wall it could be)."""
     s = np.asarray(lines, dtype=float).reshape(-1, 4)
     if len(s) == 0:
         return s
     inside = rect.inside(s[:, 0:2], INSIDE_M) & rect.inside(s[:, 2:4], INSIDE_M)
-    return s[~inside]
+    a, b = rect.to_frame(s[:, 0:2]), rect.to_frame(s[:, 2:4])
+    d = np.abs(b - a)
+    within = rect.inside(s[:, 0:2]) & rect.inside(s[:, 2:4])
+    # across: v for a line along u, u for one along v; its offset well inside both walls
+    along_u = d[:, 0] >= d[:, 1]
+    mid = 0.5 * (a + b)
+    half = np.where(along_u, rect.half_v, rect.half_u)
+    offset = np.abs(np.where(along_u, mid[:, 1], mid[:, 0]))
+    face = within & (np.hypot(d[:, 0], d[:, 1]) < SHORT_FACE_M) & (offset <= half - INSIDE_M)
+    return s[~(inside | face)]
+
+
+# points: this many scan points lying ``INSIDE_M`` inside the measured room are something
+# standing in it (the moving_object fault's 0.4 m box: 100 at 1 m, 25 at 4 m; the rooms are
+# empty, ``specs/mission.md``, and a stray return between a jamb and what lies behind it lies
+# beyond the room's wall)
+STANDING_POINTS = 10
+
+
+def standing_inside(xy: FloatArray, rect: Rectangle | None) -> bool:
+    """Do the scan points ``xy`` (global) show something standing ``INSIDE_M`` inside
+    ``rect`` (a box or a person in the room, hiding what lies behind it)?"""
+    pts = np.asarray(xy, dtype=float).reshape(-1, 2)
+    if rect is None or len(pts) < STANDING_POINTS:
+        return False
+    return int(np.count_nonzero(rect.inside(pts, INSIDE_M))) >= STANDING_POINTS
 
 
 def uncovered_doors(
@@ -141,3 +169,64 @@ def uncovered_doors(
     bearings = np.arctan2(local[:, 1], local[:, 0])
     bad: np.ndarray = np.any(beside_covered(bearings, scan).reshape(-1, 2), axis=1)
     return [d for d, b in zip(doors, bad.tolist(), strict=True) if not b]
+
+
+def moved_places(
+    moved: FloatArray | None,
+    odom: tuple[float, float, float] | None,
+    pose: tuple[float, float, float],
+) -> FloatArray:
+    """The places of ``moved`` (``/moved_in``: x, y in the odometry frame, when) in the global
+    frame, ``odom`` and ``pose`` being PICO's now in each (none without odometry)."""
+    if moved is None or odom is None or len(moved) == 0:
+        return np.zeros((0, 2))
+    return to_parent(pose, to_child(odom, np.asarray(moved, dtype=float)[:, 0:2]))
+
+
+# m: a sighting is something that moved in when a place where something moved in lately lies
+# within this beyond its half extent of its centre (a 0.4 m box's faces as they stepped in
+# lie within its half diagonal, 0.28 m, of its centre once it stands)
+MOVED_NEAR_M = 0.1
+
+
+def moved_here(
+    centres: FloatArray,
+    extents: FloatArray,
+    moved: FloatArray | None,
+    odom: tuple[float, float, float] | None,
+    pose: tuple[float, float, float],
+) -> np.ndarray:
+    """Which things seen at ``centres`` (K, 2, global) ``extents`` (K,) m across are something
+    that moved in lately: a place of ``moved`` (``/moved_in``: x, y in the odometry frame,
+    when) within ``MOVED_NEAR_M`` beyond half its extent; ``odom`` and ``pose``: PICO's now in
+    the odometry and the global frame."""
+    c = np.asarray(centres, dtype=float).reshape(-1, 2)
+    out = np.zeros(len(c), dtype=bool)
+    xy = moved_places(moved, odom, pose)
+    if len(xy) == 0 or len(c) == 0:
+        return out
+    d = np.hypot(xy[None, :, 0] - c[:, None, 0], xy[None, :, 1] - c[:, None, 1]).min(axis=1)
+    return np.asarray(d <= 0.5 * np.asarray(extents, dtype=float) + MOVED_NEAR_M)
+
+
+# s: a place where something moved in this lately is something moving in view now (the box
+# moves 0.3 m/s: a second ago it was 0.3 m off)
+MOVING_NOW_S = 1.0
+
+
+def moving_in(
+    moved: FloatArray | None,
+    odom: tuple[float, float, float] | None,
+    pose: tuple[float, float, float],
+    rect: Rectangle,
+    now: float,
+) -> bool:
+    """Is something moving in ``rect`` now: ``STANDING_POINTS`` places of ``moved``
+    (``/moved_in``) from the last ``MOVING_NOW_S`` inside it (a box crossing the room, hiding
+    what lies behind it)?"""
+    if moved is None or len(moved) == 0:
+        return False
+    m = np.asarray(moved, dtype=float)
+    fresh = m[now - m[:, 2] <= MOVING_NOW_S]
+    xy = moved_places(fresh, odom, pose)
+    return len(xy) > 0 and int(np.count_nonzero(rect.inside(xy))) >= STANDING_POINTS
