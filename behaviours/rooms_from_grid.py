@@ -12,7 +12,7 @@ from pico_bt.control.drive import Pose2D
 from pico_bt.core import keys
 from pico_bt.mapping.occupancy import frontier_cells, known_window
 from pico_bt.mapping.regions import segment
-from pico_bt.mapping.room_check import floor_in_no_room
+from pico_bt.mapping.room_check import floor_in_no_room, rooms_not_one
 from pico_bt.mapping.rooms import Rectangle
 from pico_bt.mapping.world_model import Corner, Door, Room, WorldModel, _room_name
 
@@ -36,7 +36,9 @@ class SegmentRooms(PicoBehaviour):
     the grid shows floor no room holds (``room_check.floor_in_no_room``: the largest
     piece's point goes to ``/unclaimed_floor``, for the recovery that looks at it again;
     None when this node already sent PICO within ``LOOKED_AGAIN_M`` of it: a look that
-    changed nothing is not repeated) or a room with a frontier left in it (its ``view``
+    changed nothing is not repeated), a room that is no one room (``room_check.rooms_not_one``:
+    too long for a room, or another room's floor inside its box; its point farthest from
+    its walls goes there, to look again) or a room with a frontier left in it (its ``view``
     goes there).
 
     Blackboard: ``/occupancy``, ``/map_walls``, ``/hallway``, ``/pose`` (r);
@@ -107,6 +109,18 @@ class SegmentRooms(PicoBehaviour):
             self.feedback_message = (
                 f"{len(left_out)} piece(s) of floor in no room, the largest "
                 f"{piece.area_m2:.1f} m^2 {piece.where}{at}: a room not told apart{again}"
+            )
+            return Status.FAILURE
+        # no success with two spaces counted as one room: its centre, the world model's,
+        # may lie in neither
+        merged = rooms_not_one(seg, st, axis, joined)
+        if merged:
+            piece = max(merged, key=lambda p: p.area_m2)
+            again = self._look_at((piece.x, piece.y))
+            self.bb.set(keys.FAILURE, keys.FailureReason.ROOMS_UNSEEN)
+            self.feedback_message = (
+                f"{len(merged)} region(s) no one room, the first at ({piece.x:.1f}, "
+                f"{piece.y:.1f}) with {piece.area_m2:.1f} m^2 {piece.where}{again}"
             )
             return Status.FAILURE
         for d_id, d in enumerate(doorways):

@@ -13,6 +13,18 @@ apart shows on the grid as one of:
   hallway is at most ``HALLWAY_MAX_WIDTH`` across one of them, except where arms meet, and
   there the floor runs on along both arms (an arm is 4 m long or more).
 
+And a room the segmentation holds may be no one room (``rooms_not_one``), two spaces
+joined where no cut parted them (a bay at an arm's end merged into the arm, an L-shaped
+hallway cut off from the start and counted as a room, two rooms through a door not cut):
+its centre, the one the world model gives, may lie in neither. A room is a rectangle along
+the building's axes, its cabinets and clutter inside it, so
+
+* its box is at most ``ROOM_MAX_SIDE`` long;
+* no other room's or the hallway's floor lies well inside its box (``OVERLAP_AREA``),
+  except a piece of the room itself that a cut parted from it (a cut from clutter to a
+  wall): such a piece touches it across cuts along ``SPLIT_SHARE`` or more of its edge, a
+  room beside it only across a door.
+
 Pure numpy / scipy; one grid window.
 """
 
@@ -26,6 +38,7 @@ from scipy import ndimage
 
 from pico_bt.mapping.occupancy import FREE
 from pico_bt.mapping.regions import (
+    BOX_TRIM,
     HALLWAY_MAX_WIDTH,
     MIN_ROOM_AREA,
     MIN_ROOM_SIDE,
@@ -58,6 +71,25 @@ class UnclaimedFloor:
 
 IN_NO_ROOM = "in no room"
 WIDE_HALLWAY = "in the hallway, as wide as a room"
+NOT_ONE_ROOM = "in another room's box: no one room"
+
+# m: a room's box less this at each side (a wall's thickness, a jamb's notch, the building's
+# axis a degree off over 5 m) holds none of its neighbours' floor
+OVERLAP_MARGIN = 0.3
+# m^2: other floor this large inside a room's box makes it no one room (half the least room;
+# a doorway's thickness, a cell or two off a cut, is a few hundredths)
+OVERLAP_AREA = MIN_ROOM_AREA / 2
+# a piece touching the room across cuts along this share of its ring or more is a piece of
+# it (generated course 3327: cuts from a triangle to the walls parted room E's corner, 0.18
+# of its ring); a room touches a neighbour only across its door: at most 1.3 m of the
+# least room's 10 m edge, 0.13 (seen 0.07: generated 3313, 0.93 m of 13 m)
+SPLIT_SHARE = 0.15
+# cells: a cut is a cell thick (free on the grid), so a piece grown this far over free
+# cells reaches the room beyond it; a wall, occupied, however thin, stops it
+RING_CELLS = 3
+# m: the course's rooms are at most 5 m long (the bundled large map's; the course family's
+# 4.5 m); a room's region may reach into its doorways and their jambs' notches
+ROOM_MAX_SIDE = 6.0
 
 
 def _runs(mask: np.ndarray) -> np.ndarray:
@@ -166,3 +198,66 @@ def floor_in_no_room(
             UnclaimedFloor(float(xy[0]), float(xy[1]), float(mask.sum() * res * res), IN_NO_ROOM)
         )
     return out
+
+
+def rooms_not_one(
+    seg: Segmentation, state: np.ndarray, axis: float, keep: set[int]
+) -> list[UnclaimedFloor]:
+    """The rooms of ``seg`` (ids in ``keep``, the hallway aside) that are no one room
+    (module docstring): longer than ``ROOM_MAX_SIDE``, or with ``OVERLAP_AREA`` or more of
+    another kept region's floor inside their box along the building's axes (less
+    ``OVERLAP_MARGIN`` each side and ``BOX_TRIM`` of their cells at each end) that is no
+    piece of them; one piece each, at the room's point farthest from its walls (where PICO
+    would look again), ``area_m2`` the other floor's (the room's own when too long).
+    ``state``: the whole grid's cell states."""
+    res = seg.frame.resolution
+    rr, cc = np.nonzero(seg.labels)
+    if len(rr) == 0:
+        return []
+    xy = seg.frame.centre(rr + seg.window.rows.start, cc + seg.window.cols.start)
+    u = xy @ np.array([math.cos(axis), math.sin(axis)])
+    v = xy @ np.array([-math.sin(axis), math.cos(axis)])
+    lab = seg.labels[rr, cc] - 1
+    kept = np.isin(lab, sorted(keep))
+    q = (100 * BOX_TRIM, 100 * (1 - BOX_TRIM))
+    out = []
+    for region in seg.regions:
+        if region.kind == "hallway" or region.id not in keep:
+            continue
+        own = lab == region.id
+        (u0, u1), (v0, v1) = np.percentile(u[own], q), np.percentile(v[own], q)
+        x, y = region.inside
+        if max(u1 - u0, v1 - v0) > ROOM_MAX_SIDE:
+            out.append(UnclaimedFloor(float(x), float(y), region.area, NOT_ONE_ROOM))
+            continue
+        inside = (
+            (u > u0 + OVERLAP_MARGIN)
+            & (u < u1 - OVERLAP_MARGIN)
+            & (v > v0 + OVERLAP_MARGIN)
+            & (v < v1 - OVERLAP_MARGIN)
+        )
+        other = inside & kept & ~own
+        if not other.any():
+            continue
+        counts = np.bincount(lab[other])
+        free = state[seg.window.rows, seg.window.cols] == FREE
+        for k in np.flatnonzero(counts * res * res >= OVERLAP_AREA):
+            if not _piece_of(seg.labels, free, region.id, int(k)):
+                area = float(counts[k]) * res * res
+                out.append(UnclaimedFloor(float(x), float(y), area, NOT_ONE_ROOM))
+                break
+    return out
+
+
+def _piece_of(labels: np.ndarray, free: np.ndarray, room: int, other: int) -> bool:
+    """Whether region ``other`` touches region ``room`` across free cells (a cut, a door:
+    no wall) along ``SPLIT_SHARE`` or more of its ring ``RING_CELLS`` wide, a piece of it
+    a cut parted (module docstring); ``labels`` region id + 1 per cell, ``free`` the
+    grid's free cells (the cuts among them), both one window."""
+    piece = labels == other + 1
+    ring = ndimage.binary_dilation(piece, iterations=RING_CELLS) & ~piece
+    n = int(np.count_nonzero(ring))
+    reached = piece
+    for _ in range(RING_CELLS):
+        reached = ndimage.binary_dilation(reached) & free
+    return n > 0 and bool(np.count_nonzero(reached & (labels == room + 1)) >= SPLIT_SHARE * n)
