@@ -59,6 +59,12 @@ HALLWAY_SIDE_TOLERANCE = 0.15
 # run is stepped in half cells (the bundled small map's 0.5 m door measured 0.40 and
 # 0.425 m from its two jambs, and was not cut at 0.45: room C merged with B, unsearched)
 MIN_CUT = 0.5 - 2 * 0.05 - 0.05 / 2
+# m: pieces of wall on one line (``HALLWAY_SIDE_TOLERANCE`` across) with gaps up to a door's
+# width between them are one wall: as long together as ``LONG_WALL``, each is a hallway's
+# side however short between its doors (generated course 3313: an arm's side wall in
+# pieces of 1.58 and 1.33 m between two doors, 5.4 m together; off its far piece the bay at
+# the arm's end was not cut, the arm and bay counted as one room around the room beside)
+CHAIN_GAP = 1.4
 CUT_RANGE = 2.7  # m: wider than a bay's open side (2.5 m) is open floor, not an opening
 
 
@@ -107,7 +113,8 @@ def find_cuts(
         and _axis_aligned(w[2:4] - w[0:2], axis)
     ]
     pieces = [p for w in lines for p in wall_pieces(state, frame, w)]
-    for w in pieces:
+    chained = _chain_lengths(pieces, cos_a, sin_a)
+    for w, chain in zip(pieces, chained, strict=True):
         d = w[2:4] - w[0:2]
         length = float(np.hypot(*d))
         u = d / length
@@ -155,13 +162,45 @@ def find_cuts(
             # (a line is fitted to its occupied cells: up to a cell short at each end; the
             # bundled chain map's 2 m wall beside a door by a corner measured 1.98 m)
             side = _on_side(w, cos_a, sin_a, hallway_sides)
-            if across and length < LONG_WALL - 2 * res and not side:
+            if across and max(length, chain) < LONG_WALL - 2 * res and not side:
                 hit = None
             if opened is not None and hit is not None and hit - opened >= MIN_CUT:
                 a = p + (opened - res / 2) * out
                 q = p + hit * out
                 cuts.append(Cut((float(a[0]), float(a[1])), (float(q[0]), float(q[1]))))
     return _cut_back_at_crossings(cuts)
+
+
+def _chain_lengths(pieces: list[FloatArray], c: float, s: float) -> list[float]:
+    """Per wall piece (axis-aligned, ``c``, ``s`` the building axis' cosine and sine) the
+    length (m) of the wall it is part of: it and the pieces on its line
+    (``HALLWAY_SIDE_TOLERANCE`` across) joined to it through gaps up to ``CHAIN_GAP``, from
+    the first one's start to the last one's end."""
+    rows = []
+    for w in pieces:
+        d = w[2:4] - w[0:2]
+        along = int(abs(float(d[0] * c + d[1] * s)) < abs(float(-d[0] * s + d[1] * c)))
+        ends = [(float(p[0] * c + p[1] * s), float(-p[0] * s + p[1] * c)) for p in (w[0:2], w[2:4])]
+        t = sorted(e[along] for e in ends)
+        rows.append((along, (ends[0][1 - along] + ends[1][1 - along]) / 2, t[0], t[1]))
+    out = []
+    for along, off, lo, hi in rows:
+        same = sorted(
+            (r[2], r[3])
+            for r in rows
+            if r[0] == along and abs(r[1] - off) <= HALLWAY_SIDE_TOLERANCE
+        )
+        # grow the run holding this piece over its neighbours on the line
+        start, end = lo, hi
+        changed = True
+        while changed:
+            changed = False
+            for a, b in same:
+                if a <= end + CHAIN_GAP and b >= start - CHAIN_GAP and (a < start or b > end):
+                    start, end = min(start, a), max(end, b)
+                    changed = True
+        out.append(end - start)
+    return out
 
 
 def _on_side(w: FloatArray, c: float, s: float, sides: Sequence[float]) -> bool:

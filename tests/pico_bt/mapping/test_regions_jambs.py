@@ -154,6 +154,8 @@ def test_a_bays_open_side_off_a_short_piece_of_the_hallways_side_is_cut() -> Non
     assert sorted(rooms(seg)) == sorted([bay, c])
     pairs = sorted(tuple(sorted(d.rooms)) for d in seg.doorways)
     assert pairs == sorted([tuple(sorted((0, bay))), tuple(sorted((0, c)))]), pairs
-    # the measured hallway unknown, the bay is hallway floor as before
-    merged = segment(st, frame, window, np.asarray(walls), 0.0, np.zeros(2))
-    assert region_at(merged, 1.0, -2.2) == 0
+    # the measured hallway unknown, the short piece is still one wall with the 5.5 m past
+    # C's door (wall_cuts.CHAIN_GAP: an arm's side is measured by no one): the same cut
+    # (it was hallway floor before the chain)
+    unmeasured = segment(st, frame, window, np.asarray(walls), 0.0, np.zeros(2))
+    assert region_at(unmeasured, 1.0, -2.2) not in (None, 0)
