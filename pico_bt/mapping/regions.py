@@ -22,7 +22,8 @@ regions is their doorway. Then, from the region holding the start:
   through a cut across the hallway piece (the hallway goes on: an L's corner), or as long
   as an arm (``ARM_MIN_LENGTH``, an L's or T's arm) with the cut across its
   narrow side, its mouth (a door on its long side is a way into a strip of a room that a
-  cabinet's front cut off). A bay as narrow as a
+  cabinet's front cut off); the same of its floor within ``NEAR_CUT`` of the cut (the rest
+  of a hallway no cut parted further on, an L with clutter in its corner). A bay as narrow as a
   hallway (its 1.5 m open side across its narrow side) is 1.8 m deep or more and shorter
   than an arm: a room;
 * two rooms joined through a cut wider than a door (``MAX_DOOR``) that spans both from
@@ -77,6 +78,11 @@ LEAK_CELLS = 2  # cells of a region beside a cut for the cut to join it
 # (4 px at 0.025 m/px and the jambs' notches: seen 0.17 m)
 THICK_DOOR_CELLS = 4
 SLIVER_CELLS = 2 * LEAK_CELLS + 2  # cells: cuts side by side this near leave no region: one door
+# m: a region's floor this near a cut is what it looks like there: a hallway whose far part
+# no cut parted (an L's corner with clutter leaning into it) is hallway-wide near the cut,
+# though its box is an L's; a room or bay is wider than a hallway this near (2 m or more
+# deep: at least this)
+NEAR_CUT = 2.0
 
 
 @dataclass(frozen=True)
@@ -293,6 +299,16 @@ def _run_box(
     return (run[0], run[1], run[2], run[3])
 
 
+def _near_box(pts: FloatArray, cut: Cut, axis: float) -> tuple[float, float, float, float] | None:
+    """The axis box (``_axis_box``) of a region's points ``pts`` within ``NEAR_CUT`` of
+    ``cut``, None when none are."""
+    a, b = np.asarray(cut.p1), np.asarray(cut.p2)
+    d = b - a
+    t = np.clip(((pts - a) @ d) / max(float(d @ d), 1e-12), 0.0, 1.0)
+    near = np.hypot(*(pts - (a + t[:, None] * d)).T) <= NEAR_CUT
+    return _axis_box(pts[near], axis) if near.any() else None
+
+
 def _side_by_side(a: Cut, b: Cut) -> bool:
     """``b`` runs beside ``a`` over half the shorter's length (not on from its end)."""
     n = max(a.length, 1e-9)
@@ -412,7 +428,12 @@ def segment(
         lr, lc = np.nonzero(labels)
         k = int(np.argmin((lr - sr) ** 2 + (lc - sc) ** 2))
         start_label = int(labels[lr[k], lc[k]])
+
     # more hallway: narrow regions through a cut across most of their width, from the start
+    # (by their box, the arm they go on into, or their floor near the cut: module docstring)
+    def points(k: int) -> FloatArray:
+        return xy[order[bounds[k - 1] : bounds[k]]]
+
     changed = True
     while changed:
         changed = False
@@ -420,8 +441,13 @@ def segment(
             for here, there in ((a, b), (b, a)):
                 if find(here) != find(start_label) or find(there) == find(start_label):
                     continue
-                if _more_hallway(boxes[here], boxes[there], cut, axis) or _more_hallway(
-                    boxes[here], _run_box(there, joins, boxes, axis, here), cut, axis
+                near = _near_box(points(there), cut, axis)
+                if (
+                    _more_hallway(boxes[here], boxes[there], cut, axis)
+                    or _more_hallway(
+                        boxes[here], _run_box(there, joins, boxes, axis, here), cut, axis
+                    )
+                    or (near is not None and _more_hallway(boxes[here], near, cut, axis))
                 ):
                     union(there, start_label)
                     changed = True

@@ -23,7 +23,8 @@ the building's axes, its cabinets and clutter inside it, so
 * no other room's or the hallway's floor lies well inside its box (``OVERLAP_AREA``),
   except a piece of the room itself that a cut parted from it (a cut from clutter to a
   wall): such a piece touches it across cuts along ``SPLIT_SHARE`` or more of its edge, a
-  room beside it only across a door.
+  room beside it only across a door;
+* its floor, with such pieces, fills ``ROOM_MIN_FILL`` of its box or more.
 
 Pure numpy / scipy; one grid window.
 """
@@ -87,6 +88,15 @@ SPLIT_SHARE = 0.15
 # cells: a cut is a cell thick (free on the grid), so a piece grown this far over free
 # cells reaches the room beyond it; a wall, occupied, however thin, stops it
 RING_CELLS = 3
+# m^2: other floor in a room's box this large may be a piece of it (a cut from clutter to a
+# wall parted it); smaller, a doorway's thickness or a cell or two off a cut, is nothing
+PIECE_AREA = 0.1
+# a room's floor (its pieces a cut parted with it) fills this share of its box or more:
+# cabinets and clutter take a little of a rectangle (seen 0.72 at the least on the
+# sitting's course runs, 3327's room E less a corner and a triangle; 0.92 and more on
+# most); two rooms through a door not cut, side by side and offset, fill 0.57 (3326's B
+# and E, 3458's D and its neighbour: "5 of 6", "4 of 5 rooms found")
+ROOM_MIN_FILL = 0.65
 # m: the course's rooms are at most 5 m long (the bundled large map's; the course family's
 # 4.5 m); a room's region may reach into its doorways and their jambs' notches
 ROOM_MAX_SIDE = 6.0
@@ -204,12 +214,13 @@ def rooms_not_one(
     seg: Segmentation, state: np.ndarray, axis: float, keep: set[int]
 ) -> list[UnclaimedFloor]:
     """The rooms of ``seg`` (ids in ``keep``, the hallway aside) that are no one room
-    (module docstring): longer than ``ROOM_MAX_SIDE``, or with ``OVERLAP_AREA`` or more of
+    (module docstring): longer than ``ROOM_MAX_SIDE``, with ``OVERLAP_AREA`` or more of
     another kept region's floor inside their box along the building's axes (less
-    ``OVERLAP_MARGIN`` each side and ``BOX_TRIM`` of their cells at each end) that is no
-    piece of them; one piece each, at the room's point farthest from its walls (where PICO
-    would look again), ``area_m2`` the other floor's (the room's own when too long).
-    ``state``: the whole grid's cell states."""
+    ``OVERLAP_MARGIN`` each side; the box less ``BOX_TRIM`` of their cells at each end)
+    that is no piece of them, or filling less than ``ROOM_MIN_FILL`` of the box; one each,
+    at the room's point farthest from its walls (where PICO would look again), ``area_m2``
+    the other floor's (the room's own when too long or too empty). ``state``: the whole
+    grid's cell states."""
     res = seg.frame.resolution
     rr, cc = np.nonzero(seg.labels)
     if len(rr) == 0:
@@ -236,16 +247,19 @@ def rooms_not_one(
             & (v > v0 + OVERLAP_MARGIN)
             & (v < v1 - OVERLAP_MARGIN)
         )
-        other = inside & kept & ~own
-        if not other.any():
-            continue
-        counts = np.bincount(lab[other])
+        in_box = (u >= u0) & (u <= u1) & (v >= v0) & (v <= v1)
+        counts = np.bincount(lab[inside & kept & ~own], minlength=len(seg.regions))
+        boxed = np.bincount(lab[in_box & kept & ~own], minlength=len(seg.regions))
         free = state[seg.window.rows, seg.window.cols] == FREE
-        for k in np.flatnonzero(counts * res * res >= OVERLAP_AREA):
-            if not _piece_of(seg.labels, free, region.id, int(k)):
-                area = float(counts[k]) * res * res
-                out.append(UnclaimedFloor(float(x), float(y), area, NOT_ONE_ROOM))
-                break
+        merged, floor = 0.0, float(np.count_nonzero(own))
+        for k in np.flatnonzero(boxed * res * res >= PIECE_AREA):
+            if _piece_of(seg.labels, free, region.id, int(k)):
+                floor += float(boxed[k])  # the room's own floor, parted by a cut
+            elif counts[k] * res * res >= OVERLAP_AREA:
+                merged = max(merged, float(counts[k]) * res * res)
+        fill = floor * res * res / max((u1 - u0) * (v1 - v0), res * res)
+        if merged > 0.0 or fill < ROOM_MIN_FILL:
+            out.append(UnclaimedFloor(float(x), float(y), merged or region.area, NOT_ONE_ROOM))
     return out
 
 

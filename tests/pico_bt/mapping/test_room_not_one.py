@@ -128,3 +128,25 @@ def test_turned_with_the_building_the_same() -> None:
     seg = Segmentation(regions, (), labels, Window(slice(0, 300), slice(0, 300)), FRAME)
     assert rooms_not_one(seg, st, float(angle), {0, 1, 2}) == []
     assert len(rooms_not_one(seg, st, 0.0, {0, 1, 2})) == 1
+
+
+def test_two_rooms_offset_through_a_door_not_cut_fill_too_little_of_their_box() -> None:
+    # 3326: room B (x 0..2.6, y 0.8..3.5) and room E beyond it, offset (x 1.8..4.8,
+    # y 3.6..6.4), through a 0.8 m door not cut (x 2..2.8 in the wall y 3.5..3.6): one
+    # region 5.6 m tall, 4.8 m wide, 0.57 of its box; no other floor lies in the box
+    seg, st = drawn(
+        {0: HALLWAY, 1: [(0.0, 0.8, 2.6, 3.5), (1.8, 3.6, 4.8, 6.4), (2.0, 3.5, 2.8, 3.6)]}
+    )
+    out = rooms_not_one(seg, st, 0.0, {0, 1})
+    assert len(out) == 1 and out[0].where == NOT_ONE_ROOM
+    # one room of the same size with cabinets along three walls (0.6 m deep) and a triangle
+    # of clutter in it fills its box all the same
+    room = [(0.0, 0.8, 4.5, 5.0)]
+    cabinets = [
+        (0.0, 0.8, 0.6, 2.8),
+        (3.9, 2.0, 4.5, 4.0),
+        (1.0, 4.4, 3.0, 5.0),
+        (2.0, 2.5, 2.8, 3.2),
+    ]
+    seg, st = drawn({0: HALLWAY, 1: room, WALL: cabinets})
+    assert rooms_not_one(seg, st, 0.0, {0, 1}) == []
