@@ -119,8 +119,8 @@ class SegmentRooms(PicoBehaviour):
             again = self._look_at((piece.x, piece.y))
             self.bb.set(keys.FAILURE, keys.FailureReason.ROOMS_UNSEEN)
             self.feedback_message = (
-                f"{len(merged)} region(s) no one room, the first at ({piece.x:.1f}, "
-                f"{piece.y:.1f}) with {piece.area_m2:.1f} m^2 {piece.where}{again}"
+                f"{len(merged)} region(s) no one room, the largest at ({piece.x:.1f}, "
+                f"{piece.y:.1f}): {piece.area_m2:.1f} m^2 {piece.where}{again}"
             )
             return Status.FAILURE
         for d_id, d in enumerate(doorways):

@@ -73,6 +73,8 @@ class UnclaimedFloor:
 IN_NO_ROOM = "in no room"
 WIDE_HALLWAY = "in the hallway, as wide as a room"
 NOT_ONE_ROOM = "in another room's box: no one room"
+TOO_LONG = "too long for one room"
+TOO_EMPTY = "filling too little of its box for one room"
 
 # m: a room's box less this at each side (a wall's thickness, a jamb's notch, the building's
 # axis a degree off over 5 m) holds none of its neighbours' floor
@@ -219,8 +221,8 @@ def rooms_not_one(
     ``OVERLAP_MARGIN`` each side; the box less ``BOX_TRIM`` of their cells at each end)
     that is no piece of them, or filling less than ``ROOM_MIN_FILL`` of the box; one each,
     at the room's point farthest from its walls (where PICO would look again), ``area_m2``
-    the other floor's (the room's own when too long or too empty). ``state``: the whole
-    grid's cell states."""
+    the other floor's (``NOT_ONE_ROOM``) or the room's own (``TOO_LONG``, ``TOO_EMPTY``).
+    ``state``: the whole grid's cell states."""
     res = seg.frame.resolution
     rr, cc = np.nonzero(seg.labels)
     if len(rr) == 0:
@@ -239,7 +241,7 @@ def rooms_not_one(
         (u0, u1), (v0, v1) = np.percentile(u[own], q), np.percentile(v[own], q)
         x, y = region.inside
         if max(u1 - u0, v1 - v0) > ROOM_MAX_SIDE:
-            out.append(UnclaimedFloor(float(x), float(y), region.area, NOT_ONE_ROOM))
+            out.append(UnclaimedFloor(float(x), float(y), region.area, TOO_LONG))
             continue
         inside = (
             (u > u0 + OVERLAP_MARGIN)
@@ -258,8 +260,10 @@ def rooms_not_one(
             elif counts[k] * res * res >= OVERLAP_AREA:
                 merged = max(merged, float(counts[k]) * res * res)
         fill = floor * res * res / max((u1 - u0) * (v1 - v0), res * res)
-        if merged > 0.0 or fill < ROOM_MIN_FILL:
-            out.append(UnclaimedFloor(float(x), float(y), merged or region.area, NOT_ONE_ROOM))
+        if merged > 0.0:
+            out.append(UnclaimedFloor(float(x), float(y), merged, NOT_ONE_ROOM))
+        elif fill < ROOM_MIN_FILL:
+            out.append(UnclaimedFloor(float(x), float(y), region.area, TOO_EMPTY))
     return out
 
 

@@ -34,7 +34,10 @@ def rooms_behind_each_other(wall_line: bool) -> tuple[object, np.ndarray]:
 def test_two_rooms_no_cut_parted_are_no_success() -> None:
     status, msg, board = segment_on(*rooms_behind_each_other(wall_line=False))
     assert status == Status.FAILURE, msg  # it claimed one room before
-    assert board.get(keys.FAILURE) is keys.FailureReason.ROOMS_UNSEEN and "no one room" in msg
+    assert (
+        board.get(keys.FAILURE) is keys.FailureReason.ROOMS_UNSEEN
+        and "too long for one room" in msg
+    )
     x, y = board.get(keys.UNCLAIMED_FLOOR)  # a point of the merged region, to look again
     assert 1.0 < x < 7.5 and 0.7 < y < 3.7
     assert board.get(keys.WORLD_MODEL) == new_world_model()  # nothing claimed

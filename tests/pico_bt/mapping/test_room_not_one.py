@@ -13,7 +13,7 @@ import numpy as np
 
 from pico_bt.mapping.occupancy import FREE, OCCUPIED, UNKNOWN, GridFrame, Window
 from pico_bt.mapping.regions import Region, Segmentation
-from pico_bt.mapping.room_check import NOT_ONE_ROOM, rooms_not_one
+from pico_bt.mapping.room_check import NOT_ONE_ROOM, TOO_EMPTY, TOO_LONG, rooms_not_one
 
 RES = 0.05
 ORIGIN = (-5.0, -5.0)
@@ -84,7 +84,7 @@ def test_a_room_longer_than_any_room_is_no_one_room() -> None:
     # 3326: the hallway's L beyond a cut near the start, 11 m along and 1.2 m wide, taken
     # for a room; and two rooms north-south through a door not cut, 6.5 m together
     seg, st = drawn({0: [(-4.0, -0.7, -3.0, 0.7)], 1: [(-2.9, -0.6, 8.0, 0.6)]})
-    assert [p.where for p in rooms_not_one(seg, st, 0.0, {0, 1})] == [NOT_ONE_ROOM]
+    assert [p.where for p in rooms_not_one(seg, st, 0.0, {0, 1})] == [TOO_LONG]
     seg, st = drawn({0: HALLWAY, 1: [(0.0, 0.8, 3.0, 7.3)]})
     assert len(rooms_not_one(seg, st, 0.0, {0, 1})) == 1
     seg, st = drawn({0: HALLWAY, 1: [(0.0, 0.8, 4.5, 5.8)]})  # the largest room drawn: 4.5 x 5
@@ -138,7 +138,7 @@ def test_two_rooms_offset_through_a_door_not_cut_fill_too_little_of_their_box() 
         {0: HALLWAY, 1: [(0.0, 0.8, 2.6, 3.5), (1.8, 3.6, 4.8, 6.4), (2.0, 3.5, 2.8, 3.6)]}
     )
     out = rooms_not_one(seg, st, 0.0, {0, 1})
-    assert len(out) == 1 and out[0].where == NOT_ONE_ROOM
+    assert len(out) == 1 and out[0].where == TOO_EMPTY
     # one room of the same size with cabinets along three walls (0.6 m deep) and a triangle
     # of clutter in it fills its box all the same
     room = [(0.0, 0.8, 4.5, 5.0)]
