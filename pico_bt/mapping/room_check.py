@@ -13,6 +13,19 @@ apart shows on the grid as one of:
   hallway is at most ``HALLWAY_MAX_WIDTH`` across one of them, except where arms meet, and
   there the floor runs on along both arms (an arm is 4 m long or more).
 
+And a room the segmentation holds may be no one room (``rooms_not_one``), two spaces
+joined where no cut parted them (a bay at an arm's end merged into the arm, an L-shaped
+hallway cut off from the start and counted as a room, two rooms through a door not cut):
+its centre, the one the world model gives, may lie in neither. A room is a rectangle along
+the building's axes, its cabinets and clutter inside it, so
+
+* its box is at most ``ROOM_MAX_SIDE`` long;
+* no other room's or the hallway's floor lies well inside its box (``OVERLAP_AREA``),
+  except a piece of the room itself that a cut parted from it (a cut from clutter to a
+  wall): such a piece touches it across cuts along ``SPLIT_SHARE`` or more of its edge, a
+  room beside it only across a door;
+* its floor, with such pieces, fills ``ROOM_MIN_FILL`` of its box or more.
+
 Pure numpy / scipy; one grid window.
 """
 
@@ -26,6 +39,7 @@ from scipy import ndimage
 
 from pico_bt.mapping.occupancy import FREE
 from pico_bt.mapping.regions import (
+    BOX_TRIM,
     HALLWAY_MAX_WIDTH,
     MIN_ROOM_AREA,
     MIN_ROOM_SIDE,
@@ -58,6 +72,36 @@ class UnclaimedFloor:
 
 IN_NO_ROOM = "in no room"
 WIDE_HALLWAY = "in the hallway, as wide as a room"
+NOT_ONE_ROOM = "in another room's box: no one room"
+TOO_LONG = "too long for one room"
+TOO_EMPTY = "filling too little of its box for one room"
+
+# m: a room's box less this at each side (a wall's thickness, a jamb's notch, the building's
+# axis a degree off over 5 m) holds none of its neighbours' floor
+OVERLAP_MARGIN = 0.3
+# m^2: other floor this large inside a room's box makes it no one room (half the least room;
+# a doorway's thickness, a cell or two off a cut, is a few hundredths)
+OVERLAP_AREA = MIN_ROOM_AREA / 2
+# a piece touching the room across cuts along this share of its ring or more is a piece of
+# it (generated course 3327: cuts from a triangle to the walls parted room E's corner, 0.18
+# of its ring); a room touches a neighbour only across its door: at most 1.3 m of the
+# least room's 10 m edge, 0.13 (seen 0.07: generated 3313, 0.93 m of 13 m)
+SPLIT_SHARE = 0.15
+# cells: a cut is a cell thick (free on the grid), so a piece grown this far over free
+# cells reaches the room beyond it; a wall, occupied, however thin, stops it
+RING_CELLS = 3
+# m^2: other floor in a room's box this large may be a piece of it (a cut from clutter to a
+# wall parted it); smaller, a doorway's thickness or a cell or two off a cut, is nothing
+PIECE_AREA = 0.1
+# a room's floor (its pieces a cut parted with it) fills this share of its box or more:
+# cabinets and clutter take a little of a rectangle (seen 0.72 at the least on the
+# sitting's course runs, 3327's room E less a corner and a triangle; 0.92 and more on
+# most); two rooms through a door not cut, side by side and offset, fill 0.57 (3326's B
+# and E, 3458's D and its neighbour: "5 of 6", "4 of 5 rooms found")
+ROOM_MIN_FILL = 0.65
+# m: the course's rooms are at most 5 m long (the bundled large map's; the course family's
+# 4.5 m); a room's region may reach into its doorways and their jambs' notches
+ROOM_MAX_SIDE = 6.0
 
 
 def _runs(mask: np.ndarray) -> np.ndarray:
@@ -166,3 +210,72 @@ def floor_in_no_room(
             UnclaimedFloor(float(xy[0]), float(xy[1]), float(mask.sum() * res * res), IN_NO_ROOM)
         )
     return out
+
+
+def rooms_not_one(
+    seg: Segmentation, state: np.ndarray, axis: float, keep: set[int]
+) -> list[UnclaimedFloor]:
+    """The rooms of ``seg`` (ids in ``keep``, the hallway aside) that are no one room
+    (module docstring): longer than ``ROOM_MAX_SIDE``, with ``OVERLAP_AREA`` or more of
+    another kept region's floor inside their box along the building's axes (less
+    ``OVERLAP_MARGIN`` each side; the box less ``BOX_TRIM`` of their cells at each end)
+    that is no piece of them, or filling less than ``ROOM_MIN_FILL`` of the box; one each,
+    at the room's point farthest from its walls (where PICO would look again), ``area_m2``
+    the other floor's (``NOT_ONE_ROOM``) or the room's own (``TOO_LONG``, ``TOO_EMPTY``).
+    ``state``: the whole grid's cell states."""
+    res = seg.frame.resolution
+    rr, cc = np.nonzero(seg.labels)
+    if len(rr) == 0:
+        return []
+    xy = seg.frame.centre(rr + seg.window.rows.start, cc + seg.window.cols.start)
+    u = xy @ np.array([math.cos(axis), math.sin(axis)])
+    v = xy @ np.array([-math.sin(axis), math.cos(axis)])
+    lab = seg.labels[rr, cc] - 1
+    kept = np.isin(lab, sorted(keep))
+    q = (100 * BOX_TRIM, 100 * (1 - BOX_TRIM))
+    out = []
+    for region in seg.regions:
+        if region.kind == "hallway" or region.id not in keep:
+            continue
+        own = lab == region.id
+        (u0, u1), (v0, v1) = np.percentile(u[own], q), np.percentile(v[own], q)
+        x, y = region.inside
+        if max(u1 - u0, v1 - v0) > ROOM_MAX_SIDE:
+            out.append(UnclaimedFloor(float(x), float(y), region.area, TOO_LONG))
+            continue
+        inside = (
+            (u > u0 + OVERLAP_MARGIN)
+            & (u < u1 - OVERLAP_MARGIN)
+            & (v > v0 + OVERLAP_MARGIN)
+            & (v < v1 - OVERLAP_MARGIN)
+        )
+        in_box = (u >= u0) & (u <= u1) & (v >= v0) & (v <= v1)
+        counts = np.bincount(lab[inside & kept & ~own], minlength=len(seg.regions))
+        boxed = np.bincount(lab[in_box & kept & ~own], minlength=len(seg.regions))
+        free = state[seg.window.rows, seg.window.cols] == FREE
+        merged, floor = 0.0, float(np.count_nonzero(own))
+        for k in np.flatnonzero(boxed * res * res >= PIECE_AREA):
+            if _piece_of(seg.labels, free, region.id, int(k)):
+                floor += float(boxed[k])  # the room's own floor, parted by a cut
+            elif counts[k] * res * res >= OVERLAP_AREA:
+                merged = max(merged, float(counts[k]) * res * res)
+        fill = floor * res * res / max((u1 - u0) * (v1 - v0), res * res)
+        if merged > 0.0:
+            out.append(UnclaimedFloor(float(x), float(y), merged, NOT_ONE_ROOM))
+        elif fill < ROOM_MIN_FILL:
+            out.append(UnclaimedFloor(float(x), float(y), region.area, TOO_EMPTY))
+    return out
+
+
+def _piece_of(labels: np.ndarray, free: np.ndarray, room: int, other: int) -> bool:
+    """Whether region ``other`` touches region ``room`` across free cells (a cut, a door:
+    no wall) along ``SPLIT_SHARE`` or more of its ring ``RING_CELLS`` wide, a piece of it
+    a cut parted (module docstring); ``labels`` region id + 1 per cell, ``free`` the
+    grid's free cells (the cuts among them), both one window."""
+    piece = labels == other + 1
+    ring = ndimage.binary_dilation(piece, iterations=RING_CELLS) & ~piece
+    n = int(np.count_nonzero(ring))
+    reached = piece
+    for _ in range(RING_CELLS):
+        reached = ndimage.binary_dilation(reached) & free
+    return n > 0 and bool(np.count_nonzero(reached & (labels == room + 1)) >= SPLIT_SHARE * n)
