@@ -52,6 +52,10 @@ CORRIDOR_MIN_SIGHTINGS = 3
 # ... looking for doors in every this many scans (at 0.5 m/s, one every 0.1 m).
 DOOR_SCAN_EVERY = 2
 COVERAGE = WallCoverageParams()
+# Scans standing at the nearer stop (``drive_on_m``) before giving up on a wall still unseen:
+# a stretch counts as seen in 2 scans (``wall_coverage.MIN_SCANS``); the rest is margin for
+# the scans taken while the drive was still settling.
+DRIVE_ON_SCANS = 5
 
 
 class CorridorEnd(enum.Enum):
@@ -65,6 +69,9 @@ class ExploreCorridor(_Reader):
     already where every stretch of both side walls, from where the drive began to the end,
     and the end wall itself, has been seen as wall (points whose neighbours agree: no mixed
     returns) or is a counted door (``pico_bt.mapping.wall_coverage``): nothing new lies ahead.
+    With ``drive_on_m`` too, reaching ``stop_m`` with wall still unseen it drives on to
+    ``drive_on_m`` before the end wall; a stretch still unseen after a few scans standing there
+    fails ``walls_unseen``, and so does every start after (no retry claims a success).
 
     A door counts once seen in ``min_sightings`` scans; at the end the doors not known yet
     (with those of ``/features`` in the hallway's walls), the hallway's corners and the
@@ -103,6 +110,13 @@ class ExploreCorridor(_Reader):
             "the hallway's lines by the localised pose's drift since the hallway was measured "
             "(beyond 5 cm), for the doors in them, the wall coverage and /beside_start",
         )
+        drive_on_m: float | None = Field(
+            default=None,
+            gt=0.3,
+            description="with stop_when_seen: at stop_m with wall still unseen, drive on to "
+            "this far before the end wall; still unseen there (a few scans standing), fail "
+            "walls_unseen, then at once whenever started again: no success with wall unseen",
+        )
 
     def __init__(self, name: str, params: Any = None) -> None:
         super().__init__(name, params)
@@ -132,6 +146,8 @@ class ExploreCorridor(_Reader):
         if self.params.watch_beside_start:
             known: BesideStart | None = self._read(keys.BESIDE_START)
             self.beside = known.copy() if known is not None else None
+        self.driving_on = False  # drive_on_m: the farthest stop reached with wall unseen
+        self.stood_from: int | None = None  # the scan the nearer stop was reached at
 
     @property
     def sign(self) -> float:
@@ -211,12 +227,16 @@ class ExploreCorridor(_Reader):
             self.start_u = robot_u
             if self.params.watch_beside_start and self.beside is None and self.sign > 0:
                 self.beside = BesideStart(hall, robot_u)
+        unseen_before = self._read(keys.FAILURE) is keys.FailureReason.WALLS_UNSEEN
+        if self.params.drive_on_m is not None and unseen_before:  # a retry claims nothing
+            return self.fail(keys.FailureReason.WALLS_UNSEEN, "a wall was left unseen")
         self._observe(pose, hall, robot_u)
         if self._all_seen(hall):
             self._finish(hall)
             self.feedback_message += " (every wall up to the end seen)"
             return Status.SUCCESS  # on the move: the next move commands this tick
-        stop_u = (self.end_u - self.params.stop_m) if self.end_u is not None else robot_u + 2.0
+        stop_m = self.params.drive_on_m if self.driving_on else self.params.stop_m
+        stop_u = (self.end_u - stop_m) if self.end_u is not None else robot_u + 2.0
         remaining = stop_u - robot_u
         # already at (or past) the stop: no step back, only face along the hallway there
         carrot_u = min(robot_u + self.params.lookahead_m, max(stop_u, robot_u))
@@ -234,6 +254,24 @@ class ExploreCorridor(_Reader):
             drive_params(0.5, 0.05, 0.05),
         )
         found = len(self.tracker.doors(self.params.min_sightings))
+        drive_on = self.params.drive_on_m is not None and self.coverage is not None
+        if self.end_u is not None and out.reached and drive_on:
+            if not self.driving_on:
+                self.driving_on = True  # wall unseen (_all_seen): on to the nearer stop
+                self.feedback_message = f"wall unseen at {stop_m:.1f} m: driving on"
+                self.command(out.command)
+                return Status.RUNNING
+            if self.stood_from is None:
+                self.stood_from = self.scan
+            if self.scan - self.stood_from < DRIVE_ON_SCANS:
+                self.halt()
+                self.feedback_message = f"wall unseen at {stop_m:.1f} m: looking"
+                return Status.RUNNING
+            unseen = self._unseen()
+            return self.fail(
+                keys.FailureReason.WALLS_UNSEEN,
+                f"{unseen:.1f} m of wall unseen {stop_m:.1f} m before the end wall",
+            )
         if self.end_u is not None and out.reached:
             self.halt()
             self._finish(hall)
@@ -256,7 +294,11 @@ class ExploreCorridor(_Reader):
         for d in self.tracker.doors(self.params.min_sightings):
             uv = hall.to_frame(np.array([d.p1, d.p2]))
             self.coverage.add_door(self.sign * uv[:, 0], uv[:, 1] - self.dv, self.end_u)
-        return self.coverage.unseen(self.start_u, self.end_u) == 0.0
+        return self._unseen() == 0.0
+
+    def _unseen(self) -> float:
+        assert self.coverage is not None and self.start_u is not None and self.end_u is not None
+        return self.coverage.unseen(self.start_u, self.end_u)
 
     def _finish(self, hall: Rectangle) -> None:
         u0, u1 = self._limits(hall)

@@ -9,7 +9,9 @@ room") is not in it. This prints, per run kept in the sweep (``--keep all``), th
 *exploration ratio*: the time until the "go to room" phase starts (exploring, returning,
 parking) over the bound's time, which is the figure issue 13's targets are about (median
 <= 1.5, max <= 1.9); then the time per tree leaf (the moving leaf running each tick), mean
-over the runs, so the next person sees where the time goes. Given two sweeps (before and
+over the runs, so the next person sees where the time goes; and the runs where the corridor
+drive's net acted (``ExploreCorridor(drive_on_m)``: its farthest stop reached with wall
+unseen, the drive went on; a run it failed ends ``walls_unseen``). Given two sweeps (before and
 after, the same maps and seeds) it prints both side by side with the ratio of the medians.
 """
 
@@ -28,6 +30,8 @@ from pico_bt.review.runlog import read_run_log
 
 SEARCH_PHASE = "go to room"
 BACKGROUND = ("Localise", "TrackRoom")
+# the corridor drive's feedback on the tick its net acts (behaviours/hallway_drive.py)
+NET_ACTED = "wall unseen at"
 
 
 def run_times(log_path: Path) -> tuple[float, collections.Counter[str]]:
@@ -67,6 +71,21 @@ def sweep_times(folder: Path) -> dict[str, tuple[float, float, bool, collections
     return out
 
 
+def net_acted(folder: Path) -> list[str]:
+    """The runs of a sweep whose corridor drive went on past its farthest stop (``NET_ACTED``
+    in a node's feedback), with each run's success, how the tree ended and why."""
+    out = []
+    for line in (folder / "rows.jsonl").read_text().splitlines():
+        row = json.loads(line)
+        log = folder / "runs" / row["run_id"] / "run.pblog"
+        if not log.is_file():
+            continue
+        if any(NET_ACTED in f for rec in read_run_log(log).ticks for f in rec.feedback):
+            ok = "success" if row["success"] else "no success"
+            out.append(f"s{row['seed']} {ok}, tree {row.get('end')} ({row.get('failure')})")
+    return out
+
+
 def summary(runs: dict[str, tuple[float, float, bool, collections.Counter[str]]]) -> str:
     ratios = [t / b for t, b, ok, _ in runs.values() if ok]
     if not ratios:
@@ -95,6 +114,8 @@ def main(argv: list[str]) -> int:
     for name, runs in zip(argv, sweeps, strict=True):
         print(f"{name}: {summary(runs)}")
         leaf_table(runs)
+        acted = net_acted(Path(name))
+        print(f"    the corridor drive's net acted in {len(acted)} run(s): {'; '.join(acted)}")
     if len(sweeps) == 2:
         a, b = sweeps
         print(f"{'run':40s} {'before':>8s} {'after':>8s}  ok before/after")

@@ -144,3 +144,5 @@ class FailureReason(enum.Enum):
     PATH_BLOCKED = "path_blocked"
     FRONTIER_UNREACHABLE = "frontier_unreachable"
     ROOMS_UNSEEN = "rooms_unseen"
+    # the corridor drive's net: a stretch of the hallway's walls neither seen nor a door
+    WALLS_UNSEEN = "walls_unseen"

@@ -12,7 +12,10 @@ description: >-
   also gathers which walls beside and behind the start it saw (watch_beside_start, for the
   drive back). Both drives read the side walls where each scan sees them (walls_as_seen: the
   localised pose drifts from the hallway measured at the start, 0.15 m 15 m down on
-  generated hospital 8011).
+  generated hospital 8011). Reaching 3.0 m before the end wall with wall still unseen, the
+  drive goes on to 1.0 m before it (drive_on_m); a stretch still unseen there fails
+  walls_unseen, which no recovery takes: the mission fails saying so, never a success with
+  a room perhaps missed.
 root:
   type: Sequence
   name: Explore the corridor
@@ -34,6 +37,7 @@ root:
             stop_when_seen: true
             watch_beside_start: true
             walls_as_seen: true
+            drive_on_m: 1.0
           - type: SuccessIsFailure
             name: Then drive on
             child:

@@ -1,0 +1,84 @@
+"""The corridor drive's net (``ExploreCorridor(drive_on_m)``): at its farthest stop with a
+stretch of wall still unseen it drives on nearer the end wall, and where it still cannot see
+the stretch it fails ``walls_unseen``, never a success."""
+
+from __future__ import annotations
+
+import numpy as np
+from py_trees.common import Status
+
+from pico_bt.behaviours.exploration import MeasureHallway
+from pico_bt.behaviours.hallway_drive import ExploreCorridor
+from pico_bt.core import keys
+from pico_bt.mapping.world_model import Pose2D as ModelPose
+from pico_bt.mapping.world_model import new_world_model
+from tests.behaviours.helpers import segments
+from tests.behaviours.hospital_helpers import LocalisedBoard, run
+
+# the default tree's corridor drive: 3 m before the end wall at the latest, then 1 m
+FARTHEST, NEARER = 3.0, 1.0
+
+
+def _board(walls: np.ndarray) -> LocalisedBoard:
+    board = LocalisedBoard(odom_pose=(0.6, 0.0, 0.0), walls=walls)
+    board.set(keys.WORLD_MODEL, new_world_model(ModelPose(x=0.6, y=0.0, yaw=0.0)))
+    board.set(keys.DOOR_STACK, [])
+    run(MeasureHallway("Measure"), board, 1, move=False)
+    return board
+
+
+def _drive(drive_on: bool) -> ExploreCorridor:
+    params = ExploreCorridor.Params(
+        stop_m=FARTHEST, stop_when_seen=True, drive_on_m=NEARER if drive_on else None
+    )
+    return ExploreCorridor("Corridor", params)
+
+
+def _hall_with_box_near_the_end() -> np.ndarray:
+    """Hallway 0..12 x -0.7..0.7, solid walls, a 0.3 m box against the left wall at x
+    9.3..9.6: the wall just behind it (9.6..9.9) is hidden from the farthest stop (x 9.0)."""
+    return segments(
+        [(0.0, -0.7), (0.0, 0.7)],
+        [(12.0, -0.7), (12.0, 0.7)],
+        [(0.0, -0.7), (12.0, -0.7)],
+        [(0.0, 0.7), (12.0, 0.7)],
+        [(9.3, 0.35), (9.6, 0.35), (9.6, 0.65), (9.3, 0.65), (9.3, 0.35)],
+    )
+
+
+def test_a_stretch_hidden_at_the_farthest_stop_makes_the_drive_go_on_until_it_is_seen() -> None:
+    before = _board(_hall_with_box_near_the_end())
+    ticks = run(_drive(False), before, 400)
+    assert ticks[-1].status == Status.SUCCESS  # the drive without the net: success at 9.0
+    assert before.odom_pose[0] < 9.1  # type: ignore[index]
+    board = _board(_hall_with_box_near_the_end())
+    ticks = run(_drive(True), board, 400)
+    assert ticks[-1].status == Status.SUCCESS
+    assert "every wall up to the end seen" in ticks[-1].feedback
+    assert 9.2 < board.odom_pose[0] < 11.1  # type: ignore[index]  # on, beside the box
+
+
+def _hall_with_a_gap_near_the_end() -> np.ndarray:
+    """Hallway 0..12 x -0.7..0.7 whose left wall has a 2 m opening at x 9.5..11.5 with nothing
+    behind it in range: wider than any door (never counted) and never seen as wall."""
+    return segments(
+        [(0.0, -0.7), (0.0, 0.7)],
+        [(12.0, -0.7), (12.0, 0.7)],
+        [(0.0, -0.7), (12.0, -0.7)],
+        [(0.0, 0.7), (9.5, 0.7)],
+        [(11.5, 0.7), (12.0, 0.7)],
+    )
+
+
+def test_a_stretch_never_seen_fails_walls_unseen_and_again_when_started_again() -> None:
+    before = _board(_hall_with_a_gap_near_the_end())
+    ticks = run(_drive(False), before, 400)
+    assert ticks[-1].status == Status.SUCCESS  # without the net: a success with wall unseen
+    board = _board(_hall_with_a_gap_near_the_end())
+    ticks = run(_drive(True), board, 400)
+    assert ticks[-1].status == Status.FAILURE
+    assert board.get(keys.FAILURE) is keys.FailureReason.WALLS_UNSEEN
+    assert 10.8 < board.odom_pose[0] < 11.1  # type: ignore[index]  # 1 m before the end
+    again = run(_drive(True), board, 50)  # a retry from there sees everything ahead ...
+    assert again[-1].status == Status.FAILURE  # ... and still claims nothing
+    assert board.get(keys.FAILURE) is keys.FailureReason.WALLS_UNSEEN
