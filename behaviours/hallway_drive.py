@@ -69,7 +69,8 @@ class ExploreCorridor(_Reader):
     already where every stretch of both side walls, from where the drive began to the end,
     and the end wall itself, has been seen as wall (points whose neighbours agree: no mixed
     returns) or is a counted door (``pico_bt.mapping.wall_coverage``): nothing new lies ahead.
-    With ``drive_on_m`` too, reaching ``stop_m`` with wall still unseen it drives on to
+    With ``drive_on_m`` too, reaching ``stop_m`` with wall still unseen (beyond the stretch
+    beside the start, with ``watch_beside_start``: the look there is its) it drives on to
     ``drive_on_m`` before the end wall; a stretch still unseen after a few scans standing there
     fails ``walls_unseen``, and so does every start after (no retry claims a success).
 
@@ -255,7 +256,7 @@ class ExploreCorridor(_Reader):
         )
         found = len(self.tracker.doors(self.params.min_sightings))
         drive_on = self.params.drive_on_m is not None and self.coverage is not None
-        if self.end_u is not None and out.reached and drive_on:
+        if self.end_u is not None and out.reached and drive_on and self._net_unseen() > 0:
             if not self.driving_on:
                 self.driving_on = True  # wall unseen (_all_seen): on to the nearer stop
                 self.feedback_message = f"wall unseen at {stop_m:.1f} m: driving on"
@@ -267,7 +268,7 @@ class ExploreCorridor(_Reader):
                 self.halt()
                 self.feedback_message = f"wall unseen at {stop_m:.1f} m: looking"
                 return Status.RUNNING
-            unseen = self._unseen()
+            unseen = self._net_unseen()
             return self.fail(
                 keys.FailureReason.WALLS_UNSEEN,
                 f"{unseen:.1f} m of wall unseen {stop_m:.1f} m before the end wall",
@@ -299,6 +300,17 @@ class ExploreCorridor(_Reader):
     def _unseen(self) -> float:
         assert self.coverage is not None and self.start_u is not None and self.end_u is not None
         return self.coverage.unseen(self.start_u, self.end_u)
+
+    def _net_unseen(self) -> float:
+        """``drive_on_m``: the wall unseen that nothing after this drive looks at. With
+        ``watch_beside_start`` the side walls to ``beside_start`` past the start are the look
+        from beside the start's (``IsBesideStartSeen``, after the drive back): the net asks
+        only for the walls beyond (generated 8221: a door 0.1 m past the start)."""
+        if self.beside is None:
+            return self._unseen()
+        assert self.coverage is not None and self.start_u is not None and self.end_u is not None
+        beyond = self.start_u + COVERAGE.beside_start
+        return self.coverage.unseen(beyond, self.end_u, leave_start=False)
 
     def _finish(self, hall: Rectangle) -> None:
         u0, u1 = self._limits(hall)

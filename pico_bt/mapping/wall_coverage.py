@@ -175,11 +175,12 @@ class WallCoverage:
     def _explain(self, cells: npt.NDArray[np.int32], lo: float, a: float, b: float) -> None:
         _mark(cells, lo, self.p.cell, np.array([a]), np.array([b]), self.p.min_scans)
 
-    def unseen(self, start: float, end: float) -> float:
+    def unseen(self, start: float, end: float, *, leave_start: bool = True) -> float:
         """Metres of wall not known to be door-free from ``start`` to the end wall at ``end``
-        (both side walls, then the end wall); 0 when driving on would show nothing new. An
-        unseen stretch of a side wall that begins at ``start`` and is at most
-        ``beside_start`` long is not counted: it is left to the drive back (``BESIDE_START``)."""
+        (both side walls, then the end wall); 0 when driving on would show nothing new. With
+        ``leave_start`` an unseen stretch of a side wall that begins at ``start`` and is at
+        most ``beside_start`` long is not counted: it is left to the drive back
+        (``BESIDE_START``)."""
         c, k = self.p.cell, self.p.corner
         i0 = max(int(np.floor((start - self.lo) / c)), 0)
         i1 = min(int(np.floor((end - k - self.lo) / c)), self.sides.shape[1])
@@ -187,7 +188,7 @@ class WallCoverage:
         sides = 0
         for cells in self.sides[:, i0:i1] < m:
             lead = int(np.argmin(cells)) if not cells.all() else len(cells)
-            if lead * c <= self.p.beside_start:  # an opening where the drive set off
+            if leave_start and lead * c <= self.p.beside_start:  # where the drive set off
                 cells = cells[lead:]
             sides += int(np.count_nonzero(cells))
         j0 = int(np.ceil(k / c))

@@ -23,6 +23,7 @@ def _board(walls: np.ndarray) -> LocalisedBoard:
     board = LocalisedBoard(odom_pose=(0.6, 0.0, 0.0), walls=walls)
     board.set(keys.WORLD_MODEL, new_world_model(ModelPose(x=0.6, y=0.0, yaw=0.0)))
     board.set(keys.DOOR_STACK, [])
+    board.set(keys.FAILURE, keys.FailureReason.NONE)  # as the runner starts every run
     run(MeasureHallway("Measure"), board, 1, move=False)
     return board
 
@@ -82,3 +83,40 @@ def test_a_stretch_never_seen_fails_walls_unseen_and_again_when_started_again() 
     again = run(_drive(True), board, 50)  # a retry from there sees everything ahead ...
     assert again[-1].status == Status.FAILURE  # ... and still claims nothing
     assert board.get(keys.FAILURE) is keys.FailureReason.WALLS_UNSEEN
+
+
+def _hall_open_just_past_the_start() -> LocalisedBoard:
+    """Generated 8221's hallway: 5.4 m, PICO starting at 0.9 with its right wall seen only a
+    stub beside the start (to 0.95), then open to 2.55 with nothing behind in range (wider
+    than any door: the drive never counts it), so the opening is not one the drive set off in
+    (8221's door 0.85..1.9 was not counted driving away: the drive left it to the look)."""
+    walls = segments(
+        [(0.0, -0.7), (0.0, 0.7)],
+        [(5.4, -0.7), (5.4, 0.7)],
+        [(0.0, 0.7), (5.4, 0.7)],
+        [(0.0, -0.7), (0.95, -0.7)],
+        [(2.55, -0.7), (5.4, -0.7)],
+    )
+    board = LocalisedBoard(odom_pose=(0.9, 0.0, 0.0), walls=walls)
+    board.set(keys.WORLD_MODEL, new_world_model(ModelPose(x=0.9, y=0.0, yaw=0.0)))
+    board.set(keys.DOOR_STACK, [])
+    board.set(keys.FAILURE, keys.FailureReason.NONE)  # as the runner starts every run
+    run(MeasureHallway("Measure"), board, 1, move=False)
+    return board
+
+
+def test_the_walls_beside_the_start_are_left_to_the_look_there() -> None:
+    def drive(watch: bool) -> tuple[Status, LocalisedBoard]:
+        board = _hall_open_just_past_the_start()
+        params = ExploreCorridor.Params(
+            stop_m=FARTHEST, stop_when_seen=True, watch_beside_start=watch, drive_on_m=NEARER
+        )
+        return run(ExploreCorridor("Corridor", params), board, 300)[-1].status, board
+
+    status, board = drive(watch=False)  # nothing looks beside the start later: the net acts
+    assert status == Status.FAILURE
+    assert board.get(keys.FAILURE) is keys.FailureReason.WALLS_UNSEEN
+    status, board = drive(watch=True)  # IsBesideStartSeen's look takes it after the drive back
+    assert status == Status.SUCCESS
+    assert board.odom_pose[0] < 2.5  # type: ignore[index]  # stopped at the farthest stop
+    assert board.get(keys.BESIDE_START) is not None
