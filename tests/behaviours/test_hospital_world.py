@@ -322,7 +322,14 @@ def scripted_registry(**overrides: type) -> Registry:
         "ExploreCorridor": _stub(
             "ExploreCorridor",
             _corridor,
-            ("toward", "stop_m", "stop_when_seen", "watch_beside_start", "walls_as_seen"),
+            (
+                "toward",
+                "stop_m",
+                "stop_when_seen",
+                "watch_beside_start",
+                "walls_as_seen",
+                "drive_on_m",
+            ),
         ),
         **overrides,
     }
