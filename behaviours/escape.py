@@ -45,6 +45,7 @@ from pico_bt.perception.openings import (
     depth_verdict,
     free_along,
     opening_depth,
+    passage_band,
     walls_beside,
 )
 
@@ -274,12 +275,7 @@ def corridor_walls(
     left, right = walls_beside(points, origin, direction, half_width, depth, slack, start)
     if len(points) < GRAZING_RUN:
         return left, right
-    xy = points.xy - np.asarray(origin, dtype=float)
-    u = np.asarray(direction, dtype=float)
-    u = u / float(np.hypot(*u))
-    along = xy @ u
-    across = xy @ np.array([-u[1], u[0]])
-    band = (along > start) & (along < depth) & (np.abs(np.abs(across) - half_width) < slack)
+    band, across = passage_band(points.xy, origin, direction, half_width, depth, slack, start)
     supported = supported_mask(points)
     counts = []
     for side in (across > 0, across < 0):

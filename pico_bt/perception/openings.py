@@ -13,6 +13,7 @@ functions tell them apart and keep a corridor drive honest:
   ``depth_verdict`` compares the two (``DepthVerdict``).
 * ``walls_beside``: how many points lie along both sides of a line (a corridor's walls
   behind a gap: the gap between a free-standing block and a wall has none);
+  ``passage_band`` is its band, for callers that count the points their own way;
 * ``free_ahead``: the distance the robot disc could drive straight along a bearing before a
   supported scan point enters its swept band; ``free_along``: how far a line (an exit's or
   a corridor's centre line) runs free within a narrow band (the dead end of a false
@@ -28,6 +29,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
 from pico_bt.core.io import ROBOT_RADIUS, FloatArray
 from pico_bt.core.scan import ScanPoints, supported_mask
@@ -162,10 +164,30 @@ def walls_beside(
     what may stand at a jamb (a small block) leaves that out."""
     if len(points) == 0:
         return 0, 0
-    xy = points.xy[supported_mask(points)] - np.asarray(origin, dtype=float)
+    band, across = passage_band(
+        points.xy[supported_mask(points)], origin, direction, half_width, depth, slack, start
+    )
+    return int(np.count_nonzero(band & (across > 0))), int(np.count_nonzero(band & (across < 0)))
+
+
+def passage_band(
+    xy: FloatArray,
+    origin: FloatArray,
+    direction: FloatArray,
+    half_width: float,
+    depth: float,
+    slack: float,
+    start: float,
+) -> tuple[npt.NDArray[np.bool_], FloatArray]:
+    """Which of the points ``xy`` (robot frame) lie where a passage's walls would (from
+    ``start`` to ``depth`` along the line from ``origin`` along ``direction``, between
+    ``half_width - slack`` and ``half_width + slack`` beside it), and each point's offset
+    across the line (> 0: to its left): ``walls_beside``'s band, for callers that count the
+    points their own way."""
+    rel = xy - np.asarray(origin, dtype=float)
     u = np.asarray(direction, dtype=float)
     u = u / float(np.hypot(*u))
-    along = xy @ u
-    across = xy @ np.array([-u[1], u[0]])
+    along = rel @ u
+    across = rel @ np.array([-u[1], u[0]])
     band = (along > start) & (along < depth) & (np.abs(np.abs(across) - half_width) < slack)
-    return int(np.count_nonzero(band & (across > 0))), int(np.count_nonzero(band & (across < 0)))
+    return band, across
