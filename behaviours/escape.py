@@ -128,7 +128,12 @@ SMALL_OCCLUDER = 0.25
 
 
 def _exit_params(p: ExitParamsModel) -> ExitParams:
-    return ExitParams(min_width=p.min_width_m, max_width=p.max_width_m, max_occluder=SMALL_OCCLUDER)
+    return ExitParams(
+        min_width=p.min_width_m,
+        max_width=p.max_width_m,
+        max_occluder=SMALL_OCCLUDER,
+        carry_jamb=True,
+    )
 
 
 def _depth_params(p: ExitParamsModel) -> DepthParams:

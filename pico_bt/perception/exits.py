@@ -91,6 +91,11 @@ class ExitParams:
     # Behind the line only ``band``: what leaves it behind is the gap's own (a corridor
     # wall, the face of a jamb).
     piece_band: float = 0.1
+    # carry the near jamb on over a piece of the same wall (``_carried_jamb``) where the exit
+    # measured from the wall line's end fails: on for the escape room's exits (course rooms
+    # 1930, 2107: a notch before a flush exit), off for the doors the room features count,
+    # where it made false doors across the chain map's rooms (tests/e2e/test_perception.py)
+    carry_jamb: bool = False
     # rad, gaps seen more obliquely than this are refused: beyond it the beams on the wall
     # are over 4 times sparser than face-on and the jamb positions degrade.
     max_incidence: float = math.radians(75.0)
@@ -633,7 +638,7 @@ def detect_exits(
                 if along >= shortest and along * slope_error[i] <= params.max_extrapolation_error:
                     if along <= longest:
                         ex = _exit_from(points, sl, i, j, first, rejoin, direction, params)
-                    if ex is None:  # the wall may go on past the jamb in a piece of its own
+                    if ex is None and params.carry_jamb:  # the wall may go on past the jamb
                         ex = _exit_past_piece(points, sl, i, j, g, first, rejoin, direction, params)
                 break
             if ex is not None:

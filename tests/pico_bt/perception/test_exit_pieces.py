@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from pico_bt.core.io import FloatArray
-from pico_bt.perception.exits import ScanDirection, detect_exits
+from pico_bt.perception.exits import ExitParams, ScanDirection, detect_exits
 from pico_bt.perception.lines import segment_scan
 from tests.pico_bt.perception.scenes import points_of, polyline, to_robot
 
@@ -58,7 +58,14 @@ def jagged(length: float = 0.2, step: float = 0.05) -> FloatArray:
 POSES = [(1.0, 1.5), (1.5, 2.0), (0.6, 2.5), (2.0, 1.2)]
 
 
-def _found(world: FloatArray, x: float, y: float, seed: int) -> list[tuple[FloatArray, float]]:
+# the escape room's exits carry the jamb on (``behaviours.escape._exit_params``); the room
+# features' doors do not (the default)
+CARRY = ExitParams(carry_jamb=True)
+
+
+def _found(
+    world: FloatArray, x: float, y: float, seed: int, params: ExitParams = CARRY
+) -> list[tuple[FloatArray, float]]:
     centre = ((NEAR + FAR) / 2, NORTH)
     yaw = math.atan2(centre[1] - y, centre[0] - x)
     pose = (x, y, yaw)
@@ -67,7 +74,7 @@ def _found(world: FloatArray, x: float, y: float, seed: int) -> list[tuple[Float
     near, far = to_robot((NEAR, NORTH), pose), to_robot((FAR, NORTH), pose)
     out = []
     for direction in ScanDirection:
-        for ex in detect_exits(pts, lines=lines, direction=direction):
+        for ex in detect_exits(pts, params, lines=lines, direction=direction):
             ends = sorted([ex.first, ex.second], key=lambda p: float(np.hypot(*(p - near))))
             err = max(float(np.hypot(*(ends[0] - near))), float(np.hypot(*(ends[1] - far))))
             out.append((ex.centre, err))
@@ -104,3 +111,14 @@ def test_a_wall_going_on_past_a_notch_is_no_exit() -> None:
     for k, (x, y) in enumerate(POSES):
         for seed in range(3):
             assert _found(world, x, y, 10 * k + seed) == [], (x, y, seed)
+
+
+def test_the_room_features_doors_do_not_carry_the_jamb() -> None:
+    """Off by default: the doors the room features count measure the gap from the wall line's
+    own end only (carrying the jamb there made false doors across the chain map's rooms,
+    tests/e2e/test_perception.py): the jagged flush exit is measured from no pose."""
+    world = flush_room(jagged())
+    assert not ExitParams().carry_jamb
+    for k, (x, y) in enumerate(POSES):
+        found = _found(world, x, y, 10 * k, ExitParams())
+        assert min((err for _, err in found), default=1.0) >= 0.05, (x, y, found)
