@@ -4,8 +4,9 @@ The search phase (``specs/mission.md``, phase 2): the room's walls are known fro
 a laser point that lies well inside the room (``INSET`` or more from its walls) and away from
 every mapped wall cannot be a wall: it is something new. The object is a *compact* cluster of
 such points (consecutive in beam order, neighbours closer than ``CLUSTER_GAP``, at least
-``MIN_POINTS`` of them, no wider than ``MAX_EXTENT``, going on into no other point: not the
-end of a wall or of clutter) that persists: ``ObjectTracker`` keeps
+``MIN_POINTS`` of them, no wider than ``MAX_EXTENT`` and no narrower than ``MIN_EXTENT``
+however its ends lie hidden, going on into no other point nor past the edge of the view: not
+the end of a wall or of clutter) that persists: ``ObjectTracker`` keeps
 the clusters seen in several scans at about the same place. With ``known`` (the points on
 what the exploration saw occupied: clutter, cabinets), a cluster with any known point is
 that clutter, its side not seen before included (the back of an arc seen only from the
@@ -36,7 +37,16 @@ WALL_DISTANCE = 0.1
 # m: consecutive points of one object are closer than this (beam spacing at 5 m is 2 cm).
 CLUSTER_GAP = 0.12
 MIN_POINTS = 4  # a cluster of fewer points is noise
-MAX_EXTENT = 1.0  # m: wider is not a compact object
+# m: wider is not the object: a view of a 0.3 m box spans at most its diagonal, 0.42 m (one of
+# a bin its 0.3 m diameter), with the range noise and a beam spacing at each end to spare
+MAX_EXTENT = 0.6
+# m: the object is about 0.3 m across (a box or a bin; the search spec gives no size, the
+# missions' maps all do), and any whole view of it spans a face of the box or a chord of the
+# bin: 0.27 m or more from 0.35 m away (PICO's radius and the safety distance), less a beam
+# spacing (2 cm at 5 m) at each end and the range noise; a cluster that could be no wider than
+# this, its ends seen against what lies behind, is not the object (a course map, seed 3724,
+# the grid tree: a 0.13 m piece of an obstacle's side not seen in phase 1 was taken for it)
+MIN_EXTENT = 0.2
 # m: sightings this close in two scans are the same object.
 SAME_OBJECT = 0.3
 # m: a point this much nearer the robot than its neighbours in beam order is a stray return
@@ -74,13 +84,17 @@ def object_sightings(
     gap: float = CLUSTER_GAP,
     min_points: int = MIN_POINTS,
     max_extent: float = MAX_EXTENT,
+    min_extent: float = MIN_EXTENT,
     known: np.ndarray | None = None,
     drop_strays: bool = False,
 ) -> list[ObjectSighting]:
     """Compact clusters of scan points (global, beam order) well inside ``room``, none with
     a point in ``known`` (``(N,)`` bool, the points on clutter seen before; module docstring);
     with ``drop_strays``, stray returns (``stray_returns``) are left out first, so none cuts
-    an object in two."""
+    an object in two. A cluster is no wider than ``max_extent``, and could be at least
+    ``min_extent`` wide: its points' span and what may hide beyond its ends
+    (``_hidden_beyond_ends``: a view cut short by something nearer is not judged narrow), and
+    does not run to the edge of the view."""
     pts = np.asarray(xy, dtype=float).reshape(-1, 2)
     if len(pts) == 0:
         return []
@@ -112,8 +126,9 @@ def object_sightings(
         if not keep[s:e].all() or on_known[s:e].any():
             continue  # a wall, clutter seen before (its continuation too), or outside
         extent = float(np.hypot(*(c.max(axis=0) - c.min(axis=0))))
-        if extent > max_extent:
-            continue
+        hidden = _hidden_beyond_ends(pts, robot, s, e)
+        if hidden is None or extent > max_extent or extent + hidden < min_extent:
+            continue  # its end not in view, too wide, or too narrow however it ends
         k = nearest_index(np.hypot(*(c - robot).T))
         m = c.mean(axis=0)
         out.append(
@@ -122,6 +137,27 @@ def object_sightings(
             )
         )
     return out
+
+
+def _hidden_beyond_ends(pts: FloatArray, robot: FloatArray, s: int, e: int) -> float | None:
+    """How much wider (m) than its points the cluster ``pts[s:e]`` (beam order) may be: at each
+    end, the width the angle to the next point spans at the end's range when that point lies
+    behind it (the background: the thing ends in between), infinite when it is nearer
+    (something in front hides the rest: a partial view, not judged narrow). None when the
+    cluster runs to the edge of the view: where it ends is not seen, it may go on into a
+    wall or clutter (a course map, seed 3724: the object taken for that, its 0.1-0.2 m seen
+    while PICO turned, the rest of that side known clutter)."""
+    if s == 0 or e == len(pts):
+        return None
+    d = np.hypot(*(pts - robot).T)
+    bearing = np.arctan2(pts[:, 1] - robot[1], pts[:, 0] - robot[0])
+    hidden = 0.0
+    for end, beyond in ((s, s - 1), (e - 1, e)):
+        if d[beyond] <= d[end]:
+            return math.inf
+        turn = abs(math.remainder(float(bearing[beyond] - bearing[end]), math.tau))
+        hidden += turn * float(d[end])
+    return hidden
 
 
 def stray_returns(d: FloatArray, stray: float = STRAY_GAP_M) -> np.ndarray:
