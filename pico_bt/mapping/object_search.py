@@ -37,9 +37,9 @@ WALL_DISTANCE = 0.1
 # m: consecutive points of one object are closer than this (beam spacing at 5 m is 2 cm).
 CLUSTER_GAP = 0.12
 MIN_POINTS = 4  # a cluster of fewer points is noise
-# m: wider is not the object: a view of a 0.3 m box spans at most its diagonal, 0.42 m (one of
-# a bin its 0.3 m diameter), with the range noise and a beam spacing at each end to spare
-MAX_EXTENT = 0.6
+# m: wider is not a compact object (kept wide: the search spec gives the object no size, and
+# the object of a map not seen here may be larger than the 0.3 m ones of the maps here)
+MAX_EXTENT = 1.0
 # m: the object is about 0.3 m across (a box or a bin; the search spec gives no size, the
 # missions' maps all do), and any whole view of it spans a face of the box or a chord of the
 # bin: 0.27 m or more from 0.35 m away (PICO's radius and the safety distance), less a beam

@@ -75,8 +75,7 @@ def test_standing_point_keeps_the_distance_and_faces_the_object() -> None:
 def test_the_unseen_side_of_clutter_seen_before_is_not_the_object() -> None:
     # a bar of clutter in the room: phase 1 saw its left half (the points with x < 1.6),
     # the rest of its face is new; the object stands 0.5 m away from it
-    # (0.55 m long: a longer one is too wide for the object, seen flags or not)
-    bar = np.array([[1.2, 1.5, 1.75, 1.5]])
+    bar = np.array([[1.0, 1.5, 2.0, 1.5]])
     obj = polygon_segments([(2.5, 2.0), (2.8, 2.0), (2.8, 2.3), (2.5, 2.3)])
     xy = global_scan((1.5, 0.5, math.pi / 2), np.vstack([ROOM_WALLS, bar, obj]))
     walls = build_wall_index(ROOM_WALLS)
@@ -99,8 +98,7 @@ def test_the_end_of_clutter_a_wall_line_was_fitted_on_is_not_the_object() -> Non
     # end never seen: a compact cluster of new points, and PICO said it found the object
     # 6 m from it. The object stands 0.35 m or more from everything: a cluster that goes on
     # (points closer than CLUSTER_GAP) into points of a wall or of clutter is that thing
-    # (0.55 m long: a longer one is too wide for the object, seen flags or not)
-    bar = np.array([[1.2, 1.5, 1.75, 1.5]])
+    bar = np.array([[1.0, 1.5, 2.0, 1.5]])
     xy = global_scan((1.5, 0.5, math.pi / 2), np.vstack([ROOM_WALLS, bar, BOX]))
     fitted = build_wall_index(np.vstack([ROOM_WALLS, [[0.9, 1.5, 1.75, 1.5]]]))
     [s] = object_sightings(xy, np.array([1.5, 0.5]), ROOM, fitted)

@@ -47,9 +47,9 @@ def test_a_narrow_view_cut_by_something_in_front_is_not_judged_narrow() -> None:
     assert math.dist(s.centre, (2.4, 1.85)) < 0.06
 
 
-def test_a_thing_wider_than_the_object_is_refused() -> None:
-    assert MAX_EXTENT < 0.8
-    assert _sightings(_square(2.3, 1.6, 0.7), 0.6) == []
+def test_a_thing_wider_than_a_compact_object_is_refused() -> None:
+    assert MAX_EXTENT < 1.2
+    assert _sightings(_square(2.4, 1.9, 1.2), 0.6) == []
 
 
 def test_a_thing_running_to_the_edge_of_the_view_is_refused() -> None:
