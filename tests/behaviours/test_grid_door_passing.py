@@ -21,6 +21,7 @@ from pico_bt.control.planning import Route
 from pico_bt.core import keys
 from pico_bt.core.io import ROBOT_RADIUS
 from pico_bt.mapping.occupancy import OccupancyParams, known_window, new_grid
+from tests.behaviours.grid_helpers import paint_walls, turned_cells, world
 from tests.behaviours.hospital_helpers import LocalisedBoard, run
 
 PARAMS = OccupancyParams(x_range=(-1.0, 12.0), y_range=(-5.0, 5.0))
@@ -33,31 +34,15 @@ def hallway_and_room(turn: float) -> OccupancyMap:
     through a 0.8 m door at ``DOOR``, drawn cell by cell, turned ``turn`` rad about the
     origin."""
     frame, logodds = new_grid(PARAMS)
-    res = frame.resolution
-    rows, cols = frame.shape
-    gx, gy = np.meshgrid(
-        frame.origin[0] + res * np.arange(cols), frame.origin[1] + res * np.arange(rows)
-    )
-    c, s = math.cos(turn), math.sin(turn)
-    lx, ly = c * gx + s * gy, -s * gx + c * gy
+    lx, ly = turned_cells(frame, turn)  # the cells in the layout's frame
     hall = (lx >= 0.0) & (lx <= 11.0) & (ly >= -0.7) & (ly <= 0.7)
     room = (lx >= 6.0) & (lx <= 10.0) & (ly >= -3.7) & (ly <= -0.7)
     logodds[hall | room] = -2.0
     walls = [((0.0, 0.7), (11.0, 0.7)), ((0.0, -0.7), (0.0, 0.7)), ((11.0, -0.7), (11.0, 0.7))]
     walls += [((0.0, -0.7), (DOOR[0], -0.7)), ((DOOR[1], -0.7), (11.0, -0.7))]
     walls += [((6.0, -0.7), (6.0, -3.7)), ((6.0, -3.7), (10.0, -3.7)), ((10.0, -3.7), (10.0, -0.7))]
-    for (ax, ay), (bx, by) in walls:
-        n = int(math.ceil(math.hypot(bx - ax, by - ay) / (res / 4))) + 1
-        t = np.linspace(0.0, 1.0, n)
-        px, py = ax + t * (bx - ax), ay + t * (by - ay)
-        r, cc = frame.cells(np.column_stack([c * px - s * py, s * px + c * py]))
-        logodds[r, cc] = 2.0
+    paint_walls(frame, logodds, walls, turn)
     return OccupancyMap(frame, logodds, PARAMS)
-
-
-def world(turn: float, x: float, y: float) -> np.ndarray:
-    c, s = math.cos(turn), math.sin(turn)
-    return np.array([c * x - s * y, s * x + c * y])
 
 
 def local(turn: float, xy: np.ndarray) -> np.ndarray:

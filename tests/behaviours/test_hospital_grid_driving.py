@@ -37,6 +37,7 @@ from pico_bt.control.planning import Route
 from pico_bt.core import keys
 from pico_bt.core.io import ROBOT_RADIUS
 from pico_bt.mapping.occupancy import OccupancyParams, known_window, new_grid
+from tests.behaviours.grid_helpers import paint_walls, turned_cells, world
 from tests.behaviours.helpers import tick_n
 from tests.behaviours.hospital_helpers import LocalisedBoard
 
@@ -48,30 +49,14 @@ def two_rooms(turn: float, doors: list[tuple[float, float]]) -> OccupancyMap:
     """Two 3 x 3 m rooms (x 0..3 and 3..6, y -1.5..1.5) side by side, the wall between them
     at x = 3 open at each door (y0, y1), all turned by ``turn`` rad about the origin."""
     frame, logodds = new_grid(PARAMS)
-    res = frame.resolution
-    rows, cols = frame.shape
-    gx, gy = np.meshgrid(
-        frame.origin[0] + res * np.arange(cols), frame.origin[1] + res * np.arange(rows)
-    )
-    c, s = math.cos(turn), math.sin(turn)
-    lx, ly = c * gx + s * gy, -s * gx + c * gy  # the cells in the rooms' frame
+    lx, ly = turned_cells(frame, turn)  # the cells in the layout's frame
     logodds[(lx >= 0.0) & (lx <= 6.0) & (ly >= -1.5) & (ly <= 1.5)] = -2.0
     walls = [((0.0, -1.5), (6.0, -1.5)), ((6.0, -1.5), (6.0, 1.5))]
     walls += [((6.0, 1.5), (0.0, 1.5)), ((0.0, 1.5), (0.0, -1.5))]
     edges = [-1.5] + [y for d in sorted(doors) for y in d] + [1.5]
     walls += [((3.0, a), (3.0, b)) for a, b in zip(edges[0::2], edges[1::2], strict=True)]
-    for (ax, ay), (bx, by) in walls:
-        n = int(math.ceil(math.hypot(bx - ax, by - ay) / (res / 4))) + 1
-        t = np.linspace(0.0, 1.0, n)
-        px, py = ax + t * (bx - ax), ay + t * (by - ay)
-        r, cc = frame.cells(np.column_stack([c * px - s * py, s * px + c * py]))
-        logodds[r, cc] = 2.0
+    paint_walls(frame, logodds, walls, turn)
     return OccupancyMap(frame, logodds, PARAMS)
-
-
-def world(turn: float, x: float, y: float) -> np.ndarray:
-    c, s = math.cos(turn), math.sin(turn)
-    return np.array([c * x - s * y, s * x + c * y])
 
 
 def plan(grid: OccupancyMap, start: np.ndarray, goal: np.ndarray) -> tuple[float, np.ndarray]:
