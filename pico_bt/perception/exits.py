@@ -92,9 +92,10 @@ class ExitParams:
     # wall, the face of a jamb).
     piece_band: float = 0.1
     # carry the near jamb on over a piece of the same wall (``_carried_jamb``) where the exit
-    # measured from the wall line's end fails: on for the escape room's exits (course rooms
-    # 1930, 2107: a notch before a flush exit), off for the doors the room features count,
-    # where it made false doors across the chain map's rooms (tests/e2e/test_perception.py)
+    # measured from the wall line's end fails: on for the exits a mission's own behaviours
+    # look for (a notch before a flush exit, course rooms 1930 and 2107), off for the doors
+    # the room features count, where it made false doors across the chain map's rooms
+    # (tests/e2e/test_perception.py)
     carry_jamb: bool = False
     # rad, gaps seen more obliquely than this are refused: beyond it the beams on the wall
     # are over 4 times sparser than face-on and the jamb positions degrade.
