@@ -36,7 +36,7 @@ from pico_bt.mapping.rooms import (
 from pico_bt.mapping.wall_coverage import WallCoverage, WallCoverageParams, lateral_offset
 from pico_bt.mapping.wall_coverage_start import BesideStart
 from pico_bt.mapping.world_model import HALLWAY_ID, WorldModel, mark_explored
-from pico_bt.perception.moving_view import SteadyDistance
+from pico_bt.perception.moving_view import CoveredWait, SteadyDistance
 
 from .base import BehaviourParams
 from .exploration import UNKNOWN_END, _Reader, add_corners, add_doors, scan_doors
@@ -72,7 +72,8 @@ class ExploreCorridor(_Reader):
     With ``drive_on_m`` too, reaching ``stop_m`` with wall still unseen (beyond the stretch
     beside the start, with ``watch_beside_start``: the look there is its) it drives on to
     ``drive_on_m`` before the end wall; a stretch still unseen after a few scans standing there
-    fails ``walls_unseen``, and so does every start after (no retry claims a success).
+    (a covered view waited out first, up to 8 s) fails ``walls_unseen``, and so does every
+    start after (no retry claims a success).
 
     A door counts once seen in ``min_sightings`` scans; at the end the doors not known yet
     (with those of ``/features`` in the hallway's walls), the hallway's corners and the
@@ -149,6 +150,7 @@ class ExploreCorridor(_Reader):
             self.beside = known.copy() if known is not None else None
         self.driving_on = False  # drive_on_m: the farthest stop reached with wall unseen
         self.stood_from: int | None = None  # the scan the nearer stop was reached at
+        self.covered = CoveredWait()  # standing there, a covered view is waited out
 
     @property
     def sign(self) -> float:
@@ -262,7 +264,9 @@ class ExploreCorridor(_Reader):
                 self.feedback_message = f"wall unseen at {stop_m:.1f} m: driving on"
                 self.command(out.command)
                 return Status.RUNNING
-            if self.stood_from is None:
+            # the scans standing count only while the view is not covered (someone in front
+            # of the laser hides the stretch as surely as a wall would): waited out, <= 8 s
+            if self.stood_from is None or self.covered.waiting(self._read(keys.LASER), self.now):
                 self.stood_from = self.scan
             if self.scan - self.stood_from < DRIVE_ON_SCANS:
                 self.halt()

@@ -14,6 +14,7 @@ from pico_bt.mapping.world_model import Pose2D as ModelPose
 from pico_bt.mapping.world_model import new_world_model
 from tests.behaviours.helpers import segments
 from tests.behaviours.hospital_helpers import LocalisedBoard, run
+from tests.behaviours.test_room_view_covered import CoveredBoard
 
 # the default tree's corridor drive: 3 m before the end wall at the latest, then 1 m
 FARTHEST, NEARER = 3.0, 1.0
@@ -120,3 +121,28 @@ def test_the_walls_beside_the_start_are_left_to_the_look_there() -> None:
     assert status == Status.SUCCESS
     assert board.odom_pose[0] < 2.5  # type: ignore[index]  # stopped at the farthest stop
     assert board.get(keys.BESIDE_START) is not None
+
+
+def test_a_covered_view_at_the_nearer_stop_is_waited_out_before_walls_unseen() -> None:
+    """A hand in front of the laser while PICO stands at the nearer stop hides the stretch as
+    surely as a wall would: the few scans standing wait it out (``moving_view.CoveredWait``,
+    up to 8 s) instead of running out under it; uncovered again, the stretch truly unseen
+    still fails ``walls_unseen``."""
+    # the opening with a room behind it (x 9..12, to y 3.7): its beams return, the view is
+    # not covered but by the hand
+    walls = np.vstack([_hall_with_a_gap_near_the_end(), segments([(9.0, 3.7), (12.0, 3.7)])])
+    walls = np.vstack([walls, segments([(12.0, 0.7), (12.0, 3.7)], [(9.0, 0.7), (9.0, 3.7)])])
+    plain = _board(walls)
+    board = CoveredBoard(odom_pose=plain.odom_pose, walls=plain.walls)
+    for key in (keys.WORLD_MODEL, keys.DOOR_STACK, keys.FAILURE, keys.HALLWAY):
+        board.set(key, plain.get(key))
+    drive = _drive(True)
+    ticks = run(drive, board, 400, until=lambda t: "looking" in t.feedback)
+    assert "looking" in ticks[-1].feedback
+    board.covered = True
+    covered = run(drive, board, 30)  # 3 s covered: six times the scans standing needs
+    assert all(t.status == Status.RUNNING for t in covered), covered[-1].feedback
+    board.covered = False
+    ticks = run(drive, board, 20)
+    assert ticks[-1].status == Status.FAILURE
+    assert board.get(keys.FAILURE) is keys.FailureReason.WALLS_UNSEEN
