@@ -20,9 +20,10 @@ from tests.behaviours.test_room_view_covered import CoveredBoard
 FARTHEST, NEARER = 3.0, 1.0
 
 
-def _board(walls: np.ndarray) -> LocalisedBoard:
-    board = LocalisedBoard(odom_pose=(0.6, 0.0, 0.0), walls=walls)
-    board.set(keys.WORLD_MODEL, new_world_model(ModelPose(x=0.6, y=0.0, yaw=0.0)))
+def _board(walls: np.ndarray, x: float = 0.6) -> LocalisedBoard:
+    """PICO at (``x``, 0) facing along the hallway, the hallway measured."""
+    board = LocalisedBoard(odom_pose=(x, 0.0, 0.0), walls=walls)
+    board.set(keys.WORLD_MODEL, new_world_model(ModelPose(x=x, y=0.0, yaw=0.0)))
     board.set(keys.DOOR_STACK, [])
     board.set(keys.FAILURE, keys.FailureReason.NONE)  # as the runner starts every run
     run(MeasureHallway("Measure"), board, 1, move=False)
@@ -98,12 +99,7 @@ def _hall_open_just_past_the_start() -> LocalisedBoard:
         [(0.0, -0.7), (0.95, -0.7)],
         [(2.55, -0.7), (5.4, -0.7)],
     )
-    board = LocalisedBoard(odom_pose=(0.9, 0.0, 0.0), walls=walls)
-    board.set(keys.WORLD_MODEL, new_world_model(ModelPose(x=0.9, y=0.0, yaw=0.0)))
-    board.set(keys.DOOR_STACK, [])
-    board.set(keys.FAILURE, keys.FailureReason.NONE)  # as the runner starts every run
-    run(MeasureHallway("Measure"), board, 1, move=False)
-    return board
+    return _board(walls, x=0.9)
 
 
 def test_the_walls_beside_the_start_are_left_to_the_look_there() -> None:
