@@ -38,12 +38,13 @@ from pico_bt.core import keys
 from pico_bt.core.geometry import relative
 from pico_bt.core.io import Command, ControlEffort, FloatArray, LaserData, OdometryData, RobotIO
 from pico_bt.core.scan import ScanPoints, scan_to_points
-from pico_bt.perception.moving_view import MovedInMemory
+from pico_bt.perception.moving_view import STALE_SCAN_S, MovedInMemory, scan_stale
 from pico_bt.trees import board
 
 # s: with no scan for this long the robot is blind and stops (three missed 10 Hz scans; a
-# 0.5 s command watchdog would stop the real base about then too)
-BLIND_AFTER_S = 0.35
+# 0.5 s command watchdog would stop the real base about then too): the same age at which a
+# scan is no view for the behaviours (``moving_view.scan_stale``), one number for both
+BLIND_AFTER_S = STALE_SCAN_S
 # s: a scan and an odometry message this close in time count as simultaneous, and a lag this
 # short as none: a robot's messages come a few ms apart, in either order (a simulator's at the
 # same instant); a late scan or a slow tick (faults) is 0.1 s and more
@@ -268,7 +269,7 @@ class SensorBridge:
         if not isinstance(wanted, Command):
             wanted = Command()
         # blind: no new scan for a while when the tick began
-        self.blind = self.laser is not None and self.age > BLIND_AFTER_S
+        self.blind = self.laser is not None and scan_stale(self.age)
         if self.blind:
             wanted = Command(blind_reverse=wanted.blind_reverse)
         points, lag = self.points_now()
