@@ -40,6 +40,7 @@ from pico_bt.core.io import ROBOT_RADIUS, Command, FloatArray, OdometryData
 from pico_bt.core.scan import ScanPoints, supported_mask
 from pico_bt.perception.furthest import furthest_points
 from pico_bt.perception.openings import free_ahead
+from pico_bt.perception.point_window import PointWindow
 
 from .base import STALL_WINDOW_S, BehaviourParams, MovingBehaviour, StallMonitor
 
@@ -67,7 +68,10 @@ class RecentPoints:
     depends on where a row falls in the array)."""
 
     def __init__(self) -> None:
-        self._scans: list[tuple[float, FloatArray]] = []
+        # the kept points, oldest scan first, as contiguous x and y columns (issue 13: no
+        # copy of every kept point per scan, and ``within`` reads two columns)
+        self._window = PointWindow(RECENT_SCANS)
+        self._stamp: float | None = None  # the newest kept scan's
         # each kept scan's odometry pose and the scan itself (its beams: ``seen_free``)
         self._views: list[tuple[tuple[float, float, float], ScanPoints]] = []
         self._stack: FloatArray | None = None  # the kept points as one array, oldest first
@@ -76,29 +80,27 @@ class RecentPoints:
         if len(points) == 0:
             return
         stamp = points.timestamp
-        if self._scans and self._scans[-1][0] == stamp:
+        if self._views and self._stamp == stamp:
             return  # the same scan again (no new one this tick)
         xy = points.xy[supported_mask(points)][::RECENT_STRIDE]
-        self._scans.append((stamp, to_parent((odom.x, odom.y, odom.a), xy)))
+        self._window.add(to_parent((odom.x, odom.y, odom.a), xy))
+        self._stamp = stamp
         self._views.append(((odom.x, odom.y, odom.a), points))
-        del self._scans[:-RECENT_SCANS]
         del self._views[:-RECENT_SCANS]
         self._stack = None
 
     def _kept(self) -> FloatArray:
         """Every kept point in the odometry frame, oldest scan first, ``(N, 2)``."""
         if self._stack is None:
-            self._stack = (
-                np.vstack([xy for _, xy in self._scans]) if self._scans else np.zeros((0, 2))
-            )
+            self._stack = self._window.stack()
         return self._stack
 
     def __len__(self) -> int:
-        return len(self._kept())
+        return len(self._window)
 
     def around(self, odom: OdometryData) -> FloatArray:
         """Every kept point in the robot frame at ``odom``, ``(N, 2)``."""
-        if not self._scans:
+        if not self._views:
             return np.zeros((0, 2))
         return _to_robot(odom, self._kept())
 
@@ -107,11 +109,10 @@ class RecentPoints:
         frame at ``odom``: the rows of ``around(odom)`` that lie there, in its order, plus
         any up to ``WITHIN_SLACK`` beyond (a query then applies its own test to them, in
         the robot frame, and finds exactly what it would among all of ``around``'s)."""
-        kept = self._kept()
-        d = kept - np.asarray(centre, dtype=float)
         r = radius + WITHIN_SLACK
-        near = kept[d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1] < r * r]
-        return _to_robot(odom, near)
+        near = self._window.nearer(float(centre[0]), float(centre[1]), r * r)
+        xs, ys = self._window.columns()
+        return _columns_to_robot(odom, xs[near], ys[near])
 
     def seen_free(self, odom: OdometryData, query: FloatArray) -> npt.NDArray[np.bool_]:
         """Which of ``query`` (robot frame at ``odom``, ``(N, 2)``) a kept scan saw free: a
@@ -154,9 +155,17 @@ def _to_robot(odom: OdometryData, pts: FloatArray) -> FloatArray:
     """Odometry-frame points ``(N, 2)`` in the robot frame at ``odom``, point by point
     (``geometry.to_child``'s transform without the matrix product: the same rounding for a
     point wherever it stands in ``pts``)."""
+    return _columns_to_robot(odom, pts[:, 0], pts[:, 1])
+
+
+def _columns_to_robot(odom: OdometryData, x: FloatArray, y: FloatArray) -> FloatArray:
+    """``_to_robot`` of the points whose coordinates are ``x`` and ``y`` (odometry frame)."""
     c, s = math.cos(odom.a), math.sin(odom.a)
-    dx, dy = pts[:, 0] - odom.x, pts[:, 1] - odom.y
-    return np.column_stack([dx * c + dy * s, dy * c - dx * s])
+    dx, dy = x - odom.x, y - odom.y
+    out = np.empty((len(dx), 2))
+    np.add(dx * c, dy * s, out=out[:, 0])
+    np.subtract(dy * c, dx * s, out=out[:, 1])
+    return out
 
 
 # m: ``RecentPoints.within`` also hands back points this far beyond the radius asked for:

@@ -360,6 +360,22 @@ SPLIT = (
     ("pico_bt.sim.simio", "SimIO.sleep"),
     ("pico_bt.sim.simio", "SimIO._cast_pending"),
     ("pico_bt.sim.laser", "RayCaster.scan"),
+    # the escape tree's own (issue 13: the escape tick nearly doubled since fd13b2f)
+    ("pico_bt.behaviours.escape", "IsExitVisible.update"),
+    ("pico_bt.behaviours.escape", "DriveToExit.update"),
+    ("pico_bt.behaviours.corridor", "FollowCorridor.update"),
+    ("pico_bt.behaviours.motion", "TurnBy.update"),
+    ("pico_bt.behaviours.motion", "DriveTowardFurthestPoint.update"),
+    ("pico_bt.behaviours.escape", "sightings"),
+    ("pico_bt.perception.exits", "detect_exits"),
+    ("pico_bt.perception.openings", "opening_depth"),
+    ("pico_bt.behaviours.motion", "RecentPoints.within"),
+    ("pico_bt.behaviours.motion", "RememberingMove.remember"),
+    ("pico_bt.control.detour", "plan_detour"),
+    ("pico_bt.runtime.sensing", "SensorBridge._remember"),
+    ("pico_bt.runtime.sensing", "SensorBridge.rear_points"),
+    ("pico_bt.perception.moving_view", "MovedInMemory.add"),
+    ("pico_bt.core.scan", "supported_mask"),
 )
 
 
