@@ -64,6 +64,11 @@ class Detour:
     length: float  # m
 
 
+# m: ``straight_is_clear`` keeps the points up to this far beyond its box too: a distance
+# measured to the segment differs from the true one by rounding only (~1e-15 m at 10 m)
+NEAR_SLACK = 1e-6
+
+
 def _segment_distances(pts: FloatArray, goal: FloatArray) -> tuple[FloatArray, FloatArray]:
     """(distance of each point to the segment origin..goal, its position along it in m)."""
     ell = float(np.hypot(*goal))
@@ -77,6 +82,17 @@ def _segment_distances(pts: FloatArray, goal: FloatArray) -> tuple[FloatArray, F
 
 def straight_is_clear(obstacles: FloatArray, goal: FloatArray, params: DetourParams) -> bool:
     """Whether the robot can drive the straight segment to ``goal`` keeping its clearance."""
+    if len(obstacles) == 0:
+        return True
+    # Only a point within the larger clearance of the segment can fail the test: the points
+    # outside the segment's box widened by that much (and NEAR_SLACK) pass it, and are left
+    # out before the distances are measured (speed only: the same points decide; issue 13).
+    reach = max(params.clearance, params.goal_clearance) + NEAR_SLACK
+    lo_x, hi_x = min(0.0, float(goal[0])) - reach, max(0.0, float(goal[0])) + reach
+    lo_y, hi_y = min(0.0, float(goal[1])) - reach, max(0.0, float(goal[1])) + reach
+    x, y = obstacles[:, 0], obstacles[:, 1]
+    outside = (x < lo_x) | (x > hi_x) | (y < lo_y) | (y > hi_y)  # (NaN stays in)
+    obstacles = obstacles[~outside]
     if len(obstacles) == 0:
         return True
     d, t = _segment_distances(obstacles, goal)
