@@ -1,23 +1,36 @@
 """Benchmark: what ``pico-bt sweep`` costs over the runs themselves, how it scales with local
 workers, and how long a 1000-row report takes.
 
-1. The same runs three ways, each timed end to end on the wall clock: in this process, one
-   ``run_mission`` after another (the runs themselves: load, simulate, score, write); a sweep
-   with one local worker; a sweep with two. Overhead = sweep(1) / in-process - 1 (target
-   <= 5 %); scaling = sweep(1) / sweep(2) (target >= 1.8 on a 2-core machine). Also printed:
-   the sum of the runs' own ``wall_time_s`` (the simulation loop alone), the CPU time of
-   each, and the CPU time of a sweep without its fixed start-up (each process that imports
-   pico-bt pays about 2 s of CPU on this machine: the coordinator always, a worker only when
-   spawned; on Linux the local workers are forked from the coordinator and import nothing,
-   ``pico_bt.sweeps.executors``).
-2. A 1000-row report: the rows of sweep(1) (run with ``--keep all``) repeated to 1000, a
-   tenth of them marked failed so the report groups them and embeds their real pictures (at
-   most 12 per reason, as always), built and written (target < 10 s).
+    python bench/bench_sweep.py [--escape 20] [--hospital 4] [--rounds 3]
 
-    python bench/bench_sweep.py [--escape 20] [--hospital 4]
+1. The same runs (generated escape rooms and hospitals, seeds from 0; one sweep per tree, as
+   a sweep runs one tree) four ways, each timed end to end on the wall clock from this
+   process:
 
-The machine is shared: other jobs running at the same time slow the two-worker sweep most (it
-needs both cores); the script prints the load average before and after so a reader can judge.
+   * **runs**: a fresh process per tree (``python bench/bench_sweep.py --runs-only ...``) that
+     imports what the runs need and runs them one after another with ``run_mission`` (map
+     generated, loaded, simulated, scored, written): the runs themselves, start-up included,
+     as any one process that runs them pays it;
+   * **sweep(1)** and **sweep(2)**: ``pico-bt sweep ... --workers 1|2 --no-bounds --keep all``
+     (all kept, since the runs write all their files too);
+   * **warm**: the runs in this bench's own process, its imports paid before the clock starts
+     (the baseline this bench used up to the seventh sitting: it charged the sweep with the
+     interpreter's start and pico-bt's imports, about 1.5 s a tree on a quiet machine, that the
+     runs it was compared with did not pay; printed for continuity).
+
+   Overhead = sweep(1) / runs - 1 (target <= 5 %); scaling = sweep(1) / sweep(2) (target >=
+   1.8 on a 2-core machine). Every round measures all four, in an order rotated from round to
+   round (as ``bench_tick.py`` alternates its sides), so a change of load during the bench
+   falls on every side; the figures are the sums over the rounds, each round's printed too.
+   From the sweep's own rows: the time its workers spent in their jobs (``job_wall_s``) and
+   the rest (start-up, dispatch, table), and with two workers each worker's busy time (what
+   one worker idles at the end, a run being indivisible).
+2. A 1000-row report: the rows of the last sweep(1) repeated to 1000, a tenth of them marked
+   failed so the report groups them and embeds their real pictures (at most 12 per reason, as
+   always), built and written (target < 10 s).
+
+The machine is shared: other jobs slow the two-worker sweep most (it needs both cores); the
+load average is printed before and after so a reader can judge.
 """
 
 from __future__ import annotations
@@ -33,6 +46,8 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
+TREES = {"escape_room": ROOT / "trees" / "escape_room.yaml", "hospital": ROOT / "trees" / "hospital.yaml"}  # fmt: skip
+METHODS = ("runs", "sweep1", "sweep2", "warm")
 
 
 def _children_cpu() -> float:
@@ -40,33 +55,30 @@ def _children_cpu() -> float:
     return ru.ru_utime + ru.ru_stime
 
 
-def sweep(args: list[str], out: Path) -> tuple[float, float]:
-    """Wall and CPU seconds of one ``pico-bt sweep`` (the CPU of its workers included: the
-    coordinator waits for them, so they count among this process's children)."""
+def _timed(cmd: list[str]) -> tuple[float, float]:
+    """Wall and CPU seconds of a child process (its own children's CPU included)."""
     t0, c0 = time.perf_counter(), _children_cpu()
-    subprocess.run(
-        [sys.executable, "-m", "pico_bt", "sweep", *args, "--out", str(out), "--quiet"],
-        check=False,
-        capture_output=True,
-    )
+    done = subprocess.run(cmd, check=False, capture_output=True, text=True)
+    if done.returncode not in (0, 1):  # 1: some run failed, which is a result, not an error
+        raise SystemExit(f"{' '.join(cmd)} exited {done.returncode}:\n{done.stderr[-3000:]}")
     return time.perf_counter() - t0, _children_cpu() - c0
 
 
-def startup_cpu() -> float:
-    """CPU seconds one process takes to start and import what a sweep's worker (or its
-    coordinator) imports: the fixed cost of each process a sweep starts, whatever its size."""
-    c0 = _children_cpu()
-    subprocess.run(
-        [sys.executable, "-c", "from pico_bt.cli.sweep import _toolkit; t = _toolkit(); "
-         "t.registry(); t.missions(); import pico_bt.sweeps.worker, pico_bt.session.run, "
-         "pico_bt.sim.simio"],
-        check=True,
+def sweep(family: str, count: int, workers: int, out: Path) -> tuple[float, float]:
+    return _timed(
+        [sys.executable, "-m", "pico_bt", "sweep", str(TREES[family]), "--maps",
+         f"generated:{family}", "--seeds", f"0-{count - 1}", "--workers", str(workers),
+         "--no-bounds", "--keep", "all", "--out", str(out), "--quiet"]
     )  # fmt: skip
-    return _children_cpu() - c0
 
 
-def in_process(jobs: list[tuple[str, str, int]], scratch: Path) -> tuple[float, float]:
-    """The same runs one after another in this process (maps generated as the sweep does)."""
+def runs(family: str, count: int, out: Path) -> tuple[float, float]:
+    return _timed([sys.executable, __file__, "--runs-only", family, str(count), str(out)])
+
+
+def run_all(family: str, count: int, scratch: Path) -> None:
+    """The runs themselves, one after another in this process (maps generated as a sweep
+    generates them)."""
     import py_trees
 
     from pico_bt.cli.common import behaviour_registry, make_sim_io, mission_registry
@@ -75,104 +87,140 @@ def in_process(jobs: list[tuple[str, str, int]], scratch: Path) -> tuple[float, 
     from pico_bt.worlds.generation import write_map
 
     registry, missions = behaviour_registry(), mission_registry()
-    t0, c0 = time.perf_counter(), time.process_time()
-    for k, (tree, mission, seed) in enumerate(jobs):
+    for seed in range(count):
         py_trees.blackboard.Blackboard.clear()
-        folder = scratch / f"r{k}"
+        folder = scratch / f"r{seed}"
         folder.mkdir(parents=True)
-        map_path = write_map(generate_map(mission, seed, "default", missions), folder / "map.yaml")
+        map_path = write_map(generate_map(family, seed, "default", missions), folder / "map.yaml")
         options = RunOptions(
-            tree=Path(tree), map=map_path, seed=seed, out=folder / "out", progress=False
+            tree=TREES[family], map=map_path, seed=seed, out=folder / "out", progress=False
         )
         run_mission(options, registry, make_sim_io, missions)
+
+
+def warm(family: str, count: int, out: Path) -> tuple[float, float]:
+    t0, c0 = time.perf_counter(), time.process_time()
+    run_all(family, count, out)
     return time.perf_counter() - t0, time.process_time() - c0
 
 
-def main() -> None:
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--escape", type=int, default=20, help="generated escape rooms (seeds 0..)")
-    ap.add_argument("--hospital", type=int, default=4, help="generated hospitals (seeds 0..)")
-    a = ap.parse_args()
-    from pico_bt.sweeps.executors import start_method
+def measure(method: str, family: str, count: int, out: Path) -> tuple[float, float]:
+    if method == "runs":
+        return runs(family, count, out)
+    if method == "warm":
+        return warm(family, count, out)
+    return sweep(family, count, int(method.removeprefix("sweep")), out)
+
+
+def busy(folder: Path) -> tuple[float, dict[str, float]]:
+    """The rows' job time in all and by worker."""
+    from pico_bt.sweeps.table import read_table
+
+    by: dict[str, float] = {}
+    for r in read_table(folder):
+        by[str(r["worker"])] = by.get(str(r["worker"]), 0.0) + float(r["job_wall_s"])
+    return sum(by.values()), by
+
+
+def report_1000(folders: list[Path], t: Path) -> None:
     from pico_bt.sweeps.report import build_report
     from pico_bt.sweeps.table import read_table, write_table
 
-    esc_tree = str(ROOT / "trees" / "escape_room.yaml")
-    hosp_tree = str(ROOT / "trees" / "hospital.yaml")
-    jobs = [(esc_tree, "escape_room", s) for s in range(a.escape)]
-    jobs += [(hosp_tree, "hospital", s) for s in range(a.hospital)]
+    rows = [r for f in folders for r in read_table(f)]
+    big = t / "big"
+    shutil.copytree(folders[0], big)
+    for f in folders[1:]:
+        if (f / "runs").is_dir():
+            shutil.copytree(f / "runs", big / "runs", dirs_exist_ok=True)
+    many = []
+    for k in range(1000):
+        r = dict(rows[k % len(rows)])
+        r["seed"] = 10_000 + k
+        if k % 10 == 0:  # a tenth shown as failures, with their real kept pictures
+            r["success"] = False
+        many.append(r)
+    write_table(big, many)
+    (big / "rows.jsonl").unlink(missing_ok=True)
+    t0 = time.perf_counter()
+    page, n = build_report(big)
+    (t / "report.html").write_text(page)
+    dt = time.perf_counter() - t0
+    print(f"report of {n} rows: {dt:.2f} s, {len(page) / 1e6:.1f} MB (target < 10 s)")
+
+
+def main() -> None:
+    if len(sys.argv) == 5 and sys.argv[1] == "--runs-only":
+        run_all(sys.argv[2], int(sys.argv[3]), Path(sys.argv[4]))
+        return
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--escape", type=int, default=20, help="generated escape rooms (seeds 0..)")
+    ap.add_argument("--hospital", type=int, default=4, help="generated hospitals (seeds 0..)")
+    ap.add_argument("--rounds", type=int, default=3, help="rounds, each measuring all four")
+    a = ap.parse_args()
+    counts = {f: n for f, n in (("escape_room", a.escape), ("hospital", a.hospital)) if n > 0}
     print(f"load average before: {os.getloadavg()}")
+    wall: dict[str, list[float]] = {m: [] for m in METHODS}
+    cpu: dict[str, list[float]] = {m: [] for m in METHODS}
+    jobs: dict[str, list[float]] = {"sweep1": [], "sweep2": []}
+    idle2: list[float] = []
     with tempfile.TemporaryDirectory(prefix="bench-sweep-") as tmp:
         t = Path(tmp)
-        base, base_cpu = in_process(jobs, t / "inproc")
-        walls: dict[int, float] = {}
-        cpus: dict[int, float] = {}
-        for n in (1, 2):
-            walls[n] = cpus[n] = 0.0
-            for tree, fam, count in (
-                (esc_tree, "escape_room", a.escape),
-                (hosp_tree, "hospital", a.hospital),
-            ):
-                if count:
-                    wall, cpu = sweep(
-                        [tree, "--maps", f"generated:{fam}", "--seeds", f"0-{count - 1}",
-                         "--workers", str(n), "--no-bounds", "--keep", "all"],
-                        t / f"w{n}-{fam}",
-                    )  # fmt: skip
-                    walls[n] += wall
-                    cpus[n] += cpu
-        rows = read_table(t / "w1-escape_room") + (
-            read_table(t / "w1-hospital") if a.hospital else []
-        )
-        inner = sum(float(r["wall_time_s"]) for r in rows)
-        print(
-            f"{len(jobs)} runs ({a.escape} escape rooms, {a.hospital} hospitals, generated, seeds from 0)"
-        )
-        print(
-            f"  in one process, one after another: {base:7.1f} s  (their simulation loops: {inner:.1f} s)"
-        )
-        print(
-            f"  sweep, 1 local worker:             {walls[1]:7.1f} s  overhead {walls[1] / base - 1:+.1%} (target <= +5 %)"
-        )
-        print(
-            f"  sweep, 2 local workers:            {walls[2]:7.1f} s  throughput x{walls[1] / walls[2]:.2f} one worker's (target >= 1.8)"
-        )
-        print(
-            f"  CPU time: in one process {base_cpu:.1f} s, sweep(1) {cpus[1]:.1f} s "
-            f"({cpus[1] / base_cpu - 1:+.1%}), sweep(2) {cpus[2]:.1f} s ({cpus[2] / base_cpu - 1:+.1%})"
-        )
-        # the fixed start-up: a coordinator and n workers per sweep, one sweep per family
-        start = startup_cpu()
-        sweeps = (1 if a.escape else 0) + (1 if a.hospital else 0)
-        method = start_method()
-        print(f"  local workers are started by {method}")
-        for n in (1, 2):
-            importing = sweeps * (1 + (n if method == "spawn" else 0))
-            fixed = importing * start
+        for k in range(a.rounds):
+            order = METHODS[k % len(METHODS) :] + METHODS[: k % len(METHODS)]
+            for method in order:
+                w = c = 0.0
+                for family, n in counts.items():
+                    out = t / f"{method}-{family}"
+                    shutil.rmtree(out, ignore_errors=True)
+                    dw, dc = measure(method, family, n, out)
+                    w, c = w + dw, c + dc
+                    if method in jobs:
+                        total, by = busy(out)
+                        jobs[method].append(total)
+                        if method == "sweep2":  # the worker that finished first waits
+                            idle2.append(
+                                max(by.values()) - min(by.values())
+                                if len(by) == 2
+                                else max(by.values())
+                            )
+                wall[method].append(w)
+                cpu[method].append(c)
             print(
-                f"  sweep({n}) without its start-up ({importing} processes x {start:.1f} s "
-                f"CPU): {cpus[n] - fixed:.1f} s CPU ({(cpus[n] - fixed) / base_cpu - 1:+.1%} over "
-                f"the runs in one process; the start-up is paid once per sweep, not per run)"
-            )
-        # a 1000-row report from these rows, their kept runs' pictures included
-        big = t / "big"
-        shutil.copytree(t / "w1-escape_room", big)
-        many = []
-        for k in range(1000):
-            r = dict(rows[k % len(rows)])
-            r["seed"] = 10_000 + k
-            if k % 10 == 0:  # a tenth shown as failures, with their real kept pictures
-                r["success"] = False
-            many.append(r)
-        if a.hospital and (t / "w1-hospital" / "runs").is_dir():
-            shutil.copytree(t / "w1-hospital" / "runs", big / "runs", dirs_exist_ok=True)
-        write_table(big, many)
-        (big / "rows.jsonl").unlink(missing_ok=True)
-        t0 = time.perf_counter()
-        page, n = build_report(big)
-        (t / "report.html").write_text(page)
-        dt = time.perf_counter() - t0
-        print(f"  report of {n} rows: {dt:.2f} s, {len(page) / 1e6:.1f} MB (target < 10 s)")
+                f"round {k + 1} ({' '.join(order)}): runs {wall['runs'][-1]:.1f} s, sweep(1) "
+                f"{wall['sweep1'][-1]:.1f} s ({wall['sweep1'][-1] / wall['runs'][-1] - 1:+.1%}), "
+                f"sweep(2) {wall['sweep2'][-1]:.1f} s (x{wall['sweep1'][-1] / wall['sweep2'][-1]:.2f}), "
+                f"warm {wall['warm'][-1]:.1f} s; load {os.getloadavg()[0]:.2f}"
+            )  # fmt: skip
+        s = {m: sum(v) for m, v in wall.items()}
+        sc = {m: sum(v) for m, v in cpu.items()}
+        names = ", ".join(f"{n} {f}" for f, n in counts.items())
+        print(
+            f"{sum(counts.values())} runs ({names}, generated, seeds from 0), {a.rounds} rounds, summed:"
+        )
+        print(f"  runs, a fresh process a tree:  {s['runs']:7.1f} s  CPU {sc['runs']:.1f} s")
+        print(
+            f"  sweep, 1 local worker:         {s['sweep1']:7.1f} s  CPU {sc['sweep1']:.1f} s  "
+            f"overhead {s['sweep1'] / s['runs'] - 1:+.1%} (target <= +5 %), CPU "
+            f"{sc['sweep1'] / sc['runs'] - 1:+.1%}"
+        )
+        print(
+            f"  sweep, 2 local workers:        {s['sweep2']:7.1f} s  CPU {sc['sweep2']:.1f} s  "
+            f"throughput x{s['sweep1'] / s['sweep2']:.2f} one worker's (target >= 1.8)"
+        )
+        print(
+            f"  warm, in this process:         {s['warm']:7.1f} s  CPU {sc['warm']:.1f} s  "
+            f"(the old baseline: sweep(1) {s['sweep1'] / s['warm'] - 1:+.1%} over it)"
+        )
+        j1 = sum(jobs["sweep1"])
+        print(
+            f"  sweep(1): its worker in jobs {j1:.1f} s, the rest (start-up, dispatch, table) "
+            f"{s['sweep1'] - j1:.1f} s over {a.rounds * len(counts)} sweeps"
+        )
+        print(
+            f"  sweep(2): its workers in jobs {sum(jobs['sweep2']):.1f} s, the worker that "
+            f"finished first then waited {sum(idle2):.1f} s (a run is indivisible)"
+        )
+        report_1000([t / f"sweep1-{f}" for f in counts], t)
     print(f"load average after: {os.getloadavg()}")
 
 
