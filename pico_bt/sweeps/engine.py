@@ -4,8 +4,9 @@
 before anything runs (bad input: ``InputError``, nothing written). ``run_sweep`` records the
 sweep in ``DIR/sweep.json`` (a folder holds one tree at one version: a re-run with changed
 tree files is refused), journals each finished run (``table.Journal``), writes the files of
-kept runs to ``DIR/runs/RUN_ID/`` and the table at the end; on Ctrl-C it stops the workers and
-writes the table of what finished, so the same command resumes.
+kept runs to ``DIR/runs/RUN_ID/`` (local workers move them there themselves) and the table at
+the end; on Ctrl-C it stops the workers and writes the table of what finished, so the same
+command resumes.
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ import shlex
 import shutil
 import subprocess
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import partial
 from pathlib import Path
 from typing import Any
@@ -24,8 +25,10 @@ from pico_bt.core.files import atomic_write_text
 from pico_bt.core.problems import InputError, Problem
 from pico_bt.sweeps.executors import Executor
 from pico_bt.sweeps.spec import Job, SweepSpec
-from pico_bt.sweeps.table import Journal, write_table
+from pico_bt.sweeps.table import Journal, load_writer, write_table
 from pico_bt.sweeps.worker import (
+    RUNS,
+    SCRATCH,
     Bundle,
     SweepInputs,
     Toolkit,
@@ -37,7 +40,6 @@ from pico_bt.sweeps.worker import (
 )
 
 SWEEP_FILE = "sweep.json"
-RUNS = "runs"
 
 
 @dataclass
@@ -96,6 +98,7 @@ def prepare_sweep(spec: SweepSpec, toolkit: Toolkit, keep: str, bounds: bool) ->
         for m in map_files(Path(f.map_path))
     ]
     bundle = Bundle.of(files[0], list(files[1:]) + named)
+    code_version()  # hashed here once: local workers forked after this inherit it
     return SweepInputs(bundle, spec.tree, maps, keep=keep, toolkit=toolkit, bounds=bounds)
 
 
@@ -190,6 +193,9 @@ def run_sweep(
         journal.path.unlink(missing_ok=True)
         shutil.rmtree(out / RUNS, ignore_errors=True)
         journal = Journal(out)
+    shutil.rmtree(out / SCRATCH, ignore_errors=True)  # what an interrupted sweep left running
+    if executor.local:  # the workers write on this disk: kept runs are moved, not sent
+        inputs = replace(inputs, local_out=str(out.resolve()))
     jobs = spec.jobs()
     todo = [j for j in jobs if j.key not in journal]
     by_key = {j.key: j for j in todo}
@@ -197,7 +203,10 @@ def run_sweep(
     if on_start is not None:
         on_start(len(jobs), outcome.skipped)
     try:
-        for result in executor.imap(partial(run_job, inputs=inputs), todo):
+        results = executor.imap(partial(run_job, inputs=inputs), todo)
+        if todo:
+            load_writer()  # while the first runs go, not after the last
+        for result in results:
             row = result["row"]
             job = by_key[(row["map"], row["seed"], row["profile"], row["faults"])]
             row.update(
@@ -205,7 +214,7 @@ def run_sweep(
                 tree_files=record["tree_files"],
                 run_id=job.run_id,
                 command=reproduce_command(job, spec.tree),
-                kept=bool(result["files"]),
+                kept=bool(result["kept"]),
             )
             if result["files"]:
                 folder = out / RUNS / job.run_id
@@ -220,6 +229,7 @@ def run_sweep(
         outcome.interrupted = True
         executor.close()
     finally:
+        shutil.rmtree(out / SCRATCH, ignore_errors=True)  # the workers are done or stopped
         rows = list(journal.rows.values())
         if rows:
             write_table(out, rows)

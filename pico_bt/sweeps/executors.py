@@ -1,8 +1,9 @@
 """Where a sweep's jobs run: local worker processes, or a Dask distributed cluster.
 
 Both are long-lived workers: a process imports pico-bt once and runs job after job, so no
-run pays a start-up. ``imap`` yields results as they finish (in any order: the table sorts
-them); ``close`` stops what is still running (Ctrl-C).
+run pays a start-up. ``imap`` hands every item to the workers at once and returns an iterator
+of the results as they finish (in any order: the table sorts them); ``close`` stops what is
+still running (Ctrl-C).
 
 * ``LocalExecutor(workers=N)``: a ``multiprocessing`` pool of N processes that ignore SIGINT
   (the coordinator handles Ctrl-C and terminates them). On Linux, while the coordinator runs
@@ -34,6 +35,7 @@ class Executor(Protocol):
     """Runs ``fn(item)`` for many items in worker processes."""
 
     workers: int
+    local: bool  # the workers run on this machine (they write on the sweep folder's disk)
 
     def imap(self, fn: Callable[[Any], Any], items: Iterable[Any]) -> Iterator[Any]: ...
 
@@ -54,6 +56,8 @@ def start_method() -> str:
 class LocalExecutor:
     """N worker processes on this machine, started at once (see the module's docstring)."""
 
+    local = True
+
     def __init__(
         self, workers: int, preload: Iterable[str] = (), method: str | None = None
     ) -> None:
@@ -70,8 +74,13 @@ class LocalExecutor:
     def imap(self, fn: Callable[[Any], Any], items: Iterable[Any]) -> Iterator[Any]:
         if self._pool is None:
             raise RuntimeError("this executor was closed")
+        # handed to the workers now, not at the first next(): the caller may do its own work
+        # (load the table's writer) while the first runs go
+        return self._results(self._pool.imap_unordered(fn, items, chunksize=1))
+
+    def _results(self, results: Iterator[Any]) -> Iterator[Any]:
         try:
-            yield from self._pool.imap_unordered(fn, items, chunksize=1)
+            yield from results
             self._pool.close()
             self._pool.join()
             self._pool = None
@@ -87,6 +96,8 @@ class LocalExecutor:
 
 class DaskExecutor:
     """The workers of a Dask distributed cluster (``distributed.Client(address)``)."""
+
+    local = False  # even on 127.0.0.1: a worker may be anywhere, with no shared folder
 
     def __init__(self, address: str, timeout_s: float = 10.0) -> None:
         from distributed import Client
@@ -130,9 +141,12 @@ class DaskExecutor:
             )
 
     def imap(self, fn: Callable[[Any], Any], items: Iterable[Any]) -> Iterator[Any]:
+        self._futures = [self.client.submit(fn, item, pure=False) for item in items]
+        return self._results()
+
+    def _results(self) -> Iterator[Any]:
         from distributed import as_completed
 
-        self._futures = [self.client.submit(fn, item, pure=False) for item in items]
         for future in as_completed(self._futures, loop=self.client.loop):
             result = future.result()
             future.release()

@@ -99,6 +99,12 @@ def sorted_rows(rows: Iterable[dict[str, Any]]) -> list[dict[str, Any]]:
     return sorted(rows, key=row_key)
 
 
+def load_writer() -> None:
+    """Import the Parquet writer (pyarrow: 0.06 s of CPU, 0.2 s of wall clock at load 10 on
+    2 cores), so a sweep can pay it while its workers run rather than after the last."""
+    import pyarrow.parquet  # noqa: F401
+
+
 def write_table(folder: Path, rows: Iterable[dict[str, Any]]) -> int:
     """Write ``results.parquet`` and ``results.csv`` from ``rows``; returns the row count."""
     import pyarrow as pa

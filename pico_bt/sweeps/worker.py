@@ -5,7 +5,8 @@ worker on another machine needs pico-bt installed at the same version and nothin
 writes them once into a cache folder named by their hash, runs the mission through the
 session layer (``pico_bt.session.run.run_mission``) into a scratch folder, and sends back the
 table row and, for a run that is kept (a failure, or all with ``--keep all``), the files it
-wrote. The behaviours, the missions and the IO come in as a ``Toolkit`` of importable
+wrote; a local worker, on the sweep folder's own disk, moves them there instead
+(``SweepInputs.local_out``). The behaviours, the missions and the IO come in as a ``Toolkit`` of importable
 functions the CLI names, so every worker builds the same ones.
 
 py_trees' blackboard is process-global: a process runs one job at a time (a lock, should a
@@ -34,6 +35,8 @@ from pico_bt.core.faults import FaultSet
 from pico_bt.sweeps.spec import Job
 
 MAP_FILE_KEYS = ("image", "emc_json", "ros_map")  # keys of a map file that name another file
+RUNS = "runs"  # DIR/runs/RUN_ID: a kept run's files
+SCRATCH = ".scratch"  # DIR/.scratch: local workers' runs while they go (removed at the end)
 KEEP_CHOICES = ("failures", "all", "none")
 _LOCK = threading.Lock()
 
@@ -104,6 +107,10 @@ class SweepInputs:
     keep: str = "failures"
     toolkit: Toolkit | None = None
     bounds: bool = True  # compute each map's lower bound (seconds per map: cached per process)
+    # the sweep folder, when the workers share this machine's disk (local workers): a run
+    # writes into DIR/.scratch and a kept one is moved to DIR/runs/RUN_ID, its files never
+    # read back nor sent; None (a Dask cluster): they come back with the row as bytes
+    local_out: str | None = None
 
 
 @cache
@@ -191,7 +198,8 @@ def _bound_fields(map_path: Path, row: dict[str, Any], toolkit: Toolkit) -> dict
 
 
 def run_job(job: Job, inputs: SweepInputs) -> dict[str, Any]:
-    """Run ``job``; ``{"row": ..., "files": {name: bytes}}`` (files only for a kept run)."""
+    """Run ``job``; ``{"row": ..., "files": {name: bytes}, "kept": bool}``: a kept run's files
+    as bytes, or none when they were moved to the sweep's folder (``SweepInputs.local_out``)."""
     import py_trees
 
     from pico_bt.session.run import RunOptions, run_mission
@@ -200,7 +208,11 @@ def run_job(job: Job, inputs: SweepInputs) -> dict[str, Any]:
     assert toolkit is not None
     with _LOCK:
         t0 = time.perf_counter()
-        scratch = Path(tempfile.mkdtemp(prefix="run-", dir=_cache_root()))
+        if inputs.local_out is not None:  # on the disk its kept folder goes to: moved, not copied
+            (Path(inputs.local_out) / SCRATCH).mkdir(parents=True, exist_ok=True)
+            scratch = Path(tempfile.mkdtemp(prefix="run-", dir=Path(inputs.local_out) / SCRATCH))
+        else:
+            scratch = Path(tempfile.mkdtemp(prefix="run-", dir=_cache_root()))
         out = scratch / "out"
         row: dict[str, Any] = {}
         error = None
@@ -227,13 +239,18 @@ def run_job(job: Job, inputs: SweepInputs) -> dict[str, Any]:
         finally:  # run_mission starts on an empty blackboard; this frees the run's keys
             py_trees.blackboard.Blackboard.clear()
         keep = inputs.keep == "all" or (inputs.keep == "failures" and not row.get("success"))
-        files: dict[str, bytes] = {}
+        kept: list[Path] = []
         if keep and out.is_dir():
-            files = {f.name: f.read_bytes() for f in sorted(out.iterdir()) if f.is_file()}
+            kept = [f for f in sorted(out.iterdir()) if f.is_file()]
         if keep and job.source.generated:  # the generated map (a raster one has its picture)
-            files.update({f.name: f.read_bytes() for f in sorted(scratch.glob("map.*"))})
-        if error is not None:
-            files["error.txt"] = error.encode()
+            kept += sorted(scratch.glob("map.*"))
+        files: dict[str, bytes] = {}
+        if (kept or error is not None) and inputs.local_out is not None:
+            _move_kept(kept, error, Path(inputs.local_out) / RUNS / job.run_id, scratch)
+        elif kept or error is not None:
+            files = {f.name: f.read_bytes() for f in kept}
+            if error is not None:
+                files["error.txt"] = error.encode()
         shutil.rmtree(scratch, ignore_errors=True)
         row.update(
             {
@@ -249,4 +266,19 @@ def run_job(job: Job, inputs: SweepInputs) -> dict[str, Any]:
                 "job_wall_s": round(time.perf_counter() - t0, 3),
             }
         )
-        return {"row": row, "files": files}
+        return {"row": row, "files": files, "kept": bool(kept) or error is not None}
+
+
+def _move_kept(files: list[Path], error: str | None, folder: Path, scratch: Path) -> None:
+    """A kept run's files into ``folder`` (replacing a folder an interrupted sweep left): moved
+    within one disk, then the folder renamed into place whole."""
+    ready = scratch / "kept"
+    ready.mkdir()
+    for f in files:
+        f.replace(ready / f.name)
+    if error is not None:
+        (ready / "error.txt").write_text(error, encoding="utf-8")
+    folder.parent.mkdir(parents=True, exist_ok=True)
+    if folder.exists():
+        shutil.rmtree(folder)
+    ready.replace(folder)

@@ -26,6 +26,7 @@ from pico_bt.cli import main
 from pico_bt.sweeps.engine import run_sweep
 from pico_bt.sweeps.executors import LocalExecutor
 from pico_bt.sweeps.table import JOURNAL, WALL_COLUMNS, read_table
+from pico_bt.sweeps.worker import SCRATCH
 from tests.pico_bt.sweeps.conftest import ARGS, BLIND, TREE, small_sweep
 
 WAIT_S = 120.0  # bound on every wait for a process or a file
@@ -94,6 +95,7 @@ def test_interrupted_sweeps_keep_what_finished_and_resume_to_the_same_table(
     seen: list[dict[str, Any]] = []
     first = run_sweep(spec, inputs, LocalExecutor(1), tmp_path, on_row=stop_after_two)
     assert first.interrupted and len(first.rows) == 2 and len(read_table(tmp_path)) == 2
+    assert not (tmp_path / SCRATCH).exists()  # the stopped workers' runs are not left behind
     second = run_sweep(spec, inputs, LocalExecutor(2), tmp_path)
     assert not second.interrupted and second.skipped == 2 and second.done == 6
     same_table(read_table(tmp_path), read_table(swept))  # 1 + 2 workers, resumed: same table
@@ -295,6 +297,9 @@ def test_a_dask_cluster_gives_the_same_table(swept: Path, cluster: str, tmp_path
     rows = read_table(out)
     same_table(rows, read_table(swept))
     assert len({r["worker"] for r in rows}) == 2  # both workers ran some
+    for r in rows:  # a Dask worker sends a kept run's files back; the coordinator writes them
+        if r["kept"]:
+            assert (out / "runs" / r["run_id"] / "summary.json").is_file()
 
 
 def test_an_unreachable_scheduler_is_bad_input(
