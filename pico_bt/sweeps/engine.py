@@ -228,6 +228,9 @@ def run_sweep(
     except KeyboardInterrupt:
         outcome.interrupted = True
         executor.close()
+    except BaseException:
+        executor.close()  # stopped before their scratch folder goes, not when collected
+        raise
     finally:
         shutil.rmtree(out / SCRATCH, ignore_errors=True)  # the workers are done or stopped
         rows = list(journal.rows.values())

@@ -10,6 +10,7 @@ from pathlib import Path
 from typing import Any
 
 import py_trees
+import pytest
 
 from pico_bt.cli.common import behaviour_registry, make_sim_io, mission_registry
 from pico_bt.core.faults import FaultSet
@@ -93,3 +94,18 @@ def test_a_run_that_raises_keeps_its_traceback_locally_and_remotely(tmp_path: Pa
     text = (tmp_path / RUNS / job.run_id / "error.txt").read_text()
     assert "no IO today" in text and moved["row"]["error"] and not moved["row"]["success"]
     assert [p.name for p in (tmp_path / SCRATCH).iterdir()] == []
+
+
+def test_an_error_in_the_coordinator_stops_the_workers_first(tmp_path: Path) -> None:
+    """Not only Ctrl-C: the workers are stopped before their scratch folder is removed (not
+    whenever the results' iterator is collected), and what finished is kept."""
+    spec, inputs = small_sweep()
+    executor = LocalExecutor(1)
+
+    def fail(row: dict[str, Any]) -> None:
+        raise OSError("disk full")
+
+    with pytest.raises(OSError, match="disk full"):
+        run_sweep(spec, inputs, executor, tmp_path, on_row=fail)
+    assert executor._pool is None  # stopped, while the traceback still holds the iterator
+    assert not (tmp_path / SCRATCH).exists() and len(read_table(tmp_path)) == 1
