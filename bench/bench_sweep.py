@@ -15,7 +15,7 @@ workers, and how long a 1000-row report takes.
      (all kept, since the runs write all their files too);
    * **warm**: the runs in this bench's own process, its imports paid before the clock starts
      (the baseline this bench used up to the seventh sitting: it charged the sweep with the
-     interpreter's start and pico-bt's imports, about 1.5 s a tree on a quiet machine, that the
+     interpreter's start and pico-bt's imports, 1.2-1.3 s of CPU a tree here (load 11), that the
      runs it was compared with did not pay; printed for continuity).
 
    Overhead = sweep(1) / runs - 1 (target <= 5 %); scaling = sweep(1) / sweep(2) (target >=
