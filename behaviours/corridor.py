@@ -6,7 +6,9 @@ the corridor). On the course's maps it must also notice when this goes wrong:
 
 * a narrow corridor (0.5 m leaves 5 cm beside the disc) lets the velocity filter refuse any
   sideways motion: when it would refuse most of the holonomic command, the robot drives
-  straight ahead and steers toward the centre instead (``passable_command``);
+  straight ahead and steers toward the centre instead, or turns its drive a little further
+  toward the centre line (``passable_command``: off the axis of a 0.5 m exit flush with a
+  side wall, the free jamb's corner refuses both);
 * the way ahead closes (a wall across it within ``dead_end_m``, for ``dead_end_s``), or the
   "corridor" ends before ``min_length_m`` (a recess between cabinets): ``DEAD_END``;
 * it stops moving for ``StallMonitor``'s window: ``SETPOINT_BLOCKED``.
@@ -281,7 +283,7 @@ class FollowCorridor(RememberingMove):
         bearing = math.atan2(target.y, target.x)
         speed = math.hypot(out.command.vx, out.command.vy)
         steer = Command(speed, 0.0, max(-MAX_ROTATION, min(MAX_ROTATION, STEER_GAIN * bearing)))
-        cmd = passable_command(out.command, points, (steer,))
+        cmd = passable_command(out.command, points, (steer,), turn_toward=offset)
         if self.stalled(-self.travelled):
             return self.fail(keys.FailureReason.SETPOINT_BLOCKED, "no way forward in the corridor")
         self.command(cmd)
