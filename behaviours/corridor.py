@@ -37,8 +37,8 @@ from .motion import (
     RecentPoints,
     RememberingMove,
     declare_passage,
-    passable_command,
 )
+from .passable import passable_command
 
 
 @dataclass(frozen=True)

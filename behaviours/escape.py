@@ -58,12 +58,12 @@ from .exit_memory import (
     sighting_weight,
 )
 from .motion import (
-    PASSABLE_SHARE,
     RecentPoints,
     RememberingMove,
     clear_of_remembered,
     declare_passage,
 )
+from .passable import PASSABLE_SHARE
 
 EXIT_KEY = "/exit"
 EXIT_MEMORY_KEY = "/exit_memory"

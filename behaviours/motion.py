@@ -7,9 +7,7 @@ Each move tracks its setpoint with odometry reset to zero where the move began
 
 from __future__ import annotations
 
-import itertools
 import math
-from collections.abc import Iterator, Sequence
 from typing import Any
 
 import numpy as np
@@ -33,7 +31,6 @@ from pico_bt.control.velocity_filter import (
     MAX_PROJECTIONS,
     FilterParams,
     blocking_points,
-    filter_command,
 )
 from pico_bt.core import keys
 from pico_bt.core.geometry import to_parent, wrap_angle
@@ -225,61 +222,6 @@ PASSAGE_HOLD = 0.5
 def declare_passage(bb: Any, now: float) -> None:
     """Renew ``/passage`` (``keys.Passage``): the robot is passing a narrow opening."""
     bb.set(keys.PASSAGE, keys.Passage(PASSAGE_CLEARANCE, now + PASSAGE_HOLD))
-
-
-# The velocity filter passing at least this share of a command's translation lets it through.
-PASSABLE_SHARE = 0.5
-
-
-# rad: where the filter refuses a command and its fallbacks, its translation is turned by
-# this much at a time, up to PASSABLE_TURN_MAX, for a direction it passes: off the axis of a
-# 0.5 m exit flush with a side wall, the free jamb's corner lies in the swept band of the
-# drive toward the centre line and the flush wall beside the disc closes every sideways
-# slide; 10-15 degrees further toward the centre line clears the corner (course room 2205)
-PASSABLE_TURN_STEP = math.radians(5.0)
-PASSABLE_TURN_MAX = math.radians(30.0)
-
-
-def turned(cmd: Command, angle: float) -> Command:
-    """``cmd`` with its translation turned by ``angle`` (rad, > 0 to the left), the speed
-    and the rotation kept."""
-    c, s = math.cos(angle), math.sin(angle)
-    return Command(c * cmd.vx - s * cmd.vy, s * cmd.vx + c * cmd.vy, cmd.va, cmd.blind_reverse)
-
-
-def _turns(toward: float) -> Iterator[float]:
-    """The turns ``passable_command`` tries, the least first; at equal turns first to the
-    side of ``toward`` (> 0: left)."""
-    side = math.copysign(1.0, toward)
-    steps = round(PASSABLE_TURN_MAX / PASSABLE_TURN_STEP)
-    for k in range(1, steps + 1):
-        yield side * k * PASSABLE_TURN_STEP
-        yield -side * k * PASSABLE_TURN_STEP
-
-
-def passable_command(
-    cmd: Command,
-    points: ScanPoints,
-    fallbacks: Sequence[Command],
-    turn_toward: float | None = None,
-) -> Command:
-    """``cmd`` when the velocity filter (``pico_bt.control.velocity_filter``, which the IO
-    layer applies after the tick) would pass at least ``PASSABLE_SHARE`` of its translation
-    on this scan; else the first of ``fallbacks`` it would pass so; else, with
-    ``turn_toward``, ``cmd`` turned by the least multiple of ``PASSABLE_TURN_STEP`` up to
-    ``PASSABLE_TURN_MAX`` that it would pass so (at equal turns first to the side of
-    ``turn_toward``, > 0 left); else ``cmd`` (the filter then stops what it must). Between
-    walls closer than the safety distance the filter refuses any sideways motion, and a
-    straight drive that steers still moves."""
-    turns = () if turn_toward is None else (turned(cmd, a) for a in _turns(turn_toward))
-    for c in itertools.chain((cmd, *fallbacks), turns):
-        want = math.hypot(c.vx, c.vy)
-        if want < 1e-6:
-            return c
-        got = filter_command(c, points)
-        if math.hypot(got.vx, got.vy) >= PASSABLE_SHARE * want:
-            return c
-    return cmd
 
 
 class TimedMove(MovingBehaviour):

@@ -12,7 +12,7 @@ import pytest
 from py_trees.common import Status
 
 from pico_bt.behaviours.corridor import FollowCorridor
-from pico_bt.behaviours.motion import PASSABLE_SHARE, PASSABLE_TURN_MAX, passable_command
+from pico_bt.behaviours.passable import PASSABLE_SHARE, PASSABLE_TURN_MAX, passable_command
 from pico_bt.control.velocity_filter import filter_command
 from pico_bt.core import keys
 from pico_bt.core.io import Command

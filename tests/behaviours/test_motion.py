@@ -19,8 +19,8 @@ from pico_bt.behaviours.motion import (
     RecentPoints,
     TurnBy,
     clear_of,
-    passable_command,
 )
+from pico_bt.behaviours.passable import passable_command
 from pico_bt.control.drive import POSITION_TOLERANCE, YAW_TOLERANCE
 from pico_bt.control.velocity_filter import filter_command
 from pico_bt.core import keys
