@@ -63,7 +63,7 @@ from .motion import (
     clear_of_remembered,
     declare_passage,
 )
-from .passable import PASSABLE_SHARE
+from .passable import PASSABLE_SHARE, passable_turned, passes_filter
 
 EXIT_KEY = "/exit"
 EXIT_MEMORY_KEY = "/exit_memory"
@@ -594,7 +594,18 @@ class DriveToExit(RememberingMove):
             return Status.SUCCESS
         if self.stalled(remaining + 0.1 * abs(yaw)):
             return self.fail(keys.FailureReason.SETPOINT_BLOCKED, "blocked on the way to the exit")
-        self.command(clear_of_remembered(out.command, memory, odom))
+        cmd = clear_of_remembered(out.command, memory, odom)
+        if remaining < PASSAGE_ZONE and not passes_filter(out.command, cmd, self.points):
+            # at the mouth, between a jamb and a side wall within the filter's reach (course
+            # room 1430): the least turn of the drive that goes through, toward the target first
+            turned = passable_turned(
+                out.command,
+                self.points,
+                target.y,
+                lambda c: clear_of_remembered(c, memory, odom),
+            )
+            cmd = cmd if turned is None else turned
+        self.command(cmd)
         self.feedback_message = f"to the exit: {remaining:.2f} m, {math.degrees(yaw):+.0f} deg" + (
             " (around an obstacle)" if detour is not None else ""
         )

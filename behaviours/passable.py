@@ -61,14 +61,14 @@ def passable_command(
     stops what it must). Between walls closer than the safety distance the filter refuses
     any sideways motion, and a straight drive that steers still moves."""
     for c in (cmd, *fallbacks):
-        if _passes(c, c, points):
+        if passes_filter(c, c, points):
             return c
     if turn_toward is not None:
         return passable_turned(cmd, points, turn_toward) or cmd
     return cmd
 
 
-def _passes(asked: Command, c: Command, points: ScanPoints) -> bool:
+def passes_filter(asked: Command, c: Command, points: ScanPoints) -> bool:
     """Whether ``c`` keeps ``PASSABLE_SHARE`` of ``asked``'s speed through the filter."""
     want = math.hypot(asked.vx, asked.vy)
     if want < 1e-6:
@@ -92,6 +92,6 @@ def passable_turned(
         c = turned(cmd, angle)
         if clear is not None:
             c = clear(c)
-        if _passes(cmd, c, points):
+        if passes_filter(cmd, c, points):
             return c
     return None

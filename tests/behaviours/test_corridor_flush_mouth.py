@@ -12,7 +12,12 @@ import pytest
 from py_trees.common import Status
 
 from pico_bt.behaviours.corridor import FollowCorridor
-from pico_bt.behaviours.passable import PASSABLE_SHARE, PASSABLE_TURN_MAX, passable_command
+from pico_bt.behaviours.passable import (
+    PASSABLE_SHARE,
+    PASSABLE_TURN_MAX,
+    passable_command,
+    passable_turned,
+)
 from pico_bt.control.velocity_filter import filter_command
 from pico_bt.core import keys
 from pico_bt.core.io import Command
@@ -79,3 +84,15 @@ def test_a_refused_command_is_turned_toward_the_axis_keeping_speed_and_rotation(
     assert -PASSABLE_TURN_MAX - 1e-9 <= turn < 0.0  # turned to the right, toward the axis
     sent = filter_command(got, points)
     assert math.hypot(sent.vx, sent.vy) >= PASSABLE_SHARE * math.hypot(got.vx, got.vy)
+
+
+def test_a_turned_command_is_cleared_by_the_moves_own_rule_first() -> None:
+    """``passable_turned`` tests (and returns) each turn after the move's ``clear``: a rule
+    that stops every turn leaves none; one that slows them returns the slowed turn."""
+    points = scan_at((ROOM_X - 0.22, AXIS_Y + 0.08, 0.0), flush_exit_room())
+    cmd = Command(0.1, -0.02, 0.01)
+    assert passable_turned(cmd, points, -1.0, lambda c: Command(0.0, 0.0, c.va)) is None
+    plain = passable_turned(cmd, points, -1.0)
+    slowed = passable_turned(cmd, points, -1.0, lambda c: Command(0.6 * c.vx, 0.6 * c.vy, c.va))
+    assert plain is not None and slowed is not None
+    assert slowed.vx == pytest.approx(0.6 * plain.vx) and slowed.vy == pytest.approx(0.6 * plain.vy)
