@@ -8,7 +8,6 @@ Each move tracks its setpoint with odometry reset to zero where the move began
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
@@ -32,7 +31,6 @@ from pico_bt.control.velocity_filter import (
     MAX_PROJECTIONS,
     FilterParams,
     blocking_points,
-    filter_command,
 )
 from pico_bt.core import keys
 from pico_bt.core.geometry import to_parent, wrap_angle
@@ -233,26 +231,6 @@ PASSAGE_HOLD = 0.5
 def declare_passage(bb: Any, now: float) -> None:
     """Renew ``/passage`` (``keys.Passage``): the robot is passing a narrow opening."""
     bb.set(keys.PASSAGE, keys.Passage(PASSAGE_CLEARANCE, now + PASSAGE_HOLD))
-
-
-# The velocity filter passing at least this share of a command's translation lets it through.
-PASSABLE_SHARE = 0.5
-
-
-def passable_command(cmd: Command, points: ScanPoints, fallbacks: Sequence[Command]) -> Command:
-    """``cmd`` when the velocity filter (``pico_bt.control.velocity_filter``, which the IO
-    layer applies after the tick) would pass at least ``PASSABLE_SHARE`` of its translation
-    on this scan; else the first of ``fallbacks`` it would pass so; else ``cmd`` (the filter
-    then stops what it must). Between walls closer than the safety distance the filter
-    refuses any sideways motion, and a straight drive that steers still moves."""
-    for c in (cmd, *fallbacks):
-        want = math.hypot(c.vx, c.vy)
-        if want < 1e-6:
-            return c
-        got = filter_command(c, points)
-        if math.hypot(got.vx, got.vy) >= PASSABLE_SHARE * want:
-            return c
-    return cmd
 
 
 class TimedMove(MovingBehaviour):
