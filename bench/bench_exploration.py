@@ -1,6 +1,6 @@
 """Exploration time over the tour lower bound, and where the time goes, from hospital sweeps.
 
-    python bench/bench_exploration.py SWEEP_DIR [SWEEP_DIR_AFTER]
+    python bench/bench_exploration.py SWEEP_DIR [SWEEP_DIR_AFTER] [--worst N]
 
 A sweep's ``bound_ratio`` divides the whole mission's time by the time of the tour lower
 bound (``pico_bt.missions.hospital.bound``: from the start into every room and back, at
@@ -13,6 +13,9 @@ over the runs, so the next person sees where the time goes; and the runs where t
 drive's net acted (``ExploreCorridor(drive_on_m)``: its farthest stop reached with wall
 unseen, the drive went on; a run it failed ends ``walls_unseen``). Given two sweeps (before and
 after, the same maps and seeds) it prints both side by side with the ratio of the medians.
+``--worst N`` (default 3) prints, per sweep, its N highest exploration ratios with each run's
+own leaf table (its seconds beside the median run's), so the run giving the max and where its extra
+time went are on the page.
 """
 
 from __future__ import annotations
@@ -96,6 +99,23 @@ def summary(runs: dict[str, tuple[float, float, bool, collections.Counter[str]]]
     )
 
 
+def worst_runs(
+    runs: dict[str, tuple[float, float, bool, collections.Counter[str]]], n: int
+) -> None:
+    """The ``n`` successful runs with the highest exploration ratio, each with its leaves'
+    seconds beside the median over all successful runs."""
+    ok = {k: v for k, v in runs.items() if v[2]}
+    if not ok or n <= 0:
+        return
+    names = set().union(*(v[3] for v in ok.values()))
+    median = {k: statistics.median(v[3][k] for v in ok.values()) for k in names}
+    for key in sorted(ok, key=lambda k: ok[k][0] / ok[k][1], reverse=True)[:n]:
+        t, bound, _, leaves = ok[key]
+        print(f"  worst: {key}: ratio {t / bound:.3f} ({t:.1f} s over a bound of {bound:.1f} s)")
+        for leaf, v in leaves.most_common(8):
+            print(f"      {leaf:68s} {v:6.1f} s  (median run {median[leaf]:5.1f} s)")
+
+
 def leaf_table(runs: dict[str, tuple[float, float, bool, collections.Counter[str]]]) -> None:
     total: collections.Counter[str] = collections.Counter()
     for _, _, _, leaves in runs.values():
@@ -107,6 +127,14 @@ def leaf_table(runs: dict[str, tuple[float, float, bool, collections.Counter[str
 
 
 def main(argv: list[str]) -> int:
+    worst = 3
+    if "--worst" in argv:
+        i = argv.index("--worst")
+        if i + 1 >= len(argv) or not argv[i + 1].isdigit():
+            print(f"--worst needs a count of runs (a whole number >= 0), not {argv[i + 1 : i + 2]}")
+            return 2
+        worst = int(argv[i + 1])
+        argv = argv[:i] + argv[i + 2 :]
     if not 1 <= len(argv) <= 2:
         print(__doc__)
         return 2
@@ -114,6 +142,7 @@ def main(argv: list[str]) -> int:
     for name, runs in zip(argv, sweeps, strict=True):
         print(f"{name}: {summary(runs)}")
         leaf_table(runs)
+        worst_runs(runs, worst)
         acted = net_acted(Path(name))
         print(f"    the corridor drive's net acted in {len(acted)} run(s): {'; '.join(acted)}")
     if len(sweeps) == 2:
