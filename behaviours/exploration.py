@@ -313,8 +313,9 @@ class MeasureRoom(_Reader):
 
     The axis is the entrance's direction refined by the walls seen; the entrance wall is the
     door's line; the others are the nearest walls ahead and on both sides. Fails with
-    ``ROOM_NOT_MEASURED`` when they are not all seen; while a sector of the view sees nothing
-    (``COVERED_WAIT_S``) it stands and measures again from the next scans instead.
+    ``ROOM_NOT_MEASURED`` when they are not all seen. While a sector of the view sees nothing
+    it takes no measure, not even a room's (the sector may hide the nearer wall: what is left
+    measures through a door), and stands, up to ``COVERED_WAIT_S``, measuring the next scans.
 
     Blackboard: ``/points``, ``/pose``, ``/scan_lines``, ``/world_model``, ``/laser`` (r);
     ``/room_estimate`` (Rectangle, w); ``/command``, ``/failure`` (w).
@@ -330,25 +331,25 @@ class MeasureRoom(_Reader):
         self.view_short = False
 
     def update(self) -> Status:
-        status = self._measure()
-        if status is not Status.FAILURE:
-            self.covered_since = None
-            return status
         laser: LaserData | None = self._read(keys.LASER)
         covered = laser is not None and view_covered(laser)
+        status = self._measure(commit=not covered)
         if not covered or not self.view_short:
             self.covered_since = None
             return status
+        # a covered view measures nothing, even a room: the sector may hide the nearer wall
+        # and what is left measure through its door (generated 5043 under blanked_sector)
         if self.covered_since is None or self.now - self.covered_last > 1.0:
             self.covered_since = self.now  # a new episode (not the retry of a timed-out one)
         self.covered_last = self.now
         if self.now - self.covered_since > COVERED_WAIT_S:
-            return status
+            return status if status is Status.FAILURE else self._measure(commit=True)
         self.halt()
         self.feedback_message = f"{self.feedback_message}; the view is covered: waiting"
         return Status.RUNNING
 
-    def _measure(self) -> Status:
+    def _measure(self, commit: bool = True) -> Status:
+        """The room measured from this scan; ``commit`` False: not written (a covered view)."""
         # An instant measurement: it commands nothing, so the move after it carries on.
         self.view_short = False  # failed for what the view shows (not for missing inputs)
         pose = self.pose
@@ -379,7 +380,8 @@ class MeasureRoom(_Reader):
                 keys.FailureReason.ROOM_NOT_MEASURED,
                 f"implausible room size {rect.size[0]:.1f} x {rect.size[1]:.1f} m",
             )
-        self.bb.set(keys.ROOM_ESTIMATE, rect)
+        if commit:
+            self.bb.set(keys.ROOM_ESTIMATE, rect)
         self.feedback_message = f"{room.name} measures {rect.size[0]:.2f} x {rect.size[1]:.2f} m"
         return Status.SUCCESS
 
