@@ -36,7 +36,7 @@ from pico_bt.mapping.rooms import (
 from pico_bt.mapping.wall_coverage import WallCoverage, WallCoverageParams, lateral_offset
 from pico_bt.mapping.wall_coverage_start import BesideStart
 from pico_bt.mapping.world_model import HALLWAY_ID, WorldModel, mark_explored
-from pico_bt.perception.moving_view import CoveredWait, SteadyDistance
+from pico_bt.perception.moving_view import CoveredWait, SteadyDistance, looked_at, view_covered
 
 from .base import BehaviourParams
 from .exploration import UNKNOWN_END, _Reader, add_corners, add_doors, scan_doors
@@ -56,6 +56,11 @@ COVERAGE = WallCoverageParams()
 # a stretch counts as seen in 2 scans (``wall_coverage.MIN_SCANS``); the rest is margin for
 # the scans taken while the drive was still settling.
 DRIVE_ON_SCANS = 5
+# Scans standing to look at a stretch passed blind (``_look_there``): a door counts once seen
+# in ``CORRIDOR_MIN_SIGHTINGS`` of the scans looked at for doors (every ``DOOR_SCAN_EVERY``),
+# with two to spare.
+LOOK_SCANS = CORRIDOR_MIN_SIGHTINGS * DOOR_SCAN_EVERY + 2
+LOOK_YAW_TOL = 0.1  # rad: turned to the stretch passed blind within this
 
 
 class CorridorEnd(enum.Enum):
@@ -73,7 +78,9 @@ class ExploreCorridor(_Reader):
     beside the start, with ``watch_beside_start``: the look there is its) it drives on to
     ``drive_on_m`` before the end wall; a stretch still unseen after a few scans standing there
     (a covered view waited out first, up to 8 s) fails ``walls_unseen``, and so does every
-    start after (no retry claims a success).
+    start after (no retry claims a success). Where the drive looked at a stretch still unseen
+    through a covered sector (someone in front of the laser) before, it first turns to face
+    that stretch and looks again, ``LOOK_SCANS`` scans (``_look_there``).
 
     A door counts once seen in ``min_sightings`` scans; at the end the doors not known yet
     (with those of ``/features`` in the hallway's walls), the hallway's corners and the
@@ -151,6 +158,12 @@ class ExploreCorridor(_Reader):
         self.driving_on = False  # drive_on_m: the farthest stop reached with wall unseen
         self.stood_from: int | None = None  # the scan the nearer stop was reached at
         self.covered = CoveredWait()  # standing there, a covered view is waited out
+        # drive_on_m: the side walls' cells (as ``coverage.sides``) ever looked at blind ...
+        self.blind: np.ndarray | None = None
+        if self.coverage is not None and self.params.drive_on_m is not None:
+            self.blind = np.zeros(self.coverage.sides.shape, dtype=bool)
+        self.look_at: np.ndarray | None = None  # ... the one looked at again (global) ...
+        self.look_turned = False  # ... once turned to face it
 
     @property
     def sign(self) -> float:
@@ -177,6 +190,7 @@ class ExploreCorridor(_Reader):
             self.end_u = self.end_steady.update(end, self.now, None if first else end - robot_u)
         if self.coverage is not None:
             self.coverage.add_points(along, v, self.end_u)
+            self._mark_blind(pose, hall)
         if self.beside is not None and self.beside.add_scan(xy, self.dv):
             self.bb.set(keys.BESIDE_START, self.beside.copy())
         self.scan += 1
@@ -193,6 +207,73 @@ class ExploreCorridor(_Reader):
             on_end = end_rect is not None and doors_on_rectangle([d], end_rect)
             if on_sides or on_end:
                 self.tracker.add(a, b, self.scan)
+
+    def _mark_blind(self, pose: Pose2D, hall: Rectangle) -> None:
+        """``drive_on_m``: mark the side walls' cells this scan looked at through a covered
+        sector (``moving_view.looked_at``): the drive passed them blind, or saw them only
+        where a door's jambs were no longer both in view (generated 5062 under
+        blanked_sector: the cover lifted beside the last door, the net failed the run)."""
+        laser = self._read(keys.LASER)
+        if self.blind is None or self.coverage is None or laser is None:
+            return
+        if not view_covered(laser):
+            return
+        cov = self.coverage
+        along = cov.lo + cov.p.cell * (np.arange(cov.sides.shape[1]) + 0.5)
+        for side, wall_v in enumerate((-hall.half_v, hall.half_v)):
+            uv = np.column_stack([self.sign * along, np.full(len(along), wall_v + self.dv)])
+            _, blind = looked_at(laser, to_child(pose_tuple(pose), hall.from_frame(uv)))
+            self.blind[side] |= blind
+
+    def _passed_blind(self, hall: Rectangle) -> np.ndarray | None:
+        """The middle (global) of the unseen cells the net asks for that were looked at
+        blind (``_mark_blind``), those of the side with the most; None when there are none."""
+        if self.blind is None or self.coverage is None or self.end_u is None:
+            return None
+        assert self.start_u is not None
+        cov = self.coverage
+        along = cov.lo + cov.p.cell * (np.arange(cov.sides.shape[1]) + 0.5)
+        lo = self.start_u + (COVERAGE.beside_start if self.beside is not None else 0.0)
+        asked = (along >= lo) & (along <= self.end_u - cov.p.corner)
+        cells = self.blind & (cov.sides < cov.p.min_scans) & asked
+        counts = cells.sum(axis=1)
+        if counts.max() == 0:
+            return None
+        side = int(np.argmax(counts))
+        u = float(np.median(along[cells[side]]))
+        v = (hall.half_v if side else -hall.half_v) + self.dv
+        return np.asarray(hall.from_frame(np.array([self.sign * u, v])), dtype=float)
+
+    def _look_there(self, pose: Pose2D) -> Status:
+        """Turn to face ``look_at`` (a stretch passed blind) and stand ``LOOK_SCANS`` scans (a
+        covered view waited out first); still unseen then: ``walls_unseen``."""
+        assert self.look_at is not None
+        to = self.look_at - np.array([pose.x, pose.y])
+        err = wrap_angle(math.atan2(float(to[1]), float(to[0])) - pose.yaw)
+        if not self.look_turned and abs(err) > LOOK_YAW_TOL:
+            out = drive_to_setpoint(
+                Setpoint(0.0, 0.0, err), self.last_command, self.period(), drive_params(0.5)
+            )
+            self.command(out.command)
+            self.feedback_message = f"wall unseen: turning {math.degrees(err):.0f} deg to look"
+            return Status.RUNNING
+        if not self.look_turned:
+            self.look_turned, self.stood_from = True, self.scan
+        if self.covered.waiting(self._read(keys.LASER), self.now):
+            self.stood_from = self.scan
+        if self.scan - (self.stood_from or 0) < LOOK_SCANS:
+            self.halt()
+            self.feedback_message = "wall unseen: looking at the stretch passed blind"
+            return Status.RUNNING
+        unseen = self._net_unseen()
+        if unseen > 0:
+            return self.fail(
+                keys.FailureReason.WALLS_UNSEEN,
+                f"{unseen:.1f} m of wall unseen, looked at again where it was passed blind",
+            )
+        self.look_at = None  # seen: face along the hallway and end the drive
+        self.halt()
+        return Status.RUNNING
 
     def _as_seen(self, hall: Rectangle) -> Rectangle:
         """``hall`` moved across by ``dv``: its walls where this scan sees them."""
@@ -238,6 +319,8 @@ class ExploreCorridor(_Reader):
             self._finish(hall)
             self.feedback_message += " (every wall up to the end seen)"
             return Status.SUCCESS  # on the move: the next move commands this tick
+        if self.look_at is not None:
+            return self._look_there(pose)
         stop_m = self.params.drive_on_m if self.driving_on else self.params.stop_m
         stop_u = (self.end_u - stop_m) if self.end_u is not None else robot_u + 2.0
         remaining = stop_u - robot_u
@@ -272,6 +355,10 @@ class ExploreCorridor(_Reader):
                 self.halt()
                 self.feedback_message = f"wall unseen at {stop_m:.1f} m: looking"
                 return Status.RUNNING
+            if not self.look_turned:  # looked at blind before: face it and look again
+                self.look_at = self._passed_blind(hall)
+                if self.look_at is not None:
+                    return self._look_there(pose)
             unseen = self._net_unseen()
             return self.fail(
                 keys.FailureReason.WALLS_UNSEEN,

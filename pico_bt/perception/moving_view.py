@@ -20,9 +20,10 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+import numpy.typing as npt
 
 from pico_bt.core.geometry import to_child, to_parent
-from pico_bt.core.io import LaserData
+from pico_bt.core.io import FloatArray, LaserData
 from pico_bt.core.scan import ScanPoints
 
 
@@ -98,6 +99,31 @@ def scan_stale(age: float | None) -> bool:
 def view_covered(scan: LaserData, beams: int = COVERED_BEAMS) -> bool:
     """True when a sector of at least ``beams`` adjacent beams sees nothing."""
     return covered_run(scan) >= beams
+
+
+def covered_beams(scan: LaserData, beams: int = COVERED_BEAMS) -> npt.NDArray[np.bool_]:
+    """Per beam of ``scan``: True in a covered sector (a run of at least ``beams`` adjacent
+    beams without a valid return)."""
+    starts, ends = _lost_runs(scan)
+    long = (ends - starts) >= beams
+    edges = np.zeros(len(scan.ranges) + 1, dtype=int)
+    np.add.at(edges, starts[long], 1)
+    np.add.at(edges, ends[long], -1)
+    return np.cumsum(edges[:-1]) > 0
+
+
+def looked_at(
+    scan: LaserData, places: FloatArray, beams: int = COVERED_BEAMS
+) -> tuple[npt.NDArray[np.bool_], npt.NDArray[np.bool_]]:
+    """For ``places`` (N, 2, the laser's frame): which lie in its field within its range (the
+    scan looked at them, unless something nearer stood in the way), and which of those lie
+    in a covered sector (``covered_beams``: looked at blind)."""
+    p = np.asarray(places, dtype=float).reshape(-1, 2)
+    n = len(scan.ranges)
+    beam = np.round((np.arctan2(p[:, 1], p[:, 0]) - scan.angle_min) / scan.angle_increment)
+    looked = (beam >= 0) & (beam < n) & (np.hypot(p[:, 0], p[:, 1]) < scan.range_max)
+    k = np.clip(beam, 0, n - 1).astype(int)
+    return looked, looked & covered_beams(scan, beams)[k]
 
 
 @dataclass
