@@ -4,7 +4,8 @@
   global pose (start = origin) from odometry every tick and corrects it from the laser
   (``pico_bt.mapping.localisation``: point-to-line ICP) at least every ``correct_every_m`` driven or
   ``correct_every_rad`` turned, against the walls mapped so far (phase 1: each accepted
-  scan's wall lines are merged into ``/map_walls``) or the saved walls (phase 2, mapping off).
+  scan's wall lines are merged into ``/map_walls``; no line on which something moved in
+  lately, ``/moved_in``, is a wall) or the saved walls (phase 2, mapping off).
   It also publishes the wall lines of each new scan (``/scan_lines``) so that the other
   leaves do not fit them again.
 * ``TrackRoom`` moves PICO in the world model to the localised pose: crossing a door's span
@@ -54,6 +55,7 @@ from pico_bt.mapping.world_model import WorldModel, move_to
 from pico_bt.perception.lines import ScanLines, segment_scan
 
 from .base import BehaviourParams, MovingBehaviour, PicoBehaviour
+from .standing import moved_places
 
 # A mapped line must be supported by this many points and fit them this well (m): the wall
 # map is built only from clean, well-seen walls.
@@ -62,6 +64,17 @@ MAP_MAX_RMS = 0.02
 MAP_MIN_LENGTH = 0.3  # m
 # A new line whose end points and middle all lie this close (m) to mapped walls adds nothing.
 COVERED_DISTANCE = 0.04
+# A new line with this many places where something moved in lately (``/moved_in``: one a
+# beam, in runs of 10 or more) within ``MOVED_NEAR_LINE_M`` of it is something that moved
+# in, no wall: the moving_object fault's box crossing a room, its faces mapped as walls
+# there, hid the object that appeared there after parking (generated 5311 under
+# moving_object: the object 0.1 m from the box's mapped faces, "no object in view"). A wall
+# beside it is mapped once the places are forgotten (``moving_view.MOVED_KEEP_S``).
+MOVED_ON_LINE = 10
+# m: the faces of something standing where it moved in lie this near the places its faces
+# were seen moving in (a 0.4 m box: the face seen later meets them at a corner; the one seen
+# moving in is on them); 5311's box's side face was mapped 0.13 m off them at its middle
+MOVED_NEAR_LINE_M = 0.3
 # m: a scan point whose nearest mapped wall ends this far short of it (along the wall) sees a
 # part of that wall not mapped yet; matched point-to-point to the wall's end it would drag the
 # pose along the wall, so it is left out of the match (it is mapped after the fix instead).
@@ -250,6 +263,7 @@ class Localise(PicoBehaviour):
     | ``/command_sent`` | Command | m/s, rad/s | r (odometry against the motion commanded) |
     | ``/points`` | ScanPoints | robot frame, m | r |
     | ``/mapping`` | bool | | r (absent: ``mapping`` parameter) |
+    | ``/moved_in`` | (N, 3) array | odometry frame, m, s | r (no wall where it moved in) |
     | ``/pose_reset`` | list of (x, y, yaw) or None | global | r/w (cleared when done) |
     | ``/map_walls`` | (N, 4) array | global, m | r/w (w while mapping) |
     | ``/pose`` | drive.Pose2D | global, m, rad | w |
@@ -288,7 +302,7 @@ class Localise(PicoBehaviour):
 
     def __init__(self, name: str, params: Any = None) -> None:
         super().__init__(name, params)
-        for key in (keys.ODOMETRY, keys.POINTS, keys.MAPPING, keys.COMMAND_SENT):
+        for key in (keys.ODOMETRY, keys.POINTS, keys.MAPPING, keys.COMMAND_SENT, keys.MOVED_IN):
             self.bb.register_key(key, access=Access.READ)
         for key in (keys.POSE_RESET, keys.MAP_WALLS, keys.POSE, keys.POSE_QUALITY, keys.SCAN_LINES):
             self.bb.register_key(key, access=Access.WRITE)
@@ -406,12 +420,29 @@ class Localise(PicoBehaviour):
             near = nearest_walls(index, probe, reach=COVERED_DISTANCE).segment >= 0
             covered = near.reshape(3, -1).all(axis=0)
             segs = segs[~covered]
+        segs = segs[~self._moved_on(segs)]
         if len(segs) == 0:
             return 0
         merged = merge_walls(walls, segs)
         self.bb.set(keys.MAP_WALLS, merged)
         self._walls()
         return len(segs)
+
+    def _moved_on(self, segs: np.ndarray) -> np.ndarray:
+        """Which of the lines ``segs`` (global, (K, 4)) have ``MOVED_ON_LINE`` places where
+        something moved in lately (``/moved_in``) near them: no walls."""
+        out = np.zeros(len(segs), dtype=bool)
+        odom = self.state.odom
+        if len(segs) == 0 or odom is None:
+            return out
+        xy = moved_places(self._read(keys.MOVED_IN), tuple(odom), tuple(self.state.pose))
+        if len(xy) < MOVED_ON_LINE:
+            return out
+        a, d = segs[:, None, 0:2], segs[:, None, 2:4] - segs[:, None, 0:2]  # (K, 1, 2)
+        t = np.einsum("kni,kni->kn", xy[None] - a, np.broadcast_to(d, (len(segs), len(xy), 2)))
+        t = np.clip(t / np.maximum(np.einsum("kni,kni->kn", d, d), 1e-12), 0.0, 1.0)
+        dist = np.hypot(*np.moveaxis(xy[None] - (a + t[..., None] * d), -1, 0))  # (K, N)
+        return np.count_nonzero(dist <= MOVED_NEAR_LINE_M, axis=1) >= MOVED_ON_LINE
 
     # --- the tick -------------------------------------------------------------------
 
