@@ -5,23 +5,30 @@ is within 0.5 m of it and in its way; a move that keeps pressing on towards it, 
 the safety layer, never lets it go: both wait for the other (a generated hospital, seed 65,
 under moving_object: PICO and a box 0.3 m apart in the hallway for 30 s, no progress, the
 mission over). Where something moved in lately (``/moved_in``, the IO layer's) and still
-stands (a return there now) within ``GIVE_WAY_NEAR_M`` ahead, the move gives way: it backs
-off ``GIVE_WAY_BACK_M`` the way it came (it drove through there a moment ago; it stops
-backing at anything it sees beside or behind it, ``GIVE_WAY_REAR_M``) and waits
-until nothing that moved in stands within ``GIVE_WAY_CLEAR_M``, at most ``GIVE_WAY_WAIT_S``;
-then it goes on. At most ``GIVE_WAYS`` times a move.
+stands (a return there now) within ``GIVE_WAY_NEAR_M`` ahead, the move gives way: it steps
+``GIVE_WAY_BACK_M`` away, the reverse step every giving way and backing off takes
+(``motion.BackStep``: straight back blind only where a scan it remembers saw the whole way
+free, else a step aside in view, else none; it stops stepping at anything it sees beside or
+behind it, ``GIVE_WAY_REAR_M``) and waits until nothing that moved in stands within
+``GIVE_WAY_CLEAR_M``, at most ``GIVE_WAY_WAIT_S``; then it goes on. At most ``GIVE_WAYS``
+times a move. (Backing straight back blind the way it came, a generated hospital, seed 5410,
+under moving_object: PICO had come through a door at an angle and backed into its jamb.)
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from collections.abc import Callable
+from dataclasses import dataclass, field
 
 import numpy as np
 
+from pico_bt.control.drive import POSITION_TOLERANCE
 from pico_bt.core.geometry import to_parent
-from pico_bt.core.io import ROBOT_RADIUS, Command, FloatArray
+from pico_bt.core.io import ROBOT_RADIUS, Command, FloatArray, OdometryData
+from pico_bt.core.scan import ScanPoints
 
+from .motion import BackStep, RecentPoints
 from .standing import moved_places
 
 # m: a place where something moved in, within this of PICO's centre and ahead, is in its way
@@ -32,8 +39,8 @@ GIVE_WAY_AHEAD_RAD = 1.0  # rad: ahead means within this of PICO's heading
 STILL_THERE_M = 0.1
 # places: this many standing in the way make something there (a box 1 m off: 60 and more)
 GIVE_WAY_PLACES = 15
-GIVE_WAY_BACK_M = 0.4  # m backed off the way PICO came: 0.3 m clearance becomes 0.7
-GIVE_WAY_SPEED = 0.2  # m/s backing off
+GIVE_WAY_BACK_M = 0.4  # m stepped away: 0.3 m clearance becomes 0.7
+GIVE_WAY_SPEED = 0.2  # m/s reversing
 GIVE_WAY_BACK_S = 3.0  # s: backing off ends after this at the latest
 # m: ... or when a return beside or behind PICO (in view: the laser sees 115 deg each side)
 # lies this near its footprint: backing blind, the way it came is not always the way behind
@@ -59,25 +66,34 @@ def standing_moved(places: FloatArray, points: FloatArray) -> FloatArray:
 @dataclass
 class GiveWay:
     """A move's giving way (module docstring): ``step`` every tick before the move drives;
-    a command while giving way, None while the move should drive on."""
+    a command while giving way, None while the move should drive on. It keeps the scans of
+    the last seconds itself (``motion.RecentPoints``: what the step back may take)."""
 
     count: int = 0
     phase: str = ""  # "" | "back" | "wait"
     since: float = 0.0  # s: the phase began then
-    start: tuple[float, float] = (0.0, 0.0)  # where backing off began (global)
+    back: BackStep | None = None  # the step away, planned as giving way begins
     message: str = ""
+    memory: RecentPoints = field(default_factory=RecentPoints)
 
     def step(
         self,
         now: float,
         pose: tuple[float, float, float],
-        odom: tuple[float, float, float] | None,
+        odom: OdometryData | None,
         moved: FloatArray | None,
-        points: FloatArray,
+        scan: ScanPoints,
+        last: Command,
+        period: Callable[[], float],
     ) -> Command | None:
         """``pose`` global, ``odom`` the same instant in the odometry frame, ``moved`` the
-        ``/moved_in`` places, ``points`` the scan's (robot frame)."""
-        places = moved_places(moved, odom, pose)
+        ``/moved_in`` places, ``scan`` the points (robot frame), ``last`` the command sent
+        the tick before, ``period`` the control period (s; called only while stepping)."""
+        if odom is not None:
+            self.memory.add(scan, odom)
+        points = scan.xy
+        at = (odom.x, odom.y, odom.a) if odom is not None else None
+        places = moved_places(moved, at, pose)
         standing = standing_moved(places, to_parent(pose, points)) if len(places) else places
         rel = standing - np.array(pose[0:2])
         dist = np.hypot(rel[:, 0], rel[:, 1])
@@ -88,17 +104,25 @@ class GiveWay:
             if self.count >= GIVE_WAYS or int(np.count_nonzero(in_way)) < GIVE_WAY_PLACES:
                 return None
             self.count += 1
-            self.phase, self.since, self.start = "back", now, (pose[0], pose[1])
+            self.phase, self.since = "back", now
+            self.back = None
+            if odom is not None:
+                self.back = BackStep.plan(self.memory, odom, GIVE_WAY_BACK_M, GIVE_WAY_SPEED, scan)
         if self.phase == "back":
-            backed = math.dist(self.start, pose[0:2])
+            step = self.back
             p = np.asarray(points, dtype=float).reshape(-1, 2)
             rear = p[p[:, 0] < 0.05]
             blocked = rear.size > 0 and float(np.hypot(rear[:, 0], rear[:, 1]).min()) < (
                 ROBOT_RADIUS + GIVE_WAY_REAR_M
             )
-            if backed < GIVE_WAY_BACK_M and now - self.since < GIVE_WAY_BACK_S and not blocked:
-                self.message = f"giving way to something that moved in: backed {backed:.2f} m"
-                return Command(vx=-GIVE_WAY_SPEED, blind_reverse=True)
+            left = 0.0
+            if step is not None and step.way is not None and odom is not None:
+                left = step.remaining(odom)
+            if left > POSITION_TOLERANCE and now - self.since < GIVE_WAY_BACK_S and not blocked:
+                assert step is not None and odom is not None
+                how = "backing off" if step.straight_back else f"stepping back {step.side}"
+                self.message = f"giving way to something that moved in: {how}, {left:.2f} m to go"
+                return step.command(odom, last, period(), self.memory)
             self.phase, self.since = "wait", now
         near = int(np.count_nonzero(dist <= GIVE_WAY_CLEAR_M))
         if near >= GIVE_WAY_PLACES and now - self.since < GIVE_WAY_WAIT_S:

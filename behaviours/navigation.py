@@ -155,13 +155,14 @@ class GlobalMove(TimedMove):
     def giving_way(self, way: GiveWay, pose: Pose2D) -> bool:
         """Give way to something that moved in and stands ahead (``give_way``, i12): True
         while it does (its command sent, the stall window restarted)."""
-        odom = self.odometry
         cmd = way.step(
             self.now,
             pose_tuple(pose),
-            (odom.x, odom.y, odom.a) if odom is not None else None,
+            self.odometry,
             self._read(keys.MOVED_IN),
-            self.points.xy,
+            self.points,
+            self.last_command,
+            self.period,  # called only while stepping back: the move's period that tick
         )
         if cmd is None:
             return False
