@@ -238,6 +238,7 @@ class _ObjectLooker(GlobalMove):
             self._read(keys.MOVED_IN),
             (odom.x, odom.y, odom.a) if odom is not None else None,
             pose_tuple(pose),
+            xy,  # what moved in and still stands there, not the trail of what went on
         )
         return [s for s, m in zip(found, moved.tolist(), strict=True) if not m]
 

@@ -183,10 +183,16 @@ def moved_places(
     return to_parent(pose, to_child(odom, np.asarray(moved, dtype=float)[:, 0:2]))
 
 
-# m: a sighting is something that moved in when a place where something moved in lately lies
+# m: a sighting is something that moved in when places where something moved in lately lie
 # within this beyond its half extent of its centre (a 0.4 m box's faces as they stepped in
-# lie within its half diagonal, 0.28 m, of its centre once it stands)
+# lie within its half diagonal, 0.28 m, of its centre once it stands) ...
 MOVED_NEAR_M = 0.1
+# ... this many of them, each still holding a return of the scan now within ``MOVED_NEAR_M``
+# (what moved in stands there still): the trail of a box that crossed beside the object and
+# went on holds none (a generated hospital, seed 5321, under moving_object: the box's trail
+# 0.25 m from the object's centre 3 s before PICO looked, the object taken for the box, "no
+# object in view")
+MOVED_HERE_PLACES = 10
 
 
 def moved_here(
@@ -195,18 +201,26 @@ def moved_here(
     moved: FloatArray | None,
     odom: tuple[float, float, float] | None,
     pose: tuple[float, float, float],
+    points: FloatArray,
 ) -> np.ndarray:
     """Which things seen at ``centres`` (K, 2, global) ``extents`` (K,) m across are something
-    that moved in lately: a place of ``moved`` (``/moved_in``: x, y in the odometry frame,
-    when) within ``MOVED_NEAR_M`` beyond half its extent; ``odom`` and ``pose``: PICO's now in
-    the odometry and the global frame."""
+    that moved in lately: ``MOVED_HERE_PLACES`` places of ``moved`` (``/moved_in``: x, y in
+    the odometry frame, when) within ``MOVED_NEAR_M`` beyond half its extent, each with a
+    point of the scan now, ``points`` (N, 2, global), within ``MOVED_NEAR_M``; ``odom`` and
+    ``pose``: PICO's now in the odometry and the global frame."""
     c = np.asarray(centres, dtype=float).reshape(-1, 2)
     out = np.zeros(len(c), dtype=bool)
     xy = moved_places(moved, odom, pose)
-    if len(xy) == 0 or len(c) == 0:
+    q = np.asarray(points, dtype=float).reshape(-1, 2)
+    if len(xy) == 0 or len(c) == 0 or len(q) == 0:
         return out
-    d = np.hypot(xy[None, :, 0] - c[:, None, 0], xy[None, :, 1] - c[:, None, 1]).min(axis=1)
-    return np.asarray(d <= 0.5 * np.asarray(extents, dtype=float) + MOVED_NEAR_M)
+    held = np.hypot(xy[:, None, 0] - q[None, :, 0], xy[:, None, 1] - q[None, :, 1]).min(axis=1)
+    xy = xy[held <= MOVED_NEAR_M]  # places that still hold what moved in
+    if len(xy) == 0:
+        return out
+    d = np.hypot(xy[None, :, 0] - c[:, None, 0], xy[None, :, 1] - c[:, None, 1])
+    near = d <= (0.5 * np.asarray(extents, dtype=float) + MOVED_NEAR_M)[:, None]
+    return np.asarray(np.count_nonzero(near, axis=1) >= MOVED_HERE_PLACES)
 
 
 # s: a place where something moved in this lately is something moving in view now (the box

@@ -18,8 +18,10 @@ from tests.behaviours.test_hospital_search import WALLS, board_in
 
 def test_a_box_standing_where_something_moved_in_is_not_the_object() -> None:
     board = board_in(3, VIEW, walls=np.vstack([WALLS, box_at(5.0)]))
-    # where its faces stepped in a second ago (x, y in the odometry frame: here the global one)
-    board.set(keys.MOVED_IN, np.array([[4.85, -5.2, 0.0], [5.0, -5.2, 0.0], [5.15, -5.25, 0.0]]))
+    # where its face stepped in 1.5 s ago (x, y in the odometry frame: here the global one;
+    # one place a beam, 15 beams over its 0.3 m at 1.1 m: the IO layer's runs are 10 and more)
+    face = np.column_stack([np.linspace(4.86, 5.14, 15), np.full(15, -5.2), np.full(15, -1.5)])
+    board.set(keys.MOVED_IN, face)
     ticks = run(FindObject("Find"), board, 10, move=False)
     assert ticks[-1].status == Status.FAILURE, ticks[-1].feedback
     assert board.get(keys.FAILURE) is keys.FailureReason.OBJECT_NOT_FOUND
@@ -46,3 +48,14 @@ def test_the_look_waits_while_something_moves_in_the_room() -> None:
     assert "something moves in view" in ticks[-1].feedback
     more = run(node, board, 40, move=False)  # it waited its limit: then it looks
     assert more[-1].status == Status.SUCCESS, more[-1].feedback
+
+
+def test_the_trail_of_a_box_that_went_on_beside_the_object_is_not_the_object() -> None:
+    """Generated 5321 under moving_object: a box crossed the object's room close beside the
+    object 3 s before PICO looked, and went on; the places its faces moved in through lie
+    0.25-0.6 m from the object's centre, in space free now: the object is the object."""
+    board = board_in(3, VIEW, walls=np.vstack([WALLS, box_at(5.0)]))
+    trail = np.column_stack([np.linspace(5.28, 5.6, 15), np.full(15, -5.35), np.full(15, -3.0)])
+    board.set(keys.MOVED_IN, trail)
+    ticks = run(FindObject("Find"), board, 10, move=False)
+    assert ticks[-1].status == Status.SUCCESS, ticks[-1].feedback
