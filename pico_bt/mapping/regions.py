@@ -225,14 +225,17 @@ def _more_hallway(
     there: tuple[float, float, float, float],
     cut: Cut,
     axis: float,
+    heading: int = 0,
 ) -> bool:
     """Whether region ``there`` (axis box), beside hallway piece ``here`` through ``cut``,
-    is more hallway (module docstring)."""
+    is more hallway (module docstring); ``heading``, the way a square ``here`` runs (0:
+    along u, 1: along v)."""
     sides = (there[1] - there[0], there[3] - there[2])
     short, long_ = min(sides), max(sides)
-    # a square piece (between two cuts across the hallway) goes along the building's axis,
-    # the hallway's at the start
-    h_long = _direction(here) or 0
+    # a square piece (between two cuts across the hallway) goes the way the hallway came
+    # into it (``heading``: across the cut that joined it, the building's axis at the start)
+    direction = _direction(here)
+    h_long = heading if direction is None else direction
     t_long = _direction(there)
     if t_long is None or h_long == t_long:
         # the band across the piece's direction: v for a piece along u, u for one along v;
@@ -434,6 +437,11 @@ def segment(
     def points(k: int) -> FloatArray:
         return xy[order[bounds[k - 1] : bounds[k]]]
 
+    # the way each hallway piece runs if square (its box says nothing): across the cut the
+    # hallway came into it through (generated course 3801: a square piece of a T's arm,
+    # taken along the building's axis, took the 1.6 m deep room opening off the arm's side
+    # for the hallway going on: a false success, 7 of 8 rooms); the start's, the axis
+    heading = {start_label: 0}
     changed = True
     while changed:
         changed = False
@@ -442,14 +450,16 @@ def segment(
                 if find(here) != find(start_label) or find(there) == find(start_label):
                     continue
                 near = _near_box(points(there), cut, axis)
+                h = heading.get(here, 0)
                 if (
-                    _more_hallway(boxes[here], boxes[there], cut, axis)
+                    _more_hallway(boxes[here], boxes[there], cut, axis, h)
                     or _more_hallway(
-                        boxes[here], _run_box(there, joins, boxes, axis, here), cut, axis
+                        boxes[here], _run_box(there, joins, boxes, axis, here), cut, axis, h
                     )
-                    or (near is not None and _more_hallway(boxes[here], near, cut, axis))
+                    or (near is not None and _more_hallway(boxes[here], near, cut, axis, h))
                 ):
                     union(there, start_label)
+                    heading[there] = 1 - _cut_direction(cut, axis)
                     changed = True
     # an opening wider than any door between two rooms is no doorway: a bay opens only to
     # the hallway; it is a cut across one room (between two cabinets' fronts, a cabinet and
