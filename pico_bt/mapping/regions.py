@@ -265,16 +265,17 @@ def _run_box(
     boxes: dict[int, tuple[float, float, float, float]],
     axis: float,
     skip: int,
+    heading: int,
 ) -> tuple[float, float, float, float]:
     """The axis box of narrow region ``k`` and the pieces it goes on into: through a cut
     across its narrow side (most of its width) into a region of the same band across its
     direction, and on from there; an arm cut into pieces by bays' and rooms' side walls is
     as long as the arm (a narrow bay ends at its back wall). Regions whose root is ``skip``
-    (the hallway) are not followed."""
+    (the hallway) are not followed. A square ``k`` runs the way ``heading`` says (0: along
+    u, 1: along v; across the cut it is entered through)."""
     box = boxes[k]
-    d = _direction(box)
-    if d is None:
-        return box
+    direction = _direction(box)
+    d = heading if direction is None else direction
     lo, hi = (2, 3) if d == 0 else (0, 1)
     width = box[hi] - box[lo]
     if not HALLWAY_MIN_WIDTH <= width <= HALLWAY_MAX_WIDTH:
@@ -437,11 +438,16 @@ def segment(
     def points(k: int) -> FloatArray:
         return xy[order[bounds[k - 1] : bounds[k]]]
 
-    # the way each hallway piece runs if square (its box says nothing): across the cut the
-    # hallway came into it through (generated course 3801: a square piece of a T's arm,
-    # taken along the building's axis, took the 1.6 m deep room opening off the arm's side
-    # for the hallway going on: a false success, 7 of 8 rooms); the start's, the axis
+    # the way each hallway piece runs if square (its box says nothing): the way the piece
+    # the hallway came into it from runs (generated course 3801: a square piece of a T's
+    # arm, taken along the building's axis, took the 1.6 m deep room opening off the arm's
+    # side for the hallway going on: a false success, 7 of 8 rooms); the start's, the axis
     heading = {start_label: 0}
+
+    def run_from(k: int, here: int, cut: Cut) -> tuple[float, float, float, float]:
+        # an arm's square first piece (cut off at its mouth) runs on across the mouth
+        return _run_box(k, joins, boxes, axis, here, 1 - _cut_direction(cut, axis))
+
     changed = True
     while changed:
         changed = False
@@ -453,13 +459,12 @@ def segment(
                 h = heading.get(here, 0)
                 if (
                     _more_hallway(boxes[here], boxes[there], cut, axis, h)
-                    or _more_hallway(
-                        boxes[here], _run_box(there, joins, boxes, axis, here), cut, axis, h
-                    )
+                    or _more_hallway(boxes[here], run_from(there, here, cut), cut, axis, h)
                     or (near is not None and _more_hallway(boxes[here], near, cut, axis, h))
                 ):
                     union(there, start_label)
-                    heading[there] = 1 - _cut_direction(cut, axis)
+                    came = _direction(boxes[here])
+                    heading[there] = h if came is None else came
                     changed = True
     # an opening wider than any door between two rooms is no doorway: a bay opens only to
     # the hallway; it is a cut across one room (between two cabinets' fronts, a cabinet and

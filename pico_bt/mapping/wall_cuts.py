@@ -7,9 +7,12 @@ Every mapped wall line that runs along the building's axes (``axis``, within
 lies ahead within ``CUT_RANGE`` (and not right at the end: that is a corner; nor through a
 wall across the line's end, a T: that is the room behind), the stretch to it is a cut. A
 wall across the line ahead ends a cut only off a line as long as a hallway's side; a door's
-far jamb, which goes on along the line, ends one off any line.
+far jamb, which goes on along the line, ends one off any line. Wall past the line's end
+(``WALL_RUN_ON``: the rest of a wall the line was not fitted to, a thick corner turning
+away from the floor) is passed over when the floor the trace then comes out on is the
+floor beside the line's end (``_opens_beside``): the opening begins there.
 
-Pure numpy; global frame, metres.
+Pure numpy / scipy; global frame, metres.
 """
 
 from __future__ import annotations
@@ -19,6 +22,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+from scipy import ndimage
 
 from pico_bt.core.io import FloatArray
 from pico_bt.mapping.occupancy import FREE, OCCUPIED, UNKNOWN, GridFrame
@@ -66,6 +70,19 @@ MIN_CUT = 0.5 - 2 * 0.05 - 0.05 / 2
 # the arm's end was not cut, the arm and bay counted as one room around the room beside)
 CHAIN_GAP = 1.4
 CUT_RANGE = 2.7  # m: wider than a bay's open side (2.5 m) is open floor, not an opening
+# m past a line's end: occupied cells on the line (or a cell beside it) up to here may be
+# the rest of its wall, not a corner: a bay's stub (up to 0.3 m) and the wall beside it the
+# localiser fitted no line to (generated course 3717: 0.76 m of the hallway's side between
+# its fitted line and a 2.5 m bay's open side), a thick corner turning away from the floor
+# (3614: 0.2 m of a room's side wall across the hallway's side, a bay behind it); then
+# the cut is measured from where the floor begins (``CUT_RANGE`` from there)
+WALL_RUN_ON = 1.0
+# m: the window ``_opens_beside`` looks in: this far back from the line's end and past the
+# opening, along the line, ...
+BESIDE_ALONG = 0.3
+# ... and this far to each side of it (a thick wall's 0.2 m and the floor beside it; a room
+# behind a wall across the line's end lies past that wall, outside the window's floor)
+BESIDE_ACROSS = 0.5
 
 
 @dataclass(frozen=True)
@@ -105,7 +122,8 @@ def find_cuts(
     res = frame.resolution
     cos_a, sin_a = math.cos(axis), math.sin(axis)
     cuts = []
-    steps = np.arange(res / 2, CUT_RANGE + 1e-9, res / 2)
+    steps = np.arange(res / 2, CUT_RANGE + WALL_RUN_ON + 1e-9, res / 2)
+    near_steps = steps[steps <= CUT_RANGE + 1e-9]
     lines = [
         w
         for w in np.asarray(walls, dtype=float).reshape(-1, 4)
@@ -122,22 +140,36 @@ def find_cuts(
         for p, out in ((w[2:4], u), (w[0:2], -u)):
             pts = p + np.outer(steps, out)
             rows, cols = frame.cells(np.vstack([pts, pts + res * n, pts - res * n]))
-            inside = frame.inside(rows, cols)
-            if not inside.all():
+            inside = frame.inside(rows, cols).reshape(3, -1).all(axis=0)
+            # the trace within CUT_RANGE lies on the grid; past it (over wall passed
+            # first) only as far as the grid goes
+            if not inside[: len(near_steps)].all():
                 continue
-            s = state[rows, cols].reshape(3, -1)
+            count = len(steps) if inside.all() else int(np.argmin(inside))
+            rows, cols = rows.reshape(3, -1)[:, :count], cols.reshape(3, -1)[:, :count]
+            s = state[rows, cols]
             on = s[0]
             if _wall_across_end(state, frame, p, out, n):
                 continue  # a T: the line ends at a wall across it, the room behind is not
             opened = None  # t where the free stretch begins
             hit = None
-            for k, t in enumerate(steps):
+            reach = CUT_RANGE  # the trace's end (t): CUT_RANGE on from where the floor begins
+            for k, t in enumerate(steps[: len(on)]):
+                if t > reach:
+                    break
                 if opened is None:
                     if on[k] != FREE and t <= CORNER_SKIP:
                         continue  # the rest of the wall past the line's end (or its edge)
+                    walled = on[k] == OCCUPIED or (s[1:, k] == OCCUPIED).any()
+                    if walled and on[k] != UNKNOWN and t <= WALL_RUN_ON:
+                        continue  # more wall: the rest of it, or a corner (told on leaving)
                     if on[k] != FREE:
                         break  # a corner
+                    if t > CORNER_SKIP + res and not _opens_beside(state, frame, p, out, n, t):
+                        break  # through a wall across the line's end: the room behind
                     opened = t
+                    if t > CORNER_SKIP + res:
+                        reach = t + CUT_RANGE
                     continue
                 if on[k] == OCCUPIED or (s[1:, k] == OCCUPIED).any():
                     hit = t
@@ -233,6 +265,39 @@ def _wall_across_end(
         return False
     occupied = (state[rows, cols] == OCCUPIED).reshape(3, -1)
     return bool(occupied[0].any() and occupied[1].any() and occupied[2].any())
+
+
+def _opens_beside(
+    state: np.ndarray, frame: GridFrame, p: FloatArray, out: FloatArray, n: FloatArray, t: float
+) -> bool:
+    """Whether the free cell ``t`` past the line's end ``p`` (going ``out``; ``n`` across),
+    reached over wall on the line, is the floor beside the line's end: free cells join it
+    to one beside the line (``SIDE_PROBE`` off it, a cell or two before its end) within
+    ``BESIDE_ALONG`` and ``BESIDE_ACROSS`` of them (the floor goes on around the wall's end
+    or a corner turning away from it, as along a bay's stub); else the wall passed is one
+    across the line's end and the floor a room behind it."""
+    res = frame.resolution
+    corners = np.array(
+        [
+            p + a * out + b * BESIDE_ACROSS * n
+            for a in (-BESIDE_ALONG, t + BESIDE_ALONG)
+            for b in (-1.0, 1.0)
+        ]
+    )
+    rows, cols = frame.cells(corners)
+    r0, r1 = max(int(rows.min()), 0), min(int(rows.max()) + 1, state.shape[0])
+    c0, c1 = max(int(cols.min()), 0), min(int(cols.max()) + 1, state.shape[1])
+    labels, _ = ndimage.label(state[r0:r1, c0:c1] == FREE)
+    back = p - 2 * res * out
+    probes = np.vstack([p + t * out, back + SIDE_PROBE * n, back - SIDE_PROBE * n])
+    pr, pc = frame.cells(probes)
+    pr, pc = pr - r0, pc - c0
+    ok = (pr >= 0) & (pr < r1 - r0) & (pc >= 0) & (pc < c1 - c0)
+    if not ok[0]:
+        return False
+    here = labels[pr[0], pc[0]]
+    beside = [labels[pr[i], pc[i]] for i in (1, 2) if ok[i]]
+    return bool(here > 0 and here in beside)
 
 
 def _speck(on: np.ndarray, k: int) -> bool:
