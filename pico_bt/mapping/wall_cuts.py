@@ -10,7 +10,10 @@ wall across the line ahead ends a cut only off a line as long as a hallway's sid
 far jamb, which goes on along the line, ends one off any line. Wall past the line's end
 (``WALL_RUN_ON``: the rest of a wall the line was not fitted to, a thick corner turning
 away from the floor) is passed over when the floor the trace then comes out on is the
-floor beside the line's end (``_opens_beside``): the opening begins there.
+floor beside the line's end (``_opens_beside``): the opening begins there. Off a piece of
+the measured hallway's side the trace goes on past each opening's far end to the next
+(``SIDE_OPENINGS``): every opening along the hallway's side is a doorway or a bay's open
+side, though no line was fitted along the side between them (bays side by side).
 
 Pure numpy / scipy; global frame, metres.
 """
@@ -70,6 +73,10 @@ MIN_CUT = 0.5 - 2 * 0.05 - 0.05 / 2
 # the arm's end was not cut, the arm and bay counted as one room around the room beside)
 CHAIN_GAP = 1.4
 CUT_RANGE = 2.7  # m: wider than a bay's open side (2.5 m) is open floor, not an opening
+# openings traced one after another off a piece of the hallway's side, on past each one's
+# far end (generated course 3438, 3739: two bays side by side, their open sides 2.5 m
+# between stubs and the wall between them; no wall line along the hallway's side there)
+SIDE_OPENINGS = 6
 # m past a line's end: occupied cells on the line (or a cell beside it) up to here may be
 # the rest of its wall, not a corner: a bay's stub (up to 0.3 m) and the wall beside it the
 # localiser fitted no line to (generated course 3717: 0.76 m of the hallway's side between
@@ -137,70 +144,93 @@ def find_cuts(
         length = float(np.hypot(*d))
         u = d / length
         n = np.array([-u[1], u[0]])
+        side = _on_side(w, cos_a, sin_a, hallway_sides)
         for p, out in ((w[2:4], u), (w[0:2], -u)):
-            pts = p + np.outer(steps, out)
-            rows, cols = frame.cells(np.vstack([pts, pts + res * n, pts - res * n]))
-            inside = frame.inside(rows, cols).reshape(3, -1).all(axis=0)
-            # the trace within CUT_RANGE lies on the grid; past it (over wall passed
-            # first) only as far as the grid goes
-            if not inside[: len(near_steps)].all():
-                continue
-            count = len(steps) if inside.all() else int(np.argmin(inside))
-            rows, cols = rows.reshape(3, -1)[:, :count], cols.reshape(3, -1)[:, :count]
-            s = state[rows, cols]
-            on = s[0]
-            if _wall_across_end(state, frame, p, out, n):
-                continue  # a T: the line ends at a wall across it, the room behind is not
-            opened = None  # t where the free stretch begins
-            hit = None
-            reach = CUT_RANGE  # the trace's end (t): CUT_RANGE on from where the floor begins
-            for k, t in enumerate(steps[: len(on)]):
-                if t > reach:
+            # off a hallway's side, on past each opening's far end (a stub, a bay's side
+            # wall, a jamb): every opening along the side is one (module docstring)
+            here = p
+            for _ in range(SIDE_OPENINGS if side else 1):
+                traced = _trace(state, frame, here, out, n, steps, near_steps)
+                if traced is None:
                     break
-                if opened is None:
-                    if on[k] != FREE and t <= CORNER_SKIP:
-                        continue  # the rest of the wall past the line's end (or its edge)
-                    walled = on[k] == OCCUPIED or (s[1:, k] == OCCUPIED).any()
-                    if walled and on[k] != UNKNOWN and t <= WALL_RUN_ON:
-                        continue  # more wall: the rest of it, or a corner (told on leaving)
-                    if on[k] != FREE:
-                        break  # a corner
-                    if t > CORNER_SKIP + res and not _opens_beside(state, frame, p, out, n, t):
-                        break  # through a wall across the line's end: the room behind
-                    opened = t
-                    if t > CORNER_SKIP + res:
-                        reach = t + CUT_RANGE
-                    continue
-                if on[k] == OCCUPIED or (s[1:, k] == OCCUPIED).any():
-                    hit = t
+                opened, hit = traced
+                # the wall ahead crosses the line (a bay's far side, an arm's end wall): an
+                # opening only off a wall as long as a hallway's side; a short line
+                # (clutter, a cabinet's front) pointing at a wall is no doorway
+                across = hit is not None and not _collinear_hit(
+                    state, frame, here + (hit + res) * out, n, out
+                )
+                # (a line is fitted to its occupied cells: up to a cell short at each end;
+                # the bundled chain map's 2 m wall beside a door by a corner measured 1.98)
+                if across and max(length, chain) < LONG_WALL - 2 * res and not side:
+                    hit = None
+                if opened is None or hit is None or hit - opened < MIN_CUT:
                     break
-                if on[k] != FREE:
-                    # unknown: the unseen edge of the far jamb, if the wall is right behind;
-                    # a speck with free floor right behind (a jamb's corner cell, grazed by
-                    # as many rays as hit it) is passed over
-                    ahead = s[:, k + 1 : k + 1 + EDGE_REACH]
-                    if (ahead == OCCUPIED).any():
-                        hit = t
-                        break
-                    if _speck(on, k):
-                        continue
-                    break
-            # the wall ahead crosses the line (a bay's far side, an arm's end wall): an
-            # opening only off a wall as long as a hallway's side; a short line (clutter,
-            # a cabinet's front) pointing at a wall is no doorway
-            across = hit is not None and not _collinear_hit(
-                state, frame, p + (hit + res) * out, n, out
-            )
-            # (a line is fitted to its occupied cells: up to a cell short at each end; the
-            # bundled chain map's 2 m wall beside a door by a corner measured 1.98 m)
-            side = _on_side(w, cos_a, sin_a, hallway_sides)
-            if across and max(length, chain) < LONG_WALL - 2 * res and not side:
-                hit = None
-            if opened is not None and hit is not None and hit - opened >= MIN_CUT:
-                a = p + (opened - res / 2) * out
-                q = p + hit * out
+                a = here + (opened - res / 2) * out
+                q = here + hit * out
                 cuts.append(Cut((float(a[0]), float(a[1])), (float(q[0]), float(q[1]))))
+                here = q
     return _cut_back_at_crossings(cuts)
+
+
+def _trace(
+    state: np.ndarray,
+    frame: GridFrame,
+    p: FloatArray,
+    out: FloatArray,
+    n: FloatArray,
+    steps: FloatArray,
+    near_steps: FloatArray,
+) -> tuple[float | None, float | None] | None:
+    """From a line's end ``p`` on ``out`` (``n`` across): (t where the free stretch begins,
+    t of the wall ahead), either None when not found; None when the trace is not made (off
+    the grid within ``CUT_RANGE``, or a T at ``p``). ``steps``: the t sampled."""
+    res = frame.resolution
+    pts = p + np.outer(steps, out)
+    rows, cols = frame.cells(np.vstack([pts, pts + res * n, pts - res * n]))
+    inside = frame.inside(rows, cols).reshape(3, -1).all(axis=0)
+    # the trace within CUT_RANGE lies on the grid; past it (over wall passed first) only
+    # as far as the grid goes
+    if not inside[: len(near_steps)].all():
+        return None
+    count = len(steps) if inside.all() else int(np.argmin(inside))
+    rows, cols = rows.reshape(3, -1)[:, :count], cols.reshape(3, -1)[:, :count]
+    s = state[rows, cols]
+    on = s[0]
+    if _wall_across_end(state, frame, p, out, n):
+        return None  # a T: the line ends at a wall across it, the room behind is not
+    opened = None  # t where the free stretch begins
+    reach = CUT_RANGE  # the trace's end (t): CUT_RANGE on from where the floor begins
+    for k, t in enumerate(steps[: len(on)]):
+        if t > reach:
+            break
+        if opened is None:
+            if on[k] != FREE and t <= CORNER_SKIP:
+                continue  # the rest of the wall past the line's end (or its edge)
+            walled = on[k] == OCCUPIED or (s[1:, k] == OCCUPIED).any()
+            if walled and on[k] != UNKNOWN and t <= WALL_RUN_ON:
+                continue  # more wall: the rest of it, or a corner (told on leaving)
+            if on[k] != FREE:
+                break  # a corner
+            if t > CORNER_SKIP + res and not _opens_beside(state, frame, p, out, n, t):
+                break  # through a wall across the line's end: the room behind
+            opened = float(t)
+            if t > CORNER_SKIP + res:
+                reach = t + CUT_RANGE
+            continue
+        if on[k] == OCCUPIED or (s[1:, k] == OCCUPIED).any():
+            return opened, float(t)
+        if on[k] != FREE:
+            # unknown: the unseen edge of the far jamb, if the wall is right behind; a speck
+            # with free floor right behind (a jamb's corner cell, grazed by as many rays as
+            # hit it) is passed over
+            ahead = s[:, k + 1 : k + 1 + EDGE_REACH]
+            if (ahead == OCCUPIED).any():
+                return opened, float(t)
+            if _speck(on, k):
+                continue
+            break
+    return opened, None
 
 
 def _chain_lengths(pieces: list[FloatArray], c: float, s: float) -> list[float]:
