@@ -15,7 +15,8 @@ regions is their doorway. Then, from the region holding the start:
 
 * a region as wide as a hallway (``HALLWAY_MIN_WIDTH`` to ``HALLWAY_MAX_WIDTH``) beside the
   hallway is more hallway (it joins it) when it *goes on along* the hallway piece it touches
-  (not longer across the piece's direction, the building's axis for a square piece, and
+  (not longer across the piece's direction, for a square piece the direction of the piece
+  the hallway came into it from (the building's axis at the start), and
   across that direction the same band: the hallway's far end past clutter that narrowed it, where the cut is only the
   passage beside the clutter), or when the cut
   spans most of its narrow side and it is no bay: about square (the square where arms meet),

@@ -188,7 +188,7 @@ def _trace(
     res = frame.resolution
     pts = p + np.outer(steps, out)
     rows, cols = frame.cells(np.vstack([pts, pts + res * n, pts - res * n]))
-    inside = frame.inside(rows, cols).reshape(3, -1).all(axis=0)
+    inside: np.ndarray = np.all(np.reshape(frame.inside(rows, cols), (3, -1)), axis=0)
     # the trace within CUT_RANGE lies on the grid; past it (over wall passed first) only
     # as far as the grid goes
     if not inside[: len(near_steps)].all():
