@@ -15,7 +15,8 @@ regions is their doorway. Then, from the region holding the start:
 
 * a region as wide as a hallway (``HALLWAY_MIN_WIDTH`` to ``HALLWAY_MAX_WIDTH``) beside the
   hallway is more hallway (it joins it) when it *goes on along* the hallway piece it touches
-  (not longer across the piece's direction, the building's axis for a square piece, and
+  (not longer across the piece's direction, for a square piece the direction of the piece
+  the hallway came into it from (the building's axis at the start), and
   across that direction the same band: the hallway's far end past clutter that narrowed it, where the cut is only the
   passage beside the clutter), or when the cut
   spans most of its narrow side and it is no bay: about square (the square where arms meet),
@@ -225,14 +226,17 @@ def _more_hallway(
     there: tuple[float, float, float, float],
     cut: Cut,
     axis: float,
+    heading: int = 0,
 ) -> bool:
     """Whether region ``there`` (axis box), beside hallway piece ``here`` through ``cut``,
-    is more hallway (module docstring)."""
+    is more hallway (module docstring); ``heading``, the way a square ``here`` runs (0:
+    along u, 1: along v)."""
     sides = (there[1] - there[0], there[3] - there[2])
     short, long_ = min(sides), max(sides)
-    # a square piece (between two cuts across the hallway) goes along the building's axis,
-    # the hallway's at the start
-    h_long = _direction(here) or 0
+    # a square piece (between two cuts across the hallway) goes the way the hallway came
+    # into it (``heading``: across the cut that joined it, the building's axis at the start)
+    direction = _direction(here)
+    h_long = heading if direction is None else direction
     t_long = _direction(there)
     if t_long is None or h_long == t_long:
         # the band across the piece's direction: v for a piece along u, u for one along v;
@@ -262,16 +266,17 @@ def _run_box(
     boxes: dict[int, tuple[float, float, float, float]],
     axis: float,
     skip: int,
+    heading: int,
 ) -> tuple[float, float, float, float]:
     """The axis box of narrow region ``k`` and the pieces it goes on into: through a cut
     across its narrow side (most of its width) into a region of the same band across its
     direction, and on from there; an arm cut into pieces by bays' and rooms' side walls is
     as long as the arm (a narrow bay ends at its back wall). Regions whose root is ``skip``
-    (the hallway) are not followed."""
+    (the hallway) are not followed. A square ``k`` runs the way ``heading`` says (0: along
+    u, 1: along v; across the cut it is entered through)."""
     box = boxes[k]
-    d = _direction(box)
-    if d is None:
-        return box
+    direction = _direction(box)
+    d = heading if direction is None else direction
     lo, hi = (2, 3) if d == 0 else (0, 1)
     width = box[hi] - box[lo]
     if not HALLWAY_MIN_WIDTH <= width <= HALLWAY_MAX_WIDTH:
@@ -434,6 +439,16 @@ def segment(
     def points(k: int) -> FloatArray:
         return xy[order[bounds[k - 1] : bounds[k]]]
 
+    # the way each hallway piece runs if square (its box says nothing): the way the piece
+    # the hallway came into it from runs (generated course 3801: a square piece of a T's
+    # arm, taken along the building's axis, took the 1.6 m deep room opening off the arm's
+    # side for the hallway going on: a false success, 7 of 8 rooms); the start's, the axis
+    heading = {start_label: 0}
+
+    def run_from(k: int, here: int, cut: Cut) -> tuple[float, float, float, float]:
+        # an arm's square first piece (cut off at its mouth) runs on across the mouth
+        return _run_box(k, joins, boxes, axis, here, 1 - _cut_direction(cut, axis))
+
     changed = True
     while changed:
         changed = False
@@ -442,14 +457,15 @@ def segment(
                 if find(here) != find(start_label) or find(there) == find(start_label):
                     continue
                 near = _near_box(points(there), cut, axis)
+                h = heading.get(here, 0)
                 if (
-                    _more_hallway(boxes[here], boxes[there], cut, axis)
-                    or _more_hallway(
-                        boxes[here], _run_box(there, joins, boxes, axis, here), cut, axis
-                    )
-                    or (near is not None and _more_hallway(boxes[here], near, cut, axis))
+                    _more_hallway(boxes[here], boxes[there], cut, axis, h)
+                    or _more_hallway(boxes[here], run_from(there, here, cut), cut, axis, h)
+                    or (near is not None and _more_hallway(boxes[here], near, cut, axis, h))
                 ):
                     union(there, start_label)
+                    came = _direction(boxes[here])
+                    heading[there] = h if came is None else came
                     changed = True
     # an opening wider than any door between two rooms is no doorway: a bay opens only to
     # the hallway; it is a cut across one room (between two cabinets' fronts, a cabinet and
