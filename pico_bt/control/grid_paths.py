@@ -42,6 +42,10 @@ DOOR_STEP = 0.1
 DOOR_PROBE = 0.55  # m around a narrow cell where its nearest jamb is looked for ...
 DOOR_MAX_WIDTH = 1.05  # m ... and the other at most this far from it (wider is no door)
 DOOR_PASSED = 0.05  # m: a point of the line through a door this little ahead is passed
+# m around each of those nearest cells where the ends of the opening's narrowest chord (its
+# jambs) are looked for: under half the narrowest door (0.5 m), so never across it
+JAMB_REFINE = 0.2
+JAMB_TIE = 0.05  # m: chords this little longer than the narrowest count as as narrow (a cell)
 # cosine: the two jambs stand on opposite sides of the narrow cell, over 120 deg apart as
 # seen from it (a cell near a room's corner sees its two walls 90 deg apart: no door; the
 # narrowest cell of a 0.5 m door 0.1 m before its plane sees its jambs 136 deg apart)
@@ -262,6 +266,7 @@ def door_line(
         return None
     if float(jamb_a @ jamb_b) > DOOR_OPPOSITE_COS * dist[first] * dist[second]:
         return None
+    jamb_a, jamb_b = _narrowest_chord(d, jamb_a, jamb_b)
     here = field.world(np.array([cell[0]]), np.array([cell[1]]))[0]
     middle = here + 0.5 * (jamb_a + jamb_b)
     across = (jamb_b - jamb_a) / float(np.hypot(*(jamb_b - jamb_a)))
@@ -269,6 +274,35 @@ def door_line(
     if float(normal @ heading) < 0.0:
         normal = -normal
     return middle, normal
+
+
+def _narrowest_chord(
+    d: FloatArray, jamb_a: FloatArray, jamb_b: FloatArray
+) -> tuple[FloatArray, FloatArray]:
+    """The ends of the narrowest chord across the opening, the cell (the origin of the
+    occupied cells' offsets ``d``, (x, y) m) between them: one within ``JAMB_REFINE`` of
+    each of the nearest cells either side (``jamb_a``, ``jamb_b``). Those two are where the
+    cell happens to be nearest, a wall cell beside the jamb when the cell lies off the door's
+    middle; the narrowest chord is between the jambs' ends, and its normal the door's."""
+    near_a = d[np.hypot(*(d - jamb_a).T) <= JAMB_REFINE]
+    near_b = d[np.hypot(*(d - jamb_b).T) <= JAMB_REFINE]
+    ab = near_b[None, :, :] - near_a[:, None, :]  # (A, B, 2)
+    length2 = (ab**2).sum(axis=2)
+    # the cell's projection onto the chord lies within it: the chord passes the cell
+    t = -(near_a[:, None, :] * ab).sum(axis=2) / np.maximum(length2, 1e-12)
+    length2 = np.where((t > 0.0) & (t < 1.0), length2, np.inf)
+    shortest = float(np.sqrt(length2.min())) if length2.size else math.inf
+    if not math.isfinite(shortest):
+        return jamb_a, jamb_b
+    # the chords within a cell of the narrowest, averaged: a thick jamb's end is a face,
+    # and a grid turned to the walls draws it in steps (the narrowest alone ran 8-10 deg off
+    # the normal of a 0.7 m door in 0.1 m walls)
+    i, j = np.nonzero(np.sqrt(length2) <= shortest + JAMB_TIE)
+    unit = ab[i, j] / np.sqrt(length2[i, j])[:, None]
+    across = unit.mean(axis=0)
+    across = across / float(np.hypot(*across))
+    middle = 0.5 * (near_a[i] + near_b[j]).mean(axis=0)
+    return middle - 0.5 * shortest * across, middle + 0.5 * shortest * across
 
 
 def waypoints(
