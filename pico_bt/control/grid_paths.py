@@ -266,7 +266,7 @@ def door_line(
         return None
     if float(jamb_a @ jamb_b) > DOOR_OPPOSITE_COS * dist[first] * dist[second]:
         return None
-    jamb_a, jamb_b = _narrowest_chord(d, jamb_a, jamb_b)
+    jamb_a, jamb_b = _narrowest_chord(np.asarray(d, dtype=float), jamb_a, jamb_b)
     here = field.world(np.array([cell[0]]), np.array([cell[1]]))[0]
     middle = here + 0.5 * (jamb_a + jamb_b)
     across = (jamb_b - jamb_a) / float(np.hypot(*(jamb_b - jamb_a)))
