@@ -26,6 +26,7 @@ from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 from py_trees.common import Access, Status
 from pydantic import Field
 
@@ -35,7 +36,7 @@ from pico_bt.control.velocity_filter import filter_command
 from pico_bt.core import keys
 from pico_bt.core.geometry import Pose2, to_child, to_parent, wrap_angle
 from pico_bt.core.io import ROBOT_RADIUS, Command, FloatArray, OdometryData
-from pico_bt.core.scan import ScanPoints
+from pico_bt.core.scan import ScanPoints, supported_mask
 from pico_bt.perception.exits import Exit, ExitParams, ScanDirection, detect_exits
 from pico_bt.perception.lines import segment_scan
 from pico_bt.perception.openings import (
@@ -44,18 +45,11 @@ from pico_bt.perception.openings import (
     depth_verdict,
     free_along,
     opening_depth,
+    passage_band,
+    walls_beside,
 )
 
 from .base import BehaviourParams, PicoBehaviour
-from .exit_corridor import (
-    CORRIDOR_FROM,
-    CORRIDOR_POINTS,
-    CORRIDOR_PROBE,
-    CORRIDOR_SLACK,
-    CORRIDOR_SPAN,
-    corridor_wall_spans,
-    corridor_walls,
-)
 from .exit_memory import (
     SAME_WIDTH_M,
     ExitEstimate,
@@ -252,6 +246,62 @@ AXIS_STEP_SPEED = 0.1  # m/s, the sideways step toward the axis the velocity fil
 # m: the exit's centre line is checked free this far either side of it, from the mouth
 # point: a jamb met off-centre lies outside, a recess's back wall across it does not
 CENTRE_BAND = 0.1
+# An exit leads into a corridor 0.5-1.5 m wide: from the mouth point its walls are seen along
+# both sides of the axis behind the gap, CORRIDOR_POINTS or more within CORRIDOR_PROBE (m)
+# and CORRIDOR_SLACK (m) of where the gap's width puts them (a skewed corridor, a stub
+# narrowing its mouth); a gap between a free-standing block and a wall has none.
+CORRIDOR_PROBE = 1.5
+CORRIDOR_SLACK = 0.3
+CORRIDOR_POINTS = 5
+# m: the corridor's walls are looked for from this far behind the gap's line on: beyond the
+# far side of a small block standing at a jamb (the course's are up to 0.16 m, seen
+# diagonally 0.23 m), which otherwise passes for the start of a corridor wall.
+CORRIDOR_FROM = 0.3
+# A corridor's wall seen from its mouth at a grazing angle is sampled sparser than a point's
+# support distance (``pico_bt.core.scan.supported_mask``): its points also count when this
+# many consecutive beams in a row all fall on that side's wall band (a stray pixel or a
+# block's corner is one or two beams). Course seed 1764: a 0.58 m exit flush with a side
+# wall, its far wall's beams 0.1-0.2 m apart, one of eleven supported.
+GRAZING_RUN = 3
+
+
+def corridor_walls(
+    points: ScanPoints,
+    origin: FloatArray,
+    direction: FloatArray,
+    half_width: float,
+    depth: float,
+    slack: float,
+    start: float,
+) -> tuple[int, int]:
+    """(left, right): ``walls_beside``'s wall points behind a gap (the same band, robot
+    frame), each side also counting its points in a row of ``GRAZING_RUN`` or more
+    consecutive beams within the band, supported or not."""
+    left, right = walls_beside(points, origin, direction, half_width, depth, slack, start)
+    if len(points) < GRAZING_RUN:
+        return left, right
+    band, across = passage_band(points.xy, origin, direction, half_width, depth, slack, start)
+    supported = supported_mask(points)
+    counts = []
+    for side in (across > 0, across < 0):
+        on = band & side
+        runs = _in_runs(on, points.index, GRAZING_RUN)
+        counts.append(int(np.count_nonzero(on & (runs | supported))))
+    return max(left, counts[0]), max(right, counts[1])
+
+
+def _in_runs(
+    mask: npt.NDArray[np.bool_], index: npt.NDArray[np.int64], run: int
+) -> npt.NDArray[np.bool_]:
+    """Which of ``mask``'s points lie in a row of ``run`` or more set points of consecutive
+    beams (``index``, the beam numbers in order)."""
+    follows = np.zeros(len(mask), dtype=bool)  # set, and the beam before it is set too
+    follows[1:] = mask[1:] & mask[:-1] & (np.diff(index) == 1)
+    run_id = np.cumsum(mask & ~follows) * mask
+    lengths = np.bincount(run_id)
+    return mask & (lengths[run_id] >= run)
+
+
 # The mouth point slides along the exit's axis toward the mouth, in MOUTH_STEP steps down to
 # MOUTH_MIN_OFFSET before it (the disc's front still short of the mouth), until the disc
 # there keeps MOUTH_CLEARANCE beyond its radius from what was seen (a cabinet standing near
@@ -454,14 +504,6 @@ class DriveToExit(RememberingMove):
         )
         if min(left, right) < CORRIDOR_POINTS:
             return f"no corridor behind the gap ({left} / {right} wall points)"
-        spans = corridor_wall_spans(
-            points, gap, n, current.width / 2, CORRIDOR_PROBE, CORRIDOR_SLACK, CORRIDOR_FROM
-        )
-        if min(spans) < CORRIDOR_SPAN:
-            return (
-                f"no corridor behind the gap (its walls run {spans[0]:.2f} / {spans[1]:.2f} m"
-                " along it: a wall across the way)"
-            )
         return None
 
     def _held_off_axis(self, across: float, m: FloatArray, width: float) -> bool:

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from pico_bt.behaviours.exit_corridor import (
+from pico_bt.behaviours.escape import (
     CORRIDOR_FROM,
     CORRIDOR_POINTS,
     CORRIDOR_PROBE,
