@@ -9,7 +9,9 @@ still running (Ctrl-C).
   (the coordinator handles Ctrl-C and terminates them). On Linux, while the coordinator runs
   no other thread, they are *forked* from it once it has imported what a run needs
   (``preload``), so a worker starts in milliseconds instead of importing pico-bt again (about
-  2 s of CPU here, paid per worker per sweep); otherwise (another thread alive, which a fork
+  2 s of CPU here, paid per worker per sweep), from a frozen heap (``gc.freeze``: a worker's
+  collections skip the inherited objects, 0.31 -> 0.09 s of collection over 12 escape runs,
+  and copy fewer of their pages); otherwise (another thread alive, which a fork
   would copy mid-step, or a platform without a safe fork) they are spawned. The pool starts
   when the executor is made: make it before starting a display thread.
 * ``DaskExecutor(address)``: a ``distributed.Client`` on a running scheduler
@@ -19,6 +21,7 @@ still running (Ctrl-C).
 
 from __future__ import annotations
 
+import gc
 import importlib
 import multiprocessing
 import signal
@@ -53,6 +56,20 @@ def start_method() -> str:
     return "spawn"
 
 
+def _forked_pool(ctx: Any, workers: int) -> Any:
+    """A pool forked from a frozen heap: every object the coordinator made so far (pico-bt's
+    modules, the tree, the inputs) goes to the collector's permanent generation before the
+    fork and back after it, so a worker's collections never walk (and so never write to,
+    copying the page) the inherited objects, as ``gc.freeze``'s documentation advises."""
+    gc.collect()  # what is garbage now is freed, not frozen for the workers' whole life
+    gc.freeze()
+    try:
+        return ctx.Pool(workers, initializer=_ignore_sigint)
+    finally:
+        gc.unfreeze()  # the coordinator collects as before; a worker the pool forks again
+        # (one that died) inherits an unfrozen heap: slower collections, the same runs
+
+
 class LocalExecutor:
     """N worker processes on this machine, started at once (see the module's docstring)."""
 
@@ -69,7 +86,10 @@ class LocalExecutor:
             for name in preload:  # imported once here, inherited by every worker
                 importlib.import_module(name)
         ctx = multiprocessing.get_context(self.method)
-        self._pool: Any = ctx.Pool(workers, initializer=_ignore_sigint)
+        if self.method == "fork":
+            self._pool: Any = _forked_pool(ctx, workers)
+        else:
+            self._pool = ctx.Pool(workers, initializer=_ignore_sigint)
 
     def imap(self, fn: Callable[[Any], Any], items: Iterable[Any]) -> Iterator[Any]:
         if self._pool is None:

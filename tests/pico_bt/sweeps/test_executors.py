@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import gc
 import sys
 import threading
 from pathlib import Path
@@ -49,6 +50,29 @@ def test_forked_workers_have_what_the_coordinator_preloaded() -> None:
         spawned.close()
     with pytest.raises(RuntimeError, match="closed"):
         list(forked.imap(_modules_loaded, [RUN_MODULES]))
+
+
+def _frozen(_: object) -> int:
+    return gc.get_freeze_count()
+
+
+@linux_only
+def test_forked_workers_inherit_a_frozen_heap_and_the_coordinator_does_not_keep_it() -> None:
+    """The coordinator's objects are in the collector's permanent generation in a forked
+    worker (its collections never walk them), and back in the coordinator's own after the
+    fork (it collects them as before)."""
+    assert gc.get_freeze_count() == 0
+    forked = LocalExecutor(1, method="fork")
+    try:
+        assert gc.get_freeze_count() == 0
+        assert list(forked.imap(_frozen, [None]))[0] > 1000
+    finally:
+        forked.close()
+    spawned = LocalExecutor(1, method="spawn")  # a fresh interpreter: nothing inherited
+    try:
+        assert list(spawned.imap(_frozen, [None])) == [0]
+    finally:
+        spawned.close()
 
 
 @linux_only
