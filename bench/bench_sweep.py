@@ -22,9 +22,12 @@ workers, and how long a 1000-row report takes.
    1.8 on a 2-core machine). Every round measures all four, in an order rotated from round to
    round (as ``bench_tick.py`` alternates its sides), so a change of load during the bench
    falls on every side; the figures are the sums over the rounds, each round's printed too.
-   From the sweep's own rows: the time its workers spent in their jobs (``job_wall_s``) and
-   the rest (start-up, dispatch, table), and with two workers each worker's busy time (what
-   one worker idles at the end, a run being indivisible).
+   Inside: the wall and CPU seconds spent in the runs themselves (a sweep's rows:
+   ``job_wall_s``, ``job_cpu_s``; the fresh process times its runs the same way and prints
+   them), so the wall a side lost waiting (for a core, on a shared machine: wall - CPU) and
+   its time around the runs (start-up, dispatch, table) are told apart; with two workers each
+   worker's busy time (what one worker idles at the end, a run being indivisible) and the
+   scaling while the runs go (start-up and table left out: what a long sweep approaches).
 2. A 1000-row report: the rows of the last sweep(1) repeated to 1000, a tenth of them marked
    failed so the report groups them and embeds their real pictures (at most 12 per reason, as
    always), built and written (target < 10 s).
@@ -36,6 +39,7 @@ load average is printed before and after so a reader can judge.
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import resource
 import shutil
@@ -44,6 +48,7 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+from typing import Any
 
 ROOT = Path(__file__).resolve().parents[1]
 TREES = {"escape_room": ROOT / "trees" / "escape_room.yaml", "hospital": ROOT / "trees" / "hospital.yaml"}  # fmt: skip
@@ -55,16 +60,16 @@ def _children_cpu() -> float:
     return ru.ru_utime + ru.ru_stime
 
 
-def _timed(cmd: list[str]) -> tuple[float, float]:
-    """Wall and CPU seconds of a child process (its own children's CPU included)."""
+def _timed(cmd: list[str]) -> tuple[float, float, str]:
+    """Wall and CPU seconds of a child process (its own children's CPU included), its output."""
     t0, c0 = time.perf_counter(), _children_cpu()
     done = subprocess.run(cmd, check=False, capture_output=True, text=True)
     if done.returncode not in (0, 1):  # 1: some run failed, which is a result, not an error
         raise SystemExit(f"{' '.join(cmd)} exited {done.returncode}:\n{done.stderr[-3000:]}")
-    return time.perf_counter() - t0, _children_cpu() - c0
+    return time.perf_counter() - t0, _children_cpu() - c0, done.stdout
 
 
-def sweep(family: str, count: int, workers: int, out: Path) -> tuple[float, float]:
+def sweep(family: str, count: int, workers: int, out: Path) -> tuple[float, float, str]:
     return _timed(
         [sys.executable, "-m", "pico_bt", "sweep", str(TREES[family]), "--maps",
          f"generated:{family}", "--seeds", f"0-{count - 1}", "--workers", str(workers),
@@ -72,13 +77,14 @@ def sweep(family: str, count: int, workers: int, out: Path) -> tuple[float, floa
     )  # fmt: skip
 
 
-def runs(family: str, count: int, out: Path) -> tuple[float, float]:
+def runs(family: str, count: int, out: Path) -> tuple[float, float, str]:
     return _timed([sys.executable, __file__, "--runs-only", family, str(count), str(out)])
 
 
-def run_all(family: str, count: int, scratch: Path) -> None:
+def run_all(family: str, count: int, scratch: Path) -> tuple[float, float]:
     """The runs themselves, one after another in this process (maps generated as a sweep
-    generates them)."""
+    generates them); the wall and CPU seconds spent in them (as a sweep's rows count a job's:
+    ``job_wall_s``, ``job_cpu_s``)."""
     import py_trees
 
     from pico_bt.cli.common import behaviour_registry, make_sim_io, mission_registry
@@ -87,7 +93,9 @@ def run_all(family: str, count: int, scratch: Path) -> None:
     from pico_bt.worlds.generation import write_map
 
     registry, missions = behaviour_registry(), mission_registry()
+    in_wall = in_cpu = 0.0
     for seed in range(count):
+        t0, c0 = time.perf_counter(), time.thread_time()
         py_trees.blackboard.Blackboard.clear()
         folder = scratch / f"r{seed}"
         folder.mkdir(parents=True)
@@ -96,30 +104,43 @@ def run_all(family: str, count: int, scratch: Path) -> None:
             tree=TREES[family], map=map_path, seed=seed, out=folder / "out", progress=False
         )
         run_mission(options, registry, make_sim_io, missions)
+        in_wall, in_cpu = in_wall + time.perf_counter() - t0, in_cpu + time.thread_time() - c0
+    return in_wall, in_cpu
 
 
-def warm(family: str, count: int, out: Path) -> tuple[float, float]:
+def warm(family: str, count: int, out: Path) -> tuple[float, float, tuple[float, float]]:
     t0, c0 = time.perf_counter(), time.process_time()
-    run_all(family, count, out)
-    return time.perf_counter() - t0, time.process_time() - c0
+    inside = run_all(family, count, out)
+    return time.perf_counter() - t0, time.process_time() - c0, inside
 
 
-def measure(method: str, family: str, count: int, out: Path) -> tuple[float, float]:
-    if method == "runs":
-        return runs(family, count, out)
+def measure(
+    method: str, family: str, count: int, out: Path
+) -> tuple[float, float, tuple[float, float]]:
+    """Wall and CPU seconds of the method end to end, and the wall and CPU spent in the runs."""
     if method == "warm":
         return warm(family, count, out)
-    return sweep(family, count, int(method.removeprefix("sweep")), out)
+    if method == "runs":
+        wall, cpu, printed = runs(family, count, out)
+        inside = json.loads(printed.strip().splitlines()[-1])
+        return wall, cpu, (float(inside[0]), float(inside[1]))
+    wall, cpu, _ = sweep(family, count, int(method.removeprefix("sweep")), out)
+    rows = read_rows(out)
+    return wall, cpu, (sum(r["job_wall_s"] for r in rows), sum(r["job_cpu_s"] for r in rows))
 
 
-def busy(folder: Path) -> tuple[float, dict[str, float]]:
-    """The rows' job time in all and by worker."""
+def read_rows(folder: Path) -> list[dict[str, Any]]:
     from pico_bt.sweeps.table import read_table
 
+    return read_table(folder)
+
+
+def busy(folder: Path) -> dict[str, float]:
+    """The rows' job time by worker."""
     by: dict[str, float] = {}
-    for r in read_table(folder):
+    for r in read_rows(folder):
         by[str(r["worker"])] = by.get(str(r["worker"]), 0.0) + float(r["job_wall_s"])
-    return sum(by.values()), by
+    return by
 
 
 def report_1000(folders: list[Path], t: Path) -> None:
@@ -150,7 +171,7 @@ def report_1000(folders: list[Path], t: Path) -> None:
 
 def main() -> None:
     if len(sys.argv) == 5 and sys.argv[1] == "--runs-only":
-        run_all(sys.argv[2], int(sys.argv[3]), Path(sys.argv[4]))
+        print(json.dumps(run_all(sys.argv[2], int(sys.argv[3]), Path(sys.argv[4]))))
         return
     ap = argparse.ArgumentParser()
     ap.add_argument("--escape", type=int, default=20, help="generated escape rooms (seeds 0..)")
@@ -161,8 +182,9 @@ def main() -> None:
     print(f"load average before: {os.getloadavg()}")
     wall: dict[str, list[float]] = {m: [] for m in METHODS}
     cpu: dict[str, list[float]] = {m: [] for m in METHODS}
-    jobs: dict[str, list[float]] = {"sweep1": [], "sweep2": []}
+    inside: dict[str, list[tuple[float, float]]] = {m: [] for m in METHODS}
     idle2: list[float] = []
+    longest2: list[float] = []  # a two-worker sweep's busier worker: its phase of runs
     with tempfile.TemporaryDirectory(prefix="bench-sweep-") as tmp:
         t = Path(tmp)
         for k in range(a.rounds):
@@ -172,17 +194,17 @@ def main() -> None:
                 for family, n in counts.items():
                     out = t / f"{method}-{family}"
                     shutil.rmtree(out, ignore_errors=True)
-                    dw, dc = measure(method, family, n, out)
+                    dw, dc, di = measure(method, family, n, out)
                     w, c = w + dw, c + dc
-                    if method in jobs:
-                        total, by = busy(out)
-                        jobs[method].append(total)
-                        if method == "sweep2":  # the worker that finished first waits
-                            idle2.append(
-                                max(by.values()) - min(by.values())
-                                if len(by) == 2
-                                else max(by.values())
-                            )
+                    inside[method].append(di)
+                    if method == "sweep2":  # the worker that finished first waits
+                        by = busy(out)
+                        longest2.append(max(by.values()))
+                        idle2.append(
+                            max(by.values()) - min(by.values())
+                            if len(by) == 2
+                            else max(by.values())
+                        )
                 wall[method].append(w)
                 cpu[method].append(c)
             print(
@@ -211,14 +233,26 @@ def main() -> None:
             f"  warm, in this process:         {s['warm']:7.1f} s  CPU {sc['warm']:.1f} s  "
             f"(the old baseline: sweep(1) {s['sweep1'] / s['warm'] - 1:+.1%} over it)"
         )
-        j1 = sum(jobs["sweep1"])
+        iw = {m: sum(x[0] for x in v) for m, v in inside.items()}
+        ic = {m: sum(x[1] for x in v) for m, v in inside.items()}
+        print("  in the runs themselves (wall, CPU, waited = wall - CPU) and around them:")
+        for m, label in (("runs", "runs"), ("sweep1", "sweep(1)")):
+            print(
+                f"    {label:9s} runs {iw[m]:6.1f} s  CPU {ic[m]:6.1f} s  waited "
+                f"{iw[m] - ic[m]:5.1f} s;  around them {s[m] - iw[m]:5.1f} s (start-up, "
+                f"dispatch, table)"
+            )
         print(
-            f"  sweep(1): its worker in jobs {j1:.1f} s, the rest (start-up, dispatch, table) "
-            f"{s['sweep1'] - j1:.1f} s over {a.rounds * len(counts)} sweeps"
+            f"    the runs' CPU in the sweep's worker over a fresh process's: "
+            f"{ic['sweep1'] / ic['runs'] - 1:+.1%}"
         )
         print(
-            f"  sweep(2): its workers in jobs {sum(jobs['sweep2']):.1f} s, the worker that "
-            f"finished first then waited {sum(idle2):.1f} s (a run is indivisible)"
+            f"  sweep(2): its workers in jobs {iw['sweep2']:.1f} s (CPU {ic['sweep2']:.1f} s), "
+            f"the worker that finished first then waited {sum(idle2):.1f} s (a run is indivisible)"
+        )
+        print(
+            f"  scaling while the runs go (the sweep(1) worker's time in jobs over the busier "
+            f"sweep(2) worker's, start-up and table left out): x{iw['sweep1'] / sum(longest2):.2f}"
         )
         report_1000([t / f"sweep1-{f}" for f in counts], t)
     print(f"load average after: {os.getloadavg()}")

@@ -52,9 +52,10 @@ LAST_COLUMNS = (
     "wall_time_s",
     "realtime_factor",
     "job_wall_s",
+    "job_cpu_s",
     "worker",
 )
-WALL_COLUMNS = ("wall_time_s", "realtime_factor", "job_wall_s", "worker")
+WALL_COLUMNS = ("wall_time_s", "realtime_factor", "job_wall_s", "job_cpu_s", "worker")
 
 
 def row_key(row: dict[str, Any]) -> tuple[str, int, str, str]:

@@ -207,7 +207,7 @@ def run_job(job: Job, inputs: SweepInputs) -> dict[str, Any]:
     toolkit = inputs.toolkit
     assert toolkit is not None
     with _LOCK:
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.thread_time()  # the job runs in this thread
         if inputs.local_out is not None:  # on the disk its kept folder goes to: moved, not copied
             (Path(inputs.local_out) / SCRATCH).mkdir(parents=True, exist_ok=True)
             scratch = Path(tempfile.mkdtemp(prefix="run-", dir=Path(inputs.local_out) / SCRATCH))
@@ -264,6 +264,8 @@ def run_job(job: Job, inputs: SweepInputs) -> dict[str, Any]:
                 "code_version": code_version(),
                 "worker": f"{socket.gethostname()}:{os.getpid()}",
                 "job_wall_s": round(time.perf_counter() - t0, 3),
+                # its CPU: job_wall_s - job_cpu_s is what it waited (for a core, mostly)
+                "job_cpu_s": round(time.thread_time() - c0, 3),
             }
         )
         return {"row": row, "files": files, "kept": bool(kept) or error is not None}

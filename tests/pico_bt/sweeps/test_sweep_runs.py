@@ -49,6 +49,7 @@ def test_the_table_has_a_row_per_run_with_hashes_and_version(swept: Path) -> Non
         assert "trees/escape_room.yaml" in json.loads(r["tree_files"])
         assert r["command"].startswith(("pico-bt run", "pico-bt map generate"))
         assert r["kept"] == (not r["success"])
+        assert 0.0 < r["job_cpu_s"] <= r["job_wall_s"]  # one thread: its CPU within its time
     assert (swept / "results.csv").read_text().count("\n") == 9  # header + 8 rows
 
 
