@@ -17,7 +17,6 @@ import shutil
 import subprocess
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
-from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -100,6 +99,21 @@ def prepare_sweep(spec: SweepSpec, toolkit: Toolkit, keep: str, bounds: bool) ->
     bundle = Bundle.of(files[0], list(files[1:]) + named)
     code_version()  # hashed here once: local workers forked after this inherit it
     return SweepInputs(bundle, spec.tree, maps, keep=keep, toolkit=toolkit, bounds=bounds)
+
+
+def job_inputs(job: Job, inputs: SweepInputs) -> SweepInputs:
+    """What one job is sent with: the shared inputs with its own map's files only (a task
+    carrying every file map would make a sweep over N file maps send N maps with each of
+    its runs)."""
+    if job.source.generated:
+        return replace(inputs, maps={})
+    path = str(job.source.path)
+    return replace(inputs, maps={path: inputs.maps[path]})
+
+
+def _run_job(item: tuple[Job, SweepInputs]) -> dict[str, Any]:
+    job, inputs = item
+    return run_job(job, inputs)
 
 
 def tree_hashes(inputs: SweepInputs) -> tuple[str, dict[str, str]]:
@@ -203,7 +217,7 @@ def run_sweep(
     if on_start is not None:
         on_start(len(jobs), outcome.skipped)
     try:
-        results = executor.imap(partial(run_job, inputs=inputs), todo)
+        results = executor.imap(_run_job, [(j, job_inputs(j, inputs)) for j in todo])
         if todo:
             load_writer()  # while the first runs go, not after the last
         for result in results:

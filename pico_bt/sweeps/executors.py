@@ -61,7 +61,8 @@ def _forked_pool(ctx: Any, workers: int) -> Any:
     modules, the tree, the inputs) goes to the collector's permanent generation before the
     fork and back after it, so a worker's collections never walk (and so never write to,
     copying the page) the inherited objects, as ``gc.freeze``'s documentation advises."""
-    gc.collect()  # what is garbage now is freed, not frozen for the workers' whole life
+    # no gc.collect() first: it takes 0.05 s of the coordinator's start (82k objects with the
+    # larger of the two bundled trees loaded) to free about 5k objects a worker then keeps
     gc.freeze()
     try:
         return ctx.Pool(workers, initializer=_ignore_sigint)
