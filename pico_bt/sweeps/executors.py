@@ -63,12 +63,13 @@ def _forked_pool(ctx: Any, workers: int) -> Any:
     copying the page) the inherited objects, as ``gc.freeze``'s documentation advises."""
     # no gc.collect() first: it takes 0.05 s of the coordinator's start (82k objects with the
     # larger of the two bundled trees loaded) to free about 5k objects a worker then keeps
+    ours = gc.get_freeze_count() == 0  # a heap someone else froze stays frozen after
     gc.freeze()
     try:
         return ctx.Pool(workers, initializer=_ignore_sigint)
     finally:
-        gc.unfreeze()  # the coordinator collects as before; a worker the pool forks again
-        # (one that died) inherits an unfrozen heap: slower collections, the same runs
+        if ours:  # the coordinator collects as before; a worker the pool forks again (one
+            gc.unfreeze()  # that died) inherits an unfrozen heap: slower collections
 
 
 class LocalExecutor:

@@ -68,6 +68,12 @@ def test_forked_workers_inherit_a_frozen_heap_and_the_coordinator_does_not_keep_
         assert list(forked.imap(_frozen, [None]))[0] > 1000
     finally:
         forked.close()
+    gc.freeze()  # a heap frozen by someone else before stays frozen
+    try:
+        LocalExecutor(1, method="fork").close()
+        assert gc.get_freeze_count() > 0
+    finally:
+        gc.unfreeze()
     spawned = LocalExecutor(1, method="spawn")  # a fresh interpreter: nothing inherited
     try:
         assert list(spawned.imap(_frozen, [None])) == [0]
