@@ -30,6 +30,7 @@ from pydantic import Field
 
 from pico_bt.control.drive import Pose2D
 from pico_bt.core import keys
+from pico_bt.core.geometry import segment_distances
 from pico_bt.core.io import MAX_ROTATION, MAX_TRANSLATION, Command, OdometryData
 from pico_bt.core.scan import ScanPoints
 from pico_bt.mapping.localisation import (
@@ -438,11 +439,8 @@ class Localise(PicoBehaviour):
         xy = moved_places(self._read(keys.MOVED_IN), tuple(odom), tuple(self.state.pose))
         if len(xy) < MOVED_ON_LINE:
             return out
-        a, d = segs[:, None, 0:2], segs[:, None, 2:4] - segs[:, None, 0:2]  # (K, 1, 2)
-        t = np.einsum("kni,kni->kn", xy[None] - a, np.broadcast_to(d, (len(segs), len(xy), 2)))
-        t = np.clip(t / np.maximum(np.einsum("kni,kni->kn", d, d), 1e-12), 0.0, 1.0)
-        dist = np.hypot(*np.moveaxis(xy[None] - (a + t[..., None] * d), -1, 0))  # (K, N)
-        return np.count_nonzero(dist <= MOVED_NEAR_LINE_M, axis=1) >= MOVED_ON_LINE
+        dist = segment_distances(xy, segs)  # (N places, K lines)
+        return np.count_nonzero(dist <= MOVED_NEAR_LINE_M, axis=0) >= MOVED_ON_LINE
 
     # --- the tick -------------------------------------------------------------------
 

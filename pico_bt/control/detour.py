@@ -32,6 +32,7 @@ import numpy as np
 from scipy import ndimage, sparse
 from scipy.sparse.csgraph import dijkstra
 
+from pico_bt.core.geometry import closest_on_segments
 from pico_bt.core.io import ROBOT_RADIUS, FloatArray
 
 _MOVES = ((0, 1), (1, 0), (0, -1), (-1, 0), (1, 1), (1, -1), (-1, 1), (-1, -1))
@@ -74,10 +75,8 @@ def _segment_distances(pts: FloatArray, goal: FloatArray) -> tuple[FloatArray, F
     ell = float(np.hypot(*goal))
     if ell < 1e-9:
         return np.hypot(pts[:, 0], pts[:, 1]), np.zeros(len(pts))
-    u = goal / ell
-    t = np.clip(pts @ u, 0.0, ell)
-    closest = t[:, None] * u[None, :]
-    return np.asarray(np.hypot(*(pts - closest).T)), np.asarray(t)
+    d, t = closest_on_segments(pts, np.array([0.0, 0.0, goal[0], goal[1]]))
+    return d[:, 0], t[:, 0] * ell
 
 
 def straight_is_clear(obstacles: FloatArray, goal: FloatArray, params: DetourParams) -> bool:

@@ -17,6 +17,7 @@ import numpy as np
 from scipy import sparse
 from scipy.sparse.csgraph import dijkstra
 
+from pico_bt.core.geometry import segment_distances
 from pico_bt.core.io import ROBOT_RADIUS, FloatArray
 from pico_bt.worlds.maps import WorldMap
 
@@ -83,7 +84,7 @@ def free_grid(
             continue
         gx, gy = np.meshgrid(xs[cs], ys[rs])
         pts = np.column_stack([gx.ravel(), gy.ravel()])
-        near = _distance_to_segment(pts, seg) <= radius
+        near = segment_distances(pts, seg)[:, 0] <= radius
         blocked[rs, cs] |= near.reshape(gx.shape)
     for cx, cy, r in world.object_circles(include_after_parking=False):
         rs, cs = window(cx - r, cx + r, cy - r, cy + r)
@@ -92,14 +93,6 @@ def free_grid(
         gx, gy = np.meshgrid(xs[cs], ys[rs])
         blocked[rs, cs] |= np.hypot(gx - cx, gy - cy) - r <= radius
     return FreeGrid(np.array([xmin, ymin]), resolution, ~blocked)
-
-
-def _distance_to_segment(pts: FloatArray, seg: FloatArray) -> FloatArray:
-    a = seg[:2]
-    d = seg[2:] - a
-    len2 = float(d @ d)
-    t = np.clip(((pts - a) @ d) / len2, 0.0, 1.0) if len2 > 0 else np.zeros(len(pts))
-    return np.asarray(np.hypot(*(a + t[:, None] * d - pts).T))
 
 
 def _graph(grid: FreeGrid) -> sparse.csr_matrix:

@@ -54,3 +54,32 @@ def to_child(pose: Pose2, pts: FloatArray) -> FloatArray:
 def rotate(v: FloatArray, angle: float) -> FloatArray:
     """Vector(s) rotated by ``angle`` (rad)."""
     return to_parent((0.0, 0.0, angle), v)
+
+
+# --- distances from points to segments ----------------------------------------------------
+
+
+def closest_on_segments(points: FloatArray, segs: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """From every point to every segment: the distance to the segment's nearest point, m,
+    and where that point lies along it (0 at its first end, 1 at its second), both ``(K, N)``
+    for points ``(K, 2)`` and segments ``(N, 4)`` (``x1, y1, x2, y2``). A segment of zero
+    length is its first end (``t`` 0).
+
+    The one computation of it the project shares (``pico_bt.worlds.maps.
+    point_segment_distance`` is the one-point version it is tested against): component by
+    component, no matrix products, so a row is the same whatever the other rows are."""
+    p = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    s = np.asarray(segs, dtype=np.float64).reshape(-1, 4)
+    ax, ay = s[:, 0], s[:, 1]
+    ex, ey = s[:, 2] - ax, s[:, 3] - ay
+    len2 = ex * ex + ey * ey
+    px, py = p[:, 0:1], p[:, 1:2]
+    t = ((px - ax) * ex + (py - ay) * ey) / np.where(len2 > 0, len2, 1.0)
+    np.clip(t, 0.0, 1.0, out=t)
+    return np.hypot(px - (ax + t * ex), py - (ay + t * ey)), t
+
+
+def segment_distances(points: FloatArray, segs: FloatArray) -> FloatArray:
+    """Distance from every point ``(K, 2)`` to every segment ``(N, 4)``: ``(K, N)``, m
+    (``closest_on_segments``)."""
+    return closest_on_segments(points, segs)[0]

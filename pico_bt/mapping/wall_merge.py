@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from pico_bt.core.geometry import segment_distances
 from pico_bt.core.io import FloatArray
 
 
@@ -118,21 +119,8 @@ def _segment_distances(w: FloatArray, seg: FloatArray) -> FloatArray:
     """Per segment of ``w`` (M, 4), the smallest of the four distances from an end of one
     of it and ``seg`` (4,) to the other (what ``_may_be_same_wall`` bounds: an end near the
     other segment; not less than the segments' distance, more where they cross)."""
-
-    def to_segment(px: FloatArray, py: FloatArray, a: FloatArray, b: FloatArray) -> FloatArray:
-        ex, ey = b[..., 0] - a[..., 0], b[..., 1] - a[..., 1]
-        len2 = ex * ex + ey * ey
-        t = ((px - a[..., 0]) * ex + (py - a[..., 1]) * ey) / np.where(len2 > 0, len2, 1.0)
-        t = t.clip(0.0, 1.0)
-        return np.asarray(np.hypot(px - (a[..., 0] + t * ex), py - (a[..., 1] + t * ey)))
-
-    a, b = w[:, 0:2], w[:, 2:4]
-    sa, sb = seg[0:2], seg[2:4]
+    ends_to_seg = segment_distances(w.reshape(-1, 2), seg)  # (2M, 1): w's ends, in turn
+    seg_ends_to_w = segment_distances(seg.reshape(2, 2), w)  # (2, M)
     return np.minimum.reduce(
-        [
-            to_segment(w[:, 0], w[:, 1], sa, sb),
-            to_segment(w[:, 2], w[:, 3], sa, sb),
-            to_segment(np.full(len(w), sa[0]), np.full(len(w), sa[1]), a, b),
-            to_segment(np.full(len(w), sb[0]), np.full(len(w), sb[1]), a, b),
-        ]
+        [ends_to_seg[0::2, 0], ends_to_seg[1::2, 0], seg_ends_to_w[0], seg_ends_to_w[1]]
     )

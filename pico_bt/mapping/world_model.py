@@ -37,6 +37,7 @@ from typing import Literal
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
+from pico_bt.core.geometry import segment_distances
 from pico_bt.core.io import FloatArray
 
 Point = tuple[float, float]
@@ -212,13 +213,6 @@ def _segments_cross(p: FloatArray, q: FloatArray, a: FloatArray, b: FloatArray) 
     return 0.0 < t < 1.0 and 0.0 <= u <= 1.0
 
 
-def _point_segment_distance(p: FloatArray, a: FloatArray, b: FloatArray) -> float:
-    d = b - a
-    n2 = float(d @ d)
-    t = 0.0 if n2 == 0.0 else min(1.0, max(0.0, float((p - a) @ d) / n2))
-    return float(np.hypot(*(a + t * d - p)))
-
-
 def door_distance(p1: Point | FloatArray, p2: Point | FloatArray, door: Door) -> float:
     """The larger end-point distance between span p1-p2 and ``door``, in the better order, m."""
     a1, a2 = np.asarray(p1, float), np.asarray(p2, float)
@@ -371,10 +365,8 @@ def add_corner_sightings(
     for s in sightings:
         p = to_global(model.pose, np.asarray(s.xy, float))
         tol = params.margin + s.spread
-        if any(
-            _point_segment_distance(p, np.asarray(d.p1, float), np.asarray(d.p2, float)) <= tol
-            for d in model.doors
-        ):
+        doors = np.array([d.segment for d in model.doors]).reshape(-1, 4)
+        if bool((segment_distances(p, doors) <= tol).any()):
             continue  # a door jamb, not a corner of the room
         room_id = _sight_room(model, p)
         if room_id is None:
