@@ -163,6 +163,7 @@ def load() -> str:
 def compare(rev: str, rounds: int, missions: list[str]) -> None:
     # (mission, log, side, clock) -> median ms per tick; clock "wall" or "cpu"
     medians: dict[tuple[str, bool, str, str], float] = {}
+    paired: dict[tuple[str, str, str], list[float]] = {}  # (mission, side, clock) -> per round
     print(f"before: {load()}", flush=True)
     with tempfile.TemporaryDirectory(prefix="pico-bt-bench-tick-") as tmp:
         base = baseline_worktree(rev, Path(tmp))
@@ -188,6 +189,15 @@ def compare(rev: str, rounds: int, missions: list[str]) -> None:
                             ticks.setdefault((log, side), set()).add(n)
                 for (log, side, clock), values in times.items():
                     medians[(mission, log, side, clock)] = statistics.median(values)
+                # the recording overhead round by round (log on against log off of the same
+                # round and side, run next to each other): what a load change between
+                # rounds does not move
+                for side in ("baseline", "current"):
+                    for clock in ("wall", "cpu"):
+                        on, off = times[(True, side, clock)], times[(False, side, clock)]
+                        paired[(mission, side, clock)] = [
+                            a / b - 1.0 for a, b in zip(on, off, strict=True)
+                        ]
                 for log in (False, True):
                     label = f"{mission:8s} log {'on ' if log else 'off'}"
                     for clock in ("wall", "cpu"):
@@ -216,6 +226,14 @@ def compare(rev: str, rounds: int, missions: list[str]) -> None:
                 f"  {mission:8s} baseline {rev}: {100 * over['baseline']:+5.1f} %  this "
                 f"checkout: {100 * over['current']:+5.1f} %  "
                 f"(target <= {100 * TARGET_OVERHEAD:.0f} %: {verdict})"
+            )
+            rounds_text = {
+                side: ", ".join(f"{100 * x:+.1f}" for x in paired[(mission, side, clock)])
+                for side in ("baseline", "current")
+            }
+            print(
+                f"  {'':8s} round by round (on/off of one round): baseline "
+                f"{rounds_text['baseline']} %; this checkout {rounds_text['current']} %"
             )
         if "hospital" in missions:
             print(f"targets, default hospital per tick, {clock}:")

@@ -218,11 +218,13 @@ def encode_scans(scans: Sequence[npt.NDArray[np.float64]]) -> list[tuple[str, by
         # (a row with NaN or inf fails the range test, as in ``encode_ranges``)
         rows = np.flatnonzero((mm.min(axis=1) >= 0.0) & (mm.max(axis=1) <= 65535.0))
         if rows.size:
-            m16 = mm[rows].astype(U2)
+            every = rows.size == len(idx)  # (the usual case: no rows picked out, no copies)
+            m16 = (mm if every else mm[rows]).astype(U2)
             # bit for bit, row by row (so -0.0 is not taken for 0.0)
             back = np.divide(m16, MM_PER_M).view(np.uint64)
-            exact = (back == r[rows].view(np.uint64)).all(axis=1)
-            rows, m16 = rows[exact], m16[exact]
+            exact = (back == (r if every else r[rows]).view(np.uint64)).all(axis=1)
+            if not exact.all():
+                rows, m16 = rows[exact], m16[exact]
         if rows.size:
             d = m16.view(I2)
             delta = np.empty_like(d)

@@ -63,26 +63,27 @@ class _Capture(py_trees.visitors.VisitorBase):
     """Status and feedback of each node at its visit, and the visiting order.
 
     ``index`` maps ``id(node)`` to the node's place in preorder (the recorder holds the
-    nodes, so their ids stay theirs)."""
+    nodes, so their ids stay theirs). ``seen`` keeps its keys in the order of their first
+    visit (a dict keeps insertion order; a node visited again keeps its place and takes its
+    last status): that is the visiting order, without a list kept beside it."""
 
     def __init__(self, index: Mapping[int, int]) -> None:
         super().__init__(full=False)
         self.index = index
-        self.order: list[int] = []
         self.seen: dict[int, tuple[Status, str]] = {}
 
+    @property
+    def order(self) -> list[int]:
+        """The nodes visited in the tick, in the order of their first visit."""
+        return list(self.seen)
+
     def initialise(self) -> None:
-        self.order = []
         self.seen = {}
 
     def run(self, behaviour: Behaviour) -> None:
         i = self.index.get(id(behaviour))
-        if i is None:
-            return
-        seen = self.seen
-        if i not in seen:
-            self.order.append(i)
-        seen[i] = (behaviour.status, behaviour.feedback_message)
+        if i is not None:
+            self.seen[i] = (behaviour.status, behaviour.feedback_message)
 
 
 _STATUS_OF = operator.attrgetter("status")
@@ -261,7 +262,7 @@ class TickRecorder:
         return TickRecord(
             tick=tick,
             time=float(time),
-            ticked=tuple(self.capture.order),
+            ticked=tuple(seen),
             statuses=tuple(statuses),
             feedback=tuple(feedback),
             ended=ended,
