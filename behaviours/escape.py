@@ -412,6 +412,10 @@ class DriveToExit(RememberingMove):
     to the mouth point, the move goes around it (``plan_detour``); it never moves toward what
     it saw a moment ago beside or behind itself (``clear_of``). Stuck: ``SETPOINT_BLOCKED``.
 
+    With ``through`` the last stretch pursues the axis point ``MERGE_LOOKAHEAD`` ahead of the
+    robot rather than the mouth point itself, so the robot passes the point moving and the corridor drive takes over at speed instead
+    of from rest (the same checks decide there: aligned, on the axis, the gap deep).
+
     Within ``PASSAGE_ZONE`` of the mouth point it declares ``/passage`` (the safety layer
     then keeps only ``motion.PASSAGE_CLEARANCE`` from the jambs, and from the side wall that runs on
     into a corridor flush with it).
@@ -439,6 +443,14 @@ class DriveToExit(RememberingMove):
             default=0.06,
             gt=0,
             description="off the exit's axis at the mouth point: the corridor drive merges on, m",
+        )
+        through: bool = Field(
+            default=False,
+            description=(
+                "pass the mouth point at speed: on the last stretch pursue the axis point"
+                " MERGE_LOOKAHEAD ahead of the robot, and hand over to the corridor drive"
+                " moving (false: brake to a stop at the point)"
+            ),
         )
         detour: bool = Field(default=True, description="go around what stands in the way")
 
@@ -549,6 +561,11 @@ class DriveToExit(RememberingMove):
             # on the way to a point MERGE_LOOKAHEAD ahead on the axis
             lateral = across * min(max(1.0 + along / MERGE_LOOKAHEAD, 0.0), 1.0)
             point = local + m * lateral
+            if self.params.through:
+                # the same way on, the point itself: beyond the braking curve's reach, so the
+                # robot is not brought to rest at the mouth point (the corridor drive, next in
+                # the same tick, starts from the speed it arrives with)
+                point = local + n * (along + MERGE_LOOKAHEAD)
             target = Setpoint(float(point[0]), float(point[1]), yaw)
         else:
             target = Setpoint(float(local[0]), float(local[1]), yaw)
