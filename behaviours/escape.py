@@ -26,7 +26,6 @@ from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
-import numpy.typing as npt
 from py_trees.common import Access, Status
 from pydantic import Field
 
@@ -36,7 +35,7 @@ from pico_bt.control.velocity_filter import filter_command
 from pico_bt.core import keys
 from pico_bt.core.geometry import Pose2, to_child, to_parent, wrap_angle
 from pico_bt.core.io import ROBOT_RADIUS, Command, FloatArray, OdometryData
-from pico_bt.core.scan import ScanPoints, supported_mask
+from pico_bt.core.scan import ScanPoints
 from pico_bt.perception.exits import Exit, ExitParams, ScanDirection, detect_exits
 from pico_bt.perception.lines import segment_scan
 from pico_bt.perception.openings import (
@@ -45,8 +44,6 @@ from pico_bt.perception.openings import (
     depth_verdict,
     free_along,
     opening_depth,
-    passage_band,
-    walls_beside,
 )
 
 from .base import BehaviourParams, PicoBehaviour
@@ -63,6 +60,7 @@ from .motion import (
     clear_of_remembered,
     declare_passage,
 )
+from .mouth_view import corridor_walls, unseen_side
 from .passable import PASSABLE_SHARE, passable_turned, passes_filter
 
 EXIT_KEY = "/exit"
@@ -257,51 +255,6 @@ CORRIDOR_POINTS = 5
 # far side of a small block standing at a jamb (the course's are up to 0.16 m, seen
 # diagonally 0.23 m), which otherwise passes for the start of a corridor wall.
 CORRIDOR_FROM = 0.3
-# A corridor's wall seen from its mouth at a grazing angle is sampled sparser than a point's
-# support distance (``pico_bt.core.scan.supported_mask``): its points also count when this
-# many consecutive beams in a row all fall on that side's wall band (a stray pixel or a
-# block's corner is one or two beams). Course seed 1764: a 0.58 m exit flush with a side
-# wall, its far wall's beams 0.1-0.2 m apart, one of eleven supported.
-GRAZING_RUN = 3
-
-
-def corridor_walls(
-    points: ScanPoints,
-    origin: FloatArray,
-    direction: FloatArray,
-    half_width: float,
-    depth: float,
-    slack: float,
-    start: float,
-) -> tuple[int, int]:
-    """(left, right): ``walls_beside``'s wall points behind a gap (the same band, robot
-    frame), each side also counting its points in a row of ``GRAZING_RUN`` or more
-    consecutive beams within the band, supported or not."""
-    left, right = walls_beside(points, origin, direction, half_width, depth, slack, start)
-    if len(points) < GRAZING_RUN:
-        return left, right
-    band, across = passage_band(points.xy, origin, direction, half_width, depth, slack, start)
-    supported = supported_mask(points)
-    counts = []
-    for side in (across > 0, across < 0):
-        on = band & side
-        runs = _in_runs(on, points.index, GRAZING_RUN)
-        counts.append(int(np.count_nonzero(on & (runs | supported))))
-    return max(left, counts[0]), max(right, counts[1])
-
-
-def _in_runs(
-    mask: npt.NDArray[np.bool_], index: npt.NDArray[np.int64], run: int
-) -> npt.NDArray[np.bool_]:
-    """Which of ``mask``'s points lie in a row of ``run`` or more set points of consecutive
-    beams (``index``, the beam numbers in order)."""
-    follows = np.zeros(len(mask), dtype=bool)  # set, and the beam before it is set too
-    follows[1:] = mask[1:] & mask[:-1] & (np.diff(index) == 1)
-    run_id = np.cumsum(mask & ~follows) * mask
-    lengths = np.bincount(run_id)
-    return mask & (lengths[run_id] >= run)
-
-
 # The mouth point slides along the exit's axis toward the mouth, in MOUTH_STEP steps down to
 # MOUTH_MIN_OFFSET before it (the disc's front still short of the mouth), until the disc
 # there keeps MOUTH_CLEARANCE beyond its radius from what was seen (a cabinet standing near
@@ -498,10 +451,14 @@ class DriveToExit(RememberingMove):
         yaw = wrap_angle(math.atan2(current.normal[1], current.normal[0]) - odom.a)
         return goal, yaw
 
-    def _no_exit_here(self, local: FloatArray, n: FloatArray, current: ExitEstimate) -> str | None:
-        """Why the gap in front of the robot, face on at last, is no exit (None: it is one):
-        its centre line must run free well beyond it, and a corridor's walls run on along
-        both sides of it. With no scan at all there is nothing to judge by."""
+    def _no_exit_here(
+        self, local: FloatArray, n: FloatArray, current: ExitEstimate
+    ) -> tuple[str, bool] | None:
+        """Why the gap in front of the robot, face on at last, is no exit (None: it is one),
+        and whether that is decided: its centre line must run free well beyond it, and a
+        corridor's walls run on along both sides of it. With no scan at all there is nothing
+        to judge by; a side short of wall points whose beams mostly returned nothing was not
+        seen (``mouth_view.unseen_side``): undecided, looked at again."""
         points = self.points
         if len(points) == 0:
             return None
@@ -509,13 +466,20 @@ class DriveToExit(RememberingMove):
         to_gap = float(local @ n) + self.offset
         beyond = free_along(points, abeam, n, CENTRE_BAND) - to_gap
         if beyond < self.params.deep_m:
-            return f"{beyond:.2f} m free beyond the gap"
+            return f"{beyond:.2f} m free beyond the gap", True
         gap = local + n * self.offset
-        left, right = corridor_walls(
-            points, gap, n, current.width / 2, CORRIDOR_PROBE, CORRIDOR_SLACK, CORRIDOR_FROM
-        )
+        band = (gap, n, current.width / 2, CORRIDOR_PROBE, CORRIDOR_SLACK, CORRIDOR_FROM)
+        left, right = corridor_walls(points, *band)
         if min(left, right) < CORRIDOR_POINTS:
-            return f"no corridor behind the gap ({left} / {right} wall points)"
+            short = [
+                (name, side)
+                for name, side, count in (("left", 1.0, left), ("right", -1.0, right))
+                if count < CORRIDOR_POINTS
+            ]
+            unseen = [name for name, side in short if unseen_side(points, *band, side)]
+            if len(unseen) == len(short):
+                return f"the corridor's {' and '.join(unseen)} wall unseen (no returns)", False
+            return f"no corridor behind the gap ({left} / {right} wall points)", True
         return None
 
     def _held_off_axis(self, across: float, m: FloatArray, width: float) -> bool:
@@ -602,9 +566,19 @@ class DriveToExit(RememberingMove):
             )
         )
         if arrived or (out.reached and detour is None and not merging):
-            why = self._no_exit_here(local, n, current)
-            if why is not None:
-                return self.fail(keys.FailureReason.NOT_AN_EXIT, f"not an exit: {why}")
+            verdict = self._no_exit_here(local, n, current)
+            if verdict is not None and verdict[1]:
+                return self.fail(keys.FailureReason.NOT_AN_EXIT, f"not an exit: {verdict[0]}")
+            if verdict is not None:
+                # not seen is not judged: stand and look again (the stall window bounds it:
+                # SETPOINT_BLOCKED, counted against the exit, which is tried again after)
+                self.halt()
+                if self.stalled(remaining + 0.1 * abs(yaw)):
+                    return self.fail(
+                        keys.FailureReason.SETPOINT_BLOCKED, f"at the exit, {verdict[0]}"
+                    )
+                self.feedback_message = f"in front of the exit, waiting: {verdict[0]}"
+                return Status.RUNNING
             self.bb.set(EXIT_KEY, replace(current, verdict=DepthVerdict.DEEP))
             self.halt()
             self.feedback_message = f"in front of the exit ({current.sightings} sightings)"

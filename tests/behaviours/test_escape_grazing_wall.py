@@ -11,9 +11,8 @@ from pico_bt.behaviours.escape import (
     CORRIDOR_POINTS,
     CORRIDOR_PROBE,
     CORRIDOR_SLACK,
-    GRAZING_RUN,
-    corridor_walls,
 )
+from pico_bt.behaviours.mouth_view import GRAZING_RUN, corridor_walls
 from pico_bt.core.scan import ScanPoints
 from pico_bt.perception.openings import walls_beside
 
