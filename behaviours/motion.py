@@ -308,57 +308,19 @@ class RememberingMove(TimedMove):
         return memory
 
 
-# rad: the beams this near either edge of the field of view tell how far the room runs on
-# into the unseen sector behind on that side
-EDGE_SECTOR = math.radians(20.0)
-
-
-def open_side(points: ScanPoints) -> float:
-    """+1 when the room runs on further at the left edge of the field of view than at the
-    right (the median range of the returned beams within ``EDGE_SECTOR`` of each edge; a side
-    with no return at all runs on furthest), -1 when at the right, 0 with no scan."""
-    if points.n_beams == 0:
-        return 0.0
-    top = points.angle_min + points.angle_increment * (points.n_beams - 1)
-    reach = []
-    for near in (
-        points.angles >= top - EDGE_SECTOR,
-        points.angles <= points.angle_min + EDGE_SECTOR,
-    ):
-        reach.append(float(np.median(points.ranges[near])) if near.any() else math.inf)
-    if reach[0] == reach[1]:
-        return 0.0
-    return 1.0 if reach[0] > reach[1] else -1.0
-
-
 class TurnBy(RememberingMove):
-    """Turn in place by an angle, tracked with odometry; with ``toward_open`` the way is
-    the side where the room runs on further at the edge of the field of view (``open_side``:
-    the larger unseen part of the room, looked at first), the angle's sign on a tie.
+    """Turn in place by an angle, tracked with odometry.
 
-    Blackboard: ``/points`` (r), ``/odometry`` (r), ``/command_sent`` (r), ``/command`` (w),
-    ``/failure`` (w).
+    Blackboard: ``/odometry`` (r), ``/command_sent`` (r), ``/command`` (w), ``/failure`` (w).
     """
 
     class Params(BehaviourParams):
         angle_deg: float = Field(ge=-720, le=720, description="CCW positive, degrees")
-        toward_open: bool = Field(
-            default=False,
-            description=(
-                "turn the way the room runs on further at the edge of the view (the larger"
-                " unseen part first); the angle's sign on a tie"
-            ),
-        )
 
     def initialise(self) -> None:
         super().initialise()
         self.turned = 0.0
         self.prev_a: float | None = None
-        self.angle = math.radians(self.params.angle_deg)  # rad, signed: the way chosen
-        if self.params.toward_open:
-            side = open_side(self.points)
-            if side != 0.0:
-                self.angle = math.copysign(self.angle, side)
 
     def update(self) -> Status:
         self.remember()
@@ -368,7 +330,7 @@ class TurnBy(RememberingMove):
         if self.prev_a is not None:
             self.turned += wrap_angle(odom.a - self.prev_a)
         self.prev_a = odom.a
-        remaining = self.angle - self.turned
+        remaining = math.radians(self.params.angle_deg) - self.turned
         dt = self.period()
         cmd = remaining_turn_command(remaining, self.last_command, dt)
         if cmd.is_stop and abs(remaining) < 0.05:

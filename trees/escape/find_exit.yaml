@@ -25,5 +25,5 @@ root:
               name: Turn around, then move toward open space
               memory: true
               children:
-                - {type: TurnBy, name: Turn 180 deg, angle_deg: 180, toward_open: true}
+                - {type: TurnBy, name: Turn 180 deg, angle_deg: 180}
                 - {type: DriveTowardFurthestPoint, name: Quarter way to furthest point, fraction: 0.25}
