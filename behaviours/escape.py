@@ -30,11 +30,18 @@ from py_trees.common import Access, Status
 from pydantic import Field
 
 from pico_bt.control.detour import DetourParams, plan_detour
-from pico_bt.control.drive import DriveParams, Setpoint, drive_to_setpoint
+from pico_bt.control.drive import ROTATION_GAIN, DriveParams, Setpoint, drive_to_setpoint
 from pico_bt.control.velocity_filter import filter_command
 from pico_bt.core import keys
 from pico_bt.core.geometry import Pose2, to_child, to_parent, wrap_angle
-from pico_bt.core.io import ROBOT_RADIUS, Command, FloatArray, OdometryData
+from pico_bt.core.io import (
+    MAX_ROTATION,
+    MAX_TRANSLATION,
+    ROBOT_RADIUS,
+    Command,
+    FloatArray,
+    OdometryData,
+)
 from pico_bt.core.scan import ScanPoints
 from pico_bt.perception.exits import Exit, ExitParams, ScanDirection, detect_exits
 from pico_bt.perception.lines import segment_scan
@@ -482,6 +489,22 @@ class DriveToExit(RememberingMove):
             return f"no corridor behind the gap ({left} / {right} wall points)", True
         return None
 
+    def _through_in_time(self, remaining: float, yaw: float, along: float, across: float) -> bool:
+        """Whether driving on at full speed still arrives at the mouth point facing out and on
+        the axis (else the last stretch brakes to the point, as without ``through``): the
+        heading, closing at the drive's rotation gain (and rate limit), within
+        ``reach_yaw_rad`` before ``remaining`` is covered at full speed, and the offset from
+        the axis, shrinking by e over each MERGE_LOOKAHEAD of pursuit, within ``lateral_m``
+        at the point. Course room 2616: an exit seen late, the robot passed the point 0.16 m
+        off the axis, turned back toward it and stood turning 1 s."""
+        tol, e = self.params.reach_yaw_rad, abs(yaw)
+        knee = MAX_ROTATION / ROTATION_GAIN  # rad: above it the rate limit turns the robot
+        turn = 0.0
+        if e > tol:
+            turn = max(e - knee, 0.0) / MAX_ROTATION + math.log(min(e, knee) / tol) / ROTATION_GAIN
+        off_axis = abs(across) * math.exp(min(along, 0.0) / MERGE_LOOKAHEAD)
+        return remaining / MAX_TRANSLATION >= turn and off_axis <= self.params.lateral_m
+
     def _held_off_axis(self, across: float, m: FloatArray, width: float) -> bool:
         """Whether the velocity filter holds the robot off the exit's axis: within the exit's
         span, a step toward the axis (``m`` its left, robot frame) would be refused (a side
@@ -525,7 +548,7 @@ class DriveToExit(RememberingMove):
             # on the way to a point MERGE_LOOKAHEAD ahead on the axis
             lateral = across * min(max(1.0 + along / MERGE_LOOKAHEAD, 0.0), 1.0)
             point = local + m * lateral
-            if self.params.through:
+            if self.params.through and self._through_in_time(remaining, yaw, along, across):
                 # the same way on, the point itself: beyond the braking curve's reach, so the
                 # robot is not brought to rest at the mouth point (the corridor drive, next in
                 # the same tick, starts from the speed it arrives with)

@@ -51,3 +51,22 @@ def test_through_passes_the_mouth_point_at_speed() -> None:
     assert abs(moving[-2].command.vy) <= 0.1 * speed(moving[-2])
     assert speed(resting[-2]) <= 0.15
     assert len(moving) < len(resting)  # and it is there sooner
+
+
+@pytest.mark.parametrize(
+    ("remaining", "yaw", "along", "across", "through"),
+    [
+        (1.0, 0.0, -1.0, 0.05, True),  # lined up: pass the point at speed
+        (0.4, 0.42, -0.4, 0.0, False),  # 24 deg to turn: about 1 s, 0.8 s of way left
+        (1.0, 0.42, -1.0, 0.0, True),  # the same turn with 2 s of way left
+        (0.45, 0.0, -0.4, 0.2, False),  # 0.2 m off the axis: 0.09 m off still at the point
+        (0.3, 0.0, -0.1, 0.03, True),
+    ],
+)
+def test_through_only_when_it_arrives_facing_out_on_the_axis(
+    remaining: float, yaw: float, along: float, across: float, through: bool
+) -> None:
+    """Course room 2616 (an exit seen late): passing the point at speed left the robot 0.16 m
+    off the axis beyond it, turning back toward it; there the last stretch brakes instead."""
+    node = DriveToExit("Drive", DriveToExit.Params(offset_m=0.5, lateral_m=0.08, through=True))
+    assert node._through_in_time(remaining, yaw, along, across) is through
