@@ -50,7 +50,7 @@ class BlankedBoard(Board):
         super().snapshot()
         if self.walls is not None and self.odom_pose is not None and self.blanked:
             ranges = laser_at(self.odom_pose, self.walls, self.time).ranges.copy()
-            ranges[(BEAM_ANGLES >= BLANK[0]) & (BEAM_ANGLES <= BLANK[1])] = np.inf
+            ranges[(BLANK[0] <= BEAM_ANGLES) & (BLANK[1] >= BEAM_ANGLES)] = np.inf
             self.client.set(keys.POINTS, scan_to_points(laser_from_ranges(ranges, self.time)))
 
 
