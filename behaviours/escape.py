@@ -26,17 +26,23 @@ from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
-import numpy.typing as npt
 from py_trees.common import Access, Status
 from pydantic import Field
 
 from pico_bt.control.detour import DetourParams, plan_detour
-from pico_bt.control.drive import DriveParams, Setpoint, drive_to_setpoint
+from pico_bt.control.drive import ROTATION_GAIN, DriveParams, Setpoint, drive_to_setpoint
 from pico_bt.control.velocity_filter import filter_command
 from pico_bt.core import keys
 from pico_bt.core.geometry import Pose2, to_child, to_parent, wrap_angle
-from pico_bt.core.io import ROBOT_RADIUS, Command, FloatArray, OdometryData
-from pico_bt.core.scan import ScanPoints, supported_mask
+from pico_bt.core.io import (
+    MAX_ROTATION,
+    MAX_TRANSLATION,
+    ROBOT_RADIUS,
+    Command,
+    FloatArray,
+    OdometryData,
+)
+from pico_bt.core.scan import ScanPoints
 from pico_bt.perception.exits import Exit, ExitParams, ScanDirection, detect_exits
 from pico_bt.perception.lines import segment_scan
 from pico_bt.perception.openings import (
@@ -45,8 +51,6 @@ from pico_bt.perception.openings import (
     depth_verdict,
     free_along,
     opening_depth,
-    passage_band,
-    walls_beside,
 )
 
 from .base import BehaviourParams, PicoBehaviour
@@ -63,6 +67,7 @@ from .motion import (
     clear_of_remembered,
     declare_passage,
 )
+from .mouth_view import corridor_walls, unseen_side
 from .passable import PASSABLE_SHARE, passable_turned, passes_filter
 
 EXIT_KEY = "/exit"
@@ -257,51 +262,6 @@ CORRIDOR_POINTS = 5
 # far side of a small block standing at a jamb (the course's are up to 0.16 m, seen
 # diagonally 0.23 m), which otherwise passes for the start of a corridor wall.
 CORRIDOR_FROM = 0.3
-# A corridor's wall seen from its mouth at a grazing angle is sampled sparser than a point's
-# support distance (``pico_bt.core.scan.supported_mask``): its points also count when this
-# many consecutive beams in a row all fall on that side's wall band (a stray pixel or a
-# block's corner is one or two beams). Course seed 1764: a 0.58 m exit flush with a side
-# wall, its far wall's beams 0.1-0.2 m apart, one of eleven supported.
-GRAZING_RUN = 3
-
-
-def corridor_walls(
-    points: ScanPoints,
-    origin: FloatArray,
-    direction: FloatArray,
-    half_width: float,
-    depth: float,
-    slack: float,
-    start: float,
-) -> tuple[int, int]:
-    """(left, right): ``walls_beside``'s wall points behind a gap (the same band, robot
-    frame), each side also counting its points in a row of ``GRAZING_RUN`` or more
-    consecutive beams within the band, supported or not."""
-    left, right = walls_beside(points, origin, direction, half_width, depth, slack, start)
-    if len(points) < GRAZING_RUN:
-        return left, right
-    band, across = passage_band(points.xy, origin, direction, half_width, depth, slack, start)
-    supported = supported_mask(points)
-    counts = []
-    for side in (across > 0, across < 0):
-        on = band & side
-        runs = _in_runs(on, points.index, GRAZING_RUN)
-        counts.append(int(np.count_nonzero(on & (runs | supported))))
-    return max(left, counts[0]), max(right, counts[1])
-
-
-def _in_runs(
-    mask: npt.NDArray[np.bool_], index: npt.NDArray[np.int64], run: int
-) -> npt.NDArray[np.bool_]:
-    """Which of ``mask``'s points lie in a row of ``run`` or more set points of consecutive
-    beams (``index``, the beam numbers in order)."""
-    follows = np.zeros(len(mask), dtype=bool)  # set, and the beam before it is set too
-    follows[1:] = mask[1:] & mask[:-1] & (np.diff(index) == 1)
-    run_id = np.cumsum(mask & ~follows) * mask
-    lengths = np.bincount(run_id)
-    return mask & (lengths[run_id] >= run)
-
-
 # The mouth point slides along the exit's axis toward the mouth, in MOUTH_STEP steps down to
 # MOUTH_MIN_OFFSET before it (the disc's front still short of the mouth), until the disc
 # there keeps MOUTH_CLEARANCE beyond its radius from what was seen (a cabinet standing near
@@ -412,6 +372,10 @@ class DriveToExit(RememberingMove):
     to the mouth point, the move goes around it (``plan_detour``); it never moves toward what
     it saw a moment ago beside or behind itself (``clear_of``). Stuck: ``SETPOINT_BLOCKED``.
 
+    With ``through`` the last stretch pursues the axis point ``MERGE_LOOKAHEAD`` ahead of the
+    robot rather than the mouth point itself, so the robot passes the point moving and the corridor drive takes over at speed instead
+    of from rest (the same checks decide there: aligned, on the axis, the gap deep).
+
     Within ``PASSAGE_ZONE`` of the mouth point it declares ``/passage`` (the safety layer
     then keeps only ``motion.PASSAGE_CLEARANCE`` from the jambs, and from the side wall that runs on
     into a corridor flush with it).
@@ -439,6 +403,14 @@ class DriveToExit(RememberingMove):
             default=0.06,
             gt=0,
             description="off the exit's axis at the mouth point: the corridor drive merges on, m",
+        )
+        through: bool = Field(
+            default=False,
+            description=(
+                "pass the mouth point at speed: on the last stretch pursue the axis point"
+                " MERGE_LOOKAHEAD ahead of the robot, and hand over to the corridor drive"
+                " moving (false: brake to a stop at the point)"
+            ),
         )
         detour: bool = Field(default=True, description="go around what stands in the way")
 
@@ -486,10 +458,14 @@ class DriveToExit(RememberingMove):
         yaw = wrap_angle(math.atan2(current.normal[1], current.normal[0]) - odom.a)
         return goal, yaw
 
-    def _no_exit_here(self, local: FloatArray, n: FloatArray, current: ExitEstimate) -> str | None:
-        """Why the gap in front of the robot, face on at last, is no exit (None: it is one):
-        its centre line must run free well beyond it, and a corridor's walls run on along
-        both sides of it. With no scan at all there is nothing to judge by."""
+    def _no_exit_here(
+        self, local: FloatArray, n: FloatArray, current: ExitEstimate
+    ) -> tuple[str, bool] | None:
+        """Why the gap in front of the robot, face on at last, is no exit (None: it is one),
+        and whether that is decided: its centre line must run free well beyond it, and a
+        corridor's walls run on along both sides of it. With no scan at all there is nothing
+        to judge by; a side short of wall points whose beams mostly returned nothing was not
+        seen (``mouth_view.unseen_side``): undecided, looked at again."""
         points = self.points
         if len(points) == 0:
             return None
@@ -497,14 +473,37 @@ class DriveToExit(RememberingMove):
         to_gap = float(local @ n) + self.offset
         beyond = free_along(points, abeam, n, CENTRE_BAND) - to_gap
         if beyond < self.params.deep_m:
-            return f"{beyond:.2f} m free beyond the gap"
+            return f"{beyond:.2f} m free beyond the gap", True
         gap = local + n * self.offset
-        left, right = corridor_walls(
-            points, gap, n, current.width / 2, CORRIDOR_PROBE, CORRIDOR_SLACK, CORRIDOR_FROM
-        )
+        band = (gap, n, current.width / 2, CORRIDOR_PROBE, CORRIDOR_SLACK, CORRIDOR_FROM)
+        left, right = corridor_walls(points, *band)
         if min(left, right) < CORRIDOR_POINTS:
-            return f"no corridor behind the gap ({left} / {right} wall points)"
+            short = [
+                (name, side)
+                for name, side, count in (("left", 1.0, left), ("right", -1.0, right))
+                if count < CORRIDOR_POINTS
+            ]
+            unseen = [name for name, side in short if unseen_side(points, *band, side)]
+            if len(unseen) == len(short):
+                return f"the corridor's {' and '.join(unseen)} wall unseen (no returns)", False
+            return f"no corridor behind the gap ({left} / {right} wall points)", True
         return None
+
+    def _through_in_time(self, remaining: float, yaw: float, along: float, across: float) -> bool:
+        """Whether driving on at full speed still arrives at the mouth point facing out and on
+        the axis (else the last stretch brakes to the point, as without ``through``): the
+        heading, closing at the drive's rotation gain (and rate limit), within
+        ``reach_yaw_rad`` before ``remaining`` is covered at full speed, and the offset from
+        the axis, shrinking by e over each MERGE_LOOKAHEAD of pursuit, within ``lateral_m``
+        at the point. Course room 2616: an exit seen late, the robot passed the point 0.16 m
+        off the axis, turned back toward it and stood turning 1 s."""
+        tol, e = self.params.reach_yaw_rad, abs(yaw)
+        knee = MAX_ROTATION / ROTATION_GAIN  # rad: above it the rate limit turns the robot
+        turn = 0.0
+        if e > tol:
+            turn = max(e - knee, 0.0) / MAX_ROTATION + math.log(min(e, knee) / tol) / ROTATION_GAIN
+        off_axis = abs(across) * math.exp(min(along, 0.0) / MERGE_LOOKAHEAD)
+        return remaining / MAX_TRANSLATION >= turn and off_axis <= self.params.lateral_m
 
     def _held_off_axis(self, across: float, m: FloatArray, width: float) -> bool:
         """Whether the velocity filter holds the robot off the exit's axis: within the exit's
@@ -549,6 +548,11 @@ class DriveToExit(RememberingMove):
             # on the way to a point MERGE_LOOKAHEAD ahead on the axis
             lateral = across * min(max(1.0 + along / MERGE_LOOKAHEAD, 0.0), 1.0)
             point = local + m * lateral
+            if self.params.through and self._through_in_time(remaining, yaw, along, across):
+                # the same way on, the point itself: beyond the braking curve's reach, so the
+                # robot is not brought to rest at the mouth point (the corridor drive, next in
+                # the same tick, starts from the speed it arrives with)
+                point = local + n * (along + MERGE_LOOKAHEAD)
             target = Setpoint(float(point[0]), float(point[1]), yaw)
         else:
             target = Setpoint(float(local[0]), float(local[1]), yaw)
@@ -585,9 +589,19 @@ class DriveToExit(RememberingMove):
             )
         )
         if arrived or (out.reached and detour is None and not merging):
-            why = self._no_exit_here(local, n, current)
-            if why is not None:
-                return self.fail(keys.FailureReason.NOT_AN_EXIT, f"not an exit: {why}")
+            verdict = self._no_exit_here(local, n, current)
+            if verdict is not None and verdict[1]:
+                return self.fail(keys.FailureReason.NOT_AN_EXIT, f"not an exit: {verdict[0]}")
+            if verdict is not None:
+                # not seen is not judged: stand and look again (the stall window bounds it:
+                # SETPOINT_BLOCKED, counted against the exit, which is tried again after)
+                self.halt()
+                if self.stalled(remaining + 0.1 * abs(yaw)):
+                    return self.fail(
+                        keys.FailureReason.SETPOINT_BLOCKED, f"at the exit, {verdict[0]}"
+                    )
+                self.feedback_message = f"in front of the exit, waiting: {verdict[0]}"
+                return Status.RUNNING
             self.bb.set(EXIT_KEY, replace(current, verdict=DepthVerdict.DEEP))
             self.halt()
             self.feedback_message = f"in front of the exit ({current.sightings} sightings)"
