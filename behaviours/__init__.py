@@ -47,12 +47,14 @@ def behaviour_classes() -> list[type]:
         StandNextToObject,
     )
     from .world import (
+        AreAllRoomsExplored,
         DropNextDoor,
         IsDoorStackEmpty,
         IsInHallway,
         IsInRoomOfNextDoor,
         LoadWorldModel,
         PushRoomDoors,
+        RevisitRoomLast,
         SaveWorldModel,
         StartWorldModel,
     )
@@ -84,6 +86,8 @@ def behaviour_classes() -> list[type]:
         IsInRoomOfNextDoor,
         PushRoomDoors,
         DropNextDoor,
+        RevisitRoomLast,
+        AreAllRoomsExplored,
         HasFailedBecause,
         # exploring on the occupancy grid (frontiers), its paths and recoveries
         MapOccupancy,

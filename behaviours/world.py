@@ -233,11 +233,34 @@ class IsInRoomOfNextDoor(_ModelQuestion):
             self.feedback_message = "no world model or no door on the stack"
             return Status.FAILURE
         door = m.door(stack[-1])
+        again = revisited_room(m, door.id)
+        if again is not None:  # back into a room given up: from the room it was entered from
+            opens_from = door.other_side(again)
+            if m.current_room == opens_from:
+                self.feedback_message = f"door {door.id} opens from here into {m.room(again).name}"
+                return Status.SUCCESS
+            where = m.room(opens_from).name if opens_from is not None else "no room"
+            self.feedback_message = f"door {door.id} into {m.room(again).name} is in {where}"
+            return Status.FAILURE
         if m.current_room in door.rooms:
             self.feedback_message = f"door {door.id} opens from here"
             return Status.SUCCESS
         self.feedback_message = f"door {door.id} is in room {m.room(door.rooms[0]).name}, not here"
         return Status.FAILURE
+
+
+def revisited_room(model: WorldModel, door_id: int) -> int | None:
+    """The room entered through door ``door_id`` but not explored (a room given up, whose
+    entrance ``RevisitRoomLast`` put back on the stack), else None."""
+    for r in model.rooms:
+        if r.kind == "room" and r.entrance == door_id and not r.explored:
+            return r.id
+    return None
+
+
+def rooms_given_up(model: WorldModel) -> list[str]:
+    """The names of the rooms PICO entered but did not explore."""
+    return [r.name for r in model.rooms if r.kind == "room" and not r.explored]
 
 
 class NearestTo(enum.Enum):
@@ -308,4 +331,74 @@ class DropNextDoor(PicoBehaviour):
         self.bb.set(keys.DOOR_STACK, stack)
         self.bb.set(keys.UNREACHABLE_DOORS, dropped)
         self.feedback_message = f"dropped door {door} as unreachable"
+        return Status.SUCCESS
+
+
+class RevisitRoomLast(PicoBehaviour):
+    """Give up the room PICO is in for now (its exploration failed: a box in view, a wall not
+    seen): its entrance goes to the bottom of the door stack, so PICO comes back into it
+    after every other door, once. A room given up a second time stays unexplored, and
+    ``AreAllRoomsExplored`` names it at the end (never silently dropped).
+
+    Fails when PICO is in no room, or the room was given up before.
+
+    Blackboard: ``/world_model`` (r), ``/door_stack`` (r/w), ``/rooms_revisited`` (r/w).
+    """
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        self.bb.register_key(keys.WORLD_MODEL, access=Access.READ)
+        self.bb.register_key(keys.DOOR_STACK, access=Access.WRITE)
+        self.bb.register_key(keys.ROOMS_REVISITED, access=Access.WRITE)
+
+    def update(self) -> Status:
+        model: WorldModel | None = self._read(keys.WORLD_MODEL)
+        if model is None:
+            self.feedback_message = "no world model"
+            return Status.FAILURE
+        room = model.room(model.current_room)
+        if room.kind != "room" or room.explored or room.entrance is None:
+            self.feedback_message = f"in {room.kind} {room.name}: no room to come back to"
+            return Status.FAILURE
+        revisited = list(self._read(keys.ROOMS_REVISITED) or [])
+        if room.id in revisited:
+            self.feedback_message = f"{room.name} given up a second time: left unexplored"
+            return Status.FAILURE
+        stack = [room.entrance] + [d for d in door_stack(self) if d != room.entrance]
+        self.bb.set(keys.DOOR_STACK, stack)
+        self.bb.set(keys.ROOMS_REVISITED, revisited + [room.id])
+        self.feedback_message = (
+            f"{room.name} given up for now: door {room.entrance} again after the others; "
+            f"stack {stack}"
+        )
+        return Status.SUCCESS
+
+
+class AreAllRoomsExplored(_ModelQuestion):
+    """Is every room PICO entered explored? Fails with ``ROOMS_UNSEEN`` naming the rooms
+    entered but given up (their exploration failed twice), so a mission that gave a room up
+    does not claim success.
+
+    Blackboard: ``/world_model`` (r), ``/failure`` (w).
+    """
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        self.bb.register_key(keys.FAILURE, access=Access.WRITE)
+
+    def update(self) -> Status:
+        m = self.model
+        if m is None:
+            self.bb.set(keys.FAILURE, keys.FailureReason.NO_WORLD_MODEL)
+            self.feedback_message = "no world model"
+            return Status.FAILURE
+        given_up = rooms_given_up(m)
+        if given_up:
+            self.bb.set(keys.FAILURE, keys.FailureReason.ROOMS_UNSEEN)
+            self.feedback_message = (
+                f"room(s) {', '.join(given_up)} entered but not explored: given up"
+            )
+            return Status.FAILURE
+        rooms = sum(1 for r in m.rooms if r.kind == "room")
+        self.feedback_message = f"every room entered explored ({rooms})"
         return Status.SUCCESS

@@ -30,3 +30,4 @@ root:
           - include: hospital/return.yaml
           - {type: SetPhase, name: Phase go to room, phase: go to room}
           - include: hospital/search.yaml
+          - {type: AreAllRoomsExplored, name: "No room given up?"}

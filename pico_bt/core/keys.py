@@ -89,6 +89,8 @@ WORLD_MODEL_FILE = "/world_model_file"
 WORLD_MODEL_OUT = "/world_model_out"
 DOOR_STACK = "/door_stack"
 UNREACHABLE_DOORS = "/unreachable_doors"
+# rooms entered but not explored whose entrance went back on the door stack (once each)
+ROOMS_REVISITED = "/rooms_revisited"
 HALLWAY = "/hallway"
 BESIDE_START = "/beside_start"
 ROOM_ESTIMATE = "/room_estimate"

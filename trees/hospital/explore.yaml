@@ -2,7 +2,8 @@
 description: >-
   High state EXPLORE_HOSPITAL: start the world model, drive the corridor counting its doors,
   then take the doors off the stack depth-first (back out until in the room of the next
-  door, go to it, go inside, explore the room and push its new doors) until the stack is
+  door, go to it, go inside, explore the room and push its new doors; a room whose
+  exploration fails is come back to once, after the other doors) until the stack is
   empty, and back out to the hallway; the world model is saved whenever PICO is back in the
   hallway.
 root:
@@ -62,7 +63,14 @@ root:
                           name: "Door missed or unreachable?"
                           reasons: [door_missed, setpoint_blocked, no_route]
                         - {type: DropNextDoor, name: Drop the next door}
-              - include: explore_room.yaml
+              - type: Selector
+                name: Explore the room, or come back to it last
+                memory: true
+                children:
+                  - include: explore_room.yaml
+                  - type: SuccessIsFailure
+                    name: Then visit another door
+                    child: {type: RevisitRoomLast, name: Give the room up for now}
               - {type: IsDoorStackEmpty, name: "Door stack empty now?"}
     - type: Retry
       name: Back out to the hallway
