@@ -75,6 +75,11 @@ MOVED_ON_LINE = 10
 # were seen moving in (a 0.4 m box: the face seen later meets them at a corner; the one seen
 # moving in is on them); 5311's box's side face was mapped 0.13 m off them at its middle
 MOVED_NEAR_LINE_M = 0.3
+# m: a line mapped before anything could tell it had moved in (generated 5624: the box's faces
+# mapped from the first scan that saw it, just after a turn, with no scan a second older to
+# compare with) is unmapped once such places lie near its middle and this near both its ends
+# (the places come from where the box went on: its side face's far end lay 0.38 m from them)
+UNMAP_END_M = 2 * MOVED_NEAR_LINE_M
 # m: a scan point whose nearest mapped wall ends this far short of it (along the wall) sees a
 # part of that wall not mapped yet; matched point-to-point to the wall's end it would drag the
 # pose along the wall, so it is left out of the match (it is mapped after the fix instead).
@@ -410,6 +415,10 @@ class Localise(PicoBehaviour):
         self, lines: ScanLines, points: ScanPoints, walls: np.ndarray, index: WallIndex
     ) -> int:
         """Merge the scan's new wall lines into the map; returns how many were new."""
+        stale = self._moved_on(walls, whole=True)
+        if stale.any():  # mapped from a scan before the move was seen: no wall after all
+            self.bb.set(keys.MAP_WALLS, walls[~stale])
+            walls, index = self._walls()
         local = _segments(lines, points, self.params.map_range_m)
         if len(local) == 0:
             return 0
@@ -428,9 +437,11 @@ class Localise(PicoBehaviour):
         self._walls()
         return len(segs)
 
-    def _moved_on(self, segs: np.ndarray) -> np.ndarray:
+    def _moved_on(self, segs: np.ndarray, whole: bool = False) -> np.ndarray:
         """Which of the lines ``segs`` (global, (K, 4)) have ``MOVED_ON_LINE`` places where
-        something moved in lately (``/moved_in``) near them: no walls."""
+        something moved in lately (``/moved_in``) near them: no walls. ``whole``: and a place
+        near its middle and within ``UNMAP_END_M`` of each end (a mapped wall is unmapped
+        only where what moved in lies along it, never a long wall a box stood beside)."""
         out = np.zeros(len(segs), dtype=bool)
         odom = self.state.odom
         if len(segs) == 0 or odom is None:
@@ -442,7 +453,12 @@ class Localise(PicoBehaviour):
         t = np.einsum("kni,kni->kn", xy[None] - a, np.broadcast_to(d, (len(segs), len(xy), 2)))
         t = np.clip(t / np.maximum(np.einsum("kni,kni->kn", d, d), 1e-12), 0.0, 1.0)
         dist = np.hypot(*np.moveaxis(xy[None] - (a + t[..., None] * d), -1, 0))  # (K, N)
-        return np.count_nonzero(dist <= MOVED_NEAR_LINE_M, axis=1) >= MOVED_ON_LINE
+        out = np.count_nonzero(dist <= MOVED_NEAR_LINE_M, axis=1) >= MOVED_ON_LINE
+        if whole and out.any():
+            for f, reach in ((0.0, UNMAP_END_M), (0.5, MOVED_NEAR_LINE_M), (1.0, UNMAP_END_M)):
+                probe = segs[:, None, 0:2] + f * d  # (K, 1, 2): its ends and its middle
+                out &= (np.hypot(*np.moveaxis(xy[None] - probe, -1, 0)) <= reach).any(axis=1)
+        return out
 
     # --- the tick -------------------------------------------------------------------
 
