@@ -322,6 +322,17 @@ def _side_by_side(a: Cut, b: Cut) -> bool:
     return min(t[1], n) - max(t[0], 0.0) > 0.5 * min(n, b.length)
 
 
+def _in_line(a: Cut, b: Cut, res: float) -> bool:
+    """``b`` lies on ``a``'s line (within a cell): the next opening traced along the same
+    wall line (a bay beside a bay, a wall across the hallway's side between their open
+    sides), not a face of the same doorway (generated course 3438: bays C and E, no stub
+    between them, joined as one room through their two cuts 0.05 m apart)."""
+    n = max(a.length, 1e-9)
+    u = np.subtract(a.p2, a.p1) / n
+    off = [abs(float(u[0] * (p[1] - a.p1[1]) - u[1] * (p[0] - a.p1[0]))) for p in (b.p1, b.p2)]
+    return max(off) <= res
+
+
 def _segment_gap(a: Cut, b: Cut) -> float:
     """The least distance (m) between two cuts (segments that do not cross)."""
     best = math.inf
@@ -395,6 +406,7 @@ def segment(
             if c2 is not cut
             and _cut_direction(c2, axis) == _cut_direction(cut, axis)
             and _segment_gap(cut, c2) <= (sliver if _side_by_side(cut, c2) else reach)
+            and (_side_by_side(cut, c2) or not _in_line(cut, c2, res))
         ]
         if parallel:
             k = SLIVER_CELLS if any(_side_by_side(cut, c2) for c2 in parallel) else THICK_DOOR_CELLS

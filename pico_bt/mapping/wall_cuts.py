@@ -90,6 +90,15 @@ BESIDE_ALONG = 0.3
 # ... and this far to each side of it (a thick wall's 0.2 m and the floor beside it; a room
 # behind a wall across the line's end lies past that wall, outside the window's floor)
 BESIDE_ACROSS = 0.5
+# m: off a piece of the hallway's side, a wall across the side (a bay's side wall, the wall
+# between two bays) may end this far short of the side's line on the grid, away from the
+# hallway: the line is fitted to the hallway's face of a wall up to 4 px thick, and the
+# rays along the side graze the across wall's end face (generated course 3438: the wall
+# between bays C and E and E's far side wall ended 0.1 m short; the trace, a cell either
+# side of the line, passed over both to the hallway's end wall, past CUT_RANGE: the bays
+# merged into the hallway). The hallway's own floor lies the other way: clutter in it
+# does not end an opening
+SHORT_ACROSS = 0.15
 
 
 @dataclass(frozen=True)
@@ -145,12 +154,14 @@ def find_cuts(
         u = d / length
         n = np.array([-u[1], u[0]])
         side = _on_side(w, cos_a, sin_a, hallway_sides)
+        # off the hallway's side, the trace also looks SHORT_ACROSS away from the hallway
+        beyond = _away_from_hallway(w, n, cos_a, sin_a, hallway_sides) if side else None
         for p, out in ((w[2:4], u), (w[0:2], -u)):
             # off a hallway's side, on past each opening's far end (a stub, a bay's side
             # wall, a jamb): every opening along the side is one (module docstring)
             here = p
             for _ in range(SIDE_OPENINGS if side else 1):
-                traced = _trace(state, frame, here, out, n, steps, near_steps)
+                traced = _trace(state, frame, here, out, n, steps, near_steps, beyond)
                 if traced is None:
                     break
                 opened, hit = traced
@@ -168,6 +179,8 @@ def find_cuts(
                     break
                 a = here + (opened - res / 2) * out
                 q = here + hit * out
+                if hallway_sides and not side:
+                    a = _from_the_side(a, q, cos_a, sin_a, hallway_sides)
                 cuts.append(Cut((float(a[0]), float(a[1])), (float(q[0]), float(q[1]))))
                 here = q
     return _cut_back_at_crossings(cuts)
@@ -181,20 +194,28 @@ def _trace(
     n: FloatArray,
     steps: FloatArray,
     near_steps: FloatArray,
+    beyond: FloatArray | None = None,
 ) -> tuple[float | None, float | None] | None:
     """From a line's end ``p`` on ``out`` (``n`` across): (t where the free stretch begins,
     t of the wall ahead), either None when not found; None when the trace is not made (off
-    the grid within ``CUT_RANGE``, or a T at ``p``). ``steps``: the t sampled."""
+    the grid within ``CUT_RANGE``, or a T at ``p``). ``steps``: the t sampled; ``beyond``
+    (a unit vector across the line, or None): the wall ahead is also looked for up to
+    ``SHORT_ACROSS`` off the line that way (a wall across a hallway's side ending short of
+    it), not only a cell either side."""
     res = frame.resolution
     pts = p + np.outer(steps, out)
-    rows, cols = frame.cells(np.vstack([pts, pts + res * n, pts - res * n]))
-    inside: np.ndarray = np.all(np.reshape(frame.inside(rows, cols), (3, -1)), axis=0)
+    offsets = [res * n, -res * n]
+    if beyond is not None:
+        offsets += [k * res * beyond for k in range(2, int(round(SHORT_ACROSS / res)) + 1)]
+    rows, cols = frame.cells(np.vstack([pts, *(pts + o for o in offsets)]))
+    bands = 1 + len(offsets)
+    inside: np.ndarray = np.all(np.reshape(frame.inside(rows, cols), (bands, -1)), axis=0)
     # the trace within CUT_RANGE lies on the grid; past it (over wall passed first) only
     # as far as the grid goes
     if not inside[: len(near_steps)].all():
         return None
     count = len(steps) if inside.all() else int(np.argmin(inside))
-    rows, cols = rows.reshape(3, -1)[:, :count], cols.reshape(3, -1)[:, :count]
+    rows, cols = rows.reshape(bands, -1)[:, :count], cols.reshape(bands, -1)[:, :count]
     s = state[rows, cols]
     on = s[0]
     if _wall_across_end(state, frame, p, out, n):
@@ -274,6 +295,39 @@ def _on_side(w: FloatArray, c: float, s: float, sides: Sequence[float]) -> bool:
     mid = (w[0:2] + w[2:4]) / 2
     v = float(-s * mid[0] + c * mid[1])
     return any(abs(v - side) <= HALLWAY_SIDE_TOLERANCE for side in sides)
+
+
+def _away_from_hallway(
+    w: FloatArray, n: FloatArray, c: float, s: float, sides: Sequence[float]
+) -> FloatArray:
+    """The unit vector across wall piece ``w`` (``n`` or ``-n``) pointing away from the
+    hallway (``sides``: its side walls' offsets across the building's axis, ``c``, ``s`` the
+    axis' cosine and sine), for a piece on one of its sides."""
+    mid = (w[0:2] + w[2:4]) / 2
+    v = float(-s * mid[0] + c * mid[1])
+    centre = (min(sides) + max(sides)) / 2
+    across = np.array([-s, c]) * (1.0 if v >= centre else -1.0)
+    return n if float(n @ across) >= 0 else -n
+
+
+def _from_the_side(
+    a: FloatArray, q: FloatArray, c: float, s: float, sides: Sequence[float]
+) -> FloatArray:
+    """A cut's start ``a``, moved on towards its end ``q`` to the hallway's side line when
+    it begins up to ``SHORT_ACROSS`` outside the hallway (``sides``: the side walls' offsets
+    across the building's axis, ``c``, ``s`` its cosine and sine) and ends inside: the trace
+    off a wall across the side that ended short of it (``SHORT_ACROSS``) first runs between
+    the two rooms or bays that wall parts, and a cut there would join them (generated course
+    3438: the cut across the hallway from the wall between bays C and E joined C and E)."""
+    across = np.array([-s, c])
+    lo, hi = min(sides), max(sides)
+    va, vq = float(a @ across), float(q @ across)
+    if not lo <= vq <= hi:
+        return a
+    edge = lo if va < lo else hi if va > hi else None
+    if edge is None or abs(va - edge) > SHORT_ACROSS or abs(vq - va) < 1e-9:
+        return a
+    return a + (edge - va) / (vq - va) * (q - a)
 
 
 def _wall_across_end(
