@@ -196,11 +196,17 @@ def _execute(args: argparse.Namespace, spec: Any, keep: str, workers: int) -> in
     finally:
         progress.close()
         executor.close()  # also when the sweep was refused before it ran (local workers too)
-    finished = len(outcome.rows)
+    finished = outcome.finished
     ok = finished - outcome.failed
+    others = len(outcome.rows) - finished
     print(
         f"{'INTERRUPTED' if outcome.interrupted else 'DONE'}: {finished} of {outcome.total} runs "
         f"in {out} ({outcome.skipped} from before), {ok} succeeded, {outcome.failed} failed"
+        + (
+            f"; the table also holds {others} rows of other runs swept into this folder before"
+            if others
+            else ""
+        )
         + ("; run the same command again to finish" if outcome.interrupted else ""),
         file=sys.stderr if outcome.interrupted else sys.stdout,
     )

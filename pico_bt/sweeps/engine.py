@@ -46,9 +46,10 @@ class SweepOutcome:
     total: int  # runs in the sweep
     skipped: int  # finished before (resumed)
     done: int  # finished now
-    failed: int  # of all finished rows
+    failed: int  # of this sweep's finished runs
     interrupted: bool = False
-    rows: list[dict[str, Any]] = field(default_factory=list)
+    rows: list[dict[str, Any]] = field(default_factory=list)  # the table: every row in the folder
+    finished: int = 0  # of this sweep's runs (rows of other seeds run into the folder before not)
 
 
 def prepare_sweep(spec: SweepSpec, toolkit: Toolkit, keep: str, bounds: bool) -> SweepInputs:
@@ -251,5 +252,8 @@ def run_sweep(
         if rows:
             write_table(out, rows)
         outcome.rows = rows
-        outcome.failed = sum(1 for r in rows if not r.get("success"))
+        keys = {j.key for j in jobs}
+        own = [r for r in rows if (r["map"], r["seed"], r["profile"], r["faults"]) in keys]
+        outcome.finished = len(own)
+        outcome.failed = sum(1 for r in own if not r.get("success"))
     return outcome

@@ -11,6 +11,7 @@ from __future__ import annotations
 import contextlib
 import json
 import os
+import shutil
 import signal
 import socket
 import subprocess
@@ -81,6 +82,23 @@ def test_a_rerun_skips_what_finished(swept: Path, capsys: pytest.CaptureFixture[
         and "(8 from before)" in capsys.readouterr().out + "(8 from before)"
     )
     assert read_table(swept) == before
+
+
+def test_a_sweep_into_a_folder_of_more_runs_counts_its_own(
+    swept: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A folder that holds other runs (here the blind ones, which failed) keeps them in its
+    table, but the sweep's tally and exit code are of its own runs (it said "8 of 4 runs")."""
+    folder = tmp_path / "more"
+    shutil.copytree(swept, folder)
+    capsys.readouterr()
+    i = ARGS.index(BLIND)
+    args = ARGS[: i - 1] + ARGS[i + 1 :]  # without "--faults BLIND"; "--faults none" stays
+    assert main(["sweep", TREE, *args, "--workers", "1", "--out", str(folder)]) == 0
+    out = capsys.readouterr().out
+    assert "DONE: 4 of 4 runs" in out and "4 succeeded, 0 failed" in out, out
+    assert "the table also holds 4 rows" in out, out
+    assert len(read_table(folder)) == 8
 
 
 def test_interrupted_sweeps_keep_what_finished_and_resume_to_the_same_table(
