@@ -31,6 +31,12 @@ def behaviour_classes() -> list[type]:
     from .grid_moves import BackOffOnGrid, ForgiveFrontiers, PlanPathTo
     from .hallway_doors import AddHallwayDoors, IsBesideStartSeen
     from .hallway_drive import ExploreCorridor
+    from .handover import (
+        HandOverToGrid,
+        IsEverySeenWallInARoom,
+        IsHandedOverToGrid,
+        MapOccupancyOnceHandedOver,
+    )
     from .localise import IsPoseGood, Localise, Relocalise, TrackRoom
     from .mission import MissionGuard, Say, SetPhase, Stop
     from .motion import BackOff, DriveTowardFurthestPoint, TurnBy
@@ -94,6 +100,11 @@ def behaviour_classes() -> list[type]:
         BackOffOnGrid,
         ForgiveFrontiers,
         SegmentRooms,
+        # the door stack handing over to the grid (the default tree)
+        IsEverySeenWallInARoom,
+        HandOverToGrid,
+        IsHandedOverToGrid,
+        MapOccupancyOnceHandedOver,
         # exploration, navigation, parking, search
         AverageFeatures,
         GatherFeatures,

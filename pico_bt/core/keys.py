@@ -51,6 +51,7 @@ Localisation, the semantic world model and the object search add (``behaviours/l
 | ``/frontier_plan`` | frontiers.FrontierPlan or None | global | IsExplored, PlanToFrontier |
 | ``/given_up`` | list of (x, y) | global, m | PlanToFrontier (frontiers given up) |
 | ``/search_room`` | int or None | room id being searched | PlanPathTo |
+| ``/grid_handover`` | FailureReason or None | why the door stack stopped (None: it explores) | HandOverToGrid |
 """
 
 from __future__ import annotations
@@ -107,6 +108,8 @@ SEARCH_ROOM = "/search_room"
 # (x, y) m: a point of the floor the grid shows that no room of the segmentation holds (the
 # largest piece), where the exploration goes to look again before it gives up
 UNCLAIMED_FLOOR = "/unclaimed_floor"
+# the door stack's exploration handed over to the grid's (the reason it stopped), or None
+GRID_HANDOVER = "/grid_handover"
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,164 @@
+"""The door stack's exploration handing over to the occupancy grid's (issue 9).
+
+The default tree explores the seed design's way (the door stack: the corridor drive, then
+room by room). Where the building is not the one that design models (open bays, rooms
+with several doors, clutter, T hallways: the course's hospitals) it either fails saying
+why (``walls_unseen``) or runs out of doors with a room never seen. Then it hands over to
+the grid's frontier exploration from where PICO stands, and the run goes on the grid's
+way (its return and search):
+
+* ``IsEverySeenWallInARoom``: the door stack's end checked against what the laser saw
+  (``pico_bt.mapping.model_fit``): fails ``rooms_unseen`` when the mapped walls reach
+  beyond every room the model holds;
+* ``HandOverToGrid``: starts the grid (``/grid_handover``; ``MapOccupancyOnceHandedOver``
+  maps from then on), forgets the door stack's rooms (the grid's segmentation puts its
+  own) and waits, standing, for the grid's first scan;
+* ``IsHandedOverToGrid``: which way the rest of the run goes;
+* ``MapOccupancyOnceHandedOver``: ``MapOccupancy`` from the hand-over on; until then it
+  writes nothing (no ``/occupancy``: the door stack's run, the safety layer's rear guard
+  included, decides exactly as without it).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from py_trees.common import Access, Status
+
+from pico_bt.core import keys
+from pico_bt.mapping.model_fit import walls_beyond_rooms
+from pico_bt.mapping.rooms import Rectangle
+from pico_bt.mapping.world_model import WorldModel, new_world_model
+
+from .base import MovingBehaviour, PicoBehaviour
+from .frontiers import MapOccupancy, OccupancyMap
+
+
+class IsEverySeenWallInARoom(PicoBehaviour):
+    """Does the world model hold every wall the laser mapped?
+
+    Every mapped wall (``/map_walls``) must lie within some room's extent or the hallway's
+    (``pico_bt.mapping.model_fit.walls_beyond_rooms``); more than ``BoxParams.max_beyond_m``
+    of wall beyond them all is a room the door stack never entered: it fails with
+    ``ROOMS_UNSEEN`` (the door stack's "every room explored" would be a false success);
+    without a world model, ``NO_WORLD_MODEL``.
+
+    Blackboard: ``/world_model``, ``/map_walls``, ``/hallway`` (r); ``/failure`` (w).
+    """
+
+    KIND = "condition"
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        for key in (keys.WORLD_MODEL, keys.MAP_WALLS, keys.HALLWAY):
+            self.bb.register_key(key, access=Access.READ)
+        self.bb.register_key(keys.FAILURE, access=Access.WRITE)
+
+    def update(self) -> Status:
+        model: WorldModel | None = self._read(keys.WORLD_MODEL)
+        if model is None:
+            self.bb.set(keys.FAILURE, keys.FailureReason.NO_WORLD_MODEL)
+            self.feedback_message = "no world model"
+            return Status.FAILURE
+        walls = self._read(keys.MAP_WALLS)
+        walls = np.zeros((0, 4)) if walls is None else np.asarray(walls, dtype=float)
+        hall: Rectangle | None = self._read(keys.HALLWAY)
+        fit = walls_beyond_rooms(model, walls, hall)
+        if fit.holds:
+            self.feedback_message = (
+                f"{fit.walls} walls, {fit.beyond_m:.2f} m beyond the {fit.rooms} rooms' extents"
+            )
+            return Status.SUCCESS
+        self.bb.set(keys.FAILURE, keys.FailureReason.ROOMS_UNSEEN)
+        at = f", most at ({fit.where[0]:.1f}, {fit.where[1]:.1f})" if fit.where else ""
+        self.feedback_message = (
+            f"{fit.beyond_m:.2f} m of wall beyond every room the model holds{at}: "
+            "a room not entered"
+        )
+        return Status.FAILURE
+
+
+class HandOverToGrid(MovingBehaviour):
+    """Hand the exploration over to the occupancy grid, from where PICO stands.
+
+    The first tick sets ``/grid_handover`` (the reason: the last ``/failure``), puts a world
+    model holding only the hallway (as ``StartWorldModel`` does, PICO's pose kept: the
+    grid's segmentation puts the rooms and doorways) and an empty door stack; the mapped
+    walls and the measured hallway stay (the localiser's map, the parking wall). It
+    stands until the grid holds a scan (``MapOccupancyOnceHandedOver`` maps on the next
+    tick), then succeeds (at once, when handed over already).
+
+    Blackboard: ``/failure`` (r), ``/world_model`` (r/w), ``/grid_handover``,
+    ``/door_stack`` (w), ``/occupancy`` (r), ``/command`` (w).
+    """
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        self.bb.register_key(keys.FAILURE, access=Access.READ)
+        self.bb.register_key(keys.OCCUPANCY, access=Access.READ)
+        self.bb.register_key(keys.WORLD_MODEL, access=Access.WRITE)
+        self.bb.register_key(keys.GRID_HANDOVER, access=Access.WRITE)
+        self.bb.register_key(keys.DOOR_STACK, access=Access.WRITE)
+
+    def update(self) -> Status:
+        self.halt()
+        handed: keys.FailureReason | None = self._read(keys.GRID_HANDOVER)
+        if handed is None:
+            reason = self._read(keys.FAILURE, keys.FailureReason.NONE)
+            if not isinstance(reason, keys.FailureReason):
+                reason = keys.FailureReason.NONE
+            model: WorldModel | None = self._read(keys.WORLD_MODEL)
+            fresh = new_world_model(model.pose if model is not None else None)
+            self.bb.set(keys.WORLD_MODEL, fresh)
+            self.bb.set(keys.DOOR_STACK, [])
+            self.bb.set(keys.GRID_HANDOVER, reason)
+            self.feedback_message = f"the door stack stopped ({reason.value}): the grid starts"
+            return Status.RUNNING
+        grid: OccupancyMap | None = self._read(keys.OCCUPANCY)
+        if grid is None or grid.version < 1:
+            self.feedback_message = "waiting for the grid's first scan"
+            return Status.RUNNING
+        self.feedback_message = f"the grid explores from here ({handed.value})"
+        return Status.SUCCESS
+
+
+class IsHandedOverToGrid(PicoBehaviour):
+    """Has the exploration been handed over to the occupancy grid (``HandOverToGrid``)?
+
+    Blackboard: ``/grid_handover`` (r).
+    """
+
+    KIND = "condition"
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        self.bb.register_key(keys.GRID_HANDOVER, access=Access.READ)
+
+    def update(self) -> Status:
+        handed = self._read(keys.GRID_HANDOVER)
+        if handed is None:
+            self.feedback_message = "the door stack's run"
+            return Status.FAILURE
+        self.feedback_message = f"on the grid since the door stack stopped ({handed.value})"
+        return Status.SUCCESS
+
+
+class MapOccupancyOnceHandedOver(MapOccupancy):
+    """``MapOccupancy`` once the exploration is handed over to the grid; RUNNING forever.
+
+    Before the hand-over it reads only ``/grid_handover`` and writes nothing (the door
+    stack's run has no grid: every decision as without this node).
+
+    Blackboard: ``/grid_handover`` (r), and ``MapOccupancy``'s.
+    """
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        self.bb.register_key(keys.GRID_HANDOVER, access=Access.READ)
+
+    def update(self) -> Status:
+        if self._read(keys.GRID_HANDOVER) is None:
+            self.feedback_message = "no grid: the door stack explores"
+            return Status.RUNNING
+        return super().update()
