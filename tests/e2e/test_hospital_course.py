@@ -68,16 +68,24 @@ def test_the_emc_2019_json_hospital_end_to_end(tmp_path: Path) -> None:
 
 
 @needs_shared
-@pytest.mark.xfail(
-    strict=True,
-    reason="Hospital.png does not pass yet (seen: 2 of its 3 rooms found, not parked): "
-    "issue 9, not done",
-)
 def test_the_emc_2019_heightmap_hospital_end_to_end(tmp_path: Path) -> None:
+    # the default tree: its corridor drive fails walls_unseen at the open bay (about 6 s)
+    # and hands over to the grid, which finds the three rooms (2 of 3 and not parked before)
     s = run(
         tmp_path / "run", map_path=_beside_its_map(tmp_path, "hospital_png.yaml", "Hospital.png")
     )
     assert_whole_mission(s)
+
+
+@pytest.mark.slow
+def test_the_default_tree_claims_no_room_it_never_entered(tmp_path: Path) -> None:
+    # course seed 4305 (realistic, raster): a T hallway; the door stack took the second
+    # arm for a room, found room A's door in it, never saw the open bay C across it as a
+    # door, ran out of doors and claimed success with 3 of 4 rooms (the scorer's false
+    # success). Its end is now checked against the walls mapped (C's lay beyond every room
+    # it held): it hands over to the grid, which finds all four
+    map_path = write_map(generate_map("hospital", 4305, "course"), tmp_path / "h4305.yaml")
+    assert_whole_mission(run(tmp_path / "run", map_path=map_path, seed=4305))
 
 
 @pytest.mark.slow
