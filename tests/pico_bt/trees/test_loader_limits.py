@@ -119,7 +119,9 @@ def test_the_bundled_trees_are_well_within_the_limits(registry: Registry) -> Non
         return 1 + max((depth(c) for c in node.children), default=0)  # type: ignore[attr-defined]
 
     assert depth(loaded.root) * 2 <= MAX_TREE_DEPTH
-    assert len(loaded.sources) * 10 <= MAX_TREE_NODES
+    # 8x: the default tree holds the door stack and, since its hand-over to the grid
+    # (issue 9), the grid's exploration, return and search too (562 nodes)
+    assert len(loaded.sources) * 8 <= MAX_TREE_NODES
 
 
 def test_a_tree_says_which_inputs_it_needs(tmp_path: Path, registry: Registry) -> None:

@@ -36,8 +36,26 @@ DEFAULT_ONLY = {"Beside the start seen, or look along the hallway"}
 DEFAULT_ONLY_PARAMS = {"watch_beside_start", "walls_as_seen"}
 
 
+# the default tree's hand-over to the grid (issue 9), which the 2018 tree does not make: the
+# grid's mapping node, and the selectors whose door-stack branch is the 2018 tree's step
+HANDOVER_ONLY = {"Map what the laser sees once on the grid"}
+HANDOVER_CHOICES = {
+    "Explore by the door stack, or hand over to the grid",
+    "Return the way it explored",
+    "Search the way it explored",
+}
+
+
+def _door_stack_step(node: dict[str, Any]) -> Any:
+    """The door stack's step of a hand-over choice: its door-stack branch's include."""
+    branch = next(c for c in node["children"] if c.get("name") == "By the door stack")
+    return next(c for c in branch["children"] if "include" in c)
+
+
 def _normalised(node: Any) -> Any:
     """The tree without its description, includes named by their file stem."""
+    if isinstance(node, dict) and node.get("name") in HANDOVER_CHOICES:
+        return _normalised(_door_stack_step(node))
     if isinstance(node, dict):
         return {
             k: (SAME_PLACE.get(Path(v).stem, Path(v).stem) if k == "include" else _normalised(v))
@@ -48,7 +66,7 @@ def _normalised(node: Any) -> Any:
         return [
             _normalised(v)
             for v in node
-            if not (isinstance(v, dict) and v.get("name") in DEFAULT_ONLY)
+            if not (isinstance(v, dict) and v.get("name") in DEFAULT_ONLY | HANDOVER_ONLY)
         ]
     return node
 
