@@ -32,3 +32,4 @@ root:
           - include: hospital/2018/return.yaml
           - {type: SetPhase, name: Phase go to room, phase: go to room}
           - include: hospital/search.yaml
+          - {type: AreAllRoomsExplored, name: "No room given up?"}

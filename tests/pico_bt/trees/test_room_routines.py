@@ -36,6 +36,28 @@ DEFAULT_ONLY = {"Beside the start seen, or look along the hallway"}
 DEFAULT_ONLY_PARAMS = {"watch_beside_start", "walls_as_seen"}
 
 
+# the default tree's hand-over to the grid (issue 9), which the 2018 tree does not make: the
+# grid's mapping node, and the selectors whose door-stack branch is the 2018 tree's step
+HANDOVER_ONLY = {"Map what the laser sees once on the grid"}
+HANDOVER_CHOICES = {
+    "Explore by the door stack, or hand over to the grid",
+    "Return the way it explored",
+    "Search the way it explored",
+}
+
+
+# the door-stack branch's steps the 2018 tree takes too (its own end check of the walls
+# against the rooms, IsEverySeenWallInARoom, and the "not on the grid" condition it does not)
+SHARED_STEP_TYPES = {"AreAllRoomsExplored"}
+
+
+def _door_stack_steps(node: dict[str, Any]) -> list[Any]:
+    """The door stack's steps of a hand-over choice: its door-stack branch's include and the
+    end checks the 2018 tree shares."""
+    branch = next(c for c in node["children"] if c.get("name") == "By the door stack")
+    return [c for c in branch["children"] if "include" in c or c.get("type") in SHARED_STEP_TYPES]
+
+
 def _normalised(node: Any) -> Any:
     """The tree without its description, includes named by their file stem."""
     if isinstance(node, dict):
@@ -45,10 +67,19 @@ def _normalised(node: Any) -> Any:
             if k != "description" and k not in DEFAULT_ONLY_PARAMS
         }
     if isinstance(node, list):
+        steps = [
+            w
+            for v in node
+            for w in (
+                _door_stack_steps(v)
+                if isinstance(v, dict) and v.get("name") in HANDOVER_CHOICES
+                else [v]
+            )
+        ]
         return [
             _normalised(v)
-            for v in node
-            if not (isinstance(v, dict) and v.get("name") in DEFAULT_ONLY)
+            for v in steps
+            if not (isinstance(v, dict) and v.get("name") in DEFAULT_ONLY | HANDOVER_ONLY)
         ]
     return node
 
