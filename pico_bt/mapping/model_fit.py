@@ -27,11 +27,11 @@ Pure numpy, global frame, metres and radians.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 
+from pico_bt.core.geometry import to_child
 from pico_bt.core.io import FloatArray
 from pico_bt.mapping.rooms import Rectangle
 from pico_bt.mapping.world_model import WorldModel
@@ -72,7 +72,7 @@ def room_extents(
 ) -> list[tuple[FloatArray, FloatArray]]:
     """``(low, high)`` corners, in the frame rotated by ``axis``, of every room's extent
     (module docstring), ``margin_m`` grown."""
-    to_axis = _to_axis(axis)
+    frame = (0.0, 0.0, axis)  # the building's axis along x
     doors = {d.id: d for d in model.doors}
     boxes: list[tuple[FloatArray, FloatArray]] = []
     for room in model.rooms:
@@ -84,10 +84,10 @@ def room_extents(
             pts.append(room.view)
         if not pts:
             continue
-        p = np.asarray(pts, dtype=float) @ to_axis.T
+        p = to_child(frame, np.asarray(pts, dtype=float))
         boxes.append((p.min(axis=0) - margin_m, p.max(axis=0) + margin_m))
     if hallway is not None:
-        p = np.asarray(hallway.corners(), dtype=float) @ to_axis.T
+        p = to_child(frame, np.asarray(hallway.corners(), dtype=float))
         boxes.append((p.min(axis=0) - margin_m, p.max(axis=0) + margin_m))
     return boxes
 
@@ -113,7 +113,7 @@ def walls_beyond_rooms(
     k = np.arange(int(n.sum())) - np.repeat(np.cumsum(n) - n, n)
     t = (k + 0.5) / n[seg]
     pts = a[seg] + t[:, None] * (b - a)[seg]
-    local = pts @ _to_axis(axis).T
+    local = to_child((0.0, 0.0, axis), pts)
     inside = np.zeros(len(pts), dtype=bool)
     for low, high in boxes:
         inside |= np.all((local >= low) & (local <= high), axis=1)
@@ -125,8 +125,3 @@ def walls_beyond_rooms(
         mid = (a[i] + b[i]) / 2.0
         where = (float(mid[0]), float(mid[1]))
     return ModelFit(beyond, len(walls), len(boxes), where, params)
-
-
-def _to_axis(axis: float) -> FloatArray:
-    c, s = math.cos(axis), math.sin(axis)
-    return np.array([[c, s], [-s, c]])
