@@ -8,6 +8,7 @@ atomically, loading the written file back before it is renamed into place.
 
 from __future__ import annotations
 
+import json
 import os
 import tempfile
 from dataclasses import replace
@@ -37,6 +38,10 @@ def checked_map(doc: dict[str, Any], problems: list[str], what: str) -> dict[str
 def write_map(doc: dict[str, Any], path: str | Path) -> Path:
     """Write ``doc`` as YAML to ``path`` atomically and validated; returns the path.
 
+    A ``path`` ending in ``.json`` gets the document as JSON (valid YAML too, as the map format
+    says), since the loader reads a ``.json`` file as JSON: YAML text under that name would be
+    written and then refused by every command that loads it.
+
     The text goes to a temporary file beside ``path``, is fsynced, loaded back with
     ``pico_bt.worlds.maps.load_map``, and only then renamed over ``path`` (an existing file is
     replaced). On any error the old file (or no file) is left, never a half-written or
@@ -52,26 +57,27 @@ def write_map(doc: dict[str, Any], path: str | Path) -> Path:
     from pico_bt.worlds.maps import load_map
 
     target = Path(path)
+    kind = ".json" if target.suffix.lower() == ".json" else ".yaml"
     picture = doc.get("image")
     if isinstance(picture, np.ndarray):
         png = target.with_suffix(".png")
         with atomic_path(png, suffix=".png") as tmp_png:
             Image.fromarray(np.asarray(picture, dtype=np.uint8), mode="L").save(tmp_png)
             # check the pair under temporary names before either replaces anything
-            fd, name = tempfile.mkstemp(prefix=".tmp-check-", suffix=".yaml", dir=png.parent)
+            fd, name = tempfile.mkstemp(prefix=".tmp-check-", suffix=kind, dir=png.parent)
             os.close(fd)
             check = Path(name)
             try:
-                check.write_text(map_yaml({**doc, "image": tmp_png.name}), encoding="utf-8")
+                check.write_text(map_text({**doc, "image": tmp_png.name}, kind), encoding="utf-8")
                 _check_loads(check, target, load_map, InputError)
             finally:
                 check.unlink(missing_ok=True)
         # the picture is in place; now the YAML that names it
-        with atomic_path(target) as tmp:
-            tmp.write_text(map_yaml({**doc, "image": png.name}), encoding="utf-8")
+        with atomic_path(target, suffix=kind) as tmp:
+            tmp.write_text(map_text({**doc, "image": png.name}, kind), encoding="utf-8")
         return target
-    text = map_yaml(doc)
-    with atomic_path(target) as tmp:
+    text = map_text(doc, kind)
+    with atomic_path(target, suffix=kind) as tmp:
         tmp.write_text(text, encoding="utf-8")
         _check_loads(tmp, target, load_map, InputError)
     return target
@@ -82,6 +88,25 @@ def _check_loads(tmp: Path, target: Path, load_map: Any, error: Any) -> None:
         load_map(tmp)
     except error as exc:
         raise error(replace(p, file=str(target)) for p in exc.problems) from None
+
+
+def map_text(doc: dict[str, Any], suffix: str = ".yaml") -> str:
+    """The text of a map document for a file ending in ``suffix``: JSON for ``.json``, else
+    ``map_yaml``'s YAML."""
+    if suffix == ".json":
+        return json.dumps(_plain(doc), indent=1) + "\n"
+    return map_yaml(doc)
+
+
+def _plain(value: Any) -> Any:
+    """``value`` with numpy scalars and tuples made plain JSON values."""
+    if isinstance(value, dict):
+        return {str(k): _plain(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_plain(v) for v in value]
+    if isinstance(value, np.generic):
+        return value.item()
+    return value
 
 
 def map_yaml(doc: dict[str, Any]) -> str:

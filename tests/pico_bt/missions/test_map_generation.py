@@ -121,6 +121,21 @@ def test_generated_maps_load(mission: str, tmp_path: Path) -> None:
         assert len(world.walls) == sum(len(w) - 1 for w in doc["walls"])
 
 
+@pytest.mark.parametrize("style", ["default", "course"])
+def test_a_json_name_gets_the_same_map_as_json(style: str, tmp_path: Path) -> None:
+    # a .json file is read as JSON (the map format): YAML under that name was written and then
+    # refused by every loader ("not valid JSON")
+    code = main(["map", "generate", "--mission", "hospital", "--style", style, "--seed", "3",
+                 "-o", str(tmp_path / "m.json")])  # fmt: skip
+    assert code == 0
+    assert (tmp_path / "m.json").read_text(encoding="utf-8").lstrip().startswith("{")
+    assert main(["map", "generate", "--mission", "hospital", "--style", style, "--seed", "3",
+                 "-o", str(tmp_path / "m.yaml")]) == 0  # fmt: skip
+    as_json, as_yaml = load_map(tmp_path / "m.json"), load_map(tmp_path / "m.yaml")
+    assert np.array_equal(as_json.walls, as_yaml.walls)
+    assert as_json.start == as_yaml.start and as_json.name == as_yaml.name
+
+
 # --- determinism ---------------------------------------------------------------------------
 
 
