@@ -394,6 +394,16 @@ SPLIT = (
     ("pico_bt.runtime.sensing", "SensorBridge.rear_points"),
     ("pico_bt.perception.moving_view", "MovedInMemory.add"),
     ("pico_bt.core.scan", "supported_mask"),
+    # the localiser's own bookkeeping around the match, and the simulator's parts
+    ("pico_bt.mapping.localisation", "build_wall_index"),
+    ("pico_bt.mapping.wall_merge", "merge_walls"),
+    ("pico_bt.behaviours.localise", "Localise._on_mapped_walls"),
+    ("pico_bt.behaviours.localise", "Localise._map"),
+    ("pico_bt.behaviours.localise", "Localise._jump"),
+    ("pico_bt.behaviours.localise", "Localise._quality"),
+    ("pico_bt.sim.world", "SimWorld.step"),
+    ("pico_bt.sim.sensors", "LaserSensor.compute"),
+    ("pico_bt.sim.sensors", "LaserSensor.draw"),
 )
 
 
