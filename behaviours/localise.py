@@ -30,7 +30,7 @@ from pydantic import Field
 
 from pico_bt.control.drive import Pose2D
 from pico_bt.core import keys
-from pico_bt.core.geometry import segment_distances
+from pico_bt.core.geometry import segment_distances, wrap_angle
 from pico_bt.core.io import MAX_ROTATION, MAX_TRANSLATION, Command, OdometryData
 from pico_bt.core.scan import ScanPoints
 from pico_bt.mapping.localisation import (
@@ -48,7 +48,6 @@ from pico_bt.mapping.localisation import (
     nearest_walls,
     pose_difference,
     predict,
-    relative,
     transform_points,
 )
 from pico_bt.mapping.world_model import Pose2D as ModelPose
@@ -115,16 +114,31 @@ JUMP_SLACK_M = 0.02  # m
 JUMP_SLACK_RAD = 0.02  # rad
 
 
+def _step_between(previous: OdometryData, odom: OdometryData) -> tuple[float, float, float]:
+    """The odometry's move from ``previous`` to ``odom`` in the frame of ``previous``: what
+    ``relative`` computes, in plain floats (three numbers: numpy's arrays cost more than the
+    arithmetic here)."""
+    c, s = math.cos(previous.a), math.sin(previous.a)
+    dx, dy = odom.x - previous.x, odom.y - previous.y
+    return c * dx + s * dy, -s * dx + c * dy, wrap_angle(odom.a - previous.a)
+
+
+def _odometry_jump(
+    step: tuple[float, float, float], dt: float
+) -> tuple[float, float, float] | None:
+    reach = JUMP_SPEED_FACTOR * MAX_TRANSLATION * dt + JUMP_SLACK_M
+    turn = JUMP_SPEED_FACTOR * MAX_ROTATION * dt + JUMP_SLACK_RAD
+    if math.hypot(step[0], step[1]) <= reach and abs(step[2]) <= turn:
+        return None
+    return abs(step[0]), abs(step[1]), abs(step[2])
+
+
 def odometry_jump(previous: OdometryData, odom: OdometryData) -> np.ndarray | None:
     """The unexplained part (|x|, |y|, |yaw| of the delta, odometry frame) when the odometry
     moved from ``previous`` to ``odom`` faster than PICO's base can, else None."""
-    d = relative(_odom_array(previous), _odom_array(odom))
     dt = max(0.0, odom.timestamp - previous.timestamp)
-    reach = JUMP_SPEED_FACTOR * MAX_TRANSLATION * dt + JUMP_SLACK_M
-    turn = JUMP_SPEED_FACTOR * MAX_ROTATION * dt + JUMP_SLACK_RAD
-    if math.hypot(d[0], d[1]) <= reach and abs(d[2]) <= turn:
-        return None
-    return np.abs(d)
+    jump = _odometry_jump(_step_between(previous, odom), dt)
+    return None if jump is None else np.array(jump)
 
 
 # The base follows a velocity command within 0.04 s (12 m/s^2): between two odometry messages
@@ -139,21 +153,52 @@ UNEXPLAINED_M = 0.03  # m: odometry gain errors and a sliding contact stay below
 UNEXPLAINED_RAD = 0.03  # rad
 
 
+def _unexplained(
+    step: tuple[float, float, float] | np.ndarray,
+    dt: float,
+    velocities: list[tuple[float, float, float]] | list[np.ndarray],
+) -> tuple[float, float, float]:
+    # every pair (i, j) of the references (standing still, each velocity times dt), a point
+    # itself where i == j, in the order of the (k, k) arrays this was written with first; the
+    # first nearest pair wins, as ``argmin`` picks it
+    refs = [(0.0, 0.0, 0.0), *((v[0] * dt, v[1] * dt, v[2] * dt) for v in velocities)]
+    sx, sy = float(step[0]), float(step[1])
+    best = math.inf
+    nx = ny = 0.0
+    for ax, ay, _ in refs:
+        qx, qy = sx - ax, sy - ay
+        for bx, by, _ in refs:
+            abx, aby = bx - ax, by - ay
+            length2 = abx * abx + aby * aby
+            t = (qx * abx + qy * aby) / length2 if length2 > 0 else 0.0
+            t = min(max(t, 0.0), 1.0)
+            ox = sx - (ax + t * abx)
+            oy = sy - (ay + t * aby)
+            d2 = ox * ox + oy * oy
+            if d2 < best:
+                best, nx, ny = d2, ox, oy
+    yaws = [r[2] for r in refs]
+    turn = max(min(yaws) - float(step[2]), float(step[2]) - max(yaws), 0.0)
+    return abs(nx), abs(ny), turn
+
+
 def unexplained_motion(step: np.ndarray, dt: float, velocities: list[np.ndarray]) -> np.ndarray:
     """|x|, |y|, |yaw| of the part of the odometry ``step`` (x, y, yaw in the frame of the
     message before) that no mix of standing still and driving at two of ``velocities``
     ((vx, vy, va), robot frame, m/s and rad/s) for ``dt`` s explains: the distance from the
     step to the nearest point on a segment between two of them (or zero)."""
-    refs = np.vstack([np.zeros(3), *(np.asarray(v, dtype=float) * dt for v in velocities)])
-    a = refs[:, None, :2]
-    ab = refs[None, :, :2] - a  # (k, k, 2): every pair, a point itself on the diagonal
-    length2 = np.einsum("ijk,ijk->ij", ab, ab)
-    along = np.einsum("ijk,ijk->ij", step[None, None, :2] - a, ab)
-    t = np.clip(np.divide(along, length2, out=np.zeros_like(along), where=length2 > 0), 0, 1)
-    off = (step[None, None, :2] - (a + t[..., None] * ab)).reshape(-1, 2)
-    nearest = off[int(np.argmin(np.einsum("ij,ij->i", off, off)))]
-    turn = max(float(refs[:, 2].min() - step[2]), float(step[2] - refs[:, 2].max()), 0.0)
-    return np.array([abs(nearest[0]), abs(nearest[1]), turn])
+    return np.array(_unexplained(step, dt, velocities))
+
+
+def _commanded_jump(
+    step: tuple[float, float, float],
+    dt: float,
+    velocities: list[tuple[float, float, float]] | list[np.ndarray],
+) -> tuple[float, float, float] | None:
+    r = _unexplained(step, dt, velocities)
+    if math.hypot(r[0], r[1]) <= UNEXPLAINED_M and r[2] <= UNEXPLAINED_RAD:
+        return None
+    return r
 
 
 def commanded_jump(
@@ -164,15 +209,8 @@ def commanded_jump(
     dt = odom.timestamp - previous.timestamp
     if dt <= 0.0:
         return None
-    step = relative(_odom_array(previous), _odom_array(odom))
-    r = unexplained_motion(step, dt, velocities)
-    if math.hypot(r[0], r[1]) <= UNEXPLAINED_M and r[2] <= UNEXPLAINED_RAD:
-        return None
-    return r
-
-
-def _odom_array(o: OdometryData) -> np.ndarray:
-    return np.array([o.x, o.y, o.a])
+    r = _commanded_jump(_step_between(previous, odom), dt, velocities)
+    return None if r is None else np.array(r)
 
 
 def widen_after_jump(state: LocaliserState) -> LocaliserState:
@@ -333,8 +371,9 @@ class Localise(PicoBehaviour):
         self._resets = 0
         self._odom: OdometryData | None = None  # the last odometry read
         self._jumped = False  # the odometry jumped and no scan has been matched since
-        self._sent: list[np.ndarray] = []  # the last COMMAND_HISTORY commands sent (vx, vy, va)
-        self._step_velocity: np.ndarray | None = None  # of the last odometry step
+        # the last COMMAND_HISTORY commands sent (vx, vy, va)
+        self._sent: list[tuple[float, float, float]] = []
+        self._step_velocity: tuple[float, float, float] | None = None  # of the last odometry step
 
     def initialise(self) -> None:
         self.state = initial_state((0.0, 0.0, 0.0), self.loc_params)
@@ -467,7 +506,7 @@ class Localise(PicoBehaviour):
         before = self.state
         sent: Command | None = self._read(keys.COMMAND_SENT)
         if sent is not None:
-            self._sent = [*self._sent, np.array([sent.vx, sent.vy, sent.va])][-COMMAND_HISTORY:]
+            self._sent = [*self._sent, (sent.vx, sent.vy, sent.va)][-COMMAND_HISTORY:]
         if odom is not None:
             jump = self._jump(odom)
             self._odom = odom
@@ -535,16 +574,16 @@ class Localise(PicoBehaviour):
         previous = self._odom
         if previous is None:
             return None
-        jump = odometry_jump(previous, odom)
+        step = _step_between(previous, odom)
         dt = odom.timestamp - previous.timestamp
+        jump = _odometry_jump(step, max(0.0, dt))
         if dt <= 0.0:
-            return jump
+            return None if jump is None else np.array(jump)
         if jump is None:
             had = [] if self._step_velocity is None else [self._step_velocity]
-            jump = commanded_jump(previous, odom, [*self._sent, *had])
-        step = relative(_odom_array(previous), _odom_array(odom))
-        self._step_velocity = step / dt
-        return jump
+            jump = _commanded_jump(step, dt, [*self._sent, *had])
+        self._step_velocity = (step[0] / dt, step[1] / dt, step[2] / dt)
+        return None if jump is None else np.array(jump)
 
     def _quality(self) -> PoseQuality:
         st = self.state
