@@ -34,9 +34,7 @@ def _numpy_unexplained(step: np.ndarray, dt: float, velocities: list[np.ndarray]
 
 
 def _numpy_odometry_jump(previous: OdometryData, odom: OdometryData) -> np.ndarray | None:
-    d = relative(
-        np.array([previous.x, previous.y, previous.a]), np.array([odom.x, odom.y, odom.a])
-    )
+    d = relative(np.array([previous.x, previous.y, previous.a]), np.array([odom.x, odom.y, odom.a]))
     dt = max(0.0, odom.timestamp - previous.timestamp)
     reach = JUMP_SPEED_FACTOR * MAX_TRANSLATION * dt + JUMP_SLACK_M
     turn = JUMP_SPEED_FACTOR * MAX_ROTATION * dt + JUMP_SLACK_RAD
