@@ -53,6 +53,7 @@ from pico_bt.mapping.localisation import (
 from pico_bt.mapping.world_model import Pose2D as ModelPose
 from pico_bt.mapping.world_model import WorldModel, move_to
 from pico_bt.perception.lines import ScanLines, segment_scan
+from pico_bt.trees import board
 
 from .base import BehaviourParams, MovingBehaviour, PicoBehaviour
 from .standing import moved_places
@@ -457,7 +458,7 @@ class Localise(PicoBehaviour):
         """Merge the scan's new wall lines into the map; returns how many were new."""
         stale = self._moved_on(walls, whole=True)
         if stale.any():  # mapped from a scan before the move was seen: no wall after all
-            self.bb.set(keys.MAP_WALLS, walls[~stale])
+            board.write(self.bb, keys.MAP_WALLS, walls[~stale])
             walls, index = self._walls()
         local = _segments(lines, points, self.params.map_range_m)
         if len(local) == 0:
@@ -473,7 +474,7 @@ class Localise(PicoBehaviour):
         if len(segs) == 0:
             return 0
         merged = merge_walls(walls, segs)
-        self.bb.set(keys.MAP_WALLS, merged)
+        board.write(self.bb, keys.MAP_WALLS, merged)
         self._walls()
         return len(segs)
 
@@ -527,12 +528,12 @@ class Localise(PicoBehaviour):
             assert points is not None
             self._last_scan = points.timestamp
             lines = TimedLines(points)
-            self.bb.set(keys.SCAN_LINES, lines)
+            board.write(self.bb, keys.SCAN_LINES, lines)
             walls, index = self._walls()
             reset = self._read(keys.POSE_RESET)
             if reset and len(walls):
                 note = self._reset(list(reset), points, index)
-                self.bb.set(keys.POSE_RESET, None)
+                board.write(self.bb, keys.POSE_RESET, None)
                 self._jumped = self._jumped and self.state.fallback
             elif len(walls) and (self._jumped or correction_due(self.state, self.loc_params)):
                 self.state = widen_after_jump(
@@ -559,8 +560,8 @@ class Localise(PicoBehaviour):
                     note = note or f"mapped {added} new wall line(s)"
         quality = self._quality()
         x, y, yaw = (float(v) for v in self.state.pose)
-        self.bb.set(keys.POSE, Pose2D(x, y, yaw))
-        self.bb.set(keys.POSE_QUALITY, quality)
+        board.write(self.bb, keys.POSE, Pose2D(x, y, yaw))
+        board.write(self.bb, keys.POSE_QUALITY, quality)
         self.feedback_message = (
             f"pose ({x:.2f}, {y:.2f}, {math.degrees(yaw):.0f} deg) {quality.status.value}, "
             f"std {quality.std_xy * 100:.0f} cm" + (f"; {note}" if note else "")
@@ -637,7 +638,7 @@ class TrackRoom(PicoBehaviour):
             or abs(pose.yaw - p.yaw) >= TRACK_TURN
         ):
             model = move_to(model, ModelPose(x=pose.x, y=pose.y, yaw=pose.yaw))
-            self.bb.set(keys.WORLD_MODEL, model)
+            board.write(self.bb, keys.WORLD_MODEL, model)
         room = model.room(model.current_room)
         self.feedback_message = f"in {room.kind} {room.name}"
         return Status.RUNNING
@@ -697,7 +698,8 @@ class Relocalise(MovingBehaviour):
         self.resets_before = q.resets if q is not None else 0
         pose: Pose2D | None = self._read(keys.POSE)
         x, y, a = (pose.x, pose.y, pose.yaw) if pose is not None else (0.0, 0.0, 0.0)
-        self.bb.set(
+        board.write(
+            self.bb,
             keys.POSE_RESET,
             [
                 (x + dx, y + dy, a + da)
@@ -714,11 +716,11 @@ class Relocalise(MovingBehaviour):
             if q.status in (PoseStatus.OK, PoseStatus.PARTIAL):
                 self.feedback_message = "re-localised"
                 return Status.SUCCESS
-            self.bb.set(keys.FAILURE, keys.FailureReason.POSE_LOST)
+            board.write(self.bb, keys.FAILURE, keys.FailureReason.POSE_LOST)
             self.feedback_message = "re-localisation found no match"
             return Status.FAILURE
         if self.now - self.started > self.params.timeout_s:
-            self.bb.set(keys.FAILURE, keys.FailureReason.POSE_LOST)
+            board.write(self.bb, keys.FAILURE, keys.FailureReason.POSE_LOST)
             self.feedback_message = "re-localisation timed out"
             return Status.FAILURE
         self.feedback_message = "re-localising: waiting for a scan"
