@@ -204,15 +204,10 @@ class SimIO:
             self._cast_pending()  # a scan due before the change sees the geometry before it
             self._geometry_version = w.geometry_version
             self._laser.set_geometry(w.obstacles.laser_segments(), w.obstacles.circles)
-        v = w.robot.velocity
+        wx, wy, wa = w.robot_velocity()
         c, s = math.cos(yaw), math.sin(yaw)
         self._effort.update(
-            w.load,
-            c * v.x + s * v.y,
-            c * v.y - s * v.x,
-            w.robot.angular_velocity,
-            MAX_TRANSLATION,
-            MAX_ROTATION,
+            w.load, c * wx + s * wy, c * wy - s * wx, wa, MAX_TRANSLATION, MAX_ROTATION
         )
         k = w.steps
         laser = k % self._laser_every == 0

@@ -18,6 +18,7 @@ import math
 from dataclasses import dataclass
 
 import pymunk
+from pymunk._chipmunk_cffi import lib as _cp
 
 from pico_bt.core.io import ROBOT_RADIUS
 from pico_bt.worlds.maps import WorldMap
@@ -102,6 +103,11 @@ class SimWorld:
         self.gear.max_bias = 0.0
         self.gear.max_force = DRIVE_MAX_TORQUE_NM
         self.space.add(self.robot, disc, self.control, self.pivot, self.gear)
+        # the Chipmunk objects behind them, for ``step``'s direct reads and writes
+        self._robot_c = self.robot._body
+        self._control_c = self.control._body
+        self._pivot_c = self.pivot._constraint
+        self._gear_c = self.gear._constraint
         self.space.on_collision(ROBOT_COLLISION_TYPE, OBSTACLE_COLLISION_TYPE, begin=self._on_begin)
 
         self.truth = GroundTruth(self.obstacles, radius)
@@ -211,6 +217,11 @@ class SimWorld:
         p = self.robot.position
         return p.x, p.y, self.robot.angle
 
+    def robot_velocity(self) -> tuple[float, float, float]:
+        """The base's true velocity now: vx, vy (m/s, world frame), angular (rad/s)."""
+        v = _cp.cpBodyGetVelocity(self._robot_c)
+        return v.x, v.y, _cp.cpBodyGetAngularVelocity(self._robot_c)
+
     @property
     def time(self) -> float:
         return self.steps * self.dt
@@ -221,14 +232,17 @@ class SimWorld:
         """One physics step with the velocity reference (vx, vy, va) in the robot frame;
         ``push`` (m/s, world frame) is added to the drive's target (a bump). Returns the true
         pose after it (``pose``, read once: the step's caller needs it next)."""
-        yaw = self.robot.angle
+        # (Chipmunk's accessors called directly: the same numbers as the bodies' properties,
+        # without a Vec2d built for each read; ten steps a tick read and write a dozen)
+        robot, control = self._robot_c, self._control_c
+        yaw = _cp.cpBodyGetAngle(robot)
         c, s = math.cos(yaw), math.sin(yaw)
         wvx = c * vx - s * vy
         wvy = s * vx + c * vy
-        v = self.robot.velocity
-        w = self.robot.angular_velocity
-        self.control.velocity = (wvx + push[0], wvy + push[1])
-        self.control.angular_velocity = va
+        v = _cp.cpBodyGetVelocity(robot)  # (a copy: the velocity before the step)
+        w = _cp.cpBodyGetAngularVelocity(robot)
+        _cp.cpBodySetVelocity(control, (wvx + push[0], wvy + push[1]))
+        _cp.cpBodySetAngularVelocity(control, va)
         velocities: list[tuple[float, float]] = []
         if self.movers:
             here = (float(self.robot.position.x), float(self.robot.position.y))
@@ -243,15 +257,15 @@ class SimWorld:
         # corrected (robot frame), as a fraction of their force limits.
         ex, ey = wvx - v.x, wvy - v.y
         en = math.hypot(ex, ey)
-        frac = self.pivot.impulse / (DRIVE_MAX_FORCE_N * self.dt)
+        frac = _cp.cpConstraintGetImpulse(self._pivot_c) / (DRIVE_MAX_FORCE_N * self.dt)
         if en > 0.0:
             fx = frac * (c * ex + s * ey) / en
             fy = frac * (c * ey - s * ex) / en
         else:
             fx = fy = 0.0
-        torque = self.gear.impulse / (DRIVE_MAX_TORQUE_NM * self.dt)
+        torque = _cp.cpConstraintGetImpulse(self._gear_c) / (DRIVE_MAX_TORQUE_NM * self.dt)
         self.load = DriveLoad(fx, fy, math.copysign(torque, va - w) if va != w else 0.0)
-        p = self.robot.position
-        x, y, yaw = p.x, p.y, self.robot.angle
+        p = _cp.cpBodyGetPosition(robot)
+        x, y, yaw = p.x, p.y, _cp.cpBodyGetAngle(robot)
         self.truth.record_pose(self.steps * self.dt, x, y, yaw)
         return x, y, yaw
