@@ -18,6 +18,7 @@ from typing import Any
 from py_trees.blackboard import Blackboard, Client
 
 _ABSENT = object()
+_SEPARATOR = Blackboard.separator  # "/": a key starting with it is absolute
 
 
 def get(client: Client, key: str) -> Any:
@@ -28,10 +29,10 @@ def get(client: Client, key: str) -> Any:
 
 def read(client: Client, key: str, default: Any = None) -> Any:
     """``client.get(key)``, or ``default`` when the key is not on the blackboard yet."""
-    if Blackboard.activity_stream is None and key[:1] == "/" and "." not in key:
-        name = Blackboard.absolute_name(client.namespace, key)
-        if name in client.read or name in client.write or name in client.exclusive:
-            return Blackboard.storage.get(client.remappings[name], default)
+    # (an absolute key is its own absolute name: ``Blackboard.absolute_name`` returns it)
+    if Blackboard.activity_stream is None and key[:1] == _SEPARATOR and "." not in key:
+        if key in client.read or key in client.write or key in client.exclusive:
+            return Blackboard.storage.get(client.remappings[key], default)
     try:
         return client.get(key)
     except KeyError:
@@ -40,9 +41,8 @@ def read(client: Client, key: str, default: Any = None) -> Any:
 
 def write(client: Client, key: str, value: Any) -> None:
     """``client.set(key, value)`` (overwriting)."""
-    if Blackboard.activity_stream is None and key[:1] == "/" and "." not in key:
-        name = Blackboard.absolute_name(client.namespace, key)
-        if name in client.write or name in client.exclusive:
-            Blackboard.storage[client.remappings[name]] = value
+    if Blackboard.activity_stream is None and key[:1] == _SEPARATOR and "." not in key:
+        if key in client.write or key in client.exclusive:
+            Blackboard.storage[client.remappings[key]] = value
             return
     client.set(key, value)
