@@ -518,8 +518,9 @@ class Localise(PicoBehaviour):
                 widened = self.state.covariance + np.diag(np.square(JUMP_WIDEN * jump))
                 self.state = replace(self.state, covariance=widened)
                 self._jumped = True
-        moved = math.hypot(*(self.state.pose[0:2] - before.pose[0:2]))
-        turned = abs(float(self.state.pose[2] - before.pose[2]))
+        pose, was = self.state.pose, before.pose
+        moved = math.hypot(pose[0] - was[0], pose[1] - was[1])
+        turned = abs(float(pose[2] - was[2]))
         self._since_map_m += moved
         self._since_map_rad += min(turned, 2 * math.pi - turned)
         note = ""

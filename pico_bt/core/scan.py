@@ -70,7 +70,9 @@ def scan_to_points(scan: LaserData) -> ScanPoints:
     idx = np.flatnonzero(valid & ~self_returns(r, valid))
     ang = np.asarray(scan.angle_min + scan.angle_increment * idx, dtype=np.float64)
     rr = r[idx]
-    xy = np.column_stack([rr * np.cos(ang), rr * np.sin(ang)])
+    xy = np.empty((len(rr), 2))  # (``column_stack`` of the two, without its wrappers)
+    xy[:, 0] = rr * np.cos(ang)
+    xy[:, 1] = rr * np.sin(ang)
     return ScanPoints(
         xy=xy,
         ranges=rr,

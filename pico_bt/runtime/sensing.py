@@ -250,7 +250,11 @@ class SensorBridge:
         xy = self.points.xy
         xy = xy[np.hypot(xy[:, 0], xy[:, 1]) < REAR_KEEP_M]
         new = _from_frame(pose, xy)
-        self._rear = np.vstack([old, np.column_stack([new, np.full(len(new), now)])])
+        rear = np.empty((len(old) + len(new), 3))  # (``vstack`` of the two, without its wrappers)
+        rear[: len(old)] = old
+        rear[len(old) :, 0:2] = new
+        rear[len(old) :, 2] = now
+        self._rear = rear
 
     def rear_points(self) -> FloatArray:
         """The remembered points now in the laser's unseen rear within ``REAR_REACH_M``, in the
@@ -307,7 +311,7 @@ def _moved(points: ScanPoints, seen_from: OdometryData, now: OdometryData) -> Sc
     dx, dy, da = relative((seen_from.x, seen_from.y, seen_from.a), (now.x, now.y, now.a))
     c, s = np.cos(da), np.sin(da)
     rx, ry = points.xy[:, 0] - dx, points.xy[:, 1] - dy
-    xy = np.column_stack([c * rx + s * ry, -s * rx + c * ry])
+    xy = _columns(c * rx + s * ry, -s * rx + c * ry)
     return replace(
         points,
         xy=xy,
@@ -342,13 +346,19 @@ def with_points(points: ScanPoints, extra: FloatArray) -> ScanPoints:
 def _from_frame(pose: tuple[float, float, float], xy: FloatArray) -> FloatArray:
     """Points of the frame at ``pose`` in its parent frame."""
     c, s = np.cos(pose[2]), np.sin(pose[2])
-    return np.column_stack(
-        [pose[0] + c * xy[:, 0] - s * xy[:, 1], pose[1] + s * xy[:, 0] + c * xy[:, 1]]
-    )
+    return _columns(pose[0] + c * xy[:, 0] - s * xy[:, 1], pose[1] + s * xy[:, 0] + c * xy[:, 1])
 
 
 def _to_frame(pose: tuple[float, float, float], xy: FloatArray) -> FloatArray:
     """Points of the parent frame in the frame at ``pose``."""
     c, s = np.cos(pose[2]), np.sin(pose[2])
     dx, dy = xy[:, 0] - pose[0], xy[:, 1] - pose[1]
-    return np.column_stack([c * dx + s * dy, -s * dx + c * dy])
+    return _columns(c * dx + s * dy, -s * dx + c * dy)
+
+
+def _columns(x: FloatArray, y: FloatArray) -> FloatArray:
+    """``np.column_stack([x, y])`` for two float columns, without its per-call wrappers."""
+    out = np.empty((len(x), 2))
+    out[:, 0] = x
+    out[:, 1] = y
+    return out
