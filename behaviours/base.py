@@ -20,12 +20,13 @@ each tick; randomness, when a behaviour needs it, is a ``numpy.random.Generator`
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
 import numpy as np
 import py_trees
-from py_trees.common import Access
+from py_trees.common import Access, Status
 from pydantic import BaseModel, ConfigDict
 
 from pico_bt.core import keys
@@ -76,6 +77,10 @@ class BehaviourParams(BaseModel):
     model_config = ConfigDict(extra="forbid", allow_inf_nan=False, frozen=True)
 
 
+# every status there is, in py_trees' order (a leaf's update must return one of them)
+_STATUSES = tuple(Status)
+
+
 class PicoBehaviour(py_trees.behaviour.Behaviour):
     """A leaf with typed parameters and the sensor snapshot at hand.
 
@@ -97,6 +102,27 @@ class PicoBehaviour(py_trees.behaviour.Behaviour):
         rng = kwargs.get("rng")
         if isinstance(rng, np.random.Generator):
             self.rng = rng
+
+    def tick(self) -> Iterator[py_trees.behaviour.Behaviour]:
+        """``py_trees.behaviour.Behaviour.tick``, step for step, without the work it does for
+        nothing on every tick of every leaf: the debug line is formatted only when py_trees
+        logs at debug level, and the status is checked against the statuses listed once
+        (``_STATUSES``, compared with ``==`` as ``list(Status)`` is), not listed anew."""
+        if py_trees.logging.level < py_trees.logging.Level.INFO:
+            self.logger.debug(f"{self.__class__.__name__}.tick()")
+        if self.status != Status.RUNNING:
+            self.initialise()
+        new_status = self.update()
+        if new_status not in _STATUSES:
+            self.logger.error(
+                f"A behaviour returned an invalid status, setting to INVALID [{new_status}]"
+                f"[{self.name}]"
+            )
+            new_status = Status.INVALID
+        if new_status != Status.RUNNING:
+            self.stop(new_status)
+        self.status = new_status
+        yield self
 
     # --- reading the snapshot -------------------------------------------------------
 
