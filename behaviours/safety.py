@@ -194,19 +194,24 @@ GAIN_M = 0.02  # m of clearance a run of repulsions must gain to count as headwa
 
 # The loader nests a safety layer per tree file, so each tick several decorators assess the
 # same scan: the last few decisions are kept per (scan, parameters, hysteresis state).
-_decisions: dict[tuple[int, WallRepulsionParams, bool], tuple[ScanPoints, Repulsion]] = {}
+# (Keyed by the parameters' identity, not their value: hashing and comparing a pydantic
+# model costs more than the lookup; the layers of a tree file share one parameters object,
+# and an equal one under another identity only assesses again, to the same decision.)
+_decisions: dict[tuple[int, int, bool], tuple[ScanPoints, WallRepulsionParams, Repulsion]] = {}
 _DECISIONS_KEPT = 8  # distinct (params, state) pairs seen in one tick, with room to spare
+# the parameters with ``distance_m`` lowered to a passage's clearance, per (parameters, clearance)
+_narrowed: dict[tuple[int, float], tuple[WallRepulsionParams, WallRepulsionParams]] = {}
 
 
 def _assess_once(points: ScanPoints, params: WallRepulsionParams, was_active: bool) -> Repulsion:
-    key = (id(points), params, was_active)
+    key = (id(points), id(params), was_active)
     hit = _decisions.get(key)
-    if hit is not None and hit[0] is points:  # identity check: ids are reused after GC
-        return hit[1]
+    if hit is not None and hit[0] is points and hit[1] is params:  # ids are reused after GC
+        return hit[2]
     decision = assess_walls(points, params, was_active)
     if len(_decisions) >= _DECISIONS_KEPT:
         _decisions.clear()
-    _decisions[key] = (points, decision)
+    _decisions[key] = (points, params, decision)
     return decision
 
 
@@ -275,7 +280,6 @@ class WallRepulsion(py_trees.decorators.Decorator):
         self._episode_since = -math.inf  # when the current run of repulsions last gained
         self._episode_best = -math.inf  # m, the best clearance it reached
         self._last_active = -math.inf
-        self._narrow: dict[float, WallRepulsionParams] = {}
 
     def _guarded(self, cmd: Command) -> Command:
         """``cmd`` kept from the occupied cells the grid remembers just behind PICO, out of
@@ -309,10 +313,15 @@ class WallRepulsion(py_trees.decorators.Decorator):
         ):
             return typing.cast(WallRepulsionParams, self.params)
         clearance = max(passage.clearance_m, 1e-3)
-        narrow = self._narrow.get(clearance)
-        if narrow is None:
-            narrow = self.params.model_copy(update={"distance_m": clearance})
-            self._narrow = {clearance: narrow}
+        base = typing.cast(WallRepulsionParams, self.params)
+        hit = _narrowed.get((id(base), clearance))
+        if hit is not None and hit[0] is base:
+            return hit[1]
+        # one object for every layer of the same parameters (``_assess_once`` is keyed by it)
+        narrow = base.model_copy(update={"distance_m": clearance})
+        if len(_narrowed) >= _DECISIONS_KEPT:
+            _narrowed.clear()
+        _narrowed[(id(base), clearance)] = (base, narrow)
         return narrow
 
     def _gives_way(self, decision: Repulsion, points: ScanPoints, now: float | None) -> Repulsion:
