@@ -242,11 +242,15 @@ class SensorBridge:
         old = self._rear
         if len(old):
             local = _to_frame(pose, old[:, :2])
+            # near and recent, then unseen: the bearing only of those (the same points kept)
+            near = np.hypot(local[:, 0], local[:, 1]) < REAR_KEEP_M
+            near &= now - old[:, 2] < REAR_KEEP_S
+            idx = near.nonzero()[0]
+            local = local[idx]
             unseen = (
                 np.abs(np.arctan2(local[:, 1], local[:, 0])) > self.filter_params.fov_half_angle
             )
-            near = np.hypot(local[:, 0], local[:, 1]) < REAR_KEEP_M
-            old = old[unseen & near & (now - old[:, 2] < REAR_KEEP_S)]
+            old = old[idx[unseen]]
         xy = self.points.xy
         xy = xy[np.hypot(xy[:, 0], xy[:, 1]) < REAR_KEEP_M]
         new = _from_frame(pose, xy)
@@ -263,10 +267,10 @@ class SensorBridge:
         if odom is None or len(self._rear) == 0:
             return np.zeros((0, 2))
         local = _to_frame((odom.x, odom.y, odom.a), self._rear[:, :2])
-        keep = (np.hypot(local[:, 0], local[:, 1]) < REAR_REACH_M) & (
-            np.abs(np.arctan2(local[:, 1], local[:, 0])) > self.filter_params.fov_half_angle
-        )
-        return np.asarray(local[keep])
+        # the near ones, then of those the unseen (the bearing only of the near ones)
+        local = local[np.hypot(local[:, 0], local[:, 1]) < REAR_REACH_M]
+        unseen = np.abs(np.arctan2(local[:, 1], local[:, 0])) > self.filter_params.fov_half_angle
+        return np.asarray(local[unseen])
 
     def after_tick(self) -> Command:
         wanted = board.get(self.client, keys.COMMAND)
