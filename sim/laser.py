@@ -75,7 +75,8 @@ def _nearest_segment_hits(
     seen = (num != 0.0).nonzero()[0]  # origin on a segment's line: only edge-on, ignore
     if len(seen) == 0:
         return best
-    ax, ay, ex, ey, num = ax[seen], ay[seen], ex[seen], ey[seen], num[seen]
+    if len(seen) < len(num):  # (mostly every segment is seen: nothing to pick then)
+        ax, ay, ex, ey, num = ax[seen], ay[seen], ex[seen], ey[seen], num[seen]
     # Bearing interval of each segment, split where it crosses +-pi.
     bearing_a = np.arctan2(ay, ax)
     bearing_b = np.arctan2(ay + ey, ax + ex)
@@ -94,7 +95,8 @@ def _nearest_segment_hits(
     first = np.searchsorted(angles, lo - BEARING_SLACK, side="left")
     count = np.searchsorted(angles, hi + BEARING_SLACK, side="right") - first
     some = count > 0
-    seg, first, count = seg[some], first[some], count[some]
+    if not some.all():
+        seg, first, count = seg[some], first[some], count[some]
     # One (beam, segment) pair per beam inside a segment's interval.
     pair_seg = np.repeat(seg, count)
     starts = np.cumsum(count) - count
