@@ -15,7 +15,7 @@ Contacts are pymunk *begin* events; every physics step the true pose is recorded
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import pymunk
 from pymunk._chipmunk_cffi import lib as _cp
@@ -41,9 +41,11 @@ ROBOT_COLLISION_TYPE = 1
 OBSTACLE_COLLISION_TYPE = 2
 
 
-@dataclass(frozen=True)
-class DriveLoad:
-    """Force the drive applied in the last step, as fractions of its limits, robot frame."""
+class DriveLoad(NamedTuple):
+    """Force the drive applied in the last step, as fractions of its limits, robot frame.
+
+    (A named tuple, immutable as a frozen dataclass and cheaper to make: one a physics step.)
+    """
 
     x: float
     y: float
