@@ -92,9 +92,12 @@ PARTS = (
     ("localiser (ICP, wall index)", ("localise.py", "localisation.py")),
     ("perception (lines, exits, features)", ("/perception/", "detection.py", "features.py")),
     ("IO layer and velocity filter", ("sensing.py", "velocity_filter.py", "/scan.py")),
+    ("safety layers (behaviours/safety.py)", ("behaviours/safety.py",)),
     ("blackboard (py_trees clients)", ("py_trees/blackboard.py", "/trees/board.py")),
     ("tree ticking (py_trees machinery)", ("py_trees",)),
-    ("behaviours (own code)", ("/behaviours/",)),
+    ("behaviours (own code, others)", ("/behaviours/",)),
+    ("mapping (world model, grids)", ("/mapping/",)),
+    ("control (drive, paths, detours)", ("/control/",)),
 )
 
 
