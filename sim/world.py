@@ -41,6 +41,36 @@ ROBOT_COLLISION_TYPE = 1
 OBSTACLE_COLLISION_TYPE = 2
 
 
+def _step_space(space: pymunk.Space, dt: float) -> None:
+    """``space.step(dt)``, as pymunk 7's ``Space.step`` does it: Chipmunk's step under the
+    space's lock, then what the callbacks queued (nothing, here: the contact callback only
+    records). Its wrapper's bookkeeping around the step (an ``add()`` of nothing, the loops over
+    empty queues) costs as much as the step itself, ten steps a tick; a space with a body to
+    check first or a threaded one goes through ``Space.step`` itself."""
+    if space._bodies_to_check or space.threaded:
+        space.step(dt)
+        return
+    space._locked = True
+    try:
+        _cp.cpSpaceStep(space._space, dt)
+        space._removed_shapes.clear()
+    finally:
+        space._locked = False
+    if space._add_later or space._remove_later or space._post_step_callbacks:
+        # (the rest of ``Space.step``, step for step)
+        space.add(*space._add_later)
+        space._add_later.clear()
+        removed = set()
+        while space._remove_later:
+            to_remove, _ = space._remove_later.popitem()
+            if to_remove not in removed:
+                removed.add(to_remove)
+                space._remove(to_remove)
+        for key in space._post_step_callbacks:
+            space._post_step_callbacks[key](space)
+        space._post_step_callbacks.clear()
+
+
 class DriveLoad(NamedTuple):
     """Force the drive applied in the last step, as fractions of its limits, robot frame.
 
@@ -251,7 +281,7 @@ class SimWorld:
             velocities = [m.velocity(here) for m in self.movers]
             for m, vel in zip(self.movers, velocities, strict=True):
                 self._mover_shapes[m.name][0].velocity = vel
-        self.space.step(self.dt)
+        _step_space(self.space, self.dt)
         self.steps += 1
         if self.movers:
             self._move_objects(velocities)
