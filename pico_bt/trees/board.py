@@ -30,9 +30,13 @@ def get(client: Client, key: str) -> Any:
 def read(client: Client, key: str, default: Any = None) -> Any:
     """``client.get(key)``, or ``default`` when the key is not on the blackboard yet."""
     # (an absolute key is its own absolute name: ``Blackboard.absolute_name`` returns it)
-    if Blackboard.activity_stream is None and key[:1] == _SEPARATOR and "." not in key:
-        if key in client.read or key in client.write or key in client.exclusive:
-            return Blackboard.storage.get(client.remappings[key], default)
+    if (
+        Blackboard.activity_stream is None
+        and key[:1] == _SEPARATOR
+        and "." not in key
+        and (key in client.read or key in client.write or key in client.exclusive)
+    ):
+        return Blackboard.storage.get(client.remappings[key], default)
     try:
         return client.get(key)
     except KeyError:
@@ -41,8 +45,12 @@ def read(client: Client, key: str, default: Any = None) -> Any:
 
 def write(client: Client, key: str, value: Any) -> None:
     """``client.set(key, value)`` (overwriting)."""
-    if Blackboard.activity_stream is None and key[:1] == _SEPARATOR and "." not in key:
-        if key in client.write or key in client.exclusive:
-            Blackboard.storage[client.remappings[key]] = value
-            return
+    if (
+        Blackboard.activity_stream is None
+        and key[:1] == _SEPARATOR
+        and "." not in key
+        and (key in client.write or key in client.exclusive)
+    ):
+        Blackboard.storage[client.remappings[key]] = value
+        return
     client.set(key, value)
