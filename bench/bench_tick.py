@@ -92,9 +92,12 @@ PARTS = (
     ("localiser (ICP, wall index)", ("localise.py", "localisation.py")),
     ("perception (lines, exits, features)", ("/perception/", "detection.py", "features.py")),
     ("IO layer and velocity filter", ("sensing.py", "velocity_filter.py", "/scan.py")),
+    ("safety layers (behaviours/safety.py)", ("behaviours/safety.py",)),
     ("blackboard (py_trees clients)", ("py_trees/blackboard.py", "/trees/board.py")),
     ("tree ticking (py_trees machinery)", ("py_trees",)),
-    ("behaviours (own code)", ("/behaviours/",)),
+    ("behaviours (own code, others)", ("/behaviours/",)),
+    ("mapping (world model, grids)", ("/mapping/",)),
+    ("control (drive, paths, detours)", ("/control/",)),
 )
 
 
@@ -394,6 +397,16 @@ SPLIT = (
     ("pico_bt.runtime.sensing", "SensorBridge.rear_points"),
     ("pico_bt.perception.moving_view", "MovedInMemory.add"),
     ("pico_bt.core.scan", "supported_mask"),
+    # the localiser's own bookkeeping around the match, and the simulator's parts
+    ("pico_bt.mapping.localisation", "build_wall_index"),
+    ("pico_bt.mapping.wall_merge", "merge_walls"),
+    ("pico_bt.behaviours.localise", "Localise._on_mapped_walls"),
+    ("pico_bt.behaviours.localise", "Localise._map"),
+    ("pico_bt.behaviours.localise", "Localise._jump"),
+    ("pico_bt.behaviours.localise", "Localise._quality"),
+    ("pico_bt.sim.world", "SimWorld.step"),
+    ("pico_bt.sim.sensors", "LaserSensor.compute"),
+    ("pico_bt.sim.sensors", "LaserSensor.draw"),
 )
 
 

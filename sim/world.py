@@ -15,9 +15,10 @@ Contacts are pymunk *begin* events; every physics step the true pose is recorded
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import pymunk
+from pymunk._chipmunk_cffi import lib as _cp
 
 from pico_bt.core.io import ROBOT_RADIUS
 from pico_bt.worlds.maps import WorldMap
@@ -40,9 +41,41 @@ ROBOT_COLLISION_TYPE = 1
 OBSTACLE_COLLISION_TYPE = 2
 
 
-@dataclass(frozen=True)
-class DriveLoad:
-    """Force the drive applied in the last step, as fractions of its limits, robot frame."""
+def _step_space(space: pymunk.Space, dt: float) -> None:
+    """``space.step(dt)``, as pymunk 7's ``Space.step`` does it: Chipmunk's step under the
+    space's lock, then what the callbacks queued (nothing, here: the contact callback only
+    records). Its wrapper's bookkeeping around the step (an ``add()`` of nothing, the loops over
+    empty queues) costs as much as the step itself, ten steps a tick; a space with a body to
+    check first or a threaded one goes through ``Space.step`` itself."""
+    if space._bodies_to_check or space.threaded:
+        space.step(dt)
+        return
+    space._locked = True
+    try:
+        _cp.cpSpaceStep(space._space, dt)
+        space._removed_shapes.clear()
+    finally:
+        space._locked = False
+    if space._add_later or space._remove_later or space._post_step_callbacks:
+        # (the rest of ``Space.step``, step for step)
+        space.add(*space._add_later)
+        space._add_later.clear()
+        removed = set()
+        while space._remove_later:
+            to_remove, _ = space._remove_later.popitem()
+            if to_remove not in removed:
+                removed.add(to_remove)
+                space._remove(to_remove)
+        for key in space._post_step_callbacks:
+            space._post_step_callbacks[key](space)
+        space._post_step_callbacks.clear()
+
+
+class DriveLoad(NamedTuple):
+    """Force the drive applied in the last step, as fractions of its limits, robot frame.
+
+    (A named tuple, immutable as a frozen dataclass and cheaper to make: one a physics step.)
+    """
 
     x: float
     y: float
@@ -102,6 +135,11 @@ class SimWorld:
         self.gear.max_bias = 0.0
         self.gear.max_force = DRIVE_MAX_TORQUE_NM
         self.space.add(self.robot, disc, self.control, self.pivot, self.gear)
+        # the Chipmunk objects behind them, for ``step``'s direct reads and writes
+        self._robot_c = self.robot._body
+        self._control_c = self.control._body
+        self._pivot_c = self.pivot._constraint
+        self._gear_c = self.gear._constraint
         self.space.on_collision(ROBOT_COLLISION_TYPE, OBSTACLE_COLLISION_TYPE, begin=self._on_begin)
 
         self.truth = GroundTruth(self.obstacles, radius)
@@ -211,6 +249,11 @@ class SimWorld:
         p = self.robot.position
         return p.x, p.y, self.robot.angle
 
+    def robot_velocity(self) -> tuple[float, float, float]:
+        """The base's true velocity now: vx, vy (m/s, world frame), angular (rad/s)."""
+        v = _cp.cpBodyGetVelocity(self._robot_c)
+        return v.x, v.y, _cp.cpBodyGetAngularVelocity(self._robot_c)
+
     @property
     def time(self) -> float:
         return self.steps * self.dt
@@ -221,21 +264,24 @@ class SimWorld:
         """One physics step with the velocity reference (vx, vy, va) in the robot frame;
         ``push`` (m/s, world frame) is added to the drive's target (a bump). Returns the true
         pose after it (``pose``, read once: the step's caller needs it next)."""
-        yaw = self.robot.angle
+        # (Chipmunk's accessors called directly: the same numbers as the bodies' properties,
+        # without a Vec2d built for each read; ten steps a tick read and write a dozen)
+        robot, control = self._robot_c, self._control_c
+        yaw = _cp.cpBodyGetAngle(robot)
         c, s = math.cos(yaw), math.sin(yaw)
         wvx = c * vx - s * vy
         wvy = s * vx + c * vy
-        v = self.robot.velocity
-        w = self.robot.angular_velocity
-        self.control.velocity = (wvx + push[0], wvy + push[1])
-        self.control.angular_velocity = va
+        v = _cp.cpBodyGetVelocity(robot)  # (a copy: the velocity before the step)
+        w = _cp.cpBodyGetAngularVelocity(robot)
+        _cp.cpBodySetVelocity(control, (wvx + push[0], wvy + push[1]))
+        _cp.cpBodySetAngularVelocity(control, va)
         velocities: list[tuple[float, float]] = []
         if self.movers:
             here = (float(self.robot.position.x), float(self.robot.position.y))
             velocities = [m.velocity(here) for m in self.movers]
             for m, vel in zip(self.movers, velocities, strict=True):
                 self._mover_shapes[m.name][0].velocity = vel
-        self.space.step(self.dt)
+        _step_space(self.space, self.dt)
         self.steps += 1
         if self.movers:
             self._move_objects(velocities)
@@ -243,15 +289,15 @@ class SimWorld:
         # corrected (robot frame), as a fraction of their force limits.
         ex, ey = wvx - v.x, wvy - v.y
         en = math.hypot(ex, ey)
-        frac = self.pivot.impulse / (DRIVE_MAX_FORCE_N * self.dt)
+        frac = _cp.cpConstraintGetImpulse(self._pivot_c) / (DRIVE_MAX_FORCE_N * self.dt)
         if en > 0.0:
             fx = frac * (c * ex + s * ey) / en
             fy = frac * (c * ey - s * ex) / en
         else:
             fx = fy = 0.0
-        torque = self.gear.impulse / (DRIVE_MAX_TORQUE_NM * self.dt)
+        torque = _cp.cpConstraintGetImpulse(self._gear_c) / (DRIVE_MAX_TORQUE_NM * self.dt)
         self.load = DriveLoad(fx, fy, math.copysign(torque, va - w) if va != w else 0.0)
-        p = self.robot.position
-        x, y, yaw = p.x, p.y, self.robot.angle
+        p = _cp.cpBodyGetPosition(robot)
+        x, y, yaw = p.x, p.y, _cp.cpBodyGetAngle(robot)
         self.truth.record_pose(self.steps * self.dt, x, y, yaw)
         return x, y, yaw
