@@ -14,7 +14,9 @@ command again to resume); ``report`` 0;
 from __future__ import annotations
 
 import argparse
+import atexit
 import contextlib
+import gc
 import os
 import signal
 import sys
@@ -54,6 +56,31 @@ def _terminate_as_interrupt() -> Iterator[None]:
         yield
     finally:
         signal.signal(signal.SIGTERM, previous)
+
+
+class _Uncollected:
+    """No garbage collection while a sweep starts (from here to ``end``): its imports and the
+    tree make about 144,000 objects of which some 500 are garbage, and collecting as they come
+    costs 0.1 s of CPU here, before any run can start. ``end`` restores the collector as it was,
+    before local workers are forked (they inherit it)."""
+
+    def __init__(self) -> None:
+        self.was = gc.isenabled()
+        gc.disable()
+
+    def end(self) -> None:
+        if self.was:
+            gc.enable()
+            self.was = False
+
+
+def _exit_uncollected() -> None:
+    """At this process's exit (not before: a caller that ran the sweep in its own process goes
+    on with its heap as it was), freeze the heap first: the interpreter's last collections then
+    skip every object pico-bt and its libraries made (0.3 s of CPU at the end of a sweep here,
+    after its last run; the objects are still freed as their modules are cleared)."""
+    atexit.unregister(gc.freeze)  # once, however many sweeps this process runs
+    atexit.register(gc.freeze)
 
 
 SWEEP_ONLY = ("maps", "seeds", "profiles", "faults", "workers", "scheduler", "keep")
@@ -106,10 +133,14 @@ def cmd_sweep(args: argparse.Namespace) -> int:
                 ]
             )
         )
-    return _sweep(args, words[0])
+    starting = _Uncollected()
+    try:
+        return _sweep(args, words[0], starting)
+    finally:
+        starting.end()
 
 
-def _sweep(args: argparse.Namespace, tree_name: str) -> int:
+def _sweep(args: argparse.Namespace, tree_name: str, starting: _Uncollected) -> int:
     from pico_bt.cli.run import resolve_tree
     from pico_bt.missions.generated import generating_missions
     from pico_bt.sim.profiles import PROFILES
@@ -157,17 +188,21 @@ def _sweep(args: argparse.Namespace, tree_name: str) -> int:
     if problems:
         return bad_input(InputError(problems))
     spec = SweepSpec(str(tree), maps, seeds, profiles, fault_sets)
-    return _execute(args, spec, keep, workers)
+    return _execute(args, spec, keep, workers, starting)
 
 
-def _execute(args: argparse.Namespace, spec: Any, keep: str, workers: int) -> int:
+def _execute(
+    args: argparse.Namespace, spec: Any, keep: str, workers: int, starting: _Uncollected
+) -> int:
     from pico_bt.sweeps.engine import prepare_sweep, run_sweep
     from pico_bt.sweeps.executors import DaskExecutor, LocalExecutor
     from pico_bt.sweeps.progress import SweepProgress
 
     toolkit = _toolkit()
+    _exit_uncollected()
     try:
         inputs = prepare_sweep(spec, toolkit, keep, bounds=not args.no_bounds)
+        starting.end()
         executor: Any = (
             DaskExecutor(args.scheduler)
             if args.scheduler

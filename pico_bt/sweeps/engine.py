@@ -162,13 +162,14 @@ def reproduce_command(job: Job, tree: str) -> str:
 
 
 def _record(out: Path, spec: SweepSpec, inputs: SweepInputs, force: bool) -> dict[str, Any]:
+    """The sweep's record, checked against the folder's (``InputError``: another version of
+    the tree); written by ``_write_record``."""
     tree_hash, tree_files = tree_hashes(inputs)
     record = {
         "tree": spec.tree,
         "tree_sha256": tree_hash,
         "tree_files": tree_files,
         "code_version": code_version(),
-        "git": git_commit(),
     }
     path = out / SWEEP_FILE
     if path.exists() and not force:
@@ -185,8 +186,14 @@ def _record(out: Path, spec: SweepSpec, inputs: SweepInputs, force: bool) -> dic
                     )
                 ]
             )
-    atomic_write_text(path, json.dumps(record, indent=2) + "\n")
     return record
+
+
+def _write_record(out: Path, record: dict[str, Any]) -> None:
+    """``DIR/sweep.json``, with the checkout's commit (``git describe``: 0.04 s, so asked once
+    the runs are handed out, not before)."""
+    record["git"] = git_commit()
+    atomic_write_text(out / SWEEP_FILE, json.dumps(record, indent=2) + "\n")
 
 
 def run_sweep(
@@ -219,6 +226,7 @@ def run_sweep(
         on_start(len(jobs), outcome.skipped)
     try:
         results = executor.imap(_run_job, [(j, job_inputs(j, inputs)) for j in todo])
+        _write_record(out, record)  # before any row is journalled
         if todo:
             load_writer()  # while the first runs go, not after the last
         for result in results:

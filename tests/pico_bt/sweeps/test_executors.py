@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import gc
+import subprocess
 import sys
 import threading
 from pathlib import Path
@@ -86,3 +87,49 @@ def test_forked_and_spawned_workers_write_the_same_table(swept: Path, tmp_path: 
     spec, inputs = small_sweep()
     run_sweep(spec, inputs, LocalExecutor(2, preload=RUN_MODULES, method="fork"), tmp_path / "f")
     same_table(read_table(tmp_path / "f"), read_table(swept))
+
+
+def test_a_sweep_starts_uncollected_and_forks_its_workers_collecting(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
+    """The coordinator collects no garbage while it starts (imports, the tree), but the
+    collector is back on before local workers are forked (they inherit it: a worker that never
+    collected would keep every run's cycles) and after the sweep, as it was before."""
+    from pico_bt.cli import main
+    from pico_bt.core.problems import InputError, Problem
+    from pico_bt.sweeps import engine, executors
+    from tests.pico_bt.sweeps.conftest import TREE
+
+    seen: dict[str, bool] = {}
+    prepare = engine.prepare_sweep
+
+    def preparing(*args: object, **kwargs: object) -> object:
+        seen["preparing"] = gc.isenabled()
+        return prepare(*args, **kwargs)  # type: ignore[arg-type]
+
+    class Refused:
+        def __init__(self, *args: object, **kwargs: object) -> None:
+            seen["forking"] = gc.isenabled()
+            raise InputError([Problem("--workers", None, "", "refused by the test")])
+
+    monkeypatch.setattr(engine, "prepare_sweep", preparing)
+    monkeypatch.setattr(executors, "LocalExecutor", Refused)
+    assert gc.isenabled()
+    words = ["sweep", TREE, "--maps", "generated:escape_room", "--seeds", "0", "--quiet"]
+    assert main([*words, "--out", str(tmp_path / "s")]) == 2
+    assert seen == {"preparing": False, "forking": True}
+    assert gc.isenabled() and gc.get_freeze_count() == 0
+
+
+def test_the_sweep_freezes_the_heap_at_exit_only() -> None:
+    """``gc.freeze`` runs at the process's exit (its last collections skip the heap), not when
+    the sweep returns."""
+    code = (
+        "import atexit, gc\n"
+        "atexit.register(lambda: print('at exit', gc.get_freeze_count() > 0))\n"
+        "from pico_bt.cli.sweep import _exit_uncollected\n"
+        "_exit_uncollected(); _exit_uncollected()\n"
+        "print('before', gc.get_freeze_count() > 0)\n"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert done.stdout.split("\n") == ["before False", "at exit True", ""]
