@@ -1,7 +1,9 @@
 # yaml-language-server: $schema=tree.schema.json
 description: >-
   The hospital challenge in one run: explore every room depth-first (the door stack), and
-  check its end against what the laser saw; when the door stack cannot go on (its
+  check its end against what the laser saw (where the drive toward the end left walls
+  beside the start to the drive back, first drive back counting their doors and explore
+  the rooms behind them, as the return does: short hallways); when the door stack cannot go on (its
   exploration fails, e.g. walls_unseen on an open bay or clutter) or its rooms do not hold
   every wall the laser mapped (a room never entered), hand over to the occupancy grid's
   frontier exploration from where PICO stands (a fallback after the door stack's phase
@@ -42,7 +44,20 @@ root:
                 memory: true
                 children:
                   - include: hospital/explore.yaml
-                  - {type: IsEverySeenWallInARoom, name: "Every wall seen in a room?"}
+                  - type: Selector
+                    name: Every wall seen in a room, or count the doors beside the start first
+                    memory: true
+                    children:
+                      - {type: IsEverySeenWallInARoom, name: "Every wall seen in a room?"}
+                      - type: Sequence
+                        name: Drive back counting the doors beside the start, then check again
+                        memory: true
+                        children:
+                          - type: Inverter
+                            name: Walls beside the start left to the drive back
+                            child: {type: IsBesideStartSeen, name: "Walls beside the start seen already?"}
+                          - include: hospital/go_to_start.yaml
+                          - {type: IsEverySeenWallInARoom, name: "Every wall seen in a room now?"}
               - include: hospital/explore_handover.yaml
           - {type: SetPhase, name: Phase return to init, phase: return to init}
           - type: Selector

@@ -134,10 +134,19 @@ WRITES = (
 )
 
 
-def registry(corridor: keys.FailureReason | None, model: WorldModel) -> Registry:
+def registry(
+    corridor: keys.FailureReason | None,
+    model: WorldModel,
+    beside_start_seen: bool = True,
+    counted_back: WorldModel | None = None,
+) -> Registry:
     """The real registry, every move and question scripted (they log their class's name
     and succeed): the corridor drive fails ``corridor`` (None: it succeeds), the world
-    model started is ``model``; the localiser and the room tracker run forever."""
+    model started is ``model``; the localiser and the room tracker run forever; the walls
+    beside the start were seen by the drive toward the end unless ``beside_start_seen`` is
+    False (then ``IsBesideStartSeen`` fails until a drive back ran); a drive back to the
+    start puts ``counted_back`` (when given: the rooms behind the doors it counted)."""
+    drove_back: list[bool] = []
 
     def action(name: str) -> Any:
         def act(self: PicoBehaviour) -> Status | None:
@@ -146,8 +155,15 @@ def registry(corridor: keys.FailureReason | None, model: WorldModel) -> Registry
             log.append(name)
             if name == "StartWorldModel":
                 self.bb.set(keys.WORLD_MODEL, model)
+            if name == "ExploreCorridor" and self.params.toward.value == "start":
+                log.append("drive back")
+                drove_back.append(True)
+                if counted_back is not None:
+                    self.bb.set(keys.WORLD_MODEL, counted_back)
             if name == "ExploreCorridor" and corridor is not None:
                 self.bb.set(keys.FAILURE, corridor)
+                return Status.FAILURE
+            if name == "IsBesideStartSeen" and not (beside_start_seen or drove_back):
                 return Status.FAILURE
             return None
 
@@ -167,12 +183,12 @@ def registry(corridor: keys.FailureReason | None, model: WorldModel) -> Registry
 
 
 def mission(
-    corridor: keys.FailureReason | None, model: WorldModel
+    corridor: keys.FailureReason | None, model: WorldModel, **script: Any
 ) -> tuple[Status, LocalisedBoard]:
     log.clear()
     board = board_with(None)
     board.set(keys.TIME_LIMIT, 600.0)
-    loaded = load_tree(PROJECT / "trees" / "hospital.yaml", registry(corridor, model))
+    loaded = load_tree(PROJECT / "trees" / "hospital.yaml", registry(corridor, model, **script))
     ticks = tick_n(loaded.root, board, 200)
     return ticks[-1].status, board
 
@@ -208,3 +224,36 @@ def test_a_door_stack_that_holds_what_was_seen_goes_its_own_way_without_a_grid()
     assert "PlanToFrontier" not in log and "IsExplored" not in log
     assert "SegmentRooms" not in log and "PlanPathTo" not in log and "BackOffOnGrid" not in log
     assert "PlanDoorStackToRoom" in log and "ApproachWall" in log and "FindObject" in log
+
+
+def test_doors_left_beside_the_start_are_counted_on_the_drive_back_before_any_hand_over() -> None:
+    # generated 8503, 8508, 8512: the drive toward the end leaves the walls beside the start
+    # to the drive back; the door stack ends with a room behind them unseen. It drives back
+    # counting them (and explores the rooms behind) before its end check decides: the door
+    # stack goes on its own way, as before the hand-over existed
+    status, board = mission(
+        None, without_room_c(hospital_model()), beside_start_seen=False, counted_back=hospital_model()
+    )
+    assert status == Status.SUCCESS, log
+    assert board.get(keys.GRID_HANDOVER) is None and board.get(keys.OCCUPANCY) is None
+    assert "HandOverToGrid" not in log and "SegmentRooms" not in log
+    # the drive back before the end check, and the return's (already at the start)
+    assert log.count("drive back") == 2
+    assert "PlanDoorStackToRoom" in log and "FindObject" in log
+
+
+def test_walls_still_beyond_the_rooms_after_the_drive_back_hand_over_from_there() -> None:
+    status, board = mission(None, without_room_c(hospital_model()), beside_start_seen=False)
+    assert status == Status.SUCCESS, log
+    assert board.get(keys.GRID_HANDOVER) is keys.FailureReason.ROOMS_UNSEEN
+    # drove back (which saw the walls beside the start), then handed over: the grid's way on
+    assert log.index("drive back") < log.index("SegmentRooms")
+    assert "PlanRoute" not in log[log.index("SegmentRooms") :]
+
+
+def test_walls_beside_the_start_seen_already_hand_over_without_a_drive_back() -> None:
+    # nothing was left to the drive back: the door stack's end beyond its rooms hands over at
+    # once (course 4305), the drive back only after the grid's exploration (its return)
+    status, board = mission(None, without_room_c(hospital_model()))
+    assert board.get(keys.GRID_HANDOVER) is keys.FailureReason.ROOMS_UNSEEN
+    assert "drive back" not in log[: log.index("SegmentRooms")]

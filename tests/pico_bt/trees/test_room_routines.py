@@ -46,6 +46,11 @@ HANDOVER_CHOICES = {
 }
 
 
+# the door stack's end check: where walls beside the start were left to the drive back, it
+# drives back counting them (go_to_start.yaml, as the return does) and checks again
+END_CHECK = "Every wall seen in a room, or count the doors beside the start first"
+
+
 # the door-stack branch's steps the 2018 tree takes too (its own end check of the walls
 # against the rooms, IsEverySeenWallInARoom, and the "not on the grid" condition it does not)
 SHARED_STEP_TYPES = {"AreAllRoomsExplored"}
@@ -102,14 +107,16 @@ def test_the_2018_tree_runs_the_2018_room_routine_and_the_default_the_new_one() 
     assert not {"GatherFeatures", "IsAtEntranceFacingIn"} & old
     assert {"GatherFeatures", "TurnToView", "IsAtEntranceFacingIn"} <= new
     assert "AverageFeatures" not in new  # but for the look beside the start:
-    look = [
-        n
-        for n in load_tree(TREES / "hospital.yaml", default_registry()).root.iterate()
-        if n.name in DEFAULT_ONLY
-    ]
-    assert len(look) == 1
-    look_types = {type(n).__name__ for n in look[0].iterate()}
-    assert {"IsBesideStartSeen", "AverageFeatures", "AddHallwayDoors"} <= look_types
+    root = load_tree(TREES / "hospital.yaml", default_registry()).root
+    look = [n for n in root.iterate() if n.name in DEFAULT_ONLY]
+    # the return's drive back, and the same drive before the door stack's end check hands
+    # over (the doors beside the start are counted on the drive back: issue 9, i13)
+    assert len(look) == 2
+    check = next(n for n in root.iterate() if n.name == END_CHECK)
+    assert sum(1 for n in check.iterate() if n.name in DEFAULT_ONLY) == 1
+    for one in look:
+        look_types = {type(n).__name__ for n in one.iterate()}
+        assert {"IsBesideStartSeen", "AverageFeatures", "AddHallwayDoors"} <= look_types
 
 
 def test_only_the_default_corridor_stops_once_every_wall_is_seen() -> None:
