@@ -36,6 +36,7 @@ def behaviour_classes() -> list[type]:
         IsEverySeenWallInARoom,
         IsHandedOverToGrid,
         MapOccupancyOnceHandedOver,
+        WatchDoorStack,
     )
     from .localise import IsPoseGood, Localise, Relocalise, TrackRoom
     from .mission import MissionGuard, Say, SetPhase, Stop
@@ -109,6 +110,7 @@ def behaviour_classes() -> list[type]:
         HandOverToGrid,
         IsHandedOverToGrid,
         MapOccupancyOnceHandedOver,
+        WatchDoorStack,
         # exploration, navigation, parking, search
         AverageFeatures,
         GatherFeatures,

@@ -10,6 +10,9 @@ way (its return and search):
 * ``IsEverySeenWallInARoom``: the door stack's end checked against what the laser saw
   (``pico_bt.mapping.model_fit``): fails ``rooms_unseen`` when the mapped walls reach
   beyond every room the model holds;
+* ``WatchDoorStack``: beside the door stack's exploration, fails (``rooms_unseen``) as soon
+  as its picture is clearly wrong, before its end: a room measured twice (a loop's second
+  door), or no room measured and no door taken off the stack for a minute (stuck at a door);
 * ``HandOverToGrid``: starts the grid (``/grid_handover``; ``MapOccupancyOnceHandedOver``
   maps from then on), forgets the door stack's rooms (the grid's segmentation puts its
   own) and waits, standing, for the grid's first scan;
@@ -25,13 +28,14 @@ from typing import Any
 
 import numpy as np
 from py_trees.common import Access, Status
+from pydantic import Field
 
 from pico_bt.core import keys
-from pico_bt.mapping.model_fit import walls_beyond_rooms
+from pico_bt.mapping.model_fit import rooms_counted_twice, walls_beyond_rooms
 from pico_bt.mapping.rooms import Rectangle
 from pico_bt.mapping.world_model import WorldModel, new_world_model
 
-from .base import MovingBehaviour, PicoBehaviour
+from .base import BehaviourParams, MovingBehaviour, PicoBehaviour
 from .frontiers import MapOccupancy, OccupancyMap
 
 
@@ -77,6 +81,85 @@ class IsEverySeenWallInARoom(PicoBehaviour):
             "a room not entered"
         )
         return Status.FAILURE
+
+
+class WatchDoorStack(PicoBehaviour):
+    """Beside the door stack's exploration (a ``Parallel`` with it): RUNNING while its
+    picture holds, FAILURE (``rooms_unseen``) as soon as it is clearly wrong, so the tree
+    hands over to the grid then rather than after the door stack ran out of doors:
+
+    * two of its rooms overlap by more than ``max_share`` of the smaller one's extent
+      (``pico_bt.mapping.model_fit.rooms_counted_twice``: a room entered again through a
+      loop's second door and measured as a new one; course 4402 explored 377 s so, room I
+      holding 99 % of room E at 180 s; rooms side by side on the default family share at
+      most 12 %, generated 8300-8304);
+    * ``stuck_s`` without progress: no room measured and the door stack unchanged (course
+      6328: 96 s passing one door, then the 30 s without moving that ended the mission; the
+      default family's longest stretch is about 21 s, a room's exploration).
+
+    It writes only ``/failure``, and only when it fails: beside a door stack whose picture
+    holds, every decision is as without it.
+
+    Blackboard: ``/world_model``, ``/door_stack``, ``/hallway`` (r); ``/failure`` (w).
+    """
+
+    KIND = "condition"
+
+    class Params(BehaviourParams):
+        max_share: float = Field(
+            default=0.5,
+            gt=0.0,
+            le=1.0,
+            description="two rooms overlapping by more than this share of the smaller "
+            "one's extent are one room measured twice",
+        )
+        stuck_s: float = Field(
+            default=60.0,
+            gt=0.0,
+            description="s without a room measured or the door stack changed: stuck",
+        )
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        for key in (keys.WORLD_MODEL, keys.DOOR_STACK, keys.HALLWAY):
+            self.bb.register_key(key, access=Access.READ)
+        self.bb.register_key(keys.FAILURE, access=Access.WRITE)
+        self.progress: tuple[int, tuple[int, ...]] | None = None
+        self.since = 0.0
+        self.checked: WorldModel | None = None
+
+    def initialise(self) -> None:
+        self.progress = None
+        self.since = self.now
+        self.checked = None
+
+    def update(self) -> Status:
+        model: WorldModel | None = self._read(keys.WORLD_MODEL)
+        stack = tuple(self._read(keys.DOOR_STACK) or ())
+        measured = 0 if model is None else sum(1 for r in model.rooms if r.corners)
+        progress = (measured, stack)
+        if progress != self.progress:
+            self.progress, self.since = progress, self.now
+        idle = self.now - self.since
+        if idle > self.params.stuck_s:
+            self.bb.set(keys.FAILURE, keys.FailureReason.ROOMS_UNSEEN)
+            self.feedback_message = (
+                f"no room measured and the door stack unchanged for {idle:.0f} s: stuck"
+            )
+            return Status.FAILURE
+        if model is not None and model is not self.checked:
+            self.checked = model
+            hall: Rectangle | None = self._read(keys.HALLWAY)
+            twice = rooms_counted_twice(model, hall.angle if hall is not None else model.axis)
+            if twice is not None and twice.share > self.params.max_share:
+                self.bb.set(keys.FAILURE, keys.FailureReason.ROOMS_UNSEEN)
+                self.feedback_message = (
+                    f"room {twice.room} holds {twice.share:.0%} of room {twice.other}: "
+                    "a room measured twice"
+                )
+                return Status.FAILURE
+        self.feedback_message = f"{measured} room(s) measured, {len(stack)} door(s) on the stack"
+        return Status.RUNNING
 
 
 class HandOverToGrid(MovingBehaviour):

@@ -43,7 +43,7 @@ root:
                 name: By the door stack
                 memory: true
                 children:
-                  - include: hospital/explore.yaml
+                  - include: hospital/explore_watched.yaml
                   - type: Selector
                     name: Every wall seen in a room, or count the doors beside the start first
                     memory: true

@@ -125,3 +125,47 @@ def walls_beyond_rooms(
         mid = (a[i] + b[i]) / 2.0
         where = (float(mid[0]), float(mid[1]))
     return ModelFit(beyond, len(walls), len(boxes), where, params)
+
+
+@dataclass(frozen=True)
+class RoomTwice:
+    """The pair of rooms sharing the most floor: how much of the smaller one's extent lies
+    in the other's (0..1), and their names."""
+
+    share: float
+    room: str  # the larger (or the later, when equal) room
+    other: str
+
+
+def rooms_counted_twice(model: WorldModel, axis: float) -> RoomTwice | None:
+    """The two rooms of ``model`` whose extents (``room_extents``, not grown: the box of the
+    room's measured corners only) overlap most, as the share of the smaller one's area; None
+    with fewer than two measured rooms.
+
+    A depth-first exploration that takes a door into a room it has explored already (a
+    loop: the second door of a room, a room entered from two sides) measures that room a
+    second time as a new one, or a new room around it and its neighbour: the two extents
+    then overlap by most of the smaller one (generated course building 4402: room I holds
+    99 % of E and 94 % of C at 180 s). Rooms side by side overlap only where their corners
+    are measured a few cm past their shared wall (the same building: at most 11 %).
+    """
+    frame = (0.0, 0.0, axis)
+    boxes: list[tuple[str, FloatArray, FloatArray]] = []
+    for room in model.rooms:
+        if room.kind != "room" or len(room.corners) < 3:
+            continue
+        p = to_child(frame, np.asarray([(c.x, c.y) for c in room.corners], dtype=float))
+        boxes.append((room.name, p.min(axis=0), p.max(axis=0)))
+    best: RoomTwice | None = None
+    for i, (name_a, low_a, high_a) in enumerate(boxes):
+        for name_b, low_b, high_b in boxes[:i]:
+            inter = float(
+                np.prod(np.clip(np.minimum(high_a, high_b) - np.maximum(low_a, low_b), 0.0, None))
+            )
+            small = min(float(np.prod(high_a - low_a)), float(np.prod(high_b - low_b)))
+            if small <= 0.0:
+                continue
+            share = inter / small
+            if best is None or share > best.share:
+                best = RoomTwice(share, name_a, name_b)
+    return best

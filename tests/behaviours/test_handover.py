@@ -22,6 +22,7 @@ from pico_bt.behaviours.handover import (
     IsEverySeenWallInARoom,
     IsHandedOverToGrid,
     MapOccupancyOnceHandedOver,
+    WatchDoorStack,
 )
 from pico_bt.core import keys
 from pico_bt.core.io import Command
@@ -32,7 +33,7 @@ from pico_bt.trees.registry import Registry
 from tests.behaviours.helpers import tick_n, tick_once
 from tests.behaviours.hospital_helpers import LocalisedBoard, hospital_model, small_hospital
 from tests.behaviours.test_hospital_world import _stub as world_stub
-from tests.pico_bt.mapping.test_model_fit import without_room_c
+from tests.pico_bt.mapping.test_model_fit import measured_twice, without_room_c
 
 PROJECT = Path(__file__).resolve().parents[2]
 HALL = Rectangle(4.0, 0.0, 0.0, 4.0, 0.7)
@@ -71,6 +72,43 @@ def test_no_world_model_fails_saying_so() -> None:
     status, _ = tick_once(IsEverySeenWallInARoom("walls"))
     assert status == Status.FAILURE
     assert board.get(keys.FAILURE) is keys.FailureReason.NO_WORLD_MODEL
+
+
+def test_the_watch_only_watches_a_door_stack_whose_picture_holds() -> None:
+    board = board_with(hospital_model())
+    board.set(keys.FAILURE, keys.FailureReason.NONE)
+    ticks = tick_n(WatchDoorStack("watch"), board, 50)
+    assert all(t.status == Status.RUNNING for t in ticks)
+    assert board.get(keys.FAILURE) is keys.FailureReason.NONE
+
+
+def test_a_room_measured_twice_fails_the_watch_at_once() -> None:
+    # course 4402: the door stack came into rooms C and E again through a loop's door and
+    # measured them as a new room I; it explored on for 200 s more
+    board = board_with(hospital_model())
+    watch = WatchDoorStack("watch")
+    assert tick_n(watch, board, 3)[-1].status == Status.RUNNING
+    board.set(keys.WORLD_MODEL, measured_twice(hospital_model()))
+    status, msg = tick_once(watch)
+    assert status == Status.FAILURE and "measured twice" in msg, msg
+    assert board.get(keys.FAILURE) is keys.FailureReason.ROOMS_UNSEEN
+
+
+def test_a_door_stack_stuck_for_a_minute_fails_the_watch() -> None:
+    # course 6328: 96 s passing one door, no room measured, the stack unchanged
+    board = board_with(hospital_model())
+    board.set(keys.DOOR_STACK, [3, 4])
+    watch = WatchDoorStack("watch", WatchDoorStack.Params(stuck_s=60.0))
+    ticks = tick_n(watch, board, 700, dt=0.1)
+    assert ticks[-1].status == Status.FAILURE and "stuck" in ticks[-1].feedback
+    assert 60.0 < ticks[-1].time <= 60.2
+    # a door taken off the stack is progress: the minute starts again
+    board = board_with(hospital_model())
+    board.set(keys.DOOR_STACK, [3, 4])
+    watch = WatchDoorStack("watch", WatchDoorStack.Params(stuck_s=60.0))
+    assert tick_n(watch, board, 500, dt=0.1)[-1].status == Status.RUNNING
+    board.set(keys.DOOR_STACK, [3])
+    assert all(t.status == Status.RUNNING for t in tick_n(watch, board, 550, dt=0.1))
 
 
 def test_the_grid_is_not_mapped_before_the_hand_over() -> None:
@@ -119,6 +157,7 @@ REAL = {
     "SetPhase",
     "HasFailedBecause",
     "IsEverySeenWallInARoom",
+    "WatchDoorStack",
     "HandOverToGrid",
     "IsHandedOverToGrid",
     "MapOccupancyOnceHandedOver",
@@ -232,7 +271,10 @@ def test_doors_left_beside_the_start_are_counted_on_the_drive_back_before_any_ha
     # counting them (and explores the rooms behind) before its end check decides: the door
     # stack goes on its own way, as before the hand-over existed
     status, board = mission(
-        None, without_room_c(hospital_model()), beside_start_seen=False, counted_back=hospital_model()
+        None,
+        without_room_c(hospital_model()),
+        beside_start_seen=False,
+        counted_back=hospital_model(),
     )
     assert status == Status.SUCCESS, log
     assert board.get(keys.GRID_HANDOVER) is None and board.get(keys.OCCUPANCY) is None
@@ -257,3 +299,13 @@ def test_walls_beside_the_start_seen_already_hand_over_without_a_drive_back() ->
     status, board = mission(None, without_room_c(hospital_model()))
     assert board.get(keys.GRID_HANDOVER) is keys.FailureReason.ROOMS_UNSEEN
     assert "drive back" not in log[: log.index("SegmentRooms")]
+
+
+def test_a_door_stack_whose_picture_goes_wrong_hands_over_before_its_end() -> None:
+    # the door stack's model holds room B twice (scripted): the watch beside the door stack
+    # fails (the model holds every wall seen: the end check alone would pass it), the grid
+    # explores from there, returns and searches its own way
+    status, board = mission(None, measured_twice(hospital_model()))
+    assert status == Status.SUCCESS, log
+    assert board.get(keys.GRID_HANDOVER) is keys.FailureReason.ROOMS_UNSEEN
+    assert "SegmentRooms" in log and "PlanRoute" not in log[log.index("SegmentRooms") :]

@@ -6,9 +6,9 @@ import math
 
 import numpy as np
 
-from pico_bt.mapping.model_fit import BoxParams, walls_beyond_rooms
+from pico_bt.mapping.model_fit import BoxParams, rooms_counted_twice, walls_beyond_rooms
 from pico_bt.mapping.rooms import Rectangle
-from pico_bt.mapping.world_model import WorldModel
+from pico_bt.mapping.world_model import Corner, WorldModel
 from tests.behaviours.helpers import segments
 from tests.behaviours.hospital_helpers import hospital_model, small_hospital
 
@@ -76,3 +76,36 @@ def test_a_short_stray_piece_beyond_is_not_a_room() -> None:
 def test_no_walls_mapped_hold() -> None:
     fit = walls_beyond_rooms(hospital_model(), np.zeros((0, 4)))
     assert fit.holds and fit.walls == 0
+
+
+def measured_twice(model: WorldModel, name: str = "B", shift: float = 0.1) -> WorldModel:
+    """``model`` with room ``name`` measured a second time as a new room (a loop's second
+    door), its corners ``shift`` m off the first measure's."""
+    first = next(r for r in model.rooms if r.name == name)
+    again = first.model_copy(
+        update={
+            "id": max(r.id for r in model.rooms) + 1,
+            "name": "Z",
+            "corners": tuple(Corner(x=c.x + shift, y=c.y - shift) for c in first.corners),
+        }
+    )
+    return model.model_copy(update={"rooms": (*model.rooms, again)})
+
+
+def test_rooms_side_by_side_are_not_one_room_twice() -> None:
+    twice = rooms_counted_twice(hospital_model(), 0.0)
+    assert twice is not None and twice.share < 0.2, twice
+
+
+def test_a_room_measured_again_as_a_new_one_overlaps_most_of_it() -> None:
+    twice = rooms_counted_twice(measured_twice(hospital_model()), 0.0)
+    assert twice is not None and twice.share > 0.8
+    assert {twice.room, twice.other} == {"Z", "B"}
+
+
+def test_fewer_than_two_measured_rooms_say_nothing() -> None:
+    model = hospital_model()
+    one = model.model_copy(
+        update={"rooms": tuple(r for r in model.rooms if r.name in ("hallway", "A"))}
+    )
+    assert rooms_counted_twice(one, 0.0) is None

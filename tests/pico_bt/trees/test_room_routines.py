@@ -28,7 +28,8 @@ COPIES = {
 
 
 # the default tree's include stem -> the 2018 tree's in its place
-SAME_PLACE = {"explore_corridor_seen": "explore_corridor"}
+# (the default's exploration is the same explore.yaml, watched beside: explore_watched.yaml)
+SAME_PLACE = {"explore_corridor_seen": "explore_corridor", "explore_watched": "explore"}
 # the default tree's steps the 2018 tree does not take
 DEFAULT_ONLY = {"Beside the start seen, or look along the hallway"}
 # ... and the parameters its steps set that the 2018 tree's do not (the walls beside the start
