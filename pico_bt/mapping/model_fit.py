@@ -22,6 +22,10 @@ failure whose model was left incomplete (generated 72: 3.8 m, 8002: 5.9 m) has m
 lie outside every room the door stack measured (the scorer matched the rooms by their
 doors); handing those over costs time, not a room.
 
+``rooms_counted_twice`` is the other way the model goes wrong while the exploration is still
+on: a room measured twice (entered again through a loop's second door), its two extents
+overlapping by most of the smaller one (``WatchDoorStack`` hands over then).
+
 Pure numpy, global frame, metres and radians.
 """
 
