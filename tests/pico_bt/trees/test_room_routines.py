@@ -28,7 +28,8 @@ COPIES = {
 
 
 # the default tree's include stem -> the 2018 tree's in its place
-SAME_PLACE = {"explore_corridor_seen": "explore_corridor"}
+# (the default's exploration is the same explore.yaml, watched beside: explore_watched.yaml)
+SAME_PLACE = {"explore_corridor_seen": "explore_corridor", "explore_watched": "explore"}
 # the default tree's steps the 2018 tree does not take
 DEFAULT_ONLY = {"Beside the start seen, or look along the hallway"}
 # ... and the parameters its steps set that the 2018 tree's do not (the walls beside the start
@@ -44,6 +45,11 @@ HANDOVER_CHOICES = {
     "Return the way it explored",
     "Search the way it explored",
 }
+
+
+# the door stack's end check: where walls beside the start were left to the drive back, it
+# drives back counting them (go_to_start.yaml, as the return does) and checks again
+END_CHECK = "Every wall seen in a room, or count the doors beside the start first"
 
 
 # the door-stack branch's steps the 2018 tree takes too (its own end check of the walls
@@ -102,14 +108,16 @@ def test_the_2018_tree_runs_the_2018_room_routine_and_the_default_the_new_one() 
     assert not {"GatherFeatures", "IsAtEntranceFacingIn"} & old
     assert {"GatherFeatures", "TurnToView", "IsAtEntranceFacingIn"} <= new
     assert "AverageFeatures" not in new  # but for the look beside the start:
-    look = [
-        n
-        for n in load_tree(TREES / "hospital.yaml", default_registry()).root.iterate()
-        if n.name in DEFAULT_ONLY
-    ]
-    assert len(look) == 1
-    look_types = {type(n).__name__ for n in look[0].iterate()}
-    assert {"IsBesideStartSeen", "AverageFeatures", "AddHallwayDoors"} <= look_types
+    root = load_tree(TREES / "hospital.yaml", default_registry()).root
+    look = [n for n in root.iterate() if n.name in DEFAULT_ONLY]
+    # the return's drive back, and the same drive before the door stack's end check hands
+    # over (the doors beside the start are counted on the drive back: issue 9, i13)
+    assert len(look) == 2
+    check = next(n for n in root.iterate() if n.name == END_CHECK)
+    assert sum(1 for n in check.iterate() if n.name in DEFAULT_ONLY) == 1
+    for one in look:
+        look_types = {type(n).__name__ for n in one.iterate()}
+        assert {"IsBesideStartSeen", "AverageFeatures", "AddHallwayDoors"} <= look_types
 
 
 def test_only_the_default_corridor_stops_once_every_wall_is_seen() -> None:
