@@ -36,6 +36,7 @@ from pico_bt.control.grid_paths import (
     narrow_points,
     nearest_group,
     path_blocked,
+    route_ahead,
     waypoints,
 )
 from pico_bt.control.planning import Route
@@ -52,16 +53,16 @@ from pico_bt.mapping.occupancy import (
     decode_states,
     encode_states,
     frontier_cells,
+    frontier_cells_at,
     integrate_scan,
     known_window,
     new_grid,
     states,
+    wall_gap_groups,
 )
+from pico_bt.mapping.rooms import Rectangle
 from pico_bt.mapping.views import first_in_sight
-from pico_bt.mapping.world_model import (
-    GridSnapshot,
-    WorldModel,
-)
+from pico_bt.mapping.world_model import GridSnapshot, WorldModel
 
 from .base import BehaviourParams, PicoBehaviour
 from .motion import declare_passage
@@ -70,6 +71,7 @@ from .navigation import FollowRoute, pose_tuple
 MAP_EVERY_M = 0.05  # m driven between grid updates ...
 MAP_EVERY_RAD = 0.1  # ... or rad turned ...
 MAP_EVERY_S = 0.5  # ... or s standing (a scan now and then keeps noise from piling up)
+HOME_BEFORE_M = 1.0  # m before the hallway's -u end the tour ends (PlanPathTo's default)
 VIEW_NEAR = 0.5  # m: a frontier is looked at from a drivable cell this close to it ...
 VIEW_DISTANCE = 1.2  # m: ... or, when there is none, this close ...
 VIEW_CLEARANCE = ROBOT_RADIUS + 0.22  # m ... clear of walls beyond the safety distance
@@ -99,19 +101,6 @@ BLOCK_FLOOR = 0.1
 # and the velocity filter's (PICO at a 0.5 m door's mouth, its line to the next waypoint
 # grazing the jamb, was blocked again at every check: bundled hospital_small, seed 0)
 BLOCK_SKIP = ROBOT_RADIUS + 0.1
-
-
-def route_ahead(here: np.ndarray, waypoints: np.ndarray, skip: float) -> np.ndarray:
-    """The polyline from ``here`` through ``waypoints``, less its first ``skip`` m."""
-    line = np.vstack([here.reshape(1, 2), waypoints.reshape(-1, 2)])
-    left = skip
-    for k in range(len(line) - 1):
-        step = float(np.hypot(*(line[k + 1] - line[k])))
-        if step > left:
-            start = line[k] + (line[k + 1] - line[k]) * (left / step)
-            return np.vstack([start, line[k + 1 :]])
-        left -= step
-    return line[-1:]
 
 
 SNAPSHOT_FREE, SNAPSHOT_OCCUPIED = -2.0, 2.0  # log-odds a loaded grid starts from
@@ -236,6 +225,16 @@ def _grid_and_field(
     return grid, st, field
 
 
+def _home_field(behaviour: PicoBehaviour, st: np.ndarray, field: CostField) -> CostField | None:
+    """The path costs over ``field``'s window from where the tour ends (``HOME_BEFORE_M``
+    before the -u end of ``/hallway``: the parking approach), or None before it is measured."""
+    hall: Rectangle | None = behaviour._read(keys.HALLWAY)
+    if hall is None:
+        return None
+    home = hall.from_frame(np.array([-hall.half_u + HOME_BEFORE_M, 0.0]))
+    return cost_field(st, field.frame, field.window, home)
+
+
 def seen_through_cracks(st: np.ndarray, field: CostField, min_cells: int) -> list[Any]:
     """A point of each frontier group seen only through a crack PICO cannot pass
     (``pico_bt.mapping.cracks``): no room lies beyond one (a room seen so and not told
@@ -308,10 +307,12 @@ def plan_to_frontier(
     now: float,
     min_cells: int,
     heading: float | None = None,
+    home: CostField | None = None,
 ) -> FrontierPlan | None:
     """The nearest reachable frontier and the path to look at it from: nearest by path
     cost, plus, given PICO's ``heading`` (rad), the turn in place of a route that sets off
-    behind PICO (``turn_penalty``)."""
+    behind PICO (``turn_penalty``), less, given ``home`` (costs from where the tour ends),
+    a share of the way back from it (``nearest_group``)."""
     sub = st[field.window.rows, field.window.cols]
     labels, n = frontier_cells(sub, min_cells)
     if n == 0:
@@ -326,6 +327,7 @@ def plan_to_frontier(
             near |= np.hypot(*(xy - q).T) <= GIVE_UP_RADIUS
         dropped = np.unique(labels[rr[near], cc[near]])
         labels[np.isin(labels, dropped)] = 0
+    labels[np.isin(labels, wall_gap_groups(sub, labels, res))] = 0  # along walls: no floor
     from scipy import ndimage
 
     front = labels > 0
@@ -350,7 +352,7 @@ def plan_to_frontier(
     for from_middle in (True, False):
         left = reachable
         while goal is None and len(left):
-            target = nearest_group(field, nearest_of, near_any, left, heading)
+            target = nearest_group(field, nearest_of, near_any, left, heading, home)
             left = left[left != target]
             cells_r, cells_c = np.nonzero(labels == target)
             if from_middle:
@@ -391,7 +393,7 @@ class IsExplored(PicoBehaviour):
 
     With ``strict`` the frontiers given up count too (the final check before success).
 
-    Blackboard: ``/pose`` (r), ``/occupancy`` (r), ``/given_up`` (r), ``/frontier_plan`` (w).
+    Blackboard: ``/pose``, ``/occupancy``, ``/given_up``, ``/hallway`` (r); ``/frontier_plan`` (w).
     """
 
     KIND = "condition"
@@ -402,7 +404,7 @@ class IsExplored(PicoBehaviour):
 
     def __init__(self, name: str, params: Any = None) -> None:
         super().__init__(name, params)
-        for key in (keys.POSE, keys.OCCUPANCY, keys.GIVEN_UP):
+        for key in (keys.POSE, keys.OCCUPANCY, keys.GIVEN_UP, keys.HALLWAY):
             self.bb.register_key(key, access=Access.READ)
         self.bb.register_key(keys.FRONTIER_PLAN, access=Access.WRITE)
 
@@ -421,7 +423,8 @@ class IsExplored(PicoBehaviour):
         if self.params.strict:  # a pocket behind a cabinet is not a room left unseen
             min_cells = max(min_cells, STRICT_MIN_CELLS)
             given_up = seen_through_cracks(st, field, min_cells)
-        plan = plan_to_frontier(grid, st, field, given_up, self.now, min_cells, pose.yaw)
+        home = _home_field(self, st, field)
+        plan = plan_to_frontier(grid, st, field, given_up, self.now, min_cells, pose.yaw, home)
         self.bb.set(keys.FRONTIER_PLAN, plan)
         if plan is None:
             self.feedback_message = "explored: no reachable frontier left"
@@ -435,13 +438,13 @@ class PlanToFrontier(PicoBehaviour):
     plan of this tick, or planned afresh); a frontier sent to ``GIVE_UP_AFTER`` times is
     given up first. Fails with ``FRONTIER_UNREACHABLE`` when none is left.
 
-    Blackboard: ``/pose``, ``/occupancy`` (r); ``/frontier_plan``, ``/given_up`` (r/w);
+    Blackboard: ``/pose``, ``/occupancy``, ``/hallway`` (r); ``/frontier_plan``, ``/given_up`` (r/w);
     ``/route``, ``/failure`` (w).
     """
 
     def __init__(self, name: str, params: Any = None) -> None:
         super().__init__(name, params)
-        for key in (keys.POSE, keys.OCCUPANCY):
+        for key in (keys.POSE, keys.OCCUPANCY, keys.HALLWAY):
             self.bb.register_key(key, access=Access.READ)
         for key in (keys.FRONTIER_PLAN, keys.GIVEN_UP, keys.ROUTE, keys.FAILURE):
             self.bb.register_key(key, access=Access.WRITE)
@@ -494,6 +497,7 @@ class PlanToFrontier(PicoBehaviour):
                     self.now,
                     OccupancyParams().min_frontier_cells,
                     pose.yaw,
+                    _home_field(self, st, field),
                 )
             if plan is None:
                 self.bb.set(keys.FRONTIER_PLAN, None)
@@ -635,17 +639,6 @@ class FollowPath(FollowRoute):
             return status
         self._passage()
         return super().update()
-
-
-def frontier_cells_at(st: np.ndarray, r: np.ndarray, c: np.ndarray) -> int:
-    """How many of the cells (r, c) are still frontier (free beside unknown)."""
-    h, w = st.shape
-    free = st[r, c] == FREE
-    near = np.zeros(len(r), dtype=bool)
-    for dr, dc in ((1, 0), (-1, 0), (0, 1), (0, -1)):
-        rr, cc = np.clip(r + dr, 0, h - 1), np.clip(c + dc, 0, w - 1)
-        near |= st[rr, cc] == 0
-    return int(np.count_nonzero(free & near))
 
 
 def known_grid_from(model: WorldModel) -> OccupancyMap | None:

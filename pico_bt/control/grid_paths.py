@@ -67,6 +67,12 @@ TURN_START_S = 0.5
 # each frontier ahead, generated maps 7000-7029: 0.11 of the exploration's time over
 # the tour bound)
 TURN_S_PER_RAD = 1.0 / MAX_ROTATION
+# of the path cost from where the tour ends (``nearest_group``'s ``home``): a frontier that
+# much nearer the end counts as that much farther now. Of two frontiers A and B, A first
+# (then B, then home) is the shorter tour exactly when cost(A) - home(A) < cost(B) - home(B):
+# weight 1 for two frontiers; less, as more appear on the way (course hospital 8400: the
+# time until the search over the tour bound 1.76 -> 1.72)
+HOME_WEIGHT = 0.5
 
 
 @dataclass(frozen=True)
@@ -468,6 +474,19 @@ def narrow_points(
     return np.asarray(samples[left & right]).reshape(-1, 2)
 
 
+def route_ahead(here: np.ndarray, waypoints: np.ndarray, skip: float) -> np.ndarray:
+    """The polyline from ``here`` through ``waypoints``, less its first ``skip`` m."""
+    line = np.vstack([here.reshape(1, 2), waypoints.reshape(-1, 2)])
+    left = skip
+    for k in range(len(line) - 1):
+        step = float(np.hypot(*(line[k + 1] - line[k])))
+        if step > left:
+            start = line[k] + (line[k + 1] - line[k]) * (left / step)
+            return np.vstack([start, line[k + 1 :]])
+        left -= step
+    return line[-1:]
+
+
 def turn_penalty(field: CostField, cell: tuple[int, int], heading: float) -> float:
     """Metres at full speed that the route to window ``cell`` loses turning in place before
     it sets off: its direction ``SET_OFF_M`` along the path from PICO, beyond the cone the
@@ -496,12 +515,20 @@ def nearest_group(
     near_any: np.ndarray,
     groups: np.ndarray,
     heading: float | None,
+    home: CostField | None = None,
+    home_weight: float = HOME_WEIGHT,
 ) -> int:
     """The frontier group (label) looked at soonest: the least path cost to a cell near it
     (``group_of``: each window cell's nearest frontier group), plus, given ``heading``,
-    the ``turn_penalty`` of setting off there."""
+    the ``turn_penalty`` of setting off there; given ``home`` (the path costs from where
+    the tour ends, over the same window), less ``home_weight`` times the cost from there
+    (``HOME_WEIGHT``: of two frontiers, the one nearer home is on the way back)."""
     cost = np.where(near_any, field.cost, np.inf).reshape(-1)
-    if heading is None:
+    back = np.zeros_like(cost)
+    if home is not None and home.cost.shape == field.cost.shape:
+        from_home = home.cost.reshape(-1)
+        back = np.where(np.isfinite(from_home), home_weight * from_home, 0.0)
+    if heading is None and home is None:
         k = int(np.argmin(cost))
         return int(group_of.reshape(-1)[k])
     flat = group_of.reshape(-1)
@@ -511,7 +538,8 @@ def nearest_group(
         k = int(np.argmin(np.where(flat == g, cost, np.inf)))
         if not np.isfinite(cost[k]):
             continue
-        score = float(cost[k]) + turn_penalty(field, (k // w, k % w), heading)
+        turn = 0.0 if heading is None else turn_penalty(field, (k // w, k % w), heading)
+        score = float(cost[k]) + turn - float(back[k])
         if score < best_score:
             best, best_score = int(g), score
     return best

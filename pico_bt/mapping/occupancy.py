@@ -33,6 +33,12 @@ from pico_bt.core.io import FloatArray
 UNKNOWN, FREE, OCCUPIED = 0, 1, 2  # cell states (``states``)
 # cells (1 m^2 at 0.05 m): an enclosed pocket of unknown this small is no room left unseen
 MAX_POCKET_CELLS = 400
+# m: unknown this near an occupied cell lies in or just beyond a wall (a grazing beam carves
+# cells in a wall's outer row free, and the unknown beside them is the wall's far side) ...
+WALL_GAP_M = 0.15
+# ... and a frontier group with fewer cells than this beside unknown farther from every
+# occupied cell opens onto no floor (a 0.5 m door's middle is 0.25 m from its jambs)
+MIN_OPEN_CELLS = 2
 
 
 @dataclass(frozen=True)
@@ -204,6 +210,56 @@ def frontier_cells(state: np.ndarray, min_cells: int) -> tuple[np.ndarray, int]:
     remap = np.zeros(n + 1, dtype=labels.dtype)
     remap[keep] = np.arange(1, len(keep) + 1)
     return remap[labels], len(keep)
+
+
+def frontier_cells_at(st: np.ndarray, r: np.ndarray, c: np.ndarray) -> int:
+    """How many of the cells (r, c) are still frontier (free beside unknown)."""
+    h, w = st.shape
+    free = st[r, c] == FREE
+    near = np.zeros(len(r), dtype=bool)
+    for dr, dc in ((1, 0), (-1, 0), (0, 1), (0, -1)):
+        rr, cc = np.clip(r + dr, 0, h - 1), np.clip(c + dc, 0, w - 1)
+        near |= st[rr, cc] == UNKNOWN
+    return int(np.count_nonzero(free & near))
+
+
+def wall_gap_groups(
+    state: np.ndarray,
+    labels: np.ndarray,
+    resolution: float,
+    gap: float = WALL_GAP_M,
+    min_open: int = MIN_OPEN_CELLS,
+) -> np.ndarray:
+    """The labels of the frontier groups (``labels`` from ``frontier_cells`` on ``state``)
+    that open onto no floor: fewer than ``min_open`` of their cells have an unknown
+    4-neighbour more than ``gap`` m from every occupied cell, in a region of such unknown
+    larger than ``MAX_POCKET_CELLS`` or reaching the edge of ``state``. The laser grazing a
+    wall carves cells of its outer row free, beside the unknown behind the wall: a frontier
+    along the wall that no view clears from the floor (course hospitals 8400, 8403: one
+    such along a hallway's wall was driven to last, 35 s and the way back); and a shadow
+    behind clutter that only a crack in a wall joins to the unknown outside is a pocket."""
+    if not labels.any():
+        return np.zeros(0, dtype=labels.dtype)
+    clear = ndimage.distance_transform_edt(state != OCCUPIED) * resolution
+    far = (state == UNKNOWN) & (clear > gap)
+    regions, n_regions = ndimage.label(far)
+    if n_regions:
+        sizes = np.bincount(regions.ravel(), minlength=n_regions + 1)
+        edge = np.unique(np.concatenate([regions[0], regions[-1], regions[:, 0], regions[:, -1]]))
+        small = sizes <= MAX_POCKET_CELLS
+        small[edge] = False
+        small[0] = False
+        far &= ~small[regions]
+    beside = np.zeros_like(far)
+    beside[1:, :] |= far[:-1, :]
+    beside[:-1, :] |= far[1:, :]
+    beside[:, 1:] |= far[:, :-1]
+    beside[:, :-1] |= far[:, 1:]
+    n = int(labels.max())
+    opening = np.bincount(labels[beside & (labels > 0)], minlength=n + 1)
+    present = np.bincount(labels.ravel(), minlength=n + 1) > 0
+    out = np.flatnonzero(present & (opening < min_open))
+    return out[out > 0]
 
 
 # --- persistence ----------------------------------------------------------------------
