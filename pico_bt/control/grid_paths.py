@@ -527,7 +527,7 @@ def nearest_group(
     back = np.zeros_like(cost)
     if home is not None and home.cost.shape == field.cost.shape:
         from_home = home.cost.reshape(-1)
-        back = np.where(np.isfinite(from_home), home_weight * from_home, 0.0)
+        back = home_weight * np.where(np.isfinite(from_home), from_home, 0.0)
     if heading is None and home is None:
         k = int(np.argmin(cost))
         return int(group_of.reshape(-1)[k])
