@@ -232,24 +232,17 @@ def wall_gap_groups(
 ) -> np.ndarray:
     """The labels of the frontier groups (``labels`` from ``frontier_cells`` on ``state``)
     that open onto no floor: fewer than ``min_open`` of their cells have an unknown
-    4-neighbour more than ``gap`` m from every occupied cell, in a region of such unknown
-    larger than ``MAX_POCKET_CELLS`` or reaching the edge of ``state``. The laser grazing a
-    wall carves cells of its outer row free, beside the unknown behind the wall: a frontier
+    4-neighbour more than ``gap`` m from every occupied cell. The laser grazing a wall
+    carves cells of its outer row free, beside the unknown behind the wall: a frontier
     along the wall that no view clears from the floor (course hospitals 8400, 8403: one
-    such along a hallway's wall was driven to last, 35 s and the way back); and a shadow
-    behind clutter that only a crack in a wall joins to the unknown outside is a pocket."""
+    such along a hallway's wall was driven to last, 35 s and the way back). (Taking as
+    pockets, too, the shadows behind clutter that only a crack joins to the unknown outside
+    left a room's walls too little seen for the rooms' segmentation: course hospital 8400,
+    rooms_unseen.)"""
     if not labels.any():
         return np.zeros(0, dtype=labels.dtype)
     clear = ndimage.distance_transform_edt(state != OCCUPIED) * resolution
     far = (state == UNKNOWN) & (clear > gap)
-    regions, n_regions = ndimage.label(far)
-    if n_regions:
-        sizes = np.bincount(regions.ravel(), minlength=n_regions + 1)
-        edge = np.unique(np.concatenate([regions[0], regions[-1], regions[:, 0], regions[:, -1]]))
-        small = sizes <= MAX_POCKET_CELLS
-        small[edge] = False
-        small[0] = False
-        far &= ~small[regions]
     beside = np.zeros_like(far)
     beside[1:, :] |= far[:-1, :]
     beside[:-1, :] |= far[1:, :]

@@ -69,27 +69,3 @@ def test_the_doorway_is_looked_at_though_the_grazed_wall_is_nearer() -> None:
     assert DOOR[0] - 0.1 <= gx <= DOOR[1] + 0.1 and gy < -0.8, f"looks at {plan.goal}"
     assert plan.frontiers == 1
 
-
-def test_a_shadow_behind_clutter_joined_to_the_outside_by_a_crack_is_a_pocket() -> None:
-    """A cabinet's face at y 0.2 (x 3.5..4.1), the unknown between it and the north wall,
-    and a one-cell crack through the wall there: the shadow is no pocket for
-    ``frontier_cells`` (the crack joins it to the unknown outside), but opens onto no floor."""
-    grid = hallway()
-    frame = grid.frame
-    res = frame.resolution
-    rows, cols = frame.shape
-    gx, gy = np.meshgrid(
-        frame.origin[0] + res * np.arange(cols), frame.origin[1] + res * np.arange(rows)
-    )
-    across = (gx > 3.5 - 0.5 * res) & (gx < 4.1 + 0.5 * res)
-    grid.logodds[across & (gy > 0.2 + 0.5 * res) & (gy < 1.0 - 2.5 * res)] = 0.0
-    grid.logodds[across & (np.abs(gy - 0.2) < 0.5 * res)] = 2.0
-    grid.logodds[(np.abs(gx - 3.8) < 0.5 * res) & (gy > 1.0 - 2.5 * res) & (gy < 1.2)] = 0.0
-    st = grid.states()
-    labels, n = frontier_cells(st, PARAMS.min_frontier_cells)
-    r, c = frame.cells(np.array([[3.45, 0.5], [4.15, 0.5], [6.3, -1.0]]))
-    shadow = {int(labels[r[0], c[0]]), int(labels[r[1], c[1]])}
-    assert 0 not in shadow, "the shadow's sides are frontier (the crack joins it to the outside)"
-    dropped = set(wall_gap_groups(st, labels, res).tolist())
-    assert shadow <= dropped
-    assert int(labels[r[2], c[2]]) not in dropped
