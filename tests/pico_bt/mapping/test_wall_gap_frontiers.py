@@ -68,4 +68,3 @@ def test_the_doorway_is_looked_at_though_the_grazed_wall_is_nearer() -> None:
     gx, gy = plan.goal
     assert DOOR[0] - 0.1 <= gx <= DOOR[1] + 0.1 and gy < -0.8, f"looks at {plan.goal}"
     assert plan.frontiers == 1
-
