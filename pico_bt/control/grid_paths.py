@@ -70,8 +70,8 @@ TURN_S_PER_RAD = 1.0 / MAX_ROTATION
 # of the path cost from where the tour ends (``nearest_group``'s ``home``): a frontier that
 # much nearer the end counts as that much farther now. Of two frontiers A and B, A first
 # (then B, then home) is the shorter tour exactly when cost(A) - home(A) < cost(B) - home(B):
-# weight 1 for two frontiers; less, as more appear on the way (course hospital 8400: the
-# time until the search over the tour bound 1.76 -> 1.72)
+# weight 1 for two frontiers; less, as more appear on the way (course-style generated map
+# 8400: the time until the search over the tour bound 1.76 -> 1.72)
 HOME_WEIGHT = 0.5
 
 

@@ -37,7 +37,7 @@ MAX_POCKET_CELLS = 400
 # cells in a wall's outer row free, and the unknown beside them is the wall's far side) ...
 WALL_GAP_M = 0.15
 # ... and a frontier group with fewer cells than this beside unknown farther from every
-# occupied cell opens onto no floor (a 0.5 m door's middle is 0.25 m from its jambs)
+# occupied cell opens onto no floor (the middle of a 0.5 m opening is 0.25 m from its sides)
 MIN_OPEN_CELLS = 2
 
 
@@ -234,11 +234,10 @@ def wall_gap_groups(
     that open onto no floor: fewer than ``min_open`` of their cells have an unknown
     4-neighbour more than ``gap`` m from every occupied cell. The laser grazing a wall
     carves cells of its outer row free, beside the unknown behind the wall: a frontier
-    along the wall that no view clears from the floor (course hospitals 8400, 8403: one
-    such along a hallway's wall was driven to last, 35 s and the way back). (Taking as
-    pockets, too, the shadows behind clutter that only a crack joins to the unknown outside
-    left a room's walls too little seen for the rooms' segmentation: course hospital 8400,
-    rooms_unseen.)"""
+    along the wall that no view clears from the floor (course-style generated maps 8400,
+    8403: one such along a long wall was driven to last, 35 s and the way back). (Taking
+    as pockets, too, the shadows behind clutter that only a crack joins to the unknown
+    outside left walls too little seen for the segmentation downstream: map 8400 failed.)"""
     if not labels.any():
         return np.zeros(0, dtype=labels.dtype)
     clear = ndimage.distance_transform_edt(state != OCCUPIED) * resolution
