@@ -31,7 +31,14 @@ from pico_bt.core.io import FloatArray
 from pico_bt.mapping.occupancy import FREE, OCCUPIED, UNKNOWN, GridFrame
 
 AXIS_TOLERANCE = math.radians(6.0)  # a wall line this close to an axis cuts
-MIN_CUT_WALL = 0.4  # m: shorter wall lines do not cut (jamb faces, clutter)
+MIN_CUT_WALL = 0.4  # m: shorter wall lines do not cut (jamb faces, clutter) ...
+# m: ... but one this long (a door's 0.3 m jamb, its line fitted a cell short) does when
+# the trace off it ends on a far jamb that goes on along its line, a door's width away
+# (``JAMB_DOOR``): a door between two rooms whose whole shared wall is the door and its
+# jambs (generated course 6308: bays A and C, a 1.15 m door between 0.3 and 0.4 m jambs,
+# one fitted 0.31 m, the other not at all; no cut, A and C one region, a false success)
+MIN_JAMB_WALL = 0.25
+JAMB_DOOR = 1.4  # m: the widest door (1.3 m) and a cell's smear at each jamb
 MIN_PIECE = 0.25  # m: a stretch of a line the grid holds as wall this long cuts (a 0.3 m jamb)
 LONG_WALL = 2.0  # m: only lines this long cut up to a wall across their line (a hallway's side)
 EDGE_CELLS = 3  # half-cells: an unseen jamb edge is this thin
@@ -143,17 +150,27 @@ def find_cuts(
     lines = [
         w
         for w in np.asarray(walls, dtype=float).reshape(-1, 4)
-        if float(np.hypot(*(w[2:4] - w[0:2]))) >= MIN_CUT_WALL
+        if float(np.hypot(*(w[2:4] - w[0:2]))) >= MIN_JAMB_WALL
         and _axis_aligned(w[2:4] - w[0:2], axis)
     ]
-    pieces = [p for w in lines for p in wall_pieces(state, frame, w)]
-    chained = _chain_lengths(pieces, cos_a, sin_a)
-    for w, chain in zip(pieces, chained, strict=True):
+    # a line under MIN_CUT_WALL cuts only a door between jambs (MIN_JAMB_WALL); the chains
+    # are those of the longer lines' pieces
+    pieces: list[FloatArray] = []
+    short: list[bool] = []
+    for w in lines:
+        found = wall_pieces(state, frame, w)
+        pieces += found
+        short += [float(np.hypot(*(w[2:4] - w[0:2]))) < MIN_CUT_WALL] * len(found)
+    chains = iter(
+        _chain_lengths([p for p, j in zip(pieces, short, strict=True) if not j], cos_a, sin_a)
+    )
+    chained = [0.0 if j else next(chains) for j in short]
+    for w, chain, jamb in zip(pieces, chained, short, strict=True):
         d = w[2:4] - w[0:2]
         length = float(np.hypot(*d))
         u = d / length
         n = np.array([-u[1], u[0]])
-        side = _on_side(w, cos_a, sin_a, hallway_sides)
+        side = not jamb and _on_side(w, cos_a, sin_a, hallway_sides)
         # off the hallway's side, the trace also looks SHORT_ACROSS away from the hallway
         beyond = _away_from_hallway(w, n, cos_a, sin_a, hallway_sides) if side else None
         for p, out in ((w[2:4], u), (w[0:2], -u)):
@@ -175,6 +192,8 @@ def find_cuts(
                 # the bundled chain map's 2 m wall beside a door by a corner measured 1.98)
                 if across and max(length, chain) < LONG_WALL - 2 * res and not side:
                     hit = None
+                if jamb and (across or hit is None or hit - (opened or 0.0) > JAMB_DOOR):
+                    break  # a short line cuts only a door to a far jamb
                 if opened is None or hit is None or hit - opened < MIN_CUT:
                     break
                 a = here + (opened - res / 2) * out
