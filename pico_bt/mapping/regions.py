@@ -248,6 +248,15 @@ def _more_hallway(
             return True
     if not HALLWAY_MIN_WIDTH <= short <= HALLWAY_MAX_WIDTH:
         return False
+    if direction is None and t_long is not None and t_long != h_long and long_ >= ARM_MIN_LENGTH:
+        # a square piece (where arms meet) turns into an arm on its own band, through a
+        # cut across the arm's narrow side: the mouth however clutter in it shortened the
+        # cut (generated course 6077, 6098: an obstacle leaning into an L's corner, the
+        # cut 0.73 m of the arm's 0.97 m; the arm counted as a room, too long for one)
+        lo, hi = (0, 1) if t_long == 1 else (2, 3)
+        overlap = min(here[hi], there[hi]) - max(here[lo], there[lo])
+        if overlap >= BAND_SHARE * short and _cut_direction(cut, axis) != t_long:
+            return True
     if cut.length < ARM_CUT_SHARE * short:
         return False
     if long_ <= short + SQUARE_SLACK:
