@@ -84,6 +84,13 @@ CUT_RANGE = 2.7  # m: wider than a bay's open side (2.5 m) is open floor, not an
 # far end (generated course 3438, 3739: two bays side by side, their open sides 2.5 m
 # between stubs and the wall between them; no wall line along the hallway's side there)
 SIDE_OPENINGS = 6
+# m: off any other line, the trace goes on past the far end of an opening that ends on a
+# wall going on along the line when the next opening begins this near: a stub between two
+# bays' open sides (0-0.3 m drawn, a cell's smear at each end), one more opening on the
+# line (generated course 6210 under emc2018: bays E and F side by side off a T's branch,
+# a 0.35 m stub between their open sides; F's, 2.05 m between the stub and a 0.3 m line,
+# was not cut, and F and the branch were one region, no one room)
+STUB_RUN = 0.5
 # m past a line's end: occupied cells on the line (or a cell beside it) up to here may be
 # the rest of its wall, not a corner: a bay's stub (up to 0.3 m) and the wall beside it the
 # localiser fitted no line to (generated course 3717: 0.76 m of the hallway's side between
@@ -177,11 +184,13 @@ def find_cuts(
             # off a hallway's side, on past each opening's far end (a stub, a bay's side
             # wall, a jamb): every opening along the side is one (module docstring)
             here = p
-            for _ in range(SIDE_OPENINGS if side else 1):
+            for _ in range(SIDE_OPENINGS):
                 traced = _trace(state, frame, here, out, n, steps, near_steps, beyond)
                 if traced is None:
                     break
                 opened, hit = traced
+                if here is not p and not side and (opened is None or opened > STUB_RUN):
+                    break  # off any other line, on past a stub only (module docstring)
                 # the wall ahead crosses the line (a bay's far side, an arm's end wall): an
                 # opening only off a wall as long as a hallway's side; a short line
                 # (clutter, a cabinet's front) pointing at a wall is no doorway
@@ -201,6 +210,8 @@ def find_cuts(
                 if hallway_sides and not side:
                     a = _from_the_side(a, q, cos_a, sin_a, hallway_sides)
                 cuts.append(Cut((float(a[0]), float(a[1])), (float(q[0]), float(q[1]))))
+                if across and not side:
+                    break  # the wall across ends the line's openings
                 here = q
     return _cut_back_at_crossings(cuts)
 
