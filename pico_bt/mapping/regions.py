@@ -78,6 +78,11 @@ LEAK_CELLS = 2  # cells of a region beside a cut for the cut to join it
 # cells (0.2 m): parallel cuts this near each other are one doorway through a thick wall
 # (4 px at 0.025 m/px and the jambs' notches: seen 0.17 m)
 THICK_DOOR_CELLS = 4
+# a sliver touching one neighbour along this many times the cut it shares with its largest
+# is a piece of that one (generated course 6214 under emc2018: a 0.3 m strip a cabinet's
+# front parted from room E, beside E along 1.4 m of cut, took the larger room G it touched
+# at the end of their door's cut; G's box then held E's floor, no one room)
+SLIVER_TOUCH = 2
 SLIVER_CELLS = 2 * LEAK_CELLS + 2  # cells: cuts side by side this near leave no region: one door
 # m: a region's floor this near a cut is what it looks like there: a hallway whose far part
 # no cut parted (an L's corner with clutter leaning into it) is hallway-wide near the cut,
@@ -406,6 +411,9 @@ def segment(
     # cuts just beside it (a thick wall's doorway is cut from each face of its jambs: cuts
     # side by side, each with one room beside it)
     joins: list[tuple[int, int, Cut]] = []
+    # (a, b): the most cells of region a beside one cut joining it to b (how much b touches
+    # it; the cuts traced from both jambs of a door lie on one another)
+    touch: dict[tuple[int, int], int] = {}
     reach, sliver = THICK_DOOR_CELLS * res, SLIVER_CELLS * res
     for cut in cuts:
         m = _draw_cuts(sub.shape, frame, window, [cut])
@@ -434,6 +442,8 @@ def segment(
         for i, a in enumerate(beside):
             for b in beside[i + 1 :]:
                 joins.append((a, b, cut))
+                for x, y in ((a, b), (b, a)):
+                    touch[(x, y)] = max(touch.get((x, y), 0), int(counts[x]))
     # union-find merges
     parent = list(range(n + 1))
 
@@ -513,6 +523,14 @@ def segment(
                 if find(other) != find(k) and areas[other] > best_area:
                     best, best_area = other, float(areas[other])
         if best is not None:
+            # ... or the one it touches along SLIVER_TOUCH times as much cut or more: the
+            # room a cabinet's front parted it from, not a larger one across a door's end
+            most = max(
+                (o for (x, o) in touch if x == k and find(o) != find(k)),
+                key=lambda o: (touch[(k, o)], float(areas[o])),
+            )
+            if touch[(k, most)] >= SLIVER_TOUCH * touch.get((k, best), 0):
+                best = most
             union(k, best)
     roots = sorted({find(k) for k in range(1, n + 1)}, key=lambda k: (k != find(start_label), k))
     # regions: the hallway first (id 0), then the rooms big enough
