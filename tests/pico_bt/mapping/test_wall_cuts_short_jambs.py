@@ -15,8 +15,8 @@ from __future__ import annotations
 import numpy as np
 
 from pico_bt.mapping.occupancy import known_window
-from pico_bt.mapping.regions import segment
-from pico_bt.mapping.wall_cuts import MIN_CUT_WALL, find_cuts
+from pico_bt.mapping.regions import Segmentation, segment
+from pico_bt.mapping.wall_cuts import MIN_CUT_WALL, Cut, find_cuts
 from tests.pico_bt.mapping.test_regions import HALL_ENDS, Line, grid_states
 
 # the hallway (x -0.5..10, y -0.7..0.7); bays A (x 0.2..2.85) and C (2.85..6.15) south of
@@ -33,7 +33,7 @@ UPPER_JAMB: Line = (2.85, -1.1, 2.85, -0.7)
 LOWER_JAMB: Line = (2.85, -2.55, 2.85, -2.25)
 
 
-def _segmented(lines: list[Line]):  # type: ignore[no-untyped-def]
+def _segmented(lines: list[Line]) -> tuple[Segmentation, list[Cut]]:
     st, frame = grid_states([HALLWAY, ROOMS], LINES + [UPPER_JAMB, LOWER_JAMB])
     fitted = np.asarray(lines, dtype=float)
     seg = segment(st, frame, known_window(st, 2), fitted, 0.0, np.zeros(2), (-0.7, 0.7))
