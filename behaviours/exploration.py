@@ -4,7 +4,8 @@ After the team's plan (``specs/mission.md``, challenge 2):
 
 * ``AverageFeatures``: stand still and gather the doors and wall lines of ``scans`` scans;
   a door is kept when seen in at least half of them (``pico_bt.mapping.rooms.DoorTracker``);
-* ``MeasureHallway``: the hallway's axis, side walls and parking wall from what was seen;
+* ``MeasureHallway``: the hallway's axis, side walls and parking wall from what was seen
+  (a side of openings end to end by the line through their jambs);
 * ``ExploreCorridor`` (``hallway_drive``): drive along the hallway's centre line to its end,
   counting the doors in its walls as they go by, then put them (and the hallway's corners)
   in the world model;
@@ -34,11 +35,14 @@ from pico_bt.control.drive import Pose2D
 from pico_bt.core import keys
 from pico_bt.core.geometry import to_child, to_parent
 from pico_bt.core.io import FloatArray, LaserData
-from pico_bt.core.scan import ScanPoints
+from pico_bt.core.scan import ScanPoints, supported_mask
+from pico_bt.mapping.jamb_line import jamb_line, wall_axis
 from pico_bt.mapping.rooms import (
+    SAME_WALL,
     AveragedDoor,
     AveragedFeatures,
     Rectangle,
+    RectangleFit,
     dominant_axis,
     doors_on_rectangle,
     fit_rectangle,
@@ -267,6 +271,9 @@ class MeasureHallway(_Reader):
     parking wall.
 
     From the wall lines of the current scan (ahead) and of ``/features`` (looking back).
+    Where they show no two side walls a hallway's width apart (a side that is openings end
+    to end: its nearest line is the back wall of a bay), that side is the line through the
+    near ends of what the scan shows there, its jambs and stubs (``pico_bt.mapping.jamb_line``).
     Fails with ``HALLWAY_NOT_FOUND`` when no two side walls a hallway's width apart are seen.
 
     Blackboard: ``/points`` (r), ``/pose`` (r), ``/scan_lines`` (r), ``/features`` (r),
@@ -287,25 +294,58 @@ class MeasureHallway(_Reader):
         features: AveragedFeatures | None = self._read(keys.FEATURES)
         if features is not None:
             segs = np.vstack([segs, features.lines])
+        here = np.array([pose.x, pose.y])
         axis = dominant_axis(segs, 0.0)  # PICO starts facing down the hallway: global yaw 0
-        fit = fit_rectangle(segs, np.array([pose.x, pose.y]), axis)
-        if (
-            fit.v_min is None
-            or fit.v_max is None
-            or not (HALLWAY_WIDTH[0] <= fit.v_max - fit.v_min <= HALLWAY_WIDTH[1])
-        ):
+        fit = fit_rectangle(segs, here, axis)
+        how = ""
+        if not _hallway_width(fit):
+            axis, fit, how = self._through_openings(segs, pose, axis, fit)
+        if not _hallway_width(fit):
             return self.fail(keys.FailureReason.HALLWAY_NOT_FOUND, "no hallway walls on both sides")
+        assert fit.v_min is not None and fit.v_max is not None
         back = fit.u_min if fit.u_min is not None else -UNKNOWN_BACK
         end = fit.u_max if fit.u_max is not None else UNKNOWN_END
-        hall = Rectangle.from_limits(
-            np.array([pose.x, pose.y]), axis, back, end, fit.v_min, fit.v_max
-        )
+        hall = Rectangle.from_limits(here, axis, back, end, fit.v_min, fit.v_max)
         self.bb.set(keys.HALLWAY, hall)
         self.feedback_message = (
             f"hallway {fit.v_max - fit.v_min:.2f} m wide along {math.degrees(axis):.0f} deg, "
-            f"parking wall {-back:.2f} m behind"
+            f"parking wall {-back:.2f} m behind{how}"
         )
         return Status.SUCCESS
+
+    def _through_openings(
+        self, segs: FloatArray, pose: Pose2D, axis: float, fit: RectangleFit
+    ) -> tuple[float, RectangleFit, str]:
+        """The hallway where a side wall is openings end to end (open bays side by side):
+        that side is the line through the near ends of what lies there
+        (``pico_bt.mapping.jamb_line``), where it is nearer than the wall line found. The
+        axis is then that of the side found as a line (one straight wall, not the mean of
+        every line in view: over the 5 m a line of jambs spans a degree is 9 cm)."""
+        here = np.array([pose.x, pose.y])
+        found = [v for v in (fit.v_min, fit.v_max) if v is not None]
+        if found:
+            axis = wall_axis(segs, here, axis, min(found, key=abs), same_wall=SAME_WALL)
+            fit = fit_rectangle(segs, here, axis)
+        points = self.points
+        xy = to_parent(pose_tuple(pose), points.xy[supported_mask(points)])
+        jambs = []
+        for sign, v in ((-1.0, fit.v_min), (1.0, fit.v_max)):
+            line = jamb_line(xy, here, axis, sign)
+            if line is not None and (v is None or sign * line.offset < sign * v - SAME_WALL):
+                jambs.append(line.segment(here, axis))
+        if not jambs:
+            return axis, fit, ""
+        refit = fit_rectangle(np.vstack([segs, *jambs]), here, axis)
+        return axis, refit, f"; {len(jambs)} side(s) through the jambs of openings"
+
+
+def _hallway_width(fit: RectangleFit) -> bool:
+    """Both side walls found, a hallway's width apart."""
+    return (
+        fit.v_min is not None
+        and fit.v_max is not None
+        and HALLWAY_WIDTH[0] <= fit.v_max - fit.v_min <= HALLWAY_WIDTH[1]
+    )
 
 
 class MeasureRoom(_Reader):
