@@ -9,10 +9,12 @@ divider between two bays ends on it, and nothing of the bays lies nearer. The sc
 envelope* on that side shows it.
 
 ``jamb_line`` cuts the side into bins along the axis (``JambLineParams.bin``) and takes the
-nearest point of each; the wall is the nearest offset that at least ``min_bins`` bins touch
-(their nearest point within ``same_wall`` of it), spread over ``min_span`` along the axis.
-A bay seen through its opening shows its far walls (farther off), a divider between bays
-its near end (on the line), a box standing in the way one or two bins (nearer, too few).
+nearest point of each; the wall is the nearest offset that bins touch (their nearest point
+within ``same_wall`` of it) over at least ``min_span`` along the axis: in places apart (a
+stub, a jamb, a stretch of wall: ``JambLine.pieces``) or along one stretch. A bay seen
+through its opening shows its far walls (farther off), a divider between bays its near end
+(on the line), clutter standing in the way less than ``min_span`` (nearer, alone). Missing
+the line fails the mission at its start; a wrong one is no worse, so two places suffice.
 Only the stretch of the side up to what crosses the robot's own track counts (``track``):
 beyond the wall ahead (or behind) lies another space.
 
@@ -33,8 +35,8 @@ from pico_bt.core.io import FloatArray
 @dataclass(frozen=True)
 class JambLineParams:
     bin: float = 0.25  # m along the axis: one bin per jamb stub or divider end
-    min_bins: int = 3  # bins that must touch the line: two would be one box and a wall end
-    min_span: float = 1.0  # m along the axis from the first touching bin to the last
+    min_span: float = 1.5  # m along the axis from the first touching bin to the last: more
+    # than a piece of clutter (the course's maps: cabinets up to 1 m wide, lines up to 1.2 m)
     same_wall: float = 0.08  # m: a bin's nearest point this close to the line touches it
     min_distance: float = 0.25  # m: nearer lies the robot's own disc
     max_distance: float = 3.0  # m: farther is no side wall of the space the robot is in
@@ -51,6 +53,7 @@ class JambLine:
     u_first: float  # the first touching bin's nearest point, along the axis
     u_last: float  # the last one's
     bins: int  # how many bins touch it
+    pieces: int  # in how many places apart (runs of neighbouring bins)
 
     def segment(self, origin: FloatArray, angle: float) -> FloatArray:
         """The line as a global segment ``(1, 4)`` from the first touch to the last."""
@@ -92,10 +95,11 @@ def jamb_line(
     first[1:] = cell[order][1:] != cell[order][:-1]
     near_d = ds[order][first]  # each bin's nearest point: its offset ...
     near_u = us[order][first]  # ... and where along the axis it lies
+    near_cell = cell[order][first]  # (ascending)
     for k in np.argsort(near_d, kind="stable"):
         touch = (near_d >= near_d[k]) & (near_d <= near_d[k] + params.same_wall)
-        if int(touch.sum()) < params.min_bins:
-            continue
+        cells = near_cell[touch]
+        pieces = 1 + int(np.count_nonzero(np.diff(cells) > 1))
         u_touch = near_u[touch]
         if float(u_touch.max() - u_touch.min()) < params.min_span:
             continue
@@ -104,6 +108,7 @@ def jamb_line(
             float(u_touch.min()),
             float(u_touch.max()),
             int(touch.sum()),
+            pieces,
         )
     return None
 

@@ -33,7 +33,7 @@ def test_the_line_through_the_jambs_is_the_side_wall() -> None:
     line = jamb_line(_bays(), np.array([0.0, 0.1]), 0.0, 1.0)
     assert isinstance(line, JambLine)
     assert line.offset == pytest.approx(0.6, abs=0.01)  # 0.7 - the viewpoint's 0.1
-    assert line.bins >= 3 and line.u_first < 1.1 and line.u_last > 5.9
+    assert line.pieces == 3 and line.u_first < 1.1 and line.u_last > 5.9
 
 
 def test_the_line_holds_rotated() -> None:
@@ -55,11 +55,19 @@ def test_nothing_past_the_wall_ahead_counts() -> None:
     assert jamb_line(pts, np.zeros(2), 0.0, 1.0) is None
 
 
-@pytest.mark.parametrize("xs", [(1.0, 1.3), (1.0, 1.5, 1.7)])
-def test_one_box_or_a_short_stretch_is_no_wall(xs: tuple[float, ...]) -> None:
-    """Too few bins (a box and a wall end), or bins spread over less than 1 m."""
+@pytest.mark.parametrize("xs", [(1.0, 1.3), (1.0, 1.5, 2.3)])
+def test_clutter_spans_too_little_for_a_wall(xs: tuple[float, ...]) -> None:
+    """Near ends at one offset over less than 1.5 m: a cabinet, a box and a wall end."""
     pts = np.vstack([_run(x - 0.05, x + 0.05, 0.6) for x in xs])
     assert jamb_line(pts, np.zeros(2), 0.0, 1.0) is None
+
+
+def test_two_stubs_far_enough_apart_are_a_wall_nearer_clutter_aside() -> None:
+    """Two stubs 2.5 m apart make the line; a box 0.3 m nearer between them does not."""
+    pts = np.vstack([_run(0.95, 1.05, 0.7), _run(3.45, 3.55, 0.7), _run(2.0, 2.4, 0.4)])
+    line = jamb_line(pts, np.zeros(2), 0.0, 1.0)
+    assert line is not None and line.pieces == 2
+    assert line.offset == pytest.approx(0.7, abs=1e-6)
 
 
 def test_the_nearest_line_is_taken_and_the_far_side_is_apart() -> None:
