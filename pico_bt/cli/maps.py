@@ -156,7 +156,9 @@ def add_parser(sub: Any) -> None:
         help="turn the map about the world origin by DEG degrees counter-clockwise, or by an "
         "angle in [0, 360) drawn from the seed ('random'); checked again by the mission's rules",
     )
-    gen.add_argument("-o", "--output", required=True, help="map file to write (YAML; JSON when it ends in .json)")
+    gen.add_argument(
+        "-o", "--output", required=True, help="map file to write (YAML; JSON when it ends in .json)"
+    )
     gen.set_defaults(func=cmd_map_generate)
     show = map_sub.add_parser("show", help="draw a map as PNG")
     show.add_argument("map", help="map file")

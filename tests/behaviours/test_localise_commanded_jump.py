@@ -10,8 +10,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from pico_bt.behaviours.localise import commanded_jump
 from pico_bt.core.io import Command, OdometryData
+from pico_bt.mapping.odometry_jumps import commanded_jump
 from tests.behaviours.test_hospital_localise import map_through_jump
 
 FORWARD = np.array([0.5, 0.0, 0.0])  # m/s, m/s, rad/s

@@ -7,7 +7,9 @@ import math
 
 import numpy as np
 
-from pico_bt.behaviours.localise import (
+from pico_bt.core.io import MAX_ROTATION, MAX_TRANSLATION, OdometryData
+from pico_bt.mapping.localisation import relative
+from pico_bt.mapping.odometry_jumps import (
     JUMP_SLACK_M,
     JUMP_SLACK_RAD,
     JUMP_SPEED_FACTOR,
@@ -15,8 +17,6 @@ from pico_bt.behaviours.localise import (
     odometry_jump,
     unexplained_motion,
 )
-from pico_bt.core.io import MAX_ROTATION, MAX_TRANSLATION, OdometryData
-from pico_bt.mapping.localisation import relative
 
 
 def _numpy_unexplained(step: np.ndarray, dt: float, velocities: list[np.ndarray]) -> np.ndarray:
