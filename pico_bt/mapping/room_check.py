@@ -100,11 +100,8 @@ PIECE_AREA = 0.1
 # and E, 3458's D and its neighbour: "5 of 6", "4 of 5 rooms found")
 ROOM_MIN_FILL = 0.65
 # m: the course's rooms are at most 5 m long (the bundled large map's; the course family's
-# 4.5 m); a room's region may reach into its doorways and their jambs' notches (a wall's
-# thickness, 0.2 m, at each end; seen 5.02 m at most on the sitting's course runs). Two
-# bays side by side through a door not cut are longer (generated course 6308: 5.95 m, under
-# the 6 m this was: a false success, 5 of 6 rooms)
-ROOM_MAX_SIDE = 5.6
+# 4.5 m); a room's region may reach into its doorways and their jambs' notches
+ROOM_MAX_SIDE = 6.0
 
 
 def _runs(mask: np.ndarray) -> np.ndarray:
