@@ -95,9 +95,10 @@ from pico_bt.trees.shapes import (
 # behaviour nodes from the root to the deepest leaf, safety layers and includes counted:
 # 2.5x the deepest bundled tree (26); py_trees ticks, renders and the loader recurse per level.
 MAX_TREE_DEPTH = 64
-# behaviour nodes in the built tree (each inclusion of a file counts its nodes again): 10x
-# the largest bundled tree (373).
-MAX_TREE_NODES = 5000
+# behaviour nodes in the built tree (each inclusion of a file counts its nodes again): ~14x
+# the largest bundled tree (the default one: 724 nodes since it holds the grid's files for
+# its hand-over and runs the drive back before it; an include bomb still stops at once).
+MAX_TREE_NODES = 10000
 # files read for one tree (the top file and every distinct include).
 MAX_TREE_FILES = 200
 

@@ -66,10 +66,10 @@ def test_a_tree_nested_deeper_than_the_limit_through_includes(
 
 
 def test_an_include_bomb_is_refused_by_its_node_count(tmp_path: Path, registry: Registry) -> None:
-    # four files, each including the next 20 times: 8000 leaves from 80 lines
+    # four files, each including the next 30 times: 27000 leaves from 110 lines
     (tmp_path / "d.yaml").write_text("description: Leaf.\nroot: {type: Stop}\n")
     for name, inner in (("c", "d"), ("b", "c"), ("a", "b")):
-        kids = "".join(f"    - {{include: {inner}.yaml}}\n" for _ in range(20))
+        kids = "".join(f"    - {{include: {inner}.yaml}}\n" for _ in range(30))
         (tmp_path / f"{name}.yaml").write_text(
             f"description: Many.\nroot:\n  type: Sequence\n  children:\n{kids}"
         )
@@ -120,7 +120,8 @@ def test_the_bundled_trees_are_well_within_the_limits(registry: Registry) -> Non
 
     assert depth(loaded.root) * 2 <= MAX_TREE_DEPTH
     # 8x: the default tree holds the door stack and, since its hand-over to the grid
-    # (issue 9), the grid's exploration, return and search too (562 nodes)
+    # (issue 9), the grid's exploration, return and search too, and the drive back before the
+    # hand-over (724 nodes)
     assert len(loaded.sources) * 8 <= MAX_TREE_NODES
 
 
