@@ -37,6 +37,12 @@ With ``--split``, one run of this checkout with named entry points (the tree's t
 localiser, ICP, the IO layer, the simulator's physics and laser, ...) timed in CPU seconds
 (``time.process_time``, inclusive): the split that stays put when the machine is loaded.
 
+With ``--together``, the two sides of each round run at the same time, one process each,
+instead of one after the other: on a machine whose load changes from minute to minute the
+load of the moment then falls on both sides of each ratio (tenth sitting, loads 13-20: CPU
+ratios of such pairs within ~1 % of each other, where alternating rounds swung ~20 %). Each
+run then shares the cores with the other, so read the CPU figures, not the wall.
+
 Machines here are small and noisy: read ratios from the same run, not absolute times.
 """
 
@@ -101,9 +107,8 @@ PARTS = (
 )
 
 
-def run_side(root: Path, tree: str, log: bool, out: Path) -> tuple[float, float, int]:
-    """(wall ms per tick, CPU ms per tick, ticks) of one ``pico-bt run`` of ``root``'s own
-    ``tree`` in a fresh process."""
+def start_side(root: Path, tree: str, log: bool, out: Path) -> subprocess.Popen[str]:
+    """One ``pico-bt run`` of ``root``'s own ``tree`` started in a fresh process."""
     args = ["run", str(root / tree), "--quiet", "--force", "--out", str(out), "--seed", "0"]
     if not log:
         args.append("--no-log")
@@ -113,7 +118,7 @@ def run_side(root: Path, tree: str, log: bool, out: Path) -> tuple[float, float,
     new_layout = (root / "pico_bt" / "runtime" / "runner.py").exists()
     runner = "pico_bt.runtime.runner" if new_layout else "pico_bt.runner"
     mapped = [("pico_bt.behaviours", "behaviours"), ("pico_bt.sim", "sim")] if new_layout else []
-    done = subprocess.run(
+    return subprocess.Popen(
         [
             sys.executable,
             "-c",
@@ -123,17 +128,28 @@ def run_side(root: Path, tree: str, log: bool, out: Path) -> tuple[float, float,
         ],
         cwd=root,
         env=env,
-        capture_output=True,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
         text=True,
-        timeout=1800,
     )
+
+
+def finish_side(root: Path, out: Path, proc: subprocess.Popen[str]) -> tuple[float, float, int]:
+    """(wall ms per tick, CPU ms per tick, ticks) of a run ``start_side`` started."""
+    _, stderr = proc.communicate(timeout=1800)
     summary_path = out / "summary.json"
     if not summary_path.exists():
-        raise SystemExit(f"{root}: run failed (exit {done.returncode}):\n{done.stderr[-2000:]}")
+        raise SystemExit(f"{root}: run failed (exit {proc.returncode}):\n{stderr[-2000:]}")
     s = json.loads(summary_path.read_text())
     ticks = max(int(s["ticks"]), 1)
-    cpu = json.loads(cpu_path.read_text())
+    cpu = json.loads(out.with_name(out.name + "-cpu.json").read_text())
     return 1e3 * float(s["wall_time_s"]) / ticks, 1e3 * float(cpu["cpu_s"]) / ticks, int(s["ticks"])
+
+
+def run_side(root: Path, tree: str, log: bool, out: Path) -> tuple[float, float, int]:
+    """(wall ms per tick, CPU ms per tick, ticks) of one ``pico-bt run`` of ``root``'s own
+    ``tree`` in a fresh process."""
+    return finish_side(root, out, start_side(root, tree, log, out))
 
 
 def baseline_worktree(rev: str, where: Path) -> Path:
@@ -163,7 +179,7 @@ def load() -> str:
     return f"load average {one:.2f}, {five:.2f}, {fifteen:.2f} ({os.cpu_count()} CPUs)"
 
 
-def compare(rev: str, rounds: int, missions: list[str]) -> None:
+def compare(rev: str, rounds: int, missions: list[str], together: bool = False) -> None:
     # (mission, log, side, clock) -> median ms per tick; clock "wall" or "cpu"
     medians: dict[tuple[str, bool, str, str], float] = {}
     paired: dict[tuple[str, str, str], list[float]] = {}  # (mission, side, clock) -> per round
@@ -184,9 +200,14 @@ def compare(rev: str, rounds: int, missions: list[str]) -> None:
                         order = [("baseline", base), ("current", PROJECT)]
                         if r % 2:
                             order.reverse()
-                        for side, root in order:
-                            out = Path(tmp) / f"{side}-{mission}-{int(log)}-{r}"
-                            wall, cpu, n = run_side(root, tree, log, out)
+                        outs = {side: Path(tmp) / f"{side}-{mission}-{int(log)}-{r}"
+                                for side, _ in order}  # fmt: skip
+                        if together:  # both at once: the load of the moment falls on both
+                            procs = {s: start_side(root, tree, log, outs[s]) for s, root in order}
+                            got = {s: finish_side(root, outs[s], procs[s]) for s, root in order}
+                        else:
+                            got = {s: run_side(root, tree, log, outs[s]) for s, root in order}
+                        for side, (wall, cpu, n) in got.items():
                             times.setdefault((log, side, "wall"), []).append(wall)
                             times.setdefault((log, side, "cpu"), []).append(cpu)
                             ticks.setdefault((log, side), set()).add(n)
@@ -482,10 +503,16 @@ def main() -> None:
     ap.add_argument("--sample", action="store_true", help="sampled profiles too (py-spy)")
     ap.add_argument("--only-profile", action="store_true", help="no comparison, profiles only")
     ap.add_argument("--split", action="store_true", help="the CPU split by entry point too")
+    ap.add_argument(
+        "--together",
+        action="store_true",
+        help="run the two sides at the same time (one process each) instead of one after the "
+        "other: on a loaded machine the load of the moment falls on both (read the CPU figures)",
+    )
     args = ap.parse_args()
     missions = [m for m in args.missions.split(",") if m]
     if not args.only_profile:
-        compare(args.baseline, args.rounds, missions)
+        compare(args.baseline, args.rounds, missions, args.together)
     if args.sample:
         sample(missions[0], log=False)
         sample(missions[0], log=True)
