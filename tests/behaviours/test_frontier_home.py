@@ -13,6 +13,7 @@ import numpy as np
 from pico_bt.behaviours.frontiers import OccupancyMap, plan_to_frontier
 from pico_bt.control.grid_paths import cost_field
 from pico_bt.mapping.occupancy import OccupancyParams, known_window, new_grid
+from tests.behaviours.grid_helpers import turned_cells
 
 PARAMS = OccupancyParams(x_range=(-1.0, 9.0), y_range=(-4.0, 4.0))
 HERE = np.array([3.5, 0.0])
@@ -24,10 +25,7 @@ AWAY = (5.1, 5.7)  # ... and one 1.9 m ahead, away from home
 def hallway() -> OccupancyMap:
     frame, logodds = new_grid(PARAMS)
     res = frame.resolution
-    rows, cols = frame.shape
-    gx, gy = np.meshgrid(
-        frame.origin[0] + res * np.arange(cols), frame.origin[1] + res * np.arange(rows)
-    )
+    gx, gy = turned_cells(frame, 0.0)
     inside = (gx >= 0.0) & (gx <= 8.0) & (gy >= -1.0) & (gy <= 1.0)
     logodds[inside] = -2.0
     walls = inside & ((np.abs(gy) > 1.0 - 2.5 * res) | (gx < 2.5 * res) | (gx > 8.0 - 2.5 * res))

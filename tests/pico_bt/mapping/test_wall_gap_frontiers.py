@@ -20,6 +20,7 @@ from pico_bt.mapping.occupancy import (
     new_grid,
     wall_gap_groups,
 )
+from tests.behaviours.grid_helpers import turned_cells
 
 PARAMS = OccupancyParams(x_range=(-1.0, 9.0), y_range=(-4.0, 4.0))
 START = np.array([1.0, 0.0])
@@ -32,10 +33,7 @@ def hallway() -> OccupancyMap:
     outer row free over ``GRAZED``; a doorway over ``DOOR`` in the south wall."""
     frame, logodds = new_grid(PARAMS)
     res = frame.resolution
-    rows, cols = frame.shape
-    gx, gy = np.meshgrid(
-        frame.origin[0] + res * np.arange(cols), frame.origin[1] + res * np.arange(rows)
-    )
+    gx, gy = turned_cells(frame, 0.0)
     inside = (gx >= 0.0) & (gx <= 8.0) & (gy >= -1.0) & (gy <= 1.0)
     logodds[inside] = -2.0
     north = inside & (gy > 1.0 - 2.5 * res)
