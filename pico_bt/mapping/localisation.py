@@ -50,6 +50,18 @@ from scipy.spatial import cKDTree
 from pico_bt.core.geometry import wrap_angle
 from pico_bt.core.io import FloatArray, OdometryData
 from pico_bt.core.scan import ScanPoints
+from pico_bt.mapping.nearest_segment import (
+    AX,
+    AY,
+    DEN,
+    DX,
+    DY,
+    NX,
+    NY,
+    SEG,
+    nearest_among_all,
+    nearest_among_candidates,
+)
 
 # (merge_walls and its params lived here: still importable from here)
 from pico_bt.mapping.wall_merge import WallMergeParams, merge_walls  # noqa: F401
@@ -121,7 +133,7 @@ class WallIndex:
 
 # rows of ``segment_terms``: start point, end - start, squared length (1 for a point
 # segment), the segment's index, the unit normal of its line
-AX, AY, DX, DY, DEN, SEG, NX, NY = range(8)
+# (``nearest_segment``'s row names, the compiled loops reading this table)
 TERMS = 8
 
 
@@ -168,9 +180,9 @@ def nearest_walls(index: WallIndex, q: FloatArray, reach: float = np.inf) -> Cor
     """Nearest wall segment of each point of ``q`` (N, 2), within ``reach`` m.
 
     Up to ``BRUTE_FORCE_PAIRS`` point x segment pairs every segment is tried; beyond, the
-    segments of the ``CANDIDATES`` nearest wall samples (k-d tree). Plain element-wise
-    arithmetic on the segment terms computed once per index (``segment_terms``), no
-    temporaries of shape (..., 2).
+    segments of the ``CANDIDATES`` nearest wall samples (k-d tree). The loops over points
+    and candidates are compiled (``pico_bt.mapping.nearest_segment``), on the segment terms
+    computed once per index (``segment_terms``).
     """
     n = len(q)
     w = index.walls
@@ -178,52 +190,15 @@ def nearest_walls(index: WallIndex, q: FloatArray, reach: float = np.inf) -> Cor
         return Correspondences(
             np.full(n, -1), np.zeros((n, 2)), np.zeros((n, 2)), np.full(n, np.inf)
         )
-    terms = index.terms if index.terms is not None else segment_terms(w)
-    rows = np.arange(n)
-    qx, qy = q[:, 0:1], q[:, 1:2]
+    q = np.ascontiguousarray(q, dtype=np.float64)
+    reach = float(reach)
     if index.tree is None or n * len(w) <= BRUTE_FORCE_PAIRS:
-        ax, ay, dx, dy, den = terms[AX], terms[AY], terms[DX], terms[DY], terms[DEN]  # (M,)
-        table, col = terms, None
-    else:
-        upper = reach + SAMPLE_SPACING if np.isfinite(reach) else np.inf
-        _, idx = index.tree.query(q, k=CANDIDATES, distance_upper_bound=upper)
-        assert index.sample_terms is not None  # built with the tree
-        ax, ay, dx, dy, den = index.sample_terms[AX : DEN + 1, idx]  # each (N, K)
-        table, col = index.sample_terms, idx
-    # the foot point's parameter on each candidate, clipped to the segment, and the squared
-    # distance to it
-    t_all = ((qx - ax) * dx + (qy - ay) * dy) / den
-    t_all.clip(0.0, 1.0, out=t_all)  # (the method: np.clip's wrappers cost more than it)
-    ex = qx - (ax + t_all * dx)
-    ey = qy - (ay + t_all * dy)
-    d2_all = ex * ex + ey * ey
-    if col is not None:
-        d2_all[col >= len(index.sample_segment)] = np.inf  # fewer than K samples in reach
-    k = d2_all.argmin(axis=1)
-    t, d2 = t_all[rows, k], d2_all[rows, k]
-    dist = np.sqrt(d2)
-    hit = dist <= reach if np.isfinite(reach) else np.isfinite(dist)
-    dist[~hit] = np.inf
-    # the nearest segment's terms (segment 0's where none is in reach)
-    if col is None:
-        nearest = table[:, np.where(hit, k, 0)]
-    else:
-        nearest = table[:, np.where(hit, col[rows, k], len(index.sample_segment))]
-    seg = np.where(hit, nearest[SEG].astype(np.int64), -1)
-    closest = np.empty((n, 2))
-    closest[:, 0] = nearest[AX] + t * nearest[DX]
-    closest[:, 1] = nearest[AY] + t * nearest[DY]
-    # Residual direction: the wall's normal where the foot point is inside the segment,
-    # the direction to the end point beyond it (point-to-point there).
-    to_x = q[:, 0] - closest[:, 0]
-    to_y = q[:, 1] - closest[:, 1]
-    lq = np.hypot(to_x, to_y)
-    use_dir = ((t <= 0.0) | (t >= 1.0)) & (lq > 1e-6)
-    lq = np.maximum(lq, 1e-12)
-    normal = np.empty((n, 2))
-    normal[:, 0] = np.where(use_dir, to_x / lq, nearest[NX])
-    normal[:, 1] = np.where(use_dir, to_y / lq, nearest[NY])
-    return Correspondences(seg, closest, normal, dist)
+        terms = index.terms if index.terms is not None else segment_terms(w)
+        return Correspondences(*nearest_among_all(q, terms, reach))
+    upper = reach + SAMPLE_SPACING if np.isfinite(reach) else np.inf
+    _, idx = index.tree.query(q, k=CANDIDATES, distance_upper_bound=upper)
+    assert index.sample_terms is not None  # built with the tree
+    return Correspondences(*nearest_among_candidates(q, index.sample_terms, idx, reach))
 
 
 # --- scan matching ----------------------------------------------------------------------
