@@ -21,6 +21,7 @@ import math
 
 import numpy as np
 import numpy.typing as npt
+from numba import njit, types
 
 from pico_bt.core.io import FloatArray
 
@@ -31,6 +32,13 @@ IntArray = npt.NDArray[np.intp]
 VERTEX_OVERLAP = 1e-5  # m
 # Slack on the bearing intervals (round-off of atan2), far below a beam spacing.
 BEARING_SLACK = 1e-12  # rad
+
+# The compiled loops' argument types: compiled when this module is imported (read from
+# numba's cache after the first time), not at their first call inside a run; read-only
+# inputs or not, any strides; another dtype is refused rather than compiled anew.
+_VALUES = types.Array(types.float64, 1, "A", readonly=True)
+_ROWS = types.Array(types.float64, 2, "A", readonly=True)
+_F = types.float64
 
 
 def _prepare_segments(segments: FloatArray) -> tuple[FloatArray, FloatArray]:
@@ -47,12 +55,137 @@ def _prepare_segments(segments: FloatArray) -> tuple[FloatArray, FloatArray]:
     return a, e
 
 
-def _segment_distance_to_origin(
-    ax: FloatArray, ay: FloatArray, ex: FloatArray, ey: FloatArray
+@njit(cache=True)
+def _clip01(t: float) -> float:
+    """``np.clip(t, 0.0, 1.0)`` for one value, as numpy 2 clips (a NaN and a -0 stay)."""
+    if t < 0.0:
+        return 0.0
+    if t > 1.0:
+        return 1.0
+    return t
+
+
+@njit((_ROWS, _ROWS, _F, _F, types.boolean, _F, _F, _F), cache=True)
+def _segments_in_range(
+    a: FloatArray,
+    e: FloatArray,
+    x: float,
+    y: float,
+    rotate: bool,
+    c: float,
+    s: float,
+    max_range: float,
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """The segments (start ``a``, vector ``e``, world frame) relative to a sensor at (x, y),
+    with ``rotate`` turned into its frame (``c``, ``s``: cosine and sine of its yaw), and
+    kept where they come within ``max_range`` of it (all when it is not finite):
+    ``ax, ay, ex, ey``."""
+    m = a.shape[0]
+    ax = np.empty(m)
+    ay = np.empty(m)
+    ex = np.empty(m)
+    ey = np.empty(m)
+    cull = math.isfinite(max_range)
+    kept = 0
+    for i in range(m):
+        px = a[i, 0] - x
+        py = a[i, 1] - y
+        e0 = e[i, 0]
+        e1 = e[i, 1]
+        sx, sy, vx, vy = px, py, e0, e1
+        if rotate:  # world -> sensor frame (rotate by -yaw)
+            sx = c * px + s * py
+            sy = c * py - s * px
+            vx = c * e0 + s * e1
+            vy = c * e1 - s * e0
+        if cull:
+            len2 = vx * vx + vy * vy
+            t = _clip01(-(sx * vx + sy * vy) / len2)
+            if not (math.hypot(sx + t * vx, sy + t * vy) <= max_range):
+                continue
+        ax[kept] = sx
+        ay[kept] = sy
+        ex[kept] = vx
+        ey[kept] = vy
+        kept += 1
+    return ax[:kept], ay[:kept], ex[:kept], ey[:kept]
+
+
+@njit(cache=True)
+def _first_at_least(values: FloatArray, v: float) -> int:
+    """``np.searchsorted(values, v, side="left")`` (``values`` sorted ascending)."""
+    lo, hi = 0, len(values)
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if values[mid] < v:
+            lo = mid + 1
+        else:
+            hi = mid
+    return lo
+
+
+@njit(cache=True)
+def _first_above(values: FloatArray, v: float) -> int:
+    """``np.searchsorted(values, v, side="right")`` (``values`` sorted ascending)."""
+    lo, hi = 0, len(values)
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if values[mid] <= v:
+            lo = mid + 1
+        else:
+            hi = mid
+    return lo
+
+
+@njit(cache=True)
+def _hits_between(
+    best: FloatArray,
+    angles: FloatArray,
+    cos: FloatArray,
+    sin: FloatArray,
+    lo: float,
+    hi: float,
+    num: float,
+    ex: float,
+    ey: float,
+) -> None:
+    """Lower ``best`` of the beams with bearings in [lo, hi] (with ``BEARING_SLACK``) to
+    their distance along the beam to a segment (``num = (a - o) x e``; the distance is
+    ``num / (d x e)``, positive only)."""
+    first = _first_at_least(angles, lo - BEARING_SLACK)
+    end = _first_above(angles, hi + BEARING_SLACK)
+    for b in range(first, end):
+        dist = num / (cos[b] * ey - sin[b] * ex)  # d x e
+        if dist > 0.0 and dist < best[b]:  # (<= 0: round-off at an interval's very edge)
+            best[b] = dist
+
+
+@njit((_VALUES,) * 9, cache=True)
+def _segment_hits(
+    angles: FloatArray,
+    cos: FloatArray,
+    sin: FloatArray,
+    ax: FloatArray,
+    ay: FloatArray,
+    ex: FloatArray,
+    ey: FloatArray,
+    bearing_a: FloatArray,
+    bearing_b: FloatArray,
 ) -> FloatArray:
-    len2 = ex * ex + ey * ey
-    t = (-(ax * ex + ay * ey) / len2).clip(0.0, 1.0)
-    return np.asarray(np.hypot(ax + t * ex, ay + t * ey))
+    """``_nearest_segment_hits`` with the bearings of the segments' ends given."""
+    best = np.full(len(angles), np.inf)
+    for j in range(len(ax)):
+        num = ax[j] * ey[j] - ay[j] * ex[j]  # (a - o) x e; s = num / (d x e)
+        if num == 0.0:  # origin on the segment's line: only edge-on, ignore
+            continue
+        lo = min(bearing_a[j], bearing_b[j])
+        hi = max(bearing_a[j], bearing_b[j])
+        if hi - lo > math.pi:  # the interval crosses +-pi: split in two
+            _hits_between(best, angles, cos, sin, hi, math.pi, num, ex[j], ey[j])
+            _hits_between(best, angles, cos, sin, -math.pi, lo, num, ex[j], ey[j])
+        else:
+            _hits_between(best, angles, cos, sin, lo, hi, num, ex[j], ey[j])
+    return best
 
 
 def _nearest_segment_hits(
@@ -68,44 +201,13 @@ def _nearest_segment_hits(
 
     ``angles``: beam bearings sorted ascending in [-pi, pi] (rad), with their ``cos`` and
     ``sin``; ``ax, ay``: segment starts relative to the ray origin; ``ex, ey``: segment
-    vectors; all in the same frame.
+    vectors; all in the same frame. The bearings of the segments' ends are numpy's
+    ``arctan2`` (its SIMD form is not the C library's ``atan2`` a compiled loop calls: they
+    differ in the last bit), the rest a compiled loop.
     """
-    best = np.full(len(angles), np.inf)
-    num = ax * ey - ay * ex  # (a - o) x e; s = num / (d x e)
-    seen = (num != 0.0).nonzero()[0]  # origin on a segment's line: only edge-on, ignore
-    if len(seen) == 0:
-        return best
-    if len(seen) < len(num):  # (mostly every segment is seen: nothing to pick then)
-        ax, ay, ex, ey, num = ax[seen], ay[seen], ex[seen], ey[seen], num[seen]
-    # Bearing interval of each segment, split where it crosses +-pi.
     bearing_a = np.arctan2(ay, ax)
     bearing_b = np.arctan2(ay + ey, ax + ex)
-    lo = np.minimum(bearing_a, bearing_b)
-    hi = np.maximum(bearing_a, bearing_b)
-    wrap = hi - lo > math.pi
-    seg = np.arange(len(seen))
-    if wrap.any():
-        w = wrap.nonzero()[0]
-        straight = ~wrap
-        seg = np.concatenate([seg[straight], w, w])
-        lo, hi = (
-            np.concatenate([lo[straight], hi[w], np.full(len(w), -math.pi)]),
-            np.concatenate([hi[straight], np.full(len(w), math.pi), lo[w]]),
-        )
-    first = np.searchsorted(angles, lo - BEARING_SLACK, side="left")
-    count = np.searchsorted(angles, hi + BEARING_SLACK, side="right") - first
-    some = count > 0
-    if not some.all():
-        seg, first, count = seg[some], first[some], count[some]
-    # One (beam, segment) pair per beam inside a segment's interval.
-    pair_seg = np.repeat(seg, count)
-    starts = np.cumsum(count) - count
-    pair_beam: IntArray = np.arange(int(count.sum())) - np.repeat(starts - first, count)
-    cross = cos[pair_beam] * ey[pair_seg] - sin[pair_beam] * ex[pair_seg]  # d x e
-    dist = num[pair_seg] / cross
-    dist[~(dist > 0.0)] = np.inf  # only round-off at an interval's very edge could do this
-    np.minimum.at(best, pair_beam, dist)
-    return best
+    return _segment_hits(angles, cos, sin, ax, ay, ex, ey, bearing_a, bearing_b)
 
 
 def _nearest_circle_hits(
@@ -162,12 +264,7 @@ def cast_rays(
     ox, oy = float(origin[0]), float(origin[1])
     beams = _SortedBeams(angles)
     a, e = _prepare_segments(segments)
-    ax = a[:, 0] - ox
-    ay = a[:, 1] - oy
-    ex, ey = e[:, 0], e[:, 1]
-    if math.isfinite(max_range) and len(ax):
-        near = _segment_distance_to_origin(ax, ay, ex, ey) <= max_range
-        ax, ay, ex, ey = ax[near], ay[near], ex[near], ey[near]
+    ax, ay, ex, ey = _segments_in_range(a, e, ox, oy, False, 1.0, 0.0, float(max_range))
     best = _nearest_segment_hits(beams.angles, beams.cos, beams.sin, ax, ay, ex, ey)
     if circles is not None and len(circles):
         circ = np.asarray(circles, dtype=np.float64).reshape(-1, 3)
@@ -215,18 +312,7 @@ class RayCaster:
     def scan(self, x: float, y: float, yaw: float) -> FloatArray:
         """Ranges along the beams from pose (x, y, yaw) in m, m, rad; ``inf`` for no hit."""
         c, s = math.cos(yaw), math.sin(yaw)
-        px = self._a[:, 0] - x
-        py = self._a[:, 1] - y
-        ex0 = self._e[:, 0]
-        ey0 = self._e[:, 1]
-        # world -> sensor frame (rotate by -yaw)
-        ax = c * px + s * py
-        ay = c * py - s * px
-        ex = c * ex0 + s * ey0
-        ey = c * ey0 - s * ex0
-        if math.isfinite(self.max_range) and len(ax):
-            near = _segment_distance_to_origin(ax, ay, ex, ey) <= self.max_range
-            ax, ay, ex, ey = ax[near], ay[near], ex[near], ey[near]
+        ax, ay, ex, ey = _segments_in_range(self._a, self._e, x, y, True, c, s, self.max_range)
         b = self._beams
         best = _nearest_segment_hits(b.angles, b.cos, b.sin, ax, ay, ex, ey)
         if len(self._circles):
