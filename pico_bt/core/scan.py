@@ -14,10 +14,12 @@ a wall is many.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
+from numba import njit, types
 
 from pico_bt.core.io import FloatArray, LaserData
 
@@ -119,19 +121,53 @@ def supported_mask(
     return mask
 
 
+# compiled for these argument types when this module is imported (from numba's cache after
+# the first time), not at its first call inside a run; read-only inputs or not
+@njit(
+    (
+        types.Array(types.float64, 2, "A", readonly=True),
+        types.Array(types.int64, 1, "A", readonly=True),
+        types.int64,
+        types.float64,
+        types.int64,
+    ),
+    cache=True,
+)
+def _supported(
+    xy: FloatArray, idx: IntArray, window: int, distance: float, min_support: int
+) -> npt.NDArray[np.bool_]:
+    """For each point ``idx`` of the scan ``xy`` (N, 2): whether at least ``min_support`` of
+    the points up to ``window`` beams either side lie within ``distance`` of it (each pair's
+    difference taken later minus earlier, its length by ``hypot``, as numpy did)."""
+    n = xy.shape[0]
+    out = np.empty(len(idx), dtype=np.bool_)
+    for p in range(len(idx)):
+        i = idx[p]
+        support = 0
+        for k in range(1, min(window, n - 1) + 1):
+            if (
+                i + k < n
+                and math.hypot(xy[i + k, 0] - xy[i, 0], xy[i + k, 1] - xy[i, 1]) <= distance
+            ):
+                support += 1
+            if (
+                i - k >= 0
+                and math.hypot(xy[i, 0] - xy[i - k, 0], xy[i, 1] - xy[i - k, 1]) <= distance
+            ):
+                support += 1
+        out[p] = support >= min_support
+    return out
+
+
 def _supported_mask(points: ScanPoints, params: ClosestPointParams) -> npt.NDArray[np.bool_]:
     n = len(points)
-    if n == 0:
-        return np.zeros(0, dtype=bool)
-    xy = points.xy
-    support = np.zeros(n, dtype=np.int64)
-    for k in range(1, params.support_window + 1):
-        if k >= n:
-            break
-        d = np.hypot(*(xy[k:] - xy[:-k]).T) <= params.support_distance
-        support[k:] += d
-        support[:-k] += d
-    return support >= params.min_support
+    return _supported(
+        np.ascontiguousarray(points.xy, dtype=np.float64),
+        np.arange(n, dtype=np.int64),
+        params.support_window,
+        float(params.support_distance),
+        params.min_support,
+    )
 
 
 def supported_at(
@@ -139,21 +175,13 @@ def supported_at(
 ) -> npt.NDArray[np.bool_]:
     """``supported_mask(points, params)[idx]``, computed for those points only (the same
     neighbour distances, counted the same way): cheaper when ``idx`` holds few of them."""
-    n = len(points)
-    idx = np.asarray(idx, dtype=np.int64)
-    if len(idx) == 0:
-        return np.zeros(0, dtype=bool)
-    xy = points.xy
-    support = np.zeros(len(idx), dtype=np.int64)
-    for k in range(1, params.support_window + 1):
-        if k >= n:
-            break
-        for other, has in ((idx + k, idx + k < n), (idx - k, idx - k >= 0)):
-            j = other[has]
-            # (the pair in the order ``_supported_mask`` subtracts it: later minus earlier)
-            d = xy[np.maximum(j, idx[has])] - xy[np.minimum(j, idx[has])]
-            support[has] += np.hypot(d[:, 0], d[:, 1]) <= params.support_distance
-    return support >= params.min_support
+    return _supported(
+        np.ascontiguousarray(points.xy, dtype=np.float64),
+        np.asarray(idx, dtype=np.int64),
+        params.support_window,
+        float(params.support_distance),
+        params.min_support,
+    )
 
 
 def closest_point(
