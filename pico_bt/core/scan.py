@@ -121,52 +121,57 @@ def supported_mask(
     return mask
 
 
-# compiled for these argument types when this module is imported (from numba's cache after
-# the first time), not at its first call inside a run; read-only inputs or not
-@njit(
-    (
-        types.Array(types.float64, 2, "A", readonly=True),
-        types.Array(types.int64, 1, "A", readonly=True),
-        types.int64,
-        types.float64,
-        types.int64,
-    ),
-    cache=True,
-)
-def _supported(
+_XY = types.Array(types.float64, 2, "A", readonly=True)
+
+
+@njit(cache=True)
+def _near(xy: FloatArray, i: int, j: int, distance: float) -> bool:
+    """Points ``i < j`` of the scan lie within ``distance`` (m): the pair's difference later
+    minus earlier, its length by ``hypot``, as the numpy form computed it."""
+    return math.hypot(xy[j, 0] - xy[i, 0], xy[j, 1] - xy[i, 1]) <= distance
+
+
+# (compiled for these argument types when this module is imported, from numba's cache after
+# the first time, not at a first call inside a run; read-only inputs or not)
+@njit((_XY, types.int64, types.float64, types.int64), cache=True)
+def _supported_all(
+    xy: FloatArray, window: int, distance: float, min_support: int
+) -> npt.NDArray[np.bool_]:
+    """Every point of ``xy`` (N, 2): at least ``min_support`` of the points up to ``window``
+    beams either side lie within ``distance`` of it (each pair's distance computed once)."""
+    n = xy.shape[0]
+    support = np.zeros(n, dtype=np.int64)
+    for k in range(1, min(window, n - 1) + 1):
+        for i in range(n - k):
+            if _near(xy, i, i + k, distance):
+                support[i] += 1
+                support[i + k] += 1
+    return support >= min_support
+
+
+@njit((_XY, types.Array(types.int64, 1, "A", readonly=True), types.int64, types.float64,
+       types.int64), cache=True)  # fmt: skip
+def _supported_some(
     xy: FloatArray, idx: IntArray, window: int, distance: float, min_support: int
 ) -> npt.NDArray[np.bool_]:
-    """For each point ``idx`` of the scan ``xy`` (N, 2): whether at least ``min_support`` of
-    the points up to ``window`` beams either side lie within ``distance`` of it (each pair's
-    difference taken later minus earlier, its length by ``hypot``, as numpy did)."""
+    """``_supported_all(xy, ...)[idx]``, computed for those points only."""
     n = xy.shape[0]
     out = np.empty(len(idx), dtype=np.bool_)
     for p in range(len(idx)):
         i = idx[p]
         support = 0
         for k in range(1, min(window, n - 1) + 1):
-            if (
-                i + k < n
-                and math.hypot(xy[i + k, 0] - xy[i, 0], xy[i + k, 1] - xy[i, 1]) <= distance
-            ):
+            if i + k < n and _near(xy, i, i + k, distance):
                 support += 1
-            if (
-                i - k >= 0
-                and math.hypot(xy[i, 0] - xy[i - k, 0], xy[i, 1] - xy[i - k, 1]) <= distance
-            ):
+            if i - k >= 0 and _near(xy, i - k, i, distance):
                 support += 1
         out[p] = support >= min_support
     return out
 
 
 def _supported_mask(points: ScanPoints, params: ClosestPointParams) -> npt.NDArray[np.bool_]:
-    n = len(points)
-    return _supported(
-        np.ascontiguousarray(points.xy, dtype=np.float64),
-        np.arange(n, dtype=np.int64),
-        params.support_window,
-        float(params.support_distance),
-        params.min_support,
+    return _supported_all(
+        points.xy, params.support_window, float(params.support_distance), params.min_support
     )
 
 
@@ -175,8 +180,8 @@ def supported_at(
 ) -> npt.NDArray[np.bool_]:
     """``supported_mask(points, params)[idx]``, computed for those points only (the same
     neighbour distances, counted the same way): cheaper when ``idx`` holds few of them."""
-    return _supported(
-        np.ascontiguousarray(points.xy, dtype=np.float64),
+    return _supported_some(
+        points.xy,
         np.asarray(idx, dtype=np.int64),
         params.support_window,
         float(params.support_distance),
