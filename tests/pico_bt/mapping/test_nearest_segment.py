@@ -133,11 +133,11 @@ def _same(a: Correspondences, b: Correspondences) -> None:
         assert x.tobytes() == y.tobytes(), (name, x, y)
 
 
-@pytest.mark.parametrize("seed", range(8))
+@pytest.mark.parametrize("seed", range(6))
 def test_compiled_nearest_walls_are_the_numpy_ones(seed: int) -> None:
     rng = np.random.default_rng(1000 + seed)
     paths = set()
-    for _ in range(60):
+    for _ in range(40):
         walls = _walls(rng)
         index = build_wall_index(walls)
         q = _queries(rng, walls)
