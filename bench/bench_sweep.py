@@ -29,8 +29,10 @@ workers, and how long a 1000-row report takes.
    worker's busy time (what one worker idles at the end, a run being indivisible) and the
    scaling while the runs go (start-up and table left out: what a long sweep approaches).
 2. A 1000-row report: the rows of the last sweep(1) repeated to 1000, a tenth of them marked
-   failed so the report groups them and embeds their real pictures (at most 12 per reason, as
-   always), built and written (target < 10 s).
+   failed over six reasons so the report groups them and embeds their real pictures (12 per
+   reason, the most it embeds), each row with its map's real lower bound so all three plots
+   are drawn; timed as the command ``pico-bt sweep report`` end to end (start-up included)
+   and as ``build_report`` in-process (target < 10 s).
 
 The machine is shared: other jobs slow the two-worker sweep most (it needs both cores); the
 load average is printed before and after so a reader can judge.
@@ -143,22 +145,41 @@ def busy(folder: Path) -> dict[str, float]:
     return by
 
 
-def report_1000(folders: list[Path], t: Path) -> None:
-    from pico_bt.sweeps.report import build_report
-    from pico_bt.sweeps.table import read_table, write_table
+REASONS = 6  # failure reasons the 1000-row report's failures are spread over
 
-    rows = [r for f in folders for r in read_table(f)]
+
+def report_1000(folders: list[Path], t: Path) -> None:
+    """The report ``pico-bt sweep report`` builds, of 1000 rows, timed as a user waits for it.
+
+    The rows of the sweep(1) folders are repeated to 1000; a tenth are marked failed and
+    spread over ``REASONS`` failure reasons (so the report embeds 12 real kept pictures per
+    reason, the most it ever embeds: 72), and every row carries its map's real lower bound
+    (the sweeps ran with ``--no-bounds``; computed here from the kept maps, outside the
+    clock) so the three histograms are all drawn. Timed twice: ``build_report`` in this
+    process, and the command itself (``python -m pico_bt sweep report DIR -o FILE``: its
+    start-up and imports too, which is what the target is about); the page is checked for
+    the pictures and plots it must hold."""
+    from pico_bt.cli.sweep import _toolkit
+    from pico_bt.sweeps.report import MAX_PICTURES, build_report
+    from pico_bt.sweeps.table import read_table, write_table
+    from pico_bt.sweeps.worker import _bound_fields
+
     big = t / "big"
     shutil.copytree(folders[0], big)
     for f in folders[1:]:
         if (f / "runs").is_dir():
             shutil.copytree(f / "runs", big / "runs", dirs_exist_ok=True)
+    toolkit = _toolkit()
+    rows = []
+    for r in (r for f in folders for r in read_table(f)):
+        kept_map = big / "runs" / str(r["run_id"]) / "map.yaml"
+        rows.append({**r, **_bound_fields(kept_map, r, toolkit)} if kept_map.is_file() else r)
     many = []
     for k in range(1000):
         r = dict(rows[k % len(rows)])
         r["seed"] = 10_000 + k
         if k % 10 == 0:  # a tenth shown as failures, with their real kept pictures
-            r["success"] = False
+            r.update(success=False, end="failure", failure=f"reason_{(k // 10) % REASONS}")
         many.append(r)
     write_table(big, many)
     (big / "rows.jsonl").unlink(missing_ok=True)
@@ -166,7 +187,22 @@ def report_1000(folders: list[Path], t: Path) -> None:
     page, n = build_report(big)
     (t / "report.html").write_text(page)
     dt = time.perf_counter() - t0
-    print(f"report of {n} rows: {dt:.2f} s, {len(page) / 1e6:.1f} MB (target < 10 s)")
+    html = t / "report-cli.html"
+    wall, _, _ = _timed(
+        [sys.executable, "-m", "pico_bt", "sweep", "report", str(big), "-o", str(html)]
+    )
+    cli = html.read_text(encoding="utf-8")
+    pictures, plots = cli.count("<img "), cli.count('<svg class="plot')
+    empty = cli.count(">no values</text>")
+    want = min(MAX_PICTURES, 100 // REASONS) * REASONS
+    print(
+        f"report of {n} rows: `pico-bt sweep report` {wall:.2f} s end to end (target < 10 s), "
+        f"build_report {dt:.2f} s in this process; {len(cli) / 1e6:.1f} MB, {pictures} pictures "
+        f"embedded (of {want} expected: {MAX_PICTURES} per reason x {REASONS} reasons), "
+        f"{plots} histograms ({empty} without values)"
+    )
+    if cli != page:
+        print("  the command's page differs from build_report's: the bench measures another page")
 
 
 def main() -> None:
