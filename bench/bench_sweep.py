@@ -290,6 +290,20 @@ def main() -> None:
             f"  scaling while the runs go (the sweep(1) worker's time in jobs over the busier "
             f"sweep(2) worker's, start-up and table left out): x{iw['sweep1'] / sum(longest2):.2f}"
         )
+        # where the two-worker sweep's seconds go: around its runs (start-up, dispatch, table,
+        # exit: paid once, whatever the workers), the busier worker's runs (the other worker
+        # idles the tail), and what each costs the scaling
+        around1, around2 = s["sweep1"] - iw["sweep1"], s["sweep2"] - sum(longest2)
+        tail = sum(idle2) / 2  # what the tail adds to the busier worker's time over an even split
+        even = iw["sweep2"] / 2
+        print(
+            f"  sweep(2) {s['sweep2']:.1f} s = around its runs {around2:.1f} s (sweep(1): "
+            f"{around1:.1f} s) + its busier worker's runs {sum(longest2):.1f} s (an even split "
+            f"{even:.1f} s + the tail {tail:.1f} s); the runs' CPU in two workers over one: "
+            f"{ic['sweep2'] / ic['sweep1'] - 1:+.1%}; scaling without the tail "
+            f"x{s['sweep1'] / (s['sweep2'] - tail):.2f}, without the tail and the time around "
+            f"the runs (in both) x{iw['sweep1'] / even:.2f}"
+        )
         report_1000([t / f"sweep1-{f}" for f in counts], t)
     print(f"load average after: {os.getloadavg()}")
 
