@@ -28,6 +28,9 @@ workers, and how long a 1000-row report takes.
    its time around the runs (start-up, dispatch, table) are told apart; with two workers each
    worker's busy time (what one worker idles at the end, a run being indivisible) and the
    scaling while the runs go (start-up and table left out: what a long sweep approaches).
+   Each round also times a bare start-up per tree (a fresh process that imports what a run
+   needs and exits), so the time around the runs splits into what any process pays and what
+   is a side's own.
 2. A 1000-row report: the rows of the last sweep(1) repeated to 1000, a tenth of them marked
    failed over six reasons so the report groups them and embeds their real pictures (12 per
    reason, the most it embeds), each row with its map's real lower bound so all three plots
@@ -77,6 +80,22 @@ def sweep(family: str, count: int, workers: int, out: Path) -> tuple[float, floa
          f"generated:{family}", "--seeds", f"0-{count - 1}", "--workers", str(workers),
          "--no-bounds", "--keep", "all", "--out", str(out), "--quiet"]
     )  # fmt: skip
+
+
+# what any process that runs a tree imports first (the sweep's coordinator the same, before it
+# forks its workers): the behaviours, the missions, the session and the simulator
+STARTUP = (
+    "from pico_bt.cli.common import behaviour_registry, mission_registry; "
+    "import pico_bt.session.run, pico_bt.sim.simio, pico_bt.missions.generated, "
+    "pico_bt.worlds.generation, pico_bt.trees.loader; behaviour_registry(); mission_registry()"
+)
+
+
+def startup() -> tuple[float, float]:
+    """Wall and CPU seconds of a fresh process that imports what a run needs and exits: the
+    start-up every side pays per tree, whatever it then does."""
+    wall, cpu, _ = _timed([sys.executable, "-c", STARTUP])
+    return wall, cpu
 
 
 def runs(family: str, count: int, out: Path) -> tuple[float, float, str]:
@@ -221,6 +240,7 @@ def main() -> None:
     inside: dict[str, list[tuple[float, float]]] = {m: [] for m in METHODS}
     idle2: list[float] = []
     longest2: list[float] = []  # a two-worker sweep's busier worker: its phase of runs
+    bare: list[tuple[float, float]] = []  # a bare start-up, once a tree a round
     with tempfile.TemporaryDirectory(prefix="bench-sweep-") as tmp:
         t = Path(tmp)
         for k in range(a.rounds):
@@ -243,6 +263,7 @@ def main() -> None:
                         )
                 wall[method].append(w)
                 cpu[method].append(c)
+            bare.extend(startup() for _ in counts)
             print(
                 f"round {k + 1} ({' '.join(order)}): runs {wall['runs'][-1]:.1f} s, sweep(1) "
                 f"{wall['sweep1'][-1]:.1f} s ({wall['sweep1'][-1] / wall['runs'][-1] - 1:+.1%}), "
@@ -303,6 +324,15 @@ def main() -> None:
             f"{ic['sweep2'] / ic['sweep1'] - 1:+.1%}; scaling without the tail "
             f"x{s['sweep1'] / (s['sweep2'] - tail):.2f}, without the tail and the time around "
             f"the runs (in both) x{iw['sweep1'] / even:.2f}"
+        )
+        bw, bc = sum(x[0] for x in bare), sum(x[1] for x in bare)
+        print(
+            f"  a bare start-up (a fresh process importing what a run needs, then exiting; once "
+            f"a tree a round): {bw:.1f} s, CPU {bc:.1f} s; the time around the runs beyond it: "
+            f"runs {s['runs'] - iw['runs'] - bw:+.1f} s, sweep(1) {around1 - bw:+.1f} s, "
+            f"sweep(2) {around2 - bw:+.1f} s; in CPU (less hit by the load), around the runs "
+            f"{sc['runs'] - ic['runs']:.1f} s, {sc['sweep1'] - ic['sweep1']:.1f} s and "
+            f"{sc['sweep2'] - ic['sweep2']:.1f} s against the bare start-up's {bc:.1f} s"
         )
         report_1000([t / f"sweep1-{f}" for f in counts], t)
     print(f"load average after: {os.getloadavg()}")
