@@ -28,9 +28,14 @@ workers, and how long a 1000-row report takes.
    its time around the runs (start-up, dispatch, table) are told apart; with two workers each
    worker's busy time (what one worker idles at the end, a run being indivisible) and the
    scaling while the runs go (start-up and table left out: what a long sweep approaches).
+   Each round also times a bare start-up per tree (a fresh process that imports what a run
+   needs and exits), so the time around the runs splits into what any process pays and what
+   is a side's own.
 2. A 1000-row report: the rows of the last sweep(1) repeated to 1000, a tenth of them marked
-   failed so the report groups them and embeds their real pictures (at most 12 per reason, as
-   always), built and written (target < 10 s).
+   failed over six reasons so the report groups them and embeds their real pictures (12 per
+   reason, the most it embeds), each row with its map's real lower bound so all three plots
+   are drawn; timed as the command ``pico-bt sweep report`` end to end (start-up included)
+   and as ``build_report`` in-process (target < 10 s).
 
 The machine is shared: other jobs slow the two-worker sweep most (it needs both cores); the
 load average is printed before and after so a reader can judge.
@@ -75,6 +80,22 @@ def sweep(family: str, count: int, workers: int, out: Path) -> tuple[float, floa
          f"generated:{family}", "--seeds", f"0-{count - 1}", "--workers", str(workers),
          "--no-bounds", "--keep", "all", "--out", str(out), "--quiet"]
     )  # fmt: skip
+
+
+# what any process that runs a tree imports first (the sweep's coordinator the same, before it
+# forks its workers): the behaviours, the missions, the session and the simulator
+STARTUP = (
+    "from pico_bt.cli.common import behaviour_registry, mission_registry; "
+    "import pico_bt.session.run, pico_bt.sim.simio, pico_bt.missions.generated, "
+    "pico_bt.worlds.generation, pico_bt.trees.loader; behaviour_registry(); mission_registry()"
+)
+
+
+def startup() -> tuple[float, float]:
+    """Wall and CPU seconds of a fresh process that imports what a run needs and exits: the
+    start-up every side pays per tree, whatever it then does."""
+    wall, cpu, _ = _timed([sys.executable, "-c", STARTUP])
+    return wall, cpu
 
 
 def runs(family: str, count: int, out: Path) -> tuple[float, float, str]:
@@ -143,22 +164,41 @@ def busy(folder: Path) -> dict[str, float]:
     return by
 
 
-def report_1000(folders: list[Path], t: Path) -> None:
-    from pico_bt.sweeps.report import build_report
-    from pico_bt.sweeps.table import read_table, write_table
+REASONS = 6  # failure reasons the 1000-row report's failures are spread over
 
-    rows = [r for f in folders for r in read_table(f)]
+
+def report_1000(folders: list[Path], t: Path) -> None:
+    """The report ``pico-bt sweep report`` builds, of 1000 rows, timed as a user waits for it.
+
+    The rows of the sweep(1) folders are repeated to 1000; a tenth are marked failed and
+    spread over ``REASONS`` failure reasons (so the report embeds 12 real kept pictures per
+    reason, the most it ever embeds: 72), and every row carries its map's real lower bound
+    (the sweeps ran with ``--no-bounds``; computed here from the kept maps, outside the
+    clock) so the three histograms are all drawn. Timed twice: ``build_report`` in this
+    process, and the command itself (``python -m pico_bt sweep report DIR -o FILE``: its
+    start-up and imports too, which is what the target is about); the page is checked for
+    the pictures and plots it must hold."""
+    from pico_bt.cli.sweep import _toolkit
+    from pico_bt.sweeps.report import MAX_PICTURES, build_report
+    from pico_bt.sweeps.table import read_table, write_table
+    from pico_bt.sweeps.worker import _bound_fields
+
     big = t / "big"
     shutil.copytree(folders[0], big)
     for f in folders[1:]:
         if (f / "runs").is_dir():
             shutil.copytree(f / "runs", big / "runs", dirs_exist_ok=True)
+    toolkit = _toolkit()
+    rows = []
+    for r in (r for f in folders for r in read_table(f)):
+        kept_map = big / "runs" / str(r["run_id"]) / "map.yaml"
+        rows.append({**r, **_bound_fields(kept_map, r, toolkit)} if kept_map.is_file() else r)
     many = []
     for k in range(1000):
         r = dict(rows[k % len(rows)])
         r["seed"] = 10_000 + k
         if k % 10 == 0:  # a tenth shown as failures, with their real kept pictures
-            r["success"] = False
+            r.update(success=False, end="failure", failure=f"reason_{(k // 10) % REASONS}")
         many.append(r)
     write_table(big, many)
     (big / "rows.jsonl").unlink(missing_ok=True)
@@ -166,7 +206,22 @@ def report_1000(folders: list[Path], t: Path) -> None:
     page, n = build_report(big)
     (t / "report.html").write_text(page)
     dt = time.perf_counter() - t0
-    print(f"report of {n} rows: {dt:.2f} s, {len(page) / 1e6:.1f} MB (target < 10 s)")
+    html = t / "report-cli.html"
+    wall, _, _ = _timed(
+        [sys.executable, "-m", "pico_bt", "sweep", "report", str(big), "-o", str(html)]
+    )
+    cli = html.read_text(encoding="utf-8")
+    pictures, plots = cli.count("<img "), cli.count('<svg class="plot')
+    empty = cli.count(">no values</text>")
+    want = min(MAX_PICTURES, 100 // REASONS) * REASONS
+    print(
+        f"report of {n} rows: `pico-bt sweep report` {wall:.2f} s end to end (target < 10 s), "
+        f"build_report {dt:.2f} s in this process; {len(cli) / 1e6:.1f} MB, {pictures} pictures "
+        f"embedded (of {want} expected: {MAX_PICTURES} per reason x {REASONS} reasons), "
+        f"{plots} histograms ({empty} without values)"
+    )
+    if cli != page:
+        print("  the command's page differs from build_report's: the bench measures another page")
 
 
 def main() -> None:
@@ -185,6 +240,7 @@ def main() -> None:
     inside: dict[str, list[tuple[float, float]]] = {m: [] for m in METHODS}
     idle2: list[float] = []
     longest2: list[float] = []  # a two-worker sweep's busier worker: its phase of runs
+    bare: list[tuple[float, float]] = []  # a bare start-up, once a tree a round
     with tempfile.TemporaryDirectory(prefix="bench-sweep-") as tmp:
         t = Path(tmp)
         for k in range(a.rounds):
@@ -207,6 +263,7 @@ def main() -> None:
                         )
                 wall[method].append(w)
                 cpu[method].append(c)
+            bare.extend(startup() for _ in counts)
             print(
                 f"round {k + 1} ({' '.join(order)}): runs {wall['runs'][-1]:.1f} s, sweep(1) "
                 f"{wall['sweep1'][-1]:.1f} s ({wall['sweep1'][-1] / wall['runs'][-1] - 1:+.1%}), "
@@ -253,6 +310,29 @@ def main() -> None:
         print(
             f"  scaling while the runs go (the sweep(1) worker's time in jobs over the busier "
             f"sweep(2) worker's, start-up and table left out): x{iw['sweep1'] / sum(longest2):.2f}"
+        )
+        # where the two-worker sweep's seconds go: around its runs (start-up, dispatch, table,
+        # exit: paid once, whatever the workers), the busier worker's runs (the other worker
+        # idles the tail), and what each costs the scaling
+        around1, around2 = s["sweep1"] - iw["sweep1"], s["sweep2"] - sum(longest2)
+        tail = sum(idle2) / 2  # what the tail adds to the busier worker's time over an even split
+        even = iw["sweep2"] / 2
+        print(
+            f"  sweep(2) {s['sweep2']:.1f} s = around its runs {around2:.1f} s (sweep(1): "
+            f"{around1:.1f} s) + its busier worker's runs {sum(longest2):.1f} s (an even split "
+            f"{even:.1f} s + the tail {tail:.1f} s); the runs' CPU in two workers over one: "
+            f"{ic['sweep2'] / ic['sweep1'] - 1:+.1%}; scaling without the tail "
+            f"x{s['sweep1'] / (s['sweep2'] - tail):.2f}, without the tail and the time around "
+            f"the runs (in both) x{iw['sweep1'] / even:.2f}"
+        )
+        bw, bc = sum(x[0] for x in bare), sum(x[1] for x in bare)
+        print(
+            f"  a bare start-up (a fresh process importing what a run needs, then exiting; once "
+            f"a tree a round): {bw:.1f} s, CPU {bc:.1f} s; the time around the runs beyond it: "
+            f"runs {s['runs'] - iw['runs'] - bw:+.1f} s, sweep(1) {around1 - bw:+.1f} s, "
+            f"sweep(2) {around2 - bw:+.1f} s; in CPU (less hit by the load), around the runs "
+            f"{sc['runs'] - ic['runs']:.1f} s, {sc['sweep1'] - ic['sweep1']:.1f} s and "
+            f"{sc['sweep2'] - ic['sweep2']:.1f} s against the bare start-up's {bc:.1f} s"
         )
         report_1000([t / f"sweep1-{f}" for f in counts], t)
     print(f"load average after: {os.getloadavg()}")
