@@ -87,9 +87,11 @@ SWEEP_ONLY = ("maps", "seeds", "profiles", "faults", "workers", "scheduler", "ke
 
 
 # what a run imports beyond the tree's behaviours (loaded by ``prepare_sweep``): imported once
-# by the coordinator before it forks its local workers, so none of them imports it again
+# by the coordinator before it forks its local workers, so none of them imports it again (the
+# localiser with its compiled nearest-wall kernels: 0.155 s a worker, as numba loads them)
 RUN_MODULES = (
     "pico_bt.session.run",
+    "pico_bt.mapping.localisation",
     "pico_bt.sim.simio",
     "pico_bt.missions.generated",
     "pico_bt.worlds.generation",
