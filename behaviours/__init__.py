@@ -32,11 +32,13 @@ def behaviour_classes() -> list[type]:
     from .hallway_doors import AddHallwayDoors, IsBesideStartSeen
     from .hallway_drive import ExploreCorridor
     from .handover import (
+        GiveUpFrontier,
         HandOverToGrid,
         IsEverySeenWallInARoom,
         IsHandedOverToGrid,
         MapOccupancyOnceHandedOver,
         WatchDoorStack,
+        WatchStanding,
     )
     from .localise import IsPoseGood, Localise, Relocalise, TrackRoom
     from .mission import MissionGuard, Say, SetPhase, Stop
@@ -111,6 +113,8 @@ def behaviour_classes() -> list[type]:
         IsHandedOverToGrid,
         MapOccupancyOnceHandedOver,
         WatchDoorStack,
+        WatchStanding,
+        GiveUpFrontier,
         # exploration, navigation, parking, search
         AverageFeatures,
         GatherFeatures,

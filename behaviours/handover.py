@@ -13,13 +13,31 @@ way (its return and search):
 * ``WatchDoorStack``: beside the door stack's exploration, fails (``rooms_unseen``) as soon
   as its picture is clearly wrong, before its end: a room measured twice (a loop's second
   door), or no room measured and no door taken off the stack for a minute (stuck at a door);
+  and (``standing``) once PICO has stood ``STANDING_S`` (below);
 * ``HandOverToGrid``: starts the grid (``/grid_handover``; ``MapOccupancyOnceHandedOver``
   maps from then on), forgets the door stack's rooms (the grid's segmentation puts its
   own) and waits, standing, for the grid's first scan;
 * ``IsHandedOverToGrid``: which way the rest of the run goes;
 * ``MapOccupancyOnceHandedOver``: ``MapOccupancy`` from the hand-over on; until then it
   writes nothing (no ``/occupancy``: the door stack's run, the safety layer's rear guard
-  included, decides exactly as without it).
+  included, decides exactly as without it);
+* ``WatchStanding`` and ``GiveUpFrontier``: beside the grid's exploration after the hand-over
+  (``trees/hospital/explore_frontiers_watched.yaml``), fail once PICO has stood
+  ``STANDING_S``, then give the frontier it was going to up (a back-off follows, and the
+  exploration re-plans).
+
+No stall is left to the mission guard (issue 9). A move's own stall rule (``StallMonitor``)
+restarts its window after every pause the safety layer makes it take, so a move and the
+safety layer taking turns (course 9529, 9584, 9592, 9611, 9619, 9631, 9678: a drive toward a
+door's front or through a door pushing at a jamb, the safety layer pushing PICO back, 0.1 m
+to and fro for 30 s) never fails. The watches judge what the guard judges, the base's
+displacement (the guard's ``/still_since``: more than 0.1 m from a reference moved with
+it), over ``STANDING_S`` = 15 s. The longest honest standing is far shorter (the guard's
+measure over the runs' logs): 3.5 s in the default family's exploration (generated
+8300-8314; 4.4 s in the whole run, the search's half turns), 10.0 s on a course hospital
+(9671: a room's look-around, "Turn as far as the view needs"), 5.8 s on the grid (9519:
+"Look all around there"). 15 s leaves the recoveries 15 s before the guard's 30 s: three
+firings (15, 20 and 25 s stood) while PICO still stands.
 """
 
 from __future__ import annotations
@@ -36,7 +54,30 @@ from pico_bt.mapping.rooms import Rectangle
 from pico_bt.mapping.world_model import WorldModel, new_world_model
 
 from .base import BehaviourParams, MovingBehaviour, PicoBehaviour
-from .frontiers import MapOccupancy, OccupancyMap
+from .frontiers import FrontierPlan, MapOccupancy, OccupancyMap
+from .mission import StandingRule
+
+# s: the watches' window of standing (``WatchDoorStack``, ``WatchStanding``): the base moved
+# less than the referee's 0.1 m for this long is stuck, whatever its moves report. Well
+# inside the referee's 30 s (``MissionGuard``), so that a recovery still has time to move it,
+# and above the longest honest standing of the default tree (the module docstring).
+STANDING_S = 15.0
+# s: while it still stands, a watch fires again this often (one more recovery's chance):
+# at 15, 20 and 25 s stood, all before the referee's 30 s.
+REARM_S = 5.0
+
+
+class StandingParams(BehaviourParams):
+    standing_s: float = Field(
+        default=STANDING_S,
+        gt=0.0,
+        description="s stood (moved less than the mission guard's min_progress_m): stuck",
+    )
+    rearm_s: float = Field(
+        default=REARM_S,
+        gt=0.0,
+        description="s: while still standing, fail again this often (a recovery each time)",
+    )
 
 
 class IsEverySeenWallInARoom(PicoBehaviour):
@@ -95,17 +136,22 @@ class WatchDoorStack(PicoBehaviour):
       most 12 %, generated 8300-8304);
     * ``stuck_s`` without progress: no room measured and the door stack unchanged (course
       6328: 96 s passing one door, then the 30 s without moving that ended the mission; the
-      default family's longest stretch is about 21 s, a room's exploration).
+      default family's longest stretch is about 21 s, a room's exploration);
+    * the base stood ``standing_s`` (``STANDING_S``; fails ``standing``): moved less than the
+      mission guard's distance (``/still_since``), whatever the door stack's moves report
+      (course 9678: a drive to a door's front and the safety layer taking turns, 0.1 m back
+      and forth for 30 s, each pause of the move restarting its own stall window).
 
     It writes only ``/failure``, and only when it fails: beside a door stack whose picture
     holds, every decision is as without it.
 
-    Blackboard: ``/world_model``, ``/door_stack``, ``/hallway`` (r); ``/failure`` (w).
+    Blackboard: ``/world_model``, ``/door_stack``, ``/hallway``, ``/still_since``,
+    ``/odometry`` (r); ``/failure`` (w).
     """
 
     KIND = "condition"
 
-    class Params(BehaviourParams):
+    class Params(StandingParams):
         max_share: float = Field(
             default=0.5,
             gt=0.0,
@@ -121,12 +167,19 @@ class WatchDoorStack(PicoBehaviour):
 
     def __init__(self, name: str, params: Any = None) -> None:
         super().__init__(name, params)
-        for key in (keys.WORLD_MODEL, keys.DOOR_STACK, keys.HALLWAY):
+        for key in (
+            keys.WORLD_MODEL,
+            keys.DOOR_STACK,
+            keys.HALLWAY,
+            keys.STILL_SINCE,
+            keys.ODOMETRY,
+        ):
             self.bb.register_key(key, access=Access.READ)
         self.bb.register_key(keys.FAILURE, access=Access.WRITE)
         self.progress: tuple[int, tuple[int, ...]] | None = None
         self.since = 0.0
         self.checked: WorldModel | None = None
+        self.standing = StandingRule(self.params.standing_s, self.params.rearm_s)
 
     def initialise(self) -> None:
         self.progress = None
@@ -141,6 +194,13 @@ class WatchDoorStack(PicoBehaviour):
         if progress != self.progress:
             self.progress, self.since = progress, self.now
         idle = self.now - self.since
+        stood = self.standing.fires(
+            self.now, self._read(keys.STILL_SINCE), self._read(keys.ODOMETRY)
+        )
+        if stood is not None:
+            self.bb.set(keys.FAILURE, keys.FailureReason.STANDING)
+            self.feedback_message = f"PICO stood {stood:.0f} s without moving: stuck"
+            return Status.FAILURE
         if idle > self.params.stuck_s:
             self.bb.set(keys.FAILURE, keys.FailureReason.ROOMS_UNSEEN)
             self.feedback_message = (
@@ -245,3 +305,70 @@ class MapOccupancyOnceHandedOver(MapOccupancy):
             self.feedback_message = "no grid: the door stack explores"
             return Status.RUNNING
         return super().update()
+
+
+class WatchStanding(PicoBehaviour):
+    """Beside the grid's exploration (a ``Parallel`` with it): RUNNING while the base moves,
+    FAILURE (``standing``) once it has stood ``standing_s`` (moved less than the mission
+    guard's distance, ``/still_since``), and again every ``rearm_s`` while it still stands,
+    so that a recovery acts (``GiveUpFrontier``, a back-off) well before the mission guard
+    ends the run, whatever the grid's moves report.
+
+    Blackboard: ``/still_since``, ``/odometry`` (r); ``/failure`` (w).
+    """
+
+    KIND = "condition"
+
+    class Params(StandingParams):
+        pass
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        self.bb.register_key(keys.STILL_SINCE, access=Access.READ)
+        self.bb.register_key(keys.ODOMETRY, access=Access.READ)
+        self.bb.register_key(keys.FAILURE, access=Access.WRITE)
+        # kept when the Parallel is entered again: standing is counted across recoveries
+        self.standing = StandingRule(self.params.standing_s, self.params.rearm_s)
+
+    def update(self) -> Status:
+        still_since = self._read(keys.STILL_SINCE)
+        odom = self._read(keys.ODOMETRY)
+        stood = self.standing.fires(self.now, still_since, odom)
+        if stood is not None:
+            self.bb.set(keys.FAILURE, keys.FailureReason.STANDING)
+            self.feedback_message = f"PICO stood {stood:.0f} s without moving: stuck"
+            return Status.FAILURE
+        self.feedback_message = (
+            f"moving (stood {self.standing.stood(self.now, still_since, odom):.1f} s)"
+        )
+        return Status.RUNNING
+
+
+class GiveUpFrontier(PicoBehaviour):
+    """Give up the frontier the grid's exploration was going to (``/frontier_plan``'s goal
+    added to ``/given_up``, as ``PlanToFrontier`` gives one up after its visits): the next
+    plan goes elsewhere, and the final check gives it one more chance (``ForgiveFrontiers``).
+    Succeeds, also when there is no frontier to give up.
+
+    Blackboard: ``/frontier_plan`` (r); ``/given_up`` (r/w).
+    """
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        self.bb.register_key(keys.FRONTIER_PLAN, access=Access.READ)
+        self.bb.register_key(keys.GIVEN_UP, access=Access.WRITE)
+
+    def update(self) -> Status:
+        plan: FrontierPlan | None = self._read(keys.FRONTIER_PLAN)
+        if plan is None:
+            self.feedback_message = "no frontier planned to give up"
+            return Status.SUCCESS
+        given_up = list(self._read(keys.GIVEN_UP) or [])
+        goal = (float(plan.goal[0]), float(plan.goal[1]))
+        if goal not in given_up:
+            given_up.append(goal)
+            self.bb.set(keys.GIVEN_UP, given_up)
+        self.feedback_message = (
+            f"the frontier at ({goal[0]:.1f}, {goal[1]:.1f}) given up ({len(given_up)} given up)"
+        )
+        return Status.SUCCESS

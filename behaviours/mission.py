@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterator
+from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
 import py_trees
@@ -22,6 +23,70 @@ from pico_bt.trees import board
 from .base import BehaviourParams, MovingBehaviour, PicoBehaviour
 
 STOPPED_SPEED = 1e-3  # m/s or rad/s: a sent command below this counts as standing still
+
+
+@dataclass
+class StandingClock:
+    """How long has the base stood? The referee's measure (``MissionGuard``): a reference
+    position, moved to the odometry whenever the odometry is more than ``min_move_m`` from
+    it; ``since`` is when it last moved (s, IO clock). Turning in place, or a shuffle
+    within ``min_move_m`` of the reference, is standing.
+
+    ``reset(now)`` starts it (no reference yet); ``observe(now, odom)`` every tick returns
+    the time stood (s).
+    """
+
+    min_move_m: float = 0.1
+    ref: tuple[float, float] | None = field(default=None, init=False)
+    since: float = field(default=0.0, init=False)
+
+    def reset(self, now: float) -> None:
+        self.ref = None
+        self.since = now
+
+    def observe(self, now: float, odom: OdometryData | None) -> float:
+        if odom is not None and (
+            self.ref is None
+            or math.hypot(odom.x - self.ref[0], odom.y - self.ref[1]) > self.min_move_m
+        ):
+            self.ref = (odom.x, odom.y)
+            self.since = now
+        return now - self.since
+
+
+@dataclass
+class StandingRule:
+    """A watch's rule on standing: it fires once the base has stood ``standing_s`` (s), and
+    again every ``rearm_s`` while it still stands (each firing is one recovery's chance).
+
+    The time stood is the referee's own (``/still_since``, the mission guard's), or, without
+    a guard above, this rule's ``StandingClock`` over the odometry it is shown.
+    ``fires(now, still_since, odom)`` every tick: the time stood when it fires, else None.
+    """
+
+    standing_s: float
+    rearm_s: float
+    own: StandingClock = field(default_factory=StandingClock)
+    started: bool = field(default=False, init=False)
+    fired_at: float | None = field(default=None, init=False)
+
+    def stood(self, now: float, still_since: float | None, odom: OdometryData | None) -> float:
+        if not self.started:
+            self.own.reset(now)
+            self.started = True
+        own = self.own.observe(now, odom)
+        return own if still_since is None else now - float(still_since)
+
+    def fires(
+        self, now: float, still_since: float | None, odom: OdometryData | None
+    ) -> float | None:
+        stood = self.stood(now, still_since, odom)
+        if stood < self.standing_s:
+            return None
+        if self.fired_at is not None and now - self.fired_at < self.rearm_s:
+            return None
+        self.fired_at = now
+        return stood
 
 
 class SetPhase(PicoBehaviour):
@@ -84,15 +149,18 @@ class MissionGuard(py_trees.decorators.Decorator):
     """Fail the mission after its time limit or after too long without progress.
 
     Progress is translation: the guard keeps a reference position and moves it whenever
-    the robot is more than ``min_progress_m`` away from it; ``no_progress_s`` after the
-    last such move, the mission fails with ``FailureReason.NO_PROGRESS``.
+    the robot is more than ``min_progress_m`` away from it (``StandingClock``);
+    ``no_progress_s`` after the last such move, the mission fails with
+    ``FailureReason.NO_PROGRESS``. It publishes when that last move was (``/still_since``),
+    for the tree's own watches of standing (``handover.WatchStanding``), which act on it
+    well before the guard ends the run.
 
     ``time_limit_s`` defaults to the run's time limit (the tree header's ``time_limit_s``,
     the mission's, or ``--time-limit``), which the runner puts on ``/time_limit``: a tree
     writes its limit once, in its header.
 
     Blackboard: ``/time`` (float, s, r), ``/time_limit`` (float, s, r), ``/odometry``
-    (OdometryData, r), ``/failure`` (FailureReason, w).
+    (OdometryData, r), ``/failure`` (FailureReason, w), ``/still_since`` (float, s, w).
     """
 
     KIND: ClassVar[str] = "decorator"
@@ -115,34 +183,31 @@ class MissionGuard(py_trees.decorators.Decorator):
         self.bb.register_key(keys.TIME_LIMIT, access=Access.READ)
         self.bb.register_key(keys.ODOMETRY, access=Access.READ)
         self.bb.register_key(keys.FAILURE, access=Access.WRITE)
+        self.bb.register_key(keys.STILL_SINCE, access=Access.WRITE)
         self.start_time: float | None = None
-        self.ref_time = 0.0
-        self.ref_xy: tuple[float, float] | None = None
+        self.standing = StandingClock(self.params.min_progress_m)
 
     def initialise(self) -> None:
         self.start_time = None
-        self.ref_xy = None
 
-    def _observe(self, now: float, odom: OdometryData | None) -> None:
-        if self.start_time is None:
+    def _observe(self, now: float, odom: OdometryData | None) -> float:
+        """The time stood (s); ``/still_since`` written when it changes."""
+        first = self.start_time is None
+        if first:
             self.start_time = now
-            self.ref_time = now
-        if odom is None:
-            return
-        if (
-            self.ref_xy is None
-            or math.hypot(odom.x - self.ref_xy[0], odom.y - self.ref_xy[1])
-            > self.params.min_progress_m
-        ):
-            self.ref_xy = (odom.x, odom.y)
-            self.ref_time = now
+            self.standing.reset(now)
+        before = self.standing.since
+        idle = self.standing.observe(now, odom)
+        if first or self.standing.since != before:
+            board.write(self.bb, keys.STILL_SINCE, self.standing.since)
+        return idle
 
     def tick(self) -> Iterator[py_trees.behaviour.Behaviour]:
         if self.status != Status.RUNNING:
             self.initialise()
         now = float(board.get(self.bb, keys.TIME))
         odom = board.read(self.bb, keys.ODOMETRY)
-        self._observe(now, odom)
+        idle = self._observe(now, odom)
         assert self.start_time is not None
         elapsed = now - self.start_time
         limit = self.time_limit_s()
@@ -152,7 +217,6 @@ class MissionGuard(py_trees.decorators.Decorator):
                 f"time limit {limit:.0f} s reached",
             )
             return
-        idle = now - self.ref_time
         if idle >= self.params.no_progress_s:
             yield from self._give_up(
                 keys.FailureReason.NO_PROGRESS,

@@ -18,6 +18,7 @@ before each tick and reads ``COMMAND`` after it; behaviours read the snapshot an
 | ``/failure`` | FailureReason | | behaviours (why a branch failed) |
 | ``/phase`` | str | | behaviours (mission phase, for progress and the log) |
 | ``/time_limit`` | float | s, the run's time limit | runner (read by the mission guard) |
+| ``/still_since`` | float | s (IO clock): when the base last moved the referee's distance | the mission guard (read by the watches of standing) |
 | ``/safety_active`` | bool | | the safety decorator (it overruled the tree this tick) |
 | ``/passage`` | Passage or None | m beyond the footprint, s | moves passing a narrow opening (the clearance the safety decorator keeps until then; None: its own) |
 | ``/safety_yield`` | float | s (IO clock) | the safety decorators: every layer gives way to the tree until then |
@@ -71,6 +72,9 @@ SPEECH = "/speech"
 FAILURE = "/failure"
 PHASE = "/phase"
 TIME_LIMIT = "/time_limit"
+# s (IO clock): when the odometry last moved the mission guard's min_progress_m (its referee's
+# own measure of standing, published for the tree-level watches that act before it)
+STILL_SINCE = "/still_since"
 SAFETY_ACTIVE = "/safety_active"
 PASSAGE = "/passage"
 SAFETY_YIELD = "/safety_yield"
@@ -154,3 +158,6 @@ class FailureReason(enum.Enum):
     ROOMS_UNSEEN = "rooms_unseen"
     # the corridor drive's net: a stretch of the hallway's walls neither seen nor a door
     WALLS_UNSEEN = "walls_unseen"
+    # a tree-level watch: the base stood (moved less than the referee's distance) for the
+    # watch's window, whatever its moves reported (behaviours.mission.StandingClock)
+    STANDING = "standing"

@@ -9,6 +9,7 @@ what the laser saw goes on its own way and never makes a grid.
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Any
 
@@ -94,21 +95,33 @@ def test_a_room_measured_twice_fails_the_watch_at_once() -> None:
     assert board.get(keys.FAILURE) is keys.FailureReason.ROOMS_UNSEEN
 
 
+def moving(watch: WatchDoorStack, board: LocalisedBoard, n: int) -> list[Any]:
+    """Tick ``watch`` ``n`` times, 0.1 s apart, PICO driving 0.3 m to and fro (not standing)."""
+    out = []
+    for _ in range(n):
+        board.odom_pose = (1.0 + 0.3 * math.sin(board.time), 0.0, 0.0)
+        out.extend(tick_n(watch, board, 1, dt=0.1))
+        if out[-1].status != Status.RUNNING:
+            break
+    return out
+
+
 def test_a_door_stack_stuck_for_a_minute_fails_the_watch() -> None:
-    # course 6328: 96 s passing one door, no room measured, the stack unchanged
+    # course 6328: 96 s passing one door, no room measured, the stack unchanged (PICO moving:
+    # standing is the other rule, test_standing_watch)
     board = board_with(hospital_model())
     board.set(keys.DOOR_STACK, [3, 4])
     watch = WatchDoorStack("watch", WatchDoorStack.Params(stuck_s=60.0))
-    ticks = tick_n(watch, board, 700, dt=0.1)
+    ticks = moving(watch, board, 700)
     assert ticks[-1].status == Status.FAILURE and "stuck" in ticks[-1].feedback
     assert 60.0 < ticks[-1].time <= 60.2
     # a door taken off the stack is progress: the minute starts again
     board = board_with(hospital_model())
     board.set(keys.DOOR_STACK, [3, 4])
     watch = WatchDoorStack("watch", WatchDoorStack.Params(stuck_s=60.0))
-    assert tick_n(watch, board, 500, dt=0.1)[-1].status == Status.RUNNING
+    assert moving(watch, board, 500)[-1].status == Status.RUNNING
     board.set(keys.DOOR_STACK, [3])
-    assert all(t.status == Status.RUNNING for t in tick_n(watch, board, 550, dt=0.1))
+    assert all(t.status == Status.RUNNING for t in moving(watch, board, 550))
 
 
 def test_the_grid_is_not_mapped_before_the_hand_over() -> None:

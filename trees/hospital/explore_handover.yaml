@@ -2,7 +2,8 @@
 description: >-
   The door stack handing the exploration over to the occupancy grid, from where PICO
   stands: start the grid (the door stack's rooms forgotten, its mapped walls and measured
-  hallway kept), explore until no reachable frontier is left, give the frontiers given up
+  hallway kept; handed over because PICO stood, back off from there first), explore until
+  no reachable frontier is left (watched: explore_frontiers_watched.yaml), give the frontiers given up
   one more chance, then put the rooms, bays and doorways in the world model and save it;
   where the grid shows floor no room holds, look there again, at most three times. The
   grid's own exploration (explore_grid.yaml) after its start: it does not start the world
@@ -13,7 +14,16 @@ root:
   memory: true
   children:
     - {type: HandOverToGrid, name: Hand over to the grid}
-    - include: explore_frontiers.yaml
+    - type: FailureIsSuccess
+      name: Back off first when handed over standing
+      child:
+        type: Sequence
+        name: Back off from where the door stack stood
+        memory: true
+        children:
+          - {type: HasFailedBecause, name: "Handed over standing?", reasons: [standing]}
+          - {type: BackOffOnGrid, name: Back off from where PICO stood}
+    - include: explore_frontiers_watched.yaml
     - type: Selector
       name: Seen everything, or try the given-up frontiers again
       memory: true
@@ -24,7 +34,7 @@ root:
           memory: true
           children:
             - {type: ForgiveFrontiers, name: Forgive the given-up frontiers}
-            - include: explore_frontiers.yaml
+            - include: explore_frontiers_watched.yaml
             - {type: IsExplored, name: "Nothing left unseen now?", strict: true}
     - type: Selector
       name: Rooms from the grid, or look again where the grid shows floor in no room
@@ -52,6 +62,6 @@ root:
                       name: Look from as near as PICO got
                       child: {type: FollowPath, name: Drive to the floor no room holds}
                     - {type: TurnInPlace, name: Look all around there, angle_deg: 360}
-                    - include: explore_frontiers.yaml
+                    - include: explore_frontiers_watched.yaml
         - {type: SegmentRooms, name: Put the rooms and doorways in the world model at last}
     - {type: SaveWorldModel, name: Save the world model after exploring}
