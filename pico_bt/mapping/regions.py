@@ -232,10 +232,12 @@ def _more_hallway(
     cut: Cut,
     axis: float,
     heading: int = 0,
+    goes_on: bool = True,
 ) -> bool:
     """Whether region ``there`` (axis box), beside hallway piece ``here`` through ``cut``,
     is more hallway (module docstring); ``heading``, the way a square ``here`` runs (0:
-    along u, 1: along v)."""
+    along u, 1: along v); ``goes_on``, whether ``there`` opens on elsewhere as wide as a
+    hallway (``_goes_on``): a square where arms meet does, a square bay does not."""
     sides = (there[1] - there[0], there[3] - there[2])
     short, long_ = min(sides), max(sides)
     # a square piece (between two cuts across the hallway) goes the way the hallway came
@@ -265,13 +267,33 @@ def _more_hallway(
     if cut.length < ARM_CUT_SHARE * short:
         return False
     if long_ <= short + SQUARE_SLACK:
-        return True
+        # the square where arms meet, the hallway going on out of it across another side;
+        # a square bay (its floor 1.61 m across, within a hallway's width) opens only to
+        # the hallway, its other ways doors (generated course 9595: bay E, 1.8 x 1.8 m,
+        # merged into the hallway, a false success, 7 of 8 rooms)
+        return goes_on
     cut_dir = _cut_direction(cut, axis)
     if cut_dir != h_long:
         return True  # the cut crosses the hallway piece: the hallway goes on (an L's corner)
     # an arm's mouth lies across its narrow side; a cut along its long side is a door into
     # a strip of a room (cut off from the rest of it by a cabinet's front)
     return long_ >= ARM_MIN_LENGTH and cut_dir != int(sides[1] > sides[0])
+
+
+def _goes_on(k: int, entry: Cut, joins: list[tuple[int, int, Cut]], short: float) -> bool:
+    """Whether region ``k`` (``short``, m, its box's short side), entered through
+    ``entry``, is joined to another region through a cut ``ARM_CUT_SHARE`` of its width or
+    more across another of its sides (its midpoint half that width or more from
+    ``entry``'s: not the same opening traced from its other jamb): the hallway goes on out
+    of it (module docstring)."""
+    mid = np.add(entry.p1, entry.p2) / 2
+    return any(
+        k in (a, b)
+        and cut is not entry
+        and cut.length >= ARM_CUT_SHARE * short
+        and math.dist(np.add(cut.p1, cut.p2) / 2, mid) >= short / 2
+        for a, b, cut in joins
+    )
 
 
 def _run_box(
@@ -489,10 +511,12 @@ def segment(
                     continue
                 near = _near_box(points(there), cut, axis)
                 h = heading.get(here, 0)
+                t = boxes[there]
+                on = _goes_on(there, cut, joins, min(t[1] - t[0], t[3] - t[2]))
                 if (
-                    _more_hallway(boxes[here], boxes[there], cut, axis, h)
-                    or _more_hallway(boxes[here], run_from(there, here, cut), cut, axis, h)
-                    or (near is not None and _more_hallway(boxes[here], near, cut, axis, h))
+                    _more_hallway(boxes[here], t, cut, axis, h, on)
+                    or _more_hallway(boxes[here], run_from(there, here, cut), cut, axis, h, on)
+                    or (near is not None and _more_hallway(boxes[here], near, cut, axis, h, on))
                 ):
                     union(there, start_label)
                     came = _direction(boxes[here])
