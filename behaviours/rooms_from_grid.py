@@ -99,7 +99,7 @@ class SegmentRooms(PicoBehaviour):
         # that no room holds (a room seen but its doorway not found, or merged into the
         # hallway) fails the phase
         width = 2.0 * hall.half_v if hall is not None else 0.0
-        left_out = floor_in_no_room(seg, st, joined, axis, width)
+        left_out = floor_in_no_room(seg, st, joined, axis, width, sides)
         if left_out:
             piece = max(left_out, key=lambda p: p.area_m2)
             found = math.isfinite(piece.x) and math.isfinite(piece.y)

@@ -11,7 +11,12 @@ apart shows on the grid as one of:
 * hallway floor as wide as a room both ways along the building's axes
   (``ROOM_RUN_MIN``..``ROOM_RUN_MAX`` across its narrower way, over ``MIN_ROOM_AREA``): a
   hallway is at most ``HALLWAY_MAX_WIDTH`` across one of them, except where arms meet, and
-  there the floor runs on along both arms (an arm is 4 m long or more).
+  there the floor runs on along both arms (an arm is 4 m long or more);
+* hallway floor off the side of the hallway measured at the start (``OFF_SIDE_MARGIN``
+  past its side walls), a piece of it (joined across the hallway's own cuts) shorter
+  across those walls than an arm (``ARM_MIN_LENGTH``) and a room's side or more both ways,
+  over ``MIN_ROOM_AREA``: off its sides the hallway's floor is only its other arms, 4 m
+  long or more; a bay merged into it, as narrow as a hallway, is at most 3 m deep.
 
 And a room the segmentation holds may be no one room (``rooms_not_one``), two spaces
 joined where no cut parted them (a bay at an arm's end merged into the arm, an L-shaped
@@ -32,6 +37,7 @@ Pure numpy / scipy; one grid window.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -39,6 +45,7 @@ from scipy import ndimage
 
 from pico_bt.mapping.occupancy import FREE
 from pico_bt.mapping.regions import (
+    ARM_MIN_LENGTH,
     BOX_TRIM,
     HALLWAY_MAX_WIDTH,
     MIN_ROOM_AREA,
@@ -72,6 +79,14 @@ class UnclaimedFloor:
 
 IN_NO_ROOM = "in no room"
 WIDE_HALLWAY = "in the hallway, as wide as a room"
+OFF_SIDE = "in the hallway, off its side as a bay"
+# m: the hallway's floor past its side walls measured at the start: a jamb's notch, a
+# wall's thickness, the building's axis a few degrees off 6 m along the hallway (0.3 m)
+OFF_SIDE_MARGIN = 0.3
+# cells: the hallway's pieces, parted by cuts across it (a cell thick; parallel cuts of a
+# thick wall's doorway 4 cells apart), are one floor across this many cells of free floor
+# no region holds
+CUT_CLOSING = 3
 NOT_ONE_ROOM = "in another room's box: no one room"
 TOO_LONG = "too long for one room"
 TOO_EMPTY = "filling too little of its box for one room"
@@ -165,20 +180,63 @@ def room_in_hallway(
     return float(sizes.max()), cell
 
 
+def off_the_hallway(
+    seg: Segmentation, state: np.ndarray, axis: float, sides: Sequence[float]
+) -> list[UnclaimedFloor]:
+    """The pieces of hallway floor off the sides of the hallway measured at the start
+    (``sides``: its side walls' offsets across ``axis``, m; none, nothing) that are no arm
+    of it (module docstring): one each, at its cell farthest from its edges.
+    ``state``: the whole grid's cell states."""
+    if len(sides) != 2:
+        return []
+    res = seg.frame.resolution
+    r0, c0 = seg.window.rows.start, seg.window.cols.start
+    free = state[seg.window.rows, seg.window.cols] == FREE
+    hall = seg.labels == 1
+    closed = ndimage.binary_closing(hall, structure=np.ones((3, 3)), iterations=CUT_CLOSING)
+    hall |= closed & free & (seg.labels == 0)
+    rr, cc = np.nonzero(hall)
+    xy = seg.frame.centre(rr + r0, cc + c0)
+    u = xy @ np.array([math.cos(axis), math.sin(axis)])
+    v = xy @ np.array([-math.sin(axis), math.cos(axis)])
+    lo, hi = min(sides) - OFF_SIDE_MARGIN, max(sides) + OFF_SIDE_MARGIN
+    off = (v < lo) | (v > hi)
+    mask = np.zeros(hall.shape, dtype=bool)
+    mask[rr[off], cc[off]] = True
+    labels, n = ndimage.label(mask, structure=np.ones((3, 3)))
+    piece_of = labels[rr, cc]
+    q = (100 * BOX_TRIM, 100 * (1 - BOX_TRIM))
+    depth = ndimage.distance_transform_edt(mask)[rr, cc]
+    out = []
+    for k in range(1, n + 1):
+        own = piece_of == k
+        area = float(np.count_nonzero(own)) * res * res
+        if area < MIN_ROOM_AREA:
+            continue
+        (u0, u1), (v0, v1) = np.percentile(u[own], q), np.percentile(v[own], q)
+        if min(u1 - u0, v1 - v0) < MIN_ROOM_SIDE or v1 - v0 >= ARM_MIN_LENGTH:
+            continue
+        far = np.flatnonzero(own)[int(np.argmax(depth[own]))]
+        out.append(UnclaimedFloor(float(xy[far, 0]), float(xy[far, 1]), area, OFF_SIDE))
+    return out
+
+
 def floor_in_no_room(
     seg: Segmentation,
     state: np.ndarray,
     keep: set[int],
     axis: float = 0.0,
     hallway_width: float = 0.0,
+    hallway_sides: Sequence[float] = (),
 ) -> list[UnclaimedFloor]:
     """Free floor the grid shows that no room holds (module docstring), one piece each;
     ``keep``, the ids of the regions kept as rooms and hallway; ``hallway_width`` (m), as
-    measured (``room_in_hallway``)."""
+    measured (``room_in_hallway``); ``hallway_sides``, its side walls' offsets across the
+    axis (``off_the_hallway``)."""
     res = seg.frame.resolution
     r0, c0 = seg.window.rows.start, seg.window.cols.start
     hall = seg.labels == 1
-    out = []
+    out = off_the_hallway(seg, state, axis, hallway_sides)
     far = ndimage.distance_transform_edt(hall) * res > ROOM_IN_HALLWAY
     if far.any():
         r, c = np.nonzero(far)
