@@ -436,7 +436,10 @@ def segment(
     # (a, b): the most cells of region a beside one cut joining it to b (how much b touches
     # it; the cuts traced from both jambs of a door lie on one another)
     touch: dict[tuple[int, int], int] = {}
-    reach, sliver = THICK_DOOR_CELLS * res, SLIVER_CELLS * res
+    # a cut's line is known to half a cell (drawn on the cells): two 6 cells apart on the
+    # grid are 0.3013 m apart on their lines (generated course 9553: two cuts across an L's
+    # arm's mouth, the strip between them a sliver, the arm never more hallway)
+    reach, sliver = (THICK_DOOR_CELLS + 0.5) * res, (SLIVER_CELLS + 0.5) * res
     for cut in cuts:
         m = _draw_cuts(sub.shape, frame, window, [cut])
         parallel = [
