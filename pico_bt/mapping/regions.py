@@ -233,11 +233,13 @@ def _more_hallway(
     axis: float,
     heading: int = 0,
     goes_on: bool = True,
+    opening: float | None = None,
 ) -> bool:
     """Whether region ``there`` (axis box), beside hallway piece ``here`` through ``cut``,
     is more hallway (module docstring); ``heading``, the way a square ``here`` runs (0:
     along u, 1: along v); ``goes_on``, whether ``there`` opens on elsewhere as wide as a
-    hallway (``_goes_on``): a square where arms meet does, a square bay does not."""
+    hallway (``_goes_on``): a square where arms meet does, a square bay does not;
+    ``opening`` (m), the opening's length along ``cut`` (``_opening``; None: the cut's)."""
     sides = (there[1] - there[0], there[3] - there[2])
     short, long_ = min(sides), max(sides)
     # a square piece (between two cuts across the hallway) goes the way the hallway came
@@ -264,7 +266,7 @@ def _more_hallway(
         overlap = min(here[hi], there[hi]) - max(here[lo], there[lo])
         if overlap >= BAND_SHARE * short and _cut_direction(cut, axis) != t_long:
             return True
-    if cut.length < ARM_CUT_SHARE * short:
+    if (cut.length if opening is None else opening) < ARM_CUT_SHARE * short:
         return False
     if long_ <= short + SQUARE_SLACK:
         # the square where arms meet, the hallway going on out of it across another side;
@@ -278,6 +280,31 @@ def _more_hallway(
     # an arm's mouth lies across its narrow side; a cut along its long side is a door into
     # a strip of a room (cut off from the rest of it by a cabinet's front)
     return long_ >= ARM_MIN_LENGTH and cut_dir != int(sides[1] > sides[0])
+
+
+def _opening(a: int, b: int, cut: Cut, joins: list[tuple[int, int, Cut]], res: float) -> float:
+    """The length (m) of the opening between regions ``a`` and ``b`` along ``cut``'s line:
+    the union of the cuts joining them on that line (their ends within a sliver of it), so
+    a cut that clutter leaning into it split is its pieces together, and an opening traced
+    from both its jambs is counted once (generated course 9714 under emc2018: the cut
+    across the main arm's end into an L's corner split 0.4 + 0.63 m by a slanted line in
+    the corner, each piece under ``ARM_CUT_SHARE`` of the arm's 1.35 m; the corner and arm
+    a room too long for one)."""
+    p1 = np.asarray(cut.p1)
+    u = np.subtract(cut.p2, p1) / max(cut.length, 1e-9)
+    spans = []
+    for x, y, other in joins:
+        if {x, y} != {a, b}:
+            continue
+        ends = [np.subtract(p, p1) for p in (other.p1, other.p2)]
+        if max(abs(float(u[0] * d[1] - u[1] * d[0])) for d in ends) > (SLIVER_CELLS + 0.5) * res:
+            continue
+        spans.append(sorted(float(d @ u) for d in ends))
+    total, reach = 0.0, -math.inf
+    for lo, hi in sorted(spans):
+        total += max(hi - max(lo, reach), 0.0)
+        reach = max(reach, hi)
+    return total
 
 
 def _goes_on(k: int, entry: Cut, joins: list[tuple[int, int, Cut]], short: float) -> bool:
@@ -516,10 +543,15 @@ def segment(
                 h = heading.get(here, 0)
                 t = boxes[there]
                 on = _goes_on(there, cut, joins, min(t[1] - t[0], t[3] - t[2]))
+                wide = _opening(here, there, cut, joins, res)
+                run = run_from(there, here, cut)
                 if (
-                    _more_hallway(boxes[here], t, cut, axis, h, on)
-                    or _more_hallway(boxes[here], run_from(there, here, cut), cut, axis, h, on)
-                    or (near is not None and _more_hallway(boxes[here], near, cut, axis, h, on))
+                    _more_hallway(boxes[here], t, cut, axis, h, on, wide)
+                    or _more_hallway(boxes[here], run, cut, axis, h, on, wide)
+                    or (
+                        near is not None
+                        and _more_hallway(boxes[here], near, cut, axis, h, on, wide)
+                    )
                 ):
                     union(there, start_label)
                     came = _direction(boxes[here])
