@@ -51,6 +51,7 @@ def behaviour_classes() -> list[type]:
         FindObject,
         PlanDoorStackToRoom,
         PlanObjectSearch,
+        PlanPathToObject,
         StandNextToObject,
     )
     from .world import (
@@ -133,6 +134,7 @@ def behaviour_classes() -> list[type]:
         PlanDoorStackToRoom,
         FindObject,
         StandNextToObject,
+        PlanPathToObject,
     ]
 
 

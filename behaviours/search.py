@@ -5,7 +5,9 @@
 * ``FindObject``: stand still and look for points unreasonably close for the room's known
   walls (``pico_bt.mapping.object_search``), persistent over several scans;
 * ``StandNextToObject``: drive up to the object until its clearance is the safety distance,
-  facing it, re-detecting it on the way.
+  facing it, re-detecting it on the way;
+* ``PlanPathToObject``: when clutter stands between PICO and the object seen, the path on the
+  grid around it, to where the straight drive up to the object is clear.
 """
 
 from __future__ import annotations
@@ -18,7 +20,8 @@ from py_trees.common import Access, Status
 from pydantic import Field
 
 from pico_bt.control.drive import Setpoint, drive_to_setpoint
-from pico_bt.control.planning import route_to_room
+from pico_bt.control.grid_paths import GridPlannerParams, waypoints
+from pico_bt.control.planning import Route, route_to_room
 from pico_bt.core import keys
 from pico_bt.core.geometry import to_child, to_parent, wrap_angle
 from pico_bt.core.io import ROBOT_RADIUS, LaserData
@@ -26,6 +29,7 @@ from pico_bt.mapping.localisation import WallIndex, build_wall_index
 from pico_bt.mapping.object_search import (
     ObjectEstimate,
     ObjectTracker,
+    approach_cell,
     object_sightings,
     standing_point,
 )
@@ -34,6 +38,7 @@ from pico_bt.mapping.world_model import WorldModel, deepest_rooms
 from pico_bt.perception.moving_view import COVERED_WAIT_S, view_covered
 
 from .base import BehaviourParams, PicoBehaviour
+from .frontiers import _grid_and_field
 from .navigation import GlobalMove, drive_params, pose_tuple
 from .standing import moved_here, moving_in
 
@@ -421,3 +426,63 @@ class StandNextToObject(_ObjectLooker):
             f"to the object: {out.distance:.2f} m to go, clearance {clearance:.2f} m"
         )
         return Status.RUNNING
+
+
+class PlanPathToObject(PicoBehaviour):
+    """Plan on the grid to where the straight drive up to the object seen (``/object``) is
+    clear (``object_search.approach_cell``: around the clutter that stood in the way, the
+    nearest such place by path), facing the object, and write it as ``/route``.
+
+    Fails with ``NO_ROUTE`` when there is no object, no grid, or no such place is reached.
+
+    Blackboard: ``/pose``, ``/occupancy``, ``/object`` (r); ``/route``, ``/failure`` (w).
+    """
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        for key in (keys.POSE, keys.OCCUPANCY, keys.OBJECT):
+            self.bb.register_key(key, access=Access.READ)
+        for key in (keys.ROUTE, keys.FAILURE):
+            self.bb.register_key(key, access=Access.WRITE)
+
+    def _fail(self, message: str) -> Status:
+        self.bb.set(keys.FAILURE, keys.FailureReason.NO_ROUTE)
+        self.feedback_message = message
+        return Status.FAILURE
+
+    def update(self) -> Status:
+        pose = self._read(keys.POSE)
+        obj: ObjectEstimate | None = self._read(keys.OBJECT)
+        if pose is None or obj is None or self._read(keys.OCCUPANCY) is None:
+            return self._fail("no pose, object or grid")
+        _, _, field = _grid_and_field(self, pose)
+        if field is None:
+            return self._fail("no drivable cell near PICO")
+        target = field.cell_of(np.asarray(obj.centre))
+        if target is None:
+            return self._fail("the object is off the grid")
+        goal = approach_cell(
+            field.cost,
+            field.clearance,
+            field.occupied,
+            target,
+            field.frame.resolution,
+            min_clearance=GridPlannerParams().min_clearance,
+            radius=ROBOT_RADIUS,
+        )
+        if goal is None:
+            return self._fail("no clear way up to the object is reached")
+        wps = waypoints(field, goal)
+        if len(wps) == 0:
+            wps = field.world(np.array([goal[0]]), np.array([goal[1]]))
+        end = wps[-1]
+        yaw = math.atan2(obj.centre[1] - end[1], obj.centre[0] - end[0])
+        self.bb.set(
+            keys.ROUTE,
+            Route(tuple((float(x), float(y)) for x, y in wps), yaw, "up to the object"),
+        )
+        self.feedback_message = (
+            f"planned up to the object: {len(wps)} waypoint(s), "
+            f"{math.dist(end, obj.centre):.2f} m from it"
+        )
+        return Status.SUCCESS

@@ -14,6 +14,11 @@ front), never the object: the object stands at least 0.35 m from clutter (the co
 family's rule), three times ``CLUSTER_GAP``, so its points never join a clutter's. Points seen through a door lie
 outside the room and never count; stray single returns are too few to make a cluster.
 
+Once seen, the object is driven up to straight (``standing_point``); when clutter stands
+between, ``approach_cell`` picks where on the grid to go first: the reachable cell nearest by
+path, a little more than the object's width and the safety distance from it, from which the
+straight drive to it is clear.
+
 Pure functions and a small tracker; global frame, metres.
 """
 
@@ -274,3 +279,67 @@ def standing_point(
     n = float(np.hypot(*d))
     u = d / n if n > 1e-9 else np.array([1.0, 0.0])
     return p - distance * u, math.atan2(float(u[1]), float(u[0]))
+
+
+# m beyond the disc, from the object's centre seen (the centroid of its near face's points):
+# the approach's cell is this far at least (its far side, 0.3 m across, and the safety
+# distance, so that the cell is clear of it from whichever side) ...
+APPROACH_NEAR_M = 0.45
+# ... and this far at most (a straight drive that short is seldom cut by clutter).
+APPROACH_FAR_M = 1.1
+# m beyond the disc: the straight drive from the approach's cell keeps this clear of what
+# the grid holds, the object aside (the safety layer stops the drive nearer)
+APPROACH_LINE_CLEARANCE_M = 0.03
+# m: occupied cells this near the object's centre seen are the object itself (its far side
+# from the first view lies about its width, 0.3 m, behind)
+OBJECT_CELLS_M = 0.35
+
+
+def approach_cell(
+    cost: FloatArray,
+    clearance: FloatArray,
+    occupied: np.ndarray,
+    target: tuple[float, float],
+    resolution: float,
+    *,
+    min_clearance: float,
+    radius: float,
+    near: float = APPROACH_NEAR_M,
+    far: float = APPROACH_FAR_M,
+    line_clearance: float = APPROACH_LINE_CLEARANCE_M,
+    object_cells: float = OBJECT_CELLS_M,
+) -> tuple[int, int] | None:
+    """The cell (row, col) of a grid window to drive to before the straight drive up to the
+    object at ``target`` (window cell coordinates, fractional): of the cells reached
+    (``cost`` finite: path costs from PICO) with ``clearance`` (m to the nearest occupied or
+    unknown cell) ``min_clearance`` or more, ``radius`` (PICO's disc) + ``near`` to
+    ``radius`` + ``far`` from the target, the one of least cost from which the straight
+    line to the target keeps ``radius`` + ``line_clearance`` clear until ``radius`` + ``near``
+    from it and crosses no ``occupied`` cell but the object's own (``object_cells`` from the
+    target). None when there is none."""
+    cost = np.asarray(cost, dtype=float)
+    h, w = cost.shape
+    tr, tc = float(target[0]), float(target[1])
+    rr, cc = np.mgrid[0:h, 0:w]
+    d = np.hypot(rr - tr, cc - tc) * resolution
+    ok = np.isfinite(cost) & (np.asarray(clearance) >= min_clearance)
+    ok &= (d >= radius + near) & (d <= radius + far)
+    cand = np.argwhere(ok)
+    if len(cand) == 0:
+        return None
+    cand = cand[np.argsort(cost[ok], kind="stable")]  # argwhere and cost[ok]: the same order
+    span = (radius + far) / resolution
+    t = np.linspace(0.0, 1.0, int(math.ceil(span * 2)) + 1)
+    a = cand.astype(float)[:, None, :]
+    b = np.array([tr, tc])[None, None, :]
+    line = a + t[None, :, None] * (b - a)  # (K, n, 2)
+    left = (1.0 - t)[None, :] * d[cand[:, 0], cand[:, 1]][:, None]  # m to the target
+    r = np.clip(np.rint(line[..., 0]).astype(np.int64), 0, h - 1)
+    c = np.clip(np.rint(line[..., 1]).astype(np.int64), 0, w - 1)
+    clear = (np.asarray(clearance)[r, c] >= radius + line_clearance) | (left < radius + near)
+    free = ~np.asarray(occupied, dtype=bool)[r, c] | (left <= object_cells)
+    good = np.flatnonzero((clear & free).all(axis=1))
+    if len(good) == 0:
+        return None
+    k = int(good[0])
+    return int(cand[k, 0]), int(cand[k, 1])

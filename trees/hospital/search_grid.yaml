@@ -6,7 +6,8 @@ description: >-
   stays blocked, from as near as it got) and look for the object (what was not there in
   phase 1), turning about, then from the point of the room that sees most of what clutter
   hid (from as near it as PICO got: the object, not there in phase 1, may stand on the way),
-  until it is found and PICO stands next to it.
+  until it is found and PICO stands next to it (when clutter stands between, around it on the
+  grid to where the straight drive up to the object is clear).
 root:
   type: Sequence
   name: Search for the object
@@ -90,7 +91,24 @@ root:
                             children:
                               - {type: TurnInPlace, name: Turn about 180 deg there, angle_deg: 180}
                               - {type: FindObject, name: Look for the object there again}
-              - {type: StandNextToObject, name: Drive next to the object}
+              - type: Selector
+                name: Drive next to the object, around what stands in the way
+                memory: true
+                children:
+                  - {type: StandNextToObject, name: Drive next to the object}
+                  - type: Retry
+                    name: Around what stands in the way
+                    num_failures: 3
+                    child:
+                      type: Sequence
+                      name: Drive around to it and up to it
+                      memory: true
+                      children:
+                        - {type: PlanPathToObject, name: Plan to a clear way up to the object}
+                        - type: FailureIsSuccess
+                          name: Drive up from as near as PICO got
+                          child: {type: FollowPath, name: Drive around to the object, stop: false}
+                        - {type: StandNextToObject, name: Drive next to the object from there}
               - {type: Stop, name: Stop next to the object}
               - {type: Say, name: Announce the object, text: "I found the object!"}
     - {type: SaveWorldModel, name: Save the world model at the end of phase 2}
