@@ -281,6 +281,14 @@ MOVED_RANGE_M = 4.0
 # (a wall grazed at under ~17 deg: a pose off by a beam's angle moves its range 0.03 m+; the
 # default mission tree's unfaulted runs flagged runs of such walls backing out of a room)
 MOVED_GRAZING_M = 0.03
+# beams: the earlier scan's beams this many either side of a return's ended beyond it too
+# (not only its neighbours): the side of a thing that scan saw edge-on, seen from nearer,
+# lies just beyond the thing's edge in that scan when the poses between are off by a
+# centimetre (odometry over a second of driving: 0.005 rad and 0.008 m, 3 beams at 0.8 m);
+# course hospital 9103: 10-19 places a scan along the side of the object (still, there
+# since parking), taken then for something that moved in, and the search failed
+# (object_not_found). A box moving 0.3 m a second still leaves 14 beams at 4 m
+MOVED_EDGE_BEAMS = 4
 # rad/s: nor scans taken turning faster than this (a 0.1 s scan turning 1.2 rad/s is skewed
 # 0.12 rad: walls seem to move; unfaulted runs flagged them in every turn)
 MOVED_MAX_TURN = 0.3
@@ -307,7 +315,7 @@ def moved_in(
 ) -> np.ndarray:
     """Which points of ``after`` lie in space ``before`` saw through (poses: where each scan
     was taken, one frame; the points as the scan measured them): its beam towards the point
-    and both neighbours ended more than ``MOVED_IN_M`` beyond it; in runs of
+    and the ``MOVED_EDGE_BEAMS`` either side ended more than ``MOVED_IN_M`` beyond it; in runs of
     ``MOVED_MIN_BEAMS`` adjacent beams, within ``MOVED_RANGE_M``, off surfaces neither scan
     grazed (``MOVED_GRAZING_M``). A still world has none; a box or a person stepping in, many."""
     n = len(after)
@@ -317,11 +325,13 @@ def moved_in(
     q = to_child(before_pose, to_parent(after_pose, after.xy))
     dist = np.hypot(q[:, 0], q[:, 1])
     beam = np.rint((np.arctan2(q[:, 1], q[:, 0]) - before.angle_min) / before.angle_increment)
-    ok = (beam >= 1) & (beam <= before.n_beams - 2) & (dist < MOVED_RANGE_M)
+    k = MOVED_EDGE_BEAMS
+    ok = (beam >= k) & (beam <= before.n_beams - 1 - k) & (dist < MOVED_RANGE_M)
     ok &= after.ranges < MOVED_RANGE_M
-    b = np.where(ok, beam, 1).astype(int)
+    b = np.where(ok, beam, k).astype(int)
     r = _beam_ranges(before)
-    ended = np.minimum(np.minimum(r[b - 1], r[b]), r[b + 1])  # NaN: one of them saw nothing
+    # where the beam and those beside it ended (NaN: one of them saw nothing)
+    ended = np.lib.stride_tricks.sliding_window_view(r, 2 * k + 1).min(axis=1)[b - k]
     seen_through = ok & (ended > dist + MOVED_IN_M)
     if np.count_nonzero(seen_through) < MOVED_MIN_BEAMS:
         return out
