@@ -27,6 +27,8 @@ from pico_bt.core.geometry import to_child, to_parent, wrap_angle
 from pico_bt.core.io import ROBOT_RADIUS, LaserData
 from pico_bt.mapping.localisation import WallIndex, build_wall_index
 from pico_bt.mapping.object_search import (
+    APPROACH_LINE_CLEARANCE_M,
+    APPROACH_TIGHT_LINE_CLEARANCE_M,
     ObjectEstimate,
     ObjectTracker,
     approach_cell,
@@ -431,7 +433,9 @@ class StandNextToObject(_ObjectLooker):
 class PlanPathToObject(PicoBehaviour):
     """Plan on the grid to where the straight drive up to the object seen (``/object``) is
     clear (``object_search.approach_cell``: around the clutter that stood in the way, the
-    nearest such place by path), facing the object, and write it as ``/route``.
+    nearest such place by path; the drive up keeping ``APPROACH_LINE_CLEARANCE_M`` beyond
+    the disc, else ``APPROACH_TIGHT_LINE_CLEARANCE_M``), facing the object, and write it as
+    ``/route``.
 
     Fails with ``NO_ROUTE`` when there is no object, no grid, or no such place is reached.
 
@@ -461,15 +465,20 @@ class PlanPathToObject(PicoBehaviour):
         target = field.cell_of(np.asarray(obj.centre))
         if target is None:
             return self._fail("the object is off the grid")
-        goal = approach_cell(
-            field.cost,
-            field.clearance,
-            field.occupied,
-            target,
-            field.frame.resolution,
-            min_clearance=GridPlannerParams().min_clearance,
-            radius=ROBOT_RADIUS,
-        )
+        goal = None
+        for margin in (APPROACH_LINE_CLEARANCE_M, APPROACH_TIGHT_LINE_CLEARANCE_M):
+            goal = approach_cell(
+                field.cost,
+                field.clearance,
+                field.occupied,
+                target,
+                field.frame.resolution,
+                min_clearance=GridPlannerParams().min_clearance,
+                radius=ROBOT_RADIUS,
+                line_clearance=margin,
+            )
+            if goal is not None:
+                break
         if goal is None:
             return self._fail("no clear way up to the object is reached")
         wps = waypoints(field, goal)

@@ -288,8 +288,12 @@ APPROACH_NEAR_M = 0.45
 # ... and this far at most (a straight drive that short is seldom cut by clutter).
 APPROACH_FAR_M = 1.1
 # m beyond the disc: the straight drive from the approach's cell keeps this clear of what
-# the grid holds, the object aside (the safety layer stops the drive nearer)
-APPROACH_LINE_CLEARANCE_M = 0.03
+# the grid holds, the object aside, where such a cell is reached (the grid's clearance is
+# good to half a cell's diagonal, 0.035 m: course hospital 9657, a cell 0.03 m clear on
+# the grid, the drive up passed the end of an arc 0.028 m off) ...
+APPROACH_LINE_CLEARANCE_M = 0.12
+# ... else this (the safety layer keeps the drive off what it passes)
+APPROACH_TIGHT_LINE_CLEARANCE_M = 0.03
 # m: occupied cells this near the object's centre seen are the object itself (its far side
 # from the first view lies about its width, 0.3 m, behind)
 OBJECT_CELLS_M = 0.35

@@ -19,8 +19,13 @@ from pico_bt.behaviours.search import PlanPathToObject
 from pico_bt.control.planning import Route
 from pico_bt.core import keys
 from pico_bt.core.io import ROBOT_RADIUS
-from pico_bt.mapping.object_search import ObjectEstimate, approach_cell
+from pico_bt.mapping.object_search import (
+    APPROACH_LINE_CLEARANCE_M,
+    ObjectEstimate,
+    approach_cell,
+)
 from pico_bt.mapping.occupancy import OCCUPIED
+from pico_bt.worlds.maps import point_segment_distance
 from tests.behaviours.helpers import tick_once
 from tests.behaviours.hospital_helpers import LocalisedBoard
 from tests.behaviours.test_hospital_grid import grid_of, hallway_and_room
@@ -63,6 +68,12 @@ def test_the_path_up_to_the_object_goes_around_the_clutter_between() -> None:
     d = math.dist(end, OBJECT)
     assert ROBOT_RADIUS + 0.4 <= d <= ROBOT_RADIUS + 1.15, d
     assert not _crosses(st, grid, end, np.asarray(OBJECT))  # from there, straight up to it
+    # ... keeping the wider margin clear of the screen (here there is room for it)
+    t = np.linspace(0.0, 1.0, 50)[:, None]
+    line = end + t * (np.asarray(OBJECT) - end)
+    line = line[np.hypot(*(line - np.asarray(OBJECT)).T) > ROBOT_RADIUS + 0.45]
+    gap = min(point_segment_distance(p, np.array([SCREEN])).min() for p in line)
+    assert gap >= ROBOT_RADIUS + APPROACH_LINE_CLEARANCE_M - 0.04, gap
     assert end[1] > 2.4  # past the screen, on the object's side
     assert route.final_yaw is not None
     to_obj = math.atan2(OBJECT[1] - end[1], OBJECT[0] - end[0])
@@ -105,5 +116,8 @@ def test_approach_cell_keeps_the_line_clear_of_all_but_the_object() -> None:
     cost[14:, :] = 0.0  # reached above the clutter, cheaper: taken
     cell2 = approach_cell(*args, min_clearance=0.2, radius=0.2)
     assert cell2 is not None and cell2[0] >= 14
+    clearance[:] = 0.3  # the drive up 0.1 m clear beyond the disc at most
+    assert approach_cell(*args, min_clearance=0.2, radius=0.2, line_clearance=0.12) is None
+    assert approach_cell(*args, min_clearance=0.2, radius=0.2, line_clearance=0.03) is not None
     clearance[:] = 0.22  # too tight everywhere for the straight drive up
-    assert approach_cell(*args, min_clearance=0.2, radius=0.2) is None
+    assert approach_cell(*args, min_clearance=0.2, radius=0.2, line_clearance=0.03) is None
