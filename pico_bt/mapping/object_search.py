@@ -289,7 +289,7 @@ APPROACH_NEAR_M = 0.45
 APPROACH_FAR_M = 1.1
 # m beyond the disc: the straight drive from the approach's cell keeps this clear of what
 # the grid holds, the object aside, where such a cell is reached (the grid's clearance is
-# good to half a cell's diagonal, 0.035 m: course hospital 9657, a cell 0.03 m clear on
+# good to half a cell's diagonal, 0.035 m: a course map, seed 9657, a cell 0.03 m clear on
 # the grid, the drive up passed the end of an arc 0.028 m off) ...
 APPROACH_LINE_CLEARANCE_M = 0.12
 # ... else this (the safety layer keeps the drive off what it passes)

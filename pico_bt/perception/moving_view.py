@@ -285,7 +285,7 @@ MOVED_GRAZING_M = 0.03
 # (not only its neighbours): the side of a thing that scan saw edge-on, seen from nearer,
 # lies just beyond the thing's edge in that scan when the poses between are off by a
 # centimetre (odometry over a second of driving: 0.005 rad and 0.008 m, 3 beams at 0.8 m);
-# course hospital 9103: 10-19 places a scan along the side of the object (still, there
+# a course map, seed 9103: 10-19 places a scan along the side of the object (still, there
 # since parking), taken then for something that moved in, and the search failed
 # (object_not_found). A box moving 0.3 m a second still leaves 14 beams at 4 m
 MOVED_EDGE_BEAMS = 4
