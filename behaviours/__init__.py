@@ -53,6 +53,7 @@ def behaviour_classes() -> list[type]:
         FindObject,
         PlanDoorStackToRoom,
         PlanObjectSearch,
+        PlanPathToObject,
         StandNextToObject,
     )
     from .world import (
@@ -137,6 +138,7 @@ def behaviour_classes() -> list[type]:
         PlanDoorStackToRoom,
         FindObject,
         StandNextToObject,
+        PlanPathToObject,
     ]
 
 
