@@ -24,7 +24,9 @@ import collections
 import json
 import statistics
 import sys
+from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 from py_trees.common import Status
 
@@ -32,19 +34,34 @@ from pico_bt.core.io import MAX_TRANSLATION
 from pico_bt.review.runlog import read_run_log
 
 SEARCH_PHASE = "go to room"
-BACKGROUND = ("Localise", "TrackRoom")
+# leaves RUNNING beside the moving one all along (in a Parallel): ticked after it, they would
+# take its seconds (the door stack's watch took 84 % of the default family's)
+BACKGROUND = (
+    "Localise",
+    "TrackRoom",
+    "MapOccupancy",
+    "MapOccupancyOnceHandedOver",
+    "WatchDoorStack",
+    "GatherFeatures",
+)
 # the corridor drive's feedback on the tick its net acts (behaviours/hallway_drive.py)
 NET_ACTED = "wall unseen at"
+
+
+def moving_leaves(nodes: Sequence[Any]) -> set[int]:
+    """The indices of the tree's leaves that may move PICO: no children, no safety layer,
+    not a ``BACKGROUND`` type."""
+    kids: dict[int, int] = collections.Counter(n.parent for n in nodes if n.parent is not None)
+    return {
+        n.index for n in nodes if not kids[n.index] and not n.is_safety and n.type not in BACKGROUND
+    }
 
 
 def run_times(log_path: Path) -> tuple[float, collections.Counter[str]]:
     """(seconds until the search phase, seconds per moving leaf until then) of one run log."""
     log = read_run_log(log_path)
     nodes = log.nodes
-    kids: dict[int, int] = collections.Counter(n.parent for n in nodes if n.parent is not None)
-    leaves = {
-        n.index for n in nodes if not kids[n.index] and not n.is_safety and n.type not in BACKGROUND
-    }
+    leaves = moving_leaves(nodes)
     dt = 1.0 / (log.header.tick_hz or 10.0)
     per_leaf: collections.Counter[str] = collections.Counter()
     t = 0.0
