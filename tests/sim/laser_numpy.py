@@ -3,7 +3,8 @@ must match bit for bit (``test_laser_compiled.py``).
 
 Vectorised: each segment's angular interval turned into its run of beams by a binary search
 in the sorted beam angles, the distance computed for those (beam, segment) pairs only and
-reduced per beam with ``np.minimum.at``.
+reduced per beam with ``np.minimum.at``. What was never compiled (the segments' preparation,
+the circles, the beams' sort) is imported from ``sim/laser.py``, the same code on both sides.
 """
 
 from __future__ import annotations
@@ -14,23 +15,14 @@ import numpy as np
 import numpy.typing as npt
 
 from pico_bt.core.io import FloatArray
-from pico_bt.sim.laser import BEARING_SLACK, VERTEX_OVERLAP
+from pico_bt.sim.laser import (  # not compiled: the same code on both sides
+    BEARING_SLACK,
+    _nearest_circle_hits,
+    _prepare_segments,
+    _SortedBeams,
+)
 
 IntArray = npt.NDArray[np.intp]
-
-
-def _prepare_segments(segments: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """Start points ``a`` (M, 2) and direction vectors ``e`` (M, 2), slightly overlapped."""
-    segs = np.asarray(segments, dtype=np.float64).reshape(-1, 4)
-    a = segs[:, 0:2].copy()
-    e = segs[:, 2:4] - a
-    length = np.hypot(e[:, 0], e[:, 1])
-    ok = length > 0.0
-    a, e, length = a[ok], e[ok], length[ok]
-    stretch = VERTEX_OVERLAP / length
-    a -= e * stretch[:, None]
-    e *= (1.0 + 2.0 * stretch)[:, None]
-    return a, e
 
 
 def _segment_distance_to_origin(
@@ -92,45 +84,6 @@ def _nearest_segment_hits(
     dist[~(dist > 0.0)] = np.inf  # only round-off at an interval's very edge could do this
     np.minimum.at(best, pair_beam, dist)
     return best
-
-
-def _nearest_circle_hits(
-    dx: FloatArray, dy: FloatArray, circles: FloatArray, origin: tuple[float, float]
-) -> FloatArray:
-    """Distance along each beam to the nearest circle (outside or inside), ``inf`` if none."""
-    cx = circles[:, 0] - origin[0]
-    cy = circles[:, 1] - origin[1]
-    r = circles[:, 2]
-    b = dx[:, None] * cx + dy[:, None] * cy  # projection of the centre on the beam
-    c = cx * cx + cy * cy - r * r
-    disc = b * b - c
-    root = np.sqrt(np.maximum(disc, 0.0))
-    s1 = b - root
-    s2 = b + root
-    s = np.where(s1 > 0, s1, np.where(s2 > 0, s2, np.inf))
-    s[disc < 0] = np.inf
-    return np.asarray(s.min(axis=1))
-
-
-class _SortedBeams:
-    """Beam bearings wrapped to [-pi, pi] and sorted, with the way back to beam order."""
-
-    def __init__(self, angles: FloatArray) -> None:
-        wrapped = (
-            np.remainder(np.asarray(angles, dtype=np.float64) + math.pi, 2 * math.pi) - math.pi
-        )
-        self.order: IntArray = np.argsort(wrapped, kind="stable")
-        self.angles: FloatArray = wrapped[self.order]
-        self.cos: FloatArray = np.cos(self.angles)
-        self.sin: FloatArray = np.sin(self.angles)
-        self.sorted_already = bool((self.order == np.arange(len(self.order))).all())
-
-    def unsort(self, values: FloatArray) -> FloatArray:
-        if self.sorted_already:
-            return values
-        out = np.empty_like(values)
-        out[self.order] = values
-        return out
 
 
 def cast_rays(
