@@ -33,6 +33,7 @@ from pico_bt.core.io import (
     FloatArray,
 )
 from pico_bt.core.scan import ScanPoints, supported_mask
+from pico_bt.perception.moving_view import COVERED_BEAMS
 from pico_bt.trees import board
 
 from .base import BehaviourParams
@@ -48,6 +49,13 @@ GUARDED_HALF_ANGLE = PICO_ANGLE_MAX + 1e-6
 # Off-centre in a narrow corridor the side-drive is proportional to the offset: the robot
 # would reach the centre in about this time, so it slows down there instead of overshooting.
 CENTRING_TIME = 0.5  # s
+# rad: a side-drive goes toward what lies within this of its direction (+-90 deg), inside the
+# guarded sector: a covered sector there (``moving_view.COVERED_BEAMS`` adjacent beams without
+# a return) hides what it would drive into (a generated map, seed 10412, under blanked_sector: a
+# jamb 0.14 m to the right went blind, and the side-drive from the left jamb hit it)
+SIDE_CONE = math.pi / 3
+# m: a gap in the scan beside a return this near is a covered sector (``blind_toward``)
+BLIND_EDGE_M = 1.5
 
 
 class WallRepulsionParams(BehaviourParams):
@@ -95,6 +103,31 @@ class Repulsion:
 
 def _side(y: float) -> str:
     return "left" if y > 0.0 else "right"
+
+
+def blind_toward(points: ScanPoints, side: float) -> bool:
+    """Does a covered sector of ``points``' scan lie within ``SIDE_CONE`` of a side-drive to
+    the left (``side`` > 0) or the right (< 0), inside the guarded sector? A covered sector:
+    ``COVERED_BEAMS`` or more adjacent beams without a point, beside a return within
+    ``BLIND_EDGE_M`` (a near surface does not end in nothing indoors: the laser is covered
+    there; beside far returns only, the gap may be the laser's range). There the scan knows
+    nothing: not free."""
+    n = len(points)
+    if points.n_beams == 0 or n == 0:
+        return False
+    kept = np.concatenate(([-1], np.asarray(points.index, dtype=np.int64), [points.n_beams]))
+    gaps = np.flatnonzero(np.diff(kept) - 1 >= COVERED_BEAMS)  # gap g: points g-1 and g beside
+    if len(gaps) == 0:
+        return False
+    ranges = np.concatenate(([np.inf], np.asarray(points.ranges, dtype=float), [np.inf]))
+    near = (ranges[gaps] < BLIND_EDGE_M) | (ranges[gaps + 1] < BLIND_EDGE_M)
+    gaps = gaps[near]
+    centre = math.copysign(math.pi / 2, side)
+    lo = max(centre - SIDE_CONE, -GUARDED_HALF_ANGLE)
+    hi = min(centre + SIDE_CONE, GUARDED_HALF_ANGLE)
+    first = points.angle_min + (kept[gaps] + 1) * points.angle_increment  # the gap's bearings
+    last = points.angle_min + (kept[gaps + 1] - 1) * points.angle_increment
+    return bool(np.any((first <= hi) & (last >= lo)))
 
 
 def assess_walls(points: ScanPoints, params: WallRepulsionParams, was_active: bool) -> Repulsion:
@@ -176,6 +209,15 @@ def assess_walls(points: ScanPoints, params: WallRepulsionParams, was_active: bo
 
     away = -1.0 if lateral_offset > 0.0 else 1.0
     direction = _side(away)
+    if blind_toward(points, away):
+        # The side it would drive to sees nothing (a hand or a person on the laser, the
+        # blanked_sector fault): unknown, not free. Let the child drive on (the velocity
+        # filter still stops every motion into what is seen too close).
+        return Repulsion(
+            False,
+            f"wall {where}, blind to the {direction}: passing through",
+            clearance=clearance,
+        )
     narrow = opposite is not None and opposite < params.distance_m + params.release_margin_m
     if narrow:
         assert opposite is not None

@@ -11,11 +11,16 @@ from py_trees.blackboard import Blackboard
 from py_trees.common import Status
 from pydantic import ValidationError
 
-from pico_bt.behaviours.safety import WallRepulsion, WallRepulsionParams, assess_walls
+from pico_bt.behaviours.safety import (
+    WallRepulsion,
+    WallRepulsionParams,
+    assess_walls,
+    blind_toward,
+)
 from pico_bt.core import keys
 from pico_bt.core.io import PICO_BEAMS, ROBOT_RADIUS, Command, LaserData
 from pico_bt.core.scan import ScanPoints, scan_to_points
-from tests.scans import scan_of_walls
+from tests.scans import ANGLES, points_from_ranges, ranges_of_walls, scan_of_walls
 
 Segment = tuple[tuple[float, float], tuple[float, float]]
 FAR = 5.0  # m, half length of the synthetic walls
@@ -477,3 +482,43 @@ def test_the_side_drive_keeps_from_what_the_grid_remembers_behind() -> None:
     Blackboard.set(keys.OCCUPANCY, None)  # no grid: the plain side-drive
     tick(deco, scan_of_walls(wall_left(0.10)))
     assert command().vy == pytest.approx(-0.1) and command().vx == 0.0
+
+
+# --- a covered sector is unknown, not free (a generated map, seed 10412, blanked_sector) ----
+
+L, R = ROBOT_RADIUS + 0.11, -(ROBOT_RADIUS + 0.14)  # the jambs' faces: 0.11 m left, 0.14 m right
+JAMBS = (((-0.3, L), (0.1, L)), ((-0.3, R), (0.1, R)), ((3.0, -3.0), (3.0, 3.0)))
+
+
+def blanked(ranges: np.ndarray, lo: float, hi: float) -> ScanPoints:
+    """The scan of ``ranges`` with the beams between bearings ``lo`` and ``hi`` reading 0."""
+    r, bearing = ranges.copy(), ANGLES
+    r[(bearing >= lo) & (bearing <= hi)] = 0.0
+    return points_from_ranges(r)
+
+
+def test_no_side_drive_toward_a_covered_sector() -> None:
+    params = WallRepulsionParams()
+    ranges = ranges_of_walls(JAMBS)
+    seen = assess_walls(points_from_ranges(ranges), params, was_active=False)
+    assert not seen.active and "passing through" in seen.message  # both jambs seen
+    # the right jamb goes blind (175 beams reading 0 from -2.0 to -1.3 rad): the left one
+    # alone must not push PICO right, into what it cannot see
+    blind = assess_walls(blanked(ranges, -2.0, -1.3), params, was_active=False)
+    assert not blind.active, blind.message
+    assert "blind to the right" in blind.message
+    assert blind.command is None or blind.command.vy >= 0.0
+
+
+def test_a_covered_sector_on_the_far_side_leaves_the_side_drive() -> None:
+    # a wall close on the left, a covered sector on the left too (behind it): the side-drive
+    # right, toward what the scan sees free, stands
+    params = WallRepulsionParams()
+    r = assess_walls(blanked(ranges_of_walls([wall_left(0.1)]), 1.3, 2.0), params, was_active=False)
+    assert r.active and r.command is not None and r.command.vy < 0.0
+    assert not blind_toward(blanked(ranges_of_walls([wall_left(0.1)]), 1.3, 2.0), -1.0)
+    assert blind_toward(blanked(ranges_of_walls([wall_left(0.1)]), 1.3, 2.0), 1.0)
+    # lost beams here and there are no covered sector
+    ranges = ranges_of_walls([wall_left(0.1), wall_right(1.0)])
+    ranges[::20] = 0.0
+    assert not blind_toward(points_from_ranges(ranges), -1.0)
