@@ -54,8 +54,6 @@ CENTRING_TIME = 0.5  # s
 # a return) hides what it would drive into (a generated map, seed 10412, under blanked_sector: a
 # jamb 0.14 m to the right went blind, and the side-drive from the left jamb hit it)
 SIDE_CONE = math.pi / 3
-# m: a gap in the scan beside a return this near is a covered sector (``blind_toward``)
-BLIND_EDGE_M = 1.5
 
 
 class WallRepulsionParams(BehaviourParams):
@@ -106,22 +104,16 @@ def _side(y: float) -> str:
 
 
 def blind_toward(points: ScanPoints, side: float) -> bool:
-    """Does a covered sector of ``points``' scan lie within ``SIDE_CONE`` of a side-drive to
-    the left (``side`` > 0) or the right (< 0), inside the guarded sector? A covered sector:
-    ``COVERED_BEAMS`` or more adjacent beams without a point, beside a return within
-    ``BLIND_EDGE_M`` (a near surface does not end in nothing indoors: the laser is covered
-    there; beside far returns only, the gap may be the laser's range). There the scan knows
-    nothing: not free."""
-    n = len(points)
-    if points.n_beams == 0 or n == 0:
+    """Does a covered sector of ``points``' scan (``COVERED_BEAMS`` or more adjacent beams
+    without a point) lie within ``SIDE_CONE`` of a side-drive to the left (``side`` > 0) or
+    the right (< 0), inside the guarded sector? There the scan knows nothing: not free
+    (indoors a wall is in range everywhere)."""
+    if points.n_beams == 0:
         return False
     kept = np.concatenate(([-1], np.asarray(points.index, dtype=np.int64), [points.n_beams]))
-    gaps = np.flatnonzero(np.diff(kept) - 1 >= COVERED_BEAMS)  # gap g: points g-1 and g beside
+    gaps = np.flatnonzero(np.diff(kept) - 1 >= COVERED_BEAMS)
     if len(gaps) == 0:
         return False
-    ranges = np.concatenate(([np.inf], np.asarray(points.ranges, dtype=float), [np.inf]))
-    near = (ranges[gaps] < BLIND_EDGE_M) | (ranges[gaps + 1] < BLIND_EDGE_M)
-    gaps = gaps[near]
     centre = math.copysign(math.pi / 2, side)
     lo = max(centre - SIDE_CONE, -GUARDED_HALF_ANGLE)
     hi = min(centre + SIDE_CONE, GUARDED_HALF_ANGLE)

@@ -20,7 +20,8 @@ from pico_bt.behaviours.safety import (
 from pico_bt.core import keys
 from pico_bt.core.io import PICO_BEAMS, ROBOT_RADIUS, Command, LaserData
 from pico_bt.core.scan import ScanPoints, scan_to_points
-from tests.scans import ANGLES, points_from_ranges, ranges_of_walls, scan_of_walls
+from tests.scans import ANGLES, points_from_ranges, ranges_of_walls
+from tests.scans import scan_of_walls as scan_of_open_walls
 
 Segment = tuple[tuple[float, float], tuple[float, float]]
 FAR = 5.0  # m, half length of the synthetic walls
@@ -42,6 +43,20 @@ def wall_right(clearance: float) -> Segment:
 def wall_ahead(clearance: float) -> Segment:
     x = ROBOT_RADIUS + clearance
     return ((x, -FAR), (x, FAR))
+
+
+# Indoors a wall is in range everywhere: a scan's sector without returns is covered (unknown,
+# not free; ``blind_toward``). The synthetic walls stand in a room 6 m square.
+ROOM: tuple[Segment, ...] = (
+    ((-3.0, -3.0), (3.0, -3.0)),
+    ((3.0, -3.0), (3.0, 3.0)),
+    ((3.0, 3.0), (-3.0, 3.0)),
+    ((-3.0, 3.0), (-3.0, -3.0)),
+)
+
+
+def scan_of_walls(*walls: Segment) -> ScanPoints:
+    return scan_of_open_walls(*walls, *ROOM)
 
 
 # --- a scripted child and the blackboard -------------------------------------------------
@@ -388,7 +403,7 @@ def test_a_wall_behind_the_footprint_seen_by_the_hokuyo_is_not_repulsed_from() -
     behind = hokuyo_points(((-0.23, -2.0), (-0.23, 2.0)))
     d = assess_walls(behind, WallRepulsionParams(), was_active=False)
     assert not d.active and d.message.startswith("clear: closest wall")
-    beside = hokuyo_points(((-2.0, -0.3), (2.0, -0.3)))
+    beside = hokuyo_points(((-2.0, -0.3), (2.0, -0.3)), *ROOM)
     assert assess_walls(beside, WallRepulsionParams(), was_active=False).active
 
 
@@ -514,11 +529,11 @@ def test_a_covered_sector_on_the_far_side_leaves_the_side_drive() -> None:
     # a wall close on the left, a covered sector on the left too (behind it): the side-drive
     # right, toward what the scan sees free, stands
     params = WallRepulsionParams()
-    r = assess_walls(blanked(ranges_of_walls([wall_left(0.1)]), 1.3, 2.0), params, was_active=False)
+    near_left = blanked(ranges_of_walls([wall_left(0.1), *ROOM]), 1.3, 2.0)
+    r = assess_walls(near_left, params, was_active=False)
     assert r.active and r.command is not None and r.command.vy < 0.0
-    assert not blind_toward(blanked(ranges_of_walls([wall_left(0.1)]), 1.3, 2.0), -1.0)
-    assert blind_toward(blanked(ranges_of_walls([wall_left(0.1)]), 1.3, 2.0), 1.0)
+    assert not blind_toward(near_left, -1.0) and blind_toward(near_left, 1.0)
     # lost beams here and there are no covered sector
-    ranges = ranges_of_walls([wall_left(0.1), wall_right(1.0)])
+    ranges = ranges_of_walls([wall_left(0.1), wall_right(1.0), *ROOM])
     ranges[::20] = 0.0
     assert not blind_toward(points_from_ranges(ranges), -1.0)
