@@ -265,6 +265,10 @@ class WallRepulsion(py_trees.decorators.Decorator):
     Where an occupancy grid is mapped (``/occupancy``, ``/pose``), its side-drive moves
     toward no occupied cell the grid remembers just behind PICO, out of the laser's sight.
 
+    Nor does it side-drive toward a covered sector of the scan (``blind_toward``: 50 or
+    more adjacent beams without a return, a hand or a person on the laser): what lies there
+    is unknown, not free; it lets the child drive on instead.
+
     Blackboard:
 
     | key | type | unit | r/w |
