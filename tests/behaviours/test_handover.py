@@ -221,14 +221,19 @@ def registry(
 
         return act
 
+    return stub_registry(REAL, action, WRITES)
+
+
+def stub_registry(real: set[str], action: Any, writes: tuple[str, ...]) -> Registry:
+    """Every behaviour but those named in ``real`` a world stub acting by ``action(name)``."""
     reg = Registry.with_builtins()
     for cls in behaviour_classes():
-        if cls.__name__ in REAL:
+        if cls.__name__ in real:
             reg.register(cls)
         else:
             params = getattr(cls, "Params", None)
             reg.register(
-                world_stub(cls.__name__, action(cls.__name__), params=params, writes=WRITES)
+                world_stub(cls.__name__, action(cls.__name__), params=params, writes=writes)
             )
     reg.safety_decorator = "WallRepulsion"
     return reg

@@ -18,7 +18,6 @@ from typing import Any
 
 from py_trees.common import Status
 
-from pico_bt.behaviours import behaviour_classes
 from pico_bt.behaviours.base import PicoBehaviour
 from pico_bt.behaviours.frontiers import FrontierPlan
 from pico_bt.behaviours.handover import GiveUpFrontier, WatchDoorStack, WatchStanding
@@ -30,8 +29,7 @@ from pico_bt.trees.loader import load_tree
 from pico_bt.trees.registry import Registry
 from tests.behaviours.helpers import Board, Scripted, tick_n, tick_once
 from tests.behaviours.hospital_helpers import LocalisedBoard, hospital_model
-from tests.behaviours.test_handover import board_with
-from tests.behaviours.test_hospital_world import _stub as world_stub
+from tests.behaviours.test_handover import board_with, stub_registry
 from tests.pico_bt.mapping.test_model_fit import without_room_c
 
 PROJECT = Path(__file__).resolve().parents[2]
@@ -241,17 +239,7 @@ def registry(model: WorldModel, stands: dict[str, int], board: Board) -> Registr
 
         return act
 
-    reg = Registry.with_builtins()
-    for cls in behaviour_classes():
-        if cls.__name__ in REAL:
-            reg.register(cls)
-        else:
-            params = getattr(cls, "Params", None)
-            reg.register(
-                world_stub(cls.__name__, action(cls.__name__), params=params, writes=WRITES)
-            )
-    reg.safety_decorator = "WallRepulsion"
-    return reg
+    return stub_registry(REAL, action, WRITES)
 
 
 def mission(
