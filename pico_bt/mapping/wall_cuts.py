@@ -98,6 +98,15 @@ STUB_RUN = 0.5
 # (3614: 0.2 m of a room's side wall across the hallway's side, a bay behind it); then
 # the cut is measured from where the floor begins (``CUT_RANGE`` from there)
 WALL_RUN_ON = 1.0
+# m: a free stretch this short past the line's end, wall again right after it (on the line
+# or a cell beside it), is a gap in the raster of the wall going on, not an opening: the
+# wall's cells a cell off the line there (a jamb or stub drawn a cell farther out than the
+# wall the line was fitted to), a cell of its face not seen (generated course 9616: the
+# arm's side wall beside room C, its line ending 0.43 m short of the stub at bay D's open
+# side; the trace came out between the two for 0.1 m, hit the stub beside the line and
+# stopped there, no cut across D's 2 m open side, the arm and D one region too long for a
+# room). The wall passed is then judged as any past the line's end (``WALL_RUN_ON``)
+WALL_GAP = 0.1
 # m: the window ``_opens_beside`` looks in: this far back from the line's end and past the
 # opening, along the line, ...
 BESIDE_ALONG = 0.3
@@ -270,6 +279,10 @@ def _trace(
                 reach = t + CUT_RANGE
             continue
         if on[k] == OCCUPIED or (s[1:, k] == OCCUPIED).any():
+            if t - opened <= WALL_GAP and t <= WALL_RUN_ON:
+                opened = None  # a gap in the raster of the wall going on: more wall
+                reach = CUT_RANGE
+                continue
             return opened, float(t)
         if on[k] != FREE:
             # unknown: the unseen edge of the far jamb, if the wall is right behind; a speck
