@@ -282,6 +282,23 @@ def _more_hallway(
     return long_ >= ARM_MIN_LENGTH and cut_dir != int(sides[1] > sides[0])
 
 
+def _displaced(
+    here: tuple[float, float, float, float], there: tuple[float, float, float, float]
+) -> int:
+    """The way region ``there`` (axis box) lies from hallway piece ``here`` (0: along u, 1:
+    along v): the axis their boxes do not overlap on (or overlap least), the way the hallway
+    goes on into ``there``: a square piece runs that way (``_more_hallway``'s ``heading``).
+    Not the way ``here`` runs: a T's branch leaves the main arm's side, and its square first
+    piece runs across the arm (generated course 10511: the branch's first 1.5 m, cut off at
+    its mouth and by the cut off bay B's side wall, taken along the main arm; the rest of the
+    branch beyond it, 1.4 x 2 m, was then no hallway going on and merged with B, the piece
+    left floor off the hallway's side). Nor across the cut that joined it: a region beside
+    the piece along the arm touches a bay's open side cut along the arm too (3608)."""
+    gap_u = max(there[0] - here[1], here[0] - there[1])
+    gap_v = max(there[2] - here[3], here[2] - there[3])
+    return 0 if gap_u > gap_v else 1
+
+
 def _opening(a: int, b: int, cut: Cut, joins: list[tuple[int, int, Cut]], res: float) -> float:
     """The length (m) of the opening between regions ``a`` and ``b`` along ``cut``'s line:
     the union of the cuts joining them on that line (their ends within a sliver of it), so
@@ -522,10 +539,11 @@ def segment(
     def points(k: int) -> FloatArray:
         return xy[order[bounds[k - 1] : bounds[k]]]
 
-    # the way each hallway piece runs if square (its box says nothing): the way the piece
-    # the hallway came into it from runs (generated course 3801: a square piece of a T's
-    # arm, taken along the building's axis, took the 1.6 m deep room opening off the arm's
-    # side for the hallway going on: a false success, 7 of 8 rooms); the start's, the axis
+    # the way each hallway piece runs if square (its box says nothing): the way it lies
+    # from the piece the hallway came into it from (``_displaced``; generated course 3801:
+    # a square piece of a T's arm, taken along the building's axis, took the 1.6 m deep
+    # room opening off the arm's side for the hallway going on: a false success, 7 of 8
+    # rooms); the start's, the axis
     heading = {start_label: 0}
 
     def run_from(k: int, here: int, cut: Cut) -> tuple[float, float, float, float]:
@@ -554,8 +572,7 @@ def segment(
                     )
                 ):
                     union(there, start_label)
-                    came = _direction(boxes[here])
-                    heading[there] = h if came is None else came
+                    heading[there] = _displaced(boxes[here], t)
                     changed = True
     # an opening wider than any door between two rooms is no doorway: a bay opens only to
     # the hallway; it is a cut across one room (between two cabinets' fronts, a cabinet and
