@@ -136,6 +136,19 @@ class Cut:
         return float(math.dist(self.p1, self.p2))
 
 
+def _snapped(u: FloatArray, c: float, s: float) -> FloatArray:
+    """The building's axis direction (``c``, ``s``: the axis' cosine and sine; along it or
+    across it, either way) nearest unit vector ``u``: a wall line runs along an axis, and a
+    short one is fitted a few degrees off it (a jamb's 0.5 m to within ``AXIS_TOLERANCE``),
+    which traced on over ``CUT_RANGE`` misses the far jamb by a cell or more (generated
+    course 6312: a 0.53 m jamb line 5 degrees off, its trace passed the door's far jamb
+    0.14 m beside it and ran 2.3 m on, slanting across the room beyond; through that cut,
+    wider than a door, the two rooms were one, a false success)."""
+    axes = [np.array([c, s]), np.array([-s, c])]
+    best = max(axes, key=lambda a: abs(float(a @ u)))
+    return best if float(best @ u) >= 0 else -best
+
+
 def _axis_aligned(d: FloatArray, axis: float) -> bool:
     a = math.atan2(float(d[1]), float(d[0])) - axis
     off = abs((a + math.pi / 4) % (math.pi / 2) - math.pi / 4)
@@ -184,7 +197,8 @@ def find_cuts(
     for w, chain, jamb in zip(pieces, chained, short, strict=True):
         d = w[2:4] - w[0:2]
         length = float(np.hypot(*d))
-        u = d / length
+        # traced along the building's axis, not the line's own fitted direction (``_snapped``)
+        u = _snapped(d / length, cos_a, sin_a)
         n = np.array([-u[1], u[0]])
         side = not jamb and _on_side(w, cos_a, sin_a, hallway_sides)
         # off the hallway's side, the trace also looks SHORT_ACROSS away from the hallway
