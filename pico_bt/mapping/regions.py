@@ -67,6 +67,9 @@ BAND_SHARE = 0.8
 BOX_TRIM = 0.01  # of a region's cells at each end along an axis: outliers for its extent
 ELONGATED = 1.5  # a hallway piece has a long direction when its long side is this x its short
 MIN_ROOM_SIDE = 0.8  # m
+# m: the course's rooms are at most 5 m long (the bundled large map's; the course family's
+# 4.5 m); a room's region may reach into its doorways and their jambs' notches
+ROOM_MAX_SIDE = 6.0
 MIN_ROOM_AREA = 1.2  # m^2
 # m: doors are 0.5-1.3 m wide (the course's, the EMC 2019 map's); only a bay's open side to
 # the hallway is wider
@@ -257,6 +260,12 @@ def _more_hallway(
             return True
     if not HALLWAY_MIN_WIDTH <= short <= HALLWAY_MAX_WIDTH:
         return False
+    if long_ > ROOM_MAX_SIDE and _cut_direction(cut, axis) != int(sides[1] > sides[0]):
+        # longer than any room and as narrow as a hallway, entered across its narrow side:
+        # an arm, however clutter in its mouth shortened the cut (generated course 10711
+        # under emc2018: an obstacle leaning into the L's corner left 0.65 m of the second
+        # arm's 1.17 m mouth; the arm, 6.6 m long, a room too long for one)
+        return True
     if direction is None and t_long is not None and t_long != h_long and long_ >= ARM_MIN_LENGTH:
         # a square piece (where arms meet) turns into an arm on its own band, through a
         # cut across the arm's narrow side: the mouth however clutter in it shortened the

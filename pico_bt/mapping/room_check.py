@@ -50,6 +50,7 @@ from pico_bt.mapping.regions import (
     HALLWAY_MAX_WIDTH,
     MIN_ROOM_AREA,
     MIN_ROOM_SIDE,
+    ROOM_MAX_SIDE,
     Segmentation,
 )
 
@@ -114,9 +115,6 @@ PIECE_AREA = 0.1
 # most); two rooms through a door not cut, side by side and offset, fill 0.57 (3326's B
 # and E, 3458's D and its neighbour: "5 of 6", "4 of 5 rooms found")
 ROOM_MIN_FILL = 0.65
-# m: the course's rooms are at most 5 m long (the bundled large map's; the course family's
-# 4.5 m); a room's region may reach into its doorways and their jambs' notches
-ROOM_MAX_SIDE = 6.0
 
 
 def _runs(mask: np.ndarray) -> np.ndarray:
