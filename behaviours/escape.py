@@ -51,6 +51,7 @@ from pico_bt.perception.openings import (
     depth_verdict,
     free_along,
     opening_depth,
+    seen_width,
 )
 
 from .base import BehaviourParams, PicoBehaviour
@@ -109,11 +110,14 @@ class Sighting:
 
 
 def sightings(points: ScanPoints, params: ExitParams, depth: DepthParams) -> list[Sighting]:
-    """The exits of the scan with the depth seen through each (robot frame), nearest first."""
+    """The exits of the scan with the depth seen through each (robot frame), nearest first;
+    the verdict expects the depth of the part of each gap seen through (``seen_width``: a
+    block standing before it hides the rest, course seed 10890)."""
     out = []
     for ex in visible_exits(points, params):
         d = opening_depth(points, ex.first, ex.second)
-        out.append(Sighting(ex, d, depth_verdict(d, ex.width, ex.incidence, depth)))
+        seen = seen_width(points, ex.first, ex.second)
+        out.append(Sighting(ex, d, depth_verdict(d, seen, ex.incidence, depth)))
     return out
 
 

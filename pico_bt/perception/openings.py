@@ -11,6 +11,9 @@ functions tell them apart and keep a corridor drive honest:
   incidence ``theta`` (off the gap's normal), a corridor of width ``w`` shows at least about
   ``w / tan(theta)`` of depth: the beam past the near jamb meets the far side wall there;
   ``depth_verdict`` compares the two (``DepthVerdict``).
+* ``seen_width``: how much of a gap was seen through where something stands in front of
+  it (a block beside a jamb hides the beams that would reach deepest), the width the
+  verdict expects a corridor's depth of;
 * ``walls_beside``: how many points lie along both sides of a line (a corridor's walls
   behind a gap: the gap between a free-standing block and a wall has none);
   ``passage_band`` is its band, for callers that count the points their own way;
@@ -90,6 +93,56 @@ def opening_depth(
         to_line = np.where(np.abs(cos) > 1e-9, offset / cos, np.inf)
     beyond = np.sort(ranges[inside] - to_line)
     return float(max(beyond[-min(DEPTH_RANK, len(beyond))], 0.0))
+
+
+def seen_width(
+    points: ScanPoints, first: FloatArray, second: FloatArray, range_max: float = 10.0
+) -> float:
+    """How much of the gap first..second (robot frame) its beams were seen through (m): its
+    width, unless something stands in front of it (a small block before the gap, seen beside
+    a jamb: beams of the middle ``opening_depth`` looks at ending over ``BEHIND_LINE`` short
+    of the jamb line); then the width from the far jamb (the one the beams run toward behind
+    the line, whose side wall they meet) to the ``DEPTH_RANK``-th furthest crossing of a
+    beam that returned from the line or behind it (0.0 when fewer did). The depth a corridor shows is that width's over ``tan(theta)``: the beams the
+    occluder took were those that would have reached deepest."""
+    a0 = math.atan2(float(first[1]), float(first[0]))
+    a1 = math.atan2(float(second[1]), float(second[0]))
+    lo, hi = min(a0, a1), max(a0, a1)
+    along = np.asarray(second, dtype=float) - np.asarray(first, dtype=float)
+    width = float(np.hypot(*along))
+    if hi - lo > math.pi or points.angle_increment <= 0 or points.n_beams == 0 or width <= 0:
+        return width
+    angles = points.angle_min + points.angle_increment * np.arange(points.n_beams)
+    inside = np.flatnonzero((angles > lo) & (angles < hi))
+    trim = int(len(inside) * DEPTH_TRIM)
+    if trim:
+        inside = inside[trim:-trim]
+    if len(inside) == 0:
+        return width
+    ranges = np.full(points.n_beams, range_max)
+    ranges[points.index] = points.ranges
+    valid = np.zeros(points.n_beams, dtype=bool)
+    valid[points.index] = True
+    t = along / width
+    n = np.array([-t[1], t[0]])
+    offset = float(n @ first)
+    u = np.column_stack([np.cos(angles[inside]), np.sin(angles[inside])])
+    cos = u @ n
+    ok = np.abs(cos) > 1e-9
+    to_line = np.where(ok, offset / np.where(ok, cos, 1.0), np.inf)
+    short = ranges[inside] - to_line < -BEHIND_LINE
+    if not short.any():
+        return width
+    # the beams that returned from the line or behind it (a beam with no return among an
+    # occluder's tells nothing: a dropout)
+    reached = valid[inside] & ~short
+    if np.count_nonzero(reached) < DEPTH_RANK:
+        return 0.0
+    # where each beam crosses the jamb line, from ``first`` along it
+    at = (u[reached] * to_line[reached, None] - np.asarray(first, dtype=float)) @ t
+    toward_second = float(np.median(u[reached] @ t)) > 0.0
+    from_far = np.sort(width - at if toward_second else at)
+    return float(min(max(from_far[-DEPTH_RANK], 0.0), width))
 
 
 def depth_verdict(
