@@ -681,7 +681,7 @@ class GiveUpExit(PicoBehaviour):
             deep and reason in self.params.counted_if_deep
         )
         give_up = at_once or failures >= self.params.max_failures
-        memory, rec = memory.with_failure(ex.centre, reason, give_up, ex.width, self.now)
+        memory, rec = memory.with_failure(ex.centre, reason, give_up, ex.width, self.now, ex.normal)
         self.bb.set(EXIT_MEMORY_KEY, memory)
         if give_up:
             self.bb.set(EXIT_KEY, None)

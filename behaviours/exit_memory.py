@@ -68,13 +68,23 @@ def sighting_weight(centre: FloatArray) -> float:
 GIVEN_UP_DRIFT = 0.03
 # m: ... up to this far off: more is another gap, or the odometry lost beyond telling.
 GIVEN_UP_REACH = 1.5
+# rad: a sighting whose gap line is turned from a given-up one's by more than this is another
+# gap, however near: a gap's line is measured to a few degrees, ~10 obliquely (course seed
+# 10947: the gap between a block and the exit's jamb, refused, faces 90 deg from the exit
+# beside it, which it claimed once 8 s out of view had grown its reach to 0.64 m, and the
+# exit was passed over to the time limit) ...
+GIVEN_UP_TURN = math.radians(30.0)
+# rad/s: ... and more as the odometry's heading drifts while it is out of view (the realistic
+# profile: up to 0.7 deg/s in a short run of turning, 0.5 deg/s over a 300 s one).
+GIVEN_UP_TURN_DRIFT = math.radians(1.0)
 
 
 @dataclass(frozen=True)
 class ExitRecord:
     """What befell one exit candidate: its centre (odometry frame, m), how often a move to
     or through it failed, whether it was given up, and the last failure's reason; its
-    ``width`` (m; 0: not known) and when it was last placed (``seen_at``, s)."""
+    ``width`` (m; 0: not known), when it was last placed (``seen_at``, s) and the normal of
+    its gap's line then (``normal``, odometry frame; None: not known)."""
 
     centre: tuple[float, float]
     failures: int
@@ -82,6 +92,19 @@ class ExitRecord:
     reason: keys.FailureReason
     width: float = 0.0
     seen_at: float = 0.0
+    normal: tuple[float, float] | None = None  # unit, out through the gap; None: not known
+
+    def faces_as(self, normal: FloatArray, now: float) -> bool:
+        """Whether a sighting whose gap has ``normal`` (odometry frame) at time ``now`` lies
+        along this record's line: within ``GIVEN_UP_TURN``, grown by the heading's drift
+        since it was placed (``GIVEN_UP_TURN_DRIFT``); True when its line is not known."""
+        if self.normal is None:
+            return True
+        turn = GIVEN_UP_TURN + GIVEN_UP_TURN_DRIFT * max(now - self.seen_at, 0.0)
+        if turn >= math.pi / 2:
+            return True
+        along = abs(self.normal[0] * float(normal[0]) + self.normal[1] * float(normal[1]))
+        return along >= math.cos(turn)
 
     def reach(self, now: float) -> float:
         """How far (m) from ``centre`` a sighting of this exit may lie at time ``now``: the
@@ -116,11 +139,13 @@ class ExitMemory:
         give_up: bool,
         width: float = 0.0,
         now: float = 0.0,
+        normal: FloatArray | None = None,
     ) -> tuple[ExitMemory, ExitRecord]:
         old = self.find(centre)
         failures = (old.failures if old is not None else 0) + 1
         c = (float(centre[0]), float(centre[1]))
-        rec = ExitRecord(c, failures, give_up, reason, width, now)
+        n = None if normal is None else (float(normal[0]), float(normal[1]))
+        rec = ExitRecord(c, failures, give_up, reason, width, now, n)
         rest = tuple(r for r in self.records if r is not old)
         return ExitMemory((*rest, rec)), rec
 
@@ -128,9 +153,10 @@ class ExitMemory:
         """Which of one scan's sightings (odometry frame) are given-up exits seen again, and
         the memory with each such record moved onto its sighting (placed anew at ``now``),
         so it follows the odometry's drift while in view. A given-up record claims at most
-        one sighting: the nearest as wide (``SAME_WIDTH_M``) within its ``reach``, so a
-        refused gap in view never hides another gap beside it; others are matched as
-        ``given_up`` matches them (``SAME_EXIT_M``)."""
+        one sighting: the nearest as wide (``SAME_WIDTH_M``) and along its line
+        (``ExitRecord.faces_as``) within its ``reach``, so a refused gap in view never hides
+        another gap beside it; others are matched as ``given_up`` matches them
+        (``SAME_EXIT_M``)."""
         claimed = [False] * len(seen)
         records = list(self.records)
         for i, rec in enumerate(records):
@@ -141,14 +167,20 @@ class ExitMemory:
             for j, est in enumerate(seen):
                 d = math.dist(rec.centre, (float(est.centre[0]), float(est.centre[1])))
                 wide_alike = rec.width <= 0.0 or abs(est.width - rec.width) <= SAME_WIDTH_M
-                if not claimed[j] and wide_alike and d <= reach and d < best_d:
+                alike = wide_alike and rec.faces_as(est.normal, now)
+                if not claimed[j] and alike and d <= reach and d < best_d:
                     best, best_d = j, d
             if best < 0:
                 continue
             claimed[best] = True
             if rec.width > 0.0:
-                c = seen[best].centre
-                records[i] = replace(rec, centre=(float(c[0]), float(c[1])), seen_at=now)
+                c, n = seen[best].centre, seen[best].normal
+                records[i] = replace(
+                    rec,
+                    centre=(float(c[0]), float(c[1])),
+                    seen_at=now,
+                    normal=None if rec.normal is None else (float(n[0]), float(n[1])),
+                )
         return ExitMemory(tuple(records)), claimed
 
 
