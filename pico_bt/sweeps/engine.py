@@ -1,9 +1,10 @@
 """Running a sweep: check every input, skip what finished, dispatch, keep, write the table.
 
 ``prepare_sweep`` loads the tree and every file map once and checks the generated families
-before anything runs (bad input: ``InputError``, nothing written). ``run_sweep`` records the
-sweep in ``DIR/sweep.json`` (a folder holds one tree at one version: a re-run with changed
-tree files is refused), journals each finished run (``table.Journal``), writes the files of
+before anything runs (bad input: ``InputError``, nothing written), and tells how long each map
+family's runs are expected to take (``order``: they are handed out longest first).
+``run_sweep`` records the sweep in ``DIR/sweep.json`` (a folder holds one tree at one version:
+a re-run with changed tree files is refused), journals each finished run (``table.Journal``), writes the files of
 kept runs to ``DIR/runs/RUN_ID/`` (local workers move them there themselves) and the table at
 the end; on Ctrl-C it stops the workers and writes the table of what finished, so the same
 command resumes.
@@ -23,6 +24,7 @@ from typing import Any
 from pico_bt.core.files import atomic_write_text
 from pico_bt.core.problems import InputError, Problem
 from pico_bt.sweeps.executors import Executor
+from pico_bt.sweeps.order import dispatch_order, family_costs, wall_length
 from pico_bt.sweeps.spec import Job, SweepSpec
 from pico_bt.sweeps.table import Journal, load_writer, write_table
 from pico_bt.sweeps.worker import (
@@ -65,6 +67,7 @@ def prepare_sweep(spec: SweepSpec, toolkit: Toolkit, keep: str, bounds: bool) ->
     except InputError as exc:
         raise InputError(exc.problems) from None
     maps: dict[str, Bundle] = {}
+    walls: dict[str, float] = {}  # a file map's walls: its expected cost
     for source in spec.maps:
         if source.path is None:
             if loaded.mission and source.mission != loaded.mission:
@@ -87,6 +90,7 @@ def prepare_sweep(spec: SweepSpec, toolkit: Toolkit, keep: str, bounds: bool) ->
                 )
             )
         maps[source.path] = map_bundle(Path(source.path))
+        walls[source.path] = wall_length(world)
     if problems:
         raise InputError(problems)
     files = [f.path for f in loaded.files]
@@ -99,7 +103,10 @@ def prepare_sweep(spec: SweepSpec, toolkit: Toolkit, keep: str, bounds: bool) ->
     ]
     bundle = Bundle.of(files[0], list(files[1:]) + named)
     code_version()  # hashed here once: local workers forked after this inherit it
-    return SweepInputs(bundle, spec.tree, maps, keep=keep, toolkit=toolkit, bounds=bounds)
+    costs = family_costs(spec.maps, walls, missions)
+    return SweepInputs(
+        bundle, spec.tree, maps, keep=keep, toolkit=toolkit, bounds=bounds, costs=costs
+    )
 
 
 def job_inputs(job: Job, inputs: SweepInputs) -> SweepInputs:
@@ -107,9 +114,9 @@ def job_inputs(job: Job, inputs: SweepInputs) -> SweepInputs:
     carrying every file map would make a sweep over N file maps send N maps with each of
     its runs)."""
     if job.source.generated:
-        return replace(inputs, maps={})
+        return replace(inputs, maps={}, costs={})
     path = str(job.source.path)
-    return replace(inputs, maps={path: inputs.maps[path]})
+    return replace(inputs, maps={path: inputs.maps[path]}, costs={})
 
 
 def _run_job(item: tuple[Job, SweepInputs]) -> dict[str, Any]:
@@ -219,7 +226,7 @@ def run_sweep(
     if executor.local:  # the workers write on this disk: kept runs are moved, not sent
         inputs = replace(inputs, local_out=str(out.resolve()))
     jobs = spec.jobs()
-    todo = [j for j in jobs if j.key not in journal]
+    todo = dispatch_order([j for j in jobs if j.key not in journal], inputs.costs)
     by_key = {j.key: j for j in todo}
     outcome = SweepOutcome(total=len(jobs), skipped=len(jobs) - len(todo), done=0, failed=0)
     if on_start is not None:

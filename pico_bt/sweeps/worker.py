@@ -111,6 +111,9 @@ class SweepInputs:
     # writes into DIR/.scratch and a kept one is moved to DIR/runs/RUN_ID, its files never
     # read back nor sent; None (a Dask cluster): they come back with the row as bytes
     local_out: str | None = None
+    # each map family's expected cost (``order.family_costs``): the coordinator's, to hand the
+    # runs out longest first; not sent with the jobs (``engine.job_inputs``)
+    costs: Mapping[str, float] = field(default_factory=dict)
 
 
 @cache
