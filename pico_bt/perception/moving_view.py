@@ -299,6 +299,48 @@ MOVED_COMPARE_S = 1.0
 # its way, 0.5 m off: still then, it is still the box)
 MOVED_KEEP_S = 10.0
 
+# -- a jump of the pose the odometry did not see (a push, an odometry jump) -------------------
+# An unseen push moves every depth edge in view at once: compared with a scan from before it,
+# the jambs and corners seen past shift into space the earlier scan saw through, as if
+# something had moved in there (a generated map, seed 10402, under the bump fault: 0.1 m over
+# 0.2 s while driving through a doorway; 12-322 places a scan for a second, kept 10 s, and the
+# search then dropped the object's sighting under them: object_not_found). So each scan is
+# also compared with the kept scan ``JUMP_BASELINE_S`` older (just longer than a push): a
+# still world from accurate odometry has nothing moved in over 0.3 s (the default tree's
+# unfaulted runs, the default map and generated maps 3327, 10402, 10424, a course map 3327:
+# none in any scan), and what it finds is a jump when a small pose error explains all of
+# it (``pose_jumped``): the scans from before are dropped and the places found since the
+# earlier scan forgotten. Something that moved stays in space the earlier scan saw free
+# however the pose is moved a little.
+JUMP_BASELINE_S = 0.25  # s: compared with the newest kept scan at least this much older ...
+JUMP_BASELINE_MAX_S = 0.5  # s: ... and at most this much (after a gap in the scans: not)
+# m and rad: the pose errors tried (a push or an odometry jump of 0.1 m and 0.05 rad)
+JUMP_SHIFTS_M = (-0.1, -0.05, 0.0, 0.05, 0.1)
+JUMP_TURNS = (-0.05, 0.0, 0.05)
+
+
+def pose_jumped(
+    before: ScanPoints,
+    before_pose: tuple[float, float, float],
+    after: ScanPoints,
+    after_pose: tuple[float, float, float],
+) -> bool:
+    """True when ``after`` has returns in space ``before`` saw through (``moved_in``) and the
+    later pose moved by some error in ``JUMP_SHIFTS_M`` (each way) and ``JUMP_TURNS`` leaves
+    none: not something moving in but the pose off (the base pushed unseen, the odometry
+    jumped)."""
+    if not moved_in(before, before_pose, after, after_pose).any():
+        return False
+    x, y, a = after_pose
+    for da in JUMP_TURNS:
+        for dx in JUMP_SHIFTS_M:
+            for dy in JUMP_SHIFTS_M:
+                if dx == dy == da == 0.0:
+                    continue
+                if not moved_in(before, before_pose, after, (x + dx, y + dy, a + da)).any():
+                    return True
+    return False
+
 
 def _beam_ranges(points: ScanPoints) -> np.ndarray:
     """The range of every beam of ``points``' scan (NaN: no return)."""
@@ -355,7 +397,8 @@ class MovedInMemory:
     """Where something moved in lately (``moved_in``), kept ``MOVED_KEEP_S``: each new scan
     (``add``, with the pose it was taken from, one frame throughout) is compared with the
     newest kept one at least ``MOVED_COMPARE_S`` older; ``places`` (N, 3): x, y (that frame,
-    m) and when (s)."""
+    m) and when (s). A scan taken after a jump of the pose (``pose_jumped`` against the kept
+    one ``JUMP_BASELINE_S`` older) is compared with none from before the jump."""
 
     scans: list[tuple[float, tuple[float, float, float], ScanPoints]] = field(default_factory=list)
     places: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
@@ -372,6 +415,14 @@ class MovedInMemory:
             changed = True
         if abs(turn) > MOVED_MAX_TURN:  # and none from before the turn (odometry's turns
             self.scans = []  # are off by 2 %: 0.04 rad a half turn, 0.15 m at 4 m)
+            return changed
+        near = [s for s in self.scans if JUMP_BASELINE_S <= now - s[0] <= JUMP_BASELINE_MAX_S]
+        if near and pose_jumped(near[-1][2], near[-1][1], points, pose):
+            since = near[-1][0]  # the pose jumped after this scan: none from before it, and
+            self.scans = [(now, pose, points)]  # nothing found since (found through the jump)
+            if len(self.places) and float(self.places[:, 2].max()) > since:
+                self.places = self.places[self.places[:, 2] <= since]
+                changed = True
             return changed
         older = [s for s in self.scans if now - s[0] >= MOVED_COMPARE_S]
         if older:
