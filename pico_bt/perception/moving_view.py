@@ -308,15 +308,45 @@ MOVED_KEEP_S = 10.0
 # also compared with the kept scan ``JUMP_BASELINE_S`` older (just longer than a push): a
 # still world from accurate odometry has nothing moved in over 0.3 s (the default tree's
 # unfaulted runs, the default map and generated maps 3327, 10402, 10424, a course map 3327:
-# none in any scan), and what it finds is a jump when a small pose error explains all of
-# it (``pose_jumped``): the scans from before are dropped and the places found since the
-# earlier scan forgotten. Something that moved stays in space the earlier scan saw free
-# however the pose is moved a little.
+# none in any scan), and what it finds is a jump when the two scans' ranges disagree all
+# over (``pose_jumped``): the scans from before are dropped and the places found since the
+# earlier scan forgotten. Something that moved changes its own few beams only: the rest of
+# the view still agrees.
 JUMP_BASELINE_S = 0.25  # s: compared with the newest kept scan at least this much older ...
 JUMP_BASELINE_MAX_S = 0.5  # s: ... and at most this much (after a gap in the scans: not)
-# m and rad: the pose errors tried (a push or an odometry jump of 0.1 m and 0.05 rad)
+# m: two scans' ranges this far apart (the median over the later scan's returns, each against
+# the earlier scan's beam towards it) were taken from poses the odometry has wrong: a still
+# view from accurate odometry agrees to 0.005 m, and so does one with a box crossing it (a
+# generated map, seed 49, under moving_object: 0.005-0.006 m at each of the 20 scans where
+# the box moved in); a push of 0.1 m over 0.2 s puts them 0.02-0.12 m apart (seed 10402)
+JUMP_RESIDUAL_M = 0.015
+# A push along the walls in view changes few ranges (a shift along a wall reads the same), so
+# what moved in is a jump also when the later pose moved by some error (``JUMP_SHIFTS_M`` each
+# way, ``JUMP_TURNS``) leaves nothing moved in and the ranges agree as well as from the pose
+# given (within ``JUMP_AS_WELL_M``); a box's returns stay in space the earlier scan saw free
+# whatever the error, and a pose moved off makes the rest of the view disagree (seed 49 under
+# moving_object: 0.047 m at the errors that leave nothing moved in, against 0.005 m)
 JUMP_SHIFTS_M = (-0.1, -0.05, 0.0, 0.05, 0.1)
 JUMP_TURNS = (-0.05, 0.0, 0.05)
+JUMP_AS_WELL_M = 0.005
+
+
+def range_residual(
+    before: ScanPoints,
+    before_pose: tuple[float, float, float],
+    after: ScanPoints,
+    after_pose: tuple[float, float, float],
+) -> float:
+    """How far ``after``'s returns lie from where ``before``'s beams towards them ended: the
+    median over those within ``MOVED_RANGE_M`` (m; NaN when none compares)."""
+    q = to_child(before_pose, to_parent(after_pose, after.xy))
+    dist = np.hypot(q[:, 0], q[:, 1])
+    beam = np.rint((np.arctan2(q[:, 1], q[:, 0]) - before.angle_min) / before.angle_increment)
+    ok = (beam >= 0) & (beam < before.n_beams) & (dist < MOVED_RANGE_M)
+    r = _beam_ranges(before)[beam[ok].astype(int)]
+    off = np.abs(dist[ok] - r)
+    off = off[np.isfinite(off)]
+    return float(np.median(off)) if len(off) else float("nan")
 
 
 def pose_jumped(
@@ -326,18 +356,22 @@ def pose_jumped(
     after_pose: tuple[float, float, float],
 ) -> bool:
     """True when ``after`` has returns in space ``before`` saw through (``moved_in``) and the
-    later pose moved by some error in ``JUMP_SHIFTS_M`` (each way) and ``JUMP_TURNS`` leaves
-    none: not something moving in but the pose off (the base pushed unseen, the odometry
-    jumped)."""
+    two scans disagree all over (``range_residual`` over ``JUMP_RESIDUAL_M``), or a small
+    error of the later pose leaves none and fits the view as well: not something moving in
+    but the pose off (the base pushed unseen, the odometry jumped)."""
     if not moved_in(before, before_pose, after, after_pose).any():
         return False
+    given = range_residual(before, before_pose, after, after_pose)
+    if given > JUMP_RESIDUAL_M:
+        return True
     x, y, a = after_pose
     for da in JUMP_TURNS:
         for dx in JUMP_SHIFTS_M:
             for dy in JUMP_SHIFTS_M:
-                if dx == dy == da == 0.0:
+                off = (x + dx, y + dy, a + da)
+                if off == after_pose or moved_in(before, before_pose, after, off).any():
                     continue
-                if not moved_in(before, before_pose, after, (x + dx, y + dy, a + da)).any():
+                if range_residual(before, before_pose, after, off) <= given + JUMP_AS_WELL_M:
                     return True
     return False
 

@@ -3,8 +3,9 @@
 The bump fault pushes PICO 0.1 m over 0.2 s and the odometry does not see it (a generated map,
 seed 10402, under bump: pushed while driving through a doorway, the jambs in view seemed to
 move in, 12-322 places a scan, kept 10 s; the search dropped the sought thing's sighting
-under them). The memory compares each scan with the one 0.3 s older too: a small pose error
-explains what that finds, so it is a jump, and nothing from before it is compared with.
+under them). The memory compares each scan with the one 0.3 s older too: what it finds there
+with the two scans' ranges disagreeing all over is a jump, and nothing from before it is
+compared with; a box moving in changes its own beams only.
 """
 
 from __future__ import annotations
@@ -65,13 +66,14 @@ def test_a_box_stepping_in_after_a_push_is_found() -> None:
 
 
 def test_a_box_stepping_in_is_no_jump() -> None:
-    """Stepped in 0.3 s after the earlier scan, the box stays in space that scan saw free
-    however the pose is moved a little: something moved in, not the pose."""
+    """Stepped in 0.3 s after the earlier scan, the box changes its own beams only: the rest
+    of the view agrees (``range_residual``), so something moved in, not the pose."""
     pose = POSES[0]
     box = np.vstack([WALLS, box_at(5.2, -2.5, side=0.4)])
     a, b = scan_at(pose, WALLS), scan_at(pose, box)
     assert moving_view.moved_in(a, pose, b, pose).sum() >= 20
     assert not pose_jumped(a, pose, b, pose)
+    assert moving_view.range_residual(a, pose, b, pose) < 0.5 * moving_view.JUMP_RESIDUAL_M
     # and a still world from accurate odometry, driving or standing, is no jump either
     ahead = (5.5, -1.4, -math.pi / 2)
     assert not pose_jumped(a, pose, scan_at(ahead, WALLS), ahead)
