@@ -299,6 +299,82 @@ MOVED_COMPARE_S = 1.0
 # its way, 0.5 m off: still then, it is still the box)
 MOVED_KEEP_S = 10.0
 
+# -- a jump of the pose the odometry did not see (a push, an odometry jump) -------------------
+# An unseen push moves every depth edge in view at once: compared with a scan from before it,
+# the jambs and corners seen past shift into space the earlier scan saw through, as if
+# something had moved in there (a generated map, seed 10402, under the bump fault: 0.1 m over
+# 0.2 s while driving through a doorway; 12-322 places a scan for a second, kept 10 s, and the
+# search then dropped the object's sighting under them: object_not_found). So each scan is
+# also compared with the kept scan ``JUMP_BASELINE_S`` older (just longer than a push): a
+# still world from accurate odometry has nothing moved in over 0.3 s (the default tree's
+# unfaulted runs, the default map and generated maps 3327, 10402, 10424, a course map 3327:
+# none in any scan), and what it finds is a jump when the two scans' ranges disagree all
+# over (``pose_jumped``): the scans from before are dropped and the places found since the
+# earlier scan forgotten. Something that moved changes its own few beams only: the rest of
+# the view still agrees.
+JUMP_BASELINE_S = 0.25  # s: compared with the newest kept scan at least this much older ...
+JUMP_BASELINE_MAX_S = 0.5  # s: ... and at most this much (after a gap in the scans: not)
+# m: two scans' ranges this far apart (the median over the later scan's returns, each against
+# the earlier scan's beam towards it) were taken from poses the odometry has wrong: a still
+# view from accurate odometry agrees to 0.005 m, and so does one with a box crossing it (a
+# generated map, seed 49, under moving_object: 0.005-0.006 m at each of the 20 scans where
+# the box moved in); a push of 0.1 m over 0.2 s puts them 0.02-0.12 m apart (seed 10402)
+JUMP_RESIDUAL_M = 0.015
+# A push along the walls in view changes few ranges (a shift along a wall reads the same), so
+# what moved in is a jump also when the later pose moved by some error (``JUMP_SHIFTS_M`` each
+# way, ``JUMP_TURNS``) leaves nothing moved in and the ranges agree as well as from the pose
+# given (within ``JUMP_AS_WELL_M``); a box's returns stay in space the earlier scan saw free
+# whatever the error, and a pose moved off makes the rest of the view disagree (seed 49 under
+# moving_object: 0.047 m at the errors that leave nothing moved in, against 0.005 m)
+JUMP_SHIFTS_M = (-0.1, -0.05, 0.0, 0.05, 0.1)
+JUMP_TURNS = (-0.05, 0.0, 0.05)
+JUMP_AS_WELL_M = 0.005
+
+
+def range_residual(
+    before: ScanPoints,
+    before_pose: tuple[float, float, float],
+    after: ScanPoints,
+    after_pose: tuple[float, float, float],
+) -> float:
+    """How far ``after``'s returns lie from where ``before``'s beams towards them ended: the
+    median over those within ``MOVED_RANGE_M`` (m; NaN when none compares)."""
+    q = to_child(before_pose, to_parent(after_pose, after.xy))
+    dist = np.hypot(q[:, 0], q[:, 1])
+    beam = np.rint((np.arctan2(q[:, 1], q[:, 0]) - before.angle_min) / before.angle_increment)
+    ok = (beam >= 0) & (beam < before.n_beams) & (dist < MOVED_RANGE_M)
+    r = _beam_ranges(before)[beam[ok].astype(int)]
+    off = np.abs(dist[ok] - r)
+    off = off[np.isfinite(off)]
+    return float(np.median(off)) if len(off) else float("nan")
+
+
+def pose_jumped(
+    before: ScanPoints,
+    before_pose: tuple[float, float, float],
+    after: ScanPoints,
+    after_pose: tuple[float, float, float],
+) -> bool:
+    """True when ``after`` has returns in space ``before`` saw through (``moved_in``) and the
+    two scans disagree all over (``range_residual`` over ``JUMP_RESIDUAL_M``), or a small
+    error of the later pose leaves none and fits the view as well: not something moving in
+    but the pose off (the base pushed unseen, the odometry jumped)."""
+    if not moved_in(before, before_pose, after, after_pose).any():
+        return False
+    given = range_residual(before, before_pose, after, after_pose)
+    if given > JUMP_RESIDUAL_M:
+        return True
+    x, y, a = after_pose
+    for da in JUMP_TURNS:
+        for dx in JUMP_SHIFTS_M:
+            for dy in JUMP_SHIFTS_M:
+                off = (x + dx, y + dy, a + da)
+                if off == after_pose or moved_in(before, before_pose, after, off).any():
+                    continue
+                if range_residual(before, before_pose, after, off) <= given + JUMP_AS_WELL_M:
+                    return True
+    return False
+
 
 def _beam_ranges(points: ScanPoints) -> np.ndarray:
     """The range of every beam of ``points``' scan (NaN: no return)."""
@@ -355,7 +431,8 @@ class MovedInMemory:
     """Where something moved in lately (``moved_in``), kept ``MOVED_KEEP_S``: each new scan
     (``add``, with the pose it was taken from, one frame throughout) is compared with the
     newest kept one at least ``MOVED_COMPARE_S`` older; ``places`` (N, 3): x, y (that frame,
-    m) and when (s)."""
+    m) and when (s). A scan taken after a jump of the pose (``pose_jumped`` against the kept
+    one ``JUMP_BASELINE_S`` older) is compared with none from before the jump."""
 
     scans: list[tuple[float, tuple[float, float, float], ScanPoints]] = field(default_factory=list)
     places: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
@@ -372,6 +449,14 @@ class MovedInMemory:
             changed = True
         if abs(turn) > MOVED_MAX_TURN:  # and none from before the turn (odometry's turns
             self.scans = []  # are off by 2 %: 0.04 rad a half turn, 0.15 m at 4 m)
+            return changed
+        near = [s for s in self.scans if JUMP_BASELINE_S <= now - s[0] <= JUMP_BASELINE_MAX_S]
+        if near and pose_jumped(near[-1][2], near[-1][1], points, pose):
+            since = near[-1][0]  # the pose jumped after this scan: none from before it, and
+            self.scans = [(now, pose, points)]  # nothing found since (found through the jump)
+            if len(self.places) and float(self.places[:, 2].max()) > since:
+                self.places = self.places[self.places[:, 2] <= since]
+                changed = True
             return changed
         older = [s for s in self.scans if now - s[0] >= MOVED_COMPARE_S]
         if older:
