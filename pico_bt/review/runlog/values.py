@@ -18,6 +18,7 @@ import operator
 import re
 import zlib
 from collections.abc import Callable
+from itertools import compress
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -140,6 +141,18 @@ _Fields = tuple[bool, tuple[str, ...], Callable[[Any], tuple[Any, ...]]]
 
 
 _FIELDS: dict[type, _Fields] = {}  # dataclass or model type -> frozen, field names, getter
+
+
+def frozen_fields(t: type) -> tuple[tuple[str, ...], Callable[[Any], tuple[Any, ...]]] | None:
+    """A frozen dataclass or frozen pydantic model type's field names and their getter (the
+    order of its copy's entries after ``__type__``); None for any other type."""
+    kind = _KINDS.get(t)
+    if kind is None:
+        kind = _kind(t)
+    if kind != _OBJ:
+        return None
+    frozen, names, getter = _fields_of(t)
+    return (names, getter) if frozen else None
 
 
 def _fields_of(t: type) -> _Fields:
@@ -353,13 +366,15 @@ else:  # pragma: no cover - CPython has the C encoder
 
 def changed_entries(last: Any, copy: Any) -> dict[str, Any] | None:
     """The entries of ``copy`` that differ from ``last`` when both are JSON objects with the
-    same keys in the same order and not all of them differ (None: write ``copy`` whole)."""
+    same keys in the same order and not all of them differ (None: write ``copy`` whole).
+
+    An entry differs when its value is not the same object and not equal (the comparisons
+    run in C, over every entry)."""
     if type(last) is not dict or type(copy) is not dict or len(last) != len(copy):
         return None
-    patch: dict[str, Any] = {}
-    for (k0, v0), (k1, v1) in zip(last.items(), copy.items(), strict=True):
-        if k0 != k1:
-            return None
-        if v0 is not v1 and v0 != v1:
-            patch[k1] = v1
+    if list(last) != list(copy):
+        return None
+    old, new = last.values(), copy.values()
+    differ = map(operator.and_, map(operator.is_not, old, new), map(operator.ne, old, new))
+    patch = dict(compress(copy.items(), differ))
     return patch if len(patch) < len(copy) else None
