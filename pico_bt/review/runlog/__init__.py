@@ -2,8 +2,9 @@
 
 ``format`` describes the file and holds what writer and reader share (constants, the scan
 encoding, the records); ``values`` makes the JSON copies of blackboard values; ``header``
-the header's node table and run fields; ``writer`` records each tick from a runner
-observer and a py_trees visitor; ``reader`` reads a log back up to its last whole tick. This package's names below are its public API.
+the header's node table and run fields; ``recorder`` reads each tick from a py_trees
+visitor and the tree, blackboard and IO after it; ``writer`` streams the ticks from a runner
+observer; ``reader`` reads a log back up to its last whole tick. This package's names below are its public API.
 """
 
 from pico_bt.review.runlog.format import (

@@ -79,7 +79,10 @@ The blackboard is copied again only where it may have changed: a key still holdi
 deeply frozen object is skipped, a new object of a type logged by its name alone or a new
 empty list where the last copy was one is no change, and a new copy reuses the copies of the
 parts met again (``Copier``), so a new world model that differs from the last in its pose
-costs a pose. JSON text, scan encoding (all the record's scans in one numpy pass a beam
+costs a pose; a new frozen object replacing a deeply frozen one of its type has only its
+fields that are other objects copied. The writer takes each tick as changes
+(``recorder.TickRecorder.changes``: the nodes whose status or feedback differ from the last
+record, compared in C), not as a whole ``TickRecord``. JSON text, scan encoding (all the record's scans in one numpy pass a beam
 count, ``encode_scans``) and zlib run at the sync point, once a record. The log holds the
 same bytes as reading every node and encoding each scan alone would give. Version 1 (whole
 copies only) is no longer read.
