@@ -50,6 +50,7 @@ def behaviour_classes() -> list[type]:
     from .rooms_from_grid import SegmentRooms
     from .safety import WallRepulsion
     from .search import (
+        ConfirmObject,
         FindObject,
         PlanDoorStackToRoom,
         PlanObjectSearch,
@@ -139,6 +140,7 @@ def behaviour_classes() -> list[type]:
         FindObject,
         StandNextToObject,
         PlanPathToObject,
+        ConfirmObject,
     ]
 
 

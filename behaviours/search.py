@@ -6,6 +6,8 @@
   walls (``pico_bt.mapping.object_search``), persistent over several scans;
 * ``StandNextToObject``: drive up to the object until its clearance is the safety distance,
   facing it, re-detecting it on the way;
+* ``ConfirmObject``: from next to it, the object seen again in several scans before it is
+  reported found; else the candidate is given up and the search goes on;
 * ``PlanPathToObject``: when clutter stands between PICO and the object seen, the path on the
   grid around it, to where the straight drive up to the object is clear.
 """
@@ -61,9 +63,16 @@ STILL_OBJECT_M = 0.015
 MIN_CLEARANCE = 0.15
 # ... facing it within this (rad).
 FACING_TOLERANCE = 0.15
-# m: a point this close to a cell phase 1 saw occupied is that clutter (grid cell 0.05 m,
-# laser noise 0.01 m), never the object.
-KNOWN_CLUTTER_M = 0.1
+# m: a point this close to a cell phase 1 saw occupied is that clutter, its sides not seen
+# then included, never the object: the object stands 0.35 m or more from obstacles and
+# 0.45 m from walls (the course family's rule; the bundled and generated maps keep it 0.45 m
+# or more from walls), which leaves 0.15 m for the cells (0.05 m) and the pose's drift
+# between the phases. At 0.1 m, a course hospital (seed 10721, emc2018): the hook of an
+# obstacle phase 1 saw only the outer side of, 0.11 m from a cell it saw occupied, was taken
+# for the object; PICO said it found it 13.2 m from it.
+KNOWN_CLUTTER_M = 0.2
+# m: a sighting this near a candidate given up (``ConfirmObject``) is that candidate again
+GIVEN_UP_M = 0.3
 # StandNextToObject: no closer by this (m) for this long (s, pauses included) ...
 STAND_PROGRESS_M = 0.03
 STAND_PATIENCE_S = 6.0
@@ -186,6 +195,7 @@ class _ObjectLooker(GlobalMove):
         self.bb.register_key(keys.KNOWN_OCCUPANCY, access=Access.READ)
         self.bb.register_key(keys.SEARCH_ROOM, access=Access.READ)
         self.bb.register_key(keys.MOVED_IN, access=Access.READ)
+        self.bb.register_key(keys.GIVEN_UP_OBJECTS, access=Access.READ)
         self._walls_of: Any = None
         self._index: WallIndex | None = None
         self._known_of: Any = None
@@ -205,8 +215,9 @@ class _ObjectLooker(GlobalMove):
         if self._known_of is not grid:
             from scipy import ndimage
 
-            reach = int(np.ceil(KNOWN_CLUTTER_M / grid.frame.resolution))
-            self._known = ndimage.binary_dilation(grid.states() == 2, iterations=reach)
+            res = grid.frame.resolution
+            self._known = ndimage.distance_transform_edt(grid.states() != 2) * res
+            self._known = self._known <= KNOWN_CLUTTER_M
             self._known_of = grid
         assert self._known is not None
         r, c = grid.frame.cells(xy)
@@ -247,7 +258,13 @@ class _ObjectLooker(GlobalMove):
             pose_tuple(pose),
             xy,  # what moved in and still stands there, not the trail of what went on
         )
-        return [s for s, m in zip(found, moved.tolist(), strict=True) if not m]
+        # nor is a candidate given up before (seen, then not again from next to it)
+        gone = np.asarray(self._read(keys.GIVEN_UP_OBJECTS) or [], dtype=float).reshape(-1, 2)
+        return [
+            s
+            for s, m in zip(found, moved.tolist(), strict=True)
+            if not m and not (np.hypot(*(gone - s.centre).T) <= GIVEN_UP_M).any()
+        ]
 
 
 class FindObject(_ObjectLooker):
@@ -427,6 +444,109 @@ class StandNextToObject(_ObjectLooker):
         self.feedback_message = (
             f"to the object: {out.distance:.2f} m to go, clearance {clearance:.2f} m"
         )
+        return Status.RUNNING
+
+
+class ConfirmObject(_ObjectLooker):
+    """See the object again from next to it before it is reported found.
+
+    PICO stands (it drove up to ``/object``) and looks over ``scans`` scans: the object is
+    confirmed once a sighting (``FindObject``'s rules: compact, well inside the room, off the
+    walls and the clutter phase 1 saw, not moved in) within ``TRACK_DISTANCE`` of the
+    candidate's centre, its nearest point at most ``near_m`` beyond PICO's disc, was seen in
+    ``min_scans`` of them. While a sector of the view sees nothing (``view_covered``) its
+    scans do not count and the look waits, up to ``COVERED_WAIT_S``. Else the candidate is
+    given up: its centre goes onto ``/given_up_objects`` (no look takes a sighting there
+    again), ``/object`` is cleared and the node fails with ``OBJECT_NOT_FOUND``, so the search
+    goes on. (A course hospital, seed 10721 under emc2018: a piece of an obstacle's hook,
+    seen from 2.6 m with the rest of it hidden, was taken for the object; from next to it
+    the hook ran on into the clutter phase 1 had seen, it was never seen again, and PICO said
+    it found the object 13.2 m from it.)
+
+    Blackboard: ``/points``, ``/pose``, ``/world_model``, ``/map_walls``, ``/laser``,
+    ``/moved_in`` (r); ``/object``, ``/given_up_objects`` (r/w); ``/command``, ``/failure``
+    (w).
+    """
+
+    class Params(BehaviourParams):
+        scans: int = Field(default=5, ge=1)
+        min_scans: int = Field(default=3, ge=1)
+        near_m: float = Field(
+            default=0.45, gt=0, description="m: the object seen this near the disc at most"
+        )
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        self.bb.register_key(keys.OBJECT, access=Access.WRITE)
+        self.bb.register_key(keys.GIVEN_UP_OBJECTS, access=Access.WRITE)
+        self.bb.register_key(keys.LASER, access=Access.READ)
+
+    def initialise(self) -> None:
+        super().initialise()
+        self.count = 0
+        self.seen = 0
+        self.last_scan: float | None = None
+        self.started = self.now
+        self.covered_s = 0.0
+
+    def _give_up(self, obj: ObjectEstimate, why: str) -> Status:
+        gone = list(self._read(keys.GIVEN_UP_OBJECTS) or [])
+        gone.append((float(obj.centre[0]), float(obj.centre[1])))
+        self.bb.set(keys.GIVEN_UP_OBJECTS, gone)
+        self.bb.set(keys.OBJECT, None)
+        return self.fail(
+            keys.FailureReason.OBJECT_NOT_FOUND,
+            f"{why}: the candidate at ({obj.centre[0]:.2f}, {obj.centre[1]:.2f}) given up",
+        )
+
+    def update(self) -> Status:
+        self.halt()
+        obj: ObjectEstimate | None = self._read(keys.OBJECT)
+        model: WorldModel | None = self._read(keys.WORLD_MODEL)
+        pose = self.pose
+        if obj is None or model is None or pose is None:
+            return self.fail(keys.FailureReason.OBJECT_NOT_FOUND, "no object to confirm")
+        rect = room_rectangle(model, self.searched_room(model))
+        if rect is None:
+            return self._give_up(obj, "the walls of the room are not known")
+        points = self.points
+        if len(points) and points.timestamp != self.last_scan:
+            laser: LaserData | None = self._read(keys.LASER)
+            if laser is not None and view_covered(laser) and self.covered_s < COVERED_WAIT_S:
+                wait = points.timestamp - self.last_scan if self.last_scan is not None else 0.0
+                self.covered_s += min(max(wait, 0.0), 1.0)
+                self.last_scan = points.timestamp
+                self.started = min(self.now, self.started + min(max(wait, 0.0), 1.0))
+                self.feedback_message = "confirming the object: the view is covered, waiting"
+                return Status.RUNNING
+            self.last_scan = points.timestamp
+            here = (pose.x, pose.y)
+            near = [
+                s
+                for s in self.sightings(rect, drop_strays=True)
+                if math.dist(s.centre, obj.centre) <= TRACK_DISTANCE
+                and math.dist(s.nearest, here) - ROBOT_RADIUS <= self.params.near_m
+            ]
+            self.count += 1
+            if near:
+                self.seen += 1
+                centre = obj.centre
+                s = min(near, key=lambda s: math.dist(s.centre, centre))
+                obj = ObjectEstimate(s.centre, s.nearest, max(obj.extent, s.extent), obj.seen + 1)
+                self.bb.set(keys.OBJECT, obj)
+        need = min(self.params.min_scans, self.params.scans)
+        if self.seen >= need:
+            clearance = math.dist(obj.nearest, (pose.x, pose.y)) - ROBOT_RADIUS
+            self.feedback_message = (
+                f"object confirmed: seen in {self.seen} of {self.count} scans, "
+                f"{clearance:.2f} m clearance"
+            )
+            return Status.SUCCESS
+        n = self.params.scans
+        timed_out = self.now - self.started > SCAN_WAIT_FACTOR * n * SCAN_PERIOD + 1.0
+        if self.count - self.seen > n - need or timed_out:
+            return self._give_up(obj, f"not seen again from next to it ({self.seen}/{self.count})")
+        self.feedback_message = f"confirming the object: seen in {self.seen} of {self.count} scans"
         return Status.RUNNING
 
 

@@ -105,6 +105,8 @@ ROOM_VIEWS = "/room_views"
 ROUTE = "/route"
 SEARCH_ROOMS = "/search_rooms"
 OBJECT = "/object"
+# (x, y) m: centres of the object candidates given up (not seen again from next to them)
+GIVEN_UP_OBJECTS = "/given_up_objects"
 # the occupancy grid (everything the laser saw, clutter included) and the exploration of it
 OCCUPANCY = "/occupancy"
 KNOWN_OCCUPANCY = "/known_occupancy"
