@@ -8,10 +8,12 @@ Each move tracks its setpoint with odometry reset to zero where the move began
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
 from typing import Any
 
 import numpy as np
 import numpy.typing as npt
+import py_trees
 from py_trees.common import Access, Status
 from pydantic import Field
 
@@ -45,7 +47,8 @@ from .base import STALL_WINDOW_S, BehaviourParams, MovingBehaviour, StallMonitor
 DEFAULT_PERIOD = 0.1  # s, assumed tick period before two ticks have been seen
 STALL_TIME = STALL_WINDOW_S  # s without getting closer to the target: the move is blocked
 # s: a gap this long between two ticks of a move means its branch was paused (the safety
-# layer overruled it): the stall window restarts and the control period is not stretched.
+# layer overruled it): the pause is left out of the stall window (the time before it still
+# counts) and the control period is not stretched.
 PAUSE_GAP = 0.35
 
 
@@ -243,21 +246,36 @@ class TimedMove(MovingBehaviour):
         super().__init__(name, params)
         self.bb.register_key(keys.FAILURE, access=Access.WRITE)
         self._last_time: float | None = None
+        self._ticked_at: float | None = None
         self.stall = StallMonitor()
 
     def initialise(self) -> None:
         self._last_time = None
         self.stall.reset(self.now)
 
+    def tick(self) -> Iterator[py_trees.behaviour.Behaviour]:
+        """``PicoBehaviour.tick``, with the stall window counting only the move's own ticks:
+        after a pause (the branch was not ticked for more than ``PAUSE_GAP``: the safety
+        layer overruled it) the window is moved on by the pause less one ordinary period.
+        The time without progress before the pause still counts, so a move that takes turns
+        with the safety layer fails after ``STALL_TIME`` s of its own ticks without progress
+        (not never, as when each pause restarted the window)."""
+        now = self.now
+        if self.status == Status.RUNNING and self._ticked_at is not None:
+            gap = now - self._ticked_at
+            if gap > PAUSE_GAP:
+                self.stall.since += gap - DEFAULT_PERIOD
+        self._ticked_at = now
+        yield from super().tick()
+
     def period(self) -> float:
-        """Seconds since this move's last tick (``DEFAULT_PERIOD`` on its first). After a
-        pause (the safety layer overruled the branch for more than ``PAUSE_GAP``) the stall
-        window restarts, and the control period is not stretched over the pause."""
+        """Seconds since this move's last tick (``DEFAULT_PERIOD`` on its first); after a
+        pause (more than ``PAUSE_GAP``) ``DEFAULT_PERIOD``: the control period is not
+        stretched over the pause (the stall window leaves it out, see ``tick``)."""
         now = self.now
         dt = DEFAULT_PERIOD if self._last_time is None else now - self._last_time
         self._last_time = now
         if dt > PAUSE_GAP:
-            self.stall.since = now
             return DEFAULT_PERIOD
         return dt if dt > 1e-6 else DEFAULT_PERIOD
 

@@ -53,12 +53,9 @@ from pico_bt.mapping.world_model import HALLWAY_ID, Door, WorldModel
 from .base import BehaviourParams, PicoBehaviour
 from .give_way import GiveWay
 from .localise import PoseQuality, PoseStatus
-from .motion import DEFAULT_PERIOD, TimedMove
+from .motion import TimedMove
 from .world import door_stack
 
-# s: a gap this long between two ticks of a move means its branch was paused (the safety
-# layer overruled it); the stall timer restarts and the control period is not stretched.
-PAUSE_GAP = 0.35
 # A wall position counts as seen once seen well in this many scans (``room_view.MIN_SIGHTINGS``).
 MIN_VIEW_SIGHTINGS = 3
 # m: intermediate waypoints count as passed this close.
@@ -121,7 +118,8 @@ def pose_tuple(pose: Pose2D) -> tuple[float, float, float]:
 
 
 class GlobalMove(TimedMove):
-    """A move on the localised global pose that resumes cleanly after a pause.
+    """A move on the localised global pose that resumes cleanly after a pause (the pause
+    is left out of its stall window: ``TimedMove.tick``).
 
     Blackboard (besides ``TimedMove``'s): ``/pose`` (drive.Pose2D, r), ``/pose_quality`` (r),
     ``/moved_in`` (r, for ``giving_way``).
@@ -141,13 +139,6 @@ class GlobalMove(TimedMove):
     def pose_lost(self) -> bool:
         q: PoseQuality | None = self._read(keys.POSE_QUALITY)
         return q is not None and q.status is PoseStatus.LOST
-
-    def period(self) -> float:
-        dt = super().period()
-        if dt > PAUSE_GAP:  # paused: do not count the pause as a stall
-            self._best_time = self.now
-            return DEFAULT_PERIOD
-        return dt
 
     def local(self, pose: Pose2D, xy: FloatArray) -> FloatArray:
         return to_child(pose_tuple(pose), np.asarray(xy, dtype=float))

@@ -110,9 +110,10 @@ def test_turn_by_stall_threshold_from_both_sides() -> None:
 @pytest.mark.parametrize(
     ("gap", "status"), [(PAUSE_GAP - 0.05, Status.FAILURE), (PAUSE_GAP + 0.05, Status.RUNNING)]
 )
-def test_a_pause_restarts_the_stall_window(gap: float, status: Status) -> None:
+def test_a_pause_is_left_out_of_the_stall_window(gap: float, status: Status) -> None:
     """The safety layer overruled the branch for longer than PAUSE_GAP: the time it was not
-    ticked is no stall; a shorter gap between ticks is an ordinary tick."""
+    ticked is no stall (it counts as one ordinary period); a shorter gap between ticks is an
+    ordinary tick. (test_move_pauses: the time before the pause still counts.)"""
     board = Board(time=10.0, odom_pose=(0.0, 0.0, 0.0))
     node = TurnBy("Turn", TurnBy.Params(angle_deg=90.0))
     tick_n(node, board, 29, dt=0.1)  # ticks 10.0 .. 12.8 s
