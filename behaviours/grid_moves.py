@@ -215,6 +215,25 @@ def swept_clearance(obstacles: FloatArray, direction: FloatArray, length: float)
     return float(d.min()) - ROBOT_RADIUS
 
 
+def back_off_direction(
+    obstacles: FloatArray, nearest: FloatArray, length: float, banned: FloatArray
+) -> FloatArray | None:
+    """The unit direction (robot frame) of ``BACK_OFF_BEARINGS`` whose straight step of
+    ``length`` m keeps the most clearance from ``obstacles`` (robot frame), to the
+    centimetre; of equally clear ones the nearest to straight away from ``nearest`` (the
+    nearest point seen). Bearings where ``banned`` (bool per bearing) holds are not taken;
+    None when every one is."""
+    dirs = np.column_stack([np.cos(BACK_OFF_BEARINGS), np.sin(BACK_OFF_BEARINGS)])
+    if banned.all():
+        return None
+    away = -nearest / max(float(np.hypot(*nearest)), 1e-9)
+    clear = np.array([swept_clearance(obstacles, u, length) for u in dirs])
+    clear = np.where(banned, -np.inf, np.minimum(clear, 1.0))
+    best = np.floor(clear * 100.0) >= np.floor(clear.max() * 100.0)
+    k = int(np.argmax(np.where(best, dirs @ away, -np.inf)))
+    return np.asarray(dirs[k])
+
+
 class BackOffOnGrid(TimedMove):
     """Step ``distance_m`` out of where PICO is wedged (a recovery): in the direction of the
     laser's front half (never backwards blind) whose straight step keeps the most clearance
@@ -222,12 +241,37 @@ class BackOffOnGrid(TimedMove):
     (what was seen before, the blind rear included); of equally clear ones the nearest to
     straight away from the nearest thing. Without a grid, the scan alone decides.
 
+    A step that stands (``stall_s`` s of its own ticks without getting 2 cm on, the pauses
+    while the safety layer has the base left out: ``TimedMove.tick``) is given up for the
+    next clearest direction, from where PICO is then, at least ``spread_deg`` from every
+    one tried; the back-off fails ``setpoint_blocked`` after ``directions`` of them, or once
+    it has run ``budget_s`` s in all, pauses included (the mission guard's referee counts
+    them too: after the standing watch's 15 s, two back-offs in a row still end well
+    before its 30 s).
+
     Blackboard: ``/points``, ``/odometry``, ``/command_sent``, ``/pose``, ``/occupancy`` (r);
     ``/command``, ``/failure`` (w).
     """
 
     class Params(BehaviourParams):
         distance_m: float = Field(default=0.3, gt=0, le=1.0)
+        directions: int = Field(
+            default=3, ge=1, le=10, description="directions tried, clearest first, before failing"
+        )
+        spread_deg: float = Field(
+            default=45.0,
+            ge=0.0,
+            le=180.0,
+            description="deg: a direction tried next lies this far from every one tried",
+        )
+        stall_s: float = Field(
+            default=1.5,
+            gt=0.0,
+            description="s of the back-off's own ticks without getting on: the next direction",
+        )
+        budget_s: float = Field(
+            default=7.0, gt=0.0, description="s the whole back-off may take, pauses included"
+        )
 
     def __init__(self, name: str, params: Any = None) -> None:
         super().__init__(name, params)
@@ -244,21 +288,35 @@ class BackOffOnGrid(TimedMove):
 
     def initialise(self) -> None:
         super().initialise()
+        self.began = self.now
+        self.tried: list[float] = []  # the directions tried, odometry frame (rad)
         self.start = self.odometry
         self.direction: np.ndarray | None = None
-        pts = self.points
-        if not len(pts):
-            return
+        self.stall.window_s = self.params.stall_s
+        self._choose()
+
+    def _choose(self) -> bool:
+        """Take the clearest direction not within ``spread_deg`` of one tried, from where
+        PICO is now (``start``, the stall window restarted); False when none is left."""
+        odom, pts = self.odometry, self.points
+        if odom is None or not len(pts):
+            return False
         d = np.hypot(pts.xy[:, 0], pts.xy[:, 1])
         near = pts.xy[int(np.argmin(d))]
-        away = -near / max(float(np.hypot(*near)), 1e-9)
         obstacles = np.vstack([pts.xy, self._remembered()])
-        dirs = np.column_stack([np.cos(BACK_OFF_BEARINGS), np.sin(BACK_OFF_BEARINGS)])
-        clear = np.array([swept_clearance(obstacles, u, self.params.distance_m) for u in dirs])
-        # the clearest, to the centimetre; then the nearest to straight away
-        best = np.floor(np.minimum(clear, 1.0) * 100.0) >= np.floor(min(clear.max(), 1.0) * 100.0)
-        k = int(np.argmax(np.where(best, dirs @ away, -np.inf)))
-        self.direction = dirs[k]
+        bearings = odom.a + BACK_OFF_BEARINGS
+        banned = np.zeros(len(bearings), dtype=bool)
+        spread = math.radians(self.params.spread_deg)
+        for a in self.tried:
+            off = np.abs(np.arctan2(np.sin(bearings - a), np.cos(bearings - a)))
+            banned |= off < spread - 1e-9
+        direction = back_off_direction(obstacles, near, self.params.distance_m, banned)
+        if direction is None:
+            return False
+        self.start, self.direction = odom, direction
+        self.tried.append(odom.a + math.atan2(float(direction[1]), float(direction[0])))
+        self.stall.reset(self.now)
+        return True
 
     def update(self) -> Status:
         odom = self.odometry
@@ -270,15 +328,27 @@ class BackOffOnGrid(TimedMove):
             self.halt()
             self.feedback_message = f"backed off {moved:.2f} m"
             return Status.SUCCESS
+        n = len(self.tried)
+        if self.now - self.began > self.params.budget_s:
+            return self.fail(
+                keys.FailureReason.SETPOINT_BLOCKED,
+                f"cannot back off: {n} direction(s) tried in {self.params.budget_s:.0f} s",
+            )
         if self.stalled(remaining):
-            return self.fail(keys.FailureReason.SETPOINT_BLOCKED, "cannot back off")
+            if n >= self.params.directions or not self._choose():
+                return self.fail(
+                    keys.FailureReason.SETPOINT_BLOCKED,
+                    f"cannot back off: {n} direction(s) tried",
+                )
+            return self.update()  # the next direction, from here
         a = self.start.a
         c, s = math.cos(odom.a - a), math.sin(odom.a - a)
         dx, dy = self.direction * remaining
         local = Setpoint(c * dx + s * dy, -s * dx + c * dy, 0.0)
         out = drive_to_setpoint(local, self.last_command, self.period())
         self.command(out.command)
-        self.feedback_message = f"backing off: {remaining:.2f} m to go"
+        tries = f" (direction {n} of {self.params.directions})" if n > 1 else ""
+        self.feedback_message = f"backing off: {remaining:.2f} m to go{tries}"
         return Status.RUNNING
 
 
