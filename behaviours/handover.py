@@ -42,6 +42,7 @@ firings (15, 20 and 25 s stood) while PICO still stands.
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
@@ -314,6 +315,10 @@ class WatchStanding(PicoBehaviour):
     so that a recovery acts (``GiveUpFrontier``, a back-off) well before the mission guard
     ends the run, whatever the grid's moves report.
 
+    Entered afresh (after a recovery, or a phase begun where PICO stood), it fires no sooner
+    than ``rearm_s`` after: the branch it watches gets its chance to move PICO first (a
+    recovery that could not move PICO would otherwise end the fresh branch in its first tick).
+
     Blackboard: ``/still_since``, ``/odometry`` (r); ``/failure`` (w).
     """
 
@@ -329,11 +334,16 @@ class WatchStanding(PicoBehaviour):
         self.bb.register_key(keys.FAILURE, access=Access.WRITE)
         # kept when the Parallel is entered again: standing is counted across recoveries
         self.standing = StandingRule(self.params.standing_s, self.params.rearm_s)
+        self.entered = -math.inf
+
+    def initialise(self) -> None:
+        self.entered = self.now
 
     def update(self) -> Status:
         still_since = self._read(keys.STILL_SINCE)
         odom = self._read(keys.ODOMETRY)
-        stood = self.standing.fires(self.now, still_since, odom)
+        held = self.now - self.entered < self.params.rearm_s
+        stood = None if held else self.standing.fires(self.now, still_since, odom)
         if stood is not None:
             self.bb.set(keys.FAILURE, keys.FailureReason.STANDING)
             self.feedback_message = f"PICO stood {stood:.0f} s without moving: stuck"

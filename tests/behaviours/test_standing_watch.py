@@ -153,7 +153,8 @@ def test_the_grid_watch_fails_again_while_still_standing_across_recoveries() -> 
             ends.append(round(ticks[-1].time, 1))
             watch.stop(Status.FAILURE)
     assert len(ends) == 3, ends
-    assert all(abs(t - want) <= 0.15 for t, want in zip(ends, (15.0, 20.0, 25.0), strict=True)), (
+    # re-entered a tick after each firing, it waits rearm_s from there (the fresh branch's chance)
+    assert all(abs(t - want) <= 0.15 for t, want in zip(ends, (15.0, 20.1, 25.2), strict=True)), (
         ends
     )
     assert board.get(keys.FAILURE) is keys.FailureReason.STANDING
@@ -290,3 +291,17 @@ def test_a_grid_move_standing_for_good_fails_the_phase_before_the_guard() -> Non
     assert ticks[-1].status == Status.FAILURE
     assert board.get(keys.FAILURE) is keys.FailureReason.STANDING
     assert log.count("BackOffOnGrid") == 5
+
+
+def test_the_grid_watch_entered_while_standing_gives_the_branch_its_rearm_time() -> None:
+    # PICO has stood 20 s (a recovery that could not move it) when the watch is entered
+    # afresh: it does not fail in its first tick, but rearm_s later if PICO still stands
+    board = LocalisedBoard(odom_pose=(1.0, 0.0, 0.0), time=40.0)
+    board.set(keys.STILL_SINCE, 20.0)
+    board.set(keys.FAILURE, keys.FailureReason.NONE)
+    watch = WatchStanding("watch")
+    ticks = tick_n(watch, board, 100)
+    assert ticks[-1].status == Status.FAILURE
+    rearm = WatchStanding.Params().rearm_s
+    assert abs(ticks[-1].time - (40.0 + rearm)) <= DT + 1e-9
+    assert board.get(keys.FAILURE) is keys.FailureReason.STANDING

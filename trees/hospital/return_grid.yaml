@@ -2,8 +2,9 @@
 description: >-
   High state RETURN_TO_INIT: drive on the occupancy grid (around the clutter) to the point
   1 m before the parking wall on the hallway's centre line, facing it, re-planning when
-  blocked; park backwards against the parking wall and save the world model (the end of
-  phase 1).
+  blocked; the drive watched (WatchStanding: PICO stood 15 s, moved less than the mission
+  guard's 0.1 m, whatever the drive reports), backing off and re-planning when it stands;
+  park backwards against the parking wall and save the world model (the end of phase 1).
 root:
   type: Sequence
   name: Return to the start and park
@@ -17,12 +18,17 @@ root:
         name: Drive or recover
         memory: true
         children:
-          - type: Sequence
-            name: To the parking approach
-            memory: true
+          - type: Parallel
+            name: To the parking approach, watched
+            policy: success_on_one
             children:
-              - {type: PlanPathTo, name: Plan to the parking approach, to: parking_approach}
-              - {type: FollowPath, name: Drive to the parking approach}
+              - type: Sequence
+                name: To the parking approach
+                memory: true
+                children:
+                  - {type: PlanPathTo, name: Plan to the parking approach, to: parking_approach}
+                  - {type: FollowPath, name: Drive to the parking approach}
+              - {type: WatchStanding, name: "PICO moving on the way back?"}
           - type: SuccessIsFailure
             name: Then plan again
             child:
@@ -34,7 +40,7 @@ root:
                   name: Back off when wedged
                   memory: true
                   children:
-                    - {type: HasFailedBecause, name: "Blocked?", reasons: [setpoint_blocked]}
+                    - {type: HasFailedBecause, name: "Blocked or stood?", reasons: [setpoint_blocked, standing]}
                     - {type: BackOffOnGrid, name: Back off from the nearest thing}
                 - type: Sequence
                   name: Re-localise
