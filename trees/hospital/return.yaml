@@ -5,7 +5,7 @@ description: >-
   model (the end of phase 1). Backing out and the drive to the start are watched
   (WatchStanding: PICO stood 15 s, moved less than the mission guard's 0.1 m, whatever the
   moves report): standing, back off from the nearest thing and go on (backing out again, or
-  the drive to the start afresh, once).
+  the drive to the start afresh, once, unwatched: the tree's depth limit).
 root:
   type: Sequence
   name: Return to the start and park
@@ -60,11 +60,6 @@ root:
             - type: FailureIsSuccess
               name: Drive on even when wedged
               child: {type: BackOffOnGrid, name: Back off from where PICO stood on the way}
-            - type: Parallel
-              name: To the start again, watched
-              policy: success_on_one
-              children:
-                - include: go_to_start.yaml
-                - {type: WatchStanding, name: "PICO moving on the way to the start again?"}
+            - include: go_to_start.yaml
     - include: park.yaml
     - {type: SaveWorldModel, name: Save the world model at the end of phase 1}

@@ -110,9 +110,10 @@ def test_the_2018_tree_runs_the_2018_room_routine_and_the_default_the_new_one() 
     assert "AverageFeatures" not in new  # but for the look beside the start:
     root = load_tree(TREES / "hospital.yaml", default_registry()).root
     look = [n for n in root.iterate() if n.name in DEFAULT_ONLY]
-    # the return's drive back, and the same drive before the door stack's end check hands
-    # over (the doors beside the start are counted on the drive back: issue 9, i13)
-    assert len(look) == 2
+    # the return's drive back (and its second go after standing: return.yaml's watch), and
+    # the same drive before the door stack's end check hands over (the doors beside the start
+    # are counted on the drive back: issue 9, i13)
+    assert len(look) == 3
     check = next(n for n in root.iterate() if n.name == END_CHECK)
     assert sum(1 for n in check.iterate() if n.name in DEFAULT_ONLY) == 1
     for one in look:
