@@ -204,7 +204,8 @@ WRITES = (
 def registry(model: WorldModel, stands: dict[str, int], board: Board) -> Registry:
     """The real registry, every move and question scripted (they log their class's name and
     succeed; no move moves PICO but the back-off, 0.3 m), except that the first
-    ``stands[name]`` runs of a move named there stand RUNNING for ever (PICO does not move:
+    ``stands[name]`` runs of a move named there (by its class, or by its title: then it logs
+    "Class: title") stand RUNNING for ever (PICO does not move:
     course 9678's drive and safety layer taking turns); the grid's first look finds a
     frontier (``IsExplored`` fails until a path to one was driven), which ``PlanToFrontier``
     plans to."""
@@ -215,12 +216,13 @@ def registry(model: WorldModel, stands: dict[str, int], board: Board) -> Registr
         def act(self: PicoBehaviour) -> Status | None:
             if name in ("Localise", "TrackRoom"):
                 return Status.RUNNING
-            if name in stands and self.status != Status.RUNNING:
-                runs[name] = runs.get(name, 0) + 1
-            log.append(name)
+            key = self.name if self.name in stands else name  # a node's title, or its class
+            if key in stands and self.status != Status.RUNNING:
+                runs[key] = runs.get(key, 0) + 1
+            log.append(name if key == name else f"{name}: {key}")
             if name == "StartWorldModel":
                 self.bb.set(keys.WORLD_MODEL, model)
-            if name in stands and runs[name] <= stands[name]:
+            if key in stands and runs[key] <= stands[key]:
                 return Status.RUNNING
             if name == "FollowPath":
                 followed.append(True)
