@@ -29,6 +29,8 @@ from pico_bt.trees.loader import load_tree
 from pico_bt.trees.registry import Registry
 from tests.behaviours.helpers import Board, Scripted, tick_n, tick_once
 from tests.behaviours.hospital_helpers import LocalisedBoard, hospital_model
+from tests.behaviours.test_handover import REAL as HANDOVER_REAL
+from tests.behaviours.test_handover import WRITES as HANDOVER_WRITES
 from tests.behaviours.test_handover import board_with, stub_registry
 from tests.pico_bt.mapping.test_model_fit import without_room_c
 
@@ -177,28 +179,9 @@ def test_giving_the_frontier_up_adds_its_goal_to_the_given_up() -> None:
 # --- in the default tree -----------------------------------------------------------------------
 
 log: list[str] = []
-REAL = {
-    "MissionGuard",
-    "SetPhase",
-    "HasFailedBecause",
-    "IsEverySeenWallInARoom",
-    "WatchDoorStack",
-    "WatchStanding",
-    "GiveUpFrontier",
-    "HandOverToGrid",
-    "IsHandedOverToGrid",
-    "MapOccupancyOnceHandedOver",
-    "WallRepulsion",
-}
-WRITES = (
-    keys.WORLD_MODEL,
-    keys.DOOR_STACK,
-    keys.FAILURE,
-    keys.HALLWAY,
-    keys.MAP_WALLS,
-    keys.OCCUPANCY,
-    keys.FRONTIER_PLAN,
-)
+# test_handover's real nodes and written keys, and the watch's own
+REAL = HANDOVER_REAL | {"WatchStanding", "GiveUpFrontier"}
+WRITES = (*HANDOVER_WRITES, keys.FRONTIER_PLAN)
 
 
 def registry(model: WorldModel, stands: dict[str, int], board: Board) -> Registry:
