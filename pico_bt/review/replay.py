@@ -292,6 +292,24 @@ def _check_same_tree(log: RunLog, loaded: LoadedTree, tree_path: Path) -> None:
     )
 
 
+def replay_runner(log: RunLog, loaded: LoadedTree) -> tuple[ReplayIO, MissionRunner]:
+    """The logged run's runner again over a ``ReplayIO`` (its tick rate, time limit, seed and
+    logged tick overrun), for ``loaded`` (the tree on an empty blackboard); load each logged
+    record into the IO before ``runner.step()``."""
+    io = ReplayIO(log.ticks[0].time if log.ticks else 0.0)
+    head = log.header
+    overrun = _logged_overrun(head.raw.get("faults"))
+    runner = MissionRunner(
+        loaded.root,
+        io,
+        tick_hz=head.tick_hz or DEFAULT_TICK_HZ,
+        time_limit_s=head.time_limit_s or math.inf,
+        seed=head.seed,
+        compute=ComputeModel(overrun) if overrun is not None else None,
+    )
+    return io, runner
+
+
 def replay_inputs(
     log_path: str | Path | RunLog,
     registry: Any,
@@ -323,18 +341,8 @@ def replay_inputs(
     _check_same_tree(log, loaded, tree_path)
     warnings = [f"changed since the run: {f}" for f in changed_files(log)] if tree is None else []
 
-    start = log.ticks[0].time if log.ticks else 0.0
-    io = ReplayIO(start)
+    io, runner = replay_runner(log, loaded)
     head = log.header
-    overrun = _logged_overrun(head.raw.get("faults"))
-    runner = MissionRunner(
-        loaded.root,
-        io,
-        tick_hz=head.tick_hz or DEFAULT_TICK_HZ,
-        time_limit_s=head.time_limit_s or math.inf,
-        seed=head.seed,
-        compute=ComputeModel(overrun) if overrun is not None else None,
-    )
     recorder = TickRecorder(loaded.root, sources=loaded.sources)
     recorder.attach(runner.tree)
     divergence: Divergence | None = None

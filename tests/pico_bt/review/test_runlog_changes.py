@@ -17,7 +17,7 @@ from py_trees.common import Access, Status
 from pico_bt.review import replay as rp
 from pico_bt.review.runlog import RunLog, RunLogWriter, read_run_log
 from pico_bt.review.runlog import recorder as recorder_module
-from pico_bt.runtime.runner import DEFAULT_TICK_HZ, MissionRunner, seed_blackboard
+from pico_bt.runtime.runner import seed_blackboard
 from pico_bt.trees.loader import load_tree
 
 
@@ -30,15 +30,8 @@ def test_the_observer_path_writes_the_whole_record_paths_bytes(log: RunLog, tmp_
     py_trees.blackboard.Blackboard.clear()
     try:
         loaded = load_tree(rp.tree_file_of(log), default_registry())
-        io = rp.ReplayIO(log.ticks[0].time)
+        io, runner = rp.replay_runner(log, loaded)
         head = log.header
-        runner = MissionRunner(
-            loaded.root,
-            io,
-            tick_hz=head.tick_hz or DEFAULT_TICK_HZ,
-            time_limit_s=head.time_limit_s or math.inf,
-            seed=head.seed,
-        )
         mission = default_missions().get(str(head.raw["mission"]))
         initial = head.raw.get("initial_blackboard", {})
         seed_blackboard(
