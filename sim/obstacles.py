@@ -21,9 +21,10 @@ from pico_bt.core.io import ROBOT_RADIUS, FloatArray
 from pico_bt.worlds.maps import MapObject, WorldMap, polygon_segments
 
 # m: a wall piece within this of the parking wall is the parking wall: a raster's face lies
-# up to half a 4-pixel wall (0.05 m at 0.025 m/px), a one-pixel bump (0.025 m) and a pixel's
-# rounding (0.025 m) off the annotated line
-PARKING_TOLERANCE_M = 0.1
+# up to half a 4-pixel wall (0.05 m at 0.025 m/px) off the annotated line, a stub drawn on it
+# sticks out up to three pixels (0.075 m: ``RasterStyle.stubs``), and a pixel's rounding
+# (0.025 m); what stands further out (a cabinet, a box) is not the wall
+PARKING_TOLERANCE_M = 0.15
 PARKING_END_M = 0.05  # m: ... and past its ends along it by at most this
 PARKING_PARALLEL_RAD = 0.05  # ... if it is parallel to it within this angle
 _MIN_PIECE_M = 1e-9  # drop split pieces shorter than this

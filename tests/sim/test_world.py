@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
 
 from pico_bt.core.io import ROBOT_RADIUS
-from pico_bt.sim.obstacles import Obstacles, split_along_parking_wall
+from pico_bt.missions.hospital.scoring import PARKING_FACE_M
+from pico_bt.sim.obstacles import PARKING_TOLERANCE_M, Obstacles, split_along_parking_wall
 from pico_bt.sim.world import SimWorld
 from pico_bt.worlds.maps import Annotations, MapObject
 from tests.sim.worlds import box_map
@@ -149,3 +151,55 @@ def test_a_raster_parking_wall_drawn_thick_with_bumps_is_the_parking_wall():
     segs, parking = split_along_parking_wall(walls, ((0.0, 0.0), (0.0, 2.0)))
     assert parking.tolist() == [True, True, True, True, True, False]
     np.testing.assert_allclose(segs[-1], walls[-1])
+
+
+def test_a_three_pixel_stub_on_the_parking_wall_is_the_parking_wall():
+    # course hospital seed 11653 (dd21316): the parking wall annotated at x = -6.825 drawn with
+    # its face at -6.775 and a stub three pixels long (to -6.7) and one wide on it, 0.145 m
+    # beside where PICO backed in; its rear touched the stub's tip before the face, and the
+    # contacts counted as 4 collisions. Here the same about x = 0, with a box 0.3 m out
+    # (a cabinet standing at the wall) that stays a wall.
+    walls = np.array(
+        [
+            [0.05, 0.0, 0.05, 1.0],
+            [0.05, 1.0, 0.125, 1.0],  # the stub's steps and its tip ...
+            [0.125, 1.0, 0.125, 1.025],
+            [0.125, 1.025, 0.05, 1.025],
+            [0.05, 1.025, 0.05, 2.0],
+            [0.35, 1.4, 0.35, 1.8],  # the box's face
+            [0.05, 2.0, 3.0, 2.0],  # the side wall
+        ]
+    )
+    segs, parking = split_along_parking_wall(walls, ((0.0, 0.0), (0.0, 2.0)))
+    assert parking.tolist() == [True, True, True, True, True, False, False]
+
+
+def test_backing_onto_a_stub_of_the_parking_wall_is_parking_not_a_collision():
+    # the box map's x = 0 wall as the parking wall's face, annotated 0.05 m behind it (the
+    # middle of a 4-pixel wall), a three-pixel stub on it at y = 1.35-1.375, PICO backing in
+    # along y = 1.5 (the stub 0.125-0.15 m beside its centre line, inside its 0.2 m radius):
+    # the stub is touched first
+    ann = Annotations(parking_wall=((-0.05, 0.0), (-0.05, 3.0)))
+    stub = np.array(
+        [
+            [0.0, 1.35, 0.075, 1.35],
+            [0.075, 1.35, 0.075, 1.375],
+            [0.075, 1.375, 0.0, 1.375],
+        ]
+    )
+    world = box_map(start=(1.0, 1.5, 0.0), annotations=ann)
+    world = replace(world, walls=np.vstack([np.asarray(world.walls, dtype=float), stub]))
+    w = SimWorld(world, 0.01)
+    for _ in range(300):
+        w.step(-0.3, 0.0, 0.0)
+    assert w.truth.collisions == 0
+    on_stub = [
+        c
+        for c in w.truth.contacts
+        if c.segment is not None and max(c.segment[0], c.segment[2]) > 0.05
+    ]
+    assert on_stub and {c.label for c in on_stub} == {"parking_wall"}
+
+
+def test_the_scorer_measures_parking_on_the_faces_the_simulator_calls_the_parking_wall():
+    assert PARKING_FACE_M == PARKING_TOLERANCE_M

@@ -102,8 +102,9 @@ def object_clearance(world: WorldMap, x: float, y: float) -> float | None:
 
 
 # m: wall pieces this close to the annotated parking wall's line are its faces (a heightmap
-# draws the wall a few pixels thick: PICO touches its face, not the line through it)
-PARKING_FACE_M = 0.12
+# draws the wall a few pixels thick, with stubs of up to three pixels on it: PICO touches
+# its face, not the line through it); the simulator's band for the same wall is as wide
+PARKING_FACE_M = 0.15
 
 
 def _parking_faces(world: WorldMap, seg: FloatArray) -> FloatArray:
