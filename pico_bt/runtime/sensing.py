@@ -33,6 +33,7 @@ import numpy as np
 import py_trees
 from py_trees.common import Access
 
+from pico_bt.control import compiled
 from pico_bt.control.velocity_filter import FilteredCommand, FilterParams, filter_command
 from pico_bt.core import keys
 from pico_bt.core.geometry import relative
@@ -239,25 +240,13 @@ class SensorBridge:
     def _remember(self, seen_from: OdometryData, now: float) -> None:
         """Keep the remembered points that are still unseen and the new scan's near ones."""
         pose = (seen_from.x, seen_from.y, seen_from.a)
-        old = self._rear
-        if len(old):
-            local = _to_frame(pose, old[:, :2])
-            # near and recent, then unseen: the bearing only of those (the same points kept)
-            near = np.hypot(local[:, 0], local[:, 1]) < REAR_KEEP_M
-            near &= now - old[:, 2] < REAR_KEEP_S
-            idx = near.nonzero()[0]
-            local = local[idx]
-            unseen = (
-                np.abs(np.arctan2(local[:, 1], local[:, 0])) > self.filter_params.fov_half_angle
-            )
-            old = old[idx[unseen]]
-        xy = self.points.xy
-        xy = xy[np.hypot(xy[:, 0], xy[:, 1]) < REAR_KEEP_M]
-        new = _from_frame(pose, xy)
-        rear = np.empty((len(old) + len(new), 3))  # (``vstack`` of the two, without its wrappers)
-        rear[: len(old)] = old
-        rear[len(old) :, 0:2] = new
-        rear[len(old) :, 2] = now
+        fov = self.filter_params.fov_half_angle
+        c, s = np.cos(pose[2]), np.sin(pose[2])
+        rear = compiled.remember(
+            self._rear, pose, c, s, now, REAR_KEEP_M, REAR_KEEP_S, fov, self.points.xy
+        )
+        if rear is None:  # a bearing on the field's edge: numpy's, to the last bit
+            rear = remembered(self._rear, pose, now, fov, self.points.xy)
         self._rear = rear
 
     def rear_points(self) -> FloatArray:
@@ -266,11 +255,11 @@ class SensorBridge:
         odom = self.odometry
         if odom is None or len(self._rear) == 0:
             return np.zeros((0, 2))
-        local = _to_frame((odom.x, odom.y, odom.a), self._rear[:, :2])
-        # the near ones, then of those the unseen (the bearing only of the near ones)
-        local = local[np.hypot(local[:, 0], local[:, 1]) < REAR_REACH_M]
-        unseen = np.abs(np.arctan2(local[:, 1], local[:, 0])) > self.filter_params.fov_half_angle
-        return np.asarray(local[unseen])
+        pose = (odom.x, odom.y, odom.a)
+        fov = self.filter_params.fov_half_angle
+        c, s = np.cos(pose[2]), np.sin(pose[2])
+        local = compiled.rear_local(self._rear, pose, c, s, REAR_REACH_M, fov)
+        return local if local is not None else rear_in_view(self._rear, pose, fov)
 
     def after_tick(self) -> Command:
         wanted = board.get(self.client, keys.COMMAND)
@@ -366,3 +355,39 @@ def _columns(x: FloatArray, y: FloatArray) -> FloatArray:
     out[:, 0] = x
     out[:, 1] = y
     return out
+
+
+# The numpy forms of the rear memory (``compiled`` computes them in one pass each, the same
+# bits; these answer where a bearing lies too close to the field's edge for it to tell, and
+# are what its tests compare against).
+def remembered(
+    old: FloatArray, pose: tuple[float, float, float], now: float, fov: float, xy: FloatArray
+) -> FloatArray:
+    """The remembered points ``old`` (x, y, time seen) still near, recent and unseen from
+    ``pose``, then the points ``xy`` (seen from ``pose``, robot frame) within ``REAR_KEEP_M``."""
+    if len(old):
+        local = _to_frame(pose, old[:, :2])
+        # near and recent, then unseen: the bearing only of those (the same points kept)
+        near = np.hypot(local[:, 0], local[:, 1]) < REAR_KEEP_M
+        near &= now - old[:, 2] < REAR_KEEP_S
+        idx = near.nonzero()[0]
+        local = local[idx]
+        unseen = np.abs(np.arctan2(local[:, 1], local[:, 0])) > fov
+        old = old[idx[unseen]]
+    xy = xy[np.hypot(xy[:, 0], xy[:, 1]) < REAR_KEEP_M]
+    new = _from_frame(pose, xy)
+    rear = np.empty((len(old) + len(new), 3))  # (``vstack`` of the two, without its wrappers)
+    rear[: len(old)] = old
+    rear[len(old) :, 0:2] = new
+    rear[len(old) :, 2] = now
+    return rear
+
+
+def rear_in_view(rear: FloatArray, pose: tuple[float, float, float], fov: float) -> FloatArray:
+    """The remembered points within ``REAR_REACH_M`` of ``pose`` and beyond ``fov`` of its
+    heading, in its frame."""
+    local = _to_frame(pose, rear[:, :2])
+    # the near ones, then of those the unseen (the bearing only of the near ones)
+    local = local[np.hypot(local[:, 0], local[:, 1]) < REAR_REACH_M]
+    unseen = np.abs(np.arctan2(local[:, 1], local[:, 0])) > fov
+    return np.asarray(local[unseen])
