@@ -17,10 +17,12 @@ from dataclasses import dataclass
 from typing import Any, ClassVar
 
 import numpy as np
+import numpy.typing as npt
 import py_trees
 from py_trees.common import Access, Status
 from pydantic import BaseModel, Field
 
+from pico_bt.control import compiled
 from pico_bt.control.velocity_filter import SAFETY_DISTANCE as FILTER_SAFETY_DISTANCE
 from pico_bt.control.velocity_filter import filter_command
 from pico_bt.core import keys
@@ -122,16 +124,15 @@ def blind_toward(points: ScanPoints, side: float) -> bool:
     return bool(np.any((first <= hi) & (last >= lo)))
 
 
-def assess_walls(points: ScanPoints, params: WallRepulsionParams, was_active: bool) -> Repulsion:
-    """Decide whether to repulse from the closest supported scan point, and how.
-
-    Pure: the scan in the robot frame, the parameters and the hysteresis state in.
-    """
-    if len(points) == 0:
-        return Repulsion(False, "no laser points: passing through")
-    xy: FloatArray = points.xy[supported_mask(points)]
+def closest_supported(
+    xy: FloatArray, supported: npt.NDArray[np.bool_]
+) -> tuple[FloatArray, FloatArray, int, int] | None:
+    """The supported points of ``xy``, their ranges, the argmin of those and the argmin among
+    those in the guarded sector (-1: none); None without supported points (the numpy form of
+    ``compiled.closest_supported``, which answers the same bits)."""
+    xy = xy[supported]
     if len(xy) == 0:
-        return Repulsion(False, "no supported laser points: passing through")
+        return None
     ranges = np.hypot(xy[:, 0], xy[:, 1])
     nearest = int(np.argmin(ranges))
     # The repulsion guards the sector the design's laser saw (the EMC framework's +-2 rad).
@@ -140,9 +141,29 @@ def assess_walls(points: ScanPoints, params: WallRepulsionParams, was_active: bo
     # and the velocity filter still refuses any motion into what is too close.
     bearing = np.abs(np.arctan2(xy[:, 1], xy[:, 0]))
     ahead = np.flatnonzero(bearing <= GUARDED_HALF_ANGLE)
-    i = int(ahead[np.argmin(ranges[ahead])]) if len(ahead) else nearest
+    i = int(ahead[np.argmin(ranges[ahead])]) if len(ahead) else -1
+    return xy, ranges, nearest, i
+
+
+def assess_walls(points: ScanPoints, params: WallRepulsionParams, was_active: bool) -> Repulsion:
+    """Decide whether to repulse from the closest supported scan point, and how.
+
+    Pure: the scan in the robot frame, the parameters and the hysteresis state in.
+    """
+    if len(points) == 0:
+        return Repulsion(False, "no laser points: passing through")
+    supported = supported_mask(points)
+    found = compiled.closest_supported(points.xy, supported, GUARDED_HALF_ANGLE)
+    if found is None:  # no supported point, or a bearing on the sector's edge: numpy's
+        found = closest_supported(points.xy, supported)
+        if found is None:
+            return Repulsion(False, "no supported laser points: passing through")
+    xy, ranges, nearest, i = found
+    # (i: the closest within the guarded sector, -1 if none)
+    clearance = float(ranges[i]) - ROBOT_RADIUS if i >= 0 else math.inf
+    if i < 0:
+        i = nearest
     closest = xy[i]
-    clearance = float(ranges[i]) - ROBOT_RADIUS if len(ahead) else math.inf
     where = f"{clearance:.2f} m at {math.degrees(math.atan2(closest[1], closest[0])):+.0f} deg"
 
     threshold = params.distance_m + (params.release_margin_m if was_active else 0.0)

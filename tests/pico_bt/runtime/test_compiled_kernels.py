@@ -12,6 +12,7 @@ from typing import Any
 import numpy as np
 import pytest
 
+from pico_bt.behaviours.safety import GUARDED_HALF_ANGLE, closest_supported
 from pico_bt.cli import main
 from pico_bt.control import compiled
 from pico_bt.runtime import sensing
@@ -24,8 +25,9 @@ FOV = 2.0
 @pytest.fixture(scope="module")
 def recorded(tmp_path_factory: pytest.TempPathFactory) -> dict[str, list[Any]]:
     """The inputs of every call in 25 s of the default hospital run (seed 0)."""
-    calls: dict[str, list[Any]] = {"remember": [], "rear": []}
+    calls: dict[str, list[Any]] = {"remember": [], "rear": [], "closest": []}
     remember, rear_local = compiled.remember, compiled.rear_local
+    closest = compiled.closest_supported
 
     def record_remember(old: Any, pose: Any, c: Any, s: Any, now: float, *rest: Any) -> Any:
         calls["remember"].append((old.copy(), pose, now, rest[2], rest[3].copy()))
@@ -35,13 +37,19 @@ def recorded(tmp_path_factory: pytest.TempPathFactory) -> dict[str, list[Any]]:
         calls["rear"].append((rear.copy(), pose, fov))
         return rear_local(rear, pose, c, s, reach, fov)
 
+    def record_closest(xy: Any, supported: Any, guard: float) -> Any:
+        calls["closest"].append((xy.copy(), supported.copy(), guard))
+        return closest(xy, supported, guard)
+
     out: Path = tmp_path_factory.mktemp("run")
     compiled.remember, compiled.rear_local = record_remember, record_rear  # type: ignore[assignment]
+    compiled.closest_supported = record_closest  # type: ignore[assignment]
     try:
         tree = str(PROJECT / "trees" / "hospital.yaml")
         main(["run", tree, "--quiet", "--no-log", "--time-limit", "25", "--out", str(out)])
     finally:
         compiled.remember, compiled.rear_local = remember, rear_local  # type: ignore[assignment]
+        compiled.closest_supported = closest  # type: ignore[assignment]
     return calls
 
 
@@ -131,3 +139,45 @@ def test_a_bearing_on_the_edge_is_left_to_numpy() -> None:
     assert _same(bridge._rear, sensing.remembered(old, pose, 2.0, FOV, xy))
     bridge._rear, bridge.odometry = old, odom
     assert _same(bridge.rear_points(), sensing.rear_in_view(old, pose, FOV))
+
+
+def _check_closest(xy: np.ndarray, supported: np.ndarray, guard: float) -> bool:
+    got = compiled.closest_supported(xy, supported, guard)
+    want = closest_supported(xy, supported) if guard == GUARDED_HALF_ANGLE else None
+    if got is None:
+        return False
+    if want is None:  # another guard: the numpy form with it
+        kept = xy[supported]
+        ranges = np.hypot(kept[:, 0], kept[:, 1])
+        ahead = np.flatnonzero(np.abs(np.arctan2(kept[:, 1], kept[:, 0])) <= guard)
+        i = int(ahead[np.argmin(ranges[ahead])]) if len(ahead) else -1
+        want = (kept, ranges, int(np.argmin(ranges)), i)
+    assert _same(got[0], want[0]) and _same(got[1], want[1])
+    assert got[2:] == want[2:]
+    return True
+
+
+def test_recorded_closest_supported_point_is_numpys(recorded: dict[str, list[Any]]) -> None:
+    assert len(recorded["closest"]) > 200
+    assert all(_check_closest(*c) for c in recorded["closest"])
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_random_closest_supported_point_is_numpys(seed: int) -> None:
+    rng = np.random.default_rng(100 + seed)
+    declined = 0
+    for _ in range(300):
+        n = int(rng.integers(0, 900))
+        xy = rng.uniform(-3.0, 3.0, (n, 2))
+        xy[: n // 4] = np.round(xy[: n // 4], 1)  # ties (the first of equal ranges) and zeros
+        supported = rng.random(n) < float(rng.choice([0.0, 0.5, 1.0]))
+        guard = float(rng.choice([GUARDED_HALF_ANGLE, 1.0, 3.0]))
+        if not _check_closest(xy, supported, guard):
+            assert not supported.any()  # nothing to find
+            declined += 1
+    assert declined < 300
+
+
+def test_a_bearing_on_the_sector_edge_is_left_to_numpy() -> None:
+    xy = np.array([[math.cos(GUARDED_HALF_ANGLE), math.sin(GUARDED_HALF_ANGLE)], [0.5, 0.5]])
+    assert compiled.closest_supported(xy, np.ones(2, dtype=bool), GUARDED_HALF_ANGLE) is None
