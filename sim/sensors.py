@@ -11,6 +11,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit, types
 
 from pico_bt.core.io import (
     PICO_ANGLE_MAX,
@@ -101,18 +102,16 @@ class LaserSensor:
         true = self.true_ranges(x, y, yaw)
         if draws.effects is not None:
             true = apply_drawn_effects(true, self.angles, p, draws.effects)
-        hit = np.isfinite(true)
-        ranges = np.where(hit, true + draws.noise, p.laser_no_return_m)
-        if draws.spurious is not None and draws.short is not None:
-            spurious = draws.spurious < p.laser_spurious_prob
-            short = draws.short
-            spurious &= short < np.where(hit, true, np.inf)
-            ranges = np.where(spurious, short, ranges)
-        if draws.dropout is not None:
-            ranges[draws.dropout < p.laser_dropout_prob] = DROPOUT_READING
-        # A laser reports whole millimetres (as PICO's Hokuyo does); this also lets a run log
-        # store scans exactly as integers, so an input replay sees bit-identical ranges.
-        ranges = (ranges / RANGE_RESOLUTION_M).round() / MM_PER_M  # (np.round's method)
+        ranges = _readings(
+            np.asarray(true, dtype=np.float64),
+            draws.noise,
+            p.laser_no_return_m,
+            _NONE if draws.spurious is None or draws.short is None else draws.spurious,
+            _NONE if draws.spurious is None or draws.short is None else draws.short,
+            p.laser_spurious_prob,
+            _NONE if draws.dropout is None else draws.dropout,
+            p.laser_dropout_prob,
+        )
         return LaserData(
             range_min=p.laser_range_min_m,
             range_max=p.laser_range_max_m,
@@ -122,6 +121,59 @@ class LaserSensor:
             ranges=ranges,
             timestamp=t,
         )
+
+
+def readings_numpy(true: FloatArray, p: SimProfile, draws: LaserDraws) -> FloatArray:
+    """The readings of the true ranges ``true`` (after the effects) with ``draws``: the numpy
+    form of ``_readings``, which computes the same bits in one pass (its tests compare them)."""
+    hit = np.isfinite(true)
+    ranges = np.where(hit, true + draws.noise, p.laser_no_return_m)
+    if draws.spurious is not None and draws.short is not None:
+        spurious = draws.spurious < p.laser_spurious_prob
+        short = draws.short
+        spurious &= short < np.where(hit, true, np.inf)
+        ranges = np.where(spurious, short, ranges)
+    if draws.dropout is not None:
+        ranges[draws.dropout < p.laser_dropout_prob] = DROPOUT_READING
+    # A laser reports whole millimetres (as PICO's Hokuyo does); this also lets a run log
+    # store scans exactly as integers, so an input replay sees bit-identical ranges.
+    return np.asarray((ranges / RANGE_RESOLUTION_M).round() / MM_PER_M)  # (np.round's method)
+
+
+_NONE = np.zeros(0)  # (no draws of a kind: an empty array, the kernel skips that kind)
+_VALUES = types.Array(types.float64, 1, "A", readonly=True)
+
+
+@njit((_VALUES, _VALUES, types.float64, _VALUES, _VALUES, types.float64, _VALUES,
+       types.float64), cache=True)  # fmt: skip
+def _readings(
+    true: FloatArray,
+    noise: FloatArray,
+    no_return: float,
+    spurious: FloatArray,
+    short: FloatArray,
+    spurious_prob: float,
+    dropout: FloatArray,
+    dropout_prob: float,
+) -> FloatArray:
+    """``readings_numpy`` beam by beam (the same operations on each beam, no fastmath: the
+    same bits): a hit plus its noise, else ``no_return``; a spurious short return where drawn
+    and shorter than the hit; a dropout where drawn; whole millimetres (``np.rint``, the
+    half-to-even rounding of ``ndarray.round``)."""
+    n = true.shape[0]
+    out = np.empty(n)
+    with_spurious = spurious.shape[0] > 0
+    with_dropout = dropout.shape[0] > 0
+    for k in range(n):
+        t = true[k]
+        hit = np.isfinite(t)
+        r = t + noise[k] if hit else no_return
+        if with_spurious and spurious[k] < spurious_prob and short[k] < (t if hit else np.inf):
+            r = short[k]
+        if with_dropout and dropout[k] < dropout_prob:
+            r = DROPOUT_READING
+        out[k] = np.rint(r / RANGE_RESOLUTION_M) / MM_PER_M
+    return out
 
 
 @dataclass(frozen=True, eq=False)
