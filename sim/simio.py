@@ -140,6 +140,9 @@ class SimIO:
         self._requested_time = max(self._requested_time, self.now()) + seconds
         dt = self.profile.physics_step_s
         n = math.floor((self._requested_time - self.now()) / dt + _TIME_EPS)
+        if self.faults is None and type(self)._step is SimIO._step:
+            self._steps_unfaulted(n)
+            return
         for _ in range(n):
             self._step()
 
@@ -217,6 +220,43 @@ class SimIO:
         # every step's laser, due or not)
         if laser or odom or effort or f is not None:
             self._publish(laser=laser, odom=odom, effort=effort)
+
+    def _steps_unfaulted(self, n: int) -> None:
+        """``n`` times ``_step`` without faults, what it looks up looked up once: the same
+        operations on the same numbers in the same order (nothing sent can change the command
+        or its time between two of them, nor can a fault come)."""
+        w, effort = self.world, self._effort
+        world_step, odom_update = w.step, self._odom.update
+        velocity = w.robot_velocity
+        lapses = self.profile.watchdog
+        lapse_at = self._cmd_step + self._watchdog_steps
+        cmd = self._cmd
+        laser_every, odom_every, effort_every = (
+            self._laser_every,
+            self._odom_every,
+            self._effort_every,
+        )
+        cos, sin = math.cos, math.sin
+        for _ in range(n):
+            # (``command``: the reference lapses ``_watchdog_steps`` after it was sent)
+            vx, vy, va = (0.0, 0.0, 0.0) if lapses and w.steps >= lapse_at else cmd
+            x, y, yaw = world_step(vx, vy, va)
+            odom_update(x, y, yaw)
+            if w.geometry_version != self._geometry_version:
+                self._cast_pending()  # a scan due before the change sees the geometry before it
+                self._geometry_version = w.geometry_version
+                self._laser.set_geometry(w.obstacles.laser_segments(), w.obstacles.circles)
+            wx, wy, wa = velocity()
+            c, s = cos(yaw), sin(yaw)
+            effort.update(
+                w.load, c * wx + s * wy, c * wy - s * wx, wa, MAX_TRANSLATION, MAX_ROTATION
+            )
+            k = w.steps
+            laser = k % laser_every == 0
+            odom = k % odom_every == 0
+            eff = k % effort_every == 0
+            if laser or odom or eff:
+                self._publish(laser=laser, odom=odom, effort=eff)
 
     def _publish(self, *, laser: bool, odom: bool, effort: bool) -> None:
         t = self.now()
