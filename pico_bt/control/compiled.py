@@ -7,7 +7,8 @@ arc tangent: numpy's (SIMD, ``arctan2``) and the C library's (``atan2``, what a 
 may differ in the last bits. So a kernel only ever compares an arc tangent with a limit, and
 where its value lies within ``BEARING_DOUBT`` of that limit (many orders of magnitude more than
 the two can differ by) it answers ``None`` and the caller computes that case in numpy, as
-before: the outcome is numpy's in every case. The numpy forms stay beside their callers; the
+before: the outcome is numpy's in every case. (Ahead of the robot, x > 0, a bearing is within
+a right angle: below a limit past ``PAST_RIGHT_ANGLE`` with no arc tangent computed.) The numpy forms stay beside their callers; the
 tests compare the two on recorded and random inputs, bit for bit.
 """
 
@@ -26,9 +27,16 @@ _ROWS = types.Array(types.float64, 2, "A", readonly=True)
 _F = types.float64
 
 
+# rad: past a right angle by far more than any arc tangent's error; ahead of the robot (x > 0)
+# every bearing lies within a right angle, so below a limit this wide without computing it
+PAST_RIGHT_ANGLE = 1.6
+
+
 @njit(cache=True)
 def _beyond(y: float, x: float, limit: float) -> int:
     """1: ``|atan2(y, x)| > limit``, 0: not, -1: too close to tell from numpy's arctan2."""
+    if x > 0.0 and y == y and limit >= PAST_RIGHT_ANGLE:  # (a NaN: numpy's to judge)
+        return 0
     b = abs(math.atan2(y, x))
     if b != b or abs(b - limit) < BEARING_DOUBT:  # (a NaN is numpy's to judge too)
         return -1
@@ -158,13 +166,14 @@ def _closest(
         # np.argmin: the first of the smallest, a NaN the smallest of all
         if nearest < 0 or r < ranges[nearest] or (r != r and ranges[nearest] == ranges[nearest]):
             nearest = k
-        inside = _beyond(kept[k, 1], kept[k, 0], guard)
-        if inside < 0:
-            return kept[:0], ranges[:0], -1, -1, False
-        if inside == 0 and (
-            ahead < 0 or r < ranges[ahead] or (r != r and ranges[ahead] == ranges[ahead])
-        ):
-            ahead = k
+        # (the bearing only of a point that would come first among those inside: one that
+        # would not cannot change the argmin, inside or not)
+        if ahead < 0 or r < ranges[ahead] or (r != r and ranges[ahead] == ranges[ahead]):
+            inside = _beyond(kept[k, 1], kept[k, 0], guard)
+            if inside < 0:
+                return kept[:0], ranges[:0], -1, -1, False
+            if inside == 0:
+                ahead = k
     return kept[:m], ranges, nearest, ahead, True
 
 
