@@ -428,6 +428,17 @@ SPLIT = (
     ("pico_bt.sim.world", "SimWorld.step"),
     ("pico_bt.sim.sensors", "LaserSensor.compute"),
     ("pico_bt.sim.sensors", "LaserSensor.draw"),
+    # the thirteenth sitting's compiled passes (``control.compiled``, ``sensors._readings``),
+    # the simulator's loop of steps, and what the hospital tick spends most in outside them
+    ("pico_bt.control.compiled", "remember"),
+    ("pico_bt.control.compiled", "rear_local"),
+    ("pico_bt.control.compiled", "closest_supported"),
+    ("pico_bt.sim.sensors", "_readings"),
+    ("pico_bt.sim.simio", "SimIO._steps_unfaulted"),
+    ("pico_bt.perception.moving_view", "moved_in"),
+    ("pico_bt.mapping.world_model", "move_to"),
+    ("pico_bt.behaviours.handover", "WatchDoorStack.update"),
+    ("pico_bt.behaviours.navigation", "FollowRoute.update"),
 )
 
 
