@@ -11,6 +11,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from pico_bt.core import keys
+from pico_bt.core.frozen import frozen_array
 from pico_bt.core.io import FloatArray
 from pico_bt.perception.openings import DepthVerdict
 
@@ -27,7 +28,8 @@ SAME_WIDTH_M = 0.2
 
 @dataclass(frozen=True, eq=False)
 class ExitEstimate:
-    """An exit in the odometry frame (m), with the time it was last seen (s).
+    """An exit in the odometry frame (m), with the time it was last seen (s); its arrays are
+    read-only.
 
     ``depth`` (m) is the most its beams were seen to reach beyond its jambs, ``verdict``
     what that says (``DepthVerdict``: once DEEP it stays so), ``shallow`` the face-on
@@ -45,6 +47,13 @@ class ExitEstimate:
     shallow: int = 0
     open: int = 0
     weight: float = 0.0  # the sightings' summed weights (sighting_weight); 0: unweighted
+
+    def __post_init__(self) -> None:
+        # its arrays read-only (``frozen_array``: a copy unless read-only already), so the
+        # estimate cannot change in place: a new sighting makes a new estimate, and the run
+        # log skips one it has met before
+        for name in ("first", "second", "centre", "normal"):
+            object.__setattr__(self, name, frozen_array(getattr(self, name)))
 
 
 # m: a sighting's weight is 1 / max(range, this)^2: its error grows with its range (the jambs'

@@ -30,6 +30,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from pico_bt.core.frozen import frozen_array
 from pico_bt.core.io import FloatArray
 
 # Wall lines shorter than this are clutter or a jamb's face, not a wall of the room (m).
@@ -377,12 +378,16 @@ class DoorTracker:
 
 @dataclass(frozen=True, eq=False)
 class AveragedFeatures:
-    """What standing still over a number of scans gave: averaged doors and all wall lines."""
+    """What standing still over a number of scans gave: averaged doors and all wall lines
+    (read-only: ``frozen_array``, so the value cannot change in place)."""
 
     doors: tuple[AveragedDoor, ...]
     lines: FloatArray  # (K, 4) global wall lines of every scan, m
     scans: int
     viewpoint: tuple[float, float, float]  # where the robot stood (global x, y, yaw)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "lines", frozen_array(self.lines))
 
 
 def doors_on_rectangle(

@@ -25,6 +25,7 @@ import numpy as np
 from pydantic import BaseModel
 
 from pico_bt.core import keys
+from pico_bt.core.frozen import is_frozen_array
 
 if TYPE_CHECKING:
     pass
@@ -206,13 +207,15 @@ class Copier:
     """``to_jsonable`` that reuses the parts of an earlier copy of the same key.
 
     ``copy`` also says whether the value is *deeply frozen* (atoms, tuples, frozen dataclasses
-    and frozen pydantic models of deeply frozen values, and objects logged by ``object``'s own
+    and frozen pydantic models of deeply frozen values, numeric arrays read-only all the way
+    down (``pico_bt.core.frozen.is_frozen_array``), and objects logged by ``object``'s own
     repr, whose copy is their type's name): such a value cannot change without
     being replaced, so an object met again (same identity, same depth) reuses its copy without
     a look inside. A numpy array met again reuses its copy when its bytes are unchanged; a
     list, dict or non-frozen object of deeply frozen items, when it holds the same items.
-    (Frozen models are taken at their word: a behaviour that mutated an array inside one in
-    place would not be seen; none does.) ``new`` collects the entries for the next copy of
+    (Frozen models and read-only arrays are taken at their word: a behaviour that turned an
+    array's write flag back on, or set a frozen model's field through ``object.__setattr__``,
+    would not be seen; none does.) ``new`` collects the entries for the next copy of
     the key; ``old`` holds those of the last.
     """
 
@@ -256,6 +259,9 @@ class Copier:
                     "digest": _digest(np.ascontiguousarray(value).tobytes()),
                 }
             if not value.dtype.hasobject:  # (the bytes of an object array are pointers)
+                if is_frozen_array(value):  # read-only all the way down: cannot change
+                    self.new[id(value)] = (value, depth, out, None)
+                    return out, True
                 check: tuple[Any, ...] = ("a", value.shape, value.dtype, value.tobytes())
                 self.new[id(value)] = (value, depth, out, check)
             return out, False
