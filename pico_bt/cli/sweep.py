@@ -5,6 +5,9 @@
     pico-bt sweep report DIR -o FILE.html
     pico-bt sweep compare DIR_A DIR_B
 
+A sweep of several fault sets ends with a line per fault set: its runs, success with its
+Wilson 95 % interval, the runs that collided, the least clearance kept and the seeds that failed.
+
 Exit codes: a sweep 0 when every run succeeded, 1 when some failed, 2 bad input, 130 when
 interrupted by Ctrl-C or SIGTERM (the workers are stopped, what finished is kept: run the same
 command again to resume); ``report`` 0;
@@ -247,9 +250,20 @@ def _execute(
         + ("; run the same command again to finish" if outcome.interrupted else ""),
         file=sys.stderr if outcome.interrupted else sys.stdout,
     )
+    if len(spec.fault_sets) > 1:  # the outcome under each fault set, of this sweep's runs
+        _print_fault_table(spec, outcome.rows, sys.stderr if outcome.interrupted else sys.stdout)
     if outcome.interrupted:
         return EXIT_INTERRUPTED
     return EXIT_OK if outcome.failed == 0 else EXIT_FAILED
+
+
+def _print_fault_table(spec: Any, rows: list[dict[str, Any]], stream: Any) -> None:
+    from pico_bt.sweeps.by_fault import fault_lines, format_fault_table
+
+    keys = {j.key for j in spec.jobs()}
+    own = [r for r in rows if (r["map"], r["seed"], r["profile"], r["faults"]) in keys]
+    lines = fault_lines(own, [str(f) for f in spec.fault_sets])
+    print(format_fault_table(lines), file=stream)
 
 
 def _report(args: argparse.Namespace, words: list[str]) -> int:
