@@ -2,8 +2,10 @@
 sweep of several (``--faults A --faults B ...``).
 
 One line per fault set, in the order the sweep gave them: its runs, the share that succeeded
-with its Wilson 95 % interval (``stats.wilson``), the runs with a collision, the least
-clearance any of its runs kept (m), and the seeds that failed (with their map family when the
+with its Wilson 95 % interval (``stats.wilson``), the runs in which the fault left an event
+(``fault_events`` > 0: an episode struck, or the fault noted why it could not; a fault that acts
+on every step, as a latency does, leaves none), the runs with a collision, the least clearance
+any of its runs kept (m), and the seeds that failed (with their map family when the
 sweep ran several, and their profile when several profiles). A fault set with no finished run
 yet (an interrupted sweep) is printed with 0 runs, so the table always has every line.
 """
@@ -24,6 +26,7 @@ class FaultLine:
     faults: str  # the fault set, as the table writes it
     runs: int
     succeeded: int
+    evented: int  # runs with at least one fault event (``fault_events``)
     collided: int  # runs with at least one collision
     min_clearance_m: float | None  # the least over its runs (None: no run told one)
     failed: tuple[str, ...]  # the failed runs, as ``seed`` (or ``map@seed``, ``seed/profile``)
@@ -58,6 +61,7 @@ def fault_lines(rows: Iterable[dict[str, Any]], fault_sets: Sequence[str]) -> li
                 faults=faults,
                 runs=len(group),
                 succeeded=sum(1 for r in group if r.get("success")),
+                evented=sum(1 for r in group if int(r.get("fault_events") or 0) > 0),
                 collided=sum(1 for r in group if int(r.get("collisions") or 0) > 0),
                 min_clearance_m=min(clearances) if clearances else None,
                 failed=tuple(failed),
@@ -76,7 +80,7 @@ def format_fault_table(lines: Sequence[FaultLine]) -> str:
     width = max([len("faults"), *(len(x.faults) for x in lines)])
     out = [
         f"{'faults':{width}}  {'runs':>5}  {'success':>7}  {'95 % interval':>13}  "
-        f"{'collided':>8}  {'min clearance':>13}  failed"
+        f"{'events':>6}  {'collided':>8}  {'min clearance':>13}  failed"
     ]
     for x in lines:
         if x.runs:
@@ -90,7 +94,7 @@ def format_fault_table(lines: Sequence[FaultLine]) -> str:
         if len(x.failed) > MAX_FAILED:
             failed += f" (+{len(x.failed) - MAX_FAILED} more)"
         out.append(
-            f"{x.faults:{width}}  {x.runs:>5}  {share}  {interval:>13}  {x.collided:>8}  "
+            f"{x.faults:{width}}  {x.runs:>5}  {share}  {interval:>13}  {x.evented:>6}  {x.collided:>8}  "
             f"{clearance:>13}  {failed}"
         )
     return "\n".join(out)

@@ -30,19 +30,20 @@ def test_each_fault_set_gets_its_line_in_the_given_order() -> None:
     rows = [
         row("none", 1, True, min_clearance_m=0.15),
         row("none", 2, True),
-        row("bump", 2, False, collisions=2, min_clearance_m=0.0),
-        row("bump", 1, True),
+        row("bump", 2, False, collisions=2, min_clearance_m=0.0, fault_events=2),
+        row("bump", 1, True, fault_events=0),
         row("bump", 3, False),
     ]
     lines = fault_lines(rows, ["bump", "none", "wheel_slip"])
     assert [x.faults for x in lines] == ["bump", "none", "wheel_slip"]
     bump, none, slip = lines
     assert (bump.runs, bump.succeeded, bump.collided, bump.min_clearance_m) == (3, 1, 1, 0.0)
+    assert (bump.evented, none.evented) == (1, 0)  # no field (a run without faults): none
     assert bump.failed == ("2", "3")  # seed order; one map family and profile: seeds alone
     assert (none.runs, none.succeeded, none.collided, none.min_clearance_m) == (2, 2, 0, 0.15)
     assert (slip.runs, slip.failed, slip.min_clearance_m) == (0, (), None)  # none finished yet
     text = format_fault_table(lines).splitlines()
-    assert text[0].split()[:3] == ["faults", "runs", "success"]
+    assert text[0].split()[:3] == ["faults", "runs", "success"] and "events" in text[0]
     assert text[1].split()[:3] == ["bump", "3", "33.3%"] and text[1].endswith("  2 3")
     assert "0.000 m" in text[1] and "0.150 m" in text[2] and text[2].endswith("  -")
     assert text[3].split()[:3] == ["wheel_slip", "0", "-"]
@@ -79,6 +80,7 @@ def test_the_command_prints_it_for_a_sweep_of_several_fault_sets(
     none, blind = out[i + 1].split(), out[i + 2].split()
     assert none[:3] == ["none", "4", "100.0%"] and none[-1] == "-"
     assert blind[:3] == [BLIND, "4", "0.0%"] and len(blind) > 8  # the failed runs named
+    assert (none[4], blind[4]) == ("0", "4")  # runs with fault events: the outage in each
 
 
 def test_a_sweep_of_one_fault_set_prints_no_table(
