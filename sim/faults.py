@@ -9,7 +9,8 @@ this module applies the ``sim`` side of a ``FaultSet``:
 * ``blanked_sector``: beams in a sector of ``width`` at a random bearing read 0 (no return);
 * ``odometry_jump``: the odometry pose jumps by ``distance`` and ``angle``;
 * ``wheel_slip``: while the base is stalled (commanded but not moving), odometry integrates
-  ``gain`` x the commanded motion, as slipping wheels do;
+  ``gain`` x the commanded motion, as slipping wheels do (an event at the start of each spell
+  of slipping, so a run tells whether the fault ever acted);
 * ``bump``: the base is pushed ``distance`` over ``BUMP_TIME_S`` without the odometry seeing it,
   only when the true clearance leaves room for the push (someone bumps it, nobody shoves it
   into a wall);
@@ -52,6 +53,7 @@ CROSS_STEP_M = 0.05  # m: spacing of the checks along a crossing
 CROSS_CLEARANCE_M = 0.05  # m: a crossing box keeps this from walls
 DOORWAY_MARGIN_M = 0.05  # m: PICO is "in the doorway" within radius + this of the door
 NO_RETURN = 0.0  # m: what a beam without a return reads (the EMC convention)
+SLIP_SPELL_GAP_S = 1.0  # s: slipping after this long without is a new spell (a new event)
 
 
 class Episodes:
@@ -107,6 +109,7 @@ class SimFaults:
         self._door = self._choose_door()
         self._door_seen: float | None = None
         self._door_closed = False
+        self._last_slip = -math.inf  # when the wheels last slipped (``wheel_slip``)
 
     def get(self, name: str) -> Fault | None:
         return self.faults.get(name)
@@ -157,8 +160,12 @@ class SimFaults:
 
     def after_step(self, t: float, command: tuple[float, float, float]) -> None:
         """Odometry faults, doors and crossings after the world moved one step."""
-        if (f := self.get("wheel_slip")) is not None:
-            self._slip(f, command)
+        if (f := self.get("wheel_slip")) is not None and self._slip(f, command):
+            if t - self._last_slip > SLIP_SPELL_GAP_S:  # a new spell of slipping: say so once
+                self.note(
+                    t, f"wheel slip: the base stalls, odometry shows {f['gain']:g} x the command"
+                )
+            self._last_slip = t
         if (f := self.get("odometry_jump")) is not None and self._episodes[f.name].started(t):
             rng = self._rng[f.name]
             theta = float(rng.uniform(-math.pi, math.pi))
@@ -173,7 +180,8 @@ class SimFaults:
         if self._door is not None and not self._door_closed:
             self._watch_door(t)
 
-    def _slip(self, f: Fault, command: tuple[float, float, float]) -> None:
+    def _slip(self, f: Fault, command: tuple[float, float, float]) -> bool:
+        """Integrate the slip of this step into the odometry; True when the wheels slipped."""
         vx, vy, va = command
         w = self.io.world
         dt = w.dt
@@ -183,14 +191,18 @@ class SimFaults:
         true_vx, true_vy = c * v.x + s * v.y, c * v.y - s * v.x
         odom = self.io.odometry_sensor
         speed = math.hypot(vx, vy)
+        slipped = False
         if speed > STALL_MIN_SPEED and math.hypot(true_vx, true_vy) < STALL_FRACTION * speed:
             dx, dy = f["gain"] * (vx - true_vx) * dt, f["gain"] * (vy - true_vy) * dt
             ca, sa = math.cos(odom.a), math.sin(odom.a)
             odom.x += ca * dx - sa * dy
             odom.y += sa * dx + ca * dy
+            slipped = True
         w_true = w.robot.angular_velocity
         if abs(va) > STALL_MIN_SPEED and abs(w_true) < STALL_FRACTION * abs(va):
             odom.a += f["gain"] * (va - w_true) * dt
+            slipped = True
+        return slipped
 
     # -- the laser ---------------------------------------------------------------------------
     def laser(self, scan: LaserData | None, t: float) -> LaserData | None:

@@ -110,6 +110,14 @@ def test_wheel_slip_shows_motion_while_the_base_is_stalled() -> None:
     assert plain.truth.pose[0] == pytest.approx(slip.truth.pose[0], abs=1e-3)  # both stalled
     assert plain._odom.x < 0.02  # without slip the odometry stays put
     assert last.x == pytest.approx(0.3 * 1.9, abs=0.1)  # with slip it shows the command
+    ((t0, text),) = slip.fault_events  # one spell of slipping, from the first stalled step
+    assert t0 < 0.3 and text.startswith("wheel slip")
+
+
+def test_wheel_slip_leaves_no_event_while_the_base_moves_freely() -> None:
+    sio = faulted("wheel_slip", world=box_map(start=(1.0, 1.5, 0.0)))
+    run(sio, 2.0, (0.3, 0.0, 0.2))  # 0.6 m ahead of 3 m of room, turning: never stalled
+    assert sio.fault_events == []
 
 
 def test_bump_pushes_the_base_without_the_odometry_seeing_it() -> None:
