@@ -122,6 +122,15 @@ BESIDE_ACROSS = 0.5
 # merged into the hallway). The hallway's own floor lies the other way: clutter in it
 # does not end an opening
 SHORT_ACROSS = 0.15
+# m: the wall a trace ends on is clutter standing free in the floor when its occupied cells
+# (8-connected) all lie this near where it was hit, ringed by free floor (``STANDING_FREE``
+# of the cells around them); standing across the line (reaching ``SIDE_PROBE`` off it on
+# both sides) it is no far jamb, though it goes on ahead: a jamb or a wall going on along
+# the line is at most a wall's thickness across (generated course 9519: cuts off two
+# cabinets' sides in room C ended on a 0.5 x 0.55 m obstacle standing in its floor, and
+# parted 2.3 m^2 of C, a region inside C's box, no one room)
+STANDING_REACH = 1.2
+STANDING_FREE = 0.9
 
 
 @dataclass(frozen=True)
@@ -532,4 +541,39 @@ def _collinear_hit(
     s = state[rows, cols]
     # ... and it goes on ahead (a jamb is 0.3 m long): the end of a wall across the line,
     # beside a doorway in it, is free on one side too
-    return bool((s[:2] == FREE).any() and (s[2:] == OCCUPIED).any())
+    if not ((s[:2] == FREE).any() and (s[2:] == OCCUPIED).any()):
+        return False
+    return not _standing_across(state, frame, q, n)
+
+
+def _standing_across(state: np.ndarray, frame: GridFrame, q: FloatArray, n: FloatArray) -> bool:
+    """Whether the wall hit at ``q`` (on the line or a cell beside it, ``n`` across) is
+    clutter standing free in the floor across the line: its occupied cells (8-connected)
+    lie within ``STANDING_REACH`` of ``q``, are ringed by free floor (``STANDING_FREE`` of
+    the cells around them, holes filled) and reach ``SIDE_PROBE`` off the line on both
+    sides. A wall, a jamb or a cabinet runs on into the building's walls (or has unseen
+    space around it); a wall piece seen alone (a stub, a jamb) is a wall's thickness across
+    the line it goes on along, or lies to one side of it."""
+    res = frame.resolution
+    k = int(math.ceil(STANDING_REACH / res))
+    (r,), (c,) = frame.cells(q)
+    if not (k + 2 <= r < state.shape[0] - k - 2 and k + 2 <= c < state.shape[1] - k - 2):
+        return False
+    # the occupied cell nearest q (the hit was on the line or a cell beside it, a cell back)
+    near = np.argwhere(state[r - 2 : r + 3, c - 2 : c + 3] == OCCUPIED) - 2
+    if not len(near):
+        return False
+    dr, dc = near[int(np.argmin(np.hypot(near[:, 0], near[:, 1])))]
+    r, c = r + int(dr), c + int(dc)
+    sub = state[r - k : r + k + 1, c - k : c + k + 1]
+    labels, _ = ndimage.label(sub == OCCUPIED, structure=np.ones((3, 3), dtype=bool))
+    piece = labels == labels[k, k]
+    if piece[0].any() or piece[-1].any() or piece[:, 0].any() or piece[:, -1].any():
+        return False  # runs on beyond the window: a wall
+    filled = ndimage.binary_fill_holes(piece)
+    ring = ndimage.binary_dilation(filled, iterations=2) & ~filled
+    if float(np.mean(sub[ring] == FREE)) < STANDING_FREE:
+        return False
+    pr, pc = np.nonzero(piece)
+    off = (frame.centre(pr + r - k, pc + c - k) - q) @ n
+    return bool(off.max() >= SIDE_PROBE and off.min() <= -SIDE_PROBE)
