@@ -505,9 +505,11 @@ class PassThroughDoor(GlobalMove):
         self.door: Door | None = None
         self.from_room = HALLWAY_ID
         self.problem = ""
+        self.crossed: tuple[int, int] | None = None  # (door, from room) of a pass failed behind it
 
     def initialise(self) -> None:
         super().initialise()
+        crossed, self.crossed = self.crossed, None
         self.door, self.problem = None, ""
         self.shift_sum, self.width_sum, self.seen = 0.0, 0.0, 0
         self.blocked_since: float | None = None
@@ -532,6 +534,8 @@ class PassThroughDoor(GlobalMove):
         if here not in door.rooms:
             self.problem = f"door {door.id} does not open from {model.room(here).name}"
             return
+        if crossed is not None and crossed[0] == door.id and door.other_side(here) == crossed[1]:
+            here = crossed[1]  # the retry of a pass that failed behind the door: on, not back
         self.door, self.from_room = door, here
         h = passage_heading(door, here)
         self.heading = np.array([math.cos(h), math.sin(h)])
@@ -540,6 +544,14 @@ class PassThroughDoor(GlobalMove):
         self.along = (p2 - p1) / max(float(np.hypot(*(p2 - p1))), 1e-9)
         self.centre = door.center
         self.width = door.width
+
+    def fail(self, reason: keys.FailureReason, message: str) -> Status:
+        model: WorldModel | None = self._read(keys.WORLD_MODEL)
+        if self.params.door is DoorChoice.NEXT and self.door is not None and model is not None:
+            here = model.current_room  # the tracker has PICO behind the door already?
+            if here != self.from_room and here in model.door(self.door.id).rooms:
+                self.crossed = (self.door.id, self.from_room)
+        return super().fail(reason, message)
 
     def _look(self, pose: Pose2D, s: float) -> None:
         """Refine the passage line from the jambs while the door is ahead."""

@@ -184,6 +184,33 @@ def test_pass_through_the_next_door_pops_it() -> None:
     assert min(abs(t.pose[0] - 2.5) for t in ticks if t.pose) < 0.03
 
 
+def test_the_retry_of_a_pass_stalled_behind_the_door_goes_on_not_back() -> None:
+    # 11667: the pass stalled 0.2 m behind the next door, where the tracker already had PICO
+    # in the room beyond; the retry went back out through it, popped it as passed, and that
+    # room was left entered but never explored
+    board = board_at((2.5, 0.9, math.pi / 2), stack=[1, 0])
+    node = PassThroughDoor("Through")
+    run(node, board, 1, move=False)  # set off from the hallway...
+    board.set(keys.WORLD_MODEL, hospital_model(current_room=1, pose=(2.5, 0.9, math.pi / 2)))
+    stalled = run(node, board, 400, move=False)  # ...and stuck behind the door, in A
+    assert stalled[-1].status == Status.FAILURE
+    assert board.get(keys.FAILURE) is keys.FailureReason.SETPOINT_BLOCKED
+    ticks = run(node, board, 100)  # the retry
+    assert ticks[-1].status == Status.SUCCESS
+    x, y, a = board.odom_pose  # type: ignore[misc]
+    assert abs(x - 2.5) < 0.05 and abs(y - 1.1) < 0.05  # on to 0.4 m behind the door, in A
+    assert board.get(keys.DOOR_STACK) == [1]
+
+
+def test_a_pass_out_of_the_room_it_entered_by_goes_back_through_it() -> None:
+    # the route of a search starts in a room and leaves it by its entrance: out, not in
+    model = hospital_model(current_room=1, pose=(2.5, 1.1, -math.pi / 2))
+    board = board_at((2.5, 1.1, -math.pi / 2), stack=[0], model=model)
+    ticks = run(PassThroughDoor("Through"), board, 100)
+    assert ticks[-1].status == Status.SUCCESS
+    assert board.odom_pose[1] == pytest.approx(0.3, abs=0.05)  # type: ignore[index]
+
+
 def test_pass_through_centres_on_the_jambs_it_sees() -> None:
     model = hospital_model()
     off = model.door(0).model_copy(update={"p1": (2.22, 0.7), "p2": (3.02, 0.7)})  # 12 cm off
