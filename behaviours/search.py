@@ -21,7 +21,7 @@ import numpy as np
 from py_trees.common import Access, Status
 from pydantic import Field
 
-from pico_bt.control.drive import Setpoint, drive_to_setpoint
+from pico_bt.control.drive import Setpoint, drive_to_setpoint, remaining_turn_command
 from pico_bt.control.grid_paths import GridPlannerParams, waypoints
 from pico_bt.control.planning import Route, route_to_room
 from pico_bt.core import keys
@@ -73,6 +73,11 @@ FACING_TOLERANCE = 0.15
 KNOWN_CLUTTER_M = 0.2
 # m: a sighting this near a candidate given up (``ConfirmObject``) is that candidate again
 GIVEN_UP_M = 0.3
+# rad: ConfirmObject first turns to face a candidate more than this off the heading (next to
+# it, 0.3 m off, a 0.3 m object spans some 0.9 rad: so it lies well inside the 2 rad view),
+# to within ``FACE_TOLERANCE_RAD``
+FACE_OBJECT_RAD = 1.0
+FACE_TOLERANCE_RAD = 0.1
 # StandNextToObject: no closer by this (m) for this long (s, pauses included) ...
 STAND_PROGRESS_M = 0.03
 STAND_PATIENCE_S = 6.0
@@ -450,7 +455,10 @@ class StandNextToObject(_ObjectLooker):
 class ConfirmObject(_ObjectLooker):
     """See the object again from next to it before it is reported found.
 
-    PICO stands (it drove up to ``/object``) and looks over ``scans`` scans: the object is
+    PICO stands (it drove up to ``/object``), first turns to face the candidate when it lies
+    more than ``FACE_OBJECT_RAD`` off the heading (a course hospital, seed 11694: the real
+    object at +103 deg, its cluster running to the view's last beam, was not seen again and
+    given up), and looks over ``scans`` scans: the object is
     confirmed once a sighting (``FindObject``'s rules: compact, well inside the room, off the
     walls and the clutter phase 1 saw, not moved in) within ``TRACK_DISTANCE`` of the
     candidate's centre, its nearest point at most ``near_m`` beyond PICO's disc, was seen in
@@ -488,6 +496,30 @@ class ConfirmObject(_ObjectLooker):
         self.last_scan: float | None = None
         self.started = self.now
         self.covered_s = 0.0
+        self.faced = False  # turned to face the candidate, or it was in view
+        self.turning = False
+
+    def _face(self, obj: ObjectEstimate, pose: Any) -> bool:
+        """Turn to face the candidate when it lies more than ``FACE_OBJECT_RAD`` off the heading
+        (once, until within ``FACE_TOLERANCE_RAD``, or the turn stalls): True while turning."""
+        if self.faced:
+            return False
+        bearing = wrap_angle(math.atan2(obj.centre[1] - pose.y, obj.centre[0] - pose.x) - pose.yaw)
+        if not self.turning and abs(bearing) <= FACE_OBJECT_RAD:
+            self.faced = True
+            return False
+        done = abs(bearing) <= FACE_TOLERANCE_RAD and abs(self.last_command.va) < 0.3
+        if done or self.stalled(abs(bearing)):  # a stalled turn: look from where it stands
+            self.faced = True
+            self.halt()
+            return False
+        self.turning = True
+        params = drive_params(reach_yaw=FACE_TOLERANCE_RAD)
+        self.command(remaining_turn_command(bearing, self.last_command, self.period(), params))
+        self.feedback_message = (
+            f"confirming the object: turning to face it, {math.degrees(bearing):.0f} deg to go"
+        )
+        return True
 
     def _give_up(self, obj: ObjectEstimate, why: str) -> Status:
         gone = list(self._read(keys.GIVEN_UP_OBJECTS) or [])
@@ -510,6 +542,10 @@ class ConfirmObject(_ObjectLooker):
         if rect is None:
             return self._give_up(obj, "the walls of the room are not known")
         points = self.points
+        if self._face(obj, pose):
+            self.last_scan = points.timestamp if len(points) else self.last_scan
+            self.started = self.now  # the look's time starts once it faces the candidate
+            return Status.RUNNING
         if len(points) and points.timestamp != self.last_scan:
             laser: LaserData | None = self._read(keys.LASER)
             if laser is not None and view_covered(laser) and self.covered_s < COVERED_WAIT_S:

@@ -115,3 +115,31 @@ def test_a_candidate_given_up_is_not_taken_again() -> None:
     assert ticks[-1].status == Status.FAILURE, ticks[-1].feedback
     board.set(keys.GIVEN_UP_OBJECTS, [(6.05, -4.5)])  # another, 1 m off: it is found
     assert run(FindObject("Find"), board, 10, move=False)[-1].status == Status.SUCCESS
+
+
+def test_the_object_at_the_edge_of_the_view_is_faced_before_it_is_confirmed() -> None:
+    # A course hospital, seed 11694 (on the grid after the hand-over): PICO stood next to the
+    # real object turned so that it lay at +103 deg, the edge of the view; its cluster ran to
+    # the last beam (where it ends not seen), it was not seen again in 3 scans and the object
+    # itself was given up. Turned to face it first, it is seen and confirmed.
+    board = board_in(
+        3, (6.05, -4.85, math.radians(167.0)), walls=np.vstack([WALLS, box(5.9, -5.5)])
+    )
+    board.set(keys.OBJECT, ObjectEstimate((6.05, -5.3), (6.05, -5.2), 0.3, 5))
+    ticks = run(ConfirmObject("Confirm"), board, 200)
+    assert ticks[-1].status == Status.SUCCESS, ticks[-1].feedback
+    assert not board.get(keys.GIVEN_UP_OBJECTS)
+    obj: ObjectEstimate = board.get(keys.OBJECT)
+    assert math.dist(obj.centre, (6.05, -5.35)) < 0.2  # the centre of the faces seen
+    assert any("turning to face it" in t.feedback for t in ticks)
+
+
+def test_the_object_in_view_is_confirmed_without_a_turn() -> None:
+    # a candidate well inside the view (here 40 deg off the heading): no turn, the 3 scans
+    board = board_in(
+        3, (6.05, -4.85, math.radians(-50.0)), walls=np.vstack([WALLS, box(5.9, -5.5)])
+    )
+    board.set(keys.OBJECT, ObjectEstimate((6.05, -5.3), (6.05, -5.2), 0.3, 5))
+    ticks = run(ConfirmObject("Confirm"), board, 20, move=False)
+    assert ticks[-1].status == Status.SUCCESS, ticks[-1].feedback
+    assert len(ticks) == 3
