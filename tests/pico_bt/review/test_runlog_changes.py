@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -124,17 +125,20 @@ class _Writes(py_trees.behaviour.Behaviour):
         return Status.RUNNING
 
 
-def _write(path: Path) -> tuple[bytes, list[Any]]:
+def write_scripted(
+    path: Path, make_root: Callable[[], py_trees.behaviour.Behaviour], ticks: int
+) -> RunLog:
+    """A scripted tree (``make_root``, built on an emptied blackboard) ticked ``ticks`` times,
+    each tick written to a run log at ``path`` as a run writes it; the log read back."""
     from pico_bt.core.io import Command
 
     py_trees.blackboard.Blackboard.clear()
-    _SHARED.clear()
     try:
-        root = _Writes(_values())
+        root = make_root()
         tree = py_trees.trees.BehaviourTree(root)
         writer = RunLogWriter(path, root, header={"tree": "t.yaml"})
         writer.recorder.attach(tree)
-        for k in range(len(root.values)):
+        for k in range(ticks):
             tree.tick()
             writer.write_tick(
                 writer.recorder.record(
@@ -144,7 +148,14 @@ def _write(path: Path) -> tuple[bytes, list[Any]]:
         writer.close({})
     finally:
         py_trees.blackboard.Blackboard.clear()
-    return path.read_bytes(), [t.blackboard.get("/model") for t in read_run_log(path).ticks]
+    return read_run_log(path)
+
+
+def _write(path: Path) -> tuple[bytes, list[Any]]:
+    _SHARED.clear()
+    values = _values()
+    log = write_scripted(path, lambda: _Writes(values), len(values))
+    return path.read_bytes(), [t.blackboard.get("/model") for t in log.ticks]
 
 
 def test_frozen_fields_copy_as_the_whole_value_does(

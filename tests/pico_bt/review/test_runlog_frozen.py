@@ -19,6 +19,7 @@ from pico_bt.review.runlog import LOG_NAME, read_run_log
 from pico_bt.review.runlog import values as values_module
 from pico_bt.review.runlog.values import Copier
 from pico_bt.session.run import RunOptions, run_mission
+from tests.pico_bt.review.test_runlog_changes import write_scripted
 
 PROJECT = Path(__file__).resolve().parents[3]
 
@@ -101,26 +102,7 @@ class _Views(py_trees.behaviour.Behaviour):
 
 
 def test_a_read_only_view_of_a_writeable_array_is_logged_as_it_changes(tmp_path: Path) -> None:
-    from pico_bt.core.io import Command
-    from pico_bt.review.runlog import RunLogWriter
-
-    py_trees.blackboard.Blackboard.clear()
-    try:
-        root = _Views()
-        tree = py_trees.trees.BehaviourTree(root)
-        writer = RunLogWriter(tmp_path / "v.pblog", root, header={"tree": "t.yaml"})
-        writer.recorder.attach(tree)
-        for k in range(4):
-            tree.tick()
-            writer.write_tick(
-                writer.recorder.record(
-                    tick=k, time=0.1 * k, laser=None, odometry=None, effort=None, command=Command()
-                )
-            )
-        writer.close({})
-    finally:
-        py_trees.blackboard.Blackboard.clear()
-    ticks = read_run_log(tmp_path / "v.pblog").ticks
+    ticks = write_scripted(tmp_path / "v.pblog", _Views, 4).ticks
     assert [t.blackboard.get("/view") for t in ticks] == [[float(k + 1), 0.0] for k in range(4)]
     assert [t.blackboard.get("/frozen") for t in ticks] == [[1.0, 1.0], None, None, None]
 
