@@ -25,6 +25,7 @@ import numpy.typing as npt
 from pico_bt.core.geometry import to_child, to_parent
 from pico_bt.core.io import FloatArray, LaserData
 from pico_bt.core.scan import ScanPoints
+from pico_bt.perception import kernels
 
 
 @dataclass(frozen=True)
@@ -393,7 +394,40 @@ def moved_in(
     was taken, one frame; the points as the scan measured them): its beam towards the point
     and the ``MOVED_EDGE_BEAMS`` either side ended more than ``MOVED_IN_M`` beyond it; in runs of
     ``MOVED_MIN_BEAMS`` adjacent beams, within ``MOVED_RANGE_M``, off surfaces neither scan
-    grazed (``MOVED_GRAZING_M``). A still world has none; a box or a person stepping in, many."""
+    grazed (``MOVED_GRAZING_M``). A still world has none; a box or a person stepping in, many.
+
+    ``moved_in_numpy`` after the transforms and the arc tangent, in one compiled pass
+    (``kernels.moved_in_pass``): the same bits."""
+    n = len(after)
+    if n == 0 or len(before) == 0 or before.n_beams < 2 * MOVED_EDGE_BEAMS + 1:
+        return moved_in_numpy(before, before_pose, after, after_pose)
+    q = to_child(before_pose, to_parent(after_pose, after.xy))
+    return kernels.moved_in_pass(
+        q,
+        np.arctan2(q[:, 1], q[:, 0]),
+        after.ranges,
+        after.index,
+        after.n_beams,
+        before.ranges,
+        before.index,
+        before.n_beams,
+        float(before.angle_min),
+        float(before.angle_increment),
+        MOVED_EDGE_BEAMS,
+        MOVED_RANGE_M,
+        MOVED_IN_M,
+        MOVED_GRAZING_M,
+        MOVED_MIN_BEAMS,
+    )
+
+
+def moved_in_numpy(
+    before: ScanPoints,
+    before_pose: tuple[float, float, float],
+    after: ScanPoints,
+    after_pose: tuple[float, float, float],
+) -> np.ndarray:
+    """``moved_in`` in numpy (the form the compiled pass replaced; the tests compare them)."""
     n = len(after)
     out = np.zeros(n, dtype=bool)
     if n == 0 or len(before) == 0 or before.n_beams < 3:
