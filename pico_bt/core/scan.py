@@ -66,7 +66,30 @@ def self_returns(ranges: FloatArray, valid: npt.NDArray[np.bool_]) -> npt.NDArra
 
 
 def scan_to_points(scan: LaserData) -> ScanPoints:
-    """Cartesian points of the valid beams of ``scan``."""
+    """Cartesian points of the valid beams of ``scan``.
+
+    ``scan_to_points_numpy`` in one compiled pass (``_valid_points``), the beams' angles and
+    their cosines and sines looked up in tables of the scan's layout (``_beam_tables``: numpy's
+    values for every beam, computed once a layout): the same bits."""
+    r = np.asarray(scan.ranges, dtype=float)
+    angles, cos, sin = _beam_tables(scan.angle_min, scan.angle_increment, len(r))
+    xy, rr, ang, idx = _valid_points(
+        r, float(scan.range_min), float(scan.range_max), SELF_RETURN_RANGE, angles, cos, sin
+    )
+    return ScanPoints(
+        xy=xy,
+        ranges=rr,
+        angles=ang,
+        index=idx,
+        n_beams=len(r),
+        angle_min=scan.angle_min,
+        angle_increment=scan.angle_increment,
+        timestamp=scan.timestamp,
+    )
+
+
+def scan_to_points_numpy(scan: LaserData) -> ScanPoints:
+    """``scan_to_points`` in numpy (the form the compiled pass replaced; the tests compare)."""
     r = np.asarray(scan.ranges, dtype=float)
     valid = (r >= scan.range_min) & (r < scan.range_max)
     idx = np.flatnonzero(valid & ~self_returns(r, valid))
@@ -85,6 +108,79 @@ def scan_to_points(scan: LaserData) -> ScanPoints:
         angle_increment=scan.angle_increment,
         timestamp=scan.timestamp,
     )
+
+
+# a scan layout's beam angles, cosines and sines, by (angle_min, angle_increment, beams) with
+# their types: a laser keeps one layout, a run a few (a recording's, a test's)
+_TABLES: dict[tuple[object, ...], tuple[FloatArray, FloatArray, FloatArray]] = {}
+_TABLES_KEPT = 8
+
+
+def _beam_tables(
+    angle_min: float, angle_increment: float, n: int
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Every beam's angle, as ``scan_to_points_numpy`` computes it for a beam index, and
+    numpy's cosine and sine of it (read-only). An element of numpy's ``cos`` and ``sin`` does
+    not depend on where in the array it lies, so a table's entry is what the numpy form got
+    for that beam among the scan's valid ones (the tests check that too)."""
+    key = (type(angle_min), angle_min, type(angle_increment), angle_increment, n)
+    got = _TABLES.get(key)
+    if got is None:
+        ang = np.asarray(angle_min + angle_increment * np.arange(n), dtype=np.float64)
+        got = (ang, np.cos(ang), np.sin(ang))
+        for a in got:
+            a.flags.writeable = False
+        if len(_TABLES) >= _TABLES_KEPT:
+            _TABLES.pop(next(iter(_TABLES)))
+        _TABLES[key] = got
+    return got
+
+
+_FLOATS = types.Array(types.float64, 1, "A", readonly=True)
+
+
+@njit(cache=True)
+def _short(r: float, range_min: float, range_max: float, self_range: float) -> bool:
+    """A valid range closer than ``self_range`` (``self_returns``' "short")."""
+    return r >= range_min and r < range_max and r < self_range
+
+
+@njit((_FLOATS, types.float64, types.float64, types.float64, _FLOATS, _FLOATS, _FLOATS),
+      cache=True)  # fmt: skip
+def _valid_points(
+    r: FloatArray,
+    range_min: float,
+    range_max: float,
+    self_range: float,
+    angles: FloatArray,
+    cos: FloatArray,
+    sin: FloatArray,
+) -> tuple[FloatArray, FloatArray, FloatArray, IntArray]:
+    """The valid beams of ranges ``r`` that are no self-return (``self_returns``): their
+    points, ranges, angles and indices (``scan_to_points_numpy``'s arrays)."""
+    n = len(r)
+    xy = np.empty((n, 2))
+    rr = np.empty(n)
+    ang = np.empty(n)
+    idx = np.empty(n, dtype=np.int64)
+    m = 0
+    for i in range(n):
+        ri = r[i]
+        if not (ri >= range_min and ri < range_max):
+            continue
+        if ri < self_range and (  # on the body: a neighbour valid and that short too
+            (i > 0 and _short(r[i - 1], range_min, range_max, self_range))
+            or (i + 1 < n and _short(r[i + 1], range_min, range_max, self_range))
+        ):
+            continue
+        idx[m] = i
+        rr[m] = ri
+        ang[m] = angles[i]
+        xy[m, 0] = ri * cos[i]
+        xy[m, 1] = ri * sin[i]
+        m += 1
+    # (the first m rows: each array a prefix of its own, contiguous as numpy's were)
+    return xy[:m], rr[:m], ang[:m], idx[:m]
 
 
 @dataclass(frozen=True)
