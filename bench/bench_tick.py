@@ -439,6 +439,9 @@ SPLIT = (
     ("pico_bt.mapping.world_model", "move_to"),
     ("pico_bt.behaviours.handover", "WatchDoorStack.update"),
     ("pico_bt.behaviours.navigation", "FollowRoute.update"),
+    # the fourteenth sitting's compiled passes (the moving view's, the scan's points)
+    ("pico_bt.perception.kernels", "moved_in_pass"),
+    ("pico_bt.core.scan", "_valid_points"),
 )
 
 

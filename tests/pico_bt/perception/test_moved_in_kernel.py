@@ -63,11 +63,18 @@ def test_every_recorded_call_is_answered_as_numpy_did(recorded: list[Call]) -> N
 
 
 def _lose(points: ScanPoints, rng: np.random.Generator, share: float) -> ScanPoints:
-    """``points`` with a random ``share`` of its beams lost (singly and in short runs)."""
+    """``points`` with a random ``share`` of its beams lost (singly and in short runs; the
+    positions are the points', near enough the beams' for a scan with few lost)."""
     keep = rng.random(len(points)) >= share
-    runs = rng.integers(0, len(points), size=3)
+    # short runs lost anywhere, and some among the beams ahead (where the box is: runs of
+    # beams that moved in broken, or not, by the gap)
+    runs = [*rng.integers(0, len(points), size=3), *rng.integers(430, 570, size=3)]
     for r in runs:
         keep[r : r + int(rng.integers(1, 5))] = False
+    return _subset(points, keep)
+
+
+def _subset(points: ScanPoints, keep: np.ndarray) -> ScanPoints:
     return ScanPoints(
         xy=points.xy[keep],
         ranges=points.ranges[keep],
@@ -83,7 +90,7 @@ def _lose(points: ScanPoints, rng: np.random.Generator, share: float) -> ScanPoi
 def test_scenes_of_a_box_stepping_in_are_answered_as_numpy_did() -> None:
     walls = small_hospital()
     rng = np.random.default_rng(13)
-    found = 0
+    found = split = 0
     for case in range(120):
         x, y = rng.uniform(4.3, 6.7), rng.uniform(-3.4, -1.0)
         heading = rng.uniform(-math.pi, math.pi)
@@ -105,7 +112,18 @@ def test_scenes_of_a_box_stepping_in_are_answered_as_numpy_did() -> None:
         want = moved_in_numpy(before, before_pose, after, given)
         assert _same(moved_in(before, before_pose, after, given), want)
         found += bool(want.any())
+        if want.any():  # the run found, broken by two or three beams lost in its middle
+            middle = int(np.flatnonzero(want).mean())
+            keep = np.ones(len(after), dtype=bool)
+            keep[middle : middle + 2 + case % 2] = False
+            broken = _subset(after, keep)
+            want = moved_in_numpy(before, before_pose, broken, given)
+            assert _same(moved_in(before, before_pose, broken, given), want)
+            split += (
+                int(want.sum()) < int(moved_in_numpy(before, before_pose, after, given).sum()) - 3
+            )
     assert found >= 30
+    assert split >= 5  # some runs broken (the beams beside a lost one are not judged)
 
 
 def test_scans_too_small_for_the_pass_are_left_to_numpy() -> None:
