@@ -1,7 +1,7 @@
 """Benchmark of the run log and its viewer: recording overhead, log size, HTML size and open time.
 
     python bench/bench_runlog.py [--rounds N] [--hospital-rounds N] [--ticks N] [--no-browser]
-                                 [--only overhead|escape|hospital|size]
+                                 [--only overhead|escape|hospital|size|pairs] [--pairs N]
 
 1. Recording overhead, on the escape room (trees/escape_room.yaml) and on the hospital
    mission (trees/hospital.yaml on maps/hospital.yaml: ~1040 ticks of a ~370-node tree), seed
@@ -28,6 +28,14 @@
 3. The HTML viewer of that log: its size (target <= 30 MB), the time from navigation to the
    page being ready in headless Chromium (target < 3 s), and the time to draw one tick
    (slider responsiveness).
+
+``--only pairs``: the recording overhead as pairs of fresh ``pico-bt run`` processes (the
+bundled escape room and hospital, seed 0), the run without the log and the run with it
+started at the same moment, one process each, so the load of the moment falls on both
+(``bench_tick.py --together`` pairs the baseline with this checkout instead, its log-off and
+log-on runs at different moments: on a loaded machine its overhead swings by tens of points
+from round to round). Per pair: the mission loop's main-thread CPU time a tick of each, their
+ratio; the median of the pairs' ratios is the figure.
 """
 
 from __future__ import annotations
@@ -284,6 +292,68 @@ def bench_overhead(
     return ratio
 
 
+# --- 1b. the recording overhead by pairs of processes run side by side ---------------------
+
+PAIR_CHILD = """
+import json, sys, time
+from pico_bt.runtime import runner
+_run = runner.MissionRunner.run
+def run(self):
+    t0, t1 = time.thread_time(), time.process_time()
+    try:
+        return _run(self)
+    finally:
+        with open({cpu!r}, "w") as f:
+            json.dump({{"thread_s": time.thread_time() - t0, "cpu_s": time.process_time() - t1,
+                       "ticks": self.ticks}}, f)
+runner.MissionRunner.run = run
+from pico_bt.cli import main
+sys.exit(main({args!r}))
+"""
+
+
+def bench_pairs(which: tuple[str, Path, Path], pairs: int, tmp: Path) -> float:
+    """The median over ``pairs`` of (with log / without log - 1) of the mission loop's
+    main-thread CPU a tick, the two runs of each pair in two processes started together."""
+    import json
+    import subprocess
+    import sys
+
+    label, tree, map_path = which
+    print(f"1b. {label}, {pairs} pairs run side by side: {load()}", flush=True)
+    ratios: list[float] = []
+    cpu_ratios: list[float] = []
+    per_tick: dict[bool, list[float]] = {True: [], False: []}
+    for k in range(pairs):
+        procs = {}
+        for log in (False, True):
+            out = tmp / f"pair-{tree.stem}-{k}-{int(log)}"
+            args = ["run", str(tree), "--map", str(map_path), "--quiet", "--force"]
+            args += ["--out", str(out)] + ([] if log else ["--no-log"])
+            code = PAIR_CHILD.format(cpu=str(out) + "-cpu.json", args=args)
+            procs[log] = (out, subprocess.Popen([sys.executable, "-c", code], cwd=PROJECT))
+        got = {}
+        for log, (out, proc) in procs.items():
+            if proc.wait(timeout=1800) != 0:
+                raise SystemExit(f"{label}: the run {'with' if log else 'without'} log failed")
+            got[log] = json.loads(Path(str(out) + "-cpu.json").read_text())
+        if got[True]["ticks"] != got[False]["ticks"]:
+            print(f"   pair {k}: TICK COUNTS DIFFER {got[False]['ticks']} {got[True]['ticks']}")
+        for log in (False, True):
+            per_tick[log].append(got[log]["thread_s"] / max(got[log]["ticks"], 1))
+        ratios.append(got[True]["thread_s"] / got[False]["thread_s"] - 1.0)
+        cpu_ratios.append(got[True]["cpu_s"] / got[False]["cpu_s"] - 1.0)
+    ratio = statistics.median(ratios)
+    off, on = statistics.median(per_tick[False]), statistics.median(per_tick[True])
+    print(f"   main-thread CPU a tick, medians: without log {off * 1e3:.3f} ms, with log "
+          f"{on * 1e3:.3f} ms ({got[True]['ticks']} ticks)")  # fmt: skip
+    print("   added, pair by pair: " + ", ".join(f"{r:+.1%}" for r in ratios))
+    print("   (process CPU, pair by pair: " + ", ".join(f"{r:+.1%}" for r in cpu_ratios) + ")")
+    verdict = "PASS" if ratio <= TARGET_OVERHEAD else "FAIL"
+    print(f"   median added {ratio:+.1%}; target <= {TARGET_OVERHEAD:.0%}: {verdict}; {load()}")
+    return ratio
+
+
 # --- 2. a synthetic hospital-sized log ---------------------------------------------------------
 
 PHASES = 8
@@ -503,12 +573,20 @@ def main() -> None:
     ap.add_argument("--no-browser", action="store_true", help="do not open the viewer")
     ap.add_argument(
         "--only",
-        choices=("overhead", "escape", "hospital", "size"),
-        help="only the recording overhead (both runs, or one), or only the log size and viewer",
+        choices=("overhead", "escape", "hospital", "size", "pairs"),
+        help="only the recording overhead (both runs, or one), or only the log size and viewer, "
+        "or only the overhead by pairs of processes run side by side (--pairs)",
+    )
+    ap.add_argument(
+        "--pairs", type=int, default=8, help="pairs of runs side by side (--only pairs), a mission"
     )
     args = ap.parse_args()
     with tempfile.TemporaryDirectory(prefix="bench-runlog-") as name:
         tmp = Path(name)
+        if args.only == "pairs":
+            bench_pairs(ESCAPE, args.pairs, tmp)
+            bench_pairs(HOSPITAL, max(args.pairs // 2, 1), tmp)
+            return
         if args.only in (None, "overhead", "escape"):
             bench_overhead(ESCAPE, args.rounds, tmp)
         if args.only in (None, "overhead", "hospital"):
