@@ -31,11 +31,14 @@ if TYPE_CHECKING:
 from pico_bt.review.runlog.format import TickRecord
 from pico_bt.review.runlog.header import _preorder, node_table
 from pico_bt.review.runlog.values import (
+    MAX_TEXT,
     SKIPPED_KEYS,
     Copier,
+    _isfinite,
     _still,
     copied_by_type,
     frozen_fields,
+    json_float,
 )
 
 
@@ -454,7 +457,8 @@ class TickRecorder:
         """``board_changes`` for ``value``, a frozen object of the type of ``state``'s last
         value, which was deeply frozen: a field holding the same object as the last value's
         holds a deeply frozen one, whose copy is the last copy's entry; the others are copied
-        (``Copier``, reusing the last copy's memo). The same copy as copying it whole,
+        (``Copier``, reusing the last copy's memo; a plain float, int, str, bool or None
+        inline, as ``Copier.copy`` copies it: a command's or a pose's new numbers a tick). The same copy as copying it whole,
         compared with the last as ``==`` would be, entry by entry."""
         names, getter = shape
         new, old = getter(value), getter(state[0])
@@ -467,8 +471,15 @@ class TickRecorder:
         copier = Copier(state[3])
         frozen, differs = True, False
         for j in moved:
-            copy, is_frozen = copier.copy(new[j], 1)
-            frozen = frozen and is_frozen
+            v = new[j]
+            tv = type(v)  # (the common atoms inline: the same copy as ``Copier.copy`` gives)
+            if tv is float:
+                copy = v if _isfinite(v) else json_float(v)
+            elif tv is int or (tv is str and len(v) <= MAX_TEXT) or v is None or tv is bool:
+                copy = v
+            else:
+                copy, is_frozen = copier.copy(v, 1)
+                frozen = frozen and is_frozen
             name = names[j]
             before = out[name]
             if copy is not before and copy != before:
