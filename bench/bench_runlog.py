@@ -331,7 +331,10 @@ def bench_pairs(which: tuple[str, Path, Path], pairs: int, tmp: Path) -> float:
             args = ["run", str(tree), "--map", str(map_path), "--quiet", "--force"]
             args += ["--out", str(out)] + ([] if log else ["--no-log"])
             code = PAIR_CHILD.format(cpu=str(out) + "-cpu.json", args=args)
-            procs[log] = (out, subprocess.Popen([sys.executable, "-c", code], cwd=PROJECT))
+            child = subprocess.Popen(
+                [sys.executable, "-c", code], cwd=PROJECT, stdout=subprocess.DEVNULL
+            )
+            procs[log] = (out, child)
         got = {}
         for log, (out, proc) in procs.items():
             if proc.wait(timeout=1800) != 0:
