@@ -43,7 +43,20 @@ def _beyond(y: float, x: float, limit: float) -> int:
     return 1 if b > limit else 0
 
 
-@njit((_ROWS, _F, _F, _F, _F, _F, _F, _F, _F, _ROWS), cache=True)
+# The rear memory's edge (``SensorBridge._remember``): a remembered point still within the
+# laser's field but within ``REAR_EDGE_BAND`` of its edge is kept for ``REAR_EDGE_KEEP_S``
+# after it was seen, beside the new scan's points. There the scan is no proof of what lies
+# beside the robot: a thin obstacle slanting away at the field's edge is seen edge-on, by a
+# beam or two or none, and the memory, refreshed from such a scan, lost the points it had
+# seen a tick before, just as a side-drive carried them into the rear (a generated course map,
+# seed 12600: PICO's flank hit it at -124 deg). The band is the bearing a point 0.3 m away
+# crosses in about 1.5 ticks of a 0.5 m/s side-drive; the time bounds the copies a point
+# standing in the band leaves (one a scan).
+REAR_EDGE_BAND = 0.25  # rad
+REAR_EDGE_KEEP_S = 1.0  # s
+
+
+@njit((_ROWS, _F, _F, _F, _F, _F, _F, _F, _F, _ROWS, _F, _F), cache=True)
 def _remember(
     old: FloatArray,
     px: float,
@@ -55,6 +68,8 @@ def _remember(
     keep_s: float,
     fov: float,
     xy: FloatArray,
+    edge: float,
+    edge_s: float,
 ) -> tuple[FloatArray, bool]:
     """``SensorBridge._remember``'s new memory (x, y, time rows) and whether it is sure."""
     n_old, n_new = old.shape[0], xy.shape[0]
@@ -70,6 +85,10 @@ def _remember(
         unseen = _beyond(ly, lx, fov)
         if unseen < 0:
             return out[:0], False
+        if not unseen and now - old[k, 2] < edge_s:
+            unseen = _beyond(ly, lx, fov - edge)  # at the field's edge, seen lately
+            if unseen < 0:
+                return out[:0], False
         if unseen:
             out[m, 0] = old[k, 0]
             out[m, 1] = old[k, 1]
@@ -96,11 +115,25 @@ def remember(
     keep_s: float,
     fov: float,
     xy: FloatArray,
+    edge: float = REAR_EDGE_BAND,
+    edge_s: float = REAR_EDGE_KEEP_S,
 ) -> FloatArray | None:
     """The rear memory after a scan seen from ``pose`` (``c``, ``s``: numpy's cosine and sine of
-    its heading), or None when a bearing lay too close to ``fov`` to decide here."""
+    its heading), or None when a bearing lay too close to ``fov`` (or to ``fov - edge``, for a
+    point seen within ``edge_s``) to decide here."""
     rear, sure = _remember(
-        old, float(pose[0]), float(pose[1]), float(c), float(s), now, keep_m, keep_s, fov, xy
+        old,
+        float(pose[0]),
+        float(pose[1]),
+        float(c),
+        float(s),
+        now,
+        keep_m,
+        keep_s,
+        fov,
+        xy,
+        float(edge),
+        float(edge_s),
     )
     return rear if sure else None
 

@@ -8,7 +8,9 @@ The method, in order:
 1. **Sanity**: a NaN or infinite component stops the robot (all three components zero).
 2. **Limits**: each component is clamped to PICO's per-component limits (0.5 m/s, 1.2 rad/s).
 3. **Obstacles in the direction of motion**: only *supported* scan points count
-   (``scan.supported_mask``: an isolated single-beam return is noise). A point blocks the
+   (``scan.supported_mask``: an isolated single-beam return is noise; a point beyond the
+   laser's field, which only the IO layer's rear memory adds, counts with any other point
+   within ``REMEMBERED_SUPPORT_M``, whatever its beam order). A point blocks the
    translation when it is closer than ``robot_radius + safety_distance`` to the centre *and*
    lies in the disc's swept band: ahead along the motion direction, with a lateral offset
    under ``robot_radius + swept_margin``. The velocity component toward each blocking point is
@@ -69,6 +71,9 @@ VIOLATION_EPS = 1e-9  # m/s
 # Projections onto the seen cone land this far inside its edge, so rounding cannot leave
 # them just outside and refused again.
 EDGE_EPS = 1e-6  # rad
+# m: a remembered point (beyond the laser's field) counts as real with another point this near
+# (twice the scan's ``support_distance``: an edge-on wall's points lie 2-10 cm apart)
+REMEMBERED_SUPPORT_M = 0.1
 # Projections before giving up and stopping the translation (a cornered robot); each wall
 # or corner needs a few, so sixteen is plenty.
 MAX_PROJECTIONS = 16
@@ -176,7 +181,32 @@ def near_supported_points(points: ScanPoints, params: FilterParams = FilterParam
     # the points within reach, then which of them are supported (``supported_at``: their
     # neighbours only, not the whole scan's mask), in beam order as ever
     near = (np.hypot(xy[:, 0], xy[:, 1]) < reach).nonzero()[0]
-    return xy[near[supported_at(points, near, params.support)]]
+    ok = supported_at(points, near, params.support)
+    if not ok.all():
+        ok = ok | _remembered_and_backed(xy, near, params)
+    return xy[near[ok]]
+
+
+def _remembered_and_backed(
+    xy: FloatArray, near: npt.NDArray[np.intp], params: FilterParams
+) -> npt.NDArray[np.bool_]:
+    """Which of the points ``xy[near]`` lie beyond the laser's field (only the rear memory
+    puts points there) with another point within ``REMEMBERED_SUPPORT_M``, in any order.
+
+    A remembered point's neighbours in bearing order come from other scans: a wall seen
+    edge-on at the field's edge (a thin obstacle slanting away beside the robot) leaves
+    points a few cm apart in range, none "supported" as a scan's neighbours are, and the
+    base side-drove its flank into it (a generated course map, seed 12600). A lone remembered
+    point (a spurious return) stays unsupported.
+    """
+    p = xy[near]
+    beyond = np.abs(np.arctan2(p[:, 1], p[:, 0])) > params.fov_half_angle
+    out = np.zeros(len(near), dtype=bool)
+    for k in np.flatnonzero(beyond):
+        d = np.hypot(xy[:, 0] - p[k, 0], xy[:, 1] - p[k, 1])
+        d[near[k]] = np.inf
+        out[k] = bool(d.min() <= REMEMBERED_SUPPORT_M)
+    return out
 
 
 def blocking_points(

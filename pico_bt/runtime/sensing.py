@@ -364,7 +364,7 @@ def remembered(
     old: FloatArray, pose: tuple[float, float, float], now: float, fov: float, xy: FloatArray
 ) -> FloatArray:
     """The remembered points ``old`` (x, y, time seen) still near, recent and unseen from
-    ``pose``, then the points ``xy`` (seen from ``pose``, robot frame) within ``REAR_KEEP_M``."""
+    ``pose`` (or at its field's edge and seen lately), then the points ``xy`` (seen from ``pose``, robot frame) within ``REAR_KEEP_M``."""
     if len(old):
         local = _to_frame(pose, old[:, :2])
         # near and recent, then unseen: the bearing only of those (the same points kept)
@@ -372,7 +372,12 @@ def remembered(
         near &= now - old[:, 2] < REAR_KEEP_S
         idx = near.nonzero()[0]
         local = local[idx]
-        unseen = np.abs(np.arctan2(local[:, 1], local[:, 0])) > fov
+        bearing = np.abs(np.arctan2(local[:, 1], local[:, 0]))
+        unseen = bearing > fov
+        # at the field's edge and seen lately: kept too (``compiled.REAR_EDGE_BAND``)
+        unseen |= (now - old[idx, 2] < compiled.REAR_EDGE_KEEP_S) & (
+            bearing > fov - compiled.REAR_EDGE_BAND
+        )
         old = old[idx[unseen]]
     xy = xy[np.hypot(xy[:, 0], xy[:, 1]) < REAR_KEEP_M]
     new = _from_frame(pose, xy)
