@@ -61,6 +61,7 @@ def behaviour_classes() -> list[type]:
         AreAllRoomsExplored,
         DropNextDoor,
         IsDoorStackEmpty,
+        IsEveryRoomOneRoom,
         IsInHallway,
         IsInRoomOfNextDoor,
         LoadWorldModel,
@@ -99,6 +100,7 @@ def behaviour_classes() -> list[type]:
         DropNextDoor,
         RevisitRoomLast,
         AreAllRoomsExplored,
+        IsEveryRoomOneRoom,
         HasFailedBecause,
         # exploring on the occupancy grid (frontiers), its paths and recoveries
         MapOccupancy,

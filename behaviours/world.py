@@ -19,6 +19,7 @@ from pico_bt.control.drive import Pose2D
 from pico_bt.control.planning import doors_to_explore, push_order
 from pico_bt.core import keys
 from pico_bt.core.problems import InputError
+from pico_bt.mapping.partitions import parted_model_rooms
 from pico_bt.mapping.persistence import load_world_model, save_world_model
 from pico_bt.mapping.rooms import Rectangle
 from pico_bt.mapping.world_model import HALLWAY_ID, WorldModel, new_world_model, with_walls
@@ -401,4 +402,39 @@ class AreAllRoomsExplored(_ModelQuestion):
             return Status.FAILURE
         rooms = sum(1 for r in m.rooms if r.kind == "room")
         self.feedback_message = f"every room entered explored ({rooms})"
+        return Status.SUCCESS
+
+
+class IsEveryRoomOneRoom(_ModelQuestion):
+    """Is every explored room of the world model one room? Fails with ``ROOMS_UNSEEN``
+    naming the rooms a wall they hold parts in two (``pico_bt.mapping.partitions``: two
+    rooms side by side through a doorway the segmentation did not cut, counted as one, the
+    other never told apart), so a mission with a room it never told apart does not claim
+    success. Reads the model's own grid and walls (saved with it).
+
+    Blackboard: ``/world_model`` (r), ``/failure`` (w).
+    """
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        self.bb.register_key(keys.FAILURE, access=Access.WRITE)
+
+    def update(self) -> Status:
+        m = self.model
+        if m is None:
+            self.bb.set(keys.FAILURE, keys.FailureReason.NO_WORLD_MODEL)
+            self.feedback_message = "no world model"
+            return Status.FAILURE
+        parted = parted_model_rooms(m)
+        if parted:
+            names = {r.id: r.name for r in m.rooms}
+            self.bb.set(keys.FAILURE, keys.FailureReason.ROOMS_UNSEEN)
+            self.feedback_message = "; ".join(
+                f"room {names.get(p.room, p.room)} parted by a wall at ({p.x:.1f}, {p.y:.1f}) "
+                f"across {100 * p.covered:.0f} % of it (doorway {p.gap:.1f} m): two rooms as one"
+                for p in parted
+            )
+            return Status.FAILURE
+        rooms = sum(1 for r in m.rooms if r.kind == "room")
+        self.feedback_message = f"every room one room ({rooms})"
         return Status.SUCCESS

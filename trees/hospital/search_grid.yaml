@@ -12,6 +12,9 @@ description: >-
   WatchStanding fails once PICO has stood 20 s (moved less than the mission guard's 0.1 m:
   a turn or a look that never ends), and again every 5 s while it still stands: then back
   off from the nearest thing and search the next candidate, well before the guard's 30 s.
+  At the end, a room of the world model that a wall it holds parts in two (two rooms
+  through a doorway the segmentation did not cut, counted as one) fails the mission
+  (rooms_unseen): no success with a room never told apart.
 root:
   type: Sequence
   name: Search for the object
@@ -137,3 +140,4 @@ root:
                   name: Search on even when wedged
                   child: {type: BackOffOnGrid, name: Back off from where PICO stood in the search}
     - {type: SaveWorldModel, name: Save the world model at the end of phase 2}
+    - {type: IsEveryRoomOneRoom, name: "Every room one room, none parted by a wall?"}
