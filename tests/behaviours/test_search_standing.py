@@ -82,7 +82,9 @@ def test_a_search_standing_backs_off_and_searches_the_next_room_before_the_guard
     after = log[turn:]
     # the turn that never ended was given up: back off, then the next room's drive and look
     assert after.index("BackOffOnGrid") < after.index("PlanPathTo") < after.index("FindObject")
-    assert log.count("PlanPathTo") == 2 and log[-2:] == ["Say", "SaveWorldModel"]
+    assert log.count("PlanPathTo") == 2
+    # then the end check: every room one room (search_grid.yaml's last step)
+    assert log[-3:] == ["Say", "SaveWorldModel", "IsEveryRoomOneRoom"]
 
 
 def test_a_search_that_moves_on_is_never_cut_short() -> None:
