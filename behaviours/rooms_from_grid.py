@@ -113,7 +113,8 @@ class SegmentRooms(PicoBehaviour):
             return Status.FAILURE
         # no success with two spaces counted as one room: its centre, the world model's,
         # may lie in neither
-        merged = rooms_not_one(seg, st, axis, joined)
+        # along the axis the walls run (``regions.segment``)
+        merged = rooms_not_one(seg, st, axis if seg.axis is None else seg.axis, joined)
         if merged:
             piece = max(merged, key=lambda p: p.area_m2)
             again = self._look_at((piece.x, piece.y))

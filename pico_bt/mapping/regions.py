@@ -51,6 +51,7 @@ from scipy import ndimage
 
 from pico_bt.core.io import FloatArray
 from pico_bt.mapping.occupancy import FREE, GridFrame, Window
+from pico_bt.mapping.wall_axis import wall_axis
 from pico_bt.mapping.wall_cuts import Cut, find_cuts
 
 HALLWAY_MAX_WIDTH = 1.62  # m: a hallway is at most 1.5 m wide (the EMC 2019 one 1.6 m) ...
@@ -123,6 +124,9 @@ class Segmentation:
     labels: np.ndarray  # (h, w) region id + 1 per window cell, 0: none
     window: Window
     frame: GridFrame
+    # rad: the building's axis the regions were found along (``wall_axis``; None: the one
+    # given)
+    axis: float | None = None
 
     def region_at(self, xy: FloatArray) -> int | None:
         r, c = self.frame.cells(np.asarray(xy, dtype=float).reshape(1, 2))
@@ -461,14 +465,17 @@ def segment(
     hallway_sides: Sequence[float] = (),
 ) -> Segmentation:
     """The hallway, the rooms and their doorways (module docstring); ``hallway_sides``, the
-    measured hallway's side walls (``wall_cuts.find_cuts``)."""
+    measured hallway's side walls (``wall_cuts.find_cuts``), offsets across ``axis``. The
+    regions are found along the axis the mapped walls run (``wall_axis``: the map may lie
+    a few degrees off the axis measured at the start), kept in ``Segmentation.axis``."""
     res = frame.resolution
-    cuts = find_cuts(state, frame, walls, axis, hallway_sides)
+    sides_axis, axis = axis, wall_axis(walls, axis)
+    cuts = find_cuts(state, frame, walls, axis, hallway_sides, sides_axis)
     sub = state[window.rows, window.cols]
     cut_mask = _draw_cuts(sub.shape, frame, window, cuts)
     labels, n = _label_without_leaks((sub == FREE) & ~cut_mask)
     if n == 0:
-        return Segmentation((), (), labels, window, frame)
+        return Segmentation((), (), labels, window, frame, axis)
     cell_area = res * res
     areas = np.bincount(labels.ravel(), minlength=n + 1) * cell_area
     rr, cc = np.nonzero(labels)
@@ -673,4 +680,4 @@ def segment(
                 depth.get(rid, -1),
             )
         )
-    return Segmentation(tuple(regions), tuple(doorways), out_labels, window, frame)
+    return Segmentation(tuple(regions), tuple(doorways), out_labels, window, frame, axis)

@@ -229,8 +229,10 @@ def floor_in_no_room(
 ) -> list[UnclaimedFloor]:
     """Free floor the grid shows that no room holds (module docstring), one piece each;
     ``keep``, the ids of the regions kept as rooms and hallway; ``hallway_width`` (m), as
-    measured (``room_in_hallway``); ``hallway_sides``, its side walls' offsets across the
-    axis (``off_the_hallway``)."""
+    measured (``room_in_hallway``); ``hallway_sides``, its side walls' offsets across
+    ``axis``, the hallway's as measured (``off_the_hallway``). The hallway's floor is
+    measured along the axis the regions were found along (``Segmentation.axis``; None:
+    ``axis``)."""
     res = seg.frame.resolution
     r0, c0 = seg.window.rows.start, seg.window.cols.start
     hall = seg.labels == 1
@@ -242,7 +244,7 @@ def floor_in_no_room(
         out.append(
             UnclaimedFloor(float(xy[0]), float(xy[1]), float(far.sum() * res * res), IN_NO_ROOM)
         )
-    wide, cell = room_in_hallway(seg, axis, hallway_width)
+    wide, cell = room_in_hallway(seg, axis if seg.axis is None else seg.axis, hallway_width)
     if wide >= MIN_ROOM_AREA and not far.any():
         xy = (
             seg.frame.centre(np.array([cell[0] + r0]), np.array([cell[1] + c0]))[0]

@@ -170,6 +170,7 @@ def find_cuts(
     walls: FloatArray,
     axis: float,
     hallway_sides: Sequence[float] = (),
+    sides_axis: float | None = None,
 ) -> list[Cut]:
     """Follow every axis-aligned wall line past its ends to the wall ahead (module doc).
 
@@ -179,9 +180,13 @@ def find_cuts(
     on the line or beside it) or unknown space (no opening known). ``hallway_sides``: the
     offsets (m, across the building's axis: ``-sin(axis) x + cos(axis) y``) of the measured
     hallway's two side walls; a piece of wall on one of them (``HALLWAY_SIDE_TOLERANCE``)
-    is a hallway's side however short (doors beside it), and cuts up to a wall across it."""
+    is a hallway's side however short (doors beside it), and cuts up to a wall across it.
+    ``sides_axis``: the axis those offsets are measured across (the hallway's as measured;
+    None: ``axis``), when ``axis`` is the one the walls run along (``wall_axis``)."""
     res = frame.resolution
     cos_a, sin_a = math.cos(axis), math.sin(axis)
+    side_axis = axis if sides_axis is None else sides_axis
+    cos_h, sin_h = math.cos(side_axis), math.sin(side_axis)
     cuts = []
     steps = np.arange(res / 2, CUT_RANGE + WALL_RUN_ON + 1e-9, res / 2)
     near_steps = steps[steps <= CUT_RANGE + 1e-9]
@@ -209,9 +214,9 @@ def find_cuts(
         # traced along the building's axis, not the line's own fitted direction (``_snapped``)
         u = _snapped(d / length, cos_a, sin_a)
         n = np.array([-u[1], u[0]])
-        side = not jamb and _on_side(w, cos_a, sin_a, hallway_sides)
+        side = not jamb and _on_side(w, cos_h, sin_h, hallway_sides)
         # off the hallway's side, the trace also looks SHORT_ACROSS away from the hallway
-        beyond = _away_from_hallway(w, n, cos_a, sin_a, hallway_sides) if side else None
+        beyond = _away_from_hallway(w, n, cos_h, sin_h, hallway_sides) if side else None
         for p, out in ((w[2:4], u), (w[0:2], -u)):
             # off a hallway's side, on past each opening's far end (a stub, a bay's side
             # wall, a jamb): every opening along the side is one (module docstring)
@@ -240,7 +245,7 @@ def find_cuts(
                 a = here + (opened - res / 2) * out
                 q = here + hit * out
                 if hallway_sides and not side:
-                    a = _from_the_side(a, q, cos_a, sin_a, hallway_sides)
+                    a = _from_the_side(a, q, cos_h, sin_h, hallway_sides)
                 cuts.append(Cut((float(a[0]), float(a[1])), (float(q[0]), float(q[1]))))
                 if across and not side:
                     break  # the wall across ends the line's openings
