@@ -189,6 +189,26 @@ class _ModelQuestion(PicoBehaviour):
         return model
 
 
+class _ModelEndCheck(_ModelQuestion):
+    """An end check on the world model: fails with ``NO_WORLD_MODEL`` when there is none,
+    else asks ``check`` (which writes ``/failure`` itself when it fails)."""
+
+    def __init__(self, name: str, params: Any = None) -> None:
+        super().__init__(name, params)
+        self.bb.register_key(keys.FAILURE, access=Access.WRITE)
+
+    def update(self) -> Status:
+        m = self.model
+        if m is None:
+            self.bb.set(keys.FAILURE, keys.FailureReason.NO_WORLD_MODEL)
+            self.feedback_message = "no world model"
+            return Status.FAILURE
+        return self.check(m)
+
+    def check(self, m: WorldModel) -> Status:
+        raise NotImplementedError
+
+
 class IsInHallway(_ModelQuestion):
     """Is PICO in the hallway (by the world model)?
 
@@ -375,7 +395,7 @@ class RevisitRoomLast(PicoBehaviour):
         return Status.SUCCESS
 
 
-class AreAllRoomsExplored(_ModelQuestion):
+class AreAllRoomsExplored(_ModelEndCheck):
     """Is every room PICO entered explored? Fails with ``ROOMS_UNSEEN`` naming the rooms
     entered but given up (their exploration failed twice), so a mission that gave a room up
     does not claim success.
@@ -383,16 +403,7 @@ class AreAllRoomsExplored(_ModelQuestion):
     Blackboard: ``/world_model`` (r), ``/failure`` (w).
     """
 
-    def __init__(self, name: str, params: Any = None) -> None:
-        super().__init__(name, params)
-        self.bb.register_key(keys.FAILURE, access=Access.WRITE)
-
-    def update(self) -> Status:
-        m = self.model
-        if m is None:
-            self.bb.set(keys.FAILURE, keys.FailureReason.NO_WORLD_MODEL)
-            self.feedback_message = "no world model"
-            return Status.FAILURE
+    def check(self, m: WorldModel) -> Status:
         given_up = rooms_given_up(m)
         if given_up:
             self.bb.set(keys.FAILURE, keys.FailureReason.ROOMS_UNSEEN)
@@ -405,7 +416,7 @@ class AreAllRoomsExplored(_ModelQuestion):
         return Status.SUCCESS
 
 
-class IsEveryRoomOneRoom(_ModelQuestion):
+class IsEveryRoomOneRoom(_ModelEndCheck):
     """Is every explored room of the world model one room? Fails with ``ROOMS_UNSEEN``
     naming the rooms a wall they hold parts in two (``pico_bt.mapping.partitions``: two
     rooms side by side through a doorway the segmentation did not cut, counted as one, the
@@ -415,16 +426,7 @@ class IsEveryRoomOneRoom(_ModelQuestion):
     Blackboard: ``/world_model`` (r), ``/failure`` (w).
     """
 
-    def __init__(self, name: str, params: Any = None) -> None:
-        super().__init__(name, params)
-        self.bb.register_key(keys.FAILURE, access=Access.WRITE)
-
-    def update(self) -> Status:
-        m = self.model
-        if m is None:
-            self.bb.set(keys.FAILURE, keys.FailureReason.NO_WORLD_MODEL)
-            self.feedback_message = "no world model"
-            return Status.FAILURE
+    def check(self, m: WorldModel) -> Status:
         parted = parted_model_rooms(m)
         if parted:
             names = {r.id: r.name for r in m.rooms}
