@@ -14,7 +14,9 @@ from collections.abc import Sequence
 import numpy as np
 
 from pico_bt.mapping.occupancy import (
+    FREE,
     OCCUPIED,
+    UNKNOWN,
     GridFrame,
     OccupancyParams,
     known_window,
@@ -31,6 +33,17 @@ Line = tuple[float, float, float, float]
 # a straight hallway 1.4 m wide from the parking wall (x -0.5) to x 10, the start at the origin
 HALL: Box = (-0.5, -0.7, 10.0, 0.7)
 HALL_ENDS: list[Line] = [(-0.5, -0.7, -0.5, 0.7), (10.0, -0.7, 10.0, 0.7)]
+
+
+def grid_from_text(rows: Sequence[str], res: float, pad: int) -> tuple[np.ndarray, GridFrame]:
+    """A run's grid drawn as text (``.`` free, ``#`` occupied, space unknown; the first row
+    the top), ringed by ``pad`` cells of unknown (a trace must lie on the grid), with its frame
+    (the drawing's bottom-left corner at the origin)."""
+    code = {".": FREE, "#": OCCUPIED, " ": UNKNOWN}
+    width = max(len(r) for r in rows)
+    st = np.array([[code[ch] for ch in r.ljust(width)] for r in rows[::-1]], dtype=np.int8)
+    st = np.pad(st, pad, constant_values=UNKNOWN)
+    return st, GridFrame((-pad * res, -pad * res), res, st.shape)
 
 
 def grid_states(

@@ -22,10 +22,10 @@ import math
 
 import numpy as np
 
-from pico_bt.mapping.occupancy import FREE, OCCUPIED, UNKNOWN, GridFrame, known_window
+from pico_bt.mapping.occupancy import GridFrame, known_window
 from pico_bt.mapping.regions import segment
 from pico_bt.mapping.room_check import rooms_not_one
-from tests.pico_bt.mapping.test_regions import Line
+from tests.pico_bt.mapping.test_regions import Line, grid_from_text
 
 RES = 0.05
 AXIS = 0.02776056431497098  # rad: the hallway's, as measured at the start
@@ -194,11 +194,7 @@ PAD = 60  # cells of unknown around the excerpt (a trace must lie on the grid)
 
 
 def run_grid() -> tuple[np.ndarray, GridFrame]:
-    code = {".": FREE, "#": OCCUPIED, " ": UNKNOWN}
-    width = max(len(r) for r in GRID)
-    st = np.array([[code[ch] for ch in r.ljust(width)] for r in GRID[::-1]], dtype=np.int8)
-    st = np.pad(st, PAD, constant_values=UNKNOWN)
-    return st, GridFrame((-PAD * RES, -PAD * RES), RES, st.shape)
+    return grid_from_text(GRID, RES, PAD)
 
 
 def test_the_door_between_d_and_f_parts_them() -> None:

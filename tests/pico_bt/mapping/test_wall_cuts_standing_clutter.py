@@ -20,10 +20,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from pico_bt.mapping.occupancy import FREE, OCCUPIED, UNKNOWN, GridFrame, known_window
+from pico_bt.mapping.occupancy import GridFrame, known_window
 from pico_bt.mapping.regions import segment
 from pico_bt.mapping.wall_cuts import find_cuts
-from tests.pico_bt.mapping.test_regions import Line, grid_states
+from tests.pico_bt.mapping.test_regions import Line, grid_from_text, grid_states
 
 RES = 0.05
 AXIS = -0.0817912750981753
@@ -129,11 +129,7 @@ PAD = 60  # cells of unknown around the excerpt (a trace must lie on the grid)
 
 
 def run_grid() -> tuple[np.ndarray, GridFrame]:
-    code = {".": FREE, "#": OCCUPIED, " ": UNKNOWN}
-    width = max(len(r) for r in GRID)
-    st = np.array([[code[ch] for ch in r.ljust(width)] for r in GRID[::-1]], dtype=np.int8)
-    st = np.pad(st, PAD, constant_values=UNKNOWN)
-    return st, GridFrame((-PAD * RES, -PAD * RES), RES, st.shape)
+    return grid_from_text(GRID, RES, PAD)
 
 
 def _on(p: tuple[float, float], box: tuple[float, float, float, float]) -> bool:
