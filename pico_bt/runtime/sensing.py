@@ -364,7 +364,8 @@ def remembered(
     old: FloatArray, pose: tuple[float, float, float], now: float, fov: float, xy: FloatArray
 ) -> FloatArray:
     """The remembered points ``old`` (x, y, time seen) still near, recent and unseen from
-    ``pose`` (or at its field's edge and seen lately), then the points ``xy`` (seen from ``pose``, robot frame) within ``REAR_KEEP_M``."""
+    ``pose`` (or at its field's edge and seen lately), then the points ``xy`` (seen from
+    ``pose``, robot frame) within ``REAR_KEEP_M``."""
     if len(old):
         local = _to_frame(pose, old[:, :2])
         # near and recent, then unseen: the bearing only of those (the same points kept)
