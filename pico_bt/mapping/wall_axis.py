@@ -31,9 +31,10 @@ import numpy as np
 
 from pico_bt.core.io import FloatArray
 
-# rad: a wall line this close to the axis given (or the one across it) tells its direction
-# (the same tolerance as ``wall_cuts.AXIS_TOLERANCE``: a wall line that cuts)
-AXIS_TOLERANCE = math.radians(6.0)
+# rad: a wall line this close to the axis given (or the one across it) tells its direction:
+# the tolerance of a wall line that cuts
+from pico_bt.mapping.wall_cuts import AXIS_TOLERANCE
+
 # m: lines this long or more: a fitted line's direction is known to a cell over its length
 # (2 deg over 1.5 m); jambs and clutter, shorter, are left out
 AXIS_LINE_MIN = 1.5
